@@ -37,11 +37,11 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 import airspring as air
-from airspring.reproduce import reproduce as run_reproduce
-from airspring import linear
-from airspring.excitation import Sine
-from airspring.nonlinear import NonlinearModel
-from airspring.steady import SteadyStateOptions, first_harmonic
+from airspring.paper.reproduce import reproduce as run_reproduce
+from airspring.model import linear
+from airspring.signals.excitation import Sine
+from airspring.solvers.simulate import NonlinearModel
+from airspring.solvers.steady import SteadyStateOptions, first_harmonic
 
 HERE = Path(__file__).parent
 
@@ -287,7 +287,7 @@ def main():
         r[key] = fn()
         print(json.dumps(r[key], default=str), file=sys.stderr, flush=True)
     text = report(r, args.quick, sizes)
-    from airspring.files import atomic_write
+    from airspring.io.files import atomic_write
 
     with atomic_write(args.out) as fh:
         fh.write(text)

@@ -3,30 +3,43 @@
 An air spring, an auxiliary reservoir and the pipe that connects them, carrying a sprung mass or
 driven on a test rig, after Nieto et al., J. Sound Vib. 313 (2008) 290-307.
 
-Layers: components (:mod:`.components`, :mod:`.gas`) assembled into a :class:`Suspension`; the
-linear model (:mod:`.linear`, eqs. 21-40) and the nonlinear model (:mod:`.nonlinear`, eq. 20
-corrected); analyses returning result objects (:mod:`.analysis`); the command line at the edge.
+Rooms: the physics of the air (:mod:`.physics`); components assembled into a :class:`Suspension`
+and the linear model, eqs. 21-40 (:mod:`.model`); the nonlinear engines, eq. 20 corrected
+(:mod:`.solvers`); excitations, roads and comfort (:mod:`.signals`); valve controllers
+(:mod:`.control`); analyses returning result objects (:mod:`.analysis`); design, sweeps and
+identification (:mod:`.design`, :mod:`.sweep`, :mod:`.identification`); files (:mod:`.io`); the
+paper (:mod:`.paper`); the command line at the edge (:mod:`.cli`).
 All numbers are SI floats; units are parsed only at the edge (:func:`load_config`, the CLI).
+
+The public names below are imported lazily (PEP 562): ``import airspring`` is cheap and loads
+neither scipy nor matplotlib; ``airspring.X`` or ``from airspring import X`` imports X's module.
 """
 
 __version__ = "0.1.0"
 
-from .analysis import (CardingResult, FrequencyResponse, StepResult, carding, dynamic_stiffness,
-                       log_decrement, static_equilibrium, step_response, transmissibility)
-from .components import AirSpring, Load, Pipe, Reservoir, SpringTable
-from .config import list_presets, load_config, parse_config
-from .errors import AirspringError, ConfigError, InputError, SimulationError, ValidityWarning
-from .excitation import Chirp, Excitation, RunUpDown, Sampled, Sine, Square, Step, SteppedSine
-from .gas import Gas
-from .identify import IdentificationResult, ModalTarget, Unknown, identify
-from .linear import LinearModel
-from .nonlinear import NonlinearModel, SimulationResult, SolverOptions, simulate
-from .steady import PeriodicSolution, SteadyStateOptions, periodic_steady_state
-from .suspension import Suspension
-from .sweep import design_chart, load_spec, run_sweep
-from .batch import simulate_batch
-from .harmonic import HarmonicOptions
-from .design import DesignResult, load_design_spec
+import importlib as _importlib
+
+#: Public name -> the module (relative to this package) that defines it.
+_LAZY = {
+    **dict.fromkeys(("CardingResult", "FrequencyResponse", "StepResult", "carding", "dynamic_stiffness",
+                     "log_decrement", "static_equilibrium", "step_response", "transmissibility"), ".analysis"),
+    **dict.fromkeys(("AirSpring", "Load", "Pipe", "Reservoir", "SpringTable"), ".model.components"),
+    **dict.fromkeys(("list_presets", "load_config", "parse_config"), ".io.config"),
+    **dict.fromkeys(("AirspringError", "ConfigError", "InputError", "SimulationError", "ValidityWarning"),
+                    ".errors"),
+    **dict.fromkeys(("Chirp", "Excitation", "RunUpDown", "Sampled", "Sine", "Square", "Step", "SteppedSine"),
+                    ".signals.excitation"),
+    "Gas": ".physics.gas",
+    **dict.fromkeys(("IdentificationResult", "ModalTarget", "Unknown", "identify"), ".identification.identify"),
+    "LinearModel": ".model.linear",
+    **dict.fromkeys(("NonlinearModel", "SimulationResult", "SolverOptions", "simulate"), ".solvers.simulate"),
+    **dict.fromkeys(("PeriodicSolution", "SteadyStateOptions", "periodic_steady_state"), ".solvers.steady"),
+    "Suspension": ".model.suspension",
+    **dict.fromkeys(("design_chart", "load_spec", "run_sweep"), ".sweep.sweep"),
+    "simulate_batch": ".solvers.batch",
+    "HarmonicOptions": ".solvers.harmonic",
+    **dict.fromkeys(("DesignResult", "load_design_spec"), ".design.design"),
+}
 
 __all__ = [
     "__version__",
@@ -43,3 +56,16 @@ __all__ = [
     "load_design_spec", "DesignResult",
     "AirspringError", "InputError", "ConfigError", "SimulationError", "ValidityWarning",
 ]
+
+
+def __getattr__(name: str):
+    module = _LAZY.get(name)
+    if module is None:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(_importlib.import_module(module, __name__), name)
+    globals()[name] = value  # cache: later lookups do not come here
+    return value
+
+
+def __dir__():
+    return sorted(set(globals()) | set(__all__))

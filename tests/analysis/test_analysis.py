@@ -18,13 +18,13 @@ from matplotlib.figure import Figure
 from airspring import analysis
 from airspring.analysis import log_decrement, static_equilibrium
 from airspring.analysis.carding import loop_energy
-from airspring.config import load_config
+from airspring.io.config import load_config
 from airspring.errors import InputError
-from airspring.excitation import Sampled, Step
-from airspring.files import atomic_write
-from airspring.gas import Gas
-from airspring.linear import LinearModel
-from airspring.nonlinear import simulate
+from airspring.signals.excitation import Sampled, Step
+from airspring.io.files import atomic_write
+from airspring.physics.gas import Gas
+from airspring.model.linear import LinearModel
+from airspring.solvers.simulate import simulate
 
 MASS_RIG = load_config("nieto2008")
 STIFF_RIG = load_config("nieto2008-rig")

@@ -28,12 +28,14 @@ import pytest
 from airspring import SolverOptions, load_config, simulate
 from airspring.analysis import transmissibility
 from airspring.errors import InputError, ValidityWarning
-from airspring.excitation import SteppedSine
-from airspring.linear import LinearModel
-from airspring.road import RoadExcitation, road_profile
-from airspring.strategy import (METRICS, StrategyOptions, StrategyResult, TruePSDRule, add_cli, crossing_delays,
-                                dwell_transmissibility, evaluate_strategy, sine_fit, stepped_frequencies)
-from airspring.switching import Measurement, PSDRule, valve_positions
+from airspring.signals.excitation import SteppedSine
+from airspring.model.linear import LinearModel
+from airspring.signals.road import RoadExcitation, road_profile
+from airspring.analysis.strategy import (METRICS, StrategyOptions, StrategyResult, TruePSDRule, crossing_delays,
+                                         dwell_transmissibility, evaluate_strategy, sine_fit, stepped_frequencies)
+from airspring.cli.strategy import add_cli
+from airspring.control.controllers import Measurement, PSDRule
+from airspring.solvers.switching import valve_positions
 
 RUN_KEYS = {"name", "rms_transmissibility", "peak_transmissibility", "wk_rms_acceleration", "rms_rattle",
             "max_rattle", "switches"}

@@ -26,16 +26,16 @@ import numpy as np
 import pytest
 from scipy import integrate
 
-from airspring.comfort import wk_response
-from airspring.components import Pipe
-from airspring.config import load_config, parse_config
-from airspring.design import (InfeasibleDesignError, add_cli, design, load_design_spec,
-                              parse_design_spec)
+from airspring.signals.comfort import wk_response
+from airspring.model.components import Pipe
+from airspring.io.config import load_config, parse_config
+from airspring.cli.design import add_cli
+from airspring.design import InfeasibleDesignError, design, load_design_spec, parse_design_spec
 from airspring.errors import ConfigError, InputError
-from airspring.linear import LinearModel
-from airspring.road import N_MAX, N_MIN, road_psd
+from airspring.model.linear import LinearModel
+from airspring.signals.road import N_MAX, N_MIN, road_psd
 
-EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "design" / "mass_range.toml"
+EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "design" / "mass_range.toml"
 
 PIPES_TOML = """
 [[pipes]]

@@ -11,13 +11,13 @@ import numpy as np
 import pytest
 from numpy.polynomial import Polynomial
 
-from airspring.characterization import (CharacterizationResult, characterize, effective_area,
+from airspring.identification.characterization import (CharacterizationResult, characterize, effective_area,
                                         read_area_test)
-from airspring.components import SpringTable
-from airspring.config import parse_config
+from airspring.model.components import SpringTable
+from airspring.io.config import parse_config
 from airspring.errors import InputError
 
-EXAMPLES = Path(__file__).resolve().parents[1] / "examples" / "characterization"
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples" / "characterization"
 Z0 = 0.130
 PRESSURES_BAR = (2.0, 3.0, 4.0)
 

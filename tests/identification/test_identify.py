@@ -13,12 +13,12 @@ from importlib import resources
 import numpy as np
 import pytest
 
-from airspring.components import AirSpring, Load, Pipe, Reservoir
+from airspring.model.components import AirSpring, Load, Pipe, Reservoir
 from airspring.errors import InputError
-from airspring.identify import ModalTarget, Unknown, identify
-from airspring.linear import LinearModel
-from airspring.paper import TABLE1, identify_rig
-from airspring.suspension import Suspension
+from airspring.identification.identify import ModalTarget, Unknown, identify
+from airspring.model.linear import LinearModel
+from airspring.paper.identified import TABLE1, identify_rig
+from airspring.model.suspension import Suspension
 
 _FACTORS = {"mm": 1e-3, "L": 1e-3, "cm^2": 1e-4, "m^2/m": 1.0, "m^3/(Pa*s)": 1.0}
 
@@ -33,7 +33,7 @@ def _num(text: str) -> float:
 
 
 def raw(name: str) -> dict:
-    return tomllib.loads(resources.files("airspring.presets").joinpath(f"{name}.toml").read_text())
+    return tomllib.loads(resources.files("airspring.io.presets").joinpath(f"{name}.toml").read_text())
 
 
 @pytest.fixture(scope="module")

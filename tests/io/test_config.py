@@ -10,7 +10,7 @@ import textwrap
 
 import pytest
 
-from airspring.config import list_presets, load_config, parse_config, preset_text
+from airspring.io.config import list_presets, load_config, parse_config, preset_text
 from airspring.errors import ConfigError, InputError
 
 G = 9.81

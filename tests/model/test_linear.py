@@ -22,17 +22,17 @@ import numpy as np
 import pytest
 from scipy import optimize, signal
 
-from airspring.components import AirSpring, Load
-from airspring.config import load_config
+from airspring.model.components import AirSpring, Load
+from airspring.io.config import load_config
 from airspring.errors import InputError
-from airspring.gas import Gas
-from airspring.linear import (
+from airspring.physics.gas import Gas
+from airspring.model.linear import (
     LinearModel,
     transition_frequency,
     transmissibility_at_transition,
     transmissibility_dimensionless,
 )
-from airspring.suspension import Suspension
+from airspring.model.suspension import Suspension
 
 P_ATM = 101325.0  # [Pa], MODEL_NOTES 1
 GAMMA = 1.4
@@ -49,7 +49,7 @@ def _num(text: str) -> float:
 
 def raw_preset(name: str) -> dict:
     """The preset's numbers in SI, read from its TOML file independently of airspring.units."""
-    data = tomllib.loads(resources.files("airspring.presets").joinpath(f"{name}.toml").read_text())
+    data = tomllib.loads(resources.files("airspring.io.presets").joinpath(f"{name}.toml").read_text())
     sp, ld = data["spring"], data["load"]
     out = {
         "lam": _num(sp["area_slope"]),

@@ -22,7 +22,7 @@ import numpy as np
 import pytest
 from scipy import integrate, signal
 
-from airspring.comfort import (ISO2631_WD_TABLE, ISO2631_WK_TABLE, WEIGHTINGS, weighted_acceleration,
+from airspring.signals.comfort import (ISO2631_WD_TABLE, ISO2631_WK_TABLE, WEIGHTINGS, weighted_acceleration,
                                weighted_rms, weighting_filter, weighting_response, wk_filter, wk_response)
 from airspring.errors import InputError
 

@@ -24,8 +24,8 @@ import pytest
 from scipy import signal
 
 from airspring.errors import InputError
-from airspring.excitation import Excitation
-from airspring.road import (N0, N_MAX, N_MIN, ROAD_CLASSES, WAVINESS, RoadExcitation, RoadProfile, road_profile,
+from airspring.signals.excitation import Excitation
+from airspring.signals.road import (N0, N_MAX, N_MIN, ROAD_CLASSES, WAVINESS, RoadExcitation, RoadProfile, road_profile,
                             road_psd)
 
 ISO8608_GD_N0 = {"A": 16e-6, "B": 64e-6, "C": 256e-6, "D": 1024e-6,

@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 import airspring as air
-from airspring.batch import simulate_batch
-from airspring.components import SpringTable
+from airspring.solvers.batch import simulate_batch
+from airspring.model.components import SpringTable
 from airspring.errors import InputError, SimulationError
 
 MASS = air.load_config("nieto2008")

@@ -17,14 +17,14 @@ import pytest
 from scipy.integrate import cumulative_trapezoid
 
 from airspring.analysis import static_equilibrium
-from airspring.components import AirSpring, Load, Pipe, SpringTable
-from airspring.config import load_config
+from airspring.model.components import AirSpring, Load, Pipe, SpringTable
+from airspring.io.config import load_config
 from airspring.errors import InputError, SimulationError, ValidityWarning
-from airspring.excitation import Chirp, Sampled, Sine, Square, Step
-from airspring.gas import Gas
-from airspring.linear import LinearModel
-from airspring.nonlinear import NonlinearModel, SolverOptions, simulate
-from airspring.suspension import Suspension
+from airspring.signals.excitation import Chirp, Sampled, Sine, Square, Step
+from airspring.physics.gas import Gas
+from airspring.model.linear import LinearModel
+from airspring.solvers.simulate import NonlinearModel, SolverOptions, simulate
+from airspring.model.suspension import Suspension
 
 MASS_RIG = load_config("nieto2008")  # 120 kg, 1 bar, four pipes
 STIFF_RIG = load_config("nieto2008-rig")  # 3 bar, no mass

@@ -13,14 +13,14 @@ import numpy as np
 import pytest
 
 from airspring import analysis
-from airspring import linear as lin
-from airspring.config import load_config
+from airspring.model import linear as lin
+from airspring.io.config import load_config
 from airspring.errors import SimulationError
-from airspring.excitation import Sine
-from airspring.nonlinear import NonlinearModel, SolverOptions, integrate
-from airspring.harmonic import HarmonicOptions, harmonic_balance
-from airspring.steady import SteadyStateOptions, first_harmonic, periodic_steady_state
-from airspring.suspension import Suspension
+from airspring.signals.excitation import Sine
+from airspring.solvers.simulate import NonlinearModel, SolverOptions, integrate
+from airspring.solvers.harmonic import HarmonicOptions, harmonic_balance
+from airspring.solvers.steady import SteadyStateOptions, first_harmonic, periodic_steady_state
+from airspring.model.suspension import Suspension
 
 MASS_RIG = load_config("nieto2008")
 STIFF_RIG = load_config("nieto2008-rig")
@@ -137,7 +137,7 @@ def test_closed_spring_stiffness_is_K_S():
 
 
 def test_small_amplitude_stiffness_matches_eq24_polytropic():
-    from airspring.gas import Gas
+    from airspring.physics.gas import Gas
 
     sus = STIFF_RIG.with_pipe("cr1e-6").replace(gas=Gas(polytropic_index=1.3))
     res = analysis.dynamic_stiffness(sus, [3.0], amplitude=0.1e-3, show_progress=False)

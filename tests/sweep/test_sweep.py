@@ -26,10 +26,12 @@ import pytest
 
 xr = pytest.importorskip("xarray")
 
-from airspring import cli, sweep  # noqa: E402
-from airspring.config import load_config  # noqa: E402
+from airspring.cli import commands as cli  # noqa: E402
+from airspring.cli.sweep import add_cli as add_sweep_cli  # noqa: E402
+from airspring.sweep import sweep  # noqa: E402
+from airspring.io.config import load_config  # noqa: E402
 from airspring.errors import ConfigError, InputError  # noqa: E402
-from airspring.linear import LinearModel  # noqa: E402
+from airspring.model.linear import LinearModel  # noqa: E402
 
 P_ATM = 101325.0  # [Pa]
 GAMMA = 1.4
@@ -403,7 +405,7 @@ transmissibility = { model = "linear", points = 7 }
 #: Runs the sweep serially, one variant per chunk, each chunk 0.2 s slower than it is.
 KILLED = """
 import sys, time
-from airspring import sweep
+from airspring.sweep import sweep
 compute = sweep._run_chunk
 def slow(*args):
     time.sleep(0.2)
@@ -537,7 +539,7 @@ def test_design_chart_of_scattered_samples(tmp_path):
 def parser():
     ap = cli._Parser(prog="airspring")
     sub = ap.add_subparsers(dest="command", required=True, parser_class=cli._Parser)
-    sweep.add_cli(sub)
+    add_sweep_cli(sub)
     return ap
 
 

@@ -6,7 +6,9 @@
 * :func:`carding` -- the steady-state force-height loop, energy per cycle, loss angle;
 * :func:`step_response` -- mass rig step, f_n and damping by logarithmic decrement.
 
-A suspension with several pipes is analysed pipe by pipe; results hold one row per pipe.
+A suspension with several pipes is analysed pipe by pipe; results hold one row per pipe. The
+evaluation of the switching strategy against its oracle and the passive pipes lives in
+:mod:`.strategy` (not re-exported here); :mod:`.common` holds the helpers the analyses share.
 """
 
 from .carding import CardingResult, carding

@@ -1,4 +1,4 @@
-"""Helpers shared by the analyses (not public)."""
+"""Helpers shared by the analyses (and by :mod:`airspring.analysis.strategy`): model and frequency checks, a progress bar."""
 
 from __future__ import annotations
 

@@ -13,11 +13,11 @@ import numpy as np
 
 from .. import plotting
 from ..errors import InputError
-from ..linear import LinearModel
-from ..results import stack_tables, write_table
-from ..steady import SteadyStateOptions, steady_states
-from ..suspension import Suspension
-from ._common import check_frequencies, check_model, progress
+from ..model.linear import LinearModel
+from ..io.results import stack_tables, write_table
+from ..solvers.steady import SteadyStateOptions, steady_states
+from ..model.suspension import Suspension
+from .common import check_frequencies, check_model, progress
 
 __all__ = ["FrequencyResponse", "dynamic_stiffness", "transmissibility"]
 

@@ -17,13 +17,13 @@ from scipy import optimize, signal
 
 from .. import plotting
 from ..errors import InputError, SimulationError
-from ..excitation import Step
-from ..linear import LinearModel
-from ..batch import simulate_batch
-from ..nonlinear import SolverOptions
-from ..results import stack_tables, write_table
-from ..suspension import Suspension
-from ._common import check_model
+from ..signals.excitation import Step
+from ..model.linear import LinearModel
+from ..solvers.batch import simulate_batch
+from ..solvers.simulate import SolverOptions
+from ..io.results import stack_tables, write_table
+from ..model.suspension import Suspension
+from .common import check_model
 
 __all__ = ["StepResult", "step_response", "log_decrement", "static_equilibrium"]
 

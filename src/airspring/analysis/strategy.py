@@ -59,7 +59,6 @@ Metrics of a run (:class:`StrategyRun`):
 from __future__ import annotations
 
 import math
-import sys
 import time
 import warnings
 from dataclasses import dataclass, field
@@ -68,20 +67,20 @@ from pathlib import Path
 import numpy as np
 from scipy import signal
 
-from . import _checks
-from .comfort import weighted_rms, wk_response
-from .errors import InputError, SimulationError, ValidityWarning
-from .excitation import Chirp, Excitation, RunUpDown, SteppedSine
-from .linear import LinearModel
-from .nonlinear import SolverOptions
-from .road import ROAD_CLASSES, RoadExcitation
-from .suspension import Suspension
-from .switching import (FixedValve, KnownFrequency, PSDRule, SwitchingResult, ZeroCrossingFrequency,
-                        simulate_switching, strategy_pipes)
+from .. import checks
+from ..signals.comfort import weighted_rms, wk_response
+from ..errors import InputError, SimulationError, ValidityWarning
+from ..signals.excitation import Chirp, Excitation, RunUpDown, SteppedSine
+from ..model.linear import LinearModel
+from ..solvers.simulate import SolverOptions
+from ..signals.road import ROAD_CLASSES, RoadExcitation
+from ..model.suspension import Suspension
+from ..control.controllers import FixedValve, KnownFrequency, PSDRule, ZeroCrossingFrequency
+from ..solvers.switching import SwitchingResult, simulate_switching, strategy_pipes
 
 __all__ = ["KINDS", "CONTROLLERS", "METRICS", "StrategyOptions", "TruePSDRule", "StrategyRun",
            "StrategyResult", "evaluate_strategy", "stepped_frequencies", "sine_fit", "dwell_transmissibility",
-           "h1_transmissibility", "crossing_delays", "add_cli"]
+           "h1_transmissibility", "crossing_delays"]
 
 #: Excitation kinds of :func:`evaluate_strategy`.
 KINDS = ("stepped", "chirp", "startstop", "road")
@@ -137,13 +136,13 @@ class StrategyOptions:
     def __post_init__(self) -> None:
         if isinstance(self.points, bool) or not isinstance(self.points, (int, np.integer)) or self.points < 2:
             raise InputError(f"points = {self.points!r}: must be an integer >= 2")
-        _checks.positive("dwell", self.dwell, "time")
-        _checks.in_range("fit_fraction", self.fit_fraction, "dimensionless", 0.0, 1.0, lo_open=True)
-        _checks.positive("control_period", self.control_period, "time")
-        _checks.in_range("sample_rate", self.sample_rate, "frequency", 20.0, math.inf)
-        _checks.positive("segment", self.segment, "time")
+        checks.positive("dwell", self.dwell, "time")
+        checks.in_range("fit_fraction", self.fit_fraction, "dimensionless", 0.0, 1.0, lo_open=True)
+        checks.positive("control_period", self.control_period, "time")
+        checks.in_range("sample_rate", self.sample_rate, "frequency", 20.0, math.inf)
+        checks.positive("segment", self.segment, "time")
         if self.rtol is not None:
-            _checks.in_range("rtol", self.rtol, "dimensionless", 0.0, 1.0, lo_open=True, hi_open=True)
+            checks.in_range("rtol", self.rtol, "dimensionless", 0.0, 1.0, lo_open=True, hi_open=True)
 
 
 # --- the oracle of the PSD rule ----------------------------------------------------------------
@@ -631,7 +630,7 @@ class StrategyResult:
     def to_csv(self, path: str | Path) -> None:
         """Write the metrics table, one row per run (columns ``name``, ``kind``, the
         :data:`METRICS` in SI, ``delay_s``, ``switch_delay_s``), atomically."""
-        from .results import write_table
+        from ..io.results import write_table
 
         cols = {"name": [r.name for r in self.runs], "kind": [r.kind for r in self.runs]}
         for m in METRICS:
@@ -677,7 +676,7 @@ class StrategyResult:
         Returns ``(fig, axes)`` (axes: displacement, deflection, valve, transmissibility)."""
         from matplotlib.figure import Figure
 
-        from .plotting import log_frequency_axis, pipe_colors, save
+        from ..plotting.common import log_frequency_axis, pipe_colors, save
 
         fig = Figure(figsize=(12, 6.5), layout="constrained")
         gs = fig.add_gridspec(3, 2, width_ratios=(1.35, 1.0), height_ratios=(1.2, 1.0, 0.6))
@@ -874,10 +873,10 @@ def evaluate_strategy(suspension: Suspension, excitation_kind: str = "stepped", 
                          "not a road; use controller = 'psd' or 'estimated'")
     if not isinstance(options, StrategyOptions):
         raise InputError(f"options = {options!r}: must be a StrategyOptions")
-    speed = _checks.positive("speed", speed, "velocity")
-    amplitude = _checks.positive("amplitude", amplitude, "length")
+    speed = checks.positive("speed", speed, "velocity")
+    amplitude = checks.positive("amplitude", amplitude, "length")
     if duration is not None:
-        duration = _checks.positive("duration", duration, "time")
+        duration = checks.positive("duration", duration, "time")
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
         raise InputError(f"seed = {seed!r}: must be an integer >= 0")
     if road_csv is not None and excitation_kind != "road":
@@ -936,7 +935,7 @@ def evaluate_strategy(suspension: Suspension, excitation_kind: str = "stepped", 
     payload = [(name, suspension, excitation, T, ctrl, options.control_period, t_eval, rtol)
                for name, _, _, ctrl in jobs]
 
-    from .analysis._common import progress
+    from .common import progress
 
     outputs: list = [None] * len(jobs)
     with progress(len(jobs), f"strategy ({excitation_kind})", show_progress) as bar:
@@ -1021,76 +1020,3 @@ def _measure(name, kind, label, sw: SwitchingResult, elapsed, excitation, excita
                        max_rattle=float(np.max(np.abs(rattle))),
                        switches=sw.switches, frequency=np.asarray(freq, float), transmissibility=np.asarray(T),
                        delays=delays, switch_delays=sdelays, elapsed=elapsed)
-
-
-# --- command line --------------------------------------------------------------------------
-def _road_class_arg(text: str) -> str:
-    import argparse
-
-    letter = text.strip().upper()
-    if letter not in ROAD_CLASSES:
-        raise argparse.ArgumentTypeError(f"{text!r}: must be one of {', '.join(ROAD_CLASSES)} (ISO 8608)")
-    return letter
-
-
-def cmd_strategy(args) -> int:
-    """``airspring strategy CONFIG [--excitation ...] ...``: evaluate and print a table or JSON."""
-    from .cli import _print_json, _wrote
-    from .config import load_config
-
-    if args.road_csv is not None and args.road_class is not None:
-        raise InputError("--road-class and --road-csv: give one of them (a generated or a measured road)")
-    if args.excitation != "road" and (args.road_csv is not None or args.road_class is not None):
-        raise InputError(f"--road-class/--road-csv need --excitation road, not {args.excitation!r}")
-    band = (0.5 if args.fmin is None else args.fmin, 7.0 if args.fmax is None else args.fmax)
-    s = load_config(args.config)
-    res = evaluate_strategy(s, args.excitation, controller=args.controller,
-                            road_class=args.road_class or "C", speed=args.speed, duration=args.duration,
-                            amplitude=args.amplitude, seed=args.seed, road_csv=args.road_csv, band=band,
-                            show_progress=None, workers=args.workers)
-    if args.csv:
-        res.to_csv(args.csv)
-        _wrote(args.csv)
-    if args.plot and res.run("switching").success:
-        res.plot(args.plot)
-        _wrote(args.plot)
-    if args.json:
-        _print_json(res.to_dict())
-    else:
-        print(res.report())
-    failed = [r.name for r in res.runs if not r.success]
-    if failed:
-        print(f"airspring: simulation failed in run(s) {', '.join(failed)} (see the notes)", file=sys.stderr)
-        return 1
-    return 0
-
-
-def add_cli(subparsers) -> None:
-    """Register the ``strategy`` command on the CLI's subparsers object."""
-    from .cli import _quantity, whole_number
-
-    length, time_, freq, velocity = (_quantity("length"), _quantity("time"), _quantity("frequency", bare_ok=True),
-                                     _quantity("velocity"))
-    p = subparsers.add_parser("strategy", help="evaluate the switching strategy (section 5) against its oracle "
-                                               "and every passive pipe")
-    p.add_argument("config", metavar="CONFIG", help="a TOML config file or a preset name with two or more pipes")
-    p.add_argument("--excitation", choices=KINDS, default="stepped", help="excitation (default stepped)")
-    p.add_argument("--controller", choices=CONTROLLERS, default=None,
-                   help="controller of the switching run (default: known for sines, psd for roads)")
-    p.add_argument("--road-class", type=_road_class_arg, default=None, metavar="A-H",
-                   help="ISO 8608 class of a generated road (default C)")
-    p.add_argument("--road-csv", metavar="FILE", default=None,
-                   help="a measured road profile: columns distance [m], height [mm]")
-    p.add_argument("--speed", type=velocity, default=20.0, help="vehicle speed with units (default 20m/s)")
-    p.add_argument("--duration", type=time_, default=None,
-                   help="simulated time with units (default: 16 dwells of 4 s for stepped, 60 s otherwise)")
-    p.add_argument("--amplitude", type=length, default=1.5e-3,
-                   help="base amplitude of the sine excitations (default 1.5mm)")
-    p.add_argument("--fmin", type=freq, default=None, help="band low end [Hz] (default 0.5 Hz)")
-    p.add_argument("--fmax", type=freq, default=None, help="band high end [Hz] (default 7 Hz)")
-    p.add_argument("--seed", type=whole_number(0), default=0, help="seed of the generated road (default 0)")
-    p.add_argument("--workers", type=whole_number(1), default=1, help="parallel processes (default 1)")
-    p.add_argument("--json", action="store_true", help="print the result as JSON")
-    p.add_argument("--plot", metavar="OUT.png", help="write time histories and transmissibilities")
-    p.add_argument("--csv", metavar="OUT", help="write the metrics table as CSV")
-    p.set_defaults(func=cmd_strategy)

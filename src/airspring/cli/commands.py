@@ -7,72 +7,23 @@ traceback), 1 on a failed simulation.
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 import warnings
 
 import numpy as np
 
-from . import __version__
-from .errors import InputError, SimulationError, ValidityWarning
-from .units import to_si
+from .. import __version__
+from ..errors import InputError, SimulationError, ValidityWarning
+from ..units import to_si
+from .args import FREQ, LENGTH, RESTRICTION, TIME, frequency_list, positive_int
+from .output import print_json, text_table, wrote
 
 __all__ = ["main", "build_parser"]
 
 
-# --- argument types: units at the edge -------------------------------------------------------
-def _quantity(kind: str, *, bare_ok: bool = False):
-    def parse(text: str) -> float:
-        try:
-            if bare_ok:
-                try:
-                    return float(text)
-                except ValueError:
-                    pass
-            return to_si(text.strip(), kind, name=None)
-        except InputError as exc:
-            raise argparse.ArgumentTypeError(str(exc)) from None
-
-    parse.__name__ = kind
-    return parse
-
-
-def _frequency_list(text: str) -> list[float]:
-    parse = _quantity("frequency", bare_ok=True)
-    out = [parse(p) for p in text.split(",") if p.strip()]
-    if not out:
-        raise argparse.ArgumentTypeError(f"--frequencies {text!r}: give comma-separated values in Hz")
-    return out
-
-
-def whole_number(minimum: int):
-    """argparse type: a whole number >= ``minimum``."""
-
-    def parse(text: str) -> int:
-        try:
-            v = int(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"{text!r}: must be a whole number") from None
-        if v < minimum:
-            raise argparse.ArgumentTypeError(f"{text!r}: must be >= {minimum}")
-        return v
-
-    parse.__name__ = f"whole number >= {minimum}"
-    return parse
-
-
-positive_int = whole_number(1)
-
-
-LENGTH = _quantity("length")
-TIME = _quantity("time")
-FREQ = _quantity("frequency", bare_ok=True)
-RESTRICTION = _quantity("restriction", bare_ok=True)
-
-
 # --- helpers ----------------------------------------------------------------------------------
 def _suspension(args):
-    from .config import load_config
+    from ..io.config import load_config
 
     s = load_config(args.config)
     if getattr(args, "restriction", None) is not None:
@@ -95,24 +46,9 @@ def _frequencies(args, default_band, default_points=60):
     return np.geomspace(fmin, fmax, n)
 
 
-def _print_json(obj) -> None:
-    json.dump(obj, sys.stdout, indent=2)
-    sys.stdout.write("\n")
-
-
-def _table(rows: list[list], header: list[str]) -> str:
-    cells = [header] + [[("%.6g" % c) if isinstance(c, float) else str(c) for c in r] for r in rows]
-    widths = [max(len(r[i]) for r in cells) for i in range(len(header))]
-    return "\n".join("  ".join(c.rjust(w) for c, w in zip(r, widths)) for r in cells)
-
-
-def _wrote(path) -> None:
-    print(f"wrote {path}", file=sys.stderr)
-
-
 # --- commands ---------------------------------------------------------------------------------
 def cmd_presets(args) -> int:
-    from .config import list_presets, preset_text
+    from ..io.config import list_presets, preset_text
 
     if args.action == "show":
         if not args.name:
@@ -130,12 +66,12 @@ def cmd_presets(args) -> int:
 
 
 def cmd_linear(args) -> int:
-    from .linear import LinearModel
+    from ..model.linear import LinearModel
 
     s = _suspension(args)
     rows = [LinearModel.from_suspension(v).to_dict() for v in s.variants()]
     if args.json:
-        _print_json(rows)
+        print_json(rows)
         return 0
     keys = ["K_AS", "K_VS", "K_VSR", "K_S", "K", "W", "theta", "epsilon", "omega_s", "omega", "f_n",
             "damping_ratio", "f_transition", "transmissibility_at_transition"]
@@ -144,12 +80,12 @@ def cmd_linear(args) -> int:
     header = ["quantity"] + [r["pipe"] for r in rows]
     table = [[f"{k} [{units.get(k, '-')}]"] + [("-" if r[k] is None else float(r[k])) for r in rows]
              for k in keys]
-    print(_table(table, header))
+    print(text_table(table, header))
     return 0
 
 
 def _freq_command(args, kind: str) -> int:
-    from . import analysis
+    from .. import analysis
 
     s = _suspension(args)
     if kind == "stiffness":
@@ -166,21 +102,21 @@ def _freq_table(res) -> str:
         + [f"{p} phase [deg]" for p in res.pipes]
     rows = [[float(f)] + [float(m) for m in res.magnitude[:, j]] + [float(p) for p in res.phase_deg[:, j]]
             for j, f in enumerate(res.frequency)]
-    return _table(rows, head)
+    return text_table(rows, head)
 
 
 def _emit(args, res, text, *, plot_kw=None) -> int:
     did = False
     if getattr(args, "csv", None):
         res.to_csv(args.csv)
-        _wrote(args.csv)
+        wrote(args.csv)
         did = True
     if getattr(args, "plot", None):
         res.plot(args.plot, **(plot_kw or {}))
-        _wrote(args.plot)
+        wrote(args.plot)
         did = True
     if getattr(args, "json", False):
-        _print_json(res.to_dict())
+        print_json(res.to_dict())
     elif not did:
         print(text())
     return 0
@@ -195,7 +131,7 @@ def cmd_transmissibility(args) -> int:
 
 
 def cmd_step(args) -> int:
-    from . import analysis
+    from .. import analysis
 
     s = _suspension(args)
     res = analysis.step_response(s, args.size, args.duration, rise_time=args.rise_time, model=args.model)
@@ -203,7 +139,7 @@ def cmd_step(args) -> int:
     def text():
         rows = [[p, float(res.f_n[i]), float(res.damping_ratio[i]), float(res.x_final[i]),
                  float(res.linear_f_n[i]), float(res.linear_damping_ratio[i])] for i, p in enumerate(res.pipes)]
-        return _table(rows, ["pipe", "f_n [Hz]", "damping", "x_final [m]", "linear f_n [Hz]", "linear damping"])
+        return text_table(rows, ["pipe", "f_n [Hz]", "damping", "x_final [m]", "linear f_n [Hz]", "linear damping"])
 
     for note in res.notes:
         print(f"note: {note}", file=sys.stderr)
@@ -211,7 +147,7 @@ def cmd_step(args) -> int:
 
 
 def cmd_carding(args) -> int:
-    from . import analysis
+    from .. import analysis
 
     s = _suspension(args)
     res = analysis.carding(s, [args.frequency], amplitude=args.amplitude)
@@ -219,44 +155,44 @@ def cmd_carding(args) -> int:
     def text():
         rows = [[d["pipe"], d["energy_per_cycle_j"], d["stiffness_n_per_m"], d["loss_angle_deg"]]
                 for d in res.to_dict()]
-        return _table(rows, ["pipe", "energy/cycle [J]", "stiffness [N/m]", "loss angle [deg]"])
+        return text_table(rows, ["pipe", "energy/cycle [J]", "stiffness [N/m]", "loss angle [deg]"])
 
     if args.json:
         for d in (obj := res.to_dict()):
             d.pop("frequency_hz")
         if args.csv:
             res.to_csv(args.csv)
-            _wrote(args.csv)
+            wrote(args.csv)
         if args.plot:
             res.plot(args.plot)
-            _wrote(args.plot)
-        _print_json(obj)
+            wrote(args.plot)
+        print_json(obj)
         return 0
     return _emit(args, res, text)
 
 
 def cmd_characterize(args) -> int:
-    from .characterization import characterize
+    from ..identification.characterization import characterize
 
     res = characterize(args.area_csv, args.volume_csv, degree=args.degree)
     print(res.report())
     if args.out:
-        from .files import atomic_write
+        from ..io.files import atomic_write
 
         with atomic_write(args.out) as fh:
             fh.write(res.to_toml(args.height) if args.height is not None else res.to_toml())
-        _wrote(args.out)
+        wrote(args.out)
     if args.table:
         res.write_table_csv(args.table)
-        _wrote(args.table)
+        wrote(args.table)
     if args.plot:
         res.plot(args.plot)
-        _wrote(args.plot)
+        wrote(args.plot)
     return 0
 
 
 def cmd_reproduce(args) -> int:
-    from .reproduce import reproduce
+    from ..paper.reproduce import reproduce
 
     reproduce(args.outdir, show_progress=None)
     return 0
@@ -276,7 +212,7 @@ def _freq_opts(p, amp_default: str, band: str):
     p.add_argument("--model", choices=("linear", "nonlinear"), default="nonlinear")
     p.add_argument("--amplitude", type=LENGTH, default=to_si(amp_default, "length"),
                    help=f"excitation amplitude with units (default {amp_default})")
-    p.add_argument("--frequencies", type=_frequency_list, metavar="F1,F2,...",
+    p.add_argument("--frequencies", type=frequency_list, metavar="F1,F2,...",
                    help="comma-separated frequencies [Hz]")
     p.add_argument("--fmin", type=FREQ, help=f"lowest frequency [Hz] (default band {band})")
     p.add_argument("--fmax", type=FREQ, help="highest frequency [Hz]")

@@ -62,26 +62,25 @@ import dataclasses
 import json
 import math
 import re
-import sys
 import time
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from .components import AirSpring, Pipe, Reservoir
-from .errors import ConfigError, InputError
-from .linear import (LinearModel, stiffness_terms, transition_frequency, transmissibility,
+from ..model.components import AirSpring, Pipe, Reservoir
+from ..errors import ConfigError, InputError
+from ..model.linear import (LinearModel, stiffness_terms, transition_frequency, transmissibility,
                      transmissibility_at_transition)
-from .suspension import Suspension
-from .spec import check_keys as _check_keys
-from .spec import choice as _choice
-from .spec import count as _count
-from .spec import quantity as _quantity
-from .spec import read_spec
+from ..model.suspension import Suspension
+from ..io.spec import check_keys as _check_keys
+from ..io.spec import choice as _choice
+from ..io.spec import count as _count
+from ..io.spec import quantity as _quantity
+from ..io.spec import read_spec
 
 __all__ = ["DesignSpec", "ObjectiveOptions", "DesignResult", "InfeasibleDesignError", "load_design_spec",
-           "parse_design_spec", "design", "add_cli", "cmd_design", "OBJECTIVES", "SPACINGS"]
+           "parse_design_spec", "design", "OBJECTIVES", "SPACINGS"]
 
 #: Objective kinds of ``[objective] kind``.
 OBJECTIVES = ("transition", "road")
@@ -311,7 +310,7 @@ def _objective(sec: dict) -> ObjectiveOptions:
     points = _count(sec.get("points", 200), "objective.points", 2)
     if kind == "transition":
         return ObjectiveOptions(kind, band, points)
-    from .road import ROAD_CLASSES
+    from ..signals.road import ROAD_CLASSES
 
     if "road_class" not in sec:
         raise ConfigError("objective.road_class is missing: kind = \"road\" needs an ISO 8608 class, "
@@ -452,8 +451,8 @@ class _Evaluator:
 
     def _road_grid(self) -> None:
         """Frequencies [Hz] and weights ``|W_k|^2 (2 pi f)^4 S_y`` of the a_w integral."""
-        from .comfort import wk_response
-        from .road import N_MAX, N_MIN, RoadExcitation
+        from ..signals.comfort import wk_response
+        from ..signals.road import N_MAX, N_MIN, RoadExcitation
 
         obj = self.spec.objective
         road = RoadExcitation(obj.road_class, obj.speed, duration=1.0)
@@ -1291,7 +1290,7 @@ def _fmt(x) -> str:
 def _plot(r: DesignResult, path, title):
     from matplotlib.figure import Figure
 
-    from . import plotting
+    from .. import plotting
 
     road = r.kind == "road"
     fig = Figure(figsize=(11, 5.2 if not road else 6.4), layout="constrained")
@@ -1373,39 +1372,3 @@ def _plot(r: DesignResult, path, title):
     if path is not None:
         plotting.save(fig, path)
     return fig, axes
-
-
-# --- command line -----------------------------------------------------------------------------------
-def cmd_design(args) -> int:
-    """``airspring design SPEC.toml [--json] [--plot OUT.png] [--out design.toml] [--report OUT.md]``."""
-    from .files import atomic_write
-
-    res = design(load_design_spec(args.spec))
-    if args.plot:
-        res.plot(args.plot)
-        print(f"wrote {args.plot}", file=sys.stderr)
-    if args.out:
-        with atomic_write(args.out) as fh:
-            fh.write(res.to_toml())
-        print(f"wrote {args.out}", file=sys.stderr)
-    if args.report:
-        with atomic_write(args.report) as fh:
-            fh.write(res.report())
-        print(f"wrote {args.report}", file=sys.stderr)
-    if args.json:
-        json.dump(res.to_dict(), sys.stdout, indent=2)
-        sys.stdout.write("\n")
-    else:
-        sys.stdout.write(res.report())
-    return 0
-
-
-def add_cli(subparsers) -> None:
-    """Register the ``design`` command on the CLI's subparsers object."""
-    p = subparsers.add_parser("design", help="choose V_s, V_r and a pipe pair for the switching strategy over a mass range")
-    p.add_argument("spec", metavar="SPEC.toml", help="the design spec")
-    p.add_argument("--json", action="store_true", help="print the result as JSON instead of the report")
-    p.add_argument("--plot", metavar="OUT.png", help="write the design chart")
-    p.add_argument("--out", metavar="design.toml", help="write a config with the recommended volumes and pipes")
-    p.add_argument("--report", metavar="OUT.md", help="write the Markdown report")
-    p.set_defaults(func=cmd_design)

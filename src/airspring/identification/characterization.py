@@ -41,11 +41,11 @@ from pathlib import Path
 import numpy as np
 from numpy.polynomial import Polynomial
 
-from .components import AirSpring, SpringTable
-from .config import spring_to_toml
-from .errors import InputError
-from .files import atomic_write, header_unit_scale
-from .units import UNITS
+from ..model.components import AirSpring, SpringTable
+from ..io.config import spring_to_toml
+from ..errors import InputError
+from ..io.files import atomic_write, header_unit_scale
+from ..units import UNITS
 
 __all__ = [
     "effective_area",

@@ -17,9 +17,9 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.optimize import least_squares
 
-from .errors import InputError
-from .linear import LinearModel
-from .suspension import Suspension
+from ..errors import InputError
+from ..model.linear import LinearModel
+from ..model.suspension import Suspension
 
 __all__ = ["ModalTarget", "Unknown", "IdentificationResult", "identify", "set_parameter",
            "get_parameter"]

@@ -14,14 +14,14 @@ import tomllib
 from importlib import resources
 from pathlib import Path
 
-from . import _checks
-from .components import AirSpring, Load, Pipe, Reservoir, SpringTable
-from .errors import ConfigError, InputError
+from .. import checks
+from ..model.components import AirSpring, Load, Pipe, Reservoir, SpringTable
+from ..errors import ConfigError, InputError
 from .files import read_csv_columns
-from .spec import unknown_key
-from .gas import Gas
-from .suspension import EQUILIBRIUM_TOLERANCE, Suspension
-from .units import to_si
+from .keys import unknown_key
+from ..physics.gas import Gas
+from ..model.suspension import EQUILIBRIUM_TOLERANCE, Suspension
+from ..units import to_si
 
 __all__ = ["load_config", "parse_config", "list_presets", "preset_text", "spring_to_toml", "SCHEMA"]
 
@@ -60,7 +60,7 @@ SCHEMA: dict[str, dict[str, tuple[str, object]]] = {
 #: Area used when neither it nor (mass and pressure) fix it [m^2 as written].
 DEFAULT_AREA = "117.7 cm^2"
 TOP_LEVEL = {"spring", "reservoir", "pipe", "pipes", "gas", "load", "title", "description"}
-PRESET_PACKAGE = "airspring.presets"
+PRESET_PACKAGE = "airspring.io.presets"
 
 
 def _unknown(key: str, valid) -> ConfigError:
@@ -155,7 +155,7 @@ def parse_config(data: dict, *, source: str = "config", base_dir: Path | None = 
             table = SpringTable(tuple(z), tuple(a), tuple(v), source=str(path))
         except InputError as exc:
             raise ConfigError(f"spring.characterization: {exc}") from None
-        area = float(table._a(_value(ssec, "spring", "height")))
+        area = float(table.area_at(_value(ssec, "spring", "height")))
     else:
         area = _value(ssec, "spring", "area", default=False)
 
@@ -163,7 +163,7 @@ def parse_config(data: dict, *, source: str = "config", base_dir: Path | None = 
     for key, val, kind, sec in (("load.mass", mass, "mass", lsec), ("load.pressure", pressure, "pressure", lsec),
                                 ("spring.area", area, "area", ssec), ("load.gravity", gravity, "acceleration", lsec)):
         if val is not None:
-            _build(_checks.positive, key, val, kind)
+            _build(checks.positive, key, val, kind)
     given = sum(v is not None for v in (mass, pressure, area))
     if mass is not None and pressure is not None and area is None:
         area = mass * gravity / pressure

@@ -15,8 +15,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import InputError
-from .units import to_si
+from ..errors import InputError
+from ..units import to_si
 
 __all__ = ["atomic_write", "atomic_path", "read_csv_columns", "header_unit_scale"]
 

@@ -3,22 +3,15 @@
 
 from __future__ import annotations
 
-import difflib
 import tomllib
 from pathlib import Path
 
-from .errors import ConfigError, InputError
-from .suspension import Suspension
-from .units import to_si
+from ..errors import ConfigError, InputError
+from ..model.suspension import Suspension
+from ..units import to_si
+from .keys import unknown_key
 
 __all__ = ["unknown_key", "check_keys", "quantity", "count", "choice", "resolve_base", "read_spec"]
-
-
-def unknown_key(key: str, valid) -> ConfigError:
-    """The error for an unknown key, with a did-you-mean suggestion."""
-    near = difflib.get_close_matches(key.rsplit(".", 1)[-1], list(valid), n=1)
-    hint = f" (did you mean {near[0]!r}?)" if near else ""
-    return ConfigError(f"unknown key {key!r}{hint}; valid keys: {', '.join(valid)}")
 
 
 def check_keys(table: dict, where: str, valid) -> None:

@@ -14,10 +14,10 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.interpolate import PchipInterpolator
 
-from . import _checks
-from .errors import InputError
-from .flow import poiseuille_restriction
-from .gas import Gas
+from .. import checks
+from ..errors import InputError
+from ..physics.flow import poiseuille_restriction
+from ..physics.gas import Gas
 
 __all__ = ["AirSpring", "Reservoir", "Pipe", "Load", "SpringTable"]
 
@@ -76,6 +76,14 @@ class SpringTable:
         """(min, max) height covered [m]."""
         return self.height[0], self.height[-1]
 
+    def area_at(self, z, nu: int = 0):
+        """A_s(z) [m^2] interpolated (PCHIP), or its ``nu``-th derivative in z."""
+        return self._a(z, nu)
+
+    def volume_at(self, z, nu: int = 0):
+        """V_s(z) [m^3] interpolated (PCHIP), or its ``nu``-th derivative in z."""
+        return self._v(z, nu)
+
 
 @dataclass(frozen=True)
 class AirSpring:
@@ -115,7 +123,7 @@ class AirSpring:
     table: SpringTable | None = None
 
     def __post_init__(self) -> None:
-        _checks.positive("spring.height", self.height, "length")
+        checks.positive("spring.height", self.height, "length")
         if self.table is not None:
             lo, hi = self.table.range
             if not lo <= self.height <= hi:
@@ -124,27 +132,27 @@ class AirSpring:
                     f"({self.table.source}), which covers [{lo:.6g} m, {hi:.6g} m]"
                 )
             z0 = self.height
-            object.__setattr__(self, "area", float(self.table._a(z0)))
-            object.__setattr__(self, "area_slope", float(self.table._a(z0, 1)))
-            object.__setattr__(self, "volume", float(self.table._v(z0)))
-            object.__setattr__(self, "volume_slope", float(self.table._v(z0, 1)))
+            object.__setattr__(self, "area", float(self.table.area_at(z0)))
+            object.__setattr__(self, "area_slope", float(self.table.area_at(z0, 1)))
+            object.__setattr__(self, "volume", float(self.table.volume_at(z0)))
+            object.__setattr__(self, "volume_slope", float(self.table.volume_at(z0, 1)))
             if self.min_height is None:
                 object.__setattr__(self, "min_height", lo)
             if self.max_height is None:
                 object.__setattr__(self, "max_height", hi)
-        _checks.positive("spring.area", self.area, "area")
-        _checks.finite("spring.area_slope", self.area_slope, "area_slope")
-        _checks.positive("spring.volume", self.volume, "volume")
+        checks.positive("spring.area", self.area, "area")
+        checks.finite("spring.area_slope", self.area_slope, "area_slope")
+        checks.positive("spring.volume", self.volume, "volume")
         if self.volume_slope is None:
             object.__setattr__(self, "volume_slope", float(self.area))
-        _checks.positive("spring.volume_slope", self.volume_slope, "volume_slope")
+        checks.positive("spring.volume_slope", self.volume_slope, "volume_slope")
         if self.min_height is not None:
-            _checks.positive("spring.min_height", self.min_height, "length")
+            checks.positive("spring.min_height", self.min_height, "length")
             if self.min_height > self.height:
                 raise InputError(f"spring.height = {self.height:.6g} m: below spring.min_height = "
                                  f"{self.min_height:.6g} m; must be within the stroke")
         if self.max_height is not None:
-            _checks.positive("spring.max_height", self.max_height, "length")
+            checks.positive("spring.max_height", self.max_height, "length")
             if self.max_height < self.height:
                 raise InputError(f"spring.height = {self.height:.6g} m: above spring.max_height = "
                                  f"{self.max_height:.6g} m; must be within the stroke")
@@ -164,25 +172,25 @@ class AirSpring:
     def area_at(self, z):
         """Effective area A_s(z) [m^2] at height(s) z [m]."""
         if self.table is not None:
-            return self.table._a(z)
+            return self.table.area_at(z)
         return self.area + self.area_slope * (np.asarray(z) - self.height)
 
     def area_slope_at(self, z):
         """dA_s/dz [m^2/m] at height(s) z [m]."""
         if self.table is not None:
-            return self.table._a(z, 1)
+            return self.table.area_at(z, 1)
         return np.broadcast_to(self.area_slope, np.shape(z)) * 1.0
 
     def volume_at(self, z):
         """Volume V_s(z) [m^3] at height(s) z [m]."""
         if self.table is not None:
-            return self.table._v(z)
+            return self.table.volume_at(z)
         return self.volume + self.volume_slope * (np.asarray(z) - self.height)
 
     def volume_slope_at(self, z):
         """dV_s/dz [m^3/m] at height(s) z [m]."""
         if self.table is not None:
-            return self.table._v(z, 1)
+            return self.table.volume_at(z, 1)
         return np.broadcast_to(self.volume_slope, np.shape(z)) * 1.0
 
     @property
@@ -219,7 +227,7 @@ class Reservoir:
     volume: float
 
     def __post_init__(self) -> None:
-        _checks.positive("reservoir.volume", self.volume, "volume")
+        checks.positive("reservoir.volume", self.volume, "volume")
 
 
 @dataclass(frozen=True)
@@ -250,11 +258,11 @@ class Pipe:
     def __post_init__(self) -> None:
         key = f"pipes.{self.name}" if self.name != "pipe" else "pipe"
         if self.diameter is not None:
-            _checks.positive(f"{key}.diameter", self.diameter, "length")
+            checks.positive(f"{key}.diameter", self.diameter, "length")
         if self.length is not None:
-            _checks.positive(f"{key}.length", self.length, "length")
+            checks.positive(f"{key}.length", self.length, "length")
         if self.restriction is not None:
-            _checks.positive(f"{key}.restriction", self.restriction, "restriction")
+            checks.positive(f"{key}.restriction", self.restriction, "restriction")
             if self.length is not None:
                 raise InputError(f"{key}: give restriction, or diameter and length, not both "
                                  f"(restriction = {self.restriction:.6g} m^3/(Pa*s), length = {self.length:.6g} m)")
@@ -289,6 +297,6 @@ class Load:
 
     def __post_init__(self) -> None:
         if self.mass is not None:
-            _checks.positive("load.mass", self.mass, "mass")
-        _checks.positive("load.pressure", self.pressure, "pressure")
-        _checks.positive("load.gravity", self.gravity, "acceleration")
+            checks.positive("load.mass", self.mass, "mass")
+        checks.positive("load.pressure", self.pressure, "pressure")
+        checks.positive("load.gravity", self.gravity, "acceleration")

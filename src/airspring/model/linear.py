@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import signal
 
-from .errors import InputError
+from ..errors import InputError
 from .suspension import Suspension
 
 __all__ = [

@@ -6,8 +6,8 @@ import dataclasses
 from dataclasses import dataclass
 
 from .components import AirSpring, Load, Pipe, Reservoir
-from .errors import InputError
-from .gas import Gas
+from ..errors import InputError
+from ..physics.gas import Gas
 
 __all__ = ["Suspension", "EQUILIBRIUM_TOLERANCE"]
 

@@ -15,9 +15,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .components import AirSpring, Load, Pipe, Reservoir
-from .identify import IdentificationResult, ModalTarget, Unknown, identify
-from .suspension import Suspension
+from ..model.components import AirSpring, Load, Pipe, Reservoir
+from ..identification.identify import IdentificationResult, ModalTarget, Unknown, identify
+from ..model.suspension import Suspension
 
 __all__ = ["TABLE1", "Table1Row", "PIPE_LABELS", "identify_rig", "preset_toml", "RIG"]
 
@@ -148,8 +148,8 @@ def main() -> None:  # pragma: no cover - maintenance script
     print(res.report())
     if not res.success:
         raise SystemExit("identification failed; presets not written")
-    base = resources.files("airspring.presets")
-    from .files import atomic_write
+    base = resources.files("airspring.io.presets")
+    from ..io.files import atomic_write
 
     for name, rig in (("nieto2008", "mass"), ("nieto2008-rig", "stiffness")):
         with atomic_write(str(base.joinpath(f"{name}.toml"))) as fh:

@@ -25,14 +25,14 @@ from pathlib import Path
 import numpy as np
 from matplotlib.figure import Figure
 
-from . import analysis, plotting
-from .config import load_config
-from .errors import ValidityWarning
-from .files import atomic_write
-from .linear import LinearModel
-from .paper import PIPE_LABELS, RIG, TABLE1, identify_rig
-from .results import write_table
-from .steady import SteadyStateOptions
+from .. import analysis, plotting
+from ..io.config import load_config
+from ..errors import ValidityWarning
+from ..io.files import atomic_write
+from ..model.linear import LinearModel
+from .identified import PIPE_LABELS, RIG, TABLE1, identify_rig
+from ..io.results import write_table
+from ..solvers.steady import SteadyStateOptions
 
 __all__ = ["reproduce", "table1_rows"]
 

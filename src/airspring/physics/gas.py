@@ -9,7 +9,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
-from . import _checks
+from .. import checks
 
 __all__ = ["Gas", "sutherland_viscosity", "chamber_pressure"]
 
@@ -101,13 +101,13 @@ class Gas:
     _mu: float = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
-        _checks.positive("gas.temperature", self.temperature, "temperature")
-        _checks.in_range("gas.gamma", self.gamma, "dimensionless", 1.0, 2.0, lo_open=True)
-        _checks.in_range("gas.polytropic_index", self.polytropic_index, "dimensionless", 1.0, self.gamma)
-        _checks.positive("gas.gas_constant", self.gas_constant, "gas_constant")
-        _checks.positive("gas.atmospheric_pressure", self.atmospheric_pressure, "pressure")
+        checks.positive("gas.temperature", self.temperature, "temperature")
+        checks.in_range("gas.gamma", self.gamma, "dimensionless", 1.0, 2.0, lo_open=True)
+        checks.in_range("gas.polytropic_index", self.polytropic_index, "dimensionless", 1.0, self.gamma)
+        checks.positive("gas.gas_constant", self.gas_constant, "gas_constant")
+        checks.positive("gas.atmospheric_pressure", self.atmospheric_pressure, "pressure")
         if self.viscosity is not None:
-            _checks.positive("gas.viscosity", self.viscosity, "viscosity")
+            checks.positive("gas.viscosity", self.viscosity, "viscosity")
             mu = float(self.viscosity)
         else:
             mu = float(sutherland_viscosity(self.temperature))

@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 from matplotlib.figure import Figure
 
-from .files import atomic_write
+from ..io.files import atomic_write
 
 __all__ = ["save", "plot_frequency_response", "plot_carding", "plot_step", "plot_simulation",
            "pipe_colors"]

@@ -62,8 +62,8 @@ from types import MappingProxyType
 import numpy as np
 from scipy import signal
 
-from . import _checks
-from .errors import InputError
+from .. import checks
+from ..errors import InputError
 
 __all__ = [
     "Weighting",
@@ -280,9 +280,9 @@ def weighting_filter(fs: float, weighting="k") -> np.ndarray:
         Second-order sections, shape (n_sections, 6), for :func:`scipy.signal.sosfilt`.
     """
     w = _weighting(weighting)
-    fs = _checks.finite("fs", fs, "frequency")
+    fs = checks.finite("fs", fs, "frequency")
     if fs < MIN_SAMPLING_RATE:
-        raise InputError(f"{_checks.describe('fs', fs, 'frequency')}: must be >= {MIN_SAMPLING_RATE:g} Hz "
+        raise InputError(f"{checks.describe('fs', fs, 'frequency')}: must be >= {MIN_SAMPLING_RATE:g} Hz "
                          f"(the weighting spans {w.f1:g}-{w.f2:g} Hz)")
     sos = []
     for num, den in w.sections():
@@ -351,9 +351,9 @@ def weighted_rms(acceleration, fs: float, weighting="k", *, discard: float = 0.0
         :math:`a_w` [m/s^2].
     """
     aw = weighted_acceleration(acceleration, fs, weighting)
-    discard = _checks.non_negative("discard", discard, "time")
+    discard = checks.non_negative("discard", discard, "time")
     start = int(round(discard * fs))
     if start > aw.size - 2:
-        raise InputError(f"{_checks.describe('discard', discard, 'time')}: must be shorter than the series "
+        raise InputError(f"{checks.describe('discard', discard, 'time')}: must be shorter than the series "
                          f"({aw.size} samples = {aw.size / fs:.6g} s at fs = {fs:g} Hz)")
     return float(np.sqrt(np.mean(aw[start:] ** 2)))

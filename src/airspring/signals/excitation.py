@@ -14,9 +14,9 @@ from pathlib import Path
 import numpy as np
 from scipy import signal
 
-from . import _checks
-from .errors import InputError
-from .files import read_csv_columns
+from .. import checks
+from ..errors import InputError
+from ..io.files import read_csv_columns
 
 __all__ = ["Excitation", "Sine", "Step", "Square", "Chirp", "Sampled", "SteppedSine", "RunUpDown"]
 
@@ -58,8 +58,8 @@ class Sine(Excitation):
     phase: float = 0.0
 
     def __post_init__(self) -> None:
-        _checks.positive("amplitude", self.amplitude, "length")
-        _checks.positive("frequency", self.frequency, "frequency")
+        checks.positive("amplitude", self.amplitude, "length")
+        checks.positive("frequency", self.frequency, "frequency")
 
     @property
     def period(self) -> float:  # type: ignore[override]
@@ -91,11 +91,11 @@ class Step(Excitation):
     rise_time: float = 0.0
 
     def __post_init__(self) -> None:
-        _checks.finite("size", self.size, "length")
+        checks.finite("size", self.size, "length")
         if self.size == 0:
             raise InputError("size = 0 m: a step must be non-zero")
-        _checks.non_negative("step time", self.time, "time")
-        _checks.non_negative("rise_time", self.rise_time, "time")
+        checks.non_negative("step time", self.time, "time")
+        checks.non_negative("rise_time", self.rise_time, "time")
 
     def __call__(self, t):
         t = np.asarray(t, float)
@@ -128,10 +128,10 @@ class Square(Excitation):
     frequency: float
 
     def __post_init__(self) -> None:
-        _checks.finite("amplitude", self.amplitude, "length")
+        checks.finite("amplitude", self.amplitude, "length")
         if self.amplitude == 0:
             raise InputError("amplitude = 0 m: must be non-zero")
-        _checks.positive("frequency", self.frequency, "frequency")
+        checks.positive("frequency", self.frequency, "frequency")
 
     @property
     def period(self) -> float:  # type: ignore[override]
@@ -175,10 +175,10 @@ class Chirp(Excitation):
     method: str = "logarithmic"
 
     def __post_init__(self) -> None:
-        _checks.positive("amplitude", self.amplitude, "length")
-        _checks.positive("f0", self.f0, "frequency")
-        _checks.positive("f1", self.f1, "frequency")
-        _checks.positive("duration", self.duration, "time")
+        checks.positive("amplitude", self.amplitude, "length")
+        checks.positive("f0", self.f0, "frequency")
+        checks.positive("f1", self.f1, "frequency")
+        checks.positive("duration", self.duration, "time")
         if self.method not in ("logarithmic", "linear"):
             raise InputError(f"method = {self.method!r}: must be 'logarithmic' or 'linear'")
 
@@ -232,11 +232,11 @@ class SteppedSine(Excitation):
     _phase0: np.ndarray = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
-        _checks.positive("amplitude", self.amplitude, "length")
+        checks.positive("amplitude", self.amplitude, "length")
         f = np.asarray(self.frequencies, float)
         if f.ndim != 1 or f.size == 0 or np.any(~np.isfinite(f)) or np.any(f <= 0):
             raise InputError(f"frequencies = {self.frequencies!r}: need one or more frequencies > 0 Hz")
-        _checks.positive("dwell", self.dwell, "time")
+        checks.positive("dwell", self.dwell, "time")
         object.__setattr__(self, "frequencies", tuple(map(float, f)))
         object.__setattr__(self, "_phase0", np.concatenate([[0.0], np.cumsum(2 * np.pi * f * self.dwell)]))
 
@@ -288,13 +288,13 @@ class RunUpDown(Excitation):
     hold: float = 0.0
 
     def __post_init__(self) -> None:
-        _checks.positive("amplitude", self.amplitude, "length")
-        _checks.positive("f_min", self.f_min, "frequency")
-        _checks.positive("f_max", self.f_max, "frequency")
+        checks.positive("amplitude", self.amplitude, "length")
+        checks.positive("f_min", self.f_min, "frequency")
+        checks.positive("f_max", self.f_max, "frequency")
         if not self.f_max > self.f_min:
             raise InputError(f"f_max = {self.f_max:g} Hz: must be > f_min = {self.f_min:g} Hz")
-        _checks.positive("ramp", self.ramp, "time")
-        _checks.non_negative("hold", self.hold, "time")
+        checks.positive("ramp", self.ramp, "time")
+        checks.non_negative("hold", self.hold, "time")
 
     @property
     def duration(self) -> float:

@@ -44,11 +44,11 @@ from types import MappingProxyType
 import numpy as np
 from scipy import fft
 
-from . import _checks
-from .errors import InputError
+from .. import checks
+from ..errors import InputError
 from .excitation import Excitation
-from .files import read_csv_columns
-from .results import write_table
+from ..io.files import read_csv_columns
+from ..io.results import write_table
 
 __all__ = [
     "ROAD_CLASSES",
@@ -108,8 +108,8 @@ def road_psd(n, road_class: str):
 
 
 def _band(n_min, n_max):
-    n_min = _checks.finite("n_min", n_min, "dimensionless")
-    n_max = _checks.finite("n_max", n_max, "dimensionless")
+    n_min = checks.finite("n_min", n_min, "dimensionless")
+    n_max = checks.finite("n_max", n_max, "dimensionless")
     if not 0 < n_min < n_max:
         raise InputError(f"n_min = {n_min:g} cycles/m, n_max = {n_max:g} cycles/m: "
                          "must satisfy 0 < n_min < n_max")
@@ -117,10 +117,10 @@ def _band(n_min, n_max):
 
 
 def _spacing(dx, n_max):
-    dx = _checks.positive("dx", dx, "length")
+    dx = checks.positive("dx", dx, "length")
     limit = 1.0 / (2.0 * n_max)
     if dx >= limit:
-        raise InputError(f"{_checks.describe('dx', dx, 'length')}: too coarse for n_max = {n_max:g} cycles/m; "
+        raise InputError(f"{checks.describe('dx', dx, 'length')}: too coarse for n_max = {n_max:g} cycles/m; "
                          f"must be < 1/(2 n_max) = {limit:.6g} m (0.05 m or finer resolves it well)")
     return dx
 
@@ -227,7 +227,7 @@ def road_profile(road_class: str, length: float, *, dx: float = 0.05, seed: int 
     RoadProfile
     """
     letter = _road_class(road_class)
-    length = _checks.positive("length", length, "length")
+    length = checks.positive("length", length, "length")
     n_min, n_max = _band(n_min, n_max)
     dx = _spacing(dx, n_max)
     seed = _seed(seed)
@@ -286,8 +286,8 @@ class RoadExcitation(Excitation):
     _profile: RoadProfile = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
-        _checks.positive("speed", self.speed, "velocity")
-        _checks.positive("duration", self.duration, "time")
+        checks.positive("speed", self.speed, "velocity")
+        checks.positive("duration", self.duration, "time")
         distance = self.speed * self.duration
         if self.measured is None:
             letter = _road_class(self.road_class)
@@ -302,7 +302,7 @@ class RoadExcitation(Excitation):
                 raise InputError(f"measured = {self.measured!r}: must be a RoadProfile")
             profile = self.measured
             if distance > profile.length * (1 + 1e-9):
-                raise InputError(f"{_checks.describe('duration', self.duration, 'time')}: {profile.source} covers "
+                raise InputError(f"{checks.describe('duration', self.duration, 'time')}: {profile.source} covers "
                                  f"{profile.length:.6g} m, {profile.length / self.speed:.6g} s at "
                                  f"{self.speed:g} m/s; duration must be <= that")
         object.__setattr__(self, "_profile", profile)
@@ -321,7 +321,7 @@ class RoadExcitation(Excitation):
             Time covered [s]; None for the whole profile.
         """
         profile = RoadProfile.from_csv(path)
-        _checks.positive("speed", speed, "velocity")
+        checks.positive("speed", speed, "velocity")
         if duration is None:
             duration = profile.length / float(speed)
         return cls(None, speed, duration, measured=profile)

@@ -20,10 +20,10 @@ import numpy as np
 from scipy import sparse
 from scipy.integrate import solve_ivp
 
-from .errors import InputError, SimulationError
-from .excitation import Excitation
-from .nonlinear import NonlinearModel, SimulationResult, SolverOptions, make_result, simulate
-from .suspension import Suspension
+from ..errors import InputError, SimulationError
+from ..signals.excitation import Excitation
+from .simulate import NonlinearModel, SimulationResult, SolverOptions, make_result, simulate
+from ..model.suspension import Suspension
 
 __all__ = ["simulate_batch"]
 

@@ -47,9 +47,9 @@ from functools import lru_cache
 
 import numpy as np
 
-from .errors import InputError
-from .linear import LinearModel
-from .suspension import Suspension
+from ..errors import InputError
+from ..model.linear import LinearModel
+from ..model.suspension import Suspension
 
 __all__ = ["HarmonicOptions", "HarmonicSolution", "harmonic_balance", "supports",
            "spectral_differentiation", "trig_interpolate"]

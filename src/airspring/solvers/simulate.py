@@ -28,12 +28,12 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from .errors import InputError, SimulationError, ValidityWarning
-from .excitation import Excitation
-from .gas import chamber_pressure
-from .flow import (INCOMPRESSIBLE_MACH_LIMIT, LAMINAR_REYNOLDS_LIMIT, LaminarFlow, mach_number,
+from ..errors import InputError, SimulationError, ValidityWarning
+from ..signals.excitation import Excitation
+from ..physics.gas import chamber_pressure
+from ..physics.flow import (INCOMPRESSIBLE_MACH_LIMIT, LAMINAR_REYNOLDS_LIMIT, LaminarFlow, mach_number,
                    reynolds_number)
-from .suspension import Suspension
+from ..model.suspension import Suspension
 
 __all__ = ["NonlinearModel", "SimulationResult", "simulate", "SolverOptions"]
 
@@ -117,8 +117,8 @@ class NonlinearModel:
             dz = z - self.z0
             return (sp.area + sp.area_slope * dz, sp.area_slope,
                     sp.volume + sp.volume_slope * dz, sp.volume_slope)
-        return (float(sp.table._a(z)), float(sp.table._a(z, 1)),
-                float(sp.table._v(z)), float(sp.table._v(z, 1)))
+        return (float(sp.table.area_at(z)), float(sp.table.area_at(z, 1)),
+                float(sp.table.volume_at(z)), float(sp.table.volume_at(z, 1)))
 
     # -- states ---------------------------------------------------------------------------
     def equilibrium(self) -> np.ndarray:
@@ -282,7 +282,7 @@ class SimulationResult:
 
     def to_csv(self, path) -> None:
         """Write ``time_s, [x_m, y_m,] z_m, ps_pa, pr_pa, force_n, mass_flow_kg_s`` atomically."""
-        from .results import write_table
+        from ..io.results import write_table
 
         cols = {"time_s": self.t}
         if self.x is not None:
@@ -295,7 +295,7 @@ class SimulationResult:
     def plot(self, path=None, *, title: str | None = None):
         """Plot displacement (or height) and gauge pressures against time; returns (fig, axes) and
         saves to ``path`` if given."""
-        from .plotting import plot_simulation
+        from ..plotting.common import plot_simulation
 
         return plot_simulation(self, path=path, title=title)
 

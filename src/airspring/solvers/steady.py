@@ -25,13 +25,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .errors import InputError, SimulationError, ValidityWarning
-from .excitation import Sine
+from ..errors import InputError, SimulationError, ValidityWarning
+from ..signals.excitation import Sine
 from .harmonic import HarmonicOptions, harmonic_balance, supports
-from .linear import LinearModel
-from .nonlinear import (NonlinearModel, SimulationResult, SolverOptions, integrate, make_result,
+from ..model.linear import LinearModel
+from .simulate import (NonlinearModel, SimulationResult, SolverOptions, integrate, make_result,
                         pipe_flow_numbers, validity_notes)
-from .suspension import Suspension
+from ..model.suspension import Suspension
 
 __all__ = ["SteadyStateOptions", "PeriodicSolution", "periodic_steady_state", "first_harmonic",
            "linear_periodic_state", "steady_states", "SteadyBatch", "METHODS"]

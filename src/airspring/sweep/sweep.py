@@ -50,18 +50,18 @@ from pathlib import Path
 
 import numpy as np
 
-from . import __version__
-from .errors import ConfigError, InputError, SimulationError, ValidityWarning
-from .suspension import Suspension
-from .spec import check_keys as _check_keys
-from .spec import choice as _choice
-from .spec import count as _count
-from .spec import quantity as _quantity
-from .spec import read_spec
-from .units import UNITS, to_si
+from .. import __version__
+from ..errors import ConfigError, InputError, SimulationError, ValidityWarning
+from ..model.suspension import Suspension
+from ..io.spec import check_keys as _check_keys
+from ..io.spec import choice as _choice
+from ..io.spec import count as _count
+from ..io.spec import quantity as _quantity
+from ..io.spec import read_spec
+from ..units import UNITS
 
 __all__ = ["SweepSpec", "VaryAxis", "FrequencyOptions", "StepOptions", "load_spec", "parse_spec",
-           "run_sweep", "design_chart", "add_cli", "METHODS", "SPACINGS"]
+           "run_sweep", "design_chart", "METHODS", "SPACINGS"]
 
 #: Sampling methods of ``[sampling] method``.
 METHODS = ("grid", "random", "lhs")
@@ -520,8 +520,8 @@ def _nan(x) -> float:
 
 def _analyse(spec: SweepSpec, s: Suspension) -> dict[str, np.ndarray]:
     """Every selected analysis of one variant (all its pipes): name -> array."""
-    from . import analysis
-    from .linear import LinearModel
+    from .. import analysis
+    from ..model.linear import LinearModel
 
     out: dict[str, np.ndarray] = {}
     if spec.linear:
@@ -615,7 +615,7 @@ class _Parts:
             if restart or old is None or old.get("format") != _PARTS_FORMAT:
                 self._discard()
         if not self.manifest.exists():
-            from .files import atomic_write
+            from ..io.files import atomic_write
 
             self.folder.mkdir(parents=True, exist_ok=True)
             with atomic_write(self.manifest) as fh:
@@ -660,7 +660,7 @@ class _Parts:
         return parts
 
     def save(self, part: dict[str, np.ndarray]) -> None:
-        from .files import atomic_write
+        from ..io.files import atomic_write
 
         idx = part["index"]
         path = self.folder / f"part-{int(idx[0]):09d}-{len(idx):06d}.npz"
@@ -892,7 +892,7 @@ def _axis_attrs(a: VaryAxis) -> dict:
 
 def _write_netcdf(ds, out: Path) -> None:
     """Write ``ds`` to a temporary file beside ``out`` and rename it over ``out`` when whole."""
-    from .files import atomic_path
+    from ..io.files import atomic_path
 
     with atomic_path(out) as tmp:
         ds.to_netcdf(tmp, engine="h5netcdf")
@@ -926,7 +926,7 @@ def design_chart(ds, var: str, x: str, y: str, *, pipe: str | None = None, path=
     """
     from matplotlib.figure import Figure
 
-    from . import plotting
+    from .. import plotting
 
     if var not in ds.data_vars:
         numeric = [k for k, v in ds.data_vars.items() if v.dtype.kind == "f"]
@@ -1003,89 +1003,3 @@ def design_chart(ds, var: str, x: str, y: str, *, pipe: str | None = None, path=
     if path is not None:
         plotting.save(fig, path)
     return fig, ax
-
-
-# --- command line -------------------------------------------------------------------------------
-def cmd_sweep(args) -> int:
-    """``airspring sweep SPEC.toml``: run, write the NetCDF, print a one-line summary."""
-    spec_path = Path(args.spec)
-    out = Path(args.out) if args.out else spec_path.with_suffix(".nc")
-    started = time.perf_counter()
-    ds = run_sweep(spec_path, out, scheduler=args.scheduler, workers=args.workers, serial=args.serial,
-                   chunk=args.chunk, restart=args.restart, progress=None)
-    seconds = time.perf_counter() - started
-    print(f"{ds.attrs['n_variants']} variants, {ds.attrs['n_failed']} failed, {seconds:.1f} s: wrote {out}")
-    return 0
-
-
-def _open_results(path):
-    import xarray as xr
-
-    p = Path(path)
-    if not p.is_file():
-        raise InputError(f"results {str(path)!r}: no such file")
-    try:
-        with xr.open_dataset(p, engine="h5netcdf") as ds:
-            return ds.load()
-    except (OSError, ValueError) as exc:
-        raise InputError(f"results {str(path)!r}: not a sweep's NetCDF file ({exc})") from None
-
-
-def _select_value(ds, name: str, text: str):
-    if name not in ds.coords:
-        raise InputError(f"--select {name}={text}: no dimension {name!r}; dimensions: {', '.join(ds.dims)}")
-    coord = ds[name]
-    if coord.dtype.kind not in "fiu":
-        return text
-    try:
-        return float(text)
-    except ValueError:
-        pass
-    unit = coord.attrs.get("units", "")
-    kinds = [k for k, u in UNITS.items() if (u or "1") == unit]
-    if not kinds:
-        raise InputError(f"--select {name}={text}: give a number in {unit or 'SI'}")
-    return to_si(text, kinds[0], name=f"--select {name}")
-
-
-def cmd_chart(args) -> int:
-    """``airspring chart RESULTS.nc --var NAME --x PARAM --y PARAM --plot OUT.png``."""
-    ds = _open_results(args.results)
-    select = {}
-    for item in args.select or []:
-        if "=" not in item:
-            raise InputError(f"--select {item!r}: must be NAME=VALUE, e.g. transmissibility_frequency=2Hz")
-        name, text = item.split("=", 1)
-        select[name.strip()] = _select_value(ds, name.strip(), text.strip())
-    design_chart(ds, args.var, args.x, args.y, pipe=args.pipe, path=args.plot, **select)
-    print(f"wrote {args.plot}", file=sys.stderr)
-    return 0
-
-
-def add_cli(subparsers) -> None:
-    """Register the ``sweep`` and ``chart`` commands on the CLI's subparsers object."""
-    from .cli import positive_int as _positive_int
-    p = subparsers.add_parser("sweep", help="run a parameter sweep from a spec (parallel on Dask, resumable)")
-    p.add_argument("spec", metavar="SPEC.toml", help="the sweep spec")
-    p.add_argument("--out", metavar="RESULTS.nc", help="NetCDF output (default: SPEC with .nc, next to it)")
-    g = p.add_mutually_exclusive_group()
-    g.add_argument("--scheduler", metavar="ADDRESS", help="use a running Dask cluster, e.g. tcp://host:8786")
-    g.add_argument("--serial", action="store_true", help="run in this process, without Dask")
-    p.add_argument("--workers", type=_positive_int, metavar="N",
-                   help="processes of the local cluster (default: the number of CPUs)")
-    p.add_argument("--chunk", type=_positive_int, metavar="N", help="variants per task and per part file")
-    p.add_argument("--restart", action="store_true",
-                   help="discard the parts of an earlier, unfinished run at the same output and start afresh "
-                        "(needed when that run had another spec)")
-    p.set_defaults(func=cmd_sweep)
-
-    p = subparsers.add_parser("chart", help="design chart: a swept result over two swept parameters")
-    p.add_argument("results", metavar="RESULTS.nc", help="the output of `airspring sweep`")
-    p.add_argument("--var", required=True, metavar="NAME", help="result variable, e.g. f_n")
-    p.add_argument("--x", required=True, metavar="PARAM", help="swept parameter on the x axis")
-    p.add_argument("--y", required=True, metavar="PARAM", help="swept parameter on the y axis")
-    p.add_argument("--pipe", metavar="NAME", help="the pipe to show (needed with several)")
-    p.add_argument("--select", action="append", metavar="NAME=VALUE",
-                   help="value of another dimension, e.g. transmissibility_frequency=2Hz (repeatable)")
-    p.add_argument("--plot", required=True, metavar="OUT.png", help="the figure to write")
-    p.set_defaults(func=cmd_chart)

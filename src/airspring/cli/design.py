@@ -1,0 +1,44 @@
+"""The ``design`` command: :func:`airspring.design.design` on the command line."""
+
+from __future__ import annotations
+
+import json
+import sys
+
+from ..design.design import design, load_design_spec
+from ..io.files import atomic_write
+
+__all__ = ["add_cli", "cmd_design"]
+
+
+def cmd_design(args) -> int:
+    """``airspring design SPEC.toml [--json] [--plot OUT.png] [--out design.toml] [--report OUT.md]``."""
+    res = design(load_design_spec(args.spec))
+    if args.plot:
+        res.plot(args.plot)
+        print(f"wrote {args.plot}", file=sys.stderr)
+    if args.out:
+        with atomic_write(args.out) as fh:
+            fh.write(res.to_toml())
+        print(f"wrote {args.out}", file=sys.stderr)
+    if args.report:
+        with atomic_write(args.report) as fh:
+            fh.write(res.report())
+        print(f"wrote {args.report}", file=sys.stderr)
+    if args.json:
+        json.dump(res.to_dict(), sys.stdout, indent=2)
+        sys.stdout.write("\n")
+    else:
+        sys.stdout.write(res.report())
+    return 0
+
+
+def add_cli(subparsers) -> None:
+    """Register the ``design`` command on the CLI's subparsers object."""
+    p = subparsers.add_parser("design", help="choose V_s, V_r and a pipe pair for the switching strategy over a mass range")
+    p.add_argument("spec", metavar="SPEC.toml", help="the design spec")
+    p.add_argument("--json", action="store_true", help="print the result as JSON instead of the report")
+    p.add_argument("--plot", metavar="OUT.png", help="write the design chart")
+    p.add_argument("--out", metavar="design.toml", help="write a config with the recommended volumes and pipes")
+    p.add_argument("--report", metavar="OUT.md", help="write the Markdown report")
+    p.set_defaults(func=cmd_design)

@@ -1,0 +1,241 @@
+"""The switching suspension: a valve that connects the spring to the reservoir through one of
+several pipes (or closes), driven by a controller (Nieto et al. 2008, section 5).
+
+Physics. The states are those of :mod:`airspring.solvers.simulate` (x, v and the two air masses); the
+valve changes only the flow law between the chambers, applied to whatever pressure difference the
+switch meets, so air mass is conserved through every switch exactly. A closed valve is a pipe of
+zero restriction.
+
+Integration. One stiff solver (Radau) steps through the run; at every control instant (period
+``control_period``) the controller reads what a real controller could measure, interpolated from
+the solver's dense output, and picks the valve position. When the position changes, the solver is
+restarted at that instant from the interpolated state, so each stretch of constant valve position
+is integrated as a smooth problem.
+
+The controllers (:class:`~airspring.control.controllers.KnownFrequency`,
+:class:`~airspring.control.controllers.ZeroCrossingFrequency`,
+:class:`~airspring.control.controllers.PSDRule`, ...) live in :mod:`airspring.control.controllers`.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.integrate import Radau
+
+from ..control.controllers import Controller, Measurement
+from ..errors import InputError, SimulationError, ValidityWarning
+from ..model.suspension import Suspension
+from ..physics.flow import LaminarFlow
+from ..signals.excitation import Excitation
+from .simulate import NonlinearModel, SimulationResult, SolverOptions, pipe_flow_numbers, validity_notes
+
+__all__ = ["SwitchingResult", "simulate_switching", "valve_positions", "strategy_pipes", "CLOSED"]
+
+CLOSED = "closed"
+
+
+def valve_positions(suspension: Suspension, closed: bool = False) -> tuple[str, ...]:
+    """Valve positions of a suspension: its pipes by name (and ``"closed"``)."""
+    if suspension.reservoir is None or not suspension.pipes:
+        raise InputError("a switching valve needs a reservoir and at least one pipe")
+    names = tuple(p.name for p in suspension.pipes)
+    return names + ((CLOSED,) if closed else ())
+
+
+def strategy_pipes(suspension: Suspension) -> tuple[str, str]:
+    """The paper's pair: (smallest-C_r pipe, largest-C_r pipe)."""
+    pipes = sorted(suspension.pipes, key=lambda p: p.restriction_coefficient(suspension.gas))
+    if len(pipes) < 2:
+        raise InputError(f"the switching strategy needs at least two pipes, got {len(pipes)}")
+    return pipes[0].name, pipes[-1].name
+
+
+@dataclass
+class SwitchingResult:
+    """A run of the switching suspension.
+
+    Attributes
+    ----------
+    result : SimulationResult
+        The time history (x, y, z, pressures, force, mass flow, air mass ...).
+    valve : ndarray of int
+        Valve position index at each output time.
+    positions : tuple of str
+    switch_times : ndarray
+        Times of the switches [s].
+    estimate_t, estimate : ndarray
+        The controller's estimate over time (frequency [Hz] or PSD score), for its delay.
+    """
+
+    result: SimulationResult
+    valve: np.ndarray
+    positions: tuple
+    switch_times: np.ndarray
+    estimate_t: np.ndarray
+    estimate: np.ndarray
+    notes: list = field(default_factory=list)
+
+    @property
+    def switches(self) -> int:
+        return int(self.switch_times.size)
+
+
+def simulate_switching(suspension: Suspension, excitation: Excitation, duration: float,
+                       controller: Controller, *, control_period: float = 0.005, closed_position: bool = False,
+                       t_eval=None, n_points: int | None = None, options: SolverOptions = SolverOptions(rtol=1e-7),
+                       warn: bool = True) -> SwitchingResult:
+    """Simulate the mass rig with a valve switching between the suspension's pipes.
+
+    Parameters
+    ----------
+    suspension : Suspension
+        Mass rig with a reservoir and the pipes the valve chooses from.
+    excitation : Excitation
+        Base displacement y(t) [m].
+    duration : float
+        [s].
+    controller : Controller
+    control_period : float
+        Controller sampling period [s].
+    closed_position : bool
+        Offer a closed valve as a position too.
+    t_eval : array_like, optional
+        Output times [s]; default ``n_points`` (or 200 per second) uniform points.
+    options : SolverOptions
+
+    Returns
+    -------
+    SwitchingResult
+    """
+    if suspension.mass is None:
+        raise InputError("the switching suspension runs on the mass rig: load.mass is not set")
+    if not (duration > 0 and math.isfinite(duration)):
+        raise InputError(f"duration = {duration} s: must be > 0")
+    if not 0 < control_period <= duration:
+        raise InputError(f"control_period = {control_period} s: must be in (0, duration]")
+    positions = valve_positions(suspension, closed_position)
+    first = suspension.with_pipe(positions[0])
+    model = NonlinearModel(first, "mass")
+    gas = suspension.gas
+    flows = []
+    for name in positions:
+        cr = 0.0 if name == CLOSED else suspension.with_pipe(name).restriction
+        flows.append(LaminarFlow(cr, gas.gamma, gas.RT))
+    if t_eval is None:
+        n = n_points or int(round(200 * duration)) + 1
+        t_eval = np.linspace(0.0, duration, n)
+    t_eval = np.asarray(t_eval, float)
+    pos = controller.reset(positions, control_period, excitation)
+    scales = model.scales()
+    atol = options.atol * scales
+    max_step = min(options.max_step or math.inf, excitation.max_step(), control_period * 4)
+    lo, hi = model.spring.physical_range
+    bps = [p for p in excitation.breakpoints(0.0, duration)]
+
+    def make_solver(t0, u0, pos_):
+        model.flow = flows[pos_]
+        t_bound = next((b for b in bps if b > t0 + 1e-12), duration)
+        d = 1e-10 * max(t_bound - t0, 1e-9)
+        lo_t, hi_t = t0 + d, t_bound - d
+
+        def ex(t):
+            return float(excitation(min(max(t, lo_t), hi_t)))
+
+        return Radau(lambda t, u: model.rhs(t, u, ex(t)), t0, u0, t_bound, rtol=options.rtol, atol=atol,
+                     max_step=min(max_step, t_bound - t0), jac=lambda t, u: model.jac(t, u, ex(t))), ex
+
+    u = model.equilibrium()
+    t = 0.0
+    solver, ex = make_solver(t, u, pos)
+    pieces = []  # (t_start, t_end, interpolant, position)
+    switch_times = []
+    k = 1
+    nfev = 0
+    steps_t, steps_u = [0.0], [u.copy()]
+    while t < duration - 1e-12:
+        if solver.status == "finished":
+            u = solver.y.copy()
+            nfev += solver.nfev
+            solver, ex = make_solver(solver.t, u, pos)
+            continue
+        msg = solver.step()
+        if solver.status == "failed":
+            raise SimulationError(f"the solver failed at t = {solver.t:.6g} s: {msg}")
+        t_old, t_new = solver.t_old, solver.t
+        dense = solver.dense_output()
+        z_new = float(model.height_from(solver.y, ex(t_new)))
+        if not (lo < z_new < hi) or not np.all(np.isfinite(solver.y)):
+            raise SimulationError(f"spring height z = {z_new * 1e3:.2f} mm at t = {t_new:.4g} s left the physical "
+                                  f"range of the spring laws [{lo * 1e3:.2f} mm, {hi * 1e3:.2f} mm]")
+        t_end = t_new
+        restarted = False
+        while k * control_period <= t_new + 1e-12 and k * control_period <= duration + 1e-12:
+            tk = k * control_period
+            uk = dense(tk)
+            e = ex(tk)
+            du = model.rhs(tk, uk, e)
+            m = Measurement(t=tk, base_displacement=e, mass_displacement=float(uk[0]), mass_velocity=float(uk[1]),
+                            mass_acceleration=float(du[1]), relative_displacement=float(uk[0] - e))
+            new = int(controller.update(m))
+            k += 1
+            if new != pos:
+                pieces.append((t_old, tk, dense, pos))
+                pos = new
+                switch_times.append(tk)
+                nfev += solver.nfev
+                solver, ex = make_solver(tk, uk, pos)
+                t = tk
+                steps_t.append(tk)
+                steps_u.append(uk)
+                restarted = True
+                break
+        if restarted:
+            continue
+        pieces.append((t_old, t_end, dense, pos))
+        steps_t.append(t_end)
+        steps_u.append(solver.y.copy())
+        t = t_end
+    nfev += solver.nfev
+    # outputs at t_eval from the step interpolants
+    U = np.empty((len(u), t_eval.size))
+    valve = np.empty(t_eval.size, int)
+    starts = np.array([p[0] for p in pieces])
+    ends = np.array([p[1] for p in pieces])
+    idx = np.clip(np.searchsorted(ends, t_eval, side="left"), 0, len(pieces) - 1)
+    for i in np.unique(idx):
+        sel = idx == i
+        U[:, sel] = np.atleast_2d(pieces[i][2](t_eval[sel])).reshape(len(u), -1)
+        valve[sel] = pieces[i][3]
+    del starts
+    model.flow = flows[0]
+    out = model.outputs(t_eval, U, excitation)
+    # pipe flow with the valve actually open at each time, and its Reynolds and Mach numbers
+    mdot = np.zeros(t_eval.size)
+    re = np.full(t_eval.size, np.nan)
+    ma = np.full(t_eval.size, np.nan)
+    for j, name in enumerate(positions):
+        sel = valve == j
+        if name == CLOSED or not np.any(sel):
+            re[sel] = ma[sel] = 0.0
+            continue
+        m_j, re_j, ma_j = pipe_flow_numbers(suspension.with_pipe(name), out["ps"][sel], out["pr"][sel])
+        mdot[sel] = m_j
+        if re_j is not None:
+            re[sel], ma[sel] = re_j, ma_j
+    known = bool(np.any(np.isfinite(re) & (re > 0)))  # NaN where the open pipe's diameter is unknown
+    out.update(mass_flow=mdot, reynolds=re if known else None, mach=ma if known else None)
+    res = SimulationResult(t=t_eval, states=U, success=True, message="ok", nfev=int(nfev), rig="mass",
+                           name="switching", atmospheric_pressure=model.p_atm, **out)
+    z_steps = model.outputs(np.array(steps_t), np.array(steps_u).T, excitation)["z"]
+    res.notes = validity_notes("switching", model.spring, np.concatenate([res.z, z_steps]), res.reynolds, res.mach)
+    if warn:
+        import warnings
+
+        for n in res.notes:
+            warnings.warn(n, ValidityWarning, stacklevel=2)
+    return SwitchingResult(result=res, valve=valve, positions=positions, switch_times=np.array(switch_times),
+                           estimate_t=np.array(controller.log_t), estimate=np.array(controller.log_estimate),
+                           notes=list(res.notes))
