@@ -25,7 +25,7 @@ import warnings
 import numpy as np
 import pytest
 
-from airspring import SolverOptions, load_config, simulate
+from airspring import SolverOptions, simulate
 from airspring.analysis import transmissibility
 from airspring.errors import InputError, ValidityWarning
 from airspring.signals.excitation import SteppedSine
@@ -43,8 +43,8 @@ TOP_KEYS = {"f_transition", "transmissibility_at_transition", "below", "above", 
 
 
 @pytest.fixture(scope="module")
-def rig():
-    return load_config("nieto2008")
+def rig(mass_rig):
+    return mass_rig
 
 
 def _quiet(**kw):
@@ -67,6 +67,7 @@ def chirp(rig):
 
 
 # --- acceptance -------------------------------------------------------------------------------
+@pytest.mark.acceptance
 def test_transition_point_from_linear_model(stepped, rig):
     lin = LinearModel.from_suspension(rig.with_pipe("cr1e-6"))  # any pipe: f_tr does not depend on C_r
     assert stepped.f_transition == pytest.approx(lin.transition_frequency, rel=1e-12)
@@ -76,6 +77,7 @@ def test_transition_point_from_linear_model(stepped, rig):
     assert stepped.f_transition in stepped.excitation.frequencies
 
 
+@pytest.mark.acceptance
 def test_acceptance_peak_at_transition(stepped):
     sw = stepped.run("switching")
     rel = sw.peak_transmissibility / stepped.transmissibility_at_transition - 1
@@ -87,6 +89,7 @@ def test_acceptance_peak_at_transition(stepped):
     assert sw.frequency[k] == pytest.approx(stepped.f_transition)
 
 
+@pytest.mark.acceptance
 def test_acceptance_rms_below_best_passive(stepped):
     sw = stepped.run("switching")
     best = stepped.best_passive("rms_transmissibility")
@@ -95,6 +98,7 @@ def test_acceptance_rms_below_best_passive(stepped):
     assert sw.rms_transmissibility <= 0.9 * best.rms_transmissibility
 
 
+@pytest.mark.acceptance
 def test_switching_follows_the_lower_envelope(stepped):
     """Per dwell, the switching run transmits as the better of the two pipes (within the 2 % of
     the dwell fit); the oracle switches once, at the first dwell above f_tr."""
@@ -110,6 +114,7 @@ def test_switching_follows_the_lower_envelope(stepped):
     assert stepped.run("switching").switches == 1
 
 
+@pytest.mark.acceptance
 def test_dwell_fit_matches_periodic_steady_state(stepped, rig):
     """The per-dwell measurement of a passive run against the nonlinear periodic steady state."""
     f = np.asarray(stepped.excitation.frequencies)
@@ -118,6 +123,7 @@ def test_dwell_fit_matches_periodic_steady_state(stepped, rig):
                                rtol=0.02)
 
 
+@pytest.mark.acceptance
 def test_air_mass_conserved_through_switches(stepped, chirp):
     for res in (stepped, chirp):
         sw = res.run("switching").run

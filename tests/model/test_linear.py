@@ -23,7 +23,6 @@ import pytest
 from scipy import optimize, signal
 
 from airspring.model.components import AirSpring, Load
-from airspring.io.config import load_config
 from airspring.errors import InputError
 from airspring.physics.gas import Gas
 from airspring.model.linear import (
@@ -97,8 +96,8 @@ def hand_denominator(h):
 
 
 @pytest.fixture(scope="module")
-def preset():
-    return load_config("nieto2008")
+def preset(mass_rig):
+    return mass_rig
 
 
 @pytest.fixture(scope="module")
@@ -406,8 +405,8 @@ def test_to_dict_keys_values_and_json(models, pipe):
     assert np.array_equal(_sorted(poles), _sorted(lm.poles()))
 
 
-def test_to_dict_without_mass():
-    rig = load_config("nieto2008-rig").with_pipe("cr1e-5")
+def test_to_dict_without_mass(stiffness_rig):
+    rig = stiffness_rig.with_pipe("cr1e-5")
     d = LinearModel.from_suspension(rig).to_dict()
     assert set(d) == KEYS
     assert all(d[k] is None for k in ("epsilon", "omega_s", "omega", "f_n", "damping_ratio",

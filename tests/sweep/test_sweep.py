@@ -301,7 +301,7 @@ def lhs(method: str, n: int, seed: int) -> sweep.SweepSpec:
     return spec_of(LHS.replace("METHOD", method).replace("NSAMPLES", str(n)).replace("SEED", str(seed)))
 
 
-def test_lhs_samples_hit_every_stratum_once_and_repeat_with_the_seed():
+def test_lhs_samples_hit_every_stratum_once_and_repeat_with_the_seed(single_pipe):
     n = 17
     spec = lhs("lhs", n, 3)
     x = spec.samples()
@@ -319,7 +319,7 @@ def test_lhs_samples_hit_every_stratum_once_and_repeat_with_the_seed():
     assert ds["f_n"].dims == ("variant", "pipe") and ds.sizes["variant"] == n
     np.testing.assert_array_equal(ds["pipe.restriction"].values, x[:, 1])
     assert ds["pipe.restriction"].dims == ("variant",) and ds["pipe.restriction"].attrs["units"] == "m^3/(Pa*s)"
-    s = load_config("nieto2008").with_pipe("cr1e-5")
+    s = single_pipe
     for i in (0, n - 1):
         v = s
         for k, axis in enumerate(spec.axes):
