@@ -1,7 +1,7 @@
 """Frequency responses: dynamic stiffness (stiffness rig) and transmissibility (mass rig).
 
 Linear: eqs. (24) and (30). Nonlinear: the periodic steady state of the nonlinear model under a sine
-of the given amplitude (transients decayed and verified, :mod:`airspring.steady`), reduced to first
+of the given amplitude (transients decayed and verified, :mod:`airspring.solvers.steady`), reduced to first
 harmonics: ``k = -F1/Z1`` (MODEL_NOTES 3), ``T = X1/Y1``.
 """
 

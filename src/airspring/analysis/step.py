@@ -33,7 +33,7 @@ def static_equilibrium(suspension: Suspension, base_displacement: float = 0.0) -
     pressures have equalized, with the air mass of the initial equilibrium.
 
     Solves ``(P(z) - p_atm) A_s(z) = M g`` for ``z = z0 + x - y``: the conserved air fills
-    spring and reservoir at one density, so (:func:`airspring.gas.chamber_pressure`)
+    spring and reservoir at one density, so (:func:`airspring.physics.gas.chamber_pressure`)
     ``P(z) = P0 ((V_s(z0) + V_r) / (V_s(z) + V_r))^n``; a closed spring has V_r = 0.
     """
     M = suspension.mass

@@ -7,34 +7,34 @@ between those two pipes at f_tr follows the lower envelope of the two curves, wh
 ``|X/Y|_tr`` itself. :func:`evaluate_strategy` checks that promise on the nonlinear model: on one
 excitation it runs
 
-* ``switching``: the valve driven by a realisable controller (:mod:`airspring.switching`):
-  ``"known"`` (:class:`~airspring.switching.KnownFrequency`, the excitation frequency known, with
+* ``switching``: the valve driven by a realisable controller (:mod:`airspring.solvers.switching`):
+  ``"known"`` (:class:`~airspring.control.controllers.KnownFrequency`, the excitation frequency known, with
   a small hysteresis and dwell), ``"estimated"``
-  (:class:`~airspring.switching.ZeroCrossingFrequency`, the frequency estimated from zero
-  crossings of the base acceleration) or ``"psd"`` (:class:`~airspring.switching.PSDRule`, a
+  (:class:`~airspring.control.controllers.ZeroCrossingFrequency`, the frequency estimated from zero
+  crossings of the base acceleration) or ``"psd"`` (:class:`~airspring.control.controllers.PSDRule`, a
   sliding Welch PSD of the base acceleration for broadband input);
 * ``oracle``: the same switching with perfect knowledge: for sine-type excitations
-  :class:`~airspring.switching.KnownFrequency` with no hysteresis and no minimum dwell; for roads
+  :class:`~airspring.control.controllers.KnownFrequency` with no hysteresis and no minimum dwell; for roads
   :class:`TruePSDRule`, the PSD rule fed with the true spectrum (the ISO 8608 PSD of a generated
   road, or a non-causal centred window of a measured one);
 * every pipe of the suspension as a passive suspension
-  (:class:`~airspring.switching.FixedValve`),
+  (:class:`~airspring.control.controllers.FixedValve`),
 
-all through the same integrator (:func:`~airspring.switching.simulate_switching`) on the same
+all through the same integrator (:func:`~airspring.solvers.switching.simulate_switching`) on the same
 excitation, and measures each run (:class:`StrategyRun`).
 
 Excitations (``excitation_kind``):
 
-* ``"stepped"``: :class:`~airspring.excitation.SteppedSine` dwells at log-spaced frequencies over
+* ``"stepped"``: :class:`~airspring.signals.excitation.SteppedSine` dwells at log-spaced frequencies over
   the band, with the transition frequency included among them: the switching envelope peaks
   exactly there, so leaving it out would hide the value the acceptance test is about. The
   transmissibility of a dwell is the ratio of the least-squares sine fits (with an offset) of x
   and y over the whole periods in the last half of the dwell (at least one period), where the
   transient of the previous dwell and of a switch has decayed;
-* ``"chirp"``: :class:`~airspring.excitation.Chirp`, logarithmic over the band;
-* ``"startstop"``: :class:`~airspring.excitation.RunUpDown`, band[0] -> band[1] -> band[0]
+* ``"chirp"``: :class:`~airspring.signals.excitation.Chirp`, logarithmic over the band;
+* ``"startstop"``: :class:`~airspring.signals.excitation.RunUpDown`, band[0] -> band[1] -> band[0]
   (the run-up and run-down of a machine);
-* ``"road"``: :class:`~airspring.road.RoadExcitation`, an ISO 8608 road of a class at a speed,
+* ``"road"``: :class:`~airspring.signals.road.RoadExcitation`, an ISO 8608 road of a class at a speed,
   or a measured profile from CSV.
 
 Metrics of a run (:class:`StrategyRun`):
@@ -46,7 +46,7 @@ Metrics of a run (:class:`StrategyRun`):
   inside the band. For a switching run H1 is the best linear fit of a time-varying system, and a
   fast sweep never reaches the steady state: compare runs with each other, not with eq. (30);
 * ``wk_rms_acceleration`` [m/s^2]: the ISO 2631-1 Wk-weighted RMS of the mass acceleration
-  (:func:`airspring.comfort.weighted_rms`), the acceleration taken from the model's force,
+  (:func:`airspring.signals.comfort.weighted_rms`), the acceleration taken from the model's force,
   ``a = F / M - g``, exactly the right-hand side of the integrated Newton equation;
 * ``rms_rattle``, ``max_rattle`` [m]: RMS and largest modulus of the spring deflection
   ``z - z0 = x - y``;
@@ -147,7 +147,7 @@ class StrategyOptions:
 
 # --- the oracle of the PSD rule ----------------------------------------------------------------
 class TruePSDRule(PSDRule):
-    """:class:`~airspring.switching.PSDRule` with perfect knowledge of the spectrum (the oracle of
+    """:class:`~airspring.control.controllers.PSDRule` with perfect knowledge of the spectrum (the oracle of
     road runs), without hysteresis or minimum dwell.
 
     For a generated ISO 8608 road the base acceleration's PSD is known exactly,

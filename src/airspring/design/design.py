@@ -44,13 +44,13 @@ Objectives (smaller is better, the worst case over the masses):
 - ``"road"``: ``max_M a_w``, the ISO 2631-1 Wk-weighted r.m.s. acceleration of the mass on an
   ISO 8608 road at constant speed, in the frequency domain with the linear model,
   ``a_w^2 = int |W_k(f)|^2 (2 pi f)^4 |T(f)|^2 S_y(f) df`` (``S_y``: the road's temporal PSD,
-  :meth:`airspring.road.RoadExcitation.psd_time`). For a stationary road the ideal PSD-switching
+  :meth:`airspring.signals.road.RoadExcitation.psd_time`). For a stationary road the ideal PSD-switching
   rule uses, per mass, the pipe of the pair with the smaller a_w. Ties (a pipe that wins at every
   mass pairs equally with any other) are broken by the envelope RMS.
 
 :func:`design` evaluates the objective on a grid over (V_s, V_r) for every pipe pair (i < j by
 C_r), vectorised over masses x volumes x pipes x frequencies with the closed forms of
-:mod:`airspring.linear`, marks infeasible designs (f_tr outside its limits, K <= 0, a spring volume
+:mod:`airspring.model.linear`, marks infeasible designs (f_tr outside its limits, K <= 0, a spring volume
 that vanishes inside the stroke), and refines the best grid point with Nelder-Mead (bounded, in
 normalised volume coordinates; infeasible points are rejected, so the refined design is feasible
 and never worse than the grid's best). Units are read only from the spec; inside, all is SI.
@@ -405,7 +405,7 @@ class _Evaluator:
     """The objective and constraints of a spec at many (V_s, V_r) at once.
 
     Arrays are laid out ``[mass, volume, pipe or pair, frequency]``; every equation comes from
-    :mod:`airspring.linear`.
+    :mod:`airspring.model.linear`.
     """
 
     def __init__(self, spec: DesignSpec):

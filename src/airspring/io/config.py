@@ -1,4 +1,4 @@
-"""Configuration files and presets -> a validated :class:`~airspring.suspension.Suspension`.
+"""Configuration files and presets -> a validated :class:`~airspring.model.suspension.Suspension`.
 
 The only place that reads config files. A config is TOML; every dimensional value is a string with
 units (``"130 mm"``), converted to SI on load. Unknown keys, wrong units and non-physical values
