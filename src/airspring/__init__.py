@@ -36,8 +36,13 @@ _LAZY = {
     **dict.fromkeys(("PeriodicSolution", "SteadyStateOptions", "periodic_steady_state"), ".solvers.steady"),
     "Suspension": ".model.suspension",
     **dict.fromkeys(("design_chart", "load_spec", "run_sweep"), ".sweep.sweep"),
-    "simulate_batch": ".solvers.batch",
+    "simulate_batch": ".solvers.simulate",
     "HarmonicOptions": ".solvers.harmonic",
+    **dict.fromkeys(("FlowLaw", "register_flow_law", "flow_law", "FLOW_LAWS"), ".physics.flow"),
+    **dict.fromkeys(("ChamberLaw", "register_chamber_law", "chamber_law", "CHAMBER_LAWS"), ".physics.chambers"),
+    "Param": ".physics.registry",
+    **dict.fromkeys(("Model", "StateLayout"), ".model.core"),
+    **dict.fromkeys(("linearize", "LinearSystem"), ".model.linearize"),
     **dict.fromkeys(("DesignResult", "load_design_spec"), ".design.design"),
 }
 
@@ -54,6 +59,8 @@ __all__ = [
     "identify", "ModalTarget", "Unknown", "IdentificationResult",
     "run_sweep", "load_spec", "design_chart", "simulate_batch", "HarmonicOptions",
     "load_design_spec", "DesignResult",
+    "FlowLaw", "ChamberLaw", "Param", "register_flow_law", "register_chamber_law", "flow_law", "chamber_law",
+    "FLOW_LAWS", "CHAMBER_LAWS", "Model", "StateLayout", "linearize", "LinearSystem",
     "AirspringError", "InputError", "ConfigError", "SimulationError", "ValidityWarning",
 ]
 

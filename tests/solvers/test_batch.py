@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import airspring as air
-from airspring.solvers.batch import simulate_batch
+from airspring.solvers.simulate import simulate_batch
 from airspring.model.components import SpringTable
 from airspring.errors import InputError, SimulationError
 

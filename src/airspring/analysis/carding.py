@@ -118,7 +118,7 @@ def carding(suspension: Suspension, frequencies, *, amplitude: float = 5e-3,
     variants = [v.without_mass() for v in suspension.variants()]
     lms = [LinearModel.from_suspension(v) for v in variants]
     with progress(len(variants) * f.size, "carding", show_progress) as bar:
-        batch = steady_states(variants, f, amplitude, rig="stiffness", options=options, linear_models=lms,
+        batch = steady_states(variants, f, amplitude, rig="stiffness", options=options,
                               progress=bar)
     H, F = batch.height, batch.force
     E = np.array([[loop_energy(H[i, j], F[i, j]) for j in range(f.size)] for i in range(len(variants))])

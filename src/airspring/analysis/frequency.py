@@ -119,7 +119,7 @@ def _response(suspension: Suspension, kind: str, frequencies, amplitude: float, 
         resp = lin.copy()
     else:
         with progress(len(variants) * f.size, f"{kind} ({model})", show_progress) as bar:
-            batch = steady_states(variants, f, amplitude, rig=rig, options=options, linear_models=lms,
+            batch = steady_states(variants, f, amplitude, rig=rig, options=options,
                                   progress=bar)
         h = batch.harmonics
         resp = -h["force"] / h["z"] if rig == "stiffness" else h["x"] / h["excitation"]

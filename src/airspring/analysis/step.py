@@ -19,7 +19,7 @@ from .. import plotting
 from ..errors import InputError, SimulationError
 from ..signals.excitation import Step
 from ..model.linear import LinearModel
-from ..solvers.batch import simulate_batch
+from ..solvers.simulate import simulate_batch
 from ..solvers.simulate import SolverOptions
 from ..io.results import stack_tables, write_table
 from ..model.suspension import Suspension
@@ -33,20 +33,24 @@ def static_equilibrium(suspension: Suspension, base_displacement: float = 0.0) -
     pressures have equalized, with the air mass of the initial equilibrium.
 
     Solves ``(P(z) - p_atm) A_s(z) = M g`` for ``z = z0 + x - y``: the conserved air fills
-    spring and reservoir at one density, so (:func:`airspring.physics.gas.chamber_pressure`)
-    ``P(z) = P0 ((V_s(z0) + V_r) / (V_s(z) + V_r))^n``; a closed spring has V_r = 0.
+    spring and reservoir at one density, so its pressure is the chamber law's for the total air
+    mass in ``V_s(z) + V_r`` (:mod:`airspring.physics.chambers`; polytropic:
+    ``P(z) = P0 ((V_s(z0) + V_r) / (V_s(z) + V_r))^n``); a closed spring has V_r = 0.
     """
     M = suspension.mass
     if M is None:
         raise InputError("static equilibrium needs a sprung mass: load.mass is not set")
+    from ..physics.chambers import chamber_law
+
     sp, gas = suspension.spring, suspension.gas
-    n = gas.polytropic_index
     P0 = suspension.static_pressure
     Vr = 0.0 if suspension.is_closed else suspension.reservoir.volume
     W = M * suspension.load.gravity
+    law = chamber_law(gas.thermal).from_gas(gas, P0)
+    m_total = law.mass(P0, sp.volume + Vr)
 
     def g(z):
-        P = P0 * ((sp.volume + Vr) / (sp.volume_at(z) + Vr)) ** n
+        P = law.pressure(m_total, sp.volume_at(z) + Vr)[0]
         return (P - gas.atmospheric_pressure) * sp.area_at(z) - W
 
     lo, hi = sp.physical_range

@@ -16,7 +16,7 @@ from scipy.interpolate import PchipInterpolator
 
 from .. import checks
 from ..errors import InputError
-from ..physics.flow import poiseuille_restriction
+from ..physics.flow import flow_law, poiseuille_restriction
 from ..physics.gas import Gas
 
 __all__ = ["AirSpring", "Reservoir", "Pipe", "Load", "SpringTable"]
@@ -248,12 +248,24 @@ class Pipe:
         Length l [m].
     restriction : float or None
         C_r [m^3/(Pa s)].
+    law : str or None
+        The flow law by its registry name (:mod:`airspring.physics.flow`); None: the default,
+        ``"nieto2008"`` (the paper's eq. 13).
+    parameters : tuple of (str, float)
+        Parameters of a registered flow law beyond diameter, length and restriction [SI].
     """
 
     name: str = "pipe"
     diameter: float | None = None
     length: float | None = None
     restriction: float | None = None
+    law: str | None = None
+    parameters: tuple = ()
+
+    @property
+    def key(self) -> str:
+        """The pipe's config table: ``"pipe"`` or ``"pipes.NAME"``."""
+        return f"pipes.{self.name}" if self.name != "pipe" else "pipe"
 
     def __post_init__(self) -> None:
         key = f"pipes.{self.name}" if self.name != "pipe" else "pipe"
@@ -266,14 +278,15 @@ class Pipe:
             if self.length is not None:
                 raise InputError(f"{key}: give restriction, or diameter and length, not both "
                                  f"(restriction = {self.restriction:.6g} m^3/(Pa*s), length = {self.length:.6g} m)")
-        elif self.diameter is None or self.length is None:
-            raise InputError(f"{key}: needs diameter and length, or restriction "
-                             f"(got diameter = {self.diameter}, length = {self.length})")
+        object.__setattr__(self, "parameters", tuple(sorted((str(k), float(v)) for k, v in dict(self.parameters).items())))
+        flow_law(self.law).check_pipe(self)
 
     def restriction_coefficient(self, gas: Gas) -> float:
         """C_r [m^3/(Pa s)]: the given one, or eq. (14) with the gas viscosity."""
         if self.restriction is not None:
             return float(self.restriction)
+        if self.diameter is None or self.length is None:
+            raise InputError(f"{self.key}: no restriction coefficient: give restriction, or diameter and length")
         return poiseuille_restriction(self.diameter, self.length, gas.mu)
 
 

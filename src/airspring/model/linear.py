@@ -12,7 +12,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import signal
 
 from ..errors import InputError
 from .suspension import Suspension
@@ -115,6 +114,43 @@ def transmissibility_at_transition(theta):
         return (theta**2 + 1.0) / (theta**2 - 1.0)
 
 
+def _law_constants(suspension: Suspension, P: float) -> tuple[float, float]:
+    """The polytropic index n and the flow constant W [1/s] of the closed forms, from the laws.
+
+    ``n = (m / P) dP/dm`` of the chamber law at the static state (1 isothermal, n polytropic);
+    ``W = (dP_r/dm_r) (d mdot/d P_s)`` at equal static pressures, which is eq. (24)'s
+    ``W = n gamma C_r P / V_r`` for the paper's law (eq. 13). The closed forms hold for chamber
+    laws that are functions of the density and for flow laws without states; others raise (use
+    :func:`airspring.model.linearize.linearize`).
+    """
+    from ..physics.chambers import chamber_law
+    from ..physics.flow import flow_law
+
+    gas, V = suspension.gas, suspension.spring.volume
+    law = chamber_law(gas.thermal)
+    claw = law.from_gas(gas, P)
+    if law.state_names:
+        raise InputError(f"chamber law {law.name!r} has states: the closed forms of eqs. 21-40 do not apply; "
+                         "use airspring.linearize")
+    m = claw.mass(P, V)
+    _, dP_dm, dP_dV, _ = claw.pressure(m, V)
+    n = float(dP_dm * m / P)
+    if not math.isclose(n, float(-dP_dV * V / P), rel_tol=1e-9):
+        raise InputError(f"chamber law {law.name!r} is not a function of the density: the closed forms of "
+                         "eqs. 21-40 do not apply; use airspring.linearize")
+    pipe = suspension.pipe
+    if pipe is None:
+        return n, 0.0
+    flaw = flow_law(pipe.law)
+    if flaw.state_names:
+        raise InputError(f"flow law {flaw.name!r} of pipe {pipe.name!r} has states: the closed forms of "
+                         "eqs. 21-40 do not apply; use airspring.linearize")
+    _, G, _, _ = flaw.from_pipe(pipe, gas).mass_flow(P, P, None)
+    Vr = suspension.reservoir.volume
+    dPr_dm = claw.pressure(claw.mass(P, Vr), Vr)[1]
+    return n, float(dPr_dm * G)
+
+
 # --- the model of one suspension -----------------------------------------------------------
 @dataclass(frozen=True)
 class LinearModel:
@@ -150,8 +186,9 @@ class LinearModel:
         pg = suspension.gauge_pressure if pressure is None else pressure
         P = pg + gas.atmospheric_pressure
         Vr = 0.0 if suspension.reservoir is None else suspension.reservoir.volume
-        terms = stiffness_terms(pg, P, sp.area, sp.area_slope, sp.volume, sp.volume_slope, Vr,
-                                suspension.restriction, gas.polytropic_index, gas.gamma)
+        n, W = _law_constants(suspension, P)
+        terms = stiffness_terms(pg, P, sp.area, sp.area_slope, sp.volume, sp.volume_slope, Vr, 0.0, n, gas.gamma)
+        terms["W"] = W
         if not terms["K"] > 0:
             raise InputError(
                 f"static stiffness K = K_AS + K_VSR = {terms['K']:.6g} N/m: must be > 0 for a stable "
@@ -292,8 +329,10 @@ class LinearModel:
                     np.array([[self.K_S]]))
         raise InputError(f"rig = {rig!r}: must be 'mass' or 'stiffness'")
 
-    def to_lti(self, rig: str = "mass") -> signal.StateSpace:
+    def to_lti(self, rig: str = "mass"):
         """The model as a :class:`scipy.signal.StateSpace` system (see :meth:`state_space`)."""
+        from scipy import signal
+
         return signal.StateSpace(*self.state_space(rig))
 
     # -- output ------------------------------------------------------------------------------

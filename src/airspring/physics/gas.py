@@ -1,4 +1,4 @@
-"""The gas in the suspension: ideal gas with a polytropic chamber law.
+"""The gas in the suspension: an ideal gas, its viscosity and the name of its chamber law.
 
 Sources: Nieto et al. (2008) section 2 (isothermal ideal gas, eq. 10); MODEL_NOTES 4-5
 (Sutherland viscosity, polytropic generalization).
@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 
 from .. import checks
 
-__all__ = ["Gas", "sutherland_viscosity", "chamber_pressure"]
+__all__ = ["Gas", "sutherland_viscosity"]
 
 #: Sutherland constants for air: mu = C1 T^1.5 / (T + S) [Pa s].
 SUTHERLAND_C1 = 1.458e-6  # [Pa s K^-0.5]
@@ -36,41 +36,6 @@ def sutherland_viscosity(temperature):
     return SUTHERLAND_C1 * temperature**1.5 / (temperature + SUTHERLAND_S)
 
 
-def chamber_pressure(mass, volume, p_ref, RT, n=1.0):
-    """Absolute pressure of a chamber from its air mass and volume, polytropic in density.
-
-    ``P = p_ref (rho / rho_ref)^n`` with ``rho = m / V`` and ``rho_ref = p_ref / (R T)``: the
-    isothermal ideal gas ``P = m R T / V`` for n = 1 (Nieto et al. 2008, eq. 10), and for
-    1 < n <= gamma a chamber whose air follows ``P / rho^n = const`` about the static state
-    ``p_ref``. Its time derivative, ``dP/dt = n P (mdot_in / m - (dV/dt) / V)``, equals the chamber
-    law of MODEL_NOTES 5, ``n (R T mdot_in - P dV/dt) / V``, at the static state, so both linearize
-    to the same K_VS, K_VSR and W; unlike that law it is a function of the state, so the air mass
-    is conserved exactly and periodic steady states exist for every n (MODEL_NOTES' form pumps
-    (n - 1) times the loop work into P_s V_s + P_r V_r every cycle and never settles).
-
-    Parameters
-    ----------
-    mass : float or ndarray
-        Air mass m [kg].
-    volume : float or ndarray
-        Chamber volume V [m^3].
-    p_ref : float
-        Static absolute pressure [Pa].
-    RT : float
-        R T [J/kg].
-    n : float
-        Polytropic index [-].
-
-    Returns
-    -------
-    float or ndarray
-        P [Pa]; ``dP/dm = n P / m`` and ``dP/dV = -n P / V``.
-    """
-    if n == 1.0:
-        return mass * RT / volume
-    return p_ref * (mass * RT / (p_ref * volume)) ** n
-
-
 @dataclass(frozen=True)
 class Gas:
     """Ideal gas filling the spring, pipe and reservoir.
@@ -90,6 +55,12 @@ class Gas:
         Dynamic viscosity mu [Pa s]; None for Sutherland's law at ``temperature``.
     atmospheric_pressure : float
         Ambient absolute pressure p_atm [Pa]; gauge pressures are relative to it.
+    thermal : str or None
+        The chamber law by its registry name (:mod:`airspring.physics.chambers`): ``"isothermal"``
+        (the paper), ``"polytropic"`` or a registered law; None: ``"polytropic"`` where
+        ``polytropic_index`` is not 1, else ``"isothermal"``.
+    parameters : tuple of (str, float)
+        Parameters of a registered chamber law beyond the gas's own, by name [SI].
     """
 
     temperature: float = 293.15
@@ -98,6 +69,8 @@ class Gas:
     gas_constant: float = 287.05
     viscosity: float | None = None
     atmospheric_pressure: float = 101325.0
+    thermal: str | None = None
+    parameters: tuple = ()
     _mu: float = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
@@ -112,6 +85,18 @@ class Gas:
         else:
             mu = float(sutherland_viscosity(self.temperature))
         object.__setattr__(self, "_mu", mu)
+        from .chambers import chamber_law, default_chamber_law
+
+        if self.thermal is None:
+            object.__setattr__(self, "thermal", default_chamber_law(self.polytropic_index))
+        object.__setattr__(self, "parameters", tuple(sorted((str(k), float(v)) for k, v in dict(self.parameters).items())))
+        law = chamber_law(self.thermal)
+        if law.name == "isothermal" and self.polytropic_index != 1.0:
+            from ..errors import InputError
+
+            raise InputError(f"gas.thermal = 'isothermal' with gas.polytropic_index = {self.polytropic_index}: "
+                             "an isothermal chamber has n = 1; use thermal = \"polytropic\"")
+        law.check_gas(self)
 
     @property
     def mu(self) -> float:

@@ -8,21 +8,17 @@ integrates several periods per frequency. The model's nonlinearity is smooth and
 is small against V_s/kappa), so the periodic solution is a rapidly converging Fourier series and a
 spectral (trigonometric) collocation of it with a few dozen points is exact to rounding. Every
 (design, frequency) pair is an independent small Newton problem; all of them are solved together
-with batched NumPy linear algebra. Measured on the paper's cases (benchmarks/): see
-benchmarks/results.md.
+with batched NumPy linear algebra. Measured: benchmarks/results.md.
 
-Formulation (the states of :mod:`airspring.nonlinear`, MODEL_NOTES 5). The total air mass
-``m_s + m_r = m_t`` is conserved and fixed by the static state, ``m_t = P0 (V_s(z0) + V_r)/(R T)``,
-so one pressure state remains: the reservoir pressure ``u = P_r``, whose air mass is
-``m_r(u) = rho0 V_r (u/P0)^(1/n)`` (:func:`airspring.gas.chamber_pressure` inverted); the spring
-holds ``m_s = m_t - m_r`` at ``P_s = P0 (m_s / (rho0 V_s(z)))^n`` and
-
-    du/dt = (dP_r/dm_r) mdot = n (u / m_r) c (P_s^2 - u^2),   c = gamma C_r / (2 R T)   (eq. 13)
-
-and, on the mass rig, ``M x'' = (P_s - p_atm) A_s(z) - M g``, ``z = z0 + x - y(t)``. On the
-stiffness rig ``z = z0 + e(t)`` is given. With N = 2H + 1 collocation points over one period,
-``d/dt = w D`` (D the spectral differentiation matrix), the residuals ``w D u - f = 0`` and
-``M w^2 D^2 x - (F - M g) = 0`` are solved by Newton from the linear model's periodic solution.
+Formulation. The unknowns are the model core's states (:class:`airspring.model.core.Model`) at
+N = 2H + 1 collocation points over one period, scaled by the states' magnitudes; with ``d/dt =
+w D`` (D the spectral differentiation matrix) the residuals are ``w D u - f(u, e) = 0`` at every
+point, with f and its Jacobian from the core: every law the core knows works here unchanged. A
+linear invariant of the model (the air mass of chambers joined by pipes, ``c . u = const``) makes
+those residuals singular (their sum along ``c`` vanishes identically, and the invariant's level
+is free); it is fixed by bordering: ``c_hat (mean_t(c . u) - c . u_static)`` is added to the
+residuals, which keeps every root of the original system and fixes the air mass at its static
+value. Newton starts from the linearization's periodic solution.
 
 Hard cases. Where Newton from the linear solution fails (a sharp resonance at a large amplitude),
 the amplitude is raised in steps, each solution starting the next; where that stops at a fold of
@@ -31,13 +27,11 @@ exceeded), the branch is followed by pseudo-arclength continuation to the full a
 lands on the upper branch a time-marching run from rest also reaches.
 
 Verification. A solution is accepted only if Newton converged (scaled step < ``newton_tol``) and
-the retained harmonics have decayed: the largest of the top two harmonics of the output (force or
-x) is below ``tail_tol`` times its first harmonic, so truncation is negligible. Otherwise the
-number of harmonics is doubled up to ``max_harmonics``; cases that still fail are reported as not
-converged (the caller falls back to time marching or raises), never returned as results.
-
-A closed spring is ``P_s = P0 (V_s(z0)/V_s(z))^n``. Springs with a measured table are not handled
-here (the caller uses time marching).
+the retained harmonics have decayed: the largest of the top two harmonics of the rig's primary
+output (force or x) is below ``tail_tol`` times its first harmonic, so truncation is negligible.
+Otherwise the number of harmonics is doubled up to ``max_harmonics``; cases that still fail are
+reported as not converged (the caller falls back to time marching or raises), never returned as
+results.
 """
 
 from __future__ import annotations
@@ -48,11 +42,11 @@ from functools import lru_cache
 import numpy as np
 
 from ..errors import InputError
-from ..model.linear import LinearModel
+from ..model.core import Model, group_by_structure
 from ..model.suspension import Suspension
 
-__all__ = ["HarmonicOptions", "HarmonicSolution", "harmonic_balance", "supports",
-           "spectral_differentiation", "trig_interpolate"]
+__all__ = ["HarmonicOptions", "HarmonicSolution", "harmonic_balance", "spectral_differentiation",
+           "trig_interpolate"]
 
 
 @dataclass(frozen=True)
@@ -115,13 +109,7 @@ def trig_interpolate(values: np.ndarray, M: int) -> np.ndarray:
     trigonometric polynomial of degree < N/2 (zero-padded FFT)."""
     N = values.shape[-1]
     c = np.fft.rfft(values, axis=-1)
-    out = np.fft.irfft(c, n=M, axis=-1) * (M / N)
-    return out
-
-
-def supports(suspension: Suspension, rig: str) -> bool:
-    """Whether this engine handles the suspension: linear spring laws (not a measured table)."""
-    return suspension.spring.table is None
+    return np.fft.irfft(c, n=M, axis=-1) * (M / N)
 
 
 @dataclass
@@ -150,6 +138,10 @@ class HarmonicSolution:
     arclength : ndarray of bool, (B,)
         Solved by following a fold (pseudo-arclength): the branch reached may differ from the one
         a run from rest settles on, so callers verify it by time marching.
+    mass_flow : ndarray, (B, n_samples)
+        Mass flow spring -> reservoir [kg/s].
+    states : ndarray, (B, n_states, n_samples)
+        The core's states over the period.
     """
 
     converged: np.ndarray
@@ -163,155 +155,219 @@ class HarmonicSolution:
     pr: np.ndarray
     excitation: np.ndarray
     arclength: np.ndarray | None = None
+    mass_flow: np.ndarray | None = None
+    states: np.ndarray | None = None
 
 
-class _Batch:
-    """Per-problem parameters as arrays of shape (B, 1)."""
+class _Problem:
+    """B collocation problems of one model structure: the core, its scales, the invariants.
 
-    def __init__(self, variants, rig):
-        cols = {k: [] for k in ("z0", "A0", "lam", "V0", "kap", "Vr", "c", "mt", "rho0", "patm", "M", "g",
-                                 "P0", "n", "closed", "Kref")}
-        for s in variants:
-            sp, gas = s.spring, s.gas
-            Vr = 0.0 if s.is_closed else s.reservoir.volume
-            P0 = s.static_pressure
-            cols["z0"].append(sp.height)
-            cols["A0"].append(sp.area)
-            cols["lam"].append(sp.area_slope)
-            cols["V0"].append(sp.volume)
-            cols["kap"].append(sp.volume_slope)
-            cols["Vr"].append(Vr)
-            cols["c"].append(0.0 if s.is_closed else gas.gamma * s.restriction / (2.0 * gas.RT))
-            cols["mt"].append(P0 * (sp.volume + Vr) / gas.RT)
-            cols["rho0"].append(P0 / gas.RT)
-            cols["patm"].append(gas.atmospheric_pressure)
-            cols["M"].append(s.mass if (rig == "mass") else np.nan)
-            cols["g"].append(s.load.gravity)
-            cols["P0"].append(P0)
-            cols["n"].append(gas.polytropic_index)
-            cols["closed"].append(s.is_closed)
-            lm_terms = gas.polytropic_index * P0 * sp.area * sp.volume_slope / sp.volume - s.load.pressure * sp.area_slope
-            cols["Kref"].append(abs(lm_terms))
-        for k, v in cols.items():
-            setattr(self, k, np.asarray(v, float if k != "closed" else bool)[:, None])
+    The unknowns are the scaled states' deviations from the static state, ``u / s - u0 / s``, in
+    the complement of the invariants: ``u_hat = u0 / s + Q w`` with Q an orthonormal basis of the
+    scaled states orthogonal to every invariant ``c_hat = c s``. Along a solution ``c . u`` is
+    constant at every instant (its rate is identically zero), so this loses nothing; the residuals
+    ``Q^T (D u_hat - f / (s w))`` (the component along ``c_hat`` vanishes identically) are square
+    and regular, and the invariant air mass is held at its static value.
+    """
 
-    def take(self, idx):
-        new = object.__new__(_Batch)
-        for k, v in self.__dict__.items():
-            setattr(new, k, v[idx])
+    def __init__(self, core: Model, w, amp):
+        self.core, self.w, self.amp = core, np.asarray(w, float), np.asarray(amp, float)
+        self.B, self.n = core.B, core.n
+        self.s = core.scales()
+        self.u_eq = core.equilibrium()
+        inv = core.invariants()
+        if inv:
+            c_hat = np.array(inv)[None, :, :] * self.s[:, None, :]  # (B, k, n)
+            # rows k.. of V^T from the SVD of c_hat span its orthogonal complement
+            self.Q = np.linalg.svd(c_hat)[2][:, len(inv):, :].transpose(0, 2, 1).copy()
+        else:
+            self.Q = np.broadcast_to(np.eye(self.n), (self.B, self.n, self.n)).copy()
+        self.m = self.Q.shape[2]
+        self.primary = core.rig.primary_output
+        self._rep: dict[int, Model] = {}
+
+    def take(self, idx) -> "_Problem":
+        new = object.__new__(_Problem)
+        new.core, new.w, new.amp = self.core.take(idx), self.w[idx], self.amp[idx]
+        new.B, new.n, new.m = len(idx), self.n, self.m
+        for k in ("s", "u_eq", "Q"):
+            setattr(new, k, getattr(self, k)[idx])
+        new.primary, new._rep = self.primary, {}
         return new
 
+    def repeated(self, N: int) -> Model:
+        if N not in self._rep:
+            self._rep[N] = self.core.take(np.repeat(np.arange(self.B), N))
+        return self._rep[N]
 
-def _laws(p, z):
-    dz = z - p.z0
-    return p.A0 + p.lam * dz, p.V0 + p.kap * dz
+    def states(self, Y, N):
+        """The core's states (B, N, n) of unknowns Y (B, N m)."""
+        w = Y.reshape(Y.shape[0], N, self.m)
+        return self.u_eq[:, None, :] + (w @ self.Q.transpose(0, 2, 1)) * self.s[:, None, :]
+
+    def initial(self, N: int, scale=1.0):
+        """The linearization's periodic solution at the N collocation points: (B, N m)."""
+        theta = 2 * np.pi * np.arange(N) / N
+        ev = self.core.evaluate(self.u_eq, np.zeros(self.B), jacobian=True)
+        M = 1j * self.w[:, None, None] * np.eye(self.n)[None] - ev.jacobian
+        X = np.linalg.solve(M, (ev.input_jacobian * (self.amp * scale)[:, None])[..., None])[..., 0]
+        dU = np.imag(X[:, None, :] * np.exp(1j * theta)[None, :, None]) / self.s[:, None, :]
+        return (dU @ self.Q).reshape(self.B, N * self.m)
+
+    def residual(self, Y, e, N, *, jacobian=False):
+        """Scaled collocation residuals (B, N m) and, with ``jacobian``, their Jacobian."""
+        B, n, m = Y.shape[0], self.n, self.m
+        D = spectral_differentiation(N)
+        w = Y.reshape(B, N, m)
+        U = self.states(Y, N)
+        core = self.repeated(N) if B == self.B else self.core.take(np.repeat(np.arange(B), N))
+        with np.errstate(all="ignore"):
+            ev = core.evaluate(U.reshape(B * N, n), e.reshape(B * N), jacobian=jacobian)
+        f = ev.rates.reshape(B, N, n) / (self.s[:, None, :] * self.w[:, None, None])
+        R = D @ w - f @ self.Q
+        bad = ~ev.signals["physical"].reshape(B, N).all(axis=1)
+        R = R.reshape(B, N * m)
+        R[bad] = np.nan  # outside the physical domain there is no root: the line search never steps there
+        if not jacobian:
+            return R, ev
+        Jf = ev.jacobian.reshape(B, N, n, n) * (self.s[:, None, None, :]
+                                                 / (self.s[:, None, :, None] * self.w[:, None, None, None]))
+        Q = self.Q[:, None]
+        Jr = Q.transpose(0, 1, 3, 2) @ Jf @ Q  # Q^T Jf Q at every point
+        J = np.broadcast_to(_kron_eye(N, m), (B, N * m, N * m)).copy()
+        J5 = J.reshape(B, N, m, N, m)
+        ar = np.arange(N)
+        J5[:, ar, :, ar, :] -= np.moveaxis(Jr, 1, 0)
+        return R, ev, J
 
 
-def _spring_pressure(p, V, u):
-    """P_s, dP_s/dz and dP_s/du, and the reservoir's air mass m_r(u) (1 for a closed spring)."""
-    closed = p.closed
-    Vr = np.where(closed, 1.0, p.Vr)
-    mr = p.rho0 * Vr * np.abs(u / p.P0) ** (1.0 / p.n)
-    ms = np.where(closed, p.rho0 * p.V0, p.mt - mr)
-    Ps = p.P0 * (np.abs(ms) / (p.rho0 * V)) ** p.n
-    dPs_dz = -p.n * Ps * p.kap / V
-    dPs_du = np.where(closed, 0.0, -Ps * mr / (ms * u))  # dP_s/dm_s * (-dm_r/du)
-    return Ps, dPs_dz, dPs_du, mr
+@lru_cache(maxsize=32)
+def _kron_eye(N: int, m: int) -> np.ndarray:
+    """``D (x) I_m``: the spectral derivative of every state at once, (N m, N m)."""
+    K = np.kron(spectral_differentiation(N), np.eye(m))
+    K.setflags(write=False)
+    return K
 
 
-def _residual(p: _Batch, w, e, rig, D, D2, Y, *, jacobian: bool):
-    """Scaled collocation residuals R(Y) (and Jacobians) for B problems.
+def _solve(p: _Problem, e, N, Y0, opts: HarmonicOptions):
+    """Damped Newton on the collocation residuals of the B problems of ``p``.
 
-    Y holds the unknowns per problem: ``u_hat = P_r / P0`` at the N points (stiffness rig), or
-    ``[x / L, u_hat]`` (mass rig, L = 1 mm).
+    Each step is backtracked (halved, at most 12 times) until the residual's max norm decreases;
+    near a sharp resonance the full Newton step from the linear guess can overshoot badly.
+    Converged when the scaled step is below ``newton_tol`` times (1 + the unknowns' magnitude).
+
+    Returns ``(Y, newton_ok, iterations)``.
     """
-    N = D.shape[0]
-    L = 1e-3
-    has_u = ~p.closed[:, 0]
-    if rig == "mass":
-        x_hat, u_hat = Y[:, :N], Y[:, N:]
-        x = x_hat * L
-        z = p.z0 + x - e
-    else:
-        u_hat = Y
-        z = p.z0 + e
-    u = u_hat * p.P0
-    A, V = _laws(p, z)
-    Ps, dPs_dz, dPs_du, mr = _spring_pressure(p, V, u)
-    gain = p.n * u / mr * p.c  # dP_r/dm_r * c
-    flow = Ps * Ps - u * u
-    f = gain * flow
-    R_u = np.where(has_u[:, None], w * (u_hat @ D.T) - f / p.P0, 0.0)
-    if rig == "stiffness":
-        R = R_u
-    else:
-        F = (Ps - p.patm) * A
-        R1 = (p.M * w**2 * (x @ D2.T) - (F - p.M * p.g)) / (p.Kref * L)
-        R = np.concatenate([R1, R_u], axis=1)
-    # outside the physical domain (a volume, area, pressure or air mass <= 0) there is no root
-    # to find: mark the residual, so that the line search never steps there
-    unphysical = (np.any(V <= 0, axis=1) | np.any(A <= 0, axis=1) | np.any(u <= 0, axis=1)
-                  | np.any(p.mt - mr <= 0, axis=1) & has_u)
-    R = np.where(unphysical[:, None], np.nan, R)
-    if not jacobian:
-        return R
-    eye = np.eye(N)
-    df_du = p.c * (p.n - 1.0) / mr * flow + gain * (2 * Ps * dPs_du - 2 * u)
-    J_uu = np.where(has_u[:, None, None], w[:, :, None] * D[None] - df_du[:, :, None] * eye[None], eye[None])
-    if rig == "stiffness":
-        return R, J_uu
-    dF_dx = dPs_dz * A + (Ps - p.patm) * p.lam
-    dF_du = dPs_du * A
-    df_dx = gain * 2 * Ps * dPs_dz
-    B = Y.shape[0]
-    J = np.zeros((B, 2 * N, 2 * N))
-    J[:, :N, :N] = (p.M[:, :, None] * (w**2)[:, :, None] * D2[None] - dF_dx[:, :, None] * eye[None]) / p.Kref[:, :, None]
-    J[:, :N, N:] = -(dF_du * p.P0 / (p.Kref * L))[:, :, None] * eye[None]
-    J[:, N:, :N] = np.where(has_u[:, None, None], -(df_dx * L / p.P0)[:, :, None] * eye[None], 0.0)
-    J[:, N:, N:] = J_uu
-    return R, J
+    from threadpoolctl import threadpool_limits
+
+    # many small systems: one BLAS thread each (multi-threaded LAPACK on a batch of 100 x 100
+    # systems is 15-80x slower on two busy cores, measured)
+    with threadpool_limits(limits=1, user_api="blas"):
+        return _newton(p, e, N, Y0, opts)
 
 
-def _arclength(p1: _Batch, w1, sin_theta, amplitude: float, rig, H, Y0, alpha0: float, opts: HarmonicOptions):
+def _newton(p: _Problem, e, N, Y0, opts: HarmonicOptions):
+    B = Y0.shape[0]
+    if Y0.shape[1] == 0:  # nothing left to solve (a closed spring driven in height): the states are fixed
+        ok = p.residual(Y0, e, N)[1].signals["physical"].reshape(B, N).all(axis=1)
+        return Y0.copy(), ok, np.zeros(B, int)
+    Y = Y0.copy()
+    iters = np.zeros(B, int)
+    done = np.zeros(B, bool)
+    bad = np.zeros(B, bool)
+    R, _, J = p.residual(Y, e, N, jacobian=True)
+    norm = np.max(np.abs(R), axis=1)
+    for it in range(opts.max_iter):
+        active = ~(done | bad)
+        if not np.any(active):
+            break
+        ia = np.flatnonzero(active)
+        pa = p if ia.size == p.B else p.take(ia)
+        with np.errstate(all="ignore"):
+            try:
+                step = np.linalg.solve(J[ia], R[ia][..., None])[..., 0]
+            except np.linalg.LinAlgError:
+                step = np.stack([_lstsq(J[i], R[i]) for i in ia])
+        lam = np.ones(ia.size)
+        accepted = np.zeros(ia.size, bool)
+        Ytrial = Y[ia].copy()
+        for _ in range(13):
+            todo = ~accepted
+            Yt = Y[ia] - lam[:, None] * step
+            Rt, _ = pa.residual(Yt, e[ia], N)
+            nt = np.max(np.abs(Rt), axis=1)
+            ok = todo & np.isfinite(nt) & (nt < norm[ia])
+            Ytrial[ok] = Yt[ok]
+            accepted |= ok
+            if np.all(accepted):
+                break
+            lam = np.where(accepted, lam, 0.5 * lam)
+        # where no decrease was found take the full step (a local minimum of |R| is no root)
+        Ytrial[~accepted] = (Y[ia] - step)[~accepted]
+        scale = 1.0 + np.max(np.abs(Y[ia]), axis=1)
+        err = np.max(np.abs(Ytrial - Y[ia]), axis=1) / scale
+        Y[ia] = Ytrial
+        iters[ia] = it + 1
+        Rn, _, Jn = pa.residual(Y[ia], e[ia], N, jacobian=True)
+        R[ia], J[ia] = Rn, Jn
+        norm[ia] = np.max(np.abs(Rn), axis=1)
+        bad[ia] = ~np.isfinite(err) | ~np.isfinite(norm[ia])
+        done[ia] = (err < opts.newton_tol) & ~bad[ia]
+    return Y, done & ~bad, iters
+
+
+def _lstsq(J, R):
+    return np.linalg.lstsq(J, R, rcond=None)[0]
+
+
+def _signals(p: _Problem, Y, e, N):
+    """Signals (B, N) of the solutions and the decay of their primary output's harmonics."""
+    _, ev = p.residual(Y, e, N)
+    sig = {k: np.asarray(v).reshape(Y.shape[0], N) for k, v in ev.signals.items()}
+    out = sig[p.primary]
+    with np.errstate(all="ignore"):
+        c = np.abs(np.fft.rfft(np.nan_to_num(out), axis=1))
+        tail = np.max(c[:, -2:], axis=1) / np.maximum(c[:, 1], 1e-300)
+    finite = np.all(np.isfinite(out), axis=1) & np.all(np.isfinite(sig["ps"]), axis=1)
+    return sig, tail, finite & sig["physical"].all(axis=1)
+
+
+def _arclength(p1: _Problem, N, Y0, alpha0: float):
     """Pseudo-arclength continuation in amplitude for one problem, from a solution ``Y0`` at
     ``alpha0`` times the amplitude to the full amplitude, through folds of the response (where
     the amplitude, as a function of the branch, turns back). Returns the unknowns at the first
     point of the branch that reaches the full amplitude, or None."""
-    N = 2 * H + 1
-    D = spectral_differentiation(N)
-    D2 = D @ D
+    sin = np.sin(2 * np.pi * np.arange(N) / N)[None, :]
+    amp = float(p1.amp[0])
 
     def R(X):
-        return _residual(p1, w1, (X[-1] * amplitude) * sin_theta, rig, D, D2, X[None, :-1], jacobian=False)[0]
+        return p1.residual(X[None, :-1], (X[-1] * amp) * sin, N)[0][0]
 
     def RJ(X):
-        r, J = _residual(p1, w1, (X[-1] * amplitude) * sin_theta, rig, D, D2, X[None, :-1], jacobian=True)
+        r, _, J = p1.residual(X[None, :-1], (X[-1] * amp) * sin, N, jacobian=True)
         d = 1e-6
         dr = (R(np.r_[X[:-1], X[-1] + d]) - R(np.r_[X[:-1], X[-1] - d])) / (2 * d)
         return r[0], np.column_stack([J[0], dr])
 
     def tangent(X, prev):
-        r, Ja = RJ(X)
-        n = Ja.shape[1]
+        _, Ja = RJ(X)
         # the tangent spans the null space of the n-1 x n Jacobian [dR/dY, dR/dalpha]
-        _, _, vt = np.linalg.svd(Ja)
-        t = vt[-1]
-        if prev is not None and t @ prev < 0:
+        t = np.linalg.svd(Ja)[2][-1]
+        if (prev is not None and t @ prev < 0) or (prev is None and t[-1] < 0):
             t = -t
-        elif prev is None and t[-1] < 0:
-            t = -t
-        return t / np.linalg.norm(t), n
+        return t / np.linalg.norm(t)
 
     X = np.r_[Y0, alpha0]
     if not np.all(np.isfinite(R(X))):
         return None
     t_prev = None
-    # the arclength runs mostly along Y (tens of components of order one or more): scale the step
-    # to the solution's size, so that the amplitude advances by a useful fraction per step
-    h_max = 0.25 * max(1.0, float(np.linalg.norm(Y0)))
+    # the arclength runs mostly along Y: scale the step to the oscillating part of the solution,
+    # so that the amplitude advances by a useful fraction per step
+    osc = Y0.reshape(N, -1)
+    h_max = 0.25 * max(1.0, float(np.linalg.norm(osc)))
     h = 0.05 * h_max
     for _ in range(600):
-        t, n = tangent(X, t_prev)
+        t = tangent(X, t_prev)
         Xp = X + h * t
         Xn = Xp.copy()
         ok = False
@@ -319,10 +375,8 @@ def _arclength(p1: _Batch, w1, sin_theta, amplitude: float, rig, H, Y0, alpha0: 
             r, Ja = RJ(Xn)
             if not np.all(np.isfinite(r)):
                 break
-            G = np.r_[r, t @ (Xn - Xp)]
-            JG = np.vstack([Ja, t])
             try:
-                dX = np.linalg.solve(JG, G)
+                dX = np.linalg.solve(np.vstack([Ja, t]), np.r_[r, t @ (Xn - Xp)])
             except np.linalg.LinAlgError:
                 break
             Xn = Xn - dX
@@ -342,115 +396,53 @@ def _arclength(p1: _Batch, w1, sin_theta, amplitude: float, rig, H, Y0, alpha0: 
     return None
 
 
-def _solve_batch(p: _Batch, w, e, rig, H, init, opts: HarmonicOptions):
-    """Damped Newton on the collocation residuals for B problems with N = 2H + 1 points.
-
-    Each step is backtracked (halved, at most 12 times) until the residual's max norm decreases;
-    near a sharp resonance the full Newton step from the linear guess can overshoot badly.
-    Converged when the scaled step is below ``newton_tol`` times (1 + the unknowns' magnitude).
-    """
-    B = e.shape[0]
-    N = 2 * H + 1
-    D = spectral_differentiation(N)
-    D2 = D @ D
-    u_hat, x_hat = init
-    Y = u_hat.copy() if rig == "stiffness" else np.concatenate([x_hat, u_hat], axis=1)
-    iters = np.zeros(B, int)
-    done = np.zeros(B, bool)
-    bad = np.zeros(B, bool)
-    R, J = _residual(p, w, e, rig, D, D2, Y, jacobian=True)
-    norm = np.max(np.abs(R), axis=1)
-    for it in range(opts.max_iter):
-        active = ~(done | bad)
-        if not np.any(active):
-            break
-        ia = np.flatnonzero(active)
-        pa = p.take(ia)
-        with np.errstate(all="ignore"):
-            step = np.linalg.solve(J[ia], R[ia][..., None])[..., 0]
-        lam = np.ones(ia.size)
-        accepted = np.zeros(ia.size, bool)
-        Ytrial = Y[ia].copy()
-        for _ in range(13):
-            todo = ~accepted
-            Yt = Y[ia] - lam[:, None] * step
-            with np.errstate(all="ignore"):
-                Rt = _residual(pa, w[ia], e[ia], rig, D, D2, Yt, jacobian=False)
-            nt = np.max(np.abs(Rt), axis=1)
-            ok = todo & np.isfinite(nt) & (nt < norm[ia])
-            Ytrial[ok] = Yt[ok]
-            accepted |= ok
-            if np.all(accepted):
-                break
-            lam = np.where(accepted, lam, 0.5 * lam)
-        # where no decrease was found take the full step (a local minimum of |R| is no root)
-        Ytrial[~accepted] = (Y[ia] - step)[~accepted]
-        scale = 1.0 + np.max(np.abs(Y[ia]), axis=1)
-        err = np.max(np.abs(Ytrial - Y[ia]), axis=1) / scale
-        Y[ia] = Ytrial
-        iters[ia] = it + 1
-        with np.errstate(all="ignore"):
-            Rn, Jn = _residual(pa, w[ia], e[ia], rig, D, D2, Y[ia], jacobian=True)
-        R[ia], J[ia] = Rn, Jn
-        norm[ia] = np.max(np.abs(Rn), axis=1)
-        bad[ia] = ~np.isfinite(err) | ~np.isfinite(norm[ia])
-        done[ia] = (err < opts.newton_tol) & ~bad[ia]
-    # outputs on the collocation grid
-    if rig == "mass":
-        x_hat, u_hat = Y[:, :N], Y[:, N:]
-        x = x_hat * 1e-3
-        z = p.z0 + x - e
-    else:
-        u_hat, x_hat, x = Y, None, None
-        z = p.z0 + e
-    u = u_hat * p.P0
-    A, V = _laws(p, z)
-    with np.errstate(all="ignore"):
-        Ps, _, _, _ = _spring_pressure(p, V, u)
-    F = (Ps - p.patm) * A
-    out = F if rig == "stiffness" else x
-    with np.errstate(all="ignore"):
-        c = np.abs(np.fft.rfft(np.nan_to_num(out), axis=1))
-        tail = np.max(c[:, -2:], axis=1) / np.maximum(c[:, 1], 1e-300)
-    finite = np.all(np.isfinite(out), axis=1) & np.all(np.isfinite(Ps), axis=1)
-    physical = np.all(V > 0, axis=1) & np.all(A > 0, axis=1) & np.all(Ps > 0, axis=1) & np.all(u > 0, axis=1)
-    newton_ok = done & finite & physical
-    ok = newton_ok & (tail < opts.tail_tol)
-    has_u = ~p.closed[:, 0]
-    pr = np.where(has_u[:, None], u, np.nan)
-    return ok, tail, iters, z, F, x, Ps, pr, (u_hat, x_hat), newton_ok
-
-
-def _initial(p, variants, lms, w, e_phase_t, amplitude, rig, N):
-    """Linear periodic solution at the collocation points: (u_hat, x_hat)."""
-    B = len(variants)
+def _attempt(p: _Problem, N, Y_start, opts: HarmonicOptions):
+    """One attempt with N points: Newton from ``Y_start``; amplitude continuation and then
+    pseudo-arclength where Newton fails. Returns ``(Y, newton_ok, iterations, followed)``."""
     theta = 2 * np.pi * np.arange(N) / N
-    u_hat = np.ones((B, N))
-    x_hat = np.zeros((B, N)) if rig == "mass" else None
-    for b, lm in enumerate(lms):
-        A, Bm, _, _ = lm.state_space(rig)
-        if A.shape[0] == 0:
+    e = p.amp[:, None] * np.sin(theta)[None, :]
+    Y, ok, iters = _solve(p, e, N, Y_start, opts)
+    followed = np.zeros(p.B, bool)
+    failed = np.flatnonzero(~ok)
+    if not failed.size:
+        return Y, ok, iters, followed
+    # continuation in amplitude, each solution starting the next, up to the full amplitude
+    sub = p.take(failed)
+    steps = opts.continuation_steps
+    guess = sub.initial(N, 1.0 / steps)
+    last_ok: dict[int, tuple] = {}
+    for k in range(1, steps + 1):
+        Yk, okk, itk = _solve(sub, e[failed] * (k / steps), N, guess, opts)
+        if k < steps:
+            for r in np.flatnonzero(okk):
+                last_ok[int(r)] = (k / steps, Yk[r].copy())
+            # extrapolate the deviation from the static state to the next amplitude
+            guess = np.where(okk[:, None], Yk * (k + 1) / k, sub.initial(N, (k + 1) / steps))
+    Y[failed], ok[failed], iters[failed] = Yk, okk, iters[failed] + itk
+    # where continuation stopped at a fold: follow the branch by pseudo-arclength from the last
+    # amplitude that converged
+    for r, i in enumerate(failed):
+        if okk[r] or int(r) not in last_ok:
             continue
-        X = np.linalg.solve(1j * w[b, 0] * np.eye(A.shape[0]) - A, Bm[:, 0] * amplitude[b])
-        states = np.imag(X[:, None] * np.exp(1j * theta)[None, :])  # input a sin(theta)
-        if rig == "mass":
-            x_hat[b] = states[0] / 1e-3
-            pr = states[2] if not lm.closed else 0.0
-        else:
-            pr = states[0]
-        u_hat[b] = 1.0 + pr / p.P0[b, 0]
-    return u_hat, x_hat
+        p1 = sub.take([r])
+        alpha0, Y0 = last_ok[int(r)]
+        Yf = _arclength(p1, N, Y0, alpha0)
+        if Yf is None:
+            continue
+        Y1, ok1, it1 = _solve(p1, e[[i]], N, Yf[None, :], opts)
+        Y[i], ok[i], iters[i] = Y1[0], ok1[0], iters[i] + it1[0]
+        followed[i] = bool(ok1[0])
+    return Y, ok, iters, followed
 
 
 def harmonic_balance(variants: list[Suspension], frequencies, amplitudes, *, rig: str,
-                     options: HarmonicOptions = HarmonicOptions(), samples: int | None = None,
-                     linear_models: list[LinearModel] | None = None) -> HarmonicSolution:
+                     options: HarmonicOptions = HarmonicOptions(), samples: int | None = None) -> HarmonicSolution:
     """Periodic steady states for B problems (one design and one frequency each).
 
     Parameters
     ----------
     variants : list of Suspension
-        One single-pipe suspension (or closed spring) per problem, supported by :func:`supports`.
+        One single-pipe suspension (or closed spring) per problem; any laws the core knows.
     frequencies : array_like, (B,)
         Excitation frequency [Hz] per problem.
     amplitudes : array_like, (B,) or float
@@ -459,8 +451,6 @@ def harmonic_balance(variants: list[Suspension], frequencies, amplitudes, *, rig
     options : HarmonicOptions
     samples : int, optional
         Resample the period to this many points (default: the collocation points).
-    linear_models : list of LinearModel, optional
-        The linear models at the same operating points (initial guess).
 
     Returns
     -------
@@ -470,101 +460,65 @@ def harmonic_balance(variants: list[Suspension], frequencies, amplitudes, *, rig
     B = len(variants)
     f = np.asarray(frequencies, float).reshape(B)
     amp = np.broadcast_to(np.asarray(amplitudes, float), (B,)).copy()
-    for s in variants:
-        if not supports(s, rig):
-            raise InputError(f"harmonic balance does not handle pipe {s.name!r} (tabulated spring): "
-                             "use time marching")
-    if linear_models is None:
-        linear_models = [LinearModel.from_suspension(s) for s in variants]
-    p = _Batch(variants, rig)
-    w = (2 * np.pi * f)[:, None]
-    H = options.harmonics
-    nS = samples
-    pending = np.arange(B)
-    res = {
-        "converged": np.zeros(B, bool), "harmonics": np.zeros(B, int), "tail": np.full(B, np.inf),
-        "iterations": np.zeros(B, int),
-    }
+    M = samples or (2 * options.harmonics + 1)  # one sample count for every attempt
     store: dict[str, np.ndarray] = {}
-    M = nS or (2 * options.harmonics + 1)  # one sample count for every attempt
-    followed = np.zeros(B, bool)
-    prev: dict[int, tuple] = {}  # Newton-converged solutions whose harmonics had not decayed
-    while pending.size and H <= options.max_harmonics:
-        N = 2 * H + 1
-        theta = 2 * np.pi * np.arange(N) / N
-        pp = p.take(pending)
-        e = amp[pending, None] * np.sin(theta)[None, :]
-        u0, x0 = _initial(pp, [variants[i] for i in pending], [linear_models[i] for i in pending],
-                          w[pending], None, amp[pending], rig, N)
-        for r, i in enumerate(pending):  # start from the coarser solution where there is one
-            if i in prev:
-                u0[r] = trig_interpolate(prev[i][0], N)
-                if x0 is not None:
-                    x0[r] = trig_interpolate(prev[i][1], N)
-        out = list(_solve_batch(pp, w[pending], e, rig, H, (u0, x0), options))
-        failed = np.flatnonzero(~out[9])
-        if failed.size:
-            # Newton failed from the linear guess: continuation in amplitude, each solution
-            # starting the next, up to the full amplitude (strong resonances, large strokes)
-            sub = pp.take(failed)
-            steps = options.continuation_steps
-            guess = (1.0 + (u0[failed] - 1.0) / steps, None if x0 is None else x0[failed] / steps)
-            last_ok: dict[int, tuple] = {}  # per failed problem: (fraction, unknowns) of its last converged step
-            for k in range(1, steps + 1):
-                c = list(_solve_batch(sub, w[pending[failed]], e[failed] * (k / steps), rig, H, guess, options))
-                u_next, x_next = c[8]
-                if k < steps:
-                    for r_ in np.flatnonzero(c[9]):
-                        Yk = u_next[r_] if x_next is None else np.r_[x_next[r_], u_next[r_]]
-                        last_ok[int(r_)] = (k / steps, Yk.copy())
-                guess = (1.0 + (u_next - 1.0) * (k + 1) / k, None if x_next is None else x_next * (k + 1) / k)
-            # where continuation stopped at a fold: follow the branch by pseudo-arclength from the
-            # last amplitude that converged
-            for r_, i in enumerate(failed):
-                if c[9][r_]:
+    res = {"converged": np.zeros(B, bool), "harmonics": np.zeros(B, int), "tail": np.full(B, np.inf),
+           "iterations": np.zeros(B, int), "arclength": np.zeros(B, bool)}
+    states = None
+    for idx in group_by_structure(variants, rig):
+        idx = np.asarray(idx)
+        core = Model([variants[i] for i in idx], rig)
+        p_all = _Problem(core, 2 * np.pi * f[idx], amp[idx])
+        n = core.n
+        if states is None:
+            states = np.full((B, n, M), np.nan)
+        elif states.shape[1] != n:
+            states = None  # designs of different state layouts: no common array
+        pending = np.arange(idx.size)
+        prev: dict[int, np.ndarray] = {}  # Newton-converged solutions whose harmonics had not decayed
+        H = options.harmonics
+        while pending.size and H <= options.max_harmonics:
+            N = 2 * H + 1
+            p = p_all.take(pending)
+            Y0 = p.initial(N)
+            m = p.m
+            for r, i in enumerate(pending):  # start from the coarser solution where there is one
+                if i in prev:
+                    Nc = prev[i].size // m
+                    Y0[r] = trig_interpolate(prev[i].reshape(Nc, m).T, N).T.ravel()
+            Y, newton_ok, iters, followed = _attempt(p, N, Y0, options)
+            theta = 2 * np.pi * np.arange(N) / N
+            e = p.amp[:, None] * np.sin(theta)[None, :]
+            sig, tail, good = _signals(p, Y, e, N)
+            newton_ok &= good
+            ok = newton_ok & (tail < options.tail_tol)
+            gi = idx[pending]
+            sig["excitation"] = e
+            for name in ("z", "force", "x", "ps", "pr", "mass_flow", "excitation"):
+                if name not in sig:
                     continue
-                sub1 = sub.take([r_])
-                Y0 = last_ok.get(int(r_))
-                if Y0 is None:
-                    continue
-                Yf = _arclength(sub1, w[pending[failed]][[r_]], np.sin(theta)[None, :], float(amp[pending[i]]),
-                                rig, H, Y0[1], Y0[0], options)
-                if Yf is None:
-                    continue
-                g = (Yf[None, N:], Yf[None, :N]) if rig == "mass" else (Yf[None, :], None)
-                c1 = list(_solve_batch(sub1, w[pending[failed]][[r_]], e[failed][[r_]], rig, H, g, options))
-                followed[pending[i]] = bool(c1[0][0])
-                for q in (0, 1, 2, 3, 4, 5, 6, 7, 9):
-                    if c[q] is not None:
-                        c[q][r_] = c1[q][0]
-                c[8][0][r_] = c1[8][0][0]
-                if c[8][1] is not None:
-                    c[8][1][r_] = c1[8][1][0]
-            for q in (0, 1, 2, 3, 4, 5, 6, 7, 9):
-                if out[q] is not None:
-                    out[q][failed] = c[q]
-            out[8][0][failed] = c[8][0]
-            if out[8][1] is not None:
-                out[8][1][failed] = c[8][1]
-        ok, tail, iters, z, F, x, Ps, Pr, state, newton_ok = out
-        for name, arr in (("z", z), ("force", F), ("x", x), ("ps", Ps), ("pr", Pr), ("excitation", e)):
-            if arr is None:
-                continue
-            if name not in store:
-                store[name] = np.full((B, M), np.nan)
-            vals = arr if M == N else trig_interpolate(np.nan_to_num(arr), M)
-            if name == "pr":
-                vals = np.where(np.isnan(arr).any(axis=1, keepdims=True), np.nan, vals)
-            store[name][pending] = np.where(ok[:, None], vals, store[name][pending])
-        res["converged"][pending] = ok
-        res["harmonics"][pending] = H
-        res["tail"][pending] = tail
-        res["iterations"][pending] = iters
-        for r in np.flatnonzero(newton_ok & ~ok):
-            prev[int(pending[r])] = (state[0][r], None if state[1] is None else state[1][r])
-        pending = pending[~ok]
-        H *= 2
+                arr = sig[name]
+                if name not in store:
+                    store[name] = np.full((B, M), np.nan)
+                vals = arr if M == N else trig_interpolate(np.nan_to_num(arr), M)
+                if name == "pr":
+                    vals = np.where(np.isnan(arr).any(axis=1, keepdims=True), np.nan, vals)
+                store[name][gi] = np.where(ok[:, None], vals, store[name][gi])
+            if states is not None:
+                U = p.states(Y, N).transpose(0, 2, 1)
+                Us = U if M == N else trig_interpolate(U, M)
+                states[gi] = np.where(ok[:, None, None], Us, states[gi])
+            res["converged"][gi] = ok
+            res["harmonics"][gi] = H
+            res["tail"][gi] = tail
+            res["iterations"][gi] = iters
+            res["arclength"][gi] = followed & ok
+            for r in np.flatnonzero(newton_ok & ~ok):
+                prev[int(pending[r])] = Y[r]
+            pending = pending[~ok]
+            H *= 2
+    x = store.get("x")
     return HarmonicSolution(converged=res["converged"], harmonics=res["harmonics"], tail=res["tail"],
-                            iterations=res["iterations"], z=store["z"], force=store["force"],
-                            x=store.get("x"), ps=store["ps"], pr=store["pr"], excitation=store["excitation"],
-                            arclength=followed & res["converged"])
+                            iterations=res["iterations"], z=store["z"], force=store["force"], x=x,
+                            ps=store["ps"], pr=store["pr"], excitation=store["excitation"],
+                            arclength=res["arclength"], mass_flow=store.get("mass_flow"), states=states)

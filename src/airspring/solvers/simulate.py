@@ -1,21 +1,15 @@
-"""The nonlinear model (Nieto et al. 2008, eq. 20, corrected per MODEL_NOTES 2, 4, 5).
+"""Time marching of the nonlinear model: one run or a batch of designs in one stiff solver call.
 
-States conserve air exactly through any input (MODEL_NOTES 5): the air masses ``m_s``, ``m_r`` of
-spring and reservoir, with ``dm_s/dt = -mdot``, ``dm_r/dt = mdot``, so their sum is conserved term
-by term, to rounding. A chamber's pressure is a function of its air mass and volume,
-:func:`airspring.gas.chamber_pressure` (``P = m R T / V`` for the paper's isothermal n = 1): a step
-of the base moves the spring's volume and its pressure follows exactly, with no air lost.
+The model is the one core (:class:`airspring.model.core.Model`): states, right-hand side and
+analytic Jacobian come from it (Nieto et al. 2008, eq. 20 corrected; MODEL_NOTES 2, 4, 5). Air
+masses are states, so a step of the base moves the spring's volume and its pressure follows
+exactly, with no air lost.
 
-Two rigs (MODEL_NOTES 6):
-
-* mass rig, states ``[x, v, m_s, m_r]``: sprung mass M on the spring, base displacement y(t),
-  height ``z = z0 + x - y``, Newton ``M dv/dt = (P_s - p_atm) A_s(z) - M g`` (eqs. 1, 17; the
-  force is algebraic in the states, so no derivative of the input is needed);
-* stiffness rig, states ``[m_s, m_r]``: height driven, ``z = z0 + e(t)``; output the force
-  ``F = (P_s - p_atm) A_s(z)``.
-
-The pipe's mass flow is the flow law's (laminar: ``mdot = gamma C_r (P_s^2 - P_r^2) / (2 R T)``,
-eq. 13 for the mass). A closed spring has no ``m_r`` state.
+A batch of B designs is integrated as one system of B n states with a block-diagonal Jacobian:
+the Python overhead per step is paid once, not B times. The solver controls the RMS of the scaled
+error over all states; to keep each design's error as small as when integrated alone, the
+tolerances are divided by sqrt(B). Designs of different structure (laws, closed or not) are
+integrated in separate groups.
 """
 
 from __future__ import annotations
@@ -26,18 +20,15 @@ import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
 from ..errors import InputError, SimulationError, ValidityWarning
-from ..signals.excitation import Excitation
-from ..physics.gas import chamber_pressure
-from ..physics.flow import (INCOMPRESSIBLE_MACH_LIMIT, LAMINAR_REYNOLDS_LIMIT, LaminarFlow, mach_number,
-                   reynolds_number)
+from ..model.core import Model, group_by_structure
 from ..model.suspension import Suspension
+from ..model.validity import flow_numbers, validity_notes
+from ..signals.excitation import Excitation
 
-__all__ = ["NonlinearModel", "SimulationResult", "simulate", "SolverOptions"]
-
-RIGS = ("mass", "stiffness")
+__all__ = ["NonlinearModel", "SimulationResult", "simulate", "simulate_batch", "SolverOptions", "integrate",
+           "march", "make_result"]
 
 
 @dataclass(frozen=True)
@@ -51,8 +42,8 @@ class SolverOptions:
     rtol : float
         Relative tolerance [-].
     atol : float
-        Absolute tolerance relative to each state's scale [-] (scales: 1 mm, 1 mm * omega_ref,
-        and the static air mass of each chamber).
+        Absolute tolerance relative to each state's scale [-] (:meth:`Model.scales`: 1 mm,
+        1 mm * omega_ref, the static air mass of each chamber).
     max_step : float or None
         Largest step [s]; None: from the excitation.
     """
@@ -72,156 +63,56 @@ class SolverOptions:
 
 
 class NonlinearModel:
-    """Right-hand side, Jacobian and outputs of the nonlinear model for one single-pipe suspension.
+    """The core model of one single-pipe suspension, with the one-design calling convention of
+    :func:`scipy.integrate.solve_ivp` (states of shape (n,), a scalar input).
 
     Parameters
     ----------
     suspension : Suspension
         A single pipe or a closed spring.
     rig : {"mass", "stiffness"}
-        Mass rig (needs ``load.mass``) or stiffness rig (any mass is ignored).
     """
 
     def __init__(self, suspension: Suspension, rig: str = "mass") -> None:
-        if rig not in RIGS:
-            raise InputError(f"rig = {rig!r}: must be 'mass' or 'stiffness'")
-        if rig == "mass" and suspension.mass is None:
-            raise InputError("the mass rig needs a sprung mass: load.mass is not set")
+        self.core = Model([suspension], rig)
         self.suspension = suspension
-        self.rig = rig
-        sp, gas = suspension.spring, suspension.gas
-        self.n = gas.polytropic_index
-        self.RT = gas.RT
-        self.p_atm = gas.atmospheric_pressure
-        self.P0 = suspension.static_pressure
-        self.z0 = sp.height
-        self.spring = sp
+        self.rig = self.core.rig.name
+        self.spring = suspension.spring
         self.closed = suspension.is_closed
-        self.Vr = 0.0 if self.closed else suspension.reservoir.volume
-        self.flow = None if self.closed else LaminarFlow(suspension.restriction, gas.gamma, gas.RT)
-        self.M = suspension.mass if rig == "mass" else None
-        self.g = suspension.load.gravity
-        # static air masses [kg]
-        self.ms0 = self.P0 * sp.volume / self.RT
-        self.mr0 = self.P0 * self.Vr / self.RT if not self.closed else 0.0
-        self._linear_laws = sp.table is None
-        # names of the state vector
-        chambers = ["m_s"] if self.closed else ["m_s", "m_r"]
-        self.state_names = (["x", "v"] if rig == "mass" else []) + chambers
-        self._iq = 2 if rig == "mass" else 0
+        self.state_names = list(self.core.state_names)
 
-    # -- spring laws (fast scalar path for linear laws) ------------------------------------
-    def _laws(self, z):
-        sp = self.spring
-        if self._linear_laws:
-            dz = z - self.z0
-            return (sp.area + sp.area_slope * dz, sp.area_slope,
-                    sp.volume + sp.volume_slope * dz, sp.volume_slope)
-        return (float(sp.table.area_at(z)), float(sp.table.area_at(z, 1)),
-                float(sp.table.volume_at(z)), float(sp.table.volume_at(z, 1)))
-
-    # -- states ---------------------------------------------------------------------------
     def equilibrium(self) -> np.ndarray:
-        """The static equilibrium state (x = 0, v = 0, static pressures at z0)."""
-        u = [0.0, 0.0] if self.rig == "mass" else []
-        u.append(self.ms0)
-        if not self.closed:
-            u.append(self.mr0)
-        return np.array(u, float)
+        """The static equilibrium state (n,)."""
+        return self.core.equilibrium()[0]
 
     def scales(self) -> np.ndarray:
-        """Typical magnitude of each state, for absolute tolerances."""
-        sc = []
-        if self.rig == "mass":
-            w = math.sqrt(max(self.suspension.static_pressure * self.spring.volume_slope
-                              * self.spring.area / self.spring.volume, 1.0) / self.M)
-            sc += [1e-3, 1e-3 * w]
-        sc.append(self.ms0)
-        if not self.closed:
-            sc.append(self.mr0)
-        return np.array(sc)
+        """Typical magnitude of each state (n,)."""
+        return self.core.scales()[0]
+
+    def rhs(self, t: float, u, e: float) -> np.ndarray:
+        """du/dt at time t [s], state u (n,), input e [m] (y, or z - z0 on the stiffness rig)."""
+        return self.core.evaluate(np.asarray(u, float)[None, :], np.array([e], float)).rates[0]
+
+    def jac(self, t: float, u, e: float) -> np.ndarray:
+        """The analytic Jacobian d(du/dt)/du (n, n)."""
+        return self.core.evaluate(np.asarray(u, float)[None, :], np.array([e], float), jacobian=True).jacobian[0]
 
     def height_from(self, u, e: float) -> float:
-        """Spring height z [m] from state u and excitation value e [m]."""
-        if self.rig == "mass":
-            return self.z0 + u[0] - e
-        return self.z0 + e
+        """Spring height z [m] from state u and input e [m]."""
+        return float(self.core.height(np.asarray(u, float)[None, :], np.array([e], float))[0])
 
-    # -- dynamics -------------------------------------------------------------------------
-    def rhs(self, t: float, u: np.ndarray, e: float) -> np.ndarray:
-        """du/dt at time t [s], state u, excitation value e [m] (y or z - z0)."""
-        n, iq = self.n, self._iq
-        z = self.z0 + u[0] - e if self.rig == "mass" else self.z0 + e
-        A, dA, V, dV = self._laws(z)
-        Ps = chamber_pressure(u[iq], V, self.P0, self.RT, n)
-        out = np.empty_like(u)
-        if self.rig == "mass":
-            out[0] = u[1]
-            out[1] = ((Ps - self.p_atm) * A) / self.M - self.g
-        if self.closed:
-            out[iq] = 0.0
-            return out
-        Pr = chamber_pressure(u[iq + 1], self.Vr, self.P0, self.RT, n)
-        mdot = self.flow.mass_flow(Ps, Pr)
-        out[iq] = -mdot
-        out[iq + 1] = mdot
-        return out
+    def outputs(self, t, U, excitation: Excitation) -> dict:
+        """Physical signals along a trajectory U (n, n_t) at times t."""
+        return _signals(self.core, self.suspension, U, excitation(np.asarray(t, float)))
 
-    def jac(self, t: float, u: np.ndarray, e: float) -> np.ndarray:
-        """Jacobian d(du/dt)/du."""
-        n, iq = self.n, self._iq
-        z = self.z0 + u[0] - e if self.rig == "mass" else self.z0 + e
-        A, dA, V, dV = self._laws(z)
-        Ps = chamber_pressure(u[iq], V, self.P0, self.RT, n)
-        dPs_dx = -n * Ps * dV / V  # dP_s/dz at fixed mass
-        dPs_dm = n * Ps / u[iq]
-        m = len(u)
-        J = np.zeros((m, m))
-        if self.rig == "mass":
-            J[0, 1] = 1.0
-            J[1, 0] = (dPs_dx * A + (Ps - self.p_atm) * dA) / self.M
-            J[1, iq] = dPs_dm * A / self.M
-        if self.closed:
-            return J
-        Pr = chamber_pressure(u[iq + 1], self.Vr, self.P0, self.RT, n)
-        dPr_dm = n * Pr / u[iq + 1]
-        dm_dPs, dm_dPr = self.flow.derivatives(Ps, Pr)
-        if self.rig == "mass":
-            J[iq, 0] = -dm_dPs * dPs_dx
-            J[iq + 1, 0] = dm_dPs * dPs_dx
-        J[iq, iq] = -dm_dPs * dPs_dm
-        J[iq, iq + 1] = -dm_dPr * dPr_dm
-        J[iq + 1, iq] = dm_dPs * dPs_dm
-        J[iq + 1, iq + 1] = dm_dPr * dPr_dm
-        return J
 
-    # -- outputs ---------------------------------------------------------------------------
-    def outputs(self, t: np.ndarray, U: np.ndarray, excitation: Excitation) -> dict:
-        """Physical signals along a trajectory (U has shape (n_states, n_times))."""
-        n, iq = self.n, self._iq
-        e = excitation(t)
-        sp = self.spring
-        if self.rig == "mass":
-            x, v = U[0], U[1]
-            z = self.z0 + x - e
-            y = e
-        else:
-            x = v = None
-            z = self.z0 + e
-            y = None
-        A = sp.area_at(z)
-        V = sp.volume_at(z)
-        Ps = chamber_pressure(U[iq], V, self.P0, self.RT, n)
-        force = (Ps - self.p_atm) * A
-        if self.closed:
-            Pr = np.full_like(Ps, np.nan)
-            air = U[iq].copy()
-        else:
-            Pr = chamber_pressure(U[iq + 1], self.Vr, self.P0, self.RT, n)
-            air = U[iq] + U[iq + 1]
-        mdot, re, ma = pipe_flow_numbers(self.suspension, Ps, Pr)
-        return {"x": x, "v": v, "y": y, "z": z, "ps": Ps, "pr": Pr, "force": force,
-                "mass_flow": mdot, "reynolds": re, "mach": ma, "air_mass": air}
+def _signals(core: Model, suspension: Suspension, U, e) -> dict:
+    sig = core.outputs(U, e)
+    re, ma = flow_numbers(suspension, sig["mass_flow"], sig["ps"], sig["pr"])
+    out = {k: sig.get(k) for k in ("x", "v", "y")}  # the mass rig's; None on the stiffness rig
+    out.update({k: sig[k] for k in ("z", "ps", "pr", "force", "mass_flow", "air_mass")})
+    out.update(reynolds=re, mach=ma)
+    return out
 
 
 @dataclass
@@ -249,7 +140,7 @@ class SimulationResult:
     air_mass : ndarray
         Total air mass [kg], conserved.
     states : ndarray
-        Raw states (n_states, n_times).
+        Raw states (n_states, n_times), in the order of ``state_names``.
     success : bool
     message : str
     nfev : int
@@ -257,6 +148,7 @@ class SimulationResult:
     rig, name : str
     notes : list of str
         Validity notes (laminar flow, stroke), also issued as :class:`ValidityWarning`.
+    state_names : list of str
     """
 
     t: np.ndarray
@@ -279,6 +171,7 @@ class SimulationResult:
     name: str
     atmospheric_pressure: float = 101325.0
     notes: list[str] = field(default_factory=list)
+    state_names: list[str] = field(default_factory=list)
 
     def to_csv(self, path) -> None:
         """Write ``time_s, [x_m, y_m,] z_m, ps_pa, pr_pa, force_n, mass_flow_kg_s`` atomically."""
@@ -295,141 +188,159 @@ class SimulationResult:
     def plot(self, path=None, *, title: str | None = None):
         """Plot displacement (or height) and gauge pressures against time; returns (fig, axes) and
         saves to ``path`` if given."""
-        from ..plotting.common import plot_simulation
+        from ..plotting import plot_simulation
 
         return plot_simulation(self, path=path, title=title)
 
 
-def validity_notes(name: str, spring, z, reynolds=None, mach=None) -> list[str]:
-    """Notes where a run leaves the model's validity: laminar (Re <= 2300) and slow (Ma <= 0.3)
-    pipe flow (MODEL_NOTES 4), and the spring's stroke."""
-    notes = []
-    if reynolds is not None and np.size(reynolds):
-        re_max = float(np.nanmax(reynolds))
-        if re_max > LAMINAR_REYNOLDS_LIMIT:
-            notes.append(f"pipe flow leaves the laminar model: Reynolds number up to {re_max:.0f} "
-                         f"(> {LAMINAR_REYNOLDS_LIMIT:.0f}) in run {name!r}")
-    if mach is not None and np.size(mach):
-        ma_max = float(np.nanmax(mach))
-        if ma_max > INCOMPRESSIBLE_MACH_LIMIT:
-            notes.append(f"pipe flow leaves the incompressible model: Mach number up to {ma_max:.3f} "
-                         f"(> {INCOMPRESSIBLE_MACH_LIMIT}) in run {name!r}")
-    lo, hi = spring.stroke
-    zmin, zmax = float(np.min(z)), float(np.max(z))
-    if zmin < lo or zmax > hi:
-        notes.append(f"spring height leaves the stroke: z from {zmin * 1e3:.2f} mm to {zmax * 1e3:.2f} mm, "
-                     f"stroke is [{lo * 1e3:.1f} mm, {hi * 1e3:.1f} mm] in run {name!r}")
-    return notes
+def march(core: Model, excitations, t_span, u0, *, options: SolverOptions = SolverOptions(), t_eval=None,
+          names=None):
+    """Integrate the B designs of ``core`` together from states ``u0`` (B, n) over ``t_span`` [s],
+    restarting at every breakpoint of the excitations.
 
+    Parameters
+    ----------
+    core : Model
+    excitations : list of Excitation
+        One per design (the same object may repeat; each distinct one is evaluated once a call).
+    t_span : (float, float)
+    u0 : array_like, (B, n)
+    options : SolverOptions
+        Tolerances as for one design (divided by sqrt(B) inside).
+    t_eval : array_like, optional
+        Output times; default: the solver's steps.
+    names : list of str, optional
+        Design names for messages.
 
-def pipe_flow_numbers(suspension: Suspension, ps, pr):
-    """Mass flow [kg/s], Reynolds and Mach numbers of the pipe flow for absolute pressures ps, pr;
-    Reynolds and Mach are None when the pipe's diameter is unknown (or no pipe)."""
-    pipe = suspension.pipe
-    if pipe is None:
-        return np.zeros_like(ps), None, None
-    gas = suspension.gas
-    mdot = LaminarFlow(suspension.restriction, gas.gamma, gas.RT).mass_flow(ps, pr)
-    if pipe.diameter is None:
-        return mdot, None, None
-    re = reynolds_number(mdot, pipe.diameter, gas.mu)
-    ma = mach_number(mdot, pipe.diameter, 0.5 * (ps + pr), gas.RT, gas.gamma)
-    return mdot, re, ma
-
-
-def integrate(model: NonlinearModel, excitation: Excitation, t_span: tuple[float, float], u0,
-              *, options: SolverOptions = SolverOptions(), t_eval=None):
-    """Integrate ``model`` from state ``u0`` over ``t_span`` [s], restarting at every breakpoint
-    of the excitation.
-
-    Returns ``(t, U, nfev, steps, u_end)``: the states U (n_states, n_t) at ``t_eval`` (or at the
-    solver's steps), the right-hand-side evaluations, ``steps = (t_steps, U_steps)`` the states at
-    every step the solver took (for validity checks between output samples), and the final state.
+    Returns
+    -------
+    tuple
+        ``(t, U, nfev, steps, u_end)``: U (B, n, n_t), ``steps = (t_steps, U_steps)`` the states
+        at every step the solver took (B, n, n_s), and the final states (B, n).
 
     Raises
     ------
     SimulationError
-        If the solver fails, the solution becomes non-finite, or the spring height leaves the
+        If the solver fails, the solution becomes non-finite, or a spring height leaves the
         physical range of the spring laws (at a crossing, or at once after a jump of the input).
     """
+    from scipy import sparse
+    from scipy.integrate import solve_ivp
+
+    B, n = core.B, core.n
+    exc_list: list[Excitation] = []
+    exc_index = np.empty(B, int)
+    for b, ex in enumerate(excitations):
+        for k, known in enumerate(exc_list):
+            if known is ex or known == ex:
+                exc_index[b] = k
+                break
+        else:
+            exc_list.append(ex)
+            exc_index[b] = len(exc_list) - 1
+    names = names or [s.name for s in core.suspensions]
     t0, t1 = map(float, t_span)
-    bps = [t0] + list(excitation.breakpoints(t0, t1)) + [t1]
-    scales = model.scales()
-    atol = options.atol * scales
-    max_step = options.max_step or excitation.max_step()
-    lo_phys, hi_phys = model.spring.physical_range
-    margin = 1e-6
+    bps = sorted({t0, t1, *[p for ex in exc_list for p in ex.breakpoints(t0, t1)]})
+    shrink = 1.0 / math.sqrt(B)
+    atol = (options.atol * shrink * core.scales()).ravel()
+    rtol = options.rtol * shrink
+    max_step = options.max_step or min(ex.max_step() for ex in exc_list)
+    lo, hi = core.height_limits
 
-    def outside(z, t):
+    def inputs(t, clip):
+        tt = min(max(t, clip[0]), clip[1])
+        return np.array([float(ex(tt)) for ex in exc_list])[exc_index]
+
+    def outside(k, z, t):
         return SimulationError(
-            f"spring height z = {z * 1e3:.2f} mm at t = {t:.4g} s left the physical range of the "
-            f"spring laws [{lo_phys * 1e3:.2f} mm, {hi_phys * 1e3:.2f} mm] (volume or area would be <= 0); "
-            "reduce the excitation or widen the characterization"
-        )
+            f"pipe {names[k]!r}: spring height z = {z * 1e3:.2f} mm at t = {t:.4g} s left the physical range "
+            f"of the spring laws [{lo[k] * 1e3:.2f} mm, {hi[k] * 1e3:.2f} mm] (volume or area would be <= 0); "
+            "reduce the excitation or widen the characterization")
 
-    ts, Us, st, Ust = [], [], [], []
+    outs, steps_t, steps_y = [], [], []
     nfev = 0
-    u = np.asarray(u0, float)
+    y = np.asarray(u0, float).reshape(B * n)
     t_eval = None if t_eval is None else np.asarray(t_eval, float)
     for a, b in zip(bps[:-1], bps[1:]):
         if b <= a:
             continue
-        # inside a segment the excitation is smooth: evaluate it strictly inside, so that a jump
-        # at a breakpoint is never smeared into the neighbouring segment
+        # inside a segment the excitation is smooth: evaluate it strictly inside, so that a jump at
+        # a breakpoint is never smeared into the neighbouring segment
         d = 1e-10 * (b - a)
-        lo_t, hi_t = a + d, b - d
+        clip = (a + d, b - d)
+        z = core.height(y.reshape(B, n), inputs(a, clip))
+        bad = (z <= lo) | (z >= hi)
+        if np.any(bad):
+            k = int(np.argmax(bad))
+            raise outside(k, z[k], a)
 
-        def ex(t, _lo=lo_t, _hi=hi_t):
-            return float(excitation(min(max(t, _lo), _hi)))
+        def f(t, yy, _c=clip):
+            return core.evaluate(yy.reshape(B, n), inputs(t, _c)).rates.ravel()
 
-        z_start = model.height_from(u, ex(a))
-        if not (lo_phys + margin < z_start < hi_phys - margin):
-            raise outside(z_start, a)
+        def jac(t, yy, _c=clip):
+            J = core.evaluate(yy.reshape(B, n), inputs(t, _c), jacobian=True).jacobian
+            if B == 1:
+                return J[0]
+            if B <= 16:  # small: a dense LU is cheaper than a sparse one
+                out = np.zeros((B * n, B * n))
+                for k in range(B):
+                    out[k * n:(k + 1) * n, k * n:(k + 1) * n] = J[k]
+                return out
+            return sparse.block_diag(list(J), format="csc")
 
-        def f(t, uu):
-            return model.rhs(t, uu, ex(t))
+        def event(t, yy, _c=clip):
+            zz = core.height(yy.reshape(B, n), inputs(t, _c))
+            return float(np.min(np.minimum(zz - lo, hi - zz)))
 
-        def jac(t, uu):
-            return model.jac(t, uu, ex(t))
-
-        def ev_low(t, uu):
-            return model.height_from(uu, ex(t)) - (lo_phys + margin)
-
-        def ev_high(t, uu):
-            return (hi_phys - margin) - model.height_from(uu, ex(t))
-
-        ev_low.terminal = ev_high.terminal = True
-        events = [ev_low] + ([ev_high] if math.isfinite(hi_phys) else [])
+        event.terminal = True
         try:
-            sol = solve_ivp(f, (a, b), u, method=options.method, rtol=options.rtol, atol=atol,
-                            max_step=min(max_step, b - a), events=events, dense_output=True, jac=jac)
-        except (ValueError, ZeroDivisionError, FloatingPointError) as exc:
+            with np.errstate(all="ignore"):
+                sol = solve_ivp(f, (a, b), y, method=options.method, rtol=rtol, atol=atol,
+                                max_step=min(max_step, b - a), jac=jac, events=[event], dense_output=True)
+        except (ValueError, ZeroDivisionError, FloatingPointError, np.linalg.LinAlgError) as exc:
             raise SimulationError(f"the solver failed at t in [{a:.6g}, {b:.6g}] s: {exc}") from None
         nfev += sol.nfev
         if sol.status == 1:
-            te = float(np.concatenate([e for e in sol.t_events if len(e)])[0])
-            ue = np.concatenate([e for e in sol.y_events if len(e)])[0]
-            raise outside(float(model.height_from(ue, ex(te))), te)
+            te = float(sol.t_events[0][0])
+            zz = core.height(sol.y_events[0][0].reshape(B, n), inputs(te, clip))
+            k = int(np.argmin(np.minimum(zz - lo, hi - zz)))
+            raise outside(k, zz[k], te)
         if not sol.success:
             raise SimulationError(f"the solver failed at t = {sol.t[-1]:.6g} s: {sol.message}")
         if not np.all(np.isfinite(sol.y)):
             raise SimulationError(f"the solution became non-finite before t = {b:.6g} s")
-        u = sol.y[:, -1].copy()
-        st.append(sol.t)
-        Ust.append(sol.y)
         if t_eval is not None:
-            last = b == t1
-            keep = t_eval[(t_eval >= a) & ((t_eval <= b) if last else (t_eval < b))]
+            keep = t_eval[(t_eval >= a) & ((t_eval <= b) if b == t1 else (t_eval < b))]
             if keep.size:
-                ts.append(keep)
-                Us.append(np.atleast_2d(sol.sol(keep)).reshape(len(u), -1))
+                outs.append((keep, np.atleast_2d(sol.sol(keep)).reshape(B * n, -1)))
         else:
-            ts.append(sol.t)
-            Us.append(sol.y)
-    t = np.concatenate(ts) if ts else np.array([])
-    U = np.concatenate(Us, axis=1) if Us else np.zeros((len(u), 0))
-    steps = (np.concatenate(st), np.concatenate(Ust, axis=1))
-    return t, U, nfev, steps, u
+            outs.append((sol.t, sol.y))
+        steps_t.append(sol.t)
+        steps_y.append(sol.y)
+        y = sol.y[:, -1].copy()
+    t = np.concatenate([o[0] for o in outs]) if outs else np.array([])
+    U = (np.concatenate([o[1] for o in outs], axis=1) if outs else np.zeros((B * n, 0))).reshape(B, n, -1)
+    steps = (np.concatenate(steps_t), np.concatenate(steps_y, axis=1).reshape(B, n, -1))
+    return t, U, nfev, steps, y.reshape(B, n)
+
+
+def integrate(model: NonlinearModel, excitation: Excitation, t_span: tuple[float, float], u0,
+              *, options: SolverOptions = SolverOptions(), t_eval=None):
+    """Integrate one design from state ``u0`` (n,) over ``t_span`` [s] (see :func:`march`).
+
+    Returns ``(t, U, nfev, steps, u_end)`` with U (n, n_t), ``steps = (t_steps, U_steps)`` and the
+    final state (n,).
+    """
+    t, U, nfev, (st, su), u_end = march(model.core, [excitation], t_span, np.asarray(u0, float)[None, :],
+                                        options=options, t_eval=t_eval)
+    return t, U[0], nfev, (st, su[0]), u_end[0]
+
+
+def _check_duration(duration) -> float:
+    if not (isinstance(duration, numbers.Real) and not isinstance(duration, bool) and duration > 0
+            and math.isfinite(duration)):
+        raise InputError(f"duration = {duration} s: must be a number > 0")
+    return float(duration)
 
 
 def simulate(suspension: Suspension, excitation: Excitation, duration: float, *,
@@ -458,24 +369,72 @@ def simulate(suspension: Suspension, excitation: Excitation, duration: float, *,
     -------
     SimulationResult
     """
-    if not (isinstance(duration, numbers.Real) and duration > 0 and math.isfinite(duration)):
-        raise InputError(f"duration = {duration} s: must be a number > 0")
+    duration = _check_duration(duration)
     model = NonlinearModel(suspension, rig)
     if t_eval is None:
-        t_eval = np.linspace(0.0, float(duration), int(n_points))
+        t_eval = np.linspace(0.0, duration, int(n_points))
     u0 = model.equilibrium() if initial_state is None else np.asarray(initial_state, float)
-    t, U, nfev, steps, _ = integrate(model, excitation, (0.0, float(duration)), u0, options=options,
-                                     t_eval=t_eval)
+    t, U, nfev, steps, _ = integrate(model, excitation, (0.0, duration), u0, options=options, t_eval=t_eval)
     return make_result(model, excitation, t, U, nfev, warn=warn, steps=steps)
 
 
+def simulate_batch(suspensions: list[Suspension], excitations, duration: float, *, rig: str = "mass",
+                   t_eval=None, n_points: int = 2001, options: SolverOptions = SolverOptions(),
+                   warn: bool = True) -> list[SimulationResult]:
+    """Simulate several designs (and/or excitations) together, each from its static equilibrium.
+
+    Parameters
+    ----------
+    suspensions : list of Suspension
+        Single-pipe suspensions or closed springs (designs of one structure share a solver call).
+    excitations : Excitation or list of Excitation
+        One for all, or one per suspension.
+    duration : float
+        [s].
+    rig : {"mass", "stiffness"}
+    t_eval : array_like, optional
+        Output times [s] (default ``n_points`` uniform points).
+    options : SolverOptions
+        Tolerances as for one design (scaled internally by 1/sqrt(B)).
+    warn : bool
+
+    Returns
+    -------
+    list of SimulationResult
+        In the order of ``suspensions``; the same as :func:`simulate` gives for each, to the
+        solver's tolerance.
+    """
+    B = len(suspensions)
+    if B == 0:
+        return []
+    if isinstance(excitations, Excitation):
+        excitations = [excitations] * B
+    excitations = list(excitations)
+    if len(excitations) != B:
+        raise InputError(f"{len(excitations)} excitations for {B} suspensions: give one, or one each")
+    duration = _check_duration(duration)
+    t_eval = np.linspace(0.0, duration, int(n_points)) if t_eval is None else np.asarray(t_eval, float)
+    results: list[SimulationResult | None] = [None] * B
+    for idx in group_by_structure(suspensions, rig):
+        core = Model([suspensions[i] for i in idx], rig)
+        t, U, nfev, (st, su), _ = march(core, [excitations[i] for i in idx], (0.0, duration), core.equilibrium(),
+                                        options=options, t_eval=t_eval)
+        for k, i in enumerate(idx):
+            model = NonlinearModel(suspensions[i], rig)
+            results[i] = make_result(model, excitations[i], t, U[k], nfev // len(idx), warn=warn,
+                                     steps=(st, su[k]))
+    return results
+
+
 def make_result(model: NonlinearModel, excitation: Excitation, t, U, nfev, *, warn=True,
-                steps=None) -> SimulationResult:
+                steps=None, name: str | None = None) -> SimulationResult:
     """Wrap states into a :class:`SimulationResult` and check validity, at the output times and,
     given ``steps = (t_steps, U_steps)``, at every solver step as well."""
     out = model.outputs(t, U, excitation)
     res = SimulationResult(t=t, states=U, success=True, message="ok", nfev=int(nfev), rig=model.rig,
-                           name=model.suspension.name, atmospheric_pressure=model.p_atm, **out)
+                           name=name or model.suspension.name,
+                           atmospheric_pressure=model.suspension.gas.atmospheric_pressure,
+                           state_names=list(model.state_names), **out)
     z, re, ma = res.z, res.reynolds, res.mach
     if steps is not None and steps[0].size:
         o2 = model.outputs(steps[0], steps[1], excitation)

@@ -27,10 +27,10 @@ import numpy as np
 
 from ..errors import InputError, SimulationError, ValidityWarning
 from ..signals.excitation import Sine
-from .harmonic import HarmonicOptions, harmonic_balance, supports
-from ..model.linear import LinearModel
-from .simulate import (NonlinearModel, SimulationResult, SolverOptions, integrate, make_result,
-                        pipe_flow_numbers, validity_notes)
+from .harmonic import HarmonicOptions, harmonic_balance
+from ..model.rigs import rig_class
+from ..model.validity import flow_numbers, validity_notes
+from .simulate import NonlinearModel, SimulationResult, SolverOptions, integrate, make_result
 from ..model.suspension import Suspension
 
 __all__ = ["SteadyStateOptions", "PeriodicSolution", "periodic_steady_state", "first_harmonic",
@@ -129,35 +129,22 @@ class PeriodicSolution:
     notes: list = field(default_factory=list)
 
 
-def linear_periodic_state(model: NonlinearModel, linear: LinearModel, excitation: Sine) -> np.ndarray:
-    """The nonlinear state at t = 0 on the linear model's periodic solution (MODEL_NOTES 10)."""
+def linear_periodic_state(model: NonlinearModel, excitation: Sine) -> np.ndarray:
+    """The nonlinear state at t = 0 on the linearization's periodic solution (MODEL_NOTES 10):
+    ``u0 + Im(X e^{j phase})`` with ``X = (j w I - A)^-1 B a`` from the core's Jacobian at the static
+    state (the invariant air mass is not excited: ``c B = 0``)."""
+    core = model.core
+    u0 = core.equilibrium()
+    ev = core.evaluate(u0, np.zeros(1), jacobian=True)
     w = 2 * math.pi * excitation.frequency
-    A, B, _, _ = linear.state_space(model.rig)
     phasor = excitation.amplitude * np.exp(1j * excitation.phase)
-    if A.shape[0]:
-        X = np.linalg.solve(1j * w * np.eye(A.shape[0]) - A, B[:, 0] * phasor)
-        lin = X.imag  # input a sin(wt + phase) = Im(phasor e^{jwt}) at t = 0
-    else:
-        lin = np.zeros(0)
-    u = model.equilibrium().copy()
-    n = model.n
-    if model.rig == "mass":
-        u[0], u[1] = lin[0], lin[1]
-        pr = lin[2] if not model.closed else 0.0
-    else:
-        pr = lin[0] if not model.closed else 0.0
-    iq = model._iq
-    if not model.closed:
-        # reservoir: dP_r = n P0 dm_r / m_r0; spring: the air it lost (mass conserved)
-        dm_r = model.mr0 * pr / (n * model.P0)
-        u[iq] = model.ms0 - dm_r
-        u[iq + 1] = model.mr0 + dm_r
-    return u
+    X = np.linalg.solve(1j * w * np.eye(core.n) - ev.jacobian[0], ev.input_jacobian[0] * phasor)
+    return u0[0] + X.imag
 
 
 def periodic_steady_state(suspension: Suspension, excitation: Sine, *, rig: str = "mass",
                           options: SteadyStateOptions = SteadyStateOptions(), warn: bool = True,
-                          linear: LinearModel | None = None, initial_state=None) -> PeriodicSolution:
+                          initial_state=None) -> PeriodicSolution:
     """Periodic steady state of the nonlinear model under a sine.
 
     Parameters
@@ -170,8 +157,6 @@ def periodic_steady_state(suspension: Suspension, excitation: Sine, *, rig: str 
     options : SteadyStateOptions
     warn : bool
         Issue validity warnings for the returned period.
-    linear : LinearModel, optional
-        The linear model at the same operating point (computed if omitted).
     initial_state : array_like, optional
         The state at t = 0 to march from (default: on the linear model's periodic solution).
 
@@ -187,13 +172,11 @@ def periodic_steady_state(suspension: Suspension, excitation: Sine, *, rig: str 
     if not isinstance(excitation, Sine):
         raise InputError(f"periodic steady state needs a Sine excitation, got {type(excitation).__name__}")
     model = NonlinearModel(suspension, rig)
-    if linear is None:
-        linear = LinearModel.from_suspension(suspension if rig == "mass" else suspension.without_mass())
-    u = linear_periodic_state(model, linear, excitation) if initial_state is None else np.asarray(initial_state, float)
+    u = linear_periodic_state(model, excitation) if initial_state is None else np.asarray(initial_state, float)
     T = excitation.period
     N = options.samples
     tau = np.arange(N + 1) * (T / N)
-    out_key = "x" if rig == "mass" else "force"
+    out_key = model.core.rig.primary_output
     prev_h = prev_mean = None
     prev_d = None
     nfev = 0
@@ -220,7 +203,7 @@ def periodic_steady_state(suspension: Suspension, excitation: Sine, *, rig: str 
                 res.t = t - t0
                 harm = {"excitation": first_harmonic(excitation(t)), "z": first_harmonic(res.z),
                         "force": first_harmonic(res.force)}
-                if rig == "mass":
+                if res.x is not None:
                     harm["x"] = first_harmonic(res.x)
                 return PeriodicSolution(frequency=excitation.frequency, amplitude=excitation.amplitude,
                                         result=res, harmonics=harm, periods=k, change=change,
@@ -232,22 +215,6 @@ def periodic_steady_state(suspension: Suspension, excitation: Sine, *, rig: str 
         f"(last relative change {change:.2e}, estimated remaining {est:.2e}, tolerance {options.tolerance:.1e}) "
         f"for pipe {suspension.name!r}"
     )
-
-
-def _state_at_zero(s: Suspension, rig: str, sol, b: int, frequency: float) -> np.ndarray:
-    """The nonlinear model's state at t = 0 of harmonic-balance solution ``b`` (frequency [Hz])."""
-    model = NonlinearModel(s, rig)
-    u = model.equilibrium().copy()
-    if rig == "mass":
-        x = sol.x[b]
-        k = np.fft.rfftfreq(x.size, 1.0 / x.size)  # harmonic numbers
-        dx_dtheta = np.fft.irfft(1j * k * np.fft.rfft(x), n=x.size)
-        u[0], u[1] = x[0], 2 * np.pi * frequency * dx_dtheta[0]
-    if not model.closed:
-        iq = model._iq
-        mr = model.mr0 * (sol.pr[b][0] / model.P0) ** (1.0 / model.n)  # chamber_pressure inverted
-        u[iq], u[iq + 1] = model.ms0 + model.mr0 - mr, mr
-    return u
 
 
 @dataclass
@@ -285,8 +252,7 @@ class SteadyBatch:
 
 
 def steady_states(variants: list[Suspension], frequencies, amplitude: float, *, rig: str,
-                  options: SteadyStateOptions = SteadyStateOptions(), linear_models=None,
-                  progress=None) -> SteadyBatch:
+                  options: SteadyStateOptions = SteadyStateOptions(), progress=None) -> SteadyBatch:
     """Periodic steady states of every design in ``variants`` at every frequency.
 
     Parameters
@@ -299,7 +265,6 @@ def steady_states(variants: list[Suspension], frequencies, amplitude: float, *, 
         Sine amplitude [m] (base displacement, or height on the stiffness rig).
     rig : {"mass", "stiffness"}
     options : SteadyStateOptions
-    linear_models : list of LinearModel, optional
     progress : tqdm-like, optional
         Updated once per finished problem.
 
@@ -314,9 +279,7 @@ def steady_states(variants: list[Suspension], frequencies, amplitude: float, *, 
     """
     f = np.asarray(frequencies, float)
     nd, nf, S = len(variants), f.size, options.samples
-    if linear_models is None:
-        linear_models = [LinearModel.from_suspension(v) for v in variants]
-    keys = ["excitation", "z", "force"] + (["x"] if rig == "mass" else [])
+    keys = ["excitation", "z", "force"] + (["x"] if "x" in rig_class(rig).state_names else [])
     harm = {k: np.full((nd, nf), np.nan + 0j) for k in keys}
     height = np.full((nd, nf, S), np.nan)
     force = np.full_like(height, np.nan)
@@ -330,7 +293,7 @@ def steady_states(variants: list[Suspension], frequencies, amplitude: float, *, 
     def march(i, j, initial_state=None):
         """Time marching for problem (i, j), its results stored."""
         sol1 = periodic_steady_state(variants[i], Sine(amplitude, float(f[j])), rig=rig, options=options,
-                                     warn=False, linear=linear_models[i], initial_state=initial_state)
+                                     warn=False, initial_state=initial_state)
         for k in keys:
             harm[k][i, j] = sol1.harmonics[k]
         height[i, j], force[i, j] = sol1.result.z, sol1.result.force
@@ -341,18 +304,13 @@ def steady_states(variants: list[Suspension], frequencies, amplitude: float, *, 
 
     todo = [(i, j) for i in range(nd) for j in range(nf)]
     if options.method in ("auto", "harmonic"):
-        hb = [(i, j) for (i, j) in todo if supports(variants[i], rig)]
-        if options.method == "harmonic" and len(hb) < len(todo):
-            bad = variants[next(i for (i, j) in todo if (i, j) not in set(hb))]
-            raise SimulationError(f"harmonic balance does not handle pipe {bad.name!r} (tabulated spring); "
-                                  "use method 'auto' or 'march'")
+        hb = todo
         if hb:
             sol = harmonic_balance([variants[i] for i, _ in hb], [f[j] for _, j in hb], amplitude, rig=rig,
-                                   options=options.harmonic, samples=S,
-                                   linear_models=[linear_models[i] for i, _ in hb])
+                                   options=options.harmonic, samples=S)
             hx = {"excitation": first_harmonic(sol.excitation), "z": first_harmonic(sol.z),
                   "force": first_harmonic(sol.force)}
-            if rig == "mass":
+            if sol.x is not None:
                 hx["x"] = first_harmonic(sol.x)
             for b, (i, j) in enumerate(hb):
                 if not sol.converged[b]:
@@ -361,14 +319,13 @@ def steady_states(variants: list[Suspension], frequencies, amplitude: float, *, 
                     # a branch reached through a fold: march from it, so that an unstable branch is
                     # left for the stable one a run settles on (a stable one is confirmed in a few
                     # periods)
-                    u0 = _state_at_zero(variants[i], rig, sol, b, float(f[j]))
-                    march(i, j, u0)
+                    march(i, j, sol.states[b][:, 0])
                     continue
                 for k in keys:
                     harm[k][i, j] = hx[k][b]
                 height[i, j], force[i, j] = sol.z[b], sol.force[b]
                 method[i, j], work[i, j] = "harmonic", sol.harmonics[b]
-                _, re, ma = pipe_flow_numbers(variants[i], sol.ps[b], sol.pr[b])
+                re, ma = flow_numbers(variants[i], sol.mass_flow[b], sol.ps[b], sol.pr[b])
                 add_notes(validity_notes(variants[i].name, variants[i].spring, sol.z[b], re, ma))
                 if progress is not None:
                     progress.update()

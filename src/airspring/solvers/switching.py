@@ -2,9 +2,10 @@
 several pipes (or closes), driven by a controller (Nieto et al. 2008, section 5).
 
 Physics. The states are those of :mod:`airspring.solvers.simulate` (x, v and the two air masses); the
-valve changes only the flow law between the chambers, applied to whatever pressure difference the
-switch meets, so air mass is conserved through every switch exactly. A closed valve is a pipe of
-zero restriction.
+valve changes only the connection between the chambers (each position is the model core of
+that pipe, :class:`airspring.model.core.Model`; a closed valve is the connection's valve shut),
+applied to whatever pressure difference the switch meets, so air mass is conserved through every
+switch exactly. The positions' laws must have the same states.
 
 Integration. One stiff solver (Radau) steps through the run; at every control instant (period
 ``control_period``) the controller reads what a real controller could measure, interpolated from
@@ -28,9 +29,9 @@ from scipy.integrate import Radau
 from ..control.controllers import Controller, Measurement
 from ..errors import InputError, SimulationError, ValidityWarning
 from ..model.suspension import Suspension
-from ..physics.flow import LaminarFlow
+from ..model.validity import flow_numbers, validity_notes
 from ..signals.excitation import Excitation
-from .simulate import NonlinearModel, SimulationResult, SolverOptions, pipe_flow_numbers, validity_notes
+from .simulate import NonlinearModel, SimulationResult, SolverOptions
 
 __all__ = ["SwitchingResult", "simulate_switching", "valve_positions", "strategy_pipes", "CLOSED"]
 
@@ -118,12 +119,16 @@ def simulate_switching(suspension: Suspension, excitation: Excitation, duration:
         raise InputError(f"control_period = {control_period} s: must be in (0, duration]")
     positions = valve_positions(suspension, closed_position)
     first = suspension.with_pipe(positions[0])
-    model = NonlinearModel(first, "mass")
-    gas = suspension.gas
-    flows = []
+    models = []
     for name in positions:
-        cr = 0.0 if name == CLOSED else suspension.with_pipe(name).restriction
-        flows.append(LaminarFlow(cr, gas.gamma, gas.RT))
+        m = NonlinearModel(first if name == CLOSED else suspension.with_pipe(name), "mass")
+        if name == CLOSED:
+            m.core = m.core.with_open(0, 0.0)
+        if models and m.state_names != models[0].state_names:
+            raise InputError(f"pipe {name!r}: its flow law has states {m.state_names}, pipe {positions[0]!r} "
+                             f"has {models[0].state_names}; a valve switches between pipes of one kind of law")
+        models.append(m)
+    model = models[0]
     if t_eval is None:
         n = n_points or int(round(200 * duration)) + 1
         t_eval = np.linspace(0.0, duration, n)
@@ -136,7 +141,7 @@ def simulate_switching(suspension: Suspension, excitation: Excitation, duration:
     bps = [p for p in excitation.breakpoints(0.0, duration)]
 
     def make_solver(t0, u0, pos_):
-        model.flow = flows[pos_]
+        model = models[pos_]
         t_bound = next((b for b in bps if b > t0 + 1e-12), duration)
         d = 1e-10 * max(t_bound - t0, 1e-9)
         lo_t, hi_t = t0 + d, t_bound - d
@@ -176,7 +181,7 @@ def simulate_switching(suspension: Suspension, excitation: Excitation, duration:
             tk = k * control_period
             uk = dense(tk)
             e = ex(tk)
-            du = model.rhs(tk, uk, e)
+            du = models[pos].rhs(tk, uk, e)
             m = Measurement(t=tk, base_displacement=e, mass_displacement=float(uk[0]), mass_velocity=float(uk[1]),
                             mass_acceleration=float(du[1]), relative_displacement=float(uk[0] - e))
             new = int(controller.update(m))
@@ -210,7 +215,6 @@ def simulate_switching(suspension: Suspension, excitation: Excitation, duration:
         U[:, sel] = np.atleast_2d(pieces[i][2](t_eval[sel])).reshape(len(u), -1)
         valve[sel] = pieces[i][3]
     del starts
-    model.flow = flows[0]
     out = model.outputs(t_eval, U, excitation)
     # pipe flow with the valve actually open at each time, and its Reynolds and Mach numbers
     mdot = np.zeros(t_eval.size)
@@ -221,14 +225,16 @@ def simulate_switching(suspension: Suspension, excitation: Excitation, duration:
         if name == CLOSED or not np.any(sel):
             re[sel] = ma[sel] = 0.0
             continue
-        m_j, re_j, ma_j = pipe_flow_numbers(suspension.with_pipe(name), out["ps"][sel], out["pr"][sel])
-        mdot[sel] = m_j
+        o_j = models[j].outputs(t_eval[sel], U[:, sel], excitation)
+        mdot[sel] = o_j["mass_flow"]
+        re_j, ma_j = flow_numbers(suspension.with_pipe(name), o_j["mass_flow"], o_j["ps"], o_j["pr"])
         if re_j is not None:
             re[sel], ma[sel] = re_j, ma_j
     known = bool(np.any(np.isfinite(re) & (re > 0)))  # NaN where the open pipe's diameter is unknown
     out.update(mass_flow=mdot, reynolds=re if known else None, mach=ma if known else None)
     res = SimulationResult(t=t_eval, states=U, success=True, message="ok", nfev=int(nfev), rig="mass",
-                           name="switching", atmospheric_pressure=model.p_atm, **out)
+                           name="switching", atmospheric_pressure=suspension.gas.atmospheric_pressure,
+                           state_names=list(model.state_names), **out)
     z_steps = model.outputs(np.array(steps_t), np.array(steps_u).T, excitation)["z"]
     res.notes = validity_notes("switching", model.spring, np.concatenate([res.z, z_steps]), res.reynolds, res.mach)
     if warn:

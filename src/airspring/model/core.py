@@ -1,0 +1,419 @@
+"""The one model core: a vectorised right-hand side with its analytic Jacobian, assembled from parts.
+
+Every engine -- time marching (one run or a batch), harmonic balance, switching, steady states
+and the linearization -- evaluates :meth:`Model.evaluate`; no engine keeps a copy of a law.
+
+Parts (Nieto et al. 2008, eq. 20 as corrected in MODEL_NOTES 2, 4, 5):
+
+* a **rig** (:mod:`airspring.model.rigs`) that owns its states and gives the spring height ``z``;
+* **chambers**: the spring (volume ``V_s(z)``, area ``A_s(z)``) and, when present, the
+  reservoir (volume ``V_r``); each holds its air mass ``m`` as a state (so air is conserved
+  exactly through any input, steps included, MODEL_NOTES 5) and has a chamber law
+  (:mod:`airspring.physics.chambers`) giving its pressure ``P(m, V, q)``;
+* **connections** between chambers, each with a flow law (:mod:`airspring.physics.flow`)
+  giving the mass flow ``mdot(P_up, P_down, q)`` and the rates of any states it owns.
+
+Equations: ``dm_up/dt = -mdot``, ``dm_down/dt = +mdot`` for every connection; the spring force is
+``F = (P_s - p_atm) A_s(z)`` (gauge pressure on the area, MODEL_NOTES 1); the rig's states move
+under F. The state layout is built from the parts (:class:`StateLayout`) and known here only.
+
+A :class:`Model` holds B designs of one structure (the same rig, laws and chambers), their
+parameters as arrays of shape (B,); :meth:`evaluate` takes states (B, n) and inputs (B,) and
+returns the rates, and on request the Jacobian (B, n, n) and the derivative with respect to the
+input (B, n), assembled by the chain rule from the laws' partial derivatives.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..errors import InputError
+from ..physics.chambers import chamber_law
+from ..physics.flow import flow_law
+from .rigs import Rig, rig_class
+
+__all__ = ["Model", "StateLayout", "Evaluation", "structure_key", "group_by_structure"]
+
+
+@dataclass(frozen=True)
+class StateLayout:
+    """Names of the states, in order, and where each part's states sit.
+
+    Attributes
+    ----------
+    names : tuple of str
+        ``("x", "v", "m_s", "m_r", ...)``: rig states, then each chamber's air mass and own
+        states, then each connection's states (prefixed by the part, e.g. ``"pipe.mdot"``).
+    rig : slice
+    chamber_mass : tuple of int
+        Index of each chamber's air mass.
+    chamber_states : tuple of slice
+    connection_states : tuple of slice
+    """
+
+    names: tuple[str, ...]
+    rig: slice
+    chamber_mass: tuple[int, ...]
+    chamber_states: tuple[slice, ...]
+    connection_states: tuple[slice, ...]
+
+    @property
+    def size(self) -> int:
+        return len(self.names)
+
+    def index(self, name: str) -> int:
+        """Position of the state called ``name``."""
+        try:
+            return self.names.index(name)
+        except ValueError:
+            raise InputError(f"state {name!r}: no such state; states: {', '.join(self.names)}") from None
+
+
+@dataclass
+class Evaluation:
+    """What :meth:`Model.evaluate` returns.
+
+    Attributes
+    ----------
+    rates : ndarray, (B, n)
+        du/dt.
+    jacobian : ndarray, (B, n, n) or None
+        d(du/dt)/du.
+    input_jacobian : ndarray, (B, n) or None
+        d(du/dt)/de (e: the rig's input).
+    signals : dict of ndarray (B,)
+        ``z``, ``area``, ``volume`` (spring), ``ps``, ``pr`` (NaN for a closed spring), ``force``,
+        ``mass_flow`` (first connection; 0 if none), the rig's signals, and ``physical`` (bool:
+        volumes, area, pressures and air masses all > 0).
+    force_gradient : ndarray, (B, n + 1) or None
+        dF/du and, in the last column, dF/de (for linearized outputs).
+    """
+
+    rates: np.ndarray
+    jacobian: np.ndarray | None
+    input_jacobian: np.ndarray | None
+    signals: dict
+    force_gradient: np.ndarray | None = None
+
+
+def structure_key(suspension, rig) -> tuple:
+    """What must agree for designs to share one :class:`Model`: the rig, the laws, closedness."""
+    pipe = suspension.pipe
+    flow = None if pipe is None else flow_law(pipe.law)
+    return (rig_class(rig), chamber_law(suspension.gas.thermal), flow, suspension.is_closed)
+
+
+def group_by_structure(suspensions, rig) -> list[list[int]]:
+    """Indices of ``suspensions`` grouped so that each group can share a :class:`Model`."""
+    groups: dict[tuple, list[int]] = {}
+    for i, s in enumerate(suspensions):
+        groups.setdefault(structure_key(s, rig), []).append(i)
+    return list(groups.values())
+
+
+class _Geometry:
+    """The spring's A_s(z), V_s(z) for B designs: linear laws as arrays, tables per design."""
+
+    def __init__(self, springs):
+        self.springs = list(springs)
+        self.linear = all(sp.table is None for sp in self.springs)
+        col = lambda f: np.array([f(sp) for sp in self.springs], float)  # noqa: E731
+        self.z0 = col(lambda sp: sp.height)
+        self.A0 = col(lambda sp: sp.area)
+        self.lam = col(lambda sp: sp.area_slope)
+        self.V0 = col(lambda sp: sp.volume)
+        self.kap = col(lambda sp: sp.volume_slope)
+        rng = [sp.physical_range for sp in self.springs]
+        self.lo = np.array([r[0] for r in rng]) + 1e-6
+        self.hi = np.array([r[1] for r in rng]) - 1e-6
+        self.index = np.arange(len(self.springs))
+
+    def take(self, index):
+        new = object.__new__(_Geometry)
+        new.springs, new.linear = self.springs, self.linear
+        for k in ("z0", "A0", "lam", "V0", "kap", "lo", "hi", "index"):
+            setattr(new, k, getattr(self, k)[index])
+        return new
+
+    def evaluate(self, z):
+        """``(A, dA/dz, V, dV/dz)`` at heights z (B,)."""
+        if self.linear:
+            dz = z - self.z0
+            return self.A0 + self.lam * dz, self.lam, self.V0 + self.kap * dz, self.kap
+        A, dA, V, dV = (np.empty_like(z) for _ in range(4))
+        for i in np.unique(self.index):
+            sel = self.index == i
+            sp, zz = self.springs[i], z[sel]
+            A[sel], dA[sel] = sp.area_at(zz), sp.area_slope_at(zz)
+            V[sel], dV[sel] = sp.volume_at(zz), sp.volume_slope_at(zz)
+        return A, dA, V, dV
+
+
+class Model:
+    """The assembled nonlinear model of B single-pipe suspensions (or closed springs) of one
+    structure on one rig.
+
+    Parameters
+    ----------
+    suspensions : Suspension or sequence of Suspension
+        Each with one pipe (or none: a closed spring); all with the same laws (see
+        :func:`group_by_structure`).
+    rig : {"mass", "stiffness"} or Rig subclass
+
+    Attributes
+    ----------
+    layout : StateLayout
+    B : int
+        Number of designs.
+    """
+
+    def __init__(self, suspensions, rig: "str | type[Rig]" = "mass") -> None:
+        if not isinstance(suspensions, (list, tuple)):
+            suspensions = [suspensions]
+        if not suspensions:
+            raise InputError("a model needs at least one suspension")
+        self.suspensions = list(suspensions)
+        keys = {structure_key(s, rig) for s in self.suspensions}
+        if len(keys) > 1:
+            raise InputError("a model's designs must share their structure (rig, laws, reservoir); "
+                             "group them with group_by_structure")
+        first = self.suspensions[0]
+        self.B = len(self.suspensions)
+        self.rig = rig_class(rig)(self.suspensions)
+        self.geometry = _Geometry(s.spring for s in self.suspensions)
+        col = lambda f: np.array([f(s) for s in self.suspensions], float)  # noqa: E731
+        self.p_atm = col(lambda s: s.gas.atmospheric_pressure)
+        self.P0 = col(lambda s: s.static_pressure)
+        self.closed = first.is_closed
+        # chambers: the spring, then the reservoir
+        claw = chamber_law(first.gas.thermal)
+        self.chamber_laws = [claw.stack([claw.from_gas(s.gas, s.static_pressure) for s in self.suspensions])]
+        self.fixed_volume = [None]
+        self.connections = []  # (law, up, down)
+        if not self.closed:
+            self.chamber_laws.append(claw.stack([claw.from_gas(s.gas, s.static_pressure) for s in self.suspensions]))
+            self.fixed_volume.append(col(lambda s: s.reservoir.volume))
+            flaw = flow_law(first.pipe.law)
+            self.connections.append((flaw.stack([flaw.from_pipe(s.pipe, s.gas) for s in self.suspensions]), 0, 1))
+        self.open = [np.ones(self.B) for _ in self.connections]
+        self.layout = self._layout()
+        self.name = first.name if self.B == 1 else "batch"
+
+    # -- structure --------------------------------------------------------------------------------
+    def _layout(self) -> StateLayout:
+        names = list(self.rig.state_names)
+        rig = slice(0, len(names))
+        cm, cs, ks = [], [], []
+        labels = ["s", "r"]
+        for i, law in enumerate(self.chamber_laws):
+            cm.append(len(names))
+            names.append(f"m_{labels[i]}")
+            start = len(names)
+            names += [f"{labels[i]}.{q}" for q in law.state_names]
+            cs.append(slice(start, len(names)))
+        for law, _, _ in self.connections:
+            start = len(names)
+            names += [f"pipe.{q}" for q in law.state_names]
+            ks.append(slice(start, len(names)))
+        return StateLayout(tuple(names), rig, tuple(cm), tuple(cs), tuple(ks))
+
+    @property
+    def state_names(self) -> tuple[str, ...]:
+        return self.layout.names
+
+    @property
+    def n(self) -> int:
+        return self.layout.size
+
+    def take(self, index) -> "Model":
+        """The designs ``index`` (an int array; repeats allowed: collocation points)."""
+        index = np.asarray(index, int)
+        new = object.__new__(Model)
+        new.suspensions = [self.suspensions[i] for i in index]
+        new.B = int(index.size)
+        new.rig = self.rig.take(index)
+        new.geometry = self.geometry.take(index)
+        new.p_atm, new.P0, new.closed = self.p_atm[index], self.P0[index], self.closed
+        new.chamber_laws = [law.take(index) for law in self.chamber_laws]
+        new.fixed_volume = [None if v is None else v[index] for v in self.fixed_volume]
+        new.connections = [(law.take(index), a, b) for law, a, b in self.connections]
+        new.open = [o[index] for o in self.open]
+        new.layout = self.layout
+        new.name = self.name
+        return new
+
+    def with_open(self, connection: int, value) -> "Model":
+        """A copy with the valve of ``connection`` open (1) or closed (0) for every design."""
+        new = self.take(np.arange(self.B))
+        new.open = list(self.open)
+        new.open[connection] = np.broadcast_to(np.asarray(value, float), (self.B,)).copy()
+        new.suspensions = self.suspensions
+        return new
+
+    # -- states ---------------------------------------------------------------------------------
+    def _volumes0(self):
+        return [self.geometry.V0 if v is None else v for v in self.fixed_volume]
+
+    def equilibrium(self) -> np.ndarray:
+        """The static equilibrium states (B, n): rig at rest, static pressure in every chamber."""
+        u = np.zeros((self.B, self.n))
+        L = self.layout
+        for i, (law, V) in enumerate(zip(self.chamber_laws, self._volumes0())):
+            u[:, L.chamber_mass[i]] = law.mass(self.P0, V)
+            u[:, L.chamber_states[i]] = law.initial_state(self.P0, V)
+        for k, (law, _, _) in enumerate(self.connections):
+            u[:, L.connection_states[k]] = law.initial_state(self.P0, self.P0)
+        return u
+
+    def scales(self) -> np.ndarray:
+        """Typical magnitude of each state (B, n), for tolerances and Newton scaling."""
+        s = np.ones((self.B, self.n))
+        L = self.layout
+        s[:, L.rig] = self.rig.state_scales()
+        for i, (law, V) in enumerate(zip(self.chamber_laws, self._volumes0())):
+            s[:, L.chamber_mass[i]] = law.mass(self.P0, V)
+            s[:, L.chamber_states[i]] = law.state_scales(self.P0, V)
+        for k, (law, _, _) in enumerate(self.connections):
+            s[:, L.connection_states[k]] = law.state_scales(self.P0)
+        return s
+
+    def invariants(self) -> list[np.ndarray]:
+        """Linear invariants ``c . u = const`` (each c of shape (n,)): the air mass of each group
+        of chambers joined by connections (a closed spring's own air mass)."""
+        parent = list(range(len(self.chamber_laws)))
+
+        def root(i):
+            while parent[i] != i:
+                i = parent[i]
+            return i
+
+        for _, a, b in self.connections:
+            parent[root(a)] = root(b)
+        out = []
+        for r in sorted({root(i) for i in range(len(parent))}):
+            c = np.zeros(self.n)
+            for i in range(len(parent)):
+                if root(i) == r:
+                    c[self.layout.chamber_mass[i]] = 1.0
+            out.append(c)
+        return out
+
+    def height(self, u, e):
+        """Spring height [m] of states u (B, n) at inputs e (B,)."""
+        return self.rig.height(u[:, self.layout.rig], e)[0]
+
+    @property
+    def height_limits(self):
+        """(lo, hi) heights (B,) between which the spring laws are physical (with a 1 um margin)."""
+        return self.geometry.lo, self.geometry.hi
+
+    # -- the right-hand side --------------------------------------------------------------------
+    def rhs(self, u, e):
+        """du/dt (B, n) for states u (B, n) and inputs e (B,)."""
+        return self.evaluate(u, e).rates
+
+    def evaluate(self, u, e, *, jacobian: bool = False) -> Evaluation:
+        """Rates, and with ``jacobian`` the Jacobians, at states u (B, n) and inputs e (B,).
+
+        The input e is the rig's: base displacement y [m] (mass rig) or height change z - z0 [m]
+        (stiffness rig).
+        """
+        u = np.asarray(u, float)
+        e = np.asarray(e, float)
+        B, n = u.shape
+        L = self.layout
+        G = n + 1  # gradient columns: the states, then the input
+        out = np.empty((B, n))
+        ur = u[:, L.rig]
+        z, dz_dur, dz_de = self.rig.height(ur, e)
+        A, dA, Vs, dVs = self.geometry.evaluate(z)
+        if jacobian:
+            gz = np.zeros((B, G))
+            gz[:, L.rig] = dz_dur
+            gz[:, n] = dz_de
+            rows = np.zeros((B, n, G))
+        # chambers
+        P, gP = [], []
+        volumes = [Vs if v is None else v for v in self.fixed_volume]
+        for i, (law, V) in enumerate(zip(self.chamber_laws, volumes)):
+            im, qs = L.chamber_mass[i], L.chamber_states[i]
+            q = u[:, qs] if law.state_names else None
+            p, dp_dm, dp_dV, dp_dq = law.pressure(u[:, im], V, q)
+            P.append(p)
+            if jacobian:
+                g = np.zeros((B, G))
+                g[:, im] = dp_dm
+                if i == 0:
+                    g += (dp_dV * dVs)[:, None] * gz
+                if dp_dq is not None:
+                    g[:, qs] += dp_dq
+                gP.append(g)
+        dm = [np.zeros(B) for _ in P]
+        gdm = [np.zeros((B, G)) for _ in P] if jacobian else None
+        mdot0 = np.zeros(B)
+        for k, (law, a, b) in enumerate(self.connections):
+            ks = L.connection_states[k]
+            q = u[:, ks] if law.state_names else None
+            mdot, d_up, d_dn, d_q = law.mass_flow(P[a], P[b], q)
+            o = self.open[k]
+            mdot = o * mdot
+            if k == 0:
+                mdot0 = mdot
+            dm[a] = dm[a] - mdot
+            dm[b] = dm[b] + mdot
+            if law.state_names:
+                r, r_up, r_dn, r_q = law.state_rates(P[a], P[b], q)
+                out[:, ks] = r
+            if jacobian:
+                gm = (o * d_up)[:, None] * gP[a] + (o * d_dn)[:, None] * gP[b]
+                if d_q is not None:
+                    gm[:, ks] += o[:, None] * d_q
+                gdm[a] -= gm
+                gdm[b] += gm
+                if law.state_names:
+                    rows[:, ks] = (r_up[:, :, None] * gP[a][:, None, :] + r_dn[:, :, None] * gP[b][:, None, :])
+                    rows[:, ks, ks] += r_q
+        for i in range(len(P)):
+            out[:, L.chamber_mass[i]] = dm[i]
+            if jacobian:
+                rows[:, L.chamber_mass[i]] = gdm[i]
+        # the spring force and the rig
+        Ps = P[0]
+        F = (Ps - self.p_atm) * A
+        rr, dr_dur, dr_dF, dr_de = self.rig.rates(ur, e, F)
+        out[:, L.rig] = rr
+        gF = None
+        if jacobian:
+            gF = A[:, None] * gP[0] + ((Ps - self.p_atm) * dA)[:, None] * gz
+            rows[:, L.rig] = dr_dF[:, :, None] * gF[:, None, :]
+            rows[:, L.rig, L.rig] += dr_dur
+            rows[:, L.rig, n] += dr_de
+        pr = P[1] if len(P) > 1 else np.full(B, np.nan)
+        signals = {"z": z, "area": A, "volume": Vs, "ps": Ps, "pr": pr, "force": F, "mass_flow": mdot0}
+        signals.update(self.rig.signals(ur, e))
+        phys = (A > 0) & (Vs > 0) & (Ps > 0)
+        for i, p in enumerate(P[1:], 1):
+            phys &= p > 0
+        for im in L.chamber_mass:
+            phys &= u[:, im] > 0
+        signals["physical"] = phys
+        if not jacobian:
+            return Evaluation(out, None, None, signals)
+        return Evaluation(out, rows[:, :, :n], rows[:, :, n], signals, gF)
+
+    # -- trajectories ---------------------------------------------------------------------------
+    def outputs(self, U, e) -> dict:
+        """Signals along a trajectory of design 0: U (n, n_t) states, e (n_t,) inputs.
+
+        Returns the :class:`Evaluation` signals as arrays (n_t,) plus ``air_mass`` (the total) and
+        ``states``.
+        """
+        U = np.asarray(U, float)
+        e = np.asarray(e, float)
+        m = self.take(np.zeros(U.shape[1], int))
+        with np.errstate(all="ignore"):
+            sig = m.evaluate(U.T, e).signals
+        sig["air_mass"] = sum(U[i] for i in self.layout.chamber_mass)
+        return sig

@@ -1,0 +1,152 @@
+"""The linear model of any combination of laws, from the core's analytic Jacobian.
+
+At the static equilibrium ``u0`` the core (:class:`airspring.model.core.Model`) gives
+``A = df/du``, ``B = df/de`` and the force's gradient; the state space of the rig's input to its
+output follows. The model's invariants (the air mass of chambers joined by pipes) are modes at
+s = 0 that the input neither excites nor shows (``c A = 0``, ``c B = 0``); they are projected out,
+so that the poles are those of the paper's eq. (30) and of its generalizations. For the paper's
+laws this system equals the closed forms of :mod:`airspring.model.linear` (eqs. 21-40), tested
+to 1e-9.
+
+Outputs: on the mass rig, the mass's displacement x (so the transfer function is the
+transmissibility X/Y, eq. 30); on the stiffness rig, ``-F`` (so it is the dynamic stiffness
+k(s) = -F/Z, eq. 24).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import InputError
+from .core import Model
+from .suspension import Suspension
+
+__all__ = ["LinearSystem", "linearize"]
+
+
+@dataclass(frozen=True)
+class LinearSystem:
+    """A linearized suspension: ``dw/dt = A w + B e``, output ``C w + D e``.
+
+    Attributes
+    ----------
+    name : str
+        The pipe's name.
+    rig : str
+    A, B, C, D : ndarray
+        The state space in the reduced, scaled coordinates ``w`` (invariants removed).
+    state_names : tuple of str
+        The core's states (before reduction).
+    basis : ndarray, (n, n_w)
+        ``u - u0 = diag(scales) basis w``.
+    scales : ndarray, (n,)
+    input, output : str
+        What e and the output are, with units.
+    """
+
+    name: str
+    rig: str
+    A: np.ndarray
+    B: np.ndarray
+    C: np.ndarray
+    D: np.ndarray
+    state_names: tuple
+    basis: np.ndarray
+    scales: np.ndarray
+    input: str
+    output: str
+
+    def frequency_response(self, frequency):
+        """The complex transfer function at frequencies f [Hz]: X/Y [-] (mass rig) or k [N/m]
+        (stiffness rig)."""
+        f = np.asarray(frequency, float)
+        s = 2j * np.pi * f.ravel()
+        n = self.A.shape[0]
+        if n == 0:
+            return np.broadcast_to(self.D[0, 0] + 0j, f.shape).copy()
+        M = s[:, None, None] * np.eye(n)[None] - self.A[None]
+        X = np.linalg.solve(M, np.broadcast_to(self.B, (s.size, n, 1)))
+        H = (self.C[None] @ X)[:, 0, 0] + self.D[0, 0]
+        return H.reshape(f.shape)
+
+    def poles(self) -> np.ndarray:
+        """Poles [rad/s], complex pairs first (largest imaginary part first)."""
+        if self.A.shape[0] == 0:
+            return np.zeros(0, complex)
+        r = np.linalg.eigvals(self.A)
+        return r[np.argsort(-r.imag)]
+
+    def _pair(self):
+        r = self.poles()
+        if not r.size:
+            return None
+        c = r[np.argmax(r.imag)]
+        return complex(c) if c.imag > 0 else None
+
+    @property
+    def natural_frequency(self) -> float | None:
+        """|s| / (2 pi) of the complex pair with the largest imaginary part [Hz]; None if none."""
+        c = self._pair()
+        return None if c is None else abs(c) / (2 * math.pi)
+
+    @property
+    def damping_ratio(self) -> float | None:
+        """-Re(s) / |s| of that pair [-]; None if none."""
+        c = self._pair()
+        return None if c is None else -c.real / abs(c) + 0.0
+
+    def to_lti(self):
+        """The system as a :class:`scipy.signal.StateSpace`."""
+        from scipy import signal
+
+        return signal.StateSpace(self.A, self.B, self.C, self.D)
+
+
+def linearize(suspension: Suspension, rig: str = "mass") -> LinearSystem:
+    """Linearize a single-pipe suspension (or closed spring) about its static equilibrium.
+
+    Parameters
+    ----------
+    suspension : Suspension
+        Any laws the core knows.
+    rig : {"mass", "stiffness"}
+        The mass rig needs ``load.mass``; on the stiffness rig any mass is ignored.
+
+    Returns
+    -------
+    LinearSystem
+    """
+    if rig == "stiffness" and suspension.mass is not None:
+        suspension = suspension.without_mass()
+    core = Model([suspension], rig)
+    u0 = core.equilibrium()
+    ev = core.evaluate(u0, np.zeros(1), jacobian=True)
+    s = core.scales()[0]
+    A = ev.jacobian[0] * s[None, :] / s[:, None]
+    Bv = (ev.input_jacobian[0] / s)[:, None]
+    if core.rig.primary_output == "x":
+        C = np.zeros((1, core.n))
+        C[0, core.layout.index("x")] = s[core.layout.index("x")]
+        D = np.zeros((1, 1))
+        output = "x [m]"
+    else:
+        g = ev.force_gradient[0]
+        C = -(g[:-1] * s)[None, :]
+        D = np.array([[-g[-1]]])
+        output = "-F [N]"
+    inv = [c * s for c in core.invariants()]
+    if inv:
+        # an orthonormal basis of the states orthogonal to every invariant
+        Cm = np.array(inv)
+        _, sv, vt = np.linalg.svd(Cm)
+        Q = vt[len(inv):].T
+    else:
+        Q = np.eye(core.n)
+    if np.any(~np.isfinite(A)):
+        raise InputError(f"pipe {suspension.name!r}: the linearization is not finite at the static state")
+    return LinearSystem(name=suspension.name, rig=core.rig.name, A=Q.T @ A @ Q, B=Q.T @ Bv, C=C @ Q, D=D,
+                        state_names=core.state_names, basis=Q, scales=s,
+                        input="y [m]" if core.rig.name == "mass" else "z - z0 [m]", output=output)
