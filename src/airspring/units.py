@@ -9,10 +9,12 @@ from __future__ import annotations
 
 import math
 from functools import lru_cache
-
-import pint
+from typing import TYPE_CHECKING
 
 from .errors import InputError
+
+if TYPE_CHECKING:
+    import pint
 
 __all__ = ["to_si", "format_si", "UNITS"]
 
@@ -41,6 +43,9 @@ UNITS: dict[str, str] = {
 
 @lru_cache(maxsize=1)
 def _registry() -> pint.UnitRegistry:
+    """The unit registry, built on the first string with units (pint is imported here, not before)."""
+    import pint
+
     return pint.UnitRegistry(autoconvert_offset_to_baseunit=True)
 
 

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import numpy as np
-from tqdm.auto import tqdm
 
 from ..errors import InputError
 
@@ -28,5 +27,7 @@ def check_frequencies(frequencies) -> np.ndarray:
 
 def progress(total: int, desc: str, enabled: bool | None):
     """A tqdm bar on stderr; ``enabled=None`` shows it only on a terminal."""
+    from tqdm.auto import tqdm
+
     return tqdm(total=total, desc=desc, disable=(None if enabled is None else not enabled),
                 leave=False, unit="run")

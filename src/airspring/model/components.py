@@ -10,14 +10,17 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
-from scipy.interpolate import PchipInterpolator
 
 from .. import checks
 from ..errors import InputError
 from ..physics.flow import poiseuille_restriction
 from ..physics.gas import Gas
+
+if TYPE_CHECKING:
+    from scipy.interpolate import PchipInterpolator
 
 __all__ = ["AirSpring", "Reservoir", "Pipe", "Load", "SpringTable"]
 
@@ -68,6 +71,8 @@ class SpringTable:
         object.__setattr__(self, "height", tuple(map(float, z)))
         object.__setattr__(self, "area", tuple(map(float, a)))
         object.__setattr__(self, "volume", tuple(map(float, v)))
+        from scipy.interpolate import PchipInterpolator  # only when a measured table is used
+
         object.__setattr__(self, "_a", PchipInterpolator(z, a, extrapolate=True))
         object.__setattr__(self, "_v", PchipInterpolator(z, v, extrapolate=True))
 

@@ -5,11 +5,14 @@ directly: no global pyplot state, no display needed."""
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
-from matplotlib.figure import Figure
 
 from ..io.files import atomic_write
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 __all__ = ["save", "plot_frequency_response", "plot_carding", "plot_step", "plot_simulation",
            "pipe_colors"]
@@ -21,6 +24,13 @@ def save(fig: Figure, path) -> None:
     fmt = path.suffix.lstrip(".").lower() or "png"
     with atomic_write(path, "wb") as fh:
         fig.savefig(fh, format=fmt, dpi=120)
+
+
+def _figure(**kwargs) -> Figure:
+    """A new :class:`matplotlib.figure.Figure`; matplotlib is imported on the first figure."""
+    from matplotlib.figure import Figure
+
+    return Figure(**kwargs)
 
 
 def pipe_colors(n: int):
@@ -55,7 +65,7 @@ def plot_frequency_response(res, path=None, *, layout: str = "overlay", title=No
     colors = pipe_colors(npp)
     show_linear = res.model == "nonlinear"
     if layout == "grid":
-        fig = Figure(figsize=(3.2 * npp, 5.2), layout="constrained")
+        fig = _figure(figsize=(3.2 * npp, 5.2), layout="constrained")
         axes = fig.subplots(2, npp, sharex=True, squeeze=False)
         for i, p in enumerate(res.pipes):
             am, ap = axes[0, i], axes[1, i]
@@ -77,7 +87,7 @@ def plot_frequency_response(res, path=None, *, layout: str = "overlay", title=No
         if show_linear:
             axes[0, 0].legend(fontsize=8)
     else:
-        fig = Figure(figsize=(7, 6), layout="constrained")
+        fig = _figure(figsize=(7, 6), layout="constrained")
         axes = fig.subplots(2, 1, sharex=True)
         am, ap = axes
         for i, p in enumerate(res.pipes):
@@ -101,7 +111,7 @@ def plot_frequency_response(res, path=None, *, layout: str = "overlay", title=No
 def plot_carding(res, path=None, *, title=None):
     """Force against height, one panel per pipe (rows) and frequency (columns)."""
     npp, nf = len(res.pipes), res.frequency.size
-    fig = Figure(figsize=(2.6 * nf + 0.5, 2.3 * npp + 0.5), layout="constrained")
+    fig = _figure(figsize=(2.6 * nf + 0.5, 2.3 * npp + 0.5), layout="constrained")
     axes = fig.subplots(npp, nf, squeeze=False, sharex=True)
     for i, p in enumerate(res.pipes):
         for j, f in enumerate(res.frequency):
@@ -122,7 +132,7 @@ def plot_carding(res, path=None, *, title=None):
 def plot_step(res, path=None, *, normalized=False, title=None, ax=None):
     """Mass displacement after a base step, per pipe."""
     if ax is None:
-        fig = Figure(figsize=(7, 4), layout="constrained")
+        fig = _figure(figsize=(7, 4), layout="constrained")
         ax = fig.subplots()
     else:
         fig = ax.figure
@@ -141,7 +151,7 @@ def plot_step(res, path=None, *, normalized=False, title=None, ax=None):
 
 def plot_simulation(res, path=None, title=None):
     """Displacement (or height) and pressures of a SimulationResult."""
-    fig = Figure(figsize=(7, 5), layout="constrained")
+    fig = _figure(figsize=(7, 5), layout="constrained")
     a1, a2 = fig.subplots(2, 1, sharex=True)
     if res.x is not None:
         a1.plot(res.t, res.x * 1e3, label="x (mass)")

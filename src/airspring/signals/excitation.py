@@ -12,7 +12,6 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-from scipy import signal
 
 from .. import checks
 from ..errors import InputError
@@ -183,6 +182,8 @@ class Chirp(Excitation):
             raise InputError(f"method = {self.method!r}: must be 'logarithmic' or 'linear'")
 
     def __call__(self, t):
+        from scipy import signal
+
         t = np.asarray(t, float)
         y = signal.chirp(np.clip(t, 0.0, self.duration), self.f0, self.duration, self.f1,
                          method=self.method, phi=-90)

@@ -42,7 +42,6 @@ from pathlib import Path
 from types import MappingProxyType
 
 import numpy as np
-from scipy import fft
 
 from .. import checks
 from ..errors import InputError
@@ -226,6 +225,8 @@ def road_profile(road_class: str, length: float, *, dx: float = 0.05, seed: int 
     -------
     RoadProfile
     """
+    from scipy import fft
+
     letter = _road_class(road_class)
     length = checks.positive("length", length, "length")
     n_min, n_max = _band(n_min, n_max)
