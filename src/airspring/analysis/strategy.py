@@ -76,16 +76,13 @@ from ..solvers.simulate import SolverOptions
 from ..signals.road import ROAD_CLASSES, RoadExcitation
 from ..model.suspension import Suspension
 from ..control.controllers import FixedValve, KnownFrequency, PSDRule, ZeroCrossingFrequency
+from ..control.names import CONTROLLERS, KINDS
 from ..solvers.switching import SwitchingResult, simulate_switching, strategy_pipes
 
 __all__ = ["KINDS", "CONTROLLERS", "METRICS", "StrategyOptions", "TruePSDRule", "StrategyRun",
            "StrategyResult", "evaluate_strategy", "stepped_frequencies", "sine_fit", "dwell_transmissibility",
            "h1_transmissibility", "crossing_delays"]
 
-#: Excitation kinds of :func:`evaluate_strategy`.
-KINDS = ("stepped", "chirp", "startstop", "road")
-#: Controllers of the switching run.
-CONTROLLERS = ("known", "estimated", "psd")
 #: The metrics of every run, in the order of tables and :meth:`StrategyResult.to_dict`.
 METRICS = ("rms_transmissibility", "peak_transmissibility", "wk_rms_acceleration", "rms_rattle",
            "max_rattle", "switches")

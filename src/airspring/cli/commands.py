@@ -14,7 +14,6 @@ import numpy as np
 
 from .. import __version__
 from ..errors import InputError, SimulationError, ValidityWarning
-from ..units import to_si
 from .args import FREQ, LENGTH, RESTRICTION, TIME, frequency_list, positive_int
 from .output import print_json, text_table, wrote
 
@@ -210,7 +209,8 @@ def _common(p, *, pipes=True):
 
 def _freq_opts(p, amp_default: str, band: str):
     p.add_argument("--model", choices=("linear", "nonlinear"), default="nonlinear")
-    p.add_argument("--amplitude", type=LENGTH, default=to_si(amp_default, "length"),
+    # a string default goes through `type` only when the option is parsed: no unit registry to build the parser
+    p.add_argument("--amplitude", type=LENGTH, default=amp_default,
                    help=f"excitation amplitude with units (default {amp_default})")
     p.add_argument("--frequencies", type=frequency_list, metavar="F1,F2,...",
                    help="comma-separated frequencies [Hz]")

@@ -5,14 +5,14 @@ from __future__ import annotations
 import json
 import sys
 
-from ..design.design import design, load_design_spec
-from ..io.files import atomic_write
-
 __all__ = ["add_cli", "cmd_design"]
 
 
 def cmd_design(args) -> int:
     """``airspring design SPEC.toml [--json] [--plot OUT.png] [--out design.toml] [--report OUT.md]``."""
+    from ..design.design import design, load_design_spec
+    from ..io.files import atomic_write
+
     res = design(load_design_spec(args.spec))
     if args.plot:
         res.plot(args.plot)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from ..analysis.strategy import CONTROLLERS, KINDS, evaluate_strategy
+from ..control.names import CONTROLLERS, KINDS
 from ..errors import InputError
 from ..signals.road import ROAD_CLASSES
 from .args import quantity, whole_number
@@ -23,6 +23,7 @@ def _road_class_arg(text: str) -> str:
 
 def cmd_strategy(args) -> int:
     """``airspring strategy CONFIG [--excitation ...] ...``: evaluate and print a table or JSON."""
+    from ..analysis.strategy import evaluate_strategy
     from ..io.config import load_config
 
     if args.road_csv is not None and args.road_class is not None:

@@ -8,7 +8,6 @@ import time
 from pathlib import Path
 
 from ..errors import InputError
-from ..sweep.sweep import design_chart, run_sweep
 from ..units import UNITS, to_si
 from .args import positive_int
 
@@ -17,6 +16,8 @@ __all__ = ["add_cli", "cmd_sweep", "cmd_chart"]
 
 def cmd_sweep(args) -> int:
     """``airspring sweep SPEC.toml``: run, write the NetCDF, print a one-line summary."""
+    from ..sweep.sweep import run_sweep
+
     spec_path = Path(args.spec)
     out = Path(args.out) if args.out else spec_path.with_suffix(".nc")
     started = time.perf_counter()
@@ -59,6 +60,8 @@ def _select_value(ds, name: str, text: str):
 
 def cmd_chart(args) -> int:
     """``airspring chart RESULTS.nc --var NAME --x PARAM --y PARAM --plot OUT.png``."""
+    from ..sweep.sweep import design_chart
+
     ds = _open_results(args.results)
     select = {}
     for item in args.select or []:
