@@ -9,7 +9,9 @@ Cases (issue "Fast periodic steady states"):
 2. nonlinear transmissibility, ``nieto2008``, 4 pipes x 60 frequencies, 0.5-7 Hz, 1.5 mm;
 3. ``airspring reproduce``, whole;
 4. linear model, 10^6 design-frequency points;
-5. a sweep of nonlinear variants, serial and on a 2-worker LocalCluster; 100, 1000, 10000 variants.
+5. a sweep of nonlinear variants, serial and on a 2-worker LocalCluster; 100, 1000, 10000 variants;
+6. start-up (issue "Fast start"): ``airspring linear nieto2008 --json`` in a fresh process against a
+   fresh ``python -c "import numpy, pint"``, best of 7 each (``benchmarks/startup.py``).
 
 The baseline of cases 1 and 2 is what one would write by hand with SciPy: for each pipe and
 frequency one ``solve_ivp`` (Radau, rtol 1e-8, the model's analytic Jacobian) from static
@@ -44,6 +46,9 @@ from airspring.solvers.simulate import NonlinearModel
 from airspring.solvers.steady import SteadyStateOptions, first_harmonic
 
 HERE = Path(__file__).parent
+sys.path.insert(0, str(HERE))
+
+import startup  # noqa: E402  (benchmarks/startup.py, case 6)
 
 
 # --- the straightforward baseline ---------------------------------------------------------------
@@ -237,7 +242,7 @@ def machine():
 
 
 def report(r, quick, sizes) -> str:
-    c1, c2, c3, c4, c5 = r["case1"], r["case2"], r["case3"], r["case4"], r["case5"]
+    c1, c2, c3, c4, c5, c6 = r["case1"], r["case2"], r["case3"], r["case4"], r["case5"], r["case6"]
     L = ["# airspring benchmarks", "",
          f"Machine: {machine()}.", f"Run: {time.strftime('%Y-%m-%d %H:%M:%S %Z')}, `python benchmarks/bench.py"
          f"{' --quick' if quick else ''}`. Times are the best of 5 (fast paths) or one run (baselines), "
@@ -269,7 +274,7 @@ def report(r, quick, sizes) -> str:
     if len(sizes) > 1:
         per = [c5[n]["serial_s"] / n * 1e3 for n in sizes]
         L += ["", "Serial time per variant: " + ", ".join(f"{p:.1f} ms ({n})" for p, n in zip(per, sizes)) + "."]
-    L.append("")
+    L += ["", "## 6: start-up of a closed-form command", "", startup.line(c6), ""]
     return "\n".join(L)
 
 
@@ -282,7 +287,8 @@ def main():
     r = {}
     for key, fn in (("case1", lambda: case_frequency("stiffness", args.quick)),
                     ("case2", lambda: case_frequency("transmissibility", args.quick)),
-                    ("case3", case_reproduce), ("case4", case_linear), ("case5", lambda: case_sweep(sizes))):
+                    ("case3", case_reproduce), ("case4", case_linear), ("case5", lambda: case_sweep(sizes)),
+                    ("case6", startup.measure)):
         print(f"{key} ...", file=sys.stderr, flush=True)
         r[key] = fn()
         print(json.dumps(r[key], default=str), file=sys.stderr, flush=True)
