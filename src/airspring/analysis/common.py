@@ -1,11 +1,12 @@
-"""Helpers shared by the analyses (and by :mod:`airspring.analysis.strategy`): model and frequency checks, a progress bar."""
+"""Helpers shared by the analyses: model and frequency checks, a progress bar
+(:func:`airspring.parallel.progress_bar`)."""
 
 from __future__ import annotations
 
 import numpy as np
-from tqdm.auto import tqdm
 
 from ..errors import InputError
+from ..parallel import progress_bar as progress
 
 MODELS = ("linear", "nonlinear")
 
@@ -24,9 +25,3 @@ def check_frequencies(frequencies) -> np.ndarray:
         bad = f[~(np.isfinite(f) & (f > 0))][0]
         raise InputError(f"frequency = {float(bad):g} Hz: must be > 0")
     return f
-
-
-def progress(total: int, desc: str, enabled: bool | None):
-    """A tqdm bar on stderr; ``enabled=None`` shows it only on a terminal."""
-    return tqdm(total=total, desc=desc, disable=(None if enabled is None else not enabled),
-                leave=False, unit="run")
