@@ -1,0 +1,231 @@
+"""The evaluation of the strategy (:func:`evaluate_strategy`): the switching run, its oracle and
+every passive pipe on one excitation, simulated in worker processes
+(:func:`airspring.parallel.run_parallel`) and measured (:mod:`.measures`)."""
+
+from __future__ import annotations
+
+import math
+import time
+import warnings
+from pathlib import Path
+
+import numpy as np
+
+from ... import checks
+from ...control.controllers import FixedValve, KnownFrequency, PSDRule, ZeroCrossingFrequency
+from ...errors import InputError, SimulationError, ValidityWarning
+from ...model.linear import LinearModel
+from ...model.suspension import Suspension
+from ...parallel import check_workers, run_parallel
+from ...signals.excitation import Chirp, RunUpDown, SteppedSine
+from ...signals.road import ROAD_CLASSES, RoadExcitation
+from ...solvers.simulate import SolverOptions
+from ...solvers.switching import simulate_switching, strategy_pipes
+from .measures import failed_run, measure_run, stepped_frequencies
+from .options import CONTROLLERS, DEFAULT_DURATION, KINDS, SINE_KINDS, StrategyOptions
+from .oracle import TruePSDRule
+from .result import StrategyResult
+
+__all__ = ["evaluate_strategy"]
+
+
+def _simulate(job):
+    """Run one job (top level, so that worker processes can pickle it): ``(SwitchingResult or
+    None, wall time [s], error message or "")``."""
+    name, suspension, excitation, duration, controller, control_period, t_eval, rtol = job
+    t0 = time.perf_counter()
+    try:
+        sw = simulate_switching(suspension, excitation, duration, controller, control_period=control_period,
+                                t_eval=t_eval, options=SolverOptions(rtol=rtol), warn=False)
+    except SimulationError as exc:
+        return None, time.perf_counter() - t0, str(exc)
+    # simulate_switching names its validity notes after the first valve position: use the run's name
+    first = f"in run {sw.positions[0]!r}"
+    sw.notes = [n.replace(first, f"in run {name!r}") if n.endswith(first) else n for n in sw.notes]
+    sw.result.notes = list(sw.notes)
+    sw.result.name = name
+    return sw, time.perf_counter() - t0, ""
+
+
+def _check_band(band) -> tuple[float, float]:
+    try:
+        lo, hi = (float(b) for b in band)
+    except (TypeError, ValueError):
+        raise InputError(f"band = {band!r}: must be two frequencies (f_min, f_max) in Hz") from None
+    if not (math.isfinite(lo) and math.isfinite(hi) and 0 < lo < hi):
+        raise InputError(f"band = ({lo:g} Hz, {hi:g} Hz): must satisfy 0 < f_min < f_max")
+    return lo, hi
+
+
+def _build_excitation(kind, band, duration, amplitude, road_class, speed, seed, road_csv, f_tr, opt):
+    """(excitation, duration [s], description dict)."""
+    if kind == "stepped":
+        f = stepped_frequencies(band, opt.points, f_tr)
+        dwell = opt.dwell if duration is None else duration / f.size
+        if dwell * f.min() < 1 - 1e-9:
+            raise InputError(f"dwell = {dwell:.6g} s: shorter than one period of the lowest frequency "
+                             f"{f.min():g} Hz ({1 / f.min():.6g} s); give duration >= {f.size / f.min():.6g} s "
+                             f"for {f.size} dwells")
+        ex = SteppedSine(amplitude, tuple(f), dwell)
+        info = {"kind": kind, "amplitude_m": amplitude, "frequencies_hz": [float(v) for v in f], "dwell_s": dwell}
+        return ex, ex.duration, info
+    T = DEFAULT_DURATION if duration is None else duration
+    if kind == "chirp":
+        ex = Chirp(amplitude, band[0], band[1], T)
+        return ex, T, {"kind": kind, "amplitude_m": amplitude, "f0_hz": band[0], "f1_hz": band[1],
+                       "method": "logarithmic"}
+    if kind == "startstop":
+        ex = RunUpDown(amplitude, band[0], band[1], T / 2)
+        return ex, T, {"kind": kind, "amplitude_m": amplitude, "f_min_hz": band[0], "f_max_hz": band[1],
+                       "ramp_s": T / 2}
+    if road_csv is not None:
+        ex = RoadExcitation.from_csv(road_csv, speed, duration)
+        return ex, ex.duration, {"kind": kind, "profile": str(road_csv), "speed_m_s": speed}
+    ex = RoadExcitation(road_class, speed, T, seed=seed)
+    return ex, T, {"kind": kind, "road_class": ex.road_class, "speed_m_s": speed, "seed": seed}
+
+
+def evaluate_strategy(suspension: Suspension, excitation_kind: str = "stepped", *, controller: str | None = None,
+                      road_class: str = "C", speed: float = 20.0, duration: float | None = None,
+                      amplitude: float = 1.5e-3, seed: int = 0, road_csv: str | Path | None = None,
+                      band: tuple[float, float] = (0.5, 7.0), show_progress: bool | None = None,
+                      options: StrategyOptions = StrategyOptions(), workers: int | None = 1) -> StrategyResult:
+    """Evaluate the switching strategy against its oracle and every passive pipe (module docstring).
+
+    Parameters
+    ----------
+    suspension : Suspension
+        The mass rig with a reservoir and at least two pipes; the valve switches between the
+        smallest-C_r pipe (below f_tr) and the largest (above), :func:`strategy_pipes`.
+    excitation_kind : {"stepped", "chirp", "startstop", "road"}
+    controller : {"known", "estimated", "psd"} or None
+        Controller of the switching run; None: ``"known"`` for the sine-type excitations,
+        ``"psd"`` for roads. ``"known"`` needs a sine-type excitation.
+    road_class : str
+        ISO 8608 class "A" to "H" of a generated road (ignored with ``road_csv``).
+    speed : float
+        Vehicle speed [m/s], > 0 (roads).
+    duration : float or None
+        Simulated time [s], > 0. None: stepped ``points + 1`` dwells of ``options.dwell``; chirp,
+        start-stop and generated road 60 s; a measured road the whole profile. For stepped sines a
+        duration sets the dwell (duration / dwells).
+    amplitude : float
+        Base displacement amplitude of the sine-type excitations [m], > 0.
+    seed : int
+        Seed of the generated road's phases, >= 0.
+    road_csv : str or Path or None
+        A measured road profile (``distance [m], height [mm]``, :meth:`RoadExcitation.from_csv`)
+        instead of a generated one; only with ``excitation_kind="road"``.
+    band : (float, float)
+        Frequency band [Hz] of the sine-type excitations and of the metrics.
+    show_progress : bool or None
+        A progress bar over the runs on stderr; None: only on a terminal.
+    options : StrategyOptions
+        Dwells, fit window, control and sampling rates, Welch segment.
+    workers : int or None
+        Processes running the simulations in parallel (1: in this process; None: the cores
+        available, :func:`airspring.parallel.available_cores`).
+
+    Returns
+    -------
+    StrategyResult
+
+    Raises
+    ------
+    InputError
+        An unknown excitation kind or controller, a non-physical value, a suspension without a
+        sprung mass or with fewer than two pipes.
+    SimulationError
+        A run failed (the run is named).
+    """
+    t_start = time.perf_counter()
+    if excitation_kind not in KINDS:
+        raise InputError(f"excitation_kind = {excitation_kind!r}: must be one of {', '.join(KINDS)}")
+    if controller is None:
+        controller = "psd" if excitation_kind == "road" else "known"
+    if controller not in CONTROLLERS:
+        raise InputError(f"controller = {controller!r}: must be one of {', '.join(CONTROLLERS)} "
+                         "(known frequency, zero-crossing estimate, running PSD)")
+    if controller == "known" and excitation_kind == "road":
+        raise InputError("controller = 'known' needs an excitation with a frequency (stepped, chirp, startstop), "
+                         "not a road; use controller = 'psd' or 'estimated'")
+    if not isinstance(options, StrategyOptions):
+        raise InputError(f"options = {options!r}: must be a StrategyOptions")
+    speed = checks.positive("speed", speed, "velocity")
+    amplitude = checks.positive("amplitude", amplitude, "length")
+    if duration is not None:
+        duration = checks.positive("duration", duration, "time")
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise InputError(f"seed = {seed!r}: must be an integer >= 0")
+    if road_csv is not None and excitation_kind != "road":
+        raise InputError(f"road_csv = {str(road_csv)!r} with excitation_kind = {excitation_kind!r}: "
+                         "a road profile needs excitation_kind = 'road'")
+    if road_csv is None and excitation_kind == "road":
+        letter = road_class.strip().upper() if isinstance(road_class, str) else None
+        if letter not in ROAD_CLASSES:
+            raise InputError(f"road_class = {road_class!r}: must be one of {', '.join(ROAD_CLASSES)} "
+                             "(ISO 8608, A very good to H very poor)")
+    workers = check_workers(workers)
+    band = _check_band(band)
+    if suspension.mass is None:
+        raise InputError("the strategy runs on the mass rig: load.mass is not set")
+    if suspension.reservoir is None:
+        raise InputError("the switching strategy needs a reservoir and at least two pipes; the suspension "
+                         "is a closed spring")
+    below, above = strategy_pipes(suspension)
+    for p in suspension.pipes:
+        if p.name in ("switching", "oracle"):
+            raise InputError(f"pipe name {p.name!r}: reserved for a run of the evaluation; rename the pipe")
+    lin_b = LinearModel.from_suspension(suspension.with_pipe(below))
+    lin_a = LinearModel.from_suspension(suspension.with_pipe(above))
+    f_tr = lin_b.transition_frequency
+    t_tr = lin_b.transmissibility_at_transition
+    if f_tr is None or not (math.isfinite(t_tr) and t_tr > 0):
+        raise InputError(f"the linear model has no transition point (theta = {lin_b.theta:.6g})")
+
+    excitation, T, info = _build_excitation(excitation_kind, band, duration, amplitude, road_class, speed,
+                                            seed, road_csv, f_tr, options)
+    if options.control_period > T:
+        raise InputError(f"control_period = {options.control_period:g} s: longer than the run ({T:g} s)")
+    n = int(math.floor(T * options.sample_rate + 1e-9)) + 1
+    t_eval = np.arange(n) / options.sample_rate
+
+    def make_controller():
+        if controller == "known":
+            return KnownFrequency(f_tr, below, above)
+        if controller == "estimated":
+            return ZeroCrossingFrequency(f_tr, below, above)
+        return PSDRule(f_tr, below, above, lin_b, lin_a)
+
+    if excitation_kind in SINE_KINDS:
+        oracle = KnownFrequency(f_tr, below, above, hysteresis=0.0, min_dwell=0.0)
+        oracle_label = "known frequency, no hysteresis, no dwell"
+    else:
+        oracle = TruePSDRule(f_tr, below, above, lin_b, lin_a)
+        oracle_label = ("PSD rule on the true ISO 8608 PSD" if road_csv is None
+                        else "PSD rule on a centred (non-causal) window")
+    labels = {"known": "known frequency", "estimated": "zero-crossing estimate", "psd": "running PSD rule"}
+    jobs = [("switching", "switching", labels[controller], make_controller()),
+            ("oracle", "oracle", oracle_label, oracle)]
+    jobs += [(p.name, "passive", f"fixed valve {p.name}", FixedValve(p.name)) for p in suspension.pipes]
+    rtol = options.rtol or (1e-5 if excitation_kind == "road" else 1e-7)
+    payload = [(name, suspension, excitation, T, ctrl, options.control_period, t_eval, rtol)
+               for name, _, _, ctrl in jobs]
+
+    outputs = run_parallel(_simulate, payload, workers, progress=show_progress, desc=f"strategy ({excitation_kind})")
+
+    runs, notes = [], []
+    for (name, kind, label, _), (sw, elapsed, error) in zip(jobs, outputs):
+        if sw is None:
+            runs.append(failed_run(name, kind, label, elapsed, error))
+            notes.append(f"run {name!r} failed: {error}")
+            continue
+        runs.append(measure_run(name, kind, label, sw, elapsed, excitation, excitation_kind, band, f_tr, below,
+                                above, suspension, options, controller in ("known", "estimated")))
+        notes.extend(sw.notes)
+    for note in notes:
+        warnings.warn(note, ValidityWarning, stacklevel=2)
+    return StrategyResult(f_transition=float(f_tr), transmissibility_at_transition=float(t_tr), below=below,
+                          above=above, excitation_kind=excitation_kind, controller=controller,
+                          excitation=excitation, duration=float(T), band=band, runs=runs, notes=notes,
+                          elapsed=time.perf_counter() - t_start, excitation_info=info)

@@ -1,0 +1,273 @@
+"""Results of a strategy evaluation: :class:`StrategyRun` (one run and its metrics) and
+:class:`StrategyResult` (all runs, the comparisons, JSON, CSV, a text report; the figure is drawn
+by :func:`airspring.plotting.strategy.plot_strategy`)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from ...errors import InputError
+from ...signals.excitation import Excitation
+from ...solvers.switching import SwitchingResult
+
+__all__ = ["METRICS", "METRIC_UNITS", "StrategyRun", "StrategyResult"]
+
+#: The metrics of every run, in the order of tables and :meth:`StrategyResult.to_dict`.
+METRICS = ("rms_transmissibility", "peak_transmissibility", "wk_rms_acceleration", "rms_rattle",
+           "max_rattle", "switches")
+#: Units of the metrics, for tables.
+METRIC_UNITS = {"rms_transmissibility": "-", "peak_transmissibility": "-", "wk_rms_acceleration": "m/s^2",
+                "rms_rattle": "m", "max_rattle": "m", "switches": "-"}
+
+
+@dataclass
+class StrategyRun:
+    """One run of a strategy evaluation and its metrics.
+
+    Attributes
+    ----------
+    name : str
+        ``"switching"``, ``"oracle"`` or a pipe name.
+    kind : {"switching", "oracle", "passive"}
+    controller : str
+        What drove the valve.
+    run : SwitchingResult or None
+        The time history (``run.result``), valve positions and the controller's estimate.
+    rms_transmissibility, peak_transmissibility : float
+        Over the band [-] (see the module docstring).
+    wk_rms_acceleration : float
+        Wk-weighted RMS mass acceleration [m/s^2].
+    rms_rattle, max_rattle : float
+        RMS and largest modulus of z - z0 [m].
+    switches : int
+    frequency : ndarray
+        Frequencies of the transmissibility [Hz]: the dwells (stepped) or the H1 bins in the band.
+    transmissibility : ndarray of complex
+        X/Y at ``frequency``.
+    delays, switch_delays : list of float
+        Estimator and switch delays [s] (switching run, sine-type excitations).
+    elapsed : float
+        Wall time of the simulation [s].
+    success : bool
+        False when the simulation failed (e.g. the spring left the physical range of its laws):
+        then ``run`` is None, the metrics are NaN and ``message`` says why.
+    message : str
+    """
+
+    name: str
+    kind: str
+    controller: str
+    run: SwitchingResult
+    rms_transmissibility: float
+    peak_transmissibility: float
+    wk_rms_acceleration: float
+    rms_rattle: float
+    max_rattle: float
+    switches: int
+    frequency: np.ndarray
+    transmissibility: np.ndarray
+    delays: list = field(default_factory=list)
+    switch_delays: list = field(default_factory=list)
+    elapsed: float = 0.0
+    success: bool = True
+    message: str = ""
+
+    @property
+    def delay(self) -> float | None:
+        """Mean estimator delay [s]; None where not measured."""
+        return float(np.mean(self.delays)) if self.delays else None
+
+    @property
+    def switch_delay(self) -> float | None:
+        """Mean delay from a true crossing of f_tr to the valve switching [s]; None if none."""
+        return float(np.mean(self.switch_delays)) if self.switch_delays else None
+
+    def metrics(self) -> dict:
+        """The metrics by name (:data:`METRICS`)."""
+        return {k: getattr(self, k) for k in METRICS}
+
+    def to_dict(self) -> dict:
+        d = {"name": self.name}
+        d.update({k: _json_number(v) for k, v in self.metrics().items()})
+        d.update({"kind": self.kind, "controller": self.controller, "delay_s": _json_number(self.delay),
+                  "switch_delay_s": _json_number(self.switch_delay), "elapsed_s": round(self.elapsed, 3),
+                  "success": self.success})
+        if not self.success:
+            d["error"] = self.message
+        return d
+
+
+def _json_number(v):
+    if v is None:
+        return None
+    if isinstance(v, (int, np.integer)) and not isinstance(v, bool):
+        return int(v)
+    v = float(v)
+    return v if math.isfinite(v) else None
+
+
+@dataclass
+class StrategyResult:
+    """The operating strategy evaluated on one excitation (:func:`evaluate_strategy`).
+
+    Attributes
+    ----------
+    f_transition : float
+        Transition frequency of the linear model [Hz], eq. (39).
+    transmissibility_at_transition : float
+        ``|X/Y|_tr`` [-], eq. (40).
+    below, above : str
+        Pipes used below and above f_tr (smallest and largest C_r).
+    excitation_kind : str
+    controller : str
+        Controller of the switching run.
+    excitation : Excitation
+    duration : float
+        [s].
+    band : tuple of float
+        [Hz].
+    runs : list of StrategyRun
+        ``switching``, ``oracle``, then every pipe passive, in the suspension's order.
+    notes : list of str
+        Validity notes of the runs (laminar flow, stroke).
+    elapsed : float
+        Wall time of the evaluation [s].
+    """
+
+    f_transition: float
+    transmissibility_at_transition: float
+    below: str
+    above: str
+    excitation_kind: str
+    controller: str
+    excitation: Excitation
+    duration: float
+    band: tuple
+    runs: list
+    notes: list = field(default_factory=list)
+    elapsed: float = 0.0
+    excitation_info: dict = field(default_factory=dict)
+
+    def run(self, name: str) -> StrategyRun:
+        """The run called ``name``."""
+        for r in self.runs:
+            if r.name == name:
+                return r
+        raise InputError(f"run {name!r}: none; runs are {', '.join(r.name for r in self.runs)}")
+
+    @property
+    def passive(self) -> list:
+        """The passive runs."""
+        return [r for r in self.runs if r.kind == "passive"]
+
+    def best_passive(self, metric: str = "rms_transmissibility") -> StrategyRun | None:
+        """The successful passive run with the smallest ``metric``; None if every one failed."""
+        if metric not in METRICS:
+            raise InputError(f"metric = {metric!r}: must be one of {', '.join(METRICS)}")
+        ok = [r for r in self.passive if r.success]
+        return min(ok, key=lambda r: getattr(r, metric)) if ok else None
+
+    def improvement(self, metric: str = "rms_transmissibility", run: str = "switching") -> float:
+        """``1 - metric(run) / metric(best passive run)`` [-]: > 0 where ``run`` does better
+        (NaN where a run failed)."""
+        best = self.best_passive(metric)
+        if best is None:
+            return math.nan
+        return 1.0 - getattr(self.run(run), metric) / getattr(best, metric)
+
+    def penalty(self, metric: str = "wk_rms_acceleration") -> float:
+        """``metric(switching) / metric(oracle) - 1`` [-]: what the realisable controller loses
+        against perfect knowledge."""
+        if metric not in METRICS or metric == "switches":
+            raise InputError(f"metric = {metric!r}: must be one of {', '.join(METRICS[:-1])}")
+        return getattr(self.run("switching"), metric) / getattr(self.run("oracle"), metric) - 1.0
+
+    # -- output -------------------------------------------------------------------------------
+    def to_dict(self) -> dict:
+        """JSON-ready: ``f_transition`` [Hz], ``transmissibility_at_transition``, ``below``,
+        ``above``, ``runs`` (``name`` and the :data:`METRICS`, plus ``kind``, ``controller``,
+        ``delay_s``, ``switch_delay_s``, ``elapsed_s``), and ``excitation``, ``controller``,
+        ``duration_s``, ``band_hz``, ``best_passive``, ``improvement_vs_best_passive``,
+        ``penalty_vs_oracle``, ``notes``, ``elapsed_s``. Non-finite numbers become null."""
+        metrics = METRICS[:-1]
+        return {
+            "f_transition": self.f_transition,
+            "transmissibility_at_transition": self.transmissibility_at_transition,
+            "below": self.below,
+            "above": self.above,
+            "runs": [r.to_dict() for r in self.runs],
+            "excitation": dict(self.excitation_info),
+            "controller": self.controller,
+            "duration_s": self.duration,
+            "band_hz": list(self.band),
+            "best_passive": {m: getattr(self.best_passive(m), "name", None) for m in metrics},
+            "improvement_vs_best_passive": {m: _json_number(self.improvement(m)) for m in metrics},
+            "penalty_vs_oracle": {m: _json_number(self.penalty(m)) for m in metrics},
+            "notes": list(self.notes),
+            "elapsed_s": round(self.elapsed, 3),
+        }
+
+    def to_csv(self, path: str | Path) -> None:
+        """Write the metrics table, one row per run (columns ``name``, ``kind``, the
+        :data:`METRICS` in SI, ``delay_s``, ``switch_delay_s``), atomically."""
+        from ...io.results import write_table
+
+        cols = {"name": [r.name for r in self.runs], "kind": [r.kind for r in self.runs]}
+        for m in METRICS:
+            cols[m] = np.array([getattr(r, m) for r in self.runs], dtype=float if m != "switches" else int)
+        cols["delay_s"] = np.array([np.nan if r.delay is None else r.delay for r in self.runs])
+        cols["switch_delay_s"] = np.array([np.nan if r.switch_delay is None else r.switch_delay for r in self.runs])
+        write_table(path, cols)
+
+    def report(self) -> str:
+        """A readable summary: the transition point, the metrics table, the comparisons."""
+        head = (f"strategy: {self.excitation_kind} excitation, {self.controller} controller, "
+                f"{self.duration:.6g} s, band {self.band[0]:g}-{self.band[1]:g} Hz\n"
+                f"transition: f_tr = {self.f_transition:.6g} Hz, |X/Y|_tr = "
+                f"{self.transmissibility_at_transition:.6g}; below: {self.below}, above: {self.above}")
+        header = ["run"] + [f"{m} [{METRIC_UNITS[m]}]" for m in METRICS] + ["delay [s]"]
+        rows = [[r.name] + ([getattr(r, m) for m in METRICS] if r.success else ["failed"] * len(METRICS))
+                + ["-" if r.delay is None else r.delay] for r in self.runs]
+        lines = [head, _text_table(rows, header)]
+        for m in ("rms_transmissibility", "wk_rms_acceleration"):
+            best, imp, pen = self.best_passive(m), self.improvement(m), self.penalty(m)
+            if best is None or not math.isfinite(imp):
+                lines.append(f"{m}: no comparison with the passive pipes (runs failed)")
+                continue
+            against = f"{100 * pen:+.1f} % against the oracle" if math.isfinite(pen) else "oracle failed"
+            lines.append(f"{m}: switching {-100 * imp:+.1f} % against the best passive pipe ({best.name}), "
+                         f"{against} (negative: switching lower)")
+        for n in self.notes:
+            lines.append(f"note: {n}")
+        return "\n".join(lines)
+
+    def plot(self, path=None, *, title: str | None = None):
+        """The figure of the evaluation (:func:`airspring.plotting.strategy.plot_strategy`): time
+        histories of the switching run and the transmissibility of every run.
+
+        Parameters
+        ----------
+        path : str or Path, optional
+            Save the figure there (PNG unless the suffix says otherwise), atomically.
+        title : str, optional
+            Figure title (default: the excitation kind).
+
+        Returns ``(fig, axes)`` (axes: displacement, deflection, valve, transmissibility)."""
+        from ...plotting.strategy import plot_strategy
+
+        return plot_strategy(self, path, title=title)
+
+
+def _text_table(rows, header) -> str:
+    def cell(c):
+        if isinstance(c, (float, np.floating)):
+            return "%.6g" % c
+        return str(c)
+
+    cells = [header] + [[cell(c) for c in r] for r in rows]
+    widths = [max(len(r[i]) for r in cells) for i in range(len(header))]
+    return "\n".join("  ".join(c.rjust(w) for c, w in zip(r, widths)) for r in cells)
