@@ -17,7 +17,6 @@ Runs every analysis of Nieto et al. (2008) on the presets ``nieto2008`` (mass ri
 
 from __future__ import annotations
 
-import os
 import time
 import warnings
 from pathlib import Path
@@ -30,6 +29,7 @@ from ..io.config import load_config
 from ..errors import ValidityWarning
 from ..io.files import atomic_write
 from ..model.linear import LinearModel
+from ..parallel import available_cores, can_fork, process_pool
 from .identified import PIPE_LABELS, RIG, TABLE1, identify_rig
 from ..io.results import write_table
 from ..solvers.steady import SteadyStateOptions
@@ -247,13 +247,9 @@ class _Figures:
     def __init__(self, parallel: bool):
         self.pool = None
         self.jobs = []
-        if parallel and (os.cpu_count() or 1) > 1:
-            import multiprocessing as mp
-            from concurrent.futures import ProcessPoolExecutor
-
-            if "fork" in mp.get_all_start_methods():
-                self.pool = ProcessPoolExecutor(max_workers=min(2, os.cpu_count() or 1),
-                                                mp_context=mp.get_context("fork"))
+        cores = available_cores()
+        if parallel and cores > 1 and can_fork():
+            self.pool = process_pool(min(2, cores))
 
     def submit(self, fn, *args, **kwargs):
         if self.pool is None:
