@@ -1,6 +1,7 @@
 """The package's process pool (:mod:`airspring.parallel`): ordered results, the serial path, the
 default worker count, errors, and workers that die with their parent."""
 
+import argparse
 import os
 import signal
 import subprocess
@@ -69,6 +70,18 @@ def test_a_task_error_is_raised_here(workers):
 def test_progress_bar(capsys):
     assert run_parallel(_square, range(3), workers=1, progress=True, desc="squares") == [0, 1, 4]
     assert "squares" in capsys.readouterr().err
+
+
+def test_strategy_cli_defaults_to_the_available_cores():
+    from airspring.cli.strategy import add_cli
+
+    ap = argparse.ArgumentParser(prog="airspring")
+    sub = ap.add_subparsers(dest="command", required=True)
+    add_cli(sub)
+    assert ap.parse_args(["strategy", "nieto2008"]).workers is None
+    assert ap.parse_args(["strategy", "nieto2008", "--workers", "3"]).workers == 3
+    text = " ".join(sub.choices["strategy"].format_help().split())
+    assert f"default: the cores available, {available_cores()} here" in text
 
 
 SCRIPT = textwrap.dedent("""

@@ -7,6 +7,7 @@ import sys
 
 from ..analysis.strategy import CONTROLLERS, KINDS, evaluate_strategy
 from ..errors import InputError
+from ..parallel import available_cores
 from ..signals.road import ROAD_CLASSES
 from .args import quantity, whole_number
 from .output import print_json, wrote
@@ -74,7 +75,8 @@ def add_cli(subparsers) -> None:
     p.add_argument("--fmin", type=freq, default=None, help="band low end [Hz] (default 0.5 Hz)")
     p.add_argument("--fmax", type=freq, default=None, help="band high end [Hz] (default 7 Hz)")
     p.add_argument("--seed", type=whole_number(0), default=0, help="seed of the generated road (default 0)")
-    p.add_argument("--workers", type=whole_number(1), default=1, help="parallel processes (default 1)")
+    p.add_argument("--workers", type=whole_number(1), default=None,
+                   help=f"parallel processes (default: the cores available, {available_cores()} here)")
     p.add_argument("--json", action="store_true", help="print the result as JSON")
     p.add_argument("--plot", metavar="OUT.png", help="write time histories and transmissibilities")
     p.add_argument("--csv", metavar="OUT", help="write the metrics table as CSV")
