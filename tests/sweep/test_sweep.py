@@ -28,7 +28,8 @@ xr = pytest.importorskip("xarray")
 
 from airspring.cli import commands as cli  # noqa: E402
 from airspring.cli.sweep import add_cli as add_sweep_cli  # noqa: E402
-from airspring.sweep import sweep  # noqa: E402
+import airspring.sweep as sweep  # noqa: E402
+from airspring.sweep import run as sweep_run  # noqa: E402
 from airspring.io.config import load_config  # noqa: E402
 from airspring.errors import ConfigError, InputError  # noqa: E402
 from airspring.model.linear import LinearModel  # noqa: E402
@@ -405,13 +406,13 @@ transmissibility = { model = "linear", points = 7 }
 #: Runs the sweep serially, one variant per chunk, each chunk 0.2 s slower than it is.
 KILLED = """
 import sys, time
-from airspring.sweep import sweep
-compute = sweep._run_chunk
+from airspring.sweep import run
+compute = run.run_chunk
 def slow(*args):
     time.sleep(0.2)
     return compute(*args)
-sweep._run_chunk = slow
-sweep.run_sweep(sys.argv[1], sys.argv[2], serial=True, chunk=1, progress=False)
+run.run_chunk = slow
+run.run_sweep(sys.argv[1], sys.argv[2], serial=True, chunk=1, progress=False)
 """
 
 
@@ -471,7 +472,7 @@ def interrupted(spec, out, monkeypatch):
         raise KeyboardInterrupt
 
     with monkeypatch.context() as m:
-        m.setattr(sweep, "_write_netcdf", stop)
+        m.setattr(sweep_run, "write_netcdf", stop)
         with pytest.raises(KeyboardInterrupt):
             sweep.run_sweep(spec, out, serial=True, chunk=5, progress=False)
     assert not out.exists()

@@ -8,7 +8,7 @@ import time
 from pathlib import Path
 
 from ..errors import InputError
-from ..sweep.sweep import design_chart, run_sweep
+from ..sweep.run import run_sweep
 from ..units import UNITS, to_si
 from .args import positive_int
 
@@ -59,6 +59,8 @@ def _select_value(ds, name: str, text: str):
 
 def cmd_chart(args) -> int:
     """``airspring chart RESULTS.nc --var NAME --x PARAM --y PARAM --plot OUT.png``."""
+    from ..plotting.sweep import design_chart  # matplotlib only for this command
+
     ds = _open_results(args.results)
     select = {}
     for item in args.select or []:
