@@ -515,8 +515,8 @@ def test_design_chart_of_a_grid(tmp_path):
     path = tmp_path / "grid.png"
     fig, ax = sweep.design_chart(ds, "f_n", "reservoir.volume", "spring.area_slope", pipe="cr1e-5", path=path)
     assert is_png(path)
-    assert ax.get_xlabel() == "reservoir.volume [m^3]" and ax.get_ylabel() == "spring.area_slope [m^2/m]"
-    assert ax.get_xscale() == "log" and "f_n [Hz]" in fig.axes[-1].get_ylabel()
+    assert ax.get_xlabel() == "reservoir.volume [L]" and ax.get_ylabel() == "spring.area_slope [m^2/m]"
+    assert ax.get_xscale() == "log" and "natural frequency of the linear model [Hz]" in fig.axes[-1].get_ylabel()
     fig, ax = sweep.design_chart(ds, "transmissibility_magnitude", "spring.area_slope", "reservoir.volume",
                                  pipe="cr1e-8", transmissibility_frequency=2.0, path=tmp_path / "t.png")
     assert is_png(tmp_path / "t.png") and "transmissibility_frequency = 1.871" in ax.get_title()  # nearest
@@ -533,7 +533,67 @@ def test_design_chart_of_scattered_samples(tmp_path):
     path = tmp_path / "lhs.png"
     fig, ax = sweep.design_chart(ds, "damping_ratio", "reservoir.volume", "pipe.restriction", path=path)
     assert is_png(path) and ax.get_ylabel() == "pipe.restriction [m^3/(Pa*s)]"
-    assert "damping_ratio [1]" in fig.axes[-1].get_ylabel()
+    assert "damping ratio of the linear model [-]" in fig.axes[-1].get_ylabel()
+
+
+def tick_labels_overlap(fig, axis) -> bool:
+    """True if two visible tick labels of ``axis`` overlap on the drawn figure."""
+    renderer = fig.canvas.get_renderer()
+    boxes = [t.get_window_extent(renderer) for t in axis.get_ticklabels(which="both")
+             if t.get_visible() and t.get_text()]
+    return any(a.overlaps(b) for i, a in enumerate(boxes) for b in boxes[i + 1:])
+
+
+def test_design_chart_draws_engineers_units_and_readable_labels(tmp_path):
+    """The issue: volumes were drawn in m^3 (0.0012), log ticks overlapped, and the colour bar
+    showed the raw variable name."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    spec = spec_of("""
+    base = "nieto2008"
+    pipes = ["cr1e-5"]
+    [vary]
+    "reservoir.volume" = { range = ["0.5 L", "4 L"], points = 8, spacing = "log" }
+    "spring.volume" = { range = ["0.6 L", "1.2 L"], points = 4 }
+    "load.pressure" = { values = ["1 bar", "2 bar"] }
+    [analyses]
+    linear = true
+    """)
+    ds = sweep.run_sweep(spec, None, serial=True, progress=False)
+    fig, ax = sweep.design_chart(ds, "transmissibility_at_transition", "reservoir.volume", "spring.volume",
+                                 **{"load.pressure": 2e5})
+    FigureCanvasAgg(fig)
+    assert ax.get_xlabel() == "reservoir.volume [L]" and ax.get_ylabel() == "spring.volume [L]"
+    assert fig.axes[-1].get_ylabel() == "|X/Y| at the transition frequency [-]"
+    assert "load.pressure = 2 bar" in ax.get_title()
+    lo, hi = ax.get_xlim()
+    assert 0.4 < lo < 0.5 and 4 < hi < 5  # litres, not m^3
+    assert 0.4 < ax.get_ylim()[0] < 0.6 and 1.2 < ax.get_ylim()[1] < 1.4  # cells centred on 0.6-1.2 L
+    assert not tick_labels_overlap(fig, ax.xaxis) and not tick_labels_overlap(fig, ax.yaxis)
+    shown = [t.get_text() for t in ax.xaxis.get_ticklabels() if t.get_visible() and t.get_text()
+             and lo <= t.get_position()[0] <= hi]
+    assert len(shown) >= 3 and "0.5" in shown and "1" in shown  # plain numbers, no minor labels
+
+
+def test_design_chart_draws_the_restriction_with_scientific_ticks(tmp_path):
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    ds = sweep.run_sweep(lhs("lhs", 20, 0), None, serial=True, progress=False)
+    fig, ax = sweep.design_chart(ds, "damping_ratio", "reservoir.volume", "pipe.restriction")
+    FigureCanvasAgg(fig)
+    fig.canvas.draw()
+    lo, hi = ax.get_ylim()
+    labels = [t.get_text() for t in ax.yaxis.get_ticklabels() if t.get_text() and lo <= t.get_position()[1] <= hi]
+    assert len(labels) >= 3 and all("10^{" in t for t in labels), labels
+    assert not tick_labels_overlap(fig, ax.xaxis) and not tick_labels_overlap(fig, ax.yaxis)
+
+
+def test_shown_units():
+    from airspring.plotting.sweep import shown_unit
+
+    assert shown_unit("m^3") == ("L", 1e3) and shown_unit("m") == ("mm", 1e3)
+    assert shown_unit("Pa") == ("bar", 1e-5) and shown_unit("1") == ("-", 1.0)
+    assert shown_unit("m^3/(Pa*s)") == ("m^3/(Pa*s)", 1.0) and shown_unit("Hz") == ("Hz", 1.0)
 
 
 # --- the commands -------------------------------------------------------------------------------
