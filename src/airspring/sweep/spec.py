@@ -292,15 +292,22 @@ def _axis(name: str, entry, method: str, base: Suspension) -> VaryAxis:
     return VaryAxis(name, kind, None, low, high, spacing)
 
 
-def _frequency_options(value, key: str, band: tuple[str, str], amplitude: str) -> FrequencyOptions | None:
+def _analysis_table(value, key: str, example: str) -> dict | None:
+    """``analyses.KEY``: false -> None (not run), true -> {} (the defaults), or its table."""
     if value is False:
         return None
     if value is True:
-        value = {}
+        return {}
     if not isinstance(value, dict):
-        raise ConfigError(f"analyses.{key} = {value!r}: must be true, false or a table "
-                          f"{{ model = \"nonlinear\", fmin = \"{band[0]}\", fmax = \"{band[1]}\", points = 30, "
-                          f"amplitude = \"{amplitude}\" }}")
+        raise ConfigError(f"analyses.{key} = {value!r}: must be true, false or a table {example}")
+    return value
+
+
+def _frequency_options(value, key: str, band: tuple[str, str], amplitude: str) -> FrequencyOptions | None:
+    value = _analysis_table(value, key, f"{{ model = \"nonlinear\", fmin = \"{band[0]}\", fmax = \"{band[1]}\", "
+                                        f"points = 30, amplitude = \"{amplitude}\" }}")
+    if value is None:
+        return None
     where = f"analyses.{key}"
     _check_keys(value, where, _FREQ_KEYS)
     model = _choice(value.get("model", "nonlinear"), f"{where}.model", _MODELS)
@@ -316,13 +323,9 @@ def _frequency_options(value, key: str, band: tuple[str, str], amplitude: str) -
 
 
 def _step_options(value) -> StepOptions | None:
-    if value is False:
+    value = _analysis_table(value, "step", "{ size = \"10 mm\", duration = \"6 s\", model = \"nonlinear\" }")
+    if value is None:
         return None
-    if value is True:
-        value = {}
-    if not isinstance(value, dict):
-        raise ConfigError(f"analyses.step = {value!r}: must be true, false or a table "
-                          "{ size = \"10 mm\", duration = \"6 s\", model = \"nonlinear\" }")
     _check_keys(value, "analyses.step", _STEP_KEYS)
     size = _quantity(value.get("size", "10 mm"), "length", "analyses.step.size")
     if size == 0:
