@@ -14,7 +14,7 @@ import pint
 
 from .errors import InputError
 
-__all__ = ["to_si", "format_si", "UNITS"]
+__all__ = ["to_si", "format_si", "example_unit", "UNITS"]
 
 #: The SI unit expected for each kind of quantity used by airspring.
 UNITS: dict[str, str] = {
@@ -89,7 +89,7 @@ def to_si(value: object, kind: str, name: str | None = "value") -> float:
     unit = UNITS[kind]
     what = kind.replace("_", " ")
     head = f"{value!r}" if name is None else f"{name} = {value!r}"
-    example = f"1 {_example_unit(kind)}"
+    example = f"1 {example_unit(kind)}"
     if isinstance(value, bool) or not isinstance(value, (int, float, str)):
         raise InputError(f"{head}: must be " + (f"a string with units, such as \"{example}\"" if unit else "a number"))
     if isinstance(value, str):
@@ -101,7 +101,7 @@ def to_si(value: object, kind: str, name: str | None = "value") -> float:
         number = float(value)
     if number is not None:
         if unit:
-            raise InputError(f"{head}: give units, such as \"{number:g} {_example_unit(kind)}\" "
+            raise InputError(f"{head}: give units, such as \"{number:g} {example_unit(kind)}\" "
                              f"(a {what} in {unit})")
         if not math.isfinite(number):
             raise InputError(f"{head}: must be finite")
@@ -130,7 +130,8 @@ _EXAMPLES = {
 }
 
 
-def _example_unit(kind: str) -> str:
+def example_unit(kind: str) -> str:
+    """The unit an example in a message uses for ``kind`` (``"mm"`` for a length; else the SI unit)."""
     return _EXAMPLES.get(kind, UNITS[kind])
 
 
