@@ -19,7 +19,25 @@ from ..errors import InputError
 from ..physics.flow import poiseuille_restriction
 from ..physics.gas import Gas
 
-__all__ = ["AirSpring", "Reservoir", "Pipe", "Load", "SpringTable"]
+__all__ = ["AirSpring", "Reservoir", "Pipe", "Load", "SpringTable", "effective_area"]
+
+
+def effective_area(force, gauge_pressure):
+    """Effective area of an air spring from the area test: ``A_s = F / p_g`` (section 2.1).
+
+    Parameters
+    ----------
+    force : float or array_like
+        Force on the spring's ends at constant pressure [N].
+    gauge_pressure : float or array_like
+        Gauge pressure of the spring during the test [Pa], > 0.
+
+    Returns
+    -------
+    float or ndarray
+        A_s [m^2].
+    """
+    return np.asarray(force, float) / np.asarray(gauge_pressure, float)
 
 
 @dataclass(frozen=True)

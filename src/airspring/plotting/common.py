@@ -15,12 +15,13 @@ __all__ = ["save", "plot_frequency_response", "plot_carding", "plot_step", "plot
            "pipe_colors"]
 
 
-def save(fig: Figure, path) -> None:
-    """Save ``fig`` to ``path`` (format from the suffix, PNG by default), atomically."""
+def save(fig: Figure, path, *, dpi: int = 120) -> None:
+    """Save ``fig`` to ``path`` (format from the suffix, PNG by default, ``dpi`` dots per inch),
+    atomically."""
     path = Path(path)
     fmt = path.suffix.lstrip(".").lower() or "png"
     with atomic_write(path, "wb") as fh:
-        fig.savefig(fh, format=fmt, dpi=120)
+        fig.savefig(fh, format=fmt, dpi=dpi)
 
 
 def pipe_colors(n: int):
