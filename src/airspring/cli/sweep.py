@@ -16,7 +16,7 @@ __all__ = ["add_cli", "cmd_sweep", "cmd_chart"]
 
 def cmd_sweep(args) -> int:
     """``airspring sweep SPEC.toml``: run, write the NetCDF, print a one-line summary."""
-    from ..sweep.sweep import run_sweep
+    from ..sweep.run import run_sweep
 
     spec_path = Path(args.spec)
     out = Path(args.out) if args.out else spec_path.with_suffix(".nc")
@@ -60,7 +60,7 @@ def _select_value(ds, name: str, text: str):
 
 def cmd_chart(args) -> int:
     """``airspring chart RESULTS.nc --var NAME --x PARAM --y PARAM --plot OUT.png``."""
-    from ..sweep.sweep import design_chart
+    from ..plotting.sweep import design_chart  # matplotlib only for this command
 
     ds = _open_results(args.results)
     select = {}
