@@ -10,7 +10,7 @@ from __future__ import annotations
 import pytest
 
 from airspring.errors import InputError
-from airspring.units import UNITS, format_si, to_si
+from airspring.units import UNITS, format_litres, format_si, to_si
 
 REL = 1e-12  # a couple of float multiplications through pint's factors
 
@@ -125,3 +125,9 @@ def test_angular_rates_as_frequency(text, expected):
     except InputError:
         return
     assert value == pytest.approx(expected, rel=REL)
+
+
+@pytest.mark.parametrize("volume, text", [(5e-4, "0.5 L"), (4.709123e-4, "0.4709 L"), (4e-3, "4 L"),
+                                          (2.912e-5, "0.02912 L")])
+def test_format_litres(volume, text):
+    assert format_litres(volume) == text

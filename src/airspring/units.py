@@ -14,7 +14,7 @@ import pint
 
 from .errors import InputError
 
-__all__ = ["to_si", "format_si", "UNITS"]
+__all__ = ["to_si", "format_si", "format_litres", "UNITS"]
 
 #: The SI unit expected for each kind of quantity used by airspring.
 UNITS: dict[str, str] = {
@@ -138,3 +138,8 @@ def format_si(value: float, kind: str) -> str:
     """Format an SI float with its unit, e.g. ``format_si(0.13, "length") -> '0.13 m'``."""
     unit = UNITS[kind]
     return f"{value:.6g} {unit}".strip()
+
+
+def format_litres(volume: float) -> str:
+    """Format a volume [m^3] in litres to 4 significant digits, e.g. ``format_litres(5e-4) -> '0.5 L'``."""
+    return f"{volume * 1e3:.4g} L"
