@@ -38,7 +38,8 @@ _LAZY = {
     **dict.fromkeys(("design_chart", "load_spec", "run_sweep"), ".sweep.sweep"),
     "simulate_batch": ".solvers.batch",
     "HarmonicOptions": ".solvers.harmonic",
-    **dict.fromkeys(("DesignResult", "load_design_spec"), ".design.design"),
+    "DesignResult": ".design.result",
+    "load_design_spec": ".design.spec",
 }
 
 __all__ = [

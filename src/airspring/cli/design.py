@@ -5,7 +5,7 @@ from __future__ import annotations
 import json
 import sys
 
-from ..design.design import design, load_design_spec
+from ..design import design, load_design_spec
 from ..io.files import atomic_write
 
 __all__ = ["add_cli", "cmd_design"]

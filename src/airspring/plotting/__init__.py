@@ -1,9 +1,10 @@
-"""Figures of the result objects (matplotlib, no pyplot state): the functions live in
-:mod:`.common` and are re-exported here, so ``from airspring import plotting; plotting.save(...)``
-keeps working."""
+"""Figures of the result objects (matplotlib, no pyplot state), a module per kind of figure: the
+common ones in :mod:`.common`, the design chart in :mod:`.design`. Their functions are
+re-exported here, so ``from airspring import plotting; plotting.save(...)`` keeps working."""
 
 from .common import (log_frequency_axis, pipe_colors, plot_carding, plot_frequency_response, plot_simulation,
                      plot_step, save)
+from .design import plot_design
 
 __all__ = ["save", "plot_frequency_response", "plot_carding", "plot_step", "plot_simulation", "pipe_colors",
-           "log_frequency_axis"]
+           "log_frequency_axis", "plot_design"]

@@ -1,0 +1,197 @@
+"""Evaluating candidate designs: the objective and constraints of a spec at many (V_s, V_r) at once,
+vectorised over masses x volumes x pipes x frequencies with the closed forms of
+:mod:`airspring.model.linear` (|X/Y|_tr, eq. 40; the ideal-switching envelope; the road's
+Wk-weighted a_w, :mod:`airspring.signals.comfort`, :mod:`airspring.signals.road`)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..model.linear import stiffness_terms, transition_frequency, transmissibility, transmissibility_at_transition
+from .spec import DesignSpec
+
+__all__ = ["Evaluator", "lexicographic_best", "REASONS", "LIMIT_RTOL"]
+
+#: Infeasibility reasons (bits of :attr:`DesignResult.grid_reasons`).
+REASONS = {1: "K <= 0 (unstable) at some mass", 2: "V_s vanishes inside the stroke (V_s(min_height) <= 0)",
+           4: "f_tr below its lower limit at some mass", 8: "f_tr above its upper limit at some mass"}
+#: Largest number of array elements (masses x volumes x pipes x frequencies) evaluated at once.
+_CHUNK_ELEMENTS = 2_000_000
+#: Relative tolerance of the limits (a value on a limit is inside).
+LIMIT_RTOL = 1e-9
+
+
+class Evaluator:
+    """The objective and constraints of a spec at many (V_s, V_r) at once.
+
+    Arrays are laid out ``[mass, volume, pipe or pair, frequency]``; every equation comes from
+    :mod:`airspring.model.linear`.
+    """
+
+    def __init__(self, spec: DesignSpec):
+        self.spec = spec
+        gas = spec.base.gas
+        self.M = np.asarray(spec.masses, float)
+        self.pg = spec.gauge_pressures()
+        self.P = self.pg + gas.atmospheric_pressure
+        self.cr = np.asarray(spec.restrictions, float)
+        self.fe = spec.objective.envelope_frequency
+        self.road = spec.objective.kind == "road"
+        self.fr = self.wr = None
+        if self.road:
+            self._road_grid()
+
+    # -- closed forms -------------------------------------------------------------------------
+    def terms(self, Vs, Vr, restriction=0.0):
+        """Stiffness terms, eqs. (25)-(29), broadcast: masses along axis 0 (the volumes and
+        ``restriction`` carry a leading axis of length 1 for them)."""
+        sp, gas = self.spec.base.spring, self.spec.base.gas
+        shape = (-1,) + (1,) * (max(np.ndim(Vs), np.ndim(Vr), np.ndim(restriction)) - 1)
+        return stiffness_terms(self.pg.reshape(shape), self.P.reshape(shape), sp.area, sp.area_slope,
+                               Vs, sp.volume_slope, Vr, restriction, gas.polytropic_index, gas.gamma)
+
+    def transition(self, Vs, Vr):
+        """theta [-], f_tr [Hz], |X/Y|_tr [-], K [N/m], K_S [N/m], shapes [mass, volume]."""
+        t = self.terms(np.asarray(Vs, float)[None, :], np.asarray(Vr, float)[None, :])
+        with np.errstate(invalid="ignore", divide="ignore"):
+            theta = np.sqrt(t["K_S"] / t["K"])                                     # eq. (31)
+            omega_s = np.sqrt(t["K_S"] / self.M[:, None])
+            f_tr = transition_frequency(omega_s, theta) / (2 * math.pi)            # eq. (39)
+            T_tr = transmissibility_at_transition(theta)                            # eq. (40)
+        return theta, f_tr, T_tr, t["K"], t["K_S"]
+
+    def _transmissibility(self, Vs, Vr, f, cr):
+        """Complex X/Y, eq. (30), shape [mass, volume, pipe, frequency], for restrictions ``cr``."""
+        t = self.terms(np.asarray(Vs, float)[None, :, None, None], np.asarray(Vr, float)[None, :, None, None],
+                       np.asarray(cr, float)[None, None, :, None])
+        s = 2j * np.pi * np.asarray(f, float)
+        M = self.M.reshape(-1, 1, 1, 1)
+        with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+            return transmissibility(s, M, t["K_AS"], t["K_VS"], t["K_VSR"], t["W"])
+
+    def _road_grid(self) -> None:
+        """Frequencies [Hz] and weights ``|W_k|^2 (2 pi f)^4 S_y`` of the a_w integral."""
+        from ..signals.comfort import wk_response
+        from ..signals.road import N_MAX, N_MIN, RoadExcitation
+
+        obj = self.spec.objective
+        road = RoadExcitation(obj.road_class, obj.speed, duration=1.0)
+        lo, hi = N_MIN * obj.speed * (1 + 1e-12), N_MAX * obj.speed * (1 - 1e-12)
+        # the resonances lie between f = sqrt(K/M)/2pi and f_s = sqrt(K_S/M)/2pi for every C_r;
+        # both are monotonic in the volumes, so the corners of the box bound them
+        corners = np.array([(a, b) for a in self.spec.spring_volume for b in self.spec.reservoir_volume])
+        _, _, _, K, K_S = self.transition(corners[:, 0], corners[:, 1])
+        with np.errstate(invalid="ignore"):
+            f_all = np.sqrt(np.r_[K.ravel(), K_S.ravel()] / np.r_[np.repeat(self.M, 4), np.repeat(self.M, 4)])
+        f_all = f_all[np.isfinite(f_all)] / (2 * math.pi)
+        n_bg = max(obj.road_points // 4, 8)
+        parts = [np.geomspace(lo, hi, n_bg)]
+        if f_all.size:
+            a, b = max(lo, f_all.min() / 1.25), min(hi, f_all.max() * 1.25)
+            if a < b:
+                parts.append(np.geomspace(a, b, obj.road_points - n_bg))
+        f = np.unique(np.concatenate(parts))
+        self.fr = f
+        self.wr = np.abs(wk_response(f)) ** 2 * (2 * np.pi * f) ** 4 * road.psd_time(f)
+
+    def _aw(self, Vs, Vr, cr):
+        """Wk-weighted r.m.s. acceleration a_w [m/s^2] on the road, shape [mass, volume, pipe]:
+        ``sqrt(int |W_k|^2 (2 pi f)^4 |T|^2 S_y df)`` by the trapezoidal rule on :attr:`fr`."""
+        T = self._transmissibility(Vs, Vr, self.fr, cr)
+        return np.sqrt(np.trapezoid(self.wr * np.abs(T) ** 2, self.fr, axis=-1))
+
+    # -- objective and constraints ---------------------------------------------------------------
+    def feasibility(self, Vs, Vr, K, f_tr) -> np.ndarray:
+        """Bit mask of :data:`REASONS` per volume (0: feasible)."""
+        vmin = self.spec.spring_volume_floor
+        Vs = np.asarray(Vs, float)
+        reasons = np.zeros(Vs.shape, np.int64)
+        with np.errstate(invalid="ignore"):
+            reasons |= np.where(np.any(~(K > 0), axis=0), 1, 0)
+            if vmin is not None:
+                reasons |= np.where(Vs - vmin <= 0, 2, 0)
+            lim = self.spec.transition_frequency
+            if lim is not None:
+                bad = ~np.isfinite(f_tr)
+                reasons |= np.where(np.any(bad | (f_tr < lim[0] * (1 - LIMIT_RTOL)), axis=0), 4, 0)
+                reasons |= np.where(np.any(bad | (f_tr > lim[1] * (1 + LIMIT_RTOL)), axis=0), 8, 0)
+        return reasons
+
+    def violation(self, Vs, Vr, K, f_tr) -> np.ndarray:
+        """A relative measure of how far each volume is outside the constraints (0: inside)."""
+        vmin = self.spec.spring_volume_floor
+        v = np.zeros(np.shape(Vs))
+        with np.errstate(invalid="ignore"):
+            v += np.where(np.any(~(K > 0), axis=0), 1.0, 0.0)
+            if vmin is not None:
+                v += np.maximum(0.0, 1.0 - np.asarray(Vs) / vmin) + np.where(np.asarray(Vs) <= vmin, 1e-3, 0.0)
+            lim = self.spec.transition_frequency
+            if lim is not None:
+                f = np.where(np.isfinite(f_tr), f_tr, 0.0)
+                v += np.max(np.maximum(0.0, lim[0] * (1 - LIMIT_RTOL) / f.clip(1e-300) - 1.0), axis=0)
+                v += np.max(np.maximum(0.0, f / (lim[1] * (1 + LIMIT_RTOL)) - 1.0), axis=0)
+        return v
+
+    def evaluate(self, Vs, Vr, pipes=None, pairs=None) -> dict:
+        """Everything at volumes ``Vs``, ``Vr`` [m^3] (1-D, same length).
+
+        ``pipes``: indices into the catalogue (default all); ``pairs``: (a, b) positions into
+        ``pipes`` (default all a < b). Returns ``theta, f_tr, T_tr, K, K_S`` [mass, volume],
+        ``reasons`` [volume], ``envelope`` [mass, volume, pair] (RMS), ``aw`` [mass, volume, pipe]
+        (road), ``primary``, ``secondary`` [volume, pair].
+        """
+        Vs, Vr = np.atleast_1d(np.asarray(Vs, float)), np.atleast_1d(np.asarray(Vr, float))
+        pipes = np.arange(len(self.cr)) if pipes is None else np.asarray(pipes, int)
+        if pairs is None:
+            pairs = [(a, b) for a in range(len(pipes)) for b in range(a + 1, len(pipes))]
+        pa, pb = np.array([p[0] for p in pairs], int), np.array([p[1] for p in pairs], int)
+        theta, f_tr, T_tr, K, K_S = self.transition(Vs, Vr)
+        reasons = self.feasibility(Vs, Vr, K, f_tr)
+        nm, nv, npp = self.M.size, Vs.size, pipes.size
+        envelope = np.empty((nm, nv, len(pairs)))
+        aw = np.empty((nm, nv, npp)) if self.road else None
+        cr = self.cr[pipes]
+        nf = self.fe.size + (self.fr.size if self.road else 0)
+        chunk = max(1, _CHUNK_ELEMENTS // (nm * npp * nf))
+        lnf = np.log(self.fe)
+        for start in range(0, nv, chunk):
+            sl = slice(start, min(nv, start + chunk))
+            mag = np.abs(self._transmissibility(Vs[sl], Vr[sl], self.fe, cr))
+            env = np.minimum(mag[:, :, pa, :], mag[:, :, pb, :])
+            envelope[:, sl] = np.sqrt(np.trapezoid(env**2, lnf, axis=-1) / (lnf[-1] - lnf[0]))
+            if self.road:
+                aw[:, sl] = self._aw(Vs[sl], Vr[sl], cr)
+        ok = reasons == 0
+        with np.errstate(invalid="ignore"):
+            if self.road:
+                per_mass = np.minimum(aw[:, :, pa], aw[:, :, pb])
+                primary = np.max(per_mass, axis=0)
+            else:
+                primary = np.repeat(np.max(T_tr, axis=0)[:, None], len(pairs), axis=1)
+            secondary = np.max(envelope, axis=0)
+        primary = np.where(ok[:, None], primary, np.nan)
+        secondary = np.where(ok[:, None], secondary, np.nan)
+        return {"theta": theta, "f_tr": f_tr, "T_tr": T_tr, "K": K, "K_S": K_S, "reasons": reasons,
+                "envelope": envelope, "aw": aw, "primary": primary, "secondary": secondary,
+                "pipes": pipes, "pairs": pairs}
+
+    def primary(self, Vs: float, Vr: float, pair: tuple[int, int]) -> tuple[float, float]:
+        """(objective, violation) of one design with one pair (catalogue indices)."""
+        theta, f_tr, T_tr, K, K_S = self.transition(np.array([Vs]), np.array([Vr]))
+        viol = float(self.violation(np.array([Vs]), np.array([Vr]), K, f_tr)[0])
+        if not self.road:
+            return float(np.max(T_tr)), viol
+        aw = self._aw(np.array([Vs]), np.array([Vr]), self.cr[list(pair)])[:, 0, :]
+        value = float(np.max(np.min(aw, axis=1)))
+        return (value if math.isfinite(value) else math.inf), viol
+
+
+def lexicographic_best(primary: np.ndarray, secondary: np.ndarray) -> tuple[int, int]:
+    """(volume, pair) index of the smallest primary; near-ties (1e-12 relative) by the secondary."""
+    best = np.nanmin(primary)
+    tie = np.isfinite(primary) & (primary <= best + 1e-12 * abs(best))
+    sec = np.where(tie, np.where(np.isfinite(secondary), secondary, np.inf), np.inf)
+    k = int(np.argmin(sec)) if np.isfinite(sec).any() else int(np.argmax(tie))
+    return np.unravel_index(k, primary.shape)

@@ -1,0 +1,293 @@
+"""The result of a design: the recommendation, how it was found, and its outputs (a dict for JSON,
+the TOML config of the recommended suspension, the Markdown report, the chart)."""
+
+from __future__ import annotations
+
+import json
+import math
+import re
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..model.components import Pipe
+from ..model.linear import LinearModel
+from ..model.suspension import Suspension
+from .evaluate import Evaluator
+from .report import design_report
+from .spec import DesignSpec
+
+__all__ = ["DesignResult"]
+
+
+@dataclass(frozen=True, eq=False)
+class DesignResult:
+    """The recommended design and how it was found.
+
+    Attributes
+    ----------
+    spec : DesignSpec
+    spring_volume, reservoir_volume : float
+        Recommended V_s, V_r [m^3].
+    pipe_below, pipe_above : Pipe
+        The pair: the smaller-C_r pipe (used below f_tr) and the larger (above).
+    restriction_below, restriction_above : float
+        Their C_r [m^3/(Pa s)].
+    objective : float
+        Worst case over the masses: |X/Y|_tr [-] ("transition") or a_w [m/s^2] ("road").
+    envelope_rms : float
+        Worst case over the masses of the ideal-switching envelope RMS over the band [-].
+    worst_mass : float
+        The mass [kg] where the objective is worst.
+    masses, gauge_pressure : ndarray
+        [kg], [Pa].
+    theta, transition_frequency, transmissibility_at_transition : ndarray
+        Per mass: theta [-], f_tr [Hz], |X/Y|_tr [-] (eqs. 31, 39, 40).
+    envelope_by_mass : ndarray
+        Envelope RMS per mass [-].
+    aw_by_mass : ndarray or None
+        Road: a_w [m/s^2] per mass and pipe of the pair, shape (n_masses, 2).
+    road_pipe : tuple of str or None
+        Road: the pipe the ideal rule uses at each mass.
+    grid_spring_volume, grid_reservoir_volume : ndarray
+        Grid axes [m^3].
+    grid_objective, grid_secondary : ndarray
+        Objective and envelope RMS on the grid, shape (n_Vs, n_Vr, n_pairs); NaN where infeasible.
+    grid_reasons : ndarray of int
+        Infeasibility bits (:data:`~airspring.design.evaluate.REASONS`) per grid point, shape (n_Vs, n_Vr); 0 feasible.
+    grid_transition_frequency : ndarray
+        (min, max) over masses of f_tr on the grid [Hz], shape (n_Vs, n_Vr, 2).
+    pairs : list of (int, int)
+        The pairs of the grid's last axis (indices into ``spec.pipes``).
+    grid_best : dict
+        The best grid point: spring_volume, reservoir_volume, pair, objective, envelope_rms.
+    refinement : dict
+        method, success, message, nfev, improved (bool), start and end objective.
+    frequency : ndarray or None
+        Road: the frequencies of the a_w integral [Hz].
+    runtime : float
+        Wall time of :func:`design` [s].
+    """
+
+    spec: DesignSpec
+    spring_volume: float
+    reservoir_volume: float
+    pipe_below: Pipe
+    pipe_above: Pipe
+    restriction_below: float
+    restriction_above: float
+    objective: float
+    envelope_rms: float
+    worst_mass: float
+    masses: np.ndarray
+    gauge_pressure: np.ndarray
+    theta: np.ndarray
+    transition_frequency: np.ndarray
+    transmissibility_at_transition: np.ndarray
+    envelope_by_mass: np.ndarray
+    aw_by_mass: np.ndarray | None
+    road_pipe: tuple[str, ...] | None
+    grid_spring_volume: np.ndarray
+    grid_reservoir_volume: np.ndarray
+    grid_objective: np.ndarray
+    grid_secondary: np.ndarray
+    grid_reasons: np.ndarray
+    grid_transition_frequency: np.ndarray
+    pairs: list
+    grid_best: dict
+    refinement: dict
+    frequency: np.ndarray | None
+    runtime: float
+
+    # -- derived -------------------------------------------------------------------------------
+    @property
+    def kind(self) -> str:
+        return self.spec.objective.kind
+
+    @property
+    def worst_index(self) -> int:
+        return int(np.argmin(np.abs(self.masses - self.worst_mass)))
+
+    @property
+    def pair_index(self) -> int:
+        """Index of the recommended pair in :attr:`pairs`."""
+        names = [p.name for p in self.spec.pipes]
+        return self.pairs.index((names.index(self.pipe_below.name), names.index(self.pipe_above.name)))
+
+    def suspension(self, mass: float | None = None) -> Suspension:
+        """The recommended suspension with both pipes, at ``mass`` [kg] (default the worst case)."""
+        return self.spec.suspension(self.spring_volume, self.reservoir_volume,
+                                    self.worst_mass if mass is None else mass,
+                                    pipes=(self.pipe_below, self.pipe_above))
+
+    def linear_models(self, mass: float | None = None) -> tuple[LinearModel, LinearModel]:
+        """The linear models of the two pipes (below, above) at ``mass`` [kg]."""
+        s = self.suspension(mass)
+        return tuple(LinearModel.from_suspension(v) for v in s.variants())
+
+    def binding(self) -> list[dict]:
+        """The limits the recommendation sits on, with the objective's slope if each were relaxed.
+
+        Each entry: ``limit`` (e.g. ``"limits.reservoir_volume"``), ``side`` ("low"/"high"),
+        ``value`` [SI], and for the volume limits ``slope``: d(objective)/d(ln V) just outside
+        (negative: relaxing the limit would still improve the design).
+        """
+        spec, out = self.spec, []
+        ev = Evaluator(spec)
+        pair = self.pairs[self.pair_index]
+        for key, name, v in (("spring_volume", "V_s", self.spring_volume),
+                             ("reservoir_volume", "V_r", self.reservoir_volume)):
+            lo, hi = getattr(spec, key)
+            for side, bound, sign in (("low", lo, -1.0), ("high", hi, 1.0)):
+                if abs(v / bound - 1.0) < 1e-6:
+                    h = 1e-4
+                    vout = v * math.exp(sign * h)
+                    args = (vout, self.reservoir_volume) if key == "spring_volume" else (self.spring_volume, vout)
+                    f1, viol = ev.primary(*args, pair)
+                    slope = (f1 - self.objective) / h
+                    out.append({"limit": f"limits.{key}", "name": name, "side": side, "value": bound,
+                                "slope": slope, "outside_feasible": viol == 0.0})
+        vmin = spec.spring_volume_floor
+        if vmin is not None:
+            if self.spring_volume <= vmin * (1 + 1e-3):
+                out.append({"limit": "spring stroke", "name": "V_s", "side": "low", "value": vmin, "slope": None,
+                            "outside_feasible": False})
+        if spec.transition_frequency is not None:
+            lo, hi = spec.transition_frequency
+            f = self.transition_frequency
+            if f.min() <= lo * (1 + 1e-3):
+                out.append({"limit": "limits.transition_frequency", "name": "f_tr", "side": "low", "value": lo,
+                            "slope": None, "mass": float(self.masses[np.argmin(f)])})
+            if f.max() >= hi * (1 - 1e-3):
+                out.append({"limit": "limits.transition_frequency", "name": "f_tr", "side": "high", "value": hi,
+                            "slope": None, "mass": float(self.masses[np.argmax(f)])})
+        return out
+
+    # -- output ----------------------------------------------------------------------------------
+    def to_dict(self) -> dict:
+        """The recommendation and its diagnostics (SI units, f in Hz; JSON-serialisable)."""
+        def fl(a):
+            return [None if not np.isfinite(x) else float(x) for x in np.ravel(a)]
+
+        best_map = np.nanmin(np.where(np.isfinite(self.grid_objective), self.grid_objective, np.inf), axis=2)
+        best_map = np.where(np.isfinite(best_map), best_map, np.nan)
+        d = {
+            "title": self.spec.title,
+            "source": self.spec.source,
+            "base": self.spec.base_source,
+            "objective_kind": self.kind,
+            "objective": float(self.objective),
+            "objective_units": "1" if self.kind == "transition" else "m/s^2",
+            "envelope_rms": float(self.envelope_rms),
+            "envelope_band_hz": list(self.spec.objective.band),
+            "spring_volume_m3": float(self.spring_volume),
+            "reservoir_volume_m3": float(self.reservoir_volume),
+            "pipe_below": {"name": self.pipe_below.name, "restriction": self.restriction_below,
+                           "diameter_m": self.pipe_below.diameter, "length_m": self.pipe_below.length},
+            "pipe_above": {"name": self.pipe_above.name, "restriction": self.restriction_above,
+                           "diameter_m": self.pipe_above.diameter, "length_m": self.pipe_above.length},
+            "worst_mass_kg": float(self.worst_mass),
+            "masses_kg": fl(self.masses),
+            "gauge_pressure_pa": fl(self.gauge_pressure),
+            "theta": fl(self.theta),
+            "transition_frequency_hz": fl(self.transition_frequency),
+            "transmissibility_at_transition": fl(self.transmissibility_at_transition),
+            "envelope_rms_by_mass": fl(self.envelope_by_mass),
+            "transition_frequency_range_hz": [float(self.transition_frequency.min()),
+                                              float(self.transition_frequency.max())],
+            "binding": [{k: (None if isinstance(v, float) and not math.isfinite(v) else v) for k, v in b.items()}
+                        for b in self.binding()],
+            "grid": {
+                "points": self.spec.grid, "spacing": self.spec.spacing,
+                "spring_volume_m3": fl(self.grid_spring_volume),
+                "reservoir_volume_m3": fl(self.grid_reservoir_volume),
+                "best_objective": [fl(row) for row in best_map],
+                "reasons": self.grid_reasons.tolist(),
+                "n_infeasible": int(np.count_nonzero(self.grid_reasons)),
+                "best": self.grid_best,
+            },
+            "refinement": self.refinement,
+            "runtime_s": float(self.runtime),
+        }
+        if self.kind == "road":
+            d["road"] = {"road_class": self.spec.objective.road_class, "speed_m_per_s": self.spec.objective.speed,
+                         "aw_by_mass": [fl(r) for r in self.aw_by_mass], "pipe_by_mass": list(self.road_pipe)}
+        return d
+
+    def to_toml(self) -> str:
+        """A config: the base with the recommended volumes and the two pipes, loaded at the worst-case
+        mass (p_g = M g / A_s follows)."""
+        spec = self.spec
+        lo, hi = self.transition_frequency.min(), self.transition_frequency.max()
+        unit = "" if self.kind == "transition" else " m/s^2"
+        lines = [
+            "# airspring design for the switching strategy (Nieto et al. 2008, section 5)",
+            f"# spec: {spec.source}; base: {spec.base_source}; objective: {self.kind}",
+            f"# masses {self.masses.min():g}-{self.masses.max():g} kg ({self.masses.size} points); "
+            f"worst case {self.objective:.6g}{unit} at {self.worst_mass:g} kg",
+            f"# f_tr = {lo:.4g}-{hi:.4g} Hz over the masses; switch to {self.pipe_above.name!r} above f_tr, "
+            f"{self.pipe_below.name!r} below",
+            "# loaded at the worst-case mass; change load.mass for another (the pressure follows M g / A_s)",
+            f"title = {_toml_string('design: ' + (spec.title or spec.source))}",
+            "",
+        ]
+        return "\n".join(lines) + "\n" + _suspension_toml(self.suspension())
+
+    def report(self) -> str:
+        """A short Markdown text: the recommendation and why (binding limits, worst mass, f_tr, pair)."""
+        return design_report(self)
+
+    def plot(self, path=None, *, title=None):
+        """Design chart: the worst-case objective over (V_r, V_s) (best pair at each point;
+        infeasible designs hatched, optimum marked), and f_tr, |X/Y|_tr (and a_w) against mass.
+
+        Returns ``(fig, axes)``; saves a PNG (atomically) if ``path`` is given.
+        """
+        from ..plotting.design import plot_design
+
+        return plot_design(self, path, title=title)
+
+
+def _suspension_toml(s: Suspension) -> str:
+    """The TOML tables ``[spring]``, ``[reservoir]``, ``[pipes.*]``, ``[gas]``, ``[load]`` of a
+    suspension (values with units; linear spring laws only). The one place the design writes a
+    suspension as TOML."""
+    sp, gas = s.spring, s.gas
+    lines = [
+        "[spring]",
+        f'height = "{sp.height * 1e3:.10g} mm"',
+        f'area = "{sp.area * 1e4:.10g} cm^2"',
+        f'area_slope = "{sp.area_slope:.10g} m^2/m"',
+        f'volume = "{sp.volume * 1e3:.10g} L"',
+        f'volume_slope = "{sp.volume_slope * 1e4:.10g} cm^2"',
+    ]
+    if sp.min_height is not None:
+        lines.append(f'min_height = "{sp.min_height * 1e3:.10g} mm"')
+    if sp.max_height is not None:
+        lines.append(f'max_height = "{sp.max_height * 1e3:.10g} mm"')
+    lines += ["", "[reservoir]", f'volume = "{s.reservoir.volume * 1e3:.10g} L"']
+    for pipe in s.pipes:
+        lines += ["", f"[pipes.{_toml_key(pipe.name)}]"]
+        if pipe.restriction is not None:
+            lines.append(f'restriction = "{pipe.restriction:.10g} m^3/(Pa*s)"')
+            if pipe.diameter is not None:
+                lines.append(f'diameter = "{pipe.diameter * 1e3:.10g} mm"')
+        else:
+            lines.append(f'diameter = "{pipe.diameter * 1e3:.10g} mm"')
+            lines.append(f'length = "{pipe.length:.10g} m"')
+    lines += ["", "[gas]", f'temperature = "{gas.temperature:.10g} K"', f"gamma = {gas.gamma!r}",
+              f"polytropic_index = {gas.polytropic_index!r}",
+              f'gas_constant = "{gas.gas_constant:.10g} J/(kg*K)"',
+              f'atmospheric_pressure = "{gas.atmospheric_pressure:.10g} Pa"']
+    if gas.viscosity is not None:
+        lines.append(f'viscosity = "{gas.viscosity:.10g} Pa*s"')
+    lines += ["", "[load]", f'mass = "{s.load.mass:.10g} kg"', f'gravity = "{s.load.gravity:.10g} m/s^2"']
+    return "\n".join(lines) + "\n"
+
+
+def _toml_key(name: str) -> str:
+    return name if re.fullmatch(r"[A-Za-z0-9_-]+", name) else _toml_string(name)
+
+
+def _toml_string(text: str) -> str:
+    return json.dumps(text, ensure_ascii=False)

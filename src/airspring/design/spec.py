@@ -1,0 +1,360 @@
+"""The design spec: reading and validating its TOML (units read here only; inside, all is SI).
+
+A design is described by a TOML *spec*::
+
+    base = "nieto2008"                # preset, or a config path relative to the spec
+    [mass]
+    range = ["80 kg", "200 kg"]       # or values = ["80 kg", "120 kg"]
+    points = 9
+    [limits]
+    spring_volume = ["0.5 L", "1.2 L"]
+    reservoir_volume = ["0.5 L", "4 L"]
+    pressure = ["0.5 bar", "6 bar"]           # optional: gauge pressure at every mass
+    transition_frequency = ["1 Hz", "4 Hz"]   # optional: f_tr at every mass
+    [[pipes]]                          # the catalogue (default: the base's pipes), >= 2
+    name = "d3-l1m"
+    diameter = "3 mm"
+    length = "1 m"                     # or restriction = "1e-7 m^3/(Pa*s)"
+    [objective]
+    kind = "transition"                # or "road" with road_class = "C", speed = "20 m/s"
+    band = ["0.5 Hz", "7 Hz"]          # band of the envelope RMS (tie-break, pair choice)
+    points = 200
+    [search]
+    grid = 25                          # points per volume axis
+    spacing = "log"                    # or "linear"
+    refine = true
+
+The objectives and the search are described in :mod:`airspring.design`.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import ConfigError, InputError
+from ..io.spec import check_keys, choice, count, quantity, read_spec
+from ..model.components import AirSpring, Pipe, Reservoir
+from ..model.suspension import Suspension
+
+__all__ = ["DesignSpec", "ObjectiveOptions", "InfeasibleDesignError", "load_design_spec", "parse_design_spec",
+           "OBJECTIVES", "SPACINGS"]
+
+#: Objective kinds of ``[objective] kind``.
+OBJECTIVES = ("transition", "road")
+#: Grid spacings of ``[search] spacing``.
+SPACINGS = ("log", "linear")
+_TOP_KEYS = ("base", "title", "description", "mass", "limits", "pipes", "objective", "search")
+_MASS_KEYS = ("range", "points", "values")
+_LIMIT_KEYS = ("spring_volume", "reservoir_volume", "pressure", "transition_frequency")
+_PIPE_KEYS = ("name", "diameter", "length", "restriction")
+_OBJECTIVE_KEYS = {"transition": ("kind", "band", "points"),
+                   "road": ("kind", "band", "points", "road_class", "speed", "road_points")}
+_SEARCH_KEYS = ("grid", "spacing", "refine")
+
+
+class InfeasibleDesignError(ConfigError):
+    """No design of the spec satisfies its limits (the message says which limit and why)."""
+
+
+@dataclass(frozen=True)
+class ObjectiveOptions:
+    """What :func:`airspring.design.design` minimises.
+
+    Attributes
+    ----------
+    kind : {"transition", "road"}
+    band : tuple of float
+        (fmin, fmax) [Hz] of the ideal-switching envelope RMS (tie-break and pair choice).
+    points : int
+        Log-spaced frequencies of the envelope.
+    road_class : str or None
+        ISO 8608 class ``"A"``-``"H"`` (road only).
+    speed : float or None
+        Vehicle speed [m/s] (road only).
+    road_points : int
+        Frequencies of the a_w integral (road only): a quarter log-spaced over the road's band,
+        the rest log-spaced over the band of the resonances (where the light damping of extreme
+        pipes needs them). With the default 2000 the trapezoidal rule is within 1e-4 of an
+        adaptive quadrature for damping ratios above 0.005 (1e-5 typical); a nearly undamped pipe
+        (damping ratio 1e-4, a peak narrower than the spacing) is underestimated by up to ~30 %,
+        but its a_w is then ~20 times that of a well-damped pipe, so the ranking does not change.
+    """
+
+    kind: str = "transition"
+    band: tuple[float, float] = (0.5, 7.0)
+    points: int = 200
+    road_class: str | None = None
+    speed: float | None = None
+    road_points: int = 2000
+
+    @property
+    def envelope_frequency(self) -> np.ndarray:
+        """Frequencies of the envelope [Hz], log-spaced over ``band``."""
+        return np.geomspace(self.band[0], self.band[1], self.points)
+
+
+@dataclass(frozen=True)
+class DesignSpec:
+    """A parsed, validated design spec (see the module docstring for the TOML format).
+
+    Build it with :func:`load_design_spec` or :func:`parse_design_spec`.
+
+    Attributes
+    ----------
+    base : Suspension
+        The base suspension; its spring (area, lambda, kappa, z0, stroke; linear laws at z0) and
+        gas are kept, its volumes and pipes are the design's.
+    base_source : str
+        ``base`` as written.
+    masses : tuple of float
+        Sprung masses [kg].
+    spring_volume, reservoir_volume : tuple of float
+        (low, high) limits of V_s, V_r [m^3].
+    pressure : tuple of float or None
+        (low, high) limits of the static gauge pressure [Pa].
+    transition_frequency : tuple of float or None
+        (low, high) limits of f_tr [Hz].
+    pipes : tuple of Pipe
+        The catalogue, sorted by C_r (ascending).
+    restrictions : tuple of float
+        Their C_r [m^3/(Pa s)] with the base's gas.
+    objective : ObjectiveOptions
+    grid : int
+        Grid points per volume axis.
+    spacing : {"log", "linear"}
+    refine : bool
+    title, source, text : str
+    """
+
+    base: Suspension
+    base_source: str
+    masses: tuple[float, ...]
+    spring_volume: tuple[float, float]
+    reservoir_volume: tuple[float, float]
+    pressure: tuple[float, float] | None
+    transition_frequency: tuple[float, float] | None
+    pipes: tuple[Pipe, ...]
+    restrictions: tuple[float, ...]
+    objective: ObjectiveOptions
+    grid: int = 25
+    spacing: str = "log"
+    refine: bool = True
+    title: str = ""
+    source: str = "spec"
+    text: str = ""
+
+    @property
+    def pairs(self) -> list[tuple[int, int]]:
+        """Pipe pairs (i, j), i < j, as indices into :attr:`pipes` (i: the smaller C_r)."""
+        n = len(self.pipes)
+        return [(i, j) for i in range(n) for j in range(i + 1, n)]
+
+    def axis(self, which: str, points: int | None = None) -> np.ndarray:
+        """Grid values [m^3] of ``"spring_volume"`` or ``"reservoir_volume"``."""
+        lo, hi = getattr(self, which)
+        n = self.grid if points is None else points
+        return np.geomspace(lo, hi, n) if self.spacing == "log" else np.linspace(lo, hi, n)
+
+    @property
+    def spring_volume_floor(self) -> float | None:
+        """``kappa (z0 - min_height)`` [m^3]: a spring volume V_s at z0 at or below it vanishes inside
+        the stroke (None: the base spring has no min_height)."""
+        sp = self.base.spring
+        return None if sp.min_height is None else sp.volume_slope * (sp.height - sp.min_height)
+
+    def gauge_pressures(self) -> np.ndarray:
+        """Static gauge pressure ``p_g = M g / A_s(z0)`` [Pa] at every mass."""
+        return np.asarray(self.masses) * self.base.load.gravity / self.base.spring.area
+
+    def suspension(self, spring_volume: float, reservoir_volume: float, mass: float,
+                   pipes=None) -> Suspension:
+        """The base with volumes V_s, V_r [m^3], sprung mass [kg] (pressure ``M g / A_s``) and
+        ``pipes`` (default: the catalogue)."""
+        spring = dataclasses.replace(self.base.spring, volume=float(spring_volume))
+        s = self.base.replace(spring=spring, reservoir=Reservoir(float(reservoir_volume)),
+                              pipes=tuple(self.pipes if pipes is None else pipes))
+        return s.with_parameter("load.mass", float(mass))
+
+
+def _table(data: dict, key: str, example: str) -> dict:
+    value = data.get(key, {})
+    if not isinstance(value, dict):
+        raise ConfigError(f"{key} = {value!r}: must be a table [{key}], e.g. {example}")
+    return value
+
+
+def _interval(value, kind: str, key: str, example: str, *, positive: bool = True) -> tuple[float, float]:
+    if not isinstance(value, list) or len(value) != 2:
+        raise ConfigError(f"{key} = {value!r}: must be [low, high], e.g. {example}")
+    lo, hi = (quantity(v, kind, f"{key}[{i}]") for i, v in enumerate(value))
+    if positive and not lo > 0:
+        raise ConfigError(f"{key} = {value!r}: the low end must be > 0")
+    if not lo < hi:
+        raise ConfigError(f"{key} = {value!r}: need low < high")
+    return lo, hi
+
+
+def _linear_spring(spring: AirSpring) -> AirSpring:
+    """The spring with its linear laws at z0 (a measured table replaced by its tangents there)."""
+    if spring.table is None:
+        return spring
+    return AirSpring(height=spring.height, area=spring.area, area_slope=spring.area_slope,
+                     volume=spring.volume, volume_slope=spring.volume_slope,
+                     min_height=spring.min_height, max_height=spring.max_height)
+
+
+def _masses(sec: dict) -> tuple[float, ...]:
+    check_keys(sec, "mass", _MASS_KEYS)
+    if "values" in sec:
+        if "range" in sec or "points" in sec:
+            raise ConfigError("mass: give values = [...] or range = [low, high] with points = N, not both")
+        raw = sec["values"]
+        if not isinstance(raw, list) or not raw:
+            raise ConfigError(f"mass.values = {raw!r}: must be a non-empty list such as [\"80 kg\", \"200 kg\"]")
+        values = [quantity(v, "mass", f"mass.values[{i}]") for i, v in enumerate(raw)]
+        for i, v in enumerate(values):
+            if not v > 0:
+                raise ConfigError(f"mass.values[{i}] = {raw[i]!r}: must be > 0")
+        if len(set(values)) != len(values):
+            raise ConfigError(f"mass.values = {raw!r}: holds the same mass twice")
+        return tuple(sorted(values))
+    if "range" not in sec:
+        raise ConfigError("mass: [mass] needs range = [low, high] (e.g. [\"80 kg\", \"200 kg\"]) "
+                          "and points = N, or values = [...]")
+    lo, hi = _interval(sec["range"], "mass", "mass.range", "[\"80 kg\", \"200 kg\"]")
+    points = count(sec.get("points", 9), "mass.points", 2)
+    return tuple(float(m) for m in np.linspace(lo, hi, points))
+
+
+def _catalogue(raw, base: Suspension) -> tuple[Pipe, ...]:
+    if raw is None:
+        pipes = base.pipes
+        if len(pipes) < 2:
+            raise ConfigError(f"pipes: no [[pipes]] catalogue and the base has {len(pipes)} pipe(s); "
+                              "give at least 2 [[pipes]] entries { name, diameter, length } or { name, restriction }")
+        return tuple(pipes)
+    if not isinstance(raw, list) or not all(isinstance(p, dict) for p in raw):
+        raise ConfigError(f"pipes = {raw!r}: must be an array of tables [[pipes]] with name = \"...\", "
+                          "diameter = \"3 mm\", length = \"1 m\" (or restriction = \"1e-7 m^3/(Pa*s)\")")
+    if len(raw) < 2:
+        raise ConfigError(f"pipes: the catalogue has {len(raw)} pipe; the switching strategy needs at least 2")
+    out, names = [], set()
+    for i, entry in enumerate(raw):
+        key = f"pipes[{i}]"
+        check_keys(entry, key, _PIPE_KEYS)
+        name = entry.get("name")
+        if not isinstance(name, str) or not name.strip():
+            raise ConfigError(f"{key}.name = {name!r}: must be a non-empty string such as \"d3-l1m\"")
+        if name in names:
+            raise ConfigError(f"{key}.name = {name!r}: pipe names must be unique")
+        names.add(name)
+        vals = {k: quantity(entry[k], kind, f"{key}.{k}") for k, kind in
+                (("diameter", "length"), ("length", "length"), ("restriction", "restriction")) if k in entry}
+        try:
+            out.append(Pipe(name=name, **vals))
+        except InputError as exc:
+            raise ConfigError(f"{key} ({name}): {exc}") from None
+    return tuple(out)
+
+
+def _objective(sec: dict) -> ObjectiveOptions:
+    kind = choice(sec.get("kind", "transition"), "objective.kind", OBJECTIVES)
+    check_keys(sec, "objective", _OBJECTIVE_KEYS[kind])
+    band = (0.5, 7.0)
+    if "band" in sec:
+        band = _interval(sec["band"], "frequency", "objective.band", "[\"0.5 Hz\", \"7 Hz\"]")
+    points = count(sec.get("points", 200), "objective.points", 2)
+    if kind == "transition":
+        return ObjectiveOptions(kind, band, points)
+    from ..signals.road import ROAD_CLASSES
+
+    if "road_class" not in sec:
+        raise ConfigError("objective.road_class is missing: kind = \"road\" needs an ISO 8608 class, "
+                          f"one of {', '.join(ROAD_CLASSES)}")
+    rc = sec["road_class"]
+    letter = rc.strip().upper() if isinstance(rc, str) else None
+    if letter not in ROAD_CLASSES:
+        raise ConfigError(f"objective.road_class = {rc!r}: must be one of {', '.join(ROAD_CLASSES)} "
+                          "(ISO 8608, A very good to H very poor)")
+    if "speed" not in sec:
+        raise ConfigError("objective.speed is missing: kind = \"road\" needs the vehicle speed, e.g. \"20 m/s\"")
+    speed = quantity(sec["speed"], "velocity", "objective.speed")
+    if not speed > 0:
+        raise ConfigError(f"objective.speed = {sec['speed']!r}: must be > 0")
+    road_points = count(sec.get("road_points", 2000), "objective.road_points", 16)
+    return ObjectiveOptions(kind, band, points, letter, speed, road_points)
+
+
+def parse_design_spec(text: str, *, source: str = "spec", base_dir: str | Path | None = None) -> DesignSpec:
+    """Parse and validate the TOML text of a design spec.
+
+    Parameters
+    ----------
+    text : str
+        The spec (see the module docstring).
+    source : str
+        Name for messages (the file name).
+    base_dir : str or Path, optional
+        Folder against which a relative ``base`` path is resolved.
+
+    Raises
+    ------
+    ConfigError
+        On any error, naming the key, the value and what is allowed.
+    """
+    data, base, _ = read_spec(text, source, base_dir, _TOP_KEYS)
+    base = base.replace(spring=_linear_spring(base.spring))
+    title = data.get("title", "")
+    if not isinstance(title, str):
+        raise ConfigError(f"title = {title!r}: must be a string")
+
+    if "mass" not in data:
+        raise ConfigError(f"{source}: [mass] is missing: give range = [\"80 kg\", \"200 kg\"] and points = 9")
+    masses = _masses(_table(data, "mass", "{ range = [\"80 kg\", \"200 kg\"], points = 9 }"))
+
+    limits = _table(data, "limits", "[limits] spring_volume = [\"0.5 L\", \"1.2 L\"]")
+    check_keys(limits, "limits", _LIMIT_KEYS)
+    for key, example in (("spring_volume", "[\"0.5 L\", \"1.2 L\"]"), ("reservoir_volume", "[\"0.5 L\", \"4 L\"]")):
+        if key not in limits:
+            raise ConfigError(f"limits.{key} is missing: give the search range, e.g. {key} = {example}")
+    vs = _interval(limits["spring_volume"], "volume", "limits.spring_volume", "[\"0.5 L\", \"1.2 L\"]")
+    vr = _interval(limits["reservoir_volume"], "volume", "limits.reservoir_volume", "[\"0.5 L\", \"4 L\"]")
+    pressure = ftr = None
+    if "pressure" in limits:
+        pressure = _interval(limits["pressure"], "pressure", "limits.pressure", "[\"0.5 bar\", \"6 bar\"]")
+    if "transition_frequency" in limits:
+        ftr = _interval(limits["transition_frequency"], "frequency", "limits.transition_frequency",
+                        "[\"1 Hz\", \"4 Hz\"]")
+
+    pipes = _catalogue(data.get("pipes"), base)
+    cr = [p.restriction_coefficient(base.gas) for p in pipes]
+    order = np.argsort(cr, kind="stable")
+    pipes = tuple(pipes[k] for k in order)
+    cr = tuple(float(cr[k]) for k in order)
+
+    objective = _objective(_table(data, "objective", "{ kind = \"transition\" }"))
+    search = _table(data, "search", "{ grid = 25 }")
+    check_keys(search, "search", _SEARCH_KEYS)
+    grid = count(search.get("grid", 25), "search.grid", 2)
+    spacing = choice(search.get("spacing", "log"), "search.spacing", SPACINGS)
+    refine = search.get("refine", True)
+    if not isinstance(refine, bool):
+        raise ConfigError(f"search.refine = {refine!r}: must be true or false")
+    return DesignSpec(base=base, base_source=data["base"], masses=masses, spring_volume=vs,
+                      reservoir_volume=vr, pressure=pressure, transition_frequency=ftr, pipes=pipes,
+                      restrictions=cr, objective=objective, grid=grid, spacing=spacing, refine=refine,
+                      title=title, source=source, text=text)
+
+
+def load_design_spec(path: str | Path) -> DesignSpec:
+    """Read a design spec file (TOML); a relative ``base`` path is taken from the spec's folder."""
+    p = Path(path)
+    try:
+        text = p.read_text()
+    except OSError as exc:
+        raise ConfigError(f"design spec {str(path)!r}: cannot read ({exc.strerror})") from None
+    return parse_design_spec(text, source=str(path), base_dir=p.parent)
