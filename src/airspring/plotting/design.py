@@ -12,6 +12,9 @@ from .common import save
 
 __all__ = ["plot_design"]
 
+#: Smallest distance [axes fraction] of a contour label's anchor from the axes' edges.
+_LABEL_MARGIN = 0.04
+
 
 def plot_design(r, path=None, *, title=None):
     """Design chart of a DesignResult ``r``; returns ``(fig, axes)`` and saves a PNG (atomically)
@@ -20,52 +23,11 @@ def plot_design(r, path=None, *, title=None):
     fig = Figure(figsize=(11, 5.2 if not road else 6.4), layout="constrained")
     gs = fig.add_gridspec(3 if road else 2, 2, width_ratios=[1.35, 1])
     ax = fig.add_subplot(gs[:, 0])
-    x, y = r.grid_reservoir_volume * 1e3, r.grid_spring_volume * 1e3
-    z = r.grid_objective[:, :, r.pair_index] if not road else \
-        np.nanmin(np.where(np.isfinite(r.grid_objective), r.grid_objective, np.inf), axis=2)
-    z = np.where(np.isfinite(z), z, np.nan)
-    mesh = ax.pcolormesh(x, y, z, shading="nearest", cmap="viridis_r")
-    zf = z[np.isfinite(z)]
-    if zf.size > 3 and np.ptp(zf) > 0 and min(z.shape) >= 2:
-        lines = ax.contour(x, y, z, levels=8, colors="k", linewidths=0.5, alpha=0.6)
-        ax.clabel(lines, fontsize=7, fmt="%.3g")
-    bad = (r.grid_reasons != 0).astype(float)
-    if bad.any():
-        hatch = ax.contourf(x, y, bad, levels=[0.5, 1.5], colors="none", hatches=["///"])
-        hatch.set_edgecolor("0.35")
-        ax.plot([], [], color="0.35", lw=0, marker="s", mfc="none", label="infeasible (hatched)")
-    lim = r.spec.transition_frequency
-    if lim is not None and min(z.shape) >= 2:
-        fr = r.grid_transition_frequency
-        for level, field, style in ((lim[0], fr[:, :, 0], ":"), (lim[1], fr[:, :, 1], "--")):
-            if np.nanmin(field) < level < np.nanmax(field):
-                ax.contour(x, y, field, levels=[level], colors="C3", linestyles=style, linewidths=1.2)
-                ax.plot([], [], color="C3", ls=style, label=f"f_tr = {level:g} Hz at some mass")
-    ax.plot(r.grid_best["reservoir_volume"] * 1e3, r.grid_best["spring_volume"] * 1e3, "X", color="w", mec="k",
-            ms=9, label="best grid point")
-    ax.plot(r.reservoir_volume * 1e3, r.spring_volume * 1e3, "*", color="C3", ms=16, mec="k",
-            label=f"optimum: V_s = {format_litres(r.spring_volume)}, V_r = {format_litres(r.reservoir_volume)}")
-    if r.spec.spacing == "log":
-        from matplotlib.ticker import FuncFormatter
-
-        ax.set_xscale("log")
-        ax.set_yscale("log")
-        plain = FuncFormatter(lambda v, _: f"{v:g}")
-        for axis in (ax.xaxis, ax.yaxis):
-            axis.set_major_formatter(plain)
-            axis.set_minor_formatter(plain)
-        ax.tick_params(which="minor", labelsize=7)
-    ax.margins(0.02)
-    ax.set_xlabel("reservoir volume V_r [L]")
-    ax.set_ylabel("spring volume V_s [L]")
-    label = "worst-case |X/Y|_tr [-]" if not road else "worst-case a_w [m/s^2] (best pair)"
-    fig.colorbar(mesh, ax=ax, label=label, shrink=0.9)
-    ax.legend(fontsize=7, loc="lower left", framealpha=0.85)
-    ax.set_title(f"{r.kind} objective over {r.masses.min():g}-{r.masses.max():g} kg\n"
-                 f"pipes {r.pipe_below.name} (below f_tr) / {r.pipe_above.name} (above)", fontsize=9)
+    _objective_map(ax, fig, r)
 
     a1 = fig.add_subplot(gs[0, 1])
     m = r.masses
+    lim = r.spec.transition_frequency
     a1.plot(m, r.transition_frequency, "o-", color="C0", ms=4)
     if lim is not None:
         for v in lim:
@@ -96,3 +58,80 @@ def plot_design(r, path=None, *, title=None):
     if path is not None:
         save(fig, path)
     return fig, axes
+
+
+def _objective_map(ax, fig, r) -> None:
+    """The worst-case objective over (V_r [L], V_s [L]): the recommended pair ("transition") or the
+    best pair at each point ("road"); contours labelled inside the axes, infeasible designs hatched,
+    the f_tr limits, the best grid point and the (refined) optimum."""
+    road = r.kind == "road"
+    x, y = r.grid_reservoir_volume * 1e3, r.grid_spring_volume * 1e3
+    z = r.grid_objective[:, :, r.pair_index] if not road else \
+        np.nanmin(np.where(np.isfinite(r.grid_objective), r.grid_objective, np.inf), axis=2)
+    z = np.where(np.isfinite(z), z, np.nan)
+    mesh = ax.pcolormesh(x, y, z, shading="nearest", cmap="viridis_r")
+    if r.spec.spacing == "log":
+        from matplotlib.ticker import FuncFormatter
+
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        plain = FuncFormatter(lambda v, _: f"{v:g}")
+        for axis in (ax.xaxis, ax.yaxis):
+            axis.set_major_formatter(plain)
+            axis.set_minor_formatter(plain)
+        ax.tick_params(which="minor", labelsize=7)
+    ax.margins(0.02)
+    zf = z[np.isfinite(z)]
+    if zf.size > 3 and np.ptp(zf) > 0 and min(z.shape) >= 2:
+        lines = ax.contour(x, y, z, levels=8, colors="k", linewidths=0.5, alpha=0.6)
+        _label_contours(ax, lines)
+    bad = (r.grid_reasons != 0).astype(float)
+    if bad.any():
+        hatch = ax.contourf(x, y, bad, levels=[0.5, 1.5], colors="none", hatches=["///"])
+        hatch.set_edgecolor("0.35")
+        ax.plot([], [], color="0.35", lw=0, marker="s", mfc="none", label="infeasible (hatched)")
+    lim = r.spec.transition_frequency
+    if lim is not None and min(z.shape) >= 2:
+        fr = r.grid_transition_frequency
+        for level, field, style in ((lim[0], fr[:, :, 0], ":"), (lim[1], fr[:, :, 1], "--")):
+            if np.nanmin(field) < level < np.nanmax(field):
+                ax.contour(x, y, field, levels=[level], colors="C3", linestyles=style, linewidths=1.2)
+                ax.plot([], [], color="C3", ls=style, label=f"f_tr = {level:g} Hz at some mass")
+    # the optimum as a hollow star over the best grid point, both drawn whole (not clipped) on the
+    # axes' edge: the refinement often ends at (or next to) the grid point, which shows inside the star
+    ax.plot(r.grid_best["reservoir_volume"] * 1e3, r.grid_best["spring_volume"] * 1e3, "X", color="w", mec="k",
+            ms=7, clip_on=False, zorder=6, label="best grid point")
+    ax.plot(r.reservoir_volume * 1e3, r.spring_volume * 1e3, "*", mfc="none", mec="C3", mew=2.0, ms=20,
+            clip_on=False, zorder=5,
+            label=f"optimum: V_s = {format_litres(r.spring_volume)}, V_r = {format_litres(r.reservoir_volume)}")
+    ax.set_xlabel("reservoir volume V_r [L]")
+    ax.set_ylabel("spring volume V_s [L]")
+    label = "worst-case |X/Y|_tr [-]" if not road else "worst-case a_w [m/s^2] (best pair)"
+    fig.colorbar(mesh, ax=ax, label=label, shrink=0.9)
+    ax.legend(fontsize=7, loc="lower left", framealpha=0.85)
+    ax.set_title(f"{r.kind} objective over {r.masses.min():g}-{r.masses.max():g} kg\n"
+                 f"pipes {r.pipe_below.name} (below f_tr) / {r.pipe_above.name} (above)", fontsize=9)
+
+
+def _label_contours(ax, lines) -> None:
+    """Label each contour level once, inline, at the point of its line farthest from the axes'
+    edges (a level with no point at least :data:`_LABEL_MARGIN` inside is left unlabelled), so
+    that no label runs into the frame."""
+    ax.get_xlim(), ax.get_ylim()  # apply the autoscaling (scales and margins are set by now)
+    to_axes = ax.transData + ax.transAxes.inverted()
+    levels, positions = [], []
+    for level, segments in zip(lines.levels, lines.allsegs):
+        best, where = _LABEL_MARGIN, None
+        for seg in segments:
+            if len(seg) == 0:
+                continue
+            u = to_axes.transform(seg)
+            depth = np.min(np.c_[u, 1.0 - u], axis=1)
+            i = int(np.argmax(depth))
+            if depth[i] >= best:
+                best, where = depth[i], seg[i]
+        if where is not None:
+            levels.append(level)
+            positions.append(tuple(where))
+    if positions:
+        ax.clabel(lines, levels, fontsize=7, fmt="%.3g", inline=True, manual=positions)
