@@ -16,7 +16,7 @@ from .errors import InputError
 if TYPE_CHECKING:
     import pint
 
-__all__ = ["to_si", "format_si", "example_unit", "UNITS"]
+__all__ = ["to_si", "format_si", "format_litres", "example_unit", "UNITS"]
 
 #: The SI unit expected for each kind of quantity used by airspring.
 UNITS: dict[str, str] = {
@@ -144,3 +144,8 @@ def format_si(value: float, kind: str) -> str:
     """Format an SI float with its unit, e.g. ``format_si(0.13, "length") -> '0.13 m'``."""
     unit = UNITS[kind]
     return f"{value:.6g} {unit}".strip()
+
+
+def format_litres(volume: float) -> str:
+    """Format a volume [m^3] in litres to 4 significant digits, e.g. ``format_litres(5e-4) -> '0.5 L'``."""
+    return f"{volume * 1e3:.4g} L"

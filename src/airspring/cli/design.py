@@ -10,7 +10,7 @@ __all__ = ["add_cli", "cmd_design"]
 
 def cmd_design(args) -> int:
     """``airspring design SPEC.toml [--json] [--plot OUT.png] [--out design.toml] [--report OUT.md]``."""
-    from ..design.design import design, load_design_spec
+    from ..design import design, load_design_spec
     from ..io.files import atomic_write
 
     res = design(load_design_spec(args.spec))
