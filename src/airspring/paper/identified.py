@@ -15,11 +15,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..io.toml_writer import suspension_to_toml
 from ..model.components import AirSpring, Load, Pipe, Reservoir
 from ..identification.identify import IdentificationResult, ModalTarget, Unknown, identify
 from ..model.suspension import Suspension
+from ..units import to_si
 
-__all__ = ["TABLE1", "Table1Row", "PIPE_LABELS", "identify_rig", "preset_toml", "RIG"]
+__all__ = ["TABLE1", "Table1Row", "PIPE_LABELS", "identify_rig", "preset_suspension", "preset_toml", "RIG"]
 
 
 @dataclass(frozen=True)
@@ -91,53 +93,64 @@ def pipe_restrictions(result: IdentificationResult) -> dict[str, float]:
     return dict(zip(PIPE_LABELS, map(float, c)))
 
 
-def preset_toml(result: IdentificationResult, rig: str) -> str:
-    """The TOML text of preset ``nieto2008`` (rig="mass") or ``nieto2008-rig`` (rig="stiffness")."""
+def _written(value: float, unit: str, kind: str) -> float:
+    """``value`` [SI] as the preset writes it: 10 significant digits in ``unit``, read back
+    (``"2 L"`` is the float the reader makes of it, which the writer then writes as ``"2 L"``)."""
+    return to_si(f"{value / to_si(f'1 {unit}', kind):.10g} {unit}", kind)
+
+
+def preset_suspension(result: IdentificationResult, rig: str) -> Suspension:
+    """The suspension of preset ``nieto2008`` (rig="mass") or ``nieto2008-rig`` (rig="stiffness"):
+    the text's values and the identified ones, to 10 significant digits in readable units."""
     v = result.values
     cr = pipe_restrictions(result)
-    area = RIG["mass"] * RIG["gravity"] / RIG["mass_rig_pressure"]
-    head = [
-        "# Nieto et al. (2008), J. Sound Vib. 313, 290-307: the paper's rig.",
-        "# IDENTIFIED, NOT MEASURED. The paper's measured A_s(z), V_s(z) are lost and its C_r labels",
-        "# (1e-8 ... 1e-5) cannot reproduce its Table 1 (see MODEL_NOTES 7 and the README). Fixed by the",
-        "# text: M = 120 kg at 1 bar gauge (A_s(z0) = M g / p_g), V_r = 2 L, z0 = 130 mm, isothermal,",
-        "# volume_slope = A_s(z0). Identified by airspring.paper.identify_rig() so that the linear model",
-        "# gives Table 1: f_n = 2.26 Hz, xi = 0.102 (pipe cr1e-5) and f_n = 3.054 Hz, xi = 0.075 (cr1e-8):",
-        "# spring.volume, spring.area_slope and the restriction of those two pipes. cr1e-7 and cr1e-6",
-        "# are NOT from the paper: log-spaced between the two identified pipes, for its four-pipe figures.",
-        "# Pipe names are the paper's labels, not their C_r values. Regenerate: python -m airspring.paper",
-    ]
+    mass, gravity = _written(RIG["mass"], "kg", "mass"), _written(RIG["gravity"], "m/s^2", "acceleration")
+    mass_pressure = _written(RIG["mass_rig_pressure"], "bar", "pressure")
+    area = mass * gravity / mass_pressure  # as the reader derives it on the mass rig
+    spring = AirSpring(height=_written(RIG["height"], "mm", "length"), area=area,
+                       area_slope=_written(v["spring.area_slope"], "m^2/m", "area_slope"),
+                       volume=_written(v["spring.volume"], "L", "volume"), volume_slope=area,
+                       min_height=_written(RIG["min_height"], "mm", "length"),
+                       max_height=_written(RIG["max_height"], "mm", "length"))
     if rig == "mass":
-        head.insert(0, "# preset nieto2008: mass rig (Fig. 7b), 120 kg at 1 bar gauge.")
+        load = Load(mass=mass, pressure=mass_pressure, gravity=gravity)
     else:
-        head.insert(0, "# preset nieto2008-rig: stiffness rig (Fig. 7a), no mass, 3 bar gauge.")
-    lines = head + ["", 'title = "Nieto et al. (2008) ' + ("mass rig" if rig == "mass" else "stiffness rig") + '"', "",
-                    "[spring]",
-                    f'height = "{RIG["height"] * 1e3:g} mm"']
-    if rig == "stiffness":
-        lines.append(f'area = "{area * 1e4:.10g} cm^2"              # A_s(z0) from 120 kg at 1 bar')
-    lines += [
-        f'area_slope = "{v["spring.area_slope"]:.10g} m^2/m"   # identified',
-        f'volume = "{v["spring.volume"] * 1e3:.10g} L"             # identified',
-        f'volume_slope = "{area * 1e4:.10g} cm^2"      # = A_s(z0)',
-        f'min_height = "{RIG["min_height"] * 1e3:g} mm"',
-        f'max_height = "{RIG["max_height"] * 1e3:g} mm"',
-        "",
-        "[reservoir]",
-        f'volume = "{RIG["reservoir_volume"] * 1e3:g} L"',
-        "",
-    ]
+        load = Load(pressure=_written(RIG["stiffness_rig_pressure"], "bar", "pressure"), gravity=gravity)
+    pipes = tuple(Pipe(name=label, restriction=_written(cr[label], "m^3/(Pa*s)", "restriction"))
+                  for label in PIPE_LABELS)
+    return Suspension(spring=spring, load=load, reservoir=Reservoir(_written(RIG["reservoir_volume"], "L", "volume")),
+                      pipes=pipes)
+
+
+_PRESET_HEAD = """\
+Nieto et al. (2008), J. Sound Vib. 313, 290-307: the paper's rig.
+IDENTIFIED, NOT MEASURED. The paper's measured A_s(z), V_s(z) are lost and its C_r labels
+(1e-8 ... 1e-5) cannot reproduce its Table 1 (see MODEL_NOTES 7 and the README). Fixed by the
+text: M = 120 kg at 1 bar gauge (A_s(z0) = M g / p_g), V_r = 2 L, z0 = 130 mm, isothermal,
+volume_slope = A_s(z0), the characterized stroke 90-175 mm. Identified by
+airspring.paper.identify_rig() so that the linear model gives Table 1: f_n = 2.26 Hz, xi = 0.102
+(pipe cr1e-5) and f_n = 3.054 Hz, xi = 0.075 (cr1e-8): spring.volume, spring.area_slope and the
+restriction of those two pipes. cr1e-7 and cr1e-6 are NOT from the paper: log-spaced between the
+two identified pipes, for its four-pipe figures. Pipe names are the paper's labels, not their C_r
+values. Every value is written out: nothing comes from a default but the gas constants.
+Regenerate: python -m airspring.paper"""
+
+
+def preset_toml(result: IdentificationResult, rig: str) -> str:
+    """The TOML text of preset ``nieto2008`` (rig="mass") or ``nieto2008-rig`` (rig="stiffness"),
+    written by :func:`airspring.io.toml_writer.suspension_to_toml`."""
+    if rig == "mass":
+        first, title = "preset nieto2008: mass rig (Fig. 7b), 120 kg at 1 bar gauge.", "mass rig"
+    else:
+        first, title = "preset nieto2008-rig: stiffness rig (Fig. 7a), no mass, 3 bar gauge.", "stiffness rig"
+    notes = {"spring.area": "A_s(z0) from 120 kg at 1 bar", "spring.area_slope": "identified",
+             "spring.volume": "identified", "spring.volume_slope": "= A_s(z0)",
+             "spring.min_height": "the characterized stroke", "spring.max_height": "the characterized stroke"}
     for label in PIPE_LABELS:
-        note = "identified" if label in ("cr1e-8", "cr1e-5") else "log-spaced between the identified pipes"
-        lines += [f"[pipes.{label}]", f'restriction = "{cr[label]:.10g} m^3/(Pa*s)"   # {note}', ""]
-    lines += ["[gas]", 'temperature = "20 degC"', "gamma = 1.4", "polytropic_index = 1.0", "",
-              "[load]"]
-    if rig == "mass":
-        lines += [f'mass = "{RIG["mass"]:g} kg"', f'pressure = "{RIG["mass_rig_pressure"] / 1e5:g} bar"']
-    else:
-        lines += [f'pressure = "{RIG["stiffness_rig_pressure"] / 1e5:g} bar"']
-    lines += [f'gravity = "{RIG["gravity"]:g} m/s^2"', ""]
-    return "\n".join(lines)
+        notes[f"pipes.{label}.restriction"] = ("identified" if label in ("cr1e-8", "cr1e-5")
+                                               else "log-spaced between the identified pipes")
+    return suspension_to_toml(preset_suspension(result, rig), comment=first + "\n" + _PRESET_HEAD,
+                              title=f"Nieto et al. (2008) {title}", notes=notes)
 
 
 def main() -> None:  # pragma: no cover - maintenance script

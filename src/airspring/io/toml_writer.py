@@ -1,0 +1,210 @@
+"""Suspension -> TOML: the one writer of configs, the exact inverse of :func:`~.config.parse_config`.
+
+``parse_config(tomllib.loads(suspension_to_toml(s))) == s`` for every suspension: each quantity is
+written with the shortest ``repr`` of its float, in a readable unit (mm, cm^2, L, bar) when reading
+it back gives the very same float, else in its SI unit (:data:`airspring.units.UNITS`). Every
+field is written, defaults included, so a written config does not depend on the reader's defaults.
+
+A measured characterization (:class:`~airspring.model.components.SpringTable`) is written as the
+CSV path it was read from (its ``source``; a relative path resolves against the config's folder).
+"""
+
+from __future__ import annotations
+
+import json
+import re
+from collections.abc import Mapping
+
+from ..errors import InputError
+from ..model.components import AirSpring, Load, Pipe
+from ..model.suspension import Suspension
+from ..physics.gas import Gas
+from ..units import UNITS, to_si
+
+__all__ = ["suspension_to_toml", "spring_to_toml", "quantity_text", "toml_key", "toml_string"]
+
+#: Units tried, in order, before the SI unit of each kind; kept only where exact.
+READABLE_UNITS: dict[str, tuple[str, ...]] = {
+    "length": ("mm",),
+    "area": ("cm^2",),
+    "volume": ("L",),
+    "volume_slope": ("cm^2",),
+    "pressure": ("bar",),
+    "temperature": ("degC",),
+}
+
+
+def _number(x: float) -> str:
+    text = repr(float(x))
+    return text[:-2] if text.endswith(".0") else text
+
+
+def _shortest(x: float):
+    """Decimal texts of ``x`` with 1, 2, ... 17 significant digits (distinct, shortest first)."""
+    seen = set()
+    for digits in range(1, 18):
+        text = _number(float(f"{x:.{digits}g}"))
+        if text not in seen:
+            seen.add(text)
+            yield text
+
+
+def _exact(value: float, kind: str, unit: str) -> str | None:
+    """The shortest ``"number unit"`` that reads back as exactly ``value``, or None."""
+    zero, one = to_si(f"0 {unit}", kind), to_si(f"1 {unit}", kind)
+    scale = one - zero
+    for number in _shortest((value - zero) / scale):
+        # a cheap check first, then the reader itself decides
+        text = f"{number} {unit}".strip()
+        if abs(float(number) * scale + zero - value) <= 4e-16 * abs(value) and to_si(text, kind) == value:
+            return text
+    return None
+
+
+def _digits(text: str) -> int:
+    mantissa = text.split()[0].lstrip("-").split("e")[0]
+    return len(mantissa.replace(".", "").strip("0")) or 1
+
+
+def quantity_text(value: float, kind: str) -> str:
+    """``value`` [SI] as a quantity string that :func:`~airspring.units.to_si` reads back exactly.
+
+    The shortest number, in a readable unit (:data:`READABLE_UNITS`) when one reads back the very
+    same float with no more digits than the SI unit needs, else in the SI unit.
+    """
+    value = float(value)
+    si = _exact(value, kind, UNITS[kind])
+    if si is None:  # pragma: no cover - SI is exact for every kind used
+        raise InputError(f"{value!r} ({kind}): cannot be written exactly in {UNITS[kind]}")
+    for unit in READABLE_UNITS.get(kind, ()):
+        text = _exact(value, kind, unit)
+        if text is not None and _digits(text) <= _digits(si):
+            return text
+    return si
+
+
+def toml_string(text: str) -> str:
+    """A TOML basic string (JSON escapes are valid TOML)."""
+    return json.dumps(text, ensure_ascii=False)
+
+
+def toml_key(name: str) -> str:
+    """A TOML key: bare if it can be, quoted otherwise."""
+    return name if re.fullmatch(r"[A-Za-z0-9_-]+", name) else toml_string(name)
+
+
+def _line(key: str, value: str, notes: Mapping[str, str], path: str) -> str:
+    note = notes.get(path)
+    return f"{key} = {value}" + (f"  # {note}" if note else "")
+
+
+def _quantities(section: str, pairs, notes: Mapping[str, str]) -> list[str]:
+    """``key = "value unit"`` lines of ``(key, value, kind)`` triples, skipping None values."""
+    out = []
+    for key, value, kind in pairs:
+        if value is None:
+            continue
+        text = repr(float(value)) if kind == "dimensionless" else toml_string(quantity_text(value, kind))
+        out.append(_line(key, text, notes, f"{section}.{key}"))
+    return out
+
+
+def _comment(comment: str | None) -> list[str]:
+    return [f"# {c}".rstrip() for c in comment.splitlines()] if comment else []
+
+
+def _spring_lines(spring: AirSpring, notes: Mapping[str, str]) -> list[str]:
+    lines = ["[spring]"] + _quantities("spring", [("height", spring.height, "length")], notes)
+    if spring.table is not None:
+        if spring.table.source == "table":
+            raise InputError("spring.characterization: the spring's table was not read from a CSV file (source = "
+                             "'table'); write it as CSV (height, area, volume) and build the table with "
+                             "source = its path")
+        lines.append(_line("characterization", toml_string(spring.table.source), notes, "spring.characterization"))
+    else:
+        lines += _quantities("spring", [("area", spring.area, "area"), ("area_slope", spring.area_slope, "area_slope"),
+                                        ("volume", spring.volume, "volume"),
+                                        ("volume_slope", spring.volume_slope, "volume_slope")], notes)
+    return lines + _quantities("spring", [("min_height", spring.min_height, "length"),
+                                          ("max_height", spring.max_height, "length")], notes)
+
+
+def spring_to_toml(spring: AirSpring, *, comment: str | None = None,
+                   notes: Mapping[str, str] | None = None) -> str:
+    """A ``[spring]`` section for ``spring``, exact (see :func:`suspension_to_toml`).
+
+    Parameters
+    ----------
+    spring : AirSpring
+    comment : str or None
+        Written as ``#`` lines before the section.
+    notes : mapping of str to str, optional
+        Inline comments by key (``{"spring.volume": "identified"}``).
+    """
+    return "\n".join(_comment(comment) + _spring_lines(spring, notes or {})) + "\n"
+
+
+def _pipe_lines(header: str, section: str, pipe: Pipe, notes: Mapping[str, str]) -> list[str]:
+    return [header] + _quantities(section, [("diameter", pipe.diameter, "length"), ("length", pipe.length, "length"),
+                                            ("restriction", pipe.restriction, "restriction")], notes)
+
+
+def _gas_lines(gas: Gas, notes: Mapping[str, str]) -> list[str]:
+    return ["[gas]"] + _quantities("gas", [
+        ("temperature", gas.temperature, "temperature"), ("gamma", gas.gamma, "dimensionless"),
+        ("polytropic_index", gas.polytropic_index, "dimensionless"),
+        ("gas_constant", gas.gas_constant, "gas_constant"), ("viscosity", gas.viscosity, "viscosity"),
+        ("atmospheric_pressure", gas.atmospheric_pressure, "pressure")], notes)
+
+
+def _load_lines(load: Load, notes: Mapping[str, str]) -> list[str]:
+    return ["[load]"] + _quantities("load", [("mass", load.mass, "mass"), ("pressure", load.pressure, "pressure"),
+                                             ("gravity", load.gravity, "acceleration")], notes)
+
+
+def suspension_to_toml(suspension: Suspension, *, comment: str | None = None, title: str | None = None,
+                       description: str | None = None, notes: Mapping[str, str] | None = None) -> str:
+    """The config of ``suspension``: ``parse_config(tomllib.loads(text)) == suspension``.
+
+    Parameters
+    ----------
+    suspension : Suspension
+    comment : str or None
+        Written as ``#`` lines at the top.
+    title, description : str or None
+        The config's ``title`` and ``description``.
+    notes : mapping of str to str, optional
+        Inline comments by key: ``"spring.volume"``, ``"pipes.NAME.restriction"`` (``"pipe.*"`` for
+        a single pipe called ``pipe``), ``"load.mass"``...
+
+    Returns
+    -------
+    str
+        TOML text: every field, the spring's characterization as its CSV path.
+
+    Raises
+    ------
+    InputError
+        If the spring's table was not read from a CSV file.
+    """
+    notes = notes or {}
+    lines = _comment(comment)
+    if lines:
+        lines.append("")
+    for key, text in (("title", title), ("description", description)):
+        if text is not None:
+            lines.append(f"{key} = {toml_string(text)}")
+    if title is not None or description is not None:
+        lines.append("")
+    s = suspension
+    lines += _spring_lines(s.spring, notes) + [""]
+    if s.reservoir is not None:
+        lines += ["[reservoir]"] + _quantities("reservoir", [("volume", s.reservoir.volume, "volume")], notes) + [""]
+    if len(s.pipes) == 1 and s.pipes[0].name == "pipe":
+        lines += _pipe_lines("[pipe]", "pipe", s.pipes[0], notes) + [""]
+    else:
+        for p in s.pipes:
+            lines += _pipe_lines(f"[pipes.{toml_key(p.name)}]", f"pipes.{p.name}", p, notes) + [""]
+    lines += _gas_lines(s.gas, notes) + [""]
+    lines += _load_lines(s.load, notes)
+    return "\n".join(lines) + "\n"
