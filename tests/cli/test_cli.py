@@ -144,7 +144,8 @@ def test_usage_and_config_errors_exit_2_with_one_line(capsys, args, message):
 
 def test_bad_config_file_exit_2(capsys, tmp_path):
     cfg = tmp_path / "bad.toml"
-    cfg.write_text('[spring]\nvolume = "-1 L"\n[load]\nmass = "120 kg"\n')
+    cfg.write_text('[spring]\nheight = "130 mm"\nvolume = "-1 L"\narea_slope = "-0.134 m^2/m"\n'
+                   '[load]\nmass = "120 kg"\npressure = "1 bar"\n')
     code, _, err = run(capsys, "linear", str(cfg))
     assert code == 2 and "spring.volume" in err and "must be > 0" in err
 

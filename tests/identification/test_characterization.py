@@ -190,7 +190,7 @@ def test_to_toml_parses_into_the_fitted_spring(exact2):
 
 
 def test_to_toml_at_another_height(exact2):
-    susp = parse_config(tomllib.loads(exact2.to_toml(0.110)))
+    susp = parse_config(tomllib.loads(exact2.to_toml(0.110) + '[load]\npressure = "1 bar"\n'))
     assert susp.spring.height == pytest.approx(0.110)
     pt = exact2.at(0.110)
     assert susp.spring.area == pytest.approx(pt.area, rel=1e-5)
@@ -205,7 +205,8 @@ def test_table_csv_is_usable_as_spring_characterization(exact2, tmp_path):
     exact2.write_table_csv(out, n=101)
     text = out.read_text()
     assert "height [m],area [m^2],volume [m^3]" in text.splitlines()[sum(1 for x in text.splitlines() if x.startswith("#"))]
-    data = tomllib.loads('[spring]\nheight = "120 mm"\ncharacterization = "spring_table.csv"\n')
+    data = tomllib.loads('[spring]\nheight = "120 mm"\ncharacterization = "spring_table.csv"\n'
+                        '[load]\npressure = "1 bar"\n')
     susp = parse_config(data, base_dir=out.parent)
     s = susp.spring
     assert s.table is not None and s.table.range == pytest.approx((0.090, 0.175))

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import math
 import textwrap
+import tomllib
 
 import pytest
 
@@ -22,13 +23,59 @@ def write(tmp_path, text: str, name: str = "susp.toml"):
     return path
 
 
-def load(tmp_path, text: str):
-    return load_config(write(tmp_path, text))
+#: The paper's spring (the values once used as defaults), given explicitly by :func:`paper` to the
+#: configs of tests about something else: a config has no default spring.
+PAPER_SPRING = {"height": "130 mm", "area_slope": "-0.134 m^2/m", "volume": "0.875 L",
+                "min_height": "90 mm", "max_height": "175 mm"}
+#: The paper's static load without a mass: 1 bar on 117.7 cm^2.
+PAPER_PRESSURE, PAPER_AREA = "1 bar", "117.7 cm^2"
 
 
-def fails(tmp_path, text: str) -> str:
+def _insert(lines: list[str], section: str, keys: dict) -> list[str]:
+    if not keys:
+        return lines
+    new = [f'{k} = "{v}"' for k, v in keys.items()]
+    if f"[{section}]" in (line.strip() for line in lines):
+        i = [line.strip() for line in lines].index(f"[{section}]")
+        return lines[:i + 1] + new + lines[i + 1:]
+    return lines + [f"[{section}]"] + new
+
+
+def paper(text: str) -> str:
+    """``text`` with every spring and load value it does not give filled in with the paper's:
+    the spring of :data:`PAPER_SPRING` and, without a mass, 1 bar on 117.7 cm^2 (with a mass
+    alone, 1 bar)."""
+    text = textwrap.dedent(text)
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError:
+        return text
+    spring, load_ = data.get("spring", {}), data.get("load", {})
+    if not isinstance(spring, dict) or not isinstance(load_, dict):
+        return text
+    keys = ("height",) if "characterization" in spring else tuple(PAPER_SPRING)
+    add_spring = {k: PAPER_SPRING[k] for k in keys if k not in spring}
+    add_load = {}
+    has_area = "area" in spring or "characterization" in spring
+    if "mass" not in load_:
+        if "pressure" not in load_:
+            add_load["pressure"] = PAPER_PRESSURE
+        if not has_area:
+            add_spring["area"] = PAPER_AREA
+    elif "pressure" not in load_ and not has_area:
+        add_load["pressure"] = PAPER_PRESSURE
+    lines = _insert(_insert(text.splitlines(), "spring", add_spring), "load", add_load)
+    return "\n".join(lines) + "\n"
+
+
+def load(tmp_path, text: str, *, fill: bool = True):
+    """Load ``text`` as a config file; ``fill``: with the paper's spring and load where it gives none."""
+    return load_config(write(tmp_path, paper(text) if fill else text))
+
+
+def fails(tmp_path, text: str, *, fill: bool = True) -> str:
     with pytest.raises(ConfigError) as info:
-        load(tmp_path, text)
+        load(tmp_path, text, fill=fill)
     return str(info.value)
 
 
@@ -179,9 +226,12 @@ def test_pressure_and_area_without_mass_is_the_stiffness_rig(tmp_path):
     assert s.spring.area == pytest.approx(1e-2, rel=1e-12)
 
 
-def test_mass_alone_uses_default_pressure(tmp_path):
-    s = load(tmp_path, '[load]\nmass = "100 kg"\n')
-    assert s.load.pressure == pytest.approx(1e5, rel=1e-12)
+def test_mass_alone_is_an_error_naming_pressure_and_area(tmp_path):
+    # there is no default pressure: 1 bar was the paper's
+    spring = '[spring]\nheight = "130 mm"\nvolume = "0.875 L"\narea_slope = "-0.134 m^2/m"\n'
+    msg = fails(tmp_path, spring + '[load]\nmass = "100 kg"\n', fill=False)
+    assert "load.mass = '100 kg' alone" in msg and "load.pressure" in msg and "spring.area" in msg
+    s = load(tmp_path, spring + '[load]\nmass = "100 kg"\npressure = "1 bar"\n', fill=False)
     assert s.spring.area == pytest.approx(100 * G / 1e5, rel=1e-12)
 
 
@@ -352,8 +402,8 @@ def test_rig_preset_has_no_mass_and_3_bar():
 
 
 def test_parse_config_direct_and_bad_table_type():
-    assert parse_config({}).is_closed
+    assert parse_config(tomllib.loads(paper(""))).is_closed
     with pytest.raises(ConfigError, match="spring must be a table"):
         parse_config({"spring": "big"})
     with pytest.raises(ConfigError, match="pipes.a"):
-        parse_config({"reservoir": {"volume": "2 L"}, "pipes": {"a": "thin"}})
+        parse_config({**tomllib.loads(paper("")), "reservoir": {"volume": "2 L"}, "pipes": {"a": "thin"}})

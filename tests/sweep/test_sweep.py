@@ -81,6 +81,12 @@ def test_spec_parses_units_spacing_and_defaults():
 
 def test_spec_unquoted_dotted_keys_pipes_and_relative_base(tmp_path):
     (tmp_path / "rig.toml").write_text(textwrap.dedent("""
+        [spring]
+        height = "130 mm"
+        area_slope = "-0.134 m^2/m"
+        volume = "0.875 L"
+        min_height = "90 mm"
+        max_height = "175 mm"
         [reservoir]
         volume = "2 L"
         [pipes.a]
@@ -89,6 +95,7 @@ def test_spec_unquoted_dotted_keys_pipes_and_relative_base(tmp_path):
         restriction = "1e-8 m^3/(Pa*s)"
         [load]
         mass = "120 kg"
+        pressure = "1 bar"
     """))
     s = spec_of("""
         base = "rig.toml"

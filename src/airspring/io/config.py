@@ -4,8 +4,15 @@ The only place that reads config files. A config is TOML; every dimensional valu
 units (``"130 mm"``), converted to SI on load. Unknown keys, wrong units and non-physical values
 raise :class:`~airspring.errors.ConfigError` naming the key, the value and what is allowed.
 
+The spring is the user's hardware and has no default: ``spring.height``, ``spring.volume`` and
+``spring.area_slope`` (or a ``spring.characterization`` CSV) must be given, and a spring without
+``min_height``/``max_height`` has no stroke limits (a characterization: its measured range). The
+paper's rig is the preset ``nieto2008`` (``airspring show-preset nieto2008``), not a default.
+
 Of ``load.mass``, ``load.pressure`` and ``spring.area`` any two fix the third through
-``p_g A_s = M g``; three that disagree by more than 0.5 % are an error.
+``p_g A_s = M g``; three that disagree by more than 0.5 % are an error. Without ``load.mass`` (the
+stiffness rig) both ``load.pressure`` and ``spring.area`` must be given. Only the physical
+constants of the gas and gravity have defaults (:data:`SCHEMA`).
 """
 
 from __future__ import annotations
@@ -19,6 +26,7 @@ from ..model.components import AirSpring, Load, Pipe, Reservoir, SpringTable
 from ..errors import ConfigError, InputError
 from .files import read_csv_columns
 from .keys import unknown_key
+from . import toml_writer
 from ..physics.gas import Gas
 from ..model.suspension import EQUILIBRIUM_TOLERANCE, Suspension
 from ..units import to_si
@@ -28,13 +36,13 @@ __all__ = ["load_config", "parse_config", "list_presets", "preset_text", "spring
 #: Every accepted key: section -> key -> (kind of quantity, default as written in a config).
 SCHEMA: dict[str, dict[str, tuple[str, object]]] = {
     "spring": {
-        "height": ("length", "130 mm"),
+        "height": ("length", None),
         "area": ("area", None),
-        "area_slope": ("area_slope", "-0.134 m^2/m"),
-        "volume": ("volume", "0.875 L"),
+        "area_slope": ("area_slope", None),
+        "volume": ("volume", None),
         "volume_slope": ("volume_slope", None),
-        "min_height": ("length", "90 mm"),
-        "max_height": ("length", "175 mm"),
+        "min_height": ("length", None),
+        "max_height": ("length", None),
         "characterization": ("path", None),
     },
     "reservoir": {"volume": ("volume", None)},
@@ -53,12 +61,21 @@ SCHEMA: dict[str, dict[str, tuple[str, object]]] = {
     },
     "load": {
         "mass": ("mass", None),
-        "pressure": ("pressure", "1 bar"),
+        "pressure": ("pressure", None),
         "gravity": ("acceleration", "9.81 m/s^2"),
     },
 }
-#: Area used when neither it nor (mass and pressure) fix it [m^2 as written].
-DEFAULT_AREA = "117.7 cm^2"
+#: What each required key is, with an example, for the message when it is missing.
+REQUIRED = {
+    "spring.height": ("the spring's static height z0", "130 mm"),
+    "spring.volume": ("the spring's volume at its static height", "0.875 L"),
+    "spring.area_slope": ("dA_s/dz, the change of the effective area with height, at the static height",
+                          "-0.134 m^2/m"),
+    "spring.area": ("the spring's effective area at its static height", "117.7 cm^2"),
+    "load.pressure": ("the static gauge pressure", "3 bar"),
+}
+#: What gives A_s(z) and V_s(z) instead of the linear laws.
+_TABLE_HINT = "or spring.characterization, a CSV of A_s(z) and V_s(z)"
 TOP_LEVEL = {"spring", "reservoir", "pipe", "pipes", "gas", "load", "title", "description"}
 PRESET_PACKAGE = "airspring.io.presets"
 
@@ -87,6 +104,12 @@ def _value(sec: dict, section: str, key: str, *, default: bool = True):
         return to_si(raw, kind, name=f"{section}.{key}")
     except InputError as exc:
         raise ConfigError(str(exc)) from None
+
+
+def _missing(keys, note: str = "") -> ConfigError:
+    """The error for required keys not given: each named, with what it is and an example."""
+    parts = [f"{k} is missing: give {REQUIRED[k][0]}, e.g. \"{REQUIRED[k][1]}\"" for k in keys]
+    return ConfigError("; ".join(parts) + (f" ({note})" if note else ""))
 
 
 def _build(fn, *args, **kwargs):
@@ -137,6 +160,11 @@ def parse_config(data: dict, *, source: str = "config", base_dir: Path | None = 
     mass = _value(lsec, "load", "mass", default=False)
     pressure = _value(lsec, "load", "pressure", default=False)
     gravity = _value(lsec, "load", "gravity")
+    height = _value(ssec, "spring", "height")
+    needed = ("height",) if "characterization" in ssec else ("height", "volume", "area_slope")
+    missing = [f"spring.{k}" for k in needed if k not in ssec]
+    if missing:
+        raise _missing(missing, "" if "characterization" in ssec else _TABLE_HINT)
 
     table = None
     if "characterization" in ssec:
@@ -155,7 +183,7 @@ def parse_config(data: dict, *, source: str = "config", base_dir: Path | None = 
             table = SpringTable(tuple(z), tuple(a), tuple(v), source=str(path))
         except InputError as exc:
             raise ConfigError(f"spring.characterization: {exc}") from None
-        area = float(table.area_at(_value(ssec, "spring", "height")))
+        area = float(table.area_at(height))
     else:
         area = _value(ssec, "spring", "area", default=False)
 
@@ -165,19 +193,22 @@ def parse_config(data: dict, *, source: str = "config", base_dir: Path | None = 
         if val is not None:
             _build(checks.positive, key, val, kind)
     given = sum(v is not None for v in (mass, pressure, area))
-    if mass is not None and pressure is not None and area is None:
+    if mass is None:
+        missing = [k for k, v in (("load.pressure", pressure), ("spring.area", area)) if v is None]
+        if missing:
+            raise _missing(missing, "without load.mass, the stiffness rig, both load.pressure and spring.area are "
+                           "needed; with load.mass any two of load.mass, load.pressure, spring.area fix the third")
+    elif given == 1:
+        raise ConfigError(
+            f"load.mass = {lsec['mass']!r} alone does not fix the operating point: give load.pressure "
+            f"({REQUIRED['load.pressure'][0]}, e.g. \"1 bar\") or spring.area ({REQUIRED['spring.area'][0]}, "
+            f"e.g. \"{REQUIRED['spring.area'][1]}\"); p_g A_s = M g gives the other"
+        )
+    elif area is None:
         area = mass * gravity / pressure
-    elif mass is not None and area is not None and pressure is None:
+    elif pressure is None:
         pressure = mass * gravity / area
-    elif mass is None and given < 2:
-        if pressure is None:
-            pressure = to_si(SCHEMA["load"]["pressure"][1], "pressure")
-        if area is None:
-            area = to_si(DEFAULT_AREA, "area")
-    elif mass is not None and given == 1:
-        pressure = to_si(SCHEMA["load"]["pressure"][1], "pressure")
-        area = mass * gravity / pressure
-    if mass is not None and given == 3:
+    else:
         support, weight = pressure * area, mass * gravity
         if abs(support / weight - 1) > EQUILIBRIUM_TOLERANCE:
             raise ConfigError(
@@ -187,11 +218,11 @@ def parse_config(data: dict, *, source: str = "config", base_dir: Path | None = 
             )
 
     if table is not None:
-        spring = _build(AirSpring, height=_value(ssec, "spring", "height"),
-                        min_height=_value(ssec, "spring", "min_height", default=False),
-                        max_height=_value(ssec, "spring", "max_height", default=False), table=table)
+        spring = _build(AirSpring, height=height,
+                        min_height=_value(ssec, "spring", "min_height"),
+                        max_height=_value(ssec, "spring", "max_height"), table=table)
     else:
-        spring = _build(AirSpring, height=_value(ssec, "spring", "height"), area=area,
+        spring = _build(AirSpring, height=height, area=area,
                         area_slope=_value(ssec, "spring", "area_slope"),
                         volume=_value(ssec, "spring", "volume"),
                         volume_slope=_value(ssec, "spring", "volume_slope"),
@@ -280,18 +311,9 @@ def _read_source(source):
 def spring_to_toml(height: float, area: float, area_slope: float, volume: float, volume_slope: float,
                    min_height: float | None = None, max_height: float | None = None,
                    comment: str | None = None) -> str:
-    """A ``[spring]`` section with units, from SI values."""
-    lines = []
-    if comment:
-        lines += [f"# {c}" for c in comment.splitlines()]
-    lines += ["[spring]",
-              f'height = "{height * 1e3:.6g} mm"',
-              f'area = "{area * 1e4:.6g} cm^2"',
-              f'area_slope = "{area_slope:.6g} m^2/m"',
-              f'volume = "{volume * 1e3:.6g} L"',
-              f'volume_slope = "{volume_slope * 1e4:.6g} cm^2"']
-    if min_height is not None:
-        lines.append(f'min_height = "{min_height * 1e3:.6g} mm"')
-    if max_height is not None:
-        lines.append(f'max_height = "{max_height * 1e3:.6g} mm"')
-    return "\n".join(lines) + "\n"
+    """A ``[spring]`` section from SI values: the old signature of
+    :func:`airspring.io.toml_writer.spring_to_toml`, kept for its callers (deprecated: build an
+    :class:`AirSpring` and call that)."""
+    spring = AirSpring(height=height, area=area, area_slope=area_slope, volume=volume, volume_slope=volume_slope,
+                       min_height=min_height, max_height=max_height)
+    return toml_writer.spring_to_toml(spring, comment=comment)

@@ -94,16 +94,19 @@ class AirSpring:
     With a ``table``, A_s and V_s are interpolated from it, and ``area``, ``area_slope``,
     ``volume``, ``volume_slope`` are its values at z0.
 
+    ``height``, ``area``, ``area_slope`` and ``volume`` describe the hardware and have no default
+    (the paper's rig is the preset ``nieto2008``); only a ``table`` may stand for the last three.
+
     Parameters
     ----------
     height : float
         Static height z0 [m].
     area : float
-        Effective area A_s(z0) [m^2].
+        Effective area A_s(z0) [m^2]; required unless ``table`` is given.
     area_slope : float
-        lambda = dA_s/dz at z0 [m^2/m].
+        lambda = dA_s/dz at z0 [m^2/m]; required unless ``table`` is given.
     volume : float
-        Volume V_s(z0) [m^3].
+        Volume V_s(z0) [m^3]; required unless ``table`` is given.
     volume_slope : float or None
         kappa = dV_s/dz at z0 [m^3/m]; None: equal to ``area`` (virtual work of a bellows).
     min_height, max_height : float or None
@@ -113,10 +116,10 @@ class AirSpring:
         A measured characterization to use instead of the linear laws.
     """
 
-    height: float = 0.130
-    area: float = 117.7e-4
-    area_slope: float = -0.134
-    volume: float = 0.875e-3
+    height: float
+    area: float | None = None
+    area_slope: float | None = None
+    volume: float | None = None
     volume_slope: float | None = None
     min_height: float | None = None
     max_height: float | None = None
@@ -140,6 +143,12 @@ class AirSpring:
                 object.__setattr__(self, "min_height", lo)
             if self.max_height is None:
                 object.__setattr__(self, "max_height", hi)
+        else:
+            missing = [k for k in ("area", "area_slope", "volume") if getattr(self, k) is None]
+            if missing:
+                names = ", ".join(f"spring.{k}" for k in missing)
+                raise InputError(f"{names} {'is' if len(missing) == 1 else 'are'} missing: an AirSpring needs "
+                                 "height, area, area_slope and volume [SI], or a measured table")
         checks.positive("spring.area", self.area, "area")
         checks.finite("spring.area_slope", self.area_slope, "area_slope")
         checks.positive("spring.volume", self.volume, "volume")
@@ -277,7 +286,7 @@ class Pipe:
         return poiseuille_restriction(self.diameter, self.length, gas.mu)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class Load:
     """The static load: sprung mass and static gauge pressure.
 
@@ -286,13 +295,13 @@ class Load:
     mass : float or None
         Sprung mass M [kg]; None for the stiffness rig (no mass).
     pressure : float
-        Static gauge pressure p_g [Pa] (absolute P = p_g + p_atm).
+        Static gauge pressure p_g [Pa] (absolute P = p_g + p_atm); required (no default).
     gravity : float
         Acceleration of gravity g [m/s^2].
     """
 
     mass: float | None = None
-    pressure: float = 1e5
+    pressure: float
     gravity: float = 9.81
 
     def __post_init__(self) -> None:

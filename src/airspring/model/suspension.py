@@ -15,13 +15,15 @@ __all__ = ["Suspension", "EQUILIBRIUM_TOLERANCE"]
 EQUILIBRIUM_TOLERANCE = 0.005
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class Suspension:
     """A pneumatic suspension and its static operating point.
 
     A suspension may hold several alternative pipes (the paper's four); the models use one at a
     time: :meth:`variants` gives one single-pipe suspension per pipe. Without reservoir and pipes
     it is a closed air spring.
+
+    Keyword arguments only; ``spring`` and ``load`` are required (the gas defaults to air at 20 degC).
 
     Parameters
     ----------
@@ -39,9 +41,9 @@ class Suspension:
     rest; MODEL_NOTES 1, 6); it must hold within :data:`EQUILIBRIUM_TOLERANCE`.
     """
 
-    spring: AirSpring = dataclasses.field(default_factory=AirSpring)
+    spring: AirSpring
     gas: Gas = dataclasses.field(default_factory=Gas)
-    load: Load = dataclasses.field(default_factory=Load)
+    load: Load
     reservoir: Reservoir | None = None
     pipes: tuple[Pipe, ...] = ()
 
