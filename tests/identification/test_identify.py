@@ -17,7 +17,7 @@ from airspring.model.components import AirSpring, Load, Pipe, Reservoir
 from airspring.errors import InputError
 from airspring.identification.identify import ModalTarget, Unknown, identify
 from airspring.model.linear import LinearModel
-from airspring.paper.identified import TABLE1, identify_rig
+from airspring.paper.identified import TABLE1, identify_rig, preset_toml
 from airspring.model.suspension import Suspension
 
 _FACTORS = {"mm": 1e-3, "L": 1e-3, "cm^2": 1e-4, "m^2/m": 1.0, "m^3/(Pa*s)": 1.0}
@@ -76,6 +76,17 @@ def test_presets_hold_the_identification(rig, name):
     assert _num(sp["volume_slope"]) == pytest.approx(120 * 9.81 / 1e5, rel=1e-12)
     assert _num(data["reservoir"]["volume"]) == pytest.approx(2e-3, rel=1e-12)
     assert _num(sp["height"]) == pytest.approx(0.130, rel=1e-12)
+
+
+@pytest.mark.parametrize("name, kind", [("nieto2008", "mass"), ("nieto2008-rig", "stiffness")])
+def test_presets_are_the_generators_output(rig, name, kind):
+    # `python -m airspring.paper` rewrites the files with exactly this text
+    text = resources.files("airspring.io.presets").joinpath(f"{name}.toml").read_text()
+    assert preset_toml(rig, kind) == text
+    # the paper's values are explicit, stroke included
+    sp = raw(name)["spring"]
+    assert (sp["min_height"], sp["max_height"]) == ("90 mm", "175 mm")
+    assert {"height", "area", "area_slope", "volume", "volume_slope"} <= set(sp)
 
 
 @pytest.mark.parametrize("name", ["nieto2008", "nieto2008-rig"])
