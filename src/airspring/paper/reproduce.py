@@ -32,6 +32,7 @@ from ..io.files import atomic_write
 from ..model.linear import LinearModel
 from .identified import PIPE_LABELS, RIG, TABLE1, identify_rig
 from ..io.results import write_table
+from ..io.tables import markdown_table
 from ..solvers.steady import SteadyStateOptions
 
 __all__ = ["reproduce", "table1_rows"]
@@ -70,14 +71,12 @@ def table1_rows(mass, steps: dict) -> list[dict]:
 
 
 def _table1_md(rows) -> str:
-    out = ["| pipe | method | f_n [Hz] | xi [-] | dev f_n vs paper model | dev xi vs paper model "
-           "| dev f_n vs experiment | dev xi vs experiment |",
-           "|---|---|---|---|---|---|---|---|"]
-    for r in rows:
-        out.append(f"| {r['pipe']} | {r['method']} | {r['f_n_hz']:.4f} | {r['damping_ratio']:.4f} | "
-                   f"{r['dev_f_n_vs_paper_model_pct']:+.2f} % | {r['dev_xi_vs_paper_model_pct']:+.2f} % | "
-                   f"{r['dev_f_n_vs_experiment_pct']:+.2f} % | {r['dev_xi_vs_experiment_pct']:+.2f} % |")
-    return "\n".join(out) + "\n"
+    header = ["pipe", "method", "f_n [Hz]", "xi [-]", "dev f_n vs paper model", "dev xi vs paper model",
+              "dev f_n vs experiment", "dev xi vs experiment"]
+    return markdown_table([[r["pipe"], r["method"], f"{r['f_n_hz']:.4f}", f"{r['damping_ratio']:.4f}",
+                            f"{r['dev_f_n_vs_paper_model_pct']:+.2f} %", f"{r['dev_xi_vs_paper_model_pct']:+.2f} %",
+                            f"{r['dev_f_n_vs_experiment_pct']:+.2f} %", f"{r['dev_xi_vs_experiment_pct']:+.2f} %"]
+                           for r in rows], header)
 
 
 def _fig5(steps, path):
@@ -308,12 +307,11 @@ def _report(mass, rig, ident, rows, stiff, trans, steps, ftr, ttr, notes, elapse
         "(f_n and xi of the two extreme pipes), with M = 120 kg, p_g = 1 bar, V_r = 2 L, "
         "kappa = A_s(z0), isothermal:",
         "",
-        "| parameter | identified value |",
-        "|---|---|",
-        f"| V_s(z0) | {v['spring.volume'] * 1e3:.6g} L |",
-        f"| lambda = dA_s/dz | {v['spring.area_slope']:.6g} m^2/m |",
-        f"| C_r of pipe cr1e-8 (smallest) | {v['pipes.cr1e-8.restriction']:.6g} m^3/(Pa s) |",
-        f"| C_r of pipe cr1e-5 (largest) | {v['pipes.cr1e-5.restriction']:.6g} m^3/(Pa s) |",
+        markdown_table([["V_s(z0)", f"{v['spring.volume'] * 1e3:.6g} L"],
+                        ["lambda = dA_s/dz", f"{v['spring.area_slope']:.6g} m^2/m"],
+                        ["C_r of pipe cr1e-8 (smallest)", f"{v['pipes.cr1e-8.restriction']:.6g} m^3/(Pa s)"],
+                        ["C_r of pipe cr1e-5 (largest)", f"{v['pipes.cr1e-5.restriction']:.6g} m^3/(Pa s)"]],
+                       ["parameter", "identified value"]).rstrip("\n"),
         "",
         f"Identification: {ident.n_converged}/{ident.n_starts} starts converged, to "
         f"{'one' if ident.unique else 'SEVERAL'} solution(s); max relative residual "
