@@ -20,7 +20,8 @@ SPRING = {"height": "250 mm", "volume": "3 L", "area_slope": "-0.2 m^2/m"}
 
 
 def config(spring: dict, load: dict | None = None) -> dict:
-    return {"spring": dict(spring), "load": dict(load if load is not None else {"mass": "1500 kg", "pressure": "5 bar"})}
+    load = {"mass": "1500 kg", "pressure": "5 bar"} if load is None else load
+    return {"spring": dict(spring), "load": dict(load)}
 
 
 def fails(data: dict) -> str:

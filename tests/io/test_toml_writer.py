@@ -50,7 +50,8 @@ def _constructed():
     for i in range(12):
         area, pg = rng.uniform(5e-3, 5e-2), rng.uniform(0.5e5, 8e5)
         height = rng.uniform(0.05, 0.4)
-        spring = AirSpring(height=height, area=area, area_slope=rng.uniform(-0.05, 0.05), volume=rng.uniform(0.5e-3, 5e-3),
+        spring = AirSpring(height=height, area=area, area_slope=rng.uniform(-0.05, 0.05),
+                           volume=rng.uniform(0.5e-3, 5e-3),
                            volume_slope=area * rng.uniform(0.9, 1.1),
                            min_height=height * rng.uniform(0.9, 1.0) if i % 2 else None,
                            max_height=height * rng.uniform(1.0, 1.1) if i % 3 else None)
