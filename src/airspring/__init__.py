@@ -40,6 +40,11 @@ _LAZY = {
     "run_sweep": ".sweep.run",
     "simulate_batch": ".solvers.simulate",
     "HarmonicOptions": ".solvers.harmonic",
+    **dict.fromkeys(("FlowLaw", "register_flow_law", "flow_law", "FLOW_LAWS"), ".physics.flow"),
+    **dict.fromkeys(("ChamberLaw", "register_chamber_law", "chamber_law", "CHAMBER_LAWS"), ".physics.chambers"),
+    "Param": ".physics.registry",
+    **dict.fromkeys(("Model", "StateLayout"), ".model.core"),
+    **dict.fromkeys(("linearize", "LinearSystem"), ".model.linearize"),
     "DesignResult": ".design.result",
     "load_design_spec": ".design.spec",
 }

@@ -68,6 +68,7 @@ def test_table1_modes_from_the_core():
         assert ls.damping_ratio == pytest.approx(xi, rel=1e-6)
 
 
+@pytest.mark.filterwarnings("ignore::scipy.signal.BadCoefficients")  # tf conversion of the scaled system
 def test_state_space_exports_to_scipy():
     ls = linearize(_mass().with_pipe("cr1e-6"))
     sys = ls.to_lti()
