@@ -87,7 +87,5 @@ def test_linear_loads_no_plotting_dask_or_xarray(linear_modules, baseline):
                                                     "tqdm"}] == []
 
 
-@pytest.mark.xfail(strict=True, reason="airspring/model/linear.py imports scipy.signal at module top "
-                                       "(used only by LinearModel.to_lti); drop this mark once it is lazy")
 def test_linear_loads_no_scipy_beyond_pint(linear_modules, baseline):
     assert _heavy(linear_modules - baseline) == []
