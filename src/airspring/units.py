@@ -16,7 +16,7 @@ from .errors import InputError
 if TYPE_CHECKING:
     import pint
 
-__all__ = ["to_si", "format_si", "format_litres", "example_unit", "UNITS"]
+__all__ = ["to_si", "format_si", "format_litres", "example_unit", "unit_of", "UNITS"]
 
 #: The SI unit expected for each kind of quantity used by airspring.
 UNITS: dict[str, str] = {
@@ -39,6 +39,12 @@ UNITS: dict[str, str] = {
     "volume_slope": "m^3/m",
     "dimensionless": "",
 }
+
+
+def unit_of(kind: str) -> str:
+    """The SI unit of a kind of quantity (:data:`UNITS`); any other string is taken as a unit
+    expression itself (``"kg/(s*Pa)"``: a law's parameter), so a law may declare its own units."""
+    return UNITS.get(kind, kind)
 
 
 @lru_cache(maxsize=1)
@@ -91,8 +97,8 @@ def to_si(value: object, kind: str, name: str | None = "value") -> float:
     InputError
         If the value has no units where units are needed, the wrong dimension, or cannot be read.
     """
-    unit = UNITS[kind]
-    what = kind.replace("_", " ")
+    unit = unit_of(kind)
+    what = kind.replace("_", " ") if kind in UNITS else "quantity"
     head = f"{value!r}" if name is None else f"{name} = {value!r}"
     example = f"1 {example_unit(kind)}"
     if isinstance(value, bool) or not isinstance(value, (int, float, str)):
@@ -137,12 +143,12 @@ _EXAMPLES = {
 
 def example_unit(kind: str) -> str:
     """The unit an example in a message uses for ``kind`` (``"mm"`` for a length; else the SI unit)."""
-    return _EXAMPLES.get(kind, UNITS[kind])
+    return _EXAMPLES.get(kind, unit_of(kind))
 
 
 def format_si(value: float, kind: str) -> str:
     """Format an SI float with its unit, e.g. ``format_si(0.13, "length") -> '0.13 m'``."""
-    unit = UNITS[kind]
+    unit = unit_of(kind)
     return f"{value:.6g} {unit}".strip()
 
 

@@ -151,3 +151,47 @@ def test_a_config_names_only_registered_laws():
     with pytest.raises(air.InputError, match="not a key of flow law"):
         air.Pipe("p", law="test-leak", parameters={"conductance": G, "diameter2": 1.0})
     assert s.pipe.law == "test-leak"
+
+
+def _config_text():
+    from airspring.io.config import preset_text
+
+    import re
+
+    text = re.sub(r"\[pipes\.[^\]]+\]\n(?:[^\[\n].*\n|\n)*", "", preset_text("nieto2008"))  # the paper's pipes out
+    return text.replace("[gas]", '[gas]\nthermal = "test-own-index"\nindex = 1.25') + (
+        '\n[pipes.leak]\nlaw = "test-leak"\nconductance = "3e-7 kg/(s*Pa)"\n')
+
+
+def test_a_config_names_the_laws_and_gives_their_keys_with_units():
+    import tomllib
+
+    from airspring.io.config import parse_config
+    from airspring.io.toml_writer import suspension_to_toml
+
+    s = parse_config(tomllib.loads(_config_text()))
+    assert s.gas.thermal == "test-own-index" and dict(s.gas.parameters) == {"index": K}
+    assert s.pipe.law == "test-leak" and dict(s.pipe.parameters) == {"conductance": pytest.approx(G)}
+    # the one TOML writer is the reader's exact inverse for laws and their keys too
+    assert parse_config(tomllib.loads(suspension_to_toml(s))) == s
+    assert air.linearize(s).natural_frequency == pytest.approx(air.linearize(_suspension()).natural_frequency,
+                                                               rel=1e-12)
+
+
+@pytest.mark.parametrize("change, message", [
+    (('conductance = "3e-7 kg/(s*Pa)"', 'conductance = "3e-7 kg/(s*Pa)"\nwidth = "1 mm"'),
+     "pipes.leak.width: unknown key for flow law 'test-leak'; its keys: conductance"),
+    (('conductance = "3e-7 kg/(s*Pa)"', 'conductance = "3 mm"'), "pipes.leak.conductance = '3 mm': wrong units"),
+    (('conductance = "3e-7 kg/(s*Pa)"\n', ''), "flow law 'test-leak' needs pipes.leak.conductance"),
+    (('law = "test-leak"', 'law = "__import__(\'os\')"'), "not registered"),
+    (('thermal = "test-own-index"', 'thermal = 1'), "gas.thermal = 1: must be the name of a registered law"),
+    (('index = 1.25', 'exponent = 1.25'), "gas.exponent: unknown key for chamber law 'test-own-index'"),
+])
+def test_config_errors_name_the_law_and_its_keys(change, message):
+    import tomllib
+
+    from airspring.io.config import parse_config
+
+    text = _config_text().replace(*change)
+    with pytest.raises(air.ConfigError, match=message.replace("(", r"\(").replace(")", r"\)")):
+        parse_config(tomllib.loads(text))

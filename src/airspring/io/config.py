@@ -27,6 +27,8 @@ from ..errors import ConfigError, InputError
 from .files import read_csv_columns
 from .keys import unknown_key
 from . import toml_writer
+from ..physics.chambers import chamber_law
+from ..physics.flow import flow_law
 from ..physics.gas import Gas
 from ..model.suspension import EQUILIBRIUM_TOLERANCE, Suspension
 from ..units import to_si
@@ -47,6 +49,7 @@ SCHEMA: dict[str, dict[str, tuple[str, object]]] = {
     },
     "reservoir": {"volume": ("volume", None)},
     "pipe": {
+        "law": ("name", None),
         "diameter": ("length", None),
         "length": ("length", None),
         "restriction": ("restriction", None),
@@ -58,6 +61,7 @@ SCHEMA: dict[str, dict[str, tuple[str, object]]] = {
         "gas_constant": ("gas_constant", "287.05 J/(kg*K)"),
         "viscosity": ("viscosity", None),
         "atmospheric_pressure": ("pressure", "101325 Pa"),
+        "thermal": ("name", None),
     },
     "load": {
         "mass": ("mass", None),
@@ -84,15 +88,42 @@ def _unknown(key: str, valid) -> ConfigError:
     return unknown_key(key, sorted(valid))
 
 
-def _section(data: dict, name: str, source: str) -> dict:
-    sec = data.get(name, {})
+def _section(data: dict, name: str, source: str, law=None) -> dict:
+    """The table ``name`` of ``data``, its keys checked against the schema (and a law's own keys)."""
+    sec = data.get(name, {}) if "." not in name else data["pipes"][name.split(".", 1)[1]]
     if not isinstance(sec, dict):
         raise ConfigError(f"{source}: {name} must be a table [{name}], got {sec!r}")
-    valid = SCHEMA["pipe" if name.startswith("pipes.") else name]
+    valid = set(SCHEMA["pipe" if name.startswith("pipes.") else name])
+    if law is not None:
+        valid |= set(law.parameters)
     for k in sec:
         if k not in valid:
+            if law is not None:
+                raise ConfigError(f"{name}.{k}: unknown key for {law.kind} {law.name!r}; its keys: "
+                                  f"{', '.join(sorted(law.parameters)) or 'none'}; the table's keys: "
+                                  f"{', '.join(sorted(SCHEMA['pipe' if name.startswith('pipes.') else name]))}")
             raise _unknown(f"{name}.{k}", valid)
     return sec
+
+
+def _law(data: dict, name: str, key: str, lookup):
+    """The law class a table names with ``key`` (``[pipe] law``, ``[gas] thermal``); None: default."""
+    sec = data.get(name, {}) if "." not in name else data["pipes"][name.split(".", 1)[1]]
+    given = sec.get(key) if isinstance(sec, dict) else None
+    if given is not None and not isinstance(given, str):
+        raise ConfigError(f"{name}.{key} = {given!r}: must be the name of a registered law")
+    try:
+        return lookup(given)
+    except InputError as exc:
+        raise ConfigError(f"{name}.{key} = {given!r}: {exc}") from None
+
+
+def _law_parameters(sec: dict, section: str, law) -> dict:
+    """The law's own keys of a table, in SI (units as the law declares them)."""
+    try:
+        return {k: to_si(sec[k], p.unit, name=f"{section}.{k}") for k, p in law.parameters.items() if k in sec}
+    except InputError as exc:
+        raise ConfigError(str(exc)) from None
 
 
 def _value(sec: dict, section: str, key: str, *, default: bool = True):
@@ -147,8 +178,11 @@ def parse_config(data: dict, *, source: str = "config", base_dir: Path | None = 
     if "pipe" in data and "pipes" in data:
         raise ConfigError(f"{source}: give either [pipe] or [pipes.NAME] tables, not both")
 
-    gsec = _section(data, "gas", source)
-    gas = _build(Gas, temperature=_value(gsec, "gas", "temperature"),
+    named = isinstance(data.get("gas"), dict) and data["gas"].get("thermal") is not None
+    claw = _law(data, "gas", "thermal", chamber_law) if named else None  # None: the default law, no keys of its own
+    gsec = _section(data, "gas", source, claw)
+    gas = _build(Gas, thermal=gsec.get("thermal"), parameters=_law_parameters(gsec, "gas", claw) if claw else {},
+                 temperature=_value(gsec, "gas", "temperature"),
                  gamma=_value(gsec, "gas", "gamma"),
                  polytropic_index=_value(gsec, "gas", "polytropic_index"),
                  gas_constant=_value(gsec, "gas", "gas_constant"),
@@ -240,26 +274,24 @@ def parse_config(data: dict, *, source: str = "config", base_dir: Path | None = 
 
     pipes = []
     if "pipe" in data:
-        psec = _section(data, "pipe", source)
-        pipes.append(_pipe(psec, "pipe", "pipe"))
+        pipes.append(_pipe(data, "pipe", "pipe", source))
     elif "pipes" in data:
         if not isinstance(data["pipes"], dict) or not data["pipes"]:
             raise ConfigError(f"{source}: pipes must hold named tables [pipes.NAME]")
         for name, psec in data["pipes"].items():
             if not isinstance(psec, dict):
                 raise ConfigError(f"pipes.{name} = {psec!r}: must be a table [pipes.{name}]")
-            section = f"pipes.{name}"
-            for k in psec:
-                if k not in SCHEMA["pipe"]:
-                    raise _unknown(f"{section}.{k}", SCHEMA["pipe"])
-            pipes.append(_pipe(psec, section, name))
+            pipes.append(_pipe(data, f"pipes.{name}", name, source))
 
     return _build(Suspension, spring=spring, gas=gas, load=load, reservoir=reservoir, pipes=tuple(pipes))
 
 
-def _pipe(sec: dict, section: str, name: str) -> Pipe:
-    return _build(Pipe, name=name, diameter=_value(sec, section, "diameter"),
-                  length=_value(sec, section, "length"), restriction=_value(sec, section, "restriction"))
+def _pipe(data: dict, section: str, name: str, source: str) -> Pipe:
+    law = _law(data, section, "law", flow_law)
+    sec = _section(data, section, source, law)
+    return _build(Pipe, name=name, law=sec.get("law"), parameters=_law_parameters(sec, section, law),
+                  diameter=_value(sec, section, "diameter"), length=_value(sec, section, "length"),
+                  restriction=_value(sec, section, "restriction"))
 
 
 def list_presets() -> list[str]:

@@ -19,7 +19,9 @@ from ..errors import InputError
 from ..model.components import AirSpring, Load, Pipe
 from ..model.suspension import Suspension
 from ..physics.gas import Gas
-from ..units import UNITS, to_si
+from ..physics.chambers import chamber_law, default_chamber_law
+from ..physics.flow import flow_law
+from ..units import UNITS, to_si, unit_of
 
 __all__ = ["suspension_to_toml", "spring_to_toml", "quantity_text", "toml_key", "toml_string"]
 
@@ -73,9 +75,9 @@ def quantity_text(value: float, kind: str) -> str:
     same float with no more digits than the SI unit needs, else in the SI unit.
     """
     value = float(value)
-    si = _exact(value, kind, UNITS[kind])
+    si = _exact(value, kind, unit_of(kind))
     if si is None:  # pragma: no cover - SI is exact for every kind used
-        raise InputError(f"{value!r} ({kind}): cannot be written exactly in {UNITS[kind]}")
+        raise InputError(f"{value!r} ({kind}): cannot be written exactly in {unit_of(kind)}")
     for unit in READABLE_UNITS.get(kind, ()):
         text = _exact(value, kind, unit)
         if text is not None and _digits(text) <= _digits(si):
@@ -144,9 +146,16 @@ def spring_to_toml(spring: AirSpring, *, comment: str | None = None,
     return "\n".join(_comment(comment) + _spring_lines(spring, notes or {})) + "\n"
 
 
+def _law_lines(section: str, key: str, name: str | None, law: type, given, notes: Mapping[str, str]) -> list[str]:
+    """``law = "name"`` (when named) and the law's own parameters in their declared units."""
+    out = [] if name is None else [_line(key, toml_string(name), notes, f"{section}.{key}")]
+    return out + _quantities(section, [(k, v, law.parameters[k].unit) for k, v in given], notes)
+
+
 def _pipe_lines(header: str, section: str, pipe: Pipe, notes: Mapping[str, str]) -> list[str]:
-    return [header] + _quantities(section, [("diameter", pipe.diameter, "length"), ("length", pipe.length, "length"),
-                                            ("restriction", pipe.restriction, "restriction")], notes)
+    return ([header] + _law_lines(section, "law", pipe.law, flow_law(pipe.law), pipe.parameters, notes)
+            + _quantities(section, [("diameter", pipe.diameter, "length"), ("length", pipe.length, "length"),
+                                    ("restriction", pipe.restriction, "restriction")], notes))
 
 
 def _gas_lines(gas: Gas, notes: Mapping[str, str]) -> list[str]:
@@ -154,7 +163,9 @@ def _gas_lines(gas: Gas, notes: Mapping[str, str]) -> list[str]:
         ("temperature", gas.temperature, "temperature"), ("gamma", gas.gamma, "dimensionless"),
         ("polytropic_index", gas.polytropic_index, "dimensionless"),
         ("gas_constant", gas.gas_constant, "gas_constant"), ("viscosity", gas.viscosity, "viscosity"),
-        ("atmospheric_pressure", gas.atmospheric_pressure, "pressure")], notes)
+        ("atmospheric_pressure", gas.atmospheric_pressure, "pressure")], notes) + _law_lines(
+        "gas", "thermal", None if gas.thermal == default_chamber_law(gas.polytropic_index) else gas.thermal,
+        chamber_law(gas.thermal), gas.parameters, notes)
 
 
 def _load_lines(load: Load, notes: Mapping[str, str]) -> list[str]:
