@@ -19,7 +19,8 @@ from ..model.linear import LinearModel
 from ..io.results import stack_tables, write_table
 from ..solvers.steady import SteadyStateOptions, steady_states
 from ..model.suspension import Suspension
-from .common import check_frequencies, progress
+from ..parallel import progress_bar
+from .common import check_frequencies
 
 __all__ = ["CardingResult", "carding", "loop_energy"]
 
@@ -117,9 +118,9 @@ def carding(suspension: Suspension, frequencies, *, amplitude: float = 5e-3,
         raise InputError(f"amplitude = {amplitude!r} m: must be > 0")
     variants = [v.without_mass() for v in suspension.variants()]
     lms = [LinearModel.from_suspension(v) for v in variants]
-    with progress(len(variants) * f.size, "carding", show_progress) as bar:
+    with progress_bar(len(variants) * f.size, "carding", show_progress) as bar:
         batch = steady_states(variants, f, amplitude, rig="stiffness", options=options,
-                              progress=bar)
+                              bar=bar)
     H, F = batch.height, batch.force
     E = np.array([[loop_energy(H[i, j], F[i, j]) for j in range(f.size)] for i in range(len(variants))])
     k = -batch.harmonics["force"] / batch.harmonics["z"]

@@ -1,12 +1,10 @@
-"""Helpers shared by the analyses: model and frequency checks, a progress bar
-(:func:`airspring.parallel.progress_bar`)."""
+"""Helpers shared by the analyses: model and frequency checks."""
 
 from __future__ import annotations
 
 import numpy as np
 
 from ..errors import InputError
-from ..parallel import progress_bar as progress
 
 MODELS = ("linear", "nonlinear")
 

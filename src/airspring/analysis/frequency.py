@@ -17,7 +17,8 @@ from ..model.linear import LinearModel
 from ..io.results import stack_tables, write_table
 from ..solvers.steady import SteadyStateOptions, steady_states
 from ..model.suspension import Suspension
-from .common import check_frequencies, check_model, progress
+from ..parallel import progress_bar
+from .common import check_frequencies, check_model
 
 __all__ = ["FrequencyResponse", "dynamic_stiffness", "transmissibility"]
 
@@ -118,9 +119,9 @@ def _response(suspension: Suspension, kind: str, frequencies, amplitude: float, 
     if model == "linear":
         resp = lin.copy()
     else:
-        with progress(len(variants) * f.size, f"{kind} ({model})", show_progress) as bar:
+        with progress_bar(len(variants) * f.size, f"{kind} ({model})", show_progress) as bar:
             batch = steady_states(variants, f, amplitude, rig=rig, options=options,
-                                  progress=bar)
+                                  bar=bar)
         h = batch.harmonics
         resp = -h["force"] / h["z"] if rig == "stiffness" else h["x"] / h["excitation"]
         periods, notes, method = batch.work, batch.notes, batch.method

@@ -252,7 +252,7 @@ class SteadyBatch:
 
 
 def steady_states(variants: list[Suspension], frequencies, amplitude: float, *, rig: str,
-                  options: SteadyStateOptions = SteadyStateOptions(), progress=None) -> SteadyBatch:
+                  options: SteadyStateOptions = SteadyStateOptions(), bar=None) -> SteadyBatch:
     """Periodic steady states of every design in ``variants`` at every frequency.
 
     Parameters
@@ -265,7 +265,7 @@ def steady_states(variants: list[Suspension], frequencies, amplitude: float, *, 
         Sine amplitude [m] (base displacement, or height on the stiffness rig).
     rig : {"mass", "stiffness"}
     options : SteadyStateOptions
-    progress : tqdm-like, optional
+    bar : tqdm-like, optional
         Updated once per finished problem.
 
     Returns
@@ -299,8 +299,8 @@ def steady_states(variants: list[Suspension], frequencies, amplitude: float, *, 
         height[i, j], force[i, j] = sol1.result.z, sol1.result.force
         method[i, j], work[i, j] = "march", sol1.periods
         add_notes(sol1.notes)
-        if progress is not None:
-            progress.update()
+        if bar is not None:
+            bar.update()
 
     todo = [(i, j) for i in range(nd) for j in range(nf)]
     if options.method in ("auto", "harmonic"):
@@ -327,8 +327,8 @@ def steady_states(variants: list[Suspension], frequencies, amplitude: float, *, 
                 method[i, j], work[i, j] = "harmonic", sol.harmonics[b]
                 re, ma = flow_numbers(variants[i], sol.mass_flow[b], sol.ps[b], sol.pr[b])
                 add_notes(validity_notes(variants[i].name, variants[i].spring, sol.z[b], re, ma))
-                if progress is not None:
-                    progress.update()
+                if bar is not None:
+                    bar.update()
             failed = [(i, j) for b, (i, j) in enumerate(hb) if not sol.converged[b]]
             if failed and options.method == "harmonic":
                 i, j = failed[0]

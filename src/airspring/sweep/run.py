@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import math
 import os
-import sys
 import time
 import uuid
 from pathlib import Path
@@ -18,6 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import InputError
+from ..parallel import progress_bar
 from .assemble import assemble, write_netcdf
 from .chunk import run_chunk
 from .cluster import dask_client
@@ -107,10 +107,8 @@ def run_sweep(spec: SweepSpec | str | Path, out: str | Path | None = None, *, sc
         cap = _CHUNK_CAP_NONLINEAR if spec.nonlinear else _CHUNK_CAP_LINEAR
         chunk = max(1, min(cap, math.ceil(len(missing) / (4 * n_workers)) if len(missing) else 1))
 
-    from tqdm.auto import tqdm
-
-    bar = tqdm(total=total, initial=total - len(missing), desc="sweep", unit="variant", file=sys.stderr,
-               disable=(None if progress is None else not progress), leave=False)
+    bar = progress_bar(total, "sweep", progress, unit="variant")
+    bar.update(total - len(missing))
 
     def finished(part):
         part["run"] = np.full(len(part["index"]), run_id)
