@@ -22,7 +22,7 @@ class Leak(air.FlowLaw):
     def __init__(self, conductance):
         self.conductance = conductance
 
-    def mass_flow(self, p_up, p_down, q=None):
+    def mass_flow(self, p_up, p_down, q=()):
         g = self.conductance
         return g * (p_up - p_down), g + 0.0 * p_up, -g + 0.0 * p_up, None
 
@@ -39,10 +39,10 @@ class OwnIndex(air.ChamberLaw):
     def from_gas(cls, gas, static_pressure):
         return cls(static_pressure, gas.RT, dict(gas.parameters)["index"])
 
-    def pressure(self, m, V, q=None):
+    def pressure(self, m, V, q=()):
         k = self.index
         P = self.p_ref * (m * self.RT / (self.p_ref * V)) ** k
-        return P, k * P / m, -k * P / V, None
+        return P, k * P / m, -k * P / V, ()
 
     def mass(self, P, V):
         return self.p_ref * V / self.RT * (P / self.p_ref) ** (1.0 / self.index)

@@ -113,6 +113,42 @@ def group_by_structure(suspensions, rig) -> list[list[int]]:
     return list(groups.values())
 
 
+def _comb(*terms) -> dict:
+    """``sum c g`` over pairs of a coefficient c and a sparse gradient g ``{column: value}``."""
+    out: dict = {}
+    for c, g in terms:
+        for k, v in g.items():
+            out[k] = out.get(k, 0.0) + c * v
+    return out
+
+
+def _add(g: dict, pairs) -> None:
+    """Add ``(column, value)`` pairs into the sparse gradient g."""
+    for k, v in pairs:
+        g[k] = g.get(k, 0.0) + v
+
+
+def _floats(obj):
+    """A copy of a part (law, rig) of a one-design model with its parameters as Python floats."""
+    new = object.__new__(type(obj))
+    for k, v in vars(obj).items():
+        object.__setattr__(new, k, float(np.asarray(v).reshape(-1)[0]) if isinstance(v, np.ndarray) else v)
+    return new
+
+
+class _ScalarParts:
+    """The parts of a one-design :class:`Model` with float parameters."""
+
+    def __init__(self, model: "Model") -> None:
+        self.rig = _floats(model.rig)
+        self.geometry = model.geometry.scalar()
+        self.chamber_laws = [_floats(law) for law in model.chamber_laws]
+        self.fixed_volume = [None if v is None else float(v[0]) for v in model.fixed_volume]
+        self.connections = [(_floats(law), a, b) for law, a, b in model.connections]
+        self.open = [float(o[0]) for o in model.open]
+        self.p_atm = float(model.p_atm[0])
+
+
 class _Geometry:
     """The spring's A_s(z), V_s(z) for B designs: linear laws as arrays, tables per design."""
 
@@ -137,11 +173,21 @@ class _Geometry:
             setattr(new, k, getattr(self, k)[index])
         return new
 
+    def scalar(self) -> "_Geometry":
+        """This one-design geometry with float parameters."""
+        new = _floats(self)
+        new.index = int(self.index[0])
+        return new
+
     def evaluate(self, z):
-        """``(A, dA/dz, V, dV/dz)`` at heights z (B,)."""
+        """``(A, dA/dz, V, dV/dz)`` at heights z ((B,) array, or a float for one design)."""
         if self.linear:
             dz = z - self.z0
             return self.A0 + self.lam * dz, self.lam, self.V0 + self.kap * dz, self.kap
+        if isinstance(z, float):
+            sp = self.springs[self.index]
+            return (float(sp.area_at(z)), float(sp.area_slope_at(z)), float(sp.volume_at(z)),
+                    float(sp.volume_slope_at(z)))
         A, dA, V, dV = (np.empty_like(z) for _ in range(4))
         for i in np.unique(self.index):
             sel = self.index == i
@@ -200,6 +246,7 @@ class Model:
         self.open = [np.ones(self.B) for _ in self.connections]
         self.layout = self._layout()
         self.name = first.name if self.B == 1 else "batch"
+        self._one = None
 
     # -- structure --------------------------------------------------------------------------------
     def _layout(self) -> StateLayout:
@@ -242,6 +289,7 @@ class Model:
         new.open = [o[index] for o in self.open]
         new.layout = self.layout
         new.name = self.name
+        new._one = None
         return new
 
     def with_open(self, connection: int, value) -> "Model":
@@ -301,8 +349,10 @@ class Model:
         return out
 
     def height(self, u, e):
-        """Spring height [m] of states u (B, n) at inputs e (B,)."""
-        return self.rig.height(u[:, self.layout.rig], e)[0]
+        """Spring height [m] (B,) of states u (B, n) at inputs e (B,)."""
+        u = np.asarray(u, float)
+        ur = [u[:, j] for j in range(self.layout.rig.start, self.layout.rig.stop)]
+        return np.broadcast_to(self.rig.height(ur, np.asarray(e, float))[0], (u.shape[0],))
 
     @property
     def height_limits(self):
@@ -312,96 +362,130 @@ class Model:
     # -- the right-hand side --------------------------------------------------------------------
     def rhs(self, u, e):
         """du/dt (B, n) for states u (B, n) and inputs e (B,)."""
-        return self.evaluate(u, e).rates
+        return self.evaluate(u, e, want_signals=False).rates
 
-    def evaluate(self, u, e, *, jacobian: bool = False) -> Evaluation:
+    def evaluate(self, u, e, *, jacobian: bool = False, want_signals: bool = True) -> Evaluation:
         """Rates, and with ``jacobian`` the Jacobians, at states u (B, n) and inputs e (B,).
 
         The input e is the rig's: base displacement y [m] (mass rig) or height change z - z0 [m]
-        (stiffness rig).
+        (stiffness rig). ``want_signals=False`` skips the named outputs (the integrators' path).
+
+        The assembly works on state components (each a (B,) array, or a Python float for a single
+        design, where NumPy's per-call overhead would dominate) and sparse gradients
+        ``{column: d/d(column)}``, column n being the input; the laws' partial derivatives are
+        chained through them.
         """
         u = np.asarray(u, float)
         e = np.asarray(e, float)
         B, n = u.shape
+        one = B == 1
+        parts = self._scalar_parts() if one else self
+        cols = u[0].tolist() if one else [u[:, j] for j in range(n)]
+        ee = float(e[0]) if one else e
         L = self.layout
-        G = n + 1  # gradient columns: the states, then the input
-        out = np.empty((B, n))
-        ur = u[:, L.rig]
-        z, dz_dur, dz_de = self.rig.height(ur, e)
-        A, dA, Vs, dVs = self.geometry.evaluate(z)
-        if jacobian:
-            gz = np.zeros((B, G))
-            gz[:, L.rig] = dz_dur
-            gz[:, n] = dz_de
-            rows = np.zeros((B, n, G))
-        # chambers
+        r0 = L.rig.start
+        ur = cols[L.rig]
+        z, dz_dur, dz_de = parts.rig.height(ur, ee)
+        A, dA, Vs, dVs = parts.geometry.evaluate(z)
+        rates: list = [0.0] * n
+        grads: list[dict] = [{} for _ in range(n)]
+        gz = {r0 + j: c for j, c in dz_dur.items()}
+        gz[n] = dz_de
+        # chambers: pressures and their gradients
         P, gP = [], []
-        volumes = [Vs if v is None else v for v in self.fixed_volume]
-        for i, (law, V) in enumerate(zip(self.chamber_laws, volumes)):
-            im, qs = L.chamber_mass[i], L.chamber_states[i]
-            q = u[:, qs] if law.state_names else None
-            p, dp_dm, dp_dV, dp_dq = law.pressure(u[:, im], V, q)
+        for i, law in enumerate(parts.chamber_laws):
+            im, qs = L.chamber_mass[i], range(L.chamber_states[i].start, L.chamber_states[i].stop)
+            V = Vs if parts.fixed_volume[i] is None else parts.fixed_volume[i]
+            p, dp_dm, dp_dV, dp_dq = law.pressure(cols[im], V, tuple(cols[j] for j in qs))
             P.append(p)
             if jacobian:
-                g = np.zeros((B, G))
-                g[:, im] = dp_dm
-                if i == 0:
-                    g += (dp_dV * dVs)[:, None] * gz
-                if dp_dq is not None:
-                    g[:, qs] += dp_dq
+                g = _comb((dp_dV * dVs, gz)) if i == 0 else {}
+                g[im] = g.get(im, 0.0) + dp_dm
+                _add(g, zip(qs, dp_dq or ()))
                 gP.append(g)
-        dm = [np.zeros(B) for _ in P]
-        gdm = [np.zeros((B, G)) for _ in P] if jacobian else None
-        mdot0 = np.zeros(B)
-        for k, (law, a, b) in enumerate(self.connections):
-            ks = L.connection_states[k]
-            q = u[:, ks] if law.state_names else None
+        # connections: mass flows and their states
+        gdm: list[dict] = [{} for _ in P]
+        mdot0 = 0.0
+        for k, (law, a, b) in enumerate(parts.connections):
+            ks = range(L.connection_states[k].start, L.connection_states[k].stop)
+            q = tuple(cols[j] for j in ks)
+            o = parts.open[k]
             mdot, d_up, d_dn, d_q = law.mass_flow(P[a], P[b], q)
-            o = self.open[k]
             mdot = o * mdot
             if k == 0:
                 mdot0 = mdot
-            dm[a] = dm[a] - mdot
-            dm[b] = dm[b] + mdot
+            rates[L.chamber_mass[a]] = rates[L.chamber_mass[a]] - mdot
+            rates[L.chamber_mass[b]] = rates[L.chamber_mass[b]] + mdot
             if law.state_names:
                 r, r_up, r_dn, r_q = law.state_rates(P[a], P[b], q)
-                out[:, ks] = r
+                for c, j in enumerate(ks):
+                    rates[j] = r[c]
+                    if jacobian:
+                        grads[j] = _comb((r_up[c], gP[a]), (r_dn[c], gP[b]))
+                        _add(grads[j], zip(ks, r_q[c]))
             if jacobian:
-                gm = (o * d_up)[:, None] * gP[a] + (o * d_dn)[:, None] * gP[b]
-                if d_q is not None:
-                    gm[:, ks] += o[:, None] * d_q
-                gdm[a] -= gm
-                gdm[b] += gm
-                if law.state_names:
-                    rows[:, ks] = (r_up[:, :, None] * gP[a][:, None, :] + r_dn[:, :, None] * gP[b][:, None, :])
-                    rows[:, ks, ks] += r_q
+                gm = _comb((o * d_up, gP[a]), (o * d_dn, gP[b]))
+                _add(gm, ((j, o * c) for j, c in zip(ks, d_q or ())))
+                gdm[a] = _comb((1.0, gdm[a]), (-1.0, gm))
+                gdm[b] = _comb((1.0, gdm[b]), (1.0, gm))
         for i in range(len(P)):
-            out[:, L.chamber_mass[i]] = dm[i]
-            if jacobian:
-                rows[:, L.chamber_mass[i]] = gdm[i]
+            grads[L.chamber_mass[i]] = gdm[i]
         # the spring force and the rig
         Ps = P[0]
-        F = (Ps - self.p_atm) * A
-        rr, dr_dur, dr_dF, dr_de = self.rig.rates(ur, e, F)
-        out[:, L.rig] = rr
-        gF = None
-        if jacobian:
-            gF = A[:, None] * gP[0] + ((Ps - self.p_atm) * dA)[:, None] * gz
-            rows[:, L.rig] = dr_dF[:, :, None] * gF[:, None, :]
-            rows[:, L.rig, L.rig] += dr_dur
-            rows[:, L.rig, n] += dr_de
-        pr = P[1] if len(P) > 1 else np.full(B, np.nan)
-        signals = {"z": z, "area": A, "volume": Vs, "ps": Ps, "pr": pr, "force": F, "mass_flow": mdot0}
-        signals.update(self.rig.signals(ur, e))
-        phys = (A > 0) & (Vs > 0) & (Ps > 0)
-        for i, p in enumerate(P[1:], 1):
-            phys &= p > 0
-        for im in L.chamber_mass:
-            phys &= u[:, im] > 0
-        signals["physical"] = phys
+        F = (Ps - parts.p_atm) * A
+        rr, dr_dur, dr_dF, dr_de = parts.rig.rates(ur, ee, F)
+        gF = _comb((A, gP[0]), ((Ps - parts.p_atm) * dA, gz)) if jacobian else None
+        for i in range(len(rr)):
+            rates[r0 + i] = rr[i]
+            if jacobian:
+                g = _comb((dr_dF[i], gF))
+                _add(g, ((r0 + j, c) for j, c in dr_dur[i].items()))
+                _add(g, [(n, dr_de[i])])
+                grads[r0 + i] = g
+        if want_signals:
+            pr = P[1] if len(P) > 1 else np.nan
+            signals = {"z": z, "area": A, "volume": Vs, "ps": Ps, "pr": pr, "force": F, "mass_flow": mdot0}
+            signals.update(parts.rig.signals(ur, ee))
+            phys = (A > 0) & (Vs > 0)
+            for p in P:
+                phys = phys & (p > 0)
+            for im in L.chamber_mass:
+                phys = phys & (cols[im] > 0)
+            signals["physical"] = phys
+            signals = {k: (np.array([v]) if one else v if np.ndim(v) else np.full(B, v)) for k, v in signals.items()}
+        else:
+            signals = {}
+        if one:
+            out = np.array(rates, float)[None, :]
+        else:
+            out = np.empty((B, n))
+            for j, r in enumerate(rates):
+                out[:, j] = r
         if not jacobian:
             return Evaluation(out, None, None, signals)
-        return Evaluation(out, rows[:, :, :n], rows[:, :, n], signals, gF)
+        J = np.zeros((n + 1, n + 1) if one else (B, n + 1, n + 1))
+        grad_F = np.zeros(n + 1 if one else (B, n + 1))
+        if one:
+            for i, g in enumerate(grads):
+                for k, c in g.items():
+                    J[i, k] += c
+            for k, c in gF.items():
+                grad_F[k] += c
+            J, grad_F = J[None], grad_F[None]
+        else:
+            for i, g in enumerate(grads):
+                for k, c in g.items():
+                    J[:, i, k] += c
+            for k, c in gF.items():
+                grad_F[:, k] += c
+        return Evaluation(out, J[:, :n, :n], J[:, :n, n], signals, grad_F)
+
+    def _scalar_parts(self):
+        """The parts of a one-design model with float parameters (cached): the fast path of
+        :meth:`evaluate` for single runs."""
+        if self._one is None:
+            self._one = _ScalarParts(self)
+        return self._one
 
     # -- trajectories ---------------------------------------------------------------------------
     def outputs(self, U, e) -> dict:

@@ -145,7 +145,7 @@ def _law_constants(suspension: Suspension, P: float) -> tuple[float, float]:
     if flaw.state_names:
         raise InputError(f"flow law {flaw.name!r} of pipe {pipe.name!r} has states: the closed forms of "
                          "eqs. 21-40 do not apply; use airspring.linearize")
-    _, G, _, _ = flaw.from_pipe(pipe, gas).mass_flow(P, P, None)
+    _, G, _, _ = flaw.from_pipe(pipe, gas).mass_flow(P, P, ())
     Vr = suspension.reservoir.volume
     dPr_dm = claw.pressure(claw.mass(P, Vr), Vr)[1]
     return n, float(dPr_dm * G)

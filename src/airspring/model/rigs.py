@@ -27,6 +27,10 @@ __all__ = ["Rig", "MassRig", "StiffnessRig", "RIGS", "rig_class"]
 class Rig:
     """Base class of a rig for B suspensions.
 
+    The core passes the rig's states as components (``ur[j]``: a (B,) array, or a float for a
+    single design) and the input e; the rig returns values and sparse partial derivatives
+    (``{rig state index: value}``), so one formula serves batches and single runs.
+
     Attributes
     ----------
     name : str
@@ -43,16 +47,16 @@ class Rig:
         self.z0 = np.array([s.spring.height for s in suspensions], float)
 
     def height(self, ur, e):
-        """Spring height ``z`` [m], ``dz/d(rig states)`` (B, n_r) and ``dz/de`` (B,)."""
+        """Spring height ``z`` [m], ``{j: dz/d ur[j]}`` and ``dz/de``."""
         raise NotImplementedError
 
     def rates(self, ur, e, force):
-        """Rates of the rig's states given the spring force [N]:
-        ``(rates (B, n_r), d/d(rig states) (B, n_r, n_r), d/dforce (B, n_r), d/de (B, n_r))``."""
+        """Rates of the rig's states given the spring force [N]: ``(rates, d/d ur, d/dforce, d/de)``,
+        each a tuple over the rig's states (``d/d ur`` as ``{j: value}`` per state)."""
         raise NotImplementedError
 
     def signals(self, ur, e) -> dict:
-        """Named outputs of the rig (displacements...), arrays (B,)."""
+        """Named outputs of the rig (displacements...)."""
         return {}
 
     def state_scales(self) -> np.ndarray:
@@ -74,12 +78,10 @@ class StiffnessRig(Rig):
     primary_output = "force"
 
     def height(self, ur, e):
-        B = e.shape[0]
-        return self.z0 + e, np.zeros((B, 0)), np.ones(B)
+        return self.z0 + e, {}, 1.0
 
     def rates(self, ur, e, force):
-        B = e.shape[0]
-        return np.zeros((B, 0)), np.zeros((B, 0, 0)), np.zeros((B, 0)), np.zeros((B, 0))
+        return (), (), (), ()
 
 
 class MassRig(Rig):
@@ -105,24 +107,13 @@ class MassRig(Rig):
                                                       / s.spring.volume, 1.0) / s.mass) for s in suspensions])
 
     def height(self, ur, e):
-        B = e.shape[0]
-        dz = np.zeros((B, 2))
-        dz[:, 0] = 1.0
-        return self.z0 + ur[:, 0] - e, dz, -np.ones(B)
+        return self.z0 + ur[0] - e, {0: 1.0}, -1.0
 
     def rates(self, ur, e, force):
-        B = e.shape[0]
-        r = np.empty((B, 2))
-        r[:, 0] = ur[:, 1]
-        r[:, 1] = force / self.M - self.g
-        J = np.zeros((B, 2, 2))
-        J[:, 0, 1] = 1.0
-        dF = np.zeros((B, 2))
-        dF[:, 1] = 1.0 / self.M
-        return r, J, dF, np.zeros((B, 2))
+        return (ur[1], force / self.M - self.g), ({1: 1.0}, {}), (0.0, 1.0 / self.M), (0.0, 0.0)
 
     def signals(self, ur, e) -> dict:
-        return {"x": ur[:, 0], "v": ur[:, 1], "y": e}
+        return {"x": ur[0], "v": ur[1], "y": e}
 
     def state_scales(self) -> np.ndarray:
         return np.column_stack([np.full(self.M.size, 1e-3), self._vscale])

@@ -40,22 +40,23 @@ class ChamberLaw(Law):
         """Raise :class:`InputError` if ``gas`` gives keys the law does not know or lacks one."""
         cls.check_parameters(gas.parameters, "gas")
 
-    def pressure(self, m, V, q=None):
+    def pressure(self, m, V, q=()):
         """Absolute pressure and its derivatives.
 
         Parameters
         ----------
-        m : ndarray, (B,)
+        m : ndarray (B,) or float
             Air mass [kg].
-        V : ndarray, (B,)
+        V : ndarray (B,) or float
             Volume [m^3].
-        q : ndarray, (B, n_q) or None
-            The law's own states.
+        q : tuple
+            The law's own states, one component each (empty when it has none).
 
         Returns
         -------
         tuple
-            ``(P [Pa], dP/dm [Pa/kg], dP/dV [Pa/m^3], dP/dq or None)``.
+            ``(P [Pa], dP/dm [Pa/kg], dP/dV [Pa/m^3], dP/dq)``, the last a tuple over the law's
+            states (empty, or None).
         """
         raise NotImplementedError
 
@@ -88,9 +89,9 @@ class Isothermal(ChamberLaw):
     def from_gas(cls, gas, static_pressure):
         return cls(gas.RT)
 
-    def pressure(self, m, V, q=None):
+    def pressure(self, m, V, q=()):
         P = m * self.RT / V
-        return P, self.RT / V, -P / V, None
+        return P, self.RT / V, -P / V, ()
 
     def mass(self, P, V):
         return P * V / self.RT
@@ -122,10 +123,10 @@ class Polytropic(ChamberLaw):
     def from_gas(cls, gas, static_pressure):
         return cls(static_pressure, gas.RT, gas.polytropic_index)
 
-    def pressure(self, m, V, q=None):
+    def pressure(self, m, V, q=()):
         n = self.n
         P = self.p_ref * (m * self.RT / (self.p_ref * V)) ** n
-        return P, n * P / m, -n * P / V, None
+        return P, n * P / m, -n * P / V, ()
 
     def mass(self, P, V):
         return self.p_ref * V / self.RT * (P / self.p_ref) ** (1.0 / self.n)

@@ -104,27 +104,27 @@ class FlowLaw(Law):
         parameter without a default is given, and no other key)."""
         cls.check_parameters(pipe.parameters, pipe.key)
 
-    def mass_flow(self, p_up, p_down, q=None):
+    def mass_flow(self, p_up, p_down, q=()):
         """Mass flow from the upstream to the downstream chamber and its derivatives.
 
         Parameters
         ----------
-        p_up, p_down : ndarray, (B,)
-            Absolute pressures of the two chambers [Pa].
-        q : ndarray, (B, n_q) or None
-            The law's own states (None when it has none).
+        p_up, p_down : ndarray (B,) or float
+            Absolute pressures of the two chambers [Pa] (floats for a single design).
+        q : tuple
+            The law's own states, one component each (an empty tuple when it has none).
 
         Returns
         -------
         tuple
             ``(mdot [kg/s], d mdot/d p_up [kg/(s Pa)], d mdot/d p_down [kg/(s Pa)], d mdot/d q)``;
-            the last is (B, n_q) or None.
+            the last a tuple over the law's states (empty, or None, when it has none).
         """
         raise NotImplementedError
 
     def state_rates(self, p_up, p_down, q):
-        """Rates of the law's own states: ``(dq/dt, d/dp_up, d/dp_down, d/dq)`` with shapes
-        (B, n_q), (B, n_q), (B, n_q), (B, n_q, n_q). Only for laws with :attr:`state_names`."""
+        """Rates of the law's own states: ``(dq/dt, d/dp_up, d/dp_down, d/dq)``, tuples over the
+        states (``d/dq`` a tuple of tuples, row by row). Only for laws with :attr:`state_names`."""
         raise NotImplementedError
 
     def initial_state(self, p_up, p_down):
@@ -164,9 +164,9 @@ class Nieto2008Flow(FlowLaw):
             raise InputError(f"{pipe.key}: needs diameter and length, or restriction "
                              f"(got diameter = {pipe.diameter}, length = {pipe.length})")
 
-    def mass_flow(self, p_up, p_down, q=None):
+    def mass_flow(self, p_up, p_down, q=()):
         c = self.coefficient
-        return c * (p_up * p_up - p_down * p_down), 2.0 * c * p_up, -2.0 * c * p_down, None
+        return c * (p_up * p_up - p_down * p_down), 2.0 * c * p_up, -2.0 * c * p_down, ()
 
 
 #: The registry of flow laws; configs name them with ``[pipe] law = "..."``.
@@ -185,7 +185,7 @@ def register_flow_law(name: str, cls: type | None = None, *, replace: bool = Fal
     ... class Leak(FlowLaw):
     ...     parameters = {"conductance": Param("kg/(s*Pa)")}
     ...     def __init__(self, conductance): self.conductance = conductance
-    ...     def mass_flow(self, p_up, p_down, q=None):
+    ...     def mass_flow(self, p_up, p_down, q=()):
     ...         g = self.conductance
     ...         return g * (p_up - p_down), g + 0 * p_up, -g + 0 * p_up, None
     """

@@ -91,11 +91,12 @@ class NonlinearModel:
 
     def rhs(self, t: float, u, e: float) -> np.ndarray:
         """du/dt at time t [s], state u (n,), input e [m] (y, or z - z0 on the stiffness rig)."""
-        return self.core.evaluate(np.asarray(u, float)[None, :], np.array([e], float)).rates[0]
+        return self.core.evaluate(np.asarray(u, float)[None, :], np.array([e], float), want_signals=False).rates[0]
 
     def jac(self, t: float, u, e: float) -> np.ndarray:
         """The analytic Jacobian d(du/dt)/du (n, n)."""
-        return self.core.evaluate(np.asarray(u, float)[None, :], np.array([e], float), jacobian=True).jacobian[0]
+        return self.core.evaluate(np.asarray(u, float)[None, :], np.array([e], float), jacobian=True,
+                                  want_signals=False).jacobian[0]
 
     def height_from(self, u, e: float) -> float:
         """Spring height z [m] from state u and input e [m]."""
@@ -275,10 +276,10 @@ def march(core: Model, excitations, t_span, u0, *, options: SolverOptions = Solv
             raise outside(k, z[k], a)
 
         def f(t, yy, _c=clip):
-            return core.evaluate(yy.reshape(B, n), inputs(t, _c)).rates.ravel()
+            return core.evaluate(yy.reshape(B, n), inputs(t, _c), want_signals=False).rates.ravel()
 
         def jac(t, yy, _c=clip):
-            J = core.evaluate(yy.reshape(B, n), inputs(t, _c), jacobian=True).jacobian
+            J = core.evaluate(yy.reshape(B, n), inputs(t, _c), jacobian=True, want_signals=False).jacobian
             if B == 1:
                 return J[0]
             if B <= 16:  # small: a dense LU is cheaper than a sparse one
