@@ -180,12 +180,12 @@ def test_a_config_names_the_laws_and_gives_their_keys_with_units():
 
 @pytest.mark.parametrize("change, message", [
     (('conductance = "3e-7 kg/(s*Pa)"', 'conductance = "3e-7 kg/(s*Pa)"\nwidth = "1 mm"'),
-     "pipes.leak.width: unknown key for flow law 'test-leak'; its keys: conductance"),
+     "unknown key 'pipes.leak.width'.*flow law 'test-leak' adds: conductance"),
     (('conductance = "3e-7 kg/(s*Pa)"', 'conductance = "3 mm"'), "pipes.leak.conductance = '3 mm': wrong units"),
     (('conductance = "3e-7 kg/(s*Pa)"\n', ''), "flow law 'test-leak' needs pipes.leak.conductance"),
     (('law = "test-leak"', 'law = "__import__(\'os\')"'), "not registered"),
     (('thermal = "test-own-index"', 'thermal = 1'), "gas.thermal = 1: must be the name of a registered law"),
-    (('index = 1.25', 'exponent = 1.25'), "gas.exponent: unknown key for chamber law 'test-own-index'"),
+    (('index = 1.25', 'exponent = 1.25'), "unknown key 'gas.exponent'.*chamber law 'test-own-index' adds: index"),
 ])
 def test_config_errors_name_the_law_and_its_keys(change, message):
     import tomllib

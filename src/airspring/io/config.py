@@ -98,11 +98,10 @@ def _section(data: dict, name: str, source: str, law=None) -> dict:
         valid |= set(law.parameters)
     for k in sec:
         if k not in valid:
-            if law is not None:
-                raise ConfigError(f"{name}.{k}: unknown key for {law.kind} {law.name!r}; its keys: "
-                                  f"{', '.join(sorted(law.parameters)) or 'none'}; the table's keys: "
-                                  f"{', '.join(sorted(SCHEMA['pipe' if name.startswith('pipes.') else name]))}")
-            raise _unknown(f"{name}.{k}", valid)
+            err = _unknown(f"{name}.{k}", valid)
+            if law is not None and law.parameters:
+                err = ConfigError(f"{err} ({law.kind} {law.name!r} adds: {', '.join(sorted(law.parameters))})")
+            raise err
     return sec
 
 
