@@ -11,6 +11,7 @@ __all__ = [
     "InputError",
     "ConfigError",
     "SimulationError",
+    "OutputError",
     "ValidityWarning",
 ]
 
@@ -34,3 +35,8 @@ class SimulationError(AirspringError, RuntimeError):
 
 class ValidityWarning(UserWarning):
     """A run left the range where the model's assumptions hold (laminar pipe flow, stroke)."""
+
+
+class OutputError(InputError):
+    """A result cannot be written where asked (a folder, a read-only or missing place, a device
+    that cannot take it); the message names the path the user gave."""

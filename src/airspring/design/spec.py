@@ -36,6 +36,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import ConfigError, InputError
+from ..io.files import read_text
 from ..io.spec import check_keys, choice, count, quantity, read_spec
 from ..model.components import AirSpring, Pipe, Reservoir
 from ..model.suspension import Suspension
@@ -354,7 +355,7 @@ def load_design_spec(path: str | Path) -> DesignSpec:
     """Read a design spec file (TOML); a relative ``base`` path is taken from the spec's folder."""
     p = Path(path)
     try:
-        text = p.read_text()
-    except OSError as exc:
-        raise ConfigError(f"design spec {str(path)!r}: cannot read ({exc.strerror})") from None
+        text = read_text(p, label=f"design spec {str(path)!r}")
+    except InputError as exc:
+        raise ConfigError(str(exc)) from None
     return parse_design_spec(text, source=str(path), base_dir=p.parent)

@@ -24,7 +24,7 @@ from pathlib import Path
 from .. import checks
 from ..model.components import AirSpring, Load, Pipe, Reservoir, SpringTable
 from ..errors import ConfigError, InputError
-from .files import read_csv_columns
+from .files import MAX_CONFIG_BYTES, input_stat, read_csv_columns, read_text
 from .keys import unknown_key
 from . import toml_writer
 from ..physics.chambers import chamber_law
@@ -325,14 +325,21 @@ def load_config(source: str | Path) -> Suspension:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError(f"{label}: not valid TOML ({exc})") from None
+    if not data:
+        raise ConfigError(f"{label} is empty: give at least [spring] height, volume and area_slope (or "
+                          "characterization) and [load] mass or pressure; `airspring presets show nieto2008` "
+                          "prints a complete config")
     return parse_config(data, source=label, base_dir=base)
 
 
 def _read_source(source):
     s = str(source)
     p = Path(s)
-    if p.is_file():
-        return p.read_text(), p.parent, s
+    try:
+        if input_stat(s) is not None:
+            return read_text(s, limit=MAX_CONFIG_BYTES), p.parent, s
+    except InputError as exc:
+        raise ConfigError(f"config {exc}") from None
     if s in list_presets():
         return preset_text(s), None, f"preset {s}"
     if p.suffix == ".toml" or "/" in s:

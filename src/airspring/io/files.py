@@ -9,35 +9,237 @@ from __future__ import annotations
 
 import contextlib
 import csv
+import errno
+import io
 import math
 import os
 import re
+import shutil
+import stat
 import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from ..errors import InputError
+from ..errors import InputError, OutputError
 from ..units import UNITS, example_unit, to_si
 
-__all__ = ["atomic_write", "atomic_path", "read_csv_table", "read_csv_columns", "CsvColumns", "header_unit_scale"]
+__all__ = ["atomic_write", "atomic_path", "read_text", "input_stat", "MAX_CONFIG_BYTES", "MAX_CSV_BYTES",
+           "STDOUT", "read_csv_table", "read_csv_columns", "CsvColumns", "header_unit_scale"]
+
+
+#: Largest text file read as a config or spec [bytes].
+MAX_CONFIG_BYTES = 1 << 20
+#: Largest CSV file read (characterization, area and volume tests, excitation and road series) [bytes].
+MAX_CSV_BYTES = 50 << 20
+#: Standard output, as an output path (``--csv -``).
+STDOUT = "-"
+
+_BOM = b"\xef\xbb\xbf"
+#: Names of standard output written through ``sys.stdout`` (so that a file behind it is written at
+#: the shell's offset, after what was printed).
+_STDOUT_NAMES = ("/dev/stdout", "/dev/fd/1", "/proc/self/fd/1")
+
+
+def _kind(mode: int) -> str:
+    for test, name in ((stat.S_ISDIR, "a folder"), (stat.S_ISFIFO, "a named pipe (FIFO)"),
+                       (stat.S_ISCHR, "a character device"), (stat.S_ISBLK, "a block device"),
+                       (stat.S_ISSOCK, "a socket")):
+        if test(mode):
+            return name
+    return "not a regular file"
+
+
+def _too_long(path: str) -> str:
+    return f"file name too long ({len(path)} characters; the system allows {os.pathconf('/', 'PC_NAME_MAX')} " \
+           f"per name and {os.pathconf('/', 'PC_PATH_MAX')} in all)"
+
+
+def input_stat(path: str | Path, label: str | None = None) -> os.stat_result | None:
+    """``os.stat(path)``, or None when there is no such file.
+
+    Raises
+    ------
+    InputError
+        Naming ``label`` (default the path) when the path cannot be looked at: too long, not
+        allowed, a loop of links.
+    """
+    label = str(path) if label is None else label
+    try:
+        return os.stat(path)
+    except (FileNotFoundError, NotADirectoryError):
+        return None
+    except OSError as exc:
+        if exc.errno == errno.ENAMETOOLONG:
+            raise InputError(f"{label[:60]}...: {_too_long(str(path))}") from None
+        raise InputError(f"{label}: cannot read ({exc.strerror})") from None
+    except ValueError as exc:  # an embedded NUL byte
+        raise InputError(f"{label!r}: not a file name ({exc})") from None
+
+
+def read_text(path: str | Path, *, limit: int = MAX_CONFIG_BYTES, label: str | None = None) -> str:
+    """The text of a file that must be UTF-8 (a byte-order mark is allowed), at most ``limit`` bytes.
+
+    The file type is checked before anything is read, and at most ``limit + 1`` bytes are ever
+    read, so ``/dev/zero``, a FIFO nobody writes to or a huge file cannot hang or exhaust memory.
+    ``/dev/null`` reads as empty text.
+
+    Parameters
+    ----------
+    path : str or Path
+    limit : int
+        Largest size [bytes] (:data:`MAX_CONFIG_BYTES`, :data:`MAX_CSV_BYTES`).
+    label : str, optional
+        How messages name the file (default: the path as given).
+
+    Raises
+    ------
+    InputError
+        Naming the file: missing, a folder, a device, a FIFO or a socket, larger than ``limit``,
+        unreadable, or not UTF-8 text (with the first bad byte and its offset; a NUL byte counts
+        as not text).
+    """
+    label = str(path) if label is None else label
+    st = input_stat(path, label)
+    if st is None:
+        raise InputError(f"{label}: cannot read (no such file)")
+    if not stat.S_ISREG(st.st_mode):
+        if stat.S_ISCHR(st.st_mode) and os.path.exists(os.devnull) and os.path.samefile(path, os.devnull):
+            return ""
+        raise InputError(f"{label}: is {_kind(st.st_mode)}, not a file; give a regular text file")
+    if st.st_size > limit:
+        raise InputError(f"{label}: {_size(st.st_size)} is larger than the limit of {_size(limit)} for this input")
+    try:
+        with open(path, "rb") as fh:
+            data = fh.read(limit + 1)
+    except OSError as exc:
+        raise InputError(f"{label}: cannot read ({exc.strerror})") from None
+    if len(data) > limit:
+        raise InputError(f"{label}: larger than the limit of {_size(limit)} for this input")
+    skip = len(_BOM) if data.startswith(_BOM) else 0
+    try:
+        text = data[skip:].decode("utf-8")
+    except UnicodeDecodeError as exc:
+        at = skip + exc.start
+        raise InputError(f"{label}: not UTF-8 text (byte 0x{data[at]:02x} at offset {at}); "
+                         "save it as UTF-8 text") from None
+    nul = text.find("\0")
+    if nul >= 0:
+        at = skip + len(text[:nul].encode("utf-8"))
+        raise InputError(f"{label}: not UTF-8 text (byte 0x00 at offset {at}); save it as UTF-8 text")
+    return text
+
+
+def _size(n: int) -> str:
+    return f"{n / (1 << 20):.3g} MB" if n >= 1 << 20 else f"{n} bytes"
+
+
+def _direct(path: str) -> bool:
+    """Whether ``path`` is written in place rather than replaced: standard output, a FIFO, a
+    character device (also through a link), or anything under /dev or /proc."""
+    if path == STDOUT:
+        return True
+    if os.path.abspath(path).startswith(("/dev/", "/proc/")):
+        return True
+    try:
+        st = os.stat(path)
+    except OSError:
+        return False
+    return stat.S_ISFIFO(st.st_mode) or stat.S_ISCHR(st.st_mode)
+
+
+def _out_error(path, exc: OSError, what: str = "cannot write") -> OutputError:
+    p = str(path)
+    if exc.errno == errno.ENAMETOOLONG:
+        return OutputError(f"{p[:60]}...: {what}: {_too_long(p)}")
+    reason = exc.strerror or str(exc)
+    if exc.errno in (errno.EROFS, errno.EACCES, errno.EPERM):
+        reason += f" (the folder {str(Path(p).parent)!r})"
+    return OutputError(f"{p}: {what} ({reason})")
+
+
+def _check_target(path: str) -> None:
+    """Refuse, naming ``path``, a target that is a folder, a block device or a socket."""
+    st = None
+    try:
+        st = os.stat(path)
+    except (FileNotFoundError, NotADirectoryError):
+        pass
+    except OSError as exc:
+        raise _out_error(path, exc) from None
+    if st is not None and not (stat.S_ISREG(st.st_mode) or stat.S_ISFIFO(st.st_mode) or stat.S_ISCHR(st.st_mode)):
+        raise OutputError(f"{path}: cannot write: it is {_kind(st.st_mode)}; give a file name (or - for standard output)")
+
+
+@contextlib.contextmanager
+def _direct_stream(path: str, mode: str, **kwargs):
+    """``path`` opened in place (standard output for ``-``), never replaced."""
+    if path == STDOUT or path in _STDOUT_NAMES:
+        import sys
+
+        stream = sys.stdout.buffer if "b" in mode else sys.stdout
+        if "b" in mode:
+            sys.stdout.flush()
+        yield stream
+        stream.flush()
+        return
+    import sys
+
+    sys.stdout.flush()  # /dev/stdout & co. after what was printed
+    try:  # in place: no O_TRUNC, no O_CREAT (a file behind /dev/stdout is appended to, not emptied)
+        fd = os.open(path, os.O_WRONLY | os.O_APPEND)
+    except OSError as exc:
+        raise _out_error(path, exc) from None
+    try:
+        with open(fd, mode.replace("w", "a"), **kwargs) as fh:
+            yield fh
+    except BrokenPipeError:
+        raise
+    except OSError as exc:  # a full device, an I/O error: name the path
+        if exc.filename not in (None, path):
+            raise
+        raise _out_error(path, exc) from None
 
 
 @contextlib.contextmanager
 def atomic_path(path: str | Path):
     """Yield a temporary path beside ``path`` to write to (by any library); on success it is
-    synced and renamed over ``path``, on an exception removed, leaving ``path`` as it was."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part", dir=path.parent)
+    synced and renamed over ``path``, on an exception removed, leaving ``path`` as it was.
+
+    ``-`` (:data:`STDOUT`), a FIFO or a device (also through a link) are not replaced: the
+    temporary file is written in a private folder and copied there when complete. A link to a
+    regular file keeps the link (its target is replaced). A folder, a block device, a socket, a
+    folder that cannot be made or written are refused with an :class:`OutputError` naming
+    ``path``, before anything is written.
+    """
+    p = str(path)
+    _check_target(p)
+    if _direct(p):
+        with tempfile.TemporaryDirectory(prefix="airspring-") as folder:
+            tmp = Path(folder) / (Path(p).name if p != STDOUT else "stdout")
+            yield tmp
+            with open(tmp, "rb") as src, _direct_stream(p, "wb") as dst:
+                shutil.copyfileobj(src, dst)
+        return
+    target = Path(os.path.realpath(p)) if os.path.islink(p) else Path(p)
+    try:
+        target.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".part", dir=target.parent)
+    except OSError as exc:
+        raise _out_error(p, exc) from None
     os.close(fd)
     os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes 0600; give the file the usual mode
     try:
-        yield Path(tmp)
-        with open(tmp, "rb+") as fh:
-            os.fsync(fh.fileno())
-        os.replace(tmp, path)
+        try:
+            yield Path(tmp)
+            with open(tmp, "rb+") as fh:
+                os.fsync(fh.fileno())
+            os.replace(tmp, target)
+        except OSError as exc:
+            if exc.filename in (None, tmp, str(target)) or exc.filename2 in (tmp, str(target)):
+                raise _out_error(p, exc) from None
+            raise
     except BaseException:
         with contextlib.suppress(FileNotFoundError):
             os.unlink(tmp)
@@ -48,8 +250,16 @@ def atomic_path(path: str | Path):
 def atomic_write(path: str | Path, mode: str = "w", **kwargs):
     """Open ``path`` for writing through a temporary file renamed into place on success.
 
-    On an exception the temporary file is removed and ``path`` is left as it was.
+    On an exception the temporary file is removed and ``path`` is left as it was. ``-``
+    (:data:`STDOUT`) writes to standard output; a FIFO or a device is written in place, not
+    replaced; everything else as :func:`atomic_path` (errors name ``path``).
     """
+    p = str(path)
+    _check_target(p)
+    if _direct(p):
+        with _direct_stream(p, mode, **kwargs) as fh:
+            yield fh
+        return
     with atomic_path(path) as tmp:
         with open(tmp, mode, **kwargs) as fh:
             yield fh
@@ -139,11 +349,11 @@ def read_csv_table(path: str | Path, wanted: dict[str, str] | tuple[str, ...], *
         repeated column, wrong unit, too few rows, a cell that is not a finite number.
     """
     src = str(path)
+    text = read_text(path, limit=MAX_CSV_BYTES, label=repr(src))
     try:
-        with Path(path).open(newline="") as fh:
-            lines = list(enumerate(csv.reader(fh), start=1))
-    except OSError as exc:
-        raise InputError(f"{src!r}: cannot read ({exc.strerror})") from None
+        lines = list(enumerate(csv.reader(io.StringIO(text, newline="")), start=1))
+    except csv.Error as exc:
+        raise InputError(f"{src!r}: not a CSV table ({exc})") from None
     rows = [(n, r) for n, r in lines if r and any(c.strip() for c in r) and not r[0].lstrip().startswith("#")]
     alternatives = alternatives or {}
     if isinstance(wanted, dict):

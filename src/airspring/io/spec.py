@@ -9,6 +9,7 @@ from pathlib import Path
 from ..errors import ConfigError, InputError
 from ..model.suspension import Suspension
 from ..units import to_si
+from .files import input_stat, read_text
 from .keys import unknown_key
 
 __all__ = ["unknown_key", "check_keys", "quantity", "count", "choice", "resolve_base", "read_spec"]
@@ -55,11 +56,11 @@ def resolve_base(base, base_dir: Path | None) -> tuple[Suspension, str]:
     if not path.is_absolute() and base_dir is not None:
         path = base_dir / path
     try:
-        if path.is_file():
-            return load_config(path), path.read_text()
+        if input_stat(path, f"base = {base!r}") is not None:
+            return load_config(path), read_text(path)
         if base in list_presets():
             return load_config(base), preset_text(base)
-    except ConfigError as exc:
+    except InputError as exc:
         raise ConfigError(f"base = {base!r}: {exc}") from None
     raise ConfigError(f"base = {base!r}: no such config file ({path}) or preset; presets: "
                       f"{', '.join(list_presets())}")

@@ -37,6 +37,7 @@ from ..io.spec import check_keys as _check_keys
 from ..io.spec import choice as _choice
 from ..io.spec import count as _count
 from ..io.spec import quantity as _quantity
+from ..io.files import read_text
 from ..io.spec import read_spec
 from ..model.suspension import Suspension
 from ..units import UNITS
@@ -427,7 +428,7 @@ def load_spec(path: str | Path) -> SweepSpec:
     """Read a sweep spec file (TOML); a relative ``base`` path is taken from the spec's folder."""
     p = Path(path)
     try:
-        text = p.read_text()
-    except OSError as exc:
-        raise ConfigError(f"sweep spec {str(path)!r}: cannot read ({exc.strerror})") from None
+        text = read_text(p, label=f"sweep spec {str(path)!r}")
+    except InputError as exc:
+        raise ConfigError(str(exc)) from None
     return parse_spec(text, source=str(path), base_dir=p.parent)
