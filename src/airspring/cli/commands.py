@@ -1,12 +1,14 @@
 """The ``airspring`` command line: parse, call the API, print or write. Nothing else lives here.
 
-Exit status: 0 on success, 2 on a usage or configuration error (one line on stderr, no
-traceback), 1 on a failed simulation.
+Exit status: 0 on success, 2 on a usage, configuration, input or output-path error (one line on
+stderr, no traceback), 1 on a failed simulation or an internal error (one line; ``--debug`` or
+``AIRSPRING_DEBUG=1`` shows the traceback).
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 import warnings
 
@@ -17,7 +19,10 @@ from ..errors import InputError, SimulationError, ValidityWarning
 from .args import FREQ, LENGTH, RESTRICTION, TIME, frequency_list, positive_int
 from .output import print_json, text_table, wrote
 
-__all__ = ["main", "build_parser"]
+__all__ = ["main", "build_parser", "DEBUG_ENV"]
+
+#: Environment variable that, set to 1, shows the traceback of an internal error.
+DEBUG_ENV = "AIRSPRING_DEBUG"
 
 
 # --- helpers ----------------------------------------------------------------------------------
@@ -27,8 +32,14 @@ def _suspension(args):
     s = load_config(args.config)
     if getattr(args, "restriction", None) is not None:
         s = s.with_restriction(args.restriction)
-    elif getattr(args, "pipe", None):
-        s = s.with_pipe(args.pipe)
+    elif getattr(args, "pipe", None) is not None:
+        if not args.pipe.strip():
+            raise InputError(f"--pipe {args.pipe!r}: give a pipe's name; pipes: "
+                             f"{', '.join(p.name for p in s.pipes) or '(none: closed spring)'}")
+        try:
+            s = s.with_pipe(args.pipe)
+        except InputError as exc:
+            raise InputError(f"--pipe {args.pipe!r}: {str(exc).split(': ', 1)[-1]}") from None
     return s
 
 
@@ -227,6 +238,8 @@ def build_parser() -> argparse.ArgumentParser:
                                  description="Pneumatic suspensions (air spring + pipe + reservoir): "
                                              "models, analyses, the paper reproduced.")
     ap.add_argument("--version", action="version", version=f"airspring {__version__}")
+    ap.add_argument("--debug", action="store_true",
+                    help=f"show the Python traceback of an internal error (or set {DEBUG_ENV}=1)")
     sub = ap.add_subparsers(dest="command", required=True, metavar="COMMAND", parser_class=_Parser)
 
     p = sub.add_parser("presets", help="list the presets, or show one as TOML")
@@ -303,7 +316,35 @@ class _Parser(argparse.ArgumentParser):
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Entry point of the ``airspring`` console script."""
+    """Entry point of the ``airspring`` console script.
+
+    Exit status 0 on success, 2 on a usage, config, input or output-path error, 1 on a failed
+    simulation or an internal error (one line naming it; ``--debug`` or ``AIRSPRING_DEBUG=1``
+    shows the traceback).
+    """
+    argv = sys.argv[1:] if argv is None else list(argv)
+    debug = "--debug" in argv or os.environ.get(DEBUG_ENV, "").strip().lower() not in ("", "0", "false", "no")
+    argv = [a for a in argv if a != "--debug"]  # a global option, accepted anywhere on the line
+    try:
+        return _run(argv, debug)
+    except SystemExit:
+        raise
+    except BrokenPipeError:  # output piped into head & co.
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 0
+    except KeyboardInterrupt:
+        print("airspring: interrupted", file=sys.stderr)
+        return 130
+    except BaseException as exc:  # noqa: BLE001 - the one place that turns any error into one line
+        if debug:
+            raise
+        message = " ".join(str(exc).split()) or "(no message)"
+        print(f"airspring: internal error: {type(exc).__name__}: {message} (run with --debug, or "
+              f"{DEBUG_ENV}=1, to see the traceback)", file=sys.stderr)
+        return 1
+
+
+def _run(argv: list[str], debug: bool) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     with warnings.catch_warnings():
@@ -317,18 +358,14 @@ def main(argv: list[str] | None = None) -> int:
         except SimulationError as exc:
             print(f"airspring: simulation failed: {exc}", file=sys.stderr)
             return 1
-        except BrokenPipeError:  # output piped into head & co.
-            import os
-
-            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
-            return 0
+        except BrokenPipeError:
+            raise
         except OSError as exc:
+            if debug:
+                raise
             where = f"{exc.filename}: " if exc.filename else ""
             print(f"airspring: error: {where}{exc.strerror or exc}", file=sys.stderr)
             return 1
-        except KeyboardInterrupt:
-            print("airspring: interrupted", file=sys.stderr)
-            return 130
 
 
 def _show_warning(message, category, filename, lineno, file=None, line=None):

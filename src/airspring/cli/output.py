@@ -16,4 +16,6 @@ def print_json(obj) -> None:
 
 
 def wrote(path) -> None:
-    print(f"wrote {path}", file=sys.stderr)
+    """``wrote PATH`` on stderr (nothing for ``-``, standard output)."""
+    if str(path) != "-":
+        print(f"wrote {path}", file=sys.stderr)

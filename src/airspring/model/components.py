@@ -178,6 +178,9 @@ class AirSpring:
         if self.volume_slope is None:
             object.__setattr__(self, "volume_slope", float(self.area))
         checks.positive("spring.volume_slope", self.volume_slope, "volume_slope")
+        if self.min_height is not None and self.max_height is not None and not self.min_height < self.max_height:
+            raise InputError(f"spring.min_height = {self.min_height:.6g} m, spring.max_height = {self.max_height:.6g} m: "
+                             "the stroke is empty; min_height must be below max_height")
         if self.min_height is not None:
             checks.positive("spring.min_height", self.min_height, "length")
             if self.min_height > self.height:

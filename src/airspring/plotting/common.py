@@ -9,6 +9,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from ..errors import OutputError
 from ..io.files import atomic_write
 
 if TYPE_CHECKING:
@@ -23,6 +24,10 @@ def save(fig: Figure, path, *, dpi: int = 120) -> None:
     atomically."""
     path = Path(path)
     fmt = path.suffix.lstrip(".").lower() or "png"
+    formats = fig.canvas.get_supported_filetypes()
+    if fmt not in formats:
+        raise OutputError(f"{path}: cannot write a figure as {fmt!r}; give a name ending in one of "
+                          f"{', '.join('.' + f for f in sorted(formats))} (no suffix: PNG)")
     with atomic_write(path, "wb") as fh:
         fig.savefig(fh, format=fmt, dpi=dpi)
 
