@@ -51,6 +51,11 @@ def dask_client(scheduler: str | None, workers: int | None):
         with LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
                           scheduler_kwargs={"dashboard": False, "dashboard_address": "127.0.0.1:0"},
                           silence_logs=logging.ERROR) as cluster, Client(cluster) as client:
+            # the workers die with this process (a killed sweep leaves no process behind); the
+            # scheduler gives the plugin to every worker, restarted ones included
+            from .worker_plugin import DieWithParent
+
+            client.register_plugin(DieWithParent(os.getpid()), name="airspring-die-with-parent")
             yield client
     finally:
         for key in set(os.environ) - set(environ):
