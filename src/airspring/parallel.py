@@ -18,7 +18,8 @@ from typing import Callable, Iterable
 
 from .errors import InputError
 
-__all__ = ["available_cores", "check_workers", "can_fork", "process_pool", "run_parallel", "progress_bar"]
+__all__ = ["available_cores", "check_workers", "can_fork", "die_with_parent", "process_pool", "run_parallel",
+           "progress_bar"]
 
 PR_SET_PDEATHSIG = 1  # <linux/prctl.h>
 
@@ -48,8 +49,8 @@ def can_fork() -> bool:
     return "fork" in multiprocessing.get_all_start_methods()
 
 
-def _die_with_parent(parent: int) -> None:
-    """Pool initializer: have the kernel SIGKILL this worker when its parent dies (Linux); nothing
+def die_with_parent(parent: int) -> None:
+    """Pool initializer (also of the sweeps' Dask workers): have the kernel SIGKILL this worker when its parent dies (Linux); nothing
     where prctl is unavailable. Exits at once if the parent died before the request was made."""
     if not sys.platform.startswith("linux"):
         return
@@ -73,7 +74,7 @@ def process_pool(workers: int):
 
     context = multiprocessing.get_context("fork" if can_fork() else None)
     return ProcessPoolExecutor(max_workers=check_workers(workers), mp_context=context,
-                               initializer=_die_with_parent, initargs=(os.getpid(),))
+                               initializer=die_with_parent, initargs=(os.getpid(),))
 
 
 def progress_bar(total: int, desc: str, enabled: bool | None, unit: str = "run"):

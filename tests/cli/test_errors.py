@@ -62,7 +62,7 @@ def test_empty_pipe_is_refused(capsys):
     code, _, err = run(capsys, "linear", "nieto2008", "--pipe", "")
     assert code == 2 and "--pipe ''" in err and "cr1e-8, cr1e-7, cr1e-6, cr1e-5" in err
     code, _, err = run(capsys, "linear", "nieto2008", "--pipe", "nope")
-    assert code == 2 and "--pipe 'nope': no such pipe" in err
+    assert code == 2 and "pipe = 'nope': no such pipe" in err
 
 
 @pytest.mark.parametrize("lo,hi", [("130 mm", "130 mm"), ("150 mm", "110 mm")])

@@ -36,10 +36,7 @@ def _suspension(args):
         if not args.pipe.strip():
             raise InputError(f"--pipe {args.pipe!r}: give a pipe's name; pipes: "
                              f"{', '.join(p.name for p in s.pipes) or '(none: closed spring)'}")
-        try:
-            s = s.with_pipe(args.pipe)
-        except InputError as exc:
-            raise InputError(f"--pipe {args.pipe!r}: {str(exc).split(': ', 1)[-1]}") from None
+        s = s.with_pipe(args.pipe)
     return s
 
 

@@ -39,6 +39,8 @@ STDOUT = "-"
 _BOM = b"\xef\xbb\xbf"
 #: Names of standard output written through ``sys.stdout`` (so that a file behind it is written at
 #: the shell's offset, after what was printed).
+#: Errors of writing a file, named with the path given when they carry no file name.
+_WRITE_ERRNOS = (errno.ENOSPC, errno.EDQUOT, errno.EIO, errno.EFBIG, errno.EROFS, errno.EACCES, errno.EPERM)
 _STDOUT_NAMES = ("/dev/stdout", "/dev/fd/1", "/proc/self/fd/1")
 
 
@@ -197,7 +199,7 @@ def _direct_stream(path: str, mode: str, **kwargs):
     except BrokenPipeError:
         raise
     except OSError as exc:  # a full device, an I/O error: name the path
-        if exc.filename not in (None, path):
+        if not (exc.filename == path or (exc.filename is None and exc.errno in _WRITE_ERRNOS)):
             raise
         raise _out_error(path, exc) from None
 
@@ -237,7 +239,8 @@ def atomic_path(path: str | Path):
                 os.fsync(fh.fileno())
             os.replace(tmp, target)
         except OSError as exc:
-            if exc.filename in (None, tmp, str(target)) or exc.filename2 in (tmp, str(target)):
+            if exc.filename in (tmp, str(target)) or exc.filename2 in (tmp, str(target)) or \
+                    (exc.filename is None and exc.errno in _WRITE_ERRNOS):
                 raise _out_error(p, exc) from None
             raise
     except BaseException:

@@ -5,14 +5,14 @@ from __future__ import annotations
 
 from distributed.diagnostics.plugin import WorkerPlugin
 
-from ..parallel import _die_with_parent
+from ..parallel import die_with_parent
 
 __all__ = ["DieWithParent"]
 
 
 class DieWithParent(WorkerPlugin):
     """Each worker process asks the kernel for SIGKILL when ``parent`` (the pid of the process
-    that started the local cluster, the workers' parent) dies: :func:`airspring.parallel._die_with_parent`,
+    that started the local cluster, the workers' parent) dies: :func:`airspring.parallel.die_with_parent`,
     the initializer of the package's process pools. Dask's own watch of its parent (a thread
     that needs the GIL) stays; this one holds while a worker computes. Registered only on a local cluster."""
 
@@ -20,4 +20,4 @@ class DieWithParent(WorkerPlugin):
         self.parent = parent
 
     def setup(self, worker) -> None:
-        _die_with_parent(self.parent)  # exits at once if the parent is gone already
+        die_with_parent(self.parent)  # exits at once if the parent is gone already
