@@ -16,9 +16,9 @@ import numpy as np
 from numpy.polynomial import Polynomial
 
 from ..errors import InputError
-from ..io.config import spring_to_toml
 from ..io.files import atomic_write
 from ..io.spring_tests import Measurement, format_bar
+from ..io.toml_writer import spring_to_toml
 from ..model.components import AirSpring, SpringTable
 
 __all__ = ["CharacterizationResult", "FitResiduals", "SpringPoint", "DEFAULT_HEIGHT"]
@@ -244,9 +244,7 @@ class CharacterizationResult:
             range as min_height and max_height.
         """
         spring = self.to_spring(height)
-        return spring_to_toml(spring.height, spring.area, spring.area_slope, spring.volume,
-                              spring.volume_slope, spring.min_height, spring.max_height,
-                              comment=self._comment(spring.height))
+        return spring_to_toml(spring, comment=self._comment(spring.height))
 
     def _comment(self, z0: float | None = None) -> str:
         """Provenance and quality of the fit; with ``z0``, a note on the tangent laws there."""
