@@ -251,6 +251,14 @@ def test_to_toml_round_trip(example):
     assert d["worst_mass_kg"] == 200 and d["pipe_above"]["name"] == "d8-l50cm"
 
 
+
+def test_to_toml_reads_back_as_the_recommended_design(example, tmp_path):
+    res = example
+    path = tmp_path / "design.toml"
+    path.write_text(res.to_toml())
+    assert load_config(path) == res.suspension()
+    assert tomllib.loads(path.read_text())["title"].startswith("design: ")
+
 # --- infeasible specs and spec errors --------------------------------------------------------------
 @pytest.mark.parametrize("limits, needles", [
     ('pressure = ["2 bar", "6 bar"]', ["limits.pressure", "80-200 kg need p_g = 0.6667-1.667 bar, below 2 bar",

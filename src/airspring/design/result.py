@@ -3,13 +3,12 @@ the TOML config of the recommended suspension, the Markdown report, the chart)."
 
 from __future__ import annotations
 
-import json
 import math
-import re
 from dataclasses import dataclass
 
 import numpy as np
 
+from ..io.toml_writer import suspension_to_toml
 from ..model.components import Pipe
 from ..model.linear import LinearModel
 from ..model.suspension import Suspension
@@ -215,23 +214,24 @@ class DesignResult:
         return d
 
     def to_toml(self) -> str:
-        """A config: the base with the recommended volumes and the two pipes, loaded at the worst-case
-        mass (p_g = M g / A_s follows)."""
+        """The config of the recommended suspension (:meth:`suspension`): the base with the
+        recommended volumes and the two pipes, loaded at the worst-case mass, written exactly
+        (:func:`~airspring.io.toml_writer.suspension_to_toml`), with a comment on the design."""
         spec = self.spec
         lo, hi = self.transition_frequency.min(), self.transition_frequency.max()
         unit = "" if self.kind == "transition" else " m/s^2"
-        lines = [
-            "# airspring design for the switching strategy (Nieto et al. 2008, section 5)",
-            f"# spec: {spec.source}; base: {spec.base_source}; objective: {self.kind}",
-            f"# masses {self.masses.min():g}-{self.masses.max():g} kg ({self.masses.size} points); "
+        comment = "\n".join([
+            "airspring design for the switching strategy (Nieto et al. 2008, section 5)",
+            f"spec: {spec.source}; base: {spec.base_source}; objective: {self.kind}",
+            f"masses {self.masses.min():g}-{self.masses.max():g} kg ({self.masses.size} points); "
             f"worst case {self.objective:.6g}{unit} at {self.worst_mass:g} kg",
-            f"# f_tr = {lo:.4g}-{hi:.4g} Hz over the masses; switch to {self.pipe_above.name!r} above f_tr, "
+            f"f_tr = {lo:.4g}-{hi:.4g} Hz over the masses; switch to {self.pipe_above.name!r} above f_tr, "
             f"{self.pipe_below.name!r} below",
-            "# loaded at the worst-case mass; change load.mass for another (the pressure follows M g / A_s)",
-            f"title = {_toml_string('design: ' + (spec.title or spec.source))}",
-            "",
-        ]
-        return "\n".join(lines) + "\n" + _suspension_toml(self.suspension())
+            "loaded at the worst-case mass; for another, change load.mass and delete load.pressure "
+            "(then p_g = M g / A_s)",
+        ])
+        return suspension_to_toml(self.suspension(), comment=comment,
+                                  title="design: " + (spec.title or spec.source))
 
     def report(self) -> str:
         """A short Markdown text: the recommendation and why (binding limits, worst mass, f_tr, pair)."""
@@ -247,47 +247,3 @@ class DesignResult:
 
         return plot_design(self, path, title=title)
 
-
-def _suspension_toml(s: Suspension) -> str:
-    """The TOML tables ``[spring]``, ``[reservoir]``, ``[pipes.*]``, ``[gas]``, ``[load]`` of a
-    suspension (values with units; linear spring laws only). The one place the design writes a
-    suspension as TOML."""
-    sp, gas = s.spring, s.gas
-    lines = [
-        "[spring]",
-        f'height = "{sp.height * 1e3:.10g} mm"',
-        f'area = "{sp.area * 1e4:.10g} cm^2"',
-        f'area_slope = "{sp.area_slope:.10g} m^2/m"',
-        f'volume = "{sp.volume * 1e3:.10g} L"',
-        f'volume_slope = "{sp.volume_slope * 1e4:.10g} cm^2"',
-    ]
-    if sp.min_height is not None:
-        lines.append(f'min_height = "{sp.min_height * 1e3:.10g} mm"')
-    if sp.max_height is not None:
-        lines.append(f'max_height = "{sp.max_height * 1e3:.10g} mm"')
-    lines += ["", "[reservoir]", f'volume = "{s.reservoir.volume * 1e3:.10g} L"']
-    for pipe in s.pipes:
-        lines += ["", f"[pipes.{_toml_key(pipe.name)}]"]
-        if pipe.restriction is not None:
-            lines.append(f'restriction = "{pipe.restriction:.10g} m^3/(Pa*s)"')
-            if pipe.diameter is not None:
-                lines.append(f'diameter = "{pipe.diameter * 1e3:.10g} mm"')
-        else:
-            lines.append(f'diameter = "{pipe.diameter * 1e3:.10g} mm"')
-            lines.append(f'length = "{pipe.length:.10g} m"')
-    lines += ["", "[gas]", f'temperature = "{gas.temperature:.10g} K"', f"gamma = {gas.gamma!r}",
-              f"polytropic_index = {gas.polytropic_index!r}",
-              f'gas_constant = "{gas.gas_constant:.10g} J/(kg*K)"',
-              f'atmospheric_pressure = "{gas.atmospheric_pressure:.10g} Pa"']
-    if gas.viscosity is not None:
-        lines.append(f'viscosity = "{gas.viscosity:.10g} Pa*s"')
-    lines += ["", "[load]", f'mass = "{s.load.mass:.10g} kg"', f'gravity = "{s.load.gravity:.10g} m/s^2"']
-    return "\n".join(lines) + "\n"
-
-
-def _toml_key(name: str) -> str:
-    return name if re.fullmatch(r"[A-Za-z0-9_-]+", name) else _toml_string(name)
-
-
-def _toml_string(text: str) -> str:
-    return json.dumps(text, ensure_ascii=False)

@@ -22,11 +22,6 @@ from .spec import DesignSpec, InfeasibleDesignError, load_design_spec
 __all__ = ["design"]
 
 
-
-def _toml_string(text: str) -> str:
-    return json.dumps(text, ensure_ascii=False)
-
-
 # --- the search ----------------------------------------------------------------------------------
 def design(spec: DesignSpec | str | Path) -> DesignResult:
     """Find the volumes and pipe pair that minimise the spec's worst-case objective.
