@@ -7,6 +7,7 @@ import math
 
 import numpy as np
 
+from ..io.tables import markdown_table
 from ..units import format_litres as litres
 from .evaluate import REASONS, Evaluator
 
@@ -28,17 +29,21 @@ def design_report(r) -> str:
     lines += [f"Base `{spec.base_source}`, masses {m.min():g}-{m.max():g} kg ({m.size} points); "
               f"objective: {what}.", ""]
     lim_vs, lim_vr = spec.spring_volume, spec.reservoir_volume
-    lines += ["| | recommendation |", "|---|---|",
-              f"| spring volume V_s | {litres(r.spring_volume)} (limits {litres(lim_vs[0])}-{litres(lim_vs[1])}) |",
-              f"| reservoir volume V_r | {litres(r.reservoir_volume)} (limits {litres(lim_vr[0])}-{litres(lim_vr[1])}) |",
-              f"| pipe below f_tr | `{r.pipe_below.name}`, C_r = {r.restriction_below:.3g} m^3/(Pa s) |",
-              f"| pipe above f_tr | `{r.pipe_above.name}`, C_r = {r.restriction_above:.3g} m^3/(Pa s) |",
-              f"| worst case | {obj_name.replace('|', chr(92) + '|')} = {obj_text} at {r.worst_mass:g} kg |",
-              f"| worst-case \\|X/Y\\|_tr | {r.transmissibility_at_transition.max():.4g} at "
-              f"{m[np.argmax(r.transmissibility_at_transition)]:g} kg (theta = {r.theta[np.argmax(r.transmissibility_at_transition)]:.4g}) |",
-              f"| f_tr over the masses | {f.min():.4g}-{f.max():.4g} Hz |",
-              f"| envelope RMS ({spec.objective.band[0]:g}-{spec.objective.band[1]:g} Hz, worst mass) | {r.envelope_rms:.4g} |",
-              ""]
+    best = int(np.argmax(r.transmissibility_at_transition))
+    summary = [
+        ("spring volume V_s", f"{litres(r.spring_volume)} (limits {litres(lim_vs[0])}-{litres(lim_vs[1])})"),
+        ("reservoir volume V_r", f"{litres(r.reservoir_volume)} (limits {litres(lim_vr[0])}-{litres(lim_vr[1])})"),
+        ("pipe below f_tr", f"`{r.pipe_below.name}`, C_r = {r.restriction_below:.3g} m^3/(Pa s)"),
+        ("pipe above f_tr", f"`{r.pipe_above.name}`, C_r = {r.restriction_above:.3g} m^3/(Pa s)"),
+        ("worst case", f"{obj_name} = {obj_text} at {r.worst_mass:g} kg"),
+        ("worst-case |X/Y|_tr", f"{r.transmissibility_at_transition[best]:.4g} at {m[best]:g} kg "
+                                f"(theta = {r.theta[best]:.4g})"),
+        ("f_tr over the masses", f"{f.min():.4g}-{f.max():.4g} Hz"),
+        (f"envelope RMS ({spec.objective.band[0]:g}-{spec.objective.band[1]:g} Hz, worst mass)",
+         f"{r.envelope_rms:.4g}"),
+    ]
+    # markdown_table ends in a newline: joined, it leaves the blank line after the table
+    lines.append(markdown_table(summary, ["", "recommendation"]))
     lines += ["## Why", ""]
     lines += _why_volumes(r)
     lines += _why_mass(r)
@@ -54,19 +59,17 @@ def design_report(r) -> str:
                  if ref["method"] else ref["message"])
               + f"; {r.runtime:.2g} s.", ""]
     lines += ["## Per mass", ""]
-    head = "| mass [kg] | p_g [bar] | theta | f_tr [Hz] | \\|X/Y\\|_tr | envelope RMS |"
-    sep = "|---|---|---|---|---|---|"
+    header = ["mass [kg]", "p_g [bar]", "theta", "f_tr [Hz]", "|X/Y|_tr", "envelope RMS"]
     if kind == "road":
-        head += f" a_w `{r.pipe_below.name}` | a_w `{r.pipe_above.name}` | pipe used |"
-        sep += "---|---|---|"
-    lines += [head, sep]
+        header += [f"a_w `{r.pipe_below.name}`", f"a_w `{r.pipe_above.name}`", "pipe used"]
+    rows = []
     for i in range(m.size):
-        row = (f"| {m[i]:g} | {r.gauge_pressure[i] / 1e5:.4g} | {r.theta[i]:.4g} | {f[i]:.4g} | "
-               f"{r.transmissibility_at_transition[i]:.4g} | {r.envelope_by_mass[i]:.4g} |")
+        row = [f"{m[i]:g}", f"{r.gauge_pressure[i] / 1e5:.4g}", f"{r.theta[i]:.4g}", f"{f[i]:.4g}",
+               f"{r.transmissibility_at_transition[i]:.4g}", f"{r.envelope_by_mass[i]:.4g}"]
         if kind == "road":
-            row += f" {r.aw_by_mass[i, 0]:.4g} | {r.aw_by_mass[i, 1]:.4g} | `{r.road_pipe[i]}` |"
-        lines.append(row)
-    return "\n".join(lines) + "\n"
+            row += [f"{r.aw_by_mass[i, 0]:.4g}", f"{r.aw_by_mass[i, 1]:.4g}", f"`{r.road_pipe[i]}`"]
+        rows.append(row)
+    return "\n".join(lines) + "\n" + markdown_table(rows, header)
 
 
 def _why_volumes(r) -> list[str]:
