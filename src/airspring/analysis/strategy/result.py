@@ -11,6 +11,7 @@ from pathlib import Path
 import numpy as np
 
 from ...errors import InputError
+from ...io.tables import text_table
 from ...signals.excitation import Excitation
 from ...solvers.switching import SwitchingResult
 
@@ -232,7 +233,7 @@ class StrategyResult:
         header = ["run"] + [f"{m} [{METRIC_UNITS[m]}]" for m in METRICS] + ["delay [s]"]
         rows = [[r.name] + ([getattr(r, m) for m in METRICS] if r.success else ["failed"] * len(METRICS))
                 + ["-" if r.delay is None else r.delay] for r in self.runs]
-        lines = [head, _text_table(rows, header)]
+        lines = [head, text_table(rows, header)]
         for m in ("rms_transmissibility", "wk_rms_acceleration"):
             best, imp, pen = self.best_passive(m), self.improvement(m), self.penalty(m)
             if best is None or not math.isfinite(imp):
@@ -261,13 +262,3 @@ class StrategyResult:
 
         return plot_strategy(self, path, title=title)
 
-
-def _text_table(rows, header) -> str:
-    def cell(c):
-        if isinstance(c, (float, np.floating)):
-            return "%.6g" % c
-        return str(c)
-
-    cells = [header] + [[cell(c) for c in r] for r in rows]
-    widths = [max(len(r[i]) for r in cells) for i in range(len(header))]
-    return "\n".join("  ".join(c.rjust(w) for c, w in zip(r, widths)) for r in cells)
