@@ -36,7 +36,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import ConfigError, InputError
-from ..io.spec import check_keys, choice, count, quantity, read_spec
+from ..io.spec import check_keys, choice, count, load_spec_file, quantity, read_spec
 from ..model.components import AirSpring, Pipe, Reservoir
 from ..model.suspension import Suspension
 
@@ -295,11 +295,12 @@ def parse_design_spec(text: str, *, source: str = "spec", base_dir: str | Path |
     Parameters
     ----------
     text : str
-        The spec (see the module docstring).
+        The TOML of the design spec: ``base``, ``[mass]``, ``[limits]``, ``[[pipes]]``, ``[objective]``,
+        ``[search]`` (see the module docstring).
     source : str
         Name for messages (the file name).
     base_dir : str or Path, optional
-        Folder against which a relative ``base`` path is resolved.
+        Folder against which a relative ``base`` path is resolved (:func:`load_design_spec`: the spec's).
 
     Raises
     ------
@@ -309,8 +310,6 @@ def parse_design_spec(text: str, *, source: str = "spec", base_dir: str | Path |
     data, base, _ = read_spec(text, source, base_dir, _TOP_KEYS)
     base = base.replace(spring=_linear_spring(base.spring))
     title = data.get("title", "")
-    if not isinstance(title, str):
-        raise ConfigError(f"title = {title!r}: must be a string")
 
     if "mass" not in data:
         raise ConfigError(f"{source}: [mass] is missing: give range = [\"80 kg\", \"200 kg\"] and points = 9")
@@ -352,9 +351,4 @@ def parse_design_spec(text: str, *, source: str = "spec", base_dir: str | Path |
 
 def load_design_spec(path: str | Path) -> DesignSpec:
     """Read a design spec file (TOML); a relative ``base`` path is taken from the spec's folder."""
-    p = Path(path)
-    try:
-        text = p.read_text()
-    except OSError as exc:
-        raise ConfigError(f"design spec {str(path)!r}: cannot read ({exc.strerror})") from None
-    return parse_design_spec(text, source=str(path), base_dir=p.parent)
+    return load_spec_file(path, "design spec", parse_design_spec)

@@ -4,14 +4,18 @@
 from __future__ import annotations
 
 import tomllib
+from collections.abc import Callable
 from pathlib import Path
+from typing import TypeVar
 
 from ..errors import ConfigError, InputError
 from ..model.suspension import Suspension
 from ..units import to_si
 from .keys import unknown_key
 
-__all__ = ["unknown_key", "check_keys", "quantity", "count", "choice", "resolve_base", "read_spec"]
+T = TypeVar("T")
+
+__all__ = ["unknown_key", "check_keys", "quantity", "count", "choice", "resolve_base", "read_spec", "load_spec_file"]
 
 
 def check_keys(table: dict, where: str, valid) -> None:
@@ -66,8 +70,8 @@ def resolve_base(base, base_dir: Path | None) -> tuple[Suspension, str]:
 
 
 def read_spec(text: str, source: str, base_dir, top_keys) -> tuple[dict, Suspension, str]:
-    """Parse a spec's TOML, check its top-level keys, and resolve its ``base``: returns
-    ``(data, base suspension, base TOML text)``."""
+    """Parse a spec's TOML, check its top-level keys and its ``title`` (a string if given), and
+    resolve its ``base``: returns ``(data, base suspension, base TOML text)``."""
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
@@ -76,4 +80,32 @@ def read_spec(text: str, source: str, base_dir, top_keys) -> tuple[dict, Suspens
     if "base" not in data:
         raise ConfigError(f"{source}: base is missing: give base = \"nieto2008\" (a preset) or a config file path")
     base, base_text = resolve_base(data["base"], None if base_dir is None else Path(base_dir))
+    title = data.get("title", "")
+    if not isinstance(title, str):
+        raise ConfigError(f"title = {title!r}: must be a string")
     return data, base, base_text
+
+
+def load_spec_file(path: str | Path, what: str, parse: Callable[..., T]) -> T:
+    """Read the spec file ``path`` and parse it with ``parse(text, source=path, base_dir=its
+    folder)`` (so a relative ``base`` path is taken from the spec's folder).
+
+    Parameters
+    ----------
+    path : str or Path
+    what : str
+        The kind of spec, for the message (``"sweep spec"``).
+    parse : callable
+        ``parse_spec`` or ``parse_design_spec``.
+
+    Raises
+    ------
+    ConfigError
+        If the file cannot be read, or from ``parse``.
+    """
+    p = Path(path)
+    try:
+        text = p.read_text()
+    except OSError as exc:
+        raise ConfigError(f"{what} {str(path)!r}: cannot read ({exc.strerror})") from None
+    return parse(text, source=str(path), base_dir=p.parent)

@@ -37,7 +37,7 @@ from ..io.spec import check_keys as _check_keys
 from ..io.spec import choice as _choice
 from ..io.spec import count as _count
 from ..io.spec import quantity as _quantity
-from ..io.spec import read_spec
+from ..io.spec import load_spec_file, read_spec
 from ..model.suspension import Suspension
 from ..units import UNITS
 
@@ -343,11 +343,12 @@ def parse_spec(text: str, *, source: str = "spec", base_dir: str | Path | None =
     Parameters
     ----------
     text : str
-        The spec (see the module docstring).
+        The TOML of the sweep spec: ``base``, ``pipes``, ``[vary]``, ``[sampling]``, ``[analyses]`` (see the
+        module docstring).
     source : str
         Name for messages (the file name).
     base_dir : str or Path, optional
-        Folder against which a relative ``base`` path is resolved.
+        Folder against which a relative ``base`` path is resolved (:func:`load_spec`: the spec's).
 
     Raises
     ------
@@ -367,8 +368,6 @@ def parse_spec(text: str, *, source: str = "spec", base_dir: str | Path | None =
                                   f"{', '.join(have) or '(none: closed spring)'}")
         base = base.replace(pipes=tuple(p for p in base.pipes if p.name in names))
     title = data.get("title", "")
-    if not isinstance(title, str):
-        raise ConfigError(f"title = {title!r}: must be a string")
 
     sampling = data.get("sampling", {})
     if not isinstance(sampling, dict):
@@ -425,9 +424,4 @@ def parse_spec(text: str, *, source: str = "spec", base_dir: str | Path | None =
 
 def load_spec(path: str | Path) -> SweepSpec:
     """Read a sweep spec file (TOML); a relative ``base`` path is taken from the spec's folder."""
-    p = Path(path)
-    try:
-        text = p.read_text()
-    except OSError as exc:
-        raise ConfigError(f"sweep spec {str(path)!r}: cannot read ({exc.strerror})") from None
-    return parse_spec(text, source=str(path), base_dir=p.parent)
+    return load_spec_file(path, "sweep spec", parse_spec)
