@@ -34,7 +34,7 @@ from airspring.signals.road import RoadExcitation, road_profile
 from airspring.analysis.strategy import (METRICS, StrategyOptions, StrategyResult, TruePSDRule, crossing_delays,
                                          dwell_transmissibility, evaluate_strategy, sine_fit, stepped_frequencies)
 from airspring.cli.strategy import add_cli
-from airspring.control.controllers import Measurement, PSDRule
+from airspring.control.controllers import Measurement, PSDRule, psd_score, psd_weight
 from airspring.solvers.switching import valve_positions
 
 RUN_KEYS = {"name", "rms_transmissibility", "peak_transmissibility", "wk_rms_acceleration", "rms_rattle",
@@ -210,6 +210,21 @@ def test_true_psd_oracle_is_class_invariant(rig):
     assert scores[0] == pytest.approx(scores[1], rel=1e-12)
     assert math.isfinite(scores[0]) and scores[0] > 0
 
+
+
+def test_psd_score_of_rule_and_oracle(rig):
+    """One score for PSDRule and its oracle: E_above / E_below of w S, inf with nothing saved below;
+    with nothing saved at all the rule has no score (None) and the oracle says inf."""
+    f = np.array([1.0, 2.0, 3.0, 4.0])
+    assert psd_score(f, np.array([2.0, 1.0, -1.5, -3.0]), 2.5) == pytest.approx(1.5)
+    assert psd_score(f, np.array([0.0, -1.0, -1.5, -3.0]), 2.5) == math.inf
+    assert psd_score(f, np.zeros(4), 2.5) is None
+    rule, _ = _oracle(rig)
+    assert rule.true_score(f, np.zeros(4)) == math.inf
+    w = psd_weight(f, rule.lin_b, rule.lin_a, comfort=False)
+    assert np.all((w > 0) == (f < rule.f_tr))  # the 'below' pipe transmits less below f_tr
+    s_a = np.ones_like(f)
+    assert rule.true_score(f, s_a) == psd_score(f, psd_weight(f, rule.lin_b, rule.lin_a) * s_a, rule.f_tr)
 
 def test_true_psd_oracle_on_measured_profile_uses_centred_window(rig):
     profile = road_profile("C", 200.0, seed=3)

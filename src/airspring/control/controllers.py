@@ -26,7 +26,8 @@ from ..errors import InputError
 from ..model.linear import LinearModel
 from ..signals.excitation import Excitation
 
-__all__ = ["Measurement", "Controller", "KnownFrequency", "ZeroCrossingFrequency", "PSDRule", "FixedValve"]
+__all__ = ["Measurement", "Controller", "KnownFrequency", "ZeroCrossingFrequency", "PSDRule", "FixedValve", "psd_weight",
+           "psd_score"]
 
 
 @dataclass(frozen=True)
@@ -231,6 +232,30 @@ class ZeroCrossingFrequency(_TwoPipeRule):
         return self.decide(m.t, None if est is None else est / self.f_tr)
 
 
+def psd_weight(f: np.ndarray, linear_below: LinearModel, linear_above: LinearModel, *,
+               comfort: bool = True) -> np.ndarray:
+    """The PSD rule's weight ``w(f) = |T_above(f)|^2 - |T_below(f)|^2`` [-] from the two linear
+    models, times ``|Wk(f)|^2`` (ISO 2631-1) with ``comfort``; frequencies f [Hz] (0 allowed)."""
+    w = np.abs(linear_above.transmissibility(f)) ** 2 - np.abs(linear_below.transmissibility(f)) ** 2
+    if comfort:
+        from ..signals.comfort import wk_response
+
+        w = w * np.abs(wk_response(np.maximum(f, 1e-6))) ** 2
+    return w
+
+
+def psd_score(f: np.ndarray, weighted_psd: np.ndarray, f_transition: float) -> float | None:
+    """The PSD rule's score ``E_above / E_below`` of ``w S`` (:func:`psd_weight` times a
+    base-acceleration PSD) at frequencies f [Hz]: ``E_below`` sums the positive ``w S`` below
+    ``f_transition`` [Hz], ``E_above`` minus the negative at and above it (the energy the better
+    pipe saves on each side). inf when nothing is saved below; None when nothing is saved at all."""
+    e_below = float(np.sum(weighted_psd[(f < f_transition) & (weighted_psd > 0)]))
+    e_above = float(-np.sum(weighted_psd[(f >= f_transition) & (weighted_psd < 0)]))
+    if e_below <= 0 and e_above <= 0:
+        return None
+    return math.inf if e_below <= 0 else e_above / e_below
+
+
 class PSDRule(_TwoPipeRule):
     """Broadband rule from a running PSD of the base acceleration.
 
@@ -272,12 +297,7 @@ class PSDRule(_TwoPipeRule):
         fs = 1.0 / control_period
         self.nperseg = max(16, int(round(self.window * fs / 4)))
         f = np.fft.rfftfreq(self.nperseg, control_period)
-        w = np.abs(self.lin_a.transmissibility(f)) ** 2 - np.abs(self.lin_b.transmissibility(f)) ** 2
-        if self.comfort:
-            from ..signals.comfort import wk_response
-
-            w = w * np.abs(wk_response(np.maximum(f, 1e-6))) ** 2
-        self.weight, self.freq = w, f
+        self.weight, self.freq = psd_weight(f, self.lin_b, self.lin_a, comfort=self.comfort), f
         return pos
 
     def score(self, accel: np.ndarray) -> float | None:
@@ -285,12 +305,7 @@ class PSDRule(_TwoPipeRule):
         if accel.size < self.nperseg:
             return None
         f, S = signal.welch(accel, fs=1.0 / self.dt, nperseg=self.nperseg)
-        ws = self.weight * S
-        e_below = float(np.sum(ws[(f < self.f_tr) & (ws > 0)]))
-        e_above = float(-np.sum(ws[(f >= self.f_tr) & (ws < 0)]))
-        if e_below <= 0 and e_above <= 0:
-            return None
-        return math.inf if e_below <= 0 else e_above / e_below
+        return psd_score(f, self.weight * S, self.f_tr)
 
     def update(self, m):
         self.y_hist.append(m.base_displacement)

@@ -6,9 +6,8 @@ import math
 
 import numpy as np
 
-from ...control.controllers import PSDRule
+from ...control.controllers import PSDRule, psd_score, psd_weight
 from ...model.linear import LinearModel
-from ...signals.comfort import wk_response
 from ...signals.road import RoadExcitation
 
 __all__ = ["TruePSDRule"]
@@ -51,14 +50,10 @@ class TruePSDRule(PSDRule):
 
     def true_score(self, f: np.ndarray, psd_accel: np.ndarray) -> float:
         """``E_above / E_below`` of a base-acceleration PSD [(m/s^2)^2/Hz] given at frequencies f
-        [Hz] (uniform grid); inf when nothing is saved below f_tr."""
-        w = np.abs(self.lin_a.transmissibility(f)) ** 2 - np.abs(self.lin_b.transmissibility(f)) ** 2
-        if self.comfort:
-            w = w * np.abs(wk_response(f)) ** 2
-        ws = w * psd_accel
-        e_below = float(np.sum(ws[(f < self.f_tr) & (ws > 0)]))
-        e_above = float(-np.sum(ws[(f >= self.f_tr) & (ws < 0)]))
-        return math.inf if e_below <= 0 else e_above / e_below
+        [Hz] (uniform grid, f > 0); inf when nothing is saved below f_tr (also when nothing is
+        saved at all, where :meth:`score` gives None: the oracle always decides)."""
+        sc = psd_score(f, psd_weight(f, self.lin_b, self.lin_a, comfort=self.comfort) * psd_accel, self.f_tr)
+        return math.inf if sc is None else sc
 
     def reset(self, positions, control_period, excitation):
         super().reset(positions, control_period, excitation)
