@@ -12,7 +12,7 @@ import numpy as np
 from ..errors import InputError, SimulationError, ValidityWarning
 from ..model.suspension import Suspension
 from .spec import SweepSpec
-from .variables import LINEAR_VARS, shape, variables
+from .variables import FREQUENCY_VARS, LINEAR_VARS, shape, variables
 
 __all__ = ["run_chunk"]
 
@@ -40,11 +40,11 @@ def _analyse(spec: SweepSpec, s: Suspension) -> dict[str, np.ndarray]:
         mag, ph = res.magnitude, res.phase_deg
         out[f"{key}_magnitude"] = mag
         out[f"{key}_phase_deg"] = ph
-        peak_of = mag if key == "transmissibility" else ph
+        peak = FREQUENCY_VARS[key][3]  # the stiffness's peak is of its phase, the loss angle
+        peak_of = ph if peak == "phase_peak" else mag
         j = np.argmax(peak_of, axis=1)
-        rows = np.arange(peak_of.shape[0])
-        out[f"{key}_{'peak' if key == 'transmissibility' else 'phase_peak'}"] = peak_of[rows, j]
-        out[f"{key}_{'peak' if key == 'transmissibility' else 'phase_peak'}_frequency"] = f[j]
+        out[f"{key}_{peak}"] = peak_of[np.arange(peak_of.shape[0]), j]
+        out[f"{key}_{peak}_frequency"] = f[j]
     if spec.step is not None:
         res = analysis.step_response(s, spec.step.size, spec.step.duration, model=spec.step.model)
         out["step_f_n"] = np.asarray(res.f_n, float)

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 from .spec import FrequencyOptions, SweepSpec
 
-__all__ = ["Variable", "LINEAR_VARS", "variables", "shape"]
+__all__ = ["Variable", "LINEAR_VARS", "FREQUENCY_VARS", "variables", "shape"]
 
 
 @dataclass(frozen=True)
@@ -33,8 +33,28 @@ LINEAR_VARS = (
 )
 
 
+#: The frequency analyses' results: key -> (units of the magnitude, what it is, what the phase is,
+#: the name of the peak, its units, what it is the peak of). The peak of the transmissibility is of
+#: its magnitude, that of the stiffness of its phase (the loss angle).
+FREQUENCY_VARS = {
+    "transmissibility": ("1", "transmissibility |X/Y|", "phase of X/Y", "peak", "1", "|X/Y|"),
+    "stiffness": ("N/m", "dynamic stiffness |k|", "phase of k, the loss angle", "phase_peak", "degree", "phase of k"),
+}
+
+
 def _describe(opt: FrequencyOptions) -> str:
     return opt.model if opt.model == "linear" else f"nonlinear, amplitude {opt.amplitude * 1e3:g} mm"
+
+
+def _frequency_variables(key: str, opt: FrequencyOptions) -> list[Variable]:
+    """The four variables of a frequency analysis ``key`` (:data:`FREQUENCY_VARS`)."""
+    units, what, phase, peak, peak_units, peak_of = FREQUENCY_VARS[key]
+    d = _describe(opt)
+    fd = ("pipe", f"{key}_frequency")
+    return [Variable(f"{key}_magnitude", fd, units, f"{what} ({d})"),
+            Variable(f"{key}_phase_deg", fd, "degree", f"{phase} ({d})"),
+            Variable(f"{key}_{peak}", ("pipe",), peak_units, f"largest {peak_of} on the frequency grid ({d})"),
+            Variable(f"{key}_{peak}_frequency", ("pipe",), "Hz", f"frequency of the largest {peak_of} on the grid ({d})")]
 
 
 def variables(spec: SweepSpec) -> list[Variable]:
@@ -42,22 +62,10 @@ def variables(spec: SweepSpec) -> list[Variable]:
     out = []
     if spec.linear:
         out += [Variable(n, ("pipe",), u, ln) for n, u, ln in LINEAR_VARS]
-    if spec.transmissibility is not None:
-        d = _describe(spec.transmissibility)
-        fd = ("pipe", "transmissibility_frequency")
-        out += [Variable("transmissibility_magnitude", fd, "1", f"transmissibility |X/Y| ({d})"),
-                Variable("transmissibility_phase_deg", fd, "degree", f"phase of X/Y ({d})"),
-                Variable("transmissibility_peak", ("pipe",), "1", f"largest |X/Y| on the frequency grid ({d})"),
-                Variable("transmissibility_peak_frequency", ("pipe",), "Hz",
-                         f"frequency of the largest |X/Y| on the grid ({d})")]
-    if spec.stiffness is not None:
-        d = _describe(spec.stiffness)
-        fd = ("pipe", "stiffness_frequency")
-        out += [Variable("stiffness_magnitude", fd, "N/m", f"dynamic stiffness |k| ({d})"),
-                Variable("stiffness_phase_deg", fd, "degree", f"phase of k, the loss angle ({d})"),
-                Variable("stiffness_phase_peak", ("pipe",), "degree", f"largest phase of k on the frequency grid ({d})"),
-                Variable("stiffness_phase_peak_frequency", ("pipe",), "Hz",
-                         f"frequency of the largest phase of k on the grid ({d})")]
+    for key in FREQUENCY_VARS:
+        opt = getattr(spec, key)
+        if opt is not None:
+            out += _frequency_variables(key, opt)
     if spec.step is not None:
         d = f"{spec.step.model}, step {spec.step.size * 1e3:g} mm"
         out += [Variable("step_f_n", ("pipe",), "Hz", f"natural frequency by logarithmic decrement ({d})"),
