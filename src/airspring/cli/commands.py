@@ -15,7 +15,7 @@ import numpy as np
 from .. import __version__
 from ..errors import InputError, SimulationError, ValidityWarning
 from .args import FREQ, LENGTH, RESTRICTION, TIME, frequency_list, positive_int
-from .output import print_json, text_table, wrote
+from .output import print_json, save, save_text, text_table
 
 __all__ = ["main", "build_parser"]
 
@@ -104,18 +104,13 @@ def _freq_table(res) -> str:
     return text_table(rows, head)
 
 
-def _emit(args, res, text, *, plot_kw=None) -> int:
-    did = False
-    if getattr(args, "csv", None):
-        res.to_csv(args.csv)
-        wrote(args.csv)
-        did = True
-    if getattr(args, "plot", None):
-        res.plot(args.plot, **(plot_kw or {}))
-        wrote(args.plot)
-        did = True
+def _emit(args, res, text, *, plot_kw=None, to_json=None) -> int:
+    """Write ``--csv`` and ``--plot``; print the JSON (``to_json()``, default ``res.to_dict()``)
+    with ``--json``, else ``text()`` if nothing was written."""
+    did = save(getattr(args, "csv", None), res.to_csv)
+    did = save(getattr(args, "plot", None), lambda p: res.plot(p, **(plot_kw or {}))) or did
     if getattr(args, "json", False):
-        print_json(res.to_dict())
+        print_json((to_json or res.to_dict)())
     elif not did:
         print(text())
     return 0
@@ -156,18 +151,10 @@ def cmd_carding(args) -> int:
                 for d in res.to_dict()]
         return text_table(rows, ["pipe", "energy/cycle [J]", "stiffness [N/m]", "loss angle [deg]"])
 
-    if args.json:
-        for d in (obj := res.to_dict()):
-            d.pop("frequency_hz")
-        if args.csv:
-            res.to_csv(args.csv)
-            wrote(args.csv)
-        if args.plot:
-            res.plot(args.plot)
-            wrote(args.plot)
-        print_json(obj)
-        return 0
-    return _emit(args, res, text)
+    def to_json():
+        return [{k: v for k, v in d.items() if k != "frequency_hz"} for d in res.to_dict()]
+
+    return _emit(args, res, text, to_json=to_json)
 
 
 def cmd_characterize(args) -> int:
@@ -175,18 +162,9 @@ def cmd_characterize(args) -> int:
 
     res = characterize(args.area_csv, args.volume_csv, degree=args.degree)
     print(res.report())
-    if args.out:
-        from ..io.files import atomic_write
-
-        with atomic_write(args.out) as fh:
-            fh.write(res.to_toml(args.height) if args.height is not None else res.to_toml())
-        wrote(args.out)
-    if args.table:
-        res.write_table_csv(args.table)
-        wrote(args.table)
-    if args.plot:
-        res.plot(args.plot)
-        wrote(args.plot)
+    save_text(args.out, lambda: res.to_toml(args.height) if args.height is not None else res.to_toml())
+    save(args.table, res.write_table_csv)
+    save(args.plot, res.plot)
     return 0
 
 

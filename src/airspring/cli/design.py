@@ -2,8 +2,9 @@
 
 from __future__ import annotations
 
-import json
 import sys
+
+from .output import print_json, save, save_text
 
 __all__ = ["add_cli", "cmd_design"]
 
@@ -11,23 +12,13 @@ __all__ = ["add_cli", "cmd_design"]
 def cmd_design(args) -> int:
     """``airspring design SPEC.toml [--json] [--plot OUT.png] [--out design.toml] [--report OUT.md]``."""
     from ..design import design, load_design_spec
-    from ..io.files import atomic_write
 
     res = design(load_design_spec(args.spec))
-    if args.plot:
-        res.plot(args.plot)
-        print(f"wrote {args.plot}", file=sys.stderr)
-    if args.out:
-        with atomic_write(args.out) as fh:
-            fh.write(res.to_toml())
-        print(f"wrote {args.out}", file=sys.stderr)
-    if args.report:
-        with atomic_write(args.report) as fh:
-            fh.write(res.report())
-        print(f"wrote {args.report}", file=sys.stderr)
+    save(args.plot, res.plot)
+    save_text(args.out, res.to_toml)
+    save_text(args.report, res.report)
     if args.json:
-        json.dump(res.to_dict(), sys.stdout, indent=2)
-        sys.stdout.write("\n")
+        print_json(res.to_dict())
     else:
         sys.stdout.write(res.report())
     return 0

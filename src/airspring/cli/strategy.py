@@ -10,7 +10,7 @@ from ..errors import InputError
 from ..parallel import available_cores
 from ..signals.road import ROAD_CLASSES
 from .args import quantity, whole_number
-from .output import print_json, wrote
+from .output import print_json, save
 
 __all__ = ["add_cli", "cmd_strategy"]
 
@@ -37,12 +37,9 @@ def cmd_strategy(args) -> int:
                             road_class=args.road_class or "C", speed=args.speed, duration=args.duration,
                             amplitude=args.amplitude, seed=args.seed, road_csv=args.road_csv, band=band,
                             show_progress=None, workers=args.workers)
-    if args.csv:
-        res.to_csv(args.csv)
-        wrote(args.csv)
+    save(args.csv, res.to_csv)
     if args.plot and res.run("switching").success:
-        res.plot(args.plot)
-        wrote(args.plot)
+        save(args.plot, res.plot)
     if args.json:
         print_json(res.to_dict())
     else:

@@ -3,13 +3,13 @@
 
 from __future__ import annotations
 
-import sys
 import time
 from pathlib import Path
 
 from ..errors import InputError
 from ..units import UNITS, to_si
 from .args import positive_int
+from .output import wrote
 
 __all__ = ["add_cli", "cmd_sweep", "cmd_chart"]
 
@@ -70,7 +70,7 @@ def cmd_chart(args) -> int:
         name, text = item.split("=", 1)
         select[name.strip()] = _select_value(ds, name.strip(), text.strip())
     design_chart(ds, args.var, args.x, args.y, pipe=args.pipe, path=args.plot, **select)
-    print(f"wrote {args.plot}", file=sys.stderr)
+    wrote(args.plot)
     return 0
 
 
