@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from .errors import InputError
 from .units import format_si
 
@@ -48,3 +50,18 @@ def in_range(name: str, value: float, kind: str, lo: float, hi: float, *, lo_ope
             f"{describe(name, value, kind)}: must be in {lb}{format_si(lo, kind)}, {format_si(hi, kind)}{rb}"
         )
     return value
+
+
+def sampled(source: str, x: np.ndarray, y: np.ndarray, names: tuple[str, str], symbol: str, unit: str) -> None:
+    """Check samples ``y(x)`` of a measured signal: 1-D, equal length, at least 2, finite, ``x``
+    strictly increasing. ``names`` of x and y and the ``symbol`` and ``unit`` of x are for the
+    message, e.g. ``("time", "displacement"), "t", "s"``."""
+    if x.ndim != 1 or x.shape != y.shape or x.size < 2:
+        raise InputError(f"{source}: needs at least 2 samples of {names[0]} and {names[1]} of equal length")
+    if not (np.all(np.isfinite(x)) and np.all(np.isfinite(y))):
+        raise InputError(f"{source}: contains non-finite values")
+    steps = np.diff(x)
+    if np.any(steps <= 0):
+        i = int(np.argmax(steps <= 0))
+        raise InputError(f"{source}: {names[0]} must increase strictly; sample {i + 2} (counting from 1) "
+                         f"has {symbol} = {x[i + 1]:.6g} {unit} after {x[i]:.6g} {unit}")

@@ -352,14 +352,7 @@ class Sampled(Excitation):
     def __post_init__(self) -> None:
         t = np.asarray(self.time, float)
         y = np.asarray(self.displacement, float)
-        if t.ndim != 1 or t.shape != y.shape or len(t) < 2:
-            raise InputError(f"{self.source}: needs at least 2 samples of time and displacement of equal length")
-        if not np.all(np.isfinite(t)) or not np.all(np.isfinite(y)):
-            raise InputError(f"{self.source}: contains non-finite values")
-        if np.any(np.diff(t) <= 0):
-            i = int(np.argmax(np.diff(t) <= 0))
-            raise InputError(f"{self.source}: time must increase strictly; sample {i + 2} (counting from 1) "
-                             f"has t = {t[i + 1]:.6g} s after {t[i]:.6g} s")
+        checks.sampled(self.source, t, y, ("time", "displacement"), "t", "s")
         object.__setattr__(self, "_t", t)
         object.__setattr__(self, "_y", y)
 

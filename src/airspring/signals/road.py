@@ -161,15 +161,7 @@ class RoadProfile:
     def __post_init__(self) -> None:
         x = np.array(self.x, dtype=float)
         h = np.array(self.height, dtype=float)
-        if x.ndim != 1 or x.shape != h.shape or x.size < 2:
-            raise InputError(f"{self.source}: needs at least 2 samples of distance and height of equal length")
-        if not (np.all(np.isfinite(x)) and np.all(np.isfinite(h))):
-            raise InputError(f"{self.source}: contains non-finite values")
-        steps = np.diff(x)
-        if np.any(steps <= 0):
-            i = int(np.argmax(steps <= 0))
-            raise InputError(f"{self.source}: distance must increase strictly; sample {i + 2} (counting from 1) "
-                             f"has x = {x[i + 1]:.6g} m after {x[i]:.6g} m")
+        checks.sampled(self.source, x, h, ("distance", "height"), "x", "m")
         x.setflags(write=False)
         h.setflags(write=False)
         object.__setattr__(self, "x", x)

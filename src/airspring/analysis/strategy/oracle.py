@@ -24,20 +24,17 @@ class TruePSDRule(PSDRule):
     the true base acceleration over a window centred on the current time (non-causal: half of it
     lies in the future) replaces the rule's trailing window.
 
-    The decision compares, as the rule does, the energy the better pipe saves on each side of
-    f_tr: ``w(f) = |T_above|^2 - |T_below|^2`` from the linear models, times ``|Wk|^2`` with
-    ``comfort=True``; 'above' when ``-sum_{f > f_tr} w S > sum_{f < f_tr} w S``.
+    The decision is the rule's: the energy the better pipe saves on each side of f_tr
+    (:func:`~airspring.control.controllers.psd_score` of the weight
+    :func:`~airspring.control.controllers.psd_weight` times the PSD); 'above' when
+    ``-sum_{f > f_tr} w S > sum_{f < f_tr} w S``.
 
     Parameters
     ----------
-    f_transition : float
-        [Hz].
-    below, above : str
-    linear_below, linear_above : LinearModel
+    f_transition, below, above, linear_below, linear_above, comfort
+        As :class:`~airspring.control.controllers.PSDRule`.
     window, update_period : float
         Centred window and decision period for a measured profile [s].
-    comfort : bool
-        Weight by Wk (ISO 2631-1).
     grid : int
         Frequency points of the exact decision.
     """
