@@ -5,7 +5,7 @@ The paper characterizes the spring, without tank and pipe, by two tests over the
 area test (force at constant pressure, ``A_s = F / p_g``, :func:`effective_area`) and a volume
 test (water volume at several heights). Both are read from CSV files in long format by
 :mod:`airspring.io.spring_tests` (which describes the layout; :func:`read_area_test`,
-:func:`read_volume_test` and :class:`Measurement` are re-exported here).
+:func:`read_volume_test` and :class:`SpringTest` are re-exported here).
 
 This module fits them by least-squares polynomials in ``z`` of a chosen degree (1 in the paper,
 which finds both curves close to linear and almost independent of pressure). The fit pools all
@@ -25,13 +25,13 @@ import numpy as np
 from numpy.polynomial import Polynomial
 
 from ..errors import InputError
-from ..io.spring_tests import PRESSURE_TOLERANCE, Measurement, read_area_test, read_volume_test
+from ..io.spring_tests import PRESSURE_TOLERANCE, SpringTest, read_area_test, read_volume_test
 from ..model.components import effective_area
 from .characterization_result import DEFAULT_HEIGHT, CharacterizationResult, FitResiduals, SpringPoint
 
 __all__ = [
     "effective_area",
-    "Measurement",
+    "SpringTest",
     "FitResiduals",
     "SpringPoint",
     "CharacterizationResult",
@@ -63,7 +63,7 @@ def _fit(z: np.ndarray, y: np.ndarray, degree: int) -> Polynomial:
     return Polynomial.fit(z, y, degree)
 
 
-def _fit_test(m: Measurement, degree: int):
+def _fit_test(m: SpringTest, degree: int):
     label = "effective area" if m.quantity == "area" else "volume"
     for k, p in enumerate(m.pressures):
         n = np.unique(m.height[m.rows(k)]).size

@@ -17,7 +17,7 @@ from numpy.polynomial import Polynomial
 
 from ..errors import InputError
 from ..io.files import atomic_write
-from ..io.spring_tests import Measurement, format_bar
+from ..io.spring_tests import SpringTest, format_bar
 from ..io.toml_writer import spring_to_toml
 from ..model.components import AirSpring, SpringTable
 
@@ -108,7 +108,7 @@ class CharacterizationResult:
 
     Parameters
     ----------
-    area_test, volume_test : Measurement
+    area_test, volume_test : SpringTest
         The data.
     degree : int
         Degree of the polynomials [-].
@@ -126,8 +126,8 @@ class CharacterizationResult:
         (min, max) height covered by both tests [m]: where the characterization is valid.
     """
 
-    area_test: Measurement
-    volume_test: Measurement
+    area_test: SpringTest
+    volume_test: SpringTest
     degree: int
     area_fit: Polynomial
     volume_fit: Polynomial
@@ -269,7 +269,7 @@ class CharacterizationResult:
         return "\n".join(lines)
 
     @staticmethod
-    def _pressures_text(m: Measurement) -> str:
+    def _pressures_text(m: SpringTest) -> str:
         return f"{m.height.size} points at {', '.join(format_bar(p) for p in m.pressures)} gauge"
 
     @staticmethod

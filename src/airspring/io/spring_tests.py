@@ -29,7 +29,7 @@ from ..errors import InputError
 from ..model.components import effective_area
 from .files import read_csv_table
 
-__all__ = ["Measurement", "read_area_test", "read_volume_test", "format_bar", "PRESSURE_TOLERANCE"]
+__all__ = ["SpringTest", "read_area_test", "read_volume_test", "format_bar", "PRESSURE_TOLERANCE"]
 
 #: Relative tolerance within which rows' pressures belong to the same test [-].
 PRESSURE_TOLERANCE = 0.02
@@ -42,7 +42,7 @@ def format_bar(p: float) -> str:
 
 # -- data ---------------------------------------------------------------------------------------
 @dataclass(frozen=True, eq=False)
-class Measurement:
+class SpringTest:
     """One characterization test: a quantity against height at one or more gauge pressures.
 
     Parameters
@@ -72,7 +72,7 @@ class Measurement:
     pressures: tuple[float, ...]
 
     def __repr__(self) -> str:
-        return (f"Measurement({self.quantity}, {self.source!r}, {self.height.size} rows at "
+        return (f"SpringTest({self.quantity}, {self.source!r}, {self.height.size} rows at "
                 f"{', '.join(format_bar(p) for p in self.pressures)})")
 
     @property
@@ -126,7 +126,7 @@ def _read_test(path, quantity, *, pressure_tolerance):
         t.require_positive("volume", "a volume")
         value = t.si["volume"]
     group, pressures = _group_pressures(t.si["pressure"], pressure_tolerance)
-    return Measurement(source=t.source, quantity=quantity, height=t.si["height"], pressure=t.si["pressure"],
+    return SpringTest(source=t.source, quantity=quantity, height=t.si["height"], pressure=t.si["pressure"],
                        value=np.asarray(value, float), group=group, pressures=pressures)
 
 
@@ -135,7 +135,7 @@ def _check_tolerance(tol):
         raise InputError(f"pressure_tolerance = {tol!r}: must be a number in [0, 1)")
 
 
-def read_area_test(path: str | Path, *, pressure_tolerance: float = PRESSURE_TOLERANCE) -> Measurement:
+def read_area_test(path: str | Path, *, pressure_tolerance: float = PRESSURE_TOLERANCE) -> SpringTest:
     """Read the area test: force against height at constant gauge pressures.
 
     Parameters
@@ -148,7 +148,7 @@ def read_area_test(path: str | Path, *, pressure_tolerance: float = PRESSURE_TOL
 
     Returns
     -------
-    Measurement
+    SpringTest
         ``value`` is A_s = F / p_g [m^2] of each row, with the row's own pressure.
 
     Raises
@@ -159,7 +159,7 @@ def read_area_test(path: str | Path, *, pressure_tolerance: float = PRESSURE_TOL
     return _read_test(path, "area", pressure_tolerance=pressure_tolerance)
 
 
-def read_volume_test(path: str | Path, *, pressure_tolerance: float = PRESSURE_TOLERANCE) -> Measurement:
+def read_volume_test(path: str | Path, *, pressure_tolerance: float = PRESSURE_TOLERANCE) -> SpringTest:
     """Read the volume test: volume against height at constant gauge pressures.
 
     Parameters
@@ -172,7 +172,7 @@ def read_volume_test(path: str | Path, *, pressure_tolerance: float = PRESSURE_T
 
     Returns
     -------
-    Measurement
+    SpringTest
         ``value`` is V_s [m^3] of each row.
 
     Raises
