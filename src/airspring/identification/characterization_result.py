@@ -16,9 +16,9 @@ import numpy as np
 from numpy.polynomial import Polynomial
 
 from ..errors import InputError
-from ..io.config import spring_to_toml
 from ..io.files import atomic_write
-from ..io.spring_tests import Measurement, format_bar
+from ..io.spring_tests import SpringTest, format_bar
+from ..io.toml_writer import spring_to_toml
 from ..model.components import AirSpring, SpringTable
 
 __all__ = ["CharacterizationResult", "FitResiduals", "SpringPoint", "DEFAULT_HEIGHT"]
@@ -108,7 +108,7 @@ class CharacterizationResult:
 
     Parameters
     ----------
-    area_test, volume_test : Measurement
+    area_test, volume_test : SpringTest
         The data.
     degree : int
         Degree of the polynomials [-].
@@ -126,8 +126,8 @@ class CharacterizationResult:
         (min, max) height covered by both tests [m]: where the characterization is valid.
     """
 
-    area_test: Measurement
-    volume_test: Measurement
+    area_test: SpringTest
+    volume_test: SpringTest
     degree: int
     area_fit: Polynomial
     volume_fit: Polynomial
@@ -244,9 +244,7 @@ class CharacterizationResult:
             range as min_height and max_height.
         """
         spring = self.to_spring(height)
-        return spring_to_toml(spring.height, spring.area, spring.area_slope, spring.volume,
-                              spring.volume_slope, spring.min_height, spring.max_height,
-                              comment=self._comment(spring.height))
+        return spring_to_toml(spring, comment=self._comment(spring.height))
 
     def _comment(self, z0: float | None = None) -> str:
         """Provenance and quality of the fit; with ``z0``, a note on the tangent laws there."""
@@ -271,7 +269,7 @@ class CharacterizationResult:
         return "\n".join(lines)
 
     @staticmethod
-    def _pressures_text(m: Measurement) -> str:
+    def _pressures_text(m: SpringTest) -> str:
         return f"{m.height.size} points at {', '.join(format_bar(p) for p in m.pressures)} gauge"
 
     @staticmethod
