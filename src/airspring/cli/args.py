@@ -1,24 +1,34 @@
-"""argparse types of the command line: quantities with units parsed to SI at the edge, whole numbers."""
+"""argparse types of the command line: quantities with units parsed to SI at the edge, whole numbers.
+
+Every type reads its text with the quantity grammar of :func:`airspring.units.to_si` (nothing is
+evaluated) and checks the value against :data:`airspring.checks.LIMITS`; argparse names the option
+in the error (``argument --points: '99999999999999999999': must be a whole number in [1, 1000000]``)
+and exits with status 2.
+"""
 
 from __future__ import annotations
 
 import argparse
 
+from .. import checks
 from ..errors import InputError
 from ..units import to_si
 
-__all__ = ["quantity", "frequency_list", "whole_number", "positive_int", "LENGTH", "TIME", "FREQ", "RESTRICTION"]
+__all__ = ["quantity", "frequency_list", "whole_number", "positive_int", "LENGTH", "TIME", "FREQ", "RESTRICTION",
+           "HEIGHT", "AMPLITUDE", "DURATION", "POINTS", "VELOCITY"]
 
 
-def quantity(kind: str, *, bare_ok: bool = False):
+def quantity(kind: str, *, bare_ok: bool = False, limit: str | None = None):
+    """argparse type: a quantity of ``kind`` [SI] inside ``checks.LIMITS[limit]`` (default: the
+    limit named like ``kind``, if any); ``bare_ok``: a bare number is taken as SI."""
+    limit = limit if limit is not None else (kind if kind in checks.LIMITS else None)
+
     def parse(text: str) -> float:
         try:
-            if bare_ok:
-                try:
-                    return float(text)
-                except ValueError:
-                    pass
-            return to_si(text.strip(), kind, name=None)
+            value = to_si(text.strip(), kind, name=None, bare=bare_ok)
+            if limit is not None:
+                checks.within(None, value, limit)
+            return value
         except InputError as exc:
             raise argparse.ArgumentTypeError(str(exc)) from None
 
@@ -27,33 +37,41 @@ def quantity(kind: str, *, bare_ok: bool = False):
 
 
 def frequency_list(text: str) -> list[float]:
+    """argparse type: comma-separated frequencies (bare numbers in Hz), each within the limits."""
     parse = quantity("frequency", bare_ok=True)
-    out = [parse(p) for p in text.split(",") if p.strip()]
+    parts = [p for p in text.split(",") if p.strip()]
+    if len(parts) > checks.LIMITS["points"].hi:
+        raise argparse.ArgumentTypeError(f"more than {checks.LIMITS['points'].hi:g} frequencies")
+    out = [parse(p) for p in parts]
     if not out:
         raise argparse.ArgumentTypeError(f"--frequencies {text!r}: give comma-separated values in Hz")
     return out
 
 
-def whole_number(minimum: int):
-    """argparse type: a whole number >= ``minimum``."""
+def whole_number(minimum: int, limit: str = "whole"):
+    """argparse type: a whole number >= ``minimum`` within ``checks.LIMITS[limit]`` (default: any
+    that fits in 64 bits)."""
 
     def parse(text: str) -> int:
         try:
-            v = int(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"{text!r}: must be a whole number") from None
-        if v < minimum:
-            raise argparse.ArgumentTypeError(f"{text!r}: must be >= {minimum}")
-        return v
+            return checks.whole(None, text, limit, minimum=minimum)
+        except InputError as exc:
+            raise argparse.ArgumentTypeError(str(exc)) from None
 
     parse.__name__ = f"whole number >= {minimum}"
     return parse
 
 
-positive_int = whole_number(1)
+#: --points, --workers and --chunk of sweeps: 1 to 1e6.
+positive_int = whole_number(1, "points")
 
 
 LENGTH = quantity("length")
+HEIGHT = quantity("length", limit="height")
+AMPLITUDE = quantity("length", limit="amplitude")
 TIME = quantity("time")
+DURATION = quantity("time", limit="duration")
 FREQ = quantity("frequency", bare_ok=True)
 RESTRICTION = quantity("restriction", bare_ok=True)
+POINTS = whole_number(1, "points")
+VELOCITY = quantity("velocity", limit="speed")

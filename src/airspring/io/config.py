@@ -222,10 +222,10 @@ def parse_config(data: dict, *, source: str = "config", base_dir: Path | None = 
         area = _value(ssec, "spring", "area", default=False)
 
     # any two of mass, pressure, area fix the third: each given one must be > 0 first
-    for key, val, kind, sec in (("load.mass", mass, "mass", lsec), ("load.pressure", pressure, "pressure", lsec),
-                                ("spring.area", area, "area", ssec), ("load.gravity", gravity, "acceleration", lsec)):
+    for key, val, limit in (("load.mass", mass, "mass"), ("load.pressure", pressure, "pressure"),
+                            ("spring.area", area, "area"), ("load.gravity", gravity, "gravity")):
         if val is not None:
-            _build(checks.positive, key, val, kind)
+            _build(checks.within, key, val, limit)
     given = sum(v is not None for v in (mass, pressure, area))
     if mass is None:
         missing = [k for k, v in (("load.pressure", pressure), ("spring.area", area)) if v is None]

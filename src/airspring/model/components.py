@@ -86,6 +86,9 @@ class SpringTable:
             raise InputError(f"spring.characterization ({self.source}): area = {a.min():.6g} m^2 at some height: must be > 0")
         if np.any(v <= 0):
             raise InputError(f"spring.characterization ({self.source}): volume = {v.min():.6g} m^3 at some height: must be > 0")
+        for column, values, limit in (("height", z, "height"), ("area", a, "area"), ("volume", v, "volume")):
+            for x in (values.min(), values.max()):
+                checks.within(f"spring.characterization ({self.source}): {column}", x, limit)
         object.__setattr__(self, "height", tuple(map(float, z)))
         object.__setattr__(self, "area", tuple(map(float, a)))
         object.__setattr__(self, "volume", tuple(map(float, v)))
@@ -149,7 +152,7 @@ class AirSpring:
     table: SpringTable | None = None
 
     def __post_init__(self) -> None:
-        checks.positive("spring.height", self.height, "length")
+        checks.within("spring.height", self.height, "height")
         if self.table is not None:
             lo, hi = self.table.range
             if not lo <= self.height <= hi:
@@ -172,19 +175,19 @@ class AirSpring:
                 names = ", ".join(f"spring.{k}" for k in missing)
                 raise InputError(f"{names} {'is' if len(missing) == 1 else 'are'} missing: an AirSpring needs "
                                  "height, area, area_slope and volume [SI], or a measured table")
-        checks.positive("spring.area", self.area, "area")
-        checks.finite("spring.area_slope", self.area_slope, "area_slope")
-        checks.positive("spring.volume", self.volume, "volume")
+        checks.within("spring.area", self.area, "area")
+        checks.within("spring.area_slope", self.area_slope, "area_slope")
+        checks.within("spring.volume", self.volume, "volume")
         if self.volume_slope is None:
             object.__setattr__(self, "volume_slope", float(self.area))
-        checks.positive("spring.volume_slope", self.volume_slope, "volume_slope")
+        checks.within("spring.volume_slope", self.volume_slope, "volume_slope")
         if self.min_height is not None:
-            checks.positive("spring.min_height", self.min_height, "length")
+            checks.within("spring.min_height", self.min_height, "height")
             if self.min_height > self.height:
                 raise InputError(f"spring.height = {self.height:.6g} m: below spring.min_height = "
                                  f"{self.min_height:.6g} m; must be within the stroke")
         if self.max_height is not None:
-            checks.positive("spring.max_height", self.max_height, "length")
+            checks.within("spring.max_height", self.max_height, "height")
             if self.max_height < self.height:
                 raise InputError(f"spring.height = {self.height:.6g} m: above spring.max_height = "
                                  f"{self.max_height:.6g} m; must be within the stroke")
@@ -259,7 +262,7 @@ class Reservoir:
     volume: float
 
     def __post_init__(self) -> None:
-        checks.positive("reservoir.volume", self.volume, "volume")
+        checks.within("reservoir.volume", self.volume, "volume")
 
 
 @dataclass(frozen=True)
@@ -302,11 +305,11 @@ class Pipe:
     def __post_init__(self) -> None:
         key = f"pipes.{self.name}" if self.name != "pipe" else "pipe"
         if self.diameter is not None:
-            checks.positive(f"{key}.diameter", self.diameter, "length")
+            checks.within(f"{key}.diameter", self.diameter, "diameter")
         if self.length is not None:
-            checks.positive(f"{key}.length", self.length, "length")
+            checks.within(f"{key}.length", self.length, "pipe_length")
         if self.restriction is not None:
-            checks.positive(f"{key}.restriction", self.restriction, "restriction")
+            checks.within(f"{key}.restriction", self.restriction, "restriction")
             if self.length is not None:
                 raise InputError(f"{key}: give restriction, or diameter and length, not both "
                                  f"(restriction = {self.restriction:.6g} m^3/(Pa*s), length = {self.length:.6g} m)")
@@ -342,6 +345,6 @@ class Load:
 
     def __post_init__(self) -> None:
         if self.mass is not None:
-            checks.positive("load.mass", self.mass, "mass")
-        checks.positive("load.pressure", self.pressure, "pressure")
-        checks.positive("load.gravity", self.gravity, "acceleration")
+            checks.within("load.mass", self.mass, "mass")
+        checks.within("load.pressure", self.pressure, "pressure")
+        checks.within("load.gravity", self.gravity, "gravity")

@@ -5,6 +5,7 @@ from __future__ import annotations
 import dataclasses
 from dataclasses import dataclass
 
+from .. import checks
 from .components import AirSpring, Load, Pipe, Reservoir
 from ..errors import InputError
 from ..physics.gas import Gas
@@ -56,6 +57,10 @@ class Suspension:
         if self.reservoir is not None and not pipes:
             raise InputError(f"reservoir (volume = {self.reservoir.volume:.6g} m^3) given but no pipe: "
                              "add [pipe] or [pipes.NAME], or remove the reservoir for a closed spring")
+        for p in pipes:  # C_r from diameter and length (eq. 14) stays within the limits too
+            if p.restriction is None and p.diameter is not None and p.length is not None:
+                checks.within(f"{p.key}.restriction (from diameter and length, eq. 14)",
+                              p.restriction_coefficient(self.gas), "restriction")
         names = [p.name for p in pipes]
         if len(set(names)) != len(names):
             raise InputError(f"pipe names must be unique, got {names}")

@@ -74,13 +74,13 @@ class Gas:
     _mu: float = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
-        checks.positive("gas.temperature", self.temperature, "temperature")
+        checks.within("gas.temperature", self.temperature, "temperature")
         checks.in_range("gas.gamma", self.gamma, "dimensionless", 1.0, 2.0, lo_open=True)
         checks.in_range("gas.polytropic_index", self.polytropic_index, "dimensionless", 1.0, self.gamma)
-        checks.positive("gas.gas_constant", self.gas_constant, "gas_constant")
-        checks.positive("gas.atmospheric_pressure", self.atmospheric_pressure, "pressure")
+        checks.within("gas.gas_constant", self.gas_constant, "gas_constant")
+        checks.within("gas.atmospheric_pressure", self.atmospheric_pressure, "atmospheric_pressure")
         if self.viscosity is not None:
-            checks.positive("gas.viscosity", self.viscosity, "viscosity")
+            checks.within("gas.viscosity", self.viscosity, "viscosity")
             mu = float(self.viscosity)
         else:
             mu = float(sutherland_viscosity(self.temperature))

@@ -57,8 +57,8 @@ class Sine(Excitation):
     phase: float = 0.0
 
     def __post_init__(self) -> None:
-        checks.positive("amplitude", self.amplitude, "length")
-        checks.positive("frequency", self.frequency, "frequency")
+        checks.within("amplitude", self.amplitude, "amplitude")
+        checks.within("frequency", self.frequency, "frequency")
 
     @property
     def period(self) -> float:  # type: ignore[override]
@@ -90,11 +90,11 @@ class Step(Excitation):
     rise_time: float = 0.0
 
     def __post_init__(self) -> None:
-        checks.finite("size", self.size, "length")
+        checks.within("size", self.size, "length")
         if self.size == 0:
             raise InputError("size = 0 m: a step must be non-zero")
-        checks.non_negative("step time", self.time, "time")
-        checks.non_negative("rise_time", self.rise_time, "time")
+        checks.within("step time", self.time, "time")
+        checks.within("rise_time", self.rise_time, "time")
 
     def __call__(self, t):
         t = np.asarray(t, float)
@@ -127,10 +127,10 @@ class Square(Excitation):
     frequency: float
 
     def __post_init__(self) -> None:
-        checks.finite("amplitude", self.amplitude, "length")
+        checks.within("amplitude", self.amplitude, "length")
         if self.amplitude == 0:
             raise InputError("amplitude = 0 m: must be non-zero")
-        checks.positive("frequency", self.frequency, "frequency")
+        checks.within("frequency", self.frequency, "frequency")
 
     @property
     def period(self) -> float:  # type: ignore[override]
@@ -174,10 +174,10 @@ class Chirp(Excitation):
     method: str = "logarithmic"
 
     def __post_init__(self) -> None:
-        checks.positive("amplitude", self.amplitude, "length")
-        checks.positive("f0", self.f0, "frequency")
-        checks.positive("f1", self.f1, "frequency")
-        checks.positive("duration", self.duration, "time")
+        checks.within("amplitude", self.amplitude, "amplitude")
+        checks.within("f0", self.f0, "frequency")
+        checks.within("f1", self.f1, "frequency")
+        checks.within("duration", self.duration, "duration")
         if self.method not in ("logarithmic", "linear"):
             raise InputError(f"method = {self.method!r}: must be 'logarithmic' or 'linear'")
 
@@ -233,11 +233,11 @@ class SteppedSine(Excitation):
     _phase0: np.ndarray = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
-        checks.positive("amplitude", self.amplitude, "length")
+        checks.within("amplitude", self.amplitude, "amplitude")
         f = np.asarray(self.frequencies, float)
         if f.ndim != 1 or f.size == 0 or np.any(~np.isfinite(f)) or np.any(f <= 0):
             raise InputError(f"frequencies = {self.frequencies!r}: need one or more frequencies > 0 Hz")
-        checks.positive("dwell", self.dwell, "time")
+        checks.within("dwell", self.dwell, "duration")
         object.__setattr__(self, "frequencies", tuple(map(float, f)))
         object.__setattr__(self, "_phase0", np.concatenate([[0.0], np.cumsum(2 * np.pi * f * self.dwell)]))
 
@@ -289,13 +289,13 @@ class RunUpDown(Excitation):
     hold: float = 0.0
 
     def __post_init__(self) -> None:
-        checks.positive("amplitude", self.amplitude, "length")
-        checks.positive("f_min", self.f_min, "frequency")
-        checks.positive("f_max", self.f_max, "frequency")
+        checks.within("amplitude", self.amplitude, "amplitude")
+        checks.within("f_min", self.f_min, "frequency")
+        checks.within("f_max", self.f_max, "frequency")
         if not self.f_max > self.f_min:
             raise InputError(f"f_max = {self.f_max:g} Hz: must be > f_min = {self.f_min:g} Hz")
-        checks.positive("ramp", self.ramp, "time")
-        checks.non_negative("hold", self.hold, "time")
+        checks.within("ramp", self.ramp, "duration")
+        checks.within("hold", self.hold, "time")
 
     @property
     def duration(self) -> float:
