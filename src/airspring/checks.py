@@ -44,7 +44,9 @@ class Limit:
     lo_open: bool = False
 
     def text(self) -> str:
-        """``"[1e-06 m^3, 10 m^3]"`` or ``"(0 m, 10 m]"``."""
+        """``"[1e-06 m^3, 10 m^3]"``, ``"(0 m, 10 m]"`` or, for counts, ``"[1, 1000000]"``."""
+        if isinstance(self.lo, int) and isinstance(self.hi, int):
+            return f"[{self.lo}, {self.hi}]"
         return (f"{'(' if self.lo_open else '['}{format_si(self.lo, self.kind)}, "
                 f"{format_si(self.hi, self.kind)}]")
 
@@ -58,7 +60,7 @@ LIMITS: dict[str, Limit] = {
                     "any other length on the command line (--size, --height; -100 m to 100 m)"),
     "area": Limit(1e-6, 10.0, "area", "effective area A_s: 0.01 cm^2 (a valve) to 10 m^2 (beyond any rail spring)"),
     "area_slope": Limit(-100.0, 100.0, "area_slope",
-                        "dA_s/dz, lambda: |lambda| <= 100 m^2/m (a rail spring: about 1 m^2/m)"),
+                        "dA_s/dz, lambda: -100 to 100 m^2/m (a rail spring: about 1 m^2/m)"),
     "volume": Limit(1e-6, 10.0, "volume", "spring and reservoir volumes: 1 cm^3 to 10 m^3"),
     "volume_slope": Limit(1e-6, 100.0, "volume_slope",
                           "dV_s/dz, kappa (an area): 0.01 cm^2 to 100 m^3/m"),
@@ -80,10 +82,10 @@ LIMITS: dict[str, Limit] = {
     "duration": Limit(0.0, 1e5, "time", "simulated time: > 0 to 1e5 s (28 h)", lo_open=True),
     "time": Limit(0.0, 1e5, "time", "other times (rise time, step time, hold): 0 to 1e5 s"),
     "speed": Limit(0.0, 1e3, "velocity", "vehicle speed: > 0 to 1000 m/s", lo_open=True),
-    "points": Limit(1, 10**6, "dimensionless", "number of frequencies, grid points: 1 to 1e6"),
-    "harmonics": Limit(1, 1000, "dimensionless", "harmonics of the harmonic balance: 1 to 1000"),
-    "workers": Limit(1, 1024, "dimensionless", "parallel processes: 1 to 1024"),
-    "chunk": Limit(1, 10**6, "dimensionless", "variants per task: 1 to 1e6"),
+    "points": Limit(1, 10**6, "dimensionless",
+                    "number of frequencies (--points, and the length of --frequencies); --workers and --chunk of "
+                    "sweep: 1 to 1e6"),
+    "harmonics": Limit(2, 1000, "dimensionless", "harmonics of the harmonic balance (max_harmonics): 2 to 1000"),
     "whole": Limit(0, 2**63 - 1, "dimensionless",
                    "random seeds and other whole numbers without a limit of their own: 0 to 2^63 - 1"),
 }

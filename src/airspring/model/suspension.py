@@ -59,8 +59,8 @@ class Suspension:
                              "add [pipe] or [pipes.NAME], or remove the reservoir for a closed spring")
         for p in pipes:  # C_r from diameter and length (eq. 14) stays within the limits too
             if p.restriction is None and p.diameter is not None and p.length is not None:
-                checks.within(f"{p.key}.restriction (from diameter and length, eq. 14)",
-                              p.restriction_coefficient(self.gas), "restriction")
+                checks.within(f"{p.key}.diameter = {p.diameter:.6g} m with {p.key}.length = {p.length:.6g} m "
+                              "give C_r (eq. 14)", p.restriction_coefficient(self.gas), "restriction")
         names = [p.name for p in pipes]
         if len(set(names)) != len(names):
             raise InputError(f"pipe names must be unique, got {names}")

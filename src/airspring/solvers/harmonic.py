@@ -41,6 +41,7 @@ from functools import lru_cache
 
 import numpy as np
 
+from .. import checks
 from ..errors import InputError
 from ..model.core import Model, group_by_structure
 from ..model.suspension import Suspension
@@ -77,6 +78,7 @@ class HarmonicOptions:
     continuation_steps: int = 6
 
     def __post_init__(self) -> None:
+        checks.whole("max_harmonics", self.max_harmonics, "harmonics")
         if not 2 <= self.harmonics <= self.max_harmonics:
             raise InputError(f"harmonics = {self.harmonics}, max_harmonics = {self.max_harmonics}: "
                              "need 2 <= harmonics <= max_harmonics")
