@@ -194,6 +194,18 @@ class SimulationResult:
         return plot_simulation(self, path=path, title=title)
 
 
+def describe_excitation(ex) -> str:
+    """``"a Sine excitation (amplitude = 5 mm, frequency = 1 Hz)"``: the input a failure is under."""
+    parts = []
+    for field, scale, unit in (("amplitude", 1e3, "mm"), ("size", 1e3, "mm"), ("frequency", 1.0, "Hz"),
+                               ("f0", 1.0, "Hz"), ("f1", 1.0, "Hz"), ("f_min", 1.0, "Hz"), ("f_max", 1.0, "Hz"),
+                               ("rise_time", 1.0, "s"), ("duration", 1.0, "s")):
+        v = getattr(ex, field, None)
+        if isinstance(v, (int, float)) and not isinstance(v, bool):
+            parts.append(f"{field} = {v * scale:.4g} {unit}")
+    return f"a {type(ex).__name__} excitation" + (f" ({', '.join(parts)})" if parts else "")
+
+
 def march(core: Model, excitations, t_span, u0, *, options: SolverOptions = SolverOptions(), t_eval=None,
           names=None):
     """Integrate the B designs of ``core`` together from states ``u0`` (B, n) over ``t_span`` [s],
@@ -255,8 +267,14 @@ def march(core: Model, excitations, t_span, u0, *, options: SolverOptions = Solv
     def outside(k, z, t):
         return SimulationError(
             f"pipe {names[k]!r}: spring height z = {z * 1e3:.2f} mm at t = {t:.4g} s left the physical range "
-            f"of the spring laws [{lo[k] * 1e3:.2f} mm, {hi[k] * 1e3:.2f} mm] (volume or area would be <= 0); "
-            "reduce the excitation or widen the characterization")
+            f"of the spring laws [{lo[k] * 1e3:.2f} mm, {hi[k] * 1e3:.2f} mm] (volume or area would be <= 0) "
+            f"under {describe_excitation(excitations[k])}; reduce the excitation or widen the characterization")
+
+    def failed(when: str, why) -> SimulationError:
+        shown = ", ".join(repr(x) for x in names[:4]) + (f" and {B - 4} more" if B > 4 else "")
+        under = "; ".join(dict.fromkeys(describe_excitation(ex) for ex in exc_list[:4]))
+        return SimulationError(f"the solver failed at {when} for pipe{'s' if B > 1 else ''} {shown} under "
+                               f"{under}: {why}")
 
     outs, steps_t, steps_y = [], [], []
     nfev = 0
@@ -299,7 +317,7 @@ def march(core: Model, excitations, t_span, u0, *, options: SolverOptions = Solv
                 sol = solve_ivp(f, (a, b), y, method=options.method, rtol=rtol, atol=atol,
                                 max_step=min(max_step, b - a), jac=jac, events=[event], dense_output=True)
         except (ValueError, ZeroDivisionError, FloatingPointError, np.linalg.LinAlgError) as exc:
-            raise SimulationError(f"the solver failed at t in [{a:.6g}, {b:.6g}] s: {exc}") from None
+            raise failed(f"t in [{a:.6g}, {b:.6g}] s", exc) from None
         nfev += sol.nfev
         if sol.status == 1:
             te = float(sol.t_events[0][0])
@@ -307,9 +325,9 @@ def march(core: Model, excitations, t_span, u0, *, options: SolverOptions = Solv
             k = int(np.argmin(np.minimum(zz - lo, hi - zz)))
             raise outside(k, zz[k], te)
         if not sol.success:
-            raise SimulationError(f"the solver failed at t = {sol.t[-1]:.6g} s: {sol.message}")
+            raise failed(f"t = {sol.t[-1]:.6g} s", sol.message)
         if not np.all(np.isfinite(sol.y)):
-            raise SimulationError(f"the solution became non-finite before t = {b:.6g} s")
+            raise failed(f"t <= {b:.6g} s", "the solution became non-finite")
         if t_eval is not None:
             keep = t_eval[(t_eval >= a) & ((t_eval <= b) if b == t1 else (t_eval < b))]
             if keep.size:
