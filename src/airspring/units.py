@@ -68,7 +68,7 @@ _NUMBER = re.compile(r"[+-]?(?:(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?|(?i:nan|
 _TOKEN = re.compile(r"\s*(?:(?P<name>[^\W\d]\w*|%)|(?P<op>\*\*|[*/^()])|(?P<int>[+-]?\d+))")
 
 
-class _Refused(Exception):
+class _Refused(ValueError):
     """A string outside the grammar; its message says why (it becomes an InputError)."""
 
 
