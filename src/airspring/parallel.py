@@ -84,7 +84,7 @@ def progress_bar(total: int, desc: str, enabled: bool | None, unit: str = "run")
 
 
 def run_parallel(fn: Callable, tasks: Iterable, workers: int | None = None, *, progress: bool | None = False,
-                 desc: str = "") -> list:
+                 desc: str = "", on_done: Callable | None = None) -> list:
     """``[fn(task) for task in tasks]``, in worker processes.
 
     Parameters
@@ -100,6 +100,8 @@ def run_parallel(fn: Callable, tasks: Iterable, workers: int | None = None, *, p
         A progress bar over the tasks on stderr (None: only on a terminal).
     desc : str
         The bar's label.
+    on_done : callable, optional
+        Called as ``on_done(i, result)`` in this process when task ``i`` has finished.
 
     Returns
     -------
@@ -115,6 +117,8 @@ def run_parallel(fn: Callable, tasks: Iterable, workers: int | None = None, *, p
             for i, task in enumerate(tasks):
                 out[i] = fn(task)
                 bar.update(1)
+                if on_done is not None:
+                    on_done(i, out[i])
             return out
         from concurrent.futures import as_completed
 
@@ -124,6 +128,8 @@ def run_parallel(fn: Callable, tasks: Iterable, workers: int | None = None, *, p
                 for fut in as_completed(futures):
                     out[futures[fut]] = fut.result()
                     bar.update(1)
+                    if on_done is not None:
+                        on_done(futures[fut], out[futures[fut]])
             except BaseException:
                 pool.shutdown(wait=True, cancel_futures=True)
                 raise

@@ -108,7 +108,7 @@ def test_carding_csv_and_dict(tmp_path):
     assert np.array_equal(z, one.height[0, 0])  # repr() round-trips floats exactly
     d = one.to_dict()
     assert len(d) == 1
-    assert set(d[0]) == {"pipe", "frequency_hz", "energy_per_cycle_j", "stiffness_n_per_m", "loss_angle_deg"}
+    assert set(d[0]) == {"pipe", "frequency_hz", "energy_per_cycle_j", "stiffness_n_per_m", "loss_angle_deg", "validity"}
     assert d[0]["frequency_hz"] == 2.0 and d[0]["energy_per_cycle_j"] == float(one.energy[0, 0])
 
 

@@ -96,7 +96,7 @@ def test_step_json_and_csv(capsys, tmp_path):
     code, out, _ = run(capsys, "step", "nieto2008", "--pipe", "cr1e-5", "--size", "10 mm", "--duration", "3s",
                        "--json", "--csv", str(out_csv))
     data = json.loads(out)
-    assert code == 0 and set(data[0]) == {"pipe", "f_n", "damping_ratio", "x_final"}
+    assert code == 0 and set(data[0]) == {"pipe", "f_n", "damping_ratio", "x_final", "validity"}
     assert data[0]["f_n"] == pytest.approx(2.26, rel=0.01)
     assert header(out_csv) == ["pipe", "time_s", "x_m", "ps_pa", "pr_pa"]
     assert float(rows(out_csv)[0]["ps_pa"]) > 1.5e5  # absolute pressure
@@ -107,7 +107,7 @@ def test_carding_json_csv(capsys, tmp_path):
     code, out, _ = run(capsys, "carding", "nieto2008-rig", "--frequency", "1Hz", "--json", "--csv", str(out_csv))
     data = json.loads(out)
     assert code == 0 and len(data) == 4
-    assert all(set(d) == {"pipe", "energy_per_cycle_j", "stiffness_n_per_m", "loss_angle_deg"} for d in data)
+    assert all(set(d) == {"pipe", "energy_per_cycle_j", "stiffness_n_per_m", "loss_angle_deg", "validity"} for d in data)
     assert all(d["energy_per_cycle_j"] > 0 for d in data)
     assert header(out_csv) == ["pipe", "height_m", "force_n"]
 

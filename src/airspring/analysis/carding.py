@@ -19,6 +19,7 @@ from ..model.linear import LinearModel
 from ..io.results import stack_tables, write_table
 from ..solvers.steady import SteadyStateOptions, steady_states
 from ..model.suspension import Suspension
+from ..model.validity import notes_to_dicts
 from ..parallel import progress_bar
 from .common import check_frequencies
 
@@ -54,6 +55,10 @@ class CardingResult:
         [deg].
     linear_stiffness : ndarray, complex, shape (n_pipes, n_f)
         The linear model's k at the same frequencies.
+    notes : list of str
+        The messages of ``validity``.
+    validity : list of ValidityNote
+        Where the loops were computed outside the model's validity, one note per pipe and kind.
     """
 
     pipes: list
@@ -66,6 +71,7 @@ class CardingResult:
     loss_angle: np.ndarray
     linear_stiffness: np.ndarray
     notes: list = field(default_factory=list)
+    validity: list = field(default_factory=list)
 
     def columns(self) -> dict:
         """``pipe,height_m,force_n`` (with ``frequency_hz`` when several frequencies)."""
@@ -84,10 +90,10 @@ class CardingResult:
 
     def to_dict(self) -> list:
         """One object per pipe and frequency: ``pipe, frequency_hz, energy_per_cycle_j,
-        stiffness_n_per_m, loss_angle_deg``."""
+        stiffness_n_per_m, loss_angle_deg, validity`` (the pipe's validity notes)."""
         return [{"pipe": p, "frequency_hz": float(f), "energy_per_cycle_j": float(self.energy[i, j]),
                  "stiffness_n_per_m": float(self.stiffness[i, j]),
-                 "loss_angle_deg": float(self.loss_angle[i, j])}
+                 "loss_angle_deg": float(self.loss_angle[i, j]), "validity": notes_to_dicts(self.validity, p)}
                 for i, p in enumerate(self.pipes) for j, f in enumerate(self.frequency)]
 
     def plot(self, path=None, *, title: str | None = None):
@@ -126,6 +132,6 @@ def carding(suspension: Suspension, frequencies, *, amplitude: float = 5e-3,
     k = -batch.harmonics["force"] / batch.harmonics["z"]
     K, phi = np.abs(k), np.degrees(np.angle(k))
     KL = np.array([lm.stiffness(f) for lm in lms])
-    notes = batch.notes
     return CardingResult(pipes=[v.name for v in variants], frequency=f, amplitude=amplitude, height=H,
-                         force=F, energy=E, stiffness=K, loss_angle=phi, linear_stiffness=KL, notes=notes)
+                         force=F, energy=E, stiffness=K, loss_angle=phi, linear_stiffness=KL, notes=batch.notes,
+                         validity=batch.validity)

@@ -17,6 +17,7 @@ from ..model.linear import LinearModel
 from ..io.results import stack_tables, write_table
 from ..solvers.steady import SteadyStateOptions, steady_states
 from ..model.suspension import Suspension
+from ..model.validity import notes_to_dicts
 from ..parallel import progress_bar
 from .common import check_frequencies, check_model
 
@@ -46,7 +47,10 @@ class FrequencyResponse:
     method : ndarray of str or None
         Steady-state method used per point ("harmonic" or "march").
     notes : list of str
-        Validity notes (laminar flow, stroke).
+        Validity notes (laminar flow, stroke): the messages of ``validity``.
+    validity : list of ValidityNote
+        Where the response was computed outside the model's validity, one note per pipe and kind
+        (the worst frequency named; :mod:`airspring.model.validity`).
     """
 
     kind: str
@@ -60,6 +64,7 @@ class FrequencyResponse:
     notes: list = field(default_factory=list)
     f_transition: list | None = None
     method: np.ndarray | None = None
+    validity: list = field(default_factory=list)
 
     @property
     def magnitude(self) -> np.ndarray:
@@ -86,7 +91,7 @@ class FrequencyResponse:
                 "frequency_hz": self.frequency.tolist(),
                 "pipes": {p: {"magnitude": self.magnitude[i].tolist(), "phase_deg": self.phase_deg[i].tolist()}
                           for i, p in enumerate(self.pipes)},
-                "notes": list(self.notes)}
+                "notes": list(self.notes), "validity": notes_to_dicts(self.validity)}
 
     def plot(self, path=None, *, layout: str = "overlay", title: str | None = None):
         """Bode plot (modulus and phase) of every pipe; the linear model dashed when nonlinear.
@@ -114,7 +119,7 @@ def _response(suspension: Suspension, kind: str, frequencies, amplitude: float, 
     lin = np.array([lm.stiffness(f) if rig == "stiffness" else lm.transmissibility(f) for lm in lms])
     ftr = [lm.transition_frequency for lm in lms]
     periods = None
-    notes: list[str] = []
+    validity: list = []
     method = None
     if model == "linear":
         resp = lin.copy()
@@ -124,10 +129,11 @@ def _response(suspension: Suspension, kind: str, frequencies, amplitude: float, 
                                   bar=bar)
         h = batch.harmonics
         resp = -h["force"] / h["z"] if rig == "stiffness" else h["x"] / h["excitation"]
-        periods, notes, method = batch.work, batch.notes, batch.method
+        periods, validity, method = batch.work, batch.validity, batch.method
     return FrequencyResponse(kind=kind, model=model, pipes=names, frequency=f, response=resp, linear=lin,
                              amplitude=amplitude if model == "nonlinear" else None, periods=periods,
-                             notes=notes, f_transition=ftr, method=method)
+                             notes=[n.message for n in validity], f_transition=ftr, method=method,
+                             validity=validity)
 
 
 def dynamic_stiffness(suspension: Suspension, frequencies, *, amplitude: float = 5e-3,

@@ -23,6 +23,7 @@ from ..solvers.simulate import simulate_batch
 from ..solvers.simulate import SolverOptions
 from ..io.results import stack_tables, write_table
 from ..model.suspension import Suspension
+from ..model.validity import notes_to_dicts, reraise_out_of_range
 from .common import check_model
 
 __all__ = ["StepResult", "step_response", "log_decrement", "static_equilibrium"]
@@ -128,6 +129,11 @@ class StepResult:
         The linear model's complex pole pair, for comparison.
     air_mass_error : ndarray
         max |m(t)/m(0) - 1| over the run (nonlinear).
+    notes : list of str
+        The messages of ``validity``, then why f_n or the damping is undefined for a pipe.
+    validity : list of ValidityNote
+        Where the runs left the model's validity, one note per pipe and kind (the time of the
+        worst value named; :mod:`airspring.model.validity`).
     """
 
     model: str
@@ -144,6 +150,7 @@ class StepResult:
     linear_damping_ratio: np.ndarray
     air_mass_error: np.ndarray | None = None
     notes: list = field(default_factory=list)
+    validity: list = field(default_factory=list)
 
     @property
     def normalized(self) -> np.ndarray:
@@ -159,12 +166,14 @@ class StepResult:
         write_table(path, self.columns())
 
     def to_dict(self) -> list:
-        """One object per pipe: ``pipe, f_n, damping_ratio, x_final`` (None where undefined)."""
+        """One object per pipe: ``pipe, f_n, damping_ratio, x_final`` (None where undefined) and
+        ``validity`` (the pipe's validity notes)."""
         def opt(v):
             return None if not np.isfinite(v) else float(v)
 
         return [{"pipe": p, "f_n": opt(self.f_n[i]), "damping_ratio": opt(self.damping_ratio[i]),
-                 "x_final": float(self.x_final[i])} for i, p in enumerate(self.pipes)]
+                 "x_final": float(self.x_final[i]), "validity": notes_to_dicts(self.validity, p)}
+                for i, p in enumerate(self.pipes)]
 
     def plot(self, path=None, *, normalized: bool = False, title: str | None = None):
         """x(t) per pipe (or x/x_final), with x_final marked."""
@@ -214,7 +223,13 @@ def step_response(suspension: Suspension, size: float = 10e-3, duration: float =
     lxi = np.full(npp, np.nan)
     merr = np.full(npp, np.nan) if model == "nonlinear" else None
     notes: list[str] = []
-    sims = simulate_batch(variants, exc, duration, t_eval=t, options=options) if model == "nonlinear" else None
+    validity: list = []
+    sims = None
+    if model == "nonlinear":
+        try:
+            sims = simulate_batch(variants, exc, duration, t_eval=t, options=options)
+        except SimulationError as err:
+            raise reraise_out_of_range(err, f"a step of {size * 1e3:.4g} mm", "reduce the step size") from None
     for i, v in enumerate(variants):
         lm = LinearModel.from_suspension(v)
         lfn[i] = lm.natural_frequency if lm.natural_frequency is not None else np.nan
@@ -222,7 +237,7 @@ def step_response(suspension: Suspension, size: float = 10e-3, duration: float =
         if model == "nonlinear":
             res = sims[i]
             X[i], PS[i], PR[i] = res.x, res.ps, res.pr
-            notes.extend(res.notes)
+            validity.extend(res.validity)
             merr[i] = float(np.max(np.abs(res.air_mass / res.air_mass[0] - 1.0)))
             xf[i] = static_equilibrium(v, size)
         else:
@@ -234,7 +249,7 @@ def step_response(suspension: Suspension, size: float = 10e-3, duration: float =
             notes.append(f"pipe {v.name}: {exc_}")
     return StepResult(model=model, pipes=[v.name for v in variants], size=size, t=t, x=X, ps=PS, pr=PR,
                       x_final=xf, f_n=fn, damping_ratio=xi, linear_f_n=lfn, linear_damping_ratio=lxi,
-                      air_mass_error=merr, notes=notes)
+                      air_mass_error=merr, notes=[n.message for n in validity] + notes, validity=validity)
 
 
 def _linear_step(lm: LinearModel, v: Suspension, exc, t):

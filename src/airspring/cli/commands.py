@@ -16,6 +16,7 @@ from .. import __version__
 from ..errors import InputError, SimulationError, ValidityWarning
 from .args import FREQ, LENGTH, RESTRICTION, TIME, frequency_list, positive_int
 from .output import print_json, text_table, wrote
+from .validity import HeldValidity, with_warnings
 
 __all__ = ["main", "build_parser"]
 
@@ -79,21 +80,34 @@ def cmd_linear(args) -> int:
     header = ["quantity"] + [r["pipe"] for r in rows]
     table = [[f"{k} [{units.get(k, '-')}]"] + [("-" if r[k] is None else float(r[k])) for r in rows]
              for k in keys]
+    # the poles of X/Y(s) (mass rig), one row each: complex pair first, then the real poles
+    n_poles = max((len(r["poles"]) for r in rows if r["poles"]), default=0)
+    for k in range(n_poles):
+        table.append([f"pole {k + 1} [1/s]"] + [_pole_text(r["poles"], k) for r in rows])
     print(text_table(table, header))
     return 0
+
+
+def _pole_text(poles, k: int) -> str:
+    """Pole ``k`` of a list of ``[re, im]`` as ``-1.23+4.56j`` [1/s]; ``-`` if none."""
+    if not poles or k >= len(poles):
+        return "-"
+    re_, im = poles[k]
+    return f"{re_:.6g}" if im == 0 else f"{re_:.6g}{im:+.6g}j"
 
 
 def _freq_command(args, kind: str) -> int:
     from .. import analysis
 
     s = _suspension(args)
-    if kind == "stiffness":
-        f = _frequencies(args, (0.1, 25.0))
-        res = analysis.dynamic_stiffness(s, f, amplitude=args.amplitude, model=args.model)
-    else:
-        f = _frequencies(args, (0.5, 7.0))
-        res = analysis.transmissibility(s, f, amplitude=args.amplitude, model=args.model)
-    return _emit(args, res, lambda: _freq_table(res))
+    with HeldValidity() as held:
+        if kind == "stiffness":
+            f = _frequencies(args, (0.1, 25.0))
+            res = analysis.dynamic_stiffness(s, f, amplitude=args.amplitude, model=args.model)
+        else:
+            f = _frequencies(args, (0.5, 7.0))
+            res = analysis.transmissibility(s, f, amplitude=args.amplitude, model=args.model)
+        return _emit(args, res, lambda: _freq_table(res), held=held)
 
 
 def _freq_table(res) -> str:
@@ -104,7 +118,10 @@ def _freq_table(res) -> str:
     return text_table(rows, head)
 
 
-def _emit(args, res, text, *, plot_kw=None) -> int:
+def _emit(args, res, text, *, plot_kw=None, held: HeldValidity | None = None) -> int:
+    """Write --csv and --plot, print JSON or (if nothing else was asked for) the text table under
+    the result's validity warnings; ``held``: the command's validity warnings, shown on stderr
+    only when nothing printed carries them."""
     did = False
     if getattr(args, "csv", None):
         res.to_csv(args.csv)
@@ -117,7 +134,11 @@ def _emit(args, res, text, *, plot_kw=None) -> int:
     if getattr(args, "json", False):
         print_json(res.to_dict())
     elif not did:
-        print(text())
+        print(with_warnings(text(), res.validity))
+    else:
+        return 0
+    if held is not None:
+        held.shown = True
     return 0
 
 
@@ -133,24 +154,34 @@ def cmd_step(args) -> int:
     from .. import analysis
 
     s = _suspension(args)
-    res = analysis.step_response(s, args.size, args.duration, rise_time=args.rise_time, model=args.model)
+    with HeldValidity() as held:
+        res = analysis.step_response(s, args.size, args.duration, rise_time=args.rise_time, model=args.model)
+        return _emit_step(args, res, held)
 
+
+def _emit_step(args, res, held) -> int:
     def text():
         rows = [[p, float(res.f_n[i]), float(res.damping_ratio[i]), float(res.x_final[i]),
                  float(res.linear_f_n[i]), float(res.linear_damping_ratio[i])] for i, p in enumerate(res.pipes)]
         return text_table(rows, ["pipe", "f_n [Hz]", "damping", "x_final [m]", "linear f_n [Hz]", "linear damping"])
 
+    validity = {n.message for n in res.validity}
     for note in res.notes:
-        print(f"note: {note}", file=sys.stderr)
-    return _emit(args, res, text)
+        if note not in validity:  # validity notes are warnings, shown once with the result
+            print(f"note: {note}", file=sys.stderr)
+    return _emit(args, res, text, held=held)
 
 
 def cmd_carding(args) -> int:
     from .. import analysis
 
     s = _suspension(args)
-    res = analysis.carding(s, [args.frequency], amplitude=args.amplitude)
+    with HeldValidity() as held:
+        res = analysis.carding(s, [args.frequency], amplitude=args.amplitude)
+        return _emit_carding(args, res, held)
 
+
+def _emit_carding(args, res, held) -> int:
     def text():
         rows = [[d["pipe"], d["energy_per_cycle_j"], d["stiffness_n_per_m"], d["loss_angle_deg"]]
                 for d in res.to_dict()]
@@ -166,8 +197,9 @@ def cmd_carding(args) -> int:
             res.plot(args.plot)
             wrote(args.plot)
         print_json(obj)
+        held.shown = True
         return 0
-    return _emit(args, res, text)
+    return _emit(args, res, text, held=held)
 
 
 def cmd_characterize(args) -> int:
@@ -208,7 +240,9 @@ def _common(p, *, pipes=True):
 
 
 def _freq_opts(p, amp_default: str, band: str):
-    p.add_argument("--model", choices=("linear", "nonlinear"), default="nonlinear")
+    p.add_argument("--model", choices=("linear", "nonlinear"), default="nonlinear",
+                   help="nonlinear: periodic steady state at --amplitude; linear: eqs. (24), (30) "
+                        "(default nonlinear)")
     # a string default goes through `type` only when the option is parsed: no unit registry to build the parser
     p.add_argument("--amplitude", type=LENGTH, default=amp_default,
                    help=f"excitation amplitude with units (default {amp_default})")
@@ -231,7 +265,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("presets", help="list the presets, or show one as TOML")
     p.add_argument("action", nargs="?", choices=("show",), help="show NAME prints a preset")
-    p.add_argument("name", nargs="?", metavar="NAME")
+    p.add_argument("name", nargs="?", metavar="NAME", help="the preset to show (with show)")
     p.set_defaults(func=cmd_presets)
 
     p = sub.add_parser("linear", help="linear model: stiffness terms, theta, epsilon, modes, transition")
@@ -254,10 +288,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--size", type=LENGTH, default=10e-3, help="base step with units (default 10mm)")
     p.add_argument("--duration", type=TIME, default=6.0, help="simulated time with units (default 6s)")
     p.add_argument("--rise-time", type=TIME, default=0.0, help="ramp time of the step (default 0 s)")
-    p.add_argument("--model", choices=("linear", "nonlinear"), default="nonlinear")
+    p.add_argument("--model", choices=("linear", "nonlinear"), default="nonlinear",
+                   help="nonlinear: time marching; linear: the state-space model (default nonlinear)")
     p.add_argument("--csv", metavar="OUT", help="write pipe,time_s,x_m,ps_pa,pr_pa")
-    p.add_argument("--json", action="store_true", help="print pipe, f_n, damping_ratio, x_final")
-    p.add_argument("--plot", metavar="OUT.png")
+    p.add_argument("--json", action="store_true", help="print pipe, f_n, damping_ratio, x_final, validity")
+    p.add_argument("--plot", metavar="OUT.png", help="write x(t) of every pipe")
     p.set_defaults(func=cmd_step)
 
     p = sub.add_parser("carding", help="Carding diagram (force-height loop) of the stiffness rig")
@@ -266,8 +301,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--amplitude", type=LENGTH, default=5e-3, help="height amplitude (default 5mm)")
     p.add_argument("--csv", metavar="OUT", help="write pipe,height_m,force_n")
     p.add_argument("--json", action="store_true",
-                   help="print pipe, energy_per_cycle_j, stiffness_n_per_m, loss_angle_deg")
-    p.add_argument("--plot", metavar="OUT.png")
+                   help="print pipe, energy_per_cycle_j, stiffness_n_per_m, loss_angle_deg, validity")
+    p.add_argument("--plot", metavar="OUT.png", help="write the force-height loops")
     p.set_defaults(func=cmd_carding)
 
     p = sub.add_parser("characterize", help="fit A_s(z), V_s(z) from the two tests of section 2.1")
@@ -282,7 +317,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_characterize)
 
     p = sub.add_parser("reproduce", help="the paper's figures, Table 1 and a report")
-    p.add_argument("outdir", nargs="?", default="out/nieto2008", metavar="OUTDIR")
+    p.add_argument("outdir", nargs="?", default="out/nieto2008", metavar="OUTDIR",
+                   help="folder for the figures, tables and report (default out/nieto2008)")
     p.set_defaults(func=cmd_reproduce)
 
     from .design import add_cli as add_design_cli

@@ -207,6 +207,7 @@ class DesignResult:
                 "best": self.grid_best,
             },
             "refinement": self.refinement,
+            "validity": [n.to_dict() for n in self.validity],
             "runtime_s": float(self.runtime),
         }
         if self.kind == "road":
@@ -232,6 +233,14 @@ class DesignResult:
             "",
         ]
         return "\n".join(lines) + "\n" + _suspension_toml(self.suspension())
+
+    @property
+    def validity(self) -> list:
+        """Where the design was computed outside the model's validity
+        (:class:`~airspring.model.validity.ValidityNote`): none, as the design runs the linear
+        model only (closed forms, no flow or stroke along a run); the nonlinear check of a design
+        is ``airspring strategy`` on its config."""
+        return []
 
     def report(self) -> str:
         """A short Markdown text: the recommendation and why (binding limits, worst mass, f_tr, pair)."""

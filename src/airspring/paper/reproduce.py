@@ -161,7 +161,8 @@ def reproduce(outdir: str | Path = "out/nieto2008", *, points: int = 60, show_pr
     Returns
     -------
     dict
-        Paths written, Table 1 rows, and the elapsed time [s].
+        ``paths`` (the figures, Table 1 and the report by name), ``files`` (every file written),
+        Table 1 rows, and the elapsed time [s].
     """
     t_start = time.perf_counter()
     out = Path(outdir)
@@ -171,6 +172,7 @@ def reproduce(outdir: str | Path = "out/nieto2008", *, points: int = 60, show_pr
     ident = identify_rig()
     notes: list[str] = []
     written: dict[str, Path] = {}
+    tables: list[Path] = []  # the CSVs beside the figures
     figs = _Figures(parallel)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", ValidityWarning)
@@ -182,6 +184,7 @@ def reproduce(outdir: str | Path = "out/nieto2008", *, points: int = 60, show_pr
         figs.submit(_plot, stiff, out / "fig3_stiffness.png", layout="grid",
                     title="Fig. 3 / Fig. 8: dynamic stiffness, nonlinear (black) and linear (red), 5 mm, 3 bar")
         stiff.to_csv(out / "fig3_stiffness.csv")
+        tables.append(out / "fig3_stiffness.csv")
         written["fig3"] = out / "fig3_stiffness.png"
 
         _say("Fig. 4: Carding diagrams (4 pipes x 4 frequencies, +-5 mm) ...", verbose)
@@ -189,6 +192,7 @@ def reproduce(outdir: str | Path = "out/nieto2008", *, points: int = 60, show_pr
                                 show_progress=show_progress)
         figs.submit(_plot, card, out / "fig4_carding.png", title="Fig. 4: Carding diagrams (nonlinear, +-5 mm, 3 bar)")
         card.to_csv(out / "fig4_carding.csv")
+        tables.append(out / "fig4_carding.csv")
         written["fig4"] = out / "fig4_carding.png"
 
         _say("Fig. 5, 11: step responses (10 and 2.5 mm) ...", verbose)
@@ -200,6 +204,7 @@ def reproduce(outdir: str | Path = "out/nieto2008", *, points: int = 60, show_pr
         written["fig11"] = out / "fig11_normalized_step.png"
         for size, res in steps.items():
             res.to_csv(out / f"fig5_step_{size * 1e3:g}mm.csv")
+            tables.append(out / f"fig5_step_{size * 1e3:g}mm.csv")
 
         _say("Fig. 6, 12: transmissibility (4 pipes, 0.5-7 Hz, 1.5 mm) ...", verbose)
         f6 = np.geomspace(*RIG["transmissibility_band"], points)
@@ -209,6 +214,7 @@ def reproduce(outdir: str | Path = "out/nieto2008", *, points: int = 60, show_pr
         figs.submit(_plot, trans, out / "fig12_transmissibility.png", layout="grid",
                     title="Fig. 12: transmissibility, nonlinear (black) and linear (red), 1.5 mm, 120 kg")
         trans.to_csv(out / "fig6_transmissibility.csv")
+        tables.append(out / "fig6_transmissibility.csv")
         written["fig6"] = out / "fig6_transmissibility.png"
         written["fig12"] = out / "fig12_transmissibility.png"
 
@@ -223,6 +229,7 @@ def reproduce(outdir: str | Path = "out/nieto2008", *, points: int = 60, show_pr
 
     rows = table1_rows(mass, steps)
     write_table(out / "table1.csv", {k: [r[k] for r in rows] for k in rows[0]})
+    tables.append(out / "table1.csv")
     with atomic_write(out / "table1.md") as fh:
         fh.write(_table1_md(rows))
     written["table1"] = out / "table1.md"
@@ -232,8 +239,12 @@ def reproduce(outdir: str | Path = "out/nieto2008", *, points: int = 60, show_pr
     with atomic_write(out / "report.md") as fh:
         fh.write(_report(mass, rig, ident, rows, stiff, trans, steps, ftr, ttr, notes, elapsed))
     written["report"] = out / "report.md"
-    _say(f"wrote {len(written)} results to {out}/ (report.md links them) in {elapsed:.1f} s", verbose)
-    return {"paths": written, "table1": rows, "elapsed_s": elapsed, "notes": notes}
+    files = list(dict.fromkeys([*written.values(), *tables]))
+    n_png = sum(1 for f in files if f.suffix == ".png")
+    n_csv = sum(1 for f in files if f.suffix == ".csv")
+    _say(f"wrote {len(files)} files to {out}/ ({n_png} figures, {n_csv} CSV tables, table1.md and report.md, "
+         f"which links them) in {elapsed:.1f} s", verbose)
+    return {"paths": written, "files": files, "table1": rows, "elapsed_s": elapsed, "notes": notes}
 
 
 def _plot(result, path, **kwargs):

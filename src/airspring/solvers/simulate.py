@@ -16,15 +16,14 @@ from __future__ import annotations
 
 import math
 import numbers
-import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import InputError, SimulationError, ValidityWarning
+from ..errors import InputError, SimulationError
 from ..model.core import Model, group_by_structure
 from ..model.suspension import Suspension
-from ..model.validity import flow_numbers, validity_notes
+from ..model.validity import flow_numbers, validity_notes, warn as warn_validity
 from ..signals.excitation import Excitation
 
 __all__ = ["NonlinearModel", "SimulationResult", "simulate", "simulate_batch", "SolverOptions", "integrate",
@@ -148,7 +147,11 @@ class SimulationResult:
         Right-hand-side evaluations.
     rig, name : str
     notes : list of str
-        Validity notes (laminar flow, stroke), also issued as :class:`ValidityWarning`.
+        Validity notes (laminar flow, stroke), also issued as :class:`ValidityWarning`: the
+        messages of ``validity``.
+    validity : list of ValidityNote
+        Where the run left the model's validity, one note a kind
+        (:mod:`airspring.model.validity`).
     state_names : list of str
     """
 
@@ -173,6 +176,7 @@ class SimulationResult:
     atmospheric_pressure: float = 101325.0
     notes: list[str] = field(default_factory=list)
     state_names: list[str] = field(default_factory=list)
+    validity: list = field(default_factory=list)
 
     def to_csv(self, path) -> None:
         """Write ``time_s, [x_m, y_m,] z_m, ps_pa, pr_pa, force_n, mass_flow_kg_s`` atomically."""
@@ -253,10 +257,14 @@ def march(core: Model, excitations, t_span, u0, *, options: SolverOptions = Solv
         return np.array([float(ex(tt)) for ex in exc_list])[exc_index]
 
     def outside(k, z, t):
-        return SimulationError(
+        err = SimulationError(
             f"pipe {names[k]!r}: spring height z = {z * 1e3:.2f} mm at t = {t:.4g} s left the physical range "
             f"of the spring laws [{lo[k] * 1e3:.2f} mm, {hi[k] * 1e3:.2f} mm] (volume or area would be <= 0); "
             "reduce the excitation or widen the characterization")
+        # for the callers that know which input drove it there (amplitude, step size)
+        err.outside = {"pipe": names[k], "height": float(z), "time": float(t),
+                       "range": (float(lo[k]), float(hi[k]))}
+        return err
 
     outs, steps_t, steps_y = [], [], []
     nfev = 0
@@ -416,34 +424,39 @@ def simulate_batch(suspensions: list[Suspension], excitations, duration: float, 
     duration = _check_duration(duration)
     t_eval = np.linspace(0.0, duration, int(n_points)) if t_eval is None else np.asarray(t_eval, float)
     results: list[SimulationResult | None] = [None] * B
+    found = []
     for idx in group_by_structure(suspensions, rig):
         core = Model([suspensions[i] for i in idx], rig)
         t, U, nfev, (st, su), _ = march(core, [excitations[i] for i in idx], (0.0, duration), core.equilibrium(),
                                         options=options, t_eval=t_eval)
         for k, i in enumerate(idx):
             model = NonlinearModel(suspensions[i], rig)
-            results[i] = make_result(model, excitations[i], t, U[k], nfev // len(idx), warn=warn,
+            results[i] = make_result(model, excitations[i], t, U[k], nfev // len(idx), warn=False,
                                      steps=(st, su[k]))
+            found += results[i].validity
+    if warn:
+        warn_validity(found, stacklevel=2)
     return results
 
 
 def make_result(model: NonlinearModel, excitation: Excitation, t, U, nfev, *, warn=True,
-                steps=None, name: str | None = None) -> SimulationResult:
+                steps=None, name: str | None = None, at: str = "") -> SimulationResult:
     """Wrap states into a :class:`SimulationResult` and check validity, at the output times and,
-    given ``steps = (t_steps, U_steps)``, at every solver step as well."""
+    given ``steps = (t_steps, U_steps)``, at every solver step as well (``at``: where the run is,
+    e.g. ``"2.5 Hz"``, for the validity notes)."""
     out = model.outputs(t, U, excitation)
     res = SimulationResult(t=t, states=U, success=True, message="ok", nfev=int(nfev), rig=model.rig,
                            name=name or model.suspension.name,
                            atmospheric_pressure=model.suspension.gas.atmospheric_pressure,
                            state_names=list(model.state_names), **out)
-    z, re, ma = res.z, res.reynolds, res.mach
+    z, re, ma, tt = res.z, res.reynolds, res.mach, t
     if steps is not None and steps[0].size:
         o2 = model.outputs(steps[0], steps[1], excitation)
-        z = np.concatenate([z, o2["z"]])
+        z, tt = np.concatenate([z, o2["z"]]), np.concatenate([t, steps[0]])
         if re is not None:
             re, ma = np.concatenate([re, o2["reynolds"]]), np.concatenate([ma, o2["mach"]])
-    res.notes = validity_notes(res.name, model.spring, z, re, ma)
+    res.validity = validity_notes(res.name, model.spring, z, re, ma, t=tt, at=at)
+    res.notes = [n.message for n in res.validity]
     if warn:
-        for note in res.notes:
-            warnings.warn(note, ValidityWarning, stacklevel=3)
+        warn_validity(res.validity, stacklevel=3)
     return res

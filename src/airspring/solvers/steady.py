@@ -25,11 +25,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import InputError, SimulationError, ValidityWarning
+from ..errors import InputError, SimulationError
 from ..signals.excitation import Sine
 from .harmonic import HarmonicOptions, harmonic_balance
 from ..model.rigs import rig_class
-from ..model.validity import flow_numbers, validity_notes
+from ..model.validity import (flow_numbers, gather, out_of_range, reraise_out_of_range, validity_notes,
+                              warn as warn_validity)
 from .simulate import NonlinearModel, SimulationResult, SolverOptions, integrate, make_result
 from ..model.suspension import Suspension
 
@@ -127,6 +128,7 @@ class PeriodicSolution:
     estimate: float
     nfev: int
     notes: list = field(default_factory=list)
+    validity: list = field(default_factory=list)
 
 
 def linear_periodic_state(model: NonlinearModel, excitation: Sine) -> np.ndarray:
@@ -199,7 +201,8 @@ def periodic_steady_state(suspension: Suspension, excitation: Sine, *, rig: str 
             rho = d / prev_d if prev_d not in (None, 0.0) else 0.0
             est = d * rho / (1.0 - rho) if rho < 1.0 else math.inf
             if k >= options.min_periods and d < options.tolerance and est < options.tolerance:
-                res = make_result(model, excitation, t, U, nfev, warn=warn, steps=steps)
+                res = make_result(model, excitation, t, U, nfev, warn=warn, steps=steps,
+                                  at=f"{excitation.frequency:.4g} Hz")
                 res.t = t - t0
                 harm = {"excitation": first_harmonic(excitation(t)), "z": first_harmonic(res.z),
                         "force": first_harmonic(res.force)}
@@ -207,7 +210,7 @@ def periodic_steady_state(suspension: Suspension, excitation: Sine, *, rig: str 
                     harm["x"] = first_harmonic(res.x)
                 return PeriodicSolution(frequency=excitation.frequency, amplitude=excitation.amplitude,
                                         result=res, harmonics=harm, periods=k, change=change,
-                                        estimate=est, nfev=nfev, notes=res.notes)
+                                        estimate=est, nfev=nfev, notes=res.notes, validity=res.validity)
             prev_d = d
         prev_h, prev_mean = h, mean
     raise SimulationError(
@@ -237,7 +240,10 @@ class SteadyBatch:
     work : ndarray of int, (n_designs, n_f)
         Harmonics retained (harmonic) or periods integrated (march).
     notes : list of str
-        Validity notes.
+        Validity notes: the messages of ``validity``.
+    validity : list of ValidityNote
+        Where the problems left the model's validity, one note per design and kind (the worst
+        frequency named).
     """
 
     pipes: list
@@ -249,6 +255,7 @@ class SteadyBatch:
     method: np.ndarray
     work: np.ndarray
     notes: list
+    validity: list = field(default_factory=list)
 
 
 def steady_states(variants: list[Suspension], frequencies, amplitude: float, *, rig: str,
@@ -285,20 +292,29 @@ def steady_states(variants: list[Suspension], frequencies, amplitude: float, *, 
     force = np.full_like(height, np.nan)
     method = np.full((nd, nf), "", dtype=object)
     work = np.zeros((nd, nf), int)
-    notes: list[str] = []
-
-    def add_notes(new):
-        notes.extend(n for n in new if n not in notes)
+    found = []
+    if rig == "stiffness":  # the height is driven: z = z0 +- a must stay inside the laws' range
+        for v in variants:
+            lo, hi = v.spring.physical_range
+            z0 = v.spring.height
+            if not lo < z0 - amplitude or not z0 + amplitude < hi:
+                z = z0 - amplitude if not lo < z0 - amplitude else z0 + amplitude
+                raise InputError(out_of_range(f"amplitude = {amplitude * 1e3:.4g} mm", "reduce the amplitude",
+                                              z, (lo, hi), pipe=v.name))
 
     def march(i, j, initial_state=None):
         """Time marching for problem (i, j), its results stored."""
-        sol1 = periodic_steady_state(variants[i], Sine(amplitude, float(f[j])), rig=rig, options=options,
-                                     warn=False, initial_state=initial_state)
+        try:
+            sol1 = periodic_steady_state(variants[i], Sine(amplitude, float(f[j])), rig=rig, options=options,
+                                         warn=False, initial_state=initial_state)
+        except SimulationError as exc:
+            raise reraise_out_of_range(exc, f"amplitude {amplitude * 1e3:.4g} mm at {f[j]:.4g} Hz",
+                                       "reduce the amplitude") from None
         for k in keys:
             harm[k][i, j] = sol1.harmonics[k]
         height[i, j], force[i, j] = sol1.result.z, sol1.result.force
         method[i, j], work[i, j] = "march", sol1.periods
-        add_notes(sol1.notes)
+        found.extend(sol1.validity)
         if bar is not None:
             bar.update()
 
@@ -326,7 +342,8 @@ def steady_states(variants: list[Suspension], frequencies, amplitude: float, *, 
                 height[i, j], force[i, j] = sol.z[b], sol.force[b]
                 method[i, j], work[i, j] = "harmonic", sol.harmonics[b]
                 re, ma = flow_numbers(variants[i], sol.mass_flow[b], sol.ps[b], sol.pr[b])
-                add_notes(validity_notes(variants[i].name, variants[i].spring, sol.z[b], re, ma))
+                found.extend(validity_notes(variants[i].name, variants[i].spring, sol.z[b], re, ma,
+                                            at=f"{f[j]:.4g} Hz"))
                 if bar is not None:
                     bar.update()
             failed = [(i, j) for b, (i, j) in enumerate(hb) if not sol.converged[b]]
@@ -338,9 +355,8 @@ def steady_states(variants: list[Suspension], frequencies, amplitude: float, *, 
         todo = [(i, j) for (i, j) in todo if method[i, j] == ""]
     for i, j in todo:
         march(i, j)
-    import warnings
-
-    for n in notes:
-        warnings.warn(n, ValidityWarning, stacklevel=3)
+    validity = gather(found)
+    warn_validity(validity, stacklevel=3)
     return SteadyBatch(pipes=[v.name for v in variants], frequency=f, amplitude=amplitude, harmonics=harm,
-                       height=height, force=force, method=method, work=work, notes=notes)
+                       height=height, force=force, method=method, work=work,
+                       notes=[n.message for n in validity], validity=validity)

@@ -27,9 +27,9 @@ import numpy as np
 from scipy.integrate import Radau
 
 from ..control.controllers import Controller, Measurement
-from ..errors import InputError, SimulationError, ValidityWarning
+from ..errors import InputError, SimulationError
 from ..model.suspension import Suspension
-from ..model.validity import flow_numbers, validity_notes
+from ..model.validity import flow_numbers, validity_notes, warn as warn_validity
 from ..signals.excitation import Excitation
 from .simulate import NonlinearModel, SimulationResult, SolverOptions
 
@@ -69,6 +69,10 @@ class SwitchingResult:
         Times of the switches [s].
     estimate_t, estimate : ndarray
         The controller's estimate over time (frequency [Hz] or PSD score), for its delay.
+    notes : list of str
+        The messages of ``validity``.
+    validity : list of ValidityNote
+        Where the run left the model's validity (:mod:`airspring.model.validity`).
     """
 
     result: SimulationResult
@@ -78,6 +82,7 @@ class SwitchingResult:
     estimate_t: np.ndarray
     estimate: np.ndarray
     notes: list = field(default_factory=list)
+    validity: list = field(default_factory=list)
 
     @property
     def switches(self) -> int:
@@ -87,7 +92,7 @@ class SwitchingResult:
 def simulate_switching(suspension: Suspension, excitation: Excitation, duration: float,
                        controller: Controller, *, control_period: float = 0.005, closed_position: bool = False,
                        t_eval=None, n_points: int | None = None, options: SolverOptions = SolverOptions(rtol=1e-7),
-                       warn: bool = True) -> SwitchingResult:
+                       warn: bool = True, name: str = "switching") -> SwitchingResult:
     """Simulate the mass rig with a valve switching between the suspension's pipes.
 
     Parameters
@@ -106,6 +111,10 @@ def simulate_switching(suspension: Suspension, excitation: Excitation, duration:
     t_eval : array_like, optional
         Output times [s]; default ``n_points`` (or 200 per second) uniform points.
     options : SolverOptions
+    warn : bool
+        Issue :class:`~airspring.errors.ValidityWarning` (one a kind) when the run leaves laminar flow or the stroke.
+    name : str
+        The run's name (of its result and in its validity notes).
 
     Returns
     -------
@@ -233,15 +242,14 @@ def simulate_switching(suspension: Suspension, excitation: Excitation, duration:
     known = bool(np.any(np.isfinite(re) & (re > 0)))  # NaN where the open pipe's diameter is unknown
     out.update(mass_flow=mdot, reynolds=re if known else None, mach=ma if known else None)
     res = SimulationResult(t=t_eval, states=U, success=True, message="ok", nfev=int(nfev), rig="mass",
-                           name="switching", atmospheric_pressure=suspension.gas.atmospheric_pressure,
+                           name=name, atmospheric_pressure=suspension.gas.atmospheric_pressure,
                            state_names=list(model.state_names), **out)
     z_steps = model.outputs(np.array(steps_t), np.array(steps_u).T, excitation)["z"]
-    res.notes = validity_notes("switching", model.spring, np.concatenate([res.z, z_steps]), res.reynolds, res.mach)
+    res.validity = validity_notes(name, model.spring, np.concatenate([res.z, z_steps]), res.reynolds, res.mach,
+                                  t=np.concatenate([t_eval, np.asarray(steps_t, float)]))
+    res.notes = [n.message for n in res.validity]
     if warn:
-        import warnings
-
-        for n in res.notes:
-            warnings.warn(n, ValidityWarning, stacklevel=2)
+        warn_validity(res.validity, stacklevel=2)
     return SwitchingResult(result=res, valve=valve, positions=positions, switch_times=np.array(switch_times),
                            estimate_t=np.array(controller.log_t), estimate=np.array(controller.log_estimate),
-                           notes=list(res.notes))
+                           notes=list(res.notes), validity=list(res.validity))

@@ -5,17 +5,18 @@ every passive pipe on one excitation, simulated in worker processes
 from __future__ import annotations
 
 import math
+import sys
 import time
-import warnings
 from pathlib import Path
 
 import numpy as np
 
 from ... import checks
 from ...control.controllers import FixedValve, KnownFrequency, PSDRule, ZeroCrossingFrequency
-from ...errors import InputError, SimulationError, ValidityWarning
+from ...errors import InputError, SimulationError
 from ...model.linear import LinearModel
 from ...model.suspension import Suspension
+from ...model.validity import warn as warn_validity
 from ...parallel import check_workers, run_parallel
 from ...signals.excitation import Chirp, RunUpDown, SteppedSine
 from ...signals.road import ROAD_CLASSES, RoadExcitation
@@ -36,14 +37,9 @@ def _simulate(job):
     t0 = time.perf_counter()
     try:
         sw = simulate_switching(suspension, excitation, duration, controller, control_period=control_period,
-                                t_eval=t_eval, options=SolverOptions(rtol=rtol), warn=False)
+                                t_eval=t_eval, options=SolverOptions(rtol=rtol), warn=False, name=name)
     except SimulationError as exc:
         return None, time.perf_counter() - t0, str(exc)
-    # simulate_switching names its validity notes after the first valve position: use the run's name
-    first = f"in run {sw.positions[0]!r}"
-    sw.notes = [n.replace(first, f"in run {name!r}") if n.endswith(first) else n for n in sw.notes]
-    sw.result.notes = list(sw.notes)
-    sw.result.name = name
     return sw, time.perf_counter() - t0, ""
 
 
@@ -119,7 +115,8 @@ def evaluate_strategy(suspension: Suspension, excitation_kind: str = "stepped", 
     band : (float, float)
         Frequency band [Hz] of the sine-type excitations and of the metrics.
     show_progress : bool or None
-        A progress bar over the runs on stderr; None: only on a terminal.
+        A progress bar over the runs on stderr; None: a bar on a terminal, else one line per
+        finished run (its name and wall time).
     options : StrategyOptions
         Dwells, fit window, control and sampling rates, Welch segment.
     workers : int or None
@@ -212,9 +209,14 @@ def evaluate_strategy(suspension: Suspension, excitation_kind: str = "stepped", 
     payload = [(name, suspension, excitation, T, ctrl, options.control_period, t_eval, rtol)
                for name, _, _, ctrl in jobs]
 
-    outputs = run_parallel(_simulate, payload, workers, progress=show_progress, desc=f"strategy ({excitation_kind})")
+    desc = f"strategy ({excitation_kind})"
+    # a bar on a terminal; elsewhere (a batch job's log) one line per finished run
+    lines = show_progress is None and not _stderr_is_terminal()
+    on_done = _progress_line(desc, [j[0] for j in jobs]) if lines else None
+    outputs = run_parallel(_simulate, payload, workers, progress=False if lines else show_progress, desc=desc,
+                           on_done=on_done)
 
-    runs, notes = [], []
+    runs, notes, validity = [], [], []
     for (name, kind, label, _), (sw, elapsed, error) in zip(jobs, outputs):
         if sw is None:
             runs.append(failed_run(name, kind, label, elapsed, error))
@@ -222,10 +224,29 @@ def evaluate_strategy(suspension: Suspension, excitation_kind: str = "stepped", 
             continue
         runs.append(measure_run(name, kind, label, sw, elapsed, excitation, excitation_kind, band, f_tr, below,
                                 above, suspension, options, controller in ("known", "estimated")))
-        notes.extend(sw.notes)
-    for note in notes:
-        warnings.warn(note, ValidityWarning, stacklevel=2)
+        validity.extend(sw.validity)
+    warn_validity(validity, stacklevel=2)
     return StrategyResult(f_transition=float(f_tr), transmissibility_at_transition=float(t_tr), below=below,
                           above=above, excitation_kind=excitation_kind, controller=controller,
                           excitation=excitation, duration=float(T), band=band, runs=runs, notes=notes,
-                          elapsed=time.perf_counter() - t_start, excitation_info=info)
+                          elapsed=time.perf_counter() - t_start, excitation_info=info, validity=validity)
+
+
+def _stderr_is_terminal() -> bool:
+    try:
+        return sys.stderr.isatty()
+    except (AttributeError, ValueError):
+        return False
+
+
+def _progress_line(desc: str, names: list):
+    """``on_done`` for :func:`run_parallel`: ``desc: run 'oracle' done in 12.3 s (2/5)`` on stderr."""
+    done = []
+
+    def on_done(i, output):
+        done.append(i)
+        _, elapsed, error = output
+        what = f"failed after {elapsed:.1f} s" if error else f"done in {elapsed:.1f} s"
+        print(f"{desc}: run {names[i]!r} {what} ({len(done)}/{len(names)})", file=sys.stderr, flush=True)
+
+    return on_done

@@ -11,6 +11,7 @@ from pathlib import Path
 import numpy as np
 
 from ...errors import InputError
+from ...model.validity import notes_to_dicts, warning_lines
 from ...signals.excitation import Excitation
 from ...solvers.switching import SwitchingResult
 
@@ -133,9 +134,12 @@ class StrategyResult:
     runs : list of StrategyRun
         ``switching``, ``oracle``, then every pipe passive, in the suspension's order.
     notes : list of str
-        Validity notes of the runs (laminar flow, stroke).
+        Runs that failed, and why.
     elapsed : float
         Wall time of the evaluation [s].
+    validity : list of ValidityNote
+        Where the runs left the model's validity (laminar flow, stroke), one note per run and
+        kind, each named by the run that raised it (:mod:`airspring.model.validity`).
     """
 
     f_transition: float
@@ -151,6 +155,7 @@ class StrategyResult:
     notes: list = field(default_factory=list)
     elapsed: float = 0.0
     excitation_info: dict = field(default_factory=dict)
+    validity: list = field(default_factory=list)
 
     def run(self, name: str) -> StrategyRun:
         """The run called ``name``."""
@@ -192,7 +197,8 @@ class StrategyResult:
         ``above``, ``runs`` (``name`` and the :data:`METRICS`, plus ``kind``, ``controller``,
         ``delay_s``, ``switch_delay_s``, ``elapsed_s``), and ``excitation``, ``controller``,
         ``duration_s``, ``band_hz``, ``best_passive``, ``improvement_vs_best_passive``,
-        ``penalty_vs_oracle``, ``notes``, ``elapsed_s``. Non-finite numbers become null."""
+        ``penalty_vs_oracle``, ``notes``, ``validity`` (kind, worst value, limit, run, where,
+        message), ``elapsed_s``. Non-finite numbers become null."""
         metrics = METRICS[:-1]
         return {
             "f_transition": self.f_transition,
@@ -208,6 +214,7 @@ class StrategyResult:
             "improvement_vs_best_passive": {m: _json_number(self.improvement(m)) for m in metrics},
             "penalty_vs_oracle": {m: _json_number(self.penalty(m)) for m in metrics},
             "notes": list(self.notes),
+            "validity": notes_to_dicts(self.validity),
             "elapsed_s": round(self.elapsed, 3),
         }
 
@@ -232,7 +239,7 @@ class StrategyResult:
         header = ["run"] + [f"{m} [{METRIC_UNITS[m]}]" for m in METRICS] + ["delay [s]"]
         rows = [[r.name] + ([getattr(r, m) for m in METRICS] if r.success else ["failed"] * len(METRICS))
                 + ["-" if r.delay is None else r.delay] for r in self.runs]
-        lines = [head, _text_table(rows, header)]
+        lines = warning_lines(self.validity) + [head, _text_table(rows, header)]
         for m in ("rms_transmissibility", "wk_rms_acceleration"):
             best, imp, pen = self.best_passive(m), self.improvement(m), self.penalty(m)
             if best is None or not math.isfinite(imp):
