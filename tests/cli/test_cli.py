@@ -2,6 +2,7 @@
 
 import csv
 import json
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -174,3 +175,6 @@ def test_python_dash_m_and_reproduce(tmp_path):
     assert all(abs(float(r["dev_xi_vs_paper_model_pct"])) < 0.5 for r in ours)
     # no temporary files left
     assert not list(out.glob(".*.part"))
+    # it says how many files it wrote, and that is how many there are (it said "9 results" for 15)
+    said = re.search(r"wrote (\d+) files", p.stderr)
+    assert said and int(said.group(1)) == len([f for f in out.iterdir() if f.is_file()]) == 15, p.stderr

@@ -7,6 +7,7 @@ harmonics: ``k = -F1/Z1`` (MODEL_NOTES 3), ``T = X1/Y1``.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -21,7 +22,7 @@ from ..model.validity import notes_to_dicts
 from ..parallel import progress_bar
 from .common import check_frequencies, check_model
 
-__all__ = ["FrequencyResponse", "dynamic_stiffness", "transmissibility"]
+__all__ = ["FrequencyResponse", "dynamic_stiffness", "transmissibility", "refine_grid"]
 
 
 @dataclass
@@ -102,8 +103,79 @@ class FrequencyResponse:
         return plotting.plot_frequency_response(self, path=path, layout=layout, title=title)
 
 
+def refine_grid(frequencies, curves, *, tolerance: float = 5e-3, max_added: int | None = None) -> np.ndarray:
+    """The log grid ``frequencies`` [Hz] with points added where the curves bend.
+
+    ``curves`` are callables ``f -> response`` (complex, e.g. the linear model's k or X/Y). On a
+    16 times finer log grid between the ends, every local maximum and minimum of ``|response|``
+    is added, then the point where ``|response|`` interpolated linearly in log-log between the
+    points kept is furthest from the curve, until it is within ``tolerance`` (relative)
+    everywhere or ``max_added`` points (default: as many as given) were added. A peak's height
+    is then that of the curve, not of the grid.
+    """
+    f = np.unique(np.asarray(frequencies, float))
+    if f.size < 2:
+        return f
+    max_added = f.size if max_added is None else int(max_added)
+    fine = np.unique(np.concatenate([f, np.geomspace(f[0], f[-1], 16 * f.size)]))
+    with np.errstate(all="ignore"):
+        mags = [np.abs(np.asarray(c(fine))) for c in curves]
+    ok = [i for i, m in enumerate(mags) if np.all(np.isfinite(m)) and np.all(m > 0)]
+    curves = [curves[i] for i in ok]
+    extrema = []
+    for c, m in zip(curves, (mags[i] for i in ok)):  # resonance peaks, antiresonances: located exactly
+        up = (m[1:-1] > m[:-2]) & (m[1:-1] >= m[2:])
+        down = (m[1:-1] < m[:-2]) & (m[1:-1] <= m[2:])
+        for k in np.flatnonzero(up | down)[:max_added] + 1:
+            extrema.append(_extremum(c, fine[k - 1], fine[k + 1], 1.0 if up[k - 1] else -1.0))
+    if extrema:  # and a local grid around each, for a sharp peak's flanks
+        local = [np.geomspace(e / (1 + 0.02), e * (1 + 0.02), 33) for e in extrema]
+        fine = np.unique(np.concatenate([fine, extrema, *local]))
+        fine = fine[(fine >= f[0]) & (fine <= f[-1])]
+    with np.errstate(all="ignore"):
+        mags = [np.abs(np.asarray(c(fine))) for c in curves]
+    keep = np.isin(fine, np.concatenate([f, extrema]))
+    n0 = f.size
+    lf = np.log(fine)
+    while int(keep.sum()) - n0 < max_added:
+        idx = np.flatnonzero(keep)
+        worst, at = 0.0, -1
+        for m in mags:
+            lm = np.log(m)
+            err = np.abs(np.expm1(np.interp(lf, lf[idx], lm[idx]) - lm))
+            k = int(np.argmax(err))
+            if err[k] > worst:
+                worst, at = float(err[k]), k
+        if worst <= tolerance:
+            break
+        keep[at] = True
+    return fine[keep]
+
+
+def _extremum(curve, a: float, b: float, sign: float) -> float:
+    """The frequency in [a, b] [Hz] where ``sign * |curve|`` is largest (golden section in log f)."""
+    g = (math.sqrt(5) - 1) / 2
+    lo, hi = math.log(a), math.log(b)
+
+    def h(x):
+        return -sign * float(np.abs(np.asarray(curve(np.array([math.exp(x)]))))[0])
+
+    x1, x2 = hi - g * (hi - lo), lo + g * (hi - lo)
+    h1, h2 = h(x1), h(x2)
+    for _ in range(80):
+        if h1 <= h2:
+            hi, x2, h2 = x2, x1, h1
+            x1 = hi - g * (hi - lo)
+            h1 = h(x1)
+        else:
+            lo, x1, h1 = x1, x2, h2
+            x2 = lo + g * (hi - lo)
+            h2 = h(x2)
+    return math.exp(0.5 * (lo + hi))
+
+
 def _response(suspension: Suspension, kind: str, frequencies, amplitude: float, model: str,
-              options: SteadyStateOptions, show_progress: bool | None) -> FrequencyResponse:
+              options: SteadyStateOptions, show_progress: bool | None, refine: bool = False) -> FrequencyResponse:
     model = check_model(model)
     f = check_frequencies(frequencies)
     if not amplitude > 0:
@@ -116,6 +188,20 @@ def _response(suspension: Suspension, kind: str, frequencies, amplitude: float, 
         raise InputError("transmissibility needs a sprung mass: load.mass is not set")
     names = [v.name for v in variants]
     lms = [LinearModel.from_suspension(v) for v in variants]
+    if refine:
+        g = refine_grid(f, [lm.stiffness if rig == "stiffness" else lm.transmissibility for lm in lms])
+        if model == "nonlinear" and rig == "mass":
+            # an added point never makes the run fail: none where the linear model's height
+            # z0 +- a |X/Y - 1| leaves the spring laws' range (the sharp peak of a light damping)
+            keep = np.isin(g, f)
+            inside = np.ones_like(keep)
+            with np.errstate(all="ignore"):
+                for v, lm in zip(variants, lms):
+                    lo, hi = v.spring.physical_range
+                    dz = amplitude * np.abs(lm.transmissibility(g) - 1.0)
+                    inside &= (v.spring.height - dz > lo) & (v.spring.height + dz < hi)
+            g = g[keep | inside]
+        f = g
     lin = np.array([lm.stiffness(f) if rig == "stiffness" else lm.transmissibility(f) for lm in lms])
     ftr = [lm.transition_frequency for lm in lms]
     periods = None
@@ -138,7 +224,7 @@ def _response(suspension: Suspension, kind: str, frequencies, amplitude: float, 
 
 def dynamic_stiffness(suspension: Suspension, frequencies, *, amplitude: float = 5e-3,
                       model: str = "nonlinear", options: SteadyStateOptions = SteadyStateOptions(),
-                      show_progress: bool | None = None) -> FrequencyResponse:
+                      show_progress: bool | None = None, refine: bool = False) -> FrequencyResponse:
     """Dynamic stiffness of the stiffness rig, ``k(j w) = -F1/Z1`` [N/m].
 
     The rig has no mass (any sprung mass is unused) and is at the suspension's static pressure;
@@ -156,19 +242,22 @@ def dynamic_stiffness(suspension: Suspension, frequencies, *, amplitude: float =
     options : SteadyStateOptions
     show_progress : bool or None
         Progress bar (None: only on a terminal).
+    refine : bool
+        Add frequencies where the linear model's response bends (its peaks, :func:`refine_grid`),
+        so that a peak's height is right to 0.5 % and not an artefact of a coarse grid.
 
     Returns
     -------
     FrequencyResponse
     """
-    return _response(suspension, "stiffness", frequencies, amplitude, model, options, show_progress)
+    return _response(suspension, "stiffness", frequencies, amplitude, model, options, show_progress, refine)
 
 
 def transmissibility(suspension: Suspension, frequencies, *, amplitude: float = 1.5e-3,
                      model: str = "nonlinear", options: SteadyStateOptions = SteadyStateOptions(),
-                     show_progress: bool | None = None) -> FrequencyResponse:
+                     show_progress: bool | None = None, refine: bool = False) -> FrequencyResponse:
     """Transmissibility of the mass rig, ``X1/Y1`` (absolute mass displacement over base).
 
     Parameters are as for :func:`dynamic_stiffness`; the base moves as ``y = a sin(2 pi f t)``.
     """
-    return _response(suspension, "transmissibility", frequencies, amplitude, model, options, show_progress)
+    return _response(suspension, "transmissibility", frequencies, amplitude, model, options, show_progress, refine)

@@ -101,12 +101,13 @@ def _freq_command(args, kind: str) -> int:
 
     s = _suspension(args)
     with HeldValidity() as held:
+        refine = args.frequencies is None  # a log grid of ours: refined near the peaks; a list as given
         if kind == "stiffness":
             f = _frequencies(args, (0.1, 25.0))
-            res = analysis.dynamic_stiffness(s, f, amplitude=args.amplitude, model=args.model)
+            res = analysis.dynamic_stiffness(s, f, amplitude=args.amplitude, model=args.model, refine=refine)
         else:
             f = _frequencies(args, (0.5, 7.0))
-            res = analysis.transmissibility(s, f, amplitude=args.amplitude, model=args.model)
+            res = analysis.transmissibility(s, f, amplitude=args.amplitude, model=args.model, refine=refine)
         return _emit(args, res, lambda: _freq_table(res), held=held)
 
 
@@ -250,7 +251,9 @@ def _freq_opts(p, amp_default: str, band: str):
                    help="comma-separated frequencies [Hz]")
     p.add_argument("--fmin", type=FREQ, help=f"lowest frequency [Hz] (default band {band})")
     p.add_argument("--fmax", type=FREQ, help="highest frequency [Hz]")
-    p.add_argument("--points", type=positive_int, help="number of log-spaced frequencies (default 60)")
+    p.add_argument("--points", type=positive_int,
+                   help="number of log-spaced frequencies (default 60), with points added near the "
+                        "linear model's peaks so that their heights are right to 0.5 %%")
     p.add_argument("--csv", metavar="OUT", help="write the table as CSV")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.add_argument("--plot", metavar="OUT.png", help="write a Bode plot")

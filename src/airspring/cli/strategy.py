@@ -11,6 +11,7 @@ from ..parallel import available_cores
 from ..signals.road import ROAD_CLASSES
 from .args import quantity, whole_number
 from .output import print_json, wrote
+from .validity import HeldValidity
 
 __all__ = ["add_cli", "cmd_strategy"]
 
@@ -33,10 +34,12 @@ def cmd_strategy(args) -> int:
         raise InputError(f"--road-class/--road-csv need --excitation road, not {args.excitation!r}")
     band = (0.5 if args.fmin is None else args.fmin, 7.0 if args.fmax is None else args.fmax)
     s = load_config(args.config)
-    res = evaluate_strategy(s, args.excitation, controller=args.controller,
-                            road_class=args.road_class or "C", speed=args.speed, duration=args.duration,
-                            amplitude=args.amplitude, seed=args.seed, road_csv=args.road_csv, band=band,
-                            show_progress=None, workers=args.workers)
+    with HeldValidity() as held:  # the report and the JSON carry the validity notes
+        res = evaluate_strategy(s, args.excitation, controller=args.controller,
+                                road_class=args.road_class or "C", speed=args.speed, duration=args.duration,
+                                amplitude=args.amplitude, seed=args.seed, road_csv=args.road_csv, band=band,
+                                show_progress=None, workers=args.workers)
+        held.shown = True
     if args.csv:
         res.to_csv(args.csv)
         wrote(args.csv)

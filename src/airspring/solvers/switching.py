@@ -120,6 +120,7 @@ def simulate_switching(suspension: Suspension, excitation: Excitation, duration:
     -------
     SwitchingResult
     """
+    run_name = name  # (``name`` names valve positions below)
     if suspension.mass is None:
         raise InputError("the switching suspension runs on the mass rig: load.mass is not set")
     if not (duration > 0 and math.isfinite(duration)):
@@ -242,10 +243,10 @@ def simulate_switching(suspension: Suspension, excitation: Excitation, duration:
     known = bool(np.any(np.isfinite(re) & (re > 0)))  # NaN where the open pipe's diameter is unknown
     out.update(mass_flow=mdot, reynolds=re if known else None, mach=ma if known else None)
     res = SimulationResult(t=t_eval, states=U, success=True, message="ok", nfev=int(nfev), rig="mass",
-                           name=name, atmospheric_pressure=suspension.gas.atmospheric_pressure,
+                           name=run_name, atmospheric_pressure=suspension.gas.atmospheric_pressure,
                            state_names=list(model.state_names), **out)
     z_steps = model.outputs(np.array(steps_t), np.array(steps_u).T, excitation)["z"]
-    res.validity = validity_notes(name, model.spring, np.concatenate([res.z, z_steps]), res.reynolds, res.mach,
+    res.validity = validity_notes(run_name, model.spring, np.concatenate([res.z, z_steps]), res.reynolds, res.mach,
                                   t=np.concatenate([t_eval, np.asarray(steps_t, float)]))
     res.notes = [n.message for n in res.validity]
     if warn:
