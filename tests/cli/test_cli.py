@@ -80,8 +80,10 @@ def test_stiffness_log_spaced_band(capsys, tmp_path):
     code, _, _ = run(capsys, "stiffness", "nieto2008-rig", "--model", "linear", "--fmin", "0.1", "--fmax", "25",
                      "--points", "5", "--pipe", "cr1e-6", "--csv", str(out_csv))
     f = [float(x["frequency_hz"]) for x in rows(out_csv)]
-    assert code == 0 and f[0] == pytest.approx(0.1) and f[-1] == pytest.approx(25) and len(f) == 5
-    assert f[1] / f[0] == pytest.approx(f[4] / f[3])
+    assert code == 0 and f[0] == pytest.approx(0.1) and f[-1] == pytest.approx(25)
+    # the 5 log-spaced points, and points added where |k| bends (issue 8: refined near resonances)
+    grid = [0.1 * 250 ** (k / 4) for k in range(5)]
+    assert all(any(abs(x - g) < 1e-9 * g for x in f) for g in grid) and f == sorted(f) and 5 <= len(f) <= 10
 
 
 def test_transmissibility_csv(capsys, tmp_path):
@@ -89,7 +91,8 @@ def test_transmissibility_csv(capsys, tmp_path):
     code, _, _ = run(capsys, "transmissibility", "nieto2008", "--pipe", "cr1e-5", "--points", "7",
                      "--csv", str(out_csv))
     assert code == 0 and header(out_csv) == ["pipe", "frequency_hz", "magnitude", "phase_deg"]
-    assert len(rows(out_csv)) == 7
+    # the 7 log-spaced points and up to 7 more near the peak (issue 8: refined near resonances)
+    assert 7 <= len(rows(out_csv)) <= 14
 
 
 def test_step_json_and_csv(capsys, tmp_path):
