@@ -2,6 +2,7 @@
 
 import csv
 import json
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -79,8 +80,10 @@ def test_stiffness_log_spaced_band(capsys, tmp_path):
     code, _, _ = run(capsys, "stiffness", "nieto2008-rig", "--model", "linear", "--fmin", "0.1", "--fmax", "25",
                      "--points", "5", "--pipe", "cr1e-6", "--csv", str(out_csv))
     f = [float(x["frequency_hz"]) for x in rows(out_csv)]
-    assert code == 0 and f[0] == pytest.approx(0.1) and f[-1] == pytest.approx(25) and len(f) == 5
-    assert f[1] / f[0] == pytest.approx(f[4] / f[3])
+    assert code == 0 and f[0] == pytest.approx(0.1) and f[-1] == pytest.approx(25)
+    # the 5 log-spaced points, and points added where |k| bends (issue 8: refined near resonances)
+    grid = [0.1 * 250 ** (k / 4) for k in range(5)]
+    assert all(any(abs(x - g) < 1e-9 * g for x in f) for g in grid) and f == sorted(f) and 5 <= len(f) <= 10
 
 
 def test_transmissibility_csv(capsys, tmp_path):
@@ -88,7 +91,8 @@ def test_transmissibility_csv(capsys, tmp_path):
     code, _, _ = run(capsys, "transmissibility", "nieto2008", "--pipe", "cr1e-5", "--points", "7",
                      "--csv", str(out_csv))
     assert code == 0 and header(out_csv) == ["pipe", "frequency_hz", "magnitude", "phase_deg"]
-    assert len(rows(out_csv)) == 7
+    # the 7 log-spaced points and up to 7 more near the peak (issue 8: refined near resonances)
+    assert 7 <= len(rows(out_csv)) <= 14
 
 
 def test_step_json_and_csv(capsys, tmp_path):
@@ -96,7 +100,7 @@ def test_step_json_and_csv(capsys, tmp_path):
     code, out, _ = run(capsys, "step", "nieto2008", "--pipe", "cr1e-5", "--size", "10 mm", "--duration", "3s",
                        "--json", "--csv", str(out_csv))
     data = json.loads(out)
-    assert code == 0 and set(data[0]) == {"pipe", "f_n", "damping_ratio", "x_final"}
+    assert code == 0 and set(data[0]) == {"pipe", "f_n", "damping_ratio", "x_final", "validity"}
     assert data[0]["f_n"] == pytest.approx(2.26, rel=0.01)
     assert header(out_csv) == ["pipe", "time_s", "x_m", "ps_pa", "pr_pa"]
     assert float(rows(out_csv)[0]["ps_pa"]) > 1.5e5  # absolute pressure
@@ -107,7 +111,7 @@ def test_carding_json_csv(capsys, tmp_path):
     code, out, _ = run(capsys, "carding", "nieto2008-rig", "--frequency", "1Hz", "--json", "--csv", str(out_csv))
     data = json.loads(out)
     assert code == 0 and len(data) == 4
-    assert all(set(d) == {"pipe", "energy_per_cycle_j", "stiffness_n_per_m", "loss_angle_deg"} for d in data)
+    assert all(set(d) == {"pipe", "energy_per_cycle_j", "stiffness_n_per_m", "loss_angle_deg", "validity"} for d in data)
     assert all(d["energy_per_cycle_j"] > 0 for d in data)
     assert header(out_csv) == ["pipe", "height_m", "force_n"]
 
@@ -174,3 +178,6 @@ def test_python_dash_m_and_reproduce(tmp_path):
     assert all(abs(float(r["dev_xi_vs_paper_model_pct"])) < 0.5 for r in ours)
     # no temporary files left
     assert not list(out.glob(".*.part"))
+    # it says how many files it wrote, and that is how many there are (it said "9 results" for 15)
+    said = re.search(r"wrote (\d+) files", p.stderr)
+    assert said and int(said.group(1)) == len([f for f in out.iterdir() if f.is_file()]) == 15, p.stderr
