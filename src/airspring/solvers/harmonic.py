@@ -517,7 +517,10 @@ def harmonic_balance(variants: list[Suspension], frequencies, amplitudes, *, rig
             res["arclength"][gi] = followed & ok
             for r in np.flatnonzero(newton_ok & ~ok):
                 prev[int(pending[r])] = Y[r]
-            pending = pending[~ok]
+            # more harmonics only where Newton converged but the harmonics had not decayed; where
+            # Newton failed even with continuation, more harmonics cost much and help little: those
+            # are left unconverged (the caller marches, and says what went wrong)
+            pending = pending[newton_ok & ~ok]
             H *= 2
     x = store.get("x")
     return HarmonicSolution(converged=res["converged"], harmonics=res["harmonics"], tail=res["tail"],
