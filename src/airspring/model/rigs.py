@@ -42,6 +42,7 @@ class Rig:
     name: ClassVar[str] = ""
     state_names: ClassVar[tuple[str, ...]] = ()
     primary_output: ClassVar[str] = "force"
+    kinematic: ClassVar[tuple[tuple[int, int], ...]] = ()
 
     def __init__(self, suspensions) -> None:
         self.z0 = np.array([s.spring.height for s in suspensions], float)
@@ -94,6 +95,8 @@ class MassRig(Rig):
     name = "mass"
     state_names = ("x", "v")
     primary_output = "x"
+    #: (position, velocity) pairs of rig states: d x/dt = v exactly (harmonic balance uses it)
+    kinematic = ((0, 1),)
 
     def __init__(self, suspensions) -> None:
         super().__init__(suspensions)

@@ -175,25 +175,43 @@ class _Problem:
     def __init__(self, core: Model, w, amp):
         self.core, self.w, self.amp = core, np.asarray(w, float), np.asarray(amp, float)
         self.B, self.n = core.B, core.n
+        n, B = self.n, self.B
         self.s = core.scales()
         self.u_eq = core.equilibrium()
         inv = core.invariants()
-        if inv:
-            c_hat = np.array(inv)[None, :, :] * self.s[:, None, :]  # (B, k, n)
-            # rows k.. of V^T from the SVD of c_hat span its orthogonal complement
-            self.Q = np.linalg.svd(c_hat)[2][:, len(inv):, :].transpose(0, 2, 1).copy()
-        else:
-            self.Q = np.broadcast_to(np.eye(self.n), (self.B, self.n, self.n)).copy()
-        self.m = self.Q.shape[2]
+        c = np.array(inv) if inv else np.zeros((0, n))
+        free = [j for j in range(n) if not np.any(c[:, j])]
+        tied = [j for j in range(n) if np.any(c[:, j])]
+        self.m = n - len(inv)
+        self.Q = np.zeros((B, n, self.m))
+        for col, j in enumerate(free):  # states in no invariant: unit columns
+            self.Q[:, j, col] = 1.0
+        if tied:  # an orthonormal basis of the tied states orthogonal to every invariant
+            c_hat = c[None][:, :, tied] * self.s[:, None, tied]
+            comp = np.linalg.svd(c_hat)[2][:, len(inv):, :]  # (B, n_tied - k, n_tied)
+            self.Q[:, tied, len(free):] = comp.transpose(0, 2, 1)
+        # kinematic pairs of the rig (d position/dt = velocity): the velocity follows from the
+        # position by the spectral derivative, so it is no unknown and the position's residual
+        # (identically zero then) no equation
+        r0 = core.layout.rig.start
+        pairs = [(free.index(r0 + a), free.index(r0 + b)) for a, b in getattr(core.rig, "kinematic", ())]
+        self.pairs = pairs
+        self.keep = [k for k in range(self.m) if k not in {v for _, v in pairs}]
+        self.rows = [k for k in range(self.m) if k not in {x for x, _ in pairs}]
+        self.alpha = np.array([self.s[:, r0 + a] * self.w / self.s[:, r0 + b]
+                               for a, b in getattr(core.rig, "kinematic", ())]).reshape(len(pairs), B)
+        self.m_red = len(self.keep)
         self.primary = core.rig.primary_output
         self._rep: dict[int, Model] = {}
 
     def take(self, idx) -> "_Problem":
         new = object.__new__(_Problem)
         new.core, new.w, new.amp = self.core.take(idx), self.w[idx], self.amp[idx]
-        new.B, new.n, new.m = len(idx), self.n, self.m
+        new.B, new.n, new.m, new.m_red = len(idx), self.n, self.m, self.m_red
         for k in ("s", "u_eq", "Q"):
             setattr(new, k, getattr(self, k)[idx])
+        new.alpha = self.alpha[:, idx]
+        new.pairs, new.keep, new.rows = self.pairs, self.keep, self.rows
         new.primary, new._rep = self.primary, {}
         return new
 
@@ -202,33 +220,43 @@ class _Problem:
             self._rep[N] = self.core.take(np.repeat(np.arange(self.B), N))
         return self._rep[N]
 
+    def expand(self, Y, N):
+        """The components w (B, N, m) of the unknowns Y (B, N m_red): velocities from positions."""
+        B = Y.shape[0]
+        w = np.zeros((B, N, self.m))
+        w[:, :, self.keep] = Y.reshape(B, N, self.m_red)
+        D = spectral_differentiation(N)
+        for (x, v), alpha in zip(self.pairs, self.alpha):
+            w[:, :, v] = alpha[:B, None] * (w[:, :, x] @ D.T)
+        return w
+
     def states(self, Y, N):
-        """The core's states (B, N, n) of unknowns Y (B, N m)."""
-        w = Y.reshape(Y.shape[0], N, self.m)
+        """The core's states (B, N, n) of unknowns Y (B, N m_red)."""
+        w = self.expand(Y, N)
         return self.u_eq[:, None, :] + (w @ self.Q.transpose(0, 2, 1)) * self.s[:, None, :]
 
     def initial(self, N: int, scale=1.0):
-        """The linearization's periodic solution at the N collocation points: (B, N m)."""
+        """The linearization's periodic solution at the N collocation points: (B, N m_red)."""
         theta = 2 * np.pi * np.arange(N) / N
         ev = self.core.evaluate(self.u_eq, np.zeros(self.B), jacobian=True)
         M = 1j * self.w[:, None, None] * np.eye(self.n)[None] - ev.jacobian
         X = np.linalg.solve(M, (ev.input_jacobian * (self.amp * scale)[:, None])[..., None])[..., 0]
         dU = np.imag(X[:, None, :] * np.exp(1j * theta)[None, :, None]) / self.s[:, None, :]
-        return (dU @ self.Q).reshape(self.B, N * self.m)
+        return (dU @ self.Q)[:, :, self.keep].reshape(self.B, N * self.m_red)
 
     def residual(self, Y, e, N, *, jacobian=False):
-        """Scaled collocation residuals (B, N m) and, with ``jacobian``, their Jacobian."""
+        """Scaled collocation residuals (B, N m_red) and, with ``jacobian``, their Jacobian."""
         B, n, m = Y.shape[0], self.n, self.m
         D = spectral_differentiation(N)
-        w = Y.reshape(B, N, m)
-        U = self.states(Y, N)
+        w = self.expand(Y, N)
+        U = self.u_eq[:, None, :] + (w @ self.Q.transpose(0, 2, 1)) * self.s[:, None, :]
         core = self.repeated(N) if B == self.B else self.core.take(np.repeat(np.arange(B), N))
         with np.errstate(all="ignore"):
             ev = core.evaluate(U.reshape(B * N, n), e.reshape(B * N), jacobian=jacobian)
         f = ev.rates.reshape(B, N, n) / (self.s[:, None, :] * self.w[:, None, None])
-        R = D @ w - f @ self.Q
+        R = (D @ w - f @ self.Q)[:, :, self.rows]
         bad = ~ev.signals["physical"].reshape(B, N).all(axis=1)
-        R = R.reshape(B, N * m)
+        R = R.reshape(B, N * self.m_red)
         R[bad] = np.nan  # outside the physical domain there is no root: the line search never steps there
         if not jacobian:
             return R, ev
@@ -236,17 +264,25 @@ class _Problem:
                                                  / (self.s[:, None, :, None] * self.w[:, None, None, None]))
         Q = self.Q[:, None]
         Jr = Q.transpose(0, 1, 3, 2) @ Jf @ Q  # Q^T Jf Q at every point
-        J = np.broadcast_to(_kron_eye(N, m), (B, N * m, N * m)).copy()
-        J5 = J.reshape(B, N, m, N, m)
+        rows, keep, mr = self.rows, self.keep, self.m_red
+        J = np.broadcast_to(_kron_select(N, tuple(rows), tuple(keep)), (B, N * mr, N * mr)).copy()
+        J5 = J.reshape(B, N, mr, N, mr)
         ar = np.arange(N)
-        J5[:, ar, :, ar, :] -= np.moveaxis(Jr, 1, 0)
+        J5[:, ar, :, ar, :] -= np.moveaxis(Jr[:, :, rows][:, :, :, keep], 1, 0)
+        for (x, v), alpha in zip(self.pairs, self.alpha):
+            # the velocity is alpha D x: its columns reach the position's through D
+            cx, rv = keep.index(x), rows.index(v)
+            J5[:, :, rv, :, cx] += alpha[:B, None, None] * (D @ D)[None]
+            J5[:, :, :, :, cx] -= alpha[:B, None, None, None] * Jr[:, :, rows, v][:, :, :, None] * D[None, :, None, :]
         return R, ev, J
 
 
 @lru_cache(maxsize=32)
-def _kron_eye(N: int, m: int) -> np.ndarray:
-    """``D (x) I_m``: the spectral derivative of every state at once, (N m, N m)."""
-    K = np.kron(spectral_differentiation(N), np.eye(m))
+def _kron_select(N: int, rows: tuple, keep: tuple) -> np.ndarray:
+    """``D (x) E`` with ``E[r, c] = 1`` where equation ``rows[r]`` is the rate of unknown
+    ``keep[c]``: the spectral derivative of the unknowns in the kept equations, (N m', N m')."""
+    E = np.array([[1.0 if r == c else 0.0 for c in keep] for r in rows])
+    K = np.kron(spectral_differentiation(N), E)
     K.setflags(write=False)
     return K
 
@@ -483,7 +519,7 @@ def harmonic_balance(variants: list[Suspension], frequencies, amplitudes, *, rig
             N = 2 * H + 1
             p = p_all.take(pending)
             Y0 = p.initial(N)
-            m = p.m
+            m = p.m_red
             for r, i in enumerate(pending):  # start from the coarser solution where there is one
                 if i in prev:
                     Nc = prev[i].size // m
