@@ -184,3 +184,13 @@ def test_solver_failure_names_the_pipe_and_the_excitation(mass_rig):
             simulate(sus, Step(80e-3), 1.0)
     msg = str(info.value)
     assert "pipe 'cr1e-8'" in msg and "under a Step excitation (size = 80 mm" in msg
+
+
+def test_amplitude_options_use_the_amplitude_limits(capsys):
+    from airspring.cli import main
+
+    # 200 m is a length, but no excitation amplitude: the option's own limits apply
+    assert main(["stiffness", "nieto2008-rig", "--amplitude", "200 m", "--frequencies", "1"]) == 2
+    assert "(0 m, 10 m]" in capsys.readouterr().err
+    assert main(["carding", "nieto2008-rig", "--amplitude", "-5 mm"]) == 2
+    assert "--amplitude" in capsys.readouterr().err

@@ -16,7 +16,7 @@ import numpy as np
 
 from .. import __version__
 from ..errors import InputError, SimulationError, ValidityWarning
-from .args import FREQ, LENGTH, RESTRICTION, TIME, frequency_list, positive_int
+from .args import AMPLITUDE, FREQ, HEIGHT, LENGTH, RESTRICTION, TIME, frequency_list, positive_int
 from .output import print_json, save, save_text, text_table, wrote
 from .validity import HeldValidity, with_warnings
 
@@ -229,7 +229,7 @@ def _freq_opts(p, amp_default: str, band: str):
                    help="nonlinear: periodic steady state at --amplitude; linear: eqs. (24), (30) "
                         "(default nonlinear)")
     # a string default goes through `type` only when the option is parsed: no unit registry to build the parser
-    p.add_argument("--amplitude", type=LENGTH, default=amp_default,
+    p.add_argument("--amplitude", type=AMPLITUDE, default=amp_default,
                    help=f"excitation amplitude with units (default {amp_default})")
     p.add_argument("--frequencies", type=frequency_list, metavar="F1,F2,...",
                    help="comma-separated frequencies [Hz]")
@@ -287,7 +287,7 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("carding", help="Carding diagram (force-height loop) of the stiffness rig")
     _common(p)
     p.add_argument("--frequency", type=FREQ, default=1.0, help="[Hz] (default 1 Hz)")
-    p.add_argument("--amplitude", type=LENGTH, default=5e-3, help="height amplitude (default 5mm)")
+    p.add_argument("--amplitude", type=AMPLITUDE, default=5e-3, help="height amplitude (default 5mm)")
     p.add_argument("--csv", metavar="OUT", help="write pipe,height_m,force_n")
     p.add_argument("--json", action="store_true",
                    help="print pipe, energy_per_cycle_j, stiffness_n_per_m, loss_angle_deg, validity")
@@ -298,7 +298,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("area_csv", metavar="AREA.csv", help="force against height at constant pressures")
     p.add_argument("volume_csv", metavar="VOLUME.csv", help="volume against height at constant pressures")
     p.add_argument("--degree", type=int, default=1, help="polynomial degree (default 1, as the paper)")
-    p.add_argument("--height", type=LENGTH, default=None, help="static height z0 for the [spring] section")
+    p.add_argument("--height", type=HEIGHT, default=None, help="static height z0 for the [spring] section")
     p.add_argument("--out", metavar="spring.toml", help="write the [spring] section")
     p.add_argument("--table", metavar="TABLE.csv",
                    help="write A_s(z), V_s(z) of the fit as a table for `characterization = \"TABLE.csv\"`")
