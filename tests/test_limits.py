@@ -189,8 +189,11 @@ def test_solver_failure_names_the_pipe_and_the_excitation(mass_rig):
 def test_amplitude_options_use_the_amplitude_limits(capsys):
     from airspring.cli import main
 
-    # 200 m is a length, but no excitation amplitude: the option's own limits apply
-    assert main(["stiffness", "nieto2008-rig", "--amplitude", "200 m", "--frequencies", "1"]) == 2
-    assert "(0 m, 10 m]" in capsys.readouterr().err
-    assert main(["carding", "nieto2008-rig", "--amplitude", "-5 mm"]) == 2
-    assert "--amplitude" in capsys.readouterr().err
+    # 200 m is a length, but no excitation amplitude: the option's own limits apply (argparse: exit 2)
+    for args in (["stiffness", "nieto2008-rig", "--amplitude", "200 m", "--frequencies", "1"],
+                 ["carding", "nieto2008-rig", "--amplitude", "-5 mm"]):
+        with pytest.raises(SystemExit) as exc:
+            main(args)
+        assert exc.value.code == 2
+        err = capsys.readouterr().err
+        assert "--amplitude" in err and "(0 m, 10 m]" in err
