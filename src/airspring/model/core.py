@@ -297,7 +297,6 @@ class Model:
         new = self.take(np.arange(self.B))
         new.open = list(self.open)
         new.open[connection] = np.broadcast_to(np.asarray(value, float), (self.B,)).copy()
-        new.suspensions = self.suspensions
         return new
 
     # -- states ---------------------------------------------------------------------------------
@@ -491,8 +490,8 @@ class Model:
     def outputs(self, U, e) -> dict:
         """Signals along a trajectory of design 0: U (n, n_t) states, e (n_t,) inputs.
 
-        Returns the :class:`Evaluation` signals as arrays (n_t,) plus ``air_mass`` (the total) and
-        ``states``.
+        Returns the :class:`Evaluation` signals as arrays (n_t,) plus ``air_mass`` (the total air
+        mass [kg]).
         """
         U = np.asarray(U, float)
         e = np.asarray(e, float)

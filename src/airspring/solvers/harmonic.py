@@ -142,8 +142,9 @@ class HarmonicSolution:
         a run from rest settles on, so callers verify it by time marching.
     mass_flow : ndarray, (B, n_samples)
         Mass flow spring -> reservoir [kg/s].
-    states : ndarray, (B, n_states, n_samples)
-        The core's states over the period.
+    states : list of ndarray (n_states, n_samples) or None, (B,)
+        The core's states over the period, per problem (None where not converged; designs of
+        different structure have different state layouts).
     """
 
     converged: np.ndarray
@@ -158,7 +159,7 @@ class HarmonicSolution:
     excitation: np.ndarray
     arclength: np.ndarray | None = None
     mass_flow: np.ndarray | None = None
-    states: np.ndarray | None = None
+    states: list | None = None
 
 
 class _Problem:
@@ -502,16 +503,11 @@ def harmonic_balance(variants: list[Suspension], frequencies, amplitudes, *, rig
     store: dict[str, np.ndarray] = {}
     res = {"converged": np.zeros(B, bool), "harmonics": np.zeros(B, int), "tail": np.full(B, np.inf),
            "iterations": np.zeros(B, int), "arclength": np.zeros(B, bool)}
-    states = None
+    states: list = [None] * B  # per problem: designs of different structure have different layouts
     for idx in group_by_structure(variants, rig):
         idx = np.asarray(idx)
         core = Model([variants[i] for i in idx], rig)
         p_all = _Problem(core, 2 * np.pi * f[idx], amp[idx])
-        n = core.n
-        if states is None:
-            states = np.full((B, n, M), np.nan)
-        elif states.shape[1] != n:
-            states = None  # designs of different state layouts: no common array
         pending = np.arange(idx.size)
         prev: dict[int, np.ndarray] = {}  # Newton-converged solutions whose harmonics had not decayed
         H = options.harmonics
@@ -542,10 +538,10 @@ def harmonic_balance(variants: list[Suspension], frequencies, amplitudes, *, rig
                 if name == "pr":
                     vals = np.where(np.isnan(arr).any(axis=1, keepdims=True), np.nan, vals)
                 store[name][gi] = np.where(ok[:, None], vals, store[name][gi])
-            if states is not None:
-                U = p.states(Y, N).transpose(0, 2, 1)
-                Us = U if M == N else trig_interpolate(U, M)
-                states[gi] = np.where(ok[:, None, None], Us, states[gi])
+            U = p.states(Y, N).transpose(0, 2, 1)
+            Us = U if M == N else trig_interpolate(U, M)
+            for r in np.flatnonzero(ok):
+                states[gi[r]] = Us[r]
             res["converged"][gi] = ok
             res["harmonics"][gi] = H
             res["tail"][gi] = tail
