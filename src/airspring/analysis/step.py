@@ -253,9 +253,20 @@ def step_response(suspension: Suspension, size: float = 10e-3, duration: float =
 
 
 def _linear_step(lm: LinearModel, v: Suspension, exc, t):
-    """Linear step response: x(t) and the absolute pressures from the state-space form."""
+    """Linear step response: x(t) and the absolute pressures from the state-space form (the
+    closed forms' states, or for any other laws the core's linearization with its pressures as
+    outputs)."""
     A, B, C, D = lm.state_space("mass")
     y = exc(t)
+    if not isinstance(lm, LinearModel):
+        names = ("ps",) if v.is_closed else ("ps", "pr")
+        Cp, Dp = lm.outputs(names)
+        sys = signal.StateSpace(A, B, np.vstack([C, Cp]), np.vstack([D, Dp[:, None]]))
+        _, out, _ = signal.lsim(sys, y, t)
+        P = v.static_pressure
+        ps = P + out[:, 1]
+        pr = np.full_like(ps, np.nan) if v.is_closed else P + out[:, 2]
+        return out[:, 0], ps, pr
     sys = signal.StateSpace(A, B, np.eye(A.shape[0]), np.zeros((A.shape[0], 1)))
     _, _, states = signal.lsim(sys, y, t)
     states = np.atleast_2d(states)

@@ -25,7 +25,12 @@ __all__ = [
     "transition_frequency",
     "transmissibility_at_transition",
     "characteristic_coefficients",
+    "closed_forms_apply",
 ]
+
+
+class _NoClosedForm(InputError):
+    """The closed forms of eqs. 21-40 do not apply to these laws."""
 
 
 # --- equations -------------------------------------------------------------------------------
@@ -120,8 +125,8 @@ def _law_constants(suspension: Suspension, P: float) -> tuple[float, float]:
     ``n = (m / P) dP/dm`` of the chamber law at the static state (1 isothermal, n polytropic);
     ``W = (dP_r/dm_r) (d mdot/d P_s)`` at equal static pressures, which is eq. (24)'s
     ``W = n gamma C_r P / V_r`` for the paper's law (eq. 13). The closed forms hold for chamber
-    laws that are functions of the density and for flow laws without states; others raise (use
-    :func:`airspring.model.linearize.linearize`).
+    laws that are functions of the density and for flow laws without states; others raise
+    :class:`_NoClosedForm` (:meth:`LinearModel.from_suspension` then builds the general model).
     """
     from ..physics.chambers import chamber_law
     from ..physics.flow import flow_law
@@ -130,25 +135,35 @@ def _law_constants(suspension: Suspension, P: float) -> tuple[float, float]:
     law = chamber_law(gas.thermal)
     claw = law.from_gas(gas, P)
     if law.state_names:
-        raise InputError(f"chamber law {law.name!r} has states: the closed forms of eqs. 21-40 do not apply; "
+        raise _NoClosedForm(f"chamber law {law.name!r} has states: the closed forms of eqs. 21-40 do not apply; "
                          "use airspring.linearize")
     m = claw.mass(P, V)
     _, dP_dm, dP_dV, _ = claw.pressure(m, V)
     n = float(dP_dm * m / P)
     if not math.isclose(n, float(-dP_dV * V / P), rel_tol=1e-9):
-        raise InputError(f"chamber law {law.name!r} is not a function of the density: the closed forms of "
+        raise _NoClosedForm(f"chamber law {law.name!r} is not a function of the density: the closed forms of "
                          "eqs. 21-40 do not apply; use airspring.linearize")
     pipe = suspension.pipe
     if pipe is None:
         return n, 0.0
     flaw = flow_law(pipe.law)
     if flaw.state_names:
-        raise InputError(f"flow law {flaw.name!r} of pipe {pipe.name!r} has states: the closed forms of "
+        raise _NoClosedForm(f"flow law {flaw.name!r} of pipe {pipe.name!r} has states: the closed forms of "
                          "eqs. 21-40 do not apply; use airspring.linearize")
     _, G, _, _ = flaw.from_pipe(pipe, gas).mass_flow(P, P, ())
     Vr = suspension.reservoir.volume
     dPr_dm = claw.pressure(claw.mass(P, Vr), Vr)[1]
     return n, float(dPr_dm * G)
+
+
+def closed_forms_apply(suspension: Suspension) -> bool:
+    """Whether the closed forms of eqs. 21-40 hold for the laws of ``suspension`` (chamber law a
+    function of the density, flow law without states)."""
+    try:
+        _law_constants(suspension, suspension.static_pressure)
+    except _NoClosedForm:
+        return False
+    return True
 
 
 # --- the model of one suspension -----------------------------------------------------------
@@ -173,8 +188,16 @@ class LinearModel:
     closed: bool
 
     @classmethod
-    def from_suspension(cls, suspension: Suspension, *, pressure: float | None = None) -> "LinearModel":
-        """Linearize ``suspension`` (a single pipe or closed) at its static point.
+    def from_suspension(cls, suspension: Suspension, *, pressure: float | None = None):
+        """The linear model of ``suspension`` (a single pipe or closed) at its static point.
+
+        For laws the closed forms hold for (chamber laws that are functions of the density, flow
+        laws without states: the paper's and its polytropic, adiabatic, laminar and orifice
+        variants) the closed forms, a :class:`LinearModel`; for any other laws (a pipe's air
+        column, heat transfer) the core's linearization with the same interface, a
+        :class:`~airspring.model.linear_general.GeneralLinearModel` (K = k(0), K_S = k(infinity);
+        None for the paper's W, epsilon, K_VS, K_VSR). Every analysis builds its linear model
+        here, so it accepts every law.
 
         Parameters
         ----------
@@ -182,6 +205,17 @@ class LinearModel:
         pressure : float, optional
             Static gauge pressure [Pa] to use instead of the suspension's (e.g. the stiffness rig's).
         """
+        try:
+            return cls.closed_form(suspension, pressure=pressure)
+        except _NoClosedForm:
+            from .linear_general import GeneralLinearModel
+
+            return GeneralLinearModel.from_suspension(suspension, pressure=pressure)
+
+    @classmethod
+    def closed_form(cls, suspension: Suspension, *, pressure: float | None = None) -> "LinearModel":
+        """The closed forms of eqs. 21-40 for ``suspension``; :class:`InputError` for laws they do
+        not hold for (see :meth:`from_suspension`)."""
         sp, gas = suspension.spring, suspension.gas
         pg = suspension.gauge_pressure if pressure is None else pressure
         P = pg + gas.atmospheric_pressure

@@ -138,11 +138,17 @@ def linearize(suspension: Suspension, rig: str = "mass") -> LinearSystem:
         D = np.array([[-g[-1]]])
         output = "-F [N]"
     inv = [c * s for c in core.invariants()]
+    # a law's state whose rate is identically zero (a state the dynamics keep constant) is an
+    # invariant too: a mode at s = 0 the input never excites
+    frozen = np.flatnonzero(~np.any(A, axis=1) & (Bv[:, 0] == 0))
+    inv += [np.eye(core.n)[i] for i in frozen]
     if inv:
-        # an orthonormal basis of the states orthogonal to every invariant
+        # an orthonormal basis of the states orthogonal to every invariant (a frozen state may be
+        # one of the core's invariants already: the rank, not the count)
         Cm = np.array(inv)
         _, sv, vt = np.linalg.svd(Cm)
-        Q = vt[len(inv):].T
+        rank = int(np.sum(sv > 1e-12 * sv[0]))
+        Q = vt[rank:].T
     else:
         Q = np.eye(core.n)
     if np.any(~np.isfinite(A)):
@@ -150,3 +156,4 @@ def linearize(suspension: Suspension, rig: str = "mass") -> LinearSystem:
     return LinearSystem(name=suspension.name, rig=core.rig.name, A=Q.T @ A @ Q, B=Q.T @ Bv, C=C @ Q, D=D,
                         state_names=core.state_names, basis=Q, scales=s,
                         input="y [m]" if core.rig.name == "mass" else "z - z0 [m]", output=output)
+

@@ -1,0 +1,290 @@
+"""The linear model of any combination of laws, with the interface of the paper's closed forms.
+
+:class:`GeneralLinearModel` is what :meth:`airspring.model.linear.LinearModel.from_suspension`
+returns where the closed forms (eqs. 21-40) do not apply: a flow law with states (a pipe's air
+column, ``pipe.mdot``), a chamber law with states or one that is not a function of the density.
+It is built from the core's linearization (:func:`airspring.model.linearize.linearize`) on both
+rigs and answers what the callers ask of the closed forms:
+
+* ``stiffness(f)``: the stiffness rig's ``k = -F/Z`` [N/m]; ``transmissibility(f)``: the mass
+  rig's ``X/Y`` [-]; ``poles()`` of X/Y;
+* ``K = k(0)`` (the static stiffness: slow enough for the pipe to equalize the pressures and any
+  heat exchange to finish) and ``K_S = k(infinity)`` (the closed spring at the fastest gas law the
+  chambers have, e.g. adiabatic with heat transfer); for the paper's laws these are eqs. (29) and
+  (28). From them, as in the paper: ``theta = sqrt(K_S/K)`` (eq. 31), ``omega_s = sqrt(K_S/M)``,
+  ``omega = sqrt(K/M)``, the transition frequency (eq. 39) and |X/Y| there (eq. 40), which for
+  other laws are the paper's formulas evaluated with these K and K_S (where the X/Y curves of
+  different pipes cross only approximately);
+* ``natural_frequency``, ``damping_ratio``: the **body mode**, the complex pole pair in which the
+  rig's states (x, v) take the largest part (participation factors); ``helmholtz_frequency``,
+  ``helmholtz_damping_ratio``: the complex pair in which the connection's states (the pipe's air
+  column) take the largest part, the Helmholtz resonance of the pipe's air between the volumes
+  (None without such states);
+* ``to_dict()``: the keys of the closed forms (None where a paper quantity, W, epsilon, K_VS,
+  K_VSR, is undefined) plus ``helmholtz_frequency``, ``helmholtz_damping_ratio`` and
+  ``model = "general"``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..errors import InputError
+from .linearize import LinearSystem, linearize
+from .suspension import Suspension
+
+__all__ = ["GeneralLinearModel", "signal_rows"]
+
+
+def signal_rows(suspension: Suspension, system: LinearSystem, names) -> tuple[np.ndarray, np.ndarray]:
+    """Output rows of the core's signals ``names`` (e.g. ``"ps"``, ``"pr"``, ``"mass_flow"``) in
+    the reduced coordinates of ``system``: ``signal - signal0 = C w + D e``.
+
+    The core gives no gradient of its signals, so they are central differences of
+    :meth:`airspring.model.core.Model.evaluate` in the scaled coordinates (step 1e-6 of a state's
+    typical magnitude: error ~1e-10 relative).
+    """
+    from .core import Model
+
+    core = Model([suspension if system.rig == "mass" else suspension.without_mass()], system.rig)
+    u0 = core.equilibrium()[0]
+    S = system.scales * system.basis.T  # (n_w, n): row k is the state direction of w_k
+    h = 1e-6
+    n_w = S.shape[0]
+    U = np.concatenate([u0 + h * S, u0 - h * S, u0[None], u0[None], u0[None]])
+    e = np.zeros(U.shape[0])
+    e[2 * n_w + 1], e[2 * n_w + 2] = h, -h
+    with np.errstate(all="ignore"):
+        sig = core.take(np.zeros(U.shape[0], int)).evaluate(U, e).signals
+    C = np.empty((len(names), n_w))
+    D = np.empty(len(names))
+    for i, name in enumerate(names):
+        v = np.asarray(sig[name], float)
+        C[i] = (v[:n_w] - v[n_w:2 * n_w]) / (2 * h)
+        D[i] = (v[2 * n_w + 1] - v[2 * n_w + 2]) / (2 * h)
+    return C, D
+
+
+def _participation(system: LinearSystem, prefixes) -> tuple[np.ndarray, np.ndarray]:
+    """Eigenvalues of ``system`` and, per eigenvalue, the participation factor of the states whose
+    names start with one of ``prefixes`` (summed; the factors of one mode sum to 1)."""
+    lam, R = np.linalg.eig(system.A)
+    L = np.linalg.inv(R).T  # left eigenvectors, columns: L[:, i] . R[:, i] = 1
+    # back to the core's states: u = diag(s) basis w; the left vectors map with the inverse
+    Rf = system.basis @ R * system.scales[:, None]
+    Lf = system.basis @ L / system.scales[:, None]
+    p = np.abs(Lf * Rf)
+    p = p / np.maximum(p.sum(axis=0, keepdims=True), 1e-300)
+    sel = np.array([any(nm.startswith(px) for px in prefixes) for nm in system.state_names])
+    return lam, p[sel].sum(axis=0) if sel.any() else np.zeros(lam.size)
+
+
+def _pair(lam, weight):
+    """The complex pole (positive imaginary part) of largest ``weight``; None if none."""
+    up = np.flatnonzero(lam.imag > 1e-12 * np.maximum(np.abs(lam), 1e-300))
+    if not up.size:
+        return None
+    return complex(lam[up[np.argmax(weight[up])]])
+
+
+@dataclass(frozen=True)
+class GeneralLinearModel:
+    """The linear model of one single-pipe suspension (or closed spring), any laws.
+
+    Build it with :meth:`from_suspension`. Stiffnesses [N/m], frequencies omega [rad/s], f [Hz];
+    ``mass`` None is the stiffness rig only (transmissibility, poles and the body mode undefined).
+    """
+
+    name: str
+    mass: float | None
+    closed: bool
+    K_AS: float
+    stiffness_system: LinearSystem
+    mass_system: LinearSystem | None
+    suspension: Suspension = field(repr=False, compare=False)
+
+    @classmethod
+    def from_suspension(cls, suspension: Suspension, *, pressure: float | None = None) -> "GeneralLinearModel":
+        """Linearize ``suspension`` (a single pipe or closed) at its static point.
+
+        Parameters
+        ----------
+        suspension : Suspension
+        pressure : float, optional
+            Static gauge pressure [Pa] to use instead of the suspension's.
+        """
+        if pressure is not None:
+            from dataclasses import replace
+
+            suspension = suspension.replace(load=replace(suspension.load, pressure=float(pressure)))
+        stiff = linearize(suspension, "stiffness")
+        massys = linearize(suspension, "mass") if suspension.mass is not None else None
+        sp = suspension.spring
+        new = cls(name=suspension.name, mass=suspension.mass, closed=suspension.is_closed,
+                  K_AS=float(-suspension.gauge_pressure * sp.area_slope), stiffness_system=stiff,
+                  mass_system=massys, suspension=suspension)
+        if not new.K > 0:
+            raise InputError(f"pipe {suspension.name!r}: static stiffness K = k(0) = {new.K:.6g} N/m: must be > 0 "
+                             f"for a stable suspension (K_AS = {new.K_AS:.6g} N/m from spring.area_slope = "
+                             f"{sp.area_slope:.6g} m^2/m)")
+        return new
+
+    # -- stiffnesses ------------------------------------------------------------------------------
+    @property
+    def K(self) -> float:
+        """Static stiffness ``k(0) = D - C A^-1 B`` of the stiffness rig [N/m] (eq. 29 for the paper's laws)."""
+        s = self.stiffness_system
+        if s.A.shape[0] == 0:
+            return float(s.D[0, 0])
+        return float(s.D[0, 0] - (s.C @ np.linalg.solve(s.A, s.B))[0, 0])
+
+    @property
+    def K_S(self) -> float:
+        """High-frequency stiffness ``k(infinity) = D`` [N/m] (the closed spring, eq. 28, for the paper's laws)."""
+        return float(self.stiffness_system.D[0, 0])
+
+    K_VS = K_VSR = W = None  # the paper's terms: undefined for general laws
+
+    @property
+    def theta(self) -> float:
+        """``sqrt(K_S / K)`` [-] (eq. 31)."""
+        return math.sqrt(self.K_S / self.K)
+
+    @property
+    def omega_s(self) -> float | None:
+        """``sqrt(K_S / M)`` [rad/s]; None without mass."""
+        return None if self.mass is None else math.sqrt(self.K_S / self.mass)
+
+    @property
+    def omega(self) -> float | None:
+        """``sqrt(K / M)`` [rad/s]; None without mass."""
+        return None if self.mass is None else math.sqrt(self.K / self.mass)
+
+    epsilon = None
+
+    # -- transfer functions -----------------------------------------------------------------------
+    def stiffness(self, frequency):
+        """Complex dynamic stiffness k(j 2 pi f) = -F/Z [N/m] at frequencies f [Hz]."""
+        return self.stiffness_system.frequency_response(frequency)
+
+    def transmissibility(self, frequency):
+        """Complex transmissibility X/Y at frequencies f [Hz]."""
+        return self._need_mass("transmissibility").frequency_response(frequency)
+
+    def poles(self) -> np.ndarray:
+        """Poles of X/Y [rad/s], complex pairs first (largest |imaginary part| first)."""
+        r = np.linalg.eigvals(self._need_mass("poles").A)
+        return r[np.argsort(-np.abs(r.imag), kind="stable")]
+
+    # -- modes ------------------------------------------------------------------------------------
+    def _body(self):
+        if self.mass_system is None:
+            return None
+        lam, w = _participation(self.mass_system, ("x", "v"))
+        return _pair(lam, w)
+
+    def _helmholtz(self):
+        system = self.mass_system or self.stiffness_system
+        if not any(n.startswith("pipe.") for n in system.state_names):
+            return None
+        lam, w = _participation(system, ("pipe.",))
+        body = self._body()
+        if body is not None:
+            w = np.where(np.abs(lam - body) <= 1e-12 * abs(body), -1.0, w)
+        c = _pair(lam, w)
+        return None if c is None or (body is not None and c == body) else c
+
+    @staticmethod
+    def _f(c):
+        return None if c is None else abs(c) / (2 * math.pi)
+
+    @staticmethod
+    def _xi(c):
+        return None if c is None else -c.real / abs(c) + 0.0
+
+    @property
+    def natural_frequency(self) -> float | None:
+        """|s| / (2 pi) of the body mode [Hz]; None if overdamped or without mass."""
+        return self._f(self._body())
+
+    @property
+    def damping_ratio(self) -> float | None:
+        """-Re(s) / |s| of the body mode [-]; None if overdamped or without mass."""
+        return self._xi(self._body())
+
+    @property
+    def helmholtz_frequency(self) -> float | None:
+        """|s| / (2 pi) of the pipe's air-column (Helmholtz) mode [Hz]; None if the laws have none."""
+        return self._f(self._helmholtz())
+
+    @property
+    def helmholtz_damping_ratio(self) -> float | None:
+        """-Re(s) / |s| of the Helmholtz mode [-]; None if the laws have none."""
+        return self._xi(self._helmholtz())
+
+    @property
+    def transition_frequency(self) -> float | None:
+        """``f_tr = omega_s sqrt(2/(theta^2+1)) / (2 pi)`` [Hz] (eq. 39 with K, K_S above); None
+        without mass or for a closed spring."""
+        if self.mass is None or self.closed:
+            return None
+        return self.omega_s * math.sqrt(2.0 / (self.theta**2 + 1.0)) / (2 * math.pi)
+
+    @property
+    def transmissibility_at_transition(self) -> float | None:
+        """``(theta^2 + 1)/(theta^2 - 1)`` [-] (eq. 40); None where undefined."""
+        if self.mass is None or self.closed:
+            return None
+        t2 = self.theta**2
+        return math.inf if t2 == 1.0 else (t2 + 1.0) / (t2 - 1.0)
+
+    # -- state space ------------------------------------------------------------------------------
+    def system(self, rig: str = "mass") -> LinearSystem:
+        """The core's linearization on ``rig`` (reduced, scaled coordinates)."""
+        if rig == "mass":
+            return self._need_mass("the mass-rig state space")
+        if rig == "stiffness":
+            return self.stiffness_system
+        raise InputError(f"rig = {rig!r}: must be 'mass' or 'stiffness'")
+
+    def state_space(self, rig: str = "mass"):
+        """(A, B, C, D): input y [m] and output x [m] (mass rig), or input z - z0 [m] and output
+        -F [N] (stiffness rig); states: the core's, reduced and scaled (:class:`LinearSystem`)."""
+        s = self.system(rig)
+        return s.A, s.B, s.C, s.D
+
+    def to_lti(self, rig: str = "mass"):
+        """The model as a :class:`scipy.signal.StateSpace` system (see :meth:`state_space`)."""
+        return self.system(rig).to_lti()
+
+    def outputs(self, names, rig: str = "mass") -> tuple[np.ndarray, np.ndarray]:
+        """Output rows ``(C, D)`` of the core's signals ``names`` (:func:`signal_rows`)."""
+        return signal_rows(self.suspension, self.system(rig), names)
+
+    # -- output -----------------------------------------------------------------------------------
+    def to_dict(self) -> dict:
+        """The keys of :meth:`LinearModel.to_dict` (None where undefined) and the Helmholtz mode."""
+        def opt(x):
+            return None if x is None or not math.isfinite(x) else float(x)
+
+        poles = None if self.mass is None else [[float(p.real), float(p.imag)] for p in self.poles()]
+        return {
+            "pipe": self.name, "K_AS": self.K_AS, "K_VS": None, "K_VSR": None, "K_S": self.K_S, "K": self.K,
+            "W": None, "theta": None if self.closed else self.theta, "epsilon": None,
+            "omega_s": opt(self.omega_s), "omega": None if self.closed else opt(self.omega),
+            "f_n": opt(self.natural_frequency), "damping_ratio": opt(self.damping_ratio),
+            "f_transition": opt(self.transition_frequency),
+            "transmissibility_at_transition": opt(self.transmissibility_at_transition),
+            "poles": poles,
+            "helmholtz_frequency": opt(self.helmholtz_frequency),
+            "helmholtz_damping_ratio": opt(self.helmholtz_damping_ratio),
+            "model": "general",
+        }
+
+    def _need_mass(self, what: str) -> LinearSystem:
+        if self.mass_system is None:
+            raise InputError(f"{what} needs a sprung mass: load.mass is not set (stiffness rig)")
+        return self.mass_system
