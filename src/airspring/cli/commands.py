@@ -78,16 +78,34 @@ def cmd_linear(args) -> int:
 
     s = _suspension(args)
     rows = [LinearModel.from_suspension(v).to_dict() for v in s.variants()]
+    if args.amplitude is not None:
+        from ..analysis.conductance import equivalent_conductance
+
+        for r, g in zip(rows, equivalent_conductance(s, args.amplitude, args.frequency)):
+            r["equivalent_conductance"] = {k: v for k, v in g.items() if k != "pipe"}
     if args.json:
         print_json(rows)
         return 0
     keys = ["K_AS", "K_VS", "K_VSR", "K_S", "K", "W", "theta", "epsilon", "omega_s", "omega", "f_n",
             "damping_ratio", "f_transition", "transmissibility_at_transition"]
+    if any("helmholtz_frequency" in r for r in rows):  # laws with a pipe's air column: its mode too
+        keys += ["helmholtz_frequency", "helmholtz_damping_ratio"]
+        for r in rows:
+            r.setdefault("helmholtz_frequency", None)
+            r.setdefault("helmholtz_damping_ratio", None)
     units = {"K_AS": "N/m", "K_VS": "N/m", "K_VSR": "N/m", "K_S": "N/m", "K": "N/m", "W": "1/s",
-             "omega_s": "rad/s", "omega": "rad/s", "f_n": "Hz", "f_transition": "Hz"}
+             "omega_s": "rad/s", "omega": "rad/s", "f_n": "Hz", "f_transition": "Hz", "helmholtz_frequency": "Hz"}
     header = ["quantity"] + [r["pipe"] for r in rows]
     table = [[f"{k} [{units.get(k, '-')}]"] + [("-" if r[k] is None else float(r[k])) for r in rows]
              for k in keys]
+    if args.amplitude is not None:  # the describing function of each pipe at --amplitude
+        gkeys = [("frequency", "Hz", "equivalent conductance at"), ("conductance", "kg/(s*Pa)", "G_eq"),
+                 ("phase_deg", "deg", "G_eq phase"), ("linear_conductance", "kg/(s*Pa)", "G_lin"),
+                 ("linear_phase_deg", "deg", "G_lin phase"), ("ratio", "-", "G_eq/G_lin"),
+                 ("pressure_amplitude", "Pa", "|P_s - P_r|_1")]
+        for k, unit, label in gkeys:
+            table.append([f"{label} [{unit}]"] + [("-" if r["equivalent_conductance"][k] is None
+                                                   else float(r["equivalent_conductance"][k])) for r in rows])
     # the poles of X/Y(s) (mass rig), one row each: complex pair first, then the real poles
     n_poles = max((len(r["poles"]) for r in rows if r["poles"]), default=0)
     for k in range(n_poles):
@@ -260,6 +278,13 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("linear", help="linear model: stiffness terms, theta, epsilon, modes, transition")
     _common(p)
     p.add_argument("--json", action="store_true", help="print a JSON list, one object per pipe")
+    p.add_argument("--amplitude", type=AMPLITUDE, default=None,
+                   help="also the equivalent linear conductance of each pipe at this excitation amplitude "
+                        "(describing function, by harmonic balance): base amplitude on the mass rig, height "
+                        "amplitude without a mass")
+    p.add_argument("--frequency", type=FREQ, default=None,
+                   help="frequency of --amplitude (default: the linear natural frequency; without a mass the "
+                        "frequency of the largest loss angle)")
     p.set_defaults(func=cmd_linear)
 
     p = sub.add_parser("stiffness", help="dynamic stiffness of the stiffness rig (modulus, phase)")

@@ -1,7 +1,14 @@
 """Evaluating candidate designs: the objective and constraints of a spec at many (V_s, V_r) at once,
 vectorised over masses x volumes x pipes x frequencies with the closed forms of
 :mod:`airspring.model.linear` (|X/Y|_tr, eq. 40; the ideal-switching envelope; the road's
-Wk-weighted a_w, :mod:`airspring.signals.comfort`, :mod:`airspring.signals.road`)."""
+Wk-weighted a_w, :mod:`airspring.signals.comfort`, :mod:`airspring.signals.road`).
+
+Those closed forms are the paper's laws' (eq. 13 flow, isothermal or polytropic chambers). For any
+other laws (a laminar or turbulent pipe, an orifice, a pipe's air column, heat transfer) every
+design point is the linear model of :meth:`airspring.model.linear.LinearModel.from_suspension`
+instead (closed forms where they hold for those laws, the core's linearization otherwise), with
+``K = k(0)`` and ``K_S = k(infinity)`` in eqs. (31), (39) and (40): the same objective, point by
+point (slower: one linearization per mass, volume pair and pipe)."""
 
 from __future__ import annotations
 
@@ -12,7 +19,7 @@ import numpy as np
 from ..model.linear import stiffness_terms, transition_frequency, transmissibility, transmissibility_at_transition
 from .spec import DesignSpec
 
-__all__ = ["Evaluator", "lexicographic_best", "REASONS", "LIMIT_RTOL"]
+__all__ = ["Evaluator", "lexicographic_best", "paper_laws", "REASONS", "LIMIT_RTOL"]
 
 #: Infeasibility reasons (bits of :attr:`DesignResult.grid_reasons`).
 REASONS = {1: "K <= 0 (unstable) at some mass", 2: "V_s vanishes inside the stroke (V_s(min_height) <= 0)",
@@ -21,6 +28,17 @@ REASONS = {1: "K <= 0 (unstable) at some mass", 2: "V_s vanishes inside the stro
 _CHUNK_ELEMENTS = 2_000_000
 #: Relative tolerance of the limits (a value on a limit is inside).
 LIMIT_RTOL = 1e-9
+
+
+def paper_laws(spec: DesignSpec) -> bool:
+    """Whether the spec's laws are the paper's (eq. 13 flow in every pipe of the catalogue; an
+    isothermal or polytropic gas), for which the vectorised closed forms hold."""
+    from ..physics.chambers import chamber_law
+    from ..physics.flow import flow_law
+
+    gas = spec.base.gas
+    return (chamber_law(gas.thermal) in (chamber_law("isothermal"), chamber_law("polytropic"))
+            and all(flow_law(p.law) is flow_law("nieto2008") for p in spec.pipes))
 
 
 class Evaluator:
@@ -37,6 +55,8 @@ class Evaluator:
         self.pg = spec.gauge_pressures()
         self.P = self.pg + gas.atmospheric_pressure
         self.cr = np.asarray(spec.restrictions, float)
+        self.general = not paper_laws(spec)
+        self._models: dict = {}
         self.fe = spec.objective.envelope_frequency
         self.road = spec.objective.kind == "road"
         self.fr = self.wr = None
@@ -46,15 +66,54 @@ class Evaluator:
     # -- closed forms -------------------------------------------------------------------------
     def terms(self, Vs, Vr, restriction=0.0):
         """Stiffness terms, eqs. (25)-(29), broadcast: masses along axis 0 (the volumes and
-        ``restriction`` carry a leading axis of length 1 for them)."""
+        ``restriction`` carry a leading axis of length 1 for them). For laws beyond the paper's:
+        ``K_AS`` and ``K_VS = K_S - K_AS`` (the closed spring's volume term, K_S = k(infinity)),
+        shapes [mass, volume] (no restriction)."""
         sp, gas = self.spec.base.spring, self.spec.base.gas
+        if self.general:
+            _, K_S = self._general_stiffness(Vs, Vr)
+            K_AS = -self.pg[:, None] * sp.area_slope + 0.0 * K_S
+            return {"K_AS": K_AS, "K_VS": K_S - K_AS}
         shape = (-1,) + (1,) * (max(np.ndim(Vs), np.ndim(Vr), np.ndim(restriction)) - 1)
         return stiffness_terms(self.pg.reshape(shape), self.P.reshape(shape), sp.area, sp.area_slope,
                                Vs, sp.volume_slope, Vr, restriction, gas.polytropic_index, gas.gamma)
 
+    # -- any laws: one linear model per point ---------------------------------------------------
+    def model(self, Vs: float, Vr: float, mass: int, pipe: int):
+        """The linear model of mass ``mass`` and catalogue pipe ``pipe`` (indices) at the volumes
+        [m^3] (cached); None where it is unstable (K <= 0)."""
+        key = (float(Vs), float(Vr), int(mass), int(pipe))
+        if key not in self._models:
+            from ..errors import InputError
+            from ..model.linear import LinearModel
+
+            s = self.spec.suspension(Vs, Vr, float(self.M[mass]), pipes=(self.spec.pipes[pipe],))
+            try:
+                self._models[key] = LinearModel.from_suspension(s)
+            except InputError:
+                self._models[key] = None
+        return self._models[key]
+
+    def _general_stiffness(self, Vs, Vr):
+        """K, K_S [N/m], shapes [mass, volume], from the linear models (first pipe: k(0) and
+        k(infinity) do not depend on the pipe)."""
+        Vs, Vr = np.ravel(Vs), np.ravel(Vr)
+        K = np.full((self.M.size, Vs.size), np.nan)
+        K_S = np.full_like(K, np.nan)
+        for i in range(self.M.size):
+            for j in range(Vs.size):
+                lm = self.model(Vs[j], Vr[j], i, 0)
+                if lm is not None:
+                    K[i, j], K_S[i, j] = lm.K, lm.K_S
+        return K, K_S
+
     def transition(self, Vs, Vr):
         """theta [-], f_tr [Hz], |X/Y|_tr [-], K [N/m], K_S [N/m], shapes [mass, volume]."""
-        t = self.terms(np.asarray(Vs, float)[None, :], np.asarray(Vr, float)[None, :])
+        if self.general:
+            K, K_S = self._general_stiffness(Vs, Vr)
+            t = {"K": K, "K_S": K_S}
+        else:
+            t = self.terms(np.asarray(Vs, float)[None, :], np.asarray(Vr, float)[None, :])
         with np.errstate(invalid="ignore", divide="ignore"):
             theta = np.sqrt(t["K_S"] / t["K"])                                     # eq. (31)
             omega_s = np.sqrt(t["K_S"] / self.M[:, None])
@@ -62,8 +121,19 @@ class Evaluator:
             T_tr = transmissibility_at_transition(theta)                            # eq. (40)
         return theta, f_tr, T_tr, t["K"], t["K_S"]
 
-    def _transmissibility(self, Vs, Vr, f, cr):
-        """Complex X/Y, eq. (30), shape [mass, volume, pipe, frequency], for restrictions ``cr``."""
+    def _transmissibility(self, Vs, Vr, f, pipes):
+        """Complex X/Y, eq. (30), shape [mass, volume, pipe, frequency], for catalogue pipes ``pipes``."""
+        if self.general:
+            Vs, Vr, pipes = np.ravel(Vs), np.ravel(Vr), np.ravel(np.asarray(pipes, int))
+            T = np.full((self.M.size, Vs.size, pipes.size, np.size(f)), np.nan + 0j)
+            for i in range(self.M.size):
+                for j in range(Vs.size):
+                    for k, p in enumerate(pipes):
+                        lm = self.model(Vs[j], Vr[j], i, p)
+                        if lm is not None:
+                            T[i, j, k] = lm.transmissibility(f)
+            return T
+        cr = self.cr[np.asarray(pipes, int)]
         t = self.terms(np.asarray(Vs, float)[None, :, None, None], np.asarray(Vr, float)[None, :, None, None],
                        np.asarray(cr, float)[None, None, :, None])
         s = 2j * np.pi * np.asarray(f, float)
@@ -96,10 +166,10 @@ class Evaluator:
         self.fr = f
         self.wr = np.abs(wk_response(f)) ** 2 * (2 * np.pi * f) ** 4 * road.psd_time(f)
 
-    def _aw(self, Vs, Vr, cr):
+    def _aw(self, Vs, Vr, pipes):
         """Wk-weighted r.m.s. acceleration a_w [m/s^2] on the road, shape [mass, volume, pipe]:
         ``sqrt(int |W_k|^2 (2 pi f)^4 |T|^2 S_y df)`` by the trapezoidal rule on :attr:`fr`."""
-        T = self._transmissibility(Vs, Vr, self.fr, cr)
+        T = self._transmissibility(Vs, Vr, self.fr, pipes)
         return np.sqrt(np.trapezoid(self.wr * np.abs(T) ** 2, self.fr, axis=-1))
 
     # -- objective and constraints ---------------------------------------------------------------
@@ -152,17 +222,16 @@ class Evaluator:
         nm, nv, npp = self.M.size, Vs.size, pipes.size
         envelope = np.empty((nm, nv, len(pairs)))
         aw = np.empty((nm, nv, npp)) if self.road else None
-        cr = self.cr[pipes]
         nf = self.fe.size + (self.fr.size if self.road else 0)
         chunk = max(1, _CHUNK_ELEMENTS // (nm * npp * nf))
         lnf = np.log(self.fe)
         for start in range(0, nv, chunk):
             sl = slice(start, min(nv, start + chunk))
-            mag = np.abs(self._transmissibility(Vs[sl], Vr[sl], self.fe, cr))
+            mag = np.abs(self._transmissibility(Vs[sl], Vr[sl], self.fe, pipes))
             env = np.minimum(mag[:, :, pa, :], mag[:, :, pb, :])
             envelope[:, sl] = np.sqrt(np.trapezoid(env**2, lnf, axis=-1) / (lnf[-1] - lnf[0]))
             if self.road:
-                aw[:, sl] = self._aw(Vs[sl], Vr[sl], cr)
+                aw[:, sl] = self._aw(Vs[sl], Vr[sl], pipes)
         ok = reasons == 0
         with np.errstate(invalid="ignore"):
             if self.road:
@@ -183,7 +252,7 @@ class Evaluator:
         viol = float(self.violation(np.array([Vs]), np.array([Vr]), K, f_tr)[0])
         if not self.road:
             return float(np.max(T_tr)), viol
-        aw = self._aw(np.array([Vs]), np.array([Vr]), self.cr[list(pair)])[:, 0, :]
+        aw = self._aw(np.array([Vs]), np.array([Vr]), list(pair))[:, 0, :]
         value = float(np.max(np.min(aw, axis=1)))
         return (value if math.isfinite(value) else math.inf), viol
 

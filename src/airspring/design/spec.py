@@ -330,8 +330,9 @@ def parse_design_spec(text: str, *, source: str = "spec", base_dir: str | Path |
                         "[\"1 Hz\", \"4 Hz\"]")
 
     pipes = _catalogue(data.get("pipes"), base)
-    cr = [p.restriction_coefficient(base.gas) for p in pipes]
-    order = np.argsort(cr, kind="stable")
+    cr = [_restriction(p, base) for p in pipes]
+    # by C_r; a law without one (e.g. an orifice) keeps the catalogue's order
+    order = np.argsort(cr, kind="stable") if np.all(np.isfinite(cr)) else np.arange(len(pipes))
     pipes = tuple(pipes[k] for k in order)
     cr = tuple(float(cr[k]) for k in order)
 
@@ -347,6 +348,14 @@ def parse_design_spec(text: str, *, source: str = "spec", base_dir: str | Path |
                       reservoir_volume=vr, pressure=pressure, transition_frequency=ftr, pipes=pipes,
                       restrictions=cr, objective=objective, grid=grid, spacing=spacing, refine=refine,
                       title=title, source=source, text=text)
+
+
+def _restriction(pipe: Pipe, base: Suspension) -> float:
+    """C_r of a catalogue pipe [m^3/(Pa s)] (restriction, or eq. 14); NaN if its law has none."""
+    try:
+        return pipe.restriction_coefficient(base.gas)
+    except InputError:
+        return float("nan")
 
 
 def load_design_spec(path: str | Path) -> DesignSpec:
