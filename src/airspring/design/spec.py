@@ -351,9 +351,11 @@ def parse_design_spec(text: str, *, source: str = "spec", base_dir: str | Path |
 
 
 def _restriction(pipe: Pipe, base: Suspension) -> float:
-    """C_r of a catalogue pipe [m^3/(Pa s)] (restriction, or eq. 14); NaN if its law has none."""
+    """C_r of a catalogue pipe [m^3/(Pa s)] (restriction, eq. 14, or the equivalent one of its law)."""
+    from ..model.linear import equivalent_restriction
+
     try:
-        return pipe.restriction_coefficient(base.gas)
+        return equivalent_restriction(pipe, base)
     except InputError:
         return float("nan")
 

@@ -26,6 +26,7 @@ __all__ = [
     "transmissibility_at_transition",
     "characteristic_coefficients",
     "closed_forms_apply",
+    "equivalent_restriction",
 ]
 
 
@@ -164,6 +165,29 @@ def closed_forms_apply(suspension: Suspension) -> bool:
     except _NoClosedForm:
         return False
     return True
+
+
+def equivalent_restriction(pipe, suspension: Suspension) -> float:
+    """The C_r [m^3/(Pa s)] of ``pipe``: its own (restriction, or eq. 14 from diameter and length),
+    or for a law without one the eq. (13) pipe of the same small-signal steady conductance at the
+    static pressure, ``C_r = G RT / (gamma P)`` with ``G = d mdot / d P_up`` (through the law's
+    states at their steady value: ``G = d_up - d_q r_q^-1 r_up``). Orders pipes for the switching
+    strategy and the design catalogue."""
+    from ..physics.flow import flow_law
+
+    try:
+        return pipe.restriction_coefficient(suspension.gas)
+    except InputError:
+        pass
+    gas, P = suspension.gas, suspension.static_pressure
+    law = flow_law(pipe.law).from_pipe(pipe, gas)
+    q = tuple(float(v) for v in np.ravel(law.initial_state(P, P)))
+    _, d_up, _, d_q = law.mass_flow(P, P, q)
+    G = float(d_up)
+    if law.state_names:
+        _, r_up, _, r_q = law.state_rates(P, P, q)
+        G -= float(np.asarray(d_q, float) @ np.linalg.solve(np.asarray(r_q, float), np.asarray(r_up, float)))
+    return G * gas.RT / (gas.gamma * P)
 
 
 # --- the model of one suspension -----------------------------------------------------------

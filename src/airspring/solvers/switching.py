@@ -47,8 +47,11 @@ def valve_positions(suspension: Suspension, closed: bool = False) -> tuple[str, 
 
 
 def strategy_pipes(suspension: Suspension) -> tuple[str, str]:
-    """The paper's pair: (smallest-C_r pipe, largest-C_r pipe)."""
-    pipes = sorted(suspension.pipes, key=lambda p: p.restriction_coefficient(suspension.gas))
+    """The paper's pair: (smallest-C_r pipe, largest-C_r pipe); a law without a C_r by its
+    equivalent one (:func:`airspring.model.linear.equivalent_restriction`)."""
+    from ..model.linear import equivalent_restriction
+
+    pipes = sorted(suspension.pipes, key=lambda p: equivalent_restriction(p, suspension))
     if len(pipes) < 2:
         raise InputError(f"the switching strategy needs at least two pipes, got {len(pipes)}")
     return pipes[0].name, pipes[-1].name
