@@ -88,21 +88,38 @@ def _unknown(key: str, valid) -> ConfigError:
     return unknown_key(key, sorted(valid))
 
 
-def _section(data: dict, name: str, source: str, law=None) -> dict:
-    """The table ``name`` of ``data``, its keys checked against the schema (and a law's own keys)."""
+def _section(data: dict, name: str, source: str, law=None, keys=None) -> dict:
+    """The table ``name`` of ``data``, its keys checked against the schema and a law's own keys
+    (``keys``: which of the law's, default its :attr:`parameters`)."""
     sec = data.get(name, {}) if "." not in name else data["pipes"][name.split(".", 1)[1]]
     if not isinstance(sec, dict):
         raise ConfigError(f"{source}: {name} must be a table [{name}], got {sec!r}")
     valid = set(SCHEMA["pipe" if name.startswith("pipes.") else name])
-    if law is not None:
-        valid |= set(law.parameters)
+    own = {} if law is None else law.parameters if keys is None else keys
+    valid |= set(own)
     for k in sec:
         if k not in valid:
             err = _unknown(f"{name}.{k}", valid)
-            if law is not None and law.parameters:
-                err = ConfigError(f"{err} ({law.kind} {law.name!r} adds: {', '.join(sorted(law.parameters))})")
+            owners = _chamber_key_owners(name, k) if name in ("gas", "spring", "reservoir") else []
+            if law is not None and (own or owners):
+                err = ConfigError(f"{err} ({law.kind} {law.name!r} adds: {', '.join(sorted(own)) or 'none'})")
+            if owners:
+                err = ConfigError(f"{err}; {name}.{k} is a key of chamber law {' and '.join(map(repr, owners))}: "
+                                  f"choose it with gas.thermal")
             raise err
     return sec
+
+
+def _chamber_key_owners(table: str, key: str) -> list[str]:
+    """The registered chamber laws that take ``key`` in ``table`` (gas, spring, reservoir)."""
+    from ..physics.chambers import CHAMBER_LAWS
+
+    out = []
+    for nm in CHAMBER_LAWS.names():
+        law = CHAMBER_LAWS.get(nm)
+        if key in (law.parameters if table == "gas" else law.chamber_parameters):
+            out.append(nm)
+    return out
 
 
 def _law(data: dict, name: str, key: str, lookup):
@@ -117,12 +134,26 @@ def _law(data: dict, name: str, key: str, lookup):
         raise ConfigError(f"{name}.{key} = {given!r}: {exc}") from None
 
 
-def _law_parameters(sec: dict, section: str, law) -> dict:
-    """The law's own keys of a table, in SI (units as the law declares them)."""
+def _law_parameters(sec: dict, section: str, law, keys=None) -> dict:
+    """The law's own keys of a table (``keys``, default its :attr:`parameters`), in SI (units as
+    the law declares them)."""
+    keys = law.parameters if keys is None else keys
     try:
-        return {k: to_si(sec[k], p.unit, name=f"{section}.{k}") for k, p in law.parameters.items() if k in sec}
+        return {k: to_si(sec[k], p.unit, name=f"{section}.{k}") for k, p in keys.items() if k in sec}
     except InputError as exc:
         raise ConfigError(str(exc)) from None
+
+
+def _default_chamber_law(data: dict):
+    """The chamber law a config without ``gas.thermal`` gets (by its ``gas.polytropic_index``)."""
+    from ..physics.chambers import default_chamber_law
+
+    gsec = data.get("gas", {})
+    try:
+        n = to_si(gsec.get("polytropic_index", 1.0), "dimensionless", name="gas.polytropic_index")
+    except (InputError, AttributeError):
+        return None
+    return chamber_law(default_chamber_law(n))
 
 
 def _value(sec: dict, section: str, key: str, *, default: bool = True):
@@ -179,7 +210,7 @@ def parse_config(data: dict, *, source: str = "config", base_dir: Path | None = 
 
     named = isinstance(data.get("gas"), dict) and data["gas"].get("thermal") is not None
     claw = _law(data, "gas", "thermal", chamber_law) if named else None  # None: the default law, no keys of its own
-    gsec = _section(data, "gas", source, claw)
+    gsec = _section(data, "gas", source, claw if claw is not None else _default_chamber_law(data))
     gas = _build(Gas, thermal=gsec.get("thermal"), parameters=_law_parameters(gsec, "gas", claw) if claw else {},
                  temperature=_value(gsec, "gas", "temperature"),
                  gamma=_value(gsec, "gas", "gamma"),
@@ -188,7 +219,8 @@ def parse_config(data: dict, *, source: str = "config", base_dir: Path | None = 
                  viscosity=_value(gsec, "gas", "viscosity"),
                  atmospheric_pressure=_value(gsec, "gas", "atmospheric_pressure"))
 
-    ssec = _section(data, "spring", source)
+    claw = chamber_law(gas.thermal)
+    ssec = _section(data, "spring", source, claw, claw.chamber_parameters)
     lsec = _section(data, "load", source)
     mass = _value(lsec, "load", "mass", default=False)
     pressure = _value(lsec, "load", "pressure", default=False)
@@ -199,6 +231,7 @@ def parse_config(data: dict, *, source: str = "config", base_dir: Path | None = 
     if missing:
         raise _missing(missing, "" if "characterization" in ssec else _TABLE_HINT)
 
+    sthermal = _law_parameters(ssec, "spring", claw, claw.chamber_parameters)
     table = None
     if "characterization" in ssec:
         path = ssec["characterization"]
@@ -253,23 +286,23 @@ def parse_config(data: dict, *, source: str = "config", base_dir: Path | None = 
     if table is not None:
         spring = _build(AirSpring, height=height,
                         min_height=_value(ssec, "spring", "min_height"),
-                        max_height=_value(ssec, "spring", "max_height"), table=table)
+                        max_height=_value(ssec, "spring", "max_height"), table=table, thermal=sthermal)
     else:
         spring = _build(AirSpring, height=height, area=area,
                         area_slope=_value(ssec, "spring", "area_slope"),
                         volume=_value(ssec, "spring", "volume"),
                         volume_slope=_value(ssec, "spring", "volume_slope"),
                         min_height=_value(ssec, "spring", "min_height"),
-                        max_height=_value(ssec, "spring", "max_height"))
+                        max_height=_value(ssec, "spring", "max_height"), thermal=sthermal)
     load = _build(Load, mass=mass, pressure=pressure, gravity=gravity)
 
     reservoir = None
     if "reservoir" in data:
-        rsec = _section(data, "reservoir", source)
+        rsec = _section(data, "reservoir", source, claw, claw.chamber_parameters)
         vol = _value(rsec, "reservoir", "volume")
         if vol is None:
             raise ConfigError("reservoir.volume is missing: give it (e.g. \"2 L\"), or remove [reservoir]")
-        reservoir = _build(Reservoir, vol)
+        reservoir = _build(Reservoir, vol, thermal=_law_parameters(rsec, "reservoir", claw, claw.chamber_parameters))
 
     pipes = []
     if "pipe" in data:

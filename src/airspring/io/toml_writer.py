@@ -208,9 +208,15 @@ def suspension_to_toml(suspension: Suspension, *, comment: str | None = None, ti
     if title is not None or description is not None:
         lines.append("")
     s = suspension
-    lines += _spring_lines(s.spring, notes) + [""]
+    keys = chamber_law(s.gas.thermal).chamber_parameters
+
+    def own(table, given):  # the chamber law's keys of a chamber's table
+        return _quantities(table, [(k, v, keys[k].unit) for k, v in given], notes)
+
+    lines += _spring_lines(s.spring, notes) + own("spring", s.spring.thermal) + [""]
     if s.reservoir is not None:
-        lines += ["[reservoir]"] + _quantities("reservoir", [("volume", s.reservoir.volume, "volume")], notes) + [""]
+        lines += (["[reservoir]"] + _quantities("reservoir", [("volume", s.reservoir.volume, "volume")], notes)
+                  + own("reservoir", s.reservoir.thermal) + [""])
     if len(s.pipes) == 1 and s.pipes[0].name == "pipe":
         lines += _pipe_lines("[pipe]", "pipe", s.pipes[0], notes) + [""]
     else:

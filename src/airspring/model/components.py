@@ -43,6 +43,11 @@ def effective_area(force, gauge_pressure):
     return np.asarray(force, float) / np.asarray(gauge_pressure, float)
 
 
+def _law_keys(given) -> tuple:
+    """A law's keys (a mapping or pairs) as sorted pairs (name, float)."""
+    return tuple(sorted((str(k), float(v)) for k, v in dict(given).items()))
+
+
 @dataclass(frozen=True)
 class SpringTable:
     """A measured characterization: A_s and V_s at heights z.
@@ -140,6 +145,10 @@ class AirSpring:
         range).
     table : SpringTable or None
         A measured characterization to use instead of the linear laws.
+    thermal : tuple of (str, float)
+        Keys of the chamber law (``gas.thermal``) for this chamber, by name [SI]: for
+        ``heat_transfer`` ``thermal_time_constant`` [s], or ``heat_transfer_coefficient``
+        [W/(m^2 K)] and ``wall_area`` [m^2] (:class:`~airspring.physics.chambers.HeatTransfer`).
     """
 
     height: float
@@ -150,8 +159,10 @@ class AirSpring:
     min_height: float | None = None
     max_height: float | None = None
     table: SpringTable | None = None
+    thermal: tuple = ()
 
     def __post_init__(self) -> None:
+        object.__setattr__(self, "thermal", _law_keys(self.thermal))
         checks.within("spring.height", self.height, "height")
         if self.table is not None:
             lo, hi = self.table.range
@@ -260,11 +271,15 @@ class Reservoir:
     ----------
     volume : float
         V_r [m^3], > 0.
+    thermal : tuple of (str, float)
+        Keys of the chamber law for this chamber, by name [SI] (see :class:`AirSpring`).
     """
 
     volume: float
+    thermal: tuple = ()
 
     def __post_init__(self) -> None:
+        object.__setattr__(self, "thermal", _law_keys(self.thermal))
         checks.within("reservoir.volume", self.volume, "volume")
 
 

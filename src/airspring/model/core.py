@@ -27,10 +27,12 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+import math
+
 import numpy as np
 
 from ..errors import InputError
-from ..physics.chambers import chamber_law
+from ..physics.chambers import UPWIND_BLEND, chamber_law
 from ..physics.flow import flow_law
 from .rigs import Rig, rig_class
 
@@ -128,6 +130,21 @@ def _add(g: dict, pairs) -> None:
         g[k] = g.get(k, 0.0) + v
 
 
+def _temperatures(chambers, cols, jacobian):
+    """Each chamber's temperature [K] and its gradient, and zero enthalpy-flow powers [W] (with
+    their gradients) for the connections to add to: ``(T, gT, power, gpower)``."""
+    T, gT = [], []
+    for law, im, qs, V, q, gV in chambers:
+        t, t_m, t_V, t_q = law.temperature(cols[im], V, q)
+        T.append(t)
+        if jacobian:
+            g = _comb((t_V, gV))
+            _add(g, [(im, t_m)])
+            _add(g, zip(qs, t_q or ()))
+            gT.append(g)
+    return T, gT, [0.0] * len(T), [{} for _ in T]
+
+
 def _floats(obj):
     """A copy of a part (law, rig) of a one-design model with its parameters as Python floats."""
     new = object.__new__(type(obj))
@@ -147,6 +164,7 @@ class _ScalarParts:
         self.connections = [(_floats(law), a, b) for law, a, b in model.connections]
         self.open = [float(o[0]) for o in model.open]
         self.p_atm = float(model.p_atm[0])
+        self.thermal, self.blend = model.thermal, float(model.blend[0])
 
 
 class _Geometry:
@@ -233,13 +251,17 @@ class Model:
         self.p_atm = col(lambda s: s.gas.atmospheric_pressure)
         self.P0 = col(lambda s: s.static_pressure)
         self.closed = first.is_closed
-        # chambers: the spring, then the reservoir
+        # chambers: the spring, then the reservoir, each law built for its chamber
         claw = chamber_law(first.gas.thermal)
-        self.chamber_laws = [claw.stack([claw.from_gas(s.gas, s.static_pressure) for s in self.suspensions])]
+        chambers = [s.chambers() for s in self.suspensions]
+        self.chamber_laws = [claw.stack([claw.from_chamber(s.gas, s.static_pressure, ch[i])
+                                         for s, ch in zip(self.suspensions, chambers)])
+                             for i in range(len(chambers[0]))]
+        self.thermal = bool(claw.has_temperature)
+        self.blend = UPWIND_BLEND * self.P0  # the width of the upwind blend [Pa]
         self.fixed_volume = [None]
         self.connections = []  # (law, up, down)
         if not self.closed:
-            self.chamber_laws.append(claw.stack([claw.from_gas(s.gas, s.static_pressure) for s in self.suspensions]))
             self.fixed_volume.append(col(lambda s: s.reservoir.volume))
             flaw = flow_law(first.pipe.law)
             self.connections.append((flaw.stack([flaw.from_pipe(s.pipe, s.gas) for s in self.suspensions]), 0, 1))
@@ -283,6 +305,7 @@ class Model:
         new.rig = self.rig.take(index)
         new.geometry = self.geometry.take(index)
         new.p_atm, new.P0, new.closed = self.p_atm[index], self.P0[index], self.closed
+        new.thermal, new.blend = self.thermal, self.blend[index]
         new.chamber_laws = [law.take(index) for law in self.chamber_laws]
         new.fixed_volume = [None if v is None else v[index] for v in self.fixed_volume]
         new.connections = [(law.take(index), a, b) for law, a, b in self.connections]
@@ -390,45 +413,86 @@ class Model:
         grads: list[dict] = [{} for _ in range(n)]
         gz = {r0 + j: c for j, c in dz_dur.items()}
         gz[n] = dz_de
-        # chambers: pressures and their gradients
-        P, gP = [], []
+        # chambers: pressures (and temperatures) and their gradients
+        P, gP, ch = [], [], []
+        thermal = parts.thermal
         for i, law in enumerate(parts.chamber_laws):
             im, qs = L.chamber_mass[i], range(L.chamber_states[i].start, L.chamber_states[i].stop)
             V = Vs if parts.fixed_volume[i] is None else parts.fixed_volume[i]
-            p, dp_dm, dp_dV, dp_dq = law.pressure(cols[im], V, tuple(cols[j] for j in qs))
+            q = tuple(cols[j] for j in qs)
+            p, dp_dm, dp_dV, dp_dq = law.pressure(cols[im], V, q)
             P.append(p)
+            gV = _comb((dVs, gz)) if (jacobian and i == 0) else {}
             if jacobian:
-                g = _comb((dp_dV * dVs, gz)) if i == 0 else {}
+                g = _comb((dp_dV, gV))
                 g[im] = g.get(im, 0.0) + dp_dm
                 _add(g, zip(qs, dp_dq or ()))
                 gP.append(g)
-        # connections: mass flows and their states
+            ch.append((law, im, qs, V, q, gV))
+        T, gT, power, gpower = _temperatures(ch, cols, jacobian) if thermal else ((), (), (), ())
+        # connections: mass flows and their states (and the enthalpy they carry)
         gdm: list[dict] = [{} for _ in P]
         mdot0 = 0.0
         for k, (law, a, b) in enumerate(parts.connections):
             ks = range(L.connection_states[k].start, L.connection_states[k].stop)
             q = tuple(cols[j] for j in ks)
             o = parts.open[k]
-            mdot, d_up, d_dn, d_q = law.mass_flow(P[a], P[b], q)
+            hot = thermal and getattr(law, "uses_temperature", False)
+            if thermal:  # the air in the connection: the upstream chamber's, smoothly blended
+                th = (math.tanh if one else np.tanh)((P[a] - P[b]) / parts.blend)
+                w, dw = 0.5 * (1.0 + th), 0.5 * (1.0 - th * th) / parts.blend
+                Tc = w * T[a] + (1.0 - w) * T[b]
+                if jacobian:
+                    gw = _comb((dw, gP[a]), (-dw, gP[b]))
+                    gTc = _comb((w, gT[a]), (1.0 - w, gT[b]), (T[a] - T[b], gw))
+            if hot:
+                mdot, d_up, d_dn, d_q, d_T = law.mass_flow(P[a], P[b], q, T=Tc)
+            else:
+                mdot, d_up, d_dn, d_q = law.mass_flow(P[a], P[b], q)
             mdot = o * mdot
             if k == 0:
                 mdot0 = mdot
             rates[L.chamber_mass[a]] = rates[L.chamber_mass[a]] - mdot
             rates[L.chamber_mass[b]] = rates[L.chamber_mass[b]] + mdot
             if law.state_names:
-                r, r_up, r_dn, r_q = law.state_rates(P[a], P[b], q)
+                if hot:
+                    r, r_up, r_dn, r_q, r_T = law.state_rates(P[a], P[b], q, T=Tc)
+                else:
+                    r, r_up, r_dn, r_q = law.state_rates(P[a], P[b], q)
                 for c, j in enumerate(ks):
                     rates[j] = r[c]
                     if jacobian:
-                        grads[j] = _comb((r_up[c], gP[a]), (r_dn[c], gP[b]))
+                        grads[j] = _comb((r_up[c], gP[a]), (r_dn[c], gP[b]), *(((r_T[c], gTc),) if hot else ()))
                         _add(grads[j], zip(ks, r_q[c]))
             if jacobian:
-                gm = _comb((o * d_up, gP[a]), (o * d_dn, gP[b]))
+                gm = _comb((o * d_up, gP[a]), (o * d_dn, gP[b]), *(((o * d_T, gTc),) if hot else ()))
                 _add(gm, ((j, o * c) for j, c in zip(ks, d_q or ())))
                 gdm[a] = _comb((1.0, gdm[a]), (-1.0, gm))
                 gdm[b] = _comb((1.0, gdm[b]), (1.0, gm))
+            if thermal:  # m T ds/dt: a gets mdot (h_a - h_c), b gets mdot (h_c - h_b), h = c_p T
+                cp, dT = parts.chamber_laws[a].cp, T[a] - T[b]
+                power[a] = power[a] + cp * mdot * (1.0 - w) * dT
+                power[b] = power[b] + cp * mdot * w * dT
+                if jacobian:
+                    gdT = _comb((1.0, gT[a]), (-1.0, gT[b]))
+                    gpower[a] = _comb((1.0, gpower[a]), (cp * (1.0 - w) * dT, gm), (cp * mdot * (1.0 - w), gdT),
+                                      (-cp * mdot * dT, gw))
+                    gpower[b] = _comb((1.0, gpower[b]), (cp * w * dT, gm), (cp * mdot * w, gdT), (cp * mdot * dT, gw))
         for i in range(len(P)):
             grads[L.chamber_mass[i]] = gdm[i]
+        # the chambers' own states (with temperature: driven by the enthalpy flows)
+        for i, (law, im, qs, V, q, gV) in enumerate(ch):
+            if not law.state_names:
+                continue
+            E = power[i] if thermal else 0.0
+            r, r_m, r_V, r_q, r_E = law.state_rates(cols[im], V, q, E)
+            for c, j in enumerate(qs):
+                rates[j] = r[c]
+                if jacobian:
+                    g = _comb((r_V[c], gV), *(((r_E[c], gpower[i]),) if thermal else ()))
+                    _add(g, [(im, r_m[c])])
+                    _add(g, zip(qs, r_q[c]))
+                    grads[j] = g
         # the spring force and the rig
         Ps = P[0]
         F = (Ps - parts.p_atm) * A
@@ -444,6 +508,9 @@ class Model:
         if want_signals:
             pr = P[1] if len(P) > 1 else np.nan
             signals = {"z": z, "area": A, "volume": Vs, "ps": Ps, "pr": pr, "force": F, "mass_flow": mdot0}
+            if thermal:
+                signals["ts"] = T[0]
+                signals["tr"] = T[1] if len(T) > 1 else np.nan
             signals.update(parts.rig.signals(ur, ee))
             phys = (A > 0) & (Vs > 0)
             for p in P:

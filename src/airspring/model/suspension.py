@@ -61,6 +61,12 @@ class Suspension:
             if p.restriction is None and p.diameter is not None and p.length is not None:
                 checks.within(f"{p.key}.diameter = {p.diameter:.6g} m with {p.key}.length = {p.length:.6g} m "
                               "give C_r (eq. 14)", p.restriction_coefficient(self.gas), "restriction")
+        from ..physics.chambers import chamber_law
+
+        claw = chamber_law(self.gas.thermal)
+        claw.check_chamber(self.spring.thermal, "spring")
+        if self.reservoir is not None:
+            claw.check_chamber(self.reservoir.thermal, "reservoir")
         names = [p.name for p in pipes]
         if len(set(names)) != len(names):
             raise InputError(f"pipe names must be unique, got {names}")
@@ -73,6 +79,18 @@ class Suspension:
                     f"spring.area = {self.spring.area:.6g} m^2 disagree: p_g A_s = {support:.6g} N but "
                     f"M g = {weight:.6g} N (must agree within {EQUILIBRIUM_TOLERANCE:.1%})"
                 )
+
+    def chambers(self) -> list:
+        """The chambers (:class:`~airspring.physics.chambers.Chamber`): the spring, then the
+        reservoir if any, with their static volumes, default wall areas and chamber-law keys."""
+        from ..physics.chambers import Chamber, default_wall_area
+
+        sp = self.spring
+        out = [Chamber("spring", sp.volume, default_wall_area("spring", sp.volume, sp.area), dict(sp.thermal))]
+        if self.reservoir is not None:
+            V = self.reservoir.volume
+            out.append(Chamber("reservoir", V, default_wall_area("reservoir", V), dict(self.reservoir.thermal)))
+        return out
 
     # -- operating point ---------------------------------------------------------------------
     @property

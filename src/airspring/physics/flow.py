@@ -11,6 +11,8 @@ Reynolds and Mach numbers.
 from __future__ import annotations
 
 import math
+from typing import ClassVar
+
 import numpy as np
 
 from ..errors import InputError
@@ -88,6 +90,9 @@ class FlowLaw(Law):
     """
 
     kind = "flow law"
+    #: True for a law that takes the temperature of the air it carries (``T=`` of
+    #: :meth:`mass_flow` and :meth:`state_rates`, which then also return d/dT).
+    uses_temperature: ClassVar[bool] = False
 
     @classmethod
     def from_pipe(cls, pipe, gas) -> "FlowLaw":
@@ -147,15 +152,21 @@ class Nieto2008Flow(FlowLaw):
     Parameters
     ----------
     coefficient : float
-        ``c = gamma C_r / (2 R T)`` [kg/(s Pa^2)].
+        ``c = gamma C_r / (2 R T)`` [kg/(s Pa^2)] at the gas temperature.
+    temperature : float
+        The gas temperature T [K] of ``coefficient``; with ``T=`` given the density scales as
+        ``1 / T`` (C_r kept).
     """
 
-    def __init__(self, coefficient: float) -> None:
+    uses_temperature = True
+
+    def __init__(self, coefficient: float, temperature: float = math.nan) -> None:
         self.coefficient = coefficient
+        self.temperature = temperature
 
     @classmethod
     def from_pipe(cls, pipe, gas) -> "Nieto2008Flow":
-        return cls(gas.gamma * pipe.restriction_coefficient(gas) / (2.0 * gas.RT))
+        return cls(gas.gamma * pipe.restriction_coefficient(gas) / (2.0 * gas.RT), gas.temperature)
 
     @classmethod
     def check_pipe(cls, pipe) -> None:
@@ -164,9 +175,10 @@ class Nieto2008Flow(FlowLaw):
             raise InputError(f"{pipe.key}: needs diameter and length, or restriction "
                              f"(got diameter = {pipe.diameter}, length = {pipe.length})")
 
-    def mass_flow(self, p_up, p_down, q=()):
-        c = self.coefficient
-        return c * (p_up * p_up - p_down * p_down), 2.0 * c * p_up, -2.0 * c * p_down, ()
+    def mass_flow(self, p_up, p_down, q=(), T=None):
+        c = self.coefficient if T is None else self.coefficient * self.temperature / T
+        out = c * (p_up * p_up - p_down * p_down), 2.0 * c * p_up, -2.0 * c * p_down, ()
+        return out if T is None else out + (-out[0] / T,)
 
 
 #: The registry of flow laws; configs name them with ``[pipe] law = "..."``.
