@@ -35,7 +35,7 @@ def static_equilibrium(suspension: Suspension, base_displacement: float = 0.0) -
 
     Solves ``(P(z) - p_atm) A_s(z) = M g`` for ``z = z0 + x - y``: the conserved air fills
     spring and reservoir at one density, so its pressure is the chamber law's for the total air
-    mass in ``V_s(z) + V_r`` (:mod:`airspring.physics.chambers`; polytropic:
+    mass in ``V_s(z) + V_r`` at rest (``rest_pressure``, :mod:`airspring.physics.chambers`; polytropic:
     ``P(z) = P0 ((V_s(z0) + V_r) / (V_s(z) + V_r))^n``); a closed spring has V_r = 0.
     """
     M = suspension.mass
@@ -51,7 +51,7 @@ def static_equilibrium(suspension: Suspension, base_displacement: float = 0.0) -
     m_total = law.mass(P0, sp.volume + Vr)
 
     def g(z):
-        P = law.pressure(m_total, sp.volume_at(z) + Vr)[0]
+        P = law.rest_pressure(m_total, sp.volume_at(z) + Vr)
         return (P - gas.atmospheric_pressure) * sp.area_at(z) - W
 
     lo, hi = sp.physical_range

@@ -206,6 +206,8 @@ class Adiabatic(Polytropic):
     ``P = P0 (rho / rho0)^gamma`` (no heat exchange, reversible; e.g. Moran & Shapiro,
     Fundamentals of Engineering Thermodynamics, isentropic ideal-gas process)."""
 
+    name = "adiabatic"
+
     @classmethod
     def from_gas(cls, gas, static_pressure):
         return cls(static_pressure, gas.RT, gas.gamma)
