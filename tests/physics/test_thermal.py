@@ -178,10 +178,9 @@ def test_mass_and_energy_are_conserved_through_a_10_mm_step():
     assert np.max(np.abs(Q)) > 1e-2 * np.max(np.abs(W))  # heat is exchanged: the test is not adiabatic
     # and the temperatures relax to the wall's
     longer = air.simulate(s, air.Step(10e-3), 30.0, n_points=301)
-    core = air.Model(s)
-    sig = core.outputs(longer.states, longer.y)
-    assert sig["ts"][-1] == pytest.approx(s.gas.temperature, rel=1e-6)
-    assert sig["tr"][-1] == pytest.approx(s.gas.temperature, rel=1e-6)
+    assert longer.ts[0] > s.gas.temperature + 1.0  # the step compressed the spring's air
+    assert longer.ts[-1] == pytest.approx(s.gas.temperature, rel=1e-6)
+    assert longer.tr[-1] == pytest.approx(s.gas.temperature, rel=1e-6)
     assert longer.x[-1] == pytest.approx(air.static_equilibrium(s, 10e-3), rel=1e-5)
 
 
@@ -294,3 +293,17 @@ def test_python_api_refuses_keys_of_another_law():
     sp = dataclasses.replace(base.spring, thermal={"thermal_time_constant": 1.0})
     with pytest.raises(air.InputError, match=r"spring.thermal_time_constant: not a key of chamber law 'isothermal'"):
         base.replace(spring=sp)
+
+
+def test_switching_with_a_fixed_valve_is_the_single_run():
+    from airspring.control.controllers import FixedValve
+    from airspring.solvers.switching import simulate_switching
+
+    base = _suspension(tau_s=0.3, tau_r=1.0)
+    s = base.replace(pipes=air.load_config("nieto2008").pipes)
+    sw = simulate_switching(s, air.Sine(8e-3, 3.0), 2.0, FixedValve("cr1e-8"), warn=False).result
+    r = air.simulate(s.with_pipe("cr1e-8"), air.Sine(8e-3, 3.0), 2.0, t_eval=sw.t,
+                     options=air.SolverOptions(rtol=1e-9, atol=1e-12))
+    assert np.max(np.abs(sw.x - r.x)) < 1e-7 * 8e-3 * 100
+    assert np.allclose(sw.ts, r.ts, rtol=1e-6, atol=0)
+    assert np.ptp(sw.air_mass) <= 1e-12 * sw.air_mass[0]

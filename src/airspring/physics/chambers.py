@@ -230,6 +230,11 @@ UPWIND_BLEND = 1e-3
 DEFAULT_HEAT_TRANSFER_COEFFICIENT = 10.0
 
 
+def _exp(x):
+    """exp of a Python float (the one-design path) or an array."""
+    return math.exp(x) if isinstance(x, float) else np.exp(x)
+
+
 def default_wall_area(table: str, volume: float, area: float | None = None) -> float:
     """The wall area [m^2] of a chamber from its size, when ``wall_area`` is not given.
 
@@ -339,12 +344,12 @@ class HeatTransfer(ChamberLaw):
 
     def pressure(self, m, V, q=()):
         g = self.gamma
-        P = self.p_ref * (m / (V * self.rho_ref)) ** g * np.exp(q[0])
+        P = self.p_ref * (m / (V * self.rho_ref)) ** g * _exp(q[0])
         return P, g * P / m, -g * P / V, (P,)
 
     def temperature(self, m, V, q=()):
         g1 = self.gamma - 1.0
-        T = self.T_ref * (m / (V * self.rho_ref)) ** g1 * np.exp(q[0])
+        T = self.T_ref * (m / (V * self.rho_ref)) ** g1 * _exp(q[0])
         return T, g1 * T / m, -g1 * T / V, (T,)
 
     def state_rates(self, m, V, q, power):

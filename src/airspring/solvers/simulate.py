@@ -111,7 +111,7 @@ def _signals(core: Model, suspension: Suspension, U, e) -> dict:
     re, ma = flow_numbers(suspension, sig["mass_flow"], sig["ps"], sig["pr"])
     out = {k: sig.get(k) for k in ("x", "v", "y")}  # the mass rig's; None on the stiffness rig
     out.update({k: sig[k] for k in ("z", "ps", "pr", "force", "mass_flow", "air_mass")})
-    out.update(reynolds=re, mach=ma)
+    out.update(reynolds=re, mach=ma, ts=sig.get("ts"), tr=sig.get("tr"))
     return out
 
 
@@ -153,6 +153,9 @@ class SimulationResult:
         Where the run left the model's validity, one note a kind
         (:mod:`airspring.model.validity`).
     state_names : list of str
+    ts, tr : ndarray or None
+        Air temperatures in spring and reservoir [K] (a chamber law with a temperature,
+        ``heat_transfer``; tr NaN for a closed spring); None for the others.
     """
 
     t: np.ndarray
@@ -177,9 +180,12 @@ class SimulationResult:
     notes: list[str] = field(default_factory=list)
     state_names: list[str] = field(default_factory=list)
     validity: list = field(default_factory=list)
+    ts: np.ndarray | None = None
+    tr: np.ndarray | None = None
 
     def to_csv(self, path) -> None:
-        """Write ``time_s, [x_m, y_m,] z_m, ps_pa, pr_pa, force_n, mass_flow_kg_s`` atomically."""
+        """Write ``time_s, [x_m, y_m,] z_m, ps_pa, pr_pa, force_n, mass_flow_kg_s[, ts_k, tr_k]``
+        atomically."""
         from ..io.results import write_table
 
         cols = {"time_s": self.t}
@@ -188,6 +194,8 @@ class SimulationResult:
             cols["y_m"] = self.y
         cols.update({"z_m": self.z, "ps_pa": self.ps, "pr_pa": self.pr, "force_n": self.force,
                      "mass_flow_kg_s": self.mass_flow})
+        if self.ts is not None:
+            cols.update({"ts_k": self.ts, "tr_k": self.tr})
         write_table(path, cols)
 
     def plot(self, path=None, *, title: str | None = None):
