@@ -307,3 +307,19 @@ def test_switching_with_a_fixed_valve_is_the_single_run():
     assert np.max(np.abs(sw.x - r.x)) < 1e-7 * 8e-3 * 100
     assert np.allclose(sw.ts, r.ts, rtol=1e-6, atol=0)
     assert np.ptp(sw.air_mass) <= 1e-12 * sw.air_mass[0]
+
+
+def test_the_closed_forms_read_the_index_of_the_law():
+    """The design search's closed forms (eqs. 25-29) take n from the chamber law: gamma for
+    adiabatic (gas.polytropic_index stays 1), and refuse heat_transfer (frequency-dependent)."""
+    from airspring.physics.chambers import chamber_index
+
+    P = 2.0e5
+    assert chamber_index(air.Gas(), P) == pytest.approx(1.0, rel=1e-14)
+    assert chamber_index(air.Gas(polytropic_index=1.2), P) == pytest.approx(1.2, rel=1e-14)
+    assert chamber_index(air.Gas(thermal="adiabatic"), P) == pytest.approx(GAMMA, rel=1e-14)
+    with pytest.raises(air.InputError, match="heat_transfer.*has states"):
+        chamber_index(air.Gas(thermal="heat_transfer"), P)
+    lm = air.LinearModel.from_suspension(_suspension("adiabatic"))
+    sp, P0 = _suspension("adiabatic").spring, _suspension("adiabatic").static_pressure
+    assert lm.K_VS == pytest.approx(GAMMA * P0 * sp.area * sp.volume_slope / sp.volume, rel=1e-12)

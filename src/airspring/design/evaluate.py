@@ -9,6 +9,7 @@ import math
 
 import numpy as np
 
+from ..physics.chambers import chamber_index
 from ..model.linear import stiffness_terms, transition_frequency, transmissibility, transmissibility_at_transition
 from .spec import DesignSpec
 
@@ -50,7 +51,7 @@ class Evaluator:
         sp, gas = self.spec.base.spring, self.spec.base.gas
         shape = (-1,) + (1,) * (max(np.ndim(Vs), np.ndim(Vr), np.ndim(restriction)) - 1)
         return stiffness_terms(self.pg.reshape(shape), self.P.reshape(shape), sp.area, sp.area_slope,
-                               Vs, sp.volume_slope, Vr, restriction, gas.polytropic_index, gas.gamma)
+                               Vs, sp.volume_slope, Vr, restriction, chamber_index(gas, float(np.ravel(self.P)[0])), gas.gamma)
 
     def transition(self, Vs, Vr):
         """theta [-], f_tr [Hz], |X/Y|_tr [-], K [N/m], K_S [N/m], shapes [mass, volume]."""

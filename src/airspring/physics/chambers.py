@@ -23,7 +23,7 @@ from ..errors import InputError
 from .registry import Law, Param, Registry
 
 __all__ = ["ChamberLaw", "Chamber", "Isothermal", "Polytropic", "Adiabatic", "HeatTransfer", "CHAMBER_LAWS",
-           "default_wall_area", "UPWIND_BLEND",
+           "default_wall_area", "UPWIND_BLEND", "chamber_index",
            "register_chamber_law", "chamber_law", "default_chamber_law"]
 
 
@@ -383,6 +383,26 @@ CHAMBER_LAWS.register("isothermal", Isothermal)
 CHAMBER_LAWS.register("polytropic", Polytropic)
 CHAMBER_LAWS.register("adiabatic", Adiabatic)
 CHAMBER_LAWS.register("heat_transfer", HeatTransfer)
+
+
+def chamber_index(gas, pressure: float) -> float:
+    """The polytropic index n of ``gas``'s chamber law for the closed forms (eqs. 21-40):
+    ``(m / P) dP/dm`` at the static absolute pressure ``pressure`` [Pa] (1 isothermal, n
+    polytropic, gamma adiabatic).
+
+    Raises
+    ------
+    InputError
+        For a law with states of its own (heat_transfer: its index depends on the frequency).
+    """
+    law = chamber_law(gas.thermal)
+    if law.state_names:
+        raise InputError(f"chamber law {law.name!r} has states: the closed forms of eqs. 21-40 do not apply; "
+                         "use airspring.linearize")
+    P, V = float(pressure), 1e-3
+    claw = law.from_gas(gas, P)
+    m = claw.mass(P, V)
+    return float(claw.pressure(m, V)[1] * m / P)
 
 
 def register_chamber_law(name: str, cls: type | None = None, *, replace: bool = False):
