@@ -16,6 +16,7 @@ import math
 
 import numpy as np
 
+from ..physics.chambers import chamber_index
 from ..model.linear import stiffness_terms, transition_frequency, transmissibility, transmissibility_at_transition
 from .spec import DesignSpec
 
@@ -76,7 +77,7 @@ class Evaluator:
             return {"K_AS": K_AS, "K_VS": K_S - K_AS}
         shape = (-1,) + (1,) * (max(np.ndim(Vs), np.ndim(Vr), np.ndim(restriction)) - 1)
         return stiffness_terms(self.pg.reshape(shape), self.P.reshape(shape), sp.area, sp.area_slope,
-                               Vs, sp.volume_slope, Vr, restriction, gas.polytropic_index, gas.gamma)
+                               Vs, sp.volume_slope, Vr, restriction, chamber_index(gas, float(np.ravel(self.P)[0])), gas.gamma)
 
     # -- any laws: one linear model per point ---------------------------------------------------
     def model(self, Vs: float, Vr: float, mass: int, pipe: int):
