@@ -28,7 +28,7 @@ from .files import MAX_CONFIG_BYTES, input_stat, read_csv_columns, read_text
 from .keys import unknown_key
 from . import toml_writer
 from ..physics.chambers import chamber_law
-from ..physics.flow import flow_law
+from ..physics.flow import default_flow_law, flow_law
 from ..physics.gas import Gas
 from ..model.suspension import EQUILIBRIUM_TOLERANCE, Suspension
 from ..units import to_si
@@ -99,10 +99,21 @@ def _section(data: dict, name: str, source: str, law=None) -> dict:
     for k in sec:
         if k not in valid:
             err = _unknown(f"{name}.{k}", valid)
-            if law is not None and law.parameters:
-                err = ConfigError(f"{err} ({law.kind} {law.name!r} adds: {', '.join(sorted(law.parameters))})")
+            if law is not None:
+                err = ConfigError(f"{err} ({law.kind} {law.name!r} adds: "
+                                  f"{', '.join(sorted(law.parameters)) or 'none'}{_other_laws(k, law)})")
             raise err
     return sec
+
+
+def _other_laws(key: str, law) -> str:
+    """``"; 'key' is a key of flow law 'a', 'b'"`` when other registered flow laws take ``key``."""
+    if law.kind != "flow law":
+        return ""
+    from ..physics.flow import FLOW_LAWS
+
+    others = [n for n in FLOW_LAWS.names() if key in FLOW_LAWS.get(n).parameters]
+    return f"; {key!r} is a key of flow law {', '.join(map(repr, others))}" if others else ""
 
 
 def _law(data: dict, name: str, key: str, lookup):
@@ -118,11 +129,22 @@ def _law(data: dict, name: str, key: str, lookup):
 
 
 def _law_parameters(sec: dict, section: str, law) -> dict:
-    """The law's own keys of a table, in SI (units as the law declares them)."""
-    try:
-        return {k: to_si(sec[k], p.unit, name=f"{section}.{k}") for k, p in law.parameters.items() if k in sec}
-    except InputError as exc:
-        raise ConfigError(str(exc)) from None
+    """The law's own keys of a table, in SI (units as the law declares them; a ``"bool"``
+    parameter is a TOML boolean, 1.0 or 0.0)."""
+    out = {}
+    for k, p in law.parameters.items():
+        if k not in sec:
+            continue
+        if p.unit == "bool":
+            if not isinstance(sec[k], bool):
+                raise ConfigError(f"{section}.{k} = {sec[k]!r}: must be true or false")
+            out[k] = float(sec[k])
+            continue
+        try:
+            out[k] = to_si(sec[k], p.unit, name=f"{section}.{k}")
+        except InputError as exc:
+            raise ConfigError(str(exc)) from None
+    return out
 
 
 def _value(sec: dict, section: str, key: str, *, default: bool = True):
@@ -286,7 +308,9 @@ def parse_config(data: dict, *, source: str = "config", base_dir: Path | None = 
 
 
 def _pipe(data: dict, section: str, name: str, source: str) -> Pipe:
-    law = _law(data, section, "law", flow_law)
+    sec = data.get(section, {}) if "." not in section else data["pipes"][name]
+    given = isinstance(sec, dict) and "restriction" in sec
+    law = _law(data, section, "law", lambda n: flow_law(default_flow_law(given) if n is None else n))
     sec = _section(data, section, source, law)
     return _build(Pipe, name=name, law=sec.get("law"), parameters=_law_parameters(sec, section, law),
                   diameter=_value(sec, section, "diameter"), length=_value(sec, section, "length"),

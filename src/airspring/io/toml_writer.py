@@ -106,7 +106,10 @@ def _quantities(section: str, pairs, notes: Mapping[str, str]) -> list[str]:
     for key, value, kind in pairs:
         if value is None:
             continue
-        text = repr(float(value)) if kind == "dimensionless" else toml_string(quantity_text(value, kind))
+        if kind == "bool":
+            text = "true" if value else "false"
+        else:
+            text = repr(float(value)) if kind == "dimensionless" else toml_string(quantity_text(value, kind))
         out.append(_line(key, text, notes, f"{section}.{key}"))
     return out
 

@@ -16,7 +16,7 @@ import numpy as np
 
 from .. import checks
 from ..errors import InputError
-from ..physics.flow import flow_law, poiseuille_restriction
+from ..physics.flow import default_flow_law, flow_law, poiseuille_restriction
 from ..physics.gas import Gas
 
 if TYPE_CHECKING:
@@ -272,9 +272,10 @@ class Reservoir:
 class Pipe:
     """A pipe connecting the spring to the reservoir.
 
-    Give ``diameter`` and ``length`` (laminar Hagen-Poiseuille restriction, eq. 14), or the
-    restriction coefficient ``restriction`` directly (then ``diameter``, if also given, is used only
-    for the Reynolds and Mach numbers).
+    Give ``diameter`` and ``length`` (default law ``"pipe"``: compressible flow in every regime),
+    or the restriction coefficient ``restriction`` directly (default law ``"laminar"``; then
+    ``diameter``, if also given, is used only for the Reynolds and Mach numbers). The paper's
+    law, eq. (13), is ``law = "nieto2008"`` (explicitly).
 
     Parameters
     ----------
@@ -288,9 +289,10 @@ class Pipe:
         C_r [m^3/(Pa s)].
     law : str or None
         The flow law by its registry name (:mod:`airspring.physics.flow`); None: the default,
-        ``"nieto2008"`` (the paper's eq. 13).
+        ``"laminar"`` for a pipe given by ``restriction``, else ``"pipe"`` (set on construction).
     parameters : tuple of (str, float)
-        Parameters of a registered flow law beyond diameter, length and restriction [SI].
+        Parameters of a registered flow law beyond diameter, length and restriction [SI]
+        (``inertance`` as 1.0 or 0.0); the law's defaults are filled in on construction.
     """
 
     name: str = "pipe"
@@ -317,7 +319,19 @@ class Pipe:
                 raise InputError(f"{key}: give restriction, or diameter and length, not both "
                                  f"(restriction = {self.restriction:.6g} m^3/(Pa*s), length = {self.length:.6g} m)")
         object.__setattr__(self, "parameters", tuple(sorted((str(k), float(v)) for k, v in dict(self.parameters).items())))
-        flow_law(self.law).check_pipe(self)
+        if self.law is None:
+            object.__setattr__(self, "law", default_flow_law(self.restriction is not None))
+        law = flow_law(self.law)
+        law.check_pipe(self)
+        given = dict(self.parameters)
+        filled = {k: float(p.default) for k, p in law.parameters.items() if p.default is not None and k not in given}
+        if filled:
+            object.__setattr__(self, "parameters", tuple(sorted({**given, **filled}.items())))
+
+    def flow_law_class(self) -> type:
+        """The flow-law class that models this pipe (its law, or the law's variant with
+        inertance): :meth:`~airspring.physics.flow.FlowLaw.law_class`."""
+        return flow_law(self.law).law_class(self)
 
     def restriction_coefficient(self, gas: Gas) -> float:
         """C_r [m^3/(Pa s)]: the given one, or eq. (14) with the gas viscosity."""

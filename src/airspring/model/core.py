@@ -31,7 +31,6 @@ import numpy as np
 
 from ..errors import InputError
 from ..physics.chambers import chamber_law
-from ..physics.flow import flow_law
 from .rigs import Rig, rig_class
 
 __all__ = ["Model", "StateLayout", "Evaluation", "structure_key", "group_by_structure"]
@@ -101,7 +100,7 @@ class Evaluation:
 def structure_key(suspension, rig) -> tuple:
     """What must agree for designs to share one :class:`Model`: the rig, the laws, closedness."""
     pipe = suspension.pipe
-    flow = None if pipe is None else flow_law(pipe.law)
+    flow = None if pipe is None else pipe.flow_law_class()
     return (rig_class(rig), chamber_law(suspension.gas.thermal), flow, suspension.is_closed)
 
 
@@ -241,7 +240,7 @@ class Model:
         if not self.closed:
             self.chamber_laws.append(claw.stack([claw.from_gas(s.gas, s.static_pressure) for s in self.suspensions]))
             self.fixed_volume.append(col(lambda s: s.reservoir.volume))
-            flaw = flow_law(first.pipe.law)
+            flaw = first.pipe.flow_law_class()
             self.connections.append((flaw.stack([flaw.from_pipe(s.pipe, s.gas) for s in self.suspensions]), 0, 1))
         self.open = [np.ones(self.B) for _ in self.connections]
         self.layout = self._layout()

@@ -120,11 +120,12 @@ def _law_constants(suspension: Suspension, P: float) -> tuple[float, float]:
     ``n = (m / P) dP/dm`` of the chamber law at the static state (1 isothermal, n polytropic);
     ``W = (dP_r/dm_r) (d mdot/d P_s)`` at equal static pressures, which is eq. (24)'s
     ``W = n gamma C_r P / V_r`` for the paper's law (eq. 13). The closed forms hold for chamber
-    laws that are functions of the density and for flow laws without states; others raise (use
+    laws that are functions of the density and for flow laws without states; a law with the air
+    column's inertance (``inertance = true``) enters by its steady law's zero-flow conductance (the
+    Helmholtz mode is left out); other laws with states raise (use
     :func:`airspring.model.linearize.linearize`).
     """
     from ..physics.chambers import chamber_law
-    from ..physics.flow import flow_law
 
     gas, V = suspension.gas, suspension.spring.volume
     law = chamber_law(gas.thermal)
@@ -141,10 +142,14 @@ def _law_constants(suspension: Suspension, P: float) -> tuple[float, float]:
     pipe = suspension.pipe
     if pipe is None:
         return n, 0.0
-    flaw = flow_law(pipe.law)
+    flaw = pipe.flow_law_class()
+    if flaw.state_names and hasattr(flaw, "steady_class"):
+        # the air column's inertance (a state): the closed forms take the steady law's zero-flow
+        # conductance and leave the Helmholtz mode out (airspring.linearize keeps it)
+        flaw = flaw.steady_class()
     if flaw.state_names:
-        raise InputError(f"flow law {flaw.name!r} of pipe {pipe.name!r} has states: the closed forms of "
-                         "eqs. 21-40 do not apply; use airspring.linearize")
+        raise InputError(f"flow law {flaw.name!r} of pipe {pipe.name!r} has states ({', '.join(flaw.state_names)}): "
+                         "the closed forms of eqs. 21-40 do not apply; use airspring.linearize")
     _, G, _, _ = flaw.from_pipe(pipe, gas).mass_flow(P, P, ())
     Vr = suspension.reservoir.volume
     dPr_dm = claw.pressure(claw.mass(P, Vr), Vr)[1]

@@ -144,7 +144,8 @@ class Suspension:
         if self.reservoir is None:
             raise InputError("restriction given for a closed spring: add a [reservoir] first")
         label = name or f"cr{restriction:.3g}"
-        return self.replace(pipes=(Pipe(name=label, restriction=restriction),))
+        laws = {p.law for p in self.pipes}
+        return self.replace(pipes=(Pipe(name=label, restriction=restriction, law=_restriction_law(laws)),))
 
     # -- named parameters (identification, sweeps, design) -------------------------------------
     #: Parameters addressable by name, with their kind of quantity (units at the edge).
@@ -212,7 +213,9 @@ class Suspension:
                 if parts[0] == "pipes" and p.name != parts[1]:
                     new.append(p)
                 elif field == "restriction":
-                    new.append(Pipe(name=p.name, restriction=value, diameter=p.diameter))
+                    keep = _restriction_law({p.law})
+                    new.append(Pipe(name=p.name, restriction=value, diameter=p.diameter, law=keep,
+                                    parameters=p.parameters if keep == p.law else ()))
                 else:
                     if p.restriction is not None:
                         raise InputError(f"parameter {name!r}: pipe {p.name!r} is given by its restriction")
@@ -237,3 +240,15 @@ class Suspension:
     def without_mass(self) -> "Suspension":
         """The same suspension on the stiffness rig (no sprung mass)."""
         return self.replace(load=dataclasses.replace(self.load, mass=None))
+
+
+def _restriction_law(laws: set) -> str | None:
+    """The law of a pipe that a restriction replaces: the pipes' one law if it takes a restriction
+    (``nieto2008``, ``laminar``), else None (the default for a restriction, ``laminar``)."""
+    from ..physics.flow import flow_law
+
+    if len(laws) == 1:
+        (law,) = laws
+        if law is not None and flow_law(law).takes_restriction:
+            return law
+    return None

@@ -67,7 +67,7 @@ def _unidentified_suspension() -> Suspension:
     area = RIG["mass"] * RIG["gravity"] / RIG["mass_rig_pressure"]
     spring = AirSpring(height=RIG["height"], area=area, area_slope=0.0, volume=1e-3,
                        min_height=None, max_height=None)
-    pipes = tuple(Pipe(name=r.label, restriction=1e-7) for r in TABLE1)
+    pipes = tuple(Pipe(name=r.label, restriction=1e-7, law="nieto2008") for r in TABLE1)
     return Suspension(spring=spring, load=Load(mass=RIG["mass"], pressure=RIG["mass_rig_pressure"],
                                                gravity=RIG["gravity"]),
                       reservoir=Reservoir(RIG["reservoir_volume"]), pipes=pipes)
@@ -116,7 +116,7 @@ def preset_suspension(result: IdentificationResult, rig: str) -> Suspension:
         load = Load(mass=mass, pressure=mass_pressure, gravity=gravity)
     else:
         load = Load(pressure=_written(RIG["stiffness_rig_pressure"], "bar", "pressure"), gravity=gravity)
-    pipes = tuple(Pipe(name=label, restriction=_written(cr[label], "m^3/(Pa*s)", "restriction"))
+    pipes = tuple(Pipe(name=label, restriction=_written(cr[label], "m^3/(Pa*s)", "restriction"), law="nieto2008")
                   for label in PIPE_LABELS)
     return Suspension(spring=spring, load=load, reservoir=Reservoir(_written(RIG["reservoir_volume"], "L", "volume")),
                       pipes=pipes)

@@ -1,0 +1,202 @@
+"""Compressible pipe flow in every regime: the numerics of flow law ``"pipe"`` (:mod:`.flow`).
+
+Pure, vectorised functions of NumPy arrays (or floats), no law classes. In the signed Reynolds
+number ``rho = 4 mdot / (pi D mu)`` and the pressure scale ``c = (mu / D) sqrt(R T)`` [Pa] the
+isothermal compressible pipe relation with friction, minor losses and acceleration (Shapiro, The
+Dynamics and Thermodynamics of Compressible Fluid Flow, 1953, ch. 6; White, Fluid Mechanics,
+sec. 9.9)
+
+    P_1^2 - P_2^2 = R T G^2 (f L/D + K + 2 ln(P_1/P_2)),    G = mdot / A_p,
+
+reads ``E(rho) = Phi(rho) + 2 rho^2 ln(P_1/P_2) - (P_1^2 - P_2^2) / c^2 = 0`` with the odd,
+smooth loss function ``Phi(rho) = 64 (L/D) rho g(|rho|) + K rho^3 / sqrt(rho^2 + 1)``:
+
+* ``g(Re) = Re f / 64`` from Churchill's all-regime Darcy friction factor (Churchill, Chem. Eng.
+  84(24), 1977): ``f = 8 [(8/Re)^12 + (A + B)^-1.5]^(1/12)``, ``A = [-2.457 ln((7/Re)^0.9 +
+  0.27 eps/D)]^16``, ``B = (37530/Re)^16``; 64/Re laminar, Colebrook turbulent, smooth between.
+  ``f L/D G^2`` is then ``64 (L/D) rho g (mu/D)^2``, linear in the flow at low Re (smooth through
+  zero flow); below Re = 1, ``g = 1`` exactly (Churchill's correction there is below 1e-120).
+* the minor loss ``K G |G|`` with ``|G|`` smoothed as ``G^2 / sqrt(G^2 + G_s^2)``, ``G_s`` the
+  flux at Re = 1: C-infinity through zero flow, relative change below 1e-8 of the minor loss at
+  Re > 1e4, and below 1e-9 of the laminar friction at Re < 1e-3 (where ``pipe`` is ``laminar``).
+
+Choking: with the upstream pressure fixed the flow peaks where ``P_2 = G sqrt(R T)`` (exit Mach
+number ``1/sqrt(gamma)``, isothermal choking; Shapiro ch. 6: ``x^2 - 1 - 2 ln x = f L/D + K`` with
+``x = P_1 / P_2*``); below that downstream pressure the flow stays at the choked rate. The law
+uses ``P_e = max(P_2, P_2*)``, C1 because ``d mdot / d P_2 = 0`` at ``P_2*``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["churchill", "darcy_friction_factor", "loss_function", "choke_pressure", "steady_reynolds",
+           "drive", "choke_ratio_bound", "RE_SMOOTH"]
+
+#: The Reynolds number below which the minor loss is smoothed, and Churchill's g is 1 [-].
+RE_SMOOTH = 1.0
+
+
+def churchill(re, rel_roughness):
+    """``g = Re f / 64`` of Churchill's (1977) friction factor and ``dg/dRe``, for ``Re >= 0``.
+
+    Parameters
+    ----------
+    re : ndarray or float
+        Reynolds number (>= 0) [-].
+    rel_roughness : ndarray or float
+        eps / D [-].
+    """
+    r = np.maximum(re, RE_SMOOTH)
+    t = (7.0 / r) ** 0.9
+    w = t + 0.27 * rel_roughness
+    a0 = -2.457 * np.log(w)
+    A = a0**16
+    B = (37530.0 / r) ** 16
+    AB = A + B
+    h = (r / 8.0) ** 12 * AB**-1.5
+    g = (1.0 + h) ** (1.0 / 12.0)
+    dA = 16.0 * a0**15 * 2.457 * 0.9 * t / (r * w)
+    dB = -16.0 * B / r
+    dh = h * (12.0 / r - 1.5 * (dA + dB) / AB)
+    dg = np.where(re > RE_SMOOTH, (1.0 + h) ** (-11.0 / 12.0) * dh / 12.0, 0.0)
+    return g, dg
+
+
+def darcy_friction_factor(re, rel_roughness=0.0):
+    """Darcy friction factor f [-] by Churchill (1977), all regimes (64/Re laminar)."""
+    re = np.asarray(re, float)
+    return 64.0 * churchill(re, rel_roughness)[0] / re
+
+
+def loss_function(rho, LD, K, e):
+    """``Phi(rho)`` and ``Phi'(rho)``: friction and minor loss in reduced form (module docstring)."""
+    a = np.abs(rho)
+    g, dg = churchill(a, e)
+    s2 = rho * rho + RE_SMOOTH**2
+    s = np.sqrt(s2)
+    phi = 64.0 * LD * rho * g + K * rho**3 / s
+    dphi = 64.0 * LD * (g + a * dg) + K * (3.0 * rho * rho / s - rho**4 / (s * s2))
+    return phi, dphi
+
+
+def _newton(fun, lo, hi, x, maxit: int = 80):
+    """Safeguarded vectorised Newton for an increasing ``fun`` (returns F, F') bracketed by
+    [lo, hi]: a Newton step that leaves the bracket is replaced by bisection."""
+    for _ in range(maxit):
+        F, dF = fun(x)
+        lo = np.where(F < 0, x, lo)
+        hi = np.where(F > 0, x, hi)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            step = np.where(F == 0, 0.0, F / dF)
+        xn = x - step
+        bad = ~((xn >= lo) & (xn <= hi)) | ~np.isfinite(xn)
+        xn = np.where(bad, 0.5 * (lo + hi), xn)
+        done = np.all((np.abs(xn - x) <= 1e-13 * np.abs(x)) | (hi - lo <= 1e-15 * hi) | (F == 0))
+        x = xn
+        if done:
+            break
+    return x
+
+
+def choke_ratio_bound(K):
+    """``1 / x_K`` with ``x_K^2 - 1 - 2 ln x_K = K``: the choked exit pressure is at most this
+    fraction of the upstream one (friction only lowers it) [-]."""
+    K = np.asarray(K, float)
+    x = np.sqrt(1.0 + K) + 1.0  # above the root; Newton on a convex increasing function
+    for _ in range(60):
+        F = x * x - 1.0 - 2.0 * np.log(x) - K
+        x = np.where(K > 0, x - F / (2.0 * x - 2.0 / x), 1.0)
+    return 1.0 / x
+
+
+def choke_pressure(p_hi, c, LD, K, e):
+    """The choked exit pressure ``P_2* = c rho*`` [Pa] for upstream ``p_hi`` [Pa], with
+    ``dP_2*/dp_hi`` and ``dP_2*/dc``: ``rho*^2 + Phi(rho*) + 2 rho*^2 ln(pi_h / rho*) = pi_h^2``,
+    ``pi_h = p_hi / c`` (module docstring)."""
+    ph = p_hi / c
+    ph2 = ph * ph
+    a, b = 1.0 + K, 64.0 * LD
+    upper = 2.0 * (ph2 + 0.5 * K) / (b + np.sqrt(b * b + 4.0 * a * (ph2 + 0.5 * K)))
+    upper = np.minimum(upper, ph)
+
+    def fun(x):
+        phi, dphi = loss_function(x, LD, K, e)
+        ln = np.log(ph / np.maximum(x, 1e-300))
+        return x * x + phi + 2.0 * x * x * ln - ph2, dphi + 4.0 * x * ln
+
+    rho = _newton(fun, 0.0 * ph, upper, upper)
+    _, dH = fun(rho)
+    drho = -(2.0 * rho * rho / ph - 2.0 * ph) / dH
+    return c * rho, drho, rho - ph * drho
+
+
+def _effective(p1, p2, c, LD, K, e, bound):
+    """Upstream and downstream pressures with the choke applied, ``(pu, pd, fwd, map)``, ``map``
+    the derivatives ``(d pe/d p_hi, d pe/d p_lo, d pe/d c)`` of the limited pressure ``pe``."""
+    fwd = p1 >= p2
+    hi, lo = np.maximum(p1, p2), np.minimum(p1, p2)
+    zero = 0.0 * hi
+    if np.all(lo >= bound * hi):  # no choking possible anywhere: skip the choke solve
+        pe, maps = lo, (zero, zero + 1.0, zero)
+    else:
+        ps, dps_dhi, dps_dc = choke_pressure(hi, c, LD, K, e)
+        choked = lo < ps
+        pe = np.where(choked, ps, lo)
+        maps = (np.where(choked, dps_dhi, 0.0), np.where(choked, 0.0, 1.0), np.where(choked, dps_dc, 0.0))
+    return np.where(fwd, hi, pe), np.where(fwd, pe, hi), fwd, maps
+
+
+def _chain(d_pu, d_pd, d_c, fwd, maps):
+    """Derivatives in (p1, p2, c) from those in the effective (pu, pd) and c."""
+    e_hi, e_lo, e_c = maps
+    d_p1 = np.where(fwd, d_pu + d_pd * e_hi, d_pu * e_lo)
+    d_p2 = np.where(fwd, d_pd * e_lo, d_pd + d_pu * e_hi)
+    return d_p1, d_p2, d_c + np.where(fwd, d_pd, d_pu) * e_c
+
+
+def steady_reynolds(p1, p2, c, LD, K, e, bound):
+    """The steady signed Reynolds number from p1 to p2 [Pa] and its derivatives in p1, p2 and c.
+
+    Solved by safeguarded Newton for ``|rho|`` on the forward relation (started above the root,
+    where Newton on the convex ``E`` descends monotonically); derivatives by the implicit
+    function theorem on the signed relation ``E(rho; pu, pd, c) = 0``.
+    """
+    pu, pd, fwd, maps = _effective(p1, p2, c, LD, K, e, bound)
+    c2 = c * c
+    hi, lo = np.maximum(pu, pd), np.minimum(pu, pd)
+    lam = np.log(hi / lo)
+    delta = (hi - lo) * (hi + lo) / c2
+    b, q = 64.0 * LD, K + 2.0 * lam
+    upper = np.minimum(delta / b, 2.0 * (delta + 0.5 * K) / (b + np.sqrt(b * b + 4.0 * q * (delta + 0.5 * K))))
+
+    def fun(x):
+        phi, dphi = loss_function(x, LD, K, e)
+        return phi + 2.0 * x * x * lam - delta, dphi + 4.0 * x * lam
+
+    r = _newton(fun, 0.0 * upper, upper, upper)
+    rho = np.where(fwd, r, -r)
+    _, dphi = loss_function(rho, LD, K, e)
+    E_rho = dphi + 4.0 * rho * np.log(pu / pd)
+    d_pu = -(2.0 * rho * rho / pu - 2.0 * pu / c2) / E_rho
+    d_pd = -(-2.0 * rho * rho / pd + 2.0 * pd / c2) / E_rho
+    d_c = -(2.0 * (pu * pu - pd * pd) / (c2 * c)) / E_rho
+    return (rho,) + _chain(d_pu, d_pd, d_c, fwd, maps)
+
+
+def drive(rho, p1, p2, c, LD, K, e, bound):
+    """The net pressure driving a pipe's air column, ``pu - pd - c^2 (Phi + 2 rho^2 ln(pu/pd)) /
+    (pu + pd)`` [Pa] (zero exactly on :func:`steady_reynolds`), and its derivatives in rho, p1,
+    p2 and c."""
+    pu, pd, fwd, maps = _effective(p1, p2, c, LD, K, e, bound)
+    c2 = c * c
+    phi, dphi = loss_function(rho, LD, K, e)
+    lam = np.log(pu / pd)
+    S = pu + pd
+    M = phi + 2.0 * rho * rho * lam
+    d = pu - pd - c2 * M / S
+    d_rho = -c2 * (dphi + 4.0 * rho * lam) / S
+    d_pu = 1.0 - c2 * 2.0 * rho * rho / (pu * S) + c2 * M / (S * S)
+    d_pd = -1.0 + c2 * 2.0 * rho * rho / (pd * S) + c2 * M / (S * S)
+    d_c = -2.0 * c * M / S
+    return (d, d_rho) + _chain(d_pu, d_pd, d_c, fwd, maps)
