@@ -106,7 +106,9 @@ def choke_ratio_bound(K):
     x = np.sqrt(1.0 + K) + 1.0  # above the root; Newton on a convex increasing function
     for _ in range(60):
         F = x * x - 1.0 - 2.0 * np.log(x) - K
-        x = np.where(K > 0, x - F / (2.0 * x - 2.0 / x), 1.0)
+        with np.errstate(all="ignore"):
+            xn = x - F / (2.0 * x - 2.0 / x)
+        x = np.where(K > 0, np.where(np.isfinite(xn) & (xn >= 1.0), xn, x), 1.0)
     return 1.0 / x
 
 
