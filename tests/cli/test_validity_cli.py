@@ -43,15 +43,20 @@ def test_transmissibility_warns_once_in_the_result(capsys, tmp_path):
     assert len(re.findall(r"airspring: warning: .*Reynolds", err)) == 1
 
 
-def test_step_far_outside_says_so_once(capsys):
+def test_step_far_outside_says_so_once(capsys, tmp_path):
     # Reynolds 6.6e7 and Mach 46: printed twice each (as warnings and as note: lines), and not in the result
-    code, out, err = run(capsys, "step", TRUCK)
+    # (the paper's laminar law, eq. 13, far outside its range: the truck's pipe with law = "nieto2008";
+    # its default law "pipe" limits the flow physically, issue 9)
+    truck = tmp_path / "truck.toml"
+    truck.write_text(TRUCK.read_text().replace("[pipe]\n", '[pipe]\nlaw = "nieto2008"\n'))
+    TRUCK_ = truck
+    code, out, err = run(capsys, "step", TRUCK_)
     assert code == 0, err
     head = out.splitlines()[:2]
     assert head[0].startswith(WARNING) and "Reynolds number up to 65" in head[0]
     assert head[1].startswith(WARNING) and "Mach number up to 45.9" in head[1]
     assert "note:" not in err and "Reynolds" not in err and "Mach" not in err
-    code, out, err = run(capsys, "step", TRUCK, "--json")
+    code, out, err = run(capsys, "step", TRUCK_, "--json")
     (pipe,) = json.loads(out)
     assert [n["kind"] for n in pipe["validity"]] == ["reynolds", "mach"]
     assert pipe["validity"][1]["value"] > 45 and pipe["validity"][1]["limit"] == 0.3

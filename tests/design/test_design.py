@@ -86,7 +86,7 @@ def point(base, vs, vr, mass, pipe):
         return None  # V_s(min_height) <= 0: not a spring over its stroke
     s = s.with_parameter("reservoir.volume", vr).with_parameter("load.mass", mass)
     name, d, l = pipe
-    return s.replace(pipes=(Pipe(name=name, diameter=d, length=l),))
+    return s.replace(pipes=(Pipe(name=name, diameter=d, length=l, law="nieto2008"),))
 
 
 def brute_force(masses, vs_axis, vr_axis, *, ftr=None, road=None, frequency=None):

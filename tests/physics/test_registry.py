@@ -12,7 +12,9 @@ from airspring.physics.registry import Registry
 def test_builtin_laws_are_registered():
     assert "nieto2008" in air.FLOW_LAWS.names()
     assert {"isothermal", "polytropic"} <= set(air.CHAMBER_LAWS.names())
-    assert air.flow_law(None) is flow.Nieto2008Flow
+    # issue 9: a pipe naming no law and given by diameter and length is "pipe" (was eq. 13, nieto2008)
+    assert air.flow_law(None) is flow.PipeFlow
+    assert {"laminar", "pipe"} <= set(air.FLOW_LAWS.names())
     assert air.chamber_law("polytropic") is chambers.Polytropic
 
 

@@ -317,7 +317,7 @@ def test_polytropic_chamber_law_is_a_state_function():
 # --- validity of the model's assumptions ---------------------------------------------------------
 def test_turbulent_pipe_flow_warns_naming_reynolds():
     # a wide, short pipe (8 mm x 0.5 m: C_r = 1.1e-5 m^3/(Pa s)) and a 10 mm step drive a huge flow
-    sus = MASS_RIG.replace(pipes=(Pipe(name="wide", diameter=8e-3, length=0.5),))
+    sus = MASS_RIG.replace(pipes=(Pipe(name="wide", diameter=8e-3, length=0.5, law="nieto2008"),))  # eq. 13
     with warnings.catch_warnings(record=True) as rec:
         warnings.simplefilter("always")
         res = simulate(sus, Step(10e-3), 0.5, n_points=501)

@@ -255,7 +255,8 @@ def _catalogue(raw, base: Suspension) -> tuple[Pipe, ...]:
         vals = {k: quantity(entry[k], kind, f"{key}.{k}") for k, kind in
                 (("diameter", "length"), ("length", "length"), ("restriction", "restriction")) if k in entry}
         try:
-            out.append(Pipe(name=name, **vals))
+            # the design's objectives are the paper's closed forms (eqs. 13-14): its law, for now
+            out.append(Pipe(name=name, law="nieto2008", **vals))
         except InputError as exc:
             raise ConfigError(f"{key} ({name}): {exc}") from None
     return tuple(out)
