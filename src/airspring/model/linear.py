@@ -127,10 +127,10 @@ def _law_constants(suspension: Suspension, P: float) -> tuple[float, float]:
     ``W = (dP_r/dm_r) (d mdot/d P_s)`` at equal static pressures, which is eq. (24)'s
     ``W = n gamma C_r P / V_r`` for the paper's law (eq. 13). The closed forms hold for chamber
     laws that are functions of the density and for flow laws without states; others raise
-    :class:`_NoClosedForm` (:meth:`LinearModel.from_suspension` then builds the general model).
+    :class:`_NoClosedForm` (:meth:`LinearModel.from_suspension` then builds the general model,
+    which keeps, e.g., the Helmholtz mode of a pipe with ``inertance = true``).
     """
     from ..physics.chambers import chamber_law
-    from ..physics.flow import flow_law
 
     gas, V = suspension.gas, suspension.spring.volume
     law = chamber_law(gas.thermal)
@@ -147,10 +147,11 @@ def _law_constants(suspension: Suspension, P: float) -> tuple[float, float]:
     pipe = suspension.pipe
     if pipe is None:
         return n, 0.0
-    flaw = flow_law(pipe.law)
+    flaw = pipe.flow_law_class()
     if flaw.state_names:
-        raise _NoClosedForm(f"flow law {flaw.name!r} of pipe {pipe.name!r} has states: the closed forms of "
-                         "eqs. 21-40 do not apply; use airspring.linearize")
+        raise _NoClosedForm(f"flow law {flaw.name!r} of pipe {pipe.name!r} has states "
+                            f"({', '.join(flaw.state_names)}): the closed forms of eqs. 21-40 do not apply; "
+                            "use airspring.linearize")
     _, G, _, _ = flaw.from_pipe(pipe, gas).mass_flow(P, P, ())
     Vr = suspension.reservoir.volume
     dPr_dm = claw.pressure(claw.mass(P, Vr), Vr)[1]
@@ -180,7 +181,7 @@ def equivalent_restriction(pipe, suspension: Suspension) -> float:
     except InputError:
         pass
     gas, P = suspension.gas, suspension.static_pressure
-    law = flow_law(pipe.law).from_pipe(pipe, gas)
+    law = pipe.flow_law_class().from_pipe(pipe, gas)
     q = tuple(float(v) for v in np.ravel(law.initial_state(P, P)))
     _, d_up, _, d_q = law.mass_flow(P, P, q)
     G = float(d_up)
