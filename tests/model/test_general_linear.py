@@ -75,6 +75,10 @@ class Frozen(air.ChamberLaw):
     def initial_state(self, P, V):
         return np.ones(np.shape(P) + (1,))
 
+    def state_rates(self, m, V, q, power):
+        z = 0.0 * m
+        return (z,), (z,), (z,), ((z,),), (z,)
+
 
 @pytest.fixture(scope="module", autouse=True)
 def registered():

@@ -127,7 +127,8 @@ class ChamberLaw(Law):
 
     def state_rates(self, m, V, q, power):
         """Rates of the law's own states given ``power`` [W], the enthalpy the flows bring
-        beyond the chamber's own (``sum mdot_in (h_in - h)``; :attr:`has_temperature` laws only).
+        beyond the chamber's own (``sum mdot_in (h_in - h)``; 0 for laws without
+        :attr:`has_temperature`). Every law with :attr:`state_names` implements it.
 
         Returns ``(r, dr/dm, dr/dV, dr/dq, dr/dpower)``, tuples over the states (``dr/dq`` a tuple
         of rows)."""
