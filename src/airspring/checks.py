@@ -71,6 +71,9 @@ LIMITS: dict[str, Limit] = {
     "restriction": Limit(1e-18, 1.0, "restriction",
                          "restriction coefficient C_r, given or from Poiseuille (eq. 14): 1e-18 (nearly closed) "
                          "to 1 m^3/(Pa*s) (the paper's pipes: 1e-8 to 1e-7)"),
+    "sonic_conductance": Limit(1e-14, 1e-4, "sonic_conductance",
+                               "ISO 6358 sonic conductance C of an orifice: 1e-14 (a pinhole) to 1e-4 m^3/(s*Pa) "
+                               "(1e4 dm^3/(s*bar), beyond any valve; a 4 mm orifice: about 2e-8)"),
     "pressure": Limit(100.0, 1e7, "pressure", "static gauge pressure: 1 mbar to 100 bar"),
     "atmospheric_pressure": Limit(1e3, 1e6, "pressure", "ambient pressure: 10 mbar to 10 bar"),
     "temperature": Limit(50.0, 2000.0, "temperature", "gas temperature: 50 K to 2000 K (-223 degC to 1727 degC)"),

@@ -34,6 +34,7 @@ UNITS: dict[str, str] = {
     "viscosity": "Pa*s",
     "gas_constant": "J/(kg*K)",
     "restriction": "m^3/(Pa*s)",
+    "sonic_conductance": "m^3/(s*Pa)",
     "stiffness": "N/m",
     "force": "N",
     "area_slope": "m^2/m",
@@ -317,6 +318,7 @@ _EXAMPLES = {
     "temperature": "degC",
     "time": "s",
     "frequency": "Hz",
+    "sonic_conductance": "dm^3/(s*bar)",
 }
 
 
