@@ -18,7 +18,7 @@ from ..model.linear import LinearModel
 from ..io.results import stack_tables, write_table
 from ..solvers.steady import SteadyStateOptions, steady_states
 from ..model.suspension import Suspension
-from ..model.validity import notes_to_dicts
+from ..model.validity import helmholtz_notes, notes_to_dicts, regime as flow_regime
 from ..parallel import progress_bar
 from .common import check_frequencies, check_model
 
@@ -52,6 +52,9 @@ class FrequencyResponse:
     validity : list of ValidityNote
         Where the response was computed outside the model's validity, one note per pipe and kind
         (the worst frequency named; :mod:`airspring.model.validity`).
+    regime : dict of str -> Regime
+        Each pipe's flow regime: peak Reynolds and Mach numbers and time fraction choked (the
+        nonlinear model), the Helmholtz frequency against the band of ``frequency``.
     """
 
     kind: str
@@ -66,6 +69,7 @@ class FrequencyResponse:
     f_transition: list | None = None
     method: np.ndarray | None = None
     validity: list = field(default_factory=list)
+    regime: dict = field(default_factory=dict)
 
     @property
     def magnitude(self) -> np.ndarray:
@@ -92,7 +96,8 @@ class FrequencyResponse:
                 "frequency_hz": self.frequency.tolist(),
                 "pipes": {p: {"magnitude": self.magnitude[i].tolist(), "phase_deg": self.phase_deg[i].tolist()}
                           for i, p in enumerate(self.pipes)},
-                "notes": list(self.notes), "validity": notes_to_dicts(self.validity)}
+                "notes": list(self.notes), "validity": notes_to_dicts(self.validity),
+                "regime": {p: g.to_dict() for p, g in self.regime.items()}}
 
     def plot(self, path=None, *, layout: str = "overlay", title: str | None = None):
         """Bode plot (modulus and phase) of every pipe; the linear model dashed when nonlinear.
@@ -209,6 +214,9 @@ def _response(suspension: Suspension, kind: str, frequencies, amplitude: float, 
     method = None
     if model == "linear":
         resp = lin.copy()
+        band = (float(np.min(f)), float(np.max(f)))
+        regimes = {v.name: flow_regime(v, band=band) for v in variants}
+        validity = [n for g in regimes.values() for n in helmholtz_notes(g)]
     else:
         with progress_bar(len(variants) * f.size, f"{kind} ({model})", show_progress) as bar:
             batch = steady_states(variants, f, amplitude, rig=rig, options=options,
@@ -216,10 +224,11 @@ def _response(suspension: Suspension, kind: str, frequencies, amplitude: float, 
         h = batch.harmonics
         resp = -h["force"] / h["z"] if rig == "stiffness" else h["x"] / h["excitation"]
         periods, validity, method = batch.work, batch.validity, batch.method
+        regimes = batch.regime
     return FrequencyResponse(kind=kind, model=model, pipes=names, frequency=f, response=resp, linear=lin,
                              amplitude=amplitude if model == "nonlinear" else None, periods=periods,
                              notes=[n.message for n in validity], f_transition=ftr, method=method,
-                             validity=validity)
+                             validity=validity, regime=regimes)
 
 
 def dynamic_stiffness(suspension: Suspension, frequencies, *, amplitude: float = 5e-3,

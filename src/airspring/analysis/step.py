@@ -23,7 +23,7 @@ from ..solvers.simulate import simulate_batch
 from ..solvers.simulate import SolverOptions
 from ..io.results import stack_tables, write_table
 from ..model.suspension import Suspension
-from ..model.validity import notes_to_dicts, reraise_out_of_range
+from ..model.validity import notes_to_dicts, regime as flow_regime, reraise_out_of_range
 from .common import check_model
 
 __all__ = ["StepResult", "step_response", "log_decrement", "static_equilibrium"]
@@ -134,6 +134,9 @@ class StepResult:
     validity : list of ValidityNote
         Where the runs left the model's validity, one note per pipe and kind (the time of the
         worst value named; :mod:`airspring.model.validity`).
+    regime : dict of str -> Regime
+        Each pipe's flow regime (peak Reynolds and Mach numbers, time fraction choked: the
+        nonlinear model; the Helmholtz frequency).
     """
 
     model: str
@@ -151,6 +154,7 @@ class StepResult:
     air_mass_error: np.ndarray | None = None
     notes: list = field(default_factory=list)
     validity: list = field(default_factory=list)
+    regime: dict = field(default_factory=dict)
 
     @property
     def normalized(self) -> np.ndarray:
@@ -167,12 +171,13 @@ class StepResult:
 
     def to_dict(self) -> list:
         """One object per pipe: ``pipe, f_n, damping_ratio, x_final`` (None where undefined) and
-        ``validity`` (the pipe's validity notes)."""
+        ``validity`` (the pipe's validity notes), ``regime`` (its flow regime)."""
         def opt(v):
             return None if not np.isfinite(v) else float(v)
 
         return [{"pipe": p, "f_n": opt(self.f_n[i]), "damping_ratio": opt(self.damping_ratio[i]),
-                 "x_final": float(self.x_final[i]), "validity": notes_to_dicts(self.validity, p)}
+                 "x_final": float(self.x_final[i]), "validity": notes_to_dicts(self.validity, p),
+                 "regime": self.regime[p].to_dict() if p in self.regime else None}
                 for i, p in enumerate(self.pipes)]
 
     def plot(self, path=None, *, normalized: bool = False, title: str | None = None):
@@ -224,6 +229,7 @@ def step_response(suspension: Suspension, size: float = 10e-3, duration: float =
     merr = np.full(npp, np.nan) if model == "nonlinear" else None
     notes: list[str] = []
     validity: list = []
+    regimes: dict = {}
     sims = None
     if model == "nonlinear":
         try:
@@ -238,18 +244,21 @@ def step_response(suspension: Suspension, size: float = 10e-3, duration: float =
             res = sims[i]
             X[i], PS[i], PR[i] = res.x, res.ps, res.pr
             validity.extend(res.validity)
+            regimes[v.name] = res.regime
             merr[i] = float(np.max(np.abs(res.air_mass / res.air_mass[0] - 1.0)))
             xf[i] = static_equilibrium(v, size)
         else:
             X[i], PS[i], PR[i] = _linear_step(lm, v, exc, t)
             xf[i] = size  # the linear model's static gain is 1
+            regimes[v.name] = flow_regime(v)
         try:
             fn[i], xi[i], _ = log_decrement(t, X[i], xf[i])
         except SimulationError as exc_:
             notes.append(f"pipe {v.name}: {exc_}")
     return StepResult(model=model, pipes=[v.name for v in variants], size=size, t=t, x=X, ps=PS, pr=PR,
                       x_final=xf, f_n=fn, damping_ratio=xi, linear_f_n=lfn, linear_damping_ratio=lxi,
-                      air_mass_error=merr, notes=[n.message for n in validity] + notes, validity=validity)
+                      air_mass_error=merr, notes=[n.message for n in validity] + notes, validity=validity,
+                      regime=regimes)
 
 
 def _linear_step(lm: LinearModel, v: Suspension, exc, t):

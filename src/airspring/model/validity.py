@@ -4,6 +4,14 @@ The paper's pipe law assumes laminar (Re < 2300), slow (Ma < 0.3) flow and never
 (MODEL_NOTES 4); airspring computes both along every run where the pipe's diameter is known, and
 checks the spring height against its stroke.
 
+Every run also has a :class:`Regime` (:func:`regime`): the peak Reynolds and Mach numbers of the
+pipe flow, the time fraction choked (a pipe: isothermal choking, Ma >= 1/sqrt(gamma); an
+orifice: P_down/P_up <= b), and the pipe's Helmholtz frequency against the excitation band. When
+a law's assumption fails, the note says which law to use: ``Re 1.1e4 > 2300`` on a laminar law
+(``nieto2008``, ``laminar``): ``use law = "pipe"``; the air column resonating inside the band on a
+law without inertance: ``set inertance = true``. A law that models the regime (``pipe``: all
+Reynolds numbers and choking; ``orifice``: choking) raises no note for it; its regime is reported.
+
 A finding is a :class:`ValidityNote` (its kind, the worst value, the limit, and where: the run and
 the time or frequency of the worst value). Notes of many runs or points are gathered per run and
 kind (:func:`gather`, what a result carries) or per kind alone (:func:`gather` with
@@ -22,11 +30,16 @@ import numpy as np
 from ..errors import ValidityWarning
 from ..physics.flow import INCOMPRESSIBLE_MACH_LIMIT, LAMINAR_REYNOLDS_LIMIT, mach_number, reynolds_number
 
-__all__ = ["ValidityNote", "KINDS", "flow_numbers", "validity_notes", "gather", "warn", "warning_lines",
-           "notes_to_dicts", "out_of_range", "reraise_out_of_range"]
+__all__ = ["ValidityNote", "KINDS", "Regime", "regime", "merge_regimes", "helmholtz_frequency", "flow_numbers",
+           "validity_notes", "helmholtz_notes", "gather", "warn", "warning_lines", "notes_to_dicts", "out_of_range",
+           "reraise_out_of_range"]
 
 #: Kinds of notes, in the order they are reported.
-KINDS = ("reynolds", "mach", "stroke")
+KINDS = ("reynolds", "mach", "helmholtz", "stroke")
+#: Flow laws that assume laminar, slow flow (Re < 2300, Ma < 0.3): a run beyond is a note.
+LAMINAR_LAWS = (None, "nieto2008", "laminar")
+#: Flow laws whose default is inertance on.
+INERTANCE_BY_DEFAULT = ("pipe",)
 
 
 @dataclass(frozen=True)
@@ -35,12 +48,13 @@ class ValidityNote:
 
     Attributes
     ----------
-    kind : {"reynolds", "mach", "stroke"}
+    kind : {"reynolds", "mach", "helmholtz", "stroke"}
     value : float
-        The worst value: the largest Reynolds or Mach number [-], or for the stroke the spring
-        height furthest outside it [m].
+        The worst value: the largest Reynolds or Mach number [-], the pipe's Helmholtz frequency
+        [Hz], or for the stroke the spring height furthest outside it [m].
     limit : float
-        The limit crossed: 2300, 0.3, or the stroke's end crossed [m].
+        The limit crossed: 2300, 0.3, the top of the excitation band [Hz], or the stroke's end
+        crossed [m].
     run : str
         The run (pipe) where the worst value is.
     at : str
@@ -51,6 +65,10 @@ class ValidityNote:
         Stroke notes: the lowest and highest spring height of the runs gathered [m].
     stroke : (float, float) or None
         Stroke notes: the stroke [m].
+    advice : str
+        Which law to use instead (``'turbulent; use law = "pipe"'``), empty when none.
+    band : (float, float) or None
+        Helmholtz notes: the excitation band [Hz].
     """
 
     kind: str
@@ -61,12 +79,16 @@ class ValidityNote:
     count: int = 1
     span: tuple | None = None
     stroke: tuple | None = None
+    advice: str = ""
+    band: tuple | None = None
 
     @property
     def excess(self) -> float:
         """How far outside: the ratio value/limit (flow) or the distance beyond the stroke [m]."""
         if self.kind == "stroke":
             return abs(self.value - self.limit)
+        if self.kind == "helmholtz":
+            return 1.0
         return self.value / self.limit
 
     @property
@@ -79,12 +101,17 @@ class ValidityNote:
 
     @property
     def message(self) -> str:
+        tail = f": {self.advice}" if self.advice else ""
         if self.kind == "reynolds":
             return (f"pipe flow leaves the laminar model: Reynolds number up to {self.value:.0f} "
-                    f"(> {self.limit:.0f}) {self.where}")
+                    f"(> {self.limit:.0f}) {self.where}{tail}")
         if self.kind == "mach":
             return (f"pipe flow leaves the incompressible model: Mach number up to {self.value:.3f} "
-                    f"(> {self.limit}) {self.where}")
+                    f"(> {self.limit}) {self.where}{tail}")
+        if self.kind == "helmholtz":
+            lo, hi = self.band
+            return (f"the pipe's air column resonates at {self.value:.3g} Hz, inside the band "
+                    f"[{lo:.3g} Hz, {hi:.3g} Hz] {self.where}{tail}")
         (zmin, zmax), (lo, hi) = self.span, self.stroke
         return (f"spring height leaves the stroke: z from {zmin * 1e3:.2f} mm to {zmax * 1e3:.2f} mm, "
                 f"stroke is [{lo * 1e3:.1f} mm, {hi * 1e3:.1f} mm] {self.where}")
@@ -111,6 +138,138 @@ def flow_numbers(suspension, mass_flow, ps, pr):
     return re, ma
 
 
+def helmholtz_frequency(suspension) -> float | None:
+    """The pipe's Helmholtz frequency [Hz], its air column (plug flow, inductance l/A_p) against
+    the two volumes' stiffness: ``f_H = (1/2 pi) sqrt((A_p/l) n R T (1/V_s + 1/V_r))`` with n the
+    chambers' index (1 isothermal, gamma adiabatic, the polytropic index); None without a pipe of
+    known diameter and length, or a reservoir."""
+    pipe, res = suspension.pipe, suspension.reservoir
+    if pipe is None or pipe.diameter is None or pipe.length is None or res is None:
+        return None
+    gas = suspension.gas
+    n = gas.gamma if gas.thermal == "adiabatic" else gas.polytropic_index
+    area = math.pi * pipe.diameter**2 / 4.0
+    k = area / pipe.length * n * gas.RT * (1.0 / suspension.spring.volume + 1.0 / res.volume)
+    return math.sqrt(k) / (2.0 * math.pi)
+
+
+@dataclass(frozen=True)
+class Regime:
+    """The flow regime of a run (or the worst over a design's runs): what the laws were asked.
+
+    Attributes
+    ----------
+    run : str
+    law : str
+        The pipe's flow law (``"nieto2008"`` when it names none; ``""`` for a closed spring).
+    reynolds, mach : float or None
+        Peak Reynolds and Mach numbers of the pipe flow [-] (None: diameter unknown, or no flow run).
+    choked_fraction : float or None
+        Time fraction the connection is choked [-]: a pipe, Ma >= 1/sqrt(gamma) (isothermal
+        choking); an orifice, P_down/P_up <= b.
+    helmholtz : float or None
+        The pipe's Helmholtz frequency [Hz] (:func:`helmholtz_frequency`).
+    band : (float, float) or None
+        The excitation band [Hz] (None: not a frequency response).
+    inertance : bool
+        Whether the law carries the air column's momentum.
+    """
+
+    run: str
+    law: str
+    reynolds: float | None = None
+    mach: float | None = None
+    choked_fraction: float | None = None
+    helmholtz: float | None = None
+    band: tuple | None = None
+    inertance: bool = False
+
+    def to_dict(self) -> dict:
+        """JSON-ready: ``law, reynolds_peak, mach_peak, choked_fraction, helmholtz_hz, band_hz, inertance``."""
+        f = (lambda v: None if v is None or not math.isfinite(v) else float(v))
+        return {"law": self.law, "reynolds_peak": f(self.reynolds), "mach_peak": f(self.mach),
+                "choked_fraction": f(self.choked_fraction), "helmholtz_hz": f(self.helmholtz),
+                "band_hz": None if self.band is None else [float(self.band[0]), float(self.band[1])],
+                "inertance": bool(self.inertance)}
+
+
+def _inertance(pipe) -> bool:
+    given = dict(pipe.parameters).get("inertance")
+    return bool(given) if given is not None else (pipe.law in INERTANCE_BY_DEFAULT)
+
+
+def regime(suspension, mass_flow=None, ps=None, pr=None, *, band=None, name: str | None = None) -> Regime:
+    """The :class:`Regime` of a run of ``suspension``: its pipe flow ``mass_flow`` [kg/s] between
+    absolute pressures ``ps``, ``pr`` [Pa] (samples equispaced in time; None: no flow run, only
+    the Helmholtz frequency), ``band`` the excitation band [Hz]."""
+    pipe = suspension.pipe
+    name = suspension.name if name is None else name
+    if pipe is None:
+        return Regime(name, "", band=band)
+    law = pipe.law or "nieto2008"
+    re = ma = chk = None
+    if mass_flow is not None:
+        r, m = flow_numbers(suspension, mass_flow, ps, pr)
+        if r is not None:
+            re, ma = _worst(r)[1], _worst(m)[1]
+            chk = float(np.mean(np.asarray(m) >= 1.0 / math.sqrt(suspension.gas.gamma)))
+        b = dict(pipe.parameters).get("critical_pressure_ratio")
+        if law == "orifice" and b is not None:
+            from ..physics.orifice import orifice_choked
+
+            chk = float(np.mean(orifice_choked(np.asarray(ps, float), np.asarray(pr, float), b)))
+    return Regime(name, law, re, ma, chk, helmholtz_frequency(suspension), None if band is None else
+                  (float(band[0]), float(band[1])), _inertance(pipe))
+
+
+def merge_regimes(regimes) -> dict:
+    """The worst regime per run (peaks and choked fraction the largest, bands joined): run -> Regime."""
+    out: dict = {}
+    for g in regimes:
+        old = out.get(g.run)
+        if old is None:
+            out[g.run] = g
+            continue
+
+        def mx(a, b):
+            return b if a is None else a if b is None else max(a, b)
+
+        band = old.band if g.band is None else g.band if old.band is None else (
+            min(old.band[0], g.band[0]), max(old.band[1], g.band[1]))
+        out[g.run] = replace(old, reynolds=mx(old.reynolds, g.reynolds), mach=mx(old.mach, g.mach),
+                             choked_fraction=mx(old.choked_fraction, g.choked_fraction), band=band)
+    return out
+
+
+def _advice(kind: str, regime: Regime | None, gamma: float = 1.4, value: float = 0.0) -> str | None:
+    """What to use instead when a laminar law meets turbulent or fast flow; None: no note (the law
+    models it)."""
+    if regime is None:
+        return ""
+    if regime.law not in LAMINAR_LAWS and regime.law != "":
+        return None if regime.law in ("pipe", "orifice") else ""
+    if kind == "reynolds":
+        return 'turbulent; use law = "pipe"'
+    if value >= 1.0 / math.sqrt(gamma):
+        return f'the pipe chokes (Ma >= 1/sqrt(gamma) = {1.0 / math.sqrt(gamma):.3f}, isothermal); use law = "pipe"'
+    return 'compressible; use law = "pipe"'
+
+
+def helmholtz_notes(regime: Regime | None, at: str = "") -> list:
+    """The note of a pipe whose air column resonates inside ``regime``'s band, its law without
+    inertance (none otherwise)."""
+    if regime is None or regime.helmholtz is None or regime.band is None or regime.inertance:
+        return []
+    lo, hi = regime.band
+    if not lo <= regime.helmholtz <= hi:
+        return []
+    if regime.law in ("laminar", "pipe"):
+        advice = "set inertance = true"
+    else:
+        advice = f'law {regime.law!r} has no inertance; use law = "pipe" (inertance on) or "laminar" with inertance = true'
+    return [ValidityNote("helmholtz", regime.helmholtz, hi, regime.run, at, advice=advice, band=(lo, hi))]
+
+
 def _at(t, k, at: str) -> str:
     parts = [at] if at else []
     if t is not None and np.size(t) > k:
@@ -128,7 +287,8 @@ def _worst(values):
     return k, float(v[k])
 
 
-def validity_notes(name: str, spring, z, reynolds=None, mach=None, *, t=None, at: str = "") -> list[ValidityNote]:
+def validity_notes(name: str, spring, z, reynolds=None, mach=None, *, t=None, at: str = "",
+                   regime: Regime | None = None, gamma: float = 1.4) -> list[ValidityNote]:
     """Where a run leaves the model's validity: laminar (Re <= 2300) and slow (Ma <= 0.3) pipe
     flow (MODEL_NOTES 4), and the spring's stroke.
 
@@ -145,6 +305,12 @@ def validity_notes(name: str, spring, z, reynolds=None, mach=None, *, t=None, at
         The times of the samples [s] (to say when the worst value is).
     at : str
         Where the run is (e.g. ``"2.5 Hz"``).
+    regime : Regime, optional
+        The run's regime (:func:`regime`): its law decides whether a Reynolds or Mach number
+        beyond the limits is a note (laminar laws) and which law the note advises; its Helmholtz
+        frequency inside its band, without inertance, is a note.
+    gamma : float
+        The gas's ratio of specific heats (the isothermal choking Mach number 1/sqrt(gamma)).
     """
     notes = []
     for kind, values, limit in (("reynolds", reynolds, LAMINAR_REYNOLDS_LIMIT),
@@ -153,7 +319,10 @@ def validity_notes(name: str, spring, z, reynolds=None, mach=None, *, t=None, at
             continue
         k, worst = _worst(values)
         if k is not None and worst > limit:
-            notes.append(ValidityNote(kind, worst, limit, name, _at(t, k, at)))
+            advice = _advice(kind, regime, gamma, worst)
+            if advice is not None:
+                notes.append(ValidityNote(kind, worst, limit, name, _at(t, k, at), advice=advice))
+    notes += helmholtz_notes(regime, at)
     lo, hi = spring.stroke
     z = np.asarray(z, float)
     if z.size:

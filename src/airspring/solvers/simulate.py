@@ -23,7 +23,7 @@ import numpy as np
 from ..errors import InputError, SimulationError
 from ..model.core import Model, group_by_structure
 from ..model.suspension import Suspension
-from ..model.validity import flow_numbers, validity_notes, warn as warn_validity
+from ..model.validity import flow_numbers, regime as flow_regime, validity_notes, warn as warn_validity
 from ..signals.excitation import Excitation
 
 __all__ = ["NonlinearModel", "SimulationResult", "simulate", "simulate_batch", "SolverOptions", "integrate",
@@ -152,6 +152,9 @@ class SimulationResult:
     validity : list of ValidityNote
         Where the run left the model's validity, one note a kind
         (:mod:`airspring.model.validity`).
+    regime : Regime or None
+        The run's flow regime: peak Reynolds and Mach numbers, time fraction choked, the pipe's
+        Helmholtz frequency (:func:`airspring.model.validity.regime`).
     state_names : list of str
     """
 
@@ -177,6 +180,7 @@ class SimulationResult:
     notes: list[str] = field(default_factory=list)
     state_names: list[str] = field(default_factory=list)
     validity: list = field(default_factory=list)
+    regime: object = None
 
     def to_csv(self, path) -> None:
         """Write ``time_s, [x_m, y_m,] z_m, ps_pa, pr_pa, force_n, mass_flow_kg_s`` atomically."""
@@ -473,7 +477,9 @@ def make_result(model: NonlinearModel, excitation: Excitation, t, U, nfev, *, wa
         z, tt = np.concatenate([z, o2["z"]]), np.concatenate([t, steps[0]])
         if re is not None:
             re, ma = np.concatenate([re, o2["reynolds"]]), np.concatenate([ma, o2["mach"]])
-    res.validity = validity_notes(res.name, model.spring, z, re, ma, t=tt, at=at)
+    res.regime = flow_regime(model.suspension, res.mass_flow, res.ps, res.pr, name=res.name)
+    res.validity = validity_notes(res.name, model.spring, z, re, ma, t=tt, at=at, regime=res.regime,
+                                  gamma=model.suspension.gas.gamma)
     res.notes = [n.message for n in res.validity]
     if warn:
         warn_validity(res.validity, stacklevel=3)

@@ -21,7 +21,7 @@ answer is never returned.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -29,8 +29,8 @@ from ..errors import InputError, SimulationError
 from ..signals.excitation import Sine
 from .harmonic import HarmonicOptions, harmonic_balance
 from ..model.rigs import rig_class
-from ..model.validity import (flow_numbers, gather, out_of_range, reraise_out_of_range, validity_notes,
-                              warn as warn_validity)
+from ..model.validity import (flow_numbers, gather, helmholtz_notes, merge_regimes, out_of_range, regime,
+                              reraise_out_of_range, validity_notes, warn as warn_validity)
 from .simulate import NonlinearModel, SimulationResult, SolverOptions, integrate, make_result
 from ..model.suspension import Suspension
 
@@ -244,6 +244,8 @@ class SteadyBatch:
     validity : list of ValidityNote
         Where the problems left the model's validity, one note per design and kind (the worst
         frequency named).
+    regime : dict of str -> Regime
+        Each design's flow regime over the frequencies (the worst; the band: the frequencies).
     """
 
     pipes: list
@@ -256,6 +258,7 @@ class SteadyBatch:
     work: np.ndarray
     notes: list
     validity: list = field(default_factory=list)
+    regime: dict = field(default_factory=dict)
 
 
 def steady_states(variants: list[Suspension], frequencies, amplitude: float, *, rig: str,
@@ -292,7 +295,7 @@ def steady_states(variants: list[Suspension], frequencies, amplitude: float, *, 
     force = np.full_like(height, np.nan)
     method = np.full((nd, nf), "", dtype=object)
     work = np.zeros((nd, nf), int)
-    found = []
+    found, regimes = [], []
     if rig == "stiffness":  # the height is driven: z = z0 +- a must stay inside the laws' range
         for v in variants:
             lo, hi = v.spring.physical_range
@@ -315,6 +318,7 @@ def steady_states(variants: list[Suspension], frequencies, amplitude: float, *, 
         height[i, j], force[i, j] = sol1.result.z, sol1.result.force
         method[i, j], work[i, j] = "march", sol1.periods
         found.extend(sol1.validity)
+        regimes.append(sol1.result.regime)
         if bar is not None:
             bar.update()
 
@@ -342,8 +346,10 @@ def steady_states(variants: list[Suspension], frequencies, amplitude: float, *, 
                 height[i, j], force[i, j] = sol.z[b], sol.force[b]
                 method[i, j], work[i, j] = "harmonic", sol.harmonics[b]
                 re, ma = flow_numbers(variants[i], sol.mass_flow[b], sol.ps[b], sol.pr[b])
+                reg = regime(variants[i], sol.mass_flow[b], sol.ps[b], sol.pr[b])
+                regimes.append(reg)
                 found.extend(validity_notes(variants[i].name, variants[i].spring, sol.z[b], re, ma,
-                                            at=f"{f[j]:.4g} Hz"))
+                                            at=f"{f[j]:.4g} Hz", regime=reg, gamma=variants[i].gas.gamma))
                 if bar is not None:
                     bar.update()
             failed = [(i, j) for b, (i, j) in enumerate(hb) if not sol.converged[b]]
@@ -355,8 +361,12 @@ def steady_states(variants: list[Suspension], frequencies, amplitude: float, *, 
         todo = [(i, j) for (i, j) in todo if method[i, j] == ""]
     for i, j in todo:
         march(i, j)
+    band = (float(f.min()), float(f.max()))
+    regs = {k: replace(g, band=band) for k, g in merge_regimes(g for g in regimes if g is not None).items()}
+    for g in regs.values():
+        found.extend(helmholtz_notes(g))
     validity = gather(found)
     warn_validity(validity, stacklevel=3)
     return SteadyBatch(pipes=[v.name for v in variants], frequency=f, amplitude=amplitude, harmonics=harm,
                        height=height, force=force, method=method, work=work,
-                       notes=[n.message for n in validity], validity=validity)
+                       notes=[n.message for n in validity], validity=validity, regime=regs)
