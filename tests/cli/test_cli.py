@@ -100,7 +100,7 @@ def test_step_json_and_csv(capsys, tmp_path):
     code, out, _ = run(capsys, "step", "nieto2008", "--pipe", "cr1e-5", "--size", "10 mm", "--duration", "3s",
                        "--json", "--csv", str(out_csv))
     data = json.loads(out)
-    assert code == 0 and set(data[0]) == {"pipe", "f_n", "damping_ratio", "x_final", "validity"}
+    assert code == 0 and set(data[0]) == {"pipe", "f_n", "damping_ratio", "x_final", "validity", "regime"}
     assert data[0]["f_n"] == pytest.approx(2.26, rel=0.01)
     assert header(out_csv) == ["pipe", "time_s", "x_m", "ps_pa", "pr_pa"]
     assert float(rows(out_csv)[0]["ps_pa"]) > 1.5e5  # absolute pressure
