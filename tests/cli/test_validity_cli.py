@@ -25,15 +25,18 @@ def run(capsys, *args):
 
 
 def test_transmissibility_warns_once_in_the_result(capsys, tmp_path):
-    # the truck's 10 mm x 1 m pipe is turbulent at 7 of 8 frequencies: it printed 7 warnings on stderr
-    code, out, err = run(capsys, "transmissibility", TRUCK, "--points", "8")
+    # the truck's 10 mm x 1 m pipe with the paper's laminar law is turbulent at 7 of 8 frequencies:
+    # it printed 7 warnings on stderr
+    truck = tmp_path / "truck.toml"
+    truck.write_text(TRUCK.read_text().replace("[pipe]\n", '[pipe]\nlaw = "nieto2008"\n'))
+    code, out, err = run(capsys, "transmissibility", truck, "--points", "8")
     assert code == 0, err
     lines = out.splitlines()
     assert lines[0].startswith(WARNING) and "Reynolds number up to" in lines[0] and "Hz" in lines[0]
     # one line a kind (near the resonance of the refined grid the flow is fast too: Mach > 0.3)
     assert sum("Reynolds" in line for line in lines) == 1 and sum("Mach" in line for line in lines) <= 1
     assert "Reynolds" not in err and "RuntimeWarning" not in err  # shown once, with the result
-    code, out, err = run(capsys, "transmissibility", TRUCK, "--points", "8", "--json")
+    code, out, err = run(capsys, "transmissibility", truck, "--points", "8", "--json")
     note = json.loads(out)["validity"][0]
     assert note["kind"] == "reynolds" and note["limit"] == 2300 and note["value"] > 1e5 and note["run"] == "pipe"
     assert "Reynolds" not in err

@@ -13,7 +13,7 @@ import airspring as air
 from airspring.model.validity import (Regime, helmholtz_frequency, helmholtz_notes, regime, validity_notes)
 
 
-def _piped(diameter=8e-3, length=0.5, law=None):
+def _piped(diameter=8e-3, length=0.5, law="nieto2008"):
     base = air.load_config("nieto2008")
     return base.replace(pipes=(air.Pipe("p8", diameter=diameter, length=length, law=law),))
 

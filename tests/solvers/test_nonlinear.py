@@ -346,7 +346,7 @@ def test_turbulent_flow_between_output_samples_warns():
     # MODEL_NOTES 4: checked "along every simulation", not only at the output samples
     # Step at 0.55 s through a 4 mm x 1 m pipe: the flow peaks right after the step (Re ~ 2e4 for
     # 0.3 mm) and decays in ~6 ms, between the 0.1 s output samples (Re ~ 1e3 at the samples).
-    sus = MASS_RIG.replace(pipes=(Pipe(name="mid", diameter=4e-3, length=1.0),))
+    sus = MASS_RIG.replace(pipes=(Pipe(name="mid", diameter=4e-3, length=1.0, law="nieto2008"),))
     with pytest.warns(ValidityWarning, match=r"Reynolds number up to \d+ \(> 2300\)"):
         res = simulate(sus, Step(0.3e-3, time=0.55), 1.0, n_points=11)
     assert res.reynolds.max() < 2300  # the samples alone would not show it
