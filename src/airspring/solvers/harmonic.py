@@ -170,7 +170,8 @@ class _Problem:
     scaled states orthogonal to every invariant ``c_hat = c s``. Along a solution ``c . u`` is
     constant at every instant (its rate is identically zero), so this loses nothing; the residuals
     ``Q^T (D u_hat - f / (s w))`` (the component along ``c_hat`` vanishes identically) are square
-    and regular, and the invariant air mass is held at its static value.
+    and regular, and the invariant air mass is held at its static value. Unknowns and residuals
+    are laid out component by component: ``Y[b].reshape(m_red, N)``.
     """
 
     def __init__(self, core: Model, w, amp):
@@ -204,12 +205,19 @@ class _Problem:
         self.m_red = len(self.keep)
         self.primary = core.rig.primary_output
         self._rep: dict[int, Model] = {}
+        # the projections with the scales folded in: components -> states (Sq), rates -> kept
+        # equations (Lt), and the states' Jacobian -> its reduced blocks (T, (n n, m_red m))
+        s, Qr = self.s, self.Q[:, :, self.rows]
+        self.Sq = self.Q.transpose(0, 2, 1) * s[:, None, :]
+        self.Lt = Qr / (s[:, :, None] * self.w[:, None, None])
+        self.T = (self.Lt[:, :, None, :, None] * self.Sq.transpose(0, 2, 1)[:, None, :, None, :]).reshape(
+            B, n * n, self.m_red * self.m)
 
     def take(self, idx) -> "_Problem":
         new = object.__new__(_Problem)
         new.core, new.w, new.amp = self.core.take(idx), self.w[idx], self.amp[idx]
         new.B, new.n, new.m, new.m_red = len(idx), self.n, self.m, self.m_red
-        for k in ("s", "u_eq", "Q"):
+        for k in ("s", "u_eq", "Q", "Sq", "Lt", "T"):
             setattr(new, k, getattr(self, k)[idx])
         new.alpha = self.alpha[:, idx]
         new.pairs, new.keep, new.rows = self.pairs, self.keep, self.rows
@@ -222,78 +230,90 @@ class _Problem:
         return self._rep[N]
 
     def expand(self, Y, N):
-        """The components w (B, N, m) of the unknowns Y (B, N m_red): velocities from positions."""
+        """The components W (B, m, N) of the unknowns Y (B, m_red N): velocities from positions."""
         B = Y.shape[0]
-        w = np.zeros((B, N, self.m))
-        w[:, :, self.keep] = Y.reshape(B, N, self.m_red)
+        W = np.empty((B, self.m, N))
+        W[:, self.keep] = Y.reshape(B, self.m_red, N)
         D = spectral_differentiation(N)
         for (x, v), alpha in zip(self.pairs, self.alpha):
-            w[:, :, v] = alpha[:B, None] * (w[:, :, x] @ D.T)
-        return w
+            W[:, v] = alpha[:B, None] * (W[:, x] @ D.T)
+        return W
 
     def states(self, Y, N):
-        """The core's states (B, N, n) of unknowns Y (B, N m_red)."""
-        w = self.expand(Y, N)
-        return self.u_eq[:, None, :] + (w @ self.Q.transpose(0, 2, 1)) * self.s[:, None, :]
+        """The core's states (B, N, n) of unknowns Y (B, m_red N)."""
+        return self.u_eq[:, None, :] + self.expand(Y, N).transpose(0, 2, 1) @ self.Sq
 
     def initial(self, N: int, scale=1.0):
-        """The linearization's periodic solution at the N collocation points: (B, N m_red)."""
+        """The linearization's periodic solution at the N collocation points: (B, m_red N)."""
         theta = 2 * np.pi * np.arange(N) / N
         ev = self.core.evaluate(self.u_eq, np.zeros(self.B), jacobian=True)
         M = 1j * self.w[:, None, None] * np.eye(self.n)[None] - ev.jacobian
         X = np.linalg.solve(M, (ev.input_jacobian * (self.amp * scale)[:, None])[..., None])[..., 0]
         dU = np.imag(X[:, None, :] * np.exp(1j * theta)[None, :, None]) / self.s[:, None, :]
-        return (dU @ self.Q)[:, :, self.keep].reshape(self.B, N * self.m_red)
+        return (dU @ self.Q)[:, :, self.keep].transpose(0, 2, 1).reshape(self.B, self.m_red * N)
 
     def residual(self, Y, e, N, *, jacobian=False):
-        """Scaled collocation residuals (B, N m_red) and, with ``jacobian``, their Jacobian."""
-        B, n, m = Y.shape[0], self.n, self.m
+        """Scaled collocation residuals (B, m_red N) and, with ``jacobian``, their Jacobian."""
+        B, n, m, mr = Y.shape[0], self.n, self.m, self.m_red
         D = spectral_differentiation(N)
-        w = self.expand(Y, N)
-        U = self.u_eq[:, None, :] + (w @ self.Q.transpose(0, 2, 1)) * self.s[:, None, :]
+        W = self.expand(Y, N)
+        U = self.u_eq[:B, None, :] + W.transpose(0, 2, 1) @ self.Sq[:B]
         core = self.repeated(N) if B == self.B else self.core.take(np.repeat(np.arange(B), N))
         with np.errstate(all="ignore"):
             ev = core.evaluate(U.reshape(B * N, n), e.reshape(B * N), jacobian=jacobian)
-        f = ev.rates.reshape(B, N, n) / (self.s[:, None, :] * self.w[:, None, None])
-        R = (D @ w - f @ self.Q)[:, :, self.rows]
-        bad = ~ev.signals["physical"].reshape(B, N).all(axis=1)
-        R = R.reshape(B, N * self.m_red)
-        R[bad] = np.nan  # outside the physical domain there is no root: the line search never steps there
+        F = ev.rates.reshape(B, N, n) @ self.Lt[:B]  # (B, N, m_red): the kept equations' rates
+        R = (W[:, self.rows].reshape(B * mr, N) @ D.T).reshape(B, mr, N) - F.transpose(0, 2, 1)
+        R = R.reshape(B, mr * N)
+        R[~ev.signals["physical"].reshape(B, N).all(axis=1)] = np.nan  # outside the physical domain
+        # there is no root: the line search never steps there
         if not jacobian:
             return R, ev
-        Jf = ev.jacobian.reshape(B, N, n, n) * (self.s[:, None, None, :]
-                                                 / (self.s[:, None, :, None] * self.w[:, None, None, None]))
-        Q = self.Q[:, None]
-        Jr = Q.transpose(0, 1, 3, 2) @ Jf @ Q  # Q^T Jf Q at every point
-        rows, keep, mr = self.rows, self.keep, self.m_red
-        J = np.broadcast_to(_kron_select(N, tuple(rows), tuple(keep)), (B, N * mr, N * mr)).copy()
-        J5 = J.reshape(B, N, mr, N, mr)
-        ar = np.arange(N)
-        J5[:, ar, :, ar, :] -= np.moveaxis(Jr[:, :, rows][:, :, :, keep], 1, 0)
-        for (x, v), alpha in zip(self.pairs, self.alpha):
-            # the velocity is alpha D x: its columns reach the position's through D
-            cx, rv = keep.index(x), rows.index(v)
-            J5[:, :, rv, :, cx] += alpha[:B, None, None] * (D @ D)[None]
-            J5[:, :, :, :, cx] -= alpha[:B, None, None, None] * Jr[:, :, rows, v][:, :, :, None] * D[None, :, None, :]
-        return R, ev, J
+        # the reduced blocks Q^T Jf Q (rows kept, all components) at every point: (B, N, m_red, m)
+        Jr = (ev.jacobian.reshape(B, N, n * n) @ self.T[:B]).reshape(B, N, mr, m)
+        K = _kron_select(N, tuple(self.rows), tuple(self.keep))  # D in the kept equations, (mr, N, mr, N)
+        J = np.empty((B, mr, N, mr, N))
+        xcols = [self.keep.index(x) for x, _ in self.pairs]
+        for c in range(mr):
+            if c not in xcols:
+                J[:, :, :, c, :] = K[:, :, c, :]
+        for (x, v), alpha, cx in zip(self.pairs, self.alpha, xcols):
+            # the velocity is alpha D x: its columns reach the position's through D (no equation
+            # is a position's, so K has nothing there)
+            out = J[:, :, :, cx, :]
+            np.multiply((Jr[:, :, :, v].transpose(0, 2, 1) * -alpha[:B, None, None])[..., None], D, out=out)
+            if v in self.rows:
+                out[:, self.rows.index(v)] += alpha[:B, None, None] * (D @ D)
+        Jf = J.reshape(B, -1)
+        Jf[:, _diagonal(N, mr)] -= Jr[:, :, :, self.keep].reshape(B, -1)  # the points' own Jacobians
+        return R, ev, J.reshape(B, mr * N, mr * N)
 
 
 @lru_cache(maxsize=32)
 def _kron_select(N: int, rows: tuple, keep: tuple) -> np.ndarray:
-    """``D (x) E`` with ``E[r, c] = 1`` where equation ``rows[r]`` is the rate of unknown
-    ``keep[c]``: the spectral derivative of the unknowns in the kept equations, (N m', N m')."""
+    """``E (x) D`` with ``E[r, c] = 1`` where equation ``rows[r]`` is the rate of unknown
+    ``keep[c]``: the spectral derivative of the unknowns in the kept equations, (m', N, m', N)."""
     E = np.array([[1.0 if r == c else 0.0 for c in keep] for r in rows])
-    K = np.kron(spectral_differentiation(N), E)
+    K = np.kron(E, spectral_differentiation(N)).reshape(len(rows), N, len(keep), N)
     K.setflags(write=False)
     return K
+
+
+@lru_cache(maxsize=32)
+def _diagonal(N: int, mr: int) -> np.ndarray:
+    """Flat positions in a (mr, N, mr, N) Jacobian of the entries (r, i, c, i), in (i, r, c) order."""
+    i, r, c = np.meshgrid(np.arange(N), np.arange(mr), np.arange(mr), indexing="ij")
+    return (((r * N + i) * mr + c) * N + i).ravel()
 
 
 def _solve(p: _Problem, e, N, Y0, opts: HarmonicOptions):
     """Damped Newton on the collocation residuals of the B problems of ``p``.
 
     Each step is backtracked (halved, at most 12 times) until the residual's max norm decreases;
-    near a sharp resonance the full Newton step from the linear guess can overshoot badly.
-    Converged when the scaled step is below ``newton_tol`` times (1 + the unknowns' magnitude).
+    near a sharp resonance the full Newton step from the linear guess can overshoot badly. A step
+    already below ``1e-7`` (scaled) is taken whole: it cannot overshoot, and near convergence the
+    residual sits at rounding level where no decrease is to be seen. Converged when the scaled
+    step is below ``newton_tol`` times (1 + the unknowns' magnitude); the Jacobian is evaluated
+    only for the problems that go on.
 
     Returns ``(Y, newton_ok, iterations)``.
     """
@@ -303,6 +323,10 @@ def _solve(p: _Problem, e, N, Y0, opts: HarmonicOptions):
     # systems is 15-80x slower on two busy cores, measured)
     with threadpool_limits(limits=1, user_api="blas"):
         return _newton(p, e, N, Y0, opts)
+
+
+def _sub(p: _Problem, idx) -> _Problem:
+    return p if idx.size == p.B else p.take(idx)
 
 
 def _newton(p: _Problem, e, N, Y0, opts: HarmonicOptions):
@@ -316,42 +340,54 @@ def _newton(p: _Problem, e, N, Y0, opts: HarmonicOptions):
     bad = np.zeros(B, bool)
     R, _, J = p.residual(Y, e, N, jacobian=True)
     norm = np.max(np.abs(R), axis=1)
+    ia = np.arange(B)  # the active problems; J holds their Jacobians
     for it in range(opts.max_iter):
-        active = ~(done | bad)
-        if not np.any(active):
+        if not ia.size:
             break
-        ia = np.flatnonzero(active)
-        pa = p if ia.size == p.B else p.take(ia)
+        pa = _sub(p, ia)
         with np.errstate(all="ignore"):
             try:
-                step = np.linalg.solve(J[ia], R[ia][..., None])[..., 0]
+                step = np.linalg.solve(J, R[ia][..., None])[..., 0]
             except np.linalg.LinAlgError:
-                step = np.stack([_lstsq(J[i], R[i]) for i in ia])
-        lam = np.ones(ia.size)
-        accepted = np.zeros(ia.size, bool)
-        Ytrial = Y[ia].copy()
+                step = np.stack([_lstsq(Ji, R[i]) for Ji, i in zip(J, ia)])
+        Ya = Y[ia]
+        scale = 1.0 + np.max(np.abs(Ya), axis=1)
+        Yn = Ya - step  # where no decrease is found the full step is taken (a local minimum of |R| is no root)
+        Rn = np.empty_like(Yn)
+        known = np.zeros(ia.size, bool)  # Rn holds the residual at Yn
+        with np.errstate(invalid="ignore"):
+            todo = np.flatnonzero(~(np.max(np.abs(step), axis=1) < 1e-7 * scale))
+        lam = 1.0
         for _ in range(13):
-            todo = ~accepted
-            Yt = Y[ia] - lam[:, None] * step
-            Rt, _ = pa.residual(Yt, e[ia], N)
-            nt = np.max(np.abs(Rt), axis=1)
-            ok = todo & np.isfinite(nt) & (nt < norm[ia])
-            Ytrial[ok] = Yt[ok]
-            accepted |= ok
-            if np.all(accepted):
+            if not todo.size:
                 break
-            lam = np.where(accepted, lam, 0.5 * lam)
-        # where no decrease was found take the full step (a local minimum of |R| is no root)
-        Ytrial[~accepted] = (Y[ia] - step)[~accepted]
-        scale = 1.0 + np.max(np.abs(Y[ia]), axis=1)
-        err = np.max(np.abs(Ytrial - Y[ia]), axis=1) / scale
-        Y[ia] = Ytrial
+            Yt = Ya[todo] - lam * step[todo]
+            Rt, _ = _sub(pa, todo).residual(Yt, e[ia[todo]], N)
+            nt = np.max(np.abs(Rt), axis=1)
+            ok = np.isfinite(nt) & (nt < norm[ia[todo]])
+            acc = todo[ok]
+            Yn[acc], Rn[acc], known[acc] = Yt[ok], Rt[ok], True
+            todo, lam = todo[~ok], 0.5 * lam
+        err = np.max(np.abs(Yn - Ya), axis=1) / scale
+        Y[ia] = Yn
         iters[ia] = it + 1
-        Rn, _, Jn = pa.residual(Y[ia], e[ia], N, jacobian=True)
-        R[ia], J[ia] = Rn, Jn
+        with np.errstate(invalid="ignore"):
+            conv = err < opts.newton_tol
+        go = np.flatnonzero(~conv & np.isfinite(err))  # these need the Jacobian at the new point
+        if go.size:
+            Rn[go], _, J = _sub(pa, go).residual(Yn[go], e[ia[go]], N, jacobian=True)
+            known[go] = True
+        rest = np.flatnonzero(~known)
+        if rest.size:
+            Rn[rest] = _sub(pa, rest).residual(Yn[rest], e[ia[rest]], N)[0]
+        R[ia] = Rn
         norm[ia] = np.max(np.abs(Rn), axis=1)
         bad[ia] = ~np.isfinite(err) | ~np.isfinite(norm[ia])
-        done[ia] = (err < opts.newton_tol) & ~bad[ia]
+        done[ia] = conv & ~bad[ia]
+        on = ~bad[ia[go]]
+        if not on.all():
+            J = J[on]
+        ia = ia[go[on]]
     return Y, done & ~bad, iters
 
 
@@ -518,8 +554,7 @@ def harmonic_balance(variants: list[Suspension], frequencies, amplitudes, *, rig
             m = p.m_red
             for r, i in enumerate(pending):  # start from the coarser solution where there is one
                 if i in prev:
-                    Nc = prev[i].size // m
-                    Y0[r] = trig_interpolate(prev[i].reshape(Nc, m).T, N).T.ravel()
+                    Y0[r] = trig_interpolate(prev[i].reshape(m, -1), N).ravel()
             Y, newton_ok, iters, followed = _attempt(p, N, Y0, options)
             theta = 2 * np.pi * np.arange(N) / N
             e = p.amp[:, None] * np.sin(theta)[None, :]
