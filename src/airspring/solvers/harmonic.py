@@ -18,7 +18,10 @@ linear invariant of the model (the air mass of chambers joined by pipes, ``c . u
 those residuals singular (their sum along ``c`` vanishes identically, and the invariant's level
 is free); it is fixed by bordering: ``c_hat (mean_t(c . u) - c . u_static)`` is added to the
 residuals, which keeps every root of the original system and fixes the air mass at its static
-value. Newton starts from the linearization's periodic solution.
+value. The iterations start from the linearization's periodic solution: chord steps with the
+Jacobian at the static state (constant in time, so solved harmonic by harmonic by FFT, cheap) while
+they contract fast, damped Newton where they do not (the collocation problem:
+:mod:`airspring.solvers.collocation`).
 
 Hard cases. Where Newton from the linear solution fails (a sharp resonance at a large amplitude),
 the amplitude is raised in steps, each solution starting the next; where that stops at a fold of
@@ -37,7 +40,6 @@ results.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import lru_cache
 
 import numpy as np
 
@@ -45,6 +47,7 @@ from .. import checks
 from ..errors import InputError
 from ..model.core import Model, group_by_structure
 from ..model.suspension import Suspension
+from .collocation import Collocation, spectral_differentiation
 
 __all__ = ["HarmonicOptions", "HarmonicSolution", "harmonic_balance", "spectral_differentiation",
            "trig_interpolate"]
@@ -86,24 +89,6 @@ class HarmonicOptions:
             v = getattr(self, name)
             if not 0 < v < 1:
                 raise InputError(f"{name} = {v!r}: must be in (0, 1)")
-
-
-@lru_cache(maxsize=32)
-def spectral_differentiation(N: int) -> np.ndarray:
-    """Spectral differentiation matrix d/dtheta on N (odd) equispaced points of [0, 2 pi).
-
-    ``D[j, k] = 0.5 (-1)^(j-k) / sin((j - k) pi / N)``, zero on the diagonal (Trefethen,
-    Spectral Methods in MATLAB, ch. 3); exact for trigonometric polynomials of degree < N/2.
-    """
-    if N % 2 == 0:
-        raise ValueError("N must be odd")
-    j = np.arange(N)
-    d = j[:, None] - j[None, :]
-    with np.errstate(divide="ignore"):
-        D = 0.5 * (-1.0) ** d / np.sin(d * np.pi / N)
-    D[d == 0] = 0.0
-    D.setflags(write=False)
-    return D
 
 
 def trig_interpolate(values: np.ndarray, M: int) -> np.ndarray:
@@ -162,174 +147,96 @@ class HarmonicSolution:
     states: list | None = None
 
 
-class _Problem:
-    """B collocation problems of one model structure: the core, its scales, the invariants.
+def _solve(p: Collocation, e, N, Y0, opts: HarmonicOptions):
+    """Chord iterations, then damped Newton where they do not contract, on the collocation
+    residuals of the B problems of ``p``.
 
-    The unknowns are the scaled states' deviations from the static state, ``u / s - u0 / s``, in
-    the complement of the invariants: ``u_hat = u0 / s + Q w`` with Q an orthonormal basis of the
-    scaled states orthogonal to every invariant ``c_hat = c s``. Along a solution ``c . u`` is
-    constant at every instant (its rate is identically zero), so this loses nothing; the residuals
-    ``Q^T (D u_hat - f / (s w))`` (the component along ``c_hat`` vanishes identically) are square
-    and regular, and the invariant air mass is held at its static value. Unknowns and residuals
-    are laid out component by component: ``Y[b].reshape(m_red, N)``.
-    """
-
-    def __init__(self, core: Model, w, amp):
-        self.core, self.w, self.amp = core, np.asarray(w, float), np.asarray(amp, float)
-        self.B, self.n = core.B, core.n
-        n, B = self.n, self.B
-        self.s = core.scales()
-        self.u_eq = core.equilibrium()
-        inv = core.invariants()
-        c = np.array(inv) if inv else np.zeros((0, n))
-        free = [j for j in range(n) if not np.any(c[:, j])]
-        tied = [j for j in range(n) if np.any(c[:, j])]
-        self.m = n - len(inv)
-        self.Q = np.zeros((B, n, self.m))
-        for col, j in enumerate(free):  # states in no invariant: unit columns
-            self.Q[:, j, col] = 1.0
-        if tied:  # an orthonormal basis of the tied states orthogonal to every invariant
-            c_hat = c[None][:, :, tied] * self.s[:, None, tied]
-            comp = np.linalg.svd(c_hat)[2][:, len(inv):, :]  # (B, n_tied - k, n_tied)
-            self.Q[:, tied, len(free):] = comp.transpose(0, 2, 1)
-        # kinematic pairs of the rig (d position/dt = velocity): the velocity follows from the
-        # position by the spectral derivative, so it is no unknown and the position's residual
-        # (identically zero then) no equation
-        r0 = core.layout.rig.start
-        pairs = [(free.index(r0 + a), free.index(r0 + b)) for a, b in getattr(core.rig, "kinematic", ())]
-        self.pairs = pairs
-        self.keep = [k for k in range(self.m) if k not in {v for _, v in pairs}]
-        self.rows = [k for k in range(self.m) if k not in {x for x, _ in pairs}]
-        self.alpha = np.array([self.s[:, r0 + a] * self.w / self.s[:, r0 + b]
-                               for a, b in getattr(core.rig, "kinematic", ())]).reshape(len(pairs), B)
-        self.m_red = len(self.keep)
-        self.primary = core.rig.primary_output
-        self._rep: dict[int, Model] = {}
-        # the projections with the scales folded in: components -> states (Sq), rates -> kept
-        # equations (Lt), and the states' Jacobian -> its reduced blocks (T, (n n, m_red m))
-        s, Qr = self.s, self.Q[:, :, self.rows]
-        self.Sq = self.Q.transpose(0, 2, 1) * s[:, None, :]
-        self.Lt = Qr / (s[:, :, None] * self.w[:, None, None])
-        self.T = (self.Lt[:, :, None, :, None] * self.Sq.transpose(0, 2, 1)[:, None, :, None, :]).reshape(
-            B, n * n, self.m_red * self.m)
-
-    def take(self, idx) -> "_Problem":
-        new = object.__new__(_Problem)
-        new.core, new.w, new.amp = self.core.take(idx), self.w[idx], self.amp[idx]
-        new.B, new.n, new.m, new.m_red = len(idx), self.n, self.m, self.m_red
-        for k in ("s", "u_eq", "Q", "Sq", "Lt", "T"):
-            setattr(new, k, getattr(self, k)[idx])
-        new.alpha = self.alpha[:, idx]
-        new.pairs, new.keep, new.rows = self.pairs, self.keep, self.rows
-        new.primary, new._rep = self.primary, {}
-        return new
-
-    def repeated(self, N: int) -> Model:
-        if N not in self._rep:
-            self._rep[N] = self.core.take(np.repeat(np.arange(self.B), N))
-        return self._rep[N]
-
-    def expand(self, Y, N):
-        """The components W (B, m, N) of the unknowns Y (B, m_red N): velocities from positions."""
-        B = Y.shape[0]
-        W = np.empty((B, self.m, N))
-        W[:, self.keep] = Y.reshape(B, self.m_red, N)
-        D = spectral_differentiation(N)
-        for (x, v), alpha in zip(self.pairs, self.alpha):
-            W[:, v] = alpha[:B, None] * (W[:, x] @ D.T)
-        return W
-
-    def states(self, Y, N):
-        """The core's states (B, N, n) of unknowns Y (B, m_red N)."""
-        return self.u_eq[:, None, :] + self.expand(Y, N).transpose(0, 2, 1) @ self.Sq
-
-    def initial(self, N: int, scale=1.0):
-        """The linearization's periodic solution at the N collocation points: (B, m_red N)."""
-        theta = 2 * np.pi * np.arange(N) / N
-        ev = self.core.evaluate(self.u_eq, np.zeros(self.B), jacobian=True)
-        M = 1j * self.w[:, None, None] * np.eye(self.n)[None] - ev.jacobian
-        X = np.linalg.solve(M, (ev.input_jacobian * (self.amp * scale)[:, None])[..., None])[..., 0]
-        dU = np.imag(X[:, None, :] * np.exp(1j * theta)[None, :, None]) / self.s[:, None, :]
-        return (dU @ self.Q)[:, :, self.keep].transpose(0, 2, 1).reshape(self.B, self.m_red * N)
-
-    def residual(self, Y, e, N, *, jacobian=False):
-        """Scaled collocation residuals (B, m_red N) and, with ``jacobian``, their Jacobian."""
-        B, n, m, mr = Y.shape[0], self.n, self.m, self.m_red
-        D = spectral_differentiation(N)
-        W = self.expand(Y, N)
-        U = self.u_eq[:B, None, :] + W.transpose(0, 2, 1) @ self.Sq[:B]
-        core = self.repeated(N) if B == self.B else self.core.take(np.repeat(np.arange(B), N))
-        with np.errstate(all="ignore"):
-            ev = core.evaluate(U.reshape(B * N, n), e.reshape(B * N), jacobian=jacobian)
-        F = ev.rates.reshape(B, N, n) @ self.Lt[:B]  # (B, N, m_red): the kept equations' rates
-        R = (W[:, self.rows].reshape(B * mr, N) @ D.T).reshape(B, mr, N) - F.transpose(0, 2, 1)
-        R = R.reshape(B, mr * N)
-        R[~ev.signals["physical"].reshape(B, N).all(axis=1)] = np.nan  # outside the physical domain
-        # there is no root: the line search never steps there
-        if not jacobian:
-            return R, ev
-        # the reduced blocks Q^T Jf Q (rows kept, all components) at every point: (B, N, m_red, m)
-        Jr = (ev.jacobian.reshape(B, N, n * n) @ self.T[:B]).reshape(B, N, mr, m)
-        K = _kron_select(N, tuple(self.rows), tuple(self.keep))  # D in the kept equations, (mr, N, mr, N)
-        J = np.empty((B, mr, N, mr, N))
-        xcols = [self.keep.index(x) for x, _ in self.pairs]
-        for c in range(mr):
-            if c not in xcols:
-                J[:, :, :, c, :] = K[:, :, c, :]
-        for (x, v), alpha, cx in zip(self.pairs, self.alpha, xcols):
-            # the velocity is alpha D x: its columns reach the position's through D (no equation
-            # is a position's, so K has nothing there)
-            out = J[:, :, :, cx, :]
-            np.multiply((Jr[:, :, :, v].transpose(0, 2, 1) * -alpha[:B, None, None])[..., None], D, out=out)
-            if v in self.rows:
-                out[:, self.rows.index(v)] += alpha[:B, None, None] * (D @ D)
-        Jf = J.reshape(B, -1)
-        Jf[:, _diagonal(N, mr)] -= Jr[:, :, :, self.keep].reshape(B, -1)  # the points' own Jacobians
-        return R, ev, J.reshape(B, mr * N, mr * N)
-
-
-@lru_cache(maxsize=32)
-def _kron_select(N: int, rows: tuple, keep: tuple) -> np.ndarray:
-    """``E (x) D`` with ``E[r, c] = 1`` where equation ``rows[r]`` is the rate of unknown
-    ``keep[c]``: the spectral derivative of the unknowns in the kept equations, (m', N, m', N)."""
-    E = np.array([[1.0 if r == c else 0.0 for c in keep] for r in rows])
-    K = np.kron(E, spectral_differentiation(N)).reshape(len(rows), N, len(keep), N)
-    K.setflags(write=False)
-    return K
-
-
-@lru_cache(maxsize=32)
-def _diagonal(N: int, mr: int) -> np.ndarray:
-    """Flat positions in a (mr, N, mr, N) Jacobian of the entries (r, i, c, i), in (i, r, c) order."""
-    i, r, c = np.meshgrid(np.arange(N), np.arange(mr), np.arange(mr), indexing="ij")
-    return (((r * N + i) * mr + c) * N + i).ravel()
-
-
-def _solve(p: _Problem, e, N, Y0, opts: HarmonicOptions):
-    """Damped Newton on the collocation residuals of the B problems of ``p``.
-
-    Each step is backtracked (halved, at most 12 times) until the residual's max norm decreases;
-    near a sharp resonance the full Newton step from the linear guess can overshoot badly. A step
-    already below ``1e-7`` (scaled) is taken whole: it cannot overshoot, and near convergence the
-    residual sits at rounding level where no decrease is to be seen. Converged when the scaled
-    step is below ``newton_tol`` times (1 + the unknowns' magnitude); the Jacobian is evaluated
-    only for the problems that go on.
+    Chord (simplified Newton): the steps use the Jacobian of the linearization at the static
+    state, which is solved harmonic by harmonic (:meth:`Collocation.circulant`), so a step costs a
+    residual and two FFTs; for the weakly nonlinear problems it contracts at a rate ~ the
+    nonlinearity. A problem leaves the chord iterations when a step is not at most half the step
+    before (so its error stays below its last step) and is solved by Newton from its last point
+    whose step had contracted. Newton: each step is backtracked (halved, at most 12 times) until
+    the residual's max norm decreases; near a sharp resonance the full Newton step from the
+    linear guess can overshoot badly. A step below ``1e-7`` (scaled) is taken whole: it cannot
+    overshoot, and near convergence the residual sits at rounding level. Both are converged when
+    the scaled step is below ``newton_tol`` times (1 + the unknowns' magnitude).
 
     Returns ``(Y, newton_ok, iterations)``.
     """
-    from threadpoolctl import threadpool_limits
-
     # many small systems: one BLAS thread each (multi-threaded LAPACK on a batch of 100 x 100
     # systems is 15-80x slower on two busy cores, measured)
-    with threadpool_limits(limits=1, user_api="blas"):
-        return _newton(p, e, N, Y0, opts)
+    with _blas_limit():
+        if Y0.shape[1] == 0:
+            return _newton(p, e, N, Y0, opts)
+        Y, start, ok, iters = _chord(p, e, N, Y0, opts)
+        rest = np.flatnonzero(~ok)
+        if rest.size:
+            Yr, okr, itr = _newton(_sub(p, rest), e[rest], N, start[rest], opts)
+            Y[rest], ok[rest], iters[rest] = Yr, okr, iters[rest] + itr
+        return Y, ok, iters
 
 
-def _sub(p: _Problem, idx) -> _Problem:
+_CONTROLLER: list = []
+
+
+def _blas_limit():
+    """A context with one BLAS thread (the library scan of threadpoolctl is done once)."""
+    from threadpoolctl import ThreadpoolController
+
+    if not _CONTROLLER:
+        _CONTROLLER.append(ThreadpoolController())
+    return _CONTROLLER[0].limit(limits=1, user_api="blas")
+
+
+def _chord(p: Collocation, e, N, Y0, opts: HarmonicOptions, steps: int = 40, rate: float = 0.5):
+    """Chord iterations (see :func:`_solve`): ``(Y, start, converged, iterations)``, ``start``
+    the point Newton goes on from where not converged."""
+    B, mr = p.B, p.m_red
+    Y, start = Y0.copy(), Y0.copy()
+    iters = np.zeros(B, int)
+    state = np.zeros(B, int)  # 0 iterating, 1 converged, 2 left for Newton
+    Minv = p.circulant(N)
+    if Minv is None:
+        return Y, start, np.zeros(B, bool), iters
+    prev = np.full(B, np.inf)
+    idx, sub = np.arange(B), p  # the problems evaluated together
+    R = p.residual(Y, e, N)[0]
+    for _ in range(steps):
+        act = state[idx] == 0
+        if not act.any():
+            break
+        if 2 * act.sum() <= idx.size:  # evaluate only the problems still iterating
+            sel = np.flatnonzero(act)
+            idx, sub, R, act = idx[sel], sub.take(sel), R[sel], act[sel]
+        Rh = np.fft.rfft(R.reshape(-1, mr, N), axis=-1)
+        step = np.fft.irfft((Minv[idx] @ Rh.transpose(0, 2, 1)[..., None])[..., 0].transpose(0, 2, 1),
+                            n=N, axis=-1).reshape(idx.size, mr * N)
+        Yi = Y[idx]
+        with np.errstate(invalid="ignore"):
+            err = np.max(np.abs(step), axis=1) / (1.0 + np.max(np.abs(Yi), axis=1))
+        Rn = sub.residual(Yi - step, e[idx], N)[0]
+        with np.errstate(invalid="ignore"):
+            fin = np.isfinite(err) & np.all(np.isfinite(Rn), axis=1)
+            conv = act & fin & (err < opts.newton_tol)
+            go = act & fin & (err <= rate * prev[idx])
+        left = act & ~conv & ~go
+        gi = idx[go | conv]
+        start[gi], Y[gi], prev[gi] = Yi[go | conv], (Yi - step)[go | conv], err[go | conv]
+        R[go | conv] = Rn[go | conv]
+        iters[gi] += 1
+        state[idx[conv]], state[idx[left]] = 1, 2
+    going = state == 0  # still contracting when the steps ran out: Newton goes on from there
+    start[going] = Y[going]
+    return Y, start, state == 1, iters
+
+
+def _sub(p: Collocation, idx) -> Collocation:
     return p if idx.size == p.B else p.take(idx)
 
 
-def _newton(p: _Problem, e, N, Y0, opts: HarmonicOptions):
+def _newton(p: Collocation, e, N, Y0, opts: HarmonicOptions):
+    """Damped Newton (see :func:`_solve`): ``(Y, converged, iterations)``."""
     B = Y0.shape[0]
     if Y0.shape[1] == 0:  # nothing left to solve (a closed spring driven in height): the states are fixed
         ok = p.residual(Y0, e, N)[1].signals["physical"].reshape(B, N).all(axis=1)
@@ -395,7 +302,7 @@ def _lstsq(J, R):
     return np.linalg.lstsq(J, R, rcond=None)[0]
 
 
-def _signals(p: _Problem, Y, e, N):
+def _signals(p: Collocation, Y, e, N):
     """Signals (B, N) of the solutions and the decay of their primary output's harmonics."""
     _, ev = p.residual(Y, e, N)
     sig = {k: np.asarray(v).reshape(Y.shape[0], N) for k, v in ev.signals.items()}
@@ -407,7 +314,7 @@ def _signals(p: _Problem, Y, e, N):
     return sig, tail, finite & sig["physical"].all(axis=1)
 
 
-def _arclength(p1: _Problem, N, Y0, alpha0: float):
+def _arclength(p1: Collocation, N, Y0, alpha0: float):
     """Pseudo-arclength continuation in amplitude for one problem, from a solution ``Y0`` at
     ``alpha0`` times the amplitude to the full amplitude, through folds of the response (where
     the amplitude, as a function of the branch, turns back). Returns the unknowns at the first
@@ -471,7 +378,7 @@ def _arclength(p1: _Problem, N, Y0, alpha0: float):
     return None
 
 
-def _attempt(p: _Problem, N, Y_start, opts: HarmonicOptions):
+def _attempt(p: Collocation, N, Y_start, opts: HarmonicOptions):
     """One attempt with N points: Newton from ``Y_start``; amplitude continuation and then
     pseudo-arclength where Newton fails. Returns ``(Y, newton_ok, iterations, followed)``."""
     theta = 2 * np.pi * np.arange(N) / N
@@ -543,7 +450,7 @@ def harmonic_balance(variants: list[Suspension], frequencies, amplitudes, *, rig
     for idx in group_by_structure(variants, rig):
         idx = np.asarray(idx)
         core = Model([variants[i] for i in idx], rig)
-        p_all = _Problem(core, 2 * np.pi * f[idx], amp[idx])
+        p_all = Collocation(core, 2 * np.pi * f[idx], amp[idx])
         pending = np.arange(idx.size)
         prev: dict[int, np.ndarray] = {}  # Newton-converged solutions whose harmonics had not decayed
         H = options.harmonics
