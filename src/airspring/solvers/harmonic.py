@@ -470,16 +470,15 @@ def harmonic_balance(variants: list[Suspension], frequencies, amplitudes, *, rig
             ok = newton_ok & (tail < options.tail_tol)
             gi = idx[pending]
             sig["excitation"] = e
-            for name in ("z", "force", "x", "ps", "pr", "mass_flow", "excitation"):
-                if name not in sig:
-                    continue
-                arr = sig[name]
+            names = [k for k in ("z", "force", "x", "ps", "pr", "mass_flow", "excitation") if k in sig]
+            raw = np.stack([sig[k] for k in names])
+            vals = raw if M == N else trig_interpolate(np.nan_to_num(raw), M)  # all signals in one FFT
+            for name, arr, v in zip(names, raw, vals):
                 if name not in store:
                     store[name] = np.full((B, M), np.nan)
-                vals = arr if M == N else trig_interpolate(np.nan_to_num(arr), M)
                 if name == "pr":
-                    vals = np.where(np.isnan(arr).any(axis=1, keepdims=True), np.nan, vals)
-                store[name][gi] = np.where(ok[:, None], vals, store[name][gi])
+                    v = np.where(np.isnan(arr).any(axis=1, keepdims=True), np.nan, v)
+                store[name][gi] = np.where(ok[:, None], v, store[name][gi])
             U = p.states(Y, N).transpose(0, 2, 1)
             Us = U if M == N else trig_interpolate(U, M)
             for r in np.flatnonzero(ok):
