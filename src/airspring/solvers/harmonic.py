@@ -18,7 +18,10 @@ linear invariant of the model (the air mass of chambers joined by pipes, ``c . u
 those residuals singular (their sum along ``c`` vanishes identically, and the invariant's level
 is free); it is fixed by bordering: ``c_hat (mean_t(c . u) - c . u_static)`` is added to the
 residuals, which keeps every root of the original system and fixes the air mass at its static
-value. Newton starts from the linearization's periodic solution.
+value. The iterations start from the linearization's periodic solution: chord steps with the
+Jacobian at the static state (constant in time, so solved harmonic by harmonic by FFT, cheap) while
+they contract fast, damped Newton where they do not (the collocation problem:
+:mod:`airspring.solvers.collocation`).
 
 Hard cases. Where Newton from the linear solution fails (a sharp resonance at a large amplitude),
 the amplitude is raised in steps, each solution starting the next; where that stops at a fold of
@@ -37,7 +40,6 @@ results.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import lru_cache
 
 import numpy as np
 
@@ -45,6 +47,7 @@ from .. import checks
 from ..errors import InputError
 from ..model.core import Model, group_by_structure
 from ..model.suspension import Suspension
+from .collocation import Collocation, spectral_differentiation
 
 __all__ = ["HarmonicOptions", "HarmonicSolution", "harmonic_balance", "spectral_differentiation",
            "trig_interpolate"]
@@ -86,24 +89,6 @@ class HarmonicOptions:
             v = getattr(self, name)
             if not 0 < v < 1:
                 raise InputError(f"{name} = {v!r}: must be in (0, 1)")
-
-
-@lru_cache(maxsize=32)
-def spectral_differentiation(N: int) -> np.ndarray:
-    """Spectral differentiation matrix d/dtheta on N (odd) equispaced points of [0, 2 pi).
-
-    ``D[j, k] = 0.5 (-1)^(j-k) / sin((j - k) pi / N)``, zero on the diagonal (Trefethen,
-    Spectral Methods in MATLAB, ch. 3); exact for trigonometric polynomials of degree < N/2.
-    """
-    if N % 2 == 0:
-        raise ValueError("N must be odd")
-    j = np.arange(N)
-    d = j[:, None] - j[None, :]
-    with np.errstate(divide="ignore"):
-        D = 0.5 * (-1.0) ** d / np.sin(d * np.pi / N)
-    D[d == 0] = 0.0
-    D.setflags(write=False)
-    return D
 
 
 def trig_interpolate(values: np.ndarray, M: int) -> np.ndarray:
@@ -162,150 +147,96 @@ class HarmonicSolution:
     states: list | None = None
 
 
-class _Problem:
-    """B collocation problems of one model structure: the core, its scales, the invariants.
+def _solve(p: Collocation, e, N, Y0, opts: HarmonicOptions):
+    """Chord iterations, then damped Newton where they do not contract, on the collocation
+    residuals of the B problems of ``p``.
 
-    The unknowns are the scaled states' deviations from the static state, ``u / s - u0 / s``, in
-    the complement of the invariants: ``u_hat = u0 / s + Q w`` with Q an orthonormal basis of the
-    scaled states orthogonal to every invariant ``c_hat = c s``. Along a solution ``c . u`` is
-    constant at every instant (its rate is identically zero), so this loses nothing; the residuals
-    ``Q^T (D u_hat - f / (s w))`` (the component along ``c_hat`` vanishes identically) are square
-    and regular, and the invariant air mass is held at its static value.
-    """
-
-    def __init__(self, core: Model, w, amp):
-        self.core, self.w, self.amp = core, np.asarray(w, float), np.asarray(amp, float)
-        self.B, self.n = core.B, core.n
-        n, B = self.n, self.B
-        self.s = core.scales()
-        self.u_eq = core.equilibrium()
-        inv = core.invariants()
-        c = np.array(inv) if inv else np.zeros((0, n))
-        free = [j for j in range(n) if not np.any(c[:, j])]
-        tied = [j for j in range(n) if np.any(c[:, j])]
-        self.m = n - len(inv)
-        self.Q = np.zeros((B, n, self.m))
-        for col, j in enumerate(free):  # states in no invariant: unit columns
-            self.Q[:, j, col] = 1.0
-        if tied:  # an orthonormal basis of the tied states orthogonal to every invariant
-            c_hat = c[None][:, :, tied] * self.s[:, None, tied]
-            comp = np.linalg.svd(c_hat)[2][:, len(inv):, :]  # (B, n_tied - k, n_tied)
-            self.Q[:, tied, len(free):] = comp.transpose(0, 2, 1)
-        # kinematic pairs of the rig (d position/dt = velocity): the velocity follows from the
-        # position by the spectral derivative, so it is no unknown and the position's residual
-        # (identically zero then) no equation
-        r0 = core.layout.rig.start
-        pairs = [(free.index(r0 + a), free.index(r0 + b)) for a, b in getattr(core.rig, "kinematic", ())]
-        self.pairs = pairs
-        self.keep = [k for k in range(self.m) if k not in {v for _, v in pairs}]
-        self.rows = [k for k in range(self.m) if k not in {x for x, _ in pairs}]
-        self.alpha = np.array([self.s[:, r0 + a] * self.w / self.s[:, r0 + b]
-                               for a, b in getattr(core.rig, "kinematic", ())]).reshape(len(pairs), B)
-        self.m_red = len(self.keep)
-        self.primary = core.rig.primary_output
-        self._rep: dict[int, Model] = {}
-
-    def take(self, idx) -> "_Problem":
-        new = object.__new__(_Problem)
-        new.core, new.w, new.amp = self.core.take(idx), self.w[idx], self.amp[idx]
-        new.B, new.n, new.m, new.m_red = len(idx), self.n, self.m, self.m_red
-        for k in ("s", "u_eq", "Q"):
-            setattr(new, k, getattr(self, k)[idx])
-        new.alpha = self.alpha[:, idx]
-        new.pairs, new.keep, new.rows = self.pairs, self.keep, self.rows
-        new.primary, new._rep = self.primary, {}
-        return new
-
-    def repeated(self, N: int) -> Model:
-        if N not in self._rep:
-            self._rep[N] = self.core.take(np.repeat(np.arange(self.B), N))
-        return self._rep[N]
-
-    def expand(self, Y, N):
-        """The components w (B, N, m) of the unknowns Y (B, N m_red): velocities from positions."""
-        B = Y.shape[0]
-        w = np.zeros((B, N, self.m))
-        w[:, :, self.keep] = Y.reshape(B, N, self.m_red)
-        D = spectral_differentiation(N)
-        for (x, v), alpha in zip(self.pairs, self.alpha):
-            w[:, :, v] = alpha[:B, None] * (w[:, :, x] @ D.T)
-        return w
-
-    def states(self, Y, N):
-        """The core's states (B, N, n) of unknowns Y (B, N m_red)."""
-        w = self.expand(Y, N)
-        return self.u_eq[:, None, :] + (w @ self.Q.transpose(0, 2, 1)) * self.s[:, None, :]
-
-    def initial(self, N: int, scale=1.0):
-        """The linearization's periodic solution at the N collocation points: (B, N m_red)."""
-        theta = 2 * np.pi * np.arange(N) / N
-        ev = self.core.evaluate(self.u_eq, np.zeros(self.B), jacobian=True)
-        M = 1j * self.w[:, None, None] * np.eye(self.n)[None] - ev.jacobian
-        X = np.linalg.solve(M, (ev.input_jacobian * (self.amp * scale)[:, None])[..., None])[..., 0]
-        dU = np.imag(X[:, None, :] * np.exp(1j * theta)[None, :, None]) / self.s[:, None, :]
-        return (dU @ self.Q)[:, :, self.keep].reshape(self.B, N * self.m_red)
-
-    def residual(self, Y, e, N, *, jacobian=False):
-        """Scaled collocation residuals (B, N m_red) and, with ``jacobian``, their Jacobian."""
-        B, n, m = Y.shape[0], self.n, self.m
-        D = spectral_differentiation(N)
-        w = self.expand(Y, N)
-        U = self.u_eq[:, None, :] + (w @ self.Q.transpose(0, 2, 1)) * self.s[:, None, :]
-        core = self.repeated(N) if B == self.B else self.core.take(np.repeat(np.arange(B), N))
-        with np.errstate(all="ignore"):
-            ev = core.evaluate(U.reshape(B * N, n), e.reshape(B * N), jacobian=jacobian)
-        f = ev.rates.reshape(B, N, n) / (self.s[:, None, :] * self.w[:, None, None])
-        R = (D @ w - f @ self.Q)[:, :, self.rows]
-        bad = ~ev.signals["physical"].reshape(B, N).all(axis=1)
-        R = R.reshape(B, N * self.m_red)
-        R[bad] = np.nan  # outside the physical domain there is no root: the line search never steps there
-        if not jacobian:
-            return R, ev
-        Jf = ev.jacobian.reshape(B, N, n, n) * (self.s[:, None, None, :]
-                                                 / (self.s[:, None, :, None] * self.w[:, None, None, None]))
-        Q = self.Q[:, None]
-        Jr = Q.transpose(0, 1, 3, 2) @ Jf @ Q  # Q^T Jf Q at every point
-        rows, keep, mr = self.rows, self.keep, self.m_red
-        J = np.broadcast_to(_kron_select(N, tuple(rows), tuple(keep)), (B, N * mr, N * mr)).copy()
-        J5 = J.reshape(B, N, mr, N, mr)
-        ar = np.arange(N)
-        J5[:, ar, :, ar, :] -= np.moveaxis(Jr[:, :, rows][:, :, :, keep], 1, 0)
-        for (x, v), alpha in zip(self.pairs, self.alpha):
-            # the velocity is alpha D x: its columns reach the position's through D
-            cx, rv = keep.index(x), rows.index(v)
-            J5[:, :, rv, :, cx] += alpha[:B, None, None] * (D @ D)[None]
-            J5[:, :, :, :, cx] -= alpha[:B, None, None, None] * Jr[:, :, rows, v][:, :, :, None] * D[None, :, None, :]
-        return R, ev, J
-
-
-@lru_cache(maxsize=32)
-def _kron_select(N: int, rows: tuple, keep: tuple) -> np.ndarray:
-    """``D (x) E`` with ``E[r, c] = 1`` where equation ``rows[r]`` is the rate of unknown
-    ``keep[c]``: the spectral derivative of the unknowns in the kept equations, (N m', N m')."""
-    E = np.array([[1.0 if r == c else 0.0 for c in keep] for r in rows])
-    K = np.kron(spectral_differentiation(N), E)
-    K.setflags(write=False)
-    return K
-
-
-def _solve(p: _Problem, e, N, Y0, opts: HarmonicOptions):
-    """Damped Newton on the collocation residuals of the B problems of ``p``.
-
-    Each step is backtracked (halved, at most 12 times) until the residual's max norm decreases;
-    near a sharp resonance the full Newton step from the linear guess can overshoot badly.
-    Converged when the scaled step is below ``newton_tol`` times (1 + the unknowns' magnitude).
+    Chord (simplified Newton): the steps use the Jacobian of the linearization at the static
+    state, which is solved harmonic by harmonic (:meth:`Collocation.circulant`), so a step costs a
+    residual and two FFTs; for the weakly nonlinear problems it contracts at a rate ~ the
+    nonlinearity. A problem leaves the chord iterations when a step is not at most half the step
+    before (so its error stays below its last step) and is solved by Newton from its last point
+    whose step had contracted. Newton: each step is backtracked (halved, at most 12 times) until
+    the residual's max norm decreases; near a sharp resonance the full Newton step from the
+    linear guess can overshoot badly. A step below ``1e-7`` (scaled) is taken whole: it cannot
+    overshoot, and near convergence the residual sits at rounding level. Both are converged when
+    the scaled step is below ``newton_tol`` times (1 + the unknowns' magnitude).
 
     Returns ``(Y, newton_ok, iterations)``.
     """
-    from threadpoolctl import threadpool_limits
-
     # many small systems: one BLAS thread each (multi-threaded LAPACK on a batch of 100 x 100
     # systems is 15-80x slower on two busy cores, measured)
-    with threadpool_limits(limits=1, user_api="blas"):
-        return _newton(p, e, N, Y0, opts)
+    with _blas_limit():
+        if Y0.shape[1] == 0:
+            return _newton(p, e, N, Y0, opts)
+        Y, start, ok, iters = _chord(p, e, N, Y0, opts)
+        rest = np.flatnonzero(~ok)
+        if rest.size:
+            Yr, okr, itr = _newton(_sub(p, rest), e[rest], N, start[rest], opts)
+            Y[rest], ok[rest], iters[rest] = Yr, okr, iters[rest] + itr
+        return Y, ok, iters
 
 
-def _newton(p: _Problem, e, N, Y0, opts: HarmonicOptions):
+_CONTROLLER: list = []
+
+
+def _blas_limit():
+    """A context with one BLAS thread (the library scan of threadpoolctl is done once)."""
+    from threadpoolctl import ThreadpoolController
+
+    if not _CONTROLLER:
+        _CONTROLLER.append(ThreadpoolController())
+    return _CONTROLLER[0].limit(limits=1, user_api="blas")
+
+
+def _chord(p: Collocation, e, N, Y0, opts: HarmonicOptions, steps: int = 40, rate: float = 0.5):
+    """Chord iterations (see :func:`_solve`): ``(Y, start, converged, iterations)``, ``start``
+    the point Newton goes on from where not converged."""
+    B, mr = p.B, p.m_red
+    Y, start = Y0.copy(), Y0.copy()
+    iters = np.zeros(B, int)
+    state = np.zeros(B, int)  # 0 iterating, 1 converged, 2 left for Newton
+    Minv = p.circulant(N)
+    if Minv is None:
+        return Y, start, np.zeros(B, bool), iters
+    prev = np.full(B, np.inf)
+    idx, sub = np.arange(B), p  # the problems evaluated together
+    R = p.residual(Y, e, N)[0]
+    for _ in range(steps):
+        act = state[idx] == 0
+        if not act.any():
+            break
+        if 2 * act.sum() <= idx.size:  # evaluate only the problems still iterating
+            sel = np.flatnonzero(act)
+            idx, sub, R, act = idx[sel], sub.take(sel), R[sel], act[sel]
+        Rh = np.fft.rfft(R.reshape(-1, mr, N), axis=-1)
+        step = np.fft.irfft((Minv[idx] @ Rh.transpose(0, 2, 1)[..., None])[..., 0].transpose(0, 2, 1),
+                            n=N, axis=-1).reshape(idx.size, mr * N)
+        Yi = Y[idx]
+        with np.errstate(invalid="ignore"):
+            err = np.max(np.abs(step), axis=1) / (1.0 + np.max(np.abs(Yi), axis=1))
+        Rn = sub.residual(Yi - step, e[idx], N)[0]
+        with np.errstate(invalid="ignore"):
+            fin = np.isfinite(err) & np.all(np.isfinite(Rn), axis=1)
+            conv = act & fin & (err < opts.newton_tol)
+            go = act & fin & (err <= rate * prev[idx])
+        left = act & ~conv & ~go
+        gi = idx[go | conv]
+        start[gi], Y[gi], prev[gi] = Yi[go | conv], (Yi - step)[go | conv], err[go | conv]
+        R[go | conv] = Rn[go | conv]
+        iters[gi] += 1
+        state[idx[conv]], state[idx[left]] = 1, 2
+    going = state == 0  # still contracting when the steps ran out: Newton goes on from there
+    start[going] = Y[going]
+    return Y, start, state == 1, iters
+
+
+def _sub(p: Collocation, idx) -> Collocation:
+    return p if idx.size == p.B else p.take(idx)
+
+
+def _newton(p: Collocation, e, N, Y0, opts: HarmonicOptions):
+    """Damped Newton (see :func:`_solve`): ``(Y, converged, iterations)``."""
     B = Y0.shape[0]
     if Y0.shape[1] == 0:  # nothing left to solve (a closed spring driven in height): the states are fixed
         ok = p.residual(Y0, e, N)[1].signals["physical"].reshape(B, N).all(axis=1)
@@ -316,42 +247,54 @@ def _newton(p: _Problem, e, N, Y0, opts: HarmonicOptions):
     bad = np.zeros(B, bool)
     R, _, J = p.residual(Y, e, N, jacobian=True)
     norm = np.max(np.abs(R), axis=1)
+    ia = np.arange(B)  # the active problems; J holds their Jacobians
     for it in range(opts.max_iter):
-        active = ~(done | bad)
-        if not np.any(active):
+        if not ia.size:
             break
-        ia = np.flatnonzero(active)
-        pa = p if ia.size == p.B else p.take(ia)
+        pa = _sub(p, ia)
         with np.errstate(all="ignore"):
             try:
-                step = np.linalg.solve(J[ia], R[ia][..., None])[..., 0]
+                step = np.linalg.solve(J, R[ia][..., None])[..., 0]
             except np.linalg.LinAlgError:
-                step = np.stack([_lstsq(J[i], R[i]) for i in ia])
-        lam = np.ones(ia.size)
-        accepted = np.zeros(ia.size, bool)
-        Ytrial = Y[ia].copy()
+                step = np.stack([_lstsq(Ji, R[i]) for Ji, i in zip(J, ia)])
+        Ya = Y[ia]
+        scale = 1.0 + np.max(np.abs(Ya), axis=1)
+        Yn = Ya - step  # where no decrease is found the full step is taken (a local minimum of |R| is no root)
+        Rn = np.empty_like(Yn)
+        known = np.zeros(ia.size, bool)  # Rn holds the residual at Yn
+        with np.errstate(invalid="ignore"):
+            todo = np.flatnonzero(~(np.max(np.abs(step), axis=1) < 1e-7 * scale))
+        lam = 1.0
         for _ in range(13):
-            todo = ~accepted
-            Yt = Y[ia] - lam[:, None] * step
-            Rt, _ = pa.residual(Yt, e[ia], N)
-            nt = np.max(np.abs(Rt), axis=1)
-            ok = todo & np.isfinite(nt) & (nt < norm[ia])
-            Ytrial[ok] = Yt[ok]
-            accepted |= ok
-            if np.all(accepted):
+            if not todo.size:
                 break
-            lam = np.where(accepted, lam, 0.5 * lam)
-        # where no decrease was found take the full step (a local minimum of |R| is no root)
-        Ytrial[~accepted] = (Y[ia] - step)[~accepted]
-        scale = 1.0 + np.max(np.abs(Y[ia]), axis=1)
-        err = np.max(np.abs(Ytrial - Y[ia]), axis=1) / scale
-        Y[ia] = Ytrial
+            Yt = Ya[todo] - lam * step[todo]
+            Rt, _ = _sub(pa, todo).residual(Yt, e[ia[todo]], N)
+            nt = np.max(np.abs(Rt), axis=1)
+            ok = np.isfinite(nt) & (nt < norm[ia[todo]])
+            acc = todo[ok]
+            Yn[acc], Rn[acc], known[acc] = Yt[ok], Rt[ok], True
+            todo, lam = todo[~ok], 0.5 * lam
+        err = np.max(np.abs(Yn - Ya), axis=1) / scale
+        Y[ia] = Yn
         iters[ia] = it + 1
-        Rn, _, Jn = pa.residual(Y[ia], e[ia], N, jacobian=True)
-        R[ia], J[ia] = Rn, Jn
+        with np.errstate(invalid="ignore"):
+            conv = err < opts.newton_tol
+        go = np.flatnonzero(~conv & np.isfinite(err))  # these need the Jacobian at the new point
+        if go.size:
+            Rn[go], _, J = _sub(pa, go).residual(Yn[go], e[ia[go]], N, jacobian=True)
+            known[go] = True
+        rest = np.flatnonzero(~known)
+        if rest.size:
+            Rn[rest] = _sub(pa, rest).residual(Yn[rest], e[ia[rest]], N)[0]
+        R[ia] = Rn
         norm[ia] = np.max(np.abs(Rn), axis=1)
         bad[ia] = ~np.isfinite(err) | ~np.isfinite(norm[ia])
-        done[ia] = (err < opts.newton_tol) & ~bad[ia]
+        done[ia] = conv & ~bad[ia]
+        on = ~bad[ia[go]]
+        if not on.all():
+            J = J[on]
+        ia = ia[go[on]]
     return Y, done & ~bad, iters
 
 
@@ -359,7 +302,7 @@ def _lstsq(J, R):
     return np.linalg.lstsq(J, R, rcond=None)[0]
 
 
-def _signals(p: _Problem, Y, e, N):
+def _signals(p: Collocation, Y, e, N):
     """Signals (B, N) of the solutions and the decay of their primary output's harmonics."""
     _, ev = p.residual(Y, e, N)
     sig = {k: np.asarray(v).reshape(Y.shape[0], N) for k, v in ev.signals.items()}
@@ -371,7 +314,7 @@ def _signals(p: _Problem, Y, e, N):
     return sig, tail, finite & sig["physical"].all(axis=1)
 
 
-def _arclength(p1: _Problem, N, Y0, alpha0: float):
+def _arclength(p1: Collocation, N, Y0, alpha0: float):
     """Pseudo-arclength continuation in amplitude for one problem, from a solution ``Y0`` at
     ``alpha0`` times the amplitude to the full amplitude, through folds of the response (where
     the amplitude, as a function of the branch, turns back). Returns the unknowns at the first
@@ -435,7 +378,7 @@ def _arclength(p1: _Problem, N, Y0, alpha0: float):
     return None
 
 
-def _attempt(p: _Problem, N, Y_start, opts: HarmonicOptions):
+def _attempt(p: Collocation, N, Y_start, opts: HarmonicOptions):
     """One attempt with N points: Newton from ``Y_start``; amplitude continuation and then
     pseudo-arclength where Newton fails. Returns ``(Y, newton_ok, iterations, followed)``."""
     theta = 2 * np.pi * np.arange(N) / N
@@ -507,7 +450,7 @@ def harmonic_balance(variants: list[Suspension], frequencies, amplitudes, *, rig
     for idx in group_by_structure(variants, rig):
         idx = np.asarray(idx)
         core = Model([variants[i] for i in idx], rig)
-        p_all = _Problem(core, 2 * np.pi * f[idx], amp[idx])
+        p_all = Collocation(core, 2 * np.pi * f[idx], amp[idx])
         pending = np.arange(idx.size)
         prev: dict[int, np.ndarray] = {}  # Newton-converged solutions whose harmonics had not decayed
         H = options.harmonics
@@ -518,8 +461,7 @@ def harmonic_balance(variants: list[Suspension], frequencies, amplitudes, *, rig
             m = p.m_red
             for r, i in enumerate(pending):  # start from the coarser solution where there is one
                 if i in prev:
-                    Nc = prev[i].size // m
-                    Y0[r] = trig_interpolate(prev[i].reshape(Nc, m).T, N).T.ravel()
+                    Y0[r] = trig_interpolate(prev[i].reshape(m, -1), N).ravel()
             Y, newton_ok, iters, followed = _attempt(p, N, Y0, options)
             theta = 2 * np.pi * np.arange(N) / N
             e = p.amp[:, None] * np.sin(theta)[None, :]
@@ -528,16 +470,15 @@ def harmonic_balance(variants: list[Suspension], frequencies, amplitudes, *, rig
             ok = newton_ok & (tail < options.tail_tol)
             gi = idx[pending]
             sig["excitation"] = e
-            for name in ("z", "force", "x", "ps", "pr", "mass_flow", "excitation"):
-                if name not in sig:
-                    continue
-                arr = sig[name]
+            names = [k for k in ("z", "force", "x", "ps", "pr", "mass_flow", "excitation") if k in sig]
+            raw = np.stack([sig[k] for k in names])
+            vals = raw if M == N else trig_interpolate(np.nan_to_num(raw), M)  # all signals in one FFT
+            for name, arr, v in zip(names, raw, vals):
                 if name not in store:
                     store[name] = np.full((B, M), np.nan)
-                vals = arr if M == N else trig_interpolate(np.nan_to_num(arr), M)
                 if name == "pr":
-                    vals = np.where(np.isnan(arr).any(axis=1, keepdims=True), np.nan, vals)
-                store[name][gi] = np.where(ok[:, None], vals, store[name][gi])
+                    v = np.where(np.isnan(arr).any(axis=1, keepdims=True), np.nan, v)
+                store[name][gi] = np.where(ok[:, None], v, store[name][gi])
             U = p.states(Y, N).transpose(0, 2, 1)
             Us = U if M == N else trig_interpolate(U, M)
             for r in np.flatnonzero(ok):
