@@ -41,7 +41,7 @@ def test_transmissibility_warns_once_in_the_result(capsys, tmp_path):
     assert note["kind"] == "reynolds" and note["limit"] == 2300 and note["value"] > 1e5 and note["run"] == "pipe"
     assert "Reynolds" not in err
     # nothing printed but a CSV: then stderr says it, once
-    code, out, err = run(capsys, "transmissibility", TRUCK, "--points", "8", "--csv", tmp_path / "t.csv")
+    code, out, err = run(capsys, "transmissibility", truck, "--points", "8", "--csv", tmp_path / "t.csv")
     assert code == 0 and out == ""
     assert len(re.findall(r"airspring: warning: .*Reynolds", err)) == 1
 
