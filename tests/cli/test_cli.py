@@ -163,7 +163,7 @@ def test_failed_simulation_exit_1(capsys):
 
 def test_python_dash_m_and_reproduce(tmp_path):
     out = tmp_path / "paper"
-    p = subprocess.run([sys.executable, "-m", "airspring", "reproduce", str(out)], capture_output=True, text=True,
+    p = subprocess.run([sys.executable, "-m", "airspring", "reproduce", str(out), "--no-beyond"], capture_output=True, text=True,
                        timeout=300)
     assert p.returncode == 0, p.stderr
     assert "s" in p.stderr.splitlines()[-1] and "report.md" in p.stderr

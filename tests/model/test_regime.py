@@ -6,6 +6,8 @@ from __future__ import annotations
 
 import math
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -85,7 +87,8 @@ def test_regime_of_a_run_peaks_and_pipe_choking():
     assert g.mach == pytest.approx(0.95) and g.choked_fraction == 0.5  # 0.9 and 0.95 >= 0.845
     assert g.reynolds == pytest.approx(4 * abs(mdot[3]) / (math.pi * 2.7e-3 * s.gas.mu))
     d = g.to_dict()
-    assert set(d) == {"law", "reynolds_peak", "mach_peak", "choked_fraction", "helmholtz_hz", "band_hz", "inertance"}
+    assert set(d) == {"law", "reynolds_peak", "mach_peak", "choked_fraction", "helmholtz_hz", "band_hz", "inertance",
+                      "thermal", "tau_s", "tau_estimated", "omega_tau"}
 
 
 def test_regime_of_an_orifice_choked_fraction():
@@ -112,3 +115,40 @@ def test_a_step_carries_its_regime():
     st = air.step_response(s, size=5e-3, duration=1.0)
     (row,) = st.to_dict()
     assert row["regime"]["reynolds_peak"] > 0 and row["regime"]["helmholtz_hz"] > 0
+
+
+def test_thermal_time_constant_against_its_definition():
+    # tau = m0 c_v / (h A_w) at the static state: estimated (isothermal law) with the heat_transfer
+    # law's defaults, or the law's own
+    from airspring.model.validity import thermal_time_constants
+    from airspring.physics.chambers import DEFAULT_HEAT_TRANSFER_COEFFICIENT, default_wall_area
+
+    s = air.load_config("nieto2008")
+    tau, est = thermal_time_constants(s)
+    g = s.gas
+    m0 = s.static_pressure * s.reservoir.volume / g.RT
+    want = m0 * g.gas_constant / (g.gamma - 1) / (DEFAULT_HEAT_TRANSFER_COEFFICIENT
+                                                   * default_wall_area("reservoir", s.reservoir.volume))
+    assert est and tau["reservoir"] == pytest.approx(want, rel=1e-12)
+    ht = s.replace(gas=dataclasses.replace(g, thermal="heat_transfer"),
+                   reservoir=dataclasses.replace(s.reservoir, thermal={"thermal_time_constant": 0.5}))
+    tau, est = thermal_time_constants(ht)
+    assert not est and tau["reservoir"] == 0.5
+
+
+def test_isothermal_chambers_in_an_adiabatic_band_say_which_law():
+    s = air.load_config("nieto2008")
+    fr = air.transmissibility(s, np.geomspace(0.5, 7, 5), model="linear")
+    (n,) = [n for n in fr.validity if n.kind == "thermal"][:1]
+    assert n.value > 10 and 'use thermal = "adiabatic" or "heat_transfer"' in n.message
+    assert "estimated for natural convection" in n.message
+    d = fr.to_dict()["regime"]["cr1e-8"]
+    assert d["thermal"] == "isothermal" and d["tau_estimated"] and set(d["omega_tau"]) == {"spring", "reservoir"}
+    # with the chambers' heat exchange modelled there is no note
+    ht = s.replace(gas=dataclasses.replace(s.gas, thermal="heat_transfer"))
+    fr = air.transmissibility(ht, np.geomspace(0.5, 7, 5), model="linear")
+    assert not [n for n in fr.validity if n.kind == "thermal"]
+    # a band across the transition (tau of seconds, 0.01-1 Hz)
+    fr = air.transmissibility(s, np.geomspace(0.01, 1, 5), model="linear")
+    (n,) = [n for n in fr.validity if n.kind == "thermal"][:1]
+    assert 'spans the isothermal-adiabatic transition: use thermal = "heat_transfer"' in n.message

@@ -18,7 +18,7 @@ from ..model.linear import LinearModel
 from ..io.results import stack_tables, write_table
 from ..solvers.steady import SteadyStateOptions, steady_states
 from ..model.suspension import Suspension
-from ..model.validity import helmholtz_notes, notes_to_dicts, regime as flow_regime
+from ..model.validity import band_notes, notes_to_dicts, regime as flow_regime
 from ..parallel import progress_bar
 from .common import check_frequencies, check_model
 
@@ -216,7 +216,7 @@ def _response(suspension: Suspension, kind: str, frequencies, amplitude: float, 
         resp = lin.copy()
         band = (float(np.min(f)), float(np.max(f)))
         regimes = {v.name: flow_regime(v, band=band) for v in variants}
-        validity = [n for g in regimes.values() for n in helmholtz_notes(g)]
+        validity = [n for g in regimes.values() for n in band_notes(g)]
     else:
         with progress_bar(len(variants) * f.size, f"{kind} ({model})", show_progress) as bar:
             batch = steady_states(variants, f, amplitude, rig=rig, options=options,

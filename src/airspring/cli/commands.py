@@ -228,7 +228,7 @@ def cmd_characterize(args) -> int:
 def cmd_reproduce(args) -> int:
     from ..paper.reproduce import reproduce
 
-    reproduce(args.outdir, show_progress=None)
+    reproduce(args.outdir, show_progress=None, beyond=not args.no_beyond)
     return 0
 
 
@@ -333,6 +333,8 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("reproduce", help="the paper's figures, Table 1 and a report")
     p.add_argument("outdir", nargs="?", default="out/nieto2008", metavar="OUTDIR",
                    help="folder for the figures, tables and report (default out/nieto2008)")
+    p.add_argument("--no-beyond", action="store_true",
+                   help="leave out the section 'Beyond the paper' (physical pipes, real pipe flow, heat transfer)")
     p.set_defaults(func=cmd_reproduce)
 
     from .design import add_cli as add_design_cli

@@ -9,7 +9,9 @@ pipe flow, the time fraction choked (a pipe: isothermal choking, Ma >= 1/sqrt(ga
 orifice: P_down/P_up <= b), and the pipe's Helmholtz frequency against the excitation band. When
 a law's assumption fails, the note says which law to use: ``Re 1.1e4 > 2300`` on a laminar law
 (``nieto2008``, ``laminar``): ``use law = "pipe"``; the air column resonating inside the band on a
-law without inertance: ``set inertance = true``. A law that models the regime (``pipe``: all
+law without inertance: ``set inertance = true``; chambers whose thermal time constant tau puts
+``w tau`` above 1 inside the band while their law is isothermal (or below 1 while it is
+adiabatic): ``use thermal = "heat_transfer"`` (or ``"adiabatic"``). A law that models the regime (``pipe``: all
 Reynolds numbers and choking; ``orifice``: choking) raises no note for it; its regime is reported.
 
 A finding is a :class:`ValidityNote` (its kind, the worst value, the limit, and where: the run and
@@ -31,11 +33,11 @@ from ..errors import ValidityWarning
 from ..physics.flow import INCOMPRESSIBLE_MACH_LIMIT, LAMINAR_REYNOLDS_LIMIT, mach_number, reynolds_number
 
 __all__ = ["ValidityNote", "KINDS", "Regime", "regime", "merge_regimes", "helmholtz_frequency", "flow_numbers",
-           "validity_notes", "helmholtz_notes", "gather", "warn", "warning_lines", "notes_to_dicts", "out_of_range",
+           "validity_notes", "helmholtz_notes", "thermal_notes", "band_notes", "thermal_time_constants", "gather", "warn", "warning_lines", "notes_to_dicts", "out_of_range",
            "reraise_out_of_range"]
 
 #: Kinds of notes, in the order they are reported.
-KINDS = ("reynolds", "mach", "helmholtz", "stroke")
+KINDS = ("reynolds", "mach", "helmholtz", "thermal", "stroke")
 #: Flow laws that assume laminar, slow flow (Re < 2300, Ma < 0.3): a run beyond is a note.
 LAMINAR_LAWS = (None, "nieto2008", "laminar")
 #: Flow laws whose default is inertance on.
@@ -68,7 +70,9 @@ class ValidityNote:
     advice : str
         Which law to use instead (``'turbulent; use law = "pipe"'``), empty when none.
     band : (float, float) or None
-        Helmholtz notes: the excitation band [Hz].
+        Helmholtz and thermal notes: the excitation band [Hz].
+    detail : str
+        Thermal notes: the chamber and its tau.
     """
 
     kind: str
@@ -81,6 +85,7 @@ class ValidityNote:
     stroke: tuple | None = None
     advice: str = ""
     band: tuple | None = None
+    detail: str = ""
 
     @property
     def excess(self) -> float:
@@ -89,6 +94,8 @@ class ValidityNote:
             return abs(self.value - self.limit)
         if self.kind == "helmholtz":
             return 1.0
+        if self.kind == "thermal":
+            return max(self.value / self.limit, self.limit / self.value)
         return self.value / self.limit
 
     @property
@@ -112,6 +119,11 @@ class ValidityNote:
             lo, hi = self.band
             return (f"the pipe's air column resonates at {self.value:.3g} Hz, inside the band "
                     f"[{lo:.3g} Hz, {hi:.3g} Hz] {self.where}{tail}")
+        if self.kind == "thermal":
+            lo, hi = self.band
+            rel = "up to" if self.value > self.limit else "down to"
+            return (f"the chambers' heat exchange is not what their law assumes: w tau {rel} {self.value:.3g} "
+                    f"in the band [{lo:.3g} Hz, {hi:.3g} Hz] ({self.detail}) {self.where}{tail}")
         (zmin, zmax), (lo, hi) = self.span, self.stroke
         return (f"spring height leaves the stroke: z from {zmin * 1e3:.2f} mm to {zmax * 1e3:.2f} mm, "
                 f"stroke is [{lo * 1e3:.1f} mm, {hi * 1e3:.1f} mm] {self.where}")
@@ -147,10 +159,38 @@ def helmholtz_frequency(suspension) -> float | None:
     if pipe is None or pipe.diameter is None or pipe.length is None or res is None:
         return None
     gas = suspension.gas
-    n = gas.gamma if gas.thermal == "adiabatic" else gas.polytropic_index
+    # the air column's frequencies are far above the chambers' thermal relaxation: heat_transfer
+    # chambers are adiabatic there
+    n = gas.gamma if gas.thermal in ("adiabatic", "heat_transfer") else gas.polytropic_index
     area = math.pi * pipe.diameter**2 / 4.0
     k = area / pipe.length * n * gas.RT * (1.0 / suspension.spring.volume + 1.0 / res.volume)
     return math.sqrt(k) / (2.0 * math.pi)
+
+
+def thermal_time_constants(suspension) -> tuple[dict, bool]:
+    """The chambers' thermal time constants ``tau = m0 c_v / (h A_w)`` [s] at the static state,
+    chamber table -> tau, and whether they are estimates.
+
+    For ``heat_transfer`` chambers, the law's own (``thermal_time_constant``, or
+    ``heat_transfer_coefficient`` and ``wall_area``); for the other laws an estimate with the
+    ``heat_transfer`` law's defaults (natural convection, h = 10 W/(m^2 K), the wall area from the
+    chamber's size: :func:`airspring.physics.chambers.default_wall_area`).
+    """
+    from ..physics.chambers import DEFAULT_HEAT_TRANSFER_COEFFICIENT
+
+    gas = suspension.gas
+    cv = gas.gas_constant / (gas.gamma - 1.0)
+    estimated = gas.thermal != "heat_transfer"
+    out = {}
+    for ch in suspension.chambers():
+        given = {} if estimated else dict(ch.parameters)
+        m0 = suspension.static_pressure * ch.volume / gas.RT
+        if "thermal_time_constant" in given:
+            out[ch.table] = float(given["thermal_time_constant"])
+            continue
+        h = given.get("heat_transfer_coefficient", DEFAULT_HEAT_TRANSFER_COEFFICIENT)
+        out[ch.table] = m0 * cv / (h * given.get("wall_area", ch.wall_area))
+    return out, estimated
 
 
 @dataclass(frozen=True)
@@ -173,6 +213,12 @@ class Regime:
         The excitation band [Hz] (None: not a frequency response).
     inertance : bool
         Whether the law carries the air column's momentum.
+    thermal : str
+        The chamber law (``gas.thermal``).
+    tau : dict
+        The chambers' thermal time constants [s] (:func:`thermal_time_constants`).
+    tau_estimated : bool
+        True where tau is estimated (the chamber law has none of its own).
     """
 
     run: str
@@ -183,14 +229,29 @@ class Regime:
     helmholtz: float | None = None
     band: tuple | None = None
     inertance: bool = False
+    thermal: str = ""
+    tau: dict | None = None
+    tau_estimated: bool = True
+
+    @property
+    def omega_tau(self) -> dict | None:
+        """``w tau`` at the band's ends, chamber -> (low, high) [-]; None without a band."""
+        if self.band is None or not self.tau:
+            return None
+        return {k: (2 * math.pi * self.band[0] * t, 2 * math.pi * self.band[1] * t) for k, t in self.tau.items()}
 
     def to_dict(self) -> dict:
-        """JSON-ready: ``law, reynolds_peak, mach_peak, choked_fraction, helmholtz_hz, band_hz, inertance``."""
+        """JSON-ready: ``law, reynolds_peak, mach_peak, choked_fraction, helmholtz_hz, band_hz,
+        inertance, thermal, tau_s, tau_estimated, omega_tau``."""
         f = (lambda v: None if v is None or not math.isfinite(v) else float(v))
         return {"law": self.law, "reynolds_peak": f(self.reynolds), "mach_peak": f(self.mach),
                 "choked_fraction": f(self.choked_fraction), "helmholtz_hz": f(self.helmholtz),
                 "band_hz": None if self.band is None else [float(self.band[0]), float(self.band[1])],
-                "inertance": bool(self.inertance)}
+                "inertance": bool(self.inertance), "thermal": self.thermal,
+                "tau_s": None if self.tau is None else {k: float(v) for k, v in self.tau.items()},
+                "tau_estimated": bool(self.tau_estimated),
+                "omega_tau": None if self.omega_tau is None else {k: [float(a), float(b)]
+                                                                  for k, (a, b) in self.omega_tau.items()}}
 
 
 def _inertance(pipe) -> bool:
@@ -204,8 +265,11 @@ def regime(suspension, mass_flow=None, ps=None, pr=None, *, band=None, name: str
     the Helmholtz frequency), ``band`` the excitation band [Hz]."""
     pipe = suspension.pipe
     name = suspension.name if name is None else name
+    band = None if band is None else (float(band[0]), float(band[1]))
+    tau, est = thermal_time_constants(suspension)
+    th = {"thermal": suspension.gas.thermal, "tau": tau, "tau_estimated": est}
     if pipe is None:
-        return Regime(name, "", band=band)
+        return Regime(name, "", band=band, **th)
     law = pipe.law or "nieto2008"
     re = ma = chk = None
     if mass_flow is not None:
@@ -218,8 +282,7 @@ def regime(suspension, mass_flow=None, ps=None, pr=None, *, band=None, name: str
             from ..physics.orifice import orifice_choked
 
             chk = float(np.mean(orifice_choked(np.asarray(ps, float), np.asarray(pr, float), b)))
-    return Regime(name, law, re, ma, chk, helmholtz_frequency(suspension), None if band is None else
-                  (float(band[0]), float(band[1])), _inertance(pipe))
+    return Regime(name, law, re, ma, chk, helmholtz_frequency(suspension), band, _inertance(pipe), **th)
 
 
 def merge_regimes(regimes) -> dict:
@@ -268,6 +331,40 @@ def helmholtz_notes(regime: Regime | None, at: str = "") -> list:
     else:
         advice = f'law {regime.law!r} has no inertance; use law = "pipe" (inertance on) or "laminar" with inertance = true'
     return [ValidityNote("helmholtz", regime.helmholtz, hi, regime.run, at, advice=advice, band=(lo, hi))]
+
+
+def thermal_notes(regime: Regime | None, at: str = "") -> list:
+    """The note of chambers whose law misses their heat exchange inside ``regime``'s band: an
+    isothermal chamber where ``w tau > 1`` somewhere in the band (it is stiffer there, up to
+    gamma times), an adiabatic one where ``w tau < 1``. None for ``heat_transfer`` and
+    ``polytropic`` (an index the user chose)."""
+    wt = None if regime is None else regime.omega_tau
+    if not wt or regime.thermal not in ("isothermal", "adiabatic"):
+        return []
+    chamber, (lo, hi) = max(wt.items(), key=lambda kv: kv[1][1])
+    tau = regime.tau[chamber]
+    how = "estimated for natural convection" if regime.tau_estimated else "given"
+    f_t = 1.0 / (2 * math.pi * tau)
+    if regime.thermal == "isothermal" and hi > 1.0:
+        if lo > 10.0:
+            advice = 'the chambers are near adiabatic over the whole band: use thermal = "adiabatic" or "heat_transfer"'
+        else:
+            advice = 'the band spans the isothermal-adiabatic transition: use thermal = "heat_transfer"'
+        return [ValidityNote("thermal", hi, 1.0, regime.run, at, advice=advice, band=regime.band,
+                             detail=f"{chamber}: tau = {tau:.3g} s, {how}; isothermal only below about {f_t:.2g} Hz")]
+    chamber, (lo, hi) = min(wt.items(), key=lambda kv: kv[1][0])
+    tau = regime.tau[chamber]
+    if regime.thermal == "adiabatic" and lo < 1.0:
+        return [ValidityNote("thermal", lo, 1.0, regime.run, at, advice='heat exchange matters at the band\'s low end: '
+                             'use thermal = "heat_transfer"', band=regime.band,
+                             detail=f"{chamber}: tau = {tau:.3g} s, {how}; adiabatic only above about "
+                                    f"{1.0 / (2 * math.pi * tau):.2g} Hz")]
+    return []
+
+
+def band_notes(regime: Regime | None, at: str = "") -> list:
+    """The notes a frequency response's band raises: :func:`helmholtz_notes` and :func:`thermal_notes`."""
+    return helmholtz_notes(regime, at) + thermal_notes(regime, at)
 
 
 def _at(t, k, at: str) -> str:

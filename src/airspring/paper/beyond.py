@@ -31,7 +31,6 @@ import numpy as np
 from .. import analysis, plotting
 from ..errors import ValidityWarning
 from ..io.config import parse_config, preset_text
-from ..io.files import atomic_write
 from ..io.results import write_table
 from ..io.tables import markdown_table
 from ..model.linear import LinearModel
@@ -72,9 +71,27 @@ def _variant(preset: str, key: str):
 
 
 def beyond_the_paper(out: Path, *, points: int = 40, options=None, show_progress=None, say=None) -> dict:
-    """Run the section into ``out``: ``beyond_table.csv``/``.md``, ``beyond_stiffness.csv``,
-    ``fig_beyond.png``; return ``rows``, ``stiffness`` (by variant), ``notes`` and ``markdown``
-    (the report's section)."""
+    """Run the section into ``out``: ``beyond_table.csv``, ``beyond_stiffness.csv``,
+    ``fig_beyond.png``.
+
+    Parameters
+    ----------
+    out : Path
+        The folder (it exists).
+    points : int
+        Frequencies of the stiffness curves (log-spaced over the paper's 0.1-25 Hz).
+    options : SteadyStateOptions or None
+        Periodic-steady-state engine of the stiffness curves.
+    show_progress : bool or None
+    say : callable or None
+        Called with a line of progress.
+
+    Returns
+    -------
+    dict
+        ``rows`` (the table), ``stiffness`` (a FrequencyResponse by variant), ``notes`` (validity),
+        ``markdown`` (the report's section) and ``files`` (written).
+    """
     say = say or (lambda msg: None)
     out = Path(out)
     rows: list[dict] = []
@@ -87,6 +104,7 @@ def beyond_the_paper(out: Path, *, points: int = 40, options=None, show_progress
         for key, label in VARIANTS:
             say(f"Beyond the paper: {label} ...")
             mass, rig = _variant("nieto2008", key), _variant("nieto2008-rig", key)
+            steps = {size: analysis.step_response(mass, size, 6.0) for size in RIG["steps"]}
             for r in TABLE1:
                 v = mass.with_pipe(r.label)
                 lm = LinearModel.from_suspension(v)
@@ -94,10 +112,10 @@ def beyond_the_paper(out: Path, *, points: int = 40, options=None, show_progress
                        "diameter_mm": None if v.pipe.diameter is None else v.pipe.diameter * 1e3,
                        "length_m": v.pipe.length, "linear_f_n_hz": lm.natural_frequency,
                        "linear_damping_ratio": lm.damping_ratio}
-                for size in RIG["steps"]:
-                    res = analysis.step_response(v, size, 6.0)
-                    row[f"f_n_{size * 1e3:g}mm_hz"] = float(res.f_n[0])
-                    row[f"damping_ratio_{size * 1e3:g}mm"] = float(res.damping_ratio[0])
+                for size, res in steps.items():
+                    i = res.pipes.index(r.label)
+                    row[f"f_n_{size * 1e3:g}mm_hz"] = float(res.f_n[i])
+                    row[f"damping_ratio_{size * 1e3:g}mm"] = float(res.damping_ratio[i])
                 row["experiment_f_n_hz"], row["experiment_damping_ratio"] = r.experiment_fn, r.experiment_xi
                 rows.append(row)
             stiff[key] = analysis.dynamic_stiffness(rig, f3, amplitude=RIG["stiffness_amplitude"],
@@ -114,9 +132,7 @@ def beyond_the_paper(out: Path, *, points: int = 40, options=None, show_progress
     write_table(out / "beyond_stiffness.csv", cols)
     _figure(rows, stiff, f3, out / "fig_beyond.png")
     md = _markdown(rows, stiff, notes)
-    with atomic_write(out / "beyond.md") as fh:
-        fh.write(md)
-    files = [out / n for n in ("fig_beyond.png", "beyond_table.csv", "beyond_stiffness.csv", "beyond.md")]
+    files = [out / n for n in ("fig_beyond.png", "beyond_table.csv", "beyond_stiffness.csv")]
     return {"rows": rows, "stiffness": stiff, "notes": notes, "markdown": md, "files": files}
 
 

@@ -12,6 +12,8 @@ Runs every analysis of Nieto et al. (2008) on the presets ``nieto2008`` (mass ri
 * ``fig11_normalized_step.png`` -- normalized step responses, linear and nonlinear;
 * ``fig13_transition.png`` -- the linear transmissibility family with the transition point;
 * ``table1.csv``, ``table1.md`` -- Table 1 with our linear and nonlinear values and deviations;
+* ``fig_beyond.png``, ``beyond_table.csv``, ``beyond_stiffness.csv`` -- "Beyond the paper": the
+  extreme pipes as physical pipes with the laws beyond the paper (:mod:`airspring.paper.beyond`);
 * ``report.md`` -- all of it linked, with the identified parameters.
 """
 
@@ -141,7 +143,7 @@ def _fig13(mass, path):
 
 def reproduce(outdir: str | Path = "out/nieto2008", *, points: int = 60, show_progress: bool | None = None,
               verbose: bool = True, options: SteadyStateOptions = SteadyStateOptions(),
-              parallel: bool = True) -> dict:
+              parallel: bool = True, beyond: bool = True, beyond_points: int = 30) -> dict:
     """Reproduce the paper's results into ``outdir``.
 
     Parameters
@@ -157,6 +159,10 @@ def reproduce(outdir: str | Path = "out/nieto2008", *, points: int = 60, show_pr
         Periodic-steady-state engine of the nonlinear frequency responses and Carding diagrams.
     parallel : bool
         Draw the figures in a second process while the next results are computed.
+    beyond : bool
+        Add the section "Beyond the paper" (:func:`airspring.paper.beyond.beyond_the_paper`).
+    beyond_points : int
+        Frequencies of its stiffness curves.
 
     Returns
     -------
@@ -226,6 +232,14 @@ def reproduce(outdir: str | Path = "out/nieto2008", *, points: int = 60, show_pr
     for w in caught:
         if str(w.message) not in notes:
             notes.append(str(w.message))
+    extra = None
+    if beyond:
+        from .beyond import beyond_the_paper
+
+        extra = beyond_the_paper(out, points=beyond_points, options=options, show_progress=show_progress,
+                                 say=lambda m: _say(m, verbose))
+        written["beyond"] = out / "fig_beyond.png"
+        tables += [f for f in extra["files"] if f.suffix == ".csv"]
 
     rows = table1_rows(mass, steps)
     write_table(out / "table1.csv", {k: [r[k] for r in rows] for k in rows[0]})
@@ -237,13 +251,15 @@ def reproduce(outdir: str | Path = "out/nieto2008", *, points: int = 60, show_pr
     figs.wait()
     elapsed = time.perf_counter() - t_start
     with atomic_write(out / "report.md") as fh:
-        fh.write(_report(mass, rig, ident, rows, stiff, trans, steps, ftr, ttr, notes, elapsed))
+        fh.write(_report(mass, rig, ident, rows, stiff, trans, steps, ftr, ttr, notes, elapsed,
+                         None if extra is None else extra["markdown"]))
     written["report"] = out / "report.md"
     files = list(dict.fromkeys([*written.values(), *tables]))
     n_png = sum(1 for f in files if f.suffix == ".png")
     n_csv = sum(1 for f in files if f.suffix == ".csv")
-    _say(f"wrote {len(files)} files to {out}/ ({n_png} figures, {n_csv} CSV tables, table1.md and report.md, "
-         f"which links them) in {elapsed:.1f} s", verbose)
+    n_md = sum(1 for f in files if f.suffix == ".md")
+    _say(f"wrote {len(files)} files to {out}/ ({n_png} figures, {n_csv} CSV tables, {n_md} Markdown files: "
+         f"report.md links them) in {elapsed:.1f} s", verbose)
     return {"paths": written, "files": files, "table1": rows, "elapsed_s": elapsed, "notes": notes}
 
 
@@ -291,7 +307,7 @@ def _fig6(trans, path):
     plotting.save(fig, path)
 
 
-def _report(mass, rig, ident, rows, stiff, trans, steps, ftr, ttr, notes, elapsed) -> str:
+def _report(mass, rig, ident, rows, stiff, trans, steps, ftr, ttr, notes, elapsed, beyond=None) -> str:
     lm = {p: LinearModel.from_suspension(mass.with_pipe(p)) for p in PIPE_LABELS}
     lr = {p: LinearModel.from_suspension(rig.with_pipe(p)) for p in PIPE_LABELS}
     v = ident.values
@@ -371,5 +387,7 @@ def _report(mass, rig, ident, rows, stiff, trans, steps, ftr, ttr, notes, elapse
         "",
     ]
     L += [f"- {n}" for n in notes] or ["- No run left the stroke; no validity warning was raised."]
+    if beyond:
+        L += ["", beyond.rstrip("\n")]
     L += ["", f"Computed in {elapsed:.1f} s.", ""]
     return "\n".join(L)

@@ -29,7 +29,7 @@ from ..errors import InputError, SimulationError
 from ..signals.excitation import Sine
 from .harmonic import HarmonicOptions, harmonic_balance
 from ..model.rigs import rig_class
-from ..model.validity import (flow_numbers, gather, helmholtz_notes, merge_regimes, out_of_range, regime,
+from ..model.validity import (flow_numbers, gather, band_notes, merge_regimes, out_of_range, regime,
                               reraise_out_of_range, validity_notes, warn as warn_validity)
 from .simulate import NonlinearModel, SimulationResult, SolverOptions, integrate, make_result
 from ..model.suspension import Suspension
@@ -364,7 +364,7 @@ def steady_states(variants: list[Suspension], frequencies, amplitude: float, *, 
     band = (float(f.min()), float(f.max()))
     regs = {k: replace(g, band=band) for k, g in merge_regimes(g for g in regimes if g is not None).items()}
     for g in regs.values():
-        found.extend(helmholtz_notes(g))
+        found.extend(band_notes(g))
     validity = gather(found)
     warn_validity(validity, stacklevel=3)
     return SteadyBatch(pipes=[v.name for v in variants], frequency=f, amplitude=amplitude, harmonics=harm,
