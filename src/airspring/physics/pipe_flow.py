@@ -11,14 +11,31 @@ sec. 9.9)
 reads ``E(rho) = Phi(rho) + 2 rho^2 ln(P_1/P_2) - (P_1^2 - P_2^2) / c^2 = 0`` with the odd,
 smooth loss function ``Phi(rho) = 64 (L/D) rho g(|rho|) + K rho^3 / sqrt(rho^2 + 1)``:
 
-* ``g(Re) = Re f / 64`` from Churchill's all-regime Darcy friction factor (Churchill, Chem. Eng.
-  84(24), 1977): ``f = 8 [(8/Re)^12 + (A + B)^-1.5]^(1/12)``, ``A = [-2.457 ln((7/Re)^0.9 +
-  0.27 eps/D)]^16``, ``B = (37530/Re)^16``; 64/Re laminar, Colebrook turbulent, smooth between.
-  ``f L/D G^2`` is then ``64 (L/D) rho g (mu/D)^2``, linear in the flow at low Re (smooth through
-  zero flow); below Re = 1, ``g = 1`` exactly (Churchill's correction there is below 1e-120).
+* ``g(Re) = Re f / 64`` from an all-regime Darcy friction factor in Churchill's form (Churchill,
+  Chem. Eng. 84(24), 1977) with softer blending: ``f = (f_L^n + f_T^n)^(1/n)``, ``f_L = 64/Re``,
+  ``f_T = 8 (A^m + B^m)^(-1/(8 m))``, ``A = [-2.457 ln((7/Re)^0.9 + 0.27 eps/D)]^16``,
+  ``B = (37530/Re)^16``. Churchill's own exponents are n = 12, m = 1; this law takes
+  n = :data:`BLEND` = 4, m = :data:`SWITCH` = 1/4. Why: Churchill's switch is steep (the
+  turbulent-to-laminar ratio goes like Re^36 near Re 2200, and A and B swap within ~6 % of Re),
+  so under a sine the friction turns within a few thousandths of the period, and a periodic
+  solution needs hundreds of harmonics for its first harmonic to 1e-6 (the 4 mm x 1 m pipe at
+  3 Hz, 5 mm, Re 4e4, with inertance: 1.1e-5 off time marching at 96 harmonics, 2.2e-6 at 192;
+  with the softer switch 1.9e-6 and 3.3e-7). The transition region is intermittent and
+  physically uncertain (Churchill's own curve there is an interpolation); the softer switch
+  moves f by at most ~20 % within Re 2000-4000 (0.0374 against 0.0406 at 4000, no hump of 0.043
+  at 3000) and keeps the published values away from it: 64/Re within 2e-5 below Re 1000,
+  Colebrook within 0.2 % at Re >= 1e4 (the Moody values in
+  tests/physics/test_flow_laws.py). ``f L/D G^2`` is then ``64 (L/D) rho g (mu/D)^2``, linear in
+  the flow at low Re (smooth through zero flow); below Re = 1, ``g = 1`` exactly (the
+  correction there is below 1e-30).
 * the minor loss ``K G |G|`` with ``|G|`` smoothed as ``G^2 / sqrt(G^2 + G_s^2)``, ``G_s`` the
-  flux at Re = 1: C-infinity through zero flow, relative change below 1e-8 of the minor loss at
-  Re > 1e4, and below 1e-9 of the laminar friction at Re < 1e-3 (where ``pipe`` is ``laminar``).
+  flux at Re = :data:`RE_MINOR` = 1: C-infinity through zero flow, relative change below 1e-8 of
+  the minor loss at Re > 1e4, and below 1e-9 of the laminar friction at Re < 1e-3 (where
+  ``pipe`` is ``laminar``). A wider smoothing (Re 300) was measured to change nothing in the
+  harmonics a periodic solution needs (the laminar friction dominates there), and it would move
+  the choked rate off Shapiro's closed form by 1e-6, so it is not taken. The sharp turn left is
+  the physical one: friction ~ G|G| when turbulent, rounded only by the laminar window
+  Re < ~2000; its harmonics decay algebraically (~h^-3) at high peak Re.
 
 Choking: with the upstream pressure fixed the flow peaks where ``P_2 = G sqrt(R T)`` (exit Mach
 number ``1/sqrt(gamma)``, isothermal choking; Shapiro ch. 6: ``x^2 - 1 - 2 ln x = f L/D + K`` with
@@ -31,14 +48,21 @@ from __future__ import annotations
 import numpy as np
 
 __all__ = ["churchill", "darcy_friction_factor", "loss_function", "choke_pressure", "steady_reynolds",
-           "drive", "choke_ratio_bound", "RE_SMOOTH"]
+           "drive", "choke_ratio_bound", "RE_SMOOTH", "RE_MINOR", "BLEND", "SWITCH"]
 
-#: The Reynolds number below which the minor loss is smoothed, and Churchill's g is 1 [-].
+#: The Reynolds number below which the friction's g is 1 (its correction there is below 1e-30) [-].
 RE_SMOOTH = 1.0
+#: The Reynolds number of the smoothing of ``|G|`` in the minor loss [-].
+RE_MINOR = 1.0
+#: The exponent n blending laminar and turbulent friction, ``f = (f_L^n + f_T^n)^(1/n)`` (12: Churchill's) [-].
+BLEND = 4.0
+#: The exponent m switching Churchill's turbulent A and transitional B, ``(A^m + B^m)^(1/m)`` (1: Churchill's) [-].
+SWITCH = 0.25
 
 
 def churchill(re, rel_roughness):
-    """``g = Re f / 64`` of Churchill's (1977) friction factor and ``dg/dRe``, for ``Re >= 0``.
+    """``g = Re f / 64`` of the all-regime friction factor (Churchill's form with the blending
+    exponent :data:`BLEND`, module docstring) and ``dg/dRe``, for ``Re >= 0``.
 
     Parameters
     ----------
@@ -47,19 +71,20 @@ def churchill(re, rel_roughness):
     rel_roughness : ndarray or float
         eps / D [-].
     """
+    n, m = BLEND, SWITCH
     r = np.maximum(re, RE_SMOOTH)
     t = (7.0 / r) ** 0.9
     w = t + 0.27 * rel_roughness
     a0 = -2.457 * np.log(w)
-    A = a0**16
-    B = (37530.0 / r) ** 16
+    A = (a0 * a0) ** (8.0 * m)  # Churchill's A^m
+    B = (37530.0 / r) ** (16.0 * m)  # B^m
     AB = A + B
-    h = (r / 8.0) ** 12 * AB**-1.5
-    g = (1.0 + h) ** (1.0 / 12.0)
-    dA = 16.0 * a0**15 * 2.457 * 0.9 * t / (r * w)
-    dB = -16.0 * B / r
-    dh = h * (12.0 / r - 1.5 * (dA + dB) / AB)
-    dg = np.where(re > RE_SMOOTH, (1.0 + h) ** (-11.0 / 12.0) * dh / 12.0, 0.0)
+    h = (r / 8.0) ** n * AB ** (-n / (8.0 * m))  # (f_T / f_L)^n
+    g = (1.0 + h) ** (1.0 / n)
+    dA = 16.0 * m * A / a0 * 2.457 * 0.9 * t / (r * w)
+    dB = -16.0 * m * B / r
+    dh = h * (n / r - (n / (8.0 * m)) * (dA + dB) / AB)
+    dg = np.where(re > RE_SMOOTH, (1.0 + h) ** (1.0 / n - 1.0) * dh / n, 0.0)
     return g, dg
 
 
@@ -73,7 +98,7 @@ def loss_function(rho, LD, K, e):
     """``Phi(rho)`` and ``Phi'(rho)``: friction and minor loss in reduced form (module docstring)."""
     a = np.abs(rho)
     g, dg = churchill(a, e)
-    s2 = rho * rho + RE_SMOOTH**2
+    s2 = rho * rho + RE_MINOR**2
     s = np.sqrt(s2)
     phi = 64.0 * LD * rho * g + K * rho**3 / s
     dphi = 64.0 * LD * (g + a * dg) + K * (3.0 * rho * rho / s - rho**4 / (s * s2))
