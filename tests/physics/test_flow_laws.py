@@ -191,27 +191,33 @@ def test_a_key_not_of_the_law_names_the_law_and_its_keys():
 @pytest.mark.parametrize("law, params", [("laminar", {}), ("pipe", {"inertance": 0.0}), ("pipe", {})],
                          ids=["laminar", "pipe", "pipe+inertance"])
 def test_harmonic_balance_equals_time_marching(law, params):
-    # The paper's stiffness rig (3 bar) with a physical 4 mm x 1 m pipe, 5 mm at 3 Hz (Re ~ 1e4):
+    # The paper's stiffness rig (3 bar) with a physical 4 mm x 1 m pipe, 5 mm at 3 Hz (Re ~ 4e4):
     # harmonic balance's period, marched one period by Radau (an independent method), has the
-    # same first harmonic of every state to 1e-6. Churchill's laminar-turbulent switch is smooth but
-    # steep (h ~ Re^36 near Re 2000): without the column's inertance the tail of the harmonics
-    # decays slowly (2e-6 at 96 harmonics, 8e-8 at 384: tail 1e-7 here; with inertance 192 reach 1e-9). Measured: laminar < 1e-6; pipe and
-    # pipe+inertance 2e-6 to 1e-5, the same at Radau rtol 1e-10 and 1e-12 (not the marching's error;
-    # not yet explained), hence the bound 2e-5 for them -- short of the 1e-6.
+    # same first harmonic of every state to 1e-6 (the criterion). Turbulent friction
+    # ~ G|G| is rounded only by the laminar window, so the harmonics decay algebraically: with
+    # inertance the solution is accepted at 384 harmonics (first-harmonic change from 192: 4e-7);
+    # without it the flow follows sqrt(dp) through each reversal (a sharp turn like the
+    # orifice's) and the change is still 3e-6 at 768, so it is accepted here only at a looser
+    # first_harmonic_tol. At the defaults (192) the engine declines for both and the callers
+    # march. The earlier 2e-6..1e-5 were harmonic balance's own error (Churchill's
+    # steep switch, accepted by the output's tail test), not the marching's.
     from airspring.solvers.harmonic import HarmonicOptions, harmonic_balance
     from airspring.solvers.simulate import NonlinearModel, SolverOptions, integrate
     from airspring.signals.excitation import Sine
 
     rig = air.load_config("nieto2008-rig")
     sus = rig.replace(pipes=(air.Pipe(diameter=4e-3, length=1.0, law=law, parameters=params),)).without_mass()
-    f, a, N = 3.0, 5e-3, 128
+    f, a, N = 3.0, 5e-3, 1024
     sol = harmonic_balance([sus], [f], a, rig="stiffness", samples=N,
-                           options=HarmonicOptions(max_harmonics=384, tail_tol=1e-7 if params else 1e-9))
+                           options=HarmonicOptions(max_harmonics=12 if law == "laminar" else 768,
+                                                   first_harmonic_tol=1e-5 if params else 1e-6,
+                                                   tail_tol=1e-8 if params else 1e-9))
     assert sol.converged[0]
     Y = sol.states[0]
     _, U, _, _, _ = integrate(NonlinearModel(sus, "stiffness"), Sine(a, f), (0.0, 1.0 / f), Y[:, 0],
-                              t_eval=np.arange(N) / N / f, options=SolverOptions(rtol=1e-11, atol=1e-14))
+                              t_eval=np.arange(N) / N / f, options=SolverOptions(rtol=1e-12, atol=1e-15))
     h_hb, h_tm = np.fft.rfft(Y, axis=1)[:, 1], np.fft.rfft(U, axis=1)[:, 1]
-    bound = 1e-6 if law == "laminar" else 2e-5
-    assert np.all(np.abs(h_tm - h_hb) <= bound * np.abs(h_hb)), np.abs(h_tm - h_hb) / np.abs(h_hb)
+    assert np.all(np.abs(h_tm - h_hb) <= 1e-6 * np.abs(h_hb)), np.abs(h_tm - h_hb) / np.abs(h_hb)
+    if law == "pipe":  # at the defaults (192 harmonics) the engine declines rather than err
+        assert not harmonic_balance([sus], [f], a, rig="stiffness").converged[0]
     assert np.max(np.abs(sol.mass_flow[0])) * 4 / (math.pi * 4e-3 * GAS.mu) > 3e3  # beyond laminar

@@ -193,3 +193,20 @@ def test_harmonic_balance_agrees_with_marching():
                                  options=air.SteadyStateOptions(method="march", tolerance=1e-9,
                                                                 solver=air.SolverOptions(rtol=1e-10, atol=1e-12)))
     assert np.allclose(hb.response, march.response, rtol=1e-6, atol=0)
+
+
+def test_harmonic_balance_at_the_defaults_is_right_or_declines():
+    # issue 9 (regression): at the defaults the tail test on the output alone accepted 48
+    # harmonics at 2.5 Hz, 1.5 mm (output tail 8.7e-10), 3e-5 off time marching; the first harmonics
+    # are now compared with the solution at half the harmonics, and the engine declines (the
+    # callers march) where they do not agree to 1e-6
+    from airspring.solvers.harmonic import harmonic_balance
+
+    s = _suspension()
+    sol = harmonic_balance([s], [2.5], 1.5e-3, rig="mass")
+    assert not sol.converged[0] and sol.error[0] > 1e-6
+    auto = air.transmissibility(s, np.array([2.5]), amplitude=1.5e-3, show_progress=False)
+    march = air.transmissibility(s, np.array([2.5]), amplitude=1.5e-3, show_progress=False,
+                                 options=air.SteadyStateOptions(method="march", tolerance=1e-9,
+                                                                solver=air.SolverOptions(rtol=1e-10, atol=1e-12)))
+    assert np.allclose(auto.response, march.response, rtol=1e-6, atol=0)

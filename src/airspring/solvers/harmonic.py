@@ -29,12 +29,24 @@ the response (the branch turns back in amplitude: a jump phenomenon, typically w
 exceeded), the branch is followed by pseudo-arclength continuation to the full amplitude, which
 lands on the upper branch a time-marching run from rest also reaches.
 
-Verification. A solution is accepted only if Newton converged (scaled step < ``newton_tol``) and
-the retained harmonics have decayed: the largest of the top two harmonics of the rig's primary
-output (force or x) is below ``tail_tol`` times its first harmonic, so truncation is negligible.
-Otherwise the number of harmonics is doubled up to ``max_harmonics``; cases that still fail are
-reported as not converged (the caller falls back to time marching or raises), never returned as
-results.
+Verification: the accuracy promised. A solution with H harmonics is accepted only if Newton
+converged (scaled step < ``newton_tol``), the harmonics of the rig's primary output (force or x)
+have decayed (the largest of the top two below ``tail_tol`` times the first), and the first
+harmonic of every state and of the mass flow and primary output agrees with the solution at H/2
+harmonics to ``first_harmonic_tol`` (default 1e-6): the states relative to the state vector's
+first harmonic (each state scaled by its magnitude), the mass flow and the output each relative
+to its own. That
+difference is an estimate of the first-harmonic error of the H/2 solution (the H solution's is
+smaller where the series converges: by orders of magnitude for a smooth law, by 2^p for
+harmonics decaying like h^-(p+1)), so the engine promises the first harmonic of every state, of
+the mass flow and of the output to ``first_harmonic_tol`` relative. The tail test alone is no
+such promise: a law with a sharp feature (the orifice's turn at each flow reversal, a steep
+laminar-turbulent transition) lets the output's harmonics decay below 1e-9 while the grid
+still misses the feature (the orifice at 48 harmonics: output tail 8.7e-10, first harmonic 3e-5
+off). The first attempt is therefore made at ``harmonics // 2``, which only provides that
+estimate. Otherwise the number of harmonics is doubled up to ``max_harmonics``; cases that
+still fail are reported as not converged (the caller falls back to time marching or raises),
+never returned as results.
 """
 
 from __future__ import annotations
@@ -67,6 +79,9 @@ class HarmonicOptions:
         Largest scaled Newton step accepted as converged [-].
     tail_tol : float
         Largest ratio of the top two retained harmonics to the first harmonic of the output [-].
+    first_harmonic_tol : float
+        Largest change of the first harmonic of any state, of the mass flow or of the output
+        between H/2 and H harmonics, relative to its magnitude: the accuracy promised [-].
     max_iter : int
         Newton iterations per attempt.
     continuation_steps : int
@@ -74,9 +89,10 @@ class HarmonicOptions:
     """
 
     harmonics: int = 12
-    max_harmonics: int = 96
+    max_harmonics: int = 192
     newton_tol: float = 1e-11
     tail_tol: float = 1e-9
+    first_harmonic_tol: float = 1e-6
     max_iter: int = 40
     continuation_steps: int = 6
 
@@ -85,7 +101,7 @@ class HarmonicOptions:
         if not 2 <= self.harmonics <= self.max_harmonics:
             raise InputError(f"harmonics = {self.harmonics}, max_harmonics = {self.max_harmonics}: "
                              "need 2 <= harmonics <= max_harmonics")
-        for name in ("newton_tol", "tail_tol"):
+        for name in ("newton_tol", "tail_tol", "first_harmonic_tol"):
             v = getattr(self, name)
             if not 0 < v < 1:
                 raise InputError(f"{name} = {v!r}: must be in (0, 1)")
@@ -113,6 +129,9 @@ class HarmonicSolution:
         H used for each problem.
     tail : ndarray, (B,)
         Ratio of the top retained harmonics to the first (output).
+    error : ndarray, (B,)
+        The largest relative change of a first harmonic (states, mass flow, output) from H/2 to
+        H harmonics (inf where there was no solution at H/2).
     iterations : ndarray of int, (B,)
     z, force : ndarray, (B, n_samples)
         Height [m] and spring force [N] over one period, t = k T / n_samples.
@@ -145,6 +164,7 @@ class HarmonicSolution:
     arclength: np.ndarray | None = None
     mass_flow: np.ndarray | None = None
     states: list | None = None
+    error: np.ndarray | None = None
 
 
 def _solve(p: Collocation, e, N, Y0, opts: HarmonicOptions):
@@ -445,29 +465,34 @@ def harmonic_balance(variants: list[Suspension], frequencies, amplitudes, *, rig
     M = samples or (2 * options.harmonics + 1)  # one sample count for every attempt
     store: dict[str, np.ndarray] = {}
     res = {"converged": np.zeros(B, bool), "harmonics": np.zeros(B, int), "tail": np.full(B, np.inf),
-           "iterations": np.zeros(B, int), "arclength": np.zeros(B, bool)}
+           "iterations": np.zeros(B, int), "arclength": np.zeros(B, bool), "error": np.full(B, np.inf)}
     states: list = [None] * B  # per problem: designs of different structure have different layouts
     for idx in group_by_structure(variants, rig):
         idx = np.asarray(idx)
         core = Model([variants[i] for i in idx], rig)
         p_all = Collocation(core, 2 * np.pi * f[idx], amp[idx])
         pending = np.arange(idx.size)
-        prev: dict[int, np.ndarray] = {}  # Newton-converged solutions whose harmonics had not decayed
-        H = options.harmonics
+        prev: dict[int, np.ndarray] = {}  # Newton-converged solutions not accepted
+        prev_c1: dict[int, np.ndarray] = {}  # and their first harmonics (_first_harmonics)
+        H = max(1, options.harmonics // 2)  # the first attempt only estimates the error of the next
+        coarse = True
         while pending.size and H <= options.max_harmonics:
             N = 2 * H + 1
             p = p_all.take(pending)
             Y0 = p.initial(N)
             m = p.m_red
             for r, i in enumerate(pending):  # start from the coarser solution where there is one
-                if i in prev:
+                if i in prev and m:
                     Y0[r] = trig_interpolate(prev[i].reshape(m, -1), N).ravel()
             Y, newton_ok, iters, followed = _attempt(p, N, Y0, options)
             theta = 2 * np.pi * np.arange(N) / N
             e = p.amp[:, None] * np.sin(theta)[None, :]
             sig, tail, good = _signals(p, Y, e, N)
             newton_ok &= good
-            ok = newton_ok & (tail < options.tail_tol)
+            U = p.states(Y, N).transpose(0, 2, 1)
+            c1, mag = _first_harmonics(U, sig, p)
+            err = np.array([_change(c1[r], mag[r], prev_c1.get(int(i))) for r, i in enumerate(pending)])
+            ok = newton_ok & (tail < options.tail_tol) & (err <= options.first_harmonic_tol)
             gi = idx[pending]
             sig["excitation"] = e
             names = [k for k in ("z", "force", "x", "ps", "pr", "mass_flow", "excitation") if k in sig]
@@ -479,7 +504,6 @@ def harmonic_balance(variants: list[Suspension], frequencies, amplitudes, *, rig
                 if name == "pr":
                     v = np.where(np.isnan(arr).any(axis=1, keepdims=True), np.nan, v)
                 store[name][gi] = np.where(ok[:, None], v, store[name][gi])
-            U = p.states(Y, N).transpose(0, 2, 1)
             Us = U if M == N else trig_interpolate(U, M)
             for r in np.flatnonzero(ok):
                 states[gi[r]] = Us[r]
@@ -488,15 +512,49 @@ def harmonic_balance(variants: list[Suspension], frequencies, amplitudes, *, rig
             res["tail"][gi] = tail
             res["iterations"][gi] = iters
             res["arclength"][gi] = followed & ok
+            res["error"][gi] = err
+            prev.clear()
+            prev_c1.clear()
             for r in np.flatnonzero(newton_ok & ~ok):
-                prev[int(pending[r])] = Y[r]
-            # more harmonics only where Newton converged but the harmonics had not decayed; where
-            # Newton failed even with continuation, more harmonics cost much and help little: those
-            # are left unconverged (the caller marches, and says what went wrong)
-            pending = pending[newton_ok & ~ok]
+                prev[int(pending[r])], prev_c1[int(pending[r])] = Y[r], c1[r]
+            # more harmonics only where Newton converged but the solution was not accepted (and
+            # after the first, coarse attempt); where Newton failed even with continuation, more
+            # harmonics cost much and help little: those are left unconverged (the caller
+            # marches, and says what went wrong)
+            pending = pending[(newton_ok | coarse) & ~ok]
+            coarse = False
             H *= 2
     x = store.get("x")
     return HarmonicSolution(converged=res["converged"], harmonics=res["harmonics"], tail=res["tail"],
                             iterations=res["iterations"], z=store["z"], force=store["force"], x=x,
                             ps=store["ps"], pr=store["pr"], excitation=store["excitation"],
-                            arclength=res["arclength"], mass_flow=store.get("mass_flow"), states=states)
+                            arclength=res["arclength"], mass_flow=store.get("mass_flow"), states=states,
+                            error=res["error"])
+
+
+def _first_harmonics(U, sig, p: Collocation):
+    """The first harmonics of the states (B, n, N), scaled by the states' magnitudes, and of the
+    mass flow and primary output, with the magnitudes their changes are measured against:
+    ``(values, magnitudes)``, (B, n + k) complex and real. The states are measured together
+    (against the largest scaled first harmonic of any state: the state vector's), so that a
+    secondary state with a small oscillation (a chamber's entropy) need not meet 1e-6 of itself;
+    the mass flow and the output each against its own (floor 1e-9 of its largest value, so that
+    a closed spring's zero flow makes no relative change of rounding)."""
+    N = U.shape[-1]
+    sigs = [sig[k] for k in ("mass_flow", p.primary) if k in sig]
+    cu = np.fft.rfft(U, axis=-1)[..., 1] / (N * p.s)
+    cs = [np.fft.rfft(v, axis=-1)[:, 1:2] / N for v in sigs]
+    mu = np.broadcast_to(np.max(np.abs(cu), axis=1, keepdims=True) + 1e-300, cu.shape)
+    ms = [np.maximum(np.abs(c), 1e-9 * np.max(np.abs(v), axis=1, keepdims=True) + 1e-300) for c, v in zip(cs, sigs)]
+    return np.concatenate([cu] + cs, axis=1), np.concatenate([mu] + ms, axis=1)
+
+
+def _change(c, mag, c_prev) -> float:
+    """The largest change of the first harmonics ``c`` (magnitudes ``mag``, :func:`_first_harmonics`)
+    from those of the coarser solution, relative to ``mag`` (inf without a coarser solution or
+    where not finite)."""
+    if c_prev is None:
+        return np.inf
+    with np.errstate(invalid="ignore"):
+        d = float(np.max(np.abs(c - c_prev) / mag, initial=0.0))
+    return d if np.isfinite(d) else np.inf
