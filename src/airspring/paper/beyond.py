@@ -42,6 +42,9 @@ __all__ = ["PHYSICAL_PIPES", "VARIANTS", "beyond_the_paper"]
 #: The extreme pipes as physical pipes: label -> (diameter [m], length [m]).
 PHYSICAL_PIPES = {"cr1e-8": (2.7e-3, 2.0), "cr1e-5": (8e-3, 0.5)}
 
+#: Accuracy of the section's stiffness curves: first harmonics to this relative tolerance.
+FIGURE_TOLERANCE = 1e-4
+
 #: The model variants, in order: (key, label).
 VARIANTS = (
     ("identified", "identified C_r, nieto2008 (the presets)"),
@@ -98,7 +101,16 @@ def beyond_the_paper(out: Path, *, points: int = 40, options=None, show_progress
     stiff: dict = {}
     notes: list[str] = []
     f3 = np.geomspace(*RIG["stiffness_band"], points)
-    kwargs = {} if options is None else {"options": options}
+    if options is None:
+        # curves for a figure and a table of a few digits: the first harmonics to 1e-4 (harmonic
+        # balance; time marching where it declines), not the engine's default 1e-6
+        from ..solvers.harmonic import HarmonicOptions
+        from ..solvers.steady import SteadyStateOptions
+
+        options = SteadyStateOptions(harmonic=HarmonicOptions(first_harmonic_tol=FIGURE_TOLERANCE,
+                                                              tail_tol=FIGURE_TOLERANCE / 100),
+                                     tolerance=FIGURE_TOLERANCE)
+    kwargs = {"options": options}
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", ValidityWarning)
         for key, label in VARIANTS:
@@ -210,8 +222,8 @@ def _markdown(rows, stiff, notes) -> str:
             for r in rows]
     L += [markdown_table(body, head).rstrip("\n"), ""]
     # stiffness: the low- and high-frequency ends and the loss peak, per variant and pipe
-    L += ["Dynamic stiffness (stiffness rig, 3 bar, 5 mm, harmonic balance): |k| at the band's ends and the "
-          "largest loss angle:", ""]
+    L += [f"Dynamic stiffness (stiffness rig, 3 bar, 5 mm; first harmonics to {FIGURE_TOLERANCE:g}, by harmonic "
+          "balance or, where it declines, time marching): |k| at the band's ends and the largest loss angle:", ""]
     body = []
     for key, label in VARIANTS:
         res = stiff[key]

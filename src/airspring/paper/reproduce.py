@@ -236,7 +236,7 @@ def reproduce(outdir: str | Path = "out/nieto2008", *, points: int = 60, show_pr
     if beyond:
         from .beyond import beyond_the_paper
 
-        extra = beyond_the_paper(out, points=beyond_points, options=options, show_progress=show_progress,
+        extra = beyond_the_paper(out, points=beyond_points, show_progress=show_progress,
                                  say=lambda m: _say(m, verbose))
         written["beyond"] = out / "fig_beyond.png"
         tables += [f for f in extra["files"] if f.suffix == ".csv"]
