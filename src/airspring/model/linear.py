@@ -14,6 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InputError
+from .ratios import StiffnessRatios
 from .suspension import Suspension
 
 __all__ = [
@@ -193,7 +194,7 @@ def equivalent_restriction(pipe, suspension: Suspension) -> float:
 
 # --- the model of one suspension -----------------------------------------------------------
 @dataclass(frozen=True)
-class LinearModel:
+class LinearModel(StiffnessRatios):
     """Linear model of one single-pipe suspension (or closed spring) about static equilibrium.
 
     Build it with :meth:`from_suspension`. Stiffness terms in [N/m], W in [1/s], frequencies
@@ -267,21 +268,6 @@ class LinearModel:
     def K(self) -> float:
         """Static (slow) stiffness ``K_AS + K_VSR`` [N/m], eq. (29)."""
         return self.K_AS + self.K_VSR
-
-    @property
-    def theta(self) -> float:
-        """``theta = sqrt(K_S / K)`` [-], eq. (31)."""
-        return math.sqrt(self.K_S / self.K)
-
-    @property
-    def omega_s(self) -> float | None:
-        """``w_s = sqrt(K_S/M)`` [rad/s]; None without mass."""
-        return None if self.mass is None else math.sqrt(self.K_S / self.mass)
-
-    @property
-    def omega(self) -> float | None:
-        """``w = sqrt(K/M)`` [rad/s]; None without mass."""
-        return None if self.mass is None else math.sqrt(self.K / self.mass)
 
     @property
     def epsilon(self) -> float | None:

@@ -33,6 +33,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import InputError
+from .ratios import StiffnessRatios
 from .linearize import LinearSystem, linearize
 from .suspension import Suspension
 
@@ -91,7 +92,7 @@ def _pair(lam, weight):
 
 
 @dataclass(frozen=True)
-class GeneralLinearModel:
+class GeneralLinearModel(StiffnessRatios):
     """The linear model of one single-pipe suspension (or closed spring), any laws.
 
     Build it with :meth:`from_suspension`. Stiffnesses [N/m], frequencies omega [rad/s], f [Hz];
@@ -147,21 +148,6 @@ class GeneralLinearModel:
         return float(self.stiffness_system.D[0, 0])
 
     K_VS = K_VSR = W = None  # the paper's terms: undefined for general laws
-
-    @property
-    def theta(self) -> float:
-        """``sqrt(K_S / K)`` [-] (eq. 31)."""
-        return math.sqrt(self.K_S / self.K)
-
-    @property
-    def omega_s(self) -> float | None:
-        """``sqrt(K_S / M)`` [rad/s]; None without mass."""
-        return None if self.mass is None else math.sqrt(self.K_S / self.mass)
-
-    @property
-    def omega(self) -> float | None:
-        """``sqrt(K / M)`` [rad/s]; None without mass."""
-        return None if self.mass is None else math.sqrt(self.K / self.mass)
 
     epsilon = None
 
