@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InputError
-from .ratios import StiffnessRatios
+from .ratios import StiffnessRatios, transition_frequency, transmissibility_at_transition
 from .suspension import Suspension
 
 __all__ = [
@@ -108,17 +108,6 @@ def transmissibility_dimensionless(s, omega_s, theta, epsilon):
     ws = omega_s
     return (s / (ws * epsilon) + 1.0) / (s**3 / (ws**3 * epsilon) + s**2 * theta**2 / ws**2
                                         + s / (ws * epsilon) + 1.0)
-
-
-def transition_frequency(omega_s, theta):
-    """Transition angular frequency ``w_tr = w_s sqrt(2/(theta^2 + 1))`` [rad/s], eq. (39)."""
-    return omega_s * np.sqrt(2.0 / (theta**2 + 1.0))
-
-
-def transmissibility_at_transition(theta):
-    """``|X/Y|_tr = (theta^2 + 1)/(theta^2 - 1)`` [-], eq. (40); infinite for theta = 1."""
-    with np.errstate(divide="ignore"):
-        return (theta**2 + 1.0) / (theta**2 - 1.0)
 
 
 def _law_constants(suspension: Suspension, P: float) -> tuple[float, float]:
@@ -323,20 +312,6 @@ class LinearModel(StiffnessRatios):
             return None
         c = self._complex_pair()
         return None if c is None else -c.real / abs(c) + 0.0  # + 0.0: no "-0.0" for a closed spring
-
-    @property
-    def transition_frequency(self) -> float | None:
-        """f_tr = w_tr/(2 pi) [Hz], eq. (39); None without mass or for a closed spring."""
-        if self.mass is None or self.closed:
-            return None
-        return float(transition_frequency(self.omega_s, self.theta)) / (2 * math.pi)
-
-    @property
-    def transmissibility_at_transition(self) -> float | None:
-        """|X/Y| at the transition frequency [-], eq. (40); None where undefined."""
-        if self.mass is None or self.closed:
-            return None
-        return float(transmissibility_at_transition(self.theta))
 
     # -- state space ------------------------------------------------------------------------
     def state_space(self, rig: str = "mass"):

@@ -211,22 +211,6 @@ class GeneralLinearModel(StiffnessRatios):
         """-Re(s) / |s| of the Helmholtz mode [-]; None if the laws have none."""
         return self._xi(self._helmholtz())
 
-    @property
-    def transition_frequency(self) -> float | None:
-        """``f_tr = omega_s sqrt(2/(theta^2+1)) / (2 pi)`` [Hz] (eq. 39 with K, K_S above); None
-        without mass or for a closed spring."""
-        if self.mass is None or self.closed:
-            return None
-        return self.omega_s * math.sqrt(2.0 / (self.theta**2 + 1.0)) / (2 * math.pi)
-
-    @property
-    def transmissibility_at_transition(self) -> float | None:
-        """``(theta^2 + 1)/(theta^2 - 1)`` [-] (eq. 40); None where undefined."""
-        if self.mass is None or self.closed:
-            return None
-        t2 = self.theta**2
-        return math.inf if t2 == 1.0 else (t2 + 1.0) / (t2 - 1.0)
-
     # -- state space ------------------------------------------------------------------------------
     def system(self, rig: str = "mass") -> LinearSystem:
         """The core's linearization on ``rig`` (reduced, scaled coordinates)."""

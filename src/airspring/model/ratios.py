@@ -1,16 +1,31 @@
-"""What the closed forms and the general linear model share: theta and the undamped frequencies
-from the two stiffnesses K_S and K (Nieto et al. 2008, eqs. 31, 36, 37)."""
+"""What the closed forms and the general linear model share: theta, the undamped frequencies and
+the transition point from the two stiffnesses K_S and K (Nieto et al. 2008, eqs. 31, 36, 37,
+39, 40)."""
 
 from __future__ import annotations
 
 import math
 
-__all__ = ["StiffnessRatios"]
+import numpy as np
+
+__all__ = ["StiffnessRatios", "transition_frequency", "transmissibility_at_transition"]
+
+
+def transition_frequency(omega_s, theta):
+    """Transition angular frequency ``w_tr = w_s sqrt(2/(theta^2 + 1))`` [rad/s], eq. (39)."""
+    return omega_s * np.sqrt(2.0 / (theta**2 + 1.0))
+
+
+def transmissibility_at_transition(theta):
+    """``|X/Y|_tr = (theta^2 + 1)/(theta^2 - 1)`` [-], eq. (40); infinite for theta = 1."""
+    with np.errstate(divide="ignore"):
+        return (theta**2 + 1.0) / (theta**2 - 1.0)
 
 
 class StiffnessRatios:
-    """theta and the two undamped frequencies from ``K_S``, ``K`` and ``mass`` (eqs. 31, 36, 37),
-    shared by the closed forms and the general linear model."""
+    """theta, the two undamped frequencies and the transition point from ``K_S``, ``K``, ``mass``
+    and ``closed`` (eqs. 31, 36, 37, 39, 40), shared by the closed forms and the general linear
+    model."""
 
     @property
     def theta(self) -> float:
@@ -26,3 +41,18 @@ class StiffnessRatios:
     def omega(self) -> float | None:
         """``w = sqrt(K/M)`` [rad/s]; None without mass."""
         return None if self.mass is None else math.sqrt(self.K / self.mass)
+
+    @property
+    def transition_frequency(self) -> float | None:
+        """f_tr = w_tr/(2 pi) [Hz], eq. (39); None without mass or for a closed spring."""
+        if self.mass is None or self.closed:
+            return None
+        return float(transition_frequency(self.omega_s, self.theta)) / (2 * math.pi)
+
+    @property
+    def transmissibility_at_transition(self) -> float | None:
+        """|X/Y| at the transition frequency [-], eq. (40) (infinite for theta = 1); None where
+        undefined."""
+        if self.mass is None or self.closed:
+            return None
+        return float(transmissibility_at_transition(np.float64(self.theta)))

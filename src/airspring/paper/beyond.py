@@ -201,7 +201,8 @@ def _fmt(x, spec=".4g") -> str:
 def _markdown(rows, stiff, notes) -> str:
     from ..io.config import load_config
 
-    gas = load_config("nieto2008").gas
+    preset = load_config("nieto2008")
+    gas = preset.gas
     L = ["## Beyond the paper", "",
          "The presets' pipes are restrictions identified from Table 1; here the two extreme pipes are "
          "physical pipes at the corners of the paper's stated range (2.7-8 mm, 0.5-2 m), whose Poiseuille "
@@ -209,7 +210,7 @@ def _markdown(rows, stiff, notes) -> str:
     tab = []
     for p, (d, l) in PHYSICAL_PIPES.items():
         cr = poiseuille_restriction(d, l, gas.mu)
-        tab.append([p, f"{d * 1e3:g} mm x {l:g} m", f"{cr:.3g}", f"{cr / _identified_cr(p):.3g}"])
+        tab.append([p, f"{d * 1e3:g} mm x {l:g} m", f"{cr:.3g}", f"{cr / preset.with_pipe(p).restriction:.3g}"])
     L += [markdown_table(tab, ["label", "physical pipe", "Poiseuille C_r [m^3/(Pa s)]",
                                "over the identified C_r"]).rstrip("\n"), ""]
     L += ["Step tests on the mass rig (120 kg, 1 bar; f_n and xi by log decrement of the nonlinear run, and "
@@ -241,13 +242,6 @@ def _markdown(rows, stiff, notes) -> str:
     if notes:
         L += ["Validity of these runs:", ""] + [f"- {n}" for n in notes] + [""]
     return "\n".join(L)
-
-
-def _identified_cr(label: str) -> float:
-    data = tomllib.loads(preset_text("nieto2008"))
-    from ..units import to_si
-
-    return to_si(data["pipes"][label]["restriction"], "restriction")
 
 
 def _findings(rows) -> list[str]:
