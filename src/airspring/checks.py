@@ -82,6 +82,10 @@ LIMITS: dict[str, Limit] = {
     "viscosity": Limit(1e-7, 1.0, "viscosity", "dynamic viscosity: 1e-7 to 1 Pa*s (air 1.8e-5)"),
     "mass": Limit(1e-3, 1e6, "mass", "sprung mass: 1 g to 1000 t"),
     "gravity": Limit(0.01, 1e3, "acceleration", "acceleration of gravity: 0.01 to 1000 m/s^2"),
+    "stiffness": Limit(1.0, 1e10, "stiffness", "tyre and stop stiffness: 1 N/m to 1e10 N/m (a car tyre ~2e5, a "
+                       "rubber stop ~1e6)"),
+    "damping": Limit(0.0, 1e7, "damping", "damper and tyre damping: 0 to 1e7 N*s/m (a car damper ~1e3-5e3)"),
+    "dead_band": Limit(0.0, 0.5, "length", "levelling dead band (half-width): > 0 to 0.5 m", lo_open=True),
     "frequency": Limit(1e-4, 1e4, "frequency", "excitation frequencies and bands: 1e-4 Hz to 10 kHz"),
     "amplitude": Limit(0.0, 10.0, "length", "excitation amplitude: > 0 to 10 m", lo_open=True),
     "duration": Limit(0.0, 1e5, "time", "simulated time: > 0 to 1e5 s (28 h)", lo_open=True),

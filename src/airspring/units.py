@@ -36,6 +36,7 @@ UNITS: dict[str, str] = {
     "restriction": "m^3/(Pa*s)",
     "sonic_conductance": "m^3/(s*Pa)",
     "stiffness": "N/m",
+    "damping": "N*s/m",
     "force": "N",
     "area_slope": "m^2/m",
     "volume_slope": "m^3/m",

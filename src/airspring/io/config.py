@@ -80,7 +80,8 @@ REQUIRED = {
 }
 #: What gives A_s(z) and V_s(z) instead of the linear laws.
 _TABLE_HINT = "or spring.characterization, a CSV of A_s(z) and V_s(z)"
-TOP_LEVEL = {"spring", "reservoir", "pipe", "pipes", "gas", "load", "title", "description"}
+TOP_LEVEL = {"spring", "reservoir", "pipe", "pipes", "gas", "load", "title", "description", "wheel", "damper", "stops",
+             "levelling"}
 PRESET_PACKAGE = "airspring.io.presets"
 
 
@@ -338,7 +339,10 @@ def parse_config(data: dict, *, source: str = "config", base_dir: Path | None = 
                 raise ConfigError(f"pipes.{name} = {psec!r}: must be a table [pipes.{name}]")
             pipes.append(_pipe(data, f"pipes.{name}", name, source))
 
-    return _build(Suspension, spring=spring, gas=gas, load=load, reservoir=reservoir, pipes=tuple(pipes))
+    from .vehicle_config import parse_vehicle
+
+    vehicle = parse_vehicle(data, source=source, base_dir=base_dir)
+    return _build(Suspension, spring=spring, gas=gas, load=load, reservoir=reservoir, pipes=tuple(pipes), **vehicle)
 
 
 def _pipe(data: dict, section: str, name: str, source: str) -> Pipe:

@@ -33,6 +33,8 @@ READABLE_UNITS: dict[str, tuple[str, ...]] = {
     "volume_slope": ("cm^2",),
     "pressure": ("bar",),
     "temperature": ("degC",),
+    "stiffness": ("kN/m",),
+    "sonic_conductance": ("dm^3/(s*bar)",),
 }
 
 
@@ -176,6 +178,37 @@ def _load_lines(load: Load, notes: Mapping[str, str]) -> list[str]:
                                              ("gravity", load.gravity, "acceleration")], notes)
 
 
+def _vehicle_lines(s: Suspension, notes: Mapping[str, str]) -> list[str]:
+    """``[wheel]``, ``[damper]``, ``[stops]``, ``[levelling]`` (those the suspension has)."""
+    lines: list[str] = []
+    if s.wheel is not None:
+        w = s.wheel
+        lines += ["", "[wheel]"] + _quantities("wheel", [("mass", w.mass, "mass"),
+                                                        ("tyre_stiffness", w.tyre_stiffness, "stiffness"),
+                                                        ("tyre_damping", w.tyre_damping, "damping")], notes)
+    if s.damper is not None:
+        d = s.damper
+        if d.is_linear:
+            lines += ["", "[damper]"] + _quantities("damper", [("coefficient", d.coefficient, "damping")], notes)
+        else:
+            if not d.source:
+                raise InputError("damper: a table not read from a CSV file cannot be written to a config")
+            lines += ["", "[damper]", _line("table", toml_string(d.source), notes, "damper.table")]
+    if s.stops is not None:
+        lines += ["", "[stops]"] + _quantities("stops", [("stiffness", s.stops.stiffness, "stiffness")], notes)
+    if s.levelling is not None:
+        v = s.levelling
+        lines += ["", "[levelling]"] + _quantities("levelling", [
+            ("supply_pressure", v.supply_pressure, "pressure"),
+            ("fill_conductance", v.fill_conductance, "sonic_conductance"),
+            ("exhaust_conductance", v.exhaust_conductance, "sonic_conductance"),
+            ("critical_pressure_ratio", v.critical_pressure_ratio, "dimensionless"),
+            ("dead_band", v.dead_band, "length"), ("delay", v.delay, "time")], notes)
+        lines += [_line("delay_kind", toml_string(v.delay_kind), notes, "levelling.delay_kind"),
+                  _line("into", toml_string(v.into), notes, "levelling.into")]
+    return lines
+
+
 def suspension_to_toml(suspension: Suspension, *, comment: str | None = None, title: str | None = None,
                        description: str | None = None, notes: Mapping[str, str] | None = None) -> str:
     """The config of ``suspension``: ``parse_config(tomllib.loads(text)) == suspension``.
@@ -227,4 +260,5 @@ def suspension_to_toml(suspension: Suspension, *, comment: str | None = None, ti
             lines += _pipe_lines(f"[pipes.{toml_key(p.name)}]", f"pipes.{p.name}", p, notes) + [""]
     lines += _gas_lines(s.gas, notes) + [""]
     lines += _load_lines(s.load, notes)
+    lines += _vehicle_lines(s, notes)
     return "\n".join(lines) + "\n"

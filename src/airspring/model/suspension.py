@@ -7,6 +7,7 @@ from dataclasses import dataclass
 
 from .. import checks
 from .components import AirSpring, Load, Pipe, Reservoir
+from .vehicle import Damper, Levelling, Stops, Wheel
 from ..errors import InputError
 from ..physics.gas import Gas
 
@@ -35,6 +36,14 @@ class Suspension:
     reservoir : Reservoir or None
     pipes : tuple of Pipe
         Alternative pipes between spring and reservoir; empty for a closed spring.
+    wheel : Wheel or None
+        The wheel on its tyre: the suspension is a quarter car (:mod:`airspring.model.vehicle`).
+    damper : Damper or None
+        A damper beside the air spring (every rig).
+    stops : Stops or None
+        Bump and rebound stops at the spring's stroke limits.
+    levelling : Levelling or None
+        A levelling valve.
 
     Notes
     -----
@@ -47,6 +56,10 @@ class Suspension:
     load: Load
     reservoir: Reservoir | None = None
     pipes: tuple[Pipe, ...] = ()
+    wheel: Wheel | None = None
+    damper: Damper | None = None
+    stops: Stops | None = None
+    levelling: Levelling | None = None
 
     def __post_init__(self) -> None:
         pipes = tuple(self.pipes)
@@ -70,6 +83,7 @@ class Suspension:
         names = [p.name for p in pipes]
         if len(set(names)) != len(names):
             raise InputError(f"pipe names must be unique, got {names}")
+        self._check_vehicle()
         if self.load.mass is not None:
             weight = self.load.mass * self.load.gravity
             support = self.load.pressure * self.spring.area
@@ -79,6 +93,36 @@ class Suspension:
                     f"spring.area = {self.spring.area:.6g} m^2 disagree: p_g A_s = {support:.6g} N but "
                     f"M g = {weight:.6g} N (must agree within {EQUILIBRIUM_TOLERANCE:.1%})"
                 )
+
+    def _check_vehicle(self) -> None:
+        """The vehicle parts need what they act on: a sprung mass for the wheel, stroke limits for
+        the stops, a reservoir for a valve into it."""
+        if self.wheel is not None and self.load.mass is None:
+            raise InputError("[wheel] given but load.mass is not set: a quarter car carries a sprung mass (give "
+                             "load.mass, e.g. \"400 kg\")")
+        if self.stops is not None:
+            missing = [k for k in ("min_height", "max_height") if getattr(self.spring, k) is None]
+            if missing:
+                raise InputError(f"[stops] given but spring.{' and spring.'.join(missing)} not set: the stops sit "
+                                 "at the stroke limits (give both, e.g. min_height = \"90 mm\")")
+        if self.levelling is not None and self.levelling.into == "reservoir" and self.reservoir is None:
+            raise InputError("levelling.into = 'reservoir' but the suspension has no reservoir: use into = "
+                             "\"spring\" or add [reservoir]")
+
+    @property
+    def is_quarter_car(self) -> bool:
+        """True when the suspension stands on a wheel (``[wheel]``)."""
+        return self.wheel is not None
+
+    @property
+    def stop_stiffness(self) -> float | None:
+        """The stops' contact stiffness [N/m] (given, or :meth:`Stops.default_stiffness`); None
+        without stops."""
+        if self.stops is None:
+            return None
+        if self.stops.stiffness is not None:
+            return self.stops.stiffness
+        return Stops.default_stiffness(self.spring.area, self.spring.volume, self.static_pressure)
 
     def chambers(self) -> list:
         """The chambers (:class:`~airspring.physics.chambers.Chamber`): the spring, then the
@@ -173,6 +217,8 @@ class Suspension:
         "reservoir.volume": "volume", "load.mass": "mass", "load.pressure": "pressure",
         "gas.temperature": "temperature", "gas.polytropic_index": "dimensionless",
         "pipe.restriction": "restriction", "pipe.diameter": "length", "pipe.length": "length",
+        "wheel.mass": "mass", "wheel.tyre_stiffness": "stiffness", "wheel.tyre_damping": "damping",
+        "damper.coefficient": "damping", "stops.stiffness": "stiffness",
     }
 
     @classmethod
