@@ -221,6 +221,49 @@ class Suspension:
         "damper.coefficient": "damping", "stops.stiffness": "stiffness",
     }
 
+    def law_parameter(self, name: str):
+        """The law's :class:`~airspring.physics.registry.Param` a name addresses, or None.
+
+        Law keys: a pipe's flow-law keys (``pipe.minor_loss``, ``pipes.NAME.roughness``), a
+        chamber's chamber-law keys (``spring.thermal_time_constant``,
+        ``reservoir.heat_transfer_coefficient``, ``spring.wall_area``) and the chamber law's
+        ``[gas]`` keys (``gas.wall_temperature``), as the laws of this suspension declare them.
+        """
+        from ..physics.chambers import chamber_law
+        from ..physics.flow import flow_law
+
+        parts = name.split(".")
+        if parts[0] in ("pipe", "pipes") and len(parts) == (2 if parts[0] == "pipe" else 3):
+            if parts[-1] in ("restriction", "diameter", "length"):
+                return None
+            for p in self._named_pipes(name):
+                param = flow_law(p.law).parameters.get(parts[-1])
+                if param is not None and param.unit != "bool":
+                    return param
+            return None
+        if len(parts) != 2:
+            return None
+        claw = chamber_law(self.gas.thermal)
+        if parts[0] in ("spring", "reservoir") and (parts[0] == "spring" or self.reservoir is not None):
+            return claw.chamber_parameters.get(parts[1])
+        if parts[0] == "gas":
+            return claw.parameters.get(parts[1])
+        return None
+
+    def _named_pipes(self, name: str) -> list:
+        parts = name.split(".")
+        pipes = list(self.pipes) if parts[0] == "pipe" else [p for p in self.pipes if p.name == parts[1]]
+        if not pipes:
+            raise InputError(f"parameter {name!r}: no such pipe; pipes: "
+                             f"{', '.join(p.name for p in self.pipes) or '(none: closed spring)'}")
+        return pipes
+
+    def kind_of(self, name: str) -> str:
+        """The kind of quantity (or the unit expression) of a named parameter, the laws' keys
+        included (:meth:`law_parameter`); else as :meth:`parameter_kind`."""
+        param = self.law_parameter(name)
+        return param.unit if param is not None else self.parameter_kind(name)
+
     @classmethod
     def parameter_kind(cls, name: str) -> str:
         """The kind of quantity of a named parameter (``"volume"``, ...); pipes as
@@ -234,9 +277,21 @@ class Suspension:
         return cls.PARAMETERS[name]
 
     def parameter(self, name: str) -> float:
-        """The value of a named parameter [SI] (see :meth:`with_parameter`)."""
-        self.parameter_kind(name)
+        """The value of a named parameter [SI] (see :meth:`with_parameter`); a law's key not
+        given in the config is its default."""
         parts = name.split(".")
+        param = self.law_parameter(name)
+        if param is not None:
+            if parts[0] in ("pipe", "pipes"):
+                given = dict(self._named_pipes(name)[0].parameters)
+            else:
+                given = dict(getattr(self, parts[0]).thermal if parts[0] != "gas" else self.gas.parameters)
+            value = given.get(parts[-1], param.default)
+            if value is None:
+                raise InputError(f"parameter {name!r}: not set (and the law has no default): give it in the "
+                                 "config, or a start inside --bounds")
+            return float(value)
+        self.parameter_kind(name)
         if parts[0] in ("pipe", "pipes"):
             pipes = self.pipes if parts[0] == "pipe" else [p for p in self.pipes if p.name == parts[1]]
             if not pipes:
@@ -263,11 +318,25 @@ class Suspension:
         ``pipes.NAME.restriction|diameter|length`` (one pipe) or ``pipe.*`` (every pipe). The static
         equilibrium ``p_g A_s = M g`` is kept: a new mass or area sets the pressure, a new pressure
         the mass. A restriction replaces diameter and length (the diameter is kept for the Reynolds
-        number).
+        number). The laws' keys (:meth:`law_parameter`: ``pipe.minor_loss``,
+        ``spring.thermal_time_constant``, ``gas.wall_temperature``...) are set in the pipe's,
+        chamber's or gas's parameters.
         """
-        self.parameter_kind(name)
         value = float(value)
         parts = name.split(".")
+        if self.law_parameter(name) is not None:
+            key = parts[-1]
+            if parts[0] in ("pipe", "pipes"):
+                chosen = {p.name for p in self._named_pipes(name)}
+                return self.replace(pipes=tuple(
+                    dataclasses.replace(p, parameters={**dict(p.parameters), key: value}) if p.name in chosen else p
+                    for p in self.pipes))
+            if parts[0] == "gas":
+                return self.replace(gas=dataclasses.replace(self.gas, parameters={**dict(self.gas.parameters),
+                                                                                   key: value}))
+            comp = getattr(self, parts[0])
+            return self.replace(**{parts[0]: dataclasses.replace(comp, thermal={**dict(comp.thermal), key: value})})
+        self.parameter_kind(name)
         if parts[0] in ("pipe", "pipes"):
             if parts[0] == "pipes" and parts[1] not in [p.name for p in self.pipes]:
                 raise InputError(f"parameter {name!r}: no such pipe; pipes: {', '.join(p.name for p in self.pipes)}")
