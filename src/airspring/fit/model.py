@@ -1,0 +1,314 @@
+"""The model side of a fit: free parameters by their config keys, and every record evaluated
+with the engine that fits it, for a batch of parameter sets at once.
+
+A parameter set ``theta`` is in the fit's coordinates: the logarithm of a parameter whose
+physics keeps it positive (volumes, areas, restrictions, conductances, masses, pressures,
+temperatures, times, stiffnesses, a law's positive coefficients), the value itself otherwise
+(``spring.area_slope``, ``gas.polytropic_index``). Residuals are in each record's own units:
+``log(|k_model| / |k|)`` and the phase difference [rad] per frequency of a frequency record,
+``x_model - x`` [m] (and pressures [Pa]) per sample of a step, ``log`` ratios of f_n and xi of a
+mode. Engines: the linear model (:class:`~airspring.model.linear.LinearModel`) for
+``model="linear"``, for modes, and for a frequency record without an amplitude; with
+``model="nonlinear"`` the periodic steady state at the record's amplitude (harmonic balance or
+time marching, :func:`~airspring.solvers.steady.steady_states`) and time marching of steps
+(:func:`~airspring.solvers.simulate.simulate_batch`), each one batched call over the parameter
+sets.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..checks import LIMITS
+from ..errors import InputError, SimulationError
+from ..model.linear import LinearModel
+from ..model.suspension import Suspension
+from ..units import to_si
+from .records import FrequencyRecord, ModalRecord, StepRecord
+
+__all__ = ["FreeParameter", "free_parameters", "parse_bounds", "Problem", "PENALTY"]
+
+#: Residual [record units] given to every channel of a parameter set the model cannot evaluate.
+PENALTY = 10.0
+
+#: The physical limit (:data:`airspring.checks.LIMITS`) of a parameter's kind, or by its name.
+_LIMIT_BY_NAME = {"spring.height": "height", "pipe.diameter": "diameter", "pipe.length": "pipe_length"}
+_LINEAR_KINDS = ("area_slope",)
+
+
+@dataclass(frozen=True)
+class FreeParameter:
+    """A parameter the fit frees.
+
+    Attributes
+    ----------
+    name : str
+        Its config key (``spring.volume``, ``pipes.NAME.restriction``, ``pipe.minor_loss``...).
+    kind : str
+        Its kind of quantity or unit (:meth:`Suspension.kind_of`).
+    log : bool
+        Fitted as its logarithm (the physics keeps it positive).
+    lower, upper : float
+        Bounds [SI].
+    start : float
+        The config's value (clipped into the bounds), or the bounds' mean where the config has none.
+    """
+
+    name: str
+    kind: str
+    log: bool
+    lower: float
+    upper: float
+    start: float
+
+    def to_theta(self, value):
+        return np.log(value) if self.log else np.asarray(value, float)
+
+    def from_theta(self, theta):
+        return np.exp(theta) if self.log else theta
+
+    @property
+    def theta_bounds(self) -> tuple[float, float]:
+        return float(self.to_theta(self.lower)), float(self.to_theta(self.upper))
+
+
+def _generic(name: str) -> str:
+    parts = name.split(".")
+    return "pipe." + parts[2] if parts[0] == "pipes" and len(parts) == 3 else name
+
+
+def parse_bounds(items, suspension: Suspension) -> dict:
+    """``KEY=LO:HI`` strings (values with units, or bare SI numbers) -> {key: (lo, hi)} [SI]."""
+    out = {}
+    for text in items or ():
+        key, sep, rng = text.partition("=")
+        lo, sep2, hi = rng.partition(":")
+        key = key.strip()
+        if not sep or not sep2 or not key:
+            raise InputError(f"--bounds {text!r}: write KEY=LO:HI, e.g. spring.volume=0.5L:3L")
+        kind = suspension.kind_of(key)
+        vals = [to_si(v.strip(), kind, name=key, bare=True) for v in (lo, hi)]
+        if not vals[0] < vals[1]:
+            raise InputError(f"--bounds {text!r}: need LO < HI, got {vals[0]:.6g} and {vals[1]:.6g} (SI)")
+        out[key] = (float(vals[0]), float(vals[1]))
+    return out
+
+
+def free_parameters(suspension: Suspension, names, bounds: dict | None = None) -> list[FreeParameter]:
+    """The free parameters with their bounds: given ones, else physics' defaults (a positive
+    parameter within a factor 100 of its config value and inside its physical limit; a slope
+    within 5 A_s/z0 of it; the polytropic index in [1, gamma])."""
+    bounds = dict(bounds or {})
+    names = list(dict.fromkeys(names))
+    if not names:
+        raise InputError("--free: name at least one parameter, e.g. spring.volume,pipe.restriction")
+    unknown = set(bounds) - set(names)
+    if unknown:
+        raise InputError(f"--bounds for {', '.join(sorted(unknown))}: not a free parameter (free: {', '.join(names)})")
+    out = []
+    for name in names:
+        kind = suspension.kind_of(name)
+        try:
+            value = suspension.parameter(name)
+        except InputError:
+            if name not in bounds:
+                raise
+            value = None
+        lim = LIMITS.get(_LIMIT_BY_NAME.get(_generic(name), kind))
+        positive = kind not in _LINEAR_KINDS and name != "gas.polytropic_index" and (
+            (lim is not None and (lim.lo > 0 or lim.lo_open)) or value is None or value > 0)
+        if name in bounds:
+            lo, hi = bounds[name]
+            if positive and lo <= 0:
+                positive = False
+        elif name == "gas.polytropic_index":
+            lo, hi = 1.0, suspension.gas.gamma
+        elif not positive:
+            scale = 5.0 * suspension.spring.area / suspension.spring.height if kind in _LINEAR_KINDS \
+                else max(abs(value), 1e-12) * 10
+            lo, hi = value - scale, value + scale
+        else:
+            lo, hi = value / 100.0, value * 100.0
+            if lim is not None:
+                lo, hi = max(lo, lim.lo if lim.lo > 0 else lo), min(hi, lim.hi)
+        if value is None:
+            value = math.sqrt(lo * hi) if positive else 0.5 * (lo + hi)
+        start = min(max(value, lo), hi)
+        out.append(FreeParameter(name, kind, positive, float(lo), float(hi), float(start)))
+    return out
+
+
+class Problem:
+    """Records, free parameters and the model: unweighted residuals for a batch of ``theta``.
+
+    Parameters
+    ----------
+    suspension : Suspension
+        The config: every parameter not freed keeps its value.
+    records : list
+        :class:`FrequencyRecord`, :class:`StepRecord`, :class:`ModalRecord`.
+    free : list of FreeParameter
+    model : {"linear", "nonlinear"}
+    """
+
+    def __init__(self, suspension: Suspension, records, free, model: str = "linear", options=None):
+        if model not in ("linear", "nonlinear"):
+            raise InputError(f"--model {model!r}: one of linear, nonlinear")
+        if not records:
+            raise InputError("no record to fit: give at least one KIND:PATH")
+        self.suspension, self.records, self.free, self.model = suspension, list(records), list(free), model
+        self.options = options
+        pipes = [p.name for p in suspension.pipes]
+        for r in self.records:
+            if r.pipe is None and len(pipes) > 1:
+                raise InputError(f"{r.source}: the config has {len(pipes)} pipes ({', '.join(pipes)}): name the "
+                                 "record's pipe as KIND@PIPE:PATH")
+            if r.pipe is not None and r.pipe not in pipes:
+                raise InputError(f"{r.source}: pipe {r.pipe!r} is not in the config; pipes: {', '.join(pipes) or '(none)'}")
+            if r.rig == "mass" and suspension.mass is None:
+                raise InputError(f"{r.source}: a {r.kind} record needs the mass rig: load.mass is not set in the config")
+        self.groups, self.labels, self.sizes = [], [], []
+        for i, r in enumerate(self.records):
+            for ch, n in self._channels(r):
+                self.groups.append((i, ch))
+                self.labels.append(f"{r.source} [{ch}]")
+                self.sizes.append(n)
+        self.group_of = np.repeat(np.arange(len(self.sizes)), self.sizes)
+        self.n = int(sum(self.sizes))
+        self.evaluations = 0
+
+    @staticmethod
+    def _channels(r):
+        if isinstance(r, FrequencyRecord):
+            return [("magnitude", r.frequency.size), ("phase", r.frequency.size)]
+        if isinstance(r, StepRecord):
+            return [("x", r.time.size)] + [(k, r.time.size) for k in r.pressures]
+        return [("f_n", 1), ("xi", 1)]
+
+    def given_noise(self) -> np.ndarray:
+        """Noise per group given by the records [record units]; NaN where it is to be estimated."""
+        return np.array([self.records[i].noise.get(ch, np.nan) for i, ch in self.groups], float)
+
+    # -- parameter sets ----------------------------------------------------------------------
+    def start(self) -> np.ndarray:
+        return np.array([float(p.to_theta(p.start)) for p in self.free])
+
+    def values(self, theta) -> dict:
+        return {p.name: float(p.from_theta(t)) for p, t in zip(self.free, theta)}
+
+    def suspension_at(self, theta) -> Suspension:
+        s = self.suspension
+        for p, t in zip(self.free, theta):
+            s = s.with_parameter(p.name, float(p.from_theta(t)))
+        return s
+
+    def _variant(self, s: Suspension, r) -> Suspension:
+        v = s.with_pipe(r.pipe) if r.pipe is not None else s
+        return v.without_mass() if r.rig == "stiffness" else v
+
+    # -- evaluation ----------------------------------------------------------------------------
+    def residuals(self, thetas) -> np.ndarray:
+        """Unweighted residuals, (B, n), for parameter sets ``thetas`` (B, p); a set the model
+        cannot evaluate (outside the laws' range, no steady state) gets :data:`PENALTY`."""
+        thetas = np.atleast_2d(np.asarray(thetas, float))
+        B = thetas.shape[0]
+        self.evaluations += B
+        susp = []
+        for th in thetas:
+            try:
+                susp.append(self.suspension_at(th))
+            except InputError:
+                susp.append(None)
+        out = np.full((B, self.n), PENALTY)
+        pieces = [self._record(r, susp) for r in self.records]
+        col = 0
+        for r, piece in zip(self.records, pieces):
+            for block in piece:
+                m = block.shape[1]
+                ok = np.all(np.isfinite(block), axis=1)
+                out[ok, col:col + m] = block[ok]
+                col += m
+        return out
+
+    def _record(self, r, susp) -> list:
+        """Residual blocks of one record (one per channel), each (B, n_channel), NaN where failed."""
+        B = len(susp)
+        ok = [i for i, s in enumerate(susp) if s is not None]
+        if isinstance(r, ModalRecord):
+            fx = np.full((B, 2), np.nan)
+            for i in ok:
+                lm = LinearModel.from_suspension(self._variant(susp[i], r))
+                if lm.natural_frequency is not None:
+                    fx[i] = np.log([lm.natural_frequency / r.natural_frequency, lm.damping_ratio / r.damping_ratio])
+            return [fx[:, :1], fx[:, 1:]]
+        if isinstance(r, FrequencyRecord):
+            resp = np.full((B, r.frequency.size), np.nan + 0j)
+            linear = self.model == "linear" or r.amplitude is None
+            if linear:
+                for i in ok:
+                    lm = LinearModel.from_suspension(self._variant(susp[i], r))
+                    resp[i] = lm.stiffness(r.frequency) if r.kind == "stiffness" else lm.transmissibility(r.frequency)
+            else:
+                resp[ok] = self._steady(r, [self._variant(susp[i], r) for i in ok])
+            with np.errstate(all="ignore"):
+                ratio = resp / r.response[None, :]
+                return [np.log(np.abs(ratio)), np.angle(ratio)]
+        return self._step(r, susp, ok)
+
+    def _batch(self, fn, variants):
+        """``fn(variants)`` (rows per variant); on failure each variant alone, NaN rows where it fails."""
+        try:
+            return fn(variants)
+        except (SimulationError, InputError):
+            if len(variants) == 1:
+                return None
+            rows = [self._batch(fn, [v]) for v in variants]
+            shape = next((x.shape[1:] for x in rows if x is not None), None)
+            if shape is None:
+                return None
+            return np.concatenate([x if x is not None else np.full((1,) + shape, np.nan) for x in rows])
+
+    def _steady(self, r, variants):
+        from ..solvers.steady import SteadyStateOptions, steady_states
+
+        opts = self.options or SteadyStateOptions()
+
+        def run(vs):
+            h = steady_states(vs, r.frequency, r.amplitude, rig=r.rig, options=opts).harmonics
+            return -h["force"] / h["z"] if r.rig == "stiffness" else h["x"] / h["excitation"]
+
+        out = self._batch(run, variants) if variants else None
+        return np.full((len(variants), r.frequency.size), np.nan + 0j) if out is None else out
+
+    def _step(self, r, susp, ok):
+        from ..signals.excitation import Step
+
+        B, n = len(susp), r.time.size
+        chans = ["x"] + list(r.pressures)
+        sim = np.full((B, len(chans), n), np.nan)
+        exc = Step(r.size, rise_time=r.rise_time)
+        variants = [self._variant(susp[i], r) for i in ok]
+        if self.model == "linear":
+            from ..analysis.step import step_response
+
+            uniform = r.time[0] == 0 and np.allclose(np.diff(r.time), r.time[1] - r.time[0], rtol=1e-9, atol=0)
+            for i, v in zip(ok, variants):
+                npts = n if uniform else max(2001, 4 * n)
+                res = step_response(v, r.size, float(r.time[-1]), rise_time=r.rise_time, model="linear", n_points=npts)
+                got = {"x": res.x[0], "ps": res.ps[0], "pr": res.pr[0]}
+                sim[i] = [got[c] if uniform else np.interp(r.time, res.t, got[c]) for c in chans]
+        elif variants:
+            from ..solvers.simulate import simulate_batch
+
+            def run(vs):
+                res = simulate_batch(vs, exc, float(r.time[-1]), t_eval=r.time, warn=False)
+                return np.array([[getattr(x, c) for c in chans] for x in res])
+
+            out = self._batch(run, variants)
+            if out is not None:
+                sim[ok] = out
+        data = [r.x] + [r.pressures[c] for c in r.pressures]
+        return [sim[:, j] - data[j][None, :] for j in range(len(chans))]
