@@ -4,7 +4,8 @@ warnings where the records cannot separate parameters, with the record that woul
 The covariance in the fit's coordinates is ``s^2 (J^T J)^-1`` from the weighted Jacobian J at the
 solution, scaled by the residual variance ``s^2 = 2 cost / dof``; a parameter fitted as its
 logarithm gets the interval ``exp(theta +- t se)`` (asymmetric, never below 0) and the standard
-error ``value * se`` (the delta method). ``t`` is Student's 97.5 % quantile at ``dof``. The
+error ``value * se`` (the delta method). ``t`` is Student's 97.5 % quantile at ``dof``, or at
+the smallest estimated channel's share of it, ``n_g dof / n``. The
 profile-likelihood interval of a parameter is where the cost, minimized over the others with it
 held, rises by ``s^2 t^2 / 2`` above the minimum. A pair whose correlation exceeds
 :data:`CORRELATION_LIMIT`, or a direction in which the cost is flat (singular values below
@@ -86,7 +87,11 @@ def analyse(result, W, lb, ub, *, profile: bool, options) -> Uncertainty:
     with np.errstate(all="ignore"):
         corr = cov / np.outer(se, se)
     np.fill_diagonal(corr, 1.0)
-    tq = _t(dof)
+    # each estimated noise rests on its own channel's residuals: Student's t at the smallest
+    # channel's share of the degrees of freedom, n_g (1 - p / n)
+    prob = result.problem
+    shares = [n_g * dof / prob.n for n_g, est in zip(prob.sizes, result.estimated) if est]
+    tq = _t(min([dof] + shares))
     values = np.array([result.values[n] for n in names])
     lo, hi, stderr = np.empty(p), np.empty(p), np.empty(p)
     for i, q in enumerate(free):
