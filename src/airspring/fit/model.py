@@ -141,6 +141,14 @@ def free_parameters(suspension: Suspension, names, bounds: dict | None = None) -
     return out
 
 
+def _linear(v: Suspension):
+    """The linear model of ``v``, or None where it has none (an unstable static stiffness)."""
+    try:
+        return LinearModel.from_suspension(v)
+    except InputError:
+        return None
+
+
 class Problem:
     """Records, free parameters and the model: unweighted residuals for a batch of ``theta``.
 
@@ -240,8 +248,8 @@ class Problem:
         if isinstance(r, ModalRecord):
             fx = np.full((B, 2), np.nan)
             for i in ok:
-                lm = LinearModel.from_suspension(self._variant(susp[i], r))
-                if lm.natural_frequency is not None:
+                lm = _linear(self._variant(susp[i], r))
+                if lm is not None and lm.natural_frequency is not None:
                     fx[i] = np.log([lm.natural_frequency / r.natural_frequency, lm.damping_ratio / r.damping_ratio])
             return [fx[:, :1], fx[:, 1:]]
         if isinstance(r, FrequencyRecord):
@@ -249,7 +257,9 @@ class Problem:
             linear = self.model == "linear" or r.amplitude is None
             if linear:
                 for i in ok:
-                    lm = LinearModel.from_suspension(self._variant(susp[i], r))
+                    lm = _linear(self._variant(susp[i], r))
+                    if lm is None:
+                        continue
                     resp[i] = lm.stiffness(r.frequency) if r.kind == "stiffness" else lm.transmissibility(r.frequency)
             else:
                 resp[ok] = self._steady(r, [self._variant(susp[i], r) for i in ok])
