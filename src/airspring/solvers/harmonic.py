@@ -469,21 +469,22 @@ def harmonic_balance(variants: list[Suspension], frequencies, amplitudes, *, rig
     states: list = [None] * B  # per problem: designs of different structure have different layouts
     for idx in group_by_structure(variants, rig):
         idx = np.asarray(idx)
-        core = Model([variants[i] for i in idx], rig)
-        p_all = Collocation(core, 2 * np.pi * f[idx], amp[idx])
+        p_all = Collocation(_model([variants[i] for i in idx], rig), 2 * np.pi * f[idx], amp[idx])
         pending = np.arange(idx.size)
-        prev: dict[int, np.ndarray] = {}  # Newton-converged solutions not accepted
-        prev_c1: dict[int, np.ndarray] = {}  # and their first harmonics (_first_harmonics)
+        prev_Y = prev_c1 = None  # of the pending problems: the coarser Newton-converged solutions
+        has = np.zeros(idx.size, bool)  # (not accepted) and their first harmonics; which have one
         H = max(1, options.harmonics // 2)  # the first attempt only estimates the error of the next
         coarse = True
         while pending.size and H <= options.max_harmonics:
             N = 2 * H + 1
-            p = p_all.take(pending)
-            Y0 = p.initial(N)
+            p = _sub(p_all, pending)
             m = p.m_red
-            for r, i in enumerate(pending):  # start from the coarser solution where there is one
-                if i in prev and m:
-                    Y0[r] = trig_interpolate(prev[i].reshape(m, -1), N).ravel()
+            if m and has.all():  # start from the coarser solutions
+                Y0 = trig_interpolate(prev_Y.reshape(pending.size, m, -1), N).reshape(pending.size, m * N)
+            else:
+                Y0 = p.initial(N)
+                if m and has.any():
+                    Y0[has] = trig_interpolate(prev_Y[has].reshape(-1, m, prev_Y.shape[1] // m), N).reshape(-1, m * N)
             Y, newton_ok, iters, followed = _attempt(p, N, Y0, options)
             theta = 2 * np.pi * np.arange(N) / N
             e = p.amp[:, None] * np.sin(theta)[None, :]
@@ -491,37 +492,37 @@ def harmonic_balance(variants: list[Suspension], frequencies, amplitudes, *, rig
             newton_ok &= good
             U = p.states(Y, N).transpose(0, 2, 1)
             c1, mag = _first_harmonics(U, sig, p)
-            err = np.array([_change(c1[r], mag[r], prev_c1.get(int(i))) for r, i in enumerate(pending)])
+            err = _changes(c1, mag, prev_c1, has)
             ok = newton_ok & (tail < options.tail_tol) & (err <= options.first_harmonic_tol)
             gi = idx[pending]
             sig["excitation"] = e
             names = [k for k in ("z", "force", "x", "ps", "pr", "mass_flow", "excitation") if k in sig]
-            raw = np.stack([sig[k] for k in names])
-            vals = raw if M == N else trig_interpolate(np.nan_to_num(raw), M)  # all signals in one FFT
-            for name, arr, v in zip(names, raw, vals):
+            for name in names:
                 if name not in store:
                     store[name] = np.full((B, M), np.nan)
-                if name == "pr":
-                    v = np.where(np.isnan(arr).any(axis=1, keepdims=True), np.nan, v)
-                store[name][gi] = np.where(ok[:, None], v, store[name][gi])
-            Us = U if M == N else trig_interpolate(U, M)
-            for r in np.flatnonzero(ok):
-                states[gi[r]] = Us[r]
+            acc = np.flatnonzero(ok)
+            if acc.size:  # the accepted solutions' signals and states, resampled (one FFT)
+                raw = np.stack([sig[k][acc] for k in names])
+                vals = raw if M == N else trig_interpolate(np.nan_to_num(raw), M)
+                for name, arr, v in zip(names, raw, vals):
+                    if name == "pr":
+                        v = np.where(np.isnan(arr).any(axis=1, keepdims=True), np.nan, v)
+                    store[name][gi[acc]] = v
+                Us = U[acc] if M == N else trig_interpolate(U[acc], M)
+                for r, b in enumerate(gi[acc]):
+                    states[b] = Us[r]
             res["converged"][gi] = ok
             res["harmonics"][gi] = H
             res["tail"][gi] = tail
             res["iterations"][gi] = iters
             res["arclength"][gi] = followed & ok
             res["error"][gi] = err
-            prev.clear()
-            prev_c1.clear()
-            for r in np.flatnonzero(newton_ok & ~ok):
-                prev[int(pending[r])], prev_c1[int(pending[r])] = Y[r], c1[r]
             # more harmonics only where Newton converged but the solution was not accepted (and
             # after the first, coarse attempt); where Newton failed even with continuation, more
             # harmonics cost much and help little: those are left unconverged (the caller
             # marches, and says what went wrong)
-            pending = pending[(newton_ok | coarse) & ~ok]
+            keep = (newton_ok | coarse) & ~ok
+            pending, prev_Y, prev_c1, has = pending[keep], Y[keep], c1[keep], newton_ok[keep]
             coarse = False
             H *= 2
     x = store.get("x")
@@ -549,12 +550,24 @@ def _first_harmonics(U, sig, p: Collocation):
     return np.concatenate([cu] + cs, axis=1), np.concatenate([mu] + ms, axis=1)
 
 
-def _change(c, mag, c_prev) -> float:
+def _model(designs: list, rig) -> Model:
+    """The core of ``designs`` (one structure), built once per distinct design object and
+    repeated (a frequency response passes each design once per frequency)."""
+    first: dict[int, int] = {}
+    index = np.array([first.setdefault(id(d), len(first)) for d in designs])
+    if len(first) == len(designs):
+        return Model(designs, rig)
+    unique = list({id(d): d for d in designs}.values())
+    return Model(unique, rig).take(index)
+
+
+def _changes(c, mag, c_prev, has) -> np.ndarray:
     """The largest change of the first harmonics ``c`` (magnitudes ``mag``, :func:`_first_harmonics`)
-    from those of the coarser solution, relative to ``mag`` (inf without a coarser solution or
-    where not finite)."""
-    if c_prev is None:
-        return np.inf
-    with np.errstate(invalid="ignore"):
-        d = float(np.max(np.abs(c - c_prev) / mag, initial=0.0))
-    return d if np.isfinite(d) else np.inf
+    of each problem from those of its coarser solution ``c_prev``, relative to ``mag`` (inf
+    where ``has`` says there is no coarser solution, or where not finite)."""
+    err = np.full(c.shape[0], np.inf)
+    if has.any():
+        with np.errstate(invalid="ignore"):
+            d = np.max(np.abs(c[has] - c_prev[has]) / mag[has], axis=1, initial=0.0)
+        err[has] = np.where(np.isfinite(d), d, np.inf)
+    return err
