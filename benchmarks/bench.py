@@ -1,6 +1,6 @@
 """airspring benchmarks: speed as ratios against a straightforward baseline run in the same process.
 
-    python benchmarks/bench.py [--quick] [--out benchmarks/results.md]
+    python benchmarks/bench.py [--quick] [--cases 1,2,7] [--out benchmarks/results.md]
 
 Cases (issue "Fast periodic steady states"):
 
@@ -11,7 +11,15 @@ Cases (issue "Fast periodic steady states"):
 4. linear model, 10^6 design-frequency points;
 5. a sweep of nonlinear variants, serial and on a 2-worker LocalCluster; 100, 1000, 10000 variants;
 6. start-up (issue "Fast start"): ``airspring linear nieto2008 --json`` in a fresh process against a
-   fresh ``python -c "import numpy, pint"``, best of 7 each (``benchmarks/startup.py``).
+   fresh ``python -c "import numpy, pint"``, best of 7 each (``benchmarks/startup.py``);
+7. the richest model (issue "Beyond the paper's physics"): the stiffness rig with the two extreme
+   pipes as physical pipes, law ``pipe`` + inertance, chambers with heat transfer
+   (``airspring.paper.beyond._variant("nieto2008-rig", "pipe_heat")``), dynamic stiffness at 30
+   log-spaced frequencies, 0.1-25 Hz, 5 mm; harmonic balance at the "Beyond the paper" section's
+   tolerance (first harmonics to 1e-4) against case 1's baseline loop. That loop waits ~10 / sigma
+   (the thermal modes are slow: minutes a point), so it runs on every 10th frequency (every 15th
+   with ``--quick``) and its time is scaled (said in the report); the reference (time marching at
+   rtol 1e-10) is on the same frequencies.
 
 The baseline of cases 1 and 2 is what one would write by hand with SciPy: for each pipe and
 frequency one ``solve_ivp`` (Radau, rtol 1e-8, the model's analytic Jacobian) from static
@@ -132,6 +140,35 @@ def case_frequency(kind, quick):
             "harmonics_max": int(np.max(res.periods))}
 
 
+def case_richest(quick):
+    from airspring.paper.beyond import _variant
+    from airspring.solvers.harmonic import HarmonicOptions, harmonic_balance
+
+    susp, a = _variant("nieto2008-rig", "pipe_heat"), 5e-3
+    f = np.geomspace(0.1, 25.0, 30)
+    tol = 1e-4  # the "Beyond the paper" section's (paper.beyond.FIGURE_TOLERANCE)
+    opts = SteadyStateOptions(harmonic=HarmonicOptions(first_harmonic_tol=tol, tail_tol=tol / 100), tolerance=tol)
+    run = lambda: air.dynamic_stiffness(susp, f, amplitude=a, options=opts, show_progress=False)  # noqa: E731
+    air.dynamic_stiffness(susp, f[:2], amplitude=a, options=opts, show_progress=False)  # warm-up
+    t_fast, res = timed(run, repeat=3)
+    # the engine at its defaults (first harmonics to 1e-6), harmonic balance alone: how many it accepts
+    variants = [v.without_mass() for v in susp.variants()]
+    V, F = [v for v in variants for _ in f], np.tile(f, len(variants))
+    t_def, sol = timed(lambda: harmonic_balance(V, F, a, rig="stiffness", samples=256))
+    stride = 15 if quick else 10
+    t_base, base = timed(lambda: baseline_response(susp, f, a, "stiffness", stride))
+    n_base = len(range(0, len(f), stride)) * len(variants)
+    t_base *= len(f) * len(variants) / n_base
+    sub = slice(0, len(f), stride)
+    ref = reference(susp, f[sub], a, "stiffness")
+    methods = {m: int(np.sum(res.method == m)) for m in ("harmonic", "march")}
+    return {"fast_s": t_fast, "baseline_s": t_base, "ratio": t_base / t_fast,
+            "err_fast": errors(res.response[:, sub], ref), "err_base": errors(base[:, sub], ref),
+            "baseline_points": n_base, "points": len(f) * len(variants), "methods": methods,
+            "harmonics_max": int(np.max(res.periods[res.method == "harmonic"], initial=0)),
+            "default_hb_s": t_def, "default_hb_accepted": int(sol.converged.sum()), "tolerance": tol}
+
+
 def case_reproduce():
     with tempfile.TemporaryDirectory() as d:
         t_fast, _ = timed(lambda: run_reproduce(Path(d) / "a", verbose=False, show_progress=False))
@@ -241,31 +278,62 @@ def machine():
             f"{platform.python_version()}, NumPy {np.__version__}, SciPy {scipy.__version__}, airspring {air.__version__}")
 
 
-def report(r, quick, sizes) -> str:
-    c1, c2, c3, c4, c5, c6 = r["case1"], r["case2"], r["case3"], r["case4"], r["case5"], r["case6"]
+def report(r, quick, sizes, cases=None) -> str:
+    cases = cases or sorted(CASES)
     L = ["# airspring benchmarks", "",
          f"Machine: {machine()}.", f"Run: {time.strftime('%Y-%m-%d %H:%M:%S %Z')}, `python benchmarks/bench.py"
-         f"{' --quick' if quick else ''}`. Times are the best of 5 (fast paths) or one run (baselines), "
-         "wall clock, in one process.", "",
-         "## 1, 2: nonlinear frequency responses (4 pipes x 60 frequencies)", "",
+         f"{' --quick' if quick else ''}{'' if len(cases) == len(CASES) else ' --cases ' + ','.join(map(str, cases))}`. "
+         f"Times are the best of 5 (fast paths; 3 in case 7) or one run (baselines), wall clock, in one process. "
+         f"Load average at the end: {_load()}.", ""]
+    for k in sorted({1 if k == 2 else k for k in cases}):  # 1 and 2 share a section
+        L += _SECTIONS[k](r, quick, sizes)
+    return "\n".join(L)
+
+
+def _load() -> str:
+    try:
+        return " ".join(open("/proc/loadavg").read().split()[:3])
+    except OSError:
+        return "unknown"
+
+
+def _sec12(r, quick, sizes):
+    c1, c2 = r.get("case1"), r.get("case2")
+    L = ["## 1, 2: nonlinear frequency responses (4 pipes x 60 frequencies)", "",
          "| case | airspring [s] | baseline [s] | ratio | max error vs rtol 1e-10 reference: airspring | baseline |",
          "|---|---|---|---|---|---|"]
     for name, c in (("1. stiffness, nieto2008-rig, 0.1-25 Hz, 5 mm", c1), ("2. transmissibility, nieto2008, 0.5-7 Hz, 1.5 mm", c2)):
+        if c is None:
+            continue
         L.append(f"| {name} | {c['fast_s']:.4f} | {c['baseline_s']:.1f}{' (scaled from 1/4)' if c['baseline_scaled'] else ''} | "
                  f"**{c['ratio']:.0f}x** | {c['err_fast'][0]:.1e} modulus, {c['err_fast'][1]:.1e} deg | "
                  f"{c['err_base'][0]:.1e} modulus, {c['err_base'][1]:.1e} deg |")
-    L += ["", f"airspring used harmonic balance for {c1['methods']['harmonic']}/{c2['methods']['harmonic']} "
-          f"points (cases 1/2) and time marching for {c1['methods']['march']}/{c2['methods']['march']}; at most "
-          f"{max(c1['harmonics_max'], c2['harmonics_max'])} harmonics.", "",
-          "## 3: `airspring reproduce`", "",
+    for name, c in (("1", c1), ("2", c2)):
+        if c is not None:
+            L += ["", f"Case {name}: harmonic balance for {c['methods']['harmonic']} points, time marching for "
+                  f"{c['methods']['march']}; at most {c['harmonics_max']} harmonics."]
+    return L + [""]
+
+
+def _sec3(r, quick, sizes):
+    c3 = r["case3"]
+    return ["## 3: `airspring reproduce`", "",
           f"In-process {c3['fast_s']:.2f} s (harmonic balance) against {c3['march_s']:.1f} s with the "
           f"time-marching engine: **{c3['ratio']:.0f}x**. The command in a fresh process, imports included: "
-          f"{c3['command_s']:.2f} s.", "",
-          "## 4: linear model, 10^6 design-frequency points", "",
+          f"{c3['command_s']:.2f} s.", ""]
+
+
+def _sec4(r, quick, sizes):
+    c4 = r["case4"]
+    return ["## 4: linear model, 10^6 design-frequency points", "",
           f"1000 designs x 1000 frequencies, vectorised closed forms: {c4['vectorised_s']:.3f} s; a loop of "
           f"LinearModel objects: {c4['loop_s']:.1f} s (100 designs, scaled); **{c4['ratio']:.0f}x**; largest relative "
-          f"difference {c4['max_rel_diff']:.1e}.", "",
-          "## 5: sweeps of nonlinear variants (LHS over V_r, V_s, M; 2 pipes x 20 frequencies each)", "",
+          f"difference {c4['max_rel_diff']:.1e}.", ""]
+
+
+def _sec5(r, quick, sizes):
+    c5 = r["case5"]
+    L = ["## 5: sweeps of nonlinear variants (LHS over V_r, V_s, M; 2 pipes x 20 frequencies each)", "",
           "| variants | serial [s] | LocalCluster, 2 workers [s] | speedup | worker CPU / wall (cores busy) |",
           "|---|---|---|---|---|"]
     for n in sizes:
@@ -274,25 +342,63 @@ def report(r, quick, sizes) -> str:
     if len(sizes) > 1:
         per = [c5[n]["serial_s"] / n * 1e3 for n in sizes]
         L += ["", "Serial time per variant: " + ", ".join(f"{p:.1f} ms ({n})" for p, n in zip(per, sizes)) + "."]
-    L += ["", "## 6: start-up of a closed-form command", "", startup.line(c6), ""]
-    return "\n".join(L)
+    return L + [""]
+
+
+def _sec6(r, quick, sizes):
+    return ["## 6: start-up of a closed-form command", "", startup.line(r["case6"]), ""]
+
+
+def _sec7(r, quick, sizes):
+    c = r["case7"]
+    return ["## 7: the richest model (pipe + inertance + heat transfer), dynamic stiffness", "",
+            "| case | airspring [s] | baseline [s] | ratio | max error vs rtol 1e-10 reference: airspring | baseline |",
+            "|---|---|---|---|---|---|",
+            f"| 7. nieto2008-rig, 2 physical pipes, `pipe` + inertance + heat transfer, 30 frequencies 0.1-25 Hz, "
+            f"5 mm | {c['fast_s']:.3f} | {c['baseline_s']:.0f} (scaled from {c['baseline_points']} of {c['points']} "
+            f"points) | **{c['ratio']:.0f}x** | {c['err_fast'][0]:.1e} modulus, {c['err_fast'][1]:.1e} deg | "
+            f"{c['err_base'][0]:.1e} modulus, {c['err_base'][1]:.1e} deg |", "",
+            f"airspring at the \"Beyond the paper\" tolerance (first harmonics to {c['tolerance']:g}): harmonic balance "
+            f"for {c['methods']['harmonic']} points, time marching for {c['methods']['march']}; at most "
+            f"{c['harmonics_max']} harmonics. At the engine's defaults (1e-6) harmonic balance accepts "
+            f"{c['default_hb_accepted']} of {c['points']} points ({c['default_hb_s']:.1f} s; the rest would be "
+            "marched): the turbulent friction G|G| makes the harmonics decay algebraically.", ""]
+
+
+_SECTIONS = {1: _sec12, 3: _sec3, 4: _sec4, 5: _sec5, 6: _sec6, 7: _sec7}
+
+
+CASES = (1, 2, 3, 4, 5, 6, 7)
+
+
+def _cases(text: str) -> list[int]:
+    try:
+        out = sorted({int(k) for k in text.split(",") if k.strip()})
+    except ValueError:
+        out = []
+    if not out or not set(out) <= set(CASES):
+        raise argparse.ArgumentTypeError(f"--cases {text!r}: give case numbers from {CASES}, comma-separated (e.g. 1,2,7)")
+    return out
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--quick", action="store_true", help="baseline of cases 1-2 on every 4th frequency; sweeps up to 1000")
+    ap.add_argument("--quick", action="store_true", help="baseline of cases 1-2 on every 4th frequency (7: every "
+                    "15th); sweeps up to 1000")
+    ap.add_argument("--cases", type=_cases, default=list(CASES), help="the cases to run, e.g. 1,2,7 (default: all)")
     ap.add_argument("--out", default=str(HERE / "results.md"))
     args = ap.parse_args()
     sizes = [100, 1000] if args.quick else [100, 1000, 10000]
+    run = {1: lambda: case_frequency("stiffness", args.quick), 2: lambda: case_frequency("transmissibility", args.quick),
+           3: case_reproduce, 4: case_linear, 5: lambda: case_sweep(sizes), 6: startup.measure,
+           7: lambda: case_richest(args.quick)}
     r = {}
-    for key, fn in (("case1", lambda: case_frequency("stiffness", args.quick)),
-                    ("case2", lambda: case_frequency("transmissibility", args.quick)),
-                    ("case3", case_reproduce), ("case4", case_linear), ("case5", lambda: case_sweep(sizes)),
-                    ("case6", startup.measure)):
+    for k in args.cases:
+        key = f"case{k}"
         print(f"{key} ...", file=sys.stderr, flush=True)
-        r[key] = fn()
+        r[key] = run[k]()
         print(json.dumps(r[key], default=str), file=sys.stderr, flush=True)
-    text = report(r, args.quick, sizes)
+    text = report(r, args.quick, sizes, args.cases)
     from airspring.io.files import atomic_write
 
     with atomic_write(args.out) as fh:
