@@ -18,8 +18,8 @@ Cases (issue "Fast periodic steady states"):
    log-spaced frequencies, 0.1-25 Hz, 5 mm; harmonic balance at the "Beyond the paper" section's
    tolerance (first harmonics to 1e-4) against case 1's baseline loop. That loop waits ~10 / sigma
    (the thermal modes are slow: minutes a point), so it runs on every 10th frequency (every 15th
-   with ``--quick``) and its time is scaled (said in the report); the reference (time marching at
-   rtol 1e-10) is on the same frequencies.
+   with ``--quick``) and its time is scaled by the periods marched (said in the report); the
+   reference (time marching at rtol 1e-10) is on the same frequencies.
 
 The baseline of cases 1 and 2 is what one would write by hand with SciPy: for each pipe and
 frequency one ``solve_ivp`` (Radau, rtol 1e-8, the model's analytic Jacobian) from static
@@ -60,17 +60,23 @@ import startup  # noqa: E402  (benchmarks/startup.py, case 6)
 
 
 # --- the straightforward baseline ---------------------------------------------------------------
-def baseline_point(s, f, a, rig):
-    """One solve_ivp from rest that waits for transients to die, then first harmonics."""
-    model = NonlinearModel(s, rig)
+def settle_periods(s, f, rig):
+    """Periods the baseline marches before sampling: until the slowest linear mode has decayed
+    by e^-10, at least 5."""
     lm = air.LinearModel.from_suspension(s)
     if rig == "mass":
         sigma = float(np.min(np.abs(lm.poles().real)))
     else:
         A = lm.state_space("stiffness")[0]
         sigma = float(np.min(np.abs(np.linalg.eigvals(A).real))) if A.size else 1.0
+    return max(5, math.ceil(10.0 / sigma * f))
+
+
+def baseline_point(s, f, a, rig):
+    """One solve_ivp from rest that waits for transients to die, then first harmonics."""
+    model = NonlinearModel(s, rig)
     T = 1.0 / f
-    n_settle = max(5, math.ceil(10.0 / sigma / T))
+    n_settle = settle_periods(s, f, rig)
     exc = Sine(a, f)
     t_end = (n_settle + 1) * T
     t_eval = n_settle * T + np.arange(256) * T / 256
@@ -158,13 +164,17 @@ def case_richest(quick):
     stride = 15 if quick else 10
     t_base, base = timed(lambda: baseline_response(susp, f, a, "stiffness", stride))
     n_base = len(range(0, len(f), stride)) * len(variants)
-    t_base *= len(f) * len(variants) / n_base
+    # the loop's cost grows with the periods it marches (~ f): scale the sampled frequencies' time
+    # by the periods of all against those sampled (scaling by their count would favour the loop)
+    periods = np.array([[settle_periods(v, fj, "stiffness") + 1 for fj in f] for v in variants])
+    t_count = t_base * len(f) * len(variants) / n_base
+    t_base *= periods.sum() / periods[:, ::stride].sum()
     sub = slice(0, len(f), stride)
     ref = reference(susp, f[sub], a, "stiffness")
     methods = {m: int(np.sum(res.method == m)) for m in ("harmonic", "march")}
     return {"fast_s": t_fast, "baseline_s": t_base, "ratio": t_base / t_fast,
             "err_fast": errors(res.response[:, sub], ref), "err_base": errors(base[:, sub], ref),
-            "baseline_points": n_base, "points": len(f) * len(variants), "methods": methods,
+            "baseline_points": n_base, "points": len(f) * len(variants), "baseline_by_count_s": t_count, "methods": methods,
             "harmonics_max": int(np.max(res.periods[res.method == "harmonic"], initial=0)),
             "default_hb_s": t_def, "default_hb_accepted": int(sol.converged.sum()), "tolerance": tol}
 
@@ -356,7 +366,7 @@ def _sec7(r, quick, sizes):
             "|---|---|---|---|---|---|",
             f"| 7. nieto2008-rig, 2 physical pipes, `pipe` + inertance + heat transfer, 30 frequencies 0.1-25 Hz, "
             f"5 mm | {c['fast_s']:.3f} | {c['baseline_s']:.0f} (scaled from {c['baseline_points']} of {c['points']} "
-            f"points) | **{c['ratio']:.0f}x** | {c['err_fast'][0]:.1e} modulus, {c['err_fast'][1]:.1e} deg | "
+            f"points by the periods marched; by their count: {c['baseline_by_count_s']:.0f}) | **{c['ratio']:.0f}x** | {c['err_fast'][0]:.1e} modulus, {c['err_fast'][1]:.1e} deg | "
             f"{c['err_base'][0]:.1e} modulus, {c['err_base'][1]:.1e} deg |", "",
             f"airspring at the \"Beyond the paper\" tolerance (first harmonics to {c['tolerance']:g}): harmonic balance "
             f"for {c['methods']['harmonic']} points, time marching for {c['methods']['march']}; at most "
