@@ -22,7 +22,8 @@ import importlib as _importlib
 #: Public name -> the module (relative to this package) that defines it.
 _LAZY = {
     **dict.fromkeys(("CardingResult", "FrequencyResponse", "StepResult", "carding", "dynamic_stiffness",
-                     "log_decrement", "static_equilibrium", "step_response", "transmissibility"), ".analysis"),
+                     "log_decrement", "static_equilibrium", "step_response", "transmissibility", "LoadRangeResult",
+                     "load_range"), ".analysis"),
     **dict.fromkeys(("AirSpring", "Load", "Pipe", "Reservoir", "SpringTable"), ".model.components"),
     **dict.fromkeys(("list_presets", "load_config", "parse_config"), ".io.config"),
     **dict.fromkeys(("AirspringError", "ConfigError", "InputError", "SimulationError", "ValidityWarning"),
@@ -58,7 +59,7 @@ __all__ = [
     "SteadyStateOptions", "PeriodicSolution", "periodic_steady_state",
     "Excitation", "Sine", "Step", "Square", "Chirp", "Sampled", "SteppedSine", "RunUpDown",
     "dynamic_stiffness", "transmissibility", "carding", "step_response", "log_decrement",
-    "static_equilibrium", "FrequencyResponse", "CardingResult", "StepResult",
+    "static_equilibrium", "FrequencyResponse", "CardingResult", "StepResult", "load_range", "LoadRangeResult",
     "identify", "ModalTarget", "Unknown", "IdentificationResult",
     "run_sweep", "load_spec", "design_chart", "simulate_batch", "HarmonicOptions",
     "load_design_spec", "DesignResult",

@@ -4,7 +4,9 @@
 * :func:`dynamic_stiffness` -- stiffness rig, modulus and phase, linear (eq. 24) or nonlinear;
 * :func:`transmissibility` -- mass rig, X/Y, linear (eq. 30) or nonlinear;
 * :func:`carding` -- the steady-state force-height loop, energy per cycle, loss angle;
-* :func:`step_response` -- mass rig step, f_n and damping by logarithmic decrement.
+* :func:`step_response` -- mass rig step, f_n and damping by logarithmic decrement;
+* :func:`load_range` -- the linear suspension across a range of sprung masses at the levelling
+  valve's static solution (same height): f_n, damping ratio, transmissibility against load.
 
 A suspension with several pipes is analysed pipe by pipe; results hold one row per pipe. The
 evaluation of the switching strategy against its oracle and the passive pipes lives in
@@ -13,7 +15,8 @@ evaluation of the switching strategy against its oracle and the passive pipes li
 
 from .carding import CardingResult, carding
 from .frequency import FrequencyResponse, dynamic_stiffness, transmissibility
+from .load import LoadRangeResult, load_range
 from .step import StepResult, log_decrement, static_equilibrium, step_response
 
 __all__ = ["FrequencyResponse", "dynamic_stiffness", "transmissibility", "CardingResult", "carding",
-           "StepResult", "step_response", "log_decrement", "static_equilibrium"]
+           "StepResult", "step_response", "log_decrement", "static_equilibrium", "LoadRangeResult", "load_range"]

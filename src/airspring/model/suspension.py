@@ -255,6 +255,37 @@ class Suspension:
             return self.replace(spring=new_comp, load=load)
         return self.replace(**{parts[0]: new_comp})
 
+    def at_mass(self, mass: float, *, name: str = "load.mass") -> "Suspension":
+        """The suspension carrying another sprung mass at the same height: the static solution of a
+        levelling valve, which keeps the spring at ``spring.height`` and lets the static pressure
+        rise to carry the load, ``P0 - p_atm = M g / A_s(z0)`` (the static air masses follow from
+        P0 and the volumes).
+
+        Parameters
+        ----------
+        mass : float
+            Sprung mass M [kg], within the limits of a mass.
+        name : str
+            How the caller calls the mass (an option, ``--mass``), for the error.
+
+        Raises
+        ------
+        InputError
+            Naming ``name``, the mass and what is allowed: a mass outside the limits of a mass, or
+            one whose static gauge pressure ``M g / A_s(z0)`` is outside the limits of a pressure
+            (the spring cannot carry it at its height).
+        """
+        mass = checks.within(name, mass, "mass")
+        g, area = self.load.gravity, self.spring.area
+        pressure, lim = mass * g / area, checks.LIMITS["pressure"]
+        if not lim.lo <= pressure <= lim.hi:
+            raise InputError(
+                f"{name} = {mass:.6g} kg: the spring would need the static gauge pressure M g / A_s(z0) = "
+                f"{pressure:.6g} Pa to carry it at spring.height = {self.spring.height:.6g} m (A_s = {area:.6g} m^2, "
+                f"g = {g:.6g} m/s^2), outside {lim.text()} (the limits of a pressure): the mass must be in "
+                f"[{lim.lo * area / g:.6g} kg, {lim.hi * area / g:.6g} kg]")
+        return self.with_parameter("load.mass", mass)
+
     def without_mass(self) -> "Suspension":
         """The same suspension on the stiffness rig (no sprung mass)."""
         return self.replace(load=dataclasses.replace(self.load, mass=None))
