@@ -239,7 +239,8 @@ def load_range(suspension: Suspension, masses, *, points: int = DEFAULT_MASS_POI
             try:
                 row.append(LinearModel.from_suspension(v))
             except InputError as exc:
-                raise InputError(f"{name} = {M:.6g} kg (static gauge pressure {v.gauge_pressure:.6g} Pa): {exc}") \
+                raise InputError(f"{name} = {M:.6g} kg (static gauge pressure {v.gauge_pressure:.6g} Pa): {exc}; "
+                                 "the suspension cannot carry this load stably at its height") \
                     from None
         models.append(row)
     models = [list(col) for col in zip(*models)]  # (n_pipes, n_m)

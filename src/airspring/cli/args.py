@@ -14,7 +14,7 @@ from .. import checks
 from ..errors import InputError
 from ..units import to_si
 
-__all__ = ["quantity", "frequency_list", "whole_number", "positive_int", "LENGTH", "TIME", "FREQ", "RESTRICTION",
+__all__ = ["quantity", "frequency_list", "mass_list", "whole_number", "positive_int", "LENGTH", "TIME", "FREQ", "RESTRICTION",
            "HEIGHT", "AMPLITUDE", "DURATION", "POINTS", "VELOCITY"]
 
 
@@ -45,6 +45,20 @@ def frequency_list(text: str) -> list[float]:
     out = [parse(p) for p in parts]
     if not out:
         raise argparse.ArgumentTypeError(f"--frequencies {text!r}: give comma-separated values in Hz")
+    return out
+
+
+def mass_list(text: str) -> list[float]:
+    """argparse type: comma-separated sprung masses with units (bare numbers in kg), each within
+    the limits of a mass: ``80kg,200kg``."""
+    parse = quantity("mass", bare_ok=True)
+    parts = [p for p in text.split(",") if p.strip()]
+    if len(parts) > checks.LIMITS["points"].hi:
+        raise argparse.ArgumentTypeError(f"more than {checks.LIMITS['points'].hi:g} masses")
+    out = [parse(p) for p in parts]
+    if not out:
+        raise argparse.ArgumentTypeError(f"{text!r}: give one mass, two (a range) or more, comma-separated, "
+                                         "e.g. 80kg,200kg")
     return out
 
 

@@ -16,7 +16,7 @@ import numpy as np
 
 from .. import __version__
 from ..errors import InputError, SimulationError, ValidityWarning
-from .args import AMPLITUDE, FREQ, HEIGHT, LENGTH, RESTRICTION, TIME, frequency_list, positive_int
+from .args import AMPLITUDE, FREQ, HEIGHT, LENGTH, RESTRICTION, TIME, frequency_list, mass_list, positive_int
 from .output import print_json, save, save_text, text_table, wrote
 from .validity import HeldValidity, with_warnings
 
@@ -76,6 +76,11 @@ def cmd_presets(args) -> int:
 def cmd_linear(args) -> int:
     from ..model.linear import LinearModel
 
+    if args.mass is not None:
+        return _load_range(args)
+    for option, value in (("--mass-points", args.mass_points), ("--plot", args.plot), ("--csv", args.csv)):
+        if value is not None:
+            raise InputError(f"{option} {value}: only with --mass (the load range)")
     s = _suspension(args)
     rows = [LinearModel.from_suspension(v).to_dict() for v in s.variants()]
     if args.amplitude is not None:
@@ -111,6 +116,27 @@ def cmd_linear(args) -> int:
     for k in range(n_poles):
         table.append([f"pole {k + 1} [1/s]"] + [_pole_text(r["poles"], k) for r in rows])
     print(text_table(table, header))
+    return 0
+
+
+def _load_range(args) -> int:
+    """``linear CONFIG --mass ...``: the suspension across the load range (one table per pipe)."""
+    from ..analysis.load import DEFAULT_MASS_POINTS, load_range
+
+    for option, value in (("--amplitude", args.amplitude), ("--frequency", args.frequency)):
+        if value is not None:
+            raise InputError(f"{option} cannot be combined with --mass (the load range is linear)")
+    if args.mass_points is not None and len(args.mass) != 2:
+        raise InputError(f"--mass-points {args.mass_points}: only for a range (--mass LO,HI); "
+                         f"--mass gave {len(args.mass)} mass{'es' if len(args.mass) != 1 else ''}")
+    s = _suspension(args)
+    res = load_range(s, args.mass, points=args.mass_points or DEFAULT_MASS_POINTS, name="--mass")
+    did = save(args.csv, res.to_csv)
+    did = save(args.plot, res.plot) or did
+    if args.json:
+        print_json(res.to_dict())
+    elif not did:
+        print(res.table())
     return 0
 
 
@@ -277,7 +303,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("linear", help="linear model: stiffness terms, theta, epsilon, modes, transition")
     _common(p)
-    p.add_argument("--json", action="store_true", help="print a JSON list, one object per pipe")
+    p.add_argument("--json", action="store_true",
+                   help="print a JSON list, one object per pipe (with --mass: lists against mass per pipe)")
     p.add_argument("--amplitude", type=AMPLITUDE, default=None,
                    help="also the equivalent linear conductance of each pipe at this excitation amplitude "
                         "(describing function, by harmonic balance): base amplitude on the mass rig, height "
@@ -285,6 +312,15 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--frequency", type=FREQ, default=None,
                    help="frequency of --amplitude (default: the linear natural frequency; without a mass the "
                         "frequency of the largest loss angle)")
+    p.add_argument("--mass", type=mass_list, metavar="M1,M2,...",
+                   help="the load range instead: the suspension at each sprung mass as a levelling valve keeps it "
+                        "(same height, p_g = M g / A_s(z0)); two masses: a range of --mass-points, more: those "
+                        "masses, e.g. 80kg,200kg (bare numbers: kg); a table per pipe")
+    p.add_argument("--mass-points", type=positive_int, default=None, metavar="N",
+                   help="masses in a --mass range, linearly spaced (default 9)")
+    p.add_argument("--csv", metavar="OUT", help="with --mass: write one row per pipe and mass")
+    p.add_argument("--plot", metavar="OUT.png",
+                   help="with --mass: f_n, damping ratio and peak |X/Y| against mass; X/Y across the load range")
     p.set_defaults(func=cmd_linear)
 
     p = sub.add_parser("stiffness", help="dynamic stiffness of the stiffness rig (modulus, phase)")
