@@ -231,6 +231,9 @@ def load_range(suspension: Suspension, masses, *, points: int = DEFAULT_MASS_POI
     """
     m = mass_grid(masses, points, name=name)
     variants = suspension.variants()
+    given = np.ravel(np.asarray(masses, float)) if np.size(masses) == 2 else m
+    for M in given:  # a range's ends first: the error names a mass the caller gave
+        variants[0].at_mass(float(M), name=name)
     models = []
     for M in m:
         at = [v.at_mass(float(M), name=name) for v in variants]
