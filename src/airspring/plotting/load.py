@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .common import _figure, _finish, log_frequency_axis, pipe_colors
+from .common import log_frequency_axis, pipe_colors, save
 
 __all__ = ["plot_load_range"]
 
@@ -14,11 +14,12 @@ def plot_load_range(res, path=None, *, title=None):
     """Figure of a :class:`~airspring.analysis.load.LoadRangeResult`; returns (fig, axes) with
     axes ``(top, bottom)``: the three trends, then one curve panel per pipe."""
     import matplotlib
+    from matplotlib.figure import Figure
 
     n = len(res.pipes)
     ncol = max(3, min(n, 4))
     nrow_curves = -(-n // ncol)
-    fig = _figure(figsize=(3.3 * ncol, 3.0 * (1 + nrow_curves) + 0.4), layout="constrained")
+    fig = Figure(figsize=(3.3 * ncol, 3.0 * (1 + nrow_curves) + 0.4), layout="constrained")
     top_fig, bottom_fig = fig.subfigures(2, 1, height_ratios=[1, nrow_curves])
     top = top_fig.subplots(1, 3)
     colors = pipe_colors(n)
@@ -47,4 +48,8 @@ def plot_load_range(res, path=None, *, title=None):
         ax.set_visible(False)
     bottom[0].set_ylabel("|X/Y| [-]")
     bottom[0].legend(fontsize=7, title="sprung mass", title_fontsize=7)
-    return _finish(fig, path, title), (top, bottom[:n])
+    if title:
+        fig.suptitle(title)
+    if path is not None:
+        save(fig, path)
+    return fig, (top, bottom[:n])
