@@ -234,34 +234,32 @@ def load_range(suspension: Suspension, masses, *, points: int = DEFAULT_MASS_POI
     given = np.ravel(np.asarray(masses, float)) if np.size(masses) == 2 else m
     for M in given:  # a range's ends first: the error names a mass the caller gave
         variants[0].at_mass(float(M), name=name)
-    models = []
-    for M in m:
-        at = [v.at_mass(float(M), name=name) for v in variants]
-        row = []
-        for v in at:
-            try:
-                row.append(LinearModel.from_suspension(v))
-            except InputError as exc:
-                raise InputError(f"{name} = {M:.6g} kg (static gauge pressure {v.gauge_pressure:.6g} Pa): {exc}; "
-                                 "the suspension cannot carry this load stably at its height") \
-                    from None
-        models.append(row)
-    models = [list(col) for col in zip(*models)]  # (n_pipes, n_m)
+    loaded = [[v.at_mass(float(M), name=name) for M in m] for v in variants]  # (n_pipes, n_m)
+    models = [[_linear(at, name) for at in row] for row in loaded]
     if frequencies is None:
         fn = [lm.natural_frequency or lm.omega / (2 * math.pi) for col in models for lm in col]
         frequency = np.geomspace(min(fn) / 4, max(fn) * 4, DEFAULT_FREQUENCY_POINTS)
     else:
         frequency = check_frequencies(frequencies)
-    first = [v.at_mass(float(M), name=name) for v in variants[:1] for M in m]
     rows = [[_quantities(lm, frequency) for lm in col] for col in models]
     return LoadRangeResult(
         pipes=[v.name for v in variants], mass=m,
-        gauge_pressure=np.array([s.gauge_pressure for s in first]),
-        air_mass=np.array([_air_mass(s) for s in first]),
+        gauge_pressure=np.array([at.gauge_pressure for at in loaded[0]]),
+        air_mass=np.array([_air_mass(at) for at in loaded[0]]),
         **{k: np.array([[q[k] for q in col] for col in rows]) for k in QUANTITIES},
         frequency=frequency,
         transmissibility=np.array([[lm.transmissibility(frequency) for lm in col] for col in models]),
     )
+
+
+def _linear(suspension: Suspension, name: str):
+    """The linear model at one load; an unstable one (K <= 0) named by its mass."""
+    try:
+        return LinearModel.from_suspension(suspension)
+    except InputError as exc:
+        raise InputError(f"{name} = {suspension.mass:.6g} kg (static gauge pressure "
+                         f"{suspension.gauge_pressure:.6g} Pa): {exc}; the suspension cannot carry this load "
+                         "stably at its height") from None
 
 
 def _quantities(lm, frequency: np.ndarray) -> dict:
