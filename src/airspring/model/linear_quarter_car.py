@@ -1,0 +1,303 @@
+"""The linear quarter car: the air spring's own linear model as the spring of a two-mass system.
+
+The body (sprung mass M = ``load.mass``) rests on the air spring and, beside it, a damper; the
+spring stands on the wheel (unsprung mass m_w), which stands on the tyre (stiffness k_t, damping
+c_t) driven by the road y. Everything is a small perturbation of the static state; positions are
+upward, the spring's travel is ``z - z0 = x - x_w``.
+
+* **The spring** is the air spring's dynamic stiffness k(s) = -F/Z from its linearization on the
+  stiffness rig (:meth:`airspring.model.linear.LinearModel.from_suspension`, then
+  ``state_space("stiffness")``: the closed forms of eqs. 21-40 for the paper's laws, the core's
+  linearization for any other law), as a state-space block ``dq/dt = A_s q + B_s z``,
+  ``-dF = C_s q + D_s z`` from travel to force: its states q (e.g. the reservoir's pressure) are
+  states of the quarter car.
+* **The damper** is linear: its coefficient, or for a force-velocity table the slope of the table's
+  PCHIP interpolant at zero velocity (the characteristic the engines use, linearized at rest).
+* **The tyre** stays on the road (a linear model cannot lift it): ``F_t - F_t0 = k_t (y - x_w) +
+  c_t (dy/dt - dx_w/dt)``.
+
+The equations (``F = -(C_s q + D_s z) - c dz/dt``, the force of spring and damper on the body)::
+
+    M dv/dt     =  F
+    m_w dv_w/dt = -F + k_t (y - x_w) + c_t (dy/dt - v_w)
+
+States ``[x, v, x_w, v_w, q...]``; the road enters as y and its rate dy/dt (the tyre's damping):
+``dw/dt = A w + B0 y + B1 dy/dt``, outputs ``C w + D0 y + D1 dy/dt`` (body displacement x [m], body
+acceleration a [m/s^2], travel z - z0 [m], dynamic tyre load F_t - F_t0 [N]); a transfer function
+is ``H(s) = C (sI - A)^-1 (B0 + s B1) + D0 + s D1``. With c_t > 0 the tyre load grows like
+``c_t s`` at high frequency (improper), the other outputs are proper in y.
+
+The **modes** are the complex pole pairs picked by participation factors: the body mode is the
+pair in which the body's states (x, v) take the largest part, the wheel hop the other pair in which
+the wheel's (x_w, v_w) do.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..errors import InputError
+from .suspension import Suspension
+
+__all__ = ["QuarterCarLinear", "QUARTER_CAR_KEYS", "QUARTER_CAR_OUTPUTS", "damper_coefficient", "linear_rows"]
+
+#: The keys the quarter car adds to the air spring's ``linear --json`` (``poles`` replaced).
+QUARTER_CAR_KEYS = ("f_body", "damping_ratio_body", "f_wheel", "damping_ratio_wheel")
+#: The outputs of :class:`QuarterCarLinear`, in the order of the rows of C, with units.
+QUARTER_CAR_OUTPUTS = {"x": "m", "a": "m/s^2", "travel": "m", "tyre_force": "N"}
+
+
+def damper_coefficient(damper) -> float:
+    """The linear damping coefficient [N s/m] of a damper at rest: its ``coefficient``, or the slope
+    at zero velocity of its force-velocity table's PCHIP interpolant (0 without a damper)."""
+    if damper is None:
+        return 0.0
+    if damper.is_linear:
+        return float(damper.coefficient)
+    from scipy.interpolate import PchipInterpolator
+
+    return float(PchipInterpolator(np.asarray(damper.velocity, float), np.asarray(damper.force, float))(0.0, 1))
+
+
+def air_spring_only(suspension: Suspension) -> Suspension:
+    """The suspension's air spring alone (no wheel, damper, stops or valve): the spring element."""
+    return suspension.replace(wheel=None, damper=None, stops=None, levelling=None)
+
+
+@dataclass(frozen=True)
+class QuarterCarLinear:
+    """The linear quarter car of one single-pipe (or closed) suspension with a ``[wheel]``.
+
+    Build it with :meth:`from_suspension`. Matrices in SI units; states ``[x [m], v [m/s], x_w [m],
+    v_w [m/s]]`` and then the spring's (:attr:`state_names`); inputs road y [m] and its rate dy/dt
+    [m/s]; outputs :data:`QUARTER_CAR_OUTPUTS`.
+
+    Attributes
+    ----------
+    name : str
+        The pipe's name (``"closed"`` for a closed spring).
+    mass, wheel_mass : float
+        M and m_w [kg].
+    tyre_stiffness, tyre_damping, damping : float
+        k_t [N/m], c_t [N s/m] and the damper's linear coefficient c [N s/m].
+    A, B0, B1, C, D0, D1 : ndarray
+        The state space (see the module docstring).
+    spring : LinearModel or GeneralLinearModel
+        The air spring's own linear model (its stiffness rig is the spring element).
+    """
+
+    name: str
+    mass: float
+    wheel_mass: float
+    tyre_stiffness: float
+    tyre_damping: float
+    damping: float
+    A: np.ndarray
+    B0: np.ndarray
+    B1: np.ndarray
+    C: np.ndarray
+    D0: np.ndarray
+    D1: np.ndarray
+    state_names: tuple
+    spring: object = field(repr=False, compare=False)
+
+    @classmethod
+    def from_suspension(cls, suspension: Suspension) -> "QuarterCarLinear":
+        """The linear quarter car of ``suspension`` (one pipe or closed; ``[wheel]`` required).
+
+        Raises
+        ------
+        InputError
+            Without ``[wheel]`` or with more than one pipe (use :meth:`Suspension.variants`).
+        """
+        from .linear import LinearModel
+
+        if suspension.wheel is None:
+            raise InputError("the linear quarter car needs [wheel] (mass, tyre_stiffness): the suspension has none")
+        if len(suspension.pipes) > 1:
+            raise InputError(f"the linear quarter car takes one pipe, got {len(suspension.pipes)} "
+                             f"({', '.join(p.name for p in suspension.pipes)}): use Suspension.variants()")
+        spring = LinearModel.from_suspension(air_spring_only(suspension))
+        As, Bs, Cs, Ds = (np.atleast_2d(np.asarray(m, float)) for m in spring.state_space("stiffness"))
+        nq = As.shape[0] if As.size else 0
+        As, Bs, Cs = As.reshape(nq, nq), Bs.reshape(nq, 1), Cs.reshape(1, nq)
+        M, w = float(suspension.mass), suspension.wheel
+        mw, kt, ct = float(w.mass), float(w.tyre_stiffness), float(w.tyre_damping)
+        c = damper_coefficient(suspension.damper)
+        n = 4 + nq
+        # F = -(Cs q + Ds (x - x_w)) - c (v - v_w): its row over the states
+        F = np.zeros(n)
+        F[0], F[1], F[2], F[3] = -Ds[0, 0], -c, Ds[0, 0], c
+        F[4:] = -Cs[0]
+        A = np.zeros((n, n))
+        A[0, 1] = A[2, 3] = 1.0
+        A[1] = F / M
+        A[3] = -F / mw
+        A[3, 2] -= kt / mw
+        A[3, 3] -= ct / mw
+        A[4:, 0] = Bs[:, 0]
+        A[4:, 2] = -Bs[:, 0]
+        A[4:, 4:] = As
+        B0 = np.zeros((n, 1))
+        B1 = np.zeros((n, 1))
+        B0[3, 0], B1[3, 0] = kt / mw, ct / mw
+        C = np.zeros((4, n))
+        C[0, 0] = 1.0
+        C[1] = A[1]
+        C[2, 0], C[2, 2] = 1.0, -1.0
+        C[3, 2], C[3, 3] = -kt, -ct
+        D0 = np.zeros((4, 1))
+        D1 = np.zeros((4, 1))
+        D0[3, 0], D1[3, 0] = kt, ct
+        q_names = tuple(f"spring.{k}" for k in range(nq))
+        return cls(name=suspension.name, mass=M, wheel_mass=mw, tyre_stiffness=kt, tyre_damping=ct, damping=c,
+                   A=A, B0=B0, B1=B1, C=C, D0=D0, D1=D1, state_names=("x", "v", "x_w", "v_w") + q_names,
+                   spring=spring)
+
+    # -- transfer functions ------------------------------------------------------------------------
+    def frequency_response(self, frequency, output: str = "x"):
+        """The complex transfer function from the road y to ``output`` at frequencies f [Hz].
+
+        Parameters
+        ----------
+        frequency : float or array_like
+            [Hz], any shape.
+        output : {"x", "a", "travel", "tyre_force"}
+            Body displacement X/Y [-], body acceleration A/Y [1/s^2], travel Z/Y [-] or dynamic
+            tyre load F_t/Y [N/m].
+        """
+        i = self._row(output)
+        f = np.asarray(frequency, float)
+        s = 2j * np.pi * f.ravel()
+        n = self.A.shape[0]
+        Ms = s[:, None, None] * np.eye(n)[None] - self.A[None]
+        rhs = self.B0[None] + s[:, None, None] * self.B1[None]
+        X = np.linalg.solve(Ms, rhs)
+        H = (self.C[i][None, None, :] @ X)[:, 0, 0] + self.D0[i, 0] + s * self.D1[i, 0]
+        return H.reshape(f.shape)
+
+    def transmissibility(self, frequency):
+        """Body displacement over road X/Y [-] at frequencies f [Hz]."""
+        return self.frequency_response(frequency, "x")
+
+    def acceleration(self, frequency):
+        """Body acceleration over road A/Y [1/s^2] at frequencies f [Hz]."""
+        return self.frequency_response(frequency, "a")
+
+    def travel(self, frequency):
+        """Suspension travel over road Z/Y [-] at frequencies f [Hz]."""
+        return self.frequency_response(frequency, "travel")
+
+    def tyre_force(self, frequency):
+        """Dynamic tyre load over road (F_t - F_t0)/Y [N/m] at frequencies f [Hz]."""
+        return self.frequency_response(frequency, "tyre_force")
+
+    # -- poles and modes ---------------------------------------------------------------------------
+    def poles(self) -> np.ndarray:
+        """Poles of the whole quarter car [rad/s]: complex pairs first (largest |imaginary part|
+        first, the positive one of a pair first), then the real poles."""
+        r = np.linalg.eigvals(self.A)
+        return r[np.lexsort((-r.imag, -np.abs(r.imag)))]
+
+    def _modes(self):
+        """(body pole, wheel-hop pole): complex poles with positive imaginary part, or None."""
+        from .linear_general import _pair
+
+        lam, R = np.linalg.eig(self.A)
+        L = np.linalg.inv(R).T
+        p = np.abs(L * R)
+        p = p / np.maximum(p.sum(axis=0, keepdims=True), 1e-300)
+        body = _pair(lam, p[0] + p[1])
+        w = p[2] + p[3]
+        if body is not None:  # the wheel hop is another pair than the body's
+            w = np.where(np.abs(lam - body) <= 1e-12 * abs(body), -1.0, w)
+        wheel = _pair(lam, w)
+        if wheel is not None and body is not None and abs(wheel - body) <= 1e-12 * abs(body):
+            wheel = None
+        return body, wheel
+
+    @property
+    def body_frequency(self) -> float | None:
+        """|s| / (2 pi) of the body mode [Hz]; None if overdamped."""
+        return _f(self._modes()[0])
+
+    @property
+    def body_damping_ratio(self) -> float | None:
+        """-Re(s) / |s| of the body mode [-]; None if overdamped."""
+        return _xi(self._modes()[0])
+
+    @property
+    def wheel_frequency(self) -> float | None:
+        """|s| / (2 pi) of the wheel-hop mode [Hz]; None if overdamped."""
+        return _f(self._modes()[1])
+
+    @property
+    def wheel_damping_ratio(self) -> float | None:
+        """-Re(s) / |s| of the wheel-hop mode [-]; None if overdamped."""
+        return _xi(self._modes()[1])
+
+    # -- state space ---------------------------------------------------------------------------------
+    def state_space(self):
+        """(A, B, C, D) with two inputs, road y [m] and its rate dy/dt [m/s] (``B = [B0 B1]``,
+        ``D = [D0 D1]``), and the four outputs of :data:`QUARTER_CAR_OUTPUTS` as rows."""
+        return self.A, np.hstack([self.B0, self.B1]), self.C, np.hstack([self.D0, self.D1])
+
+    def to_lti(self, output: str | None = None):
+        """The quarter car as a :class:`scipy.signal.StateSpace`.
+
+        ``output=None``: :meth:`state_space` (two inputs y and dy/dt, four outputs). ``output`` one
+        of :data:`QUARTER_CAR_OUTPUTS`: the single-input single-output system from y, with the
+        wheel's state ``v_w - (c_t/m_w) y`` in place of v_w so that dy/dt does not appear (the
+        same poles); the tyre load with ``tyre_damping > 0`` is improper (grows like c_t s) and
+        has no such system.
+        """
+        from scipy import signal
+
+        if output is None:
+            return signal.StateSpace(*self.state_space())
+        i = self._row(output)
+        if self.D1[i, 0] != 0.0:
+            raise InputError(f"output {output!r} with wheel.tyre_damping = {self.tyre_damping:.6g} N*s/m is improper "
+                             "in the road y (it grows like c_t s): use to_lti() with the inputs y and dy/dt")
+        E = self.B1  # w = w' + E y removes dy/dt: dw'/dt = A w' + (A E + B0) y
+        return signal.StateSpace(self.A, self.A @ E + self.B0, self.C[i:i + 1], self.C[i:i + 1] @ E + self.D0[i:i + 1])
+
+    def _row(self, output: str) -> int:
+        try:
+            return list(QUARTER_CAR_OUTPUTS).index(output)
+        except ValueError:
+            raise InputError(f"output = {output!r}: must be one of {', '.join(QUARTER_CAR_OUTPUTS)}") from None
+
+    # -- output ----------------------------------------------------------------------------------
+    def to_dict(self) -> dict:
+        """The air spring's ``linear --json`` keys (:meth:`LinearModel.to_dict`) with ``poles``
+        those of the whole quarter car (``[re, im]`` pairs [1/s], :meth:`poles`' order) and
+        :data:`QUARTER_CAR_KEYS` (the body and wheel-hop modes: f [Hz], damping ratio [-]; None
+        if overdamped)."""
+        d = self.spring.to_dict()
+        d["poles"] = [[float(p.real), float(p.imag)] for p in self.poles()]
+        body, wheel = self._modes()
+        d.update(f_body=_f(body), damping_ratio_body=_xi(body), f_wheel=_f(wheel), damping_ratio_wheel=_xi(wheel))
+        return d
+
+
+def _f(c):
+    return None if c is None else abs(c) / (2 * math.pi)
+
+
+def _xi(c):
+    return None if c is None else -c.real / abs(c) + 0.0
+
+
+def linear_rows(suspension: Suspension) -> list[dict]:
+    """``airspring linear --json``'s rows, one per pipe: :meth:`LinearModel.to_dict`, or for a
+    quarter car (``[wheel]``) :meth:`QuarterCarLinear.to_dict` (the air spring's keys, the whole
+    quarter car's poles and the body and wheel-hop modes)."""
+    from .linear import LinearModel
+
+    if suspension.wheel is None:
+        return [LinearModel.from_suspension(v).to_dict() for v in suspension.variants()]
+    return [QuarterCarLinear.from_suspension(v).to_dict() for v in suspension.variants()]
