@@ -74,10 +74,10 @@ def cmd_presets(args) -> int:
 
 
 def cmd_linear(args) -> int:
-    from ..model.linear import LinearModel
+    from ..model.linear_quarter_car import QUARTER_CAR_KEYS, linear_rows
 
     s = _suspension(args)
-    rows = [LinearModel.from_suspension(v).to_dict() for v in s.variants()]
+    rows = linear_rows(s)  # a quarter car ([wheel]): + its poles, body and wheel-hop modes
     if args.amplitude is not None:
         from ..analysis.conductance import equivalent_conductance
 
@@ -93,8 +93,10 @@ def cmd_linear(args) -> int:
         for r in rows:
             r.setdefault("helmholtz_frequency", None)
             r.setdefault("helmholtz_damping_ratio", None)
+    keys += [k for k in QUARTER_CAR_KEYS if k in rows[0]]
     units = {"K_AS": "N/m", "K_VS": "N/m", "K_VSR": "N/m", "K_S": "N/m", "K": "N/m", "W": "1/s",
-             "omega_s": "rad/s", "omega": "rad/s", "f_n": "Hz", "f_transition": "Hz", "helmholtz_frequency": "Hz"}
+             "omega_s": "rad/s", "omega": "rad/s", "f_n": "Hz", "f_transition": "Hz", "helmholtz_frequency": "Hz",
+             "f_body": "Hz", "f_wheel": "Hz"}
     header = ["quantity"] + [r["pipe"] for r in rows]
     table = [[f"{k} [{units.get(k, '-')}]"] + [("-" if r[k] is None else float(r[k])) for r in rows]
              for k in keys]
@@ -106,7 +108,8 @@ def cmd_linear(args) -> int:
         for k, unit, label in gkeys:
             table.append([f"{label} [{unit}]"] + [("-" if r["equivalent_conductance"][k] is None
                                                    else float(r["equivalent_conductance"][k])) for r in rows])
-    # the poles of X/Y(s) (mass rig), one row each: complex pair first, then the real poles
+    # the poles of X/Y(s) (mass rig; of the whole quarter car with [wheel]), one row each: complex
+    # pairs first, then the real poles
     n_poles = max((len(r["poles"]) for r in rows if r["poles"]), default=0)
     for k in range(n_poles):
         table.append([f"pole {k + 1} [1/s]"] + [_pole_text(r["poles"], k) for r in rows])
