@@ -37,7 +37,7 @@ from .ratios import StiffnessRatios
 from .linearize import LinearSystem, linearize
 from .suspension import Suspension
 
-__all__ = ["GeneralLinearModel", "signal_rows"]
+__all__ = ["GeneralLinearModel", "signal_rows", "participation", "complex_pair"]
 
 
 def signal_rows(suspension: Suspension, system: LinearSystem, names) -> tuple[np.ndarray, np.ndarray]:
@@ -69,7 +69,7 @@ def signal_rows(suspension: Suspension, system: LinearSystem, names) -> tuple[np
     return C, D
 
 
-def _participation(system: LinearSystem, prefixes) -> tuple[np.ndarray, np.ndarray]:
+def participation(system: LinearSystem, prefixes) -> tuple[np.ndarray, np.ndarray]:
     """Eigenvalues of ``system`` and, per eigenvalue, the participation factor of the states whose
     names start with one of ``prefixes`` (summed; the factors of one mode sum to 1)."""
     lam, R = np.linalg.eig(system.A)
@@ -83,9 +83,12 @@ def _participation(system: LinearSystem, prefixes) -> tuple[np.ndarray, np.ndarr
     return lam, p[sel].sum(axis=0) if sel.any() else np.zeros(lam.size)
 
 
-def _pair(lam, weight):
-    """The complex pole (positive imaginary part) of largest ``weight``; None if none."""
+def complex_pair(lam, weight, exclude: complex | None = None) -> complex | None:
+    """The complex pole (positive imaginary part) of largest ``weight``, other than ``exclude``
+    (a mode picked already; to 1e-12 relative); None if none."""
     up = np.flatnonzero(lam.imag > 1e-12 * np.maximum(np.abs(lam), 1e-300))
+    if exclude is not None:
+        up = up[np.abs(lam[up] - exclude) > 1e-12 * abs(exclude)]
     if not up.size:
         return None
     return complex(lam[up[np.argmax(weight[up])]])
@@ -169,19 +172,15 @@ class GeneralLinearModel(StiffnessRatios):
     def _body(self):
         if self.mass_system is None:
             return None
-        lam, w = _participation(self.mass_system, ("x", "v"))
-        return _pair(lam, w)
+        lam, w = participation(self.mass_system, ("x", "v"))
+        return complex_pair(lam, w)
 
     def _helmholtz(self):
         system = self.mass_system or self.stiffness_system
         if not any(n.startswith("pipe.") for n in system.state_names):
             return None
-        lam, w = _participation(system, ("pipe.",))
-        body = self._body()
-        if body is not None:
-            w = np.where(np.abs(lam - body) <= 1e-12 * abs(body), -1.0, w)
-        c = _pair(lam, w)
-        return None if c is None or (body is not None and c == body) else c
+        lam, w = participation(system, ("pipe.",))
+        return complex_pair(lam, w, exclude=self._body())
 
     @staticmethod
     def _f(c):

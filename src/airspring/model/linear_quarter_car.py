@@ -72,7 +72,8 @@ class QuarterCarLinear:
     """The linear quarter car of one single-pipe (or closed) suspension with a ``[wheel]``.
 
     Build it with :meth:`from_suspension`. Matrices in SI units; states ``[x [m], v [m/s], x_w [m],
-    v_w [m/s]]`` and then the spring's (:attr:`state_names`); inputs road y [m] and its rate dy/dt
+    v_w [m/s]]`` (named ``x, v, wheel.x, wheel.v``) and then the spring's (``spring.0``...,
+    :attr:`state_names`); inputs road y [m] and its rate dy/dt
     [m/s]; outputs :data:`QUARTER_CAR_OUTPUTS`.
 
     Attributes
@@ -154,7 +155,7 @@ class QuarterCarLinear:
         D0[3, 0], D1[3, 0] = kt, ct
         q_names = tuple(f"spring.{k}" for k in range(nq))
         return cls(name=suspension.name, mass=M, wheel_mass=mw, tyre_stiffness=kt, tyre_damping=ct, damping=c,
-                   A=A, B0=B0, B1=B1, C=C, D0=D0, D1=D1, state_names=("x", "v", "x_w", "v_w") + q_names,
+                   A=A, B0=B0, B1=B1, C=C, D0=D0, D1=D1, state_names=("x", "v", "wheel.x", "wheel.v") + q_names,
                    spring=spring)
 
     # -- transfer functions ------------------------------------------------------------------------
@@ -204,20 +205,16 @@ class QuarterCarLinear:
 
     def _modes(self):
         """(body pole, wheel-hop pole): complex poles with positive imaginary part, or None."""
-        from .linear_general import _pair
+        from .linear_general import complex_pair, participation
+        from .linearize import LinearSystem
 
-        lam, R = np.linalg.eig(self.A)
-        L = np.linalg.inv(R).T
-        p = np.abs(L * R)
-        p = p / np.maximum(p.sum(axis=0, keepdims=True), 1e-300)
-        body = _pair(lam, p[0] + p[1])
-        w = p[2] + p[3]
-        if body is not None:  # the wheel hop is another pair than the body's
-            w = np.where(np.abs(lam - body) <= 1e-12 * abs(body), -1.0, w)
-        wheel = _pair(lam, w)
-        if wheel is not None and body is not None and abs(wheel - body) <= 1e-12 * abs(body):
-            wheel = None
-        return body, wheel
+        n = self.A.shape[0]
+        system = LinearSystem(name=self.name, rig="quarter", A=self.A, B=self.B0, C=self.C[:1], D=self.D0[:1],
+                              state_names=self.state_names, basis=np.eye(n), scales=np.ones(n),
+                              input="y [m]", output="x [m]")
+        lam, body_w = participation(system, ("x", "v"))
+        body = complex_pair(lam, body_w)
+        return body, complex_pair(lam, participation(system, ("wheel.",))[1], exclude=body)
 
     @property
     def body_frequency(self) -> float | None:
