@@ -1,0 +1,176 @@
+"""The linear quarter car (issue 10, item 3): the textbook two-mass model for a closed spring, the
+mass rig in the limit of a light wheel on a stiff tyre, any spring through its k(s), and the CLI."""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import airspring as air
+from airspring.errors import InputError
+from airspring.model.linear import LinearModel
+from airspring.model.linear_quarter_car import QUARTER_CAR_KEYS, QuarterCarLinear, damper_coefficient
+from airspring.model.vehicle import Damper, Wheel
+
+EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "quarter_car.toml"
+F = np.geomspace(0.05, 60.0, 97)
+
+
+@pytest.fixture(scope="module")
+def quarter():
+    return air.load_config(EXAMPLE)
+
+
+def _closed(quarter, c=300.0, ct=0.0):
+    return quarter.replace(reservoir=None, pipes=(), levelling=None, damper=Damper(coefficient=c),
+                           wheel=dataclasses.replace(quarter.wheel, tyre_damping=ct))
+
+
+def _det(s, M, mw, k, c, kt, ct):
+    """The two-mass system's characteristic polynomial, expanded by hand (k, c: spring, damper)."""
+    return (M * mw * s**4 + (M * (c + ct) + mw * c) * s**3 + (M * (k + kt) + mw * k + c * ct) * s**2
+            + (c * kt + ct * k) * s + k * kt)
+
+
+@pytest.mark.parametrize("ct", [0.0, 50.0])
+def test_closed_spring_is_the_textbook_two_mass_model(quarter, ct):
+    s = _closed(quarter, c=300.0, ct=ct)
+    q = QuarterCarLinear.from_suspension(s)
+    k = LinearModel.closed_form(s.replace(wheel=None, damper=None, stops=None)).K_S
+    M, mw, kt, c = s.mass, s.wheel.mass, s.wheel.tyre_stiffness, 300.0
+    assert q.A.shape == (4, 4) and q.state_names == ("x", "v", "wheel.x", "wheel.v")
+    want = np.roots([M * mw, M * (c + ct) + mw * c, M * (k + kt) + mw * k + c * ct, c * kt + ct * k, k * kt])
+    got = q.poles()
+    assert got.size == 4
+    for p in want:
+        assert np.min(np.abs(got - p)) <= 1e-9 * abs(p)
+    sj = 2j * np.pi * F
+    D = _det(sj, M, mw, k, c, kt, ct)
+    np.testing.assert_allclose(q.transmissibility(F), (c * sj + k) * (ct * sj + kt) / D, rtol=1e-9, atol=0)
+    # travel z = x - x_w and the dynamic tyre load, by independent algebra
+    np.testing.assert_allclose(q.travel(F), -M * sj**2 * (ct * sj + kt) / D, rtol=1e-9, atol=0)
+    xw = (M * sj**2 + c * sj + k) * (ct * sj + kt) / D
+    np.testing.assert_allclose(q.tyre_force(F), (kt + ct * sj) * (1.0 - xw), rtol=1e-9, atol=1e-9 * kt)
+    np.testing.assert_allclose(q.acceleration(F), sj**2 * q.transmissibility(F), rtol=1e-9, atol=0)
+    # the tyre carries the inertia of both masses
+    np.testing.assert_allclose(q.tyre_force(F), M * sj**2 * q.transmissibility(F) + mw * sj**2 * xw,
+                               rtol=1e-9, atol=1e-9 * kt)
+
+
+def test_modes_are_picked_by_participation(quarter):
+    s = _closed(quarter)
+    q = QuarterCarLinear.from_suspension(s)
+    k = LinearModel.closed_form(s.replace(wheel=None, damper=None, stops=None)).K_S
+    M, mw, kt = s.mass, s.wheel.mass, s.wheel.tyre_stiffness
+    # the uncoupled estimates: body on the spring and tyre in series, wheel between spring and tyre
+    f_body0 = math.sqrt(k * kt / (k + kt) / M) / (2 * math.pi)
+    f_wheel0 = math.sqrt((k + kt) / mw) / (2 * math.pi)
+    assert q.body_frequency == pytest.approx(f_body0, rel=0.03)
+    assert q.wheel_frequency == pytest.approx(f_wheel0, rel=0.03)
+    for f, xi in ((q.body_frequency, q.body_damping_ratio), (q.wheel_frequency, q.wheel_damping_ratio)):
+        assert any(abs(abs(p) / (2 * math.pi) - f) <= 1e-12 * f and abs(-p.real / abs(p) - xi) <= 1e-12
+                   for p in q.poles())
+    # a heavy wheel on a soft tyre: the wheel mode is below the body's; participation still tells them apart
+    heavy = s.replace(wheel=Wheel(mass=400.0, tyre_stiffness=5e3))
+    qh = QuarterCarLinear.from_suspension(heavy)
+    assert qh.wheel_frequency < qh.body_frequency
+
+
+def test_light_wheel_on_a_stiff_tyre_tends_to_the_mass_rig(quarter):
+    base = quarter.with_pipe("cr1e-6").replace(damper=None, levelling=None, stops=None)
+    want = LinearModel.from_suspension(base.replace(wheel=None)).transmissibility(F)
+    errors = []
+    for scale in (1.0, 1e-1, 1e-2, 1e-3):
+        s = base.replace(wheel=Wheel(mass=20.0 * scale, tyre_stiffness=150e3 / scale))
+        got = QuarterCarLinear.from_suspension(s).transmissibility(F)
+        errors.append(float(np.max(np.abs(got - want))))
+    assert all(b < 0.2 * a for a, b in zip(errors, errors[1:])), errors
+    assert errors[-1] < 3e-3  # ~ (k/k_t)(X/Y): O(scale)
+
+
+@pytest.mark.parametrize("thermal", ["isothermal", "heat_transfer"])
+def test_any_spring_enters_through_its_dynamic_stiffness(quarter, thermal):
+    s = quarter.with_pipe("cr1e-7").replace(gas=dataclasses.replace(quarter.gas, thermal=thermal), levelling=None)
+    q = QuarterCarLinear.from_suspension(s)
+    assert q.A.shape[0] > 4  # the spring's own states (the reservoir's pressure, entropies)
+    k = q.spring.stiffness(F) + 2j * np.pi * F * q.damping
+    sj = 2j * np.pi * F
+    M, mw, kt, ct = q.mass, q.wheel_mass, q.tyre_stiffness, q.tyre_damping
+    D = (M * sj**2 + k) * (mw * sj**2 + k + kt + ct * sj) - k**2
+    np.testing.assert_allclose(q.transmissibility(F), k * (kt + ct * sj) / D, rtol=1e-8, atol=0)
+    assert np.all(q.poles().real < 0)
+
+
+def test_damper_table_is_linearized_by_its_slope_at_rest(quarter):
+    table = Damper(velocity=(-1.0, -0.2, 0.0, 0.3, 1.0), force=(-900.0, -300.0, 0.0, 450.0, 1000.0))
+    from scipy.interpolate import PchipInterpolator
+
+    c = damper_coefficient(table)
+    assert c == pytest.approx(float(PchipInterpolator(table.velocity, table.force).derivative()(0.0)), rel=1e-12)
+    assert 0.0 < c and damper_coefficient(None) == 0.0 and damper_coefficient(Damper(coefficient=7.0)) == 7.0
+    a = QuarterCarLinear.from_suspension(_closed(quarter).replace(damper=table))
+    b = QuarterCarLinear.from_suspension(_closed(quarter, c=c))
+    np.testing.assert_allclose(a.poles(), b.poles(), rtol=1e-12)
+
+
+def test_state_space_and_scipy_export(quarter):
+    q = QuarterCarLinear.from_suspension(quarter.with_pipe("cr1e-5"))
+    A, B, C, D = q.state_space()
+    assert B.shape == (A.shape[0], 2) and C.shape == (4, A.shape[0]) and D.shape == (4, 2)
+    from scipy import signal
+
+    w = 2 * np.pi * F[::8]
+    for out in ("x", "a", "travel"):
+        lti = q.to_lti(out)
+        H = lti.C @ np.linalg.solve(1j * w[:, None, None] * np.eye(A.shape[0]) - lti.A, lti.B) + lti.D
+        np.testing.assert_allclose(H[:, 0, 0], q.frequency_response(F[::8], out), rtol=1e-9, atol=1e-12)
+        np.testing.assert_allclose(np.sort_complex(np.linalg.eigvals(lti.A)), np.sort_complex(q.poles()))
+    assert isinstance(q.to_lti(), signal.StateSpace)
+    with pytest.raises(InputError, match="improper"):
+        q.to_lti("tyre_force")
+    with pytest.raises(InputError, match="must be one of"):
+        q.frequency_response(1.0, "wheel")
+    assert np.shape(q.transmissibility(np.ones((2, 3)))) == (2, 3)
+    with pytest.raises(InputError, match=r"\[wheel\]"):
+        QuarterCarLinear.from_suspension(quarter.replace(wheel=None).with_pipe("cr1e-5"))
+    with pytest.raises(InputError, match="one pipe"):
+        QuarterCarLinear.from_suspension(quarter)
+
+
+def _cli(*args):
+    out = subprocess.run([sys.executable, "-m", "airspring", *args], capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    return out.stdout
+
+
+def test_cli_linear_quarter_car_keys(quarter):
+    rows = json.loads(_cli("linear", str(EXAMPLE), "--json"))
+    assert [r["pipe"] for r in rows] == [p.name for p in quarter.pipes]
+    spring_rows = [LinearModel.from_suspension(v.replace(wheel=None, damper=None, stops=None, levelling=None))
+                   .to_dict() for v in quarter.variants()]
+    for r, sr in zip(rows, spring_rows):
+        assert set(r) == set(sr) | set(QUARTER_CAR_KEYS)
+        assert {k: v for k, v in r.items() if k not in QUARTER_CAR_KEYS + ("poles",)} == \
+               {k: v for k, v in sr.items() if k != "poles"}
+        q = QuarterCarLinear.from_suspension(quarter.with_pipe(r["pipe"]))
+        assert r["poles"] == [[p.real, p.imag] for p in q.poles()] and len(r["poles"]) == 5
+        assert r["f_body"] == q.body_frequency and r["damping_ratio_wheel"] == q.wheel_damping_ratio
+        assert 1.5 < r["f_body"] < 3.5 and 12.0 < r["f_wheel"] < 20.0
+    text = _cli("linear", str(EXAMPLE))
+    for k in QUARTER_CAR_KEYS:
+        assert k in text
+    assert "pole 5 [1/s]" in text
+
+
+def test_cli_linear_without_wheel_unchanged(mass_rig):
+    rows = json.loads(_cli("linear", "nieto2008", "--json"))
+    assert rows == [LinearModel.from_suspension(v).to_dict() for v in mass_rig.variants()]
+    assert not any(k in rows[0] for k in QUARTER_CAR_KEYS)
+    assert "f_body" not in _cli("linear", "nieto2008")
