@@ -33,6 +33,7 @@ import numpy as np
 
 from ..errors import InputError
 from ..physics.chambers import UPWIND_BLEND, chamber_law
+from .levelling import LevellingValve
 from .rigs import Rig, rig_class
 
 __all__ = ["Model", "StateLayout", "Evaluation", "structure_key", "group_by_structure"]
@@ -164,6 +165,7 @@ class _ScalarParts:
         self.open = [float(o[0]) for o in model.open]
         self.p_atm = float(model.p_atm[0])
         self.thermal, self.blend = model.thermal, float(model.blend[0])
+        self.levelling = None if model.levelling is None else model.levelling.scalar()
 
 
 class _Geometry:
@@ -224,6 +226,9 @@ class Model:
         Each with one pipe (or none: a closed spring); all with the same laws (see
         :func:`group_by_structure`).
     rig : {"mass", "stiffness"} or Rig subclass
+    levelling : bool
+        Include the levelling valve of ``[levelling]`` (:mod:`airspring.model.levelling`; only the
+        level run does; every other engine leaves it out, as a closed valve).
 
     Attributes
     ----------
@@ -232,7 +237,7 @@ class Model:
         Number of designs.
     """
 
-    def __init__(self, suspensions, rig: "str | type[Rig]" = "mass") -> None:
+    def __init__(self, suspensions, rig: "str | type[Rig]" = "mass", *, levelling: bool = False) -> None:
         if not isinstance(suspensions, (list, tuple)):
             suspensions = [suspensions]
         if not suspensions:
@@ -265,6 +270,7 @@ class Model:
             flaw = first.pipe.flow_law_class()
             self.connections.append((flaw.stack([flaw.from_pipe(s.pipe, s.gas) for s in self.suspensions]), 0, 1))
         self.open = [np.ones(self.B) for _ in self.connections]
+        self.levelling = LevellingValve(self.suspensions, self.thermal) if levelling else None
         self.layout = self._layout()
         self.name = first.name if self.B == 1 else "batch"
         self._one = None
@@ -285,6 +291,9 @@ class Model:
             start = len(names)
             names += [f"pipe.{q}" for q in law.state_names]
             ks.append(slice(start, len(names)))
+        if self.levelling is not None:
+            self.levelling.start = len(names)
+            names += [f"level.{q}" for q in self.levelling.state_names]
         return StateLayout(tuple(names), rig, tuple(cm), tuple(cs), tuple(ks))
 
     @property
@@ -309,6 +318,7 @@ class Model:
         new.fixed_volume = [None if v is None else v[index] for v in self.fixed_volume]
         new.connections = [(law.take(index), a, b) for law, a, b in self.connections]
         new.open = [o[index] for o in self.open]
+        new.levelling = None if self.levelling is None else self.levelling.take(index)
         new.layout = self.layout
         new.name = self.name
         new._one = None
@@ -346,11 +356,14 @@ class Model:
             s[:, L.chamber_states[i]] = law.state_scales(self.P0, V)
         for k, (law, _, _) in enumerate(self.connections):
             s[:, L.connection_states[k]] = law.state_scales(self.P0)
+        if self.levelling is not None:
+            s[:, self.levelling.states] = self.levelling.state_scales(sum(s[:, i] for i in L.chamber_mass))
         return s
 
     def invariants(self) -> list[np.ndarray]:
         """Linear invariants ``c . u = const`` (each c of shape (n,)): the air mass of each group
-        of chambers joined by connections (a closed spring's own air mass)."""
+        of chambers joined by connections (a closed spring's own air mass); with a levelling
+        valve, its group's air mass less the air in plus the air out."""
         parent = list(range(len(self.chamber_laws)))
 
         def root(i):
@@ -366,6 +379,8 @@ class Model:
             for i in range(len(parent)):
                 if root(i) == r:
                     c[self.layout.chamber_mass[i]] = 1.0
+            if self.levelling is not None and root(self.levelling.chamber) == r:
+                c[self.levelling.air_in], c[self.levelling.air_in + 1] = -1.0, 1.0
             out.append(c)
         return out
 
@@ -477,6 +492,8 @@ class Model:
                     gpower[a] = _comb((1.0, gpower[a]), (cp * (1.0 - w) * dT, gm), (cp * mdot * (1.0 - w), gdT),
                                       (-cp * mdot * dT, gw))
                     gpower[b] = _comb((1.0, gpower[b]), (cp * w * dT, gm), (cp * mdot * w, gdT), (cp * mdot * dT, gw))
+        level = None if parts.levelling is None else parts.levelling.add(
+            cols, z, gz, P, gP, rates, grads, gdm, L.chamber_mass, jacobian)
         for i in range(len(P)):
             grads[L.chamber_mass[i]] = gdm[i]
         # the chambers' own states (with temperature: driven by the enthalpy flows)
@@ -511,6 +528,7 @@ class Model:
                 signals["ts"] = T[0]
                 signals["tr"] = T[1] if len(T) > 1 else np.nan
             signals.update(parts.rig.signals(ur, ee))
+            signals.update(level or {})
             phys = (A > 0) & (Vs > 0)
             for p in P:
                 phys = phys & (p > 0)
