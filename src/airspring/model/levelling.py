@@ -55,6 +55,11 @@ DEAD_TIME_STAGES = 6
 OPENING_WIDTH = 0.1
 
 
+def _open(o) -> bool:
+    """Whether a valve of opening ``o`` (a float, or an array over designs) is open anywhere."""
+    return o > 0.0 if isinstance(o, float) else bool(np.any(o))
+
+
 def opening(xi):
     """The opening ``s(xi) = 3 xi^2 - 2 xi^3`` clipped to [0, 1] and ``ds/dxi`` (C1 smoothstep;
     xi a float or an array)."""
@@ -178,8 +183,9 @@ class LevellingValve:
         Pc = P[c]
         o_f, do_f = opening((-hs - self.dead_band) / self.width)
         o_e, do_e = opening((hs - self.dead_band) / self.width)
-        mf, _, mf_dn, _ = self.fill.mass_flow(self.p_supply, Pc)
-        me, me_up, _, _ = self.exhaust.mass_flow(Pc, self.p_atm)
+        # a closed valve (o = 0, and then do/dh = 0) passes nothing: its law is not evaluated
+        mf, _, mf_dn, _ = self.fill.mass_flow(self.p_supply, Pc) if _open(o_f) else (0.0, 0.0, 0.0, ())
+        me, me_up, _, _ = self.exhaust.mass_flow(Pc, self.p_atm) if _open(o_e) else (0.0, 0.0, 0.0, ())
         qf, qe = o_f * mf, o_e * me
         im = chamber_mass[c]
         rates[im] = rates[im] + qf - qe
