@@ -241,3 +241,9 @@ def test_cli_errors(capsys, args, message):
 def test_cli_without_levelling(capsys):
     code, out, err = _run(capsys, "level", "nieto2008", "--load", "+30 kg")
     assert code == 2 and "no [levelling] table" in err
+
+
+def test_a_load_beyond_the_stroke_says_so(car):
+    with pytest.raises(air.errors.SimulationError, match=r"the load step of \+300 kg \(sprung mass 420 kg\) drove "
+                                                         r"the spring height to .* before the valve could re-level"):
+        level(car, 300.0, 5.0)

@@ -37,7 +37,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .. import checks
-from ..errors import InputError, ValidityWarning
+from ..errors import InputError, SimulationError, ValidityWarning
 from ..model.core import Model
 from ..model.rigs import rig_class
 from ..physics.orifice import ISO_REFERENCE_DENSITY
@@ -290,7 +290,18 @@ def level(suspension, load: float, duration: float = DEFAULT_DURATION, *, n_poin
         u0 = model.equilibrium()
         loaded = v.with_parameter("load.mass", new)
         model.rig = rig_class("mass")([loaded])  # the step: the rig carries the new mass, the chambers stay
-        t, U, _, _, _ = march(model, [_Rest()], (0.0, float(duration)), u0, options=options, t_eval=t_eval)
+        try:
+            t, U, _, _, _ = march(model, [_Rest()], (0.0, float(duration)), u0, options=options, t_eval=t_eval)
+        except SimulationError as exc:
+            where = getattr(exc, "outside", None)
+            if where is None:
+                raise
+            lo, hi = where["range"]
+            raise SimulationError(
+                f"pipe {where['pipe']!r}: the load step of {load:+.6g} kg (sprung mass {new:.6g} kg) drove the spring "
+                f"height to {where['height'] * 1e3:.2f} mm at t = {where['time']:.4g} s, out of the spring laws' "
+                f"physical range [{lo * 1e3:.2f} mm, {hi * 1e3:.2f} mm], before the valve could re-level; give a "
+                "smaller load step") from None
         sig = model.outputs(U[0], np.zeros(t.size))
         i_in = model.levelling.air_in
         run = LevelRun(pipe=v.name if v.pipe is not None else "closed", load=float(load), mass=new,
