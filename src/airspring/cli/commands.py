@@ -378,6 +378,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     from .design import add_cli as add_design_cli
     from .fit import add_cli as add_fit_cli
+    from .level import add_cli as add_level_cli
     from .strategy import add_cli as add_strategy_cli
     from .sweep import add_cli as add_sweep_cli
 
@@ -385,6 +386,7 @@ def build_parser() -> argparse.ArgumentParser:
     add_strategy_cli(sub)
     add_design_cli(sub)
     add_fit_cli(sub)
+    add_level_cli(sub)
     return ap
 
 
