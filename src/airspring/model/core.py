@@ -13,9 +13,15 @@ Parts (Nieto et al. 2008, eq. 20 as corrected in MODEL_NOTES 2, 4, 5):
 * **connections** between chambers, each with a flow law (:mod:`airspring.physics.flow`)
   giving the mass flow ``mdot(P_up, P_down, q)`` and the rates of any states it owns.
 
-Equations: ``dm_up/dt = -mdot``, ``dm_down/dt = +mdot`` for every connection; the spring force is
-``F = (P_s - p_atm) A_s(z)`` (gauge pressure on the area, MODEL_NOTES 1); the rig's states move
-under F. The state layout is built from the parts (:class:`StateLayout`) and known here only.
+Equations: ``dm_up/dt = -mdot``, ``dm_down/dt = +mdot`` for every connection; the air spring's force
+is ``F_air = (P_s - p_atm) A_s(z)`` (gauge pressure on the area, MODEL_NOTES 1); the rig's states
+move under the spring unit's force ``F = F_air - F_d(dz/dt) + F_stop(z)`` (a damper and stops
+beside the spring, :mod:`airspring.model.force_elements`).
+
+Input rate: the damper (on the mass or stiffness rig) and the tyre's damping (quarter car) need the
+input's time derivative; :meth:`Model.evaluate` takes it as ``edot`` (None: 0) and gives
+``d(rates)/d(edot)`` as ``Evaluation.input_rate_jacobian`` (None where no part uses it,
+:attr:`Model.uses_input_rate`). The state layout is built from the parts (:class:`StateLayout`) and known here only.
 
 A :class:`Model` holds B designs of one structure (the same rig, laws and chambers), their
 parameters as arrays of shape (B,); :meth:`evaluate` takes states (B, n) and inputs (B,) and
@@ -33,6 +39,8 @@ import numpy as np
 
 from ..errors import InputError
 from ..physics.chambers import UPWIND_BLEND, chamber_law
+from .geometry import Geometry as _Geometry, scalar_copy as _floats
+from .force_elements import ForceElements, element_forces, element_key
 from .rigs import Rig, rig_class
 
 __all__ = ["Model", "StateLayout", "Evaluation", "structure_key", "group_by_structure"]
@@ -90,6 +98,10 @@ class Evaluation:
         volumes, area, pressures and air masses all > 0).
     force_gradient : ndarray, (B, n + 1) or None
         dF/du and, in the last column, dF/de (for linearized outputs).
+    input_rate_jacobian : ndarray, (B, n) or None
+        d(du/dt)/d(edot) (None when :attr:`Model.uses_input_rate` is False).
+    force_rate_gradient : ndarray, (B,) or None
+        dF/d(edot) (a damper on the stiffness rig), with the Jacobian.
     """
 
     rates: np.ndarray
@@ -97,13 +109,17 @@ class Evaluation:
     input_jacobian: np.ndarray | None
     signals: dict
     force_gradient: np.ndarray | None = None
+    input_rate_jacobian: np.ndarray | None = None
+    force_rate_gradient: np.ndarray | None = None
 
 
 def structure_key(suspension, rig) -> tuple:
-    """What must agree for designs to share one :class:`Model`: the rig, the laws, closedness."""
+    """What must agree for designs to share one :class:`Model`: the rig, the laws, closedness, the
+    force elements (damper kind, stops) and the wheel."""
     pipe = suspension.pipe
     flow = None if pipe is None else pipe.flow_law_class()
-    return (rig_class(rig), chamber_law(suspension.gas.thermal), flow, suspension.is_closed)
+    return (rig_class(rig), chamber_law(suspension.gas.thermal), flow, suspension.is_closed,
+            element_key(suspension), suspension.wheel is not None)
 
 
 def group_by_structure(suspensions, rig) -> list[list[int]]:
@@ -144,19 +160,11 @@ def _temperatures(chambers, cols, jacobian):
     return T, gT, [0.0] * len(T), [{} for _ in T]
 
 
-def _floats(obj):
-    """A copy of a part (law, rig) of a one-design model with its parameters as Python floats."""
-    new = object.__new__(type(obj))
-    for k, v in vars(obj).items():
-        object.__setattr__(new, k, float(np.asarray(v).reshape(-1)[0]) if isinstance(v, np.ndarray) else v)
-    return new
-
-
 class _ScalarParts:
     """The parts of a one-design :class:`Model` with float parameters."""
 
     def __init__(self, model: "Model") -> None:
-        self.rig = _floats(model.rig)
+        self.rig, self.elements = _floats(model.rig), model.elements.scalar()
         self.geometry = model.geometry.scalar()
         self.chamber_laws = [_floats(law) for law in model.chamber_laws]
         self.fixed_volume = [None if v is None else float(v[0]) for v in model.fixed_volume]
@@ -164,54 +172,6 @@ class _ScalarParts:
         self.open = [float(o[0]) for o in model.open]
         self.p_atm = float(model.p_atm[0])
         self.thermal, self.blend = model.thermal, float(model.blend[0])
-
-
-class _Geometry:
-    """The spring's A_s(z), V_s(z) for B designs: linear laws as arrays, tables per design."""
-
-    def __init__(self, springs):
-        self.springs = list(springs)
-        self.linear = all(sp.table is None for sp in self.springs)
-        col = lambda f: np.array([f(sp) for sp in self.springs], float)  # noqa: E731
-        self.z0 = col(lambda sp: sp.height)
-        self.A0 = col(lambda sp: sp.area)
-        self.lam = col(lambda sp: sp.area_slope)
-        self.V0 = col(lambda sp: sp.volume)
-        self.kap = col(lambda sp: sp.volume_slope)
-        rng = [sp.physical_range for sp in self.springs]
-        self.lo = np.array([r[0] for r in rng]) + 1e-6
-        self.hi = np.array([r[1] for r in rng]) - 1e-6
-        self.index = np.arange(len(self.springs))
-
-    def take(self, index):
-        new = object.__new__(_Geometry)
-        new.springs, new.linear = self.springs, self.linear
-        for k in ("z0", "A0", "lam", "V0", "kap", "lo", "hi", "index"):
-            setattr(new, k, getattr(self, k)[index])
-        return new
-
-    def scalar(self) -> "_Geometry":
-        """This one-design geometry with float parameters."""
-        new = _floats(self)
-        new.index = int(self.index[0])
-        return new
-
-    def evaluate(self, z):
-        """``(A, dA/dz, V, dV/dz)`` at heights z ((B,) array, or a float for one design)."""
-        if self.linear:
-            dz = z - self.z0
-            return self.A0 + self.lam * dz, self.lam, self.V0 + self.kap * dz, self.kap
-        if isinstance(z, float):
-            sp = self.springs[self.index]
-            return (float(sp.area_at(z)), float(sp.area_slope_at(z)), float(sp.volume_at(z)),
-                    float(sp.volume_slope_at(z)))
-        A, dA, V, dV = (np.empty_like(z) for _ in range(4))
-        for i in np.unique(self.index):
-            sel = self.index == i
-            sp, zz = self.springs[i], z[sel]
-            A[sel], dA[sel] = sp.area_at(zz), sp.area_slope_at(zz)
-            V[sel], dV[sel] = sp.volume_at(zz), sp.volume_slope_at(zz)
-        return A, dA, V, dV
 
 
 class Model:
@@ -245,6 +205,7 @@ class Model:
         first = self.suspensions[0]
         self.B = len(self.suspensions)
         self.rig = rig_class(rig)(self.suspensions)
+        self.elements = ForceElements(self.suspensions)
         self.geometry = _Geometry(s.spring for s in self.suspensions)
         col = lambda f: np.array([f(s) for s in self.suspensions], float)  # noqa: E731
         self.p_atm = col(lambda s: s.gas.atmospheric_pressure)
@@ -295,13 +256,19 @@ class Model:
     def n(self) -> int:
         return self.layout.size
 
+    @property
+    def uses_input_rate(self) -> bool:
+        """True when the rates depend on the input's derivative ``edot`` (a damper on a rig whose
+        height moves with the input; the tyre's damping)."""
+        return self.rig.uses_input_rate or (self.elements.kind is not None and self.rig.name != "quarter")
+
     def take(self, index) -> "Model":
         """The designs ``index`` (an int array; repeats allowed: collocation points)."""
         index = np.asarray(index, int)
         new = object.__new__(Model)
         new.suspensions = [self.suspensions[i] for i in index]
         new.B = int(index.size)
-        new.rig = self.rig.take(index)
+        new.rig, new.elements = self.rig.take(index), self.elements.take(index)
         new.geometry = self.geometry.take(index)
         new.p_atm, new.P0, new.closed = self.p_atm[index], self.P0[index], self.closed
         new.thermal, new.blend = self.thermal, self.blend[index]
@@ -385,11 +352,12 @@ class Model:
         """du/dt (B, n) for states u (B, n) and inputs e (B,)."""
         return self.evaluate(u, e, want_signals=False).rates
 
-    def evaluate(self, u, e, *, jacobian: bool = False, want_signals: bool = True) -> Evaluation:
+    def evaluate(self, u, e, *, edot=None, jacobian: bool = False, want_signals: bool = True) -> Evaluation:
         """Rates, and with ``jacobian`` the Jacobians, at states u (B, n) and inputs e (B,).
 
-        The input e is the rig's: base displacement y [m] (mass rig) or height change z - z0 [m]
-        (stiffness rig). ``want_signals=False`` skips the named outputs (the integrators' path).
+        The input e is the rig's: base displacement y [m] (mass rig), height change z - z0 [m]
+        (stiffness rig) or road height [m] (quarter car); ``edot`` (B,) its time derivative [m/s]
+        (None: 0). ``want_signals=False`` skips the named outputs (the integrators' path).
 
         The assembly works on state components (each a (B,) array, or a Python float for a single
         design, where NumPy's per-call overhead would dominate) and sparse gradients
@@ -403,6 +371,8 @@ class Model:
         parts = self._scalar_parts() if one else self
         cols = u[0].tolist() if one else [u[:, j] for j in range(n)]
         ee = float(e[0]) if one else e
+        ed = 0.0 if edot is None else (float(np.asarray(edot, float).reshape(-1)[0]) if one
+                                       else np.asarray(edot, float))
         L = self.layout
         r0 = L.rig.start
         ur = cols[L.rig]
@@ -492,25 +462,32 @@ class Model:
                     _add(g, [(im, r_m[c])])
                     _add(g, zip(qs, r_q[c]))
                     grads[j] = g
-        # the spring force and the rig
+        # the spring unit's force (air, damper, stops) and the rig
         Ps = P[0]
-        F = (Ps - parts.p_atm) * A
-        rr, dr_dur, dr_dF, dr_de = parts.rig.rates(ur, ee, F)
+        F = F_air = (Ps - parts.p_atm) * A
         gF = _comb((A, gP[0]), ((Ps - parts.p_atm) * dA, gz)) if jacobian else None
+        if parts.elements.active:
+            dF, gdF, esig = element_forces(parts.elements, parts.rig, ur, ee, ed, z, gz, r0, n, jacobian)
+            F = F_air + dF
+            gF = _comb((1.0, gF), (1.0, gdF)) if jacobian else None
+        rr, dr_dur, dr_dF, dr_de, dr_ded = parts.rig.rates(ur, ee, F, ed)
         for i in range(len(rr)):
             rates[r0 + i] = rr[i]
             if jacobian:
                 g = _comb((dr_dF[i], gF))
                 _add(g, ((r0 + j, c) for j, c in dr_dur[i].items()))
-                _add(g, [(n, dr_de[i])])
+                _add(g, [(n, dr_de[i]), (n + 1, dr_ded[i])])
                 grads[r0 + i] = g
         if want_signals:
             pr = P[1] if len(P) > 1 else np.nan
-            signals = {"z": z, "area": A, "volume": Vs, "ps": Ps, "pr": pr, "force": F, "mass_flow": mdot0}
+            signals = {"z": z, "area": A, "volume": Vs, "ps": Ps, "pr": pr, "force": F, "mass_flow": mdot0,
+                       "air_force": F_air, "damper_force": 0.0, "stop_force": 0.0}
+            if parts.elements.active:
+                signals.update(esig)
             if thermal:
                 signals["ts"] = T[0]
                 signals["tr"] = T[1] if len(T) > 1 else np.nan
-            signals.update(parts.rig.signals(ur, ee))
+            signals.update(parts.rig.signals(ur, ee, F, ed))
             phys = (A > 0) & (Vs > 0)
             for p in P:
                 phys = phys & (p > 0)
@@ -528,8 +505,8 @@ class Model:
                 out[:, j] = r
         if not jacobian:
             return Evaluation(out, None, None, signals)
-        J = np.zeros((n + 1, n + 1) if one else (B, n + 1, n + 1))
-        grad_F = np.zeros(n + 1 if one else (B, n + 1))
+        J = np.zeros((n + 2, n + 2) if one else (B, n + 2, n + 2))
+        grad_F = np.zeros(n + 2 if one else (B, n + 2))
         if one:
             for i, g in enumerate(grads):
                 for k, c in g.items():
@@ -543,7 +520,8 @@ class Model:
                     J[:, i, k] += c
             for k, c in gF.items():
                 grad_F[:, k] += c
-        return Evaluation(out, J[:, :n, :n], J[:, :n, n], signals, grad_F)
+        rate = J[:, :n, n + 1] if self.uses_input_rate else None
+        return Evaluation(out, J[:, :n, :n], J[:, :n, n], signals, grad_F[:, :n + 1], rate, grad_F[:, n + 1])
 
     def _scalar_parts(self):
         """The parts of a one-design model with float parameters (cached): the fast path of
@@ -553,8 +531,9 @@ class Model:
         return self._one
 
     # -- trajectories ---------------------------------------------------------------------------
-    def outputs(self, U, e) -> dict:
-        """Signals along a trajectory of design 0: U (n, n_t) states, e (n_t,) inputs.
+    def outputs(self, U, e, edot=None) -> dict:
+        """Signals along a trajectory of design 0: U (n, n_t) states, e (n_t,) inputs (edot their
+        rates, None: 0).
 
         Returns the :class:`Evaluation` signals as arrays (n_t,) plus ``air_mass`` (the total air
         mass [kg]).
@@ -563,6 +542,6 @@ class Model:
         e = np.asarray(e, float)
         m = self.take(np.zeros(U.shape[1], int))
         with np.errstate(all="ignore"):
-            sig = m.evaluate(U.T, e).signals
+            sig = m.evaluate(U.T, e, edot=edot).signals
         sig["air_mass"] = sum(U[i] for i in self.layout.chamber_mass)
         return sig

@@ -8,7 +8,12 @@ so that the poles are those of the paper's eq. (30) and of its generalizations. 
 laws this system equals the closed forms of :mod:`airspring.model.linear` (eqs. 21-40), tested
 to 1e-9.
 
-Outputs: on the mass rig, the mass's displacement x (so the transfer function is the
+Input rate: a damper (mass and stiffness rigs) or the tyre's damping (quarter car) makes the
+rates depend on the input's derivative, ``dw/dt = A w + B e + B1 de/dt`` (and on the stiffness rig
+the force, ``D1``); the transfer function gains ``s B1`` and ``s D1``:
+``H(s) = C (sI - A)^-1 (B + s B1) + D + s D1``.
+
+Outputs: on the mass rig and the quarter car, the (body) mass's displacement x (so the transfer function is the
 transmissibility X/Y, eq. 30); on the stiffness rig, ``-F`` (so it is the dynamic stiffness
 k(s) = -F/Z, eq. 24).
 """
@@ -29,7 +34,7 @@ __all__ = ["LinearSystem", "linearize"]
 
 @dataclass(frozen=True)
 class LinearSystem:
-    """A linearized suspension: ``dw/dt = A w + B e``, output ``C w + D e``.
+    """A linearized suspension: ``dw/dt = A w + B e + B1 de/dt``, output ``C w + D e + D1 de/dt``.
 
     Attributes
     ----------
@@ -45,6 +50,10 @@ class LinearSystem:
     scales : ndarray, (n,)
     input, output : str
         What e and the output are, with units.
+    B1 : ndarray (n_w, 1) or None
+        The input rate's gain (None: no part uses it).
+    D1 : float
+        The output's direct gain of the input rate [N s/m] (a damper on the stiffness rig).
     """
 
     name: str
@@ -58,6 +67,8 @@ class LinearSystem:
     scales: np.ndarray
     input: str
     output: str
+    B1: np.ndarray | None = None
+    D1: float = 0.0
 
     def frequency_response(self, frequency):
         """The complex transfer function at frequencies f [Hz]: X/Y [-] (mass rig) or k [N/m]
@@ -66,10 +77,13 @@ class LinearSystem:
         s = 2j * np.pi * f.ravel()
         n = self.A.shape[0]
         if n == 0:
-            return np.broadcast_to(self.D[0, 0] + 0j, f.shape).copy()
+            return (self.D[0, 0] + s * self.D1 + 0j).reshape(f.shape)
         M = s[:, None, None] * np.eye(n)[None] - self.A[None]
-        X = np.linalg.solve(M, np.broadcast_to(self.B, (s.size, n, 1)))
-        H = (self.C[None] @ X)[:, 0, 0] + self.D[0, 0]
+        b = np.broadcast_to(self.B, (s.size, n, 1))
+        if self.B1 is not None:
+            b = b + s[:, None, None] * self.B1[None]
+        X = np.linalg.solve(M, b)
+        H = (self.C[None] @ X)[:, 0, 0] + self.D[0, 0] + s * self.D1
         return H.reshape(f.shape)
 
     def poles(self) -> np.ndarray:
@@ -99,10 +113,16 @@ class LinearSystem:
         return None if c is None else -c.real / abs(c) + 0.0
 
     def to_lti(self):
-        """The system as a :class:`scipy.signal.StateSpace`."""
+        """The system as a :class:`scipy.signal.StateSpace` (with an input rate: in the states
+        ``w - B1 e``, which need none; an output's own input rate, ``D1``, has no proper form)."""
         from scipy import signal
 
-        return signal.StateSpace(self.A, self.B, self.C, self.D)
+        if self.D1:
+            raise InputError(f"pipe {self.name!r}: the output depends on the input's rate (a damper on the "
+                             "stiffness rig): no proper state space; use frequency_response")
+        if self.B1 is None:
+            return signal.StateSpace(self.A, self.B, self.C, self.D)
+        return signal.StateSpace(self.A, self.A @ self.B1 + self.B, self.C, self.C @ self.B1 + self.D)
 
 
 def linearize(suspension: Suspension, rig: str = "mass") -> LinearSystem:
@@ -127,20 +147,23 @@ def linearize(suspension: Suspension, rig: str = "mass") -> LinearSystem:
     s = core.scales()[0]
     A = ev.jacobian[0] * s[None, :] / s[:, None]
     Bv = (ev.input_jacobian[0] / s)[:, None]
+    B1 = None if ev.input_rate_jacobian is None else (ev.input_rate_jacobian[0] / s)[:, None]
     if core.rig.primary_output == "x":
         C = np.zeros((1, core.n))
         C[0, core.layout.index("x")] = s[core.layout.index("x")]
         D = np.zeros((1, 1))
         output = "x [m]"
+        D1 = 0.0
     else:
         g = ev.force_gradient[0]
         C = -(g[:-1] * s)[None, :]
         D = np.array([[-g[-1]]])
+        D1 = -float(ev.force_rate_gradient[0])
         output = "-F [N]"
     inv = [c * s for c in core.invariants()]
     # a law's state whose rate is identically zero (a state the dynamics keep constant) is an
     # invariant too: a mode at s = 0 the input never excites
-    frozen = np.flatnonzero(~np.any(A, axis=1) & (Bv[:, 0] == 0))
+    frozen = np.flatnonzero(~np.any(A, axis=1) & (Bv[:, 0] == 0) & ((B1 is None) or (B1[:, 0] == 0)))
     inv += [np.eye(core.n)[i] for i in frozen]
     if inv:
         # an orthonormal basis of the states orthogonal to every invariant (a frozen state may be
@@ -155,5 +178,6 @@ def linearize(suspension: Suspension, rig: str = "mass") -> LinearSystem:
         raise InputError(f"pipe {suspension.name!r}: the linearization is not finite at the static state")
     return LinearSystem(name=suspension.name, rig=core.rig.name, A=Q.T @ A @ Q, B=Q.T @ Bv, C=C @ Q, D=D,
                         state_names=core.state_names, basis=Q, scales=s,
-                        input="y [m]" if core.rig.name == "mass" else "z - z0 [m]", output=output)
+                        input="z - z0 [m]" if core.rig.name == "stiffness" else "y [m]", output=output,
+                        B1=None if B1 is None else Q.T @ B1, D1=D1)
 

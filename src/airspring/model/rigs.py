@@ -5,7 +5,14 @@
   ``M dv/dt = F - M g`` with the spring force ``F = (P_s - p_atm) A_s(z)`` (Nieto et al. 2008,
   eqs. 1, 17; MODEL_NOTES 6);
 * :class:`StiffnessRig` -- the height driven, ``z = z0 + e(t)``, no states; the output is the
-  force (MODEL_NOTES 6).
+  force (MODEL_NOTES 6);
+* :class:`QuarterCarRig` -- the quarter car: the body (mass M) on the spring unit, the wheel
+  (mass m_w) on a one-sided tyre driven by the road ``y = e(t)``.
+
+The force a rig's states move under is the spring unit's: the air spring's, less a damper's, plus
+the stops' (:mod:`airspring.model.force_elements`). A rig also gives the spring's extension
+velocity ``dz/dt`` (:meth:`Rig.height_rate`), which the damper needs, and may use the input's
+time derivative ``edot`` (the tyre's damping): the core's input-rate contract.
 
 A rig is built for a batch of B suspensions (its parameters are arrays of shape (B,)); the core
 (:mod:`airspring.model.core`) asks it for the height and its derivatives, and for its own states'
@@ -21,7 +28,7 @@ import numpy as np
 
 from ..errors import InputError
 
-__all__ = ["Rig", "MassRig", "StiffnessRig", "RIGS", "rig_class"]
+__all__ = ["Rig", "MassRig", "StiffnessRig", "QuarterCarRig", "RIGS", "rig_class"]
 
 
 class Rig:
@@ -47,16 +54,26 @@ class Rig:
     def __init__(self, suspensions) -> None:
         self.z0 = np.array([s.spring.height for s in suspensions], float)
 
+    @property
+    def uses_input_rate(self) -> bool:
+        """True when the rig's own rates depend on the input's derivative (the tyre's damping)."""
+        return False
+
     def height(self, ur, e):
         """Spring height ``z`` [m], ``{j: dz/d ur[j]}`` and ``dz/de``."""
         raise NotImplementedError
 
-    def rates(self, ur, e, force):
-        """Rates of the rig's states given the spring force [N]: ``(rates, d/d ur, d/dforce, d/de)``,
-        each a tuple over the rig's states (``d/d ur`` as ``{j: value}`` per state)."""
+    def height_rate(self, ur, e, edot):
+        """Extension velocity ``dz/dt`` [m/s], ``{j: d/d ur[j]}`` and ``d/d edot``."""
         raise NotImplementedError
 
-    def signals(self, ur, e) -> dict:
+    def rates(self, ur, e, force, edot=0.0):
+        """Rates of the rig's states given the spring unit's force [N] and the input's rate
+        ``edot``: ``(rates, d/d ur, d/dforce, d/de, d/d edot)``, each a tuple over the rig's states
+        (``d/d ur`` as ``{j: value}`` per state)."""
+        raise NotImplementedError
+
+    def signals(self, ur, e, force=0.0, edot=0.0) -> dict:
         """Named outputs of the rig (displacements...)."""
         return {}
 
@@ -81,8 +98,11 @@ class StiffnessRig(Rig):
     def height(self, ur, e):
         return self.z0 + e, {}, 1.0
 
-    def rates(self, ur, e, force):
-        return (), (), (), ()
+    def height_rate(self, ur, e, edot):
+        return edot, {}, 1.0
+
+    def rates(self, ur, e, force, edot=0.0):
+        return (), (), (), (), ()
 
 
 class MassRig(Rig):
@@ -112,17 +132,89 @@ class MassRig(Rig):
     def height(self, ur, e):
         return self.z0 + ur[0] - e, {0: 1.0}, -1.0
 
-    def rates(self, ur, e, force):
-        return (ur[1], force / self.M - self.g), ({1: 1.0}, {}), (0.0, 1.0 / self.M), (0.0, 0.0)
+    def height_rate(self, ur, e, edot):
+        return ur[1] - edot, {1: 1.0}, -1.0
 
-    def signals(self, ur, e) -> dict:
+    def rates(self, ur, e, force, edot=0.0):
+        return (ur[1], force / self.M - self.g), ({1: 1.0}, {}), (0.0, 1.0 / self.M), (0.0, 0.0), (0.0, 0.0)
+
+    def signals(self, ur, e, force=0.0, edot=0.0) -> dict:
         return {"x": ur[0], "v": ur[1], "y": e}
 
     def state_scales(self) -> np.ndarray:
         return np.column_stack([np.full(self.M.size, 1e-3), self._vscale])
 
 
-RIGS: dict[str, type[Rig]] = {"mass": MassRig, "stiffness": StiffnessRig}
+class QuarterCarRig(Rig):
+    """The quarter car: the body (sprung mass M = ``load.mass``) on the spring unit, the wheel
+    (unsprung mass m_w) on its tyre, the road ``y = e(t)`` under the tyre.
+
+    States ``x, v`` (body) and ``x_w, v_w`` (wheel), absolute displacements from the static
+    position [m] and velocities [m/s]; ``z = z0 + x - x_w``. With the spring unit's force F
+    (air, damper, stops) and the tyre's contact force
+
+    ``F_t = max(0, F_t0 + k_t (y - x_w) + c_t (dy/dt - v_w))``, ``F_t0 = (M + m_w) g``
+
+    (the tyre never pulls: where the bracket is negative the wheel is in flight),
+    ``M dv/dt = F - M g`` and ``m_w dv_w/dt = F_t - F - m_w g``. The tyre's damping makes the
+    rates depend on the road's velocity ``dy/dt`` (the core's ``edot``).
+    """
+
+    name = "quarter"
+    state_names = ("x", "v", "x_w", "v_w")
+    primary_output = "x"
+    kinematic = ((0, 1), (2, 3))
+
+    def __init__(self, suspensions) -> None:
+        super().__init__(suspensions)
+        for s in suspensions:
+            if s.wheel is None or s.mass is None:
+                raise InputError(f"pipe {s.name!r}: the quarter car needs [wheel] and load.mass")
+        col = lambda f: np.array([f(s) for s in suspensions], float)  # noqa: E731
+        self.M = col(lambda s: s.mass)
+        self.g = col(lambda s: s.load.gravity)
+        self.mw = col(lambda s: s.wheel.mass)
+        self.kt = col(lambda s: s.wheel.tyre_stiffness)
+        self.ct = col(lambda s: s.wheel.tyre_damping)
+        self.Ft0 = (self.M + self.mw) * self.g
+        self._vscale = np.array([1e-3 * math.sqrt(max(s.static_pressure * s.spring.volume_slope * s.spring.area
+                                                      / s.spring.volume, 1.0) / s.mass) for s in suspensions])
+        self._wscale = 1e-3 * np.sqrt(self.kt / self.mw)
+
+    @property
+    def uses_input_rate(self) -> bool:
+        return bool(np.any(np.asarray(self.ct) != 0.0))
+
+    def height(self, ur, e):
+        return self.z0 + ur[0] - ur[2], {0: 1.0, 2: -1.0}, 0.0
+
+    def height_rate(self, ur, e, edot):
+        return ur[1] - ur[3], {1: 1.0, 3: -1.0}, 0.0
+
+    def tyre(self, ur, e, edot):
+        """The contact force F_t [N] and whether the tyre touches the road (1.0 or 0.0)."""
+        raw = self.Ft0 + self.kt * (e - ur[2]) + self.ct * (edot - ur[3])
+        on = (raw > 0.0) * 1.0
+        return raw * on, on
+
+    def rates(self, ur, e, force, edot=0.0):
+        Ft, on = self.tyre(ur, e, edot)
+        kw, cw = on * self.kt / self.mw, on * self.ct / self.mw
+        return ((ur[1], force / self.M - self.g, ur[3], (Ft - force) / self.mw - self.g),
+                ({1: 1.0}, {}, {3: 1.0}, {2: -kw, 3: -cw}),
+                (0.0, 1.0 / self.M, 0.0, -1.0 / self.mw), (0.0, 0.0, 0.0, kw), (0.0, 0.0, 0.0, cw))
+
+    def signals(self, ur, e, force=0.0, edot=0.0) -> dict:
+        Ft, on = self.tyre(ur, e, edot)
+        return {"x": ur[0], "v": ur[1], "a": force / self.M - self.g, "x_w": ur[2], "v_w": ur[3], "y": e,
+                "travel": ur[0] - ur[2], "tyre_force": Ft - self.Ft0, "contact": on > 0.5}
+
+    def state_scales(self) -> np.ndarray:
+        B = self.M.size
+        return np.column_stack([np.full(B, 1e-3), self._vscale, np.full(B, 1e-3), self._wscale])
+
+
+RIGS: dict[str, type[Rig]] = {"mass": MassRig, "stiffness": StiffnessRig, "quarter": QuarterCarRig}
 
 
 def rig_class(rig: "str | type[Rig]") -> type[Rig]:

@@ -302,8 +302,8 @@ class Suspension:
         return self.replace(**{parts[0]: new_comp})
 
     def without_mass(self) -> "Suspension":
-        """The same suspension on the stiffness rig (no sprung mass)."""
-        return self.replace(load=dataclasses.replace(self.load, mass=None))
+        """The same suspension on the stiffness rig (no sprung mass, so no wheel under it)."""
+        return self.replace(load=dataclasses.replace(self.load, mass=None), wheel=None)
 
 
 def _restriction_law(laws: set) -> str | None:

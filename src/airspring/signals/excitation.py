@@ -33,6 +33,16 @@ class Excitation:
         """Times in (t0, t1) where the displacement is discontinuous or has a kink [s]."""
         return []
 
+    def rate(self, t: float, lo: float = -math.inf, hi: float = math.inf) -> float:
+        """The displacement's time derivative [m/s] at t [s], inside a smooth stretch [lo, hi] of
+        it (between breakpoints; a step's impulse is not seen). By default a central difference
+        (step 1e-6 s, kept inside [lo, hi]); excitations that know theirs override it."""
+        h = 1e-6 * max(1.0, abs(t))
+        a, b = max(t - h, lo), min(t + h, hi)
+        if b <= a:
+            return 0.0
+        return (float(self(b)) - float(self(a))) / (b - a)
+
     def max_step(self) -> float:
         """Largest integrator step that resolves the excitation [s]."""
         return math.inf
@@ -66,6 +76,10 @@ class Sine(Excitation):
 
     def __call__(self, t):
         return self.amplitude * np.sin(2 * np.pi * self.frequency * np.asarray(t) + self.phase)
+
+    def rate(self, t, lo=-math.inf, hi=math.inf) -> float:
+        w = 2 * np.pi * self.frequency
+        return float(self.amplitude * w * np.cos(w * t + self.phase))
 
     def max_step(self) -> float:
         return self.period / 40.0
@@ -101,6 +115,11 @@ class Step(Excitation):
         if self.rise_time == 0:
             return np.where(t >= self.time, self.size, 0.0)
         return self.size * np.clip((t - self.time) / self.rise_time, 0.0, 1.0)
+
+    def rate(self, t, lo=-math.inf, hi=math.inf) -> float:
+        if self.rise_time == 0 or not self.time <= t < self.time + self.rise_time:
+            return 0.0
+        return self.size / self.rise_time
 
     def breakpoints(self, t0, t1):
         pts = [self.time, self.time + self.rise_time]

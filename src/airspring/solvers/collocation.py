@@ -122,7 +122,9 @@ class Collocation:
         theta = 2 * np.pi * np.arange(N) / N
         ev = self.core.evaluate(self.u_eq, np.zeros(self.B), jacobian=True)
         M = 1j * self.w[:, None, None] * np.eye(self.n)[None] - ev.jacobian
-        X = np.linalg.solve(M, (ev.input_jacobian * (self.amp * scale)[:, None])[..., None])[..., 0]
+        b = ev.input_jacobian + (0.0 if ev.input_rate_jacobian is None
+                                 else 1j * self.w[:, None] * ev.input_rate_jacobian)  # e = a sin: edot = i w e
+        X = np.linalg.solve(M, (b * (self.amp * scale)[:, None])[..., None])[..., 0]
         dU = np.imag(X[:, None, :] * np.exp(1j * theta)[None, :, None]) / self.s[:, None, :]
         return (dU @ self.Q)[:, :, self.keep].transpose(0, 2, 1).reshape(self.B, self.m_red * N)
 
@@ -152,8 +154,10 @@ class Collocation:
         W = self.expand(Y, N)
         U = self.u_eq[:B, None, :] + W.transpose(0, 2, 1) @ self.Sq[:B]
         core = self.repeated(N) if B == self.B else self.core.take(np.repeat(np.arange(B), N))
+        # the input's rate by the spectral derivative, where a part (damper, tyre damping) uses it
+        edot = (self.w[:B, None] * (e @ D.T)).reshape(B * N) if self.core.uses_input_rate else None
         with np.errstate(all="ignore"):
-            ev = core.evaluate(U.reshape(B * N, n), e.reshape(B * N), jacobian=jacobian)
+            ev = core.evaluate(U.reshape(B * N, n), e.reshape(B * N), edot=edot, jacobian=jacobian)
         F = ev.rates.reshape(B, N, n) @ self.Lt[:B]  # (B, N, m_red): the kept equations' rates
         R = (W[:, self.rows].reshape(B * mr, N) @ D.T).reshape(B, mr, N) - F.transpose(0, 2, 1)
         R = R.reshape(B, mr * N)

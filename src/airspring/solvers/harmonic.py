@@ -149,6 +149,10 @@ class HarmonicSolution:
     states : list of ndarray (n_states, n_samples) or None, (B,)
         The core's states over the period, per problem (None where not converged; designs of
         different structure have different state layouts).
+    signals : dict of ndarray (B, n_samples)
+        The force elements' and the quarter car's signals over the period (``air_force``,
+        ``damper_force``, ``stop_force``, ``a``, ``x_w``, ``v_w``, ``travel``, ``tyre_force``:
+        :data:`airspring.solvers.simulate.EXTRA_SIGNALS` less ``contact``), NaN where not converged.
     """
 
     converged: np.ndarray
@@ -165,6 +169,7 @@ class HarmonicSolution:
     mass_flow: np.ndarray | None = None
     states: list | None = None
     error: np.ndarray | None = None
+    signals: dict | None = None
 
 
 def _solve(p: Collocation, e, N, Y0, opts: HarmonicOptions):
@@ -495,7 +500,7 @@ def harmonic_balance(variants: list[Suspension], frequencies, amplitudes, *, rig
             ok = newton_ok & (tail < options.tail_tol) & (err <= options.first_harmonic_tol)
             gi = idx[pending]
             sig["excitation"] = e
-            names = [k for k in ("z", "force", "x", "ps", "pr", "mass_flow", "excitation") if k in sig]
+            names = [k for k in ("z", "force", "x", "ps", "pr", "mass_flow", "excitation") + _EXTRA if k in sig]
             raw = np.stack([sig[k] for k in names])
             vals = raw if M == N else trig_interpolate(np.nan_to_num(raw), M)  # all signals in one FFT
             for name, arr, v in zip(names, raw, vals):
@@ -529,7 +534,11 @@ def harmonic_balance(variants: list[Suspension], frequencies, amplitudes, *, rig
                             iterations=res["iterations"], z=store["z"], force=store["force"], x=x,
                             ps=store["ps"], pr=store["pr"], excitation=store["excitation"],
                             arclength=res["arclength"], mass_flow=store.get("mass_flow"), states=states,
-                            error=res["error"])
+                            error=res["error"], signals={k: store[k] for k in _EXTRA if k in store})
+
+
+#: The force elements' and the quarter car's signals a solution keeps.
+_EXTRA = ("air_force", "damper_force", "stop_force", "a", "x_w", "v_w", "travel", "tyre_force")
 
 
 def _first_harmonics(U, sig, p: Collocation):

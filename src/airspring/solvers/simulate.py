@@ -88,14 +88,16 @@ class NonlinearModel:
         """Typical magnitude of each state (n,)."""
         return self.core.scales()[0]
 
-    def rhs(self, t: float, u, e: float) -> np.ndarray:
-        """du/dt at time t [s], state u (n,), input e [m] (y, or z - z0 on the stiffness rig)."""
-        return self.core.evaluate(np.asarray(u, float)[None, :], np.array([e], float), want_signals=False).rates[0]
+    def rhs(self, t: float, u, e: float, edot: float = 0.0) -> np.ndarray:
+        """du/dt at time t [s], state u (n,), input e [m] (y, or z - z0 on the stiffness rig) and
+        its rate edot [m/s]."""
+        return self.core.evaluate(np.asarray(u, float)[None, :], np.array([e], float), edot=np.array([edot]),
+                                  want_signals=False).rates[0]
 
-    def jac(self, t: float, u, e: float) -> np.ndarray:
+    def jac(self, t: float, u, e: float, edot: float = 0.0) -> np.ndarray:
         """The analytic Jacobian d(du/dt)/du (n, n)."""
-        return self.core.evaluate(np.asarray(u, float)[None, :], np.array([e], float), jacobian=True,
-                                  want_signals=False).jacobian[0]
+        return self.core.evaluate(np.asarray(u, float)[None, :], np.array([e], float), edot=np.array([edot]),
+                                  jacobian=True, want_signals=False).jacobian[0]
 
     def height_from(self, u, e: float) -> float:
         """Spring height z [m] from state u and input e [m]."""
@@ -103,15 +105,22 @@ class NonlinearModel:
 
     def outputs(self, t, U, excitation: Excitation) -> dict:
         """Physical signals along a trajectory U (n, n_t) at times t."""
-        return _signals(self.core, self.suspension, U, excitation(np.asarray(t, float)))
+        t = np.asarray(t, float)
+        edot = np.array([excitation.rate(float(tt)) for tt in t]) if self.core.uses_input_rate else None
+        return _signals(self.core, self.suspension, U, excitation(t), edot)
 
 
-def _signals(core: Model, suspension: Suspension, U, e) -> dict:
-    sig = core.outputs(U, e)
+#: Signals of the force elements and the quarter car kept in ``SimulationResult.signals``.
+EXTRA_SIGNALS = ("air_force", "damper_force", "stop_force", "a", "x_w", "v_w", "travel", "tyre_force", "contact")
+
+
+def _signals(core: Model, suspension: Suspension, U, e, edot=None) -> dict:
+    sig = core.outputs(U, e, edot)
     re, ma = flow_numbers(suspension, sig["mass_flow"], sig["ps"], sig["pr"])
     out = {k: sig.get(k) for k in ("x", "v", "y")}  # the mass rig's; None on the stiffness rig
     out.update({k: sig[k] for k in ("z", "ps", "pr", "force", "mass_flow", "air_mass")})
     out.update(reynolds=re, mach=ma, ts=sig.get("ts"), tr=sig.get("tr"))
+    out["signals"] = {k: sig[k] for k in EXTRA_SIGNALS if k in sig}
     return out
 
 
@@ -132,7 +141,8 @@ class SimulationResult:
     ps, pr : ndarray
         Absolute pressures in spring and reservoir [Pa] (pr NaN for a closed spring).
     force : ndarray
-        Spring force on its ends ``(P_s - p_atm) A_s`` [N].
+        The spring unit's force on its ends [N]: the air spring's ``(P_s - p_atm) A_s``, less a
+        damper's, plus the stops' (each in ``signals``).
     mass_flow : ndarray
         Mass flow spring -> reservoir [kg/s].
     reynolds, mach : ndarray or None
@@ -159,6 +169,10 @@ class SimulationResult:
     ts, tr : ndarray or None
         Air temperatures in spring and reservoir [K] (a chamber law with a temperature,
         ``heat_transfer``; tr NaN for a closed spring); None for the others.
+    signals : dict of ndarray
+        ``air_force``, ``damper_force``, ``stop_force`` [N], and on the quarter car ``a`` (body
+        acceleration [m/s^2]), ``x_w``, ``v_w`` (wheel), ``travel`` (z - z0 [m]), ``tyre_force``
+        (dynamic tyre load F_t - F_t0 [N]), ``contact`` (bool).
     """
 
     t: np.ndarray
@@ -186,6 +200,7 @@ class SimulationResult:
     ts: np.ndarray | None = None
     tr: np.ndarray | None = None
     regime: object = None
+    signals: dict = field(default_factory=dict)
 
     def to_csv(self, path) -> None:
         """Write ``time_s, [x_m, y_m,] z_m, ps_pa, pr_pa, force_n, mass_flow_kg_s[, ts_k, tr_k]``
@@ -280,6 +295,12 @@ def march(core: Model, excitations, t_span, u0, *, options: SolverOptions = Solv
         tt = min(max(t, clip[0]), clip[1])
         return np.array([float(ex(tt)) for ex in exc_list])[exc_index]
 
+    def input_rates(t, clip):  # the excitations' derivatives, where a part uses them
+        if not core.uses_input_rate:
+            return None
+        tt = min(max(t, clip[0]), clip[1])
+        return np.array([ex.rate(tt, *clip) for ex in exc_list])[exc_index]
+
     def outside(k, z, t):
         err = SimulationError(
             f"pipe {names[k]!r}: spring height z = {z * 1e3:.2f} mm at t = {t:.4g} s left the physical range "
@@ -314,10 +335,12 @@ def march(core: Model, excitations, t_span, u0, *, options: SolverOptions = Solv
             raise outside(k, z[k], a)
 
         def f(t, yy, _c=clip):
-            return core.evaluate(yy.reshape(B, n), inputs(t, _c), want_signals=False).rates.ravel()
+            return core.evaluate(yy.reshape(B, n), inputs(t, _c), edot=input_rates(t, _c),
+                                 want_signals=False).rates.ravel()
 
         def jac(t, yy, _c=clip):
-            J = core.evaluate(yy.reshape(B, n), inputs(t, _c), jacobian=True, want_signals=False).jacobian
+            J = core.evaluate(yy.reshape(B, n), inputs(t, _c), edot=input_rates(t, _c), jacobian=True,
+                              want_signals=False).jacobian
             if B == 1:
                 return J[0]
             if B <= 16:  # small: a dense LU is cheaper than a sparse one

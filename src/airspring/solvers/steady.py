@@ -140,7 +140,8 @@ def linear_periodic_state(model: NonlinearModel, excitation: Sine) -> np.ndarray
     ev = core.evaluate(u0, np.zeros(1), jacobian=True)
     w = 2 * math.pi * excitation.frequency
     phasor = excitation.amplitude * np.exp(1j * excitation.phase)
-    X = np.linalg.solve(1j * w * np.eye(core.n) - ev.jacobian[0], ev.input_jacobian[0] * phasor)
+    b = ev.input_jacobian[0] + (0.0 if ev.input_rate_jacobian is None else 1j * w * ev.input_rate_jacobian[0])
+    X = np.linalg.solve(1j * w * np.eye(core.n) - ev.jacobian[0], b * phasor)
     return u0[0] + X.imag
 
 

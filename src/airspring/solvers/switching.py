@@ -162,8 +162,11 @@ def simulate_switching(suspension: Suspension, excitation: Excitation, duration:
         def ex(t):
             return float(excitation(min(max(t, lo_t), hi_t)))
 
-        return Radau(lambda t, u: model.rhs(t, u, ex(t)), t0, u0, t_bound, rtol=options.rtol, atol=atol,
-                     max_step=min(max_step, t_bound - t0), jac=lambda t, u: model.jac(t, u, ex(t))), ex
+        def rate(t):  # the input's rate, where a part (a damper) uses it
+            return excitation.rate(min(max(t, lo_t), hi_t), lo_t, hi_t) if model.core.uses_input_rate else 0.0
+
+        return Radau(lambda t, u: model.rhs(t, u, ex(t), rate(t)), t0, u0, t_bound, rtol=options.rtol, atol=atol,
+                     max_step=min(max_step, t_bound - t0), jac=lambda t, u: model.jac(t, u, ex(t), rate(t))), ex
 
     u = model.equilibrium()
     t = 0.0
@@ -194,7 +197,7 @@ def simulate_switching(suspension: Suspension, excitation: Excitation, duration:
             tk = k * control_period
             uk = dense(tk)
             e = ex(tk)
-            du = models[pos].rhs(tk, uk, e)
+            du = models[pos].rhs(tk, uk, e, excitation.rate(tk) if model.core.uses_input_rate else 0.0)
             m = Measurement(t=tk, base_displacement=e, mass_displacement=float(uk[0]), mass_velocity=float(uk[1]),
                             mass_acceleration=float(du[1]), relative_displacement=float(uk[0] - e))
             new = int(controller.update(m))
