@@ -8,9 +8,11 @@ definition, the analytic phase of a chirp and the solver's own convergence (MODE
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import re
 import warnings
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -186,16 +188,46 @@ def _perturbed(model: NonlinearModel) -> tuple[np.ndarray, float]:
     """A state away from equilibrium: mass moving, spring 1 % above and reservoir 0.5 % below
     static (so air flows), base at 1 mm."""
     u = model.equilibrium().copy()
-    iq = 2 if model.rig == "mass" else 0
-    if model.rig == "mass":
+    iq = len(model.core.rig.state_names)
+    if model.rig in ("mass", "quarter"):
         u[0], u[1] = 3e-3, 0.05
+    if model.rig == "quarter":
+        u[2], u[3] = -1e-3, -0.2
     u[iq] *= 1.01
     if not model.closed:
         u[iq + 1] *= 0.995
     return u, 1e-3
 
 
+QUARTER = load_config(Path(__file__).parents[2] / "examples" / "quarter_car.toml").with_pipe("cr1e-6")
+
+
+def _vehicle(damper=None, stops=True, wheel=True, height=None):
+    """The example quarter car with a damper (None: the example's; "table": a table,
+    symmetric so that F_d(0) = 0 with no knot at 0, where central differences see the jump of F_d''),
+    with or without stops and wheel, the stops at ``height`` (the perturbed state of
+    :func:`_perturbed` presses a stop: 0.5 mm into it, inside the smoothing, or 1.5 mm)."""
+    from airspring.model.vehicle import Damper
+
+    s = QUARTER
+    if damper == "table":
+        s = s.replace(damper=Damper(velocity=(-1.0, -0.1, 0.1, 1.0), force=(-1000.0, -150.0, 150.0, 1000.0)))
+    if not stops:
+        s = s.replace(stops=None)
+    if not wheel:
+        s = s.replace(wheel=None)
+    if height is not None:
+        s = s.replace(spring=dataclasses.replace(s.spring, min_height=height[0], max_height=height[1]))
+    return s
+
+
 JAC_CASES = [
+    pytest.param(lambda: _vehicle(wheel=False), "mass", id="mass-damper-stops"),
+    pytest.param(lambda: _vehicle("table", wheel=False, height=(0.09, 0.1305)), "mass", id="mass-table-beyond-smoothing"),
+    pytest.param(lambda: _vehicle("table", wheel=False, height=(0.09, 0.1305)), "stiffness",
+                 id="stiffness-table-in-stop"),
+    pytest.param(lambda: _vehicle(height=(0.09, 0.1335)), "quarter", id="quarter-rebound-stop"),
+    pytest.param(lambda: _vehicle("table"), "quarter", id="quarter-table"),
     pytest.param(lambda: MASS_RIG.with_pipe("cr1e-6"), "mass", id="mass-n1"),
     pytest.param(lambda: MASS_RIG.with_pipe("cr1e-6").replace(gas=Gas(polytropic_index=1.3)), "mass", id="mass-n1.3"),
     pytest.param(lambda: _tabulated(1.0), "mass", id="mass-table-n1"),

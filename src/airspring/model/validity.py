@@ -37,7 +37,7 @@ __all__ = ["ValidityNote", "KINDS", "Regime", "regime", "merge_regimes", "helmho
            "reraise_out_of_range"]
 
 #: Kinds of notes, in the order they are reported.
-KINDS = ("reynolds", "mach", "helmholtz", "thermal", "stroke")
+KINDS = ("reynolds", "mach", "helmholtz", "thermal", "stroke", "stop", "lift")
 #: Flow laws that assume laminar, slow flow (Re < 2300, Ma < 0.3): a run beyond is a note.
 LAMINAR_LAWS = (None, "nieto2008", "laminar")
 #: Flow laws whose default is inertance on.
@@ -50,10 +50,11 @@ class ValidityNote:
 
     Attributes
     ----------
-    kind : {"reynolds", "mach", "helmholtz", "stroke"}
+    kind : {"reynolds", "mach", "helmholtz", "thermal", "stroke", "stop", "lift"}
     value : float
         The worst value: the largest Reynolds or Mach number [-], the pipe's Helmholtz frequency
-        [Hz], or for the stroke the spring height furthest outside it [m].
+        [Hz], for the stroke the spring height furthest outside it [m], with stops the largest
+        stop force [N], for a lifted tyre the time in flight [s].
     limit : float
         The limit crossed: 2300, 0.3, the top of the excitation band [Hz], or the stroke's end
         crossed [m].
@@ -92,6 +93,8 @@ class ValidityNote:
         """How far outside: the ratio value/limit (flow) or the distance beyond the stroke [m]."""
         if self.kind == "stroke":
             return abs(self.value - self.limit)
+        if self.kind in ("stop", "lift"):
+            return self.value
         if self.kind == "helmholtz":
             return 1.0
         if self.kind == "thermal":
@@ -124,6 +127,13 @@ class ValidityNote:
             rel = "up to" if self.value > self.limit else "down to"
             return (f"the chambers' heat exchange is not what their law assumes: w tau {rel} {self.value:.3g} "
                     f"in the band [{lo:.3g} Hz, {hi:.3g} Hz] ({self.detail}) {self.where}{tail}")
+        if self.kind == "stop":
+            (zmin, zmax), (lo, hi) = self.span, self.stroke
+            which = "bump" if self.limit == lo else "rebound"
+            return (f"the {which} stop was hit: stop force up to {self.value:.4g} N (z from {zmin * 1e3:.2f} mm to "
+                    f"{zmax * 1e3:.2f} mm, stops at {lo * 1e3:.1f} mm and {hi * 1e3:.1f} mm) {self.where}")
+        if self.kind == "lift":
+            return f"the tyre leaves the road: {self.value:.4g} s in flight, first {self.where}"
         (zmin, zmax), (lo, hi) = self.span, self.stroke
         return (f"spring height leaves the stroke: z from {zmin * 1e3:.2f} mm to {zmax * 1e3:.2f} mm, "
                 f"stroke is [{lo * 1e3:.1f} mm, {hi * 1e3:.1f} mm] {self.where}")
@@ -385,7 +395,8 @@ def _worst(values):
 
 
 def validity_notes(name: str, spring, z, reynolds=None, mach=None, *, t=None, at: str = "",
-                   regime: Regime | None = None, gamma: float = 1.4) -> list[ValidityNote]:
+                   regime: Regime | None = None, gamma: float = 1.4, stop_force=None,
+                   contact=None) -> list[ValidityNote]:
     """Where a run leaves the model's validity: laminar (Re <= 2300) and slow (Ma <= 0.3) pipe
     flow (MODEL_NOTES 4), and the spring's stroke.
 
@@ -408,6 +419,12 @@ def validity_notes(name: str, spring, z, reynolds=None, mach=None, *, t=None, at
         frequency inside its band, without inertance, is a note.
     gamma : float
         The gas's ratio of specific heats (the isothermal choking Mach number 1/sqrt(gamma)).
+    stop_force : array_like, optional
+        With stops: their force along the run [N]; a run beyond the stroke then hit a stop (a
+        ``"stop"`` note with the largest stop force) instead of leaving the stroke.
+    contact : array_like of bool, optional
+        The quarter car's tyre contact at the times ``t`` (at the first samples of ``z``): where it
+        is False, a ``"lift"`` note says when and for how long the tyre left the road.
     """
     notes = []
     for kind, values, limit in (("reynolds", reynolds, LAMINAR_REYNOLDS_LIMIT),
@@ -428,9 +445,26 @@ def validity_notes(name: str, spring, z, reynolds=None, mach=None, *, t=None, at
         if zmin < lo or zmax > hi:
             low = (lo - zmin) >= (zmax - hi)
             k, value, limit = (kmin, zmin, lo) if low else (kmax, zmax, hi)
-            notes.append(ValidityNote("stroke", value, limit, name, _at(t, k, at), span=(zmin, zmax),
+            kind = "stroke" if stop_force is None else "stop"
+            if stop_force is not None:
+                value = float(np.max(np.abs(stop_force), initial=0.0))
+            notes.append(ValidityNote(kind, value, limit, name, _at(t, k, at), span=(zmin, zmax),
                                       stroke=(lo, hi)))
+    notes += _lift_notes(name, contact, t, at)
     return notes
+
+
+def _lift_notes(name, contact, t, at):
+    """A ``"lift"`` note where the tyre lost contact: the first time and the time in flight."""
+    if contact is None or t is None or np.all(contact):
+        return []
+    c = np.asarray(contact, bool)
+    tt = np.asarray(t, float)[:c.size]
+    order = np.argsort(tt, kind="stable")
+    tt, c = tt[order], c[order]
+    k = int(np.argmax(~c))
+    dt = np.diff(tt, append=tt[-1])
+    return [ValidityNote("lift", float(np.sum(dt[~c])), 0.0, name, _at(tt, k, at))]
 
 
 def gather(notes, *, by_run: bool = True) -> list[ValidityNote]:

@@ -510,7 +510,9 @@ def make_result(model: NonlinearModel, excitation: Excitation, t, U, nfev, *, wa
             re, ma = np.concatenate([re, o2["reynolds"]]), np.concatenate([ma, o2["mach"]])
     res.regime = flow_regime(model.suspension, res.mass_flow, res.ps, res.pr, name=res.name)
     res.validity = validity_notes(res.name, model.spring, z, re, ma, t=tt, at=at, regime=res.regime,
-                                  gamma=model.suspension.gas.gamma)
+                                  gamma=model.suspension.gas.gamma,
+                                  stop_force=res.signals["stop_force"] if model.suspension.stops else None,
+                                  contact=res.signals.get("contact"))
     res.notes = [n.message for n in res.validity]
     if warn:
         warn_validity(res.validity, stacklevel=3)
