@@ -21,6 +21,7 @@ from ..model.suspension import Suspension
 from ..model.validity import band_notes, notes_to_dicts, regime as flow_regime
 from ..parallel import progress_bar
 from .common import check_frequencies, check_model
+from .quarter_car import QUARTER_CAR_OUTPUTS, analysis_rig, quarter_car_linear
 
 __all__ = ["FrequencyResponse", "dynamic_stiffness", "transmissibility", "refine_grid"]
 
@@ -55,6 +56,12 @@ class FrequencyResponse:
     regime : dict of str -> Regime
         Each pipe's flow regime: peak Reynolds and Mach numbers and time fraction choked (the
         nonlinear model), the Helmholtz frequency against the band of ``frequency``.
+    rig : str
+        The rig: ``"stiffness"``, ``"mass"``, or ``"quarter"`` (a suspension with ``[wheel]``:
+        ``response`` is then body over road, X1/Y1).
+    outputs, linear_outputs : dict of ndarray, complex, (n_pipes, n_f)
+        The quarter car's other responses per road displacement (nonlinear and linear): ``a``
+        (body acceleration [1/s^2]), ``travel`` [-], ``tyre_force`` (dynamic tyre load [N/m]).
     """
 
     kind: str
@@ -70,6 +77,9 @@ class FrequencyResponse:
     method: np.ndarray | None = None
     validity: list = field(default_factory=list)
     regime: dict = field(default_factory=dict)
+    rig: str = ""
+    outputs: dict = field(default_factory=dict)
+    linear_outputs: dict = field(default_factory=dict)
 
     @property
     def magnitude(self) -> np.ndarray:
@@ -92,12 +102,18 @@ class FrequencyResponse:
         write_table(path, self.columns())
 
     def to_dict(self) -> dict:
-        return {"kind": self.kind, "model": self.model, "amplitude_m": self.amplitude,
-                "frequency_hz": self.frequency.tolist(),
-                "pipes": {p: {"magnitude": self.magnitude[i].tolist(), "phase_deg": self.phase_deg[i].tolist()}
-                          for i, p in enumerate(self.pipes)},
-                "notes": list(self.notes), "validity": notes_to_dicts(self.validity),
-                "regime": {p: g.to_dict() for p, g in self.regime.items()}}
+        out = {"kind": self.kind, "model": self.model, "amplitude_m": self.amplitude,
+               "frequency_hz": self.frequency.tolist(),
+               "pipes": {p: {"magnitude": self.magnitude[i].tolist(), "phase_deg": self.phase_deg[i].tolist()}
+                         for i, p in enumerate(self.pipes)},
+               "notes": list(self.notes), "validity": notes_to_dicts(self.validity),
+               "regime": {p: g.to_dict() for p, g in self.regime.items()}}
+        if self.rig == "quarter":  # body acceleration, travel and dynamic tyre load per road displacement
+            out["rig"] = "quarter"
+            for i, p in enumerate(self.pipes):
+                for k, v in self.outputs.items():
+                    out["pipes"][p][f"{k}_magnitude"] = np.abs(v[i]).tolist()
+        return out
 
     def plot(self, path=None, *, layout: str = "overlay", title: str | None = None):
         """Bode plot (modulus and phase) of every pipe; the linear model dashed when nonlinear.
@@ -185,7 +201,7 @@ def _response(suspension: Suspension, kind: str, frequencies, amplitude: float, 
     f = check_frequencies(frequencies)
     if not amplitude > 0:
         raise InputError(f"amplitude = {amplitude!r} m: must be > 0")
-    rig = "stiffness" if kind == "stiffness" else "mass"
+    rig = "stiffness" if kind == "stiffness" else analysis_rig(suspension)
     variants = suspension.variants()
     if rig == "stiffness":
         variants = [v.without_mass() for v in variants]
@@ -193,9 +209,11 @@ def _response(suspension: Suspension, kind: str, frequencies, amplitude: float, 
         raise InputError("transmissibility needs a sprung mass: load.mass is not set")
     names = [v.name for v in variants]
     lms = [LinearModel.from_suspension(v) for v in variants]
+    if rig == "quarter":  # the linear quarter car's body/road in place of the mass rig's X/Y (and travel)
+        lms = [_QuarterLinear(v) for v in variants]
     if refine:
         g = refine_grid(f, [lm.stiffness if rig == "stiffness" else lm.transmissibility for lm in lms])
-        if model == "nonlinear" and rig == "mass":
+        if model == "nonlinear" and rig in ("mass", "quarter"):
             # an added point never makes the run fail: none where the linear model's height
             # z0 +- a |X/Y - 1| leaves the spring laws' range (the sharp peak of a light damping)
             keep = np.isin(g, f)
@@ -203,17 +221,22 @@ def _response(suspension: Suspension, kind: str, frequencies, amplitude: float, 
             with np.errstate(all="ignore"):
                 for v, lm in zip(variants, lms):
                     lo, hi = v.spring.physical_range
-                    dz = amplitude * np.abs(lm.transmissibility(g) - 1.0)
+                    dz = amplitude * np.abs(lm.transmissibility(g) - 1.0 if rig == "mass" else lm.travel(g))
                     inside &= (v.spring.height - dz > lo) & (v.spring.height + dz < hi)
             g = g[keep | inside]
         f = g
     lin = np.array([lm.stiffness(f) if rig == "stiffness" else lm.transmissibility(f) for lm in lms])
     ftr = [lm.transition_frequency for lm in lms]
+    outputs, linear_outputs = {}, {}
+    if rig == "quarter":
+        qs = [quarter_car_linear(v, f) for v in variants]
+        linear_outputs = {k: np.array([q[k] for q in qs]) for k in QUARTER_CAR_OUTPUTS}
     periods = None
     validity: list = []
     method = None
     if model == "linear":
         resp = lin.copy()
+        outputs = {k: v.copy() for k, v in linear_outputs.items()}
         band = (float(np.min(f)), float(np.max(f)))
         regimes = {v.name: flow_regime(v, band=band) for v in variants}
         validity = [n for g in regimes.values() for n in band_notes(g)]
@@ -223,12 +246,29 @@ def _response(suspension: Suspension, kind: str, frequencies, amplitude: float, 
                                   bar=bar)
         h = batch.harmonics
         resp = -h["force"] / h["z"] if rig == "stiffness" else h["x"] / h["excitation"]
+        outputs = {k: h[k] / h["excitation"] for k in QUARTER_CAR_OUTPUTS if k in h}
         periods, validity, method = batch.work, batch.validity, batch.method
         regimes = batch.regime
     return FrequencyResponse(kind=kind, model=model, pipes=names, frequency=f, response=resp, linear=lin,
                              amplitude=amplitude if model == "nonlinear" else None, periods=periods,
                              notes=[n.message for n in validity], f_transition=ftr, method=method,
-                             validity=validity, regime=regimes)
+                             validity=validity, regime=regimes, rig=rig, outputs=outputs,
+                             linear_outputs=linear_outputs)
+
+
+class _QuarterLinear:
+    """The linear quarter car in the place of the air spring's closed forms: ``transmissibility``
+    (body/road), ``travel`` (per road) and the air spring's ``transition_frequency``."""
+
+    def __init__(self, suspension: Suspension) -> None:
+        self.suspension = suspension
+        self.transition_frequency = LinearModel.from_suspension(suspension).transition_frequency
+
+    def transmissibility(self, f):
+        return quarter_car_linear(self.suspension, f)["x"].reshape(np.shape(f))
+
+    def travel(self, f):
+        return quarter_car_linear(self.suspension, f)["travel"].reshape(np.shape(f))
 
 
 def dynamic_stiffness(suspension: Suspension, frequencies, *, amplitude: float = 5e-3,
@@ -268,5 +308,7 @@ def transmissibility(suspension: Suspension, frequencies, *, amplitude: float = 
     """Transmissibility of the mass rig, ``X1/Y1`` (absolute mass displacement over base).
 
     Parameters are as for :func:`dynamic_stiffness`; the base moves as ``y = a sin(2 pi f t)``.
+    A suspension with ``[wheel]`` is a quarter car: the road moves as y, the response is the
+    body's X1/Y1 and ``outputs`` hold body acceleration, travel and dynamic tyre load per road.
     """
     return _response(suspension, "transmissibility", frequencies, amplitude, model, options, show_progress, refine)

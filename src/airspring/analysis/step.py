@@ -24,7 +24,9 @@ from ..solvers.simulate import SolverOptions
 from ..io.results import stack_tables, write_table
 from ..model.suspension import Suspension
 from ..model.validity import notes_to_dicts, regime as flow_regime, reraise_out_of_range
+from ..model.linearize import linearize
 from .common import check_model
+from .quarter_car import analysis_rig
 
 __all__ = ["StepResult", "step_response", "log_decrement", "static_equilibrium"]
 
@@ -193,9 +195,10 @@ def step_response(suspension: Suspension, size: float = 10e-3, duration: float =
     Parameters
     ----------
     suspension : Suspension
-        Mass rig, one or several pipes.
+        Mass rig, one or several pipes; with ``[wheel]`` the quarter car (the road steps, x is the
+        body's; the linear model then gives no pressures: NaN).
     size : float
-        Base step [m] (non-zero).
+        Base (road) step [m] (non-zero).
     duration : float
         [s].
     rise_time : float
@@ -233,7 +236,7 @@ def step_response(suspension: Suspension, size: float = 10e-3, duration: float =
     sims = None
     if model == "nonlinear":
         try:
-            sims = simulate_batch(variants, exc, duration, t_eval=t, options=options)
+            sims = simulate_batch(variants, exc, duration, t_eval=t, options=options, rig=analysis_rig(suspension))
         except SimulationError as err:
             raise reraise_out_of_range(err, f"a step of {size * 1e3:.4g} mm", "reduce the step size") from None
     for i, v in enumerate(variants):
@@ -247,6 +250,10 @@ def step_response(suspension: Suspension, size: float = 10e-3, duration: float =
             regimes[v.name] = res.regime
             merr[i] = float(np.max(np.abs(res.air_mass / res.air_mass[0] - 1.0)))
             xf[i] = static_equilibrium(v, size)
+        elif v.is_quarter_car:
+            X[i], PS[i], PR[i] = signal.lsim(linearize(v, "quarter").to_lti(), exc(t), t)[1], np.nan, np.nan
+            xf[i] = size
+            regimes[v.name] = flow_regime(v)
         else:
             X[i], PS[i], PR[i] = _linear_step(lm, v, exc, t)
             xf[i] = size  # the linear model's static gain is 1

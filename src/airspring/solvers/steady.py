@@ -209,6 +209,7 @@ def periodic_steady_state(suspension: Suspension, excitation: Sine, *, rig: str 
                         "force": first_harmonic(res.force)}
                 if res.x is not None:
                     harm["x"] = first_harmonic(res.x)
+                harm.update({k: first_harmonic(res.signals[k]) for k in QUARTER_CAR_HARMONICS if k in res.signals})
                 return PeriodicSolution(frequency=excitation.frequency, amplitude=excitation.amplitude,
                                         result=res, harmonics=harm, periods=k, change=change,
                                         estimate=est, nfev=nfev, notes=res.notes, validity=res.validity)
@@ -219,6 +220,10 @@ def periodic_steady_state(suspension: Suspension, excitation: Sine, *, rig: str 
         f"(last relative change {change:.2e}, estimated remaining {est:.2e}, tolerance {options.tolerance:.1e}) "
         f"for pipe {suspension.name!r}"
     )
+
+
+#: The quarter car's outputs whose first harmonics a steady state keeps.
+QUARTER_CAR_HARMONICS = ("a", "travel", "tyre_force")
 
 
 @dataclass
@@ -233,7 +238,8 @@ class SteadyBatch:
     amplitude : float
         [m].
     harmonics : dict of ndarray, complex, (n_designs, n_f)
-        First harmonics of ``excitation``, ``z``, ``force`` and (mass rig) ``x``.
+        First harmonics of ``excitation``, ``z``, ``force``, (mass rig, quarter car) ``x`` and (quarter
+        car) ``a`` (body acceleration), ``travel`` and ``tyre_force`` (dynamic tyre load).
     height, force : ndarray, (n_designs, n_f, samples)
         One period of the spring height [m] and force [N].
     method : ndarray of str, (n_designs, n_f)
@@ -291,6 +297,8 @@ def steady_states(variants: list[Suspension], frequencies, amplitude: float, *, 
     f = np.asarray(frequencies, float)
     nd, nf, S = len(variants), f.size, options.samples
     keys = ["excitation", "z", "force"] + (["x"] if "x" in rig_class(rig).state_names else [])
+    if rig_class(rig).name == "quarter":
+        keys += list(QUARTER_CAR_HARMONICS)
     harm = {k: np.full((nd, nf), np.nan + 0j) for k in keys}
     height = np.full((nd, nf, S), np.nan)
     force = np.full_like(height, np.nan)
@@ -333,6 +341,7 @@ def steady_states(variants: list[Suspension], frequencies, amplitude: float, *, 
                   "force": first_harmonic(sol.force)}
             if sol.x is not None:
                 hx["x"] = first_harmonic(sol.x)
+            hx.update({k: first_harmonic(sol.signals[k]) for k in QUARTER_CAR_HARMONICS if k in sol.signals})
             for b, (i, j) in enumerate(hb):
                 if not sol.converged[b]:
                     continue

@@ -1,0 +1,128 @@
+"""Analyses on the quarter car (a suspension with ``[wheel]``, the rig ``"quarter"``): what the
+body feels and how the tyre holds the road.
+
+* :func:`analysis_rig` -- the rig the analyses drive a suspension on: ``"quarter"`` with a wheel,
+  else ``"mass"``;
+* :func:`quarter_car_linear` -- the linearized quarter car's responses to the road, per unit road
+  displacement: body displacement ``x`` [-], body acceleration ``a`` [1/s^2], travel [-] and
+  dynamic tyre load ``tyre_force`` [N/m] (from :func:`airspring.model.linearize.linearize`,
+  with the tyre's and the damper's rates);
+* :func:`road_run` -- time marching over an ISO 8608 road (:mod:`airspring.signals.road`) for every
+  pipe: ISO 2631 Wk-weighted RMS body acceleration (comfort), RMS travel, RMS dynamic tyre load
+  over the static tyre load (road holding), and when the tyre left the road.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..errors import InputError
+from ..model.suspension import Suspension
+
+__all__ = ["analysis_rig", "quarter_car_linear", "QUARTER_CAR_OUTPUTS", "RoadRun", "road_run"]
+
+#: The quarter car's outputs a frequency response gives beside the body's transmissibility.
+QUARTER_CAR_OUTPUTS = ("a", "travel", "tyre_force")
+
+
+def analysis_rig(suspension: Suspension) -> str:
+    """``"quarter"`` for a suspension with ``[wheel]``, else ``"mass"``."""
+    return "quarter" if suspension.is_quarter_car else "mass"
+
+
+def quarter_car_linear(suspension: Suspension, frequencies) -> dict:
+    """The linearized quarter car's responses to a road displacement Y at frequencies f [Hz]:
+    ``{"x": X/Y, "a": A/Y, "travel": (X - X_w)/Y, "tyre_force": F_t/Y}`` (complex arrays)."""
+    from ..model.linearize import linearize
+
+    if not suspension.is_quarter_car:
+        raise InputError(f"pipe {suspension.name!r}: the quarter car's responses need [wheel]")
+    lin = linearize(suspension, "quarter")
+    f = np.asarray(frequencies, float).ravel()
+    s = 2j * np.pi * f
+    n = lin.A.shape[0]
+    rhs = np.broadcast_to(lin.B, (s.size, n, 1)) + (0.0 if lin.B1 is None else s[:, None, None] * lin.B1[None])
+    W = np.linalg.solve(s[:, None, None] * np.eye(n)[None] - lin.A[None], rhs)[..., 0]
+    U = (W @ lin.basis.T) * lin.scales[None, :]  # state deviations per unit road
+    names = list(lin.state_names)
+    X, Xw = U[:, names.index("x")], U[:, names.index("x_w")]
+    w = suspension.wheel
+    return {"x": X, "a": s * s * X, "travel": X - Xw,
+            "tyre_force": (w.tyre_stiffness + s * w.tyre_damping) * (1.0 - Xw)}
+
+
+@dataclass
+class RoadRun:
+    """A quarter car's run over a road, per pipe.
+
+    Attributes
+    ----------
+    pipes : list of str
+    comfort : ndarray
+        Wk-weighted RMS body acceleration (ISO 2631-1) [m/s^2].
+    travel_rms : ndarray
+        RMS suspension travel [m].
+    tyre_load_rms : ndarray
+        RMS dynamic tyre load over the static tyre load (M + m_w) g [-] (road holding).
+    lift_time : ndarray
+        Time with the tyre off the road [s] (0: it never lifted).
+    first_lift : list of float or None
+        When the tyre first left the road [s].
+    speed, duration : float
+    road_class : str
+    results : list of SimulationResult
+    notes : list of str
+    """
+
+    pipes: list
+    comfort: np.ndarray
+    travel_rms: np.ndarray
+    tyre_load_rms: np.ndarray
+    lift_time: np.ndarray
+    first_lift: list
+    speed: float
+    duration: float
+    road_class: str
+    results: list = field(default_factory=list, repr=False)
+    notes: list = field(default_factory=list)
+
+    def to_dict(self) -> dict:
+        """JSON-ready, one row a pipe."""
+        return {"road_class": self.road_class, "speed_m_s": self.speed, "duration_s": self.duration,
+                "pipes": [{"pipe": p, "comfort_wk_m_s2": float(c), "travel_rms_m": float(t),
+                           "tyre_load_rms_ratio": float(r), "lift_time_s": float(lt), "first_lift_s": fl}
+                          for p, c, t, r, lt, fl in zip(self.pipes, self.comfort, self.travel_rms,
+                                                        self.tyre_load_rms, self.lift_time, self.first_lift)],
+                "notes": list(self.notes)}
+
+
+def road_run(suspension: Suspension, road_class: str = "C", speed: float = 20.0, duration: float = 20.0, *,
+             seed: int = 0, fs: float = 200.0, discard: float = 2.0, options=None) -> RoadRun:
+    """Every passive pipe of a quarter car over an ISO 8608 road of ``road_class`` at ``speed``
+    [m/s] for ``duration`` [s] (the first ``discard`` seconds left out of the measures, sampled at
+    ``fs`` [Hz]); the same road for every pipe (``seed``)."""
+    from ..signals.comfort import weighted_rms
+    from ..signals.road import RoadExcitation
+    from ..solvers.simulate import SolverOptions, simulate_batch
+
+    if not suspension.is_quarter_car:
+        raise InputError(f"pipe {suspension.name!r}: a quarter-car road run needs [wheel]")
+    if not 0.0 <= discard < duration:
+        raise InputError(f"discard = {discard} s: must be in [0, duration = {duration} s)")
+    ex = RoadExcitation(road_class, speed, duration, seed=seed)
+    t = np.arange(int(round(duration * fs)) + 1) / fs
+    variants = suspension.variants()
+    sims = simulate_batch(variants, ex, duration, rig="quarter", t_eval=t, options=options or SolverOptions())
+    keep = t >= discard
+    static = np.array([(v.mass + v.wheel.mass) * v.load.gravity for v in variants])
+    comfort = np.array([weighted_rms(r.signals["a"], fs, "k", discard=discard) for r in sims])
+    travel = np.array([float(np.sqrt(np.mean(r.signals["travel"][keep] ** 2))) for r in sims])
+    tyre = np.array([float(np.sqrt(np.mean(r.signals["tyre_force"][keep] ** 2))) for r in sims]) / static
+    lift = np.array([float(np.sum(~r.signals["contact"])) / fs for r in sims])
+    first = [float(r.t[np.argmax(~r.signals["contact"])]) if not np.all(r.signals["contact"]) else None for r in sims]
+    notes = list(dict.fromkeys(m for r in sims for m in r.notes))
+    return RoadRun(pipes=[v.name for v in variants], comfort=comfort, travel_rms=travel, tyre_load_rms=tyre,
+                   lift_time=lift, first_lift=first, speed=float(speed), duration=float(duration),
+                   road_class=ex.road_class, results=sims, notes=notes)
