@@ -99,16 +99,18 @@ class RoadRun:
 
 
 def road_run(suspension: Suspension, road_class: str = "C", speed: float = 20.0, duration: float = 20.0, *,
-             seed: int = 0, fs: float = 200.0, discard: float = 2.0, options=None) -> RoadRun:
+             seed: int = 0, fs: float = 200.0, discard: float | None = None, options=None) -> RoadRun:
     """Every passive pipe of a quarter car over an ISO 8608 road of ``road_class`` at ``speed``
-    [m/s] for ``duration`` [s] (the first ``discard`` seconds left out of the measures, sampled at
-    ``fs`` [Hz]); the same road for every pipe (``seed``)."""
+    [m/s] for ``duration`` [s] (the first ``discard`` seconds left out of the measures, default
+    the smaller of 2 s and a fifth of the run; sampled at ``fs`` [Hz]); the same road for every
+    pipe (``seed``)."""
     from ..signals.comfort import weighted_rms
     from ..signals.road import RoadExcitation
     from ..solvers.simulate import SolverOptions, simulate_batch
 
     if not suspension.is_quarter_car:
-        raise InputError(f"pipe {suspension.name!r}: a quarter-car road run needs [wheel]")
+        raise InputError("a quarter-car road run needs a config with [wheel] (wheel.mass, wheel.tyre_stiffness)")
+    discard = min(2.0, 0.2 * duration) if discard is None else discard
     if not 0.0 <= discard < duration:
         raise InputError(f"discard = {discard} s: must be in [0, duration = {duration} s)")
     ex = RoadExcitation(road_class, speed, duration, seed=seed)
