@@ -14,7 +14,7 @@ from .. import checks
 from ..errors import InputError
 from ..units import to_si
 
-__all__ = ["quantity", "frequency_list", "whole_number", "positive_int", "LENGTH", "TIME", "FREQ", "RESTRICTION",
+__all__ = ["road_class_arg", "quantity", "frequency_list", "whole_number", "positive_int", "LENGTH", "TIME", "FREQ", "RESTRICTION",
            "HEIGHT", "AMPLITUDE", "DURATION", "POINTS", "VELOCITY"]
 
 
@@ -75,3 +75,13 @@ FREQ = quantity("frequency", bare_ok=True)
 RESTRICTION = quantity("restriction", bare_ok=True)
 POINTS = whole_number(1, "points")
 VELOCITY = quantity("velocity", limit="speed")
+
+
+def road_class_arg(text: str) -> str:
+    """An ISO 8608 road class letter, ``A`` to ``H`` (case-insensitive)."""
+    from ..signals.road import ROAD_CLASSES
+
+    letter = text.strip().upper()
+    if letter not in ROAD_CLASSES:
+        raise argparse.ArgumentTypeError(f"{text!r}: must be one of {', '.join(ROAD_CLASSES)} (ISO 8608)")
+    return letter

@@ -3,9 +3,8 @@
 
 from __future__ import annotations
 
-from .args import quantity, whole_number
+from .args import quantity, road_class_arg, whole_number
 from .output import print_json, text_table
-from .strategy import _road_class_arg
 from .validity import HeldValidity
 
 __all__ = ["add_cli", "cmd_road"]
@@ -39,7 +38,7 @@ def add_cli(subparsers) -> None:
     p = subparsers.add_parser("road", help="a quarter car ([wheel]) over an ISO 8608 road: Wk comfort, RMS travel, "
                                            "RMS dynamic tyre load over static, tyre lift; every pipe")
     p.add_argument("config", metavar="CONFIG", help="a TOML config with [wheel]")
-    p.add_argument("--road-class", type=_road_class_arg, default="C", metavar="A-H",
+    p.add_argument("--road-class", type=road_class_arg, default="C", metavar="A-H",
                    help="ISO 8608 class of the generated road (default C)")
     p.add_argument("--speed", type=quantity("velocity"), default=20.0, help="vehicle speed with units (default 20m/s)")
     p.add_argument("--duration", type=quantity("time"), default=10.0, help="simulated time with units (default 10s)")

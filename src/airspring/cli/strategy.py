@@ -2,25 +2,16 @@
 
 from __future__ import annotations
 
-import argparse
 import sys
 
 from ..control.names import CONTROLLERS, KINDS
 from ..errors import InputError
 from ..parallel import available_cores
-from ..signals.road import ROAD_CLASSES
-from .args import quantity, whole_number
+from .args import quantity, road_class_arg, whole_number
 from .output import print_json, save
 from .validity import HeldValidity
 
 __all__ = ["add_cli", "cmd_strategy"]
-
-
-def _road_class_arg(text: str) -> str:
-    letter = text.strip().upper()
-    if letter not in ROAD_CLASSES:
-        raise argparse.ArgumentTypeError(f"{text!r}: must be one of {', '.join(ROAD_CLASSES)} (ISO 8608)")
-    return letter
 
 
 def cmd_strategy(args) -> int:
@@ -64,7 +55,7 @@ def add_cli(subparsers) -> None:
     p.add_argument("--excitation", choices=KINDS, default="stepped", help="excitation (default stepped)")
     p.add_argument("--controller", choices=CONTROLLERS, default=None,
                    help="controller of the switching run (default: known for sines, psd for roads)")
-    p.add_argument("--road-class", type=_road_class_arg, default=None, metavar="A-H",
+    p.add_argument("--road-class", type=road_class_arg, default=None, metavar="A-H",
                    help="ISO 8608 class of a generated road (default C)")
     p.add_argument("--road-csv", metavar="FILE", default=None,
                    help="a measured road profile: columns distance [m], height [mm]")
