@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import dataclasses
 import warnings
 from pathlib import Path
 
@@ -14,7 +13,7 @@ from airspring.io.config import load_config
 from airspring.model.core import Model, group_by_structure, structure_key
 from airspring.model.force_elements import STOP_SMOOTHING, ForceElements, damper_force, stop_force
 from airspring.model.linearize import linearize
-from airspring.model.vehicle import Damper, Stops, Wheel
+from airspring.model.vehicle import Damper, Wheel
 from airspring.signals.excitation import Step
 from airspring.solvers.simulate import simulate
 
