@@ -246,4 +246,16 @@ def test_cli_without_levelling(capsys):
 def test_a_load_beyond_the_stroke_says_so(car):
     with pytest.raises(air.errors.SimulationError, match=r"the load step of \+300 kg \(sprung mass 420 kg\) drove "
                                                          r"the spring height to .* before the valve could re-level"):
-        level(car, 300.0, 5.0)
+        level(car.replace(stops=None), 300.0, 5.0)
+
+
+def test_with_stops_the_load_lands_on_the_bump_stop(car):
+    """With [stops] the same step is caught by the bump stop (no error): the body rests on it
+    (just below the stroke's lower limit) until re-levelled."""
+    with pytest.warns(air.errors.ValidityWarning, match="not re-levelled"):
+        res = level(car, 300.0, 5.0)
+    r = res.runs[0]
+    z_min = car.spring.min_height - car.spring.height
+    assert not r.relevelled
+    assert r.height_error.min() < z_min  # it hit the stop (the load falls on it: ~19 mm penetration at impact)
+    assert abs(r.height_error[-1] - z_min) < 2e-3  # and rests on it

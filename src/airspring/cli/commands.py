@@ -379,6 +379,7 @@ def build_parser() -> argparse.ArgumentParser:
     from .design import add_cli as add_design_cli
     from .fit import add_cli as add_fit_cli
     from .level import add_cli as add_level_cli
+    from .road import add_cli as add_road_cli
     from .strategy import add_cli as add_strategy_cli
     from .sweep import add_cli as add_sweep_cli
 
@@ -387,6 +388,7 @@ def build_parser() -> argparse.ArgumentParser:
     add_design_cli(sub)
     add_fit_cli(sub)
     add_level_cli(sub)
+    add_road_cli(sub)
     return ap
 
 
