@@ -6,9 +6,9 @@ sensor at rest, its counters at 0); at t = 0 the sprung mass steps from M to ``M
 body sinks (or rises), the sensor sees it through its delay, the valve fills from the supply (or
 exhausts to the atmosphere) until the sensed height is back inside the dead band
 (:mod:`airspring.model.levelling`). The rig is the mass rig with its base at rest (a quarter car
-stands on its wheel: on a smooth road at rest the tyre only adds the wheel-hop mode, far faster
-than the valve; the run uses the mass rig for it too). The chamber laws keep their static state
-before the step (the polytropic reference); only the rig carries the new mass.
+with ``[wheel]`` stands on its wheel on a road at rest: the quarter-car rig, the tyre at its
+static deflection under the old load, so the wheel sinks with the body). The chamber laws keep
+their static state before the step (the polytropic reference); only the rig carries the new mass.
 
 What it measures (every one per pipe):
 
@@ -286,10 +286,14 @@ def level(suspension, load: float, duration: float = DEFAULT_DURATION, *, n_poin
     t_eval = np.linspace(0.0, float(duration), int(n_points))
     runs = []
     for v in suspension.variants():
-        model = Model([v], "mass", levelling=True)
+        rig = "quarter" if v.is_quarter_car else "mass"
+        model = Model([v], rig, levelling=True)
         u0 = model.equilibrium()
         loaded = v.with_parameter("load.mass", new)
-        model.rig = rig_class("mass")([loaded])  # the step: the rig carries the new mass, the chambers stay
+        static_tyre = getattr(model.rig, "Ft0", None)
+        model.rig = rig_class(rig)([loaded])  # the step: the rig carries the new mass, the chambers stay
+        if static_tyre is not None:  # the tyre starts at its static deflection under the old load
+            model.rig.Ft0 = static_tyre
         try:
             t, U, _, _, _ = march(model, [_Rest()], (0.0, float(duration)), u0, options=options, t_eval=t_eval)
         except SimulationError as exc:
