@@ -109,3 +109,15 @@ def test_named_parameters():
     s = air.load_config(EXAMPLE)
     assert s.parameter("wheel.tyre_stiffness") == 150e3
     assert s.with_parameter("damper.coefficient", 500.0).damper.coefficient == 500.0
+
+
+def test_without_mass_drops_the_wheel():
+    """The stiffness rig holds the spring unit alone: a quarter car's without_mass() has no wheel
+    (it used to fail: [wheel] needs load.mass), and its linear model is the spring's."""
+    s = air.load_config(EXAMPLE).with_pipe("cr1e-6")
+    bare = s.without_mass()
+    assert bare.mass is None and bare.wheel is None and bare.damper == s.damper
+    k = air.LinearModel.from_suspension(bare).stiffness([1.0])
+    k0 = air.LinearModel.from_suspension(s.replace(wheel=None, damper=None, stops=None, levelling=None)
+                                         .without_mass()).stiffness([1.0])
+    assert abs(k[0] / k0[0] - 1) < 1e-12
