@@ -26,6 +26,13 @@ numbers as the loop over cosines, in :math:`O(N \\log N)`.
 A vehicle at speed v sees the temporal PSD :math:`G(f) = G_d(f/v)/v` [m^2/Hz]
 (:meth:`RoadExcitation.psd_time`).
 
+Between its samples the road is interpolated linearly (the default) or by an interpolating
+spline (``interpolation="cubic"``, C2, or ``"quintic"``, C4; :class:`SplineRoad`). A generated
+road is a random process sampled from a PSD, so a smooth interpolant is as valid as a linear one
+(and closer to the band-limited sum of cosines: no sinc^2 loss at the top of the band); its
+exact derivative is the input rate the tyre's damping needs, and it has no kink every sample,
+which is what made a stiff integrator crawl over a linearly interpolated road.
+
 References
 ----------
 ISO 8608:2016, Mechanical vibration - Road surface profiles - Reporting of measured data.
@@ -36,6 +43,7 @@ pavements - a Matlab approach, Eur. Transp. Res. Rev. 6 (2014) 267-275 (harmonic
 
 from __future__ import annotations
 
+import bisect
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -59,6 +67,8 @@ __all__ = [
     "RoadProfile",
     "road_profile",
     "RoadExcitation",
+    "SplineRoad",
+    "INTERPOLATIONS",
 ]
 
 #: ISO 8608 road classes: geometric-mean displacement PSD G_d(n0) at n0 = 0.1 cycles/m [m^3].
@@ -73,6 +83,8 @@ WAVINESS = 2.0
 N_MIN = 0.011
 #: Upper end of the ISO 8608 spatial frequency range [cycles/m] (wavelength 0.35 m).
 N_MAX = 2.83
+#: Interpolations of a road between its samples, with the spline degree (1: linear).
+INTERPOLATIONS: MappingProxyType = MappingProxyType({"linear": 1, "cubic": 3, "quintic": 5})
 
 
 def _road_class(road_class) -> str:
@@ -239,12 +251,63 @@ def road_profile(road_class: str, length: float, *, dx: float = 0.05, seed: int 
                        n_min=n_min, n_max=n_max, source=f"ISO 8608 class {letter}, seed {seed}")
 
 
+class SplineRoad:
+    """The interpolating spline of degree k (3: C2, 5: C4; not-a-knot ends) through a profile's
+    samples (:func:`scipy.interpolate.make_interp_spline`), held as piecewise polynomials with a
+    fast scalar path (an integrator asks for one time at a time).
+
+    Parameters
+    ----------
+    x, height : array_like
+        The samples [m], x strictly increasing, at least k + 1 of them.
+    k : int
+        Degree, 3 or 5.
+    """
+
+    def __init__(self, x, height, k: int) -> None:
+        from scipy.interpolate import PPoly, make_interp_spline
+
+        x = np.asarray(x, float)
+        if x.size < k + 1:
+            raise InputError(f"a degree-{k} spline road needs at least {k + 1} samples, the profile has {x.size}; "
+                             "use interpolation = 'linear'")
+        pp = PPoly.from_spline(make_interp_spline(x, np.asarray(height, float), k=k))
+        keep = (pp.x[:-1] >= x[0]) & (pp.x[:-1] < x[-1])  # the knots' intervals inside the samples
+        self.breaks = pp.x[:-1][keep]
+        self.coeffs = pp.c[:, keep]  # (k + 1, m), highest power first
+        self.slope_coeffs = self.coeffs[:-1] * np.arange(k, 0, -1)[:, None]
+        self._b, self._c, self._d = self.breaks.tolist(), self.coeffs.T.tolist(), self.slope_coeffs.T.tolist()
+
+    def _eval(self, x, c, rows):
+        if np.ndim(x) == 0:  # the integrator's path: bisect and Horner on Python floats
+            xx = float(x)
+            i = min(max(bisect.bisect_right(self._b, xx) - 1, 0), len(self._b) - 1)
+            d, acc = xx - self._b[i], 0.0
+            for a in rows[i]:
+                acc = acc * d + a
+            return acc
+        x = np.asarray(x, float)
+        i = np.clip(np.searchsorted(self.breaks, x, side="right") - 1, 0, self.breaks.size - 1)
+        d, acc = x - self.breaks[i], np.zeros_like(x)
+        for a in c:
+            acc = acc * d + a[i]
+        return acc
+
+    def __call__(self, x):
+        """Height [m] at distances x [m] (inside the samples)."""
+        return self._eval(x, self.coeffs, self._c)
+
+    def slope(self, x):
+        """dh/dx [-] at distances x [m], the spline's exact derivative."""
+        return self._eval(x, self.slope_coeffs, self._d)
+
+
 @dataclass(frozen=True)
 class RoadExcitation(Excitation):
     """Base displacement of a vehicle driving over a road at constant speed.
 
-    ``y(t) = h(x0 + v t) - h(x0)``: the road height under the wheel, linearly interpolated between
-    the profile's samples, relative to where it starts (so that y(0) = 0 and a run can start from
+    ``y(t) = h(x0 + v t) - h(x0)``: the road height under the wheel, interpolated between the
+    profile's samples (``interpolation``), relative to where it starts (so that y(0) = 0 and a run can start from
     the static equilibrium; the constant does not change any spectrum). Past the end of the
     duration the height is held.
 
@@ -266,6 +329,10 @@ class RoadExcitation(Excitation):
     measured : RoadProfile or None
         A measured profile to drive over instead (see :meth:`from_csv`); then ``road_class`` is
         None, and seed, dx and the band are not used.
+    interpolation : {"linear", "cubic", "quintic"}
+        Between the samples: linear (kinks at every sample; its rate a central difference), or an
+        interpolating spline of degree 3 (C2) or 5 (C4) with its exact derivative as the rate
+        (:class:`SplineRoad`). The quarter car's road runs use ``"quintic"``.
     """
 
     road_class: str | None
@@ -276,7 +343,9 @@ class RoadExcitation(Excitation):
     n_min: float = N_MIN
     n_max: float = N_MAX
     measured: RoadProfile | None = field(default=None, repr=False)
+    interpolation: str = "linear"
     _profile: RoadProfile = field(init=False, repr=False, compare=False)
+    _spline: SplineRoad | None = field(init=False, repr=False, compare=False, default=None)
 
     def __post_init__(self) -> None:
         checks.positive("speed", self.speed, "velocity")
@@ -299,9 +368,14 @@ class RoadExcitation(Excitation):
                                  f"{profile.length:.6g} m, {profile.length / self.speed:.6g} s at "
                                  f"{self.speed:g} m/s; duration must be <= that")
         object.__setattr__(self, "_profile", profile)
+        if self.interpolation not in INTERPOLATIONS:
+            raise InputError(f"interpolation = {self.interpolation!r}: must be one of {', '.join(INTERPOLATIONS)}")
+        k = INTERPOLATIONS[self.interpolation]
+        object.__setattr__(self, "_spline", None if k == 1 else SplineRoad(profile.x, profile.height, k))
 
     @classmethod
-    def from_csv(cls, path: str | Path, speed: float, duration: float | None = None) -> "RoadExcitation":
+    def from_csv(cls, path: str | Path, speed: float, duration: float | None = None, *,
+                 interpolation: str = "linear") -> "RoadExcitation":
         """Drive over a measured profile read from CSV (columns ``distance [m]``, ``height [mm]``,
         units in the headers; see :meth:`RoadProfile.from_csv`).
 
@@ -317,7 +391,7 @@ class RoadExcitation(Excitation):
         checks.positive("speed", speed, "velocity")
         if duration is None:
             duration = profile.length / float(speed)
-        return cls(None, speed, duration, measured=profile)
+        return cls(None, speed, duration, measured=profile, interpolation=interpolation)
 
     @property
     def profile(self) -> RoadProfile:
@@ -326,8 +400,24 @@ class RoadExcitation(Excitation):
 
     def __call__(self, t):
         p = self._profile
+        if self._spline is not None:
+            if np.ndim(t) == 0:
+                tt = min(max(float(t), 0.0), self.duration)
+                return self._spline(float(p.x[0]) + self.speed * tt) - float(p.height[0])
+            t = np.clip(np.asarray(t, dtype=float), 0.0, self.duration)
+            return self._spline(p.x[0] + self.speed * t) - p.height[0]
         t = np.clip(np.asarray(t, dtype=float), 0.0, self.duration)
         return p(p.x[0] + self.speed * t) - p.height[0]
+
+    def rate(self, t: float, lo: float = -math.inf, hi: float = math.inf) -> float:
+        """dy/dt [m/s]: v dh/dx, exact for a spline road (0 outside [0, duration], where the
+        height is held); a linear road's by the central difference of the base class."""
+        if self._spline is None:
+            return super().rate(t, lo, hi)
+        t = float(t)
+        if not 0.0 <= t <= self.duration:
+            return 0.0
+        return self.speed * self._spline.slope(float(self._profile.x[0]) + self.speed * t)
 
     def max_step(self) -> float:
         """One sample spacing of the profile at the vehicle speed [s]."""
