@@ -21,7 +21,7 @@ import numpy as np
 from ..errors import InputError
 from ..model.suspension import Suspension
 
-__all__ = ["analysis_rig", "quarter_car_linear", "QUARTER_CAR_OUTPUTS", "RoadRun", "road_run"]
+__all__ = ["analysis_rig", "quarter_car_linear", "QUARTER_CAR_OUTPUTS", "RoadRun", "road_run", "road_holding"]
 
 #: The quarter car's outputs a frequency response gives beside the body's transmissibility.
 QUARTER_CAR_OUTPUTS = ("a", "travel", "tyre_force")
@@ -51,6 +51,18 @@ def quarter_car_linear(suspension: Suspension, frequencies) -> dict:
     w = suspension.wheel
     return {"x": X, "a": s * s * X, "travel": X - Xw,
             "tyre_force": (w.tyre_stiffness + s * w.tyre_damping) * (1.0 - Xw)}
+
+
+def road_holding(result, suspension: Suspension, fs: float, discard: float = 0.0) -> tuple:
+    """A quarter car's road holding over a run sampled uniformly at ``fs`` [Hz]: (RMS dynamic
+    tyre load over the static tyre load (M + m_w) g from ``discard`` [s] on [-], time with the
+    tyre off the road [s], when it first left the road [s] or None)."""
+    keep = result.t >= discard
+    static = (suspension.mass + suspension.wheel.mass) * suspension.load.gravity
+    ratio = float(np.sqrt(np.mean(result.signals["tyre_force"][keep] ** 2))) / static
+    off = ~np.asarray(result.signals["contact"], bool)
+    first = float(result.t[np.argmax(off)]) if np.any(off) else None
+    return ratio, float(np.sum(off)) / fs, first
 
 
 @dataclass
@@ -98,12 +110,21 @@ class RoadRun:
                 "notes": list(self.notes)}
 
 
+#: How a road run integrates by default: BDF (on a smooth road 2-3 times fewer right-hand sides than
+#: Radau for the same tolerance; docs/quarter_car.md has the numbers).
+ROAD_SOLVER = ("BDF", 1e-8)
+
+
 def road_run(suspension: Suspension, road_class: str = "C", speed: float = 20.0, duration: float = 20.0, *,
-             seed: int = 0, fs: float = 200.0, discard: float | None = None, options=None) -> RoadRun:
+             seed: int = 0, fs: float = 200.0, discard: float | None = None, options=None,
+             interpolation: str = "quintic") -> RoadRun:
     """Every passive pipe of a quarter car over an ISO 8608 road of ``road_class`` at ``speed``
     [m/s] for ``duration`` [s] (the first ``discard`` seconds left out of the measures, default
     the smaller of 2 s and a fifth of the run; sampled at ``fs`` [Hz]); the same road for every
-    pipe (``seed``)."""
+    pipe (``seed``), interpolated between its samples by ``interpolation``
+    (:class:`airspring.signals.road.RoadExcitation`; the default quintic spline is smooth, so the
+    integrator is not stopped by a kink every sample, and its exact derivative is the tyre
+    damping's road velocity). ``options`` default: BDF at rtol 1e-8 (:data:`ROAD_SOLVER`)."""
     from ..signals.comfort import weighted_rms
     from ..signals.road import RoadExcitation
     from ..solvers.simulate import SolverOptions, simulate_batch
@@ -113,17 +134,19 @@ def road_run(suspension: Suspension, road_class: str = "C", speed: float = 20.0,
     discard = min(2.0, 0.2 * duration) if discard is None else discard
     if not 0.0 <= discard < duration:
         raise InputError(f"discard = {discard} s: must be in [0, duration = {duration} s)")
-    ex = RoadExcitation(road_class, speed, duration, seed=seed)
+    ex = RoadExcitation(road_class, speed, duration, seed=seed, interpolation=interpolation)
     t = np.arange(int(round(duration * fs)) + 1) / fs
     variants = suspension.variants()
-    sims = simulate_batch(variants, ex, duration, rig="quarter", t_eval=t, options=options or SolverOptions())
+    method, rtol = ROAD_SOLVER
+    sims = simulate_batch(variants, ex, duration, rig="quarter", t_eval=t,
+                          options=options or SolverOptions(method=method, rtol=rtol))
     keep = t >= discard
-    static = np.array([(v.mass + v.wheel.mass) * v.load.gravity for v in variants])
     comfort = np.array([weighted_rms(r.signals["a"], fs, "k", discard=discard) for r in sims])
     travel = np.array([float(np.sqrt(np.mean(r.signals["travel"][keep] ** 2))) for r in sims])
-    tyre = np.array([float(np.sqrt(np.mean(r.signals["tyre_force"][keep] ** 2))) for r in sims]) / static
-    lift = np.array([float(np.sum(~r.signals["contact"])) / fs for r in sims])
-    first = [float(r.t[np.argmax(~r.signals["contact"])]) if not np.all(r.signals["contact"]) else None for r in sims]
+    held = [road_holding(r, v, fs, discard) for r, v in zip(sims, variants)]
+    tyre = np.array([h[0] for h in held])
+    lift = np.array([h[1] for h in held])
+    first = [h[2] for h in held]
     notes = list(dict.fromkeys(m for r in sims for m in r.notes))
     return RoadRun(pipes=[v.name for v in variants], comfort=comfort, travel_rms=travel, tyre_load_rms=tyre,
                    lift_time=lift, first_lift=first, speed=float(speed), duration=float(duration),

@@ -1,8 +1,10 @@
 """The switching suspension: a valve that connects the spring to the reservoir through one of
 several pipes (or closes), driven by a controller (Nieto et al. 2008, section 5).
 
-Physics. The states are those of :mod:`airspring.solvers.simulate` (x, v and the two air masses); the
-valve changes only the connection between the chambers (each position is the model core of
+Physics. The states are those of :mod:`airspring.solvers.simulate` on the suspension's rig: the mass
+rig (x, v and the two air masses) or, for a suspension with ``[wheel]``, the quarter car (body
+and wheel, :class:`airspring.model.rigs.QuarterCarRig`, the road as its input and the road's
+velocity as the core's input rate ``edot``); the valve changes only the connection between the chambers (each position is the model core of
 that pipe, :class:`airspring.model.core.Model`; a closed valve is the connection's valve shut),
 applied to whatever pressure difference the switch meets, so air mass is conserved through every
 switch exactly. The positions' laws must have the same states.
@@ -12,6 +14,14 @@ Integration. One stiff solver (Radau) steps through the run; at every control in
 the solver's dense output, and picks the valve position. When the position changes, the solver is
 restarted at that instant from the interpolated state, so each stretch of constant valve position
 is integrated as a smooth problem.
+
+What the controller measures (:class:`~airspring.control.controllers.Measurement`): the input
+(base displacement; on the quarter car the road height under the tyre), the mass's (the body's)
+displacement, velocity and acceleration, and the spring's deflection z - z0 (on the quarter car
+the suspension travel x - x_w, what the height sensor of a levelling valve reads). The rules'
+frequency estimates and PSDs are of the input, as the linear transmissibility their thresholds
+come from is the response to it; the travel is offered as the relative displacement, not used as
+the rules' input: it is already filtered by the suspension and by the valve's own choice.
 
 The controllers (:class:`~airspring.control.controllers.KnownFrequency`,
 :class:`~airspring.control.controllers.ZeroCrossingFrequency`,
@@ -24,7 +34,7 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.integrate import Radau
+from scipy.integrate import BDF, Radau
 
 from ..control.controllers import Controller, Measurement
 from ..errors import InputError, SimulationError
@@ -96,14 +106,16 @@ def simulate_switching(suspension: Suspension, excitation: Excitation, duration:
                        controller: Controller, *, control_period: float = 0.005, closed_position: bool = False,
                        t_eval=None, n_points: int | None = None, options: SolverOptions = SolverOptions(rtol=1e-7),
                        warn: bool = True, name: str = "switching") -> SwitchingResult:
-    """Simulate the mass rig with a valve switching between the suspension's pipes.
+    """Simulate the mass rig (or, with ``[wheel]``, the quarter car) with a valve switching
+    between the suspension's pipes.
 
     Parameters
     ----------
     suspension : Suspension
-        Mass rig with a reservoir and the pipes the valve chooses from.
+        A sprung mass with a reservoir and the pipes the valve chooses from; with ``[wheel]`` it
+        runs on the quarter car.
     excitation : Excitation
-        Base displacement y(t) [m].
+        Base displacement y(t) [m] (the road height on the quarter car).
     duration : float
         [s].
     controller : Controller
@@ -114,8 +126,10 @@ def simulate_switching(suspension: Suspension, excitation: Excitation, duration:
     t_eval : array_like, optional
         Output times [s]; default ``n_points`` (or 200 per second) uniform points.
     options : SolverOptions
+        Tolerances and the method (Radau or BDF; LSODA is not offered here).
     warn : bool
-        Issue :class:`~airspring.errors.ValidityWarning` (one a kind) when the run leaves laminar flow or the stroke.
+        Issue :class:`~airspring.errors.ValidityWarning` (one a kind) when the run leaves laminar flow or the stroke
+        (or hits a stop, or the tyre leaves the road).
     name : str
         The run's name (of its result and in its validity notes).
 
@@ -125,7 +139,11 @@ def simulate_switching(suspension: Suspension, excitation: Excitation, duration:
     """
     run_name = name  # (``name`` names valve positions below)
     if suspension.mass is None:
-        raise InputError("the switching suspension runs on the mass rig: load.mass is not set")
+        raise InputError("the switching suspension runs on the mass rig or the quarter car: load.mass is not set")
+    rig = "quarter" if suspension.is_quarter_car else "mass"
+    stepper = {"Radau": Radau, "BDF": BDF}.get(options.method)
+    if stepper is None:
+        raise InputError(f"options.method = {options.method!r}: the switching engine steps with Radau or BDF")
     if not (duration > 0 and math.isfinite(duration)):
         raise InputError(f"duration = {duration} s: must be > 0")
     if not 0 < control_period <= duration:
@@ -134,7 +152,7 @@ def simulate_switching(suspension: Suspension, excitation: Excitation, duration:
     first = suspension.with_pipe(positions[0])
     models = []
     for name in positions:
-        m = NonlinearModel(first if name == CLOSED else suspension.with_pipe(name), "mass")
+        m = NonlinearModel(first if name == CLOSED else suspension.with_pipe(name), rig)
         if name == CLOSED:
             m.core = m.core.with_open(0, 0.0)
         if models and m.state_names != models[0].state_names:
@@ -165,9 +183,10 @@ def simulate_switching(suspension: Suspension, excitation: Excitation, duration:
         def rate(t):  # the input's rate, where a part (a damper) uses it
             return excitation.rate(min(max(t, lo_t), hi_t), lo_t, hi_t) if model.core.uses_input_rate else 0.0
 
-        return Radau(lambda t, u: model.rhs(t, u, ex(t), rate(t)), t0, u0, t_bound, rtol=options.rtol, atol=atol,
+        return stepper(lambda t, u: model.rhs(t, u, ex(t), rate(t)), t0, u0, t_bound, rtol=options.rtol, atol=atol,
                      max_step=min(max_step, t_bound - t0), jac=lambda t, u: model.jac(t, u, ex(t), rate(t))), ex
 
+    quarter = rig == "quarter"
     u = model.equilibrium()
     t = 0.0
     solver, ex = make_solver(t, u, pos)
@@ -199,10 +218,11 @@ def simulate_switching(suspension: Suspension, excitation: Excitation, duration:
             e = ex(tk)
             du = models[pos].rhs(tk, uk, e, excitation.rate(tk) if model.core.uses_input_rate else 0.0)
             m = Measurement(t=tk, base_displacement=e, mass_displacement=float(uk[0]), mass_velocity=float(uk[1]),
-                            mass_acceleration=float(du[1]), relative_displacement=float(uk[0] - e))
+                            mass_acceleration=float(du[1]),
+                            relative_displacement=float(uk[0] - (uk[2] if quarter else e)))
             new = int(controller.update(m))
             k += 1
-            if new != pos:
+            if new != pos and tk < duration - 1e-12:  # (a decision at the run's end moves nothing)
                 pieces.append((t_old, tk, dense, pos))
                 pos = new
                 switch_times.append(tk)
@@ -248,12 +268,14 @@ def simulate_switching(suspension: Suspension, excitation: Excitation, duration:
             re[sel], ma[sel] = re_j, ma_j
     known = bool(np.any(np.isfinite(re) & (re > 0)))  # NaN where the open pipe's diameter is unknown
     out.update(mass_flow=mdot, reynolds=re if known else None, mach=ma if known else None)
-    res = SimulationResult(t=t_eval, states=U, success=True, message="ok", nfev=int(nfev), rig="mass",
+    res = SimulationResult(t=t_eval, states=U, success=True, message="ok", nfev=int(nfev), rig=rig,
                            name=run_name, atmospheric_pressure=suspension.gas.atmospheric_pressure,
                            state_names=list(model.state_names), **out)
     z_steps = model.outputs(np.array(steps_t), np.array(steps_u).T, excitation)["z"]
     res.validity = validity_notes(run_name, model.spring, np.concatenate([res.z, z_steps]), res.reynolds, res.mach,
-                                  t=np.concatenate([t_eval, np.asarray(steps_t, float)]))
+                                  t=np.concatenate([t_eval, np.asarray(steps_t, float)]),
+                                  **({"stop_force": res.signals["stop_force"]} if suspension.stops else {}),
+                                  **({"contact": res.signals["contact"]} if quarter else {}))
     res.notes = [n.message for n in res.validity]
     if warn:
         warn_validity(res.validity, stacklevel=2)

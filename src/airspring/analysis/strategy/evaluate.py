@@ -33,11 +33,12 @@ __all__ = ["evaluate_strategy"]
 def _simulate(job):
     """Run one job (top level, so that worker processes can pickle it): ``(SwitchingResult or
     None, wall time [s], error message or "")``."""
-    name, suspension, excitation, duration, controller, control_period, t_eval, rtol = job
+    name, suspension, excitation, duration, controller, control_period, t_eval, rtol, method = job
     t0 = time.perf_counter()
     try:
         sw = simulate_switching(suspension, excitation, duration, controller, control_period=control_period,
-                                t_eval=t_eval, options=SolverOptions(rtol=rtol), warn=False, name=name)
+                                t_eval=t_eval, options=SolverOptions(method=method, rtol=rtol), warn=False,
+                                name=name)
     except SimulationError as exc:
         return None, time.perf_counter() - t0, str(exc)
     return sw, time.perf_counter() - t0, ""
@@ -53,8 +54,9 @@ def _check_band(band) -> tuple[float, float]:
     return lo, hi
 
 
-def _build_excitation(kind, band, duration, amplitude, road_class, speed, seed, road_csv, f_tr, opt):
-    """(excitation, duration [s], description dict)."""
+def _build_excitation(kind, band, duration, amplitude, road_class, speed, seed, road_csv, f_tr, opt,
+                      interpolation="linear"):
+    """(excitation, duration [s], description dict); a road interpolated by ``interpolation``."""
     if kind == "stepped":
         f = stepped_frequencies(band, opt.points, f_tr)
         dwell = opt.dwell if duration is None else duration / f.size
@@ -75,10 +77,12 @@ def _build_excitation(kind, band, duration, amplitude, road_class, speed, seed, 
         return ex, T, {"kind": kind, "amplitude_m": amplitude, "f_min_hz": band[0], "f_max_hz": band[1],
                        "ramp_s": T / 2}
     if road_csv is not None:
-        ex = RoadExcitation.from_csv(road_csv, speed, duration)
-        return ex, ex.duration, {"kind": kind, "profile": str(road_csv), "speed_m_s": speed}
-    ex = RoadExcitation(road_class, speed, T, seed=seed)
-    return ex, T, {"kind": kind, "road_class": ex.road_class, "speed_m_s": speed, "seed": seed}
+        ex = RoadExcitation.from_csv(road_csv, speed, duration, interpolation=interpolation)
+        return ex, ex.duration, {"kind": kind, "profile": str(road_csv), "speed_m_s": speed,
+                                 "interpolation": interpolation}
+    ex = RoadExcitation(road_class, speed, T, seed=seed, interpolation=interpolation)
+    return ex, T, {"kind": kind, "road_class": ex.road_class, "speed_m_s": speed, "seed": seed,
+                   "interpolation": interpolation}
 
 
 def evaluate_strategy(suspension: Suspension, excitation_kind: str = "stepped", *, controller: str | None = None,
@@ -92,7 +96,13 @@ def evaluate_strategy(suspension: Suspension, excitation_kind: str = "stepped", 
     ----------
     suspension : Suspension
         The mass rig with a reservoir and at least two pipes; the valve switches between the
-        smallest-C_r pipe (below f_tr) and the largest (above), :func:`strategy_pipes`.
+        smallest-C_r pipe (below f_tr) and the largest (above), :func:`strategy_pipes`. With
+        ``[wheel]`` every run is on the quarter car (:func:`simulate_switching`): f_tr is still
+        the air spring's on the body (the mass rig's linear model: the body mode; the wheel hop
+        is far above the band), the metrics are the body's, ``rms_rattle`` is the travel, and
+        each run adds its road holding (:data:`~.result.QUARTER_CAR_METRICS`); a road is then
+        the quintic spline through its samples, integrated with BDF (as
+        :func:`airspring.analysis.quarter_car.road_run`).
     excitation_kind : {"stepped", "chirp", "startstop", "road"}
     controller : {"known", "estimated", "psd"} or None
         Controller of the switching run; None: ``"known"`` for the sine-type excitations,
@@ -180,8 +190,9 @@ def evaluate_strategy(suspension: Suspension, excitation_kind: str = "stepped", 
     if f_tr is None or not (math.isfinite(t_tr) and t_tr > 0):
         raise InputError(f"the linear model has no transition point (theta = {lin_b.theta:.6g})")
 
+    quarter = suspension.is_quarter_car
     excitation, T, info = _build_excitation(excitation_kind, band, duration, amplitude, road_class, speed,
-                                            seed, road_csv, f_tr, options)
+                                            seed, road_csv, f_tr, options, "quintic" if quarter else "linear")
     if options.control_period > T:
         raise InputError(f"control_period = {options.control_period:g} s: longer than the run ({T:g} s)")
     n = int(math.floor(T * options.sample_rate + 1e-9)) + 1
@@ -206,7 +217,8 @@ def evaluate_strategy(suspension: Suspension, excitation_kind: str = "stepped", 
             ("oracle", "oracle", oracle_label, oracle)]
     jobs += [(p.name, "passive", f"fixed valve {p.name}", FixedValve(p.name)) for p in suspension.pipes]
     rtol = options.rtol or (1e-5 if excitation_kind == "road" else 1e-7)
-    payload = [(name, suspension, excitation, T, ctrl, options.control_period, t_eval, rtol)
+    method = "BDF" if quarter else "Radau"
+    payload = [(name, suspension, excitation, T, ctrl, options.control_period, t_eval, rtol, method)
                for name, _, _, ctrl in jobs]
 
     desc = f"strategy ({excitation_kind})"
@@ -219,7 +231,7 @@ def evaluate_strategy(suspension: Suspension, excitation_kind: str = "stepped", 
     runs, notes, validity = [], [], []
     for (name, kind, label, _), (sw, elapsed, error) in zip(jobs, outputs):
         if sw is None:
-            runs.append(failed_run(name, kind, label, elapsed, error))
+            runs.append(failed_run(name, kind, label, elapsed, error, quarter))
             notes.append(f"run {name!r} failed: {error}")
             continue
         runs.append(measure_run(name, kind, label, sw, elapsed, excitation, excitation_kind, band, f_tr, below,

@@ -12,6 +12,7 @@ from scipy import signal
 
 from ...errors import InputError
 from ...signals.comfort import weighted_rms
+from ..quarter_car import road_holding
 from ...signals.excitation import SteppedSine
 from ...solvers.switching import SwitchingResult
 from .options import StrategyOptions
@@ -223,13 +224,16 @@ def _switch_delays(run: SwitchingResult, t, f_true, f_transition, below, above) 
     return out
 
 
-def failed_run(name, kind, label, elapsed, error) -> StrategyRun:
-    """The :class:`StrategyRun` of a simulation that failed: NaN metrics, ``error`` as message."""
+def failed_run(name, kind, label, elapsed, error, quarter: bool = False) -> StrategyRun:
+    """The :class:`StrategyRun` of a simulation that failed: NaN metrics (with ``quarter`` the
+    quarter car's too), ``error`` as message."""
     nan = math.nan
     return StrategyRun(name=name, kind=kind, controller=label, run=None, rms_transmissibility=nan,
                        peak_transmissibility=nan, wk_rms_acceleration=nan, rms_rattle=nan, max_rattle=nan,
                        switches=0, frequency=np.array([]), transmissibility=np.array([], complex), elapsed=elapsed,
-                       success=False, message=error)
+                       success=False, message=error, tyre_load_rms=nan if quarter else None,
+                       lift_time=nan if quarter else None)
+
 
 
 def measure_run(name, kind, label, sw: SwitchingResult, elapsed, excitation, excitation_kind, band, f_tr, below,
@@ -257,8 +261,10 @@ def measure_run(name, kind, label, sw: SwitchingResult, elapsed, excitation, exc
                              f"{band[0]:g}-{band[1]:g} Hz: Welch bins are {fs / nperseg:.3g} Hz apart")
         freq, T = f[inside], h[inside]
     mag = np.abs(T)
+    quarter = res.rig == "quarter"
     accel = res.force / suspension.mass - suspension.load.gravity
-    rattle = res.x - res.y
+    rattle = res.signals["travel"] if quarter else res.x - res.y
+    tyre, lift, first = road_holding(res, suspension, fs) if quarter else (None, None, None)
     delays, sdelays = [], []
     if kind == "switching" and hasattr(excitation, "frequency_at"):
         tc = np.arange(0, int(round(res.t[-1] / opt.control_period)) + 1) * opt.control_period
@@ -273,4 +279,5 @@ def measure_run(name, kind, label, sw: SwitchingResult, elapsed, excitation, exc
                        rms_rattle=float(np.sqrt(np.mean(rattle**2))),
                        max_rattle=float(np.max(np.abs(rattle))),
                        switches=sw.switches, frequency=np.asarray(freq, float), transmissibility=np.asarray(T),
-                       delays=delays, switch_delays=sdelays, elapsed=elapsed)
+                       delays=delays, switch_delays=sdelays, elapsed=elapsed, tyre_load_rms=tyre, lift_time=lift,
+                       first_lift=first)

@@ -16,14 +16,17 @@ from ...model.validity import notes_to_dicts, warning_lines
 from ...signals.excitation import Excitation
 from ...solvers.switching import SwitchingResult
 
-__all__ = ["METRICS", "METRIC_UNITS", "StrategyRun", "StrategyResult"]
+__all__ = ["METRICS", "QUARTER_CAR_METRICS", "METRIC_UNITS", "StrategyRun", "StrategyResult"]
 
 #: The metrics of every run, in the order of tables and :meth:`StrategyResult.to_dict`.
 METRICS = ("rms_transmissibility", "peak_transmissibility", "wk_rms_acceleration", "rms_rattle",
            "max_rattle", "switches")
 #: Units of the metrics, for tables.
 METRIC_UNITS = {"rms_transmissibility": "-", "peak_transmissibility": "-", "wk_rms_acceleration": "m/s^2",
-                "rms_rattle": "m", "max_rattle": "m", "switches": "-"}
+                "rms_rattle": "m", "max_rattle": "m", "switches": "-", "tyre_load_rms": "-", "lift_time": "s"}
+#: The metrics a quarter car's runs add (road holding): RMS dynamic tyre load over the static tyre
+#: load (M + m_w) g, and the time with the tyre off the road.
+QUARTER_CAR_METRICS = ("tyre_load_rms", "lift_time")
 
 
 @dataclass
@@ -42,9 +45,9 @@ class StrategyRun:
     rms_transmissibility, peak_transmissibility : float
         Over the band [-] (see the module docstring).
     wk_rms_acceleration : float
-        Wk-weighted RMS mass acceleration [m/s^2].
+        Wk-weighted RMS mass acceleration [m/s^2] (the body's on the quarter car).
     rms_rattle, max_rattle : float
-        RMS and largest modulus of z - z0 [m].
+        RMS and largest modulus of z - z0 [m] (the suspension travel x - x_w on the quarter car).
     switches : int
     frequency : ndarray
         Frequencies of the transmissibility [Hz]: the dwells (stepped) or the H1 bins in the band.
@@ -58,6 +61,11 @@ class StrategyRun:
         False when the simulation failed (e.g. the spring left the physical range of its laws):
         then ``run`` is None, the metrics are NaN and ``message`` says why.
     message : str
+    tyre_load_rms, lift_time : float or None
+        The quarter car's (None on the mass rig): RMS dynamic tyre load over the static tyre
+        load [-], time with the tyre off the road [s].
+    first_lift : float or None
+        When the tyre first left the road [s] (None: it never did, or the mass rig).
     """
 
     name: str
@@ -77,6 +85,9 @@ class StrategyRun:
     elapsed: float = 0.0
     success: bool = True
     message: str = ""
+    tyre_load_rms: float | None = None
+    lift_time: float | None = None
+    first_lift: float | None = None
 
     @property
     def delay(self) -> float | None:
@@ -88,9 +99,14 @@ class StrategyRun:
         """Mean delay from a true crossing of f_tr to the valve switching [s]; None if none."""
         return float(np.mean(self.switch_delays)) if self.switch_delays else None
 
+    @property
+    def metric_names(self) -> tuple:
+        """:data:`METRICS`, and :data:`QUARTER_CAR_METRICS` for a quarter car's run."""
+        return METRICS + (QUARTER_CAR_METRICS if self.tyre_load_rms is not None else ())
+
     def metrics(self) -> dict:
-        """The metrics by name (:data:`METRICS`)."""
-        return {k: getattr(self, k) for k in METRICS}
+        """The metrics by name (:attr:`metric_names`)."""
+        return {k: getattr(self, k) for k in self.metric_names}
 
     def to_dict(self) -> dict:
         d = {"name": self.name}
@@ -98,9 +114,16 @@ class StrategyRun:
         d.update({"kind": self.kind, "controller": self.controller, "delay_s": _json_number(self.delay),
                   "switch_delay_s": _json_number(self.switch_delay), "elapsed_s": round(self.elapsed, 3),
                   "success": self.success})
+        if self.tyre_load_rms is not None:
+            d["first_lift_s"] = _json_number(self.first_lift)
         if not self.success:
             d["error"] = self.message
         return d
+
+
+def _ratio(a, b) -> float:
+    """a / b, NaN where b is 0 (a tyre that never lifted)."""
+    return a / b if b != 0 else math.nan
 
 
 def _json_number(v):
@@ -158,6 +181,12 @@ class StrategyResult:
     excitation_info: dict = field(default_factory=dict)
     validity: list = field(default_factory=list)
 
+    @property
+    def metric_names(self) -> tuple:
+        """:data:`METRICS`, and :data:`QUARTER_CAR_METRICS` when the runs are a quarter car's."""
+        quarter = any(r.tyre_load_rms is not None for r in self.runs)
+        return METRICS + (QUARTER_CAR_METRICS if quarter else ())
+
     def run(self, name: str) -> StrategyRun:
         """The run called ``name``."""
         for r in self.runs:
@@ -172,8 +201,8 @@ class StrategyResult:
 
     def best_passive(self, metric: str = "rms_transmissibility") -> StrategyRun | None:
         """The successful passive run with the smallest ``metric``; None if every one failed."""
-        if metric not in METRICS:
-            raise InputError(f"metric = {metric!r}: must be one of {', '.join(METRICS)}")
+        if metric not in self.metric_names:
+            raise InputError(f"metric = {metric!r}: must be one of {', '.join(self.metric_names)}")
         ok = [r for r in self.passive if r.success]
         return min(ok, key=lambda r: getattr(r, metric)) if ok else None
 
@@ -183,14 +212,15 @@ class StrategyResult:
         best = self.best_passive(metric)
         if best is None:
             return math.nan
-        return 1.0 - getattr(self.run(run), metric) / getattr(best, metric)
+        return 1.0 - _ratio(getattr(self.run(run), metric), getattr(best, metric))
 
     def penalty(self, metric: str = "wk_rms_acceleration") -> float:
         """``metric(switching) / metric(oracle) - 1`` [-]: what the realisable controller loses
         against perfect knowledge."""
-        if metric not in METRICS or metric == "switches":
-            raise InputError(f"metric = {metric!r}: must be one of {', '.join(METRICS[:-1])}")
-        return getattr(self.run("switching"), metric) / getattr(self.run("oracle"), metric) - 1.0
+        names = tuple(m for m in self.metric_names if m != "switches")
+        if metric not in names:
+            raise InputError(f"metric = {metric!r}: must be one of {', '.join(names)}")
+        return _ratio(getattr(self.run("switching"), metric), getattr(self.run("oracle"), metric)) - 1.0
 
     # -- output -------------------------------------------------------------------------------
     def to_dict(self) -> dict:
@@ -199,8 +229,9 @@ class StrategyResult:
         ``delay_s``, ``switch_delay_s``, ``elapsed_s``), and ``excitation``, ``controller``,
         ``duration_s``, ``band_hz``, ``best_passive``, ``improvement_vs_best_passive``,
         ``penalty_vs_oracle``, ``notes``, ``validity`` (kind, worst value, limit, run, where,
-        message), ``elapsed_s``. Non-finite numbers become null."""
-        metrics = METRICS[:-1]
+        message), ``elapsed_s``. Non-finite numbers become null. A quarter car's runs add
+        :data:`QUARTER_CAR_METRICS` and ``first_lift_s``."""
+        metrics = tuple(m for m in self.metric_names if m != "switches")
         return {
             "f_transition": self.f_transition,
             "transmissibility_at_transition": self.transmissibility_at_transition,
@@ -225,7 +256,7 @@ class StrategyResult:
         from ...io.results import write_table
 
         cols = {"name": [r.name for r in self.runs], "kind": [r.kind for r in self.runs]}
-        for m in METRICS:
+        for m in self.metric_names:
             cols[m] = np.array([getattr(r, m) for r in self.runs], dtype=float if m != "switches" else int)
         cols["delay_s"] = np.array([np.nan if r.delay is None else r.delay for r in self.runs])
         cols["switch_delay_s"] = np.array([np.nan if r.switch_delay is None else r.switch_delay for r in self.runs])
@@ -237,11 +268,12 @@ class StrategyResult:
                 f"{self.duration:.6g} s, band {self.band[0]:g}-{self.band[1]:g} Hz\n"
                 f"transition: f_tr = {self.f_transition:.6g} Hz, |X/Y|_tr = "
                 f"{self.transmissibility_at_transition:.6g}; below: {self.below}, above: {self.above}")
-        header = ["run"] + [f"{m} [{METRIC_UNITS[m]}]" for m in METRICS] + ["delay [s]"]
-        rows = [[r.name] + ([getattr(r, m) for m in METRICS] if r.success else ["failed"] * len(METRICS))
+        names = self.metric_names
+        header = ["run"] + [f"{m} [{METRIC_UNITS[m]}]" for m in names] + ["delay [s]"]
+        rows = [[r.name] + ([getattr(r, m) for m in names] if r.success else ["failed"] * len(names))
                 + ["-" if r.delay is None else r.delay] for r in self.runs]
         lines = warning_lines(self.validity) + [head, text_table(rows, header)]
-        for m in ("rms_transmissibility", "wk_rms_acceleration"):
+        for m in ("rms_transmissibility", "wk_rms_acceleration") + names[len(METRICS):len(METRICS) + 1]:
             best, imp, pen = self.best_passive(m), self.improvement(m), self.penalty(m)
             if best is None or not math.isfinite(imp):
                 lines.append(f"{m}: no comparison with the passive pipes (runs failed)")
