@@ -12,7 +12,7 @@ import pytest
 import airspring
 
 #: Libraries a closed-form command must not need.
-HEAVY = ("scipy", "matplotlib", "dask", "distributed", "xarray", "h5netcdf", "tqdm")
+HEAVY = ("scipy", "matplotlib", "dask", "distributed", "xarray", "h5netcdf", "tqdm", "bokeh", "tornado", "playwright")
 
 _WRAPPER = """
 import contextlib, io, json, runpy, sys
@@ -69,7 +69,8 @@ def test_presets_loads_no_heavy_library_and_no_pint():
     assert "pint" not in mods
     assert not [m for m in mods if m.startswith(("airspring.solvers", "airspring.analysis", "airspring.sweep",
                                                  "airspring.design", "airspring.plotting",
-                                                 "airspring.identification", "airspring.control.controllers"))]
+                                                 "airspring.identification", "airspring.control.controllers",
+                                                 "airspring.explore"))]
 
 
 def test_linear_loads_only_the_model(linear_modules):

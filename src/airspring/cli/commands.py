@@ -338,12 +338,14 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_reproduce)
 
     from .design import add_cli as add_design_cli
+    from .explore import add_cli as add_explore_cli
     from .strategy import add_cli as add_strategy_cli
     from .sweep import add_cli as add_sweep_cli
 
     add_sweep_cli(sub)
     add_strategy_cli(sub)
     add_design_cli(sub)
+    add_explore_cli(sub)
     return ap
 
 

@@ -1,0 +1,429 @@
+"""The explorer's Bokeh document: controls for every key of the design, the registered views
+(:mod:`.views`), pins to compare designs, downloads, and the sweep tab (:mod:`.sweep_tab`).
+
+Every control edits a key of the design (:mod:`.design`); each change rebuilds the suspension
+through the config reader, so an invalid value shows the reader's message beside its control and
+the views keep the last valid curves. The page's URL carries the design (its query string).
+"""
+
+from __future__ import annotations
+
+import base64
+import html
+import math
+import re
+import time
+
+import numpy as np
+
+from ..errors import InputError
+from ..model.linear import LinearModel
+from ..model.suspension import Suspension
+from ..units import to_si
+from . import design as designs
+from .export import curves_png, design_toml
+from .views import VIEWS, Settings, ViewData, compute_all, curves_csv, nonlinear_overlay
+
+__all__ = ["Explorer", "make_document", "css_class"]
+
+#: Line colours per pipe (Bokeh's Category10).
+COLORS = ("#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22",
+          "#17becf")
+#: The most designs pinned at once.
+MAX_PINS = 6
+#: The settings controls: name -> (label, kind, default text, limits for counts).
+SETTINGS = {
+    "fmin": ("lowest frequency [Hz]", "frequency", "0.1 Hz"),
+    "fmax": ("highest frequency [Hz]", "frequency", "10 Hz"),
+    "points": ("points per linear curve", "count", "200"),
+    "amplitude": ("stiffness rig and Carding amplitude [m]", "length", "5 mm"),
+    "base_amplitude": ("mass rig base amplitude [m]", "length", "1.5 mm"),
+    "carding_frequency": ("Carding frequency [Hz]", "frequency", "1 Hz"),
+    "step_size": ("step size [m]", "length", "10 mm"),
+    "step_duration": ("step duration [s]", "time", "6 s"),
+    "mass_low": ("load range from [kg]", "mass", "80 kg"),
+    "mass_high": ("load range to [kg]", "mass", "200 kg"),
+    "overlay_points": ("nonlinear overlay points", "count", "60"),
+}
+_COUNTS = {"points": (10, 2000), "overlay_points": (5, 200)}
+
+_DOWNLOAD_JS = """
+const d = source.data;
+if (!d.name || !d.name.length) { return; }
+const bin = atob(d.b64[0]);
+const bytes = new Uint8Array(bin.length);
+for (let i = 0; i < bin.length; i++) { bytes[i] = bin.charCodeAt(i); }
+const a = document.createElement("a");
+a.href = URL.createObjectURL(new Blob([bytes], {type: d.mime[0]}));
+a.download = d.name[0];
+document.body.appendChild(a);
+a.click();
+a.remove();
+"""
+_URL_JS = """
+const q = source.data.q[0] || "";
+window.history.replaceState(null, "", window.location.pathname + (q ? "?" + q : ""));
+"""
+
+
+def css_class(key: str) -> str:
+    """The CSS class of a key's control (``ctl-spring-height``): letters, digits and dashes."""
+    return "ctl-" + re.sub(r"[^A-Za-z0-9]+", "-", key).strip("-")
+
+
+def _esc(text) -> str:
+    return html.escape(str(text))
+
+
+def _settings_from(texts: dict) -> tuple[Settings | None, dict]:
+    """Settings from the settings controls' texts; ``(None, {name: message})`` where one is invalid."""
+    values, errors = {}, {}
+    for name, (label, kind, _) in SETTINGS.items():
+        text = texts.get(name, "")
+        try:
+            if kind == "count":
+                lo, hi = _COUNTS[name]
+                if not re.fullmatch(r"\s*\d{1,6}\s*", text or "") or not lo <= int(text) <= hi:
+                    raise InputError(f"{name} = {text!r}: must be a whole number in [{lo}, {hi}]")
+                values[name] = int(text)
+            else:
+                v = to_si(text, kind, name=name)
+                if not (math.isfinite(v) and v > 0):
+                    raise InputError(f"{name} = {text!r}: must be > 0")
+                values[name] = v
+        except InputError as exc:
+            errors[name] = str(exc)
+    if not errors:
+        if values["fmin"] >= values["fmax"]:
+            errors["fmax"] = f"fmax = {texts['fmax']!r}: must be above fmin = {texts['fmin']!r}"
+        if values["mass_low"] >= values["mass_high"]:
+            errors["mass_high"] = f"mass range: {texts['mass_high']!r} must be above {texts['mass_low']!r}"
+    if errors:
+        return None, errors
+    return Settings(fmin=values["fmin"], fmax=values["fmax"], points=values["points"], amplitude=values["amplitude"],
+                    base_amplitude=values["base_amplitude"], carding_frequency=values["carding_frequency"],
+                    step_size=values["step_size"], step_duration=values["step_duration"],
+                    mass_range=(values["mass_low"], values["mass_high"]),
+                    overlay_points=values["overlay_points"]), {}
+
+
+def _keys(design: dict) -> list | None:
+    """The keys of the controls of a design (its fields, then keys no schema has); None when the
+    design has no shape (a key that names no table)."""
+    try:
+        fs = [f.key for f in designs.fields(designs.to_data(design))]
+    except InputError:
+        return None
+    return fs + [k for k in design if k not in set(fs)]
+
+
+def summary_html(s: Suspension) -> str:
+    """The linear model's numbers per pipe as an HTML table (f_n, damping, transition point)."""
+    rows = []
+    for v in s.variants():
+        try:
+            lm = LinearModel.from_suspension(v)
+        except InputError as exc:
+            rows.append(f"<tr><td>{_esc(v.name)}</td><td colspan=6>{_esc(exc)}</td></tr>")
+            continue
+
+        def num(x, fmt=".5g"):
+            return "-" if x is None else format(float(x), fmt)
+        rows.append(f"<tr data-pipe='{_esc(v.name)}'><td>{_esc(v.name)}</td><td>{num(lm.natural_frequency)}</td>"
+                    f"<td>{num(lm.damping_ratio, '.4g')}</td><td class='f_transition'>{num(lm.transition_frequency)}"
+                    f"</td><td>{num(lm.transmissibility_at_transition, '.5g')}</td><td>{num(lm.K, '.5g')}</td>"
+                    f"<td>{num(lm.K_S, '.5g')}</td></tr>")
+    head = ("<tr><th>pipe</th><th>f_n [Hz]</th><th>damping ratio</th><th>f_tr [Hz]</th><th>|X/Y|_tr</th>"
+            "<th>K [N/m]</th><th>K_S [N/m]</th></tr>")
+    return f"<table class='summary'>{head}{''.join(rows)}</table>"
+
+
+class Explorer:
+    """One browser session: the design, its controls, the views and what they draw.
+
+    Parameters
+    ----------
+    base : Suspension
+        The design the session starts from (the CONFIG given to ``airspring explore``).
+    arguments : dict
+        The page request's query arguments (a design carried by a link), ``{key: [bytes]}``.
+    """
+
+    def __init__(self, base: Suspension, arguments: dict | None = None) -> None:
+        from bokeh.layouts import column, row
+        from bokeh.models import Button, ColumnDataSource, CustomJS, Div, TabPanel, Tabs, TextInput
+
+        self.base = base
+        self.suspension = base  # the last valid design's suspension
+        self.data: dict = {}
+        self.overlay: dict = {}
+        self.pins: list = []
+        self.timings: dict = {}
+        linked, message = designs.from_query(arguments or {})
+        self.design = linked or designs.from_suspension(base)
+        self.status = Div(text="", name="status", css_classes=["status"], width=900)
+        self.summary = Div(text="", name="summary", width=900)
+        self.download = ColumnDataSource(data={"name": [], "mime": [], "b64": []}, name="download")
+        self.download.js_on_change("data", CustomJS(args={"source": self.download}, code=_DOWNLOAD_JS))
+        self.url = ColumnDataSource(data={"q": [""]}, name="url")
+        self.url.js_on_change("data", CustomJS(args={"source": self.url}, code=_URL_JS))
+
+        self.setting_inputs, self.setting_errors = {}, {}
+        for name, (label, _, default) in SETTINGS.items():
+            w = TextInput(title=label, value=default, width=260, css_classes=[css_class("set." + name)])
+            w.on_change("value", lambda attr, old, new: self.refresh())
+            self.setting_inputs[name] = w
+            self.setting_errors[name] = Div(text="", css_classes=["error", css_class("err.set." + name)], width=260)
+        self.settings = Settings()
+
+        self.controls = column(name="controls", width=300)
+        self.inputs: dict = {}
+        self.errors: dict = {}
+        buttons = []
+        for label, action, cls in (("Nonlinear overlay (harmonic balance)", self.run_overlay, "btn-overlay"),
+                                   ("Pin this design", self.pin, "btn-pin"), ("Clear pins", self.clear_pins, "btn-clear"),
+                                   ("Download TOML", self.send_toml, "btn-toml"),
+                                   ("Download CSV", self.send_csv, "btn-csv"), ("Download PNG", self.send_png, "btn-png")):
+            b = Button(label=label, css_classes=[cls], width=260)
+            b.on_click(action)
+            buttons.append(b)
+        self.figures = self._figures()
+        settings = column([Div(text="<b>Settings</b>")]
+                          + [w for n in SETTINGS for w in (self.setting_inputs[n], self.setting_errors[n])])
+        views = column([self.status, self.summary] + self.figures["layout"])
+        design_tab = row(column(buttons + [self.controls]), views, settings)
+        from .sweep_tab import SweepTab
+
+        self.sweep = SweepTab(self)
+        self.layout = Tabs(tabs=[TabPanel(child=design_tab, title="Design"),
+                                 TabPanel(child=self.sweep.layout, title="Sweep")])
+        self._build_controls()
+        self.refresh(message)
+
+    # -- controls ------------------------------------------------------------------------------
+    def _build_controls(self) -> None:
+        from bokeh.models import Div, TextInput
+
+        try:
+            data = designs.to_data(self.design)
+        except InputError:
+            data = designs.to_data(designs.from_suspension(self.suspension))
+        fs = designs.fields(data)
+        known = {f.key for f in fs}
+        extra = [k for k in self.design if k not in known]  # keys no schema has: shown, so the error is seen
+        if _keys(self.design) is None:
+            fs, extra = designs.fields(data), []
+        children, self.inputs, self.errors = [], {}, {}
+        section = None
+        for key, f in [(f.key, f) for f in fs] + [(k, None) for k in extra]:
+            sec = f.section if f is not None else key.rpartition(".")[0]
+            if sec != section:
+                children.append(Div(text=f"<b>[{_esc(sec)}]</b>"))
+                section = sec
+            name = f.name if f is not None else key.rpartition(".")[2]
+            unit = f" [{f.unit}]" if f is not None and f.unit else ""
+            hint = "" if f is None or f.default is None else f"default {f.default}"
+            w = TextInput(title=f"{name}{unit}", value=self.design.get(key, ""), placeholder=hint,
+                          width=280, css_classes=[css_class(key)], description=f.doc if f is not None and f.doc else None)
+            w.on_change("value", lambda attr, old, new, key=key: self.set_key(key, new))
+            err = Div(text="", css_classes=["error", css_class("err." + key)], width=280,
+                      styles={"color": "#b00020"})
+            self.inputs[key], self.errors[key] = w, err
+            children += [w, err]
+        self.controls.children = children
+        self._fields = list(self.inputs)
+
+    def set_key(self, key: str, text: str) -> None:
+        """A control changed: the design's key takes its text, and everything follows."""
+        self.design = dict(self.design)
+        self.design[key] = text
+        self.refresh()
+
+    def set_design(self, design: dict, message: str | None = None) -> None:
+        """Load another design (a sweep's point) into the controls."""
+        self.design = dict(design)
+        self._build_controls()
+        self.refresh(message)
+
+    # -- recompute and draw ---------------------------------------------------------------------
+    def refresh(self, message: str | None = None) -> None:
+        """Validate the design and the settings; on success recompute and redraw every view,
+        otherwise show the messages and keep the last valid curves."""
+        started = time.perf_counter()
+        settings, serrors = _settings_from({n: w.value for n, w in self.setting_inputs.items()})
+        for n, d in self.setting_errors.items():
+            d.text = _esc(serrors.get(n, ""))
+        s, error, key = designs.build(self.design)
+        shape_changed = _keys(self.design) not in (None, self._fields)
+        if shape_changed:  # a law changed: its keys are other keys
+            self._build_controls()
+        for k, d in self.errors.items():
+            d.text = _esc(error) if k == key else ""
+        notes = [message] if message else []
+        if error is not None:
+            self.status.text = (f"<span class='design-error' style='color:#b00020'>invalid design: {_esc(error)}"
+                                "</span> (the curves are the last valid design's)")
+            return
+        if settings is None:
+            self.status.text = "<span style='color:#b00020'>invalid settings (see the settings column)</span>"
+            return
+        self.settings = settings
+        if s != self.suspension:
+            self.overlay = {}  # computed for another design
+        self.suspension = s
+        t0 = time.perf_counter()
+        self.data = compute_all(s, settings)
+        self.timings["compute_s"] = time.perf_counter() - t0
+        self.summary.text = summary_html(s)
+        self.url.data = {"q": [designs.to_query(self.design)]}
+        self.draw()
+        self.timings["refresh_s"] = time.perf_counter() - started
+        self.status.text = (f"<span class='design-ok'>design valid: {len(s.variants())} pipe(s); linear views "
+                            f"computed in {self.timings['compute_s'] * 1e3:.0f} ms</span>"
+                            + "".join(f"<br>{_esc(n)}" for n in notes))
+
+    def _figures(self) -> dict:
+        from bokeh.models import ColumnDataSource, Div, HoverTool, TapTool
+        from bokeh.plotting import figure
+        from bokeh.events import Tap
+
+        out: dict = {"layout": [], "sources": {}}
+        shared = None
+        for name, view in VIEWS.items():
+            kw = {"x_axis_type": "log" if view.x_log else "linear", "y_axis_type": "log" if view.y_log else "linear"}
+            if view.group == "frequency" and shared is not None:
+                kw["x_range"] = shared.x_range
+            fig = figure(title=view.title, width=880, height=300, x_axis_label=view.x_label,
+                         y_axis_label=view.y_label, name=f"fig:{name}", tools="pan,wheel_zoom,box_zoom,reset,save",
+                         **kw)
+            if view.group == "frequency" and shared is None:
+                shared = fig
+            src = {k: ColumnDataSource(data=dict(xs=[], ys=[], color=[], label=[], dash=[]), name=f"{k}:{name}")
+                   for k in ("lines", "overlay", "pinned")}
+            pinned = fig.multi_line("xs", "ys", source=src["pinned"], color="#999999", line_width=1.5,
+                                    line_dash="dashed")
+            fig.multi_line("xs", "ys", source=src["lines"], color="color", line_width=2, line_dash="dash",
+                           legend_field="label")
+            over = fig.multi_line("xs", "ys", source=src["overlay"], color="color", line_width=2.5,
+                                  line_dash="dashdot")
+            src["marks"] = ColumnDataSource(data=dict(x=[], y=[], label=[], color=[]), name=f"marks:{name}")
+            src["flags"] = ColumnDataSource(data=dict(x=[], y=[], kind=[], message=[]), name=f"flags:{name}")
+            m = fig.scatter("x", "y", source=src["marks"], size=9, color="color", line_color="black")
+            fl = fig.scatter("x", "y", source=src["flags"], size=11, marker="x", color="#b00020", line_width=2)
+            fig.add_tools(HoverTool(renderers=[m], tooltips=[("", "@label"), ("x", "@x"), ("y", "@y")]),
+                          HoverTool(renderers=[pinned, over], tooltips=[("", "@label")]),
+                          HoverTool(renderers=[fl], tooltips=[("validity", "@message")]))
+            fig.legend.location = "top_right"
+            fig.legend.label_text_font_size = "8pt"
+            if view.group == "frequency":  # a click on a frequency sets the Carding loop's frequency
+                fig.add_tools(TapTool())
+                fig.on_event(Tap, self._tap_frequency)
+            note = Div(text="", name=f"note:{name}", width=880, css_classes=[f"note-{name}"])
+            out["sources"][name] = (fig, src, note)
+            out["layout"] += [fig, note]
+        return out
+
+    def _tap_frequency(self, event) -> None:
+        if event.x is not None and event.x > 0:
+            self.setting_inputs["carding_frequency"].value = f"{event.x:.4g} Hz"
+
+    def _lines(self, curves, colors) -> dict:
+        d = dict(xs=[], ys=[], color=[], label=[], dash=[])
+        for c in curves:
+            y = np.asarray(c.y, float)
+            d["xs"].append(np.asarray(c.x, float).tolist())
+            d["ys"].append(np.where(np.isfinite(y), y, np.nan).tolist())
+            d["color"].append(colors.get(c.group, "#444444"))
+            d["label"].append(c.label)
+            d["dash"].append(c.dash)
+        return d
+
+    def draw(self) -> None:
+        """Put the view data, the overlay and the pins into the figures' sources."""
+        colors = {v.name: COLORS[i % len(COLORS)] for i, v in enumerate(self.suspension.variants())}
+        for name, (fig, src, note) in self.figures["sources"].items():
+            d = self.data.get(name)
+            texts = []
+            if isinstance(d, ViewData):
+                src["lines"].data = self._lines(d.curves, colors)
+                src["marks"].data = dict(x=[m.x for m in d.marks], y=[m.y for m in d.marks],
+                                         label=[m.label for m in d.marks],
+                                         color=[colors.get(m.group, "#000000") for m in d.marks])
+                src["flags"].data = dict(x=[f.x for f in d.flags], y=[f.y for f in d.flags],
+                                         kind=[f.kind for f in d.flags], message=[f.message for f in d.flags])
+                texts += d.notes
+                if d.flags:
+                    kinds = sorted({f.kind for f in d.flags})
+                    texts.append(f"validity flags (red x, hover for the message): {', '.join(kinds)} at "
+                                 f"{len(d.flags)} point(s) (linear model at the settings' amplitude)")
+            else:
+                for k in ("lines", "marks", "flags"):
+                    src[k].data = {c: [] for c in src[k].data}
+                texts.append(f"<b class='unavailable'>{_esc(d)}</b>" if d else "")
+            o = self.overlay.get(name)
+            if isinstance(o, ViewData):
+                src["overlay"].data = self._lines(o.curves, colors)
+                texts += [f"nonlinear: {n}" for n in o.notes]
+                if o.flags:
+                    src["flags"].data = {k: list(v) + [getattr(f, k) for f in o.flags]
+                                         for k, v in src["flags"].data.items()}
+            else:
+                src["overlay"].data = dict(xs=[], ys=[], color=[], label=[], dash=[])
+                if isinstance(o, str):
+                    texts.append(_esc(o))
+            pinned = [c for i, (label, pdata) in enumerate(self.pins) if isinstance(pdata.get(name), ViewData)
+                      for c in pdata[name].curves]
+            src["pinned"].data = self._lines(pinned, {})
+            note.text = "<br>".join(t if t.startswith("<b") else _esc(t) for t in texts if t)
+
+    # -- actions -------------------------------------------------------------------------------
+    def run_overlay(self) -> None:
+        """The nonlinear model (harmonic balance) at the settings' amplitudes, overlaid."""
+        t0 = time.perf_counter()
+        self.overlay = nonlinear_overlay(self.suspension, self.settings)
+        self.timings["overlay_s"] = time.perf_counter() - t0
+        self.draw()
+        self.status.text = (f"<span class='overlay-done'>nonlinear overlay ({self.settings.overlay_points} points) "
+                            f"computed in {self.timings['overlay_s']:.2f} s</span>")
+
+    def pin(self) -> None:
+        """Keep the current curves (grey, dashed) to compare the next design with."""
+        self.pins = (self.pins + [(f"pin {len(self.pins) + 1}", self._relabel(len(self.pins) + 1))])[-MAX_PINS:]
+        self.draw()
+
+    def _relabel(self, k: int) -> dict:
+        out = {}
+        for name, d in self.data.items():
+            if isinstance(d, ViewData):
+                out[name] = ViewData(curves=[type(c)(f"pin {k}: {c.label}", c.x, c.y, "", "dashed") for c in d.curves])
+        return out
+
+    def clear_pins(self) -> None:
+        self.pins = []
+        self.draw()
+
+    def _send(self, name: str, mime: str, content: bytes) -> None:
+        self.download.data = {"name": [name], "mime": [mime], "b64": [base64.b64encode(content).decode("ascii")]}
+
+    def send_toml(self) -> None:
+        """Download the last valid design as TOML (what ``airspring`` reads back)."""
+        self._send("design.toml", "application/toml", design_toml(self.suspension).encode("utf-8"))
+
+    def send_csv(self) -> None:
+        self._send("curves.csv", "text/csv", curves_csv({**self.data, **{f"{k} (nonlinear)": v for k, v in
+                                                                          self.overlay.items()}}).encode("utf-8"))
+
+    def send_png(self) -> None:
+        self._send("curves.png", "image/png", curves_png(self.data))
+
+
+def make_document(doc, base: Suspension) -> Explorer:
+    """Build a session's document (Bokeh's application handler calls this)."""
+    request = getattr(doc.session_context, "request", None)
+    arguments = getattr(request, "arguments", None) or {}
+    ex = Explorer(base, arguments)
+    doc.add_root(ex.layout)
+    for model in (ex.download, ex.url):  # drawn by nothing: roots, so the page has them and their callbacks
+        doc.add_root(model)
+    doc.title = "airspring explore"
+    return ex

@@ -1,0 +1,288 @@
+"""The design the explorer edits: a config as the TOML reader sees it, one text per key.
+
+A design is a flat mapping ``"section.key" -> text`` (``"spring.height" -> "130 mm"``,
+``"pipes.NAME.restriction" -> "1.4e-7 m^3/(Pa*s)"``); :func:`to_data` turns it into the nested
+mapping :func:`airspring.io.config.parse_config` reads, so a design is validated by the config
+reader itself and its errors are the reader's messages. :func:`fields` lists every key a design can
+have, generated from the schemas (:data:`airspring.io.config.SCHEMA`, the laws' ``parameters`` from
+the registries, :data:`airspring.io.vehicle_config.VEHICLE_SCHEMA`). No Bokeh here: the browser app
+(:mod:`.app`) is a view of these functions.
+"""
+
+from __future__ import annotations
+
+import re
+import tomllib
+from dataclasses import dataclass
+from urllib.parse import urlencode
+
+from ..errors import ConfigError, InputError
+from ..io.config import SCHEMA, parse_config
+from ..io.toml_writer import suspension_to_toml
+from ..io.vehicle_config import VEHICLE_SCHEMA
+from ..model.suspension import Suspension
+from ..physics.chambers import chamber_law
+from ..physics.flow import FLOW_LAWS, default_flow_law, flow_law
+from ..units import UNITS
+
+__all__ = ["Field", "fields", "from_suspension", "to_data", "build", "error_key", "to_query", "from_query",
+           "MAX_QUERY_KEYS", "MAX_VALUE_CHARS"]
+
+#: Sections of :data:`SCHEMA` that are single tables (pipes are per name).
+_TABLES = ("spring", "reservoir", "gas", "load")
+#: The most keys a link may carry, and the longest value (longer ones are refused, not parsed).
+MAX_QUERY_KEYS = 400
+MAX_VALUE_CHARS = 200
+#: Keys a design carries that are not quantities (a file name cannot be given in the browser).
+_NOT_EDITABLE = {"characterization", "table"}
+
+
+@dataclass(frozen=True)
+class Field:
+    """One key of a design.
+
+    Attributes
+    ----------
+    key : str
+        ``"section.key"`` or ``"pipes.NAME.key"``.
+    section : str
+        ``"spring"``, ``"pipes.NAME"``, ...
+    kind : str
+        A quantity kind of :data:`airspring.units.UNITS`, ``"bool"``, ``"name"``, ``"path"`` or a
+        law's unit expression.
+    unit : str
+        The SI unit shown beside the control (empty: dimensionless, a name or a boolean).
+    default : object
+        The default as written in a config (None: none, or required).
+    doc : str
+        One line: what the key is (a law's parameter: its ``doc``; a law's key: the law).
+    """
+
+    key: str
+    section: str
+    kind: str
+    unit: str
+    default: object = None
+    doc: str = ""
+
+    @property
+    def name(self) -> str:
+        """The key within its table."""
+        return self.key[len(self.section) + 1:]
+
+
+def _unit(kind: str) -> str:
+    if kind in ("bool", "name", "path", "dimensionless"):
+        return ""
+    return UNITS.get(kind, kind)
+
+
+def _field(section: str, name: str, kind: str, default=None, doc: str = "") -> Field:
+    return Field(f"{section}.{name}", section, kind, _unit(kind), default, doc)
+
+
+def _law_name(data: dict, section: str, key: str):
+    sec = data.get(section) if "." not in section else data.get("pipes", {}).get(section.split(".", 1)[1])
+    value = sec.get(key) if isinstance(sec, dict) else None
+    return value if isinstance(value, str) else None
+
+
+def fields(data: dict) -> list[Field]:
+    """Every key a design of this shape can have, in the order of a written config.
+
+    Parameters
+    ----------
+    data : dict
+        The design as nested TOML data (:func:`to_data`): which pipes it has, which laws they
+        name, which vehicle tables are present decide the keys of those tables.
+
+    Returns
+    -------
+    list of Field
+    """
+    thermal = _law_name(data, "gas", "thermal")
+    try:
+        claw = chamber_law(thermal) if thermal else None
+    except InputError:
+        claw = None
+    out: list[Field] = []
+    for section in _TABLES:
+        if section == "reservoir" and "reservoir" not in data:
+            continue
+        for name, (kind, default) in SCHEMA[section].items():
+            if name not in _NOT_EDITABLE:
+                out.append(_field(section, name, kind, default))
+        if claw is not None:
+            own = claw.parameters if section == "gas" else claw.chamber_parameters if section != "load" else {}
+            for name, p in own.items():
+                out.append(_field(section, name, p.unit, p.default, f"{claw.name}: {p.doc}"))
+        if section == "reservoir":
+            out.extend(_pipe_fields(data))
+    if "reservoir" not in data:
+        out.extend(_pipe_fields(data))
+    for table, keys in VEHICLE_SCHEMA.items():
+        if table in data:
+            out.extend(_field(table, name, kind, default) for name, (kind, default) in keys.items()
+                       if name not in _NOT_EDITABLE)
+    return out
+
+
+def _pipe_fields(data: dict) -> list[Field]:
+    pipes = data.get("pipes") if isinstance(data.get("pipes"), dict) else {}
+    sections = ["pipe"] if "pipe" in data else [f"pipes.{name}" for name in pipes]
+    out = []
+    for section in sections:
+        sec = data["pipe"] if section == "pipe" else pipes[section.split(".", 1)[1]]
+        for name, (kind, default) in SCHEMA["pipe"].items():
+            out.append(_field(section, name, kind, default, "flow law: " + ", ".join(FLOW_LAWS.names())
+                              if name == "law" else ""))
+        given = _law_name(data, section, "law")
+        try:
+            law = flow_law(given if given else default_flow_law(isinstance(sec, dict) and "restriction" in sec))
+        except InputError:
+            continue
+        for name, p in law.parameters.items():
+            out.append(_field(section, name, p.unit, p.default, f"{law.name}: {p.doc}"))
+    return out
+
+
+def _text(value) -> str:
+    """A TOML value as the text a control shows (a string without quotes)."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    return value if isinstance(value, str) else repr(value)
+
+
+def _flatten(data: dict, prefix: str = "") -> dict[str, str]:
+    out = {}
+    for k, v in data.items():
+        key = f"{prefix}{k}"
+        if isinstance(v, dict):
+            out.update(_flatten(v, key + "."))
+        else:
+            out[key] = _text(v)
+    return out
+
+
+def from_suspension(suspension: Suspension) -> dict[str, str]:
+    """The design of a suspension: every key :func:`suspension_to_toml` writes, as text."""
+    return _flatten(tomllib.loads(suspension_to_toml(suspension)))
+
+
+def _value(text: str):
+    """A control's text as a TOML value: a number or boolean where it reads as one, else a string."""
+    t = text.strip()
+    if t.startswith('"') and t.endswith('"') and len(t) >= 2:
+        return t[1:-1]
+    if re.fullmatch(r"[+-]?(\d[\d_]*(\.\d*)?|\.\d+)([eE][+-]?\d+)?|true|false|[+-]?(inf|nan)", t):
+        try:
+            return tomllib.loads(f"v = {t}")["v"]
+        except tomllib.TOMLDecodeError:
+            pass
+    return t
+
+
+def _split(key: str) -> list[str]:
+    """``"pipes.NAME.key"`` -> ``["pipes", "NAME", "key"]`` (a name may hold dots); else section, key."""
+    if key.startswith("pipes."):
+        head, _, last = key[len("pipes."):].rpartition(".")
+        return ["pipes", head, last] if head else ["pipes", last]
+    return key.split(".", 1) if "." in key else [key]
+
+
+def to_data(design: dict[str, str]) -> dict:
+    """The nested TOML data of a design; empty texts are keys not given.
+
+    Raises
+    ------
+    ConfigError
+        A key that does not name a table's key (``"spring"`` alone, or an empty part).
+    """
+    data: dict = {}
+    for key, text in design.items():
+        parts = _split(key)
+        if len(parts) < 2 or not all(parts):
+            raise ConfigError(f"{key!r}: not a config key; keys are section.key, e.g. spring.height, "
+                              f"or pipes.NAME.key")
+        node = data
+        for p in parts[:-1]:
+            child = node.setdefault(p, {})
+            if not isinstance(child, dict):
+                raise ConfigError(f"{key!r}: {'.'.join(parts[:-1])} is a value, not a table")
+            node = child
+        if parts[-1] in node and isinstance(node[parts[-1]], dict):
+            raise ConfigError(f"{key!r}: {key} is a table, not a value")
+        if text is None or not str(text).strip():
+            continue
+        node[parts[-1]] = _value(str(text))
+    return data
+
+
+def build(design: dict[str, str]) -> tuple[Suspension | None, str | None, str | None]:
+    """The suspension of a design, validated by the config reader.
+
+    Returns
+    -------
+    suspension : Suspension or None
+        None when the design is invalid.
+    message : str or None
+        The config reader's message.
+    key : str or None
+        The key the message names (:func:`error_key`), to show it beside its control.
+    """
+    try:
+        data = to_data(design)
+        return parse_config(data, source="design"), None, None
+    except (ConfigError, InputError) as exc:
+        msg = str(exc)
+        return None, msg, error_key(msg, design)
+    except (ValueError, TypeError, OverflowError, ArithmeticError) as exc:  # a value no reader check caught
+        msg = f"invalid design: {type(exc).__name__}: {exc}"
+        return None, msg, error_key(msg, design)
+
+
+def error_key(message: str, design: dict[str, str]) -> str | None:
+    """The key of ``design`` that a message names first (the config reader starts its messages
+    with the key), or None."""
+    best, where = None, len(message) + 1
+    for key in sorted(design, key=len, reverse=True):  # pipes.a.b before pipes.a
+        m = re.search(r"(?<![\w.])" + re.escape(key) + r"(?![\w])", message)
+        if m and m.start() < where:
+            best, where = key, m.start()
+    return best
+
+
+def to_query(design: dict[str, str]) -> str:
+    """The design as a URL query string (every non-empty key), so a link reopens it."""
+    return urlencode([(k, v) for k, v in design.items() if v is not None and str(v).strip()])
+
+
+def from_query(arguments: dict) -> tuple[dict[str, str], str | None]:
+    """A design from a request's query arguments (``{key: [bytes, ...]}``, as Tornado gives them).
+
+    Returns
+    -------
+    design : dict
+        The keys given (the last value of a repeated key); empty when the link carries none.
+    message : str or None
+        Why arguments were dropped (too many, too long, not UTF-8), or None.
+    """
+    design, dropped = {}, []
+    for key, values in list(arguments.items())[:MAX_QUERY_KEYS]:
+        raw = values[-1] if isinstance(values, (list, tuple)) and values else values
+        try:
+            text = raw.decode("utf-8") if isinstance(raw, bytes) else str(raw)
+            name = key.decode("utf-8") if isinstance(key, bytes) else str(key)
+        except UnicodeDecodeError:
+            dropped.append("a value that is not UTF-8")
+            continue
+        if len(text) > MAX_VALUE_CHARS or len(name) > MAX_VALUE_CHARS:
+            dropped.append(f"{name[:40]!r} (longer than {MAX_VALUE_CHARS} characters)")
+            continue
+        if "\x00" in text or "\x00" in name:
+            dropped.append(f"{name[:40]!r} (a NUL character)")
+            continue
+        design[name] = text
+    if len(arguments) > MAX_QUERY_KEYS:
+        dropped.append(f"{len(arguments) - MAX_QUERY_KEYS} keys beyond the first {MAX_QUERY_KEYS}")
+    return design, ("the link's " + "; ".join(dropped) + " were ignored") if dropped else None

@@ -1,0 +1,393 @@
+"""The explorer's views: what each plot shows, computed from a suspension, with no Bokeh.
+
+A view is a :class:`View` in the registry :data:`VIEWS` (:func:`register_view` adds one: the app
+draws every registered view, so a new analysis plugs in with one call). Its ``compute(suspension,
+settings)`` returns a :class:`ViewData` -- curves per pipe, marked points, validity flags on the
+points where the model's assumptions fail, notes -- or raises :class:`Unavailable` with the reason
+shown in the view instead of a curve (a part not built yet, a mass rig view without a mass).
+
+The curves come from the same engines as the command line: the linear model
+(:meth:`airspring.model.linear.LinearModel.from_suspension`: the closed forms of eqs. 21-40, or
+the core's linearization for other laws), the transition point of eqs. 39-40
+(:mod:`airspring.model.ratios`), the validity checks of :mod:`airspring.model.validity`, and on
+demand harmonic balance (:mod:`airspring.analysis.frequency`, :mod:`airspring.analysis.carding`).
+"""
+
+from __future__ import annotations
+
+import re
+import warnings
+from dataclasses import dataclass, field
+from typing import Callable
+
+import numpy as np
+
+from ..errors import InputError, SimulationError, ValidityWarning
+from ..model.linear import LinearModel
+from ..model.suspension import Suspension
+from ..model.validity import band_notes, flow_numbers, gather, regime, validity_notes
+
+__all__ = ["Settings", "Curve", "Mark", "Flag", "ViewData", "View", "Unavailable", "VIEWS", "register_view",
+           "compute_all", "nonlinear_overlay", "curves_csv"]
+
+
+@dataclass(frozen=True)
+class Settings:
+    """What the views are computed for, in SI.
+
+    Parameters
+    ----------
+    fmin, fmax : float
+        Frequency band [Hz].
+    points : int
+        Frequencies of a linear curve.
+    amplitude : float
+        Height amplitude of the stiffness rig and the Carding loop [m] (the paper: 5 mm).
+    base_amplitude : float
+        Base amplitude of the mass rig [m] (the paper: 1.5 mm).
+    carding_frequency : float
+        [Hz].
+    step_size, step_duration : float
+        Base step [m] and its duration [s].
+    mass_range : (float, float)
+        Sprung masses of the load range [kg].
+    overlay_points : int
+        Frequencies of a nonlinear overlay.
+    """
+
+    fmin: float = 0.1
+    fmax: float = 10.0
+    points: int = 200
+    amplitude: float = 5e-3
+    base_amplitude: float = 1.5e-3
+    carding_frequency: float = 1.0
+    step_size: float = 10e-3
+    step_duration: float = 6.0
+    mass_range: tuple = (80.0, 200.0)
+    overlay_points: int = 60
+
+    @property
+    def frequencies(self) -> np.ndarray:
+        """The linear curves' frequencies [Hz]: ``points`` log-spaced over the band."""
+        return np.geomspace(self.fmin, self.fmax, int(self.points))
+
+
+@dataclass
+class Curve:
+    """One line: ``x``, ``y`` in the view's units, of a pipe (``group``), drawn solid or dashed."""
+
+    label: str
+    x: np.ndarray
+    y: np.ndarray
+    group: str = ""
+    dash: str = "solid"
+
+
+@dataclass
+class Mark:
+    """A marked point (the transition point)."""
+
+    label: str
+    x: float
+    y: float
+    group: str = ""
+
+
+@dataclass
+class Flag:
+    """A point where the model's validity fails: ``kind`` (reynolds, mach, stroke) and the message."""
+
+    x: float
+    y: float
+    kind: str
+    message: str
+    group: str = ""
+
+
+@dataclass
+class ViewData:
+    """What one view draws."""
+
+    curves: list = field(default_factory=list)
+    marks: list = field(default_factory=list)
+    flags: list = field(default_factory=list)
+    notes: list = field(default_factory=list)
+
+
+class Unavailable(Exception):
+    """A view that cannot be drawn for this design, with the reason shown instead."""
+
+
+@dataclass(frozen=True)
+class View:
+    """A registered view.
+
+    Attributes
+    ----------
+    name : str
+    title : str
+    x_label, y_label : str
+        Axis labels with units.
+    compute : callable
+        ``compute(suspension, settings) -> ViewData`` (raises :class:`Unavailable`).
+    x_log, y_log : bool
+    group : str
+        Views of one group share their x axis (``"frequency"``).
+    """
+
+    name: str
+    title: str
+    x_label: str
+    y_label: str
+    compute: Callable
+    x_log: bool = False
+    y_log: bool = False
+    group: str = ""
+
+
+#: The registry: name -> View, in the order the app shows them.
+VIEWS: dict[str, View] = {}
+
+
+def register_view(view: View, *, replace: bool = False) -> View:
+    """Add a view to the explorer (every session built afterwards draws it)."""
+    if view.name in VIEWS and not replace:
+        raise InputError(f"view {view.name!r} is already registered (replace=True to replace it)")
+    VIEWS[view.name] = view
+    return view
+
+
+def _models(s: Suspension, rig: str = "mass"):
+    variants = s.variants()
+    if rig == "stiffness":
+        variants = [v.without_mass() for v in variants]
+    return [(v, LinearModel.from_suspension(v)) for v in variants]
+
+
+def _need_mass(s: Suspension, what: str) -> None:
+    if s.mass is None:
+        raise Unavailable(f"{what} needs a sprung mass: give load.mass (the design is the stiffness rig)")
+
+
+def _point_flags(v: Suspension, f: np.ndarray, y: np.ndarray, mdot, dz) -> list:
+    """Validity flags per frequency: the linear model's pipe flow ``mdot`` [kg/s] (amplitude, or
+    None) and spring stroke ``dz`` [m] (amplitude) at the chosen excitation amplitude."""
+    reg = regime(v)  # the law (laminar or not); no band: the Helmholtz note is the view's
+    re_, ma = flow_numbers(v, mdot, v.static_pressure, v.static_pressure) if mdot is not None else (None, None)
+    z0 = v.spring.height
+    out = []
+    for k in range(f.size):
+        notes = validity_notes(v.name, v.spring, [z0 - dz[k], z0 + dz[k]],
+                               None if re_ is None else [re_[k]], None if ma is None else [ma[k]],
+                               at=f"{f[k]:.4g} Hz", regime=reg, gamma=v.gas.gamma)
+        out.extend(Flag(float(f[k]), float(y[k]), n.kind, n.message, v.name) for n in notes)
+    return out
+
+
+def _mass_flow(v: Suspension, f: np.ndarray, amplitude: float, rig: str):
+    """The linear model's pipe mass-flow amplitude [kg/s] at ``f`` for an excitation ``amplitude``
+    [m]; None where the Reynolds number is unknown (no diameter) or the spring is closed."""
+    if v.pipe is None or v.pipe.diameter is None or v.is_closed:
+        return None
+    from ..model.linear_general import signal_rows
+    from ..model.linearize import linearize
+
+    system = linearize(v, rig)
+    C, D = signal_rows(v, system, ["mass_flow"])
+    n = system.A.shape[0]
+    s = 2j * np.pi * f
+    X = np.linalg.solve(s[:, None, None] * np.eye(n)[None] - system.A[None], np.broadcast_to(system.B, (f.size, n, 1)))
+    return np.abs((C[None] @ X)[:, 0, 0] + D[0]) * amplitude
+
+
+def _band_notes(variants, band) -> list:
+    """The band's notes (Helmholtz, thermal) of every pipe, one per kind (the worst)."""
+    return [n.message for n in gather([n for v in variants for n in band_notes(regime(v, band=band))], by_run=False)]
+
+
+def stiffness_view(s: Suspension, st: Settings) -> ViewData:
+    """|k(j w)| of the stiffness rig per pipe, eq. (24), flagged where the flow or stroke fails."""
+    f = st.frequencies
+    out = ViewData()
+    for v, lm in _models(s, "stiffness"):
+        k = np.abs(lm.stiffness(f))
+        out.curves.append(Curve(v.name, f, k, v.name))
+        out.flags += _point_flags(v, f, k, _mass_flow(v, f, st.amplitude, "stiffness"), np.full(f.size, st.amplitude))
+    out.notes = _band_notes(s.variants(), (st.fmin, st.fmax))
+    return out
+
+
+def phase_view(s: Suspension, st: Settings) -> ViewData:
+    """The loss angle of k(j w) [deg] per pipe."""
+    f = st.frequencies
+    return ViewData(curves=[Curve(v.name, f, np.degrees(np.angle(lm.stiffness(f))), v.name)
+                            for v, lm in _models(s, "stiffness")])
+
+
+def transmissibility_view(s: Suspension, st: Settings) -> ViewData:
+    """|X/Y| of the mass rig per pipe (eq. 30), the closed (K_S) and open (K) limits, and the
+    transition point (eqs. 39, 40): the fixed point every pipe's curve passes through."""
+    _need_mass(s, "transmissibility")
+    f = st.frequencies
+    out = ViewData()
+    w2 = (2 * np.pi * f) ** 2
+    for v, lm in _models(s):
+        t = np.abs(lm.transmissibility(f))
+        out.curves.append(Curve(v.name, f, t, v.name))
+        dz = st.base_amplitude * np.abs(lm.transmissibility(f) - 1.0)
+        out.flags += _point_flags(v, f, t, _mass_flow(v, f, st.base_amplitude, "mass"), dz)
+        if lm.transition_frequency is not None:
+            out.marks.append(Mark(f"{v.name}: transition point", lm.transition_frequency,
+                                  lm.transmissibility_at_transition, v.name))
+    _, lm = _models(s)[0]
+    if not lm.closed:
+        with np.errstate(divide="ignore"):
+            out.curves.append(Curve("closed spring (C_r -> 0)", f, np.abs(lm.K_S / (lm.K_S - lm.mass * w2)), "",
+                                    "dashed"))
+            out.curves.append(Curve("no restriction (C_r -> inf)", f, np.abs(lm.K / (lm.K - lm.mass * w2)), "",
+                                    "dotted"))
+    out.notes = _band_notes(s.variants(), (st.fmin, st.fmax))
+    return out
+
+
+def step_view(s: Suspension, st: Settings) -> ViewData:
+    """The linear model's response x(t) to a base step [mm]."""
+    _need_mass(s, "the step response")
+    from ..analysis.step import step_response
+
+    r = step_response(s, size=st.step_size, duration=st.step_duration, model="linear", n_points=400)
+    out = ViewData(curves=[Curve(p, r.t, r.x[i] * 1e3, p) for i, p in enumerate(r.pipes)])
+    out.notes = [f"{p}: f_n = {r.f_n[i]:.4g} Hz, damping ratio {r.damping_ratio[i]:.4g} (log decrement)"
+                 for i, p in enumerate(r.pipes) if np.isfinite(r.f_n[i])]
+    return out
+
+
+def carding_view(s: Suspension, st: Settings) -> ViewData:
+    """The linear model's Carding loop at ``carding_frequency``: z = z0 + a sin(w t),
+    F = F0 - Re(k a e^(j w t)) [N] against z [mm]."""
+    out = ViewData()
+    phase = np.linspace(0.0, 2 * np.pi, 121)
+    for v, lm in _models(s, "stiffness"):
+        k = complex(lm.stiffness(st.carding_frequency))
+        z = v.spring.height + st.amplitude * np.sin(phase)
+        force = v.gauge_pressure * v.spring.area - np.imag(k * st.amplitude * np.exp(1j * phase))
+        out.curves.append(Curve(v.name, z * 1e3, force, v.name))
+    out.notes = [f"linear loops at {st.carding_frequency:.4g} Hz, amplitude {st.amplitude * 1e3:.4g} mm"]
+    return out
+
+
+def poles_view(s: Suspension, st: Settings) -> ViewData:
+    """The poles of X/Y(s) of the mass rig [1/s], per pipe (one mark each)."""
+    _need_mass(s, "the poles of X/Y")
+    out = ViewData()
+    for v, lm in _models(s):
+        for p in lm.poles():
+            out.marks.append(Mark(f"{v.name}: {p.real:.4g}{p.imag:+.4g}j 1/s", float(p.real), float(p.imag), v.name))
+    return out
+
+
+def load_range_view(s: Suspension, st: Settings) -> ViewData:
+    """f_n across the mass range (``airspring.analysis.load.load_range``), one curve per pipe."""
+    try:
+        from ..analysis.load import load_range
+    except ImportError:
+        raise Unavailable("needs issue 10: the load range (airspring.load_range) is not merged yet") from None
+    r = load_range(s, tuple(st.mass_range))
+    out = ViewData(curves=[Curve(p, np.asarray(r.mass), np.asarray(r.f_n[i]), p) for i, p in enumerate(r.pipes)])
+    out.notes = [f"{p}: damping ratio {np.nanmin(r.damping_ratio[i]):.3g} to {np.nanmax(r.damping_ratio[i]):.3g}"
+                 for i, p in enumerate(r.pipes)]
+    return out
+
+
+def quarter_car_view(s: Suspension, st: Settings) -> ViewData:
+    """The quarter car's body transmissibility, once the linear quarter car exists."""
+    if not s.is_quarter_car:
+        raise Unavailable("a quarter car needs [wheel] in the design")
+    raise Unavailable("needs issue 10: the linear quarter car is not merged yet")
+
+
+for _v in (
+    View("transmissibility", "Transmissibility |X/Y| (mass rig)", "frequency [Hz]", "|X/Y| [-]",
+         transmissibility_view, True, True, "frequency"),
+    View("stiffness", "Dynamic stiffness |k| (stiffness rig)", "frequency [Hz]", "|k| [N/m]", stiffness_view,
+         True, False, "frequency"),
+    View("phase", "Loss angle of k", "frequency [Hz]", "angle of k [deg]", phase_view, True, False, "frequency"),
+    View("step", "Step response (linear)", "time [s]", "x [mm]", step_view),
+    View("carding", "Carding loop (stiffness rig)", "height z [mm]", "force F [N]", carding_view),
+    View("poles", "Poles of X/Y", "Re s [1/s]", "Im s [1/s]", poles_view),
+    View("load_range", "Load range: f_n over the sprung mass", "mass [kg]", "f_n [Hz]", load_range_view),
+    View("quarter_car", "Quarter car", "frequency [Hz]", "|X/Y_road| [-]", quarter_car_view, True, True),
+):
+    register_view(_v)
+
+
+def compute_all(s: Suspension, st: Settings) -> dict:
+    """Every registered view: name -> ViewData, or the reason (str) it is unavailable."""
+    out: dict = {}
+    for name, view in VIEWS.items():
+        try:
+            out[name] = view.compute(s, st)
+        except Unavailable as exc:
+            out[name] = str(exc)
+        except (InputError, SimulationError, np.linalg.LinAlgError) as exc:
+            out[name] = f"not available for this design: {exc}"
+    return out
+
+
+_AT = re.compile(r"([-+0-9.eE]+) Hz")
+
+
+def nonlinear_overlay(s: Suspension, st: Settings) -> dict:
+    """Harmonic balance (the nonlinear model) at the settings' amplitudes: name -> ViewData for
+    ``stiffness``, ``transmissibility`` (``overlay_points`` log-spaced frequencies) and
+    ``carding``, each with the run's validity notes flagged at the frequency they name."""
+    from ..analysis.carding import carding
+    from ..analysis.frequency import dynamic_stiffness, transmissibility
+
+    f = np.geomspace(st.fmin, st.fmax, int(st.overlay_points))
+    out: dict = {}
+    runs = [("stiffness", lambda: dynamic_stiffness(s, f, amplitude=st.amplitude, show_progress=False))]
+    if s.mass is not None:
+        runs.append(("transmissibility", lambda: transmissibility(s, f, amplitude=st.base_amplitude,
+                                                                  show_progress=False)))
+    for name, run in runs:
+        try:
+            with warnings.catch_warnings():  # the notes are shown on the curves, not warned
+                warnings.simplefilter("ignore", ValidityWarning)
+                r = run()
+        except (InputError, SimulationError) as exc:
+            out[name] = f"nonlinear model failed: {exc}"
+            continue
+        d = ViewData(curves=[Curve(f"{p} (nonlinear)", r.frequency, r.magnitude[i], p, "dashed")
+                             for i, p in enumerate(r.pipes)])
+        for note in r.validity:
+            i = r.pipes.index(note.run) if note.run in r.pipes else 0
+            m = _AT.search(note.at or "")
+            x = float(m.group(1)) if m else float(r.frequency[0])
+            d.flags.append(Flag(x, float(np.interp(x, r.frequency, r.magnitude[i])), note.kind, note.message, note.run))
+        d.notes = [n.message for n in gather(r.validity, by_run=False)]
+        out[name] = d
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", ValidityWarning)
+            c = carding(s, [st.carding_frequency], amplitude=st.amplitude, show_progress=False)
+        out["carding"] = ViewData(curves=[Curve(f"{p} (nonlinear)", c.height[i, 0] * 1e3, c.force[i, 0], p, "dashed")
+                                          for i, p in enumerate(c.pipes)],
+                                  notes=[n.message for n in gather(c.validity, by_run=False)])
+    except (InputError, SimulationError) as exc:
+        out["carding"] = f"nonlinear model failed: {exc}"
+    return out
+
+
+def curves_csv(data: dict) -> str:
+    """Every curve of ``data`` (name -> ViewData) as CSV: ``view,curve,x,y``."""
+    lines = ["view,curve,x,y"]
+    for name, d in data.items():
+        if not isinstance(d, ViewData):
+            continue
+        for c in d.curves:
+            label = c.label.replace('"', "'")
+            lines += [f'{name},"{label}",{x!r},{y!r}' for x, y in zip(map(float, c.x), map(float, c.y))]
+        for m in d.marks:
+            lines.append(f'{name},"{m.label.replace(chr(34), chr(39))}",{float(m.x)!r},{float(m.y)!r}')
+    return "\n".join(lines) + "\n"
