@@ -360,10 +360,12 @@ def nonlinear_overlay(s: Suspension, st: Settings) -> dict:
             continue
         d = ViewData(curves=[Curve(f"{p} (nonlinear)", r.frequency, r.magnitude[i], p, "dashed")
                              for i, p in enumerate(r.pipes)])
-        for note in r.validity:
+        for note in r.validity:  # flagged where the note names a frequency (the band's notes are text)
             i = r.pipes.index(note.run) if note.run in r.pipes else 0
             m = _AT.search(note.at or "")
-            x = float(m.group(1)) if m else float(r.frequency[0])
+            if note.kind not in ("reynolds", "mach", "stroke") or not m:
+                continue
+            x = float(m.group(1))
             d.flags.append(Flag(x, float(np.interp(x, r.frequency, r.magnitude[i])), note.kind, note.message, note.run))
         d.notes = [n.message for n in gather(r.validity, by_run=False)]
         out[name] = d
