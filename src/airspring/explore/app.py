@@ -226,7 +226,7 @@ class Explorer:
             w = TextInput(title=f"{name}{unit}", value=self.design.get(key, ""), placeholder=hint,
                           width=280, css_classes=[css_class(key)], description=f.doc if f is not None and f.doc else None)
             w.on_change("value", lambda attr, old, new, key=key: self.set_key(key, new))
-            err = Div(text="", css_classes=["error", css_class("err." + key)], width=280,
+            err = Div(text="", css_classes=["error", css_class("err." + key)], width=280, name=f"err:{key}",
                       styles={"color": "#b00020"})
             self.inputs[key], self.errors[key] = w, err
             children += [w, err]

@@ -63,7 +63,12 @@ class SweepTab:
 
     def _opened(self, attr, old, new) -> None:
         text = new[0] if isinstance(new, list) else new
-        name = self.file.filename if isinstance(self.file.filename, str) else "sweep.nc"
+        from bokeh.core.property.descriptors import UnsetValueError
+
+        try:
+            name = self.file.filename if isinstance(self.file.filename, str) and self.file.filename else "sweep.nc"
+        except UnsetValueError:  # the value may arrive before the name
+            name = "sweep.nc"
         try:
             if not isinstance(text, str) or len(text) > MAX_SWEEP_BYTES * 4 // 3 + 4:
                 raise InputError(f"{name}: larger than the {MAX_SWEEP_BYTES} bytes allowed")
