@@ -380,6 +380,7 @@ def build_parser() -> argparse.ArgumentParser:
     from .fit import add_cli as add_fit_cli
     from .level import add_cli as add_level_cli
     from .road import add_cli as add_road_cli
+    from .explore import add_cli as add_explore_cli
     from .strategy import add_cli as add_strategy_cli
     from .sweep import add_cli as add_sweep_cli
 
@@ -389,6 +390,7 @@ def build_parser() -> argparse.ArgumentParser:
     add_fit_cli(sub)
     add_level_cli(sub)
     add_road_cli(sub)
+    add_explore_cli(sub)
     return ap
 
 
