@@ -47,7 +47,7 @@ def test_page_loads_with_every_view_and_nothing_from_outside(page, explorer_url)
         n = page.evaluate(f"() => Bokeh.documents[0].get_model_by_name('lines:{name}').data.xs.length "
                           f"+ Bokeh.documents[0].get_model_by_name('marks:{name}').data.x.length")
         assert n >= 4, name
-    assert "needs issue 10" in _text(page, "note:load_range")
+    assert "damping ratio" in _text(page, "note:load_range")  # the load range of nieto2008 (80-200 kg)
     assert page.outside == []  # Bokeh's JavaScript comes from the explorer's server, no CDN
 
 

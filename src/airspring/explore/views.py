@@ -287,23 +287,57 @@ def poles_view(s: Suspension, st: Settings) -> ViewData:
 
 
 def load_range_view(s: Suspension, st: Settings) -> ViewData:
-    """f_n across the mass range (``airspring.analysis.load.load_range``), one curve per pipe."""
-    try:
-        from ..analysis.load import load_range
-    except ImportError:
-        raise Unavailable("needs issue 10: the load range (airspring.load_range) is not merged yet") from None
+    """f_n across the mass range at the ride height (:func:`airspring.analysis.load.load_range`:
+    what a levelling valve gives), one curve per pipe, with the damping ratio and the peak |X/Y|
+    over the range in the notes."""
+    _need_mass(s, "the load range")
+    from ..analysis.load import load_range
+
     r = load_range(s, tuple(st.mass_range))
     out = ViewData(curves=[Curve(p, np.asarray(r.mass), np.asarray(r.f_n[i]), p) for i, p in enumerate(r.pipes)])
-    out.notes = [f"{p}: damping ratio {np.nanmin(r.damping_ratio[i]):.3g} to {np.nanmax(r.damping_ratio[i]):.3g}"
+    out.notes = [f"{p}: damping ratio {np.nanmin(r.damping_ratio[i]):.3g} to {np.nanmax(r.damping_ratio[i]):.3g}, "
+                 f"peak |X/Y| {np.nanmin(r.peak_transmissibility[i]):.3g} to {np.nanmax(r.peak_transmissibility[i]):.3g}"
                  for i, p in enumerate(r.pipes)]
     return out
 
 
+def load_band_view(s: Suspension, st: Settings) -> ViewData:
+    """|X/Y| over frequency across the mass range: the band between the smallest and largest
+    value at each frequency over the loads, per pipe (dashed: its edges)."""
+    _need_mass(s, "the load range")
+    from ..analysis.load import load_range
+
+    f = st.frequencies
+    r = load_range(s, tuple(st.mass_range), frequencies=f)
+    T = np.abs(r.transmissibility)  # (pipes, masses, f)
+    out = ViewData()
+    for i, p in enumerate(r.pipes):
+        out.curves.append(Curve(f"{p}: lightest to heaviest, lower edge", f, np.nanmin(T[i], axis=0), p, "dashed"))
+        out.curves.append(Curve(f"{p}: upper edge", f, np.nanmax(T[i], axis=0), p, "dashed"))
+    out.notes = [f"masses {r.mass[0]:.4g} to {r.mass[-1]:.4g} kg at the ride height ({r.mass.size} loads)"]
+    return out
+
+
 def quarter_car_view(s: Suspension, st: Settings) -> ViewData:
-    """The quarter car's body transmissibility, once the linear quarter car exists."""
+    """The linear quarter car's body transmissibility |X/Y_road| per pipe
+    (:class:`airspring.model.linear_quarter_car.QuarterCarLinear`), with its body and wheel-hop
+    modes marked."""
     if not s.is_quarter_car:
         raise Unavailable("a quarter car needs [wheel] in the design")
-    raise Unavailable("needs issue 10: the linear quarter car is not merged yet")
+    from ..model.linear_quarter_car import QuarterCarLinear
+
+    f = st.frequencies
+    out = ViewData()
+    for v in s.variants():
+        q = QuarterCarLinear.from_suspension(v)
+        T = np.abs(q.transmissibility(f))
+        out.curves.append(Curve(v.name, f, T, v.name))
+        for label, fm, zeta in (("body", q.body_frequency, q.body_damping_ratio),
+                                ("wheel hop", q.wheel_frequency, q.wheel_damping_ratio)):
+            if fm is not None and st.fmin <= fm <= st.fmax:
+                out.marks.append(Mark(f"{v.name}: {label} {fm:.4g} Hz, damping ratio {zeta:.3g}", fm,
+                                      float(np.abs(q.transmissibility(fm))), v.name))
+    return out
 
 
 for _v in (
@@ -316,6 +350,8 @@ for _v in (
     View("carding", "Carding loop (stiffness rig)", "height z [mm]", "force F [N]", carding_view),
     View("poles", "Poles of X/Y", "Re s [1/s]", "Im s [1/s]", poles_view),
     View("load_range", "Load range: f_n over the sprung mass", "mass [kg]", "f_n [Hz]", load_range_view),
+    View("load_band", "Load range: |X/Y| band over the masses", "frequency [Hz]", "|X/Y| [-]", load_band_view,
+         True, True, "frequency"),
     View("quarter_car", "Quarter car", "frequency [Hz]", "|X/Y_road| [-]", quarter_car_view, True, True),
 ):
     register_view(_v)
