@@ -71,7 +71,7 @@ def add_cli(subparsers) -> None:
                    help="linear: the linear model; nonlinear: the steady state at each record's amplitude and "
                         "time marching of steps (default linear)")
     p.add_argument("--compare", nargs="+", action="extend", default=[], metavar="VARIANT.toml",
-                   help="fit the same records with these configs too and compare them (AIC, BIC)")
+                   help="fit the same records with these configs too and compare them (AIC, BIC); default: none")
     p.add_argument("--out", metavar="fitted.toml", help="write the fitted config")
     p.add_argument("--report", metavar="DIR", help="write report.md and its plots into DIR")
     p.add_argument("--json", action="store_true", help="print parameters, correlation, cost, aic, bic, dof, warnings")
