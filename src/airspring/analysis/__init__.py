@@ -5,6 +5,7 @@
 * :func:`transmissibility` -- mass rig, X/Y, linear (eq. 30) or nonlinear;
 * :func:`carding` -- the steady-state force-height loop, energy per cycle, loss angle;
 * :func:`step_response` -- mass rig step, f_n and damping by logarithmic decrement;
+* :func:`bump_response` -- a (1 - cos) bump of the base or road crossed at a speed;
 * :func:`load_range` -- the linear suspension across a range of sprung masses at the levelling
   valve's static solution (same height): f_n, damping ratio, transmissibility against load.
 
@@ -16,7 +17,7 @@ evaluation of the switching strategy against its oracle and the passive pipes li
 from .carding import CardingResult, carding
 from .frequency import FrequencyResponse, dynamic_stiffness, transmissibility
 from .load import LoadRangeResult, load_range
-from .step import StepResult, log_decrement, static_equilibrium, step_response
+from .step import StepResult, bump_response, log_decrement, static_equilibrium, step_response
 
 __all__ = ["FrequencyResponse", "dynamic_stiffness", "transmissibility", "CardingResult", "carding",
-           "StepResult", "step_response", "log_decrement", "static_equilibrium", "LoadRangeResult", "load_range"]
+           "StepResult", "step_response", "bump_response", "log_decrement", "static_equilibrium", "LoadRangeResult", "load_range"]

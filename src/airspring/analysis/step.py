@@ -17,7 +17,7 @@ from scipy import optimize, signal
 
 from .. import plotting
 from ..errors import InputError, SimulationError
-from ..signals.excitation import Step
+from ..signals.excitation import Bump, Step
 from ..model.linear import LinearModel
 from ..solvers.simulate import simulate_batch
 from ..solvers.simulate import SolverOptions
@@ -218,6 +218,50 @@ def step_response(suspension: Suspension, size: float = 10e-3, duration: float =
     if not (duration > 0):
         raise InputError(f"duration = {duration!r} s: must be > 0")
     exc = Step(size, rise_time=rise_time)
+    return _base_response(suspension, exc, size, size, duration, model, n_points, options,
+                          f"a step of {size * 1e3:.4g} mm", "reduce the step size")
+
+
+def bump_response(suspension: Suspension, height: float = 30e-3, length: float = 0.5, speed: float = 5.0,
+                  duration: float = 3.0, *, model: str = "nonlinear", n_points: int = 3001,
+                  options: SolverOptions = SolverOptions()) -> StepResult:
+    """Response to a (1 - cos) bump of the base (the road, on a quarter car) crossed at a speed
+    (:class:`~airspring.signals.excitation.Bump`): the body's displacement, its pressures, and f_n
+    and damping by logarithmic decrement of the free vibration after it (about the static position,
+    ``x_final = 0``).
+
+    Parameters
+    ----------
+    suspension : Suspension
+        Mass rig, or with ``[wheel]`` the quarter car.
+    height, length : float
+        Bump height [m] (negative: a dip) and length [m].
+    speed : float
+        [m/s]; the bump lasts ``length / speed``.
+    duration : float
+        [s].
+    model : {"nonlinear", "linear"}
+    n_points : int
+    options : SolverOptions
+
+    Returns
+    -------
+    StepResult
+        ``size`` is the bump's height.
+    """
+    check_model(model)
+    if suspension.mass is None:
+        raise InputError("a bump response needs a sprung mass: load.mass is not set")
+    if not (duration > 0):
+        raise InputError(f"duration = {duration!r} s: must be > 0")
+    exc = Bump(height, length, speed)
+    return _base_response(suspension, exc, height, 0.0, duration, model, n_points, options,
+                          f"a bump of {height * 1e3:.4g} mm over {length:.4g} m at {speed:.4g} m/s",
+                          "reduce the bump's height")
+
+
+def _base_response(suspension, exc, size, final_base, duration, model, n_points, options, what, hint):
+    """The response of every pipe to a base (road) input ``exc`` ending at ``final_base`` [m]."""
     t = np.linspace(0.0, duration, int(n_points))
     variants = suspension.variants()
     npp = len(variants)
@@ -238,7 +282,7 @@ def step_response(suspension: Suspension, size: float = 10e-3, duration: float =
         try:
             sims = simulate_batch(variants, exc, duration, t_eval=t, options=options, rig=analysis_rig(suspension))
         except SimulationError as err:
-            raise reraise_out_of_range(err, f"a step of {size * 1e3:.4g} mm", "reduce the step size") from None
+            raise reraise_out_of_range(err, what, hint) from None
     for i, v in enumerate(variants):
         lm = LinearModel.from_suspension(v)
         lfn[i] = lm.natural_frequency if lm.natural_frequency is not None else np.nan
@@ -249,14 +293,14 @@ def step_response(suspension: Suspension, size: float = 10e-3, duration: float =
             validity.extend(res.validity)
             regimes[v.name] = res.regime
             merr[i] = float(np.max(np.abs(res.air_mass / res.air_mass[0] - 1.0)))
-            xf[i] = static_equilibrium(v, size)
+            xf[i] = static_equilibrium(v, final_base) if final_base else 0.0
         elif v.is_quarter_car:
             X[i], PS[i], PR[i] = signal.lsim(linearize(v, "quarter").to_lti(), exc(t), t)[1], np.nan, np.nan
-            xf[i] = size
+            xf[i] = final_base
             regimes[v.name] = flow_regime(v)
         else:
             X[i], PS[i], PR[i] = _linear_step(lm, v, exc, t)
-            xf[i] = size  # the linear model's static gain is 1
+            xf[i] = final_base  # the linear model's static gain is 1
             regimes[v.name] = flow_regime(v)
         try:
             fn[i], xi[i], _ = log_decrement(t, X[i], xf[i])

@@ -16,7 +16,8 @@ import numpy as np
 
 from .. import __version__
 from ..errors import InputError, SimulationError, ValidityWarning
-from .args import AMPLITUDE, FREQ, HEIGHT, LENGTH, RESTRICTION, TIME, frequency_list, mass_list, positive_int
+from .args import (AMPLITUDE, FREQ, HEIGHT, LENGTH, RESTRICTION, TIME, VELOCITY, frequency_list, mass_list,
+                   positive_int, quantity)
 from .output import print_json, save, save_text, text_table, wrote
 from .validity import HeldValidity, with_warnings
 
@@ -205,7 +206,10 @@ def cmd_step(args) -> int:
 
     s = _suspension(args)
     with HeldValidity() as held:
-        res = analysis.step_response(s, args.size, args.duration, rise_time=args.rise_time, model=args.model)
+        if args.bump is not None:
+            res = analysis.bump_response(s, args.size, args.bump, args.speed, args.duration, model=args.model)
+        else:
+            res = analysis.step_response(s, args.size, args.duration, rise_time=args.rise_time, model=args.model)
         return _emit_step(args, res, held)
 
 
@@ -341,6 +345,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--size", type=LENGTH, default=10e-3, help="base step with units (default 10mm)")
     p.add_argument("--duration", type=TIME, default=6.0, help="simulated time with units (default 6s)")
     p.add_argument("--rise-time", type=TIME, default=0.0, help="ramp time of the step (default 0 s)")
+    p.add_argument("--bump", type=quantity("length", limit="pipe_length"), metavar="LENGTH",
+                   help="a (1 - cos) bump of this length and of height --size instead of the step, crossed at "
+                        "--speed (default: none, the step)")
+    p.add_argument("--speed", type=VELOCITY, default=5.0, help="speed over the bump (default 5 m/s)")
     p.add_argument("--model", choices=("linear", "nonlinear"), default="nonlinear",
                    help="nonlinear: time marching; linear: the state-space model (default nonlinear)")
     p.add_argument("--csv", metavar="OUT", help="write pipe,time_s,x_m,ps_pa,pr_pa")

@@ -17,7 +17,7 @@ from .. import checks
 from ..errors import InputError
 from ..io.files import read_csv_columns
 
-__all__ = ["Excitation", "Sine", "Step", "Square", "Chirp", "Sampled", "SteppedSine", "RunUpDown"]
+__all__ = ["Bump", "Excitation", "Sine", "Step", "Square", "Chirp", "Sampled", "SteppedSine", "RunUpDown"]
 
 
 class Excitation:
@@ -127,6 +127,62 @@ class Step(Excitation):
 
     def max_step(self) -> float:
         return self.rise_time / 10 if self.rise_time > 0 else math.inf
+
+
+@dataclass(frozen=True)
+class Bump(Excitation):
+    """A (1 - cos) road bump of ``height`` and ``length`` crossed at ``speed`` from ``time``:
+    ``y = h/2 (1 - cos(2 pi (t - t0) V / L))`` for ``t0 <= t <= t0 + L/V``, else 0 (a speed bump
+    or pothole, negative height; smooth: the input and its rate are continuous).
+
+    Parameters
+    ----------
+    height : float
+        [m] (non-zero; negative: a dip).
+    length : float
+        Length of the bump along the road [m], > 0.
+    speed : float
+        Vehicle speed [m/s], > 0.
+    time : float
+        When the tyre reaches the bump [s], >= 0.
+    """
+
+    height: float
+    length: float
+    speed: float
+    time: float = 0.0
+
+    def __post_init__(self) -> None:
+        checks.within("bump height", self.height, "length")
+        if self.height == 0:
+            raise InputError("bump height = 0 m: a bump must be non-zero")
+        checks.within("bump length", self.length, "pipe_length")
+        checks.within("speed", self.speed, "speed")
+        checks.within("bump time", self.time, "time")
+
+    @property
+    def duration(self) -> float:
+        """Time to cross the bump L/V [s]."""
+        return self.length / self.speed
+
+    def __call__(self, t):
+        t = np.asarray(t, float)
+        u = (t - self.time) / self.duration
+        inside = (u >= 0.0) & (u <= 1.0)
+        return np.where(inside, 0.5 * self.height * (1.0 - np.cos(2 * np.pi * np.clip(u, 0.0, 1.0))), 0.0)
+
+    def rate(self, t, lo=-math.inf, hi=math.inf) -> float:
+        u = (t - self.time) / self.duration
+        if not 0.0 <= u <= 1.0:
+            return 0.0
+        return float(np.pi * self.height / self.duration * math.sin(2 * np.pi * u))
+
+    def breakpoints(self, t0, t1):
+        pts = [self.time, self.time + self.duration]
+        return sorted({p for p in pts if t0 < p < t1})
+
+    def max_step(self) -> float:
+        return self.duration / 40
 
 
 @dataclass(frozen=True)
