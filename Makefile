@@ -3,7 +3,7 @@ VENV   ?= .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 
-.PHONY: demo test bench clean
+.PHONY: demo test acceptance bench clean
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -17,7 +17,11 @@ demo: $(STAMP)
 	$(BIN)/airspring reproduce
 
 test: $(STAMP)
-	$(BIN)/python -m pytest -n 2 -q
+	$(BIN)/python -m pytest -n 2 -q -m "not acceptance"
+
+# the long end-to-end runs (truck commands, browser, marching references): CI runs them after `make test`
+acceptance: $(STAMP)
+	$(BIN)/python -m pytest -n 2 -q -m acceptance
 
 clean:
 	rm -rf $(VENV) out build src/*.egg-info

@@ -50,6 +50,7 @@ def test_step_response_on_the_quarter_car():
     assert np.max(np.abs(nl.x[0] - lin.x[0])) < 5e-2 * 5e-3  # an ideal 5 mm step: 2.4 % measured
 
 
+@pytest.mark.acceptance
 def test_road_run_reports_comfort_travel_and_road_holding():
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")

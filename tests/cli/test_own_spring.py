@@ -52,6 +52,7 @@ def test_truck_example_is_its_own_spring():
 
 @pytest.mark.parametrize("command", [["linear"], ["stiffness", "--model", "linear"],
                                      ["transmissibility", "--points", "8"], ["step"]])
+@pytest.mark.acceptance
 def test_truck_example_runs(capsys, command):
     code, out, err = run(capsys, command[0], TRUCK, *command[1:])  # warnings (turbulent pipe) allowed
     assert code == 0, err

@@ -3,6 +3,8 @@
 import json
 from pathlib import Path
 
+import pytest
+
 from airspring.cli import main
 
 QC = str(Path(__file__).resolve().parents[2] / "examples" / "quarter_car.toml")
@@ -14,6 +16,7 @@ def run(capsys, *args):
     return code, out.out, out.err
 
 
+@pytest.mark.acceptance
 def test_road_json(capsys):
     code, out, _ = run(capsys, "road", QC, "--road-class", "A", "--speed", "10m/s", "--duration", "1s", "--json")
     assert code == 0

@@ -14,6 +14,8 @@ import pytest
 
 from airspring.cli import main
 
+pytestmark = pytest.mark.acceptance  # long: run by `make acceptance` (and CI), not `make test`
+
 TRUCK = Path(__file__).resolve().parents[2] / "examples" / "truck.toml"
 
 

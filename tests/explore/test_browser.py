@@ -16,6 +16,8 @@ from airspring.io.config import load_config
 
 from conftest import _env
 
+pytestmark = pytest.mark.acceptance  # long: run by `make acceptance` (and CI), not `make test`
+
 MARKS = "() => Bokeh.documents[0].get_model_by_name('marks:transmissibility').data.x"
 
 

@@ -190,6 +190,7 @@ def _config(tmp_path, paper_text):
     return path
 
 
+@pytest.mark.acceptance
 def test_every_command_accepts_a_law_with_states(tmp_path, capsys):
     from airspring.cli.commands import main
     from airspring.io.config import preset_text

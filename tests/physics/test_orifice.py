@@ -195,6 +195,7 @@ def test_harmonic_balance_agrees_with_marching():
     assert np.allclose(hb.response, march.response, rtol=1e-6, atol=0)
 
 
+@pytest.mark.acceptance
 def test_harmonic_balance_at_the_defaults_is_right_or_declines():
     # issue 9 (regression): at the defaults the tail test on the output alone accepted 48
     # harmonics at 2.5 Hz, 1.5 mm (output tail 8.7e-10), 3e-5 off time marching; the first harmonics

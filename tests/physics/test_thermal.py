@@ -196,6 +196,7 @@ def test_a_closed_spring_with_a_warm_wall_settles_at_the_wall_temperature():
 
 
 # --- the engines ----------------------------------------------------------------------------
+@pytest.mark.acceptance
 @pytest.mark.parametrize("rig, amplitude", [("mass", 1.5e-3), ("stiffness", 5e-3)])
 def test_harmonic_balance_agrees_with_marching(rig, amplitude):
     s = _suspension(tau_s=0.1, tau_r=0.2)

@@ -136,6 +136,7 @@ def test_rhs_vanishes_at_equilibrium(sus, rig):
         assert math.isclose(sus.gauge_pressure * sus.spring.area, sus.mass * sus.load.gravity, rel_tol=1e-12)
 
 
+@pytest.mark.acceptance
 @pytest.mark.parametrize("pipe", PIPES)
 def test_zero_input_stays_at_rest(pipe):
     res = simulate(MASS_RIG.with_pipe(pipe), _zeros(2.0), 2.0, n_points=201)

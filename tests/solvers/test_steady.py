@@ -304,6 +304,7 @@ def test_transmissibility_nonlinearity_grows_with_amplitude():
     assert dev[1.5e-3] / dev[0.1e-3] == pytest.approx(225.0, rel=0.05)
 
 
+@pytest.mark.acceptance
 def test_harmonic_balance_follows_a_fold_to_the_marched_branch():
     # a heavy load on a small spring and tank: at 1.5 mm the resonance of the cr1e-5 pipe folds
     # over (jump phenomenon, stroke exceeded); plain Newton and amplitude stepping stop at the fold,
