@@ -24,12 +24,31 @@ A design is described by a TOML *spec*::
     spacing = "log"                    # or "linear"
     refine = true
 
+A base with ``[wheel]`` (a quarter car) may add the comfort / road-holding / travel trade-off
+(:mod:`airspring.design.tradeoff`); a spec without these keys behaves exactly as before::
+
+    [objectives]
+    comfort = true                     # Wk-weighted RMS body acceleration [m/s^2]
+    road_holding = true                # RMS dynamic tyre load / static tyre load [-]
+    travel = true                      # RMS suspension travel [m]; at least two of the three
+    grid = 7                           # points per volume axis of the trade-off's grid
+    damper_points = 5                  # with limits.damper_coefficient
+    max_travel = "15 mm"               # optional: choose the front's best design with travel <= this
+    weights = { comfort = 1, road_holding = 1 }   # optional: the weighted rule (default 1 each)
+    [road]
+    class = "C"                        # ISO 8608
+    speed = "20 m/s"
+    points = 2000                      # frequencies of the RMS integrals
+    [limits]
+    damper_coefficient = ["0 N*s/m", "1500 N*s/m"]   # optional: a design variable (else the base's)
+
 The objectives and the search are described in :mod:`airspring.design`.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import math
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -40,16 +59,20 @@ from ..io.spec import check_keys, choice, count, load_spec_file, quantity, read_
 from ..model.components import AirSpring, Pipe, Reservoir
 from ..model.suspension import Suspension
 
-__all__ = ["DesignSpec", "ObjectiveOptions", "InfeasibleDesignError", "load_design_spec", "parse_design_spec",
-           "OBJECTIVES", "SPACINGS"]
+__all__ = ["DesignSpec", "ObjectiveOptions", "TradeoffOptions", "InfeasibleDesignError", "load_design_spec",
+           "parse_design_spec", "OBJECTIVES", "SPACINGS", "TRADEOFF_OBJECTIVES"]
 
 #: Objective kinds of ``[objective] kind``.
 OBJECTIVES = ("transition", "road")
 #: Grid spacings of ``[search] spacing``.
 SPACINGS = ("log", "linear")
-_TOP_KEYS = ("base", "title", "description", "mass", "limits", "pipes", "objective", "search")
+#: The quarter car's trade-off objectives of ``[objectives]``.
+TRADEOFF_OBJECTIVES = ("comfort", "road_holding", "travel")
+_TOP_KEYS = ("base", "title", "description", "mass", "limits", "pipes", "objective", "search", "objectives", "road")
 _MASS_KEYS = ("range", "points", "values")
-_LIMIT_KEYS = ("spring_volume", "reservoir_volume", "pressure", "transition_frequency")
+_LIMIT_KEYS = ("spring_volume", "reservoir_volume", "pressure", "transition_frequency", "damper_coefficient")
+_OBJECTIVES_KEYS = TRADEOFF_OBJECTIVES + ("grid", "damper_points", "max_travel", "weights")
+_ROAD_KEYS = ("class", "speed", "points")
 _PIPE_KEYS = ("name", "diameter", "length", "restriction")
 _OBJECTIVE_KEYS = {"transition": ("kind", "band", "points"),
                    "road": ("kind", "band", "points", "road_class", "speed", "road_points")}
@@ -98,6 +121,49 @@ class ObjectiveOptions:
 
 
 @dataclass(frozen=True)
+class TradeoffOptions:
+    """The quarter car's trade-off (``[objectives]``, ``[road]``, ``limits.damper_coefficient``).
+
+    Attributes
+    ----------
+    objectives : tuple of str
+        The objectives of the Pareto front, 2 or 3 of :data:`TRADEOFF_OBJECTIVES`.
+    road_class : str
+        ISO 8608 class ``"A"``-``"H"``.
+    speed : float
+        Vehicle speed [m/s].
+    points : int
+        Log-spaced frequencies of the RMS integrals over the road's band.
+    grid : int
+        Points per volume axis.
+    damper : tuple of float or None
+        (low, high) of the damper coefficient [N s/m]; None: the base's damper.
+    damper_points : int
+        Damper coefficients, linearly spaced over ``damper``.
+    max_travel : float or None
+        Choose among front designs with RMS travel <= this [m].
+    weights : dict or None
+        Weights of the weighted rule (objective name -> weight >= 0); None: 1 for each objective
+        when ``max_travel`` is given, no choice otherwise.
+    """
+
+    objectives: tuple[str, ...]
+    road_class: str
+    speed: float
+    points: int = 2000
+    grid: int = 7
+    damper: tuple[float, float] | None = None
+    damper_points: int = 5
+    max_travel: float | None = None
+    weights: dict | None = None
+
+    @property
+    def chooses(self) -> bool:
+        """Whether the spec picks one design of the front."""
+        return self.max_travel is not None or self.weights is not None
+
+
+@dataclass(frozen=True)
 class DesignSpec:
     """A parsed, validated design spec (see the module docstring for the TOML format).
 
@@ -128,6 +194,8 @@ class DesignSpec:
     spacing : {"log", "linear"}
     refine : bool
     title, source, text : str
+    tradeoff : TradeoffOptions or None
+        The quarter car's comfort / road-holding / travel trade-off (None: no ``[objectives]``).
     """
 
     base: Suspension
@@ -146,6 +214,7 @@ class DesignSpec:
     title: str = ""
     source: str = "spec"
     text: str = ""
+    tradeoff: TradeoffOptions | None = None
 
     @property
     def pairs(self) -> list[tuple[int, int]]:
@@ -262,6 +331,87 @@ def _catalogue(raw, base: Suspension) -> tuple[Pipe, ...]:
     return tuple(out)
 
 
+def _road(sec: dict, where: str, class_key: str, needs: str) -> tuple[str, float]:
+    """(ISO 8608 class letter, speed [m/s]) of ``sec[class_key]`` and ``sec["speed"]``."""
+    from ..signals.road import ROAD_CLASSES
+
+    if class_key not in sec:
+        raise ConfigError(f"{where}.{class_key} is missing: {needs} needs an ISO 8608 class, "
+                          f"one of {', '.join(ROAD_CLASSES)}")
+    rc = sec[class_key]
+    letter = rc.strip().upper() if isinstance(rc, str) else None
+    if letter not in ROAD_CLASSES:
+        raise ConfigError(f"{where}.{class_key} = {rc!r}: must be one of {', '.join(ROAD_CLASSES)} "
+                          "(ISO 8608, A very good to H very poor)")
+    if "speed" not in sec:
+        raise ConfigError(f"{where}.speed is missing: {needs} needs the vehicle speed, e.g. \"20 m/s\"")
+    speed = quantity(sec["speed"], "velocity", f"{where}.speed")
+    if not speed > 0:
+        raise ConfigError(f"{where}.speed = {sec['speed']!r}: must be > 0")
+    return letter, speed
+
+
+def _tradeoff(data: dict, limits: dict, base: Suspension) -> TradeoffOptions | None:
+    """The trade-off options of ``[objectives]``, ``[road]`` and ``limits.damper_coefficient``."""
+    example = "{ comfort = true, road_holding = true, travel = true }"
+    if "objectives" not in data:
+        for key, where in (("road", "[road]"), ("damper_coefficient", "limits.damper_coefficient")):
+            if key in (data if key == "road" else limits):
+                raise ConfigError(f"{where} is given without [objectives]: it belongs to the quarter car's "
+                                  f"trade-off; add [objectives] {example} or remove it")
+        return None
+    sec = _table(data, "objectives", example)
+    check_keys(sec, "objectives", _OBJECTIVES_KEYS)
+    if base.wheel is None:
+        raise ConfigError(f"[objectives]: the comfort / road-holding / travel trade-off needs a quarter car, but "
+                          f"base = {data['base']!r} has no [wheel] (mass, tyre_stiffness); use a config with "
+                          "[wheel], e.g. examples/quarter_car.toml")
+    chosen = []
+    for name in TRADEOFF_OBJECTIVES:
+        v = sec.get(name, False)
+        if not isinstance(v, bool):
+            raise ConfigError(f"objectives.{name} = {v!r}: must be true or false")
+        if v:
+            chosen.append(name)
+    if len(chosen) < 2:
+        raise ConfigError(f"[objectives]: {len(chosen)} objective(s) set ({', '.join(chosen) or 'none'}); a trade-off "
+                          f"needs 2 or 3 of {', '.join(TRADEOFF_OBJECTIVES)} = true")
+    road = _table(data, "road", "{ class = \"C\", speed = \"20 m/s\" }")
+    check_keys(road, "road", _ROAD_KEYS)
+    letter, speed = _road(road, "road", "class", "[objectives]")
+    points = count(road.get("points", 2000), "road.points", 16)
+    grid = count(sec.get("grid", 7), "objectives.grid", 1)
+    damper = None
+    if "damper_coefficient" in limits:
+        damper = _interval(limits["damper_coefficient"], "damping", "limits.damper_coefficient",
+                           "[\"0 N*s/m\", \"1500 N*s/m\"]", positive=False)
+        if damper[0] < 0:
+            raise ConfigError(f"limits.damper_coefficient = {limits['damper_coefficient']!r}: must be >= 0")
+    damper_points = count(sec.get("damper_points", 5), "objectives.damper_points", 1)
+    max_travel = None
+    if "max_travel" in sec:
+        max_travel = quantity(sec["max_travel"], "length", "objectives.max_travel")
+        if not max_travel > 0:
+            raise ConfigError(f"objectives.max_travel = {sec['max_travel']!r}: must be > 0 (an RMS travel)")
+    weights = None
+    if "weights" in sec:
+        raw = sec["weights"]
+        if not isinstance(raw, dict) or not raw:
+            raise ConfigError(f"objectives.weights = {raw!r}: must be a table such as {{ comfort = 1, road_holding = 1 }}")
+        weights = {}
+        for k, w in raw.items():
+            if k not in chosen:
+                raise ConfigError(f"objectives.weights.{k}: not an objective of the trade-off; allowed: "
+                                  f"{', '.join(chosen)}")
+            if isinstance(w, bool) or not isinstance(w, (int, float)) or not w >= 0 or not math.isfinite(w):
+                raise ConfigError(f"objectives.weights.{k} = {w!r}: must be a number >= 0")
+            weights[k] = float(w)
+        if not any(weights.values()):
+            raise ConfigError(f"objectives.weights = {raw!r}: at least one weight must be > 0")
+    return TradeoffOptions(objectives=tuple(chosen), road_class=letter, speed=speed, points=points, grid=grid,
+                           damper=damper, damper_points=damper_points, max_travel=max_travel, weights=weights)
+
+
 def _objective(sec: dict) -> ObjectiveOptions:
     kind = choice(sec.get("kind", "transition"), "objective.kind", OBJECTIVES)
     check_keys(sec, "objective", _OBJECTIVE_KEYS[kind])
@@ -271,21 +421,7 @@ def _objective(sec: dict) -> ObjectiveOptions:
     points = count(sec.get("points", 200), "objective.points", 2)
     if kind == "transition":
         return ObjectiveOptions(kind, band, points)
-    from ..signals.road import ROAD_CLASSES
-
-    if "road_class" not in sec:
-        raise ConfigError("objective.road_class is missing: kind = \"road\" needs an ISO 8608 class, "
-                          f"one of {', '.join(ROAD_CLASSES)}")
-    rc = sec["road_class"]
-    letter = rc.strip().upper() if isinstance(rc, str) else None
-    if letter not in ROAD_CLASSES:
-        raise ConfigError(f"objective.road_class = {rc!r}: must be one of {', '.join(ROAD_CLASSES)} "
-                          "(ISO 8608, A very good to H very poor)")
-    if "speed" not in sec:
-        raise ConfigError("objective.speed is missing: kind = \"road\" needs the vehicle speed, e.g. \"20 m/s\"")
-    speed = quantity(sec["speed"], "velocity", "objective.speed")
-    if not speed > 0:
-        raise ConfigError(f"objective.speed = {sec['speed']!r}: must be > 0")
+    letter, speed = _road(sec, "objective", "road_class", "kind = \"road\"")
     road_points = count(sec.get("road_points", 2000), "objective.road_points", 16)
     return ObjectiveOptions(kind, band, points, letter, speed, road_points)
 
@@ -345,10 +481,11 @@ def parse_design_spec(text: str, *, source: str = "spec", base_dir: str | Path |
     refine = search.get("refine", True)
     if not isinstance(refine, bool):
         raise ConfigError(f"search.refine = {refine!r}: must be true or false")
+    tradeoff = _tradeoff(data, limits, base)
     return DesignSpec(base=base, base_source=data["base"], masses=masses, spring_volume=vs,
                       reservoir_volume=vr, pressure=pressure, transition_frequency=ftr, pipes=pipes,
                       restrictions=cr, objective=objective, grid=grid, spacing=spacing, refine=refine,
-                      title=title, source=source, text=text)
+                      title=title, source=source, text=text, tradeoff=tradeoff)
 
 
 def _restriction(pipe: Pipe, base: Suspension) -> float:
