@@ -66,6 +66,9 @@ class DesignResult:
         Road: the frequencies of the a_w integral [Hz].
     runtime : float
         Wall time of :func:`design` [s].
+    tradeoff : Tradeoff or None
+        A quarter-car spec with ``[objectives]``: the comfort / road-holding / travel trade-off
+        (:mod:`airspring.design.tradeoff`); None otherwise.
     """
 
     spec: DesignSpec
@@ -97,6 +100,7 @@ class DesignResult:
     refinement: dict
     frequency: np.ndarray | None
     runtime: float
+    tradeoff: object = None
 
     # -- derived -------------------------------------------------------------------------------
     @property
@@ -212,6 +216,8 @@ class DesignResult:
         if self.kind == "road":
             d["road"] = {"road_class": self.spec.objective.road_class, "speed_m_per_s": self.spec.objective.speed,
                          "aw_by_mass": [fl(r) for r in self.aw_by_mass], "pipe_by_mass": list(self.road_pipe)}
+        if self.tradeoff is not None:
+            d["tradeoff"] = self.tradeoff.to_dict()
         return d
 
     def to_toml(self) -> str:
@@ -243,15 +249,20 @@ class DesignResult:
         return []
 
     def report(self) -> str:
-        """A short Markdown text: the recommendation and why (binding limits, worst mass, f_tr, pair)."""
-        return design_report(self)
+        """A short Markdown text: the recommendation and why (binding limits, worst mass, f_tr, pair),
+        and the quarter car's trade-off if the spec has ``[objectives]``."""
+        text = design_report(self)
+        return text if self.tradeoff is None else text + "\n" + self.tradeoff.report()
 
     def plot(self, path=None, *, title=None):
         """Design chart: the worst-case objective over (V_r, V_s) (best pair at each point;
-        infeasible designs hatched, optimum marked), and f_tr, |X/Y|_tr (and a_w) against mass.
+        infeasible designs hatched, optimum marked), and f_tr, |X/Y|_tr (and a_w) against mass;
+        for a spec with ``[objectives]`` the trade-off's Pareto front instead (:meth:`Tradeoff.plot`).
 
         Returns ``(fig, axes)``; saves a PNG (atomically) if ``path`` is given.
         """
+        if self.tradeoff is not None:
+            return self.tradeoff.plot(path, title=title)
         from ..plotting.design import plot_design
 
         return plot_design(self, path, title=title)

@@ -8,6 +8,7 @@ refined design is feasible and never worse than the grid's best).
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 from pathlib import Path
@@ -33,6 +34,7 @@ def design(spec: DesignSpec | str | Path) -> DesignResult:
     Returns
     -------
     DesignResult
+        With :attr:`~DesignResult.tradeoff` for a quarter-car spec with ``[objectives]``.
 
     Raises
     ------
@@ -87,7 +89,7 @@ def design(spec: DesignSpec | str | Path) -> DesignResult:
         aw, road_pipe, per_mass = None, None, T_rec
     worst = int(np.argmax(per_mass))
     below, above = spec.pipes[pair[0]], spec.pipes[pair[1]]
-    return DesignResult(
+    result = DesignResult(
         spec=spec, spring_volume=float(vs), reservoir_volume=float(vr), pipe_below=below, pipe_above=above,
         restriction_below=spec.restrictions[pair[0]], restriction_above=spec.restrictions[pair[1]],
         objective=float(per_mass[worst]), envelope_rms=float(np.max(envelope)),
@@ -98,6 +100,11 @@ def design(spec: DesignSpec | str | Path) -> DesignResult:
         grid_objective=res["primary"].reshape(n, n, -1), grid_secondary=res["secondary"].reshape(n, n, -1),
         grid_reasons=reasons, grid_transition_frequency=ftr_range.reshape(n, n, 2), pairs=pairs,
         grid_best=grid_best, refinement=refinement, frequency=ev.fr, runtime=time.perf_counter() - started)
+    if spec.tradeoff is None:
+        return result
+    from .tradeoff import tradeoff
+
+    return dataclasses.replace(result, tradeoff=tradeoff(spec, result), runtime=time.perf_counter() - started)
 
 
 def _refine(spec, ev, vs0, vr0, pair, f0, optimize):

@@ -113,14 +113,17 @@ def rms_responses(models, frequency, psd, *, weighting: bool = True) -> dict:
             b0 = (Vi @ np.stack([models[i].B0 for i in ids]))[..., 0]          # [design, mode]
             b1 = (Vi @ np.stack([models[i].B1 for i in ids]))[..., 0]
             pole = 1.0 / (s[None, :, None] - lam[:, None, :])                   # [design, freq, mode]
-            num = b0[:, None, :] + s[None, :, None] * b1[:, None, :]
-            for key, r in rows.items():
-                c = np.stack([models[i].C[r] for i in ids])[:, None, :] @ V         # [design, 1, mode]
-                d0 = np.array([models[i].D0[r, 0] for i in ids])[:, None]
-                d1 = np.array([models[i].D1[r, 0] for i in ids])[:, None]
-                H = np.sum(c * num * pole, axis=-1) + d0 + s[None, :] * d1
-                weight = wk2 * g if key == "a" else g
-                out[key][ids] = np.sqrt(np.trapezoid(np.abs(H) ** 2 * weight[None, :], f, axis=-1))
+            C = np.stack([models[i].C[list(rows.values())] for i in ids]) @ V      # [design, output, mode]
+            r0 = np.swapaxes(C * b0[:, None, :], 1, 2)                            # [design, mode, output]
+            r1 = np.swapaxes(C * b1[:, None, :], 1, 2)
+            d0 = np.stack([models[i].D0[list(rows.values()), 0] for i in ids])[:, None, :]
+            d1 = np.stack([models[i].D1[list(rows.values()), 0] for i in ids])[:, None, :]
+            H = pole @ r0 + s[None, :, None] * (pole @ r1) + d0 + s[None, :, None] * d1   # [design, freq, output]
+            P = np.abs(H) ** 2 * g[None, :, None]
+            P[:, :, 0] *= wk2[None, :]
+            rms = np.sqrt(np.trapezoid(P, f, axis=1))
+            for j, key in enumerate(rows):
+                out[key][ids] = rms[:, j]
     return out
 
 
