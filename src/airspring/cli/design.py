@@ -26,10 +26,13 @@ def cmd_design(args) -> int:
 
 def add_cli(subparsers) -> None:
     """Register the ``design`` command on the CLI's subparsers object."""
-    p = subparsers.add_parser("design", help="choose V_s, V_r and a pipe pair for the switching strategy over a mass range")
+    p = subparsers.add_parser("design", help="choose V_s, V_r and a pipe pair for the switching strategy over a mass range "
+                                             "(a quarter-car spec with [objectives]: and the comfort / road-holding / "
+                                             "travel Pareto front)")
     p.add_argument("spec", metavar="SPEC.toml", help="the design spec")
-    p.add_argument("--json", action="store_true", help="print the result as JSON instead of the report")
-    p.add_argument("--plot", metavar="OUT.png", help="write the design chart")
+    p.add_argument("--json", action="store_true", help="print the result as JSON instead of the report "
+                                                       "(with [objectives]: 'tradeoff' holds the front)")
+    p.add_argument("--plot", metavar="OUT.png", help="write the design chart (with [objectives]: the Pareto front)")
     p.add_argument("--out", metavar="design.toml", help="write a config with the recommended volumes and pipes")
     p.add_argument("--report", metavar="OUT.md", help="write the Markdown report")
     p.set_defaults(func=cmd_design)

@@ -9,9 +9,22 @@ import numpy as np
 
 from ..io.tables import markdown_table
 from ..units import format_litres as litres
-from .evaluate import REASONS, Evaluator
+from .evaluate import REASONS, Evaluator, paper_laws
 
-__all__ = ["design_report"]
+__all__ = ["design_report", "model_used"]
+
+
+def model_used(spec) -> str:
+    """Which linear model the design's numbers come from, in words: the paper's closed forms
+    (eqs. 25-40) for the paper's laws, else the linear model of every design point."""
+    if paper_laws(spec):
+        return (f"the paper's closed forms, eqs. (25)-(40) (eq. 13 flow in every pipe, {spec.base.gas.thermal} "
+                "chambers), with K_VS = n P A_s kappa / V_s and K_VSR = n P A_s kappa / (V_s + V_r)")
+    laws = sorted({p.law for p in spec.pipes})
+    return (f"the linear model of every design point (LinearModel.from_suspension: the pipes' laws "
+            f"{', '.join(laws)}, {spec.base.gas.thermal} chambers), beyond the paper's closed forms; K = k(0), "
+            "K_S = k(infinity) and K_VS = K_S - K_AS of that model (the closed forms' K_VS = n P A_s kappa / V_s "
+            "does not hold for these laws)")
 
 
 def design_report(r) -> str:
@@ -27,7 +40,7 @@ def design_report(r) -> str:
             f"the worst-case Wk-weighted r.m.s. acceleration a_w on an ISO 8608 class {spec.objective.road_class} "
             f"road at {spec.objective.speed:g} m/s (ideal switching, linear model)")
     lines += [f"Base `{spec.base_source}`, masses {m.min():g}-{m.max():g} kg ({m.size} points); "
-              f"objective: {what}.", ""]
+              f"objective: {what}.", "", f"Model: {model_used(spec)}.", ""]
     lim_vs, lim_vr = spec.spring_volume, spec.reservoir_volume
     best = int(np.argmax(r.transmissibility_at_transition))
     summary = [
@@ -114,9 +127,15 @@ def _why_volumes(r) -> list[str]:
                         "wants: on a stationary road the ideal rule keeps one pipe, and then the distance between "
                         "the two pipes' resonances (theta) does not matter, the softness does")
         else:
-            physics = {"V_s": "K_VS = n P A_s kappa / V_s rises faster than K_VSR = n P A_s kappa / (V_s + V_r) as V_s "
-                              "shrinks, so K_S/K rises",
-                       "V_r": "K_VSR = n P A_s kappa / (V_s + V_r) falls while K_S does not change"}[name]
+            if paper_laws(spec):
+                physics = {"V_s": "K_VS = n P A_s kappa / V_s rises faster than K_VSR = n P A_s kappa / (V_s + V_r) "
+                                  "as V_s shrinks, so K_S/K rises",
+                           "V_r": "K_VSR = n P A_s kappa / (V_s + V_r) falls while K_S does not change"}[name]
+            else:
+                physics = {"V_s": "the closed spring's K_S = k(infinity) rises faster than K = k(0) as V_s shrinks "
+                                  "(from the linear model of each point)",
+                           "V_r": "K = k(0) falls while K_S = k(infinity) does not change "
+                                  "(from the linear model of each point)"}[name]
             why = (f"theta {'grows' if d_theta > 0 else 'falls'} with {name} (d theta / d ln {name} = {d_theta:.3g} "
                    f"at {r.worst_mass:g} kg: {physics})")
         if entries:
