@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .common import _figure, save
+from .common import save
 
 __all__ = ["plot_tradeoff"]
 
@@ -14,7 +14,9 @@ __all__ = ["plot_tradeoff"]
 def plot_tradeoff(t, path=None, *, title=None):
     """Trade-off chart of a Tradeoff ``t``; returns ``(fig, ax)`` and saves a PNG (atomically) if
     ``path`` is given. ``title`` (default the spec's title) goes above the figure."""
-    fig = _figure(figsize=(8, 5.6), layout="constrained")
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(8, 5.6), layout="constrained")
     ax = fig.add_subplot()
     v = t.values
     ok = np.isfinite(v["comfort"])
