@@ -32,7 +32,13 @@ that vanishes inside the stroke), and refines the best grid point with Nelder-Me
 normalised volume coordinates; infeasible points are rejected, so the refined design is feasible
 and never worse than the grid's best). Units are read only from the spec; inside, all is SI.
 
-Modules: :mod:`.spec` (reading and validating the spec), :mod:`.evaluate` (the objective and
+For a quarter car (a base with ``[wheel]``) the spec may add ``[objectives]`` and ``[road]``:
+then :func:`design` also computes the comfort / road-holding / travel trade-off of the passive
+designs (each pipe alone, the volumes and the damper coefficient) on an ISO 8608 road, its Pareto
+front and optionally a chosen design (:mod:`.tradeoff`, :attr:`DesignResult.tradeoff`).
+
+Modules: :mod:`.spec` (reading and validating the spec), :mod:`.tradeoff` (the quarter car's
+trade-off and the Pareto filter), :mod:`.evaluate` (the objective and
 constraints at many designs at once), :mod:`.search` (:func:`design`), :mod:`.result`
 (:class:`DesignResult`: dict/JSON, TOML config, report, chart), :mod:`.report` (the Markdown
 report); the chart is :func:`airspring.plotting.design.plot_design`. Their public names are
@@ -42,8 +48,10 @@ re-exported here; ``airspring.design.design`` is the function :func:`design`.
 from .evaluate import REASONS
 from .result import DesignResult
 from .search import design
-from .spec import (OBJECTIVES, SPACINGS, DesignSpec, InfeasibleDesignError, ObjectiveOptions, load_design_spec,
-                   parse_design_spec)
+from .spec import (OBJECTIVES, SPACINGS, TRADEOFF_OBJECTIVES, DesignSpec, InfeasibleDesignError, ObjectiveOptions,
+                   TradeoffOptions, load_design_spec, parse_design_spec)
+from .tradeoff import Tradeoff, pareto_mask
 
-__all__ = ["DesignSpec", "ObjectiveOptions", "DesignResult", "InfeasibleDesignError", "load_design_spec",
-           "parse_design_spec", "design", "OBJECTIVES", "SPACINGS", "REASONS"]
+__all__ = ["DesignSpec", "ObjectiveOptions", "TradeoffOptions", "DesignResult", "Tradeoff", "InfeasibleDesignError",
+           "load_design_spec", "parse_design_spec", "design", "pareto_mask", "OBJECTIVES", "SPACINGS",
+           "TRADEOFF_OBJECTIVES", "REASONS"]
