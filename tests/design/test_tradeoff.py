@@ -175,6 +175,7 @@ def test_cli_json_and_plot(tmp_path, capsys):
     assert tr["objectives"] == ["comfort", "road_holding", "travel"] and tr["road"]["road_class"] == "C"
     assert len(tr["front"]) >= 3 and tr["chosen"]["travel_rms_m"] <= 12e-3
     assert {"comfort_m_per_s2", "road_holding", "travel_rms_m", "stop_probability", "pipe"} <= set(tr["front"][0])
+    assert {"label", "comfort_m_per_s2", "road_holding", "travel_rms_m"} <= set(tr["marked"][0])
     assert png.stat().st_size > 10_000
     assert main(["design", str(EXAMPLE)]) == 0
     out = capsys.readouterr().out

@@ -166,6 +166,7 @@ class Tradeoff:
 
     Attributes
     ----------
+    spec : DesignSpec
     objectives : tuple of str
         The front's objectives.
     spring_volume, reservoir_volume, damping : ndarray
@@ -212,7 +213,8 @@ class Tradeoff:
                 "n_designs": self.n_designs, "n_infeasible": self.n_infeasible,
                 "front": [self.design(int(i)) for i in self.front],
                 "chosen": None if self.chosen is None else self.design(self.chosen),
-                "rule": self.rule, "marked": [{"label": k, **v} for k, v in self.marked]}
+                "rule": self.rule,
+                "marked": [{"label": k, **_values({key: [x] for key, x in v.items()}, 0)} for k, v in self.marked]}
 
     @property
     def rule(self) -> str | None:
