@@ -34,6 +34,7 @@ def plot_levelling(res, path=None, *, title=None):
     a3.set_xlabel("time [s]")
     a3.set_ylim(-0.05, 1.05)
     a1.legend(fontsize=8)
+    a2.legend(fontsize=7, title="solid spring, dashed reservoir; dotted: M g / A_s(z0)", title_fontsize=7)
     a3.legend(fontsize=7, title="solid fill, dashed exhaust", title_fontsize=7)
     for a in (a1, a2, a3):
         a.grid(True, alpha=0.3)
