@@ -14,7 +14,7 @@ from .. import checks
 from ..errors import InputError
 from ..units import to_si
 
-__all__ = ["road_class_arg", "quantity", "frequency_list", "mass_list", "whole_number", "positive_int", "LENGTH", "TIME",
+__all__ = ["road_class_arg", "suspension_from", "quantity", "frequency_list", "mass_list", "whole_number", "positive_int", "LENGTH", "TIME",
            "FREQ", "RESTRICTION",
            "HEIGHT", "AMPLITUDE", "DURATION", "POINTS", "VELOCITY"]
 
@@ -37,30 +37,46 @@ def quantity(kind: str, *, bare_ok: bool = False, limit: str | None = None):
     return parse
 
 
-def frequency_list(text: str) -> list[float]:
-    """argparse type: comma-separated frequencies (bare numbers in Hz), each within the limits."""
-    parse = quantity("frequency", bare_ok=True)
+def _quantity_list(text: str, kind: str, what: str, empty: str) -> list[float]:
+    """Comma-separated quantities of ``kind`` (bare numbers in SI), at most LIMITS["points"] of
+    them, each within its limits; ``empty``: the message for none."""
+    parse = quantity(kind, bare_ok=True)
     parts = [p for p in text.split(",") if p.strip()]
     if len(parts) > checks.LIMITS["points"].hi:
-        raise argparse.ArgumentTypeError(f"more than {checks.LIMITS['points'].hi:g} frequencies")
+        raise argparse.ArgumentTypeError(f"more than {checks.LIMITS['points'].hi:g} {what}")
     out = [parse(p) for p in parts]
     if not out:
-        raise argparse.ArgumentTypeError(f"--frequencies {text!r}: give comma-separated values in Hz")
+        raise argparse.ArgumentTypeError(empty)
     return out
+
+
+def frequency_list(text: str) -> list[float]:
+    """argparse type: comma-separated frequencies (bare numbers in Hz), each within the limits."""
+    return _quantity_list(text, "frequency", "frequencies",
+                          f"--frequencies {text!r}: give comma-separated values in Hz")
 
 
 def mass_list(text: str) -> list[float]:
     """argparse type: comma-separated sprung masses with units (bare numbers in kg), each within
     the limits of a mass: ``80kg,200kg``."""
-    parse = quantity("mass", bare_ok=True)
-    parts = [p for p in text.split(",") if p.strip()]
-    if len(parts) > checks.LIMITS["points"].hi:
-        raise argparse.ArgumentTypeError(f"more than {checks.LIMITS['points'].hi:g} masses")
-    out = [parse(p) for p in parts]
-    if not out:
-        raise argparse.ArgumentTypeError(f"{text!r}: give one mass, two (a range) or more, comma-separated, "
-                                         "e.g. 80kg,200kg")
-    return out
+    return _quantity_list(text, "mass", "masses", f"{text!r}: give one mass, two (a range) or more, comma-separated, "
+                          "e.g. 80kg,200kg")
+
+
+def suspension_from(args):
+    """The suspension a command's arguments name: ``args.config`` (a file or preset), with one
+    pipe (``--pipe NAME``) or one pipe of a given restriction (``--restriction``) if asked."""
+    from ..io.config import load_config
+
+    s = load_config(args.config)
+    if getattr(args, "restriction", None) is not None:
+        s = s.with_restriction(args.restriction)
+    elif getattr(args, "pipe", None) is not None:
+        if not args.pipe.strip():
+            raise InputError(f"--pipe {args.pipe!r}: give a pipe's name; pipes: "
+                             f"{', '.join(p.name for p in s.pipes) or '(none: closed spring)'}")
+        s = s.with_pipe(args.pipe)
+    return s
 
 
 def whole_number(minimum: int, limit: str = "whole"):

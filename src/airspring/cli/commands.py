@@ -17,8 +17,8 @@ import numpy as np
 from .. import __version__
 from ..errors import InputError, SimulationError, ValidityWarning
 from .args import (AMPLITUDE, FREQ, HEIGHT, LENGTH, RESTRICTION, TIME, VELOCITY, frequency_list, mass_list,
-                   positive_int, quantity)
-from .output import print_json, save, save_text, text_table, wrote
+                   positive_int, quantity, suspension_from)
+from .output import emit, print_json, save, save_text, text_table, wrote
 from .validity import HeldValidity, with_warnings
 
 __all__ = ["main", "build_parser", "DEBUG_ENV"]
@@ -28,20 +28,6 @@ DEBUG_ENV = "AIRSPRING_DEBUG"
 
 
 # --- helpers ----------------------------------------------------------------------------------
-def _suspension(args):
-    from ..io.config import load_config
-
-    s = load_config(args.config)
-    if getattr(args, "restriction", None) is not None:
-        s = s.with_restriction(args.restriction)
-    elif getattr(args, "pipe", None) is not None:
-        if not args.pipe.strip():
-            raise InputError(f"--pipe {args.pipe!r}: give a pipe's name; pipes: "
-                             f"{', '.join(p.name for p in s.pipes) or '(none: closed spring)'}")
-        s = s.with_pipe(args.pipe)
-    return s
-
-
 def _frequencies(args, default_band, default_points=60):
     if args.frequencies is not None:
         if args.fmin is not None or args.fmax is not None or args.points is not None:
@@ -82,7 +68,7 @@ def cmd_linear(args) -> int:
     for option, value in (("--mass-points", args.mass_points), ("--plot", args.plot), ("--csv", args.csv)):
         if value is not None:
             raise InputError(f"{option} {value}: only with --mass (the load range)")
-    s = _suspension(args)
+    s = suspension_from(args)
     rows = linear_rows(s)  # a quarter car ([wheel]): + its poles, body and wheel-hop modes
     if args.amplitude is not None:
         from ..analysis.conductance import equivalent_conductance
@@ -133,14 +119,9 @@ def _load_range(args) -> int:
     if args.mass_points is not None and len(args.mass) != 2:
         raise InputError(f"--mass-points {args.mass_points}: only for a range (--mass LO,HI); "
                          f"--mass gave {len(args.mass)} mass{'es' if len(args.mass) != 1 else ''}")
-    s = _suspension(args)
+    s = suspension_from(args)
     res = load_range(s, args.mass, points=args.mass_points or DEFAULT_MASS_POINTS, name="--mass")
-    did = save(args.csv, res.to_csv)
-    did = save(args.plot, res.plot) or did
-    if args.json:
-        print_json(res.to_dict())
-    elif not did:
-        print(res.table())
+    emit(args, res, res.table)
     return 0
 
 
@@ -155,7 +136,7 @@ def _pole_text(poles, k: int) -> str:
 def _freq_command(args, kind: str) -> int:
     from .. import analysis
 
-    s = _suspension(args)
+    s = suspension_from(args)
     with HeldValidity() as held:
         refine = args.frequencies is None  # a log grid of ours: refined near the peaks; a list as given
         if kind == "stiffness":
@@ -176,19 +157,12 @@ def _freq_table(res) -> str:
 
 
 def _emit(args, res, text, *, plot_kw=None, to_json=None, held: HeldValidity | None = None) -> int:
-    """Write ``--csv`` and ``--plot``; print the JSON (``to_json()``, default ``res.to_dict()``)
-    with ``--json``, else (if nothing was written) the text table under the result's validity
-    warnings; ``held``: the command's validity warnings, shown on stderr only when nothing printed
-    carries them."""
-    did = save(getattr(args, "csv", None), res.to_csv)
-    did = save(getattr(args, "plot", None), lambda p: res.plot(p, **(plot_kw or {}))) or did
-    if getattr(args, "json", False):
-        print_json((to_json or res.to_dict)())
-    elif not did:
-        print(with_warnings(text(), res.validity))
-    else:
-        return 0
-    if held is not None:
+    """:func:`~airspring.cli.output.emit` with the text table under the result's validity warnings;
+    ``held``: the command's validity warnings, shown on stderr only when nothing printed carries
+    them."""
+    printed = emit(args, res, lambda: with_warnings(text(), res.validity), to_json=to_json,
+                   plot=lambda p: res.plot(p, **(plot_kw or {})))
+    if printed and held is not None:
         held.shown = True
     return 0
 
@@ -204,7 +178,7 @@ def cmd_transmissibility(args) -> int:
 def cmd_step(args) -> int:
     from .. import analysis
 
-    s = _suspension(args)
+    s = suspension_from(args)
     with HeldValidity() as held:
         if args.bump is not None:
             res = analysis.bump_response(s, args.size, args.bump, args.speed, args.duration, model=args.model)
@@ -229,7 +203,7 @@ def _emit_step(args, res, held) -> int:
 def cmd_carding(args) -> int:
     from .. import analysis
 
-    s = _suspension(args)
+    s = suspension_from(args)
     with HeldValidity() as held:
         res = analysis.carding(s, [args.frequency], amplitude=args.amplitude)
         return _emit_carding(args, res, held)

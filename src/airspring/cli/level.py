@@ -8,8 +8,8 @@ import sys
 
 from ..errors import InputError
 from ..units import to_si
-from .args import DURATION, RESTRICTION
-from .output import print_json, save
+from .args import DURATION, RESTRICTION, suspension_from
+from .output import emit
 
 __all__ = ["add_cli", "cmd_level", "signed_mass"]
 
@@ -28,22 +28,12 @@ def signed_mass(text: str) -> float:
 def cmd_level(args) -> int:
     """``airspring level CONFIG --load "+300 kg" [--duration 60s] [--json] [--plot FILE] [--csv FILE]``."""
     from ..analysis.levelling import level
-    from ..io.config import load_config
 
-    s = load_config(args.config)
-    if args.restriction is not None:
-        s = s.with_restriction(args.restriction)
-    elif args.pipe is not None:
-        s = s.with_pipe(args.pipe)
+    s = suspension_from(args)
     res = level(s, args.load, args.duration, warn=False)  # its notes are printed here, once
     for note in res.notes:
         print(f"airspring: warning: {note}", file=sys.stderr)
-    did = save(args.csv, res.to_csv)
-    did = save(args.plot, res.plot) or did
-    if args.json:
-        print_json(res.to_dict())
-    elif not did:
-        print(res.report())
+    emit(args, res, res.report)
     return 0
 
 

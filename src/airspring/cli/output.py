@@ -31,6 +31,21 @@ def save(path, write: Callable[[str], object]) -> bool:
     return True
 
 
+def emit(args, res, text: Callable[[], str], *, to_json=None, plot=None) -> bool:
+    """A command's outputs: ``--csv`` (``res.to_csv``) and ``--plot`` (``plot``, default
+    ``res.plot``) written, then with ``--json`` the JSON (``to_json()``, default ``res.to_dict()``)
+    printed, else, if nothing was written, ``text()``. Returns whether it printed."""
+    did = save(getattr(args, "csv", None), res.to_csv)
+    did = save(getattr(args, "plot", None), plot or res.plot) or did
+    if getattr(args, "json", False):
+        print_json((to_json or res.to_dict)())
+    elif not did:
+        print(text())
+    else:
+        return False
+    return True
+
+
 def save_text(path, text: Callable[[], str]) -> bool:
     """:func:`save` of the string ``text()``, written atomically."""
     from ..io.files import atomic_write

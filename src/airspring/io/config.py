@@ -25,7 +25,7 @@ from .. import checks
 from ..model.components import AirSpring, Load, Pipe, Reservoir, SpringTable
 from ..errors import ConfigError, InputError
 from .files import MAX_CONFIG_BYTES, input_stat, read_csv_columns, read_text
-from .keys import unknown_key
+from .keys import build as _build, unknown_key
 from . import toml_writer
 from ..physics.chambers import chamber_law
 from ..physics.flow import default_flow_law, flow_law
@@ -195,15 +195,6 @@ def _missing(keys, note: str = "") -> ConfigError:
     """The error for required keys not given: each named, with what it is and an example."""
     parts = [f"{k} is missing: give {REQUIRED[k][0]}, e.g. \"{REQUIRED[k][1]}\"" for k in keys]
     return ConfigError("; ".join(parts) + (f" ({note})" if note else ""))
-
-
-def _build(fn, *args, **kwargs):
-    try:
-        return fn(*args, **kwargs)
-    except ConfigError:
-        raise
-    except InputError as exc:
-        raise ConfigError(str(exc)) from None
 
 
 def parse_config(data: dict, *, source: str = "config", base_dir: Path | None = None) -> Suspension:

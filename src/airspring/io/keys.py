@@ -5,9 +5,9 @@ from __future__ import annotations
 
 import difflib
 
-from ..errors import ConfigError
+from ..errors import ConfigError, InputError
 
-__all__ = ["unknown_key"]
+__all__ = ["unknown_key", "build"]
 
 
 def unknown_key(key: str, valid) -> ConfigError:
@@ -15,3 +15,14 @@ def unknown_key(key: str, valid) -> ConfigError:
     near = difflib.get_close_matches(key.rsplit(".", 1)[-1], list(valid), n=1)
     hint = f" (did you mean {near[0]!r}?)" if near else ""
     return ConfigError(f"unknown key {key!r}{hint}; valid keys: {', '.join(valid)}")
+
+
+def build(fn, *args, **kwargs):
+    """``fn(*args, **kwargs)`` (a component's constructor) with its :class:`InputError` raised as
+    the :class:`ConfigError` of a config file (same message)."""
+    try:
+        return fn(*args, **kwargs)
+    except ConfigError:
+        raise
+    except InputError as exc:
+        raise ConfigError(str(exc)) from None

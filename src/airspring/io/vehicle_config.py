@@ -12,7 +12,7 @@ from ..errors import ConfigError, InputError
 from ..model.vehicle import Damper, Levelling, Stops, Wheel
 from ..units import to_si
 from .files import read_csv_columns
-from .keys import unknown_key
+from .keys import build as _build, unknown_key
 
 __all__ = ["VEHICLE_SCHEMA", "parse_vehicle"]
 
@@ -72,13 +72,6 @@ def _si(sec: dict, table: str, key: str):
         return raw
     try:
         return to_si(raw, kind, name=f"{table}.{key}")
-    except InputError as exc:
-        raise ConfigError(str(exc)) from None
-
-
-def _build(fn, **kwargs):
-    try:
-        return fn(**kwargs)
     except InputError as exc:
         raise ConfigError(str(exc)) from None
 
