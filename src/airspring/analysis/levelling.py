@@ -40,8 +40,11 @@ from .. import checks
 from ..errors import InputError, SimulationError, ValidityWarning
 from ..model.core import Model
 from ..model.rigs import rig_class
+from ..model.validity import (flow_numbers, notes_to_dicts, regime as flow_regime, response_thermal_notes,
+                              validity_notes)
 from ..physics.orifice import ISO_REFERENCE_DENSITY
 from ..signals.excitation import Excitation
+from .common import response_frequency
 
 __all__ = ["LevelRun", "LevelResult", "level", "DEFAULT_DURATION", "normal_litres"]
 
@@ -81,6 +84,10 @@ class LevelRun:
         Mass flows [kg/s] into and out of the chamber.
     air_in, air_out, air_mass : ndarray
         The counters and the chambers' air mass [kg].
+    validity : list of ValidityNote
+        Where the run left the model's validity (:mod:`airspring.model.validity`): the stroke (or
+        a stop hit, with its largest force and when), laminar flow, the chambers' heat exchange
+        at the loaded body's own frequency; their messages lead ``notes``.
     """
 
     pipe: str
@@ -103,6 +110,7 @@ class LevelRun:
     air_mass: np.ndarray
     static_pressure: float
     notes: list[str] = field(default_factory=list)
+    validity: list = field(default_factory=list)
 
     @property
     def height_error(self) -> np.ndarray:
@@ -155,7 +163,8 @@ class LevelRun:
                 "air_used_nl": normal_litres(float(self.air_in[-1])),
                 "air_exhausted_nl": normal_litres(float(self.air_out[-1])),
                 "load_kg": self.load, "mass_kg": self.mass, "static_pressure_pa": self.static_pressure,
-                "duration_s": float(self.t[-1]), "relevelled": self.relevelled, "notes": list(self.notes)}
+                "duration_s": float(self.t[-1]), "relevelled": self.relevelled, "notes": list(self.notes),
+                "validity": notes_to_dicts(self.validity)}
 
 
 @dataclass
@@ -242,6 +251,18 @@ def _check_load(suspension, load: float) -> float:
     return new
 
 
+def _validity(v, loaded, run: LevelRun, sig: dict) -> list:
+    """The validity notes of a level run: the spring's stroke (a stop hit, with stops), laminar
+    flow (:func:`~airspring.model.validity.validity_notes`), and the chambers' law at the loaded
+    body's frequency (:func:`~airspring.model.validity.response_thermal_notes`)."""
+    re, ma = flow_numbers(v, sig["mass_flow"], sig["ps"], sig["pr"])
+    g = flow_regime(v, sig["mass_flow"], sig["ps"], sig["pr"], name=run.pipe)
+    stop = np.broadcast_to(sig["stop_force"], run.t.shape) if v.stops else None
+    notes = validity_notes(run.pipe, v.spring, run.z, re, ma, t=run.t, regime=g, gamma=v.gas.gamma,
+                           stop_force=stop, contact=sig.get("contact"))
+    return notes + response_thermal_notes(v, response_frequency(loaded), name=run.pipe)
+
+
 def level(suspension, load: float, duration: float = DEFAULT_DURATION, *, n_points: int | None = None,
           options=None, warn: bool = True) -> LevelResult:
     """A step of the sprung mass at t = 0 and the levelling valve re-levelling, for every pipe.
@@ -261,7 +282,8 @@ def level(suspension, load: float, duration: float = DEFAULT_DURATION, *, n_poin
         The integrator's (default: Radau, rtol 1e-7; the air balance holds to rounding at any
         tolerance).
     warn : bool
-        Issue a :class:`ValidityWarning` for a run that ends outside the dead band.
+        Issue a :class:`ValidityWarning` for a run that ends outside the dead band, leaves the
+        stroke (or hits a stop), or whose chambers' law misses their heat exchange at its frequency.
 
     Returns
     -------
@@ -315,6 +337,8 @@ def level(suspension, load: float, duration: float = DEFAULT_DURATION, *, n_poin
                        exhaust_opening=sig["exhaust_opening"], fill_flow=sig["fill_flow"],
                        exhaust_flow=sig["exhaust_flow"], air_in=U[0, i_in], air_out=U[0, i_in + 1],
                        air_mass=sig["air_mass"], static_pressure=loaded.gauge_pressure)
+        run.validity = _validity(v, loaded, run, sig)
+        run.notes += [n.message for n in run.validity]
         if not run.relevelled:
             run.notes.append(f"pipe {run.pipe!r}: not re-levelled by the end of the run (t = {duration:.6g} s): the "
                              f"height error is {run.height_error[-1] * 1e3:+.3f} mm, outside the dead band of "

@@ -20,6 +20,8 @@ import numpy as np
 
 from ..errors import InputError
 from ..model.suspension import Suspension
+from ..model.validity import response_thermal_notes, warn as warn_validity
+from .common import response_frequency
 
 __all__ = ["analysis_rig", "quarter_car_linear", "QUARTER_CAR_OUTPUTS", "RoadRun", "road_run", "road_holding"]
 
@@ -147,7 +149,14 @@ def road_run(suspension: Suspension, road_class: str = "C", speed: float = 20.0,
     tyre = np.array([h[0] for h in held])
     lift = np.array([h[1] for h in held])
     first = [h[2] for h in held]
-    notes = list(dict.fromkeys(m for r in sims for m in r.notes))
+    # the chambers' law over the road's band (a measured road: at the body mode), as a frequency run's
+    band = (ex.n_min * ex.speed, ex.n_max * ex.speed) if ex.road_class is not None else None
+    own = [n for v in variants
+           for n in response_thermal_notes(v, band or response_frequency(v), name=v.name)]
+    warn_validity(own, stacklevel=2)
+    for r, v in zip(sims, variants):
+        r.validity += [n for n in own if n.run == v.name]
+    notes = list(dict.fromkeys(m for r in sims for m in r.notes + [n.message for n in r.validity]))
     return RoadRun(pipes=[v.name for v in variants], comfort=comfort, travel_rms=travel, tyre_load_rms=tyre,
                    lift_time=lift, first_lift=first, speed=float(speed), duration=float(duration),
                    road_class=ex.road_class, results=sims, notes=notes)

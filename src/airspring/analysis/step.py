@@ -23,9 +23,10 @@ from ..solvers.simulate import simulate_batch
 from ..solvers.simulate import SolverOptions
 from ..io.results import stack_tables, write_table
 from ..model.suspension import Suspension
-from ..model.validity import notes_to_dicts, regime as flow_regime, reraise_out_of_range
+from ..model.validity import (notes_to_dicts, regime as flow_regime, reraise_out_of_range, response_thermal_notes,
+                              warn as warn_validity)
 from ..model.linearize import linearize
-from .common import check_model
+from .common import check_model, response_frequency
 from .quarter_car import analysis_rig
 
 __all__ = ["StepResult", "step_response", "log_decrement", "static_equilibrium"]
@@ -277,6 +278,7 @@ def _base_response(suspension, exc, size, final_base, duration, model, n_points,
     notes: list[str] = []
     validity: list = []
     regimes: dict = {}
+    thermal: list = []
     sims = None
     if model == "nonlinear":
         try:
@@ -302,10 +304,14 @@ def _base_response(suspension, exc, size, final_base, duration, model, n_points,
             X[i], PS[i], PR[i] = _linear_step(lm, v, exc, t)
             xf[i] = final_base  # the linear model's static gain is 1
             regimes[v.name] = flow_regime(v)
+        own = response_thermal_notes(v, response_frequency(v), name=v.name)  # at the run's own frequency
+        validity.extend(own)
+        thermal.extend(own)
         try:
             fn[i], xi[i], _ = log_decrement(t, X[i], xf[i])
         except SimulationError as exc_:
             notes.append(f"pipe {v.name}: {exc_}")
+    warn_validity(thermal, stacklevel=3)
     return StepResult(model=model, pipes=[v.name for v in variants], size=size, t=t, x=X, ps=PS, pr=PR,
                       x_final=xf, f_n=fn, damping_ratio=xi, linear_f_n=lfn, linear_damping_ratio=lxi,
                       air_mass_error=merr, notes=[n.message for n in validity] + notes, validity=validity,

@@ -33,7 +33,7 @@ from ..errors import ValidityWarning
 from ..physics.flow import INCOMPRESSIBLE_MACH_LIMIT, LAMINAR_REYNOLDS_LIMIT, mach_number, reynolds_number
 
 __all__ = ["ValidityNote", "KINDS", "Regime", "regime", "merge_regimes", "helmholtz_frequency", "flow_numbers",
-           "validity_notes", "helmholtz_notes", "thermal_notes", "band_notes", "thermal_time_constants", "gather", "warn", "warning_lines", "notes_to_dicts", "out_of_range",
+           "validity_notes", "helmholtz_notes", "thermal_notes", "band_notes", "response_thermal_notes", "thermal_time_constants", "gather", "warn", "warning_lines", "notes_to_dicts", "out_of_range",
            "reraise_out_of_range"]
 
 #: Kinds of notes, in the order they are reported.
@@ -124,6 +124,9 @@ class ValidityNote:
                     f"[{lo:.3g} Hz, {hi:.3g} Hz] {self.where}{tail}")
         if self.kind == "thermal":
             lo, hi = self.band
+            if lo == hi:  # a time-domain run: at the response's own frequency
+                return (f"the chambers' heat exchange is not what their law assumes: w tau = {self.value:.3g} at "
+                        f"{lo:.3g} Hz, the response's own frequency ({self.detail}) {self.where}{tail}")
             rel = "up to" if self.value > self.limit else "down to"
             return (f"the chambers' heat exchange is not what their law assumes: w tau {rel} {self.value:.3g} "
                     f"in the band [{lo:.3g} Hz, {hi:.3g} Hz] ({self.detail}) {self.where}{tail}")
@@ -357,7 +360,8 @@ def thermal_notes(regime: Regime | None, at: str = "") -> list:
     f_t = 1.0 / (2 * math.pi * tau)
     if regime.thermal == "isothermal" and hi > 1.0:
         if lo > 10.0:
-            advice = 'the chambers are near adiabatic over the whole band: use thermal = "adiabatic" or "heat_transfer"'
+            span = "at this frequency" if regime.band[0] == regime.band[1] else "over the whole band"
+            advice = f'the chambers are near adiabatic {span}: use thermal = "adiabatic" or "heat_transfer"'
         else:
             advice = 'the band spans the isothermal-adiabatic transition: use thermal = "heat_transfer"'
         return [ValidityNote("thermal", hi, 1.0, regime.run, at, advice=advice, band=regime.band,
@@ -375,6 +379,18 @@ def thermal_notes(regime: Regime | None, at: str = "") -> list:
 def band_notes(regime: Regime | None, at: str = "") -> list:
     """The notes a frequency response's band raises: :func:`helmholtz_notes` and :func:`thermal_notes`."""
     return helmholtz_notes(regime, at) + thermal_notes(regime, at)
+
+
+def response_thermal_notes(suspension, frequency, *, name: str | None = None, at: str = "") -> list:
+    """The :func:`thermal_notes` of a time-domain run (a step, a road, a load step) at the
+    response's own ``frequency`` [Hz] (the linear model's f_n or body mode, or a road's band as
+    ``(low, high)``): its chambers checked as a frequency response's are over its band (an
+    isothermal chamber with ``w tau > 1`` there, an adiabatic one with ``w tau < 1``). None
+    (or a non-finite frequency, an overdamped mode): no note."""
+    band = frequency if isinstance(frequency, tuple) else (frequency, frequency)
+    if band[0] is None or band[1] is None or not (0 < band[0] <= band[1] < math.inf):
+        return []
+    return thermal_notes(regime(suspension, band=band, name=name), at)
 
 
 def _at(t, k, at: str) -> str:

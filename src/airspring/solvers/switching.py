@@ -39,7 +39,7 @@ from scipy.integrate import BDF, Radau
 from ..control.controllers import Controller, Measurement
 from ..errors import InputError, SimulationError
 from ..model.suspension import Suspension
-from ..model.validity import flow_numbers, validity_notes, warn as warn_validity
+from ..model.validity import flow_numbers, regime as flow_regime, validity_notes, warn as warn_validity
 from ..signals.excitation import Excitation
 from .simulate import NonlinearModel, SimulationResult, SolverOptions
 
@@ -256,6 +256,7 @@ def simulate_switching(suspension: Suspension, excitation: Excitation, duration:
     mdot = np.zeros(t_eval.size)
     re = np.full(t_eval.size, np.nan)
     ma = np.full(t_eval.size, np.nan)
+    flow_notes = []  # each open pipe's Reynolds and Mach numbers checked against its own law
     for j, name in enumerate(positions):
         sel = valve == j
         if name == CLOSED or not np.any(sel):
@@ -263,19 +264,24 @@ def simulate_switching(suspension: Suspension, excitation: Excitation, duration:
             continue
         o_j = models[j].outputs(t_eval[sel], U[:, sel], excitation)
         mdot[sel] = o_j["mass_flow"]
-        re_j, ma_j = flow_numbers(suspension.with_pipe(name), o_j["mass_flow"], o_j["ps"], o_j["pr"])
+        open_j = suspension.with_pipe(name)
+        re_j, ma_j = flow_numbers(open_j, o_j["mass_flow"], o_j["ps"], o_j["pr"])
         if re_j is not None:
             re[sel], ma[sel] = re_j, ma_j
+            g = flow_regime(open_j, o_j["mass_flow"], o_j["ps"], o_j["pr"], name=run_name)
+            flow_notes += validity_notes(run_name, model.spring, [], re_j, ma_j, t=t_eval[sel],
+                                         at=f"valve on pipe {name!r}", regime=g,
+                                         gamma=suspension.gas.gamma)
     known = bool(np.any(np.isfinite(re) & (re > 0)))  # NaN where the open pipe's diameter is unknown
     out.update(mass_flow=mdot, reynolds=re if known else None, mach=ma if known else None)
     res = SimulationResult(t=t_eval, states=U, success=True, message="ok", nfev=int(nfev), rig=rig,
                            name=run_name, atmospheric_pressure=suspension.gas.atmospheric_pressure,
                            state_names=list(model.state_names), **out)
     z_steps = model.outputs(np.array(steps_t), np.array(steps_u).T, excitation)["z"]
-    res.validity = validity_notes(run_name, model.spring, np.concatenate([res.z, z_steps]), res.reynolds, res.mach,
-                                  t=np.concatenate([t_eval, np.asarray(steps_t, float)]),
-                                  **({"stop_force": res.signals["stop_force"]} if suspension.stops else {}),
-                                  **({"contact": res.signals["contact"]} if quarter else {}))
+    res.validity = flow_notes + validity_notes(
+        run_name, model.spring, np.concatenate([res.z, z_steps]), t=np.concatenate([t_eval, np.asarray(steps_t, float)]),
+        **({"stop_force": res.signals["stop_force"]} if suspension.stops else {}),
+        **({"contact": res.signals["contact"]} if quarter else {}))
     res.notes = [n.message for n in res.validity]
     if warn:
         warn_validity(res.validity, stacklevel=2)
