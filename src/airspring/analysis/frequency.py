@@ -23,7 +23,11 @@ from ..parallel import progress_bar
 from .common import check_frequencies, check_model
 from .quarter_car import QUARTER_CAR_OUTPUTS, analysis_rig, quarter_car_linear
 
-__all__ = ["FrequencyResponse", "dynamic_stiffness", "transmissibility", "refine_grid"]
+__all__ = ["FrequencyResponse", "dynamic_stiffness", "transmissibility", "refine_grid", "POLE_GAP"]
+
+#: A refined grid adds no point closer than this (relative) to an undamped resonance, where the
+#: linear X/Y is infinite (a point on it would read 1e15): |X/Y| stays below about 1/(2 POLE_GAP).
+POLE_GAP = 1e-3
 
 
 @dataclass
@@ -62,6 +66,10 @@ class FrequencyResponse:
     outputs, linear_outputs : dict of ndarray, complex, (n_pipes, n_f)
         The quarter car's other responses per road displacement (nonlinear and linear): ``a``
         (body acceleration [1/s^2]), ``travel`` [-], ``tyre_force`` (dynamic tyre load [N/m]).
+    undamped : list of (float or None)
+        Per pipe, the linear model's undamped resonance [Hz] (a closed spring on the mass rig:
+        X/Y is infinite there), None where it is damped; a refined grid has no point within
+        :data:`POLE_GAP` of it, and the plot's range leaves it out.
     """
 
     kind: str
@@ -80,6 +88,7 @@ class FrequencyResponse:
     rig: str = ""
     outputs: dict = field(default_factory=dict)
     linear_outputs: dict = field(default_factory=dict)
+    undamped: list = field(default_factory=list)
 
     @property
     def magnitude(self) -> np.ndarray:
@@ -179,7 +188,8 @@ def _extremum(curve, a: float, b: float, sign: float) -> float:
     lo, hi = math.log(a), math.log(b)
 
     def h(x):
-        return -sign * float(np.abs(np.asarray(curve(np.array([math.exp(x)]))))[0])
+        with np.errstate(all="ignore"):  # an undamped pole: |curve| = inf there
+            return -sign * float(np.abs(np.asarray(curve(np.array([math.exp(x)]))))[0])
 
     x1, x2 = hi - g * (hi - lo), lo + g * (hi - lo)
     h1, h2 = h(x1), h(x2)
@@ -211,8 +221,12 @@ def _response(suspension: Suspension, kind: str, frequencies, amplitude: float, 
     lms = [LinearModel.from_suspension(v) for v in variants]
     if rig == "quarter":  # the linear quarter car's body/road in place of the mass rig's X/Y (and travel)
         lms = [_QuarterLinear(v) for v in variants]
+    undamped = [_undamped_resonance(lm) if rig == "mass" else None for lm in lms]
     if refine:
         g = refine_grid(f, [lm.stiffness if rig == "stiffness" else lm.transmissibility for lm in lms])
+        for fp in undamped:  # no added point on an undamped pole: |X/Y| is infinite there, not a number
+            if fp:
+                g = g[np.isin(g, f) | (np.abs(g / fp - 1.0) >= POLE_GAP)]
         if model == "nonlinear" and rig in ("mass", "quarter"):
             # an added point never makes the run fail: none where the linear model's height
             # z0 +- a |X/Y - 1| leaves the spring laws' range (the sharp peak of a light damping)
@@ -253,7 +267,16 @@ def _response(suspension: Suspension, kind: str, frequencies, amplitude: float, 
                              amplitude=amplitude if model == "nonlinear" else None, periods=periods,
                              notes=[n.message for n in validity], f_transition=ftr, method=method,
                              validity=validity, regime=regimes, rig=rig, outputs=outputs,
-                             linear_outputs=linear_outputs)
+                             linear_outputs=linear_outputs, undamped=undamped)
+
+
+def _undamped_resonance(lm) -> float | None:
+    """The natural frequency [Hz] of ``lm`` if its pole pair is undamped (xi = 0), else None."""
+    try:
+        xi, fn = lm.damping_ratio, lm.natural_frequency
+    except (AttributeError, InputError):
+        return None
+    return float(fn) if xi == 0 and fn else None
 
 
 class _QuarterLinear:

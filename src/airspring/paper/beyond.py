@@ -37,7 +37,7 @@ from ..model.linear import LinearModel
 from ..physics.flow import poiseuille_restriction
 from .identified import RIG, TABLE1
 
-__all__ = ["PHYSICAL_PIPES", "VARIANTS", "beyond_the_paper"]
+__all__ = ["PHYSICAL_PIPES", "VARIANTS", "SHORT_LABELS", "beyond_the_paper"]
 
 #: The extreme pipes as physical pipes: label -> (diameter [m], length [m]).
 PHYSICAL_PIPES = {"cr1e-8": (2.7e-3, 2.0), "cr1e-5": (8e-3, 0.5)}
@@ -52,6 +52,9 @@ VARIANTS = (
     ("pipe", "physical pipe, pipe + inertance"),
     ("pipe_heat", "physical pipe, pipe + inertance + heat transfer"),
 )
+#: The variants' short labels (the step tests' axis).
+SHORT_LABELS = {"identified": "identified C_r\n(nieto2008)", "laminar": "physical pipe,\nlaminar",
+                "pipe": "pipe +\ninertance", "pipe_heat": "pipe + inertance\n+ heat transfer"}
 
 
 def _variant(preset: str, key: str):
@@ -148,10 +151,12 @@ def beyond_the_paper(out: Path, *, points: int = 40, options=None, show_progress
     return {"rows": rows, "stiffness": stiff, "notes": notes, "markdown": md, "files": files}
 
 
-def _figure(rows, stiff, f, path) -> None:
+def _figure(rows, stiff, f, path=None):
+    """The section's figure (stiffness of each variant, step tests against the experiment);
+    returns ``(fig, axes)`` and saves it to ``path`` if given."""
     from matplotlib.figure import Figure
 
-    fig = Figure(figsize=(12, 8), layout="constrained")
+    fig = Figure(figsize=(12, 9), layout="constrained")
     ax = fig.subplots(3, 2)
     styles = {"identified": ("k", "-"), "laminar": ("tab:blue", "--"), "pipe": ("tab:red", "-"),
               "pipe_heat": ("tab:green", "-.")}
@@ -179,19 +184,24 @@ def _figure(rows, stiff, f, path) -> None:
             ax2.plot(x + 0.3 + 0.1 * k, [r[f"damping_ratio_{size * 1e3:g}mm"] for r in sel], mk, color="tab:red",
                      mfc="none", label=f"xi, {size * 1e3:g} mm step")
         ax2.axhline(sel[0]["experiment_damping_ratio"], color="tab:red", lw=0.8, ls=":", label="xi, experiment")
-        ax[2, j].set_xticks(x + 0.2, [r["variant"] for r in sel], fontsize=8)
+        ax[2, j].set_xticks(x + 0.2, [SHORT_LABELS[r["variant"]] for r in sel], fontsize=8)
         ax[2, j].set_ylabel("f_n [Hz]", color="tab:blue")
         ax2.set_ylabel("damping ratio [-]", color="tab:red")
         ax[2, j].set_title(f"{p}: step tests (mass rig, 120 kg, 1 bar), log decrement", fontsize=10)
         if j == 0:
             h1, l1 = ax[2, j].get_legend_handles_labels()
             h2, l2 = ax2.get_legend_handles_labels()
-            ax[2, j].legend(h1 + h2, l1 + l2, fontsize=7, loc="best")
+            steps_legend = (h1 + h2, l1 + l2)
         for a in ax[:2, j]:
             a.grid(True, which="both", alpha=0.3)
-    ax[0, 0].legend(fontsize=8)
-    fig.suptitle("Beyond the paper: the extreme pipes as physical pipes")
-    plotting.save(fig, path)
+    # the legends outside the panels, so that none covers a curve or a point (the title is the top
+    # legend's: a suptitle and an "outside" legend overlap in matplotlib's constrained layout)
+    fig.legend(*ax[0, 0].get_legend_handles_labels(), loc="outside upper center", ncols=2, fontsize=8,
+               title="Beyond the paper: the extreme pipes as physical pipes", title_fontsize=12, frameon=False)
+    fig.legend(*steps_legend, loc="outside lower center", ncols=6, fontsize=8)
+    if path is not None:
+        plotting.save(fig, path)
+    return fig, ax
 
 
 def _fmt(x, spec=".4g") -> str:

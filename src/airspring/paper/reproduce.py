@@ -216,8 +216,13 @@ def reproduce(outdir: str | Path = "out/nieto2008", *, points: int = 60, show_pr
         f6 = np.geomspace(*RIG["transmissibility_band"], points)
         trans = analysis.transmissibility(mass, f6, amplitude=RIG["transmissibility_amplitude"], options=options,
                                           show_progress=show_progress)
-        figs.submit(_fig6, trans, out / "fig6_transmissibility.png")
-        figs.submit(_plot, trans, out / "fig12_transmissibility.png", layout="grid",
+        # the figures' curves: the same grid with points added at the peaks (refine_grid), so a sharp
+        # peak is drawn at its height rather than flat-topped between two grid points; the table
+        # (fig6_transmissibility.csv) keeps the log grid
+        trans_fig = analysis.transmissibility(mass, f6, amplitude=RIG["transmissibility_amplitude"],
+                                              options=options, show_progress=show_progress, refine=True)
+        figs.submit(_fig6, trans_fig, out / "fig6_transmissibility.png")
+        figs.submit(_plot, trans_fig, out / "fig12_transmissibility.png", layout="grid",
                     title="Fig. 12: transmissibility, nonlinear (black) and linear (red), 1.5 mm, 120 kg")
         trans.to_csv(out / "fig6_transmissibility.csv")
         tables.append(out / "fig6_transmissibility.csv")

@@ -64,12 +64,92 @@ def _finish(fig, path, title):
     return fig
 
 
+#: Points within this relative distance of an undamped resonance are left out of a magnitude
+#: axis's range (the curve itself is drawn; it leaves the axis there).
+POLE_MARGIN = 0.05
+#: An overlay (the linear model beside the nonlinear one) is clipped where it rises above this
+#: many times the model's own largest value.
+OVERLAY_HEADROOM = 1.5
+
+
+def magnitude_limits(f, own, overlay=(), poles=()) -> tuple[float, float, bool]:
+    """The range ``(bottom, top, clipped)`` of a linear magnitude axis for the curves ``own``
+    (the model's result) and ``overlay`` (a comparison, e.g. the linear model), each sampled at
+    frequencies ``f`` [Hz].
+
+    The range comes from the data, not from an unbounded or foreign spike: points within
+    :data:`POLE_MARGIN` (relative) of an undamped resonance in ``poles`` [Hz] (where the curve
+    is infinite) are left out; an overlay counts up to :data:`OVERLAY_HEADROOM` times the
+    model's own largest value. ``clipped`` is True when some curve leaves the range.
+    """
+    f = np.asarray(f, float)
+    keep = np.ones(f.shape, bool)
+    for fp in poles:
+        if fp:
+            keep &= np.abs(f / fp - 1.0) >= POLE_MARGIN
+    if not keep.any():
+        keep[:] = True
+
+    def top(curves):
+        vals = [np.asarray(c, float)[keep] for c in curves]
+        vals = [v[np.isfinite(v)] for v in vals]
+        return max((float(v.max()) for v in vals if v.size), default=0.0)
+
+    def peak(curves):
+        vals = [np.asarray(c, float) for c in curves]
+        return max((float(np.nanmax(np.where(np.isfinite(v), v, np.inf))) for v in vals if v.size), default=0.0)
+
+    hi = top(own)
+    if overlay:
+        hi = max(hi, min(top(overlay), OVERLAY_HEADROOM * hi) if hi > 0 else top(overlay))
+    if not hi > 0:
+        hi = 1.0
+    clipped = peak(list(own) + list(overlay)) > hi * (1 + 1e-9)
+    return 0.0, 1.05 * hi, clipped
+
+
+def _limit_magnitude(ax, f, own, overlay, poles, unit, overlay_name="linear model"):
+    """Set ``ax``'s magnitude range (:func:`magnitude_limits`) and say in the axes what is off scale."""
+    lo, hi, clipped = magnitude_limits(f, own, overlay, poles)
+    ax.set_ylim(lo, hi)
+    if not clipped:
+        return
+    lines = []
+    if any(poles):
+        lines.append("axis clipped: infinite at the undamped resonance (dotted)")
+    if overlay:
+        m = [np.asarray(c, float) for c in overlay]
+        i, k = max(((i, int(np.nanargmax(c))) for i, c in enumerate(m)), key=lambda ik: m[ik[0]][ik[1]])
+        if m[i][k] > hi:
+            lines.append(f"{overlay_name} off scale: peak {m[i][k]:.3g} {unit} at {f[k]:.3g} Hz")
+    if lines:
+        ax.text(0.02, 0.97, "\n".join(lines), transform=ax.transAxes, fontsize=7, va="top", ha="left",
+                bbox=dict(boxstyle="round", fc="white", ec="0.7", alpha=0.85))
+
+
+def _resonance_lines(ax, res, i, label: bool):
+    """A dotted line at pipe ``i``'s undamped resonance (where |X/Y| is infinite)."""
+    fp = (res.undamped or [None] * len(res.pipes))[i]
+    if fp:
+        ax.axvline(fp, color="C3", ls=":", lw=1.0,
+                   label=f"undamped resonance {fp:.4g} Hz: |X/Y| infinite" if label else None)
+
+
 def plot_frequency_response(res, path=None, *, layout: str = "overlay", title=None):
-    """Modulus and phase against frequency (log axis) for each pipe of a FrequencyResponse."""
+    """Modulus and phase against frequency (log axis) for each pipe of a FrequencyResponse.
+
+    The modulus axis is linear, its range from the model's own curve (:func:`magnitude_limits`):
+    an undamped resonance (infinite) or a linear model's spike far above the nonlinear curve
+    does not flatten the data; what leaves the range is said in the axes. A dotted grey line is
+    the linear model's transition frequency (eq. 39), a dotted red one an undamped resonance.
+    """
     npp = len(res.pipes)
     unit = "|k| [N/m]" if res.kind == "stiffness" else "|X/Y| [-]"
+    short = "N/m" if res.kind == "stiffness" else ""
     colors = pipe_colors(npp)
     show_linear = res.model == "nonlinear"
+    poles = list(res.undamped or [None] * npp)
+    lin_mag = np.abs(res.linear)
     if layout == "grid":
         fig = _figure(figsize=(3.2 * npp, 5.2), layout="constrained")
         axes = fig.subplots(2, npp, sharex=True, squeeze=False)
@@ -78,7 +158,7 @@ def plot_frequency_response(res, path=None, *, layout: str = "overlay", title=No
             am.plot(res.frequency, res.magnitude[i], color="k", lw=1.0, label=res.model)
             ap.plot(res.frequency, res.phase_deg[i], color="k", lw=1.0)
             if show_linear:
-                am.plot(res.frequency, np.abs(res.linear[i]), color="C3", lw=2.2, alpha=0.55, label="linear")
+                am.plot(res.frequency, lin_mag[i], color="C3", lw=2.2, alpha=0.55, label="linear")
                 ap.plot(res.frequency, np.degrees(np.angle(res.linear[i])), color="C3", lw=2.2, alpha=0.55)
             am.set_title(f"({chr(97 + 2 * i)}) {p}", fontsize=9)
             ap.set_title(f"({chr(98 + 2 * i)}) {p}", fontsize=9)
@@ -87,11 +167,15 @@ def plot_frequency_response(res, path=None, *, layout: str = "overlay", title=No
             am.grid(True, which="both", alpha=0.3)
             ap.grid(True, which="both", alpha=0.3)
             if res.kind == "transmissibility" and res.f_transition and res.f_transition[i]:
-                am.axvline(res.f_transition[i], color="0.5", ls=":", lw=0.8)
+                am.axvline(res.f_transition[i], color="0.5", ls=":", lw=0.8,
+                           label="transition frequency (eq. 39)" if i == 0 else None)
+            _resonance_lines(am, res, i, label=True)
+            _limit_magnitude(am, res.frequency, [res.magnitude[i]], [lin_mag[i]] if show_linear else [],
+                             [poles[i]], short)
         axes[0, 0].set_ylabel(unit)
         axes[1, 0].set_ylabel("phase [deg]")
-        if show_linear:
-            axes[0, 0].legend(fontsize=8)
+        if axes[0, 0].get_legend_handles_labels()[0]:
+            axes[0, 0].legend(fontsize=7, loc="upper left")
     else:
         fig = _figure(figsize=(7, 6), layout="constrained")
         axes = fig.subplots(2, 1, sharex=True)
@@ -100,16 +184,18 @@ def plot_frequency_response(res, path=None, *, layout: str = "overlay", title=No
             am.plot(res.frequency, res.magnitude[i], color=colors[i], lw=1.4, label=f"{p} ({res.model})")
             ap.plot(res.frequency, res.phase_deg[i], color=colors[i], lw=1.4)
             if show_linear:
-                am.plot(res.frequency, np.abs(res.linear[i]), color=colors[i], lw=1.0, ls="--")
+                am.plot(res.frequency, lin_mag[i], color=colors[i], lw=1.0, ls="--")
                 ap.plot(res.frequency, np.degrees(np.angle(res.linear[i])), color=colors[i], lw=1.0, ls="--")
+            _resonance_lines(am, res, i, label=True)
         if res.kind == "transmissibility" and res.f_transition and res.f_transition[0]:
-            am.axvline(res.f_transition[0], color="0.5", ls=":", lw=0.8, label="transition frequency")
+            am.axvline(res.f_transition[0], color="0.5", ls=":", lw=0.8, label="transition frequency (eq. 39)")
         log_frequency_axis(ap)
         ap.set_xlabel("frequency [Hz]")
         am.set_ylabel(unit)
         ap.set_ylabel("phase [deg]")
         am.grid(True, which="both", alpha=0.3)
         ap.grid(True, which="both", alpha=0.3)
+        _limit_magnitude(am, res.frequency, list(res.magnitude), list(lin_mag) if show_linear else [], poles, short)
         am.legend(fontsize=8, title="dashed: linear" if show_linear else None, title_fontsize=8)
     return _finish(fig, path, title), axes
 
