@@ -16,7 +16,7 @@ if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
 __all__ = ["save", "plot_frequency_response", "plot_carding", "plot_step", "plot_simulation",
-           "pipe_colors"]
+           "pipe_colors", "label_contours", "magnitude_limits"]
 
 
 def save(fig: Figure, path, *, dpi: int = 120) -> None:
@@ -44,6 +44,49 @@ def pipe_colors(n: int):
 
     cmap = matplotlib.colormaps["viridis"]
     return [cmap(x) for x in np.linspace(0.0, 0.85, max(n, 1))]
+
+
+def label_contours(ax, lines, *, margin: float = 0.04, fmt: str = "%.3g", fontsize: float = 7) -> list:
+    """Label each level of the contour set ``lines`` at most once, inline, where no label runs
+    into the frame or into another label.
+
+    Each level's label goes at the point of its lines farthest from the axes' edges (at least
+    ``margin``, an axes fraction, inside) among those clear of the labels already placed (their
+    centres apart by more than the half-widths of both labels, whichever way a label turns along
+    its line); a level with no such point is left unlabelled. Returns the levels labelled.
+    """
+    ax.get_xlim(), ax.get_ylim()  # apply the autoscaling (scales and margins are set by now)
+    to_axes = ax.transData + ax.transAxes.inverted()
+    box = ax.get_window_extent()
+    px = np.array([box.width, box.height])  # axes size [pixels]
+    char = 0.62 * fontsize * ax.figure.dpi / 72.0  # a digit's width [pixels]
+    placed: list = []  # (centre [pixels from the axes' corner], half-width [pixels])
+    levels, positions = [], []
+    for level, segments in zip(lines.levels, lines.allsegs):
+        half = 0.5 * char * (len(fmt % level) + 1.5)
+        best, where = margin, None
+        for seg in segments:
+            if len(seg) < 2:
+                continue
+            seg = np.asarray(seg, float)
+            u = to_axes.transform(seg)
+            # candidates along the line, not only at its vertices
+            t = np.linspace(0.0, 1.0, 16)[:-1]
+            u = np.vstack([u[:-1] + (u[1:] - u[:-1]) * tk for tk in t] + [u[-1:]])
+            depth = np.min(np.c_[u, 1.0 - u], axis=1)
+            ok = np.isfinite(depth) & (depth >= best)
+            for c, h in placed:
+                ok &= np.hypot(*((u * px - c).T)) > half + h + 2.0
+            if ok.any():
+                i = int(np.argmax(np.where(ok, depth, -np.inf)))
+                best, where = depth[i], u[i]
+        if where is not None:
+            placed.append((where * px, half))
+            levels.append(level)
+            positions.append(tuple(to_axes.inverted().transform(where)))
+    if positions:
+        ax.clabel(lines, levels, fontsize=fontsize, fmt=fmt, inline=True, manual=positions)
+    return levels
 
 
 def log_frequency_axis(ax) -> None:

@@ -8,7 +8,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from ..units import format_litres
-from .common import save
+from .common import label_contours, save
 
 __all__ = ["plot_design"]
 
@@ -84,7 +84,7 @@ def _objective_map(ax, fig, r) -> None:
     zf = z[np.isfinite(z)]
     if zf.size > 3 and np.ptp(zf) > 0 and min(z.shape) >= 2:
         lines = ax.contour(x, y, z, levels=8, colors="k", linewidths=0.5, alpha=0.6)
-        _label_contours(ax, lines)
+        label_contours(ax, lines, margin=_LABEL_MARGIN)
     bad = (r.grid_reasons != 0).astype(float)
     if bad.any():
         hatch = ax.contourf(x, y, bad, levels=[0.5, 1.5], colors="none", hatches=["///"])
@@ -111,27 +111,3 @@ def _objective_map(ax, fig, r) -> None:
     ax.legend(fontsize=7, loc="lower left", framealpha=0.85)
     ax.set_title(f"{r.kind} objective over {r.masses.min():g}-{r.masses.max():g} kg\n"
                  f"pipes {r.pipe_below.name} (below f_tr) / {r.pipe_above.name} (above)", fontsize=9)
-
-
-def _label_contours(ax, lines) -> None:
-    """Label each contour level once, inline, at the point of its line farthest from the axes'
-    edges (a level with no point at least :data:`_LABEL_MARGIN` inside is left unlabelled), so
-    that no label runs into the frame."""
-    ax.get_xlim(), ax.get_ylim()  # apply the autoscaling (scales and margins are set by now)
-    to_axes = ax.transData + ax.transAxes.inverted()
-    levels, positions = [], []
-    for level, segments in zip(lines.levels, lines.allsegs):
-        best, where = _LABEL_MARGIN, None
-        for seg in segments:
-            if len(seg) == 0:
-                continue
-            u = to_axes.transform(seg)
-            depth = np.min(np.c_[u, 1.0 - u], axis=1)
-            i = int(np.argmax(depth))
-            if depth[i] >= best:
-                best, where = depth[i], seg[i]
-        if where is not None:
-            levels.append(level)
-            positions.append(tuple(where))
-    if positions:
-        ax.clabel(lines, levels, fontsize=7, fmt="%.3g", inline=True, manual=positions)

@@ -10,7 +10,7 @@ import re
 import numpy as np
 
 from ..errors import InputError
-from .common import save
+from .common import label_contours, save
 
 __all__ = ["design_chart", "shown_unit"]
 
@@ -152,6 +152,7 @@ def design_chart(ds, var: str, x: str, y: str, *, pipe: str | None = None, path=
     fig = Figure(figsize=(6.4, 4.8), layout="constrained")
     ax = fig.subplots()
     xs, ys = ds[x], ds[y]
+    lines = None
     if grid:
         z = da.transpose(y, x).values * z_factor
         ox, oy = np.argsort(xs.values), np.argsort(ys.values)
@@ -159,7 +160,6 @@ def design_chart(ds, var: str, x: str, y: str, *, pipe: str | None = None, path=
         mesh = ax.pcolormesh(xg, yg, zg, shading="nearest")
         if min(zg.shape) >= 2 and np.isfinite(zg).all() and np.ptp(zg) > 0:
             lines = ax.contour(xg, yg, zg, levels=7, colors="k", linewidths=0.6, alpha=0.7)
-            ax.clabel(lines, fontsize=7, fmt="%.3g")
     else:
         xv, yv, zv = xs.values * x_factor, ys.values * y_factor, da.values * z_factor
         ok = np.isfinite(zv)
@@ -187,6 +187,8 @@ def design_chart(ds, var: str, x: str, y: str, *, pipe: str | None = None, path=
             set_scale("log")
         _ticks(axis, coord.values * factor, log, coord.attrs.get("units") in _SCIENTIFIC)
         set_label(f"{coord.name} [{unit}]")
+    if lines is not None:  # on the final scales: once a level, clear of the frame and of each other
+        label_contours(ax, lines)
     cbar = fig.colorbar(mesh, ax=ax)
     cbar.set_label(f"{_readable(da, var)} [{z_unit}]")
 

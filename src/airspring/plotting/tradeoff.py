@@ -16,7 +16,7 @@ def plot_tradeoff(t, path=None, *, title=None):
     ``path`` is given. ``title`` (default the spec's title) goes above the figure."""
     from matplotlib.figure import Figure
 
-    fig = Figure(figsize=(8, 5.6), layout="constrained")
+    fig = Figure(figsize=(8, 6.4), layout="constrained")
     ax = fig.add_subplot()
     v = t.values
     ok = np.isfinite(v["comfort"])
@@ -36,7 +36,8 @@ def plot_tradeoff(t, path=None, *, title=None):
     ax.set_xlabel("road holding: RMS dynamic tyre load / static tyre load [-]")
     ax.set_ylabel("comfort: Wk-weighted RMS body acceleration [m/s^2]")
     ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=7, loc="upper right")
+    # below the axes, not over the designs (the front and the grey cloud fill the corners)
+    fig.legend(*ax.get_legend_handles_labels(), fontsize=7, loc="outside lower center", ncols=2)
     ax.set_title(f"ISO 8608 class {tr.road_class} at {tr.speed:g} m/s, linear quarter car: {t.front.size} of "
                  f"{t.n_designs} designs on the front of {', '.join(t.objectives)}", fontsize=9)
     fig.suptitle(title if title is not None else (t.spec.title or t.spec.source), fontsize=10)
