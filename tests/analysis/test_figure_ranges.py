@@ -59,7 +59,7 @@ def test_a_linear_spike_does_not_flatten_the_nonlinear_stiffness():
     assert peak > 4e6  # the spike is there
     fig, (am, _) = res.plot()
     lo, hi = am.get_ylim()
-    assert lo == 0 and np.abs(own).max() < hi <= 1.05 * 1.5 * np.abs(own).max()
+    assert lo >= 0 and np.abs(own).max() < hi <= 1.05 * 1.5 * np.abs(own).max()
     (note,) = [t.get_text() for t in am.texts]
     assert f"linear model off scale: peak {peak:.3g} N/m" in note
 
@@ -75,8 +75,9 @@ def test_fig12_grid_names_the_dotted_line():
     s = air.load_config("nieto2008")
     res = analysis.transmissibility(s, np.geomspace(0.5, 7.0, 20), model="linear")
     fig, axes = res.plot(layout="grid")
-    labels = axes[0, 0].get_legend().get_texts()
-    assert "transition frequency (eq. 39)" in [t.get_text() for t in labels]
+    (legend,) = fig.legends  # below the panels, off the data
+    assert "transition frequency (eq. 39)" in [t.get_text() for t in legend.get_texts()]
+    assert _outside_every_axes(fig, legend, _renderer(fig))
     dotted = [ln for ln in axes[0, 0].get_lines() if ln.get_linestyle() == ":"]
     assert dotted and dotted[0].get_xdata()[0] == pytest.approx(res.f_transition[0])
 

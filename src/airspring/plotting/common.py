@@ -120,10 +120,11 @@ def magnitude_limits(f, own, overlay=(), poles=()) -> tuple[float, float, bool]:
     (the model's result) and ``overlay`` (a comparison, e.g. the linear model), each sampled at
     frequencies ``f`` [Hz].
 
-    The range comes from the data, not from an unbounded or foreign spike: points within
-    :data:`POLE_MARGIN` (relative) of an undamped resonance in ``poles`` [Hz] (where the curve
-    is infinite) are left out; an overlay counts up to :data:`OVERLAY_HEADROOM` times the
-    model's own largest value. ``clipped`` is True when some curve leaves the range.
+    The range comes from the data (5 % margins, never below 0), not from an unbounded or foreign
+    spike: points within :data:`POLE_MARGIN` (relative) of an undamped resonance in ``poles``
+    [Hz] (where the curve is infinite) are left out; an overlay counts up to
+    :data:`OVERLAY_HEADROOM` times the model's own largest value. ``clipped`` is True when some
+    curve leaves the range.
     """
     f = np.asarray(f, float)
     keep = np.ones(f.shape, bool)
@@ -148,7 +149,11 @@ def magnitude_limits(f, own, overlay=(), poles=()) -> tuple[float, float, bool]:
     if not hi > 0:
         hi = 1.0
     clipped = peak(list(own) + list(overlay)) > hi * (1 + 1e-9)
-    return 0.0, 1.05 * hi, clipped
+    vals = np.concatenate([np.asarray(c, float)[keep] for c in list(own) + list(overlay)])
+    vals = vals[np.isfinite(vals)]
+    lo = min(float(vals.min()), hi) if vals.size else 0.0
+    pad = 0.05 * (hi - lo)
+    return max(0.0, lo - pad), hi + pad, clipped
 
 
 def _limit_magnitude(ax, f, own, overlay, poles, unit, overlay_name="linear model"):
@@ -217,8 +222,9 @@ def plot_frequency_response(res, path=None, *, layout: str = "overlay", title=No
                              [poles[i]], short)
         axes[0, 0].set_ylabel(unit)
         axes[1, 0].set_ylabel("phase [deg]")
-        if axes[0, 0].get_legend_handles_labels()[0]:
-            axes[0, 0].legend(fontsize=7, loc="upper left")
+        handles, labels = axes[0, 0].get_legend_handles_labels()
+        if handles:  # below the panels: in one, it would cover a peak
+            fig.legend(handles, labels, fontsize=8, loc="outside lower center", ncols=len(handles))
     else:
         fig = _figure(figsize=(7, 6), layout="constrained")
         axes = fig.subplots(2, 1, sharex=True)
