@@ -220,3 +220,52 @@ def test_suspension_law_parameters():
     assert s.kind_of("spring.thermal_time_constant") == "time"
     with pytest.raises(InputError, match="not set"):
         s.parameter("spring.thermal_time_constant")
+
+
+def _assert_collapsed(res, names):
+    u = res.uncertainty
+    assert any("reproduced exactly" in w for w in res.warnings)
+    for i, n in enumerate(names):
+        v = res.values[n]
+        assert u.stderr[i] == 0 and u.ci_low[i] == v == u.ci_high[i]
+        assert u.profile[n] == (v, v)
+
+
+def test_noise_free_rig_record_collapses_the_intervals_instead_of_crashing():
+    """Issue 17: V_s, lambda and C_r of a noise-free stiffness-rig record (pipe cr1e-8 of the
+    four-pipe rig) raised ValueError in the profile (brentq with both ends above the threshold)."""
+    s = load_config("nieto2008-rig")
+    f = np.geomspace(0.1, 25, 40)
+    rec = FrequencyRecord("stiffness", f, _stiffness(s.with_pipe("cr1e-8"), f), pipe="cr1e-8")
+    names = ["spring.volume", "spring.area_slope", "pipes.cr1e-8.restriction"]
+    res = fit(s, [rec], names)
+    _assert_collapsed(res, names)
+    assert res.to_dict()["parameters"]["spring.volume"]["stderr"] == 0
+
+
+def test_noise_free_pipe_diameter_collapses_the_intervals():
+    """Issue 17: ``pipe.diameter`` free on a noise-free record of the bus spring (pipe law)."""
+    s = load_config(str(ROOT / "examples" / "bus.toml"))
+    f = np.geomspace(0.1, 25, 10)
+    rec = FrequencyRecord("stiffness", f, _stiffness(s, f))
+    res = fit(s.with_parameter("pipe.diameter", 0.012), [rec], ["pipe.diameter"], options=FitOptions(starts=2))
+    assert res.values["pipe.diameter"] == pytest.approx(0.01, rel=1e-8)
+    _assert_collapsed(res, ["pipe.diameter"])
+
+
+def test_profile_side_that_cannot_be_bracketed_is_undetermined_not_an_error():
+    """The profile's inner end above the threshold (a re-minimised cost not reproducible at
+    round-off) leaves that side undetermined with a note instead of raising brentq's ValueError."""
+    from types import SimpleNamespace
+
+    from airspring.fit.uncertainty import _profile
+
+    class Offset:  # the cost never returns to the fit's: 0.5 everywhere against a fitted 0
+        def fun(self, th):
+            return np.array([1.0])
+
+    q = SimpleNamespace(from_theta=lambda t: t)
+    result = SimpleNamespace(theta=np.array([0.0]), cost=0.0, problem=SimpleNamespace(free=[q]))
+    out, note = _profile(result, Offset(), np.array([-1.0]), np.array([1.0]), 0, 1e-3, 2.0, 1e-12, None)
+    assert out == (None, None)
+    assert "low side undetermined" in note and "high side undetermined" in note

@@ -94,6 +94,10 @@ class FitResult:
     jacobian_check : float
         Finite-difference check (see the module).
     warnings : list of str
+    exact : bool
+        Every record channel's r.m.s. residual is at most 1e-10 of its scale (the noise floor): a
+        noise-free record the model reproduces (e.g. synthetic). The residual variance is then
+        round-off, so the intervals collapse to the values (:func:`~airspring.fit.uncertainty.analyse`).
     """
 
     problem: Problem
@@ -114,6 +118,7 @@ class FitResult:
     jacobian_check: float = float("nan")
     warnings: list = field(default_factory=list)
     name: str = ""
+    exact: bool = False
 
     def to_dict(self) -> dict:
         """The JSON summary: ``parameters`` (name -> value, stderr, ci_low, ci_high [SI]),
@@ -158,6 +163,16 @@ def _note_keys(s, notes: dict) -> dict:
         else:
             out[k] = v
     return out
+
+
+def _exact(problem: Problem, u, floor) -> bool:
+    """Whether every record channel's r.m.s. residual ``u`` is at most its noise floor ``floor``
+    (1e-10 of the channel's scale): the record is reproduced to round-off."""
+    for g in range(len(problem.groups)):
+        r = u[problem.group_of == g]
+        if r.size and float(np.sqrt(np.mean(r**2))) > floor[g]:
+            return False
+    return True
 
 
 def _halton(n: int, d: int, seed: int) -> np.ndarray:
@@ -267,7 +282,8 @@ def fit_problem(problem: Problem, options: FitOptions = FitOptions(), *, start=N
     result = FitResult(problem=problem, theta=theta, values=problem.values(theta),
                        suspension=problem.suspension_at(theta), sigma=sigma, estimated=estimated, residuals=res,
                        jacobian=J, cost=0.5 * float(res @ res), dof=dof, loglik=ll, aic=-2 * ll + 2 * k,
-                       bic=-2 * ll + k * np.log(N), starts=ends, jacobian_check=check, warnings=warnings)
+                       bic=-2 * ll + k * np.log(N), starts=ends, jacobian_check=check, warnings=warnings,
+                       exact=_exact(problem, u, floor))
     profile = options.profile if options.profile is not None else problem.model == "linear"
     result.uncertainty = analyse(result, W, lb, ub, profile=profile, options=options)
     result.warnings.extend(result.uncertainty.warnings)

@@ -72,7 +72,10 @@ def analyse(result, W, lb, ub, *, profile: bool, options) -> Uncertainty:
                         "so no standard errors or intervals; add records")
         return Uncertainty(nan, nan.copy(), nan.copy(), np.full((p, p), np.nan), np.full((p, p), np.nan),
                            warnings=warnings)
-    s2 = 2.0 * result.cost / dof
+    exact = bool(getattr(result, "exact", False))
+    # an exact fit's residual variance is round-off: the covariance's shape (correlation) is kept,
+    # its size is zero (intervals collapse to the values)
+    s2 = 1.0 if exact else 2.0 * result.cost / dof
     _, S, Vt = np.linalg.svd(J, full_matrices=False)
     flat = S < FLAT_LIMIT * S[0] if S.size and S[0] > 0 else np.ones(p, bool)
     for k in np.flatnonzero(flat):
@@ -87,6 +90,13 @@ def analyse(result, W, lb, ub, *, profile: bool, options) -> Uncertainty:
     with np.errstate(all="ignore"):
         corr = cov / np.outer(se, se)
     np.fill_diagonal(corr, 1.0)
+    if exact:
+        warnings.append("the records are reproduced exactly (every channel's r.m.s. residual is below 1e-10 of its "
+                        "scale: a noise-free record, e.g. a synthetic one): there is no residual variance, so the "
+                        "standard errors are 0 and the intervals collapse to the values; give the records' noise "
+                        "(a '# noise_magnitude = 0.01' line in the file) for intervals")
+        se = np.where(np.isfinite(se), 0.0, se)
+        cov = np.where(np.isfinite(cov), 0.0, cov)
     # each estimated noise rests on its own channel's residuals: Student's t at the smallest
     # channel's share of the degrees of freedom, n_g (1 - p / n)
     prob = result.problem
@@ -111,12 +121,18 @@ def analyse(result, W, lb, ub, *, profile: bool, options) -> Uncertainty:
     prof = {}
     if profile and not np.any(flat):
         for i in range(p):
-            prof[names[i]] = _profile(result, W, lb, ub, i, se[i], tq, s2, options)
+            if exact:
+                prof[names[i]] = (float(values[i]), float(values[i]))
+                continue
+            prof[names[i]], note = _profile(result, W, lb, ub, i, se[i], tq, s2, options)
+            if note:
+                warnings.append(f"profile interval of {names[i]}: {note}")
     return Uncertainty(stderr, lo, hi, corr, cov, prof, warnings, pairs, S)
 
 
 def _profile(result, W, lb, ub, i, se_i, tq, s2, options):
-    """Profile-likelihood interval of parameter ``i`` [SI] (None on a side the bounds cut)."""
+    """Profile-likelihood interval of parameter ``i`` [SI] (None on a side the bounds cut, or
+    where the profile cannot be bracketed) and a note on any side left undetermined (else "")."""
     from scipy.optimize import brentq, least_squares
 
     theta0, c0 = result.theta, result.cost
@@ -149,22 +165,31 @@ def _profile(result, W, lb, ub, i, se_i, tq, s2, options):
         return cost - c0 - target
 
     q = result.problem.free[i]
-    out = []
+    out, notes = [], []
     for side in (-1.0, 1.0):
         edge = lb[i] if side < 0 else ub[i]
-        step, a, found = se_i, theta0[i], None
+        # a step below the coordinate's resolution would not move it: start at a few ulps
+        step, a, found = max(se_i, 8 * np.spacing(abs(theta0[i]))), theta0[i], None
         for _ in range(8):
             b = theta0[i] + side * step
             if (b - edge) * side >= 0:
                 b = edge
             if excess(b, side) > 0:
-                found = brentq(lambda t: excess(t, side), a, b, xtol=1e-6 * max(se_i, 1e-12), maxiter=40)
+                # the re-minimised cost is only as reproducible as the inner solve: where it is
+                # already above the target at the bracket's inner end, the side is undetermined
+                fa = excess(a, side)
+                if fa < 0:
+                    found = brentq(lambda t: excess(t, side), a, b, xtol=1e-6 * max(se_i, 1e-12), maxiter=40)
+                else:
+                    notes.append(f"{'low' if side < 0 else 'high'} side undetermined (the cost, re-minimised over "
+                                 f"the others, is not below the threshold {target:.3g} next to the fit: the residual "
+                                 "is near round-off)")
                 break
             if b == edge:
                 break
             a, step = b, 2 * step
         out.append(None if found is None else float(q.from_theta(found)))
-    return tuple(out)
+    return tuple(out), "; ".join(notes)
 
 
 def _separating_record(result, i, j, J, s2) -> str:
