@@ -379,3 +379,21 @@ def test_cli(tmp_path, capsys):
     assert s.reservoir.volume == pytest.approx(4e-3)
     with pytest.raises(ConfigError, match="cannot read"):
         load_design_spec(tmp_path / "missing.toml")
+
+
+# --- one mass: single values, not a range (issue 17) ------------------------------------------
+@pytest.mark.parametrize("objective", ['kind = "transition"', 'kind = "road"\nroad_class = "C"\nspeed = "20 m/s"'])
+def test_one_mass_report_states_single_values(objective):
+    import re
+
+    res = design(parse_design_spec(small_spec(masses='["120 kg"]', objective=objective)))
+    text = res.report() + res.to_toml()
+    # "rises from 1.755 at 120 kg to 1.755 at 120 kg", "goes 1 -> 1 bar", "2.49-2.49 Hz" read as ranges
+    assert not re.search(r"from \S+ (Hz )?at 120 kg to", text)
+    assert not re.search(r"(\S+) -> \1\b", text) and not re.search(r"\b(\d[\d.]*)-\1 (Hz|kg)", text)
+    assert "mass 120 kg" in text and "(1 points)" not in text
+    if "transition" in objective:
+        assert "One mass, 120 kg" in text and f"f_tr at 120 kg.** f_tr = f_s sqrt(2/(theta^2+1)) = " in text
+    with pytest.raises(InfeasibleDesignError, match=r"the mass 120 kg needs p_g = 1 bar, below 2 bar"):
+        design(parse_design_spec(small_spec(masses='["120 kg"]', objective=objective).replace(
+            'pressure = ["0.5 bar", "6 bar"]', 'pressure = ["2 bar", "6 bar"]')))

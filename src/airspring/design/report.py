@@ -11,7 +11,19 @@ from ..io.tables import markdown_table
 from ..units import format_litres as litres
 from .evaluate import REASONS, Evaluator, paper_laws
 
-__all__ = ["design_report", "model_used"]
+__all__ = ["design_report", "model_used", "span", "masses_text"]
+
+
+def span(lo: float, hi: float, fmt: str = "g", unit: str = "") -> str:
+    """``"lo-hi unit"``, or the one value where both ends print alike (a single mass)."""
+    a, b = format(lo, fmt), format(hi, fmt)
+    return (a if a == b else f"{a}-{b}") + (f" {unit}" if unit else "")
+
+
+def masses_text(masses) -> str:
+    """``"masses 80-200 kg (9 points)"``, or ``"mass 120 kg"`` for one."""
+    m = np.asarray(masses, float)
+    return f"mass {m[0]:g} kg" if m.size == 1 else f"masses {m.min():g}-{m.max():g} kg ({m.size} points)"
 
 
 def model_used(spec) -> str:
@@ -39,7 +51,7 @@ def design_report(r) -> str:
     what = ("the worst-case |X/Y| at the transition frequency, eq. (40)" if kind == "transition" else
             f"the worst-case Wk-weighted r.m.s. acceleration a_w on an ISO 8608 class {spec.objective.road_class} "
             f"road at {spec.objective.speed:g} m/s (ideal switching, linear model)")
-    lines += [f"Base `{spec.base_source}`, masses {m.min():g}-{m.max():g} kg ({m.size} points); "
+    lines += [f"Base `{spec.base_source}`, {masses_text(m)}; "
               f"objective: {what}.", "", f"Model: {model_used(spec)}.", ""]
     lim_vs, lim_vr = spec.spring_volume, spec.reservoir_volume
     best = int(np.argmax(r.transmissibility_at_transition))
@@ -51,7 +63,7 @@ def design_report(r) -> str:
         ("worst case", f"{obj_name} = {obj_text} at {r.worst_mass:g} kg"),
         ("worst-case |X/Y|_tr", f"{r.transmissibility_at_transition[best]:.4g} at {m[best]:g} kg "
                                 f"(theta = {r.theta[best]:.4g})"),
-        ("f_tr over the masses", f"{f.min():.4g}-{f.max():.4g} Hz"),
+        ("f_tr over the masses" if m.size > 1 else "f_tr", span(f.min(), f.max(), ".4g", "Hz")),
         (f"envelope RMS ({spec.objective.band[0]:g}-{spec.objective.band[1]:g} Hz, worst mass)",
          f"{r.envelope_rms:.4g}"),
     ]
@@ -192,26 +204,40 @@ def _why_mass(r) -> list[str]:
     share0, share1 = K_AS[i0] / K_S[i0], K_AS[i1] / K_S[i1]
     lam = spec.base.spring.area_slope
     trend = "falls" if th[i1] < th[i0] else "rises"
-    out = [f"- **Worst mass {r.worst_mass:g} kg.** theta {trend} from {th[i0]:.4g} at {m[i0]:g} kg to {th[i1]:.4g} at "
-           f"{m[i1]:g} kg: p_g = M g / A_s goes {r.gauge_pressure[i0] / 1e5:.3g} -> {r.gauge_pressure[i1] / 1e5:.3g} bar "
-           f"and K_AS = -p_g lambda with it (in proportion), while K_VS and K_VSR grow only with the absolute "
-           f"P = p_g + p_atm ({P[i0] / 1e5:.3g} -> {P[i1] / 1e5:.3g} bar). "
-           + ("K_AS is common to K_S and K, so its growing share of K_S "
-              f"({share0:.0%} -> {share1:.0%}) pulls theta^2 = K_S/K toward 1: the heaviest mass has the smallest "
-              "theta and the largest |X/Y|_tr." if lam < 0 else
-              f"With lambda = {lam:.3g} m^2/m > 0, K_AS is negative and a growing |K_AS| raises theta: the "
-              "lightest mass is the worst for |X/Y|_tr.")]
+    if m.size == 1:
+        out = [f"- **One mass, {m[0]:g} kg.** theta = {th[0]:.4g} there: p_g = M g / A_s = "
+               f"{r.gauge_pressure[0] / 1e5:.3g} bar sets K_AS = -p_g lambda, while K_VS and K_VSR follow the absolute "
+               f"P = p_g + p_atm = {P[0] / 1e5:.3g} bar. "
+               + (f"K_AS is common to K_S and K, and its share of K_S ({share0:.0%}) pulls theta^2 = K_S/K toward 1: "
+                  "a heavier load (a higher p_g, a larger share) would lower theta and raise |X/Y|_tr." if lam < 0 else
+                  f"With lambda = {lam:.3g} m^2/m > 0, K_AS is negative and raises theta: a lighter load would be "
+                  "worse for |X/Y|_tr.")]
+    else:
+        out = [f"- **Worst mass {r.worst_mass:g} kg.** theta {trend} from {th[i0]:.4g} at {m[i0]:g} kg to {th[i1]:.4g} at "
+               f"{m[i1]:g} kg: p_g = M g / A_s goes {r.gauge_pressure[i0] / 1e5:.3g} -> {r.gauge_pressure[i1] / 1e5:.3g} bar "
+               f"and K_AS = -p_g lambda with it (in proportion), while K_VS and K_VSR grow only with the absolute "
+               f"P = p_g + p_atm ({P[i0] / 1e5:.3g} -> {P[i1] / 1e5:.3g} bar). "
+               + ("K_AS is common to K_S and K, so its growing share of K_S "
+                  f"({share0:.0%} -> {share1:.0%}) pulls theta^2 = K_S/K toward 1: the heaviest mass has the smallest "
+                  "theta and the largest |X/Y|_tr." if lam < 0 else
+                  f"With lambda = {lam:.3g} m^2/m > 0, K_AS is negative and a growing |K_AS| raises theta: the "
+                  "lightest mass is the worst for |X/Y|_tr.")]
     if r.kind == "road":
         out[0] = out[0].replace(f"- **Worst mass {r.worst_mass:g} kg.**", "- **theta against mass.**")
         fn = []
         for i in (i0, i1):
             lm = dict(zip((r.pipe_below.name, r.pipe_above.name), r.linear_models(m[i])))[r.road_pipe[i]]
             fn.append(lm.natural_frequency)
-        out.insert(0, f"- **Worst mass {r.worst_mass:g} kg** for a_w ({r.objective:.4g} m/s^2; "
-                      f"{r.aw_by_mass.min(axis=1).min():.4g} m/s^2 at best): the used pipe's natural frequency goes "
-                      f"{_fmt(fn[0])} Hz at {m[i0]:g} kg -> {_fmt(fn[1])} Hz at {m[i1]:g} kg (the stiffnesses grow "
-                      "less than M because P carries p_atm); the worst mass is where the resonance sits highest in "
-                      "the road's acceleration spectrum, net of damping.")
+        if m.size == 1:
+            out.insert(0, f"- **a_w at {m[0]:g} kg** ({r.objective:.4g} m/s^2 with `{r.road_pipe[0]}`): its natural "
+                          f"frequency is {_fmt(fn[0])} Hz, where the resonance sits in the road's acceleration "
+                          "spectrum, net of damping.")
+        else:
+            out.insert(0, f"- **Worst mass {r.worst_mass:g} kg** for a_w ({r.objective:.4g} m/s^2; "
+                          f"{r.aw_by_mass.min(axis=1).min():.4g} m/s^2 at best): the used pipe's natural frequency goes "
+                          f"{_fmt(fn[0])} Hz at {m[i0]:g} kg -> {_fmt(fn[1])} Hz at {m[i1]:g} kg (the stiffnesses grow "
+                          "less than M because P carries p_atm); the worst mass is where the resonance sits highest in "
+                          "the road's acceleration spectrum, net of damping.")
     return out
 
 
@@ -224,6 +250,15 @@ def _why_ftr(r) -> list[str]:
     f, m = r.transition_frequency, r.masses
     i0, i1 = 0, m.size - 1
     direction = "falls" if f[i1] < f[i0] else "rises"
+    if m.size == 1:
+        text = (f"- **f_tr at {m[0]:g} kg.** f_tr = f_s sqrt(2/(theta^2+1)) = {f[0]:.4g} Hz, with f_s = sqrt(K_S/M)/2 pi "
+                f"= {fs[0]:.4g} Hz and sqrt(2/(theta^2+1)) = {fac[0]:.4g}. At another load f_tr moves (K_S grows less "
+                "than M because P carries p_atm): a switching controller must know the load.")
+        lim = r.spec.transition_frequency
+        if lim is not None:
+            text += f" Limit {lim[0]:g}-{lim[1]:g} Hz" + (" (binding)." if any(
+                b["limit"] == "limits.transition_frequency" for b in r.binding()) else " (not binding).")
+        return [text]
     text = (f"- **f_tr moves with the mass.** f_tr = f_s sqrt(2/(theta^2+1)) {direction} from {f[i0]:.4g} Hz at "
             f"{m[i0]:g} kg to {f[i1]:.4g} Hz at {m[i1]:g} kg: f_s = sqrt(K_S/M)/2 pi goes {fs[i0]:.4g} -> {fs[i1]:.4g} Hz "
             f"(K_S grows less than M because P carries p_atm) while sqrt(2/(theta^2+1)) goes {fac[i0]:.4g} -> "

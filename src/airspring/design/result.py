@@ -13,7 +13,7 @@ from ..model.components import Pipe
 from ..model.linear import LinearModel
 from ..model.suspension import Suspension
 from .evaluate import Evaluator
-from .report import design_report
+from .report import design_report, masses_text, span
 from .spec import DesignSpec
 
 __all__ = ["DesignResult"]
@@ -230,9 +230,9 @@ class DesignResult:
         comment = "\n".join([
             "airspring design for the switching strategy (Nieto et al. 2008, section 5)",
             f"spec: {spec.source}; base: {spec.base_source}; objective: {self.kind}",
-            f"masses {self.masses.min():g}-{self.masses.max():g} kg ({self.masses.size} points); "
-            f"worst case {self.objective:.6g}{unit} at {self.worst_mass:g} kg",
-            f"f_tr = {lo:.4g}-{hi:.4g} Hz over the masses; switch to {self.pipe_above.name!r} above f_tr, "
+            f"{masses_text(self.masses)}; worst case {self.objective:.6g}{unit} at {self.worst_mass:g} kg",
+            f"f_tr = {span(lo, hi, '.4g', 'Hz')}{' over the masses' if self.masses.size > 1 else ''}; "
+            f"switch to {self.pipe_above.name!r} above f_tr, "
             f"{self.pipe_below.name!r} below",
             "loaded at the worst-case mass; for another, change load.mass and delete load.pressure "
             "(then p_g = M g / A_s)",

@@ -17,6 +17,7 @@ import numpy as np
 
 from ..units import format_litres
 from .evaluate import LIMIT_RTOL, REASONS, Evaluator, lexicographic_best
+from .report import span
 from .result import DesignResult
 from .spec import DesignSpec, InfeasibleDesignError, load_design_spec
 
@@ -167,10 +168,11 @@ def _check_pressure(spec: DesignSpec) -> None:
     parts = []
     for side, mask, limit in (("below", pg < lo * (1 - LIMIT_RTOL), lo), ("above", pg > hi * (1 + LIMIT_RTOL), hi)):
         if mask.any():
-            parts.append(f"{M[mask].min():g}-{M[mask].max():g} kg need p_g = {pg[mask].min() / 1e5:.4g}-"
-                         f"{pg[mask].max() / 1e5:.4g} bar, {side} {limit / 1e5:g} bar")
+            parts.append(f"the mass{'es' if mask.sum() > 1 else ''} {span(M[mask].min(), M[mask].max(), 'g', 'kg')} "
+                         f"need{'' if mask.sum() > 1 else 's'} p_g = "
+                         f"{span(pg[mask].min() / 1e5, pg[mask].max() / 1e5, '.4g', 'bar')}, {side} {limit / 1e5:g} bar")
     raise InfeasibleDesignError(
-        f"limits.pressure = [{lo / 1e5:g} bar, {hi / 1e5:g} bar]: the masses {'; '.join(parts)} "
+        f"limits.pressure = [{lo / 1e5:g} bar, {hi / 1e5:g} bar]: {'; '.join(parts)} "
         f"(p_g = M g / A_s with A_s = {sp.area * 1e4:.5g} cm^2 of base = {spec.base_source!r}); "
         f"{int(bad.sum())} of {M.size} masses are outside and no volume or pipe changes the pressure, so no "
         "design is feasible: widen limits.pressure or narrow mass.range")
@@ -186,8 +188,8 @@ def _infeasible_message(spec, res, reasons) -> str:
         spread = np.fmin.reduce(np.fmax.reduce(f, axis=0) - np.fmin.reduce(f, axis=0))
         a, b = spec.transition_frequency
         extra = (f" limits.transition_frequency = [{a:g} Hz, {b:g} Hz]: over the grid f_tr spans "
-                 f"{lo:.4g}-{hi:.4g} Hz across the masses, and every design's f_tr moves by at least "
-                 f"{spread:.3g} Hz over the mass range;")
+                 f"{lo:.4g}-{hi:.4g} Hz" + (f" across the masses, and every design's f_tr moves by at least "
+                                           f"{spread:.3g} Hz over the mass range;" if len(spec.masses) > 1 else ";"))
     vmin = spec.spring_volume_floor
     if counts[2] and vmin is not None:
         extra += (f" V_s must exceed kappa (z0 - min_height) = {format_litres(vmin)} for the spring to keep a volume "

@@ -109,7 +109,9 @@ def _objective_map(ax, fig, r) -> None:
     label = "worst-case |X/Y|_tr [-]" if not road else "worst-case a_w [m/s^2] (best pair)"
     fig.colorbar(mesh, ax=ax, label=label, shrink=0.9)
     ax.legend(fontsize=7, loc="lower left", framealpha=0.85)
-    ax.set_title(f"{r.kind} objective over {r.masses.min():g}-{r.masses.max():g} kg\n"
+    from ..design.report import span
+
+    ax.set_title(f"{r.kind} objective {'over' if r.masses.size > 1 else 'at'} {span(r.masses.min(), r.masses.max(), 'g', 'kg')}\n"
                  f"pipes {r.pipe_below.name} (below f_tr) / {r.pipe_above.name} (above)", fontsize=9)
 
 
