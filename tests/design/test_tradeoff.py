@@ -194,4 +194,9 @@ def test_report_names_the_model_beyond_the_closed_forms():
     import dataclasses
     other = dataclasses.replace(spec, base=laminar, pipes=laminar.pipes)
     text = model_used(other)
+    # a law without states has a linear closed form: the closed forms with its conductance (issue 17)
+    assert "each pipe's own flow law (laminar)" in text and "W = n R T G / V_r" in text
+    ht = dataclasses.replace(spec, base=laminar.replace(gas=dataclasses.replace(laminar.gas, thermal="heat_transfer")),
+                             pipes=laminar.pipes)
+    text = model_used(ht)
     assert "linear model of every design point" in text and "laminar" in text and "does not hold" in text

@@ -3,12 +3,20 @@ vectorised over masses x volumes x pipes x frequencies with the closed forms of
 :mod:`airspring.model.linear` (|X/Y|_tr, eq. 40; the ideal-switching envelope; the road's
 Wk-weighted a_w, :mod:`airspring.signals.comfort`, :mod:`airspring.signals.road`).
 
-Those closed forms are the paper's laws' (eq. 13 flow, isothermal or polytropic chambers). For any
-other laws (a laminar or turbulent pipe, an orifice, a pipe's air column, heat transfer) every
-design point is the linear model of :meth:`airspring.model.linear.LinearModel.from_suspension`
-instead (closed forms where they hold for those laws, the core's linearization otherwise), with
-``K = k(0)`` and ``K_S = k(infinity)`` in eqs. (31), (39) and (40): the same objective, point by
-point (slower: one linearization per mass, volume pair and pipe)."""
+The closed forms hold for chamber laws that are functions of the density (isothermal, polytropic,
+adiabatic). Each catalogue pipe enters them through its own flow law, linearized at the static
+pressure of each mass: ``W = n R T G(s) / V_r`` with the law's small-signal conductance ``G(s)``
+(:func:`airspring.model.linear.conductance_response`), i.e. eq. (24)'s ``W = n gamma C_r P / V_r``
+with the equivalent ``C_r = G(s) / (gamma rho)`` (rho the static density). For the paper's eq. (13)
+this is its C_r exactly; a law without states (``laminar``, ``pipe`` or ``orifice`` without
+inertance) has a constant G; a pipe's air column (``inertance = true``) has
+``G(s) = 1 / (R + s l / A_p)``, so W depends on the frequency and the transmissibility keeps the
+Helmholtz mode. K = k(0) and K_S = k(infinity) do not depend on the pipe. For chamber laws with
+states (heat transfer), or a flow law whose linearization is not a function of the pressure
+difference, every design point is the linear model of
+:meth:`airspring.model.linear.LinearModel.from_suspension` instead (the core's linearization),
+with ``K = k(0)`` and ``K_S = k(infinity)`` in eqs. (31), (39) and (40): the same objective, point
+by point (slower: one linearization per mass, volume pair and pipe)."""
 
 from __future__ import annotations
 
@@ -16,11 +24,13 @@ import math
 
 import numpy as np
 
+from ..errors import InputError
 from ..physics.chambers import chamber_index
-from ..model.linear import stiffness_terms, transition_frequency, transmissibility, transmissibility_at_transition
+from ..model.linear import (closed_forms_apply, conductance_response, stiffness_terms, transition_frequency,
+                            transmissibility, transmissibility_at_transition)
 from .spec import DesignSpec
 
-__all__ = ["Evaluator", "lexicographic_best", "paper_laws", "REASONS", "LIMIT_RTOL"]
+__all__ = ["Evaluator", "lexicographic_best", "paper_laws", "closed_forms", "REASONS", "LIMIT_RTOL"]
 
 #: Infeasibility reasons (bits of :attr:`DesignResult.grid_reasons`).
 REASONS = {1: "K <= 0 (unstable) at some mass", 2: "V_s vanishes inside the stroke (V_s(min_height) <= 0)",
@@ -33,13 +43,29 @@ LIMIT_RTOL = 1e-9
 
 def paper_laws(spec: DesignSpec) -> bool:
     """Whether the spec's laws are the paper's (eq. 13 flow in every pipe of the catalogue; an
-    isothermal or polytropic gas), for which the vectorised closed forms hold."""
+    isothermal or polytropic gas): the closed forms are then the paper's own."""
     from ..physics.chambers import chamber_law
     from ..physics.flow import flow_law
 
     gas = spec.base.gas
     return (chamber_law(gas.thermal) in (chamber_law("isothermal"), chamber_law("polytropic"))
             and all(flow_law(p.law) is flow_law("nieto2008") for p in spec.pipes))
+
+
+def closed_forms(spec: DesignSpec) -> bool:
+    """Whether the vectorised closed forms hold for the spec's laws: a chamber law that is a
+    function of the density (no states), and every catalogue pipe's flow law linear in the
+    pressure difference at rest (its conductance G(s), any law of the registry, with or without
+    inertance)."""
+    base = spec.base
+    if not closed_forms_apply(base.replace(reservoir=None, pipes=())):
+        return False
+    try:
+        for p in spec.pipes:
+            conductance_response(p, base.gas, base.static_pressure, np.array([0.0, 1j]))
+    except InputError:
+        return False
+    return True
 
 
 class Evaluator:
@@ -56,8 +82,18 @@ class Evaluator:
         self.pg = spec.gauge_pressures()
         self.P = self.pg + gas.atmospheric_pressure
         self.cr = np.asarray(spec.restrictions, float)
-        self.general = not paper_laws(spec)
+        self.general = not closed_forms(spec)
         self._models: dict = {}
+        self._conductances: dict = {}
+        if not self.general:
+            self.n = np.array([chamber_index(gas, float(P)) for P in self.P])
+            # static density [kg/m^3] of each mass's pressure: the equivalent C_r = G / (gamma rho)
+            from ..physics.chambers import chamber_law
+
+            self.rho = np.array([chamber_law(gas.thermal).from_gas(gas, float(P)).mass(float(P), 1.0)
+                                 for P in self.P])
+            # pipes whose W does not depend on the frequency (flow laws without states)
+            self.steady = all(not p.flow_law_class().state_names for p in spec.pipes)
         self.fe = spec.objective.envelope_frequency
         self.road = spec.objective.kind == "road"
         self.fr = self.wr = None
@@ -77,7 +113,22 @@ class Evaluator:
             return {"K_AS": K_AS, "K_VS": K_S - K_AS}
         shape = (-1,) + (1,) * (max(np.ndim(Vs), np.ndim(Vr), np.ndim(restriction)) - 1)
         return stiffness_terms(self.pg.reshape(shape), self.P.reshape(shape), sp.area, sp.area_slope,
-                               Vs, sp.volume_slope, Vr, restriction, chamber_index(gas, float(np.ravel(self.P)[0])), gas.gamma)
+                               Vs, sp.volume_slope, Vr, restriction, self.n.reshape(shape), gas.gamma)
+
+    def restriction(self, f=None) -> np.ndarray:
+        """The catalogue's equivalent C_r [m^3/(Pa s)] of eq. (24)'s W, ``G(s) / (gamma rho)`` at each
+        mass's static pressure, shape [mass, pipe, frequency]: real with one frequency for flow laws
+        without states (then ``f`` is not needed), complex at ``s = 2 pi j f`` (``f`` [Hz]) for
+        laws with states (a pipe's air column). For the paper's eq. (13): its C_r."""
+        gas = self.spec.base.gas
+        f = np.zeros(1) if self.steady or f is None else np.asarray(f, float)
+        key = f.tobytes()
+        if key not in self._conductances:
+            s = 2j * np.pi * f
+            G = np.array([[conductance_response(p, gas, float(P), s) for p in self.spec.pipes] for P in self.P])
+            cr = G / (gas.gamma * self.rho[:, None, None])
+            self._conductances[key] = cr.real if self.steady else cr
+        return self._conductances[key]
 
     # -- any laws: one linear model per point ---------------------------------------------------
     def model(self, Vs: float, Vr: float, mass: int, pipe: int):
@@ -134,9 +185,8 @@ class Evaluator:
                         if lm is not None:
                             T[i, j, k] = lm.transmissibility(f)
             return T
-        cr = self.cr[np.asarray(pipes, int)]
-        t = self.terms(np.asarray(Vs, float)[None, :, None, None], np.asarray(Vr, float)[None, :, None, None],
-                       np.asarray(cr, float)[None, None, :, None])
+        cr = self.restriction(f)[:, None, np.asarray(pipes, int), :]
+        t = self.terms(np.asarray(Vs, float)[None, :, None, None], np.asarray(Vr, float)[None, :, None, None], cr)
         s = 2j * np.pi * np.asarray(f, float)
         M = self.M.reshape(-1, 1, 1, 1)
         with np.errstate(invalid="ignore", divide="ignore", over="ignore"):

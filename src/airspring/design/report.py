@@ -9,7 +9,7 @@ import numpy as np
 
 from ..io.tables import markdown_table
 from ..units import format_litres as litres
-from .evaluate import REASONS, Evaluator, paper_laws
+from .evaluate import REASONS, Evaluator, closed_forms, paper_laws
 
 __all__ = ["design_report", "model_used", "span", "masses_text"]
 
@@ -28,11 +28,22 @@ def masses_text(masses) -> str:
 
 def model_used(spec) -> str:
     """Which linear model the design's numbers come from, in words: the paper's closed forms
-    (eqs. 25-40) for the paper's laws, else the linear model of every design point."""
+    (eqs. 25-40) for the paper's laws, the closed forms with each pipe's own law through its
+    conductance where they hold, else the linear model of every design point."""
+    laws = sorted({p.law for p in spec.pipes})
     if paper_laws(spec):
         return (f"the paper's closed forms, eqs. (25)-(40) (eq. 13 flow in every pipe, {spec.base.gas.thermal} "
                 "chambers), with K_VS = n P A_s kappa / V_s and K_VSR = n P A_s kappa / (V_s + V_r)")
-    laws = sorted({p.law for p in spec.pipes})
+    if closed_forms(spec):
+        states = sorted({p.name for p in spec.pipes if p.flow_law_class().state_names})
+        return (f"the closed forms, eqs. (25)-(40) ({spec.base.gas.thermal} chambers, K_VS = n P A_s kappa / V_s, "
+                f"K_VSR = n P A_s kappa / (V_s + V_r)), with each pipe's own flow law ({', '.join(laws)}) "
+                "linearized at each mass's static pressure: W = n R T G / V_r with its small-signal conductance G"
+                + (f", which for {'every pipe (all have' if len(states) == len(spec.pipes) else 'the pipes with'} the "
+                   f"air column's inertance{')' if len(states) == len(spec.pipes) else ' (' + ', '.join(states) + ')'} depends on the "
+                   "frequency, G(s) = 1 / (R + s l / A_p), so their X/Y keeps the Helmholtz mode and the curves of "
+                   "different pipes cross f_tr only approximately" if states else "")
+                + "; C_r below is each pipe's restriction (pi D^4 / (128 mu l), or the equivalent of its conductance)")
     return (f"the linear model of every design point (LinearModel.from_suspension: the pipes' laws "
             f"{', '.join(laws)}, {spec.base.gas.thermal} chambers), beyond the paper's closed forms; K = k(0), "
             "K_S = k(infinity) and K_VS = K_S - K_AS of that model (the closed forms' K_VS = n P A_s kappa / V_s "
@@ -139,7 +150,7 @@ def _why_volumes(r) -> list[str]:
                         "wants: on a stationary road the ideal rule keeps one pipe, and then the distance between "
                         "the two pipes' resonances (theta) does not matter, the softness does")
         else:
-            if paper_laws(spec):
+            if closed_forms(spec):
                 physics = {"V_s": "K_VS = n P A_s kappa / V_s rises faster than K_VSR = n P A_s kappa / (V_s + V_r) "
                                   "as V_s shrinks, so K_S/K rises",
                            "V_r": "K_VSR = n P A_s kappa / (V_s + V_r) falls while K_S does not change"}[name]
@@ -283,9 +294,13 @@ def _why_pair(r) -> list[str]:
     chosen = spec.pairs[r.pair_index]
     k = r.worst_index
     lm_b, lm_a = r.linear_models(r.masses[k])
-    damp = (f"at {r.worst_mass:g} kg `{r.pipe_below.name}` has epsilon = {lm_b.epsilon:.3g}, damping ratio "
-            f"{_fmt(lm_b.damping_ratio)} at {_fmt(lm_b.natural_frequency)} Hz; `{r.pipe_above.name}` epsilon = "
-            f"{lm_a.epsilon:.3g}, damping ratio {_fmt(lm_a.damping_ratio)} at {_fmt(lm_a.natural_frequency)} Hz")
+    def mode(lm) -> str:
+        eps = "" if lm.epsilon is None else f"epsilon = {lm.epsilon:.3g}, "
+        hz = getattr(lm, "helmholtz_frequency", None)
+        air = "" if hz is None else f"; its air column resonates at {hz:.3g} Hz (damping ratio {_fmt(lm.helmholtz_damping_ratio)})"
+        return f"{eps}damping ratio {_fmt(lm.damping_ratio)} at {_fmt(lm.natural_frequency)} Hz{air}"
+
+    damp = (f"at {r.worst_mass:g} kg `{r.pipe_below.name}` has {mode(lm_b)}; `{r.pipe_above.name}` {mode(lm_a)}")
     if r.kind == "transition":
         text = ("- **Pipe pair.** |X/Y|_tr is the same for every pipe (the transition point is a fixed point in "
                 "epsilon, and epsilon is proportional to C_r), so the pipes only shape the curves on either side: "

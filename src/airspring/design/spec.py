@@ -14,7 +14,10 @@ A design is described by a TOML *spec*::
     [[pipes]]                          # the catalogue (default: the base's pipes), >= 2
     name = "d3-l1m"
     diameter = "3 mm"
-    length = "1 m"                     # or restriction = "1e-7 m^3/(Pa*s)"
+    length = "1 m"                     # or restriction = "1e-7 m^3/(Pa*s)"; the pipes are of the
+                                       # base's flow law (its first pipe's; with its keys, e.g. the
+                                       # `pipe` law's roughness, minor_loss, inertance, unless given
+                                       # here), or of law = "..." (an orifice: sonic_conductance)
     [objective]
     kind = "transition"                # or "road" with road_class = "C", speed = "20 m/s"
     band = ["0.5 Hz", "7 Hz"]          # band of the envelope RMS (tie-break, pair choice)
@@ -55,6 +58,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import ConfigError, InputError
+from ..io.config import _law_parameters
 from ..io.spec import check_keys, choice, count, load_spec_file, quantity, read_spec
 from ..model.components import AirSpring, Pipe, Reservoir
 from ..model.suspension import Suspension
@@ -299,6 +303,26 @@ def _masses(sec: dict) -> tuple[float, ...]:
     return tuple(float(m) for m in np.linspace(lo, hi, points))
 
 
+def _catalogue_law(entry: dict, key: str, base: Suspension):
+    """(law name, law class, keys inherited) of a catalogue entry: its own ``law``, else the law of
+    the base's first pipe (with that pipe's law keys as defaults), else the default law of a
+    config's pipe (``pipe`` by diameter and length, ``laminar`` by restriction)."""
+    from ..physics.flow import default_flow_law, flow_law
+
+    template = base.pipes[0] if base.pipes else None
+    name = entry.get("law")
+    if name is not None and (not isinstance(name, str) or not name):
+        raise ConfigError(f"{key}.law = {name!r}: must be the name of a registered flow law")
+    if name is None:
+        name = template.law if template is not None else default_flow_law("restriction" in entry)
+    try:
+        law = flow_law(name)
+    except InputError as exc:
+        raise ConfigError(f"{key}.law = {name!r}: {exc}") from None
+    inherited = dict(template.parameters) if template is not None and flow_law(template.law) is law else {}
+    return name, law, inherited
+
+
 def _catalogue(raw, base: Suspension) -> tuple[Pipe, ...]:
     if raw is None:
         pipes = base.pipes
@@ -314,7 +338,8 @@ def _catalogue(raw, base: Suspension) -> tuple[Pipe, ...]:
     out, names = [], set()
     for i, entry in enumerate(raw):
         key = f"pipes[{i}]"
-        check_keys(entry, key, _PIPE_KEYS)
+        law_name, law, inherited = _catalogue_law(entry, key, base)
+        check_keys(entry, key, _PIPE_KEYS + ("law",) + tuple(law.parameters))
         name = entry.get("name")
         if not isinstance(name, str) or not name.strip():
             raise ConfigError(f"{key}.name = {name!r}: must be a non-empty string such as \"d3-l1m\"")
@@ -323,11 +348,13 @@ def _catalogue(raw, base: Suspension) -> tuple[Pipe, ...]:
         names.add(name)
         vals = {k: quantity(entry[k], kind, f"{key}.{k}") for k, kind in
                 (("diameter", "length"), ("length", "length"), ("restriction", "restriction")) if k in entry}
+        params = {**inherited, **_law_parameters(entry, key, law)}
         try:
-            # the design's objectives are the paper's closed forms (eqs. 13-14): its law, for now
-            out.append(Pipe(name=name, law="nieto2008", **vals))
+            out.append(Pipe(name=name, law=law_name, parameters=params, **vals))
         except InputError as exc:
-            raise ConfigError(f"{key} ({name}): {exc}") from None
+            whose = "the base's" if "law" not in entry and base.pipes else "given" if "law" in entry else "the default"
+            raise ConfigError(f"{key} ({name}): {exc} (flow law {law_name!r}, {whose}; its own keys: "
+                              f"{', '.join(sorted(law.parameters)) or 'none'})") from None
     return tuple(out)
 
 

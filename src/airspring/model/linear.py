@@ -27,6 +27,7 @@ __all__ = [
     "transmissibility_at_transition",
     "characteristic_coefficients",
     "closed_forms_apply",
+    "conductance_response",
     "equivalent_restriction",
 ]
 
@@ -158,6 +159,55 @@ def closed_forms_apply(suspension: Suspension) -> bool:
     return True
 
 
+def conductance_response(pipe, gas, pressure: float, s=0.0, *, symmetric: bool = True):
+    """Small-signal conductance ``G(s) = d mdot / d(P_up - P_down)`` [kg/(s Pa)] of ``pipe``'s flow
+    law between two chambers at the same static absolute pressure ``pressure`` [Pa].
+
+    The law linearized at rest, its own states q eliminated in the Laplace domain at ``s`` [1/s]
+    (scalar or array; complex): ``q' = r_up dP_up + r_down dP_down + r_q q``,
+    ``mdot = d_up dP_up + d_down dP_down + d_q q`` give ``G(s) = d_up + d_q (s I - r_q)^-1 r_up``.
+    A law without states has the constant ``G = d_up`` (eq. 13: ``gamma C_r P / (R T)``); a pipe's
+    air column (``(l/A_p) mdot' = P_up - P_down - R mdot``) gives ``G(s) = 1 / (R + s l / A_p)``.
+    ``G(0)`` is the steady conductance of :func:`equivalent_restriction`.
+
+    Parameters
+    ----------
+    pipe : Pipe
+    gas : Gas
+    pressure : float
+        Static absolute pressure [Pa] of both chambers.
+    s : complex or array_like
+        Laplace variable(s) [1/s], e.g. ``2j pi f``.
+    symmetric : bool
+        Require the linearization to depend on the pressure difference only (``d_down = -d_up``,
+        ``r_down = -r_up`` to 1e-9); :class:`InputError` otherwise.
+
+    Returns
+    -------
+    complex ndarray of the shape of ``s``
+    """
+    law = pipe.flow_law_class().from_pipe(pipe, gas)
+    P = float(pressure)
+    q = tuple(float(v) for v in np.ravel(law.initial_state(P, P)))
+    _, d_up, d_dn, d_q = law.mass_flow(P, P, q)[:4]
+    s = np.asarray(s, complex)
+    G = np.full(s.shape, complex(float(d_up)))
+    ok = math.isclose(float(d_dn), -float(d_up), rel_tol=1e-9, abs_tol=1e-300)
+    if law.state_names:
+        nq = len(law.state_names)
+        _, r_up, r_dn, r_q = law.state_rates(P, P, q)[:4]
+        r_up, r_dn = np.asarray(r_up, float).reshape(nq), np.asarray(r_dn, float).reshape(nq)
+        r_q, d_q = np.asarray(r_q, float).reshape(nq, nq), np.asarray(d_q, float).reshape(nq)
+        ok = ok and bool(np.allclose(r_dn, -r_up, rtol=1e-9, atol=0.0))
+        A = s[..., None, None] * np.eye(nq) - r_q
+        x = np.linalg.solve(A, np.broadcast_to(r_up.astype(complex), s.shape + (nq,))[..., None])[..., 0]
+        G = G + x @ d_q
+    if symmetric and not ok:
+        raise _NoClosedForm(f"flow law {law.name!r} of pipe {pipe.name!r}: its linearization at rest is not a "
+                            "function of the pressure difference alone")
+    return G
+
+
 def equivalent_restriction(pipe, suspension: Suspension) -> float:
     """The C_r [m^3/(Pa s)] of ``pipe``: its own (restriction, or eq. 14 from diameter and length),
     or for a law without one the eq. (13) pipe of the same small-signal steady conductance at the
@@ -171,13 +221,7 @@ def equivalent_restriction(pipe, suspension: Suspension) -> float:
     except InputError:
         pass
     gas, P = suspension.gas, suspension.static_pressure
-    law = pipe.flow_law_class().from_pipe(pipe, gas)
-    q = tuple(float(v) for v in np.ravel(law.initial_state(P, P)))
-    _, d_up, _, d_q = law.mass_flow(P, P, q)
-    G = float(d_up)
-    if law.state_names:
-        _, r_up, _, r_q = law.state_rates(P, P, q)
-        G -= float(np.asarray(d_q, float) @ np.linalg.solve(np.asarray(r_q, float), np.asarray(r_up, float)))
+    G = float(conductance_response(pipe, gas, P, 0.0, symmetric=False).real)
     return G * gas.RT / (gas.gamma * P)
 
 
