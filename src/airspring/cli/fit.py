@@ -31,6 +31,8 @@ def cmd_fit(args) -> int:
     free = [n for group in args.free for n in _free(group)]
     res = fit(s, records, free, bounds=parse_bounds(args.bounds, s), model=args.model)
     res.name = str(args.config)
+    for w in res.model_warnings:  # the model cannot describe the records: say so whatever the output
+        print(f"airspring: warning: {w}", file=sys.stderr)
     comparison = None
     if args.compare:
         comparison = compare_variants(res, [(str(v), load_config(v)) for v in args.compare], records, free,

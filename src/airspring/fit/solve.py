@@ -98,6 +98,9 @@ class FitResult:
         Every record channel's r.m.s. residual is at most 1e-10 of its scale (the noise floor): a
         noise-free record the model reproduces (e.g. synthetic). The residual variance is then
         round-off, so the intervals collapse to the values (:func:`~airspring.fit.uncertainty.analyse`).
+    model_warnings : list of str
+        Where the model cannot describe the records (:mod:`airspring.fit.adequacy`: structured
+        residuals, residuals above the given noise, amplitude dependence); also in ``warnings``.
     """
 
     problem: Problem
@@ -119,6 +122,7 @@ class FitResult:
     warnings: list = field(default_factory=list)
     name: str = ""
     exact: bool = False
+    model_warnings: list = field(default_factory=list)
 
     def to_dict(self) -> dict:
         """The JSON summary: ``parameters`` (name -> value, stderr, ci_low, ci_high [SI]),
@@ -287,6 +291,10 @@ def fit_problem(problem: Problem, options: FitOptions = FitOptions(), *, start=N
     profile = options.profile if options.profile is not None else problem.model == "linear"
     result.uncertainty = analyse(result, W, lb, ub, profile=profile, options=options)
     result.warnings.extend(result.uncertainty.warnings)
+    from .adequacy import adequacy_warnings
+
+    result.model_warnings = adequacy_warnings(result)
+    result.warnings.extend(result.model_warnings)
     return result
 
 
