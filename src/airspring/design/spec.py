@@ -58,7 +58,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import ConfigError, InputError
-from ..io.config import _law_parameters
+from ..io.config import law_parameters
 from ..io.spec import check_keys, choice, count, load_spec_file, quantity, read_spec
 from ..model.components import AirSpring, Pipe, Reservoir
 from ..model.suspension import Suspension
@@ -348,7 +348,7 @@ def _catalogue(raw, base: Suspension) -> tuple[Pipe, ...]:
         names.add(name)
         vals = {k: quantity(entry[k], kind, f"{key}.{k}") for k, kind in
                 (("diameter", "length"), ("length", "length"), ("restriction", "restriction")) if k in entry}
-        params = {**inherited, **_law_parameters(entry, key, law)}
+        params = {**inherited, **law_parameters(entry, key, law)}
         try:
             out.append(Pipe(name=name, law=law_name, parameters=params, **vals))
         except InputError as exc:

@@ -33,7 +33,7 @@ from ..physics.gas import Gas
 from ..model.suspension import EQUILIBRIUM_TOLERANCE, Suspension
 from ..units import to_si
 
-__all__ = ["load_config", "parse_config", "list_presets", "preset_text", "spring_to_toml", "SCHEMA"]
+__all__ = ["load_config", "parse_config", "list_presets", "preset_text", "spring_to_toml", "SCHEMA", "law_parameters"]
 
 #: Every accepted key: section -> key -> (kind of quantity, default as written in a config).
 SCHEMA: dict[str, dict[str, tuple[str, object]]] = {
@@ -148,7 +148,7 @@ def _law(data: dict, name: str, key: str, lookup):
         raise ConfigError(f"{name}.{key} = {given!r}: {exc}") from None
 
 
-def _law_parameters(sec: dict, section: str, law, keys=None) -> dict:
+def law_parameters(sec: dict, section: str, law, keys=None) -> dict:
     """The law's own keys of a table (``keys``, default its :attr:`parameters`), in SI (units as
     the law declares them; a ``"bool"`` parameter is a TOML boolean, 1.0 or 0.0)."""
     keys = law.parameters if keys is None else keys
@@ -226,7 +226,7 @@ def parse_config(data: dict, *, source: str = "config", base_dir: Path | None = 
     named = isinstance(data.get("gas"), dict) and data["gas"].get("thermal") is not None
     claw = _law(data, "gas", "thermal", chamber_law) if named else None  # None: the default law, no keys of its own
     gsec = _section(data, "gas", source, claw if claw is not None else _default_chamber_law(data))
-    gas = _build(Gas, thermal=gsec.get("thermal"), parameters=_law_parameters(gsec, "gas", claw) if claw else {},
+    gas = _build(Gas, thermal=gsec.get("thermal"), parameters=law_parameters(gsec, "gas", claw) if claw else {},
                  temperature=_value(gsec, "gas", "temperature"),
                  gamma=_value(gsec, "gas", "gamma"),
                  polytropic_index=_value(gsec, "gas", "polytropic_index"),
@@ -246,7 +246,7 @@ def parse_config(data: dict, *, source: str = "config", base_dir: Path | None = 
     if missing:
         raise _missing(missing, "" if "characterization" in ssec else _TABLE_HINT)
 
-    sthermal = _law_parameters(ssec, "spring", claw, claw.chamber_parameters)
+    sthermal = law_parameters(ssec, "spring", claw, claw.chamber_parameters)
     table = None
     if "characterization" in ssec:
         path = ssec["characterization"]
@@ -317,7 +317,7 @@ def parse_config(data: dict, *, source: str = "config", base_dir: Path | None = 
         vol = _value(rsec, "reservoir", "volume")
         if vol is None:
             raise ConfigError("reservoir.volume is missing: give it (e.g. \"2 L\"), or remove [reservoir]")
-        reservoir = _build(Reservoir, vol, thermal=_law_parameters(rsec, "reservoir", claw, claw.chamber_parameters))
+        reservoir = _build(Reservoir, vol, thermal=law_parameters(rsec, "reservoir", claw, claw.chamber_parameters))
 
     pipes = []
     if "pipe" in data:
@@ -341,7 +341,7 @@ def _pipe(data: dict, section: str, name: str, source: str) -> Pipe:
     given = isinstance(sec, dict) and "restriction" in sec
     law = _law(data, section, "law", lambda n: flow_law(default_flow_law(given) if n is None else n))
     sec = _section(data, section, source, law)
-    return _build(Pipe, name=name, law=sec.get("law"), parameters=_law_parameters(sec, section, law),
+    return _build(Pipe, name=name, law=sec.get("law"), parameters=law_parameters(sec, section, law),
                   diameter=_value(sec, section, "diameter"), length=_value(sec, section, "length"),
                   restriction=_value(sec, section, "restriction"))
 
