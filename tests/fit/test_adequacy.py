@@ -111,3 +111,26 @@ def test_records_at_two_amplitudes_that_differ_warn(rig):
     assert not any("amplitude" in w for w in fit(rig, [a, same], ["pipe.restriction"], options=opts).model_warnings)
     w = fit(rig, [a, bent], ["pipe.restriction"], options=opts).model_warnings
     assert any("a.csv and c.csv" in x and "depends on the amplitude" in x and "--model nonlinear" in x for x in w)
+
+
+def test_step_records_of_two_sizes_that_differ_per_unit_step_warn():
+    """Steps of 2.5 and 10 mm: a linear system's response per unit step is one curve."""
+    from types import SimpleNamespace
+
+    from airspring.fit import StepRecord
+    from airspring.fit.adequacy import _amplitude_warnings
+
+    t = np.linspace(0, 3, 301)
+    unit = 1 - np.exp(-2 * t) * np.cos(15 * t)
+    rng = np.random.default_rng(4)
+
+    def rec(size, bend=0.0, name=""):
+        x = size * unit * (1 + bend * t / 3) + 2e-5 * rng.standard_normal(t.size)
+        return StepRecord(t, x, size, source=name)
+
+    def warned(*recs):
+        return _amplitude_warnings(SimpleNamespace(problem=SimpleNamespace(records=list(recs), model="linear")))
+
+    assert warned(rec(2.5e-3, name="a"), rec(10e-3, name="b")) == []
+    w = warned(rec(2.5e-3, name="a"), rec(10e-3, 0.05, name="c"))
+    assert len(w) == 1 and "step responses per unit step at 2.5 and 10 mm" in w[0] and "--model nonlinear" in w[0]
