@@ -28,6 +28,7 @@ from ..errors import InputError
 from ..physics.chambers import chamber_index
 from ..model.linear import (closed_forms_apply, conductance_response, stiffness_terms, transition_frequency,
                             transmissibility, transmissibility_at_transition)
+from ..model.suspension import Suspension
 from .spec import DesignSpec
 
 __all__ = ["Evaluator", "lexicographic_best", "paper_laws", "closed_forms", "REASONS", "LIMIT_RTOL"]
@@ -58,7 +59,8 @@ def closed_forms(spec: DesignSpec) -> bool:
     pressure difference at rest (its conductance G(s), any law of the registry, with or without
     inertance)."""
     base = spec.base
-    if not closed_forms_apply(base.replace(reservoir=None, pipes=())):
+    # the chamber law alone: the closed spring (a valve into the reservoir would need one)
+    if not closed_forms_apply(Suspension(spring=base.spring, gas=base.gas, load=base.load)):
         return False
     try:
         for p in spec.pipes:

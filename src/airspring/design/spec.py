@@ -189,7 +189,8 @@ class DesignSpec:
     transition_frequency : tuple of float or None
         (low, high) limits of f_tr [Hz].
     pipes : tuple of Pipe
-        The catalogue, sorted by C_r (ascending).
+        The catalogue, sorted by the steady conductance at the base's static pressure (by C_r
+        within one law), ascending.
     restrictions : tuple of float
         Their C_r [m^3/(Pa s)] with the base's gas.
     objective : ObjectiveOptions
@@ -495,8 +496,10 @@ def parse_design_spec(text: str, *, source: str = "spec", base_dir: str | Path |
 
     pipes = _catalogue(data.get("pipes"), base)
     cr = [_restriction(p, base) for p in pipes]
-    # by C_r; a law without one (e.g. an orifice) keeps the catalogue's order
-    order = np.argsort(cr, kind="stable") if np.all(np.isfinite(cr)) else np.arange(len(pipes))
+    # by the steady conductance at the base's static pressure (C_r within one law; across laws
+    # the flow each pipe passes); where a law gives none, the catalogue's order
+    g = [_conductance(p, base) for p in pipes]
+    order = np.argsort(g, kind="stable") if np.all(np.isfinite(g)) else np.arange(len(pipes))
     pipes = tuple(pipes[k] for k in order)
     cr = tuple(float(cr[k]) for k in order)
 
@@ -522,6 +525,17 @@ def _restriction(pipe: Pipe, base: Suspension) -> float:
     try:
         return equivalent_restriction(pipe, base)
     except InputError:
+        return float("nan")
+
+
+def _conductance(pipe: Pipe, base: Suspension) -> float:
+    """The steady small-signal conductance G(0) [kg/(s Pa)] of a catalogue pipe at the base's
+    static pressure (:func:`~airspring.model.linear.conductance_response`); NaN if it has none."""
+    from ..model.linear import conductance_response
+
+    try:
+        return float(conductance_response(pipe, base.gas, base.static_pressure, 0.0, symmetric=False).real)
+    except (InputError, ValueError, np.linalg.LinAlgError):
         return float("nan")
 
 
