@@ -62,7 +62,7 @@ def stop(proc):
 
 @pytest.fixture(scope="session")
 def explorer_url():
-    proc, url = start_explorer("nieto2008", "--port", str(5300 + os.getpid() % 500))
+    proc, url = start_explorer("nieto2008", "--port", str(5300 + os.getpid() % 500), "--max-sessions", "60")
     yield url
     stop(proc)
 

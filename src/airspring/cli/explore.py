@@ -13,7 +13,7 @@ INSTALL_HINT = 'pip install "airspring[explore]"'
 
 
 def cmd_explore(args) -> int:
-    """``airspring explore [CONFIG] [--port N] [--no-browser]``: serve until Ctrl-C."""
+    """``airspring explore [CONFIG] [--port N] [--no-browser] [--max-sessions N]``: serve until Ctrl-C."""
     from ..io.config import load_config
 
     base = load_config(args.config)
@@ -23,7 +23,8 @@ def cmd_explore(args) -> int:
         raise InputError(f"explore needs Bokeh: {INSTALL_HINT}") from None
     from ..explore.server import serve
 
-    serve(base, args.port, open_browser=not args.no_browser, announce=lambda m: print(m, flush=True))
+    serve(base, args.port, open_browser=not args.no_browser, announce=lambda m: print(m, flush=True),
+          max_sessions=args.max_sessions)
     return 0
 
 
@@ -35,6 +36,8 @@ def add_cli(subparsers) -> None:
     p.add_argument("--port", type=int, default=5006,
                    help="first port tried on 127.0.0.1 (default 5006; the next free one is used)")
     p.add_argument("--no-browser", action="store_true", help="do not open a browser; print the URL")
+    p.add_argument("--max-sessions", type=int, default=10, metavar="N",
+                   help="most open pages (sessions) at once, 1-200 (default 10); beyond them a page load gets 503")
     p.set_defaults(func=cmd_explore)
 
 

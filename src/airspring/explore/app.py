@@ -9,7 +9,6 @@ the views keep the last valid curves. The page's URL carries the design (its que
 from __future__ import annotations
 
 import base64
-import html
 import math
 import re
 import time
@@ -22,6 +21,7 @@ from ..model.suspension import Suspension
 from ..units import to_si
 from . import design as designs
 from .export import curves_png, design_toml
+from .markup import esc as _esc, join as _join, tag as _tag
 from .views import VIEWS, Settings, ViewData, compute_all, curves_csv, nonlinear_overlay
 
 __all__ = ["Explorer", "make_document", "css_class"]
@@ -69,10 +69,6 @@ window.history.replaceState(null, "", window.location.pathname + (q ? "?" + q : 
 def css_class(key: str) -> str:
     """The CSS class of a key's control (``ctl-spring-height``): letters, digits and dashes."""
     return "ctl-" + re.sub(r"[^A-Za-z0-9]+", "-", key).strip("-")
-
-
-def _esc(text) -> str:
-    return html.escape(str(text))
 
 
 def _settings_from(texts: dict) -> tuple[Settings | None, dict]:
@@ -359,7 +355,7 @@ class Explorer:
             else:
                 for k in ("lines", "marks", "flags"):
                     src[k].data = {c: [] for c in src[k].data}
-                texts.append(f"<b class='unavailable'>{_esc(d)}</b>" if d else "")
+                texts.append(_tag("b", d, cls="unavailable") if d else "")
             o = self.overlay.get(name)
             if isinstance(o, ViewData):
                 src["overlay"].data = self._lines(o.curves, colors)
@@ -370,11 +366,11 @@ class Explorer:
             else:
                 src["overlay"].data = dict(xs=[], ys=[], color=[], label=[], dash=[])
                 if isinstance(o, str):
-                    texts.append(_esc(o))
+                    texts.append(o)
             pinned = [c for i, (label, pdata) in enumerate(self.pins) if isinstance(pdata.get(name), ViewData)
                       for c in pdata[name].curves]
             src["pinned"].data = self._lines(pinned, {})
-            note.text = "<br>".join(t if t.startswith("<b") else _esc(t) for t in texts if t)
+            note.text = _join(texts)  # each text escaped; only the page's own tags (Html) kept
 
     # -- actions -------------------------------------------------------------------------------
     def run_overlay(self) -> None:

@@ -5,13 +5,13 @@ from __future__ import annotations
 
 import base64
 import binascii
-import html
 
 import numpy as np
 
 from ..errors import InputError
 from ..io.config import list_presets, load_config
 from .design import from_suspension
+from .markup import esc
 from .sweeps import MAX_SWEEP_BYTES, open_sweep
 
 __all__ = ["SweepTab"]
@@ -78,7 +78,7 @@ class SweepTab:
                 raise InputError(f"{name}: the upload is not base64") from None
             self.open(content, name)
         except InputError as exc:
-            self.info.text = f"<span class='sweep-error' style='color:#b00020'>{html.escape(str(exc))}</span>"
+            self.info.text = f"<span class='sweep-error' style='color:#b00020'>{esc(str(exc))}</span>"
 
     def open(self, content: bytes, name: str) -> None:
         """Show the sweep in ``content`` (a NetCDF's bytes)."""
@@ -91,8 +91,8 @@ class SweepTab:
             else t.variables[0]
         self.pipe.value = t.pipes[-1]
         n = len(t.columns["pipe"]) // max(1, len(t.pipes))
-        self.info.text = (f"<span class='sweep-ok'>{html.escape(name)}: {html.escape(t.title)}; {n} variants x "
-                          f"{len(t.pipes)} pipes, parameters {html.escape(', '.join(t.parameters))}</span>")
+        self.info.text = (f"<span class='sweep-ok'>{esc(name)}: {esc(t.title)}; {n} variants x "
+                          f"{len(t.pipes)} pipes, parameters {esc(', '.join(t.parameters))}</span>")
         self.draw()
 
     def draw(self) -> None:
@@ -148,8 +148,8 @@ class SweepTab:
         try:
             s = t.design_at(row, base)
         except InputError as exc:
-            self.info.text = f"<span style='color:#b00020'>{html.escape(str(exc))}</span>"
+            self.info.text = f"<span style='color:#b00020'>{esc(str(exc))}</span>"
             return
         values = ", ".join(f"{p} = {t.columns[p][row]:.6g} {t.units.get(p, '')}" for p in t.parameters)
         self.explorer.set_design(from_suspension(s), message=f"loaded from the sweep: {values}")
-        self.info.text = f"<span class='sweep-loaded'>loaded as the design: {html.escape(values)}</span>"
+        self.info.text = f"<span class='sweep-loaded'>loaded as the design: {esc(values)}</span>"
