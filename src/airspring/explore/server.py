@@ -92,7 +92,7 @@ def security_headers(port: int, nonce: str | None = None) -> dict:
     callbacks (the downloads, the link in the address bar) with ``new Function``; it lets no
     inline markup run. Styles may be inline: BokehJS styles its elements that way.
     """
-    ws = " ".join(f"ws://{h}" for h in allowed_hosts(port))
+    ws = " ".join(f"ws://{h}" for h in allowed_hosts(port) if not h.startswith("["))  # CSP has no IPv6 literals
     scripts = "'self' 'unsafe-eval'" + (f" 'nonce-{nonce}'" if nonce else "")
     csp = (f"default-src 'none'; script-src {scripts}; style-src 'self' 'unsafe-inline'; "
            f"img-src 'self' data: blob:; font-src 'self' data:; connect-src 'self' {ws}; "
