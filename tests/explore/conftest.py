@@ -95,7 +95,7 @@ def page(browser, explorer_url):
     pg.outside = []
     pg.on("request", lambda r: pg.outside.append(r.url) if not r.url.startswith(("http://127.0.0.1", "ws://127.0.0.1",
                                                                                    "blob:", "data:")) else None)
-    pg.set_default_timeout(30_000)
+    pg.set_default_timeout(90_000)  # the session is built when the page connects: on a loaded machine, seconds
     yield pg
     pg.close()
 

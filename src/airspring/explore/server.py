@@ -148,12 +148,12 @@ def _classes():
             app = self.application
             dest = self.request.headers.get("Sec-Fetch-Dest")
             if dest is not None and dest.lower() not in PAGE_DESTINATIONS:
-                raise_status(self, 403, "the explorer opens as a page of its own, not inside another page")
+                answer(self, 403, "the explorer opens as a page of its own, not inside another page")
                 return
             live = app.live_sessions()
             if live >= app.max_sessions:
                 self.set_header("Retry-After", str(UNUSED_SESSION_MS // 1000))
-                raise_status(self, 503, too_many(live, app.max_sessions))
+                answer(self, 503, too_many(live, app.max_sessions))
                 return
             session_id = generate_session_id(secret_key=app.secret_key, signed=app.sign_sessions)
             # the token carries the link's arguments (the design), not the request's headers or cookies
@@ -174,7 +174,8 @@ def _classes():
         return (f"too many open sessions ({live}, at most {cap}): close a tab of the explorer or try again in "
                 f"{UNUSED_SESSION_MS // 1000} s")
 
-    def raise_status(handler, status: int, text: str) -> None:
+    def answer(handler, status: int, text: str) -> None:
+        """Finish the response with ``status`` and a short page saying ``text``."""
         from .markup import esc
 
         handler.set_status(status)
