@@ -30,12 +30,13 @@ def test_load_range_views_are_the_load_range():
 def test_quarter_car_view_is_the_linear_quarter_car():
     s = air.load_config(EXAMPLE)
     st = Settings(fmin=0.5, fmax=30.0)
-    v = VIEWS["quarter_car"].compute(s, st)
-    assert [c.label for c in v.curves] == [p.name for p in s.pipes]
     q = QuarterCarLinear.from_suspension(s.with_pipe("cr1e-6"))
-    c = v.curves[[p.name for p in s.pipes].index("cr1e-6")]
-    np.testing.assert_allclose(c.y, np.abs(q.transmissibility(st.frequencies)), rtol=1e-12)
-    marks = [m for m in v.marks if m.group == "cr1e-6"]
-    assert sorted(m.x for m in marks) == pytest.approx(sorted([q.body_frequency, q.wheel_frequency]), rel=1e-12)
+    for name, want in (("transmissibility", q.transmissibility), ("quarter_car", q.travel)):
+        v = VIEWS[name].compute(s, st)
+        assert [c.label for c in v.curves] == [p.name for p in s.pipes]
+        c = v.curves[[p.name for p in s.pipes].index("cr1e-6")]
+        np.testing.assert_allclose(c.y, np.abs(want(st.frequencies)), rtol=1e-12)
+        marks = [m for m in v.marks if m.group == "cr1e-6"]
+        assert sorted(m.x for m in marks) == pytest.approx(sorted([q.body_frequency, q.wheel_frequency]), rel=1e-12)
     with pytest.raises(Unavailable, match=r"\[wheel\]"):
         VIEWS["quarter_car"].compute(air.load_config("nieto2008"), st)

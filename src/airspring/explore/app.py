@@ -22,7 +22,7 @@ from ..model.suspension import Suspension
 from ..units import to_si
 from . import design as designs
 from .export import curves_png, design_toml
-from .views import VIEWS, Settings, ViewData, compute_all, curves_csv, nonlinear_overlay
+from .views import LOAD_RANGE_FACTORS, VIEWS, Settings, ViewData, compute_all, curves_csv, default_fmax, nonlinear_overlay
 
 __all__ = ["Explorer", "make_document", "css_class"]
 
@@ -36,16 +36,20 @@ SETTINGS = {
     "fmin": ("lowest frequency [Hz]", "frequency", "0.1 Hz"),
     "fmax": ("highest frequency [Hz]", "frequency", "10 Hz"),
     "points": ("points per linear curve", "count", "200"),
-    "amplitude": ("stiffness rig and Carding amplitude [m]", "length", "5 mm"),
-    "base_amplitude": ("mass rig base amplitude [m]", "length", "1.5 mm"),
+    "amplitude": ("stiffness, Carding ampl. [m]", "length", "5 mm"),
+    "base_amplitude": ("base (road) amplitude [m]", "length", "1.5 mm"),
     "carding_frequency": ("Carding frequency [Hz]", "frequency", "1 Hz"),
     "step_size": ("step size [m]", "length", "10 mm"),
     "step_duration": ("step duration [s]", "time", "6 s"),
-    "mass_low": ("load range from [kg]", "mass", "80 kg"),
-    "mass_high": ("load range to [kg]", "mass", "200 kg"),
-    "overlay_points": ("nonlinear overlay points", "count", "60"),
+    "mass_low": ("load range from [kg]", "mass", ""),  # empty: LOAD_RANGE_FACTORS x load.mass
+    "mass_high": ("load range to [kg]", "mass", ""),
+    "overlay_points": ("nonlinear points", "count", "60"),
 }
 _COUNTS = {"points": (10, 2000), "overlay_points": (5, 200)}
+#: Settings that may be empty (then the design decides: the load range around load.mass).
+_OPTIONAL = {"mass_low": f"{LOAD_RANGE_FACTORS[0]:g} x load.mass", "mass_high": f"{LOAD_RANGE_FACTORS[1]:g} x load.mass"}
+#: Dash patterns of the pins, one per pin (the pins are grey; the legend names each).
+PIN_DASHES = ("dashed", "dotted", "dotdash", "dashdot")
 
 _DOWNLOAD_JS = """
 const d = source.data;
@@ -80,6 +84,9 @@ def _settings_from(texts: dict) -> tuple[Settings | None, dict]:
     values, errors = {}, {}
     for name, (label, kind, _) in SETTINGS.items():
         text = texts.get(name, "")
+        if name in _OPTIONAL and not (text or "").strip():
+            values[name] = None
+            continue
         try:
             if kind == "count":
                 lo, hi = _COUNTS[name]
@@ -96,7 +103,7 @@ def _settings_from(texts: dict) -> tuple[Settings | None, dict]:
     if not errors:
         if values["fmin"] >= values["fmax"]:
             errors["fmax"] = f"fmax = {texts['fmax']!r}: must be above fmin = {texts['fmin']!r}"
-        if values["mass_low"] >= values["mass_high"]:
+        if None not in (values["mass_low"], values["mass_high"]) and values["mass_low"] >= values["mass_high"]:
             errors["mass_high"] = f"mass range: {texts['mass_high']!r} must be above {texts['mass_low']!r}"
     if errors:
         return None, errors
@@ -117,8 +124,35 @@ def _keys(design: dict) -> list | None:
     return fs + [k for k in design if k not in set(fs)]
 
 
+def quarter_summary_html(s: Suspension) -> str:
+    """A quarter car's numbers per pipe as an HTML table: its body and wheel-hop modes
+    (:class:`~airspring.model.linear_quarter_car.QuarterCarLinear`), the air spring's K and K_S."""
+    from ..model.linear_quarter_car import QuarterCarLinear
+
+    def num(x, fmt=".5g"):
+        return "-" if x is None else format(float(x), fmt)
+    rows = []
+    for v in s.variants():
+        try:
+            q = QuarterCarLinear.from_suspension(v)
+        except (InputError, np.linalg.LinAlgError) as exc:
+            rows.append(f"<tr><td>{_esc(v.name)}</td><td colspan=6>{_esc(exc)}</td></tr>")
+            continue
+        rows.append(f"<tr data-pipe='{_esc(v.name)}'><td>{_esc(v.name)}</td><td class='f_body'>{num(q.body_frequency)}"
+                    f"</td><td>{num(q.body_damping_ratio, '.4g')}</td><td class='f_wheel'>{num(q.wheel_frequency)}</td>"
+                    f"<td>{num(q.wheel_damping_ratio, '.4g')}</td><td>{num(q.spring.K, '.5g')}</td>"
+                    f"<td>{num(q.spring.K_S, '.5g')}</td></tr>")
+    head = ("<tr><th>pipe</th><th>f_body [Hz]</th><th>body damping ratio</th><th>f_wheel [Hz]</th>"
+            "<th>wheel-hop damping ratio</th><th>K [N/m]</th><th>K_S [N/m]</th></tr>")
+    return (f"<table class='summary quarter-car'><caption style='text-align:left'>the quarter car "
+            f"(linear): body and wheel-hop modes; K, K_S: the air spring alone</caption>{head}{''.join(rows)}</table>")
+
+
 def summary_html(s: Suspension) -> str:
-    """The linear model's numbers per pipe as an HTML table (f_n, damping, transition point)."""
+    """The linear model's numbers per pipe as an HTML table (f_n, damping, transition point); a
+    quarter car's: :func:`quarter_summary_html`."""
+    if s.is_quarter_car:
+        return quarter_summary_html(s)
     rows = []
     for v in s.variants():
         try:
@@ -151,7 +185,7 @@ class Explorer:
 
     def __init__(self, base: Suspension, arguments: dict | None = None) -> None:
         from bokeh.layouts import column, row
-        from bokeh.models import Button, ColumnDataSource, CustomJS, Div, TabPanel, Tabs, TextInput
+        from bokeh.models import Button, CheckboxGroup, ColumnDataSource, CustomJS, Div, TabPanel, Tabs, TextInput
 
         self.base = base
         self.suspension = base  # the last valid design's suspension
@@ -159,8 +193,9 @@ class Explorer:
         self.overlay: dict = {}
         self.pins: list = []
         self.timings: dict = {}
-        linked, message = designs.from_query(arguments or {})
-        self.design = linked or designs.from_suspension(base)
+        self.base_design = designs.from_suspension(base)
+        self.design, message = designs.apply_link(self.base_design, arguments or {})
+        self._quiet = False  # set while the app itself changes a control's value
         self.status = Div(text="", name="status", css_classes=["status"], width=900)
         self.summary = Div(text="", name="summary", width=900)
         self.download = ColumnDataSource(data={"name": [], "mime": [], "b64": []}, name="download")
@@ -170,16 +205,25 @@ class Explorer:
 
         self.setting_inputs, self.setting_errors = {}, {}
         for name, (label, _, default) in SETTINGS.items():
-            w = TextInput(title=label, value=default, width=260, css_classes=[css_class("set." + name)])
-            w.on_change("value", lambda attr, old, new: self.refresh())
+            w = TextInput(title=label, value=default, width=165, css_classes=[css_class("set." + name)],
+                          placeholder=_OPTIONAL.get(name, ""))
+            w.on_change("value", lambda attr, old, new: None if self._quiet else self.refresh())
             self.setting_inputs[name] = w
-            self.setting_errors[name] = Div(text="", css_classes=["error", css_class("err.set." + name)], width=260)
+            self.setting_errors[name] = Div(text="", css_classes=["error", css_class("err.set." + name)], width=165,
+                                            styles={"color": "#b00020"}, visible=False)
+        self._fmax_auto = SETTINGS["fmax"][2]  # the band's top follows the design until the user sets it
         self.settings = Settings()
+        self.tables = CheckboxGroup(labels=list(designs.OPTIONAL_TABLES.values()), css_classes=["tables"],
+                                    active=[i for i, t in enumerate(designs.OPTIONAL_TABLES)
+                                            if t in designs.tables(self.design)])
+        self.tables.on_change("active", lambda attr, old, new: None if self._quiet else self.set_tables(new))
+        self.toml_reason = Div(text="", name="toml-reason", css_classes=["toml-reason"], width=260,
+                               styles={"color": "#b00020"}, visible=False)
 
         self.controls = column(name="controls", width=300)
         self.inputs: dict = {}
         self.errors: dict = {}
-        buttons = []
+        buttons, self.buttons = [], {}
         for label, action, cls in (("Nonlinear overlay (harmonic balance)", self.run_overlay, "btn-overlay"),
                                    ("Pin this design", self.pin, "btn-pin"), ("Clear pins", self.clear_pins, "btn-clear"),
                                    ("Download TOML", self.send_toml, "btn-toml"),
@@ -187,11 +231,16 @@ class Explorer:
             b = Button(label=label, css_classes=[cls], width=260)
             b.on_click(action)
             buttons.append(b)
+            self.buttons[cls] = b
+            if cls == "btn-toml":
+                buttons.append(self.toml_reason)
         self.figures = self._figures()
-        settings = column([Div(text="<b>Settings</b>")]
-                          + [w for n in SETTINGS for w in (self.setting_inputs[n], self.setting_errors[n])])
-        views = column([self.status, self.summary] + self.figures["layout"])
-        design_tab = row(column(buttons + [self.controls]), views, settings)
+        cells = [column(self.setting_inputs[n], self.setting_errors[n]) for n in SETTINGS]
+        settings = column([Div(text="<b>Settings</b>")] + [row(cells[i:i + 6]) for i in range(0, len(cells), 6)],
+                          name="settings")
+        views = column([settings, self.status, self.summary] + self.figures["layout"])
+        tables = column(Div(text="<b>Tables</b> (tick to add, untick to remove)"), self.tables)
+        design_tab = row(column(buttons + [tables, self.controls]), views)
         from .sweep_tab import SweepTab
 
         self.sweep = SweepTab(self)
@@ -222,7 +271,8 @@ class Explorer:
                 section = sec
             name = f.name if f is not None else key.rpartition(".")[2]
             unit = f" [{f.unit}]" if f is not None and f.unit else ""
-            hint = "" if f is None or f.default is None else f"default {f.default}"
+            hint = "" if f is None else "required" if f.required else "" if f.default is None \
+                else f"default {f.default}"
             w = TextInput(title=f"{name}{unit}", value=self.design.get(key, ""), placeholder=hint,
                           width=280, css_classes=[css_class(key)], description=f.doc if f is not None and f.doc else None)
             w.on_change("value", lambda attr, old, new, key=key: self.set_key(key, new))
@@ -234,9 +284,23 @@ class Explorer:
         self._fields = list(self.inputs)
 
     def set_key(self, key: str, text: str) -> None:
-        """A control changed: the design's key takes its text, and everything follows."""
-        self.design = dict(self.design)
-        self.design[key] = text
+        """A control changed: the design's key takes its text (a law's key: the table's keys become
+        the new law's, :func:`.design.change`), and everything follows."""
+        self.design = designs.change(self.design, key, text)
+        self.refresh()
+
+    def set_tables(self, active: list) -> None:
+        """The tables' boxes changed: add the ticked optional tables, remove the unticked ones."""
+        names = list(designs.OPTIONAL_TABLES)
+        want = {names[i] for i in active}
+        d = self.design
+        for t in names:
+            if t in want and t not in designs.tables(d):
+                d = designs.add_table(d, t)
+            elif t not in want and t in designs.tables(d):
+                d = designs.remove_table(d, t)
+        self.design = d
+        self._build_controls()
         self.refresh()
 
     def set_design(self, design: dict, message: str | None = None) -> None:
@@ -245,15 +309,48 @@ class Explorer:
         self._build_controls()
         self.refresh(message)
 
+    def _sync_tables(self) -> None:
+        active = [i for i, t in enumerate(designs.OPTIONAL_TABLES) if t in designs.tables(self.design)]
+        if self.tables.active != active:
+            self._quiet = True
+            try:
+                self.tables.active = active
+            finally:
+                self._quiet = False
+
+    def _follow_fmax(self, s: Suspension) -> None:
+        """The band's top follows the design (a quarter car's wheel hop in view) while the user
+        has not set it."""
+        w = self.setting_inputs["fmax"]
+        if w.value.strip() != self._fmax_auto:
+            return
+        auto = f"{default_fmax(s):g} Hz"
+        if auto != w.value:
+            self._quiet = True
+            try:
+                w.value = auto
+            finally:
+                self._quiet = False
+        self._fmax_auto = auto
+
     # -- recompute and draw ---------------------------------------------------------------------
     def refresh(self, message: str | None = None) -> None:
         """Validate the design and the settings; on success recompute and redraw every view,
         otherwise show the messages and keep the last valid curves."""
         started = time.perf_counter()
+        s, error, key = designs.build(self.design)
+        self._sync_tables()
+        if s is not None:
+            self._follow_fmax(s)
         settings, serrors = _settings_from({n: w.value for n, w in self.setting_inputs.items()})
         for n, d in self.setting_errors.items():
             d.text = _esc(serrors.get(n, ""))
-        s, error, key = designs.build(self.design)
+            d.visible = bool(d.text)
+        toml = self.buttons["btn-toml"]
+        toml.disabled = error is not None
+        self.toml_reason.text = ("" if error is None else "Download TOML is off until the design is valid: "
+                                 + _esc(error))
+        self.toml_reason.visible = error is not None
         shape_changed = _keys(self.design) not in (None, self._fields)
         if shape_changed:  # a law changed: its keys are other keys
             self._build_controls()
@@ -275,7 +372,7 @@ class Explorer:
         self.data = compute_all(s, settings)
         self.timings["compute_s"] = time.perf_counter() - t0
         self.summary.text = summary_html(s)
-        self.url.data = {"q": [designs.to_query(self.design)]}
+        self.url.data = {"q": [designs.to_query(self.design, self.base_design)]}
         self.draw()
         self.timings["refresh_s"] = time.perf_counter() - started
         self.status.text = (f"<span class='design-ok'>design valid: {len(s.variants())} pipe(s); linear views "
@@ -283,27 +380,27 @@ class Explorer:
                             + "".join(f"<br>{_esc(n)}" for n in notes))
 
     def _figures(self) -> dict:
-        from bokeh.models import ColumnDataSource, Div, HoverTool, TapTool
+        from bokeh.models import ColumnDataSource, Div, HoverTool, Legend, TapTool
         from bokeh.plotting import figure
         from bokeh.events import Tap
 
         out: dict = {"layout": [], "sources": {}}
+        self._legends: dict = {}
         shared = None
         for name, view in VIEWS.items():
             kw = {"x_axis_type": "log" if view.x_log else "linear", "y_axis_type": "log" if view.y_log else "linear"}
             if view.group == "frequency" and shared is not None:
                 kw["x_range"] = shared.x_range
-            fig = figure(title=view.title, width=880, height=300, x_axis_label=view.x_label,
+            fig = figure(title=view.title, width=1010, height=300, x_axis_label=view.x_label,
                          y_axis_label=view.y_label, name=f"fig:{name}", tools="pan,wheel_zoom,box_zoom,reset,save",
                          **kw)
             if view.group == "frequency" and shared is None:
                 shared = fig
             src = {k: ColumnDataSource(data=dict(xs=[], ys=[], color=[], label=[], dash=[]), name=f"{k}:{name}")
                    for k in ("lines", "overlay", "pinned")}
-            pinned = fig.multi_line("xs", "ys", source=src["pinned"], color="#999999", line_width=1.5,
-                                    line_dash="dashed")
-            fig.multi_line("xs", "ys", source=src["lines"], color="color", line_width=2, line_dash="dash",
-                           legend_field="label")
+            pinned = fig.multi_line("xs", "ys", source=src["pinned"], color="color", line_width=1.5,
+                                    line_dash="dash")
+            lines = fig.multi_line("xs", "ys", source=src["lines"], color="color", line_width=2, line_dash="dash")
             over = fig.multi_line("xs", "ys", source=src["overlay"], color="color", line_width=2.5,
                                   line_dash="dashdot")
             src["marks"] = ColumnDataSource(data=dict(x=[], y=[], label=[], color=[]), name=f"marks:{name}")
@@ -313,12 +410,14 @@ class Explorer:
             fig.add_tools(HoverTool(renderers=[m], tooltips=[("", "@label"), ("x", "@x"), ("y", "@y")]),
                           HoverTool(renderers=[pinned, over], tooltips=[("", "@label")]),
                           HoverTool(renderers=[fl], tooltips=[("validity", "@message")]))
-            fig.legend.location = "top_right"
-            fig.legend.label_text_font_size = "8pt"
+            legend = Legend(items=[], location="top_left", label_text_font_size="8pt", spacing=0, padding=4,
+                            label_height=12, glyph_height=12, name=f"legend:{name}")
+            fig.add_layout(legend, "right")  # beside the plot: it hides no curve (items set by draw)
+            self._legends[name] = (legend, lines, pinned)
             if view.group == "frequency":  # a click on a frequency sets the Carding loop's frequency
                 fig.add_tools(TapTool())
                 fig.on_event(Tap, self._tap_frequency)
-            note = Div(text="", name=f"note:{name}", width=880, css_classes=[f"note-{name}"])
+            note = Div(text="", name=f"note:{name}", width=1010, css_classes=[f"note-{name}"])
             out["sources"][name] = (fig, src, note)
             out["layout"] += [fig, note]
         return out
@@ -338,12 +437,27 @@ class Explorer:
             d["dash"].append(c.dash)
         return d
 
+    def _legend(self, name: str, src: dict) -> None:
+        """The legend of a view: an entry per curve, and one per pin (its label says what it was)."""
+        from bokeh.models import LegendItem
+
+        legend, lines, pinned = self._legends[name]
+        items = [LegendItem(label=label, renderers=[lines], index=i) for i, label in enumerate(src["lines"].data["label"])]
+        seen = set()
+        for i, label in enumerate(src["pinned"].data["label"]):
+            if label not in seen:
+                seen.add(label)
+                items.append(LegendItem(label=label, renderers=[pinned], index=i))
+        legend.items = items
+        legend.visible = bool(items)
+
     def draw(self) -> None:
         """Put the view data, the overlay and the pins into the figures' sources."""
         colors = {v.name: COLORS[i % len(COLORS)] for i, v in enumerate(self.suspension.variants())}
         for name, (fig, src, note) in self.figures["sources"].items():
             d = self.data.get(name)
             texts = []
+            fig.title.text = d.title if isinstance(d, ViewData) and d.title else VIEWS[name].title
             if isinstance(d, ViewData):
                 src["lines"].data = self._lines(d.curves, colors)
                 src["marks"].data = dict(x=[m.x for m in d.marks], y=[m.y for m in d.marks],
@@ -373,7 +487,8 @@ class Explorer:
                     texts.append(_esc(o))
             pinned = [c for i, (label, pdata) in enumerate(self.pins) if isinstance(pdata.get(name), ViewData)
                       for c in pdata[name].curves]
-            src["pinned"].data = self._lines(pinned, {})
+            src["pinned"].data = self._lines(pinned, {c.group: c.group for c in pinned})
+            self._legend(name, src)
             note.text = "<br>".join(t if t.startswith("<b") else _esc(t) for t in texts if t)
 
     # -- actions -------------------------------------------------------------------------------
@@ -387,15 +502,26 @@ class Explorer:
                             f"computed in {self.timings['overlay_s']:.2f} s</span>")
 
     def pin(self) -> None:
-        """Keep the current curves (grey, dashed) to compare the next design with."""
-        self.pins = (self.pins + [(f"pin {len(self.pins) + 1}", self._relabel(len(self.pins) + 1))])[-MAX_PINS:]
+        """Keep the current curves (grey, a dash pattern per pin) to compare the next design with;
+        the legend names each pin by what its design changed from the starting one."""
+        self._pin_count = getattr(self, "_pin_count", 0) + 1
+        self.pins = (self.pins + [(f"pin {self._pin_count}", self._relabel(self._pin_count))])[-MAX_PINS:]
         self.draw()
 
+    def pin_label(self, k: int) -> str:
+        """``pin k: KEY = TEXT, ...`` (the keys that differ from the starting design)."""
+        changed = [f"{key} = {text or '(default)'}" for key, text in self.design.items()
+                   if self.base_design.get(key, "") != text]
+        changed += [f"no {key}" for key in sorted(designs.tables(self.base_design) - designs.tables(self.design))]
+        what = ", ".join(changed) or "the starting design"
+        return f"pin {k}: " + (what if len(what) <= 48 else what[:47] + "...")
+
     def _relabel(self, k: int) -> dict:
-        out = {}
+        out, label = {}, self.pin_label(k)
+        grey, dash = ("#7f7f7f", "#b0b0b0")[(k - 1) // len(PIN_DASHES) % 2], PIN_DASHES[(k - 1) % len(PIN_DASHES)]
         for name, d in self.data.items():
             if isinstance(d, ViewData):
-                out[name] = ViewData(curves=[type(c)(f"pin {k}: {c.label}", c.x, c.y, "", "dashed") for c in d.curves])
+                out[name] = ViewData(curves=[type(c)(label, c.x, c.y, grey, dash) for c in d.curves])
         return out
 
     def clear_pins(self) -> None:
@@ -406,7 +532,10 @@ class Explorer:
         self.download.data = {"name": [name], "mime": [mime], "b64": [base64.b64encode(content).decode("ascii")]}
 
     def send_toml(self) -> None:
-        """Download the last valid design as TOML (what ``airspring`` reads back)."""
+        """Download the design as TOML (what ``airspring`` reads back); refused (the button is
+        disabled, the reason beside it) while the design is invalid."""
+        if designs.build(self.design)[1] is not None:
+            return
         self._send("design.toml", "application/toml", design_toml(self.suspension).encode("utf-8"))
 
     def send_csv(self) -> None:

@@ -19,6 +19,7 @@ from urllib.parse import urlencode
 from ..errors import ConfigError, InputError
 from ..io.config import SCHEMA, parse_config
 from ..io.toml_writer import suspension_to_toml
+from ..io.vehicle_config import _REQUIRED as _VEHICLE_REQUIRED
 from ..io.vehicle_config import VEHICLE_SCHEMA
 from ..model.suspension import Suspension
 from ..physics.chambers import chamber_law
@@ -26,7 +27,8 @@ from ..physics.flow import FLOW_LAWS, default_flow_law, flow_law
 from ..units import UNITS
 
 __all__ = ["Field", "fields", "from_suspension", "to_data", "build", "error_key", "to_query", "from_query",
-           "MAX_QUERY_KEYS", "MAX_VALUE_CHARS"]
+           "apply_link", "change", "tables", "add_table", "remove_table", "OPTIONAL_TABLES", "MAX_QUERY_KEYS",
+           "MAX_VALUE_CHARS"]
 
 #: Sections of :data:`SCHEMA` that are single tables (pipes are per name).
 _TABLES = ("spring", "reservoir", "gas", "load")
@@ -35,6 +37,12 @@ MAX_QUERY_KEYS = 400
 MAX_VALUE_CHARS = 200
 #: Keys a design carries that are not quantities (a file name cannot be given in the browser).
 _NOT_EDITABLE = {"characterization", "table"}
+#: The tables a design may have or not: name -> what the page calls it (``reservoir`` comes with
+#: its pipes: a reservoir without a pipe, or a pipe without a reservoir, is no config).
+OPTIONAL_TABLES = {"reservoir": "[reservoir] + [pipe]", "wheel": "[wheel]", "damper": "[damper]", "stops": "[stops]",
+                   "levelling": "[levelling]"}
+#: The query argument of a link that removes tables of the starting design (``remove=stops``).
+REMOVE = "remove"
 
 
 @dataclass(frozen=True)
@@ -64,6 +72,7 @@ class Field:
     unit: str
     default: object = None
     doc: str = ""
+    required: bool = False
 
     @property
     def name(self) -> str:
@@ -77,8 +86,8 @@ def _unit(kind: str) -> str:
     return UNITS.get(kind, kind)
 
 
-def _field(section: str, name: str, kind: str, default=None, doc: str = "") -> Field:
-    return Field(f"{section}.{name}", section, kind, _unit(kind), default, doc)
+def _field(section: str, name: str, kind: str, default=None, doc: str = "", required: bool = False) -> Field:
+    return Field(f"{section}.{name}", section, kind, _unit(kind), default, doc, required)
 
 
 def _law_name(data: dict, section: str, key: str):
@@ -115,15 +124,15 @@ def fields(data: dict) -> list[Field]:
         if claw is not None:
             own = claw.parameters if section == "gas" else claw.chamber_parameters if section != "load" else {}
             for name, p in own.items():
-                out.append(_field(section, name, p.unit, p.default, f"{claw.name}: {p.doc}"))
+                out.append(_field(section, name, p.unit, p.default, f"{claw.name}: {p.doc}", p.default is None))
         if section == "reservoir":
             out.extend(_pipe_fields(data))
     if "reservoir" not in data:
         out.extend(_pipe_fields(data))
     for table, keys in VEHICLE_SCHEMA.items():
         if table in data:
-            out.extend(_field(table, name, kind, default) for name, (kind, default) in keys.items()
-                       if name not in _NOT_EDITABLE)
+            out.extend(_field(table, name, kind, default, required=f"{table}.{name}" in _VEHICLE_REQUIRED)
+                       for name, (kind, default) in keys.items() if name not in _NOT_EDITABLE)
     return out
 
 
@@ -142,7 +151,7 @@ def _pipe_fields(data: dict) -> list[Field]:
         except InputError:
             continue
         for name, p in law.parameters.items():
-            out.append(_field(section, name, p.unit, p.default, f"{law.name}: {p.doc}"))
+            out.append(_field(section, name, p.unit, p.default, f"{law.name}: {p.doc}", p.default is None))
     return out
 
 
@@ -165,8 +174,102 @@ def _flatten(data: dict, prefix: str = "") -> dict[str, str]:
 
 
 def from_suspension(suspension: Suspension) -> dict[str, str]:
-    """The design of a suspension: every key :func:`suspension_to_toml` writes, as text."""
-    return _flatten(tomllib.loads(suspension_to_toml(suspension)))
+    """The design of a suspension: every key :func:`suspension_to_toml` writes, as text, and every
+    other key of its tables as an empty text (so a table with no key given, ``[stops]`` with its
+    default stiffness, stays in the design: an empty text is a key not given of a table present)."""
+    data = tomllib.loads(suspension_to_toml(suspension))
+    return _complete(_flatten(data), data)
+
+
+def _complete(design: dict[str, str], data: dict) -> dict[str, str]:
+    """``design`` with an empty text for each key of its tables it lacks (:func:`fields`)."""
+    out = dict(design)
+    for f in fields(data):
+        out.setdefault(f.key, "")
+    return out
+
+
+def _section(key: str) -> str:
+    """The table of a key: ``"spring"``, ``"pipes.NAME"``, ``"pipe"``..."""
+    return ".".join(_split(key)[:-1])
+
+
+def tables(design: dict[str, str]) -> set[str]:
+    """The optional tables (:data:`OPTIONAL_TABLES`) a design has."""
+    sections = {_section(k) for k in design}
+    return {t for t in OPTIONAL_TABLES if t in sections}
+
+
+def _members(table: str, key: str) -> bool:
+    """Whether ``key`` belongs to the optional table ``table`` (the reservoir's: its pipes too)."""
+    sec = _section(key)
+    if table == "reservoir":
+        return sec in ("reservoir", "pipe") or sec.startswith("pipes.")
+    return sec == table
+
+
+def remove_table(design: dict[str, str], table: str) -> dict[str, str]:
+    """The design without an optional table (``"reservoir"``: the reservoir and its pipes, a
+    closed spring)."""
+    if table not in OPTIONAL_TABLES:
+        raise InputError(f"table {table!r}: not one that can be removed; choose one of {', '.join(OPTIONAL_TABLES)}")
+    return {k: v for k, v in design.items() if not _members(table, k)}
+
+
+def add_table(design: dict[str, str], table: str) -> dict[str, str]:
+    """The design with an optional table added, each of its keys an empty text (defaults apply;
+    a required key's message then names it beside its control). ``"reservoir"`` adds one pipe,
+    ``[pipe]``, when the design has none."""
+    if table not in OPTIONAL_TABLES:
+        raise InputError(f"table {table!r}: not one that can be added; choose one of {', '.join(OPTIONAL_TABLES)}")
+    if table in tables(design):
+        return dict(design)
+    try:
+        data = to_data(design)
+    except ConfigError:
+        data = {}
+    data[table] = {}
+    if table == "reservoir" and "pipe" not in data and "pipes" not in data:
+        data["pipe"] = {}
+    out = dict(design)
+    for f in fields(data):
+        if _members(table, f.key):
+            out.setdefault(f.key, "")
+    return out
+
+
+def _is_law_key(key: str) -> bool:
+    sec, name = _section(key), _split(key)[-1]
+    return (name == "law" and (sec == "pipe" or sec.startswith("pipes."))) or key == "gas.thermal"
+
+
+def change(design: dict[str, str], key: str, text: str) -> dict[str, str]:
+    """The design with ``key`` set to ``text``. A law's key (a pipe's ``law``, ``gas.thermal``)
+    that names a known law (or is emptied: the default law) takes the table's keys to that law's:
+    the keys the new law does not have are dropped, the ones it adds appear as empty texts (their
+    defaults, or a required key's message). An unknown law keeps the keys (its error is shown)."""
+    out = dict(design)
+    out[key] = text
+    if not _is_law_key(key):
+        return out
+    try:
+        before = {f.key for f in fields(to_data(design))}
+        data = to_data(out)
+    except ConfigError:
+        return out
+    name = str(_value(text)) if text.strip() else None
+    try:
+        if name is not None:
+            (chamber_law if key == "gas.thermal" else flow_law)(name)
+    except InputError:
+        return out
+    after = fields(data)
+    keys = {f.key for f in after}
+    for k in before - keys:
+        out.pop(k, None)
+    for f in after:
+        out.setdefault(f.key, "")
+    return out
 
 
 def _value(text: str):
@@ -252,9 +355,47 @@ def error_key(message: str, design: dict[str, str]) -> str | None:
     return best
 
 
-def to_query(design: dict[str, str]) -> str:
-    """The design as a URL query string (every non-empty key), so a link reopens it."""
-    return urlencode([(k, v) for k, v in design.items() if v is not None and str(v).strip()])
+def to_query(design: dict[str, str], base: dict[str, str] | None = None) -> str:
+    """The design as a URL query string, so a link reopens it.
+
+    Without ``base``: every non-empty key. With ``base`` (the starting design): only what differs
+    from it, for :func:`apply_link` -- the keys whose text differs (an emptied key as ``key=``),
+    and the optional tables the design lacks as ``remove=TABLE``.
+    """
+    if base is None:
+        return urlencode([(k, v) for k, v in design.items() if v is not None and str(v).strip()])
+    gone = sorted(tables(base) - tables(design))
+    pairs = [(k, "" if v is None else str(v)) for k, v in design.items()
+             if k not in base or str(base[k]) != str(v or "")]
+    pairs += [(k, "") for k, v in base.items() if k not in design and str(v).strip()
+              and not any(_members(t, k) for t in gone)]
+    return urlencode(pairs + [(REMOVE, t) for t in gone])
+
+
+def apply_link(base: dict[str, str], arguments: dict) -> tuple[dict[str, str], str | None]:
+    """The design a link opens: the starting design ``base`` with the link's keys changed (a
+    link's keys change only those keys; ``remove=TABLE`` removes an optional table first), then
+    the keys of the tables it names completed (:func:`from_query` gives the keys and the message).
+    An emptied key that no table of the result has is dropped (a key of a law the link changed)."""
+    removed = arguments.get(REMOVE, arguments.get(REMOVE.encode(), []))
+    keys, message = from_query({k: v for k, v in arguments.items() if k not in (REMOVE, REMOVE.encode())})
+    design = dict(base)
+    for raw in removed if isinstance(removed, (list, tuple)) else [removed]:
+        name = raw.decode("utf-8", "replace") if isinstance(raw, bytes) else str(raw)
+        if name in OPTIONAL_TABLES:
+            design = remove_table(design, name)
+        else:
+            note = f"remove={name[:40]!r} (not an optional table: {', '.join(OPTIONAL_TABLES)}) was ignored"
+            message = f"{message}; {note}" if message else f"the link's {note}"
+    for k, v in keys.items():
+        design = change(design, k, v) if _is_law_key(k) else {**design, k: v}
+    try:
+        data = to_data(design)
+    except ConfigError:
+        return design, message
+    known = {f.key for f in fields(data)}
+    design = {k: v for k, v in design.items() if k in known or str(v).strip()}
+    return _complete(design, data), message
 
 
 def from_query(arguments: dict) -> tuple[dict[str, str], str | None]:

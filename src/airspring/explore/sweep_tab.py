@@ -12,7 +12,7 @@ import numpy as np
 from ..errors import InputError
 from ..io.config import list_presets, load_config
 from .design import from_suspension
-from .sweeps import MAX_SWEEP_BYTES, open_sweep
+from .sweeps import MAX_SWEEP_BYTES, display_axis, open_sweep
 
 __all__ = ["SweepTab"]
 
@@ -22,7 +22,7 @@ class SweepTab:
 
     def __init__(self, explorer) -> None:
         from bokeh.layouts import column, row
-        from bokeh.models import (BoxSelectTool, ColorBar, ColumnDataSource, Div, FileInput, HoverTool,
+        from bokeh.models import (BoxSelectTool, ColumnDataSource, Div, FileInput,
                                   LinearColorMapper, Select, TapTool)
         from bokeh.plotting import figure
 
@@ -40,12 +40,8 @@ class SweepTab:
             w.on_change("value", lambda attr, old, new: self.draw())
         self.heat_source = ColumnDataSource(data=dict(x=[], y=[], value=[], row=[], alpha=[]), name="sweep-heat")
         self.mapper = LinearColorMapper(palette="Viridis256", low=0, high=1)
-        self.heat = figure(title="heat map (click a point to load it as the design)", width=560, height=460,
-                           tools="tap,pan,wheel_zoom,reset,save", name="fig:sweep-heat")
-        r = self.heat.scatter("x", "y", source=self.heat_source, marker="square", size=22, alpha="alpha",
-                              color={"field": "value", "transform": self.mapper}, line_color=None)
-        self.heat.add_tools(HoverTool(renderers=[r], tooltips=[("x", "@x"), ("y", "@y"), ("value", "@value")]))
-        self.heat.add_layout(ColorBar(color_mapper=self.mapper), "right")
+        self._scales = (False, False)
+        self.heat = self._heat_figure(*self._scales)
         self.heat_source.selected.on_change("indices", self._picked)
         self.lines = ColumnDataSource(data=dict(xs=[], ys=[], alpha=[]), name="sweep-lines")
         self.vertices = ColumnDataSource(data=dict(x=[], y=[], row=[]), name="sweep-vertices")
@@ -57,9 +53,25 @@ class SweepTab:
         self.parallel.add_tools(box)
         self.parallel.toolbar.active_drag = box
         self.vertices.selected.on_change("indices", self._brushed)
+        self.heat_row = row(self.heat)
         self.layout = column(row(self.file, self.info), row(self.var, self.x, self.y, self.pipe),
-                             row(self.heat), self.parallel)
+                             self.heat_row, self.parallel)
         self._axes = []
+
+    def _heat_figure(self, x_log: bool, y_log: bool):
+        """The heat map's figure, with a log or linear x and y axis (Bokeh cannot change an axis's
+        type, so a change of scale is a new figure on the same source)."""
+        from bokeh.models import ColorBar, HoverTool
+        from bokeh.plotting import figure
+
+        fig = figure(title="heat map (click a point to load it as the design)", width=560, height=460,
+                     tools="tap,pan,wheel_zoom,reset,save", name="fig:sweep-heat",
+                     x_axis_type="log" if x_log else "linear", y_axis_type="log" if y_log else "linear")
+        r = fig.scatter("x", "y", source=self.heat_source, marker="square", size=22, alpha="alpha",
+                        color={"field": "value", "transform": self.mapper}, line_color=None)
+        fig.add_tools(HoverTool(renderers=[r], tooltips=[("x", "@x"), ("y", "@y"), ("value", "@value")]))
+        fig.add_layout(ColorBar(color_mapper=self.mapper), "right")
+        return fig
 
     def _opened(self, attr, old, new) -> None:
         text = new[0] if isinstance(new, list) else new
@@ -102,15 +114,21 @@ class SweepTab:
         rows = t.rows(self.pipe.value)
         c = t.columns
         value = c[self.var.value][rows]
-        self.heat.xaxis.axis_label = f"{self.x.value} [{t.units.get(self.x.value, '')}]"
-        self.heat.yaxis.axis_label = f"{self.y.value} [{t.units.get(self.y.value, '')}]"
+        ax, ay = display_axis(t, self.x.value), display_axis(t, self.y.value)
+        if (ax.log, ay.log) != self._scales:
+            self._scales = (ax.log, ay.log)
+            self.heat = self._heat_figure(*self._scales)
+            self.heat_row.children = [self.heat]
+        self.heat.xaxis.axis_label = ax.label
+        self.heat.yaxis.axis_label = ay.label
         self.heat.title.text = f"{self.var.value} [{t.units.get(self.var.value, '')}], pipe {self.pipe.value} " \
                                f"(click a point to load it as the design)"
         finite = value[np.isfinite(value)]
         if finite.size:
             self.mapper.low, self.mapper.high = float(finite.min()), float(finite.max()) + 1e-300
         self.heat_source.selected.indices = []
-        self.heat_source.data = dict(x=c[self.x.value][rows].tolist(), y=c[self.y.value][rows].tolist(),
+        self.heat_source.data = dict(x=(c[self.x.value][rows] * ax.factor).tolist(),
+                                     y=(c[self.y.value][rows] * ay.factor).tolist(),
                                      value=np.where(np.isfinite(value), value, np.nan).tolist(),
                                      row=rows.tolist(), alpha=[0.9] * rows.size)
         # parallel coordinates: each parameter and the variable, scaled to [0, 1]
@@ -128,7 +146,12 @@ class SweepTab:
         from bokeh.models import FixedTicker
 
         self.parallel.xaxis.ticker = FixedTicker(ticks=xs)
-        self.parallel.xaxis.major_label_overrides = {i: a for i, a in enumerate(self._axes)}
+        labels = {}
+        for i, a in enumerate(self._axes):
+            d = display_axis(t, a)
+            v = c[a][rows].astype(float) * d.factor
+            labels[i] = f"{a} [{np.nanmin(v):.3g} to {np.nanmax(v):.3g} {d.unit}]"
+        self.parallel.xaxis.major_label_overrides = labels
 
     def _brushed(self, attr, old, new) -> None:
         rows = self.vertices.data["row"]

@@ -14,10 +14,12 @@ from ..errors import InputError
 from ..io.files import MAX_CSV_BYTES
 from ..model.suspension import Suspension
 
-__all__ = ["SweepTable", "open_sweep", "MAX_SWEEP_BYTES"]
+__all__ = ["SweepTable", "open_sweep", "MAX_SWEEP_BYTES", "Axis", "display_axis", "DISPLAY_UNITS"]
 
 #: The largest sweep file the browser may send [bytes].
 MAX_SWEEP_BYTES = MAX_CSV_BYTES
+#: Units the sweep tab shows in place of the file's SI ones: SI unit -> (unit shown, factor).
+DISPLAY_UNITS = {"m^3": ("L", 1e3), "m3": ("L", 1e3), "m^2": ("cm^2", 1e4), "m2": ("cm^2", 1e4)}
 #: Dimensions that are not swept parameters.
 _NOT_SWEPT = ("pipe", "variant", "transmissibility_frequency", "stiffness_frequency")
 
@@ -60,6 +62,32 @@ class SweepTable:
         for name in self.parameters:
             s = s.with_parameter(name, float(self.columns[name][row]))
         return s
+
+
+@dataclass(frozen=True)
+class Axis:
+    """How the sweep tab shows a swept parameter: ``value * factor`` in ``unit``, on a log
+    scale when ``log``."""
+
+    name: str
+    unit: str
+    factor: float
+    log: bool
+
+    @property
+    def label(self) -> str:
+        return f"{self.name} [{self.unit}]" + (" (log scale)" if self.log else "")
+
+
+def display_axis(table: SweepTable, name: str) -> Axis:
+    """The axis of parameter (or variable) ``name``: volumes in L, areas in cm^2
+    (:data:`DISPLAY_UNITS`), others in their SI unit; a log scale where every value is positive
+    (a sweep's values are most often log-spaced)."""
+    si = table.units.get(name, "")
+    unit, factor = DISPLAY_UNITS.get(si, (si, 1.0))
+    v = np.asarray(table.columns[name], float)
+    v = v[np.isfinite(v)]
+    return Axis(name, unit, factor, bool(v.size) and bool(np.all(v > 0)) and np.unique(v).size > 1)
 
 
 def open_sweep(content: bytes, name: str = "sweep.nc") -> SweepTable:

@@ -15,6 +15,8 @@ demand harmonic balance (:mod:`airspring.analysis.frequency`, :mod:`airspring.an
 
 from __future__ import annotations
 
+import contextvars
+import math
 import re
 import warnings
 from dataclasses import dataclass, field
@@ -28,7 +30,10 @@ from ..model.suspension import Suspension
 from ..model.validity import band_notes, flow_numbers, gather, regime, validity_notes
 
 __all__ = ["Settings", "Curve", "Mark", "Flag", "ViewData", "View", "Unavailable", "VIEWS", "register_view",
-           "compute_all", "nonlinear_overlay", "curves_csv"]
+           "compute_all", "nonlinear_overlay", "curves_csv", "mass_range", "default_fmax", "LOAD_RANGE_FACTORS"]
+
+#: The default load range, as factors of the design's own sprung mass (``load.mass``).
+LOAD_RANGE_FACTORS = (0.6, 1.6)
 
 
 @dataclass(frozen=True)
@@ -49,8 +54,9 @@ class Settings:
         [Hz].
     step_size, step_duration : float
         Base step [m] and its duration [s].
-    mass_range : (float, float)
-        Sprung masses of the load range [kg].
+    mass_range : (float or None, float or None)
+        Sprung masses of the load range [kg]; None: :data:`LOAD_RANGE_FACTORS` times the design's
+        own mass (:func:`mass_range`).
     overlay_points : int
         Frequencies of a nonlinear overlay.
     """
@@ -63,7 +69,7 @@ class Settings:
     carding_frequency: float = 1.0
     step_size: float = 10e-3
     step_duration: float = 6.0
-    mass_range: tuple = (80.0, 200.0)
+    mass_range: tuple = (None, None)
     overlay_points: int = 60
 
     @property
@@ -112,6 +118,7 @@ class ViewData:
     marks: list = field(default_factory=list)
     flags: list = field(default_factory=list)
     notes: list = field(default_factory=list)
+    title: str | None = None  # None: the view's own title; else what this design's curves are
 
 
 class Unavailable(Exception):
@@ -158,10 +165,53 @@ def register_view(view: View, *, replace: bool = False) -> View:
 
 
 def _models(s: Suspension, rig: str = "mass"):
+    """(variant, linear model) per pipe: of the mass rig, or of the air spring alone on the
+    stiffness rig (no mass, wheel, damper, stops or valve)."""
+    from ..model.linear_quarter_car import air_spring_only
+
     variants = s.variants()
     if rig == "stiffness":
-        variants = [v.without_mass() for v in variants]
+        variants = [air_spring_only(v).without_mass() for v in variants]
     return [(v, LinearModel.from_suspension(v)) for v in variants]
+
+
+def _quarter_cars(s: Suspension):
+    """(variant, :class:`~airspring.model.linear_quarter_car.QuarterCarLinear`) per pipe."""
+    from ..model.linear_quarter_car import QuarterCarLinear
+
+    return [(v, QuarterCarLinear.from_suspension(v)) for v in s.variants()]
+
+
+def default_fmax(s: Suspension | None) -> float:
+    """The default top of the frequency band [Hz]: 10 Hz, or for a quarter car above 1.5 times
+    its highest wheel-hop frequency (to the next 10 Hz), so the wheel-hop mode is in view."""
+    if s is None or not s.is_quarter_car:
+        return 10.0
+    try:
+        fw = [q.wheel_frequency for _, q in _quarter_cars(s)]
+    except (InputError, np.linalg.LinAlgError):
+        return 10.0
+    fw = [x for x in fw if x is not None and math.isfinite(x)]
+    return max(10.0, math.ceil(1.5 * max(fw) / 10.0) * 10.0) if fw else 10.0
+
+
+def mass_range(s: Suspension, st: Settings) -> tuple[float, float]:
+    """The load range's masses [kg]: the settings' where given, else :data:`LOAD_RANGE_FACTORS`
+    times the design's own sprung mass.
+
+    Raises
+    ------
+    Unavailable
+        Without a sprung mass, or where the range's ends are not increasing.
+    """
+    _need_mass(s, "the load range")
+    lo, hi = st.mass_range
+    lo = LOAD_RANGE_FACTORS[0] * s.mass if lo is None else float(lo)
+    hi = LOAD_RANGE_FACTORS[1] * s.mass if hi is None else float(hi)
+    if not lo < hi:
+        raise Unavailable(f"load range {lo:.6g} kg to {hi:.6g} kg: the first mass must be below the second "
+                          "(empty the settings for 0.6 to 1.6 times load.mass)")
+    return lo, hi
 
 
 def _need_mass(s: Suspension, what: str) -> None:
@@ -228,6 +278,8 @@ def transmissibility_view(s: Suspension, st: Settings) -> ViewData:
     """|X/Y| of the mass rig per pipe (eq. 30), the closed (K_S) and open (K) limits, and the
     transition point (eqs. 39, 40): the fixed point every pipe's curve passes through."""
     _need_mass(s, "transmissibility")
+    if s.is_quarter_car:
+        return _quarter_transmissibility(s, st)
     f = st.frequencies
     out = ViewData()
     w2 = (2 * np.pi * f) ** 2
@@ -250,13 +302,41 @@ def transmissibility_view(s: Suspension, st: Settings) -> ViewData:
     return out
 
 
+def _mode_marks(v: Suspension, q, st: Settings, y) -> list:
+    """The body and wheel-hop modes of a quarter car in the band, marked at ``y(f)``."""
+    out = []
+    for label, fm, zeta in (("body", q.body_frequency, q.body_damping_ratio),
+                            ("wheel hop", q.wheel_frequency, q.wheel_damping_ratio)):
+        if fm is not None and st.fmin <= fm <= st.fmax:
+            out.append(Mark(f"{v.name}: {label} {fm:.4g} Hz, damping ratio {zeta:.3g}", fm, float(y(fm)), v.name))
+    return out
+
+
+def _quarter_transmissibility(s: Suspension, st: Settings) -> ViewData:
+    """|X/Y| of the body from the road, per pipe, of the linear quarter car
+    (:class:`~airspring.model.linear_quarter_car.QuarterCarLinear`), its body and wheel-hop modes
+    marked, flagged where the flow or stroke fails at the base amplitude (travel |Z/Y| times it)."""
+    f = st.frequencies
+    out = ViewData(title="Transmissibility |X/Y| of the body from the road (quarter car)")
+    for v, q in _quarter_cars(s):
+        t = np.abs(q.transmissibility(f))
+        out.curves.append(Curve(v.name, f, t, v.name))
+        out.marks += _mode_marks(v, q, st, lambda x: np.abs(q.transmissibility(x)))
+        out.flags += _point_flags(v, f, t, _mass_flow(v, f, st.base_amplitude, "quarter"),
+                                  st.base_amplitude * np.abs(q.travel(f)))
+    out.notes = _band_notes(s.variants(), (st.fmin, st.fmax))
+    return out
+
+
 def step_view(s: Suspension, st: Settings) -> ViewData:
     """The linear model's response x(t) to a base step [mm]."""
     _need_mass(s, "the step response")
     from ..analysis.step import step_response
 
     r = step_response(s, size=st.step_size, duration=st.step_duration, model="linear", n_points=400)
-    out = ViewData(curves=[Curve(p, r.t, r.x[i] * 1e3, p) for i, p in enumerate(r.pipes)])
+    out = ViewData(curves=[Curve(p, r.t, r.x[i] * 1e3, p) for i, p in enumerate(r.pipes)],
+                   title="Step response (linear): the quarter car's body after a road step" if s.is_quarter_car
+                   else None)
     out.notes = [f"{p}: f_n = {r.f_n[i]:.4g} Hz, damping ratio {r.damping_ratio[i]:.4g} (log decrement)"
                  for i, p in enumerate(r.pipes) if np.isfinite(r.f_n[i])]
     return out
@@ -279,6 +359,13 @@ def carding_view(s: Suspension, st: Settings) -> ViewData:
 def poles_view(s: Suspension, st: Settings) -> ViewData:
     """The poles of X/Y(s) of the mass rig [1/s], per pipe (one mark each)."""
     _need_mass(s, "the poles of X/Y")
+    if s.is_quarter_car:
+        out = ViewData(title="Poles of the whole quarter car (body, wheel hop, air)")
+        for v, q in _quarter_cars(s):
+            for p in q.poles():
+                out.marks.append(Mark(f"{v.name}: {p.real:.4g}{p.imag:+.4g}j 1/s", float(p.real), float(p.imag),
+                                      v.name))
+        return out
     out = ViewData()
     for v, lm in _models(s):
         for p in lm.poles():
@@ -286,17 +373,79 @@ def poles_view(s: Suspension, st: Settings) -> ViewData:
     return out
 
 
+#: Results shared by the views of one :func:`compute_all` (the load range, computed once).
+_SHARED: contextvars.ContextVar = contextvars.ContextVar("airspring_explore_shared", default=None)
+
+
+@dataclass
+class _LoadTable:
+    """The load range of a design: per pipe (rows) and mass (columns), the body mode's f_n and
+    damping ratio, the peak |X/Y| over the band, and |X/Y| over the band (pipes, masses, f)."""
+
+    pipes: list
+    mass: np.ndarray
+    f_n: np.ndarray
+    damping_ratio: np.ndarray
+    peak: np.ndarray
+    transmissibility: np.ndarray
+    rig: str
+
+
+def _grid_peak(h, f: np.ndarray, mag: np.ndarray, points: int = 64) -> float:
+    """The largest |h| over the band: its largest value on the grid ``f`` (``mag`` = |h(f)|),
+    refined on ``points`` log-spaced frequencies between the grid neighbours of that maximum."""
+    k = int(np.nanargmax(mag))
+    fine = np.geomspace(f[max(k - 1, 0)], f[min(k + 1, f.size - 1)], points)
+    return float(max(mag[k], np.nanmax(np.abs(h(fine)))))
+
+
+def _load_table(s: Suspension, st: Settings) -> _LoadTable:
+    """The load range, once per :func:`compute_all`: the mass rig's from
+    :func:`airspring.analysis.load.load_range`, or a quarter car's from its linear model
+    (:class:`~airspring.model.linear_quarter_car.QuarterCarLinear`, body mode) at each mass of
+    :meth:`Suspension.at_mass` (the levelling valve's static state)."""
+    shared = _SHARED.get()
+    key = ("load_range", st.mass_range, st.fmin, st.fmax, st.points)
+    if shared is not None and shared.get("suspension") is s and key in shared:
+        return shared[key]
+    lo, hi = mass_range(s, st)
+    f = st.frequencies
+    if not s.is_quarter_car:
+        from ..analysis.load import load_range
+
+        r = load_range(s, (lo, hi), frequencies=f)
+        table = _LoadTable(list(r.pipes), np.asarray(r.mass), np.asarray(r.f_n), np.asarray(r.damping_ratio),
+                           np.asarray(r.peak_transmissibility), np.abs(r.transmissibility), "mass rig")
+    else:
+        from ..analysis.load import mass_grid
+        from ..model.linear_quarter_car import QuarterCarLinear
+
+        masses = mass_grid((lo, hi), name="load range")
+        fn, zeta, peak, T = [], [], [], []
+        for v in s.variants():
+            cars = [QuarterCarLinear.from_suspension(v.at_mass(float(M), name="load range")) for M in masses]
+            fn.append([np.nan if q.body_frequency is None else q.body_frequency for q in cars])
+            zeta.append([np.nan if q.body_damping_ratio is None else q.body_damping_ratio for q in cars])
+            T.append([np.abs(q.transmissibility(f)) for q in cars])
+            peak.append([_grid_peak(q.transmissibility, f, row) for q, row in zip(cars, T[-1])])
+        table = _LoadTable([v.name for v in s.variants()], masses, np.array(fn), np.array(zeta), np.array(peak),
+                           np.array(T), "quarter car")
+    if shared is not None:
+        shared["suspension"] = s
+        shared[key] = table
+    return table
+
+
 def load_range_view(s: Suspension, st: Settings) -> ViewData:
     """f_n across the mass range at the ride height (:func:`airspring.analysis.load.load_range`:
-    what a levelling valve gives), one curve per pipe, with the damping ratio and the peak |X/Y|
-    over the range in the notes."""
-    _need_mass(s, "the load range")
-    from ..analysis.load import load_range
-
-    r = load_range(s, tuple(st.mass_range))
-    out = ViewData(curves=[Curve(p, np.asarray(r.mass), np.asarray(r.f_n[i]), p) for i, p in enumerate(r.pipes)])
+    what a levelling valve gives; a quarter car's body mode), one curve per pipe, with the damping
+    ratio and the peak |X/Y| over the band in the notes."""
+    r = _load_table(s, st)
+    qc = r.rig == "quarter car"
+    out = ViewData(curves=[Curve(p, r.mass, r.f_n[i], p) for i, p in enumerate(r.pipes)],
+                   title="Load range: the quarter car's body-mode f_n over the sprung mass" if qc else None)
     out.notes = [f"{p}: damping ratio {np.nanmin(r.damping_ratio[i]):.3g} to {np.nanmax(r.damping_ratio[i]):.3g}, "
-                 f"peak |X/Y| {np.nanmin(r.peak_transmissibility[i]):.3g} to {np.nanmax(r.peak_transmissibility[i]):.3g}"
+                 f"peak |X/Y| {np.nanmin(r.peak[i]):.3g} to {np.nanmax(r.peak[i]):.3g} (in the band)"
                  for i, p in enumerate(r.pipes)]
     return out
 
@@ -304,55 +453,49 @@ def load_range_view(s: Suspension, st: Settings) -> ViewData:
 def load_band_view(s: Suspension, st: Settings) -> ViewData:
     """|X/Y| over frequency across the mass range: the band between the smallest and largest
     value at each frequency over the loads, per pipe (dashed: its edges)."""
-    _need_mass(s, "the load range")
-    from ..analysis.load import load_range
-
+    r = _load_table(s, st)
     f = st.frequencies
-    r = load_range(s, tuple(st.mass_range), frequencies=f)
-    T = np.abs(r.transmissibility)  # (pipes, masses, f)
-    out = ViewData()
+    out = ViewData(title="Load range: the quarter car's |X/Y| (body from road) band over the masses"
+                   if r.rig == "quarter car" else None)
     for i, p in enumerate(r.pipes):
-        out.curves.append(Curve(f"{p}: lightest to heaviest, lower edge", f, np.nanmin(T[i], axis=0), p, "dashed"))
-        out.curves.append(Curve(f"{p}: upper edge", f, np.nanmax(T[i], axis=0), p, "dashed"))
-    out.notes = [f"masses {r.mass[0]:.4g} to {r.mass[-1]:.4g} kg at the ride height ({r.mass.size} loads)"]
+        out.curves.append(Curve(f"{p}: lightest to heaviest, lower edge", f, np.nanmin(r.transmissibility[i], axis=0),
+                                p, "dashed"))
+        out.curves.append(Curve(f"{p}: upper edge", f, np.nanmax(r.transmissibility[i], axis=0), p, "dashed"))
+    out.notes = [f"masses {r.mass[0]:.4g} to {r.mass[-1]:.4g} kg at the ride height ({r.mass.size} loads, "
+                 f"{r.rig}; default {LOAD_RANGE_FACTORS[0]:g} to {LOAD_RANGE_FACTORS[1]:g} x load.mass)"]
     return out
 
 
 def quarter_car_view(s: Suspension, st: Settings) -> ViewData:
-    """The linear quarter car's body transmissibility |X/Y_road| per pipe
-    (:class:`airspring.model.linear_quarter_car.QuarterCarLinear`), with its body and wheel-hop
-    modes marked."""
+    """The linear quarter car's suspension travel over the road |Z/Y_road| per pipe
+    (:class:`airspring.model.linear_quarter_car.QuarterCarLinear`; its body transmissibility is
+    the transmissibility view), with its body and wheel-hop modes marked."""
     if not s.is_quarter_car:
         raise Unavailable("a quarter car needs [wheel] in the design")
-    from ..model.linear_quarter_car import QuarterCarLinear
-
     f = st.frequencies
     out = ViewData()
-    for v in s.variants():
-        q = QuarterCarLinear.from_suspension(v)
-        T = np.abs(q.transmissibility(f))
-        out.curves.append(Curve(v.name, f, T, v.name))
-        for label, fm, zeta in (("body", q.body_frequency, q.body_damping_ratio),
-                                ("wheel hop", q.wheel_frequency, q.wheel_damping_ratio)):
-            if fm is not None and st.fmin <= fm <= st.fmax:
-                out.marks.append(Mark(f"{v.name}: {label} {fm:.4g} Hz, damping ratio {zeta:.3g}", fm,
-                                      float(np.abs(q.transmissibility(fm))), v.name))
+    for v, q in _quarter_cars(s):
+        out.curves.append(Curve(v.name, f, np.abs(q.travel(f)), v.name))
+        out.marks += _mode_marks(v, q, st, lambda x: np.abs(q.travel(x)))
     return out
 
 
 for _v in (
     View("transmissibility", "Transmissibility |X/Y| (mass rig)", "frequency [Hz]", "|X/Y| [-]",
          transmissibility_view, True, True, "frequency"),
-    View("stiffness", "Dynamic stiffness |k| (stiffness rig)", "frequency [Hz]", "|k| [N/m]", stiffness_view,
-         True, False, "frequency"),
-    View("phase", "Loss angle of k", "frequency [Hz]", "angle of k [deg]", phase_view, True, False, "frequency"),
-    View("step", "Step response (linear)", "time [s]", "x [mm]", step_view),
-    View("carding", "Carding loop (stiffness rig)", "height z [mm]", "force F [N]", carding_view),
+    View("stiffness", "Dynamic stiffness |k| = |-F/z| of the air spring alone (stiffness rig)", "frequency [Hz]",
+         "|k| [N/m]", stiffness_view, True, False, "frequency"),
+    View("phase", "Loss angle of k (air spring alone)", "frequency [Hz]", "angle of k [deg]", phase_view, True, False,
+         "frequency"),
+    View("step", "Step response (linear, mass rig)", "time [s]", "x [mm]", step_view),
+    View("carding", "Carding loop of the air spring alone (stiffness rig)", "height z [mm]", "force F [N]",
+         carding_view),
     View("poles", "Poles of X/Y", "Re s [1/s]", "Im s [1/s]", poles_view),
     View("load_range", "Load range: f_n over the sprung mass", "mass [kg]", "f_n [Hz]", load_range_view),
     View("load_band", "Load range: |X/Y| band over the masses", "frequency [Hz]", "|X/Y| [-]", load_band_view,
          True, True, "frequency"),
-    View("quarter_car", "Quarter car", "frequency [Hz]", "|X/Y_road| [-]", quarter_car_view, True, True),
+    View("quarter_car", "Quarter car: suspension travel over the road", "frequency [Hz]", "|Z/Y_road| [-]",
+         quarter_car_view, True, True, "frequency"),
 ):
     register_view(_v)
 
@@ -360,13 +503,17 @@ for _v in (
 def compute_all(s: Suspension, st: Settings) -> dict:
     """Every registered view: name -> ViewData, or the reason (str) it is unavailable."""
     out: dict = {}
-    for name, view in VIEWS.items():
-        try:
-            out[name] = view.compute(s, st)
-        except Unavailable as exc:
-            out[name] = str(exc)
-        except (InputError, SimulationError, np.linalg.LinAlgError) as exc:
-            out[name] = f"not available for this design: {exc}"
+    token = _SHARED.set({})  # what views share (the load range) is computed once per call
+    try:
+        for name, view in VIEWS.items():
+            try:
+                out[name] = view.compute(s, st)
+            except Unavailable as exc:
+                out[name] = str(exc)
+            except (InputError, SimulationError, np.linalg.LinAlgError) as exc:
+                out[name] = f"not available for this design: {exc}"
+    finally:
+        _SHARED.reset(token)
     return out
 
 
