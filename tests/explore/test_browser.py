@@ -137,7 +137,7 @@ def test_sweep_file_opens_and_a_point_loads_as_the_design(page, explorer_url, sw
     assert page.evaluate("() => Bokeh.documents[0].get_model_by_name('sweep-lines').data.xs.length") == 6
     # pick the point of 3 L x 1.1 L, as a click on the heat map does
     idx = page.evaluate(f"() => {{ const d = ({heat})().data; for (let i = 0; i < d.x.length; i++) "
-                        f"{{ if (Math.abs(d.x[i] - 0.003) < 1e-9 && Math.abs(d.y[i] - 0.0011) < 1e-9) return i; }} return -1; }}")
+                        f"{{ if (Math.abs(d.x[i] - 3) < 1e-9 && Math.abs(d.y[i] - 1.1) < 1e-9) return i; }} return -1; }}")  # L
     assert idx >= 0
     page.evaluate(f"() => {{ ({heat})().selected.indices = [{idx}]; }}")
     page.wait_for_selector(".sweep-loaded")

@@ -241,3 +241,19 @@ def test_sweep_axes_in_litres_on_a_log_scale(sweep_file):
     assert ex.sweep.heat.x_scale.__class__.__name__ == "LogScale"
     assert sorted(set(ex.sweep.heat_source.data["x"])) == pytest.approx([1.0, 3.0])
     assert ex.sweep.heat.xaxis[0].axis_label == "reservoir.volume [L] (log scale)"
+
+
+def test_quarter_car_flags_on_a_pipe_with_a_diameter():
+    """The bus on a wheel: the quarter car's pipe flow (its mass flow through the core's signals
+    on the quarter rig) is what the spring alone gives for the quarter car's travel."""
+    from airspring.explore.views import _mass_flow
+
+    d = designs.add_table(designs.from_suspension(air.load_config(BUS)), "wheel")
+    d.update({"wheel.mass": "250 kg", "wheel.tyre_stiffness": "1800 kN/m"})
+    s = designs.build(d)[0]
+    v = VIEWS["transmissibility"].compute(s, Settings())
+    assert "quarter car" in v.title
+    f = np.array([0.3, 0.85, 2.0, 8.0])
+    q = QuarterCarLinear.from_suspension(s)
+    alone = _mass_flow(s.without_mass(), f, 1e-3, "stiffness") * np.abs(q.travel(f))
+    np.testing.assert_allclose(_mass_flow(s, f, 1e-3, "quarter"), alone, rtol=0.01)

@@ -50,7 +50,7 @@ def signal_rows(suspension: Suspension, system: LinearSystem, names) -> tuple[np
     """
     from .core import Model
 
-    core = Model([suspension if system.rig == "mass" else suspension.without_mass()], system.rig)
+    core = Model([suspension if system.rig in ("mass", "quarter") else suspension.without_mass()], system.rig)
     u0 = core.equilibrium()[0]
     S = system.scales * system.basis.T  # (n_w, n): row k is the state direction of w_k
     h = 1e-6
