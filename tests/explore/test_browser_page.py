@@ -97,6 +97,7 @@ def test_one_key_link_changes_one_key(page, served):
 
 
 def test_tables_added_and_removed(page, served):
+    page.set_default_timeout(180_000)  # the server's first quarter car compiles its rig (tens of s on a busy machine)
     _load(page, served["bus"])
     boxes = page.locator(".tables input[type=checkbox]")
     assert boxes.count() == 5

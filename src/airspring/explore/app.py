@@ -194,6 +194,7 @@ class Explorer:
         self.pins: list = []
         self.timings: dict = {}
         self.base_design = designs.from_suspension(base)
+        self.valid_design = dict(self.base_design)
         self.design, message = designs.apply_link(self.base_design, arguments or {})
         self._quiet = False  # set while the app itself changes a control's value
         self.status = Div(text="", name="status", css_classes=["status"], width=900)
@@ -368,6 +369,7 @@ class Explorer:
         if s != self.suspension:
             self.overlay = {}  # computed for another design
         self.suspension = s
+        self.valid_design = dict(self.design)  # the design of the curves drawn (a pin's label)
         t0 = time.perf_counter()
         self.data = compute_all(s, settings)
         self.timings["compute_s"] = time.perf_counter() - t0
@@ -510,9 +512,9 @@ class Explorer:
 
     def pin_label(self, k: int) -> str:
         """``pin k: KEY = TEXT, ...`` (the keys that differ from the starting design)."""
-        changed = [f"{key} = {text or '(default)'}" for key, text in self.design.items()
-                   if self.base_design.get(key, "") != text]
-        changed += [f"no {key}" for key in sorted(designs.tables(self.base_design) - designs.tables(self.design))]
+        d = self.valid_design
+        changed = [f"{key} = {text or '(default)'}" for key, text in d.items() if self.base_design.get(key, "") != text]
+        changed += [f"no {key}" for key in sorted(designs.tables(self.base_design) - designs.tables(d))]
         what = ", ".join(changed) or "the starting design"
         return f"pin {k}: " + (what if len(what) <= 48 else what[:47] + "...")
 
@@ -525,7 +527,7 @@ class Explorer:
         return out
 
     def clear_pins(self) -> None:
-        self.pins = []
+        self.pins, self._pin_count = [], 0
         self.draw()
 
     def _send(self, name: str, mime: str, content: bytes) -> None:
