@@ -257,3 +257,25 @@ def test_quarter_car_flags_on_a_pipe_with_a_diameter():
     q = QuarterCarLinear.from_suspension(s)
     alone = _mass_flow(s.without_mass(), f, 1e-3, "stiffness") * np.abs(q.travel(f))
     np.testing.assert_allclose(_mass_flow(s, f, 1e-3, "quarter"), alone, rtol=0.01)
+
+
+def test_png_download_titles_are_the_quarter_cars(monkeypatch):
+    """The PNG's panels carry each view's own title (a quarter car's, not the mass rig's)."""
+    pytest.importorskip("matplotlib")
+    from matplotlib.axes import Axes
+
+    from airspring.explore.export import curves_png
+
+    titles = []
+    real = Axes.set
+
+    def spy(self, **kw):
+        if "title" in kw:
+            titles.append(kw["title"])
+        return real(self, **kw)
+
+    monkeypatch.setattr(Axes, "set", spy)
+    s = air.load_config(QUARTER)
+    curves_png(compute_all(s, Settings(fmax=30.0)))
+    assert "Transmissibility |X/Y| of the body from the road (quarter car)" in titles
+    assert not any("mass rig" in t for t in titles)

@@ -36,9 +36,9 @@ def curves_png(data: dict, title: str = "airspring explore") -> bytes:
             ax.set_xscale("log")
         if view.y_log:
             ax.set_yscale("log")
-        ax.set(title=view.title, xlabel=view.x_label, ylabel=view.y_label)
+        ax.set(title=d.title or view.title, xlabel=view.x_label, ylabel=view.y_label)
         if d.curves and len(d.curves) <= 12:
-            ax.legend(fontsize=6)
+            ax.legend(fontsize=6, loc="upper left", bbox_to_anchor=(1.01, 1.0))  # beside the axes, over no curve
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=90)
     return buf.getvalue()
