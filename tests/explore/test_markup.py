@@ -41,7 +41,8 @@ def test_the_explorers_notes_and_tables_escape_a_pipe_named_with_markup():
 
     args = {k: [x.encode() for x in v] for k, v in parse_qs(to_query(d)).items()}
     ex = Explorer(load_config("nieto2008"), args)  # the session a link opens
-    assert ex.suspension.variants()[0].name == PAYLOAD
+    # a link changes only its keys on top of the starting design: the renamed pipe is added
+    assert PAYLOAD in [v.name for v in ex.suspension.variants()]
     for name, (fig, src, note) in ex.figures["sources"].items():
         assert "<img" not in note.text, name
     assert esc(PAYLOAD) in ex.figures["sources"]["step"][2].text  # the step note starts with the pipe's name
