@@ -13,6 +13,7 @@ __all__ = [
     "SimulationError",
     "OutputError",
     "ValidityWarning",
+    "FailureWarning",
 ]
 
 
@@ -40,3 +41,8 @@ class ValidityWarning(UserWarning):
 class OutputError(InputError):
     """A result cannot be written where asked (a folder, a read-only or missing place, a device
     that cannot take it); the message names the path the user gave."""
+
+
+class FailureWarning(UserWarning):
+    """Some points of a multi-point analysis failed (no verified steady state): the result holds
+    the others, the failed ones NaN and listed in its ``failures``."""

@@ -17,7 +17,7 @@ from .. import plotting
 from ..errors import InputError
 from ..model.linear import LinearModel
 from ..io.results import stack_tables, write_table
-from ..solvers.steady import SteadyStateOptions, steady_states
+from ..solvers.steady import SteadyStateOptions, check_on_failure, settle_failures, steady_states
 from ..model.suspension import Suspension
 from ..model.validity import notes_to_dicts
 from ..parallel import progress_bar
@@ -59,6 +59,8 @@ class CardingResult:
         The messages of ``validity``.
     validity : list of ValidityNote
         Where the loops were computed outside the model's validity, one note per pipe and kind.
+    failures : list of PointFailure
+        The (pipe, frequency) loops without a verified steady state: their values are NaN.
     """
 
     pipes: list
@@ -72,6 +74,11 @@ class CardingResult:
     linear_stiffness: np.ndarray
     notes: list = field(default_factory=list)
     validity: list = field(default_factory=list)
+    failures: list = field(default_factory=list)
+
+    def failure(self, pipe: str, frequency: float) -> str | None:
+        """Why the loop of ``pipe`` at ``frequency`` [Hz] failed; None if it did not."""
+        return next((x.reason for x in self.failures if x.pipe == pipe and x.frequency == float(frequency)), None)
 
     def columns(self) -> dict:
         """``pipe,height_m,force_n`` (with ``frequency_hz`` when several frequencies)."""
@@ -82,6 +89,9 @@ class CardingResult:
                 if self.frequency.size > 1:
                     t["frequency_hz"] = float(f)
                 t.update({"height_m": self.height[i, j], "force_n": self.force[i, j]})
+                if self.failures:
+                    why = self.failure(p, f)
+                    t["status"] = "ok" if why is None else f"failed: {why}"
                 tables.append(t)
         return stack_tables(tables)
 
@@ -91,10 +101,20 @@ class CardingResult:
     def to_dict(self) -> list:
         """One object per pipe and frequency: ``pipe, frequency_hz, energy_per_cycle_j,
         stiffness_n_per_m, loss_angle_deg, validity`` (the pipe's validity notes)."""
-        return [{"pipe": p, "frequency_hz": float(f), "energy_per_cycle_j": float(self.energy[i, j]),
-                 "stiffness_n_per_m": float(self.stiffness[i, j]),
-                 "loss_angle_deg": float(self.loss_angle[i, j]), "validity": notes_to_dicts(self.validity, p)}
-                for i, p in enumerate(self.pipes) for j, f in enumerate(self.frequency)]
+        def num(v):
+            return float(v) if np.isfinite(v) else None
+
+        out = []
+        for i, p in enumerate(self.pipes):
+            for j, f in enumerate(self.frequency):
+                d = {"pipe": p, "frequency_hz": float(f), "energy_per_cycle_j": num(self.energy[i, j]),
+                     "stiffness_n_per_m": num(self.stiffness[i, j]), "loss_angle_deg": num(self.loss_angle[i, j]),
+                     "validity": notes_to_dicts(self.validity, p)}
+                why = self.failure(p, f)
+                if why is not None:  # no steady state here: the values are null
+                    d["failed"] = why
+                out.append(d)
+        return out
 
     def plot(self, path=None, *, title: str | None = None):
         """Grid of loops: one row per pipe, one column per frequency (paper Fig. 4)."""
@@ -102,8 +122,8 @@ class CardingResult:
 
 
 def carding(suspension: Suspension, frequencies, *, amplitude: float = 5e-3,
-            options: SteadyStateOptions = SteadyStateOptions(), show_progress: bool | None = None
-            ) -> CardingResult:
+            options: SteadyStateOptions = SteadyStateOptions(), show_progress: bool | None = None,
+            on_failure: str = "record") -> CardingResult:
     """Carding diagrams of the stiffness rig (nonlinear model, periodic steady state).
 
     Parameters
@@ -114,24 +134,32 @@ def carding(suspension: Suspension, frequencies, *, amplitude: float = 5e-3,
         [Hz].
     amplitude : float
         Height amplitude a [m] (the paper: 5 mm).
+    on_failure : {"record", "raise"}
+        A loop without a verified steady state: kept NaN and listed in ``failures`` (default; a
+        :class:`~airspring.errors.FailureWarning`, and :class:`~airspring.errors.SimulationError`
+        if every loop fails), or raised at once.
 
     Returns
     -------
     CardingResult
     """
     f = check_frequencies(frequencies)
+    check_on_failure(on_failure)
     if not amplitude > 0:
         raise InputError(f"amplitude = {amplitude!r} m: must be > 0")
     variants = [v.without_mass() for v in suspension.variants()]
     lms = [LinearModel.from_suspension(v) for v in variants]
     with progress_bar(len(variants) * f.size, "carding", show_progress) as bar:
         batch = steady_states(variants, f, amplitude, rig="stiffness", options=options,
-                              bar=bar)
+                              bar=bar, on_failure=on_failure)
+    settle_failures(batch.failures, len(variants) * f.size, "carding")
     H, F = batch.height, batch.force
-    E = np.array([[loop_energy(H[i, j], F[i, j]) for j in range(f.size)] for i in range(len(variants))])
-    k = -batch.harmonics["force"] / batch.harmonics["z"]
+    with np.errstate(invalid="ignore"):  # a failed loop: NaN
+        E = np.array([[loop_energy(H[i, j], F[i, j]) for j in range(f.size)] for i in range(len(variants))])
+    with np.errstate(invalid="ignore"):
+        k = -batch.harmonics["force"] / batch.harmonics["z"]
     K, phi = np.abs(k), np.degrees(np.angle(k))
     KL = np.array([lm.stiffness(f) for lm in lms])
     return CardingResult(pipes=[v.name for v in variants], frequency=f, amplitude=amplitude, height=H,
                          force=F, energy=E, stiffness=K, loss_angle=phi, linear_stiffness=KL, notes=batch.notes,
-                         validity=batch.validity)
+                         validity=batch.validity, failures=batch.failures)

@@ -15,8 +15,8 @@ import numpy as np
 from .. import plotting
 from ..errors import InputError
 from ..model.linear import LinearModel
-from ..io.results import stack_tables, write_table
-from ..solvers.steady import SteadyStateOptions, steady_states
+from ..io.results import finite_list, stack_tables, write_table
+from ..solvers.steady import SteadyStateOptions, check_on_failure, settle_failures, steady_states
 from ..model.suspension import Suspension
 from ..model.validity import band_notes, notes_to_dicts, regime as flow_regime
 from ..parallel import progress_bar
@@ -62,6 +62,9 @@ class FrequencyResponse:
     outputs, linear_outputs : dict of ndarray, complex, (n_pipes, n_f)
         The quarter car's other responses per road displacement (nonlinear and linear): ``a``
         (body acceleration [1/s^2]), ``travel`` [-], ``tyre_force`` (dynamic tyre load [N/m]).
+    failures : list of PointFailure
+        The (pipe, frequency) points without a verified steady state (nonlinear model,
+        ``on_failure="record"``): their ``response`` and ``outputs`` are NaN.
     """
 
     kind: str
@@ -80,6 +83,7 @@ class FrequencyResponse:
     rig: str = ""
     outputs: dict = field(default_factory=dict)
     linear_outputs: dict = field(default_factory=dict)
+    failures: list = field(default_factory=list)
 
     @property
     def magnitude(self) -> np.ndarray:
@@ -94,25 +98,33 @@ class FrequencyResponse:
     def columns(self) -> dict:
         """Table columns, one row per pipe and frequency."""
         mag = "magnitude_n_per_m" if self.kind == "stiffness" else "magnitude"
-        return stack_tables([{"pipe": p, "frequency_hz": self.frequency, mag: self.magnitude[i],
-                              "phase_deg": self.phase_deg[i]} for i, p in enumerate(self.pipes)])
+        tables = [{"pipe": p, "frequency_hz": self.frequency, mag: self.magnitude[i],
+                   "phase_deg": self.phase_deg[i]} for i, p in enumerate(self.pipes)]
+        if self.failures:  # which rows failed, and why
+            why = {(x.pipe, float(x.frequency)): x.reason for x in self.failures}
+            for t, p in zip(tables, self.pipes):
+                t["status"] = np.array([f"failed: {why[(p, float(f))]}" if (p, float(f)) in why else "ok"
+                                        for f in self.frequency], dtype=object)
+        return stack_tables(tables)
 
     def to_csv(self, path) -> None:
-        """Write ``pipe,frequency_hz,magnitude[_n_per_m],phase_deg`` (atomically)."""
+        """Write ``pipe,frequency_hz,magnitude[_n_per_m],phase_deg`` (atomically); with failed
+        points their values empty and a ``status`` column (``ok`` or ``failed: REASON``)."""
         write_table(path, self.columns())
 
     def to_dict(self) -> dict:
         out = {"kind": self.kind, "model": self.model, "amplitude_m": self.amplitude,
                "frequency_hz": self.frequency.tolist(),
-               "pipes": {p: {"magnitude": self.magnitude[i].tolist(), "phase_deg": self.phase_deg[i].tolist()}
+               "pipes": {p: {"magnitude": finite_list(self.magnitude[i]), "phase_deg": finite_list(self.phase_deg[i])}
                          for i, p in enumerate(self.pipes)},
                "notes": list(self.notes), "validity": notes_to_dicts(self.validity),
-               "regime": {p: g.to_dict() for p, g in self.regime.items()}}
+               "regime": {p: g.to_dict() for p, g in self.regime.items()},
+               "failures": [x.to_dict() for x in self.failures]}
         if self.rig == "quarter":  # body acceleration, travel and dynamic tyre load per road displacement
             out["rig"] = "quarter"
             for i, p in enumerate(self.pipes):
                 for k, v in self.outputs.items():
-                    out["pipes"][p][f"{k}_magnitude"] = np.abs(v[i]).tolist()
+                    out["pipes"][p][f"{k}_magnitude"] = finite_list(np.abs(v[i]))
         return out
 
     def plot(self, path=None, *, layout: str = "overlay", title: str | None = None):
@@ -196,8 +208,10 @@ def _extremum(curve, a: float, b: float, sign: float) -> float:
 
 
 def _response(suspension: Suspension, kind: str, frequencies, amplitude: float, model: str,
-              options: SteadyStateOptions, show_progress: bool | None, refine: bool = False) -> FrequencyResponse:
+              options: SteadyStateOptions, show_progress: bool | None, refine: bool = False,
+              on_failure: str = "record") -> FrequencyResponse:
     model = check_model(model)
+    check_on_failure(on_failure)
     f = check_frequencies(frequencies)
     if not amplitude > 0:
         raise InputError(f"amplitude = {amplitude!r} m: must be > 0")
@@ -234,6 +248,7 @@ def _response(suspension: Suspension, kind: str, frequencies, amplitude: float, 
     periods = None
     validity: list = []
     method = None
+    failures: list = []
     if model == "linear":
         resp = lin.copy()
         outputs = {k: v.copy() for k, v in linear_outputs.items()}
@@ -243,17 +258,19 @@ def _response(suspension: Suspension, kind: str, frequencies, amplitude: float, 
     else:
         with progress_bar(len(variants) * f.size, f"{kind} ({model})", show_progress) as bar:
             batch = steady_states(variants, f, amplitude, rig=rig, options=options,
-                                  bar=bar)
+                                  bar=bar, on_failure=on_failure)
+        settle_failures(batch.failures, len(variants) * f.size, kind)
         h = batch.harmonics
-        resp = -h["force"] / h["z"] if rig == "stiffness" else h["x"] / h["excitation"]
-        outputs = {k: h[k] / h["excitation"] for k in QUARTER_CAR_OUTPUTS if k in h}
-        periods, validity, method = batch.work, batch.validity, batch.method
+        with np.errstate(invalid="ignore"):  # a failed point: NaN
+            resp = -h["force"] / h["z"] if rig == "stiffness" else h["x"] / h["excitation"]
+            outputs = {k: h[k] / h["excitation"] for k in QUARTER_CAR_OUTPUTS if k in h}
+        periods, validity, method, failures = batch.work, batch.validity, batch.method, batch.failures
         regimes = batch.regime
     return FrequencyResponse(kind=kind, model=model, pipes=names, frequency=f, response=resp, linear=lin,
                              amplitude=amplitude if model == "nonlinear" else None, periods=periods,
                              notes=[n.message for n in validity], f_transition=ftr, method=method,
                              validity=validity, regime=regimes, rig=rig, outputs=outputs,
-                             linear_outputs=linear_outputs)
+                             linear_outputs=linear_outputs, failures=failures)
 
 
 class _QuarterLinear:
@@ -273,7 +290,8 @@ class _QuarterLinear:
 
 def dynamic_stiffness(suspension: Suspension, frequencies, *, amplitude: float = 5e-3,
                       model: str = "nonlinear", options: SteadyStateOptions = SteadyStateOptions(),
-                      show_progress: bool | None = None, refine: bool = False) -> FrequencyResponse:
+                      show_progress: bool | None = None, refine: bool = False,
+                      on_failure: str = "record") -> FrequencyResponse:
     """Dynamic stiffness of the stiffness rig, ``k(j w) = -F1/Z1`` [N/m].
 
     The rig has no mass (any sprung mass is unused) and is at the suspension's static pressure;
@@ -294,21 +312,29 @@ def dynamic_stiffness(suspension: Suspension, frequencies, *, amplitude: float =
     refine : bool
         Add frequencies where the linear model's response bends (its peaks, :func:`refine_grid`),
         so that a peak's height is right to 0.5 % and not an artefact of a coarse grid.
+    on_failure : {"record", "raise"}
+        A point without a verified steady state (nonlinear model): "record" (default) keeps the
+        others, the point NaN and listed in ``failures`` (a :class:`~airspring.errors.FailureWarning`
+        says so; if every point fails, :class:`~airspring.errors.SimulationError`); "raise": the
+        first failure raises.
 
     Returns
     -------
     FrequencyResponse
     """
-    return _response(suspension, "stiffness", frequencies, amplitude, model, options, show_progress, refine)
+    return _response(suspension, "stiffness", frequencies, amplitude, model, options, show_progress, refine,
+                     on_failure)
 
 
 def transmissibility(suspension: Suspension, frequencies, *, amplitude: float = 1.5e-3,
                      model: str = "nonlinear", options: SteadyStateOptions = SteadyStateOptions(),
-                     show_progress: bool | None = None, refine: bool = False) -> FrequencyResponse:
+                     show_progress: bool | None = None, refine: bool = False,
+                     on_failure: str = "record") -> FrequencyResponse:
     """Transmissibility of the mass rig, ``X1/Y1`` (absolute mass displacement over base).
 
     Parameters are as for :func:`dynamic_stiffness`; the base moves as ``y = a sin(2 pi f t)``.
     A suspension with ``[wheel]`` is a quarter car: the road moves as y, the response is the
     body's X1/Y1 and ``outputs`` hold body acceleration, travel and dynamic tyre load per road.
     """
-    return _response(suspension, "transmissibility", frequencies, amplitude, model, options, show_progress, refine)
+    return _response(suspension, "transmissibility", frequencies, amplitude, model, options, show_progress, refine,
+                     on_failure)

@@ -15,10 +15,10 @@ import warnings
 import numpy as np
 
 from .. import __version__
-from ..errors import InputError, SimulationError, ValidityWarning
+from ..errors import FailureWarning, InputError, SimulationError, ValidityWarning
 from .args import (AMPLITUDE, FREQ, HEIGHT, LENGTH, RESTRICTION, TIME, VELOCITY, frequency_list, mass_list,
                    positive_int, quantity, suspension_from)
-from .output import emit, print_json, save, save_text, text_table, wrote
+from .output import check_targets, emit, print_json, report_failures, save, save_text, text_table, wrote
 from .validity import HeldValidity, with_warnings
 
 __all__ = ["main", "build_parser", "DEBUG_ENV"]
@@ -145,13 +145,17 @@ def _freq_command(args, kind: str) -> int:
         else:
             f = _frequencies(args, (0.5, 7.0))
             res = analysis.transmissibility(s, f, amplitude=args.amplitude, model=args.model, refine=refine)
-        return _emit(args, res, lambda: _freq_table(res), held=held)
+        _emit(args, res, lambda: _freq_table(res), held=held)
+        return report_failures(res)
 
 
 def _freq_table(res) -> str:
     head = ["frequency [Hz]"] + [f"{p} {'|k| [N/m]' if res.kind == 'stiffness' else '|X/Y|'}" for p in res.pipes] \
         + [f"{p} phase [deg]" for p in res.pipes]
-    rows = [[float(f)] + [float(m) for m in res.magnitude[:, j]] + [float(p) for p in res.phase_deg[:, j]]
+    def cell(v):
+        return float(v) if np.isfinite(v) else "failed"
+
+    rows = [[float(f)] + [cell(m) for m in res.magnitude[:, j]] + [cell(p) for p in res.phase_deg[:, j]]
             for j, f in enumerate(res.frequency)]
     return text_table(rows, head)
 
@@ -206,12 +210,14 @@ def cmd_carding(args) -> int:
     s = suspension_from(args)
     with HeldValidity() as held:
         res = analysis.carding(s, [args.frequency], amplitude=args.amplitude)
-        return _emit_carding(args, res, held)
+        _emit_carding(args, res, held)
+        return report_failures(res, "loops")
 
 
 def _emit_carding(args, res, held) -> int:
     def text():
-        rows = [[d["pipe"], d["energy_per_cycle_j"], d["stiffness_n_per_m"], d["loss_angle_deg"]]
+        rows = [[d["pipe"]] + ["failed" if d[k] is None else d[k]
+                               for k in ("energy_per_cycle_j", "stiffness_n_per_m", "loss_angle_deg")]
                 for d in res.to_dict()]
         return text_table(rows, ["pipe", "energy/cycle [J]", "stiffness [N/m]", "loss angle [deg]"])
 
@@ -417,8 +423,10 @@ def _run(argv: list[str], debug: bool) -> int:
     args = parser.parse_args(argv)
     with warnings.catch_warnings():
         warnings.simplefilter("always", ValidityWarning)
+        warnings.simplefilter("ignore", FailureWarning)  # the commands name the failed points themselves
         warnings.showwarning = _show_warning
         try:
+            check_targets(args)  # every output refused before the computation, not after
             return int(args.func(args) or 0)
         except InputError as exc:
             print(f"airspring: error: {exc}", file=sys.stderr)

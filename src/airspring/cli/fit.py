@@ -75,4 +75,4 @@ def add_cli(subparsers) -> None:
     p.add_argument("--out", metavar="fitted.toml", help="write the fitted config")
     p.add_argument("--report", metavar="DIR", help="write report.md and its plots into DIR")
     p.add_argument("--json", action="store_true", help="print parameters, correlation, cost, aic, bic, dof, warnings")
-    p.set_defaults(func=cmd_fit)
+    p.set_defaults(func=cmd_fit, output_kinds={"report": "folder"})

@@ -25,7 +25,7 @@ import numpy as np
 from ..errors import InputError, OutputError
 from ..units import UNITS, example_unit, to_si
 
-__all__ = ["atomic_write", "atomic_path", "read_text", "input_stat", "MAX_CONFIG_BYTES", "MAX_CSV_BYTES",
+__all__ = ["atomic_write", "atomic_path", "check_output", "read_text", "input_stat", "MAX_CONFIG_BYTES", "MAX_CSV_BYTES",
            "STDOUT", "read_csv_table", "read_csv_columns", "CsvColumns", "header_unit_scale"]
 
 
@@ -172,6 +172,39 @@ def _check_target(path: str) -> None:
         raise _out_error(path, exc) from None
     if st is not None and not (stat.S_ISREG(st.st_mode) or stat.S_ISFIFO(st.st_mode) or stat.S_ISCHR(st.st_mode)):
         raise OutputError(f"{path}: cannot write: it is {_kind(st.st_mode)}; give a file name (or - for standard output)")
+
+
+def check_output(path: str | Path, *, folder: bool = False) -> None:
+    """Refuse, with an :class:`OutputError` naming ``path`` and before anything is computed, an
+    output that :func:`atomic_write` could not write: a folder (or, with ``folder``, a file), a
+    block device or a socket, a name too long, a place under a file, or a folder that does not
+    exist and cannot be made, or cannot be written. Standard output (``-``), a FIFO and a
+    device pass."""
+    p = str(path)
+    if p == STDOUT:
+        return
+    if folder:
+        if os.path.exists(p) and not os.path.isdir(p):
+            raise OutputError(f"{p}: cannot write into it: it is not a folder; give a folder's name")
+        place = Path(os.path.abspath(p))
+    else:
+        _check_target(p)
+        if _direct(p):
+            return
+        target = Path(os.path.realpath(p)) if os.path.islink(p) else Path(os.path.abspath(p))
+        try:
+            too_long = len(target.name) > os.pathconf(str(target.anchor or "/"), "PC_NAME_MAX")
+        except (OSError, ValueError):
+            too_long = False
+        if too_long:
+            raise OutputError(f"{p[:60]}...: cannot write: {_too_long(p)}")
+        place = target.parent
+    while not place.exists():  # the folders atomic_path makes: the first existing one must take them
+        place = place.parent
+    if not place.is_dir():
+        raise OutputError(f"{p}: cannot write: {str(place)!r} is a file, not a folder")
+    if not os.access(place, os.W_OK | os.X_OK):
+        raise OutputError(f"{p}: cannot write (Permission denied (the folder {str(place)!r}))")
 
 
 @contextlib.contextmanager

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import csv
 import json
+import math
 from pathlib import Path
 
 import numpy as np
@@ -51,6 +52,11 @@ def stack_tables(tables: list[dict]) -> dict:
                          else np.asarray(v, dtype=object))
         out[k] = np.concatenate(parts)
     return out
+
+
+def finite_list(values) -> list:
+    """``values`` as a list of floats for JSON, each non-finite one (a failed point) None."""
+    return [float(v) if math.isfinite(v) else None for v in np.asarray(values, float).ravel()]
 
 
 def write_json(path: str | Path, obj) -> None:

@@ -19,15 +19,24 @@ __all__ = ["save", "plot_frequency_response", "plot_carding", "plot_step", "plot
            "pipe_colors"]
 
 
-def save(fig: Figure, path, *, dpi: int = 120) -> None:
-    """Save ``fig`` to ``path`` (format from the suffix, PNG by default, ``dpi`` dots per inch),
-    atomically."""
+def check_figure_path(path) -> str:
+    """The format of a figure written to ``path`` (its suffix, PNG without one); an
+    :class:`OutputError` naming ``path`` if matplotlib cannot write that format."""
+    from matplotlib.backend_bases import FigureCanvasBase
+
     path = Path(path)
     fmt = path.suffix.lstrip(".").lower() or "png"
-    formats = fig.canvas.get_supported_filetypes()
+    formats = FigureCanvasBase.get_supported_filetypes()
     if fmt not in formats:
         raise OutputError(f"{path}: cannot write a figure as {fmt!r}; give a name ending in one of "
                           f"{', '.join('.' + f for f in sorted(formats))} (no suffix: PNG)")
+    return fmt
+
+
+def save(fig: Figure, path, *, dpi: int = 120) -> None:
+    """Save ``fig`` to ``path`` (format from the suffix, PNG by default, ``dpi`` dots per inch),
+    atomically."""
+    fmt = check_figure_path(path)
     with atomic_write(path, "wb") as fh:
         fig.savefig(fh, format=fmt, dpi=dpi)
 
@@ -88,6 +97,8 @@ def plot_frequency_response(res, path=None, *, layout: str = "overlay", title=No
             ap.grid(True, which="both", alpha=0.3)
             if res.kind == "transmissibility" and res.f_transition and res.f_transition[i]:
                 am.axvline(res.f_transition[i], color="0.5", ls=":", lw=0.8)
+            _mark_failures(am, [x.frequency for x in getattr(res, "failures", []) if x.pipe == p], "C3")
+            _mark_failures(ap, [x.frequency for x in getattr(res, "failures", []) if x.pipe == p], "C3", label=False)
         axes[0, 0].set_ylabel(unit)
         axes[1, 0].set_ylabel("phase [deg]")
         if show_linear:
@@ -104,6 +115,10 @@ def plot_frequency_response(res, path=None, *, layout: str = "overlay", title=No
                 ap.plot(res.frequency, np.degrees(np.angle(res.linear[i])), color=colors[i], lw=1.0, ls="--")
         if res.kind == "transmissibility" and res.f_transition and res.f_transition[0]:
             am.axvline(res.f_transition[0], color="0.5", ls=":", lw=0.8, label="transition frequency")
+        for i, p in enumerate(res.pipes):
+            ff = [x.frequency for x in getattr(res, "failures", []) if x.pipe == p]
+            _mark_failures(am, ff, colors[i], label=f"{p}: failed points" if ff else False)
+            _mark_failures(ap, ff, colors[i], label=False)
         log_frequency_axis(ap)
         ap.set_xlabel("frequency [Hz]")
         am.set_ylabel(unit)
@@ -112,6 +127,17 @@ def plot_frequency_response(res, path=None, *, layout: str = "overlay", title=No
         ap.grid(True, which="both", alpha=0.3)
         am.legend(fontsize=8, title="dashed: linear" if show_linear else None, title_fontsize=8)
     return _finish(fig, path, title), axes
+
+
+def _mark_failures(ax, frequencies, color, label="failed points") -> None:
+    """Red-crossed ticks along the bottom of ``ax`` at the frequencies [Hz] of failed points (no
+    verified steady state: their values are missing from the curves)."""
+    if not len(frequencies):
+        return
+    f = np.asarray(frequencies, float)
+    ax.vlines(f, 0.0, 1.0, transform=ax.get_xaxis_transform(), colors=color, linestyles=":", lw=0.8, alpha=0.8)
+    ax.plot(f, np.full(f.size, 0.03), "x", color="C3", ms=6, mew=1.5, transform=ax.get_xaxis_transform(),
+            label=label or None, clip_on=False)
 
 
 def plot_carding(res, path=None, *, title=None):
@@ -125,8 +151,12 @@ def plot_carding(res, path=None, *, title=None):
             z = np.append(res.height[i, j], res.height[i, j][0]) * 1e3
             F = np.append(res.force[i, j], res.force[i, j][0])
             ax.plot(z, F, color="k", lw=1.0)
-            ax.set_title(f"{p}, {f:g} Hz\nE = {res.energy[i, j]:.3g} J, "
-                         f"phi = {res.loss_angle[i, j]:.1f} deg", fontsize=8)
+            if not np.all(np.isfinite(F)):  # a failed loop: said in its panel
+                ax.set_title(f"{p}, {f:g} Hz\nfailed: no steady state", fontsize=8, color="C3")
+                ax.text(0.5, 0.5, "failed", transform=ax.transAxes, ha="center", va="center", color="C3")
+            else:
+                ax.set_title(f"{p}, {f:g} Hz\nE = {res.energy[i, j]:.3g} J, "
+                             f"phi = {res.loss_angle[i, j]:.1f} deg", fontsize=8)
             ax.grid(True, alpha=0.3)
             if i == npp - 1:
                 ax.set_xlabel("height z [mm]")

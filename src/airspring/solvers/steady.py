@@ -35,10 +35,66 @@ from .simulate import NonlinearModel, SimulationResult, SolverOptions, integrate
 from ..model.suspension import Suspension
 
 __all__ = ["SteadyStateOptions", "PeriodicSolution", "periodic_steady_state", "first_harmonic",
-           "linear_periodic_state", "steady_states", "SteadyBatch", "METHODS"]
+           "linear_periodic_state", "steady_states", "SteadyBatch", "METHODS", "PointFailure", "ON_FAILURE",
+           "slowest_mode", "settle_failures", "check_on_failure"]
 
 #: Steady-state methods.
 METHODS = ("auto", "harmonic", "march")
+#: What a batch does with a problem that has no verified steady state: raise, or record it.
+ON_FAILURE = ("record", "raise")
+#: A mode whose damping ratio is below this is undamped: its transients never decay.
+UNDAMPED = 1e-9
+#: Problems per harmonic-balance call of :func:`steady_states` (progress is shown per call).
+HB_CHUNK = 512
+
+
+@dataclass(frozen=True)
+class PointFailure:
+    """A problem of a batch (one pipe, one frequency) that has no verified steady state.
+
+    Attributes
+    ----------
+    pipe : str
+    frequency : float
+        [Hz].
+    reason : str
+        Why (the message of the error the problem raised).
+    """
+
+    pipe: str
+    frequency: float
+    reason: str
+
+    def to_dict(self) -> dict:
+        return {"pipe": self.pipe, "frequency_hz": float(self.frequency), "reason": self.reason}
+
+    def __str__(self) -> str:
+        return f"pipe {self.pipe!r} at {self.frequency:.6g} Hz: {self.reason}"
+
+
+def settle_failures(failures: list, total: int, what: str) -> None:
+    """After a batch with ``on_failure="record"``: raise a :class:`SimulationError` if all
+    ``total`` problems failed (nothing to return: the first one's reason), else warn
+    (:class:`~airspring.errors.FailureWarning`) naming the failed ones, if any."""
+    if not failures:
+        return
+    first = failures[0]
+    if len(failures) >= total:
+        more = f" (and the other {len(failures) - 1} points)" if len(failures) > 1 else ""
+        raise SimulationError(f"{first.reason}{more}")
+    import warnings
+
+    from ..errors import FailureWarning
+
+    warnings.warn(f"{what}: {len(failures)} of {total} points failed, their values are NaN (see .failures); "
+                  f"the first: {first}", FailureWarning, stacklevel=3)
+
+
+def check_on_failure(on_failure: str) -> str:
+    """``on_failure`` if it is one of :data:`ON_FAILURE`."""
+    if on_failure not in ON_FAILURE:
+        raise InputError(f"on_failure = {on_failure!r}: must be one of {', '.join(map(repr, ON_FAILURE))}")
+    return on_failure
 
 
 @dataclass(frozen=True)
@@ -145,6 +201,44 @@ def linear_periodic_state(model: NonlinearModel, excitation: Sine) -> np.ndarray
     return u0[0] + X.imag
 
 
+def slowest_mode(model: NonlinearModel) -> tuple[float, float]:
+    """The least damped mode of the linearization at the static state: ``(f, zeta)``, its
+    frequency ``|lambda| / (2 pi)`` [Hz] and damping ratio ``-Re(lambda) / |lambda|`` [-] over
+    the eigenvalues ``lambda`` of the core's Jacobian (those of the invariant air masses, zero,
+    left out). A transient of that mode decays as ``exp(-zeta 2 pi f t)``: by ``e^-1`` in
+    ``1 / (2 pi zeta f)`` s; ``zeta = 0`` (an undamped system: a closed spring with no pipe, damper
+    or heat transfer) never. ``(nan, inf)`` if the model has no mode."""
+    core = model.core
+    u0 = core.equilibrium()
+    ev = core.evaluate(u0, np.zeros(1), jacobian=True)
+    lam = np.linalg.eigvals(ev.jacobian[0])
+    size = np.abs(lam)
+    lam = lam[size > 1e-9 * max(float(size.max(initial=0.0)), 1e-300)]
+    if lam.size == 0:
+        return math.nan, math.inf
+    zeta = -lam.real / np.abs(lam)
+    k = int(np.argmin(zeta))
+    return float(abs(lam[k]) / (2 * math.pi)), float(max(zeta[k], 0.0)) + 0.0
+
+
+def _decay_advice(excitation, mode, options) -> str:
+    """Why a march does not settle, from the slowest mode ``(f, zeta)``, and what to do."""
+    f_mode, zeta = mode
+    if not math.isfinite(f_mode):
+        return ""
+    if zeta < UNDAMPED:
+        return (f": the system is undamped (its mode at {f_mode:.4g} Hz has damping ratio {zeta:.1e}: a closed "
+                "spring with no pipe, damper or heat transfer), so a transient never decays and time marching "
+                "cannot settle; give it damping (a [damper], thermal = \"heat_transfer\", a pipe and a "
+                f"reservoir) or leave out the frequencies near {f_mode:.4g} Hz, where its response is unbounded")
+    periods = math.log(1.0 / options.tolerance) * excitation.frequency / (2 * math.pi * zeta * f_mode)
+    if periods <= options.max_periods:
+        return ""
+    return (f": its least damped mode ({f_mode:.4g} Hz, damping ratio {zeta:.2e}) needs about {periods:.3g} "
+            f"periods to decay to the tolerance; raise max_periods, add damping, or leave out the frequencies "
+            f"near {f_mode:.4g} Hz")
+
+
 def periodic_steady_state(suspension: Suspension, excitation: Sine, *, rig: str = "mass",
                           options: SteadyStateOptions = SteadyStateOptions(), warn: bool = True,
                           initial_state=None) -> PeriodicSolution:
@@ -175,6 +269,12 @@ def periodic_steady_state(suspension: Suspension, excitation: Sine, *, rig: str 
     if not isinstance(excitation, Sine):
         raise InputError(f"periodic steady state needs a Sine excitation, got {type(excitation).__name__}")
     model = NonlinearModel(suspension, rig)
+    mode = slowest_mode(model)
+    if mode[1] < UNDAMPED:  # nothing decays: 400 periods would be marched in vain
+        err = SimulationError(f"no periodic steady state at f = {excitation.frequency:.6g} Hz for pipe "
+                              f"{suspension.name!r} by time marching" + _decay_advice(excitation, mode, options))
+        err.undamped = mode
+        raise err
     u = linear_periodic_state(model, excitation) if initial_state is None else np.asarray(initial_state, float)
     T = excitation.period
     N = options.samples
@@ -218,7 +318,7 @@ def periodic_steady_state(suspension: Suspension, excitation: Sine, *, rig: str 
     raise SimulationError(
         f"no periodic steady state at f = {excitation.frequency:.6g} Hz within {options.max_periods} periods "
         f"(last relative change {change:.2e}, estimated remaining {est:.2e}, tolerance {options.tolerance:.1e}) "
-        f"for pipe {suspension.name!r}"
+        f"for pipe {suspension.name!r}" + _decay_advice(excitation, mode, options)
     )
 
 
@@ -253,6 +353,9 @@ class SteadyBatch:
         frequency named).
     regime : dict of str -> Regime
         Each design's flow regime over the frequencies (the worst; the band: the frequencies).
+    failures : list of PointFailure
+        The problems without a verified steady state (``on_failure="record"``): their harmonics,
+        height and force are NaN, their method "".
     """
 
     pipes: list
@@ -266,10 +369,17 @@ class SteadyBatch:
     notes: list
     validity: list = field(default_factory=list)
     regime: dict = field(default_factory=dict)
+    failures: list = field(default_factory=list)
+
+    @property
+    def ok(self) -> np.ndarray:
+        """Which problems have a verified steady state, (n_designs, n_f) of bool."""
+        return self.method != ""
 
 
 def steady_states(variants: list[Suspension], frequencies, amplitude: float, *, rig: str,
-                  options: SteadyStateOptions = SteadyStateOptions(), bar=None) -> SteadyBatch:
+                  options: SteadyStateOptions = SteadyStateOptions(), bar=None,
+                  on_failure: str = "raise") -> SteadyBatch:
     """Periodic steady states of every design in ``variants`` at every frequency.
 
     Parameters
@@ -283,7 +393,10 @@ def steady_states(variants: list[Suspension], frequencies, amplitude: float, *, 
     rig : {"mass", "stiffness"}
     options : SteadyStateOptions
     bar : tqdm-like, optional
-        Updated once per finished problem.
+        Updated as problems finish (harmonic balance: per call of :data:`HB_CHUNK` problems).
+    on_failure : {"raise", "record"}
+        A problem without a verified steady state raises (the first one), or is recorded in
+        ``failures`` (its results NaN) and the others are returned.
 
     Returns
     -------
@@ -292,8 +405,10 @@ def steady_states(variants: list[Suspension], frequencies, amplitude: float, *, 
     Raises
     ------
     SimulationError
-        If a problem has no verified periodic steady state.
+        If a problem has no verified periodic steady state (``on_failure="raise"``).
     """
+    check_on_failure(on_failure)
+    failures: list = []
     f = np.asarray(frequencies, float)
     nd, nf, S = len(variants), f.size, options.samples
     keys = ["excitation", "z", "force"] + (["x"] if "x" in rig_class(rig).state_names else [])
@@ -320,8 +435,17 @@ def steady_states(variants: list[Suspension], frequencies, amplitude: float, *, 
             sol1 = periodic_steady_state(variants[i], Sine(amplitude, float(f[j])), rig=rig, options=options,
                                          warn=False, initial_state=initial_state)
         except SimulationError as exc:
-            raise reraise_out_of_range(exc, f"amplitude {amplitude * 1e3:.4g} mm at {f[j]:.4g} Hz",
-                                       "reduce the amplitude") from None
+            err = reraise_out_of_range(exc, f"amplitude {amplitude * 1e3:.4g} mm at {f[j]:.4g} Hz",
+                                       "reduce the amplitude")
+            if options.method == "auto" and getattr(exc, "undamped", None) is not None:
+                err = SimulationError(f"{err} (harmonic balance, which needs no decay, did not converge there "
+                                      "either)")
+            if on_failure == "raise":
+                raise err from None
+            failures.append(PointFailure(variants[i].name, float(f[j]), " ".join(str(err).split())))
+            if bar is not None:
+                bar.update()
+            return
         for k in keys:
             harm[k][i, j] = sol1.harmonics[k]
         height[i, j], force[i, j] = sol1.result.z, sol1.result.force
@@ -331,10 +455,19 @@ def steady_states(variants: list[Suspension], frequencies, amplitude: float, *, 
         if bar is not None:
             bar.update()
 
+    modes: dict = {}
+
+    def undamped(i) -> bool:
+        """Whether design i's linearization has an undamped mode."""
+        if i not in modes:
+            modes[i] = slowest_mode(NonlinearModel(variants[i], rig))[1] < UNDAMPED
+        return modes[i]
+
     todo = [(i, j) for i in range(nd) for j in range(nf)]
     if options.method in ("auto", "harmonic"):
-        hb = todo
-        if hb:
+        chunk = max(HB_CHUNK, -(-len(todo) // 100))  # progress in at most 100 steps
+        for start in range(0, len(todo), chunk):
+            hb = todo[start:start + chunk]
             sol = harmonic_balance([variants[i] for i, _ in hb], [f[j] for _, j in hb], amplitude, rig=rig,
                                    options=options.harmonic, samples=S)
             hx = {"excitation": first_harmonic(sol.excitation), "z": first_harmonic(sol.z),
@@ -345,10 +478,10 @@ def steady_states(variants: list[Suspension], frequencies, amplitude: float, *, 
             for b, (i, j) in enumerate(hb):
                 if not sol.converged[b]:
                     continue
-                if sol.arclength is not None and sol.arclength[b]:
+                if sol.arclength is not None and sol.arclength[b] and not undamped(i):
                     # a branch reached through a fold: march from it, so that an unstable branch is
                     # left for the stable one a run settles on (a stable one is confirmed in a few
-                    # periods)
+                    # periods; an undamped system settles on none: its branch is kept)
                     march(i, j, sol.states[b][:, 0])
                     continue
                 for k in keys:
@@ -364,11 +497,16 @@ def steady_states(variants: list[Suspension], frequencies, amplitude: float, *, 
                     bar.update()
             failed = [(i, j) for b, (i, j) in enumerate(hb) if not sol.converged[b]]
             if failed and options.method == "harmonic":
-                i, j = failed[0]
-                raise SimulationError(f"harmonic balance did not converge for pipe {variants[i].name!r} at "
-                                      f"{f[j]:.6g} Hz (up to {options.harmonic.max_harmonics} harmonics); "
-                                      "use method 'auto' to fall back to time marching")
-        todo = [(i, j) for (i, j) in todo if method[i, j] == ""]
+                for i, j in failed:
+                    err = (f"harmonic balance did not converge for pipe {variants[i].name!r} at "
+                           f"{f[j]:.6g} Hz (up to {options.harmonic.max_harmonics} harmonics); "
+                           "use method 'auto' to fall back to time marching")
+                    if on_failure == "raise":
+                        raise SimulationError(err)
+                    failures.append(PointFailure(variants[i].name, float(f[j]), err))
+                    if bar is not None:
+                        bar.update()
+        todo = [] if options.method == "harmonic" else [(i, j) for (i, j) in todo if method[i, j] == ""]
     for i, j in todo:
         march(i, j)
     band = (float(f.min()), float(f.max()))
@@ -379,4 +517,5 @@ def steady_states(variants: list[Suspension], frequencies, amplitude: float, *, 
     warn_validity(validity, stacklevel=3)
     return SteadyBatch(pipes=[v.name for v in variants], frequency=f, amplitude=amplitude, harmonics=harm,
                        height=height, force=force, method=method, work=work,
-                       notes=[n.message for n in validity], validity=validity, regime=regs)
+                       notes=[n.message for n in validity], validity=validity, regime=regs,
+                       failures=sorted(failures, key=lambda x: (x.pipe, x.frequency)))
