@@ -51,7 +51,8 @@ def test_csv_and_plot(capsys, tmp_path):
     out_csv, png = tmp_path / "load.csv", tmp_path / "load.png"
     code, out, err = run(capsys, "linear", "nieto2008", "--mass", "80kg,200kg", "--mass-points", "3",
                          "--csv", str(out_csv), "--plot", str(png))
-    assert code == 0 and out == "" and f"wrote {out_csv}" in err and f"wrote {png}" in err
+    # the table is printed as well (issue 17: the files written are no reason to hide the results)
+    assert code == 0 and "pipe cr1e-8:" in out and f"wrote {out_csv}" in err and f"wrote {png}" in err
     with open(out_csv, newline="") as fh:
         rows = list(csv.DictReader(fh))
     assert len(rows) == 12 and {r["pipe"] for r in rows} == {"cr1e-8", "cr1e-7", "cr1e-6", "cr1e-5"}

@@ -40,9 +40,12 @@ def test_transmissibility_warns_once_in_the_result(capsys, tmp_path):
     note = json.loads(out)["validity"][0]
     assert note["kind"] == "reynolds" and note["limit"] == 2300 and note["value"] > 1e5 and note["run"] == "pipe"
     assert "Reynolds" not in err
-    # nothing printed but a CSV: then stderr says it, once
+    # a CSV written: the table is printed too, with its warnings (issue 17)
     code, out, err = run(capsys, "transmissibility", truck, "--points", "8", "--csv", tmp_path / "t.csv")
-    assert code == 0 and out == ""
+    assert code == 0 and sum("Reynolds" in line for line in out.splitlines()) == 1 and "Reynolds" not in err
+    # nothing printed but the CSV on standard output: then stderr says it, once
+    code, out, err = run(capsys, "transmissibility", truck, "--points", "8", "--csv", "-")
+    assert code == 0 and out.startswith("pipe,frequency_hz,magnitude,phase_deg")
     assert len(re.findall(r"airspring: warning: .*Reynolds", err)) == 1
 
 

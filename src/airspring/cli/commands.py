@@ -137,7 +137,8 @@ def _freq_command(args, kind: str) -> int:
     from .. import analysis
 
     s = suspension_from(args)
-    with HeldValidity() as held:
+    with HeldValidity() as held, warnings.catch_warnings():
+        warnings.simplefilter("ignore", FailureWarning)  # the failed points are named below
         refine = args.frequencies is None  # a log grid of ours: refined near the peaks; a list as given
         if kind == "stiffness":
             f = _frequencies(args, (0.1, 25.0))
@@ -208,7 +209,8 @@ def cmd_carding(args) -> int:
     from .. import analysis
 
     s = suspension_from(args)
-    with HeldValidity() as held:
+    with HeldValidity() as held, warnings.catch_warnings():
+        warnings.simplefilter("ignore", FailureWarning)  # the failed loops are named below
         res = analysis.carding(s, [args.frequency], amplitude=args.amplitude)
         _emit_carding(args, res, held)
         return report_failures(res, "loops")
@@ -423,7 +425,6 @@ def _run(argv: list[str], debug: bool) -> int:
     args = parser.parse_args(argv)
     with warnings.catch_warnings():
         warnings.simplefilter("always", ValidityWarning)
-        warnings.simplefilter("ignore", FailureWarning)  # the commands name the failed points themselves
         warnings.showwarning = _show_warning
         try:
             check_targets(args)  # every output refused before the computation, not after

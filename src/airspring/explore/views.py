@@ -382,10 +382,11 @@ def nonlinear_overlay(s: Suspension, st: Settings) -> dict:
 
     f = np.geomspace(st.fmin, st.fmax, int(st.overlay_points))
     out: dict = {}
-    runs = [("stiffness", lambda: dynamic_stiffness(s, f, amplitude=st.amplitude, show_progress=False))]
+    runs = [("stiffness", lambda: dynamic_stiffness(s, f, amplitude=st.amplitude, show_progress=False,
+                                                        on_failure="raise"))]
     if s.mass is not None:
         runs.append(("transmissibility", lambda: transmissibility(s, f, amplitude=st.base_amplitude,
-                                                                  show_progress=False)))
+                                                                  show_progress=False, on_failure="raise")))
     for name, run in runs:
         try:
             with warnings.catch_warnings():  # the notes are shown on the curves, not warned
@@ -408,7 +409,7 @@ def nonlinear_overlay(s: Suspension, st: Settings) -> dict:
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", ValidityWarning)
-            c = carding(s, [st.carding_frequency], amplitude=st.amplitude, show_progress=False)
+            c = carding(s, [st.carding_frequency], amplitude=st.amplitude, show_progress=False, on_failure="raise")
         out["carding"] = ViewData(curves=[Curve(f"{p} (nonlinear)", c.height[i, 0] * 1e3, c.force[i, 0], p, "dashed")
                                           for i, p in enumerate(c.pipes)],
                                   notes=[n.message for n in gather(c.validity, by_run=False)])

@@ -167,7 +167,7 @@ class PeriodicSolution:
     harmonics : dict
         Complex first harmonics of ``excitation``, ``z``, ``force``, and for the mass rig ``x``.
     periods : int
-        Periods integrated.
+        Periods integrated (0: a model with no state but its air masses, which needs none).
     change : float
         Last relative period-to-period change of the harmonics [-].
     estimate : float
@@ -269,6 +269,14 @@ def periodic_steady_state(suspension: Suspension, excitation: Sine, *, rig: str 
     if not isinstance(excitation, Sine):
         raise InputError(f"periodic steady state needs a Sine excitation, got {type(excitation).__name__}")
     model = NonlinearModel(suspension, rig)
+    T = excitation.period
+    N = options.samples
+    tau = np.arange(N + 1) * (T / N)
+    if initial_state is None and _no_dynamics(suspension, rig):
+        # no state but the air masses (a closed spring on the stiffness rig, no heat transfer): the
+        # state is the static one at all times, the outputs follow the driven height; nothing to march
+        U = np.repeat(model.equilibrium()[:, None], N, axis=1)
+        return _solution(model, excitation, tau[:N], 0.0, U, 0, None, 0, 0.0, 0.0, warn)
     mode = slowest_mode(model)
     if mode[1] < UNDAMPED:  # nothing decays: 400 periods would be marched in vain
         err = SimulationError(f"no periodic steady state at f = {excitation.frequency:.6g} Hz for pipe "
@@ -276,9 +284,6 @@ def periodic_steady_state(suspension: Suspension, excitation: Sine, *, rig: str 
         err.undamped = mode
         raise err
     u = linear_periodic_state(model, excitation) if initial_state is None else np.asarray(initial_state, float)
-    T = excitation.period
-    N = options.samples
-    tau = np.arange(N + 1) * (T / N)
     out_key = model.core.rig.primary_output
     prev_h = prev_mean = None
     prev_d = None
@@ -302,17 +307,7 @@ def periodic_steady_state(suspension: Suspension, excitation: Sine, *, rig: str 
             rho = d / prev_d if prev_d not in (None, 0.0) else 0.0
             est = d * rho / (1.0 - rho) if rho < 1.0 else math.inf
             if k >= options.min_periods and d < options.tolerance and est < options.tolerance:
-                res = make_result(model, excitation, t, U, nfev, warn=warn, steps=steps,
-                                  at=f"{excitation.frequency:.4g} Hz")
-                res.t = t - t0
-                harm = {"excitation": first_harmonic(excitation(t)), "z": first_harmonic(res.z),
-                        "force": first_harmonic(res.force)}
-                if res.x is not None:
-                    harm["x"] = first_harmonic(res.x)
-                harm.update({k: first_harmonic(res.signals[k]) for k in QUARTER_CAR_HARMONICS if k in res.signals})
-                return PeriodicSolution(frequency=excitation.frequency, amplitude=excitation.amplitude,
-                                        result=res, harmonics=harm, periods=k, change=change,
-                                        estimate=est, nfev=nfev, notes=res.notes, validity=res.validity)
+                return _solution(model, excitation, t, t0, U, nfev, steps, k, change, est, warn)
             prev_d = d
         prev_h, prev_mean = h, mean
     raise SimulationError(
@@ -320,6 +315,27 @@ def periodic_steady_state(suspension: Suspension, excitation: Sine, *, rig: str 
         f"(last relative change {change:.2e}, estimated remaining {est:.2e}, tolerance {options.tolerance:.1e}) "
         f"for pipe {suspension.name!r}" + _decay_advice(excitation, mode, options)
     )
+
+
+def _no_dynamics(suspension: Suspension, rig: str) -> bool:
+    """Whether the model's only states are its invariant air masses (its state is then constant)."""
+    core = NonlinearModel(suspension, rig).core
+    return core.n == len(core.invariants())
+
+
+def _solution(model, excitation, t, t0, U, nfev, steps, periods, change, est, warn) -> PeriodicSolution:
+    """The :class:`PeriodicSolution` of one period of states ``U`` (n, N) at times ``t`` (from
+    ``t0``), its validity checked (at the solver's ``steps`` too, if given)."""
+    res = make_result(model, excitation, t, U, nfev, warn=warn, steps=steps, at=f"{excitation.frequency:.4g} Hz")
+    res.t = t - t0
+    harm = {"excitation": first_harmonic(excitation(t)), "z": first_harmonic(res.z),
+            "force": first_harmonic(res.force)}
+    if res.x is not None:
+        harm["x"] = first_harmonic(res.x)
+    harm.update({k: first_harmonic(res.signals[k]) for k in QUARTER_CAR_HARMONICS if k in res.signals})
+    return PeriodicSolution(frequency=excitation.frequency, amplitude=excitation.amplitude, result=res,
+                            harmonics=harm, periods=periods, change=change, estimate=est, nfev=nfev,
+                            notes=res.notes, validity=res.validity)
 
 
 #: The quarter car's outputs whose first harmonics a steady state keeps.
@@ -464,6 +480,11 @@ def steady_states(variants: list[Suspension], frequencies, amplitude: float, *, 
         return modes[i]
 
     todo = [(i, j) for i in range(nd) for j in range(nf)]
+    if options.method == "auto":  # a design with no state but its air masses needs no solver (march: at once)
+        held = {i for i in range(nd) if _no_dynamics(variants[i], rig)}
+        todo = [(i, j) for (i, j) in todo if i not in held]
+        for i, j in [(i, j) for i in sorted(held) for j in range(nf)]:
+            march(i, j)
     if options.method in ("auto", "harmonic"):
         chunk = max(HB_CHUNK, -(-len(todo) // 100))  # progress in at most 100 steps
         for start in range(0, len(todo), chunk):
