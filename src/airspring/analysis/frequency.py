@@ -2,7 +2,7 @@
 
 Linear: eqs. (24) and (30). Nonlinear: the periodic steady state of the nonlinear model under a sine
 of the given amplitude (transients decayed and verified, :mod:`airspring.solvers.steady`), reduced to first
-harmonics: ``k = -F1/Z1`` (MODEL_NOTES 3), ``T = X1/Y1``.
+harmonics: ``k = -F1/Z1`` (docs/theory.md section 3), ``T = X1/Y1``.
 """
 
 from __future__ import annotations

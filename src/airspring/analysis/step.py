@@ -1,7 +1,7 @@
 """Step response of the mass rig, and f_n and damping by logarithmic decrement (Table 1's method).
 
 The base steps by ``size`` at t = 0 (optionally over a rise time). The damping is estimated from
-the first two peaks of ``x - x_final`` (MODEL_NOTES 8; Rao, Mechanical Vibrations):
+the first two peaks of ``x - x_final`` (docs/theory.md section 8; Rao, Mechanical Vibrations):
 ``delta = ln(r_1/r_2)``, ``xi = delta / sqrt(4 pi^2 + delta^2)``, ``f_n = f_d / sqrt(1 - xi^2)``
 with f_d = 1/(t_2 - t_1). ``x_final`` is the computed static equilibrium after the step, not the
 last sample.
@@ -278,13 +278,14 @@ def _base_response(suspension, exc, size, final_base, duration, model, n_points,
     validity: list = []
     regimes: dict = {}
     sims = None
+    lms = [LinearModel.from_suspension(v) for v in variants]  # first: a design with K <= 0 is named as such
     if model == "nonlinear":
         try:
             sims = simulate_batch(variants, exc, duration, t_eval=t, options=options, rig=analysis_rig(suspension))
         except SimulationError as err:
             raise reraise_out_of_range(err, what, hint) from None
     for i, v in enumerate(variants):
-        lm = LinearModel.from_suspension(v)
+        lm = lms[i]
         lfn[i] = lm.natural_frequency if lm.natural_frequency is not None else np.nan
         lxi[i] = lm.damping_ratio if lm.damping_ratio is not None else np.nan
         if model == "nonlinear":

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import re
 import sys
 import warnings
 
@@ -385,9 +386,23 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 class _Parser(argparse.ArgumentParser):
-    """argparse with one-line usage errors (exit 2)."""
+    """argparse with one-line usage errors (exit 2); an option whose value starts with ``-`` (a
+    negative quantity, ``--load -50kg``) is told to attach it (``--load=-50kg``)."""
+
+    _args: list = []
+
+    def parse_known_args(self, args=None, namespace=None):
+        self._args = list(sys.argv[1:] if args is None else args)
+        return super().parse_known_args(args, namespace)
 
     def error(self, message):  # noqa: D401
+        m = re.match(r"argument (--[\w-]+)(?:/[^:]*)?: expected one argument", message)
+        if m and m.group(1) in self._args:
+            i = self._args.index(m.group(1))
+            value = self._args[i + 1] if i + 1 < len(self._args) else ""
+            if re.match(r"-[\d.]", value):
+                message += (f"; a value that starts with '-' must be attached with '=': "
+                            f"{m.group(1)}={value}")
         self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
 
 

@@ -9,7 +9,7 @@ through the transition point (eqs. 38-40),
 and the switching strategy (the smallest-C_r pipe below f_tr, the largest above) has exactly that
 floor as its peak. So the design goal is a large theta (small V_s, large V_r). The sprung mass moves
 both: ``p_g = M g / A_s`` changes ``K_AS = -p_g lambda`` in proportion, and ``K_VS``, ``K_VSR``
-through the absolute ``P = p_g + p_atm`` only (MODEL_NOTES 1, 9).
+through the absolute ``P = p_g + p_atm`` only (docs/theory.md sections 1, 9).
 
 A design is described by a TOML spec (the format: :mod:`.spec`). Objectives (smaller is better,
 the worst case over the masses):

@@ -2,7 +2,7 @@
 
 Given a suspension whose some parameters are unknown, and measured (or published) natural
 frequencies f_n and damping ratios xi of the mass rig for one or more pipes, find the parameters
-for which the linear model's complex pole pair (eq. 30; MODEL_NOTES 7) has those f_n and xi.
+for which the linear model's complex pole pair (eq. 30; docs/theory.md section 7) has those f_n and xi.
 Solved by :func:`scipy.optimize.least_squares` on relative residuals, in log coordinates for
 positive parameters, from several starting points (the problem is nonlinear and may have local
 minima); the result reports the residuals and whether the solution is unique among the starts.

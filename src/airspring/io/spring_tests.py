@@ -2,7 +2,7 @@
 
 (a) **area test**: the spring is driven through the stroke at a constant gauge pressure ``p_g``
     and the force ``F`` on its ends is measured; the effective area is ``A_s = F / p_g``
-    (:func:`airspring.model.components.effective_area`; gauge pressure, MODEL_NOTES 1);
+    (:func:`airspring.model.components.effective_area`; gauge pressure, docs/theory.md section 1);
 (b) **volume test**: the spring is filled with water at a constant pressure and the volume
     ``V_s`` is measured at several heights.
 

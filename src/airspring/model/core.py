@@ -3,18 +3,18 @@
 Every engine -- time marching (one run or a batch), harmonic balance, switching, steady states
 and the linearization -- evaluates :meth:`Model.evaluate`; no engine keeps a copy of a law.
 
-Parts (Nieto et al. 2008, eq. 20 as corrected in MODEL_NOTES 2, 4, 5):
+Parts (Nieto et al. 2008, eq. 20 as corrected in docs/theory.md sections 2, 4, 5):
 
 * a **rig** (:mod:`airspring.model.rigs`) that owns its states and gives the spring height ``z``;
 * **chambers**: the spring (volume ``V_s(z)``, area ``A_s(z)``) and, when present, the
   reservoir (volume ``V_r``); each holds its air mass ``m`` as a state (so air is conserved
-  exactly through any input, steps included, MODEL_NOTES 5) and has a chamber law
+  exactly through any input, steps included, docs/theory.md section 5) and has a chamber law
   (:mod:`airspring.physics.chambers`) giving its pressure ``P(m, V, q)``;
 * **connections** between chambers, each with a flow law (:mod:`airspring.physics.flow`)
   giving the mass flow ``mdot(P_up, P_down, q)`` and the rates of any states it owns.
 
 Equations: ``dm_up/dt = -mdot``, ``dm_down/dt = +mdot`` for every connection; the air spring's force
-is ``F_air = (P_s - p_atm) A_s(z)`` (gauge pressure on the area, MODEL_NOTES 1); the rig's states
+is ``F_air = (P_s - p_atm) A_s(z)`` (gauge pressure on the area, docs/theory.md section 1); the rig's states
 move under the spring unit's force ``F = F_air - F_d(dz/dt) + F_stop(z)`` (a damper and stops
 beside the spring, :mod:`airspring.model.force_elements`).
 

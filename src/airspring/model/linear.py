@@ -1,9 +1,9 @@
 """The linearized model about static equilibrium (Nieto et al. 2008, section 3, eqs. 21-40).
 
 Pure, vectorised functions of the stiffness terms come first (each equation in one place); the
-:class:`LinearModel` class evaluates them for one suspension. Pressures follow MODEL_NOTES 1: gauge
+:class:`LinearModel` class evaluates them for one suspension. Pressures follow docs/theory.md section 1: gauge
 ``p_g`` in the area term, absolute ``P = p_g + p_atm`` in the volume and flow terms; the polytropic
-index n enters as in MODEL_NOTES 5.
+index n enters as in docs/theory.md section 5.
 """
 
 from __future__ import annotations
@@ -239,10 +239,10 @@ class LinearModel(StiffnessRatios):
         terms = stiffness_terms(pg, P, sp.area, sp.area_slope, sp.volume, sp.volume_slope, Vr, 0.0, n, gas.gamma)
         terms["W"] = W
         if not terms["K"] > 0:
-            raise InputError(
-                f"static stiffness K = K_AS + K_VSR = {terms['K']:.6g} N/m: must be > 0 for a stable "
-                f"suspension (K_AS = {terms['K_AS']:.6g} N/m from spring.area_slope = {sp.area_slope:.6g} m^2/m)"
-            )
+            from .linear_general import negative_stiffness
+
+            raise InputError(f"pipe {suspension.name!r}: " + negative_stiffness(
+                float(terms["K"]), "K_AS + K_VSR", float(terms["K_AS"]), pg, sp.area_slope))
         return cls(name=suspension.name, K_AS=float(terms["K_AS"]), K_VS=float(terms["K_VS"]),
                    K_VSR=float(terms["K_VSR"]), W=float(terms["W"]), mass=suspension.mass,
                    area=sp.area, volume=sp.volume, reservoir_volume=Vr, closed=suspension.is_closed)

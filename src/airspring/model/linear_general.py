@@ -94,6 +94,24 @@ def complex_pair(lam, weight, exclude: complex | None = None) -> complex | None:
     return complex(lam[up[np.argmax(weight[up])]])
 
 
+def negative_stiffness(K: float, form: str, K_AS: float, gauge_pressure: float, area_slope: float) -> str:
+    """The message of a design whose static stiffness ``K`` [N/m] (written ``K = form``) is not
+    positive, and why: the area term ``K_AS = -p_g dA_s/dz`` [N/m] (gauge pressure [Pa], area
+    slope [m^2/m]) against the air's ``K - K_AS``."""
+    air = K - K_AS
+    text = (f"static stiffness K = {form} = {K:.6g} N/m at the static height: must be > 0 for a stable "
+            f"suspension (statically unstable: a displacement grows, whatever the step or amplitude)")
+    if K_AS < 0:
+        text += (f"; the area term K_AS = -p_g dA_s/dz = {K_AS:.6g} N/m (gauge pressure "
+                 f"{gauge_pressure / 1e5:.4g} bar, spring.area_slope = {area_slope:.6g} m^2/m: an area that grows with the height) outweighs the "
+                 f"air's {air:.6g} N/m; make spring.area_slope negative or smaller, or stiffen the air (a smaller "
+                 "volume)")
+    else:
+        text += f" (K_AS = {K_AS:.6g} N/m from spring.area_slope = {area_slope:.6g} m^2/m, the air's {air:.6g} N/m)"
+    return text
+
+
+
 @dataclass(frozen=True)
 class GeneralLinearModel(StiffnessRatios):
     """The linear model of one single-pipe suspension (or closed spring), any laws.
@@ -131,9 +149,8 @@ class GeneralLinearModel(StiffnessRatios):
                   K_AS=float(-suspension.gauge_pressure * sp.area_slope), stiffness_system=stiff,
                   mass_system=massys, suspension=suspension)
         if not new.K > 0:
-            raise InputError(f"pipe {suspension.name!r}: static stiffness K = k(0) = {new.K:.6g} N/m: must be > 0 "
-                             f"for a stable suspension (K_AS = {new.K_AS:.6g} N/m from spring.area_slope = "
-                             f"{sp.area_slope:.6g} m^2/m)")
+            raise InputError(f"pipe {suspension.name!r}: "
+                             + negative_stiffness(new.K, "k(0)", new.K_AS, suspension.gauge_pressure, sp.area_slope))
         return new
 
     # -- stiffnesses ------------------------------------------------------------------------------

@@ -3,9 +3,9 @@
 * :class:`MassRig` -- a sprung mass M on the spring, base displacement y(t) as the input, states
   ``x, v`` (absolute position and velocity of the mass), height ``z = z0 + x - y``, Newton
   ``M dv/dt = F - M g`` with the spring force ``F = (P_s - p_atm) A_s(z)`` (Nieto et al. 2008,
-  eqs. 1, 17; MODEL_NOTES 6);
+  eqs. 1, 17; docs/theory.md section 6);
 * :class:`StiffnessRig` -- the height driven, ``z = z0 + e(t)``, no states; the output is the
-  force (MODEL_NOTES 6);
+  force (docs/theory.md section 6);
 * :class:`QuarterCarRig` -- the quarter car: the body (mass M) on the spring unit, the wheel
   (mass m_w) on a one-sided tyre driven by the road ``y = e(t)``.
 

@@ -48,7 +48,7 @@ class Suspension:
     Notes
     -----
     The static equilibrium of the mass rig is ``p_g A_s(z0) = M g`` (Nieto et al. 2008, eq. 17 at
-    rest; MODEL_NOTES 1, 6); it must hold within :data:`EQUILIBRIUM_TOLERANCE`.
+    rest; docs/theory.md sections 1, 6); it must hold within :data:`EQUILIBRIUM_TOLERANCE`.
     """
 
     spring: AirSpring

@@ -1,7 +1,7 @@
 """Where a run leaves the model's validity: pipe-flow regime and the spring's stroke.
 
 The paper's pipe law assumes laminar (Re < 2300), slow (Ma < 0.3) flow and never checks it
-(MODEL_NOTES 4); airspring computes both along every run where the pipe's diameter is known, and
+(docs/theory.md section 4); airspring computes both along every run where the pipe's diameter is known, and
 checks the spring height against its stroke.
 
 Every run also has a :class:`Regime` (:func:`regime`): the peak Reynolds and Mach numbers of the
@@ -398,7 +398,7 @@ def validity_notes(name: str, spring, z, reynolds=None, mach=None, *, t=None, at
                    regime: Regime | None = None, gamma: float = 1.4, stop_force=None,
                    contact=None) -> list[ValidityNote]:
     """Where a run leaves the model's validity: laminar (Re <= 2300) and slow (Ma <= 0.3) pipe
-    flow (MODEL_NOTES 4), and the spring's stroke.
+    flow (docs/theory.md section 4), and the spring's stroke.
 
     Parameters
     ----------

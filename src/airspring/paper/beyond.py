@@ -1,7 +1,7 @@
 """"Beyond the paper": the paper's rig with physical pipes, real pipe flow and heat transfer.
 
 The presets ``nieto2008`` / ``nieto2008-rig`` carry restrictions C_r *identified* from Table 1
-(MODEL_NOTES 7): they reproduce the paper's linear model by construction, but no physical pipe of
+(docs/theory.md section 7): they reproduce the paper's linear model by construction, but no physical pipe of
 the paper's stated range (2.7-8 mm wide, 0.5-2 m long, section 5) has them. This section takes
 the two extreme pipes as physical pipes and runs the paper's step tests (Table 1, 10 and 2.5 mm)
 and its stiffness test (Fig. 3, 3 bar, 5 mm) with the laws beyond the paper:

@@ -1,7 +1,7 @@
-"""What Nieto et al. (2008) publish, and the paper's rig identified from it (MODEL_NOTES 6, 7).
+"""What Nieto et al. (2008) publish, and the paper's rig identified from it (docs/theory.md sections 6, 7).
 
 The paper's measured A_s(z), V_s(z) (its Fig. 1) are lost, and its pipe labels "C_r ~ 1e-8 ...
-1e-5" cannot reproduce its own Table 1 (MODEL_NOTES 7). What the text fixes: M = 120 kg at
+1e-5" cannot reproduce its own Table 1 (docs/theory.md section 7). What the text fixes: M = 120 kg at
 p_g = 1 bar gauge, A_s(z0) from equilibrium, V_r = 2 L, z0 = 130 mm, isothermal, kappa = A_s(z0),
 and Table 1's linear-model modes of the two extreme pipes. :func:`identify_rig` solves those four
 equations for the four unknowns V_s(z0), lambda and the two pipes' C_r; :func:`preset_toml` writes
@@ -125,7 +125,7 @@ def preset_suspension(result: IdentificationResult, rig: str) -> Suspension:
 _PRESET_HEAD = """\
 Nieto et al. (2008), J. Sound Vib. 313, 290-307: the paper's rig.
 IDENTIFIED, NOT MEASURED. The paper's measured A_s(z), V_s(z) are lost and its C_r labels
-(1e-8 ... 1e-5) cannot reproduce its Table 1 (see MODEL_NOTES 7 and the README). Fixed by the
+(1e-8 ... 1e-5) cannot reproduce its Table 1 (see docs/theory.md section 7 and the README). Fixed by the
 text: M = 120 kg at 1 bar gauge (A_s(z0) = M g / p_g), V_r = 2 L, z0 = 130 mm, isothermal,
 volume_slope = A_s(z0), the characterized stroke 90-175 mm. Identified by
 airspring.paper.identify_rig() so that the linear model gives Table 1: f_n = 2.26 Hz, xi = 0.102

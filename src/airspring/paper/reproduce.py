@@ -320,7 +320,7 @@ def _report(mass, rig, ident, rows, stiff, trans, steps, ftr, ttr, notes, elapse
         "# Nieto et al. (2008) reproduced by airspring",
         "",
         "An analytical model of pneumatic suspensions based on an experimental characterization, "
-        "J. Sound Vib. 313 (2008) 290-307. Read with MODEL_NOTES (absolute pressure in the gas, gauge "
+        "J. Sound Vib. 313 (2008) 290-307. Read with docs/theory.md (absolute pressure in the gas, gauge "
         "in the force; air masses as states; corrected eqs. 10, 20, 23).",
         "",
         "## The rig, identified from Table 1",

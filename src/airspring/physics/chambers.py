@@ -2,7 +2,7 @@
 
 A chamber (the spring's bellows, the reservoir) holds air of mass ``m`` in a volume ``V``; its
 chamber law gives the absolute pressure and its derivatives. The paper's chamber is isothermal
-(Nieto et al. 2008, eq. 10): ``P = m R T / V``. The polytropic law generalizes it (MODEL_NOTES 5,
+(Nieto et al. 2008, eq. 10): ``P = m R T / V``. The polytropic law generalizes it (docs/theory.md section 5,
 with the deviation the README explains): ``P = P0 (rho / rho0)^n``, ``rho = m / V``. Each law is
 one class in :data:`CHAMBER_LAWS`, chosen by ``[gas] thermal``; a user registers their own with
 :func:`register_chamber_law`. ``adiabatic`` is the polytropic law with ``n = gamma``;
@@ -144,7 +144,7 @@ class ChamberLaw(Law):
 
 
 class Isothermal(ChamberLaw):
-    """Isothermal ideal gas, ``P = m R T / V`` (Nieto et al. 2008, eq. 10; MODEL_NOTES 5).
+    """Isothermal ideal gas, ``P = m R T / V`` (Nieto et al. 2008, eq. 10; docs/theory.md section 5).
 
     Parameters
     ----------
@@ -171,7 +171,7 @@ class Polytropic(ChamberLaw):
     """A chamber polytropic in density about its static state: ``P = P0 (rho / rho0)^n``.
 
     ``rho = m / V``, ``rho0 = P0 / (R T)`` (:attr:`Gas.polytropic_index` n, 1 <= n <= gamma).
-    Its time derivative ``dP/dt = n P (mdot_in / m - (dV/dt) / V)`` equals MODEL_NOTES 5's chamber
+    Its time derivative ``dP/dt = n P (mdot_in / m - (dV/dt) / V)`` equals docs/theory.md section 5's chamber
     law ``n (R T mdot_in - P dV/dt) / V`` at the static state, so both linearize to the same
     K_VS, K_VSR and W; unlike that law it is a function of the state, so air is conserved exactly
     and periodic steady states exist for every n (README, "where it departs").

@@ -3,7 +3,7 @@
 A flow law gives the mass flow from the upstream to the downstream chamber as a function of their
 absolute pressures (and of states the law owns, such as a pipe's air column), with its analytic
 derivatives. Each law is one class in :data:`FLOW_LAWS`, chosen per pipe by ``law``; the paper's
-laminar law (Nieto et al. 2008, eqs. 13-14; MODEL_NOTES 4) is ``"nieto2008"``. A user adds a law
+laminar law (Nieto et al. 2008, eqs. 13-14; docs/theory.md section 4) is ``"nieto2008"``. A user adds a law
 with :func:`register_flow_law`. Also here: the textbook isothermal Hagen-Poiseuille law
 ``"laminar"``, the Poiseuille restriction (eq. 14), the pipe's Reynolds and Mach numbers, and the
 air column's inertance (:class:`InertanceMixin`) shared by ``"laminar"`` and ``"pipe"``
@@ -76,7 +76,7 @@ def poiseuille_restriction(diameter: float, length: float, viscosity: float) -> 
 
 
 def reynolds_number(mass_flow, diameter: float, viscosity: float):
-    """Pipe Reynolds number ``Re = 4 |mdot| / (pi D mu)`` [-] (MODEL_NOTES 4)."""
+    """Pipe Reynolds number ``Re = 4 |mdot| / (pi D mu)`` [-] (docs/theory.md section 4)."""
     return 4.0 * np.abs(mass_flow) / (math.pi * diameter * viscosity)
 
 
@@ -205,12 +205,12 @@ class _PoiseuilleCoefficient:
 
 
 class Nieto2008Flow(_PoiseuilleCoefficient, FlowLaw):
-    """The paper's laminar pipe flow, eq. (13) written for the mass (MODEL_NOTES 4).
+    """The paper's laminar pipe flow, eq. (13) written for the mass (docs/theory.md section 4).
 
     ``mdot = gamma C_r (P_up^2 - P_down^2) / (2 R T)`` [kg/s], with ``C_r`` [m^3/(Pa s)] from the
     pipe's ``restriction`` or from its diameter and length by eq. (14),
     ``C_r = pi D^4 / (128 mu l)``. Source: Nieto et al. (2008), eqs. 13-14. Valid for laminar
-    (Re < 2300), slow (Ma < 0.3) flow; the factor gamma is the paper's (MODEL_NOTES 11). With
+    (Re < 2300), slow (Ma < 0.3) flow; the factor gamma is the paper's (docs/theory.md section 11). With
     ``T`` given, ``1/T`` and (pipe by geometry, Sutherland gas) ``mu(T)`` follow the air's
     temperature; ``T = None`` is eq. 13 exactly as before.
 
@@ -256,7 +256,7 @@ class Nieto2008Flow(_PoiseuilleCoefficient, FlowLaw):
 class InertanceMixin:
     """The air column's momentum as the state ``mdot`` [kg/s] (plug flow).
 
-    ``(l / A_p) d(mdot)/dt = P_up - P_down - loss(mdot)`` (MODEL_NOTES 11), with the inductance
+    ``(l / A_p) d(mdot)/dt = P_up - P_down - loss(mdot)`` (docs/theory.md section 11), with the inductance
     ``l / A_p`` [1/m] and the pressure loss of the steady law it is mixed into (its
     :meth:`_drive`: ``P_up - P_down - loss``), so that the steady state is that law exactly. The
     connection's mass flow is the state. Mixed in before the steady law's class.
@@ -317,7 +317,7 @@ INERTANCE = Param("bool", 0.0, "the air column's momentum as a state (plug flow)
 
 class LaminarFlow(_PoiseuilleCoefficient, FlowLaw):
     """Textbook isothermal compressible Hagen-Poiseuille flow (White, Viscous Fluid Flow, 3rd ed.,
-    sec. 3-3; MODEL_NOTES 11).
+    sec. 3-3; docs/theory.md section 11).
 
     ``mdot = C_r (P_up^2 - P_down^2) / (2 R T)`` [kg/s]: laminar friction at the local density,
     integrated along an isothermal pipe; ``C_r`` [m^3/(Pa s)] from ``restriction`` or from
@@ -384,7 +384,7 @@ class LaminarInertanceFlow(InertanceMixin, LaminarFlow):
 
 
 class PipeFlow(FlowLaw):
-    """Compressible flow in a pipe in every regime (:mod:`.pipe_flow`; MODEL_NOTES 11).
+    """Compressible flow in a pipe in every regime (:mod:`.pipe_flow`; docs/theory.md section 11).
 
     The isothermal compressible pipe relation with friction, minor losses and acceleration
     (Shapiro 1953, ch. 6), ``P_up^2 - P_down^2 = R T G^2 (f L/D + K + 2 ln(P_up/P_down))``,

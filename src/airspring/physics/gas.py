@@ -1,6 +1,6 @@
 """The gas in the suspension: an ideal gas, its viscosity and the name of its chamber law.
 
-Sources: Nieto et al. (2008) section 2 (isothermal ideal gas, eq. 10); MODEL_NOTES 4-5
+Sources: Nieto et al. (2008) section 2 (isothermal ideal gas, eq. 10); docs/theory.md sections 4-5
 (Sutherland viscosity, polytropic generalization).
 """
 
@@ -21,7 +21,7 @@ SUTHERLAND_S = 110.4  # [K]
 def sutherland_viscosity(temperature):
     """Dynamic viscosity of air by Sutherland's law.
 
-    ``mu = 1.458e-6 T^1.5 / (T + 110.4)`` (White, Viscous Fluid Flow; MODEL_NOTES 4).
+    ``mu = 1.458e-6 T^1.5 / (T + 110.4)`` (White, Viscous Fluid Flow; docs/theory.md section 4).
 
     Parameters
     ----------

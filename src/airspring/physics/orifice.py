@@ -88,8 +88,10 @@ class OrificeFlow(FlowLaw):
 
     parameters = {
         "sonic_conductance": Param("sonic_conductance", None,
-                                   "ISO 6358 sonic conductance C at 293.15 K, 1.185 kg/m^3"),
-        "critical_pressure_ratio": Param("dimensionless", None, "ISO 6358 critical pressure ratio b, 0 <= b < 1"),
+                                   "ISO 6358 sonic conductance C at 293.15 K, 1.185 kg/m^3, > 0, "
+                                   "e.g. sonic_conductance = \"1e-8 m^3/(s*Pa)\""),
+        "critical_pressure_ratio": Param("dimensionless", None, "ISO 6358 critical pressure ratio b, 0 <= b < 1, "
+                                         "e.g. critical_pressure_ratio = 0.3"),
         "subsonic_index": Param("dimensionless", 0.5, "ISO 6358 subsonic index m, 0 < m <= 1"),
     }
     uses_temperature: ClassVar[bool] = True

@@ -87,7 +87,9 @@ class Law:
                                  f"{', '.join(sorted(cls.parameters)) or 'none'}")
         missing = [k for k, p in cls.parameters.items() if p.default is None and k not in given]
         if missing:
-            raise InputError(f"{table}: {cls.kind} {cls.name!r} needs {', '.join(f'{table}.{m}' for m in missing)}")
+            docs = {m: f" ({cls.parameters[m].doc})" if cls.parameters[m].doc else "" for m in missing}
+            raise InputError(f"{table}: {cls.kind} {cls.name!r} needs "
+                             + "; ".join(f"{table}.{m}{docs[m]}" for m in missing))
 
     @classmethod
     def stack(cls, laws: list) -> "Law":

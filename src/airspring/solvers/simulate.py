@@ -1,7 +1,7 @@
 """Time marching of the nonlinear model: one run or a batch of designs in one stiff solver call.
 
 The model is the one core (:class:`airspring.model.core.Model`): states, right-hand side and
-analytic Jacobian come from it (Nieto et al. 2008, eq. 20 corrected; MODEL_NOTES 2, 4, 5). Air
+analytic Jacobian come from it (Nieto et al. 2008, eq. 20 corrected; docs/theory.md sections 2, 4, 5). Air
 masses are states, so a step of the base moves the spring's volume and its pressure follows
 exactly, with no air lost.
 

@@ -188,7 +188,7 @@ class PeriodicSolution:
 
 
 def linear_periodic_state(model: NonlinearModel, excitation: Sine) -> np.ndarray:
-    """The nonlinear state at t = 0 on the linearization's periodic solution (MODEL_NOTES 10):
+    """The nonlinear state at t = 0 on the linearization's periodic solution (docs/theory.md section 10):
     ``u0 + Im(X e^{j phase})`` with ``X = (j w I - A)^-1 B a`` from the core's Jacobian at the static
     state (the invariant air mass is not excited: ``c B = 0``)."""
     core = model.core

@@ -1,4 +1,4 @@
-"""Evaluation of the operating strategy (Nieto et al. 2008, section 5; MODEL_NOTES 9).
+"""Evaluation of the operating strategy (Nieto et al. 2008, section 5; docs/theory.md section 9).
 
 Every transmissibility curve of the linear model passes through the transition point
 ``(f_tr, |X/Y|_tr)`` of eqs. (39), (40), whatever the pipe's restriction C_r. Below f_tr the
