@@ -177,3 +177,28 @@ def test_level_prints_with_files(capsys, tmp_path, monkeypatch):
     monkeypatch.setattr(airspring.analysis.levelling, "level", lambda *a, **k: Fake())
     code, out, err = run(capsys, "level", EXAMPLES / "quarter_car.toml", "--load", "+300kg", "--csv", tmp_path / "l.csv")
     assert code == 0 and "re-levelled in 4.2 s" in out and "wrote" in err
+
+
+def test_step_failed_pipe_keeps_the_others(capsys, tmp_path, monkeypatch):
+    # one pipe's run fails (as a step too large for the stiffest pipe does: the spring laws' range
+    # left); the other three finish and are kept
+    import airspring.analysis.step as step
+    from airspring.errors import SimulationError
+
+    real = step.simulate_batch
+
+    def failing(variants, *args, **kwargs):
+        if any(v.name == "cr1e-8" for v in variants):
+            raise SimulationError("spring height z = 217.92 mm at t = 0.1373 s left the physical range (made up)")
+        return real(variants, *args, **kwargs)
+
+    monkeypatch.setattr(step, "simulate_batch", failing)
+    out_csv = tmp_path / "s.csv"
+    code, out, err = run(capsys, "step", "nieto2008", "--duration", "0.5s", "--json", "--csv", out_csv)
+    assert code == 1 and "simulation failed at 1 of 4 pipes" in err and "pipe 'cr1e-8': spring height" in err
+    d = {r["pipe"]: r for r in json.loads(out)}
+    assert d["cr1e-8"]["x_final"] is None and "made up" in d["cr1e-8"]["failed"]
+    assert d["cr1e-5"]["x_final"] == pytest.approx(0.01) and "failed" not in d["cr1e-5"]
+    with open(out_csv, newline="") as fh:
+        status = {r["pipe"]: r["status"] for r in csv.DictReader(fh)}
+    assert status["cr1e-5"] == "ok" and status["cr1e-8"].startswith("failed: spring height")

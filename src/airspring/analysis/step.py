@@ -21,6 +21,7 @@ from ..signals.excitation import Bump, Step
 from ..model.linear import LinearModel
 from ..solvers.simulate import simulate_batch
 from ..solvers.simulate import SolverOptions
+from ..solvers.steady import PointFailure, check_on_failure, settle_failures
 from ..io.results import stack_tables, write_table
 from ..model.suspension import Suspension
 from ..model.validity import notes_to_dicts, regime as flow_regime, reraise_out_of_range
@@ -139,6 +140,9 @@ class StepResult:
     regime : dict of str -> Regime
         Each pipe's flow regime (peak Reynolds and Mach numbers, time fraction choked: the
         nonlinear model; the Helmholtz frequency).
+    failures : list of PointFailure
+        The pipes whose run failed (``on_failure="record"``, frequency None): their ``x``,
+        pressures, ``x_final``, f_n and damping are NaN.
     """
 
     model: str
@@ -157,6 +161,11 @@ class StepResult:
     notes: list = field(default_factory=list)
     validity: list = field(default_factory=list)
     regime: dict = field(default_factory=dict)
+    failures: list = field(default_factory=list)
+
+    def failure(self, pipe: str) -> str | None:
+        """Why the run of ``pipe`` failed; None if it did not."""
+        return next((x.reason for x in self.failures if x.pipe == pipe), None)
 
     @property
     def normalized(self) -> np.ndarray:
@@ -164,8 +173,13 @@ class StepResult:
         return self.x / self.x_final[:, None]
 
     def columns(self) -> dict:
-        return stack_tables([{"pipe": p, "time_s": self.t, "x_m": self.x[i], "ps_pa": self.ps[i],
-                              "pr_pa": self.pr[i]} for i, p in enumerate(self.pipes)])
+        tables = [{"pipe": p, "time_s": self.t, "x_m": self.x[i], "ps_pa": self.ps[i], "pr_pa": self.pr[i]}
+                  for i, p in enumerate(self.pipes)]
+        if self.failures:  # which pipes' rows are empty, and why
+            for t, p in zip(tables, self.pipes):
+                why = self.failure(p)
+                t["status"] = "ok" if why is None else f"failed: {why}"
+        return stack_tables(tables)
 
     def to_csv(self, path) -> None:
         """Write ``pipe,time_s,x_m,ps_pa,pr_pa`` (absolute pressures), atomically."""
@@ -177,10 +191,15 @@ class StepResult:
         def opt(v):
             return None if not np.isfinite(v) else float(v)
 
-        return [{"pipe": p, "f_n": opt(self.f_n[i]), "damping_ratio": opt(self.damping_ratio[i]),
-                 "x_final": float(self.x_final[i]), "validity": notes_to_dicts(self.validity, p),
-                 "regime": self.regime[p].to_dict() if p in self.regime else None}
-                for i, p in enumerate(self.pipes)]
+        out = [{"pipe": p, "f_n": opt(self.f_n[i]), "damping_ratio": opt(self.damping_ratio[i]),
+                "x_final": opt(self.x_final[i]), "validity": notes_to_dicts(self.validity, p),
+                "regime": self.regime[p].to_dict() if p in self.regime else None}
+               for i, p in enumerate(self.pipes)]
+        for d in out:
+            why = self.failure(d["pipe"])
+            if why is not None:  # the run failed: its values are null
+                d["failed"] = why
+        return out
 
     def plot(self, path=None, *, normalized: bool = False, title: str | None = None):
         """x(t) per pipe (or x/x_final), with x_final marked."""
@@ -189,7 +208,7 @@ class StepResult:
 
 def step_response(suspension: Suspension, size: float = 10e-3, duration: float = 6.0, *,
                   rise_time: float = 0.0, model: str = "nonlinear", n_points: int = 6001,
-                  options: SolverOptions = SolverOptions()) -> StepResult:
+                  options: SolverOptions = SolverOptions(), on_failure: str = "record") -> StepResult:
     """Response of the mass rig to a base step, with f_n and damping by logarithmic decrement.
 
     Parameters
@@ -219,12 +238,12 @@ def step_response(suspension: Suspension, size: float = 10e-3, duration: float =
         raise InputError(f"duration = {duration!r} s: must be > 0")
     exc = Step(size, rise_time=rise_time)
     return _base_response(suspension, exc, size, size, duration, model, n_points, options,
-                          f"a step of {size * 1e3:.4g} mm", "reduce the step size")
+                          f"a step of {size * 1e3:.4g} mm", "reduce the step size", on_failure)
 
 
 def bump_response(suspension: Suspension, height: float = 30e-3, length: float = 0.5, speed: float = 5.0,
                   duration: float = 3.0, *, model: str = "nonlinear", n_points: int = 3001,
-                  options: SolverOptions = SolverOptions()) -> StepResult:
+                  options: SolverOptions = SolverOptions(), on_failure: str = "record") -> StepResult:
     """Response to a (1 - cos) bump of the base (the road, on a quarter car) crossed at a speed
     (:class:`~airspring.signals.excitation.Bump`): the body's displacement, its pressures, and f_n
     and damping by logarithmic decrement of the free vibration after it (about the static position,
@@ -257,11 +276,15 @@ def bump_response(suspension: Suspension, height: float = 30e-3, length: float =
     exc = Bump(height, length, speed)
     return _base_response(suspension, exc, height, 0.0, duration, model, n_points, options,
                           f"a bump of {height * 1e3:.4g} mm over {length:.4g} m at {speed:.4g} m/s",
-                          "reduce the bump's height")
+                          "reduce the bump's height", on_failure)
 
 
-def _base_response(suspension, exc, size, final_base, duration, model, n_points, options, what, hint):
-    """The response of every pipe to a base (road) input ``exc`` ending at ``final_base`` [m]."""
+def _base_response(suspension, exc, size, final_base, duration, model, n_points, options, what, hint,
+                   on_failure="record"):
+    """The response of every pipe to a base (road) input ``exc`` ending at ``final_base`` [m]; a
+    pipe whose nonlinear run fails is recorded in ``failures`` (``on_failure="record"``: the others
+    are kept; every pipe failed: the error) or raised (``"raise"``)."""
+    check_on_failure(on_failure)
     t = np.linspace(0.0, duration, int(n_points))
     variants = suspension.variants()
     npp = len(variants)
@@ -279,15 +302,30 @@ def _base_response(suspension, exc, size, final_base, duration, model, n_points,
     regimes: dict = {}
     sims = None
     lms = [LinearModel.from_suspension(v) for v in variants]  # first: a design with K <= 0 is named as such
+    failures: list = []
     if model == "nonlinear":
+        rig = analysis_rig(suspension)
         try:
-            sims = simulate_batch(variants, exc, duration, t_eval=t, options=options, rig=analysis_rig(suspension))
+            sims = simulate_batch(variants, exc, duration, t_eval=t, options=options, rig=rig)
         except SimulationError as err:
-            raise reraise_out_of_range(err, what, hint) from None
+            if on_failure == "raise" or npp == 1:
+                raise reraise_out_of_range(err, what, hint) from None
+            sims = []  # one pipe failed the batch: run each alone, keep those that finish
+            for v in variants:
+                try:
+                    sims.append(simulate_batch([v], exc, duration, t_eval=t, options=options, rig=rig)[0])
+                except SimulationError as err1:
+                    sims.append(None)
+                    failures.append(PointFailure(v.name, None, " ".join(str(reraise_out_of_range(err1, what, hint))
+                                                                        .split())))
+            settle_failures(failures, npp, "step response")
     for i, v in enumerate(variants):
         lm = lms[i]
         lfn[i] = lm.natural_frequency if lm.natural_frequency is not None else np.nan
         lxi[i] = lm.damping_ratio if lm.damping_ratio is not None else np.nan
+        if model == "nonlinear" and sims[i] is None:  # failed: NaN, named in failures
+            X[i], PS[i], PR[i], xf[i] = np.nan, np.nan, np.nan, np.nan
+            continue
         if model == "nonlinear":
             res = sims[i]
             X[i], PS[i], PR[i] = res.x, res.ps, res.pr
@@ -310,7 +348,7 @@ def _base_response(suspension, exc, size, final_base, duration, model, n_points,
     return StepResult(model=model, pipes=[v.name for v in variants], size=size, t=t, x=X, ps=PS, pr=PR,
                       x_final=xf, f_n=fn, damping_ratio=xi, linear_f_n=lfn, linear_damping_ratio=lxi,
                       air_mass_error=merr, notes=[n.message for n in validity] + notes, validity=validity,
-                      regime=regimes)
+                      regime=regimes, failures=failures)
 
 
 def _linear_step(lm: LinearModel, v: Suspension, exc, t):

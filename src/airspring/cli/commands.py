@@ -185,17 +185,22 @@ def cmd_step(args) -> int:
     from .. import analysis
 
     s = suspension_from(args)
-    with HeldValidity() as held:
+    with HeldValidity() as held, warnings.catch_warnings():
+        warnings.simplefilter("ignore", FailureWarning)  # the failed pipes are named below
         if args.bump is not None:
             res = analysis.bump_response(s, args.size, args.bump, args.speed, args.duration, model=args.model)
         else:
             res = analysis.step_response(s, args.size, args.duration, rise_time=args.rise_time, model=args.model)
-        return _emit_step(args, res, held)
+        _emit_step(args, res, held)
+        return report_failures(res, "pipes")
 
 
 def _emit_step(args, res, held) -> int:
     def text():
-        rows = [[p, float(res.f_n[i]), float(res.damping_ratio[i]), float(res.x_final[i]),
+        def cell(v, i):
+            return "failed" if res.failure(res.pipes[i]) is not None else float(v)
+
+        rows = [[p, cell(res.f_n[i], i), cell(res.damping_ratio[i], i), cell(res.x_final[i], i),
                  float(res.linear_f_n[i]), float(res.linear_damping_ratio[i])] for i, p in enumerate(res.pipes)]
         return text_table(rows, ["pipe", "f_n [Hz]", "damping", "x_final [m]", "linear f_n [Hz]", "linear damping"])
 

@@ -81,7 +81,7 @@ def report_failures(res, what: str = "points") -> int:
     failures = getattr(res, "failures", None) or []
     if not failures:
         return 0
-    total = len(res.pipes) * len(res.frequency)
+    total = len(res.pipes) * (len(res.frequency) if hasattr(res, "frequency") else 1)
     print(f"airspring: simulation failed at {len(failures)} of {total} {what} (the others are shown or "
           "written; the failed ones are empty/NaN in CSV, null in JSON, marked on the plot):", file=sys.stderr)
     for x in failures[:MAX_FAILURES_SHOWN]:

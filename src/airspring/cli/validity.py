@@ -2,7 +2,7 @@
 
 A command's :class:`~airspring.errors.ValidityWarning`\\ s are held back while it runs. When its
 printed output (a text table or report, JSON) carries the result's validity notes, they are not
-repeated on stderr; when it prints nothing (only ``--csv`` or ``--plot``), they are shown on stderr
+repeated on stderr; when it prints nothing (a file to standard output, ``--csv -``), they are shown on stderr
 then, one line a kind. Other warnings pass through unchanged.
 """
 

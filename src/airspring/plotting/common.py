@@ -176,6 +176,8 @@ def plot_step(res, path=None, *, normalized=False, title=None, ax=None):
     for i, p in enumerate(res.pipes):
         y = res.normalized[i] if normalized else res.x[i] * 1e3
         lab = f"{p}: f_n = {res.f_n[i]:.3f} Hz, xi = {res.damping_ratio[i]:.3f}"
+        if not np.all(np.isfinite(res.x[i])):  # a failed run (its reason in res.failures)
+            lab = f"{p}: failed"
         ax.plot(res.t, y, color=colors[i], lw=1.2, label=lab)
         ax.axhline(1.0 if normalized else res.x_final[i] * 1e3, color=colors[i], lw=0.6, ls=":")
     ax.set_xlabel("time [s]")

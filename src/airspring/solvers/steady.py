@@ -55,21 +55,23 @@ class PointFailure:
     Attributes
     ----------
     pipe : str
-    frequency : float
-        [Hz].
+    frequency : float or None
+        [Hz]; None for a run that is not at a frequency (a step response).
     reason : str
         Why (the message of the error the problem raised).
     """
 
     pipe: str
-    frequency: float
+    frequency: float | None
     reason: str
 
     def to_dict(self) -> dict:
-        return {"pipe": self.pipe, "frequency_hz": float(self.frequency), "reason": self.reason}
+        out = {"pipe": self.pipe, "frequency_hz": None if self.frequency is None else float(self.frequency)}
+        return {**out, "reason": self.reason}
 
     def __str__(self) -> str:
-        return f"pipe {self.pipe!r} at {self.frequency:.6g} Hz: {self.reason}"
+        at = "" if self.frequency is None else f" at {self.frequency:.6g} Hz"
+        return f"pipe {self.pipe!r}{at}: {self.reason}"
 
 
 def settle_failures(failures: list, total: int, what: str) -> None:
