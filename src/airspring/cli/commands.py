@@ -9,16 +9,17 @@ from __future__ import annotations
 
 import argparse
 import os
+import re
 import sys
 import warnings
 
 import numpy as np
 
 from .. import __version__
-from ..errors import InputError, SimulationError, ValidityWarning
+from ..errors import FailureWarning, InputError, SimulationError, ValidityWarning
 from .args import (AMPLITUDE, FREQ, HEIGHT, LENGTH, RESTRICTION, TIME, VELOCITY, frequency_list, mass_list,
                    positive_int, quantity, suspension_from)
-from .output import emit, print_json, save, save_text, text_table, wrote
+from .output import check_targets, emit, print_json, report_failures, save, save_text, text_table, wrote
 from .validity import HeldValidity, with_warnings
 
 __all__ = ["main", "build_parser", "DEBUG_ENV"]
@@ -137,7 +138,8 @@ def _freq_command(args, kind: str) -> int:
     from .. import analysis
 
     s = suspension_from(args)
-    with HeldValidity() as held:
+    with HeldValidity() as held, warnings.catch_warnings():
+        warnings.simplefilter("ignore", FailureWarning)  # the failed points are named below
         refine = args.frequencies is None  # a log grid of ours: refined near the peaks; a list as given
         if kind == "stiffness":
             f = _frequencies(args, (0.1, 25.0))
@@ -145,13 +147,17 @@ def _freq_command(args, kind: str) -> int:
         else:
             f = _frequencies(args, (0.5, 7.0))
             res = analysis.transmissibility(s, f, amplitude=args.amplitude, model=args.model, refine=refine)
-        return _emit(args, res, lambda: _freq_table(res), held=held)
+        _emit(args, res, lambda: _freq_table(res), held=held)
+        return report_failures(res)
 
 
 def _freq_table(res) -> str:
     head = ["frequency [Hz]"] + [f"{p} {'|k| [N/m]' if res.kind == 'stiffness' else '|X/Y|'}" for p in res.pipes] \
         + [f"{p} phase [deg]" for p in res.pipes]
-    rows = [[float(f)] + [float(m) for m in res.magnitude[:, j]] + [float(p) for p in res.phase_deg[:, j]]
+    def cell(v):
+        return float(v) if np.isfinite(v) else "failed"
+
+    rows = [[float(f)] + [cell(m) for m in res.magnitude[:, j]] + [cell(p) for p in res.phase_deg[:, j]]
             for j, f in enumerate(res.frequency)]
     return text_table(rows, head)
 
@@ -179,17 +185,22 @@ def cmd_step(args) -> int:
     from .. import analysis
 
     s = suspension_from(args)
-    with HeldValidity() as held:
+    with HeldValidity() as held, warnings.catch_warnings():
+        warnings.simplefilter("ignore", FailureWarning)  # the failed pipes are named below
         if args.bump is not None:
             res = analysis.bump_response(s, args.size, args.bump, args.speed, args.duration, model=args.model)
         else:
             res = analysis.step_response(s, args.size, args.duration, rise_time=args.rise_time, model=args.model)
-        return _emit_step(args, res, held)
+        _emit_step(args, res, held)
+        return report_failures(res, "pipes")
 
 
 def _emit_step(args, res, held) -> int:
     def text():
-        rows = [[p, float(res.f_n[i]), float(res.damping_ratio[i]), float(res.x_final[i]),
+        def cell(v, i):
+            return "failed" if res.failure(res.pipes[i]) is not None else float(v)
+
+        rows = [[p, cell(res.f_n[i], i), cell(res.damping_ratio[i], i), cell(res.x_final[i], i),
                  float(res.linear_f_n[i]), float(res.linear_damping_ratio[i])] for i, p in enumerate(res.pipes)]
         return text_table(rows, ["pipe", "f_n [Hz]", "damping", "x_final [m]", "linear f_n [Hz]", "linear damping"])
 
@@ -204,14 +215,17 @@ def cmd_carding(args) -> int:
     from .. import analysis
 
     s = suspension_from(args)
-    with HeldValidity() as held:
+    with HeldValidity() as held, warnings.catch_warnings():
+        warnings.simplefilter("ignore", FailureWarning)  # the failed loops are named below
         res = analysis.carding(s, [args.frequency], amplitude=args.amplitude)
-        return _emit_carding(args, res, held)
+        _emit_carding(args, res, held)
+        return report_failures(res, "loops")
 
 
 def _emit_carding(args, res, held) -> int:
     def text():
-        rows = [[d["pipe"], d["energy_per_cycle_j"], d["stiffness_n_per_m"], d["loss_angle_deg"]]
+        rows = [[d["pipe"]] + ["failed" if d[k] is None else d[k]
+                               for k in ("energy_per_cycle_j", "stiffness_n_per_m", "loss_angle_deg")]
                 for d in res.to_dict()]
         return text_table(rows, ["pipe", "energy/cycle [J]", "stiffness [N/m]", "loss angle [deg]"])
 
@@ -377,9 +391,23 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 class _Parser(argparse.ArgumentParser):
-    """argparse with one-line usage errors (exit 2)."""
+    """argparse with one-line usage errors (exit 2); an option whose value starts with ``-`` (a
+    negative quantity, ``--load -50kg``) is told to attach it (``--load=-50kg``)."""
+
+    _args: list = []
+
+    def parse_known_args(self, args=None, namespace=None):
+        self._args = list(sys.argv[1:] if args is None else args)
+        return super().parse_known_args(args, namespace)
 
     def error(self, message):  # noqa: D401
+        m = re.match(r"argument (--[\w-]+)(?:/[^:]*)?: expected one argument", message)
+        if m and m.group(1) in self._args:
+            i = self._args.index(m.group(1))
+            value = self._args[i + 1] if i + 1 < len(self._args) else ""
+            if re.match(r"-[\d.]", value):
+                message += (f"; a value that starts with '-' must be attached with '=': "
+                            f"{m.group(1)}={value}")
         self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
 
 
@@ -419,6 +447,7 @@ def _run(argv: list[str], debug: bool) -> int:
         warnings.simplefilter("always", ValidityWarning)
         warnings.showwarning = _show_warning
         try:
+            check_targets(args)  # every output refused before the computation, not after
             return int(args.func(args) or 0)
         except InputError as exc:
             print(f"airspring: error: {exc}", file=sys.stderr)

@@ -19,15 +19,24 @@ __all__ = ["save", "plot_frequency_response", "plot_carding", "plot_step", "plot
            "pipe_colors", "label_contours", "magnitude_limits"]
 
 
-def save(fig: Figure, path, *, dpi: int = 120) -> None:
-    """Save ``fig`` to ``path`` (format from the suffix, PNG by default, ``dpi`` dots per inch),
-    atomically."""
+def check_figure_path(path) -> str:
+    """The format of a figure written to ``path`` (its suffix, PNG without one); an
+    :class:`OutputError` naming ``path`` if matplotlib cannot write that format."""
+    from matplotlib.backend_bases import FigureCanvasBase
+
     path = Path(path)
     fmt = path.suffix.lstrip(".").lower() or "png"
-    formats = fig.canvas.get_supported_filetypes()
+    formats = FigureCanvasBase.get_supported_filetypes()
     if fmt not in formats:
         raise OutputError(f"{path}: cannot write a figure as {fmt!r}; give a name ending in one of "
                           f"{', '.join('.' + f for f in sorted(formats))} (no suffix: PNG)")
+    return fmt
+
+
+def save(fig: Figure, path, *, dpi: int = 120) -> None:
+    """Save ``fig`` to ``path`` (format from the suffix, PNG by default, ``dpi`` dots per inch),
+    atomically."""
+    fmt = check_figure_path(path)
     with atomic_write(path, "wb") as fh:
         fig.savefig(fh, format=fmt, dpi=dpi)
 
@@ -220,6 +229,8 @@ def plot_frequency_response(res, path=None, *, layout: str = "overlay", title=No
             _resonance_lines(am, res, i, label=True)
             _limit_magnitude(am, res.frequency, [res.magnitude[i]], [lin_mag[i]] if show_linear else [],
                              [poles[i]], short)
+            _mark_failures(am, [x.frequency for x in getattr(res, "failures", []) if x.pipe == p], "C3")
+            _mark_failures(ap, [x.frequency for x in getattr(res, "failures", []) if x.pipe == p], "C3", label=False)
         axes[0, 0].set_ylabel(unit)
         axes[1, 0].set_ylabel("phase [deg]")
         handles, labels = axes[0, 0].get_legend_handles_labels()
@@ -238,6 +249,10 @@ def plot_frequency_response(res, path=None, *, layout: str = "overlay", title=No
             _resonance_lines(am, res, i, label=True)
         if res.kind == "transmissibility" and res.f_transition and res.f_transition[0]:
             am.axvline(res.f_transition[0], color="0.5", ls=":", lw=0.8, label="transition frequency (eq. 39)")
+        for i, p in enumerate(res.pipes):
+            ff = [x.frequency for x in getattr(res, "failures", []) if x.pipe == p]
+            _mark_failures(am, ff, colors[i], label=f"{p}: failed points" if ff else False)
+            _mark_failures(ap, ff, colors[i], label=False)
         log_frequency_axis(ap)
         ap.set_xlabel("frequency [Hz]")
         am.set_ylabel(unit)
@@ -247,6 +262,17 @@ def plot_frequency_response(res, path=None, *, layout: str = "overlay", title=No
         _limit_magnitude(am, res.frequency, list(res.magnitude), list(lin_mag) if show_linear else [], poles, short)
         am.legend(fontsize=8, title="dashed: linear" if show_linear else None, title_fontsize=8)
     return _finish(fig, path, title), axes
+
+
+def _mark_failures(ax, frequencies, color, label="failed points") -> None:
+    """Red-crossed ticks along the bottom of ``ax`` at the frequencies [Hz] of failed points (no
+    verified steady state: their values are missing from the curves)."""
+    if not len(frequencies):
+        return
+    f = np.asarray(frequencies, float)
+    ax.vlines(f, 0.0, 1.0, transform=ax.get_xaxis_transform(), colors=color, linestyles=":", lw=0.8, alpha=0.8)
+    ax.plot(f, np.full(f.size, 0.03), "x", color="C3", ms=6, mew=1.5, transform=ax.get_xaxis_transform(),
+            label=label or None, clip_on=False)
 
 
 def plot_carding(res, path=None, *, title=None):
@@ -260,8 +286,12 @@ def plot_carding(res, path=None, *, title=None):
             z = np.append(res.height[i, j], res.height[i, j][0]) * 1e3
             F = np.append(res.force[i, j], res.force[i, j][0])
             ax.plot(z, F, color="k", lw=1.0)
-            ax.set_title(f"{p}, {f:g} Hz\nE = {res.energy[i, j]:.3g} J, "
-                         f"phi = {res.loss_angle[i, j]:.1f} deg", fontsize=8)
+            if not np.all(np.isfinite(F)):  # a failed loop: said in its panel
+                ax.set_title(f"{p}, {f:g} Hz\nfailed: no steady state", fontsize=8, color="C3")
+                ax.text(0.5, 0.5, "failed", transform=ax.transAxes, ha="center", va="center", color="C3")
+            else:
+                ax.set_title(f"{p}, {f:g} Hz\nE = {res.energy[i, j]:.3g} J, "
+                             f"phi = {res.loss_angle[i, j]:.1f} deg", fontsize=8)
             ax.grid(True, alpha=0.3)
             if i == npp - 1:
                 ax.set_xlabel("height z [mm]")
@@ -281,6 +311,8 @@ def plot_step(res, path=None, *, normalized=False, title=None, ax=None):
     for i, p in enumerate(res.pipes):
         y = res.normalized[i] if normalized else res.x[i] * 1e3
         lab = f"{p}: f_n = {res.f_n[i]:.3f} Hz, xi = {res.damping_ratio[i]:.3f}"
+        if not np.all(np.isfinite(res.x[i])):  # a failed run (its reason in res.failures)
+            lab = f"{p}: failed"
         ax.plot(res.t, y, color=colors[i], lw=1.2, label=lab)
         ax.axhline(1.0 if normalized else res.x_final[i] * 1e3, color=colors[i], lw=0.6, ls=":")
     ax.set_xlabel("time [s]")
