@@ -145,8 +145,8 @@ def test_a_load_the_spring_cannot_hold_stably_names_the_mass(preset):
     # dA_s/dz > 0: K_AS = -p_g lambda < 0 grows with the load until K <= 0
     s = preset.with_parameter("spring.area_slope", 0.1).with_parameter("load.mass", 50.0).with_pipe("cr1e-5")
     air.load_range(s, [50.0, 100.0])
-    with pytest.raises(air.InputError, match=r"--mass = 125 kg \(static gauge pressure 104167 Pa\): static "
-                                             r"stiffness K .* must be > 0 .* cannot carry this load stably"):
+    with pytest.raises(air.InputError, match=r"--mass = 125 kg \(static gauge pressure 104167 Pa\): (pipe '\S+': )?"
+                                             r"static stiffness K .* must be > 0 .* cannot carry this load stably"):
         air.load_range(s, [50.0, 200.0], name="--mass")
 
 

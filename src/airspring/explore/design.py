@@ -19,7 +19,7 @@ from urllib.parse import urlencode
 from ..errors import ConfigError, InputError
 from ..io.config import SCHEMA, parse_config
 from ..io.toml_writer import suspension_to_toml
-from ..io.vehicle_config import _REQUIRED as _VEHICLE_REQUIRED
+from ..io.vehicle_config import VEHICLE_REQUIRED as _VEHICLE_REQUIRED
 from ..io.vehicle_config import VEHICLE_SCHEMA
 from ..model.suspension import Suspension
 from ..physics.chambers import chamber_law

@@ -14,7 +14,7 @@ from ..units import to_si
 from .files import read_csv_columns
 from .keys import build as _build, unknown_key
 
-__all__ = ["VEHICLE_SCHEMA", "parse_vehicle"]
+__all__ = ["VEHICLE_SCHEMA", "VEHICLE_REQUIRED", "parse_vehicle"]
 
 #: Every key of the vehicle tables: table -> key -> (kind of quantity, default as written; None: required
 #: unless said otherwise in the component).
@@ -34,7 +34,7 @@ VEHICLE_SCHEMA: dict[str, dict[str, tuple[str, object]]] = {
     },
 }
 #: What each required key is, with an example, for the message when it is missing.
-_REQUIRED = {
+VEHICLE_REQUIRED = {
     "wheel.mass": ("the unsprung mass (wheel, hub, brake)", "40 kg"),
     "wheel.tyre_stiffness": ("the tyre's radial stiffness", "200 kN/m"),
     "levelling.supply_pressure": ("the supply's gauge pressure", "10 bar"),
@@ -54,9 +54,9 @@ def _table(data: dict, name: str, source: str) -> dict:
     for k in sec:
         if k not in valid:
             raise unknown_key(f"{name}.{k}", sorted(valid))
-    missing = [f"{name}.{k}" for k in valid if f"{name}.{k}" in _REQUIRED and k not in sec]
+    missing = [f"{name}.{k}" for k in valid if f"{name}.{k}" in VEHICLE_REQUIRED and k not in sec]
     if missing:
-        raise ConfigError("; ".join(f"{k} is missing: give {_REQUIRED[k][0]}, e.g. \"{_REQUIRED[k][1]}\""
+        raise ConfigError("; ".join(f"{k} is missing: give {VEHICLE_REQUIRED[k][0]}, e.g. \"{VEHICLE_REQUIRED[k][1]}\""
                                     for k in missing))
     return sec
 
