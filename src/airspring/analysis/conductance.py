@@ -1,20 +1,35 @@
-"""The equivalent linear conductance of a pipe at a given amplitude (describing function).
+"""The equivalent linearization at an amplitude (describing function), and the equivalent linear
+conductance of a pipe.
 
-A nonlinear flow law (turbulent friction, minor losses, an orifice; slightly even the paper's
-``P_s^2 - P_r^2`` form) conducts differently at a large amplitude than at a small one. Its
-*equivalent linear conductance* at an excitation amplitude a and frequency f is the ratio of the
-first harmonics, in the periodic steady state from harmonic balance
-(:func:`airspring.solvers.harmonic.harmonic_balance`), of the mass flow spring -> reservoir and of
-the pressure difference across the pipe:
+The linear model (:class:`airspring.model.linear.LinearModel`) is the zero-amplitude limit: a flow
+law whose conductance depends on the amplitude (turbulent friction, minor losses, an orifice;
+:attr:`airspring.physics.flow.FlowLaw.amplitude_dependent`) damps differently at a real amplitude.
+The *equivalent linearization at amplitude a* replaces the nonlinear spring by the linear spring
+that has the same first harmonic in the periodic steady state of the **stiffness rig** driven at
+the spring height ``z = z0 + a sin(w t)`` (a is the spring's travel amplitude: a base amplitude
+names no definite travel, since at resonance it is magnified 1/(2 xi) times):
 
-    G_eq = mdot_1 / (P_s - P_r)_1      [kg/(s Pa)]   (complex: a law with states, e.g. an air
-                                                        column, has a phase)
+    k_eq(a, f) = -F_1 / Z_1 = K_eq + j w C_eq      [N/m]   (MODEL_NOTES 3)
 
-Its small-signal value ``G_lin`` is the same ratio in the linear model (the core's linearization,
-:func:`airspring.model.linearize.linearize`) at the same frequency; the two agree as a -> 0.
-The rig is the mass rig when ``load.mass`` is set (default frequency: the linear model's natural
-frequency, else its transition frequency) and the stiffness rig otherwise (default: the frequency
-of the linear stiffness's largest loss angle, where the pipe works hardest).
+``K_eq`` [N/m] the equivalent stiffness, ``C_eq = Im(k_eq)/w`` [N s/m] the equivalent (viscous)
+damping. On a mass M the equivalent single-degree-of-freedom system (Den Hartog, *Mechanical
+Vibrations*, 1956, sec. 8.2, equivalent viscous damping) has
+
+    f_n = sqrt(K_eq / M) / (2 pi),    xi = C_eq / (2 sqrt(K_eq M)) = Im(k_eq) / (2 Re(k_eq)),
+
+with ``k_eq`` taken at ``f = f_n`` itself (a fixed point, found by the secant method), and
+``|X/Y|`` at f_n ``sqrt(1 + (2 xi)^2) / (2 xi)``. As a -> 0 this tends to the linear model's
+``k(j w)``; f_n and xi then agree with the linear body mode to first order in the damping.
+
+The pipe's *equivalent linear conductance* in the same periodic state is the ratio of the first
+harmonics of the mass flow spring -> reservoir and of the pressure difference across it,
+``G_eq = mdot_1 / (P_s - P_r)_1`` [kg/(s Pa)] (complex: a law with states, e.g. an air column, has
+a phase); its small-signal value ``G_lin`` is the same ratio in the linear model
+(:func:`airspring.model.linearize.linearize`) at the same frequency; the two agree as a -> 0.
+
+The periodic steady state comes from harmonic balance (:func:`airspring.solvers.harmonic.harmonic_balance`)
+and, where it does not converge (or reached its branch through a fold), from time marching
+(:func:`airspring.solvers.steady.periodic_steady_state`); ``method`` says which.
 """
 
 from __future__ import annotations
@@ -26,83 +41,189 @@ import numpy as np
 from ..errors import InputError, SimulationError
 from ..model.suspension import Suspension
 
-__all__ = ["equivalent_conductance"]
+__all__ = ["equivalent_linearization", "equivalent_conductance", "EQUIVALENT_KEYS"]
+
+#: The keys of one row of :func:`equivalent_linearization` (units in its docstring).
+EQUIVALENT_KEYS = ("pipe", "amplitude", "frequency", "K_eq", "C_eq", "loss_angle_deg", "f_n", "damping_ratio",
+                   "transmissibility_at_f_n", "method", "conductance", "phase_deg", "linear_conductance",
+                   "linear_phase_deg", "ratio", "pressure_amplitude")
 
 
-def _first_harmonic(samples: np.ndarray) -> complex:
-    """The first Fourier coefficient of one period of samples (t = k T / N)."""
-    N = samples.size
-    return complex(np.sum(samples * np.exp(-2j * np.pi * np.arange(N) / N)) * 2.0 / N)
-
-
-def _default_frequency(v: Suspension, rig: str) -> float:
+def _default_frequency(v: Suspension) -> float:
+    """Without a mass: the frequency of the linear stiffness's largest loss angle [Hz] (where the
+    pipe works hardest)."""
     from ..model.linear import LinearModel
 
     lm = LinearModel.from_suspension(v)
-    if rig == "mass":
-        f = lm.natural_frequency or lm.transition_frequency
-        if f:
-            return float(f)
     grid = np.geomspace(1e-3, 1e3, 3001)
-    k = lm.stiffness(grid) if rig == "stiffness" else lm.transmissibility(grid)
-    return float(grid[np.argmax(np.abs(np.angle(k)))])
+    return float(grid[np.argmax(np.abs(np.angle(lm.stiffness(grid))))])
 
 
-def equivalent_conductance(suspension: Suspension, amplitude: float, frequency: float | None = None,
-                           *, options=None) -> list[dict]:
-    """The equivalent linear conductance of every pipe of ``suspension`` at ``amplitude``.
+def _periodic(v: Suspension, f: float, amplitude: float, options) -> tuple[dict, str]:
+    """One period of the stiffness rig's steady state at ``f`` [Hz], height amplitude [m]:
+    arrays ``z, force, ps, pr, mass_flow`` and the method (``"harmonic"`` or ``"march"``)."""
+    from ..model.validity import reraise_out_of_range
+    from ..signals.excitation import Sine
+    from ..solvers.harmonic import harmonic_balance
+    from ..solvers.steady import SteadyStateOptions, periodic_steady_state
+
+    lo, hi = v.spring.physical_range
+    z0 = v.spring.height
+    if not (lo < z0 - amplitude and z0 + amplitude < hi):
+        from ..model.validity import out_of_range
+
+        raise InputError(out_of_range(f"amplitude = {amplitude * 1e3:.4g} mm", "reduce the amplitude",
+                                      z0 - amplitude if not lo < z0 - amplitude else z0 + amplitude, (lo, hi),
+                                      pipe=v.name))
+    options = options or SteadyStateOptions()
+    if options.method in ("auto", "harmonic"):
+        hb = harmonic_balance([v], [f], amplitude, rig="stiffness", options=options.harmonic,
+                              samples=options.samples)
+        if hb.converged[0] and not (hb.arclength is not None and hb.arclength[0]):
+            return {"z": hb.z[0], "force": hb.force[0], "ps": hb.ps[0], "pr": hb.pr[0],
+                    "mass_flow": hb.mass_flow[0]}, "harmonic"
+        if options.method == "harmonic":
+            raise SimulationError(f"pipe {v.name!r}: harmonic balance did not converge at {f:.4g} Hz, amplitude "
+                                  f"{amplitude * 1e3:.4g} mm; use method 'auto' to fall back to time marching")
+    try:  # harmonic balance did not converge: the marching steady state
+        sol = periodic_steady_state(v, Sine(amplitude, f), rig="stiffness", options=options, warn=False)
+    except SimulationError as exc:
+        raise reraise_out_of_range(exc, f"amplitude {amplitude * 1e3:.4g} mm at {f:.4g} Hz",
+                                   "reduce the amplitude") from None
+    r = sol.result
+    return {"z": r.z, "force": r.force, "ps": r.ps, "pr": r.pr, "mass_flow": r.mass_flow}, "march"
+
+
+def _k_eq(v, f, amplitude, options):
+    """``(k_eq [N/m] complex, the period's arrays, method)`` at ``f`` [Hz]."""
+    from ..solvers.steady import first_harmonic
+
+    per, method = _periodic(v, f, amplitude, options)
+    z1 = first_harmonic(per["z"] - np.mean(per["z"]))
+    return complex(-first_harmonic(per["force"]) / z1), per, method
+
+
+def equivalent_linearization(suspension: Suspension, amplitude: float, frequency: float | None = None,
+                             *, options=None, tolerance: float = 1e-4, max_iterations: int = 12) -> list[dict]:
+    """The equivalent linearization of every pipe of ``suspension`` at the spring's travel amplitude.
 
     Parameters
     ----------
     suspension : Suspension
-        One or several pipes (a closed spring has none: its row is all None).
+        One or several pipes (or a closed spring). The air spring alone is linearized (a quarter
+        car's wheel, damper, stops and valve are left out).
     amplitude : float
-        Excitation amplitude [m]: base (mass rig) or height (stiffness rig, no mass).
+        The spring height's amplitude a [m] on the stiffness rig.
     frequency : float, optional
-        [Hz]; default per pipe as in the module docstring.
-    options : HarmonicOptions, optional
+        [Hz]. Default: with a mass the equivalent natural frequency itself (the fixed point
+        ``f = sqrt(K_eq(f)/M)/(2 pi)``); without one the frequency of the linear stiffness's
+        largest loss angle.
+    options : SteadyStateOptions, optional
+        Of the periodic steady state (method "auto": harmonic balance, else time marching).
+    tolerance : float
+        Relative tolerance of the fixed point in f [-].
+    max_iterations : int
+        Steady states computed at most for the fixed point.
 
     Returns
     -------
     list of dict
-        Per pipe: ``pipe``, ``rig``, ``frequency`` [Hz], ``amplitude`` [m], ``conductance``
-        (|G_eq| [kg/(s Pa)]), ``phase_deg`` (of G_eq), ``linear_conductance`` (|G_lin|),
-        ``linear_phase_deg``, ``ratio`` (|G_eq| / |G_lin| [-]) and ``pressure_amplitude`` (the first
-        harmonic of P_s - P_r [Pa]).
+        Per pipe (:data:`EQUIVALENT_KEYS`): ``pipe``, ``amplitude`` [m], ``frequency`` [Hz],
+        ``K_eq`` [N/m], ``C_eq`` [N s/m], ``loss_angle_deg`` [deg] (of k_eq), with a mass ``f_n``
+        [Hz], ``damping_ratio`` [-] and ``transmissibility_at_f_n`` [-] (else None), ``method``
+        (of the steady state at the final frequency), and the pipe's equivalent conductance:
+        ``conductance`` (|G_eq| [kg/(s Pa)]), ``phase_deg``, ``linear_conductance`` (|G_lin|),
+        ``linear_phase_deg``, ``ratio`` (|G_eq| / |G_lin| [-]), ``pressure_amplitude`` (the first
+        harmonic of P_s - P_r [Pa]); the pipe's keys None for a closed spring.
     """
     from ..model.linear_general import signal_rows
+    from ..model.linear_quarter_car import air_spring_only
+    from ..model.linear import LinearModel
     from ..model.linearize import linearize
-    from ..solvers.harmonic import HarmonicOptions, harmonic_balance
+    from ..solvers.steady import first_harmonic
 
     if not amplitude > 0:
         raise InputError(f"amplitude = {amplitude!r} m: must be > 0")
     if frequency is not None and not frequency > 0:
         raise InputError(f"frequency = {frequency!r} Hz: must be > 0")
-    options = options or HarmonicOptions()
     rows = []
     for v in suspension.variants():
-        rig = "mass" if v.mass is not None else "stiffness"
-        row = {"pipe": v.name, "rig": rig, "frequency": None, "amplitude": float(amplitude), "conductance": None,
-               "phase_deg": None, "linear_conductance": None, "linear_phase_deg": None, "ratio": None,
-               "pressure_amplitude": None}
-        if v.is_closed:
-            rows.append(row)
-            continue
-        f = float(frequency) if frequency is not None else _default_frequency(v, rig)
-        hb = harmonic_balance([v], [f], amplitude, rig=rig, options=options, samples=256)
-        if not hb.converged[0]:
-            raise SimulationError(f"pipe {v.name!r}: no periodic steady state by harmonic balance at "
-                                  f"{f:.4g} Hz, amplitude {amplitude * 1e3:.4g} mm; reduce the amplitude")
-        dp = _first_harmonic(hb.ps[0] - hb.pr[0])
-        G = _first_harmonic(hb.mass_flow[0]) / dp
-        sys = linearize(v, rig)
-        C, D = signal_rows(v, sys, ("mass_flow", "ps", "pr"))
-        s = 2j * math.pi * f
-        X = np.linalg.solve(s * np.eye(sys.A.shape[0]) - sys.A, sys.B)[:, 0]
-        H = C @ X + D
-        G_lin = complex(H[0] / (H[1] - H[2]))
-        row.update(frequency=f, conductance=abs(G), phase_deg=math.degrees(np.angle(G)),
-                   linear_conductance=abs(G_lin), linear_phase_deg=math.degrees(np.angle(G_lin)),
-                   ratio=abs(G) / abs(G_lin), pressure_amplitude=abs(dp))
+        M = v.mass
+        vs = air_spring_only(v).without_mass()
+        row = dict.fromkeys(EQUIVALENT_KEYS)
+        row.update(pipe=v.name, amplitude=float(amplitude))
+        if frequency is not None:
+            f = float(frequency)
+            k, per, method = _k_eq(vs, f, amplitude, options)
+        elif M is None:
+            f = _default_frequency(vs)
+            k, per, method = _k_eq(vs, f, amplitude, options)
+        else:
+            # secant on h(f) = sqrt(Re k_eq(f) / M) / (2 pi) - f from the linear body mode's frequency
+            lm = LinearModel.from_suspension(air_spring_only(v))
+            f0 = lm.natural_frequency or math.sqrt(lm.K / M) / (2 * math.pi)
+
+            def g(f):
+                k, per, method = _k_eq(vs, f, amplitude, options)
+                if not k.real > 0:
+                    raise SimulationError(f"pipe {v.name!r}: equivalent stiffness K_eq = {k.real:.6g} N/m at "
+                                          f"{f:.4g} Hz, amplitude {amplitude * 1e3:.4g} mm: no equivalent "
+                                          "natural frequency (must be > 0)")
+                return math.sqrt(k.real / M) / (2 * math.pi), (k, per, method)
+
+            fa, (ga, got) = f0, g(f0)
+            fb = ga
+            for _ in range(max_iterations - 1):
+                gb, got_b = g(fb)
+                got = got_b
+                if abs(gb - fb) <= tolerance * fb:
+                    break
+                ha, hb_ = ga - fa, gb - fb
+                fn_ = fb - hb_ * (fb - fa) / (hb_ - ha) if hb_ != ha else gb
+                if not fn_ > 0:
+                    fn_ = gb
+                fa, ga, fb = fb, gb, fn_
+            else:
+                raise SimulationError(f"pipe {v.name!r}: the equivalent natural frequency at amplitude "
+                                      f"{amplitude * 1e3:.4g} mm did not settle within {max_iterations} steady states "
+                                      f"(last {fb:.6g} Hz); give --frequency")
+            f = fb
+            k, per, method = got
+        w = 2 * math.pi * f
+        row.update(frequency=f, K_eq=k.real, C_eq=k.imag / w, loss_angle_deg=math.degrees(np.angle(k)),
+                   method=method)
+        if M is not None and k.real > 0:
+            xi = k.imag / (2 * k.real)
+            row.update(f_n=math.sqrt(k.real / M) / (2 * math.pi), damping_ratio=xi,
+                       transmissibility_at_f_n=math.sqrt(1 + (2 * xi) ** 2) / (2 * xi) if xi > 0 else None)
+        if not vs.is_closed:
+            dp = first_harmonic(per["ps"] - per["pr"])
+            G = complex(first_harmonic(per["mass_flow"]) / dp)
+            sys = linearize(vs, "stiffness")
+            C, D = signal_rows(vs, sys, ("mass_flow", "ps", "pr"))
+            X = np.linalg.solve(1j * w * np.eye(sys.A.shape[0]) - sys.A, sys.B)[:, 0]
+            H = C @ X + D
+            G_lin = complex(H[0] / (H[1] - H[2]))
+            row.update(conductance=abs(G), phase_deg=math.degrees(np.angle(G)), linear_conductance=abs(G_lin),
+                       linear_phase_deg=math.degrees(np.angle(G_lin)), ratio=abs(G) / abs(G_lin),
+                       pressure_amplitude=abs(dp))
         rows.append(row)
     return rows
+
+
+def equivalent_conductance(suspension: Suspension, amplitude: float, frequency: float | None = None,
+                           *, options=None) -> list[dict]:
+    """The equivalent linear conductance of every pipe of ``suspension`` at the spring's travel
+    amplitude [m] (the pipe's part of :func:`equivalent_linearization`).
+
+    Returns
+    -------
+    list of dict
+        Per pipe: ``pipe``, ``rig`` (``"stiffness"``), ``frequency`` [Hz], ``amplitude`` [m],
+        ``conductance`` (|G_eq| [kg/(s Pa)]), ``phase_deg``, ``linear_conductance`` (|G_lin|),
+        ``linear_phase_deg``, ``ratio`` (|G_eq| / |G_lin| [-]), ``pressure_amplitude`` [Pa].
+    """
+    keys = ("pipe", "frequency", "amplitude", "conductance", "phase_deg", "linear_conductance", "linear_phase_deg",
+            "ratio", "pressure_amplitude")
+    return [{"rig": "stiffness", **{k: r[k] for k in keys}}
+            for r in equivalent_linearization(suspension, amplitude, frequency, options=options)]

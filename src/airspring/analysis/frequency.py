@@ -18,7 +18,7 @@ from ..model.linear import LinearModel
 from ..io.results import stack_tables, write_table
 from ..solvers.steady import SteadyStateOptions, steady_states
 from ..model.suspension import Suspension
-from ..model.validity import band_notes, notes_to_dicts, regime as flow_regime
+from ..model.validity import band_notes, notes_to_dicts, regime as flow_regime, small_amplitude_notes
 from ..parallel import progress_bar
 from .common import check_frequencies, check_model
 from .quarter_car import QUARTER_CAR_OUTPUTS, analysis_rig, quarter_car_linear
@@ -239,7 +239,8 @@ def _response(suspension: Suspension, kind: str, frequencies, amplitude: float, 
         outputs = {k: v.copy() for k, v in linear_outputs.items()}
         band = (float(np.min(f)), float(np.max(f)))
         regimes = {v.name: flow_regime(v, band=band) for v in variants}
-        validity = [n for g in regimes.values() for n in band_notes(g)]
+        # the zero-amplitude limit of an amplitude-dependent flow law (pipe, orifice), then the band's notes
+        validity = small_amplitude_notes(suspension) + [n for g in regimes.values() for n in band_notes(g)]
     else:
         with progress_bar(len(variants) * f.size, f"{kind} ({model})", show_progress) as bar:
             batch = steady_states(variants, f, amplitude, rig=rig, options=options,

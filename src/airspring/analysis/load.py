@@ -12,7 +12,7 @@ transmissibility X/Y of the mass rig, whose peak is located exactly (:func:`refi
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -22,6 +22,7 @@ from ..io.results import stack_tables, write_table
 from ..io.tables import text_table
 from ..model.linear import LinearModel
 from ..model.suspension import Suspension
+from ..model.validity import notes_to_dicts, small_amplitude_notes
 from .common import check_frequencies
 from .frequency import refine_grid
 
@@ -92,6 +93,9 @@ class LoadRangeResult:
         Frequencies of the curves [Hz].
     transmissibility : ndarray, complex, shape (n_pipes, n_m, n_f)
         X/Y at each mass [-].
+    validity : list of ValidityNote
+        What qualifies these linear results: a ``small_amplitude_limit`` note per pipe whose flow
+        law's conductance depends on the amplitude (:func:`~airspring.model.validity.small_amplitude_notes`).
     """
 
     pipes: list
@@ -108,6 +112,7 @@ class LoadRangeResult:
     K_S: np.ndarray
     frequency: np.ndarray
     transmissibility: np.ndarray
+    validity: list = field(default_factory=list)
 
     # -- tables ---------------------------------------------------------------------------------
     def table(self, pipe: str | None = None) -> str:
@@ -155,7 +160,7 @@ class LoadRangeResult:
         over frequency per mass).
         """
         out = {"mass_kg": self.mass.tolist(), "gauge_pressure_pa": self.gauge_pressure.tolist(),
-               "air_mass_kg": self.air_mass.tolist(), "pipes": {}}
+               "air_mass_kg": self.air_mass.tolist(), "pipes": {}, "validity": notes_to_dicts(self.validity)}
         if curves:
             out["frequency_hz"] = self.frequency.tolist()
         for i, p in enumerate(self.pipes):
@@ -249,6 +254,7 @@ def load_range(suspension: Suspension, masses, *, points: int = DEFAULT_MASS_POI
         **{k: np.array([[q[k] for q in col] for col in rows]) for k in QUANTITIES},
         frequency=frequency,
         transmissibility=np.array([[lm.transmissibility(frequency) for lm in col] for col in models]),
+        validity=small_amplitude_notes(suspension),
     )
 
 

@@ -62,6 +62,7 @@ def cmd_presets(args) -> int:
 
 def cmd_linear(args) -> int:
     from ..model.linear_quarter_car import QUARTER_CAR_KEYS, linear_rows
+    from ..model.validity import notes_to_dicts, small_amplitude_notes
 
     if args.mass is not None:
         return _load_range(args)
@@ -70,12 +71,17 @@ def cmd_linear(args) -> int:
             raise InputError(f"{option} {value}: only with --mass (the load range)")
     s = suspension_from(args)
     rows = linear_rows(s)  # a quarter car ([wheel]): + its poles, body and wheel-hop modes
-    if args.amplitude is not None:
-        from ..analysis.conductance import equivalent_conductance
+    notes = small_amplitude_notes(s)  # the zero-amplitude limit of a pipe, orifice... law
+    equivalent = None
+    if args.amplitude is not None:  # the describing function at --amplitude: its own result
+        from ..analysis.conductance import equivalent_linearization
 
-        for r, g in zip(rows, equivalent_conductance(s, args.amplitude, args.frequency)):
-            r["equivalent_conductance"] = {k: v for k, v in g.items() if k != "pipe"}
+        equivalent = equivalent_linearization(s, args.amplitude, args.frequency)
     if args.json:
+        for i, r in enumerate(rows):
+            r["validity"] = notes_to_dicts(notes, run=r["pipe"])
+            if equivalent is not None:
+                r["equivalent_linearization"] = {k: v for k, v in equivalent[i].items() if k != "pipe"}
         print_json(rows)
         return 0
     keys = ["K_AS", "K_VS", "K_VSR", "K_S", "K", "W", "theta", "epsilon", "omega_s", "omega", "f_n",
@@ -92,21 +98,32 @@ def cmd_linear(args) -> int:
     header = ["quantity"] + [r["pipe"] for r in rows]
     table = [[f"{k} [{units.get(k, '-')}]"] + [("-" if r[k] is None else float(r[k])) for r in rows]
              for k in keys]
-    if args.amplitude is not None:  # the describing function of each pipe at --amplitude
-        gkeys = [("frequency", "Hz", "equivalent conductance at"), ("conductance", "kg/(s*Pa)", "G_eq"),
-                 ("phase_deg", "deg", "G_eq phase"), ("linear_conductance", "kg/(s*Pa)", "G_lin"),
-                 ("linear_phase_deg", "deg", "G_lin phase"), ("ratio", "-", "G_eq/G_lin"),
-                 ("pressure_amplitude", "Pa", "|P_s - P_r|_1")]
-        for k, unit, label in gkeys:
-            table.append([f"{label} [{unit}]"] + [("-" if r["equivalent_conductance"][k] is None
-                                                   else float(r["equivalent_conductance"][k])) for r in rows])
     # the poles of X/Y(s) (mass rig; of the whole quarter car with [wheel]), one row each: complex
     # pairs first, then the real poles
     n_poles = max((len(r["poles"]) for r in rows if r["poles"]), default=0)
     for k in range(n_poles):
         table.append([f"pole {k + 1} [1/s]"] + [_pole_text(r["poles"], k) for r in rows])
-    print(text_table(table, header))
+    text = with_warnings(text_table(table, header), notes)
+    if equivalent is not None:
+        text += "\n\n" + _equivalent_table(equivalent, args.amplitude)
+    print(text)
     return 0
+
+
+def _equivalent_table(rows, amplitude) -> str:
+    """The equivalent linearization at ``amplitude`` [m] (travel), one column per pipe: its own
+    table, under a title that says it is not the linear model."""
+    gkeys = [("frequency", "Hz", "at frequency"), ("K_eq", "N/m", "K_eq"), ("C_eq", "N*s/m", "C_eq"),
+             ("loss_angle_deg", "deg", "loss angle"), ("f_n", "Hz", "f_n"), ("damping_ratio", "-", "damping_ratio"),
+             ("transmissibility_at_f_n", "-", "|X/Y| at f_n"), ("conductance", "kg/(s*Pa)", "G_eq"),
+             ("phase_deg", "deg", "G_eq phase"), ("linear_conductance", "kg/(s*Pa)", "G_lin"),
+             ("linear_phase_deg", "deg", "G_lin phase"), ("ratio", "-", "G_eq/G_lin"),
+             ("pressure_amplitude", "Pa", "|P_s - P_r|_1")]
+    table = [[f"{label} [{unit}]"] + [("-" if r[k] is None else float(r[k])) for r in rows] for k, unit, label in gkeys]
+    table.append(["steady state"] + [r["method"] for r in rows])
+    title = (f"equivalent linearization at amplitude {amplitude * 1e3:.4g} mm (the spring's travel on the stiffness "
+             "rig; from the nonlinear periodic steady state, not the zero-amplitude linear model above):")
+    return title + "\n" + text_table(table, ["quantity"] + [r["pipe"] for r in rows])
 
 
 def _load_range(args) -> int:
@@ -121,7 +138,7 @@ def _load_range(args) -> int:
                          f"--mass gave {len(args.mass)} mass{'es' if len(args.mass) != 1 else ''}")
     s = suspension_from(args)
     res = load_range(s, args.mass, points=args.mass_points or DEFAULT_MASS_POINTS, name="--mass")
-    emit(args, res, res.table)
+    emit(args, res, lambda: with_warnings(res.table(), res.validity))
     return 0
 
 
@@ -287,12 +304,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", action="store_true",
                    help="print a JSON list, one object per pipe (with --mass: lists against mass per pipe)")
     p.add_argument("--amplitude", type=AMPLITUDE, default=None,
-                   help="also the equivalent linear conductance of each pipe at this excitation amplitude "
-                        "(describing function, by harmonic balance): base amplitude on the mass rig, height "
-                        "amplitude without a mass")
+                   help="also the equivalent linearization at this amplitude of the spring's travel (describing "
+                        "function from the nonlinear periodic steady state of the stiffness rig): K_eq, C_eq, f_n, "
+                        "damping ratio and each pipe's equivalent conductance")
     p.add_argument("--frequency", type=FREQ, default=None,
-                   help="frequency of --amplitude (default: the linear natural frequency; without a mass the "
-                        "frequency of the largest loss angle)")
+                   help="frequency of --amplitude (default: the equivalent natural frequency itself; without a mass "
+                        "the frequency of the largest loss angle)")
     p.add_argument("--mass", type=mass_list, metavar="M1,M2,...",
                    help="the load range instead: the suspension at each sprung mass as a levelling valve keeps it "
                         "(same height, p_g = M g / A_s(z0)); two masses: a range of --mass-points, more: those "

@@ -33,11 +33,14 @@ from ..errors import ValidityWarning
 from ..physics.flow import INCOMPRESSIBLE_MACH_LIMIT, LAMINAR_REYNOLDS_LIMIT, mach_number, reynolds_number
 
 __all__ = ["ValidityNote", "KINDS", "Regime", "regime", "merge_regimes", "helmholtz_frequency", "flow_numbers",
-           "validity_notes", "helmholtz_notes", "thermal_notes", "band_notes", "thermal_time_constants", "gather", "warn", "warning_lines", "notes_to_dicts", "out_of_range",
+           "validity_notes", "small_amplitude_notes", "helmholtz_notes", "thermal_notes", "band_notes", "thermal_time_constants", "gather", "warn", "warning_lines", "notes_to_dicts", "out_of_range",
            "reraise_out_of_range"]
 
 #: Kinds of notes, in the order they are reported.
-KINDS = ("reynolds", "mach", "helmholtz", "thermal", "stroke", "stop", "lift")
+KINDS = ("small_amplitude_limit", "reynolds", "mach", "helmholtz", "thermal", "stroke", "stop", "lift")
+#: Kinds that qualify a result rather than say it left the model's validity: a text output starts
+#: with ``NOTE:`` for them (``WARNING: computed outside the model's validity`` for the others).
+NOTE_KINDS = ("small_amplitude_limit",)
 #: Flow laws that assume laminar, slow flow (Re < 2300, Ma < 0.3): a run beyond is a note.
 LAMINAR_LAWS = (None, "nieto2008", "laminar")
 #: Flow laws whose default is inertance on.
@@ -50,7 +53,10 @@ class ValidityNote:
 
     Attributes
     ----------
-    kind : {"reynolds", "mach", "helmholtz", "thermal", "stroke", "stop", "lift"}
+    kind : {"small_amplitude_limit", "reynolds", "mach", "helmholtz", "thermal", "stroke", "stop", "lift"}
+        ``small_amplitude_limit``: a linear result of a pipe whose flow law's conductance depends
+        on the amplitude (:attr:`~airspring.physics.flow.FlowLaw.amplitude_dependent`): it is the
+        zero-amplitude limit (value and limit 0).
     value : float
         The worst value: the largest Reynolds or Mach number [-], the pipe's Helmholtz frequency
         [Hz], for the stroke the spring height furthest outside it [m], with stops the largest
@@ -93,6 +99,8 @@ class ValidityNote:
         """How far outside: the ratio value/limit (flow) or the distance beyond the stroke [m]."""
         if self.kind == "stroke":
             return abs(self.value - self.limit)
+        if self.kind == "small_amplitude_limit":
+            return 1.0
         if self.kind in ("stop", "lift"):
             return self.value
         if self.kind == "helmholtz":
@@ -112,6 +120,11 @@ class ValidityNote:
     @property
     def message(self) -> str:
         tail = f": {self.advice}" if self.advice else ""
+        if self.kind == "small_amplitude_limit":
+            more = f" and {self.count - 1} more pipe{'s' if self.count > 2 else ''}" if self.count > 1 else ""
+            return (f"the linear model is the zero-amplitude limit of {self.detail} of pipe {self.run!r}{more}: its "
+                    f"conductance depends on the amplitude (laminar at rest), so the linear damping and peak "
+                    f"|X/Y| hold only as the amplitude tends to 0{tail}")
         if self.kind == "reynolds":
             return (f"pipe flow leaves the laminar model: Reynolds number up to {self.value:.0f} "
                     f"(> {self.limit:.0f}) {self.where}{tail}")
@@ -328,6 +341,28 @@ def _advice(kind: str, regime: Regime | None, gamma: float = 1.4, value: float =
     return 'compressible; use law = "pipe"'
 
 
+def small_amplitude_notes(suspension, *, advice: str | None = None) -> list:
+    """The ``small_amplitude_limit`` notes of a linear result of ``suspension``: one per pipe
+    whose flow law's conductance depends on the amplitude (its class's
+    :attr:`~airspring.physics.flow.FlowLaw.amplitude_dependent`), none for laminar laws or a
+    closed spring. ``advice``: what to run instead (default: the nonlinear model, or the
+    equivalent linearization at an amplitude)."""
+    if advice is None:
+        advice = ("for a real amplitude use the nonlinear model (--model nonlinear) or the equivalent "
+                  "linearization at an amplitude (airspring linear CONFIG --amplitude A)")
+    notes = []
+    for v in suspension.variants():
+        pipe = v.pipe
+        if pipe is None:
+            continue
+        law = pipe.flow_law_class()
+        if getattr(law, "amplitude_dependent", True):
+            name = pipe.law or "nieto2008"
+            notes.append(ValidityNote("small_amplitude_limit", 0.0, 0.0, v.name, advice=advice,
+                                      detail=f"the flow law {name!r}"))
+    return notes
+
+
 def helmholtz_notes(regime: Regime | None, at: str = "") -> list:
     """The note of a pipe whose air column resonates inside ``regime``'s band, its law without
     inertance (none otherwise)."""
@@ -491,7 +526,8 @@ def warn(notes, stacklevel: int = 2) -> None:
 
 def warning_lines(notes) -> list[str]:
     """The lines a text output or report starts with when ``notes`` is not empty: one per kind."""
-    return [f"WARNING: computed outside the model's validity: {n.message}" for n in gather(notes, by_run=False)]
+    return [f"NOTE: {n.message}" if n.kind in NOTE_KINDS else
+            f"WARNING: computed outside the model's validity: {n.message}" for n in gather(notes, by_run=False)]
 
 
 def notes_to_dicts(notes, run: str | None = None) -> list[dict]:

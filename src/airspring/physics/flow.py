@@ -110,6 +110,13 @@ class FlowLaw(Law):
     uses_temperature: ClassVar[bool] = False
     #: True if the law takes a pipe given by its ``restriction`` alone.
     takes_restriction: ClassVar[bool] = False
+    #: True if the law's conductance depends on the amplitude of the flow (turbulent friction,
+    #: minor losses, an orifice, choking): its linearization is then only the zero-amplitude
+    #: limit, and every linear result says so (``small_amplitude_limit`` note,
+    #: :func:`airspring.model.validity.small_amplitude_notes`). A law whose flow is linear in the
+    #: pressure difference at any amplitude (the laminar laws) sets it False; the default is True,
+    #: the safe side for a law that does not say.
+    amplitude_dependent: ClassVar[bool] = True
 
     @classmethod
     def law_class(cls, pipe) -> type:
@@ -228,6 +235,7 @@ class Nieto2008Flow(_PoiseuilleCoefficient, FlowLaw):
 
     uses_temperature = True
     takes_restriction = True
+    amplitude_dependent = False  # laminar: C_r does not depend on the flow
 
     def __init__(self, coefficient: float, temperature: float = 293.15, viscosity: float = 1.81e-5,
                  follows: float = 0.0) -> None:
@@ -340,6 +348,7 @@ class LaminarFlow(_PoiseuilleCoefficient, FlowLaw):
 
     parameters = {"inertance": INERTANCE}
     uses_temperature = True
+    amplitude_dependent = False  # laminar (the inertance is linear too)
     takes_restriction = True
 
     def __init__(self, coefficient: float, temperature: float = 293.15, viscosity: float = 1.81e-5,
@@ -414,6 +423,8 @@ class PipeFlow(FlowLaw):
     choke_bound : float
         :func:`~.pipe_flow.choke_ratio_bound` of K [-].
     """
+
+    amplitude_dependent = True  # turbulent friction, minor losses, choking
 
     parameters = {
         "roughness": Param("length", 1.5e-6, "wall roughness eps"),

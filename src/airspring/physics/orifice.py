@@ -86,6 +86,8 @@ class OrificeFlow(FlowLaw):
         T1 [K] used when :meth:`mass_flow` is given no temperature (the gas's).
     """
 
+    amplitude_dependent = True  # linear only in its laminar band; subsonic and choked beyond
+
     parameters = {
         "sonic_conductance": Param("sonic_conductance", None,
                                    "ISO 6358 sonic conductance C at 293.15 K, 1.185 kg/m^3"),
