@@ -44,6 +44,8 @@ QUANTITIES = {
     "transmissibility_at_transition": ("transmissibility_at_transition", "-"),
     "K": ("K_n_per_m", "N/m"),
     "K_S": ("K_S_n_per_m", "N/m"),
+    "f_body": ("f_body_hz", "Hz"),
+    "damping_ratio_body": ("damping_ratio_body", "-"),
 }
 
 
@@ -81,7 +83,11 @@ class LoadRangeResult:
     air_mass : ndarray, shape (n_m,)
         Static air mass in spring and reservoir [kg].
     f_n, damping_ratio : ndarray, shape (n_pipes, n_m)
-        The body mode [Hz], [-] (NaN if overdamped).
+        The body mode of the air spring alone on the mass rig [Hz], [-] (picked by participation;
+        NaN if overdamped).
+    f_body, damping_ratio_body : ndarray, shape (n_pipes, n_m)
+        A quarter car's (``[wheel]``) body mode [Hz], [-] (:class:`QuarterCarLinear`; NaN without
+        a wheel or if overdamped).
     peak_transmissibility, peak_frequency : ndarray, shape (n_pipes, n_m)
         The largest |X/Y| over ``frequency``'s band [-] and where it is [Hz]; infinite at f_n for
         a closed (undamped) spring.
@@ -110,6 +116,8 @@ class LoadRangeResult:
     transmissibility_at_transition: np.ndarray
     K: np.ndarray
     K_S: np.ndarray
+    f_body: np.ndarray
+    damping_ratio_body: np.ndarray
     frequency: np.ndarray
     transmissibility: np.ndarray
     validity: list = field(default_factory=list)
@@ -119,16 +127,21 @@ class LoadRangeResult:
         """The text table of one pipe (default: each pipe under its name, a blank line apart):
         mass, static gauge pressure, f_n, damping ratio, peak |X/Y| and its frequency, the
         transition frequency and |X/Y| there."""
+        quarter = bool(np.isfinite(self.f_body).any())
         head = ["mass [kg]", "p_g [Pa]", "f_n [Hz]", "damping ratio", "peak |X/Y|", "at [Hz]",
                 "f_transition [Hz]", "|X/Y| at f_tr"]
+        keys = ["f_n", "damping_ratio", "peak_transmissibility", "peak_frequency", "f_transition",
+                "transmissibility_at_transition"]
+        if quarter:  # the air spring alone on the mass rig, and the quarter car's body mode
+            head[2:4] = ["f_n, spring on mass rig [Hz]", "damping ratio, spring on mass rig"]
+            head += ["f_body, quarter car [Hz]", "damping ratio body, quarter car"]
+            keys += ["f_body", "damping_ratio_body"]
         out = []
         for i, p in enumerate(self.pipes):
             if pipe is not None and p != pipe:
                 continue
             rows = [[float(self.mass[j]), float(self.gauge_pressure[j])]
-                    + [_cell(getattr(self, k)[i, j]) for k in ("f_n", "damping_ratio", "peak_transmissibility",
-                                                                "peak_frequency", "f_transition",
-                                                                "transmissibility_at_transition")]
+                    + [_cell(getattr(self, k)[i, j]) for k in keys]
                     for j in range(self.mass.size)]
             out.append(f"pipe {p}:\n" + text_table(rows, head))
         if not out:
@@ -246,7 +259,8 @@ def load_range(suspension: Suspension, masses, *, points: int = DEFAULT_MASS_POI
         frequency = np.geomspace(min(fn) / 4, max(fn) * 4, DEFAULT_FREQUENCY_POINTS)
     else:
         frequency = check_frequencies(frequencies)
-    rows = [[_quantities(lm, frequency) for lm in col] for col in models]
+    rows = [[_quantities(lm, frequency) | _quarter_body(at) for lm, at in zip(col, lcol)]
+            for col, lcol in zip(models, loaded)]
     return LoadRangeResult(
         pipes=[v.name for v in variants], mass=m,
         gauge_pressure=np.array([at.gauge_pressure for at in loaded[0]]),
@@ -275,6 +289,16 @@ def _quantities(lm, frequency: np.ndarray) -> dict:
             "peak_transmissibility": peak, "peak_frequency": at, "f_transition": _num(lm.transition_frequency),
             "transmissibility_at_transition": _num(lm.transmissibility_at_transition),
             "K": float(lm.K), "K_S": float(lm.K_S)}
+
+
+def _quarter_body(suspension: Suspension) -> dict:
+    """A quarter car's body mode at one load (NaN without ``[wheel]`` or if overdamped)."""
+    if suspension.wheel is None:
+        return {"f_body": math.nan, "damping_ratio_body": math.nan}
+    from ..model.linear_quarter_car import QuarterCarLinear
+
+    q = QuarterCarLinear.from_suspension(suspension)
+    return {"f_body": _num(q.body_frequency), "damping_ratio_body": _num(q.body_damping_ratio)}
 
 
 def _air_mass(suspension: Suspension) -> float:

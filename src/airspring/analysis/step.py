@@ -23,8 +23,9 @@ from ..solvers.simulate import simulate_batch
 from ..solvers.simulate import SolverOptions
 from ..io.results import stack_tables, write_table
 from ..model.suspension import Suspension
-from ..model.validity import notes_to_dicts, regime as flow_regime, reraise_out_of_range
+from ..model.validity import notes_to_dicts, regime as flow_regime, reraise_out_of_range, small_amplitude_notes
 from ..model.linearize import linearize
+from ..model.linear_quarter_car import QuarterCarLinear
 from .common import check_model
 from .quarter_car import analysis_rig
 
@@ -128,7 +129,8 @@ class StepResult:
     f_n, damping_ratio : ndarray, shape (n_pipes,)
         By logarithmic decrement [Hz], [-] (NaN where no two peaks).
     linear_f_n, linear_damping_ratio : ndarray
-        The linear model's complex pole pair, for comparison.
+        The linear model's body mode (picked by participation; NaN if overdamped), for comparison:
+        on a quarter car the linear quarter car's body mode, else the mass rig's.
     air_mass_error : ndarray
         max |m(t)/m(0) - 1| over the run (nonlinear).
     notes : list of str
@@ -139,6 +141,9 @@ class StepResult:
     regime : dict of str -> Regime
         Each pipe's flow regime (peak Reynolds and Mach numbers, time fraction choked: the
         nonlinear model; the Helmholtz frequency).
+    mode : str
+        What f_n and the damping are of: ``"mass-rig body mode"`` or, on a quarter car,
+        ``"quarter-car body mode"``.
     """
 
     model: str
@@ -157,6 +162,7 @@ class StepResult:
     notes: list = field(default_factory=list)
     validity: list = field(default_factory=list)
     regime: dict = field(default_factory=dict)
+    mode: str = "mass-rig body mode"
 
     @property
     def normalized(self) -> np.ndarray:
@@ -178,7 +184,7 @@ class StepResult:
             return None if not np.isfinite(v) else float(v)
 
         return [{"pipe": p, "f_n": opt(self.f_n[i]), "damping_ratio": opt(self.damping_ratio[i]),
-                 "x_final": float(self.x_final[i]), "validity": notes_to_dicts(self.validity, p),
+                 "mode": self.mode, "x_final": float(self.x_final[i]), "validity": notes_to_dicts(self.validity, p),
                  "regime": self.regime[p].to_dict() if p in self.regime else None}
                 for i, p in enumerate(self.pipes)]
 
@@ -278,6 +284,8 @@ def _base_response(suspension, exc, size, final_base, duration, model, n_points,
     validity: list = []
     regimes: dict = {}
     sims = None
+    if model == "linear":  # the zero-amplitude limit of a pipe, orifice... law
+        validity.extend(small_amplitude_notes(suspension))
     if model == "nonlinear":
         try:
             sims = simulate_batch(variants, exc, duration, t_eval=t, options=options, rig=analysis_rig(suspension))
@@ -285,8 +293,12 @@ def _base_response(suspension, exc, size, final_base, duration, model, n_points,
             raise reraise_out_of_range(err, what, hint) from None
     for i, v in enumerate(variants):
         lm = LinearModel.from_suspension(v)
-        lfn[i] = lm.natural_frequency if lm.natural_frequency is not None else np.nan
-        lxi[i] = lm.damping_ratio if lm.damping_ratio is not None else np.nan
+        # the linear body mode of the rig that ran: the quarter car's on a quarter car
+        body = QuarterCarLinear.from_suspension(v) if v.is_quarter_car else None
+        lf, lx = (lm.natural_frequency, lm.damping_ratio) if body is None else (body.body_frequency,
+                                                                                 body.body_damping_ratio)
+        lfn[i] = lf if lf is not None else np.nan
+        lxi[i] = lx if lx is not None else np.nan
         if model == "nonlinear":
             res = sims[i]
             X[i], PS[i], PR[i] = res.x, res.ps, res.pr
@@ -309,7 +321,8 @@ def _base_response(suspension, exc, size, final_base, duration, model, n_points,
     return StepResult(model=model, pipes=[v.name for v in variants], size=size, t=t, x=X, ps=PS, pr=PR,
                       x_final=xf, f_n=fn, damping_ratio=xi, linear_f_n=lfn, linear_damping_ratio=lxi,
                       air_mass_error=merr, notes=[n.message for n in validity] + notes, validity=validity,
-                      regime=regimes)
+                      regime=regimes,
+                      mode="quarter-car body mode" if suspension.is_quarter_car else "mass-rig body mode")
 
 
 def _linear_step(lm: LinearModel, v: Suspension, exc, t):

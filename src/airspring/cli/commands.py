@@ -95,14 +95,25 @@ def cmd_linear(args) -> int:
     units = {"K_AS": "N/m", "K_VS": "N/m", "K_VSR": "N/m", "K_S": "N/m", "K": "N/m", "W": "1/s",
              "omega_s": "rad/s", "omega": "rad/s", "f_n": "Hz", "f_transition": "Hz", "helmholtz_frequency": "Hz",
              "f_body": "Hz", "f_wheel": "Hz"}
+    # the modes by what they are; on a quarter car, f_n is the air spring alone on the mass rig and
+    # f_body the quarter car's body mode
+    quarter = "f_body" in rows[0]
+    labels = {"f_n": "f_n, body mode", "damping_ratio": "damping_ratio, body mode",
+              "helmholtz_frequency": "f, air column (Helmholtz) mode",
+              "helmholtz_damping_ratio": "damping_ratio, air column (Helmholtz) mode"}
+    if quarter:
+        labels.update({"f_n": "f_n, spring alone on the mass rig", "damping_ratio": "damping_ratio, spring alone on "
+                       "the mass rig", "f_body": "f_body, quarter car body mode", "damping_ratio_body":
+                       "damping_ratio_body, quarter car body mode", "f_wheel": "f_wheel, quarter car wheel hop",
+                       "damping_ratio_wheel": "damping_ratio_wheel, quarter car wheel hop"})
     header = ["quantity"] + [r["pipe"] for r in rows]
-    table = [[f"{k} [{units.get(k, '-')}]"] + [("-" if r[k] is None else float(r[k])) for r in rows]
-             for k in keys]
+    table = [[f"{labels.get(k, k)} [{units.get(k, '-')}]"] + [("-" if r[k] is None else float(r[k]))
+                                                             for r in rows] for k in keys]
     # the poles of X/Y(s) (mass rig; of the whole quarter car with [wheel]), one row each: complex
-    # pairs first, then the real poles
+    # pairs first, then the real poles, each named by its mode
     n_poles = max((len(r["poles"]) for r in rows if r["poles"]), default=0)
     for k in range(n_poles):
-        table.append([f"pole {k + 1} [1/s]"] + [_pole_text(r["poles"], k) for r in rows])
+        table.append([f"pole {k + 1} [1/s]"] + [_pole_text(r["poles"], k, r.get("pole_modes")) for r in rows])
     text = with_warnings(text_table(table, header), notes)
     if equivalent is not None:
         text += "\n\n" + _equivalent_table(equivalent, args.amplitude)
@@ -142,12 +153,14 @@ def _load_range(args) -> int:
     return 0
 
 
-def _pole_text(poles, k: int) -> str:
-    """Pole ``k`` of a list of ``[re, im]`` as ``-1.23+4.56j`` [1/s]; ``-`` if none."""
+def _pole_text(poles, k: int, modes=None) -> str:
+    """Pole ``k`` of a list of ``[re, im]`` as ``-1.23+4.56j`` [1/s], with its mode's name from
+    ``modes`` (``-1.23+4.56j (body)``); ``-`` if none."""
     if not poles or k >= len(poles):
         return "-"
     re_, im = poles[k]
-    return f"{re_:.6g}" if im == 0 else f"{re_:.6g}{im:+.6g}j"
+    text = f"{re_:.6g}" if im == 0 else f"{re_:.6g}{im:+.6g}j"
+    return f"{text} ({modes[k]})" if modes and k < len(modes) else text
 
 
 def _freq_command(args, kind: str) -> int:
@@ -208,7 +221,9 @@ def _emit_step(args, res, held) -> int:
     def text():
         rows = [[p, float(res.f_n[i]), float(res.damping_ratio[i]), float(res.x_final[i]),
                  float(res.linear_f_n[i]), float(res.linear_damping_ratio[i])] for i, p in enumerate(res.pipes)]
-        return text_table(rows, ["pipe", "f_n [Hz]", "damping", "x_final [m]", "linear f_n [Hz]", "linear damping"])
+        m = f", {res.mode}"  # what f_n and the damping are of: the quarter car's body mode on a quarter car
+        return text_table(rows, ["pipe", f"f_n [Hz]{m}", "damping", "x_final [m]", f"linear f_n [Hz]{m}",
+                                 "linear damping"])
 
     validity = {n.message for n in res.validity}
     for note in res.notes:

@@ -292,26 +292,43 @@ class LinearModel(StiffnessRatios):
         r = np.roots([1.0, a2, a1, a0])
         return r[np.argsort(-np.abs(r.imag))]
 
+    @property
+    def _mass_state_names(self) -> tuple:
+        return ("x", "v") if self.closed else ("x", "v", "pr")
+
     def _complex_pair(self) -> complex | None:
-        r = self.poles()
-        c = r[np.argmax(r.imag)]
-        return complex(c) if c.imag > 0 else None
+        """The body mode's pole: by the participation of x, v in the state space of
+        :meth:`state_space` (:func:`airspring.model.linearize.body_pole`); real if overdamped."""
+        from .linearize import body_pole
+
+        if self.closed:  # undamped: the pair +- j sqrt(K_S/M) exactly
+            return complex(self.poles()[0])
+        return body_pole(self.state_space("mass")[0], self._mass_state_names)
 
     @property
     def natural_frequency(self) -> float | None:
-        """f_n = |s|/(2 pi) of the complex pole pair [Hz]; None if no complex pair (overdamped)."""
-        if self.mass is None:
-            return None
-        c = self._complex_pair()
-        return None if c is None else abs(c) / (2 * math.pi)
+        """f_n = |s|/(2 pi) of the body mode [Hz] (the pole pair x, v take most part in); None if
+        it is overdamped (real poles) or without mass."""
+        from .linearize import mode_frequency
+
+        return None if self.mass is None else mode_frequency(self._complex_pair())
 
     @property
     def damping_ratio(self) -> float | None:
-        """xi = -Re(s)/|s| of the complex pole pair [-]; None if overdamped or without mass."""
-        if self.mass is None:
-            return None
-        c = self._complex_pair()
-        return None if c is None else -c.real / abs(c) + 0.0  # + 0.0: no "-0.0" for a closed spring
+        """xi = -Re(s)/|s| of the body mode [-]; None if overdamped or without mass."""
+        from .linearize import mode_damping_ratio
+
+        return None if self.mass is None else mode_damping_ratio(self._complex_pair())
+
+    def pole_modes(self) -> list[str]:
+        """What each of :meth:`poles` is: ``"body"`` or ``"pipe flow"`` (the reservoir's pressure
+        relaxation; :func:`airspring.model.linearize.mode_names`)."""
+        from .linearize import label_poles
+
+        if self.closed:
+            return ["body", "body"]
+        return label_poles(self.poles(), {"body": self._complex_pair()}, self.state_space("mass")[0],
+                           self._mass_state_names)
 
     # -- state space ------------------------------------------------------------------------
     def state_space(self, rig: str = "mass"):
@@ -379,6 +396,7 @@ class LinearModel(StiffnessRatios):
             "f_transition": opt(self.transition_frequency),
             "transmissibility_at_transition": opt(self.transmissibility_at_transition),
             "poles": poles,
+            "pole_modes": None if self.mass is None else self.pole_modes(),
         }
 
     def _need_mass(self, what: str) -> float:

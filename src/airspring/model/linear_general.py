@@ -34,7 +34,8 @@ import numpy as np
 
 from ..errors import InputError
 from .ratios import StiffnessRatios
-from .linearize import LinearSystem, linearize
+from .linearize import (LinearSystem, MODE_STATES, linearize, mode_damping_ratio, mode_frequency, mode_names,
+                        mode_pole, participation_weights)
 from .suspension import Suspension
 
 __all__ = ["GeneralLinearModel", "signal_rows", "participation", "complex_pair"]
@@ -71,27 +72,14 @@ def signal_rows(suspension: Suspension, system: LinearSystem, names) -> tuple[np
 
 def participation(system: LinearSystem, prefixes) -> tuple[np.ndarray, np.ndarray]:
     """Eigenvalues of ``system`` and, per eigenvalue, the participation factor of the states whose
-    names start with one of ``prefixes`` (summed; the factors of one mode sum to 1)."""
-    lam, R = np.linalg.eig(system.A)
-    L = np.linalg.inv(R).T  # left eigenvectors, columns: L[:, i] . R[:, i] = 1
-    # back to the core's states: u = diag(s) basis w; the left vectors map with the inverse
-    Rf = system.basis @ R * system.scales[:, None]
-    Lf = system.basis @ L / system.scales[:, None]
-    p = np.abs(Lf * Rf)
-    p = p / np.maximum(p.sum(axis=0, keepdims=True), 1e-300)
-    sel = np.array([any(nm.startswith(px) for px in prefixes) for nm in system.state_names])
-    return lam, p[sel].sum(axis=0) if sel.any() else np.zeros(lam.size)
+    names start with one of ``prefixes`` (:func:`airspring.model.linearize.participation_weights`)."""
+    return participation_weights(system.A, system.state_names, prefixes, system.basis, system.scales)
 
 
 def complex_pair(lam, weight, exclude: complex | None = None) -> complex | None:
-    """The complex pole (positive imaginary part) of largest ``weight``, other than ``exclude``
-    (a mode picked already; to 1e-12 relative); None if none."""
-    up = np.flatnonzero(lam.imag > 1e-12 * np.maximum(np.abs(lam), 1e-300))
-    if exclude is not None:
-        up = up[np.abs(lam[up] - exclude) > 1e-12 * abs(exclude)]
-    if not up.size:
-        return None
-    return complex(lam[up[np.argmax(weight[up])]])
+    """The mode of largest ``weight`` other than ``exclude``
+    (:func:`airspring.model.linearize.mode_pole`: a real pole for an overdamped mode); None if none."""
+    return mode_pole(lam, weight, () if exclude is None else (exclude,))
 
 
 @dataclass(frozen=True)
@@ -172,27 +160,32 @@ class GeneralLinearModel(StiffnessRatios):
     def _body(self):
         if self.mass_system is None:
             return None
-        lam, w = participation(self.mass_system, ("x", "v"))
-        return complex_pair(lam, w)
+        lam, w = participation(self.mass_system, MODE_STATES["body"])
+        return mode_pole(lam, w)
 
     def _helmholtz(self):
         system = self.mass_system or self.stiffness_system
         if not any(n.startswith("pipe.") for n in system.state_names):
             return None
-        lam, w = participation(system, ("pipe.",))
-        return complex_pair(lam, w, exclude=self._body())
+        lam, w = participation(system, MODE_STATES["air column (Helmholtz)"])
+        return mode_pole(lam, w, (self._body(),))
 
-    @staticmethod
-    def _f(c):
-        return None if c is None else abs(c) / (2 * math.pi)
+    _f = staticmethod(mode_frequency)
+    _xi = staticmethod(mode_damping_ratio)
 
-    @staticmethod
-    def _xi(c):
-        return None if c is None else -c.real / abs(c) + 0.0
+    def pole_modes(self) -> list[str]:
+        """What each of :meth:`poles` is (:func:`airspring.model.linearize.mode_names`): ``"body"``,
+        ``"air column (Helmholtz)"``, ``"thermal"``, ``"pipe flow"``..."""
+        from .linearize import label_poles
+
+        s = self._need_mass("poles")
+        picked = {"body": self._body(), "air column (Helmholtz)": self._helmholtz()}
+        return label_poles(self.poles(), picked, s.A, s.state_names, s.basis, s.scales)
 
     @property
     def natural_frequency(self) -> float | None:
-        """|s| / (2 pi) of the body mode [Hz]; None if overdamped or without mass."""
+        """|s| / (2 pi) of the body mode [Hz] (picked by participation, never another mode's
+        frequency); None if overdamped or without mass."""
         return self._f(self._body())
 
     @property
@@ -247,7 +240,7 @@ class GeneralLinearModel(StiffnessRatios):
             "f_n": opt(self.natural_frequency), "damping_ratio": opt(self.damping_ratio),
             "f_transition": opt(self.transition_frequency),
             "transmissibility_at_transition": opt(self.transmissibility_at_transition),
-            "poles": poles,
+            "poles": poles, "pole_modes": None if self.mass is None else self.pole_modes(),
             "helmholtz_frequency": opt(self.helmholtz_frequency),
             "helmholtz_damping_ratio": opt(self.helmholtz_damping_ratio),
             "model": "general",

@@ -204,17 +204,22 @@ class QuarterCarLinear:
         return r[np.lexsort((-r.imag, -np.abs(r.imag)))]
 
     def _modes(self):
-        """(body pole, wheel-hop pole): complex poles with positive imaginary part, or None."""
-        from .linear_general import complex_pair, participation
-        from .linearize import LinearSystem
+        """(body pole, wheel-hop pole) by participation (:func:`airspring.model.linearize.mode_pole`):
+        the pole with positive imaginary part, a real one if the mode is overdamped, or None."""
+        from .linearize import MODE_STATES, mode_pole, participation_weights
 
-        n = self.A.shape[0]
-        system = LinearSystem(name=self.name, rig="quarter", A=self.A, B=self.B0, C=self.C[:1], D=self.D0[:1],
-                              state_names=self.state_names, basis=np.eye(n), scales=np.ones(n),
-                              input="y [m]", output="x [m]")
-        lam, body_w = participation(system, ("x", "v"))
-        body = complex_pair(lam, body_w)
-        return body, complex_pair(lam, participation(system, ("wheel.",))[1], exclude=body)
+        lam, body_w = participation_weights(self.A, self.state_names, MODE_STATES["body"])
+        body = mode_pole(lam, body_w)
+        wheel_w = participation_weights(self.A, self.state_names, MODE_STATES["wheel hop"])[1]
+        return body, mode_pole(lam, wheel_w, (body,))
+
+    def pole_modes(self) -> list[str]:
+        """What each of :meth:`poles` is: ``"body"``, ``"wheel hop"`` or ``"pipe flow"``
+        (:func:`airspring.model.linearize.mode_names`)."""
+        from .linearize import label_poles
+
+        body, wheel = self._modes()
+        return label_poles(self.poles(), {"body": body, "wheel hop": wheel}, self.A, self.state_names)
 
     @property
     def body_frequency(self) -> float | None:
@@ -276,17 +281,22 @@ class QuarterCarLinear:
         if overdamped)."""
         d = self.spring.to_dict()
         d["poles"] = [[float(p.real), float(p.imag)] for p in self.poles()]
+        d["pole_modes"] = self.pole_modes()
         body, wheel = self._modes()
         d.update(f_body=_f(body), damping_ratio_body=_xi(body), f_wheel=_f(wheel), damping_ratio_wheel=_xi(wheel))
         return d
 
 
 def _f(c):
-    return None if c is None else abs(c) / (2 * math.pi)
+    from .linearize import mode_frequency
+
+    return mode_frequency(c)
 
 
 def _xi(c):
-    return None if c is None else -c.real / abs(c) + 0.0
+    from .linearize import mode_damping_ratio
+
+    return mode_damping_ratio(c)
 
 
 def linear_rows(suspension: Suspension) -> list[dict]:

@@ -29,7 +29,117 @@ from ..errors import InputError
 from .core import Model
 from .suspension import Suspension
 
-__all__ = ["LinearSystem", "linearize"]
+__all__ = ["LinearSystem", "linearize", "MODE_STATES", "participation_weights", "mode_pole", "mode_frequency",
+           "mode_damping_ratio", "mode_names", "label_poles", "body_pole"]
+
+#: The modes a linear suspension has, by what they are, and the states (name prefixes) whose
+#: participation picks each: the body (the sprung mass), the wheel hop (a quarter car's wheel),
+#: the air column (the pipe's air between the volumes, its Helmholtz resonance), the thermal
+#: relaxation of chambers with heat transfer (their states ``s.*``, ``r.*``) and a levelling
+#: valve's states. Poles no group takes most part in are the pipe's
+#: (the reservoir's pressure relaxation).
+MODE_STATES = {"body": ("x", "v"), "wheel hop": ("wheel.",), "air column (Helmholtz)": ("pipe.",),
+               "thermal": ("s.", "r."), "levelling valve": ("level.",)}
+
+
+def participation_weights(A, state_names, prefixes, basis=None, scales=None) -> tuple[np.ndarray, np.ndarray]:
+    """Eigenvalues of ``A`` and, per eigenvalue, the participation factor of the states whose
+    names start with one of ``prefixes`` (summed; the factors of one mode over all states sum to
+    1): ``p_ki = |l_ki r_ki|`` with r_i, l_i the right and left eigenvectors (Perez-Arriaga,
+    Verghese and Schweppe, IEEE Trans. PAS 101, 1982). ``basis``, ``scales``: the reduced, scaled
+    coordinates of a :class:`LinearSystem` (``u - u0 = diag(scales) basis w``); default the states
+    themselves."""
+    A = np.asarray(A, float)
+    n = A.shape[0]
+    basis = np.eye(n) if basis is None else basis
+    scales = np.ones(basis.shape[0]) if scales is None else scales
+    lam, R = np.linalg.eig(A)
+    L = np.linalg.inv(R).T  # left eigenvectors, columns: L[:, i] . R[:, i] = 1
+    Rf = basis @ R * scales[:, None]
+    Lf = basis @ L / scales[:, None]
+    p = np.abs(Lf * Rf)
+    p = p / np.maximum(p.sum(axis=0, keepdims=True), 1e-300)
+    sel = np.array([any(nm.startswith(px) for px in prefixes) for nm in state_names], bool)
+    return lam, p[sel].sum(axis=0) if sel.any() else np.zeros(lam.size)
+
+
+def mode_pole(lam, weight, exclude=()) -> complex | None:
+    """The pole of largest ``weight`` among ``lam`` with imaginary part >= 0, real poles included,
+    other than those in ``exclude`` (modes picked already; to 1e-9 relative). A real pole means the
+    mode is overdamped (:func:`mode_frequency` is then None). None if no pole has weight."""
+    lam = np.asarray(lam, complex)
+    weight = np.asarray(weight, float)
+    tol = 1e-12 * np.maximum(np.abs(lam), 1e-300)
+    ok = lam.imag >= -tol
+    for e in exclude:
+        if e is not None:
+            ok &= np.abs(lam - e) > 1e-9 * max(abs(e), 1e-300)
+            ok &= np.abs(lam - np.conj(e)) > 1e-9 * max(abs(e), 1e-300)
+    idx = np.flatnonzero(ok & (weight > 0))
+    if not idx.size:
+        return None
+    return complex(lam[idx[np.argmax(weight[idx])]])
+
+
+def _oscillating(pole) -> bool:
+    return pole is not None and pole.imag > 1e-12 * max(abs(pole), 1e-300)
+
+
+def mode_frequency(pole) -> float | None:
+    """Natural frequency ``|s| / (2 pi)`` [Hz] of a mode's pole; None if there is no such mode or
+    it is overdamped (a real pole)."""
+    return abs(pole) / (2 * math.pi) if _oscillating(pole) else None
+
+
+def mode_damping_ratio(pole) -> float | None:
+    """Damping ratio ``-Re(s) / |s|`` [-] of a mode's pole; None if there is no such mode or it is
+    overdamped (a real pole)."""
+    return -pole.real / abs(pole) + 0.0 if _oscillating(pole) else None  # + 0.0: no "-0.0"
+
+
+def mode_names(A, state_names, basis=None, scales=None) -> list[str]:
+    """What each eigenvalue of ``A`` (in :func:`numpy.linalg.eig`'s order) is: the
+    :data:`MODE_STATES` group that takes the largest part in it, or ``"pipe flow"`` where every
+    group takes less than :data:`MODE_SHARE` (a mode of the chambers' air masses or pressures
+    alone: the reservoir's pressure relaxation). The chambers' air takes part in the air column's
+    mode too (it is its spring): the groups are compared with each other, not with it."""
+    groups = list(MODE_STATES.items())
+    W = np.array([participation_weights(A, state_names, px, basis, scales)[1] for _, px in groups])
+    k = np.argmax(W, axis=0)
+    return [groups[j][0] if W[j, i] >= MODE_SHARE else "pipe flow" for i, j in enumerate(k)]
+
+
+def label_poles(poles, picked: dict, A, state_names, basis=None, scales=None) -> list[str]:
+    """Names of ``poles`` (eigenvalues of ``A``): those of the modes ``picked`` (name -> pole, as
+    the model reports them: its body mode, air column, wheel hop) for a pole of such a mode or its
+    conjugate, else :func:`mode_names`."""
+    lam = np.linalg.eig(np.asarray(A, float))[0]
+    names = mode_names(A, state_names, basis, scales)
+    out = []
+    for p in poles:
+        name = next((n for n, c in picked.items() if c is not None
+                     and min(abs(p - c), abs(p - np.conj(c))) <= 1e-9 * max(abs(c), 1e-300)), None)
+        if name is None:  # not a reported mode: by participation, but never another reported mode's name
+            name = names[int(np.argmin(np.abs(lam - p)))]
+            name = "pipe flow" if name in picked else name
+        out.append(name)
+    return out
+
+
+#: The least participation of a group of :data:`MODE_STATES` in a pole for :func:`mode_names` to
+#: name the pole after it [-].
+MODE_SHARE = 0.2
+
+
+def body_pole(A, state_names, basis=None, scales=None) -> complex | None:
+    """The body mode's pole (:func:`mode_pole` by the participation of x, v), or for a system
+    without them the complex pole of largest imaginary part; None if none."""
+    if not any(n in ("x", "v") for n in state_names):
+        r = np.linalg.eigvals(np.asarray(A, float)) if np.size(A) else np.zeros(0, complex)
+        r = r[r.imag > 0]
+        return complex(r[np.argmax(r.imag)]) if r.size else None
+    lam, w = participation_weights(A, state_names, MODE_STATES["body"], basis, scales)
+    return mode_pole(lam, w)
 
 
 @dataclass(frozen=True)
@@ -94,23 +204,20 @@ class LinearSystem:
         return r[np.argsort(-r.imag)]
 
     def _pair(self):
-        r = self.poles()
-        if not r.size:
+        if self.A.shape[0] == 0:
             return None
-        c = r[np.argmax(r.imag)]
-        return complex(c) if c.imag > 0 else None
+        return body_pole(self.A, self.state_names, self.basis, self.scales)
 
     @property
     def natural_frequency(self) -> float | None:
-        """|s| / (2 pi) of the complex pair with the largest imaginary part [Hz]; None if none."""
-        c = self._pair()
-        return None if c is None else abs(c) / (2 * math.pi)
+        """|s| / (2 pi) of the body mode [Hz] (the pole x, v take most part in; without them the
+        complex pair of largest imaginary part); None if none or overdamped."""
+        return mode_frequency(self._pair())
 
     @property
     def damping_ratio(self) -> float | None:
-        """-Re(s) / |s| of that pair [-]; None if none."""
-        c = self._pair()
-        return None if c is None else -c.real / abs(c) + 0.0
+        """-Re(s) / |s| of that mode [-]; None if none or overdamped."""
+        return mode_damping_ratio(self._pair())
 
     def to_lti(self):
         """The system as a :class:`scipy.signal.StateSpace` (with an input rate: in the states
