@@ -12,14 +12,15 @@ names no definite travel, since at resonance it is magnified 1/(2 xi) times):
     k_eq(a, f) = -F_1 / Z_1 = K_eq + j w C_eq      [N/m]   (MODEL_NOTES 3)
 
 ``K_eq`` [N/m] the equivalent stiffness, ``C_eq = Im(k_eq)/w`` [N s/m] the equivalent (viscous)
-damping. On a mass M the equivalent single-degree-of-freedom system (Den Hartog, *Mechanical
-Vibrations*, 1956, sec. 8.2, equivalent viscous damping) has
-
-    f_n = sqrt(K_eq / M) / (2 pi),    xi = C_eq / (2 sqrt(K_eq M)) = Im(k_eq) / (2 Re(k_eq)),
-
-with ``k_eq`` taken at ``f = f_n`` itself (a fixed point, found by the secant method), and
-``|X/Y|`` at f_n ``sqrt(1 + (2 xi)^2) / (2 xi)``. As a -> 0 this tends to the linear model's
-``k(j w)``; f_n and xi then agree with the linear body mode to first order in the damping.
+damping (Den Hartog, *Mechanical Vibrations*, 1956, sec. 8.2). On a mass M, the equivalent linear
+spring is the linear model's ``k(s)`` scaled by the complex describing-function factor at that
+frequency, ``c = k_eq(a, f) / k(j w)`` (1 as a -> 0): the body mode of ``M s^2 + c k(s) = 0``
+(the mass rig's state space with the spring's force scaled by c, its body pole picked by
+participation, :func:`airspring.model.linearize.body_pole`) gives ``f_n = |s| / (2 pi)`` and
+``xi = -Re(s) / |s|``, with ``k_eq`` taken at ``f = f_n`` itself (a fixed point, found by the
+secant method); ``peak_transmissibility`` is the largest ``|c k / (c k - M w^2)|`` of that
+equivalent system. As a -> 0, k_eq tends to the linear model's k(j w) and f_n, xi to its body
+mode exactly.
 
 The pipe's *equivalent linear conductance* in the same periodic state is the ratio of the first
 harmonics of the mass flow spring -> reservoir and of the pressure difference across it,
@@ -45,7 +46,7 @@ __all__ = ["equivalent_linearization", "equivalent_conductance", "EQUIVALENT_KEY
 
 #: The keys of one row of :func:`equivalent_linearization` (units in its docstring).
 EQUIVALENT_KEYS = ("pipe", "amplitude", "frequency", "K_eq", "C_eq", "loss_angle_deg", "f_n", "damping_ratio",
-                   "transmissibility_at_f_n", "method", "conductance", "phase_deg", "linear_conductance",
+                   "peak_transmissibility", "method", "conductance", "phase_deg", "linear_conductance",
                    "linear_phase_deg", "ratio", "pressure_amplitude")
 
 
@@ -103,6 +104,37 @@ def _k_eq(v, f, amplitude, options):
     return complex(-first_harmonic(per["force"]) / z1), per, method
 
 
+def _spring_block(lm):
+    """The linear spring's state space from travel z to -F: ``(As, Bs, Cs, Ds)``, 2-D arrays."""
+    As, Bs, Cs, Ds = (np.atleast_2d(np.asarray(m, float)) for m in lm.state_space("stiffness"))
+    nq = As.shape[0] if As.size else 0
+    return As.reshape(nq, nq), Bs.reshape(nq, 1), Cs.reshape(1, nq), Ds.reshape(1, 1)
+
+
+def _k_lin(block, s: complex) -> complex:
+    """The linear spring's k(s) = -F/Z [N/m] at a complex s [1/s]."""
+    As, Bs, Cs, Ds = block
+    if not As.shape[0]:
+        return complex(Ds[0, 0])
+    return complex((Cs @ np.linalg.solve(s * np.eye(As.shape[0]) - As, Bs))[0, 0] + Ds[0, 0])
+
+
+def _scaled_body_pole(block, M: float, c: complex) -> complex | None:
+    """The body pole of a mass M on the spring ``c k(s)``: states ``[x, v, q]``,
+    ``M dv/dt = -c (Cs q + Ds x)``, ``dq/dt = As q + Bs x`` (complex when c is)."""
+    from ..model.linearize import body_pole
+
+    As, Bs, Cs, Ds = block
+    nq = As.shape[0]
+    A = np.zeros((2 + nq, 2 + nq), complex)
+    A[0, 1] = 1.0
+    A[1, 0] = -c * Ds[0, 0] / M
+    A[1, 2:] = -c * Cs[0] / M
+    A[2:, 0] = Bs[:, 0]
+    A[2:, 2:] = As
+    return body_pole(A, ("x", "v") + tuple(f"spring.{k}" for k in range(nq)))
+
+
 def equivalent_linearization(suspension: Suspension, amplitude: float, frequency: float | None = None,
                              *, options=None, tolerance: float = 1e-4, max_iterations: int = 12) -> list[dict]:
     """The equivalent linearization of every pipe of ``suspension`` at the spring's travel amplitude.
@@ -150,6 +182,7 @@ def equivalent_linearization(suspension: Suspension, amplitude: float, frequency
     for v in suspension.variants():
         M = v.mass
         vs = air_spring_only(v).without_mass()
+        block = _spring_block(LinearModel.from_suspension(vs))
         row = dict.fromkeys(EQUIVALENT_KEYS)
         row.update(pipe=v.name, amplitude=float(amplitude))
         if frequency is not None:
@@ -159,17 +192,18 @@ def equivalent_linearization(suspension: Suspension, amplitude: float, frequency
             f = _default_frequency(vs)
             k, per, method = _k_eq(vs, f, amplitude, options)
         else:
-            # secant on h(f) = sqrt(Re k_eq(f) / M) / (2 pi) - f from the linear body mode's frequency
+            # secant on h(f) = f_n(c(f)) - f from the linear body mode's frequency
             lm = LinearModel.from_suspension(air_spring_only(v))
             f0 = lm.natural_frequency or math.sqrt(lm.K / M) / (2 * math.pi)
 
             def g(f):
                 k, per, method = _k_eq(vs, f, amplitude, options)
-                if not k.real > 0:
+                pole = _scaled_body_pole(block, M, k / _k_lin(block, 2j * math.pi * f))
+                if not k.real > 0 or pole is None:
                     raise SimulationError(f"pipe {v.name!r}: equivalent stiffness K_eq = {k.real:.6g} N/m at "
                                           f"{f:.4g} Hz, amplitude {amplitude * 1e3:.4g} mm: no equivalent "
-                                          "natural frequency (must be > 0)")
-                return math.sqrt(k.real / M) / (2 * math.pi), (k, per, method)
+                                          "body mode")
+                return abs(pole) / (2 * math.pi), (k, per, method)
 
             fa, (ga, got) = f0, g(f0)
             fb = ga
@@ -192,10 +226,16 @@ def equivalent_linearization(suspension: Suspension, amplitude: float, frequency
         w = 2 * math.pi * f
         row.update(frequency=f, K_eq=k.real, C_eq=k.imag / w, loss_angle_deg=math.degrees(np.angle(k)),
                    method=method)
-        if M is not None and k.real > 0:
-            xi = k.imag / (2 * k.real)
-            row.update(f_n=math.sqrt(k.real / M) / (2 * math.pi), damping_ratio=xi,
-                       transmissibility_at_f_n=math.sqrt(1 + (2 * xi) ** 2) / (2 * xi) if xi > 0 else None)
+        if M is not None:
+            from ..model.linearize import mode_damping_ratio, mode_frequency
+
+            c = k / _k_lin(block, 1j * w)
+            pole = _scaled_body_pole(block, M, c)
+            row.update(f_n=mode_frequency(pole), damping_ratio=mode_damping_ratio(pole))
+            if row["f_n"] is not None and row["damping_ratio"] > 0:
+                grid = row["f_n"] * np.linspace(0.5, 1.5, 2001)
+                kk = c * np.array([_k_lin(block, 2j * math.pi * x) for x in grid])
+                row["peak_transmissibility"] = float(np.max(np.abs(kk / (kk - M * (2 * math.pi * grid) ** 2))))
         if not vs.is_closed:
             dp = first_harmonic(per["ps"] - per["pr"])
             G = complex(first_harmonic(per["mass_flow"]) / dp)

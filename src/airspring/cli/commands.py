@@ -126,7 +126,7 @@ def _equivalent_table(rows, amplitude) -> str:
     table, under a title that says it is not the linear model."""
     gkeys = [("frequency", "Hz", "at frequency"), ("K_eq", "N/m", "K_eq"), ("C_eq", "N*s/m", "C_eq"),
              ("loss_angle_deg", "deg", "loss angle"), ("f_n", "Hz", "f_n"), ("damping_ratio", "-", "damping_ratio"),
-             ("transmissibility_at_f_n", "-", "|X/Y| at f_n"), ("conductance", "kg/(s*Pa)", "G_eq"),
+             ("peak_transmissibility", "-", "peak |X/Y|"), ("conductance", "kg/(s*Pa)", "G_eq"),
              ("phase_deg", "deg", "G_eq phase"), ("linear_conductance", "kg/(s*Pa)", "G_lin"),
              ("linear_phase_deg", "deg", "G_lin phase"), ("ratio", "-", "G_eq/G_lin"),
              ("pressure_amplitude", "Pa", "|P_s - P_r|_1")]

@@ -49,7 +49,8 @@ def participation_weights(A, state_names, prefixes, basis=None, scales=None) -> 
     Verghese and Schweppe, IEEE Trans. PAS 101, 1982). ``basis``, ``scales``: the reduced, scaled
     coordinates of a :class:`LinearSystem` (``u - u0 = diag(scales) basis w``); default the states
     themselves."""
-    A = np.asarray(A, float)
+    A = np.asarray(A)
+    A = A.astype(complex if np.iscomplexobj(A) else float)
     n = A.shape[0]
     basis = np.eye(n) if basis is None else basis
     scales = np.ones(basis.shape[0]) if scales is None else scales
@@ -135,7 +136,7 @@ def body_pole(A, state_names, basis=None, scales=None) -> complex | None:
     """The body mode's pole (:func:`mode_pole` by the participation of x, v), or for a system
     without them the complex pole of largest imaginary part; None if none."""
     if not any(n in ("x", "v") for n in state_names):
-        r = np.linalg.eigvals(np.asarray(A, float)) if np.size(A) else np.zeros(0, complex)
+        r = np.linalg.eigvals(np.asarray(A)) if np.size(A) else np.zeros(0, complex)
         r = r[r.imag > 0]
         return complex(r[np.argmax(r.imag)]) if r.size else None
     lam, w = participation_weights(A, state_names, MODE_STATES["body"], basis, scales)
