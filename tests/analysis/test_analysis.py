@@ -187,7 +187,7 @@ def test_step_csv_and_dict(steps, tmp_path):
     # absolute pressures: ~2 bar abs at t = 0 on the mass rig
     assert float(rows[0][3]) == pytest.approx(MASS_RIG.static_pressure, rel=0.2)
     d = nl.to_dict()
-    assert [set(e) for e in d] == [{"pipe", "f_n", "damping_ratio", "x_final", "validity", "regime"}] * 4
+    assert [set(e) for e in d] == [{"pipe", "f_n", "damping_ratio", "mode", "x_final", "validity", "regime"}] * 4
     assert [e["pipe"] for e in d] == PIPES
 
 

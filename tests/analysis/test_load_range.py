@@ -157,7 +157,7 @@ def test_table_json_csv_plot(result, tmp_path):
     with pytest.raises(air.InputError, match="no such pipe"):
         result.table("nope")
     d = json.loads(json.dumps(result.to_dict()))
-    assert set(d) == {"mass_kg", "gauge_pressure_pa", "air_mass_kg", "pipes"}
+    assert set(d) == {"mass_kg", "gauge_pressure_pa", "air_mass_kg", "pipes", "validity"}
     assert list(d["pipes"]) == ["cr1e-8", "cr1e-7", "cr1e-6", "cr1e-5"]
     keys = {"f_n_hz", "damping_ratio", "peak_transmissibility", "peak_frequency_hz", "f_transition_hz",
             "transmissibility_at_transition", "K_n_per_m", "K_S_n_per_m"}

@@ -80,7 +80,7 @@ def test_linear_prints_its_poles(capsys):
     assert code == 0
     poles = [line for line in out.splitlines() if line.strip().startswith("pole")]
     assert len(poles) == 3
-    assert re.search(r"-1\.43916\+19\.1348j", poles[0]) and re.search(r"-3\.15147\s*$", poles[2])
+    assert re.search(r"-1\.43916\+19\.1348j", poles[0]) and re.search(r"-3\.15147 \(pipe flow\)\s*$", poles[2])
 
 
 def test_every_option_has_help_and_its_default():

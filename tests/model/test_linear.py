@@ -386,7 +386,7 @@ def test_polytropic_index_scales_volume_terms_and_W(preset):
 
 
 # --- to_dict ----------------------------------------------------------------------------------
-KEYS = {"pipe", "K_AS", "K_VS", "K_VSR", "K_S", "K", "W", "theta", "epsilon", "omega_s", "omega",
+KEYS = {"pole_modes", "pipe", "K_AS", "K_VS", "K_VSR", "K_S", "K", "W", "theta", "epsilon", "omega_s", "omega",
         "f_n", "damping_ratio", "f_transition", "transmissibility_at_transition", "poles"}
 
 

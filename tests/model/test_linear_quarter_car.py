@@ -156,9 +156,10 @@ def test_cli_linear_quarter_car_keys(quarter):
     spring_rows = [LinearModel.from_suspension(v.replace(wheel=None, damper=None, stops=None, levelling=None))
                    .to_dict() for v in quarter.variants()]
     for r, sr in zip(rows, spring_rows):
-        assert set(r) == set(sr) | set(QUARTER_CAR_KEYS)
-        assert {k: v for k, v in r.items() if k not in QUARTER_CAR_KEYS + ("poles",)} == \
-               {k: v for k, v in sr.items() if k != "poles"}
+        assert set(r) == set(sr) | set(QUARTER_CAR_KEYS) | {"validity"}
+        whole = QUARTER_CAR_KEYS + ("poles", "pole_modes", "validity")  # the whole quarter car's, and the notes
+        assert {k: v for k, v in r.items() if k not in whole} == \
+               {k: v for k, v in sr.items() if k not in ("poles", "pole_modes")}
         q = QuarterCarLinear.from_suspension(quarter.with_pipe(r["pipe"]))
         assert r["poles"] == [[p.real, p.imag] for p in q.poles()] and len(r["poles"]) == 5
         assert r["f_body"] == q.body_frequency and r["damping_ratio_wheel"] == q.wheel_damping_ratio
@@ -171,6 +172,6 @@ def test_cli_linear_quarter_car_keys(quarter):
 
 def test_cli_linear_without_wheel_unchanged(mass_rig):
     rows = json.loads(_cli("linear", "nieto2008", "--json"))
-    assert rows == [LinearModel.from_suspension(v).to_dict() for v in mass_rig.variants()]
+    assert rows == [{**LinearModel.from_suspension(v).to_dict(), "validity": []} for v in mass_rig.variants()]
     assert not any(k in rows[0] for k in QUARTER_CAR_KEYS)
     assert "f_body" not in _cli("linear", "nieto2008")

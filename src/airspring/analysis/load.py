@@ -127,7 +127,7 @@ class LoadRangeResult:
         """The text table of one pipe (default: each pipe under its name, a blank line apart):
         mass, static gauge pressure, f_n, damping ratio, peak |X/Y| and its frequency, the
         transition frequency and |X/Y| there."""
-        quarter = bool(np.isfinite(self.f_body).any())
+        quarter = self._quarter
         head = ["mass [kg]", "p_g [Pa]", "f_n [Hz]", "damping ratio", "peak |X/Y|", "at [Hz]",
                 "f_transition [Hz]", "|X/Y| at f_tr"]
         keys = ["f_n", "damping_ratio", "peak_transmissibility", "peak_frequency", "f_transition",
@@ -148,11 +148,21 @@ class LoadRangeResult:
             raise InputError(f"pipe = {pipe!r}: no such pipe; pipes: {', '.join(self.pipes)}")
         return "\n\n".join(out)
 
+    @property
+    def _quarter(self) -> bool:
+        """A quarter car's load range (its body mode is defined)."""
+        return bool(np.isfinite(self.f_body).any())
+
+    def _shown(self) -> dict:
+        """:data:`QUANTITIES` less the quarter car's body mode when there is none."""
+        return {k: v for k, v in QUANTITIES.items() if self._quarter or k not in ("f_body", "damping_ratio_body")}
+
     def columns(self) -> dict:
-        """Table columns, one row per pipe and mass."""
+        """Table columns, one row per pipe and mass (with a quarter car's body mode,
+        ``f_body_hz`` and ``damping_ratio_body``)."""
         return stack_tables([{"pipe": p, "mass_kg": self.mass, "gauge_pressure_pa": self.gauge_pressure,
                               "air_mass_kg": self.air_mass,
-                              **{key: getattr(self, k)[i] for k, (key, _) in QUANTITIES.items()}}
+                              **{key: getattr(self, k)[i] for k, (key, _) in self._shown().items()}}
                              for i, p in enumerate(self.pipes)])
 
     def to_csv(self, path) -> None:
@@ -168,7 +178,9 @@ class LoadRangeResult:
         {"f_n_hz": [...], "damping_ratio": [...], "peak_transmissibility": [...],
         "peak_frequency_hz": [...], "f_transition_hz": [...], "transmissibility_at_transition":
         [...], "K_n_per_m": [...], "K_S_n_per_m": [...]}}}``, every list against ``mass_kg``; None
-        where undefined (overdamped, a closed spring's transition, its infinite peak). With
+        where undefined (overdamped, a closed spring's transition, its infinite peak); a quarter car
+        adds ``"f_body_hz"``, ``"damping_ratio_body"`` (its body mode; ``f_n_hz`` is the air spring
+        alone on the mass rig); ``"validity"``: the notes (:func:`small_amplitude_notes`). With
         ``curves``: also ``"frequency_hz"`` and, per pipe, ``"transmissibility"`` (|X/Y|, one list
         over frequency per mass).
         """
@@ -177,7 +189,7 @@ class LoadRangeResult:
         if curves:
             out["frequency_hz"] = self.frequency.tolist()
         for i, p in enumerate(self.pipes):
-            d = {key: [_json(v) for v in getattr(self, k)[i]] for k, (key, _) in QUANTITIES.items()}
+            d = {key: [_json(v) for v in getattr(self, k)[i]] for k, (key, _) in self._shown().items()}
             if curves:
                 d["transmissibility"] = np.abs(self.transmissibility[i]).tolist()
             out["pipes"][p] = d
