@@ -69,3 +69,13 @@ def test_quarter_car_labels_say_which_rig(capsys):
     row, = json.loads(run(capsys, "step", QUARTER, "--pipe", "cr1e-8", "--model", "linear", "--duration", "2s",
                           "--json"))
     assert row["mode"] == "quarter-car body mode"
+
+
+@pytest.mark.parametrize("argv", [["linear", "--mass", "2000kg"], ["transmissibility", "--model", "linear",
+                                                                   "--points", "4"]])
+def test_the_note_reaches_stderr_when_only_a_file_is_written(capsys, tmp_path, argv):
+    out = tmp_path / "out.csv"
+    code = main([argv[0], str(BUS), *argv[1:], "--csv", str(out)])
+    cap = capsys.readouterr()
+    assert code == 0 and out.exists() and cap.out == ""
+    assert "NOTE: the linear model is the zero-amplitude limit" in cap.err

@@ -149,8 +149,18 @@ def _load_range(args) -> int:
                          f"--mass gave {len(args.mass)} mass{'es' if len(args.mass) != 1 else ''}")
     s = suspension_from(args)
     res = load_range(s, args.mass, points=args.mass_points or DEFAULT_MASS_POINTS, name="--mass")
-    emit(args, res, lambda: with_warnings(res.table(), res.validity))
+    if not emit(args, res, lambda: with_warnings(res.table(), res.validity)):
+        _notes_to_stderr(res.validity)
     return 0
+
+
+def _notes_to_stderr(validity) -> None:
+    """The ``NOTE:`` lines of ``validity`` (notes never issued as warnings: the zero-amplitude
+    limit of a linear result) on stderr, when only ``--csv`` or ``--plot`` was written."""
+    from ..model.validity import NOTE_KINDS, warning_lines
+
+    for line in warning_lines([n for n in validity if n.kind in NOTE_KINDS]):
+        print(f"airspring: {line}", file=sys.stderr)
 
 
 def _pole_text(poles, k: int, modes=None) -> str:
@@ -194,6 +204,8 @@ def _emit(args, res, text, *, plot_kw=None, to_json=None, held: HeldValidity | N
                    plot=lambda p: res.plot(p, **(plot_kw or {})))
     if printed and held is not None:
         held.shown = True
+    if not printed:
+        _notes_to_stderr(res.validity)
     return 0
 
 
