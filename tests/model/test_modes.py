@@ -125,3 +125,11 @@ def test_quarter_car_linear_load_range_and_step_report_the_same_modes(quarter):
     assert step.mode == "quarter-car body mode"
     assert step.linear_f_n[0] == pytest.approx(row["f_body"], rel=1e-9)  # before: the mass rig's f_n
     assert step.linear_damping_ratio[0] == pytest.approx(row["damping_ratio_body"], rel=1e-9)
+
+
+def test_linear_step_measures_the_body_mode_not_the_air_columns_ripple(bus):
+    """The bus's linear step carries the air column's lightly damped 5 Hz ripple: its log decrement
+    took two ripple peaks for the body's (8.5 Hz); it is the body mode's 0.85 Hz."""
+    step = air.step_response(bus, 10e-3, 6.0, model="linear")
+    assert step.f_n[0] == pytest.approx(step.linear_f_n[0], rel=0.02)
+    assert step.damping_ratio[0] == pytest.approx(step.linear_damping_ratio[0], abs=0.003)

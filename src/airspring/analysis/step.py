@@ -67,11 +67,17 @@ def static_equilibrium(suspension: Suspension, base_displacement: float = 0.0) -
     return float(z - sp.height + base_displacement)
 
 
+#: The least prominence of a peak :func:`log_decrement` measures, relative to ``max |x - x_final|`` [-].
+PEAK_PROMINENCE = 0.02
+
+
 def log_decrement(t: np.ndarray, x: np.ndarray, x_final: float):
     """Natural frequency and damping from the first two peaks of ``r = x - x_final``.
 
-    Peaks are the first two maxima of ``r * sign(r at the first extremum)``, refined by a parabola
-    through the three samples around each.
+    Peaks are the first two maxima of ``r * sign(r at the first extremum)`` of prominence at least
+    :data:`PEAK_PROMINENCE` of ``max |r|`` (so that the ripple of a faster, lightly damped mode, such as
+    a pipe's air column, is not taken for the body's oscillation), refined by a parabola through the
+    three samples around each.
 
     Returns
     -------
@@ -87,7 +93,7 @@ def log_decrement(t: np.ndarray, x: np.ndarray, x_final: float):
     if len(idx_all) == 0:
         raise SimulationError("step response has no peak: no oscillation to measure (overdamped?)")
     sgn = np.sign(r[idx_all[0]])
-    idx, _ = signal.find_peaks(sgn * r)
+    idx, _ = signal.find_peaks(sgn * r, prominence=PEAK_PROMINENCE * float(np.max(np.abs(r))))
     if len(idx) < 2:
         raise SimulationError("step response has fewer than two peaks of x - x_final: extend the duration "
                               "or the suspension is overdamped")
