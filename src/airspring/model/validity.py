@@ -14,6 +14,11 @@ law without inertance: ``set inertance = true``; chambers whose thermal time con
 adiabatic): ``use thermal = "heat_transfer"`` (or ``"adiabatic"``). A law that models the regime (``pipe``: all
 Reynolds numbers and choking; ``orifice``: choking) raises no note for it; its regime is reported.
 
+A linear result of a pipe whose flow law's conductance depends on the amplitude (``pipe``,
+``orifice``: :attr:`~airspring.physics.flow.FlowLaw.amplitude_dependent`) carries a
+``small_amplitude_limit`` note (:func:`small_amplitude_notes`): it is the zero-amplitude limit; a
+text output starts with ``NOTE:`` for it (:data:`NOTE_KINDS`).
+
 A finding is a :class:`ValidityNote` (its kind, the worst value, the limit, and where: the run and
 the time or frequency of the worst value). Notes of many runs or points are gathered per run and
 kind (:func:`gather`, what a result carries) or per kind alone (:func:`gather` with
