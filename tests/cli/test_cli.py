@@ -39,7 +39,7 @@ def test_presets_list_and_show(capsys):
     assert code == 2 and "preset 'nope' does not exist" in err
 
 
-LINEAR_KEYS = {"pipe", "K_AS", "K_VS", "K_VSR", "K_S", "K", "W", "theta", "epsilon", "omega_s", "omega", "f_n",
+LINEAR_KEYS = {"pole_modes", "validity", "pipe", "K_AS", "K_VS", "K_VSR", "K_S", "K", "W", "theta", "epsilon", "omega_s", "omega", "f_n",
                "damping_ratio", "f_transition", "transmissibility_at_transition", "poles"}
 
 
@@ -100,7 +100,7 @@ def test_step_json_and_csv(capsys, tmp_path):
     code, out, _ = run(capsys, "step", "nieto2008", "--pipe", "cr1e-5", "--size", "10 mm", "--duration", "3s",
                        "--json", "--csv", str(out_csv))
     data = json.loads(out)
-    assert code == 0 and set(data[0]) == {"pipe", "f_n", "damping_ratio", "x_final", "validity", "regime"}
+    assert code == 0 and set(data[0]) == {"pipe", "f_n", "damping_ratio", "mode", "x_final", "validity", "regime"}
     assert data[0]["f_n"] == pytest.approx(2.26, rel=0.01)
     assert header(out_csv) == ["pipe", "time_s", "x_m", "ps_pa", "pr_pa"]
     assert float(rows(out_csv)[0]["ps_pa"]) > 1.5e5  # absolute pressure
