@@ -22,11 +22,11 @@ class Variable:
 
 #: The results of the linear model: (name, units, description).
 LINEAR_VARS = (
-    ("f_n", "Hz", "natural frequency of the linear model's body mode on the mass rig (the pole pair picked by "
-                  "participation of the mass's states; NaN if overdamped)"),
-    ("damping_ratio", "1", "damping ratio of the linear model's body mode on the mass rig (NaN if overdamped)"),
-    ("helmholtz_frequency", "Hz", "natural frequency of the linear model's air-column (Helmholtz) mode (NaN: "
-                                  "none, or overdamped)"),
+    ("f_n", "Hz", "natural frequency of the linear model (its body mode on the mass rig, picked by participation; "
+                  "NaN if overdamped)"),
+    ("damping_ratio", "1", "damping ratio of the linear model (its body mode on the mass rig; NaN if overdamped)"),
+    ("helmholtz_frequency", "Hz", "natural frequency of the linear model's air column (Helmholtz mode; NaN: none, "
+                                  "or overdamped)"),
     ("f_transition", "Hz", "transition frequency of the linear model, eq. (39)"),
     ("transmissibility_at_transition", "1", "|X/Y| at the transition frequency, eq. (40)"),
     ("K", "N/m", "static stiffness K = K_AS + K_VSR, eq. (29)"),
