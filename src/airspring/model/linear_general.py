@@ -34,7 +34,7 @@ import numpy as np
 
 from ..errors import InputError
 from .ratios import StiffnessRatios
-from .linearize import (LinearSystem, MODE_STATES, linearize, mode_damping_ratio, mode_frequency, mode_names,
+from .linearize import (LinearSystem, MODE_STATES, linearize, mode_damping_ratio, mode_frequency,
                         mode_pole, participation_weights)
 from .suspension import Suspension
 

@@ -34,7 +34,6 @@ the wheel's (x_w, v_w) do.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 
 import numpy as np
