@@ -12,7 +12,7 @@ transmissibility X/Y of the mass rig, whose peak is located exactly (:func:`refi
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -22,6 +22,7 @@ from ..io.results import stack_tables, write_table
 from ..io.tables import text_table
 from ..model.linear import LinearModel
 from ..model.suspension import Suspension
+from ..model.validity import notes_to_dicts, small_amplitude_notes
 from .common import check_frequencies
 from .frequency import refine_grid
 
@@ -43,6 +44,8 @@ QUANTITIES = {
     "transmissibility_at_transition": ("transmissibility_at_transition", "-"),
     "K": ("K_n_per_m", "N/m"),
     "K_S": ("K_S_n_per_m", "N/m"),
+    "f_body": ("f_body_hz", "Hz"),
+    "damping_ratio_body": ("damping_ratio_body", "-"),
 }
 
 
@@ -80,7 +83,11 @@ class LoadRangeResult:
     air_mass : ndarray, shape (n_m,)
         Static air mass in spring and reservoir [kg].
     f_n, damping_ratio : ndarray, shape (n_pipes, n_m)
-        The body mode [Hz], [-] (NaN if overdamped).
+        The body mode of the air spring alone on the mass rig [Hz], [-] (picked by participation;
+        NaN if overdamped).
+    f_body, damping_ratio_body : ndarray, shape (n_pipes, n_m)
+        A quarter car's (``[wheel]``) body mode [Hz], [-] (:class:`QuarterCarLinear`; NaN without
+        a wheel or if overdamped).
     peak_transmissibility, peak_frequency : ndarray, shape (n_pipes, n_m)
         The largest |X/Y| over ``frequency``'s band [-] and where it is [Hz]; infinite at f_n for
         a closed (undamped) spring.
@@ -92,6 +99,9 @@ class LoadRangeResult:
         Frequencies of the curves [Hz].
     transmissibility : ndarray, complex, shape (n_pipes, n_m, n_f)
         X/Y at each mass [-].
+    validity : list of ValidityNote
+        What qualifies these linear results: a ``small_amplitude_limit`` note per pipe whose flow
+        law's conductance depends on the amplitude (:func:`~airspring.model.validity.small_amplitude_notes`).
     """
 
     pipes: list
@@ -106,35 +116,53 @@ class LoadRangeResult:
     transmissibility_at_transition: np.ndarray
     K: np.ndarray
     K_S: np.ndarray
+    f_body: np.ndarray
+    damping_ratio_body: np.ndarray
     frequency: np.ndarray
     transmissibility: np.ndarray
+    validity: list = field(default_factory=list)
 
     # -- tables ---------------------------------------------------------------------------------
     def table(self, pipe: str | None = None) -> str:
         """The text table of one pipe (default: each pipe under its name, a blank line apart):
         mass, static gauge pressure, f_n, damping ratio, peak |X/Y| and its frequency, the
         transition frequency and |X/Y| there."""
+        quarter = self._quarter
         head = ["mass [kg]", "p_g [Pa]", "f_n [Hz]", "damping ratio", "peak |X/Y|", "at [Hz]",
                 "f_transition [Hz]", "|X/Y| at f_tr"]
+        keys = ["f_n", "damping_ratio", "peak_transmissibility", "peak_frequency", "f_transition",
+                "transmissibility_at_transition"]
+        if quarter:  # the air spring alone on the mass rig, and the quarter car's body mode
+            head[2:4] = ["f_n, spring on mass rig [Hz]", "damping ratio, spring on mass rig"]
+            head += ["f_body, quarter car [Hz]", "damping ratio body, quarter car"]
+            keys += ["f_body", "damping_ratio_body"]
         out = []
         for i, p in enumerate(self.pipes):
             if pipe is not None and p != pipe:
                 continue
             rows = [[float(self.mass[j]), float(self.gauge_pressure[j])]
-                    + [_cell(getattr(self, k)[i, j]) for k in ("f_n", "damping_ratio", "peak_transmissibility",
-                                                                "peak_frequency", "f_transition",
-                                                                "transmissibility_at_transition")]
+                    + [_cell(getattr(self, k)[i, j]) for k in keys]
                     for j in range(self.mass.size)]
             out.append(f"pipe {p}:\n" + text_table(rows, head))
         if not out:
             raise InputError(f"pipe = {pipe!r}: no such pipe; pipes: {', '.join(self.pipes)}")
         return "\n\n".join(out)
 
+    @property
+    def _quarter(self) -> bool:
+        """A quarter car's load range (its body mode is defined)."""
+        return bool(np.isfinite(self.f_body).any())
+
+    def _shown(self) -> dict:
+        """:data:`QUANTITIES` less the quarter car's body mode when there is none."""
+        return {k: v for k, v in QUANTITIES.items() if self._quarter or k not in ("f_body", "damping_ratio_body")}
+
     def columns(self) -> dict:
-        """Table columns, one row per pipe and mass."""
+        """Table columns, one row per pipe and mass (with a quarter car's body mode,
+        ``f_body_hz`` and ``damping_ratio_body``)."""
         return stack_tables([{"pipe": p, "mass_kg": self.mass, "gauge_pressure_pa": self.gauge_pressure,
                               "air_mass_kg": self.air_mass,
-                              **{key: getattr(self, k)[i] for k, (key, _) in QUANTITIES.items()}}
+                              **{key: getattr(self, k)[i] for k, (key, _) in self._shown().items()}}
                              for i, p in enumerate(self.pipes)])
 
     def to_csv(self, path) -> None:
@@ -150,16 +178,18 @@ class LoadRangeResult:
         {"f_n_hz": [...], "damping_ratio": [...], "peak_transmissibility": [...],
         "peak_frequency_hz": [...], "f_transition_hz": [...], "transmissibility_at_transition":
         [...], "K_n_per_m": [...], "K_S_n_per_m": [...]}}}``, every list against ``mass_kg``; None
-        where undefined (overdamped, a closed spring's transition, its infinite peak). With
+        where undefined (overdamped, a closed spring's transition, its infinite peak); a quarter car
+        adds ``"f_body_hz"``, ``"damping_ratio_body"`` (its body mode; ``f_n_hz`` is the air spring
+        alone on the mass rig); ``"validity"``: the notes (:func:`small_amplitude_notes`). With
         ``curves``: also ``"frequency_hz"`` and, per pipe, ``"transmissibility"`` (|X/Y|, one list
         over frequency per mass).
         """
         out = {"mass_kg": self.mass.tolist(), "gauge_pressure_pa": self.gauge_pressure.tolist(),
-               "air_mass_kg": self.air_mass.tolist(), "pipes": {}}
+               "air_mass_kg": self.air_mass.tolist(), "pipes": {}, "validity": notes_to_dicts(self.validity)}
         if curves:
             out["frequency_hz"] = self.frequency.tolist()
         for i, p in enumerate(self.pipes):
-            d = {key: [_json(v) for v in getattr(self, k)[i]] for k, (key, _) in QUANTITIES.items()}
+            d = {key: [_json(v) for v in getattr(self, k)[i]] for k, (key, _) in self._shown().items()}
             if curves:
                 d["transmissibility"] = np.abs(self.transmissibility[i]).tolist()
             out["pipes"][p] = d
@@ -241,7 +271,8 @@ def load_range(suspension: Suspension, masses, *, points: int = DEFAULT_MASS_POI
         frequency = np.geomspace(min(fn) / 4, max(fn) * 4, DEFAULT_FREQUENCY_POINTS)
     else:
         frequency = check_frequencies(frequencies)
-    rows = [[_quantities(lm, frequency) for lm in col] for col in models]
+    rows = [[_quantities(lm, frequency) | _quarter_body(at) for lm, at in zip(col, lcol)]
+            for col, lcol in zip(models, loaded)]
     return LoadRangeResult(
         pipes=[v.name for v in variants], mass=m,
         gauge_pressure=np.array([at.gauge_pressure for at in loaded[0]]),
@@ -249,6 +280,7 @@ def load_range(suspension: Suspension, masses, *, points: int = DEFAULT_MASS_POI
         **{k: np.array([[q[k] for q in col] for col in rows]) for k in QUANTITIES},
         frequency=frequency,
         transmissibility=np.array([[lm.transmissibility(frequency) for lm in col] for col in models]),
+        validity=small_amplitude_notes(suspension),
     )
 
 
@@ -269,6 +301,16 @@ def _quantities(lm, frequency: np.ndarray) -> dict:
             "peak_transmissibility": peak, "peak_frequency": at, "f_transition": _num(lm.transition_frequency),
             "transmissibility_at_transition": _num(lm.transmissibility_at_transition),
             "K": float(lm.K), "K_S": float(lm.K_S)}
+
+
+def _quarter_body(suspension: Suspension) -> dict:
+    """A quarter car's body mode at one load (NaN without ``[wheel]`` or if overdamped)."""
+    if suspension.wheel is None:
+        return {"f_body": math.nan, "damping_ratio_body": math.nan}
+    from ..model.linear_quarter_car import QuarterCarLinear
+
+    q = QuarterCarLinear.from_suspension(suspension)
+    return {"f_body": _num(q.body_frequency), "damping_ratio_body": _num(q.body_damping_ratio)}
 
 
 def _air_mass(suspension: Suspension) -> float:

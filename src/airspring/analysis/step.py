@@ -25,8 +25,9 @@ from ..solvers.steady import PointFailure, check_on_failure, settle_failures
 from ..io.results import stack_tables, write_table
 from ..model.suspension import Suspension
 from ..model.validity import (notes_to_dicts, regime as flow_regime, reraise_out_of_range, response_thermal_notes,
-                              warn as warn_validity)
+                              small_amplitude_notes, warn as warn_validity)
 from ..model.linearize import linearize
+from ..model.linear_quarter_car import QuarterCarLinear
 from .common import check_model, response_frequency
 from .quarter_car import analysis_rig
 
@@ -68,11 +69,17 @@ def static_equilibrium(suspension: Suspension, base_displacement: float = 0.0) -
     return float(z - sp.height + base_displacement)
 
 
+#: The least prominence of a peak :func:`log_decrement` measures, relative to ``max |x - x_final|`` [-].
+PEAK_PROMINENCE = 0.02
+
+
 def log_decrement(t: np.ndarray, x: np.ndarray, x_final: float):
     """Natural frequency and damping from the first two peaks of ``r = x - x_final``.
 
-    Peaks are the first two maxima of ``r * sign(r at the first extremum)``, refined by a parabola
-    through the three samples around each.
+    Peaks are the first two maxima of ``r * sign(r at the first extremum)`` of prominence at least
+    :data:`PEAK_PROMINENCE` of ``max |r|`` (so that the ripple of a faster, lightly damped mode, such as
+    a pipe's air column, is not taken for the body's oscillation), refined by a parabola through the
+    three samples around each.
 
     Returns
     -------
@@ -88,7 +95,7 @@ def log_decrement(t: np.ndarray, x: np.ndarray, x_final: float):
     if len(idx_all) == 0:
         raise SimulationError("step response has no peak: no oscillation to measure (overdamped?)")
     sgn = np.sign(r[idx_all[0]])
-    idx, _ = signal.find_peaks(sgn * r)
+    idx, _ = signal.find_peaks(sgn * r, prominence=PEAK_PROMINENCE * float(np.max(np.abs(r))))
     if len(idx) < 2:
         raise SimulationError("step response has fewer than two peaks of x - x_final: extend the duration "
                               "or the suspension is overdamped")
@@ -130,7 +137,8 @@ class StepResult:
     f_n, damping_ratio : ndarray, shape (n_pipes,)
         By logarithmic decrement [Hz], [-] (NaN where no two peaks).
     linear_f_n, linear_damping_ratio : ndarray
-        The linear model's complex pole pair, for comparison.
+        The linear model's body mode (picked by participation; NaN if overdamped), for comparison:
+        on a quarter car the linear quarter car's body mode, else the mass rig's.
     air_mass_error : ndarray
         max |m(t)/m(0) - 1| over the run (nonlinear).
     notes : list of str
@@ -144,6 +152,9 @@ class StepResult:
     failures : list of PointFailure
         The pipes whose run failed (``on_failure="record"``, frequency None): their ``x``,
         pressures, ``x_final``, f_n and damping are NaN.
+    mode : str
+        What f_n and the damping are of: ``"mass-rig body mode"`` or, on a quarter car,
+        ``"quarter-car body mode"``.
     """
 
     model: str
@@ -167,6 +178,7 @@ class StepResult:
     def failure(self, pipe: str) -> str | None:
         """Why the run of ``pipe`` failed; None if it did not."""
         return next((x.reason for x in self.failures if x.pipe == pipe), None)
+    mode: str = "mass-rig body mode"
 
     @property
     def normalized(self) -> np.ndarray:
@@ -193,6 +205,7 @@ class StepResult:
             return None if not np.isfinite(v) else float(v)
 
         out = [{"pipe": p, "f_n": opt(self.f_n[i]), "damping_ratio": opt(self.damping_ratio[i]),
+                "mode": self.mode,
                 "x_final": opt(self.x_final[i]), "validity": notes_to_dicts(self.validity, p),
                 "regime": self.regime[p].to_dict() if p in self.regime else None}
                for i, p in enumerate(self.pipes)]
@@ -305,6 +318,8 @@ def _base_response(suspension, exc, size, final_base, duration, model, n_points,
     sims = None
     lms = [LinearModel.from_suspension(v) for v in variants]  # first: a design with K <= 0 is named as such
     failures: list = []
+    if model == "linear":  # the zero-amplitude limit of a pipe, orifice... law
+        validity.extend(small_amplitude_notes(suspension))
     if model == "nonlinear":
         rig = analysis_rig(suspension)
         try:
@@ -323,8 +338,12 @@ def _base_response(suspension, exc, size, final_base, duration, model, n_points,
             settle_failures(failures, npp, "step response")
     for i, v in enumerate(variants):
         lm = lms[i]
-        lfn[i] = lm.natural_frequency if lm.natural_frequency is not None else np.nan
-        lxi[i] = lm.damping_ratio if lm.damping_ratio is not None else np.nan
+        # the linear body mode of the rig that ran: the quarter car's on a quarter car
+        body = QuarterCarLinear.from_suspension(v) if v.is_quarter_car else None
+        lf, lx = (lm.natural_frequency, lm.damping_ratio) if body is None else (body.body_frequency,
+                                                                                 body.body_damping_ratio)
+        lfn[i] = lf if lf is not None else np.nan
+        lxi[i] = lx if lx is not None else np.nan
         if model == "nonlinear" and sims[i] is None:  # failed: NaN, named in failures
             X[i], PS[i], PR[i], xf[i] = np.nan, np.nan, np.nan, np.nan
             continue
@@ -354,7 +373,8 @@ def _base_response(suspension, exc, size, final_base, duration, model, n_points,
     return StepResult(model=model, pipes=[v.name for v in variants], size=size, t=t, x=X, ps=PS, pr=PR,
                       x_final=xf, f_n=fn, damping_ratio=xi, linear_f_n=lfn, linear_damping_ratio=lxi,
                       air_mass_error=merr, notes=[n.message for n in validity] + notes, validity=validity,
-                      regime=regimes, failures=failures)
+                      regime=regimes, failures=failures,
+                      mode="quarter-car body mode" if suspension.is_quarter_car else "mass-rig body mode")
 
 
 def _linear_step(lm: LinearModel, v: Suspension, exc, t):
