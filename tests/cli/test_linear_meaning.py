@@ -73,9 +73,10 @@ def test_quarter_car_labels_say_which_rig(capsys):
 
 @pytest.mark.parametrize("argv", [["linear", "--mass", "2000kg"], ["transmissibility", "--model", "linear",
                                                                    "--points", "4"]])
-def test_the_note_reaches_stderr_when_only_a_file_is_written(capsys, tmp_path, argv):
+def test_the_note_reaches_the_user_when_a_file_is_written(capsys, tmp_path, argv):
+    # with --csv the results table is printed too (issue 17), and the note with it
     out = tmp_path / "out.csv"
     code = main([argv[0], str(BUS), *argv[1:], "--csv", str(out)])
     cap = capsys.readouterr()
-    assert code == 0 and out.exists() and cap.out == ""
-    assert "NOTE: the linear model is the zero-amplitude limit" in cap.err
+    assert code == 0 and out.exists()
+    assert "NOTE: the linear model is the zero-amplitude limit" in cap.out + cap.err
