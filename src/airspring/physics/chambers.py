@@ -20,7 +20,7 @@ from dataclasses import dataclass, field
 from typing import ClassVar
 
 from ..errors import InputError
-from .registry import Law, Param, Registry
+from .registry import Compiled, Law, Param, Registry
 
 __all__ = ["ChamberLaw", "Chamber", "Isothermal", "Polytropic", "Adiabatic", "HeatTransfer", "CHAMBER_LAWS",
            "default_wall_area", "UPWIND_BLEND", "chamber_index",
@@ -166,6 +166,12 @@ class Isothermal(ChamberLaw):
     def mass(self, P, V):
         return P * V / self.RT
 
+    def compiled(self):
+        from . import kernels as k
+
+        return Compiled({"pressure": k.isothermal_pressure, "temperature": k.no_temperature,
+                         "state_rates": k.no_chamber_state_rates}, self._floats("RT"))
+
 
 class Polytropic(ChamberLaw):
     """A chamber polytropic in density about its static state: ``P = P0 (rho / rho0)^n``.
@@ -200,6 +206,12 @@ class Polytropic(ChamberLaw):
 
     def mass(self, P, V):
         return self.p_ref * V / self.RT * (P / self.p_ref) ** (1.0 / self.n)
+
+    def compiled(self):
+        from . import kernels as k
+
+        return Compiled({"pressure": k.polytropic_pressure, "temperature": k.no_temperature,
+                         "state_rates": k.no_chamber_state_rates}, self._floats("p_ref", "RT", "n"))
 
 
 class Adiabatic(Polytropic):
@@ -365,6 +377,13 @@ class HeatTransfer(ChamberLaw):
 
     def mass(self, P, V):
         return P * V / (self.R * self.T_wall)
+
+    def compiled(self):
+        from . import kernels as k
+
+        return Compiled({"pressure": k.heat_transfer_pressure, "temperature": k.heat_transfer_temperature,
+                         "state_rates": k.heat_transfer_state_rates},
+                        self._floats("p_ref", "T_ref", "R", "gamma", "T_wall", "hA", "rho_ref", "cv", "cp"))
 
     def rest_pressure(self, m, V):
         return m * self.R * self.T_wall / V

@@ -25,7 +25,7 @@ import numpy as np
 
 from ..errors import InputError
 from .gas import SUTHERLAND_S, sutherland_viscosity
-from .registry import Law, Param, Registry
+from .registry import Compiled, Law, Param, Registry
 
 __all__ = [
     "FlowLaw",
@@ -251,6 +251,12 @@ class Nieto2008Flow(_PoiseuilleCoefficient, FlowLaw):
         out = (c * (p_up * p_up - p_down * p_down), 2.0 * c * p_up, -2.0 * c * p_down, ())
         return out if T is None else out + (c_T * (p_up * p_up - p_down * p_down),)
 
+    def compiled(self):
+        from . import kernels as k
+
+        return Compiled({"mass_flow": k.poiseuille_mass_flow, "state_rates": k.no_state_rates},
+                        self._floats("coefficient", "temperature", "viscosity", "follows"))
+
 
 # --- the air column's inertance --------------------------------------------------------------------
 class InertanceMixin:
@@ -366,6 +372,15 @@ class LaminarFlow(_PoiseuilleCoefficient, FlowLaw):
 
     def mass_flow(self, p_up, p_down, q=(), T=None):
         return Nieto2008Flow.mass_flow(self, p_up, p_down, q, T)
+
+    def compiled(self):
+        from . import kernels as k
+
+        par = self._floats("coefficient", "temperature", "viscosity", "follows", "inductance")
+        if self.state_names:
+            return Compiled({"mass_flow": k.laminar_inertance_mass_flow,
+                             "state_rates": k.laminar_inertance_state_rates}, par)
+        return Compiled({"mass_flow": k.poiseuille_mass_flow, "state_rates": k.no_state_rates}, par)
 
     def _drive(self, m, p_up, p_down, T):
         """``P_up - P_down - m / (c (P_up + P_down))`` [Pa] (the laminar loss at the mean
@@ -484,6 +499,16 @@ class PipeFlow(FlowLaw):
         if T is None:
             return out
         return out + (_scalar(math.pi * self.diameter / 4.0 * (mu_T * rho + mu * r_c * c_T)),)
+
+    def compiled(self):
+        from . import kernels as k
+
+        par = self._floats("diameter", "length", "roughness", "minor_loss", "gas_constant", "temperature",
+                           "viscosity", "follows", "inductance", "choke_bound")
+        if self.state_names:
+            return Compiled({"mass_flow": k.pipe_inertance_mass_flow, "state_rates": k.pipe_inertance_state_rates},
+                            par)
+        return Compiled({"mass_flow": k.pipe_mass_flow, "state_rates": k.no_state_rates}, par)
 
     def _drive(self, m, p_up, p_down, T):
         from .pipe_flow import drive

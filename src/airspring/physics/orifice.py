@@ -35,7 +35,7 @@ import numpy as np
 from .. import checks
 from ..errors import InputError
 from .flow import FLOW_LAWS, FlowLaw
-from .registry import Param
+from .registry import Compiled, Param
 
 __all__ = ["OrificeFlow", "ISO_REFERENCE_TEMPERATURE", "ISO_REFERENCE_DENSITY", "LAMINAR_BAND",
            "orifice_choked", "iso6358_mass_flow"]
@@ -129,6 +129,13 @@ class OrificeFlow(FlowLaw):
         if "subsonic_index" in p:
             checks.in_range(f"{pipe.key}.subsonic_index", p["subsonic_index"], "dimensionless", 0.0, 1.0,
                             lo_open=True)
+
+    def compiled(self):
+        from . import kernels as k
+
+        return Compiled({"mass_flow": k.orifice_mass_flow, "state_rates": k.no_state_rates},
+                        self._floats("sonic_conductance", "critical_pressure_ratio", "subsonic_index", "temperature",
+                                     "band", "cubic_a", "cubic_c"))
 
     def _phi(self, u):
         """phi(u), u = 1 - P_low/P_high in [0, 1], and d phi/du."""

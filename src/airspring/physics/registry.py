@@ -19,7 +19,7 @@ import numpy as np
 
 from ..errors import InputError
 
-__all__ = ["Param", "Law", "Registry", "stack_laws", "take_law"]
+__all__ = ["Param", "Law", "Compiled", "Registry", "stack_laws", "take_law"]
 
 T = TypeVar("T", bound=type)
 
@@ -43,6 +43,26 @@ class Param:
     unit: str
     default: float | None = None
     doc: str = ""
+
+
+@dataclass(frozen=True)
+class Compiled:
+    """The compiled form of one design's law (:meth:`Law.compiled`): numba kernels and the packed
+    parameter vector they take.
+
+    Parameters
+    ----------
+    kernels : dict of str -> numba dispatcher
+        A flow law's ``mass_flow`` and ``state_rates``; a chamber law's ``pressure``,
+        ``temperature`` and ``state_rates``, with the fixed signatures of
+        :mod:`airspring.physics.kernels`. Each must be a module-level ``numba.njit`` function
+        (importable by its module and name: the engine imports it into the model's assembly).
+    params : ndarray
+        The law's parameters [SI], in the order its kernels read them.
+    """
+
+    kernels: dict
+    params: np.ndarray
 
 
 class Law:
@@ -97,6 +117,15 @@ class Law:
     def take(self, index) -> "Law":
         """The stacked law restricted (or repeated) to the designs ``index``."""
         return take_law(self, index)
+
+    def compiled(self) -> "Compiled | None":
+        """The law of design 0 as compiled kernels (:class:`Compiled`), or None: no compiled form,
+        so models with this law march through the Python core (the ``scipy`` engine)."""
+        return None
+
+    def _floats(self, *names) -> np.ndarray:
+        """Design 0's parameters ``names`` as a float vector (for :meth:`compiled`)."""
+        return np.array([float(np.asarray(getattr(self, k), float).reshape(-1)[0]) for k in names])
 
 
 class Registry(Generic[T]):

@@ -27,7 +27,39 @@ from ..model.validity import flow_numbers, regime as flow_regime, validity_notes
 from ..signals.excitation import Excitation
 
 __all__ = ["NonlinearModel", "SimulationResult", "simulate", "simulate_batch", "SolverOptions", "integrate",
-           "march", "make_result"]
+           "march", "make_result", "engine_for", "ENGINES"]
+
+
+#: The marching engines of :class:`SolverOptions`.
+ENGINES = ("auto", "compiled", "scipy")
+
+
+def engine_for(core: Model, options: "SolverOptions", t_eval=None) -> str:
+    """The engine ``options.engine`` resolves to for ``core``: ``"compiled"`` or ``"scipy"``.
+
+    Raises
+    ------
+    InputError
+        For ``engine = "compiled"`` on a model the compiled engine does not cover (naming what).
+    """
+    if options.engine == "scipy":
+        return "scipy"
+    from ..model.compiled import unsupported
+
+    why = unsupported(core)
+    if why is None:
+        import importlib.util
+
+        missing = [m for m in ("numba", "sksundae") if importlib.util.find_spec(m) is None]
+        if missing:
+            why = f"{' and '.join(missing)} not installed (pip install -e . installs them)"
+    if why is None and t_eval is None and core.B > 1:
+        why = "a batch without output times"
+    if why is None:
+        return "compiled"
+    if options.engine == "compiled":
+        raise InputError(f"engine = 'compiled': not available for this model: {why}; use engine = 'scipy'")
+    return "scipy"
 
 
 @dataclass(frozen=True)
@@ -45,16 +77,26 @@ class SolverOptions:
         1 mm * omega_ref, the static air mass of each chamber).
     max_step : float or None
         Largest step [s]; None: from the excitation.
+    engine : {"auto", "compiled", "scipy"}
+        ``"compiled"``: SUNDIALS CVODE (BDF) over the compiled right-hand side and Jacobian
+        (:mod:`airspring.solvers.compiled_march`; ``method`` is then not used); ``"scipy"``:
+        :func:`scipy.integrate.solve_ivp` with ``method`` over the Python core, the reference
+        engine; ``"auto"`` (default): compiled where the model's structure is on the compiled
+        path (:func:`airspring.model.compiled.unsupported`) and output times are given for a
+        batch, else scipy.
     """
 
     method: str = "Radau"
     rtol: float = 1e-8
     atol: float = 1e-10
     max_step: float | None = None
+    engine: str = "auto"
 
     def __post_init__(self) -> None:
         if self.method not in ("Radau", "BDF", "LSODA"):
             raise InputError(f"method = {self.method!r}: must be a stiff solver, one of Radau, BDF, LSODA")
+        if self.engine not in ENGINES:
+            raise InputError(f"engine = {self.engine!r}: must be one of {', '.join(ENGINES)}")
         if not 0 < self.rtol < 1:
             raise InputError(f"rtol = {self.rtol!r}: must be in (0, 1)")
         if not 0 < self.atol < 1:
@@ -250,7 +292,8 @@ def march(core: Model, excitations, t_span, u0, *, options: SolverOptions = Solv
     t_span : (float, float)
     u0 : array_like, (B, n)
     options : SolverOptions
-        Tolerances as for one design (divided by sqrt(B) inside).
+        Tolerances as for one design (divided by sqrt(B) inside on the scipy engine); the engine
+        (:func:`engine_for`).
     t_eval : array_like, optional
         Output times; default: the solver's steps.
     names : list of str, optional
@@ -268,9 +311,6 @@ def march(core: Model, excitations, t_span, u0, *, options: SolverOptions = Solv
         If the solver fails, the solution becomes non-finite, or a spring height leaves the
         physical range of the spring laws (at a crossing, or at once after a jump of the input).
     """
-    from scipy import sparse
-    from scipy.integrate import solve_ivp
-
     B, n = core.B, core.n
     exc_list: list[Excitation] = []
     exc_index = np.empty(B, int)
@@ -316,6 +356,14 @@ def march(core: Model, excitations, t_span, u0, *, options: SolverOptions = Solv
         under = "; ".join(dict.fromkeys(describe_excitation(ex) for ex in exc_list[:4]))
         return SimulationError(f"the solver failed at {when} for pipe{'s' if B > 1 else ''} {shown} under "
                                f"{under}: {why}")
+
+    if engine_for(core, options, t_eval) == "compiled":
+        from .compiled_march import march_compiled
+
+        return march_compiled(core, list(excitations), t_span, u0, options=options, t_eval=t_eval,
+                              outside=outside, failed=failed)
+    from scipy import sparse
+    from scipy.integrate import solve_ivp
 
     outs, steps_t, steps_y = [], [], []
     nfev = 0
@@ -480,6 +528,14 @@ def simulate_batch(suspensions: list[Suspension], excitations, duration: float, 
     found = []
     for idx in group_by_structure(suspensions, rig):
         core = Model([suspensions[i] for i in idx], rig)
+        if engine_for(core, options, t_eval) == "compiled":  # one design at a time, each with its steps
+            for i in idx:
+                model = NonlinearModel(suspensions[i], rig)
+                t, U, nfev, steps, _ = integrate(model, excitations[i], (0.0, duration), model.equilibrium(),
+                                                 options=options, t_eval=t_eval)
+                results[i] = make_result(model, excitations[i], t, U, nfev, warn=False, steps=steps)
+                found += results[i].validity
+            continue
         t, U, nfev, (st, su), _ = march(core, [excitations[i] for i in idx], (0.0, duration), core.equilibrium(),
                                         options=options, t_eval=t_eval)
         for k, i in enumerate(idx):

@@ -1,0 +1,271 @@
+"""The compiled assembly of the model core's right-hand side and dense Jacobian (a template).
+
+:mod:`airspring.model.compiled` copies this file once per set of law kernels, with the import
+block between the markers replaced by that structure's kernels, into numba's cache directory, and
+imports the copy: each copy is compiled once and cached on disk. The equations are those of
+:meth:`airspring.model.core.Model.evaluate` (Nieto et al. 2008, eq. 20 as corrected in
+MODEL_NOTES 2, 4, 5: air masses as states, ``dm_up/dt = -mdot``, ``dm_down/dt = +mdot``, the
+spring unit's force ``F = (P_s - p_atm) A_s(z) - F_d(dz/dt) + F_stop(z)``), for the mass and
+stiffness rigs, a spring with linear ``A_s(z)``, ``V_s(z)``, one connection to a reservoir (or a
+closed spring), a linear or tabulated damper and the stops; they are tested against the Python
+core to 1e-12 (tests/solvers/test_compiled.py).
+
+``P`` is the packed parameter vector built by :func:`airspring.model.compiled.pack`: a header of
+:data:`HEADER` slots (structure flags, counts and offsets), then the blocks of the rig, the
+geometry, the two chambers' laws, the flow law, the force elements and the scalars.
+"""
+
+import math
+
+import numpy as np
+from numba import njit
+
+# --- kernels ---
+from airspring.physics.kernels import isothermal_pressure as chamber_pressure  # noqa: F401
+from airspring.physics.kernels import no_temperature as chamber_temperature  # noqa: F401
+from airspring.physics.kernels import no_chamber_state_rates as chamber_state_rates  # noqa: F401
+from airspring.physics.kernels import poiseuille_mass_flow as flow_mass_flow  # noqa: F401
+from airspring.physics.kernels import no_state_rates as flow_state_rates  # noqa: F401
+# --- end kernels ---
+
+#: Slots of the header of P.
+HEADER = 16
+_jit = njit(cache=True, error_model="numpy")
+
+
+@_jit
+def height(u, e, P):
+    """Spring height z [m] of states u at input e."""
+    if P[0] == 0.0:
+        return P[int(P[8])] + u[0] - e
+    return P[int(P[8])] + e
+
+
+@_jit
+def _damper(zd, P, o):
+    """``(F_d, dF_d/d zd)``: linear ``c zd``, or the PCHIP table (force_elements.damper_force)."""
+    kind = int(P[4])
+    if kind == 1:
+        return P[o] * zd, P[o]
+    nk = int(P[o + 5])
+    v = P[o + 6:o + 6 + nk]
+    f = P[o + 6 + nk:o + 6 + 2 * nk]
+    d = P[o + 6 + 2 * nk:o + 6 + 3 * nk]
+    if zd < v[0]:
+        return f[0] + d[0] * (zd - v[0]), d[0]
+    if zd > v[nk - 1]:
+        return f[nk - 1] + d[nk - 1] * (zd - v[nk - 1]), d[nk - 1]
+    k = min(max(np.searchsorted(v, zd) - 1, 0), nk - 2)
+    h = v[k + 1] - v[k]
+    t = min(max((zd - v[k]) / h, 0.0), 1.0)
+    F = ((2 * t**3 - 3 * t**2 + 1) * f[k] + (t**3 - 2 * t**2 + t) * h * d[k] + (-2 * t**3 + 3 * t**2) * f[k + 1]
+         + (t**3 - t**2) * h * d[k + 1])
+    dF = ((6 * t**2 - 6 * t) * f[k] + (3 * t**2 - 4 * t + 1) * h * d[k] + (-6 * t**2 + 6 * t) * f[k + 1]
+          + (3 * t**2 - 2 * t) * h * d[k + 1]) / h
+    return F, dF
+
+
+@_jit
+def _stops(z, lo, hi, k, dd):
+    """force_elements.stop_force for one design: ``(F_stop, dF_stop/dz)``."""
+    F, dF = 0.0, 0.0
+    for j in range(2):
+        p = lo - z if j == 0 else z - hi
+        sign = 1.0 if j == 0 else -1.0
+        if p > 0.0:
+            if p < dd:
+                f, s = k * p * p / (2 * dd), k * p / dd
+            else:
+                f, s = k * (p - 0.5 * dd), k
+            F += sign * f
+            dF += s
+    return F, -dF
+
+
+@_jit
+def evaluate(u, e, ed, P, rates, J, want):
+    """Rates (n,) into ``rates`` and, with ``want``, d(rates)/d(u, e, edot) (n, n + 2) into ``J``
+    at states u, input e [m] and its rate ed [m/s]."""
+    n = u.size
+    N = n + 2
+    mass_rig = P[0] == 0.0
+    nch = int(P[1])
+    thermal = P[2] > 0.0
+    hot = P[3] > 0.0
+    dkind = int(P[4])
+    stops = P[5] > 0.0
+    nqc = int(P[6])
+    nqf = int(P[7])
+    orig, ogeo, oc0, oc1, ofl, oel, omisc = (int(P[8]), int(P[9]), int(P[10]), int(P[11]), int(P[12]),
+                                             int(P[13]), int(P[14]))
+    p_atm, blend, opn, cp, Vr = P[omisc], P[omisc + 1], P[omisc + 2], P[omisc + 3], P[omisc + 4]
+    for i in range(n):
+        rates[i] = 0.0
+    if want:
+        for i in range(n):
+            for j in range(N):
+                J[i, j] = 0.0
+    gz = np.zeros(N)
+    if mass_rig:
+        nr = 2
+        z = P[orig] + u[0] - e
+        gz[0] = 1.0
+        gz[n] = -1.0
+    else:
+        nr = 0
+        z = P[orig] + e
+        gz[n] = 1.0
+    dz = z - P[ogeo]
+    A = P[ogeo + 1] + P[ogeo + 2] * dz
+    dA = P[ogeo + 2]
+    Vs = P[ogeo + 3] + P[ogeo + 4] * dz
+    dVs = P[ogeo + 4]
+    # chambers: pressures (and temperatures) with their gradients
+    Pc = np.zeros(2)
+    Tc = np.zeros(2)
+    Vc = np.zeros(2)
+    gP = np.zeros((2, N))
+    gT = np.zeros((2, N))
+    gV = np.zeros((2, N))
+    im = np.zeros(2, np.int64)
+    cout = np.zeros(3 + nqc)
+    for i in range(nch):
+        cpar = P[oc0:oc1] if i == 0 else P[oc1:ofl]
+        imi = nr + i * (1 + nqc)
+        im[i] = imi
+        q = u[imi + 1:imi + 1 + nqc]
+        V = Vs if i == 0 else Vr
+        Vc[i] = V
+        if i == 0:
+            for j in range(N):
+                gV[0, j] = dVs * gz[j]
+        chamber_pressure(u[imi], V, q, cpar, cout)
+        Pc[i] = cout[0]
+        if want:
+            for j in range(N):
+                gP[i, j] = cout[2] * gV[i, j]
+            gP[i, imi] += cout[1]
+            for c in range(nqc):
+                gP[i, imi + 1 + c] += cout[3 + c]
+        if thermal:
+            chamber_temperature(u[imi], V, q, cpar, cout)
+            Tc[i] = cout[0]
+            if want:
+                for j in range(N):
+                    gT[i, j] = cout[2] * gV[i, j]
+                gT[i, imi] += cout[1]
+                for c in range(nqc):
+                    gT[i, imi + 1 + c] += cout[3 + c]
+    # the connection spring -> reservoir: mass flow, its states, the enthalpy it carries
+    power = np.zeros(2)
+    gpow = np.zeros((2, N))
+    gdm = np.zeros((2, N))
+    if nch == 2:
+        fpar = P[ofl:oel]
+        ks = nr + 2 * (1 + nqc)
+        q = u[ks:ks + nqf]
+        w, dw, Tcon = 0.0, 0.0, math.nan
+        gw = np.zeros(N)
+        gTc = np.zeros(N)
+        if thermal:
+            th = math.tanh((Pc[0] - Pc[1]) / blend)
+            w, dw = 0.5 * (1.0 + th), 0.5 * (1.0 - th * th) / blend
+            Tcon = w * Tc[0] + (1.0 - w) * Tc[1]
+            if want:
+                for j in range(N):
+                    gw[j] = dw * gP[0, j] - dw * gP[1, j]
+                    gTc[j] = w * gT[0, j] + (1.0 - w) * gT[1, j] + (Tc[0] - Tc[1]) * gw[j]
+        Targ = Tcon if hot else math.nan
+        fout = np.zeros(4 + nqf)
+        flow_mass_flow(Pc[0], Pc[1], q, Targ, fpar, fout)
+        mdot = opn * fout[0]
+        rates[im[0]] -= mdot
+        rates[im[1]] += mdot
+        if nqf > 0:
+            fsr = np.zeros((nqf, 4 + nqf))
+            flow_state_rates(Pc[0], Pc[1], q, Targ, fpar, fsr)
+            for c in range(nqf):
+                rates[ks + c] = fsr[c, 0]
+                if want:
+                    for j in range(N):
+                        J[ks + c, j] = fsr[c, 1] * gP[0, j] + fsr[c, 2] * gP[1, j]
+                        if hot:
+                            J[ks + c, j] += fsr[c, 3] * gTc[j]
+                    for cc in range(nqf):
+                        J[ks + c, ks + cc] += fsr[c, 4 + cc]
+        gm = np.zeros(N)
+        if want:
+            for j in range(N):
+                gm[j] = opn * fout[1] * gP[0, j] + opn * fout[2] * gP[1, j]
+                if hot:
+                    gm[j] += opn * fout[3] * gTc[j]
+            for c in range(nqf):
+                gm[ks + c] += opn * fout[4 + c]
+            for j in range(N):
+                gdm[0, j] = -gm[j]
+                gdm[1, j] = gm[j]
+        if thermal:  # m T ds/dt: the spring gets mdot (h_s - h_c), the reservoir mdot (h_c - h_r)
+            dT = Tc[0] - Tc[1]
+            power[0] += cp * mdot * (1.0 - w) * dT
+            power[1] += cp * mdot * w * dT
+            if want:
+                for j in range(N):
+                    gdT = gT[0, j] - gT[1, j]
+                    gpow[0, j] += cp * (1.0 - w) * dT * gm[j] + cp * mdot * (1.0 - w) * gdT - cp * mdot * dT * gw[j]
+                    gpow[1, j] += cp * w * dT * gm[j] + cp * mdot * w * gdT + cp * mdot * dT * gw[j]
+    if want:
+        for i in range(nch):
+            for j in range(N):
+                J[im[i], j] = gdm[i, j]
+    # the chambers' own states (with temperature: driven by the enthalpy flows)
+    if nqc > 0:
+        cso = np.zeros((nqc, 4 + nqc))
+        for i in range(nch):
+            cpar = P[oc0:oc1] if i == 0 else P[oc1:ofl]
+            imi = im[i]
+            q = u[imi + 1:imi + 1 + nqc]
+            E = power[i] if thermal else 0.0
+            chamber_state_rates(u[imi], Vc[i], q, E, cpar, cso)
+            for c in range(nqc):
+                rates[imi + 1 + c] = cso[c, 0]
+                if want:
+                    for j in range(N):
+                        J[imi + 1 + c, j] = cso[c, 2] * gV[i, j]
+                        if thermal:
+                            J[imi + 1 + c, j] += cso[c, 3] * gpow[i, j]
+                    J[imi + 1 + c, imi] += cso[c, 1]
+                    for cc in range(nqc):
+                        J[imi + 1 + c, imi + 1 + cc] += cso[c, 4 + cc]
+    # the spring unit's force (air, damper, stops) and the rig
+    Ps = Pc[0]
+    F = (Ps - p_atm) * A
+    gF = np.zeros(N)
+    if want:
+        for j in range(N):
+            gF[j] = A * gP[0, j] + (Ps - p_atm) * dA * gz[j]
+    if dkind > 0:
+        if mass_rig:
+            zd, dzd_u, dzd_ed = u[1] - ed, 1.0, -1.0
+        else:
+            zd, dzd_u, dzd_ed = ed, 0.0, 1.0
+        Fd, dFd = _damper(zd, P, oel)
+        F -= Fd
+        if want:
+            if mass_rig:
+                gF[1] -= dFd * dzd_u
+            gF[n + 1] -= dFd * dzd_ed
+    if stops:
+        Fs, dFs = _stops(z, P[oel + 1], P[oel + 2], P[oel + 3], P[oel + 4])
+        F += Fs
+        if want:
+            for j in range(N):
+                gF[j] += dFs * gz[j]
+    if mass_rig:
+        M = P[orig + 1]
+        rates[0] = u[1]
+        rates[1] = F / M - P[orig + 2]
+        if want:
+            J[0, 1] = 1.0
+            for j in range(N):
+                J[1, j] = gF[j] / M
+    return F

@@ -1,0 +1,223 @@
+"""The model core compiled: the right-hand side and dense Jacobian of one design in numba code.
+
+The Python core (:meth:`airspring.model.core.Model.evaluate`) stays the reference; this is its
+fast form for the time-marching engine ``"compiled"`` (:func:`airspring.solvers.simulate.march`).
+It is assembled from the laws' compiled forms (:meth:`airspring.physics.registry.Law.compiled`:
+numba kernels with fixed signatures and a packed parameter vector,
+:mod:`airspring.physics.kernels`) by the template :mod:`airspring.model._assembly`: one copy of
+the template per set of kernels is written into the cache directory and compiled once; numba
+caches it on disk (``cache=True``), so later runs load machine code instead of compiling.
+
+On the compiled path (:func:`unsupported` says why a model is not):
+
+* rigs: ``mass`` and ``stiffness`` (not yet the quarter car);
+* a spring with linear ``A_s(z)``, ``V_s(z)`` (not a characterization table), closed or with one
+  pipe to a reservoir; no levelling valve;
+* every chamber and flow law with a compiled form: all the built-in ones (isothermal,
+  polytropic, adiabatic, heat_transfer; nieto2008, laminar and pipe with or without inertance,
+  orifice), and a plug-in law that defines :meth:`~airspring.physics.registry.Law.compiled`;
+* a linear or tabulated damper, and the stops.
+
+Cache directory: ``$AIRSPRING_CACHE_DIR``, else ``$XDG_CACHE_HOME/airspring`` (``~/.cache``), else
+the temporary directory when that is not writable.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import importlib.util
+import inspect
+import os
+import sys
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+__all__ = ["CompiledModel", "unsupported", "pack", "cache_dir"]
+
+#: The interface methods whose override in a plug-in subclass voids an inherited compiled form.
+_FLOW_METHODS = ("mass_flow", "state_rates", "_drive", "_coefficient", "_scales", "compiled")
+_CHAMBER_METHODS = ("pressure", "temperature", "state_rates", "compiled")
+
+
+def _compiled_form(law, methods):
+    """The law's :class:`Compiled` form, or None when it has none or a subclass outside airspring
+    overrides an interface method below the class that defines ``compiled``."""
+    cls = type(law)
+    mro = cls.__mro__
+    owner = next((c for c in mro if "compiled" in c.__dict__), None)
+    if owner is None:
+        return None
+    for c in mro[:mro.index(owner)]:
+        if not c.__module__.startswith("airspring.") and any(m in c.__dict__ for m in methods):
+            return None
+    return law.compiled()
+
+
+def unsupported(model) -> str | None:
+    """Why ``model`` (:class:`~airspring.model.core.Model`) cannot use the compiled engine, or None."""
+    if model.rig.name not in ("mass", "stiffness"):
+        return f"rig {model.rig.name!r} (the compiled engine has the mass and stiffness rigs)"
+    if not model.geometry.linear:
+        return "a characterization table of the spring (the compiled engine has linear A_s(z), V_s(z))"
+    if model.levelling is not None:
+        return "the levelling valve"
+    if len(model.connections) > 1:
+        return "more than one connection"
+    if _compiled_form(model.chamber_laws[0], _CHAMBER_METHODS) is None:
+        return f"chamber law {type(model.chamber_laws[0]).__name__} has no compiled form"
+    if model.connections and _compiled_form(model.connections[0][0], _FLOW_METHODS) is None:
+        return f"flow law {type(model.connections[0][0]).__name__} has no compiled form"
+    return None
+
+
+def cache_dir() -> Path:
+    """Where the generated assemblies (and numba's cache of them) live."""
+    given = os.environ.get("AIRSPRING_CACHE_DIR")
+    base = Path(given) if given else Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "airspring"
+    for d in (base / "compiled", Path(tempfile.gettempdir()) / f"airspring-{os.getuid()}" / "compiled"):
+        try:
+            d.mkdir(parents=True, exist_ok=True)
+            if os.access(d, os.W_OK):
+                return d
+        except OSError:
+            continue
+    raise OSError(f"no writable cache directory for the compiled model (tried {base / 'compiled'})")
+
+
+_MODULES: dict = {}
+_SLOTS = ("chamber_pressure", "chamber_temperature", "chamber_state_rates", "flow_mass_flow", "flow_state_rates")
+
+
+def _ref(fn) -> tuple[str, str]:
+    py = getattr(fn, "py_func", fn)
+    return py.__module__, py.__name__
+
+
+def _assembly(kernels: dict):
+    """The assembly module for the kernels ``{slot: dispatcher}`` (generated, imported once per
+    process)."""
+    refs = tuple(_ref(kernels[s]) for s in _SLOTS)
+    if refs in _MODULES:
+        return _MODULES[refs]
+    from . import _assembly as template
+    import numba
+
+    src = inspect.getsource(template)
+    head, rest = src.split("# --- kernels ---\n", 1)
+    _, tail = rest.split("# --- end kernels ---\n", 1)
+    imports = "".join(f"from {m} import {f} as {slot}  # noqa: F401\n" for slot, (m, f) in zip(_SLOTS, refs))
+    text = head + "# --- kernels ---\n" + imports + "# --- end kernels ---\n" + tail
+    # the name covers the template, the kernels' sources and numba's version: a change in any
+    # makes a new file (numba's cache does not track the functions a cached one calls)
+    h = hashlib.sha256(text.encode())
+    h.update(numba.__version__.encode())
+    for m in sorted({m for m, _ in refs}):
+        h.update(inspect.getsource(sys.modules[m]).encode() if m in sys.modules else m.encode())
+    name = f"airspring_assembly_{h.hexdigest()[:16]}"
+    d = cache_dir()
+    path = d / f"{name}.py"
+    if not path.exists():
+        from ..io.files import atomic_write
+
+        with atomic_write(path) as f:
+            f.write(text)
+    spec = importlib.util.spec_from_file_location(name, path)
+    mod = importlib.util.module_from_spec(spec)
+    sys.modules[name] = mod
+    spec.loader.exec_module(mod)
+    _MODULES[refs] = mod
+    return mod
+
+
+def pack(model, chamber_forms, flow_form) -> np.ndarray:
+    """The packed parameter vector P of design 0 of ``model`` (layout: :mod:`._assembly`)."""
+    from ._assembly import HEADER
+
+    rig, geo, el = model.rig, model.geometry, model.elements
+    f0 = lambda x: float(np.asarray(x, float).reshape(-1)[0])  # noqa: E731
+    rig_block = [f0(rig.z0)] + ([f0(rig.M), f0(rig.g)] if rig.name == "mass" else [])
+    geo_block = [f0(geo.z0), f0(geo.A0), f0(geo.lam), f0(geo.V0), f0(geo.kap)]
+    c0 = list(chamber_forms[0].params)
+    c1 = list(chamber_forms[1].params) if len(chamber_forms) > 1 else []
+    fl = [] if flow_form is None else list(flow_form.params)
+    dkind = {None: 0, "linear": 1, "table": 2}[el.kind]
+    from .force_elements import STOP_SMOOTHING
+
+    elem = [f0(el.c) if dkind == 1 else 0.0,
+            f0(el.lo) if el.stops else 0.0, f0(el.hi) if el.stops else 0.0, f0(el.k) if el.stops else 0.0,
+            STOP_SMOOTHING, 0.0]
+    if dkind == 2:
+        v, f, d = el.tables[int(np.asarray(el.index).reshape(-1)[0])]
+        elem[5] = float(v.size)
+        elem += list(v) + list(f) + list(d)
+    claw = model.chamber_laws[0]
+    thermal = bool(model.thermal)
+    flaw = model.connections[0][0] if model.connections else None
+    hot = thermal and flaw is not None and bool(getattr(flaw, "uses_temperature", False))
+    misc = [f0(model.p_atm), f0(model.blend), f0(model.open[0]) if model.open else 1.0,
+            f0(claw.cp) if thermal else 0.0,
+            f0(model.fixed_volume[1]) if len(model.fixed_volume) > 1 else 0.0]
+    blocks = [rig_block, geo_block, c0, c1, fl, elem, misc]
+    offs, o = [], HEADER
+    for b in blocks:
+        offs.append(o)
+        o += len(b)
+    head = [0.0 if rig.name == "mass" else 1.0, float(len(model.chamber_laws)), float(thermal), float(hot),
+            float(dkind), float(el.stops), float(len(claw.state_names)),
+            float(len(flaw.state_names)) if flaw is not None else 0.0, *map(float, offs), float(model.n)]
+    assert len(head) == HEADER
+    return np.array(head + [x for b in blocks for x in b], float)
+
+
+class CompiledModel:
+    """Design 0 of a :class:`~airspring.model.core.Model` as compiled code.
+
+    Parameters
+    ----------
+    model : Model
+        A structure :func:`unsupported` accepts (else ValueError naming what is missing).
+
+    Attributes
+    ----------
+    P : ndarray
+        The packed parameters.
+    n : int
+        Number of states.
+    """
+
+    def __init__(self, model) -> None:
+        why = unsupported(model)
+        if why is not None:
+            raise ValueError(f"the compiled engine does not support this model: {why}")
+        chambers = [_compiled_form(law, _CHAMBER_METHODS) for law in model.chamber_laws]
+        flow = _compiled_form(model.connections[0][0], _FLOW_METHODS) if model.connections else None
+        if flow is None:
+            from ..physics import kernels as k
+
+            kern = {"mass_flow": k.poiseuille_mass_flow, "state_rates": k.no_state_rates}
+        else:
+            kern = flow.kernels
+        self.module = _assembly({"chamber_pressure": chambers[0].kernels["pressure"],
+                                 "chamber_temperature": chambers[0].kernels["temperature"],
+                                 "chamber_state_rates": chambers[0].kernels["state_rates"],
+                                 "flow_mass_flow": kern["mass_flow"], "flow_state_rates": kern["state_rates"]})
+        self.P = pack(model, chambers, flow)
+        self.n = model.n
+        self._rates = np.zeros(self.n)
+        self._J = np.zeros((self.n, self.n + 2))
+        self.evaluate_kernel = self.module.evaluate
+        self.height_kernel = self.module.height
+
+    def evaluate(self, u, e: float, edot: float = 0.0, jacobian: bool = False):
+        """``(rates (n,), J (n, n + 2) or None)`` at states u (n,), input e [m] and its rate
+        edot [m/s]; J's last two columns are d/de and d/d(edot)."""
+        rates = np.zeros(self.n)
+        J = np.zeros((self.n, self.n + 2))
+        self.evaluate_kernel(np.ascontiguousarray(u, float), float(e), float(edot), self.P, rates, J, jacobian)
+        return rates, (J if jacobian else None)
+
+    def height(self, u, e: float) -> float:
+        """Spring height z [m]."""
+        return float(self.height_kernel(np.ascontiguousarray(u, float), float(e), self.P))
