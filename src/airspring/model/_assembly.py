@@ -1,8 +1,10 @@
-"""The compiled assembly of the model core's right-hand side and dense Jacobian (a template).
+"""The compiled assembly of the model core's right-hand side and dense Jacobian.
 
-:mod:`airspring.model.compiled` copies this file once per set of law kernels, with the import
-block between the markers replaced by that structure's kernels, into numba's cache directory, and
-imports the copy: each copy is compiled once and cached on disk. The equations are those of
+As it stands, this module serves every built-in law: its kernels are the built-in laws'
+dispatchers by code (:data:`airspring.physics.kernels.BUILTIN_FLOW`, ``BUILTIN_CHAMBER``), and it
+is compiled once and cached on disk (numba ``cache=True``). For a plug-in law with a compiled
+form, :mod:`airspring.model.compiled` writes a copy of this file whose import block (between the
+markers) binds the plug-in's kernels instead, and compiles that copy once. The equations are those of
 :meth:`airspring.model.core.Model.evaluate` (Nieto et al. 2008, eq. 20 as corrected in
 MODEL_NOTES 2, 4, 5: air masses as states, ``dm_up/dt = -mdot``, ``dm_down/dt = +mdot``, the
 spring unit's force ``F = (P_s - p_atm) A_s(z) - F_d(dz/dt) + F_stop(z)``), for the mass and
@@ -20,17 +22,18 @@ import math
 import numpy as np
 from numba import njit
 
+_jit = njit(cache=True, error_model="numpy")
+
 # --- kernels ---
-from airspring.physics.kernels import isothermal_pressure as chamber_pressure  # noqa: F401
-from airspring.physics.kernels import no_temperature as chamber_temperature  # noqa: F401
-from airspring.physics.kernels import no_chamber_state_rates as chamber_state_rates  # noqa: F401
-from airspring.physics.kernels import poiseuille_mass_flow as flow_mass_flow  # noqa: F401
-from airspring.physics.kernels import no_state_rates as flow_state_rates  # noqa: F401
+from airspring.physics.kernels import builtin_chamber_pressure as chamber_pressure  # noqa: E402,F401
+from airspring.physics.kernels import builtin_chamber_temperature as chamber_temperature  # noqa: E402,F401
+from airspring.physics.kernels import builtin_chamber_state_rates as chamber_state_rates  # noqa: E402,F401
+from airspring.physics.kernels import builtin_flow_mass_flow as flow_mass_flow  # noqa: E402,F401
+from airspring.physics.kernels import builtin_flow_state_rates as flow_state_rates  # noqa: E402,F401
 # --- end kernels ---
 
 #: Slots of the header of P.
-HEADER = 16
-_jit = njit(cache=True, error_model="numpy")
+HEADER = 18
 
 
 @_jit
@@ -99,6 +102,7 @@ def evaluate(u, e, ed, P, rates, J, want):
     orig, ogeo, oc0, oc1, ofl, oel, omisc = (int(P[8]), int(P[9]), int(P[10]), int(P[11]), int(P[12]),
                                              int(P[13]), int(P[14]))
     p_atm, blend, opn, cp, Vr = P[omisc], P[omisc + 1], P[omisc + 2], P[omisc + 3], P[omisc + 4]
+    ccode, fcode = int(P[16]), int(P[17])
     for i in range(n):
         rates[i] = 0.0
     if want:
@@ -139,7 +143,7 @@ def evaluate(u, e, ed, P, rates, J, want):
         if i == 0:
             for j in range(N):
                 gV[0, j] = dVs * gz[j]
-        chamber_pressure(u[imi], V, q, cpar, cout)
+        chamber_pressure(ccode, u[imi], V, q, cpar, cout)
         Pc[i] = cout[0]
         if want:
             for j in range(N):
@@ -148,7 +152,7 @@ def evaluate(u, e, ed, P, rates, J, want):
             for c in range(nqc):
                 gP[i, imi + 1 + c] += cout[3 + c]
         if thermal:
-            chamber_temperature(u[imi], V, q, cpar, cout)
+            chamber_temperature(ccode, u[imi], V, q, cpar, cout)
             Tc[i] = cout[0]
             if want:
                 for j in range(N):
@@ -177,13 +181,13 @@ def evaluate(u, e, ed, P, rates, J, want):
                     gTc[j] = w * gT[0, j] + (1.0 - w) * gT[1, j] + (Tc[0] - Tc[1]) * gw[j]
         Targ = Tcon if hot else math.nan
         fout = np.zeros(4 + nqf)
-        flow_mass_flow(Pc[0], Pc[1], q, Targ, fpar, fout)
+        flow_mass_flow(fcode, Pc[0], Pc[1], q, Targ, fpar, fout)
         mdot = opn * fout[0]
         rates[im[0]] -= mdot
         rates[im[1]] += mdot
         if nqf > 0:
             fsr = np.zeros((nqf, 4 + nqf))
-            flow_state_rates(Pc[0], Pc[1], q, Targ, fpar, fsr)
+            flow_state_rates(fcode, Pc[0], Pc[1], q, Targ, fpar, fsr)
             for c in range(nqf):
                 rates[ks + c] = fsr[c, 0]
                 if want:
@@ -225,7 +229,7 @@ def evaluate(u, e, ed, P, rates, J, want):
             imi = im[i]
             q = u[imi + 1:imi + 1 + nqc]
             E = power[i] if thermal else 0.0
-            chamber_state_rates(u[imi], Vc[i], q, E, cpar, cso)
+            chamber_state_rates(ccode, u[imi], Vc[i], q, E, cpar, cso)
             for c in range(nqc):
                 rates[imi + 1 + c] = cso[c, 0]
                 if want:

@@ -4,9 +4,10 @@ The Python core (:meth:`airspring.model.core.Model.evaluate`) stays the referenc
 fast form for the time-marching engine ``"compiled"`` (:func:`airspring.solvers.simulate.march`).
 It is assembled from the laws' compiled forms (:meth:`airspring.physics.registry.Law.compiled`:
 numba kernels with fixed signatures and a packed parameter vector,
-:mod:`airspring.physics.kernels`) by the template :mod:`airspring.model._assembly`: one copy of
-the template per set of kernels is written into the cache directory and compiled once; numba
-caches it on disk (``cache=True``), so later runs load machine code instead of compiling.
+:mod:`airspring.physics.kernels`) by :mod:`airspring.model._assembly`, which serves all the
+built-in laws (by code) and is compiled once and cached on disk by numba (``cache=True``): later
+runs load machine code instead of compiling. For a plug-in law's kernels a copy of that module
+bound to them is written into the cache directory and compiled once the same way.
 
 On the compiled path (:func:`unsupported` says why a model is not):
 
@@ -87,7 +88,10 @@ def cache_dir() -> Path:
 
 
 _MODULES: dict = {}
-_SLOTS = ("chamber_pressure", "chamber_temperature", "chamber_state_rates", "flow_mass_flow", "flow_state_rates")
+#: The kernel slots of the assembly, with their arguments after the law's code.
+_SLOTS = {"chamber_pressure": "m, V, q, par, out", "chamber_temperature": "m, V, q, par, out",
+          "chamber_state_rates": "m, V, q, power, par, out",
+          "flow_mass_flow": "p_up, p_down, q, T, par, out", "flow_state_rates": "p_up, p_down, q, T, par, out"}
 
 
 def _ref(fn) -> tuple[str, str]:
@@ -95,9 +99,25 @@ def _ref(fn) -> tuple[str, str]:
     return py.__module__, py.__name__
 
 
+def _codes(kernels: dict):
+    """``(chamber code, flow code)`` when every kernel is a built-in one, else None."""
+    from ..physics import kernels as k
+
+    ch = (kernels["chamber_pressure"], kernels["chamber_temperature"], kernels["chamber_state_rates"])
+    fl = (kernels["flow_mass_flow"], kernels["flow_state_rates"])
+    if ch in k.BUILTIN_CHAMBER and fl in k.BUILTIN_FLOW:
+        return k.BUILTIN_CHAMBER.index(ch), k.BUILTIN_FLOW.index(fl)
+    return None
+
+
 def _assembly(kernels: dict):
-    """The assembly module for the kernels ``{slot: dispatcher}`` (generated, imported once per
-    process)."""
+    """The assembly module for the kernels ``{slot: dispatcher}``: :mod:`._assembly` itself for
+    the built-in laws, else a copy of it bound to the given kernels (generated into
+    :func:`cache_dir`, imported once per process)."""
+    if _codes(kernels) is not None:
+        from . import _assembly as builtin
+
+        return builtin
     refs = tuple(_ref(kernels[s]) for s in _SLOTS)
     if refs in _MODULES:
         return _MODULES[refs]
@@ -107,17 +127,22 @@ def _assembly(kernels: dict):
     src = inspect.getsource(template)
     head, rest = src.split("# --- kernels ---\n", 1)
     _, tail = rest.split("# --- end kernels ---\n", 1)
-    imports = "".join(f"from {m} import {f} as {slot}  # noqa: F401\n" for slot, (m, f) in zip(_SLOTS, refs))
-    text = head + "# --- kernels ---\n" + imports + "# --- end kernels ---\n" + tail
+    lines = []
+    for (slot, args), (m, f) in zip(_SLOTS.items(), refs):
+        lines += [f"from {m} import {f} as _{slot}  # noqa: E402", "", "", "@_jit",
+                  f"def {slot}(code, {args}):", f"    _{slot}({args})", "", ""]
+    text = head + "# --- kernels ---\n" + "\n".join(lines) + "# --- end kernels ---\n" + tail
     # the name covers the template, the kernels' sources and numba's version: a change in any
     # makes a new file (numba's cache does not track the functions a cached one calls)
     h = hashlib.sha256(text.encode())
     h.update(numba.__version__.encode())
     for m in sorted({m for m, _ in refs}):
-        h.update(inspect.getsource(sys.modules[m]).encode() if m in sys.modules else m.encode())
+        try:
+            h.update(inspect.getsource(sys.modules[m]).encode())
+        except (KeyError, OSError, TypeError):
+            h.update(m.encode())
     name = f"airspring_assembly_{h.hexdigest()[:16]}"
-    d = cache_dir()
-    path = d / f"{name}.py"
+    path = cache_dir() / f"{name}.py"
     if not path.exists():
         from ..io.files import atomic_write
 
@@ -131,7 +156,7 @@ def _assembly(kernels: dict):
     return mod
 
 
-def pack(model, chamber_forms, flow_form) -> np.ndarray:
+def pack(model, chamber_forms, flow_form, codes=(0, 0)) -> np.ndarray:
     """The packed parameter vector P of design 0 of ``model`` (layout: :mod:`._assembly`)."""
     from ._assembly import HEADER
 
@@ -166,7 +191,8 @@ def pack(model, chamber_forms, flow_form) -> np.ndarray:
         o += len(b)
     head = [0.0 if rig.name == "mass" else 1.0, float(len(model.chamber_laws)), float(thermal), float(hot),
             float(dkind), float(el.stops), float(len(claw.state_names)),
-            float(len(flaw.state_names)) if flaw is not None else 0.0, *map(float, offs), float(model.n)]
+            float(len(flaw.state_names)) if flaw is not None else 0.0, *map(float, offs), float(model.n),
+            float(codes[0]), float(codes[1])]
     assert len(head) == HEADER
     return np.array(head + [x for b in blocks for x in b], float)
 
@@ -199,11 +225,12 @@ class CompiledModel:
             kern = {"mass_flow": k.poiseuille_mass_flow, "state_rates": k.no_state_rates}
         else:
             kern = flow.kernels
-        self.module = _assembly({"chamber_pressure": chambers[0].kernels["pressure"],
-                                 "chamber_temperature": chambers[0].kernels["temperature"],
-                                 "chamber_state_rates": chambers[0].kernels["state_rates"],
-                                 "flow_mass_flow": kern["mass_flow"], "flow_state_rates": kern["state_rates"]})
-        self.P = pack(model, chambers, flow)
+        kernels = {"chamber_pressure": chambers[0].kernels["pressure"],
+                   "chamber_temperature": chambers[0].kernels["temperature"],
+                   "chamber_state_rates": chambers[0].kernels["state_rates"],
+                   "flow_mass_flow": kern["mass_flow"], "flow_state_rates": kern["state_rates"]}
+        self.module = _assembly(kernels)
+        self.P = pack(model, chambers, flow, _codes(kernels) or (0, 0))
         self.n = model.n
         self._rates = np.zeros(self.n)
         self._J = np.zeros((self.n, self.n + 2))

@@ -401,3 +401,60 @@ def heat_transfer_state_rates(m, V, q, power, par, out):
     out[0, 3] = 1.0 / (mc * T)
     out[0, 4] = -hA * T_s / (mc * T) - r * T_s / T
 
+
+
+# --- the built-in laws by code: one compiled assembly serves them all --------------------------------
+#: The built-in flow laws' kernels ``(mass_flow, state_rates)``, by code (the index).
+BUILTIN_FLOW = ((poiseuille_mass_flow, no_state_rates), (laminar_inertance_mass_flow, laminar_inertance_state_rates),
+                (pipe_mass_flow, no_state_rates), (pipe_inertance_mass_flow, pipe_inertance_state_rates),
+                (orifice_mass_flow, no_state_rates))
+#: The built-in chamber laws' kernels ``(pressure, temperature, state_rates)``, by code.
+BUILTIN_CHAMBER = ((isothermal_pressure, no_temperature, no_chamber_state_rates),
+                   (polytropic_pressure, no_temperature, no_chamber_state_rates),
+                   (heat_transfer_pressure, heat_transfer_temperature, heat_transfer_state_rates))
+
+
+@_jit
+def builtin_flow_mass_flow(code, p_up, p_down, q, T, par, out):
+    """The built-in flow law ``code`` (:data:`BUILTIN_FLOW`)."""
+    if code == 0:
+        poiseuille_mass_flow(p_up, p_down, q, T, par, out)
+    elif code == 1:
+        laminar_inertance_mass_flow(p_up, p_down, q, T, par, out)
+    elif code == 2:
+        pipe_mass_flow(p_up, p_down, q, T, par, out)
+    elif code == 3:
+        pipe_inertance_mass_flow(p_up, p_down, q, T, par, out)
+    else:
+        orifice_mass_flow(p_up, p_down, q, T, par, out)
+
+
+@_jit
+def builtin_flow_state_rates(code, p_up, p_down, q, T, par, out):
+    if code == 1:
+        laminar_inertance_state_rates(p_up, p_down, q, T, par, out)
+    elif code == 3:
+        pipe_inertance_state_rates(p_up, p_down, q, T, par, out)
+
+
+@_jit
+def builtin_chamber_pressure(code, m, V, q, par, out):
+    """The built-in chamber law ``code`` (:data:`BUILTIN_CHAMBER`)."""
+    if code == 0:
+        isothermal_pressure(m, V, q, par, out)
+    elif code == 1:
+        polytropic_pressure(m, V, q, par, out)
+    else:
+        heat_transfer_pressure(m, V, q, par, out)
+
+
+@_jit
+def builtin_chamber_temperature(code, m, V, q, par, out):
+    if code == 2:
+        heat_transfer_temperature(m, V, q, par, out)
+
+
+@_jit
+def builtin_chamber_state_rates(code, m, V, q, power, par, out):
+    if code == 2:
+        heat_transfer_state_rates(m, V, q, power, par, out)

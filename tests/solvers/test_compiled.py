@@ -1,0 +1,276 @@
+"""The compiled engine (issue 18, item 2): the compiled right-hand side and Jacobian against the
+Python core (the reference) for every built-in flow and chamber law, and the CVODE engine against
+scipy's on the same runs."""
+
+from __future__ import annotations
+
+import tomllib
+
+import numpy as np
+import pytest
+from numba import njit
+
+import airspring as air
+from airspring.errors import InputError, SimulationError
+from airspring.io.config import load_config, parse_config
+from airspring.model.compiled import CompiledModel, unsupported
+from airspring.model.core import Model
+from airspring.model.vehicle import Damper
+from airspring.physics import kernels
+from airspring.physics.flow import PipeFlow
+from airspring.physics.registry import Compiled
+from airspring.signals.excitation import Sine, Step
+from airspring.solvers.simulate import SolverOptions, engine_for, simulate
+
+BASE = """
+[spring]
+height = "250 mm"
+volume = "6 L"
+area = "400 cm^2"
+area_slope = "-0.05 m^2/m"
+min_height = "200 mm"
+max_height = "300 mm"
+[load]
+mass = "2039 kg"
+pressure = "5 bar"
+"""
+TANK = '[reservoir]\nvolume = "20 L"\n'
+PIPES = {
+    "nieto2008": TANK + '[pipe]\nlaw = "nieto2008"\nrestriction = "1e-7 m^3/(Pa*s)"\n',
+    "nieto2008-geometry": TANK + '[pipe]\nlaw = "nieto2008"\ndiameter = "3 mm"\nlength = "1 m"\n',
+    "laminar": TANK + '[pipe]\nlaw = "laminar"\ndiameter = "3 mm"\nlength = "1 m"\n',
+    "laminar-inertance": TANK + '[pipe]\nlaw = "laminar"\ndiameter = "3 mm"\nlength = "1 m"\ninertance = true\n',
+    "pipe": TANK + '[pipe]\ndiameter = "10 mm"\nlength = "1.5 m"\ninertance = false\n',
+    "pipe-inertance": TANK + '[pipe]\ndiameter = "10 mm"\nlength = "1.5 m"\n',
+    "orifice": TANK + '[pipe]\nlaw = "orifice"\nsonic_conductance = "2.5 dm^3/(s*bar)"\ncritical_pressure_ratio = 0.3\n',
+    "closed": "",
+}
+GASES = {
+    "isothermal": "",
+    "polytropic": '[gas]\nthermal = "polytropic"\npolytropic_index = 1.3\n',
+    "adiabatic": '[gas]\nthermal = "adiabatic"\n',
+    "heat_transfer": '[gas]\nthermal = "heat_transfer"\n',
+}
+TABLE = Damper(velocity=(-1.0, -0.2, 0.0, 0.1, 0.5), force=(-8000.0, -2000.0, 0.0, 2500.0, 9000.0))
+
+
+def suspension(pipe: str, gas: str, damper=None, stops: bool = False):
+    text = BASE + PIPES[pipe] + GASES[gas]
+    if gas == "heat_transfer":  # each chamber with its own time constant
+        text = text.replace('max_height = "300 mm"', 'max_height = "300 mm"\nthermal_time_constant = "2 s"')
+        text = text.replace('[reservoir]\nvolume = "20 L"', '[reservoir]\nvolume = "20 L"\nthermal_time_constant = "5 s"')
+    if stops:
+        text += "[stops]\n"
+    s = parse_config(tomllib.loads(text))
+    if damper == "linear":
+        s = s.replace(damper=Damper(coefficient=3000.0))
+    elif damper == "table":
+        s = s.replace(damper=TABLE)
+    return s
+
+
+def _reference(model, u, e, ed):
+    ev = model.evaluate(u[None], np.array([e]), edot=np.array([ed]), jacobian=True, want_signals=False)
+    rate = ev.input_rate_jacobian[0] if ev.input_rate_jacobian is not None else np.zeros(model.n)
+    return ev.rates[0], np.column_stack([ev.jacobian[0], ev.input_jacobian[0], rate])
+
+
+@pytest.mark.parametrize("gas", list(GASES))
+@pytest.mark.parametrize("pipe", list(PIPES))
+def test_compiled_rhs_and_jacobian_match_the_core(pipe, gas):
+    """Rates and d(rates)/d(u, e, edot) to 1e-12 relative (per entry) on random states: both rigs,
+    without and with a linear or tabulated damper and the stops; states include chamber pressures
+    0.3 of the other's, so the pipe law chokes."""
+    rng = np.random.default_rng(abs(hash((pipe, gas))) % 2**32)
+    for rig in ("mass", "stiffness"):
+        for damper, stops in ((None, False), ("linear", True), ("table", True)):
+            model = Model([suspension(pipe, gas, damper, stops)], rig)
+            assert unsupported(model) is None
+            cm = CompiledModel(model)
+            u0, sc = model.equilibrium()[0], model.scales()[0]
+            cm_idx = model.layout.chamber_mass
+            for k in range(5):
+                u = u0 + sc * rng.normal(size=u0.size) * (0.05 if k else 0.0)
+                if rig == "mass":
+                    u[0] = 0.02 * rng.normal()
+                if k >= 3 and len(cm_idx) > 1:
+                    u[cm_idx[k - 3]] *= 0.3
+                e, ed = 0.01 * rng.normal(), 0.3 * rng.normal()
+                r_ref, J_ref = _reference(model, u, e, ed)
+                r, J = cm.evaluate(u, e, ed, jacobian=True)
+                tiny = 1e-300 + 1e-14 * np.abs(r_ref).max()
+                assert np.all(np.abs(r - r_ref) <= 1e-12 * np.abs(r_ref) + tiny), (rig, damper, k)
+                row = 1e-13 * np.abs(J_ref).max(axis=1, keepdims=True) + 1e-300
+                assert np.all(np.abs(J - J_ref) <= 1e-12 * np.abs(J_ref) + row), (rig, damper, k)
+
+
+def test_height_kernel():
+    model = Model([suspension("pipe", "isothermal")], "mass")
+    cm = CompiledModel(model)
+    u = model.equilibrium()[0]
+    u[0] = 3e-3
+    assert cm.height(u, 1e-3) == pytest.approx(float(model.height(u[None], np.array([1e-3]))[0]), rel=1e-15)
+
+
+@pytest.mark.parametrize("pipe,gas", [("pipe-inertance", "isothermal"), ("orifice", "heat_transfer"),
+                                      pytest.param("pipe", "polytropic", marks=pytest.mark.acceptance),
+                                      ("laminar", "adiabatic")])
+def test_compiled_engine_agrees_with_scipy(pipe, gas):
+    """A 10 mm step over 0.4 s at rtol 1e-8: the compiled engine within 1e-5 of the motion's size of
+    a tight scipy reference (rtol 1e-10), as the scipy engine is; the same result fields."""
+    s = suspension(pipe, gas, "linear", True)
+    t = np.linspace(0.0, 0.4, 81)
+    a = simulate(s, Step(0.01), 0.4, t_eval=t, options=SolverOptions(engine="compiled"), warn=False)
+    ref = simulate(s, Step(0.01), 0.4, t_eval=t, options=SolverOptions(engine="scipy", rtol=1e-10, atol=1e-12),
+                   warn=False)
+    assert a.nfev > 0 and a.state_names == ref.state_names and a.rig == ref.rig == "mass"
+    assert np.max(np.abs(a.x - ref.x)) < 1e-5 * np.max(np.abs(ref.x))
+    assert np.max(np.abs(a.ps - ref.ps)) < 1e-5 * np.ptp(ref.ps)
+    assert (a.ts is None) == (ref.ts is None)
+    # the exact air balance: the air mass is a sum of states
+    assert np.max(np.abs(a.air_mass / a.air_mass[0] - 1.0)) < 1e-12
+
+
+def test_compiled_engine_on_the_stiffness_rig_and_a_closed_spring():
+    for pipe in ("closed", "laminar-inertance"):
+        s = suspension(pipe, "isothermal", "table", True)
+        ex = Sine(amplitude=0.02, frequency=1.5)
+        t = np.linspace(0.0, 1.0, 201)
+        a, b = (simulate(s, ex, 1.0, rig="stiffness", t_eval=t, options=SolverOptions(engine=eng), warn=False)
+                for eng in ("compiled", "scipy"))
+        assert np.max(np.abs(a.force - b.force)) < 1e-6 * np.ptp(b.force)
+
+
+def test_stroke_limit_stops_both_engines_alike():
+    """A sine on the stiffness rig past V_s(z) = 0 (z = 100 mm): both engines stop at the crossing
+    with the same error, naming the height and the time."""
+    s = suspension("nieto2008", "isothermal")
+    ex = Sine(amplitude=0.2, frequency=1.0)
+    times = {}
+    for eng in ("compiled", "scipy"):
+        with pytest.raises(SimulationError, match="left the physical range") as err:
+            simulate(s, ex, 1.0, rig="stiffness", options=SolverOptions(engine=eng), warn=False)
+        times[eng] = err.value.outside["time"]
+    t_cross = 0.5 + np.arcsin((0.15 - 1e-6) / 0.2) / (2 * np.pi)  # z0 - V0/kappa = 100 mm
+    assert times["compiled"] == pytest.approx(t_cross, abs=1e-6)
+    assert times["compiled"] == pytest.approx(times["scipy"], abs=1e-6)
+
+
+def test_validity_checks_see_the_solver_steps():
+    """The 4 mm pipe's flow peaks between 0.1 s output samples after a step (tests/solvers/
+    test_nonlinear.py): the compiled engine's steps show it too."""
+    s = load_config("nieto2008").replace(pipes=(air.Pipe(name="mid", diameter=4e-3, length=1.0, law="nieto2008"),))
+    with pytest.warns(air.ValidityWarning, match=r"Reynolds number up to \d+ \(> 2300\)"):
+        res = simulate(s, Step(3e-4, time=0.55), 1.0, n_points=11, options=SolverOptions(engine="compiled"))
+    assert res.reynolds.max() < 2300  # the samples alone would not show it
+
+
+def test_engine_option_and_fallbacks():
+    with pytest.raises(InputError, match="engine = 'fast'"):
+        SolverOptions(engine="fast")
+    rig = load_config("nieto2008").with_pipe("cr1e-6")
+    mass = Model([rig], "mass")
+    assert engine_for(mass, SolverOptions()) == "compiled"
+    assert engine_for(mass, SolverOptions(engine="scipy")) == "scipy"
+    assert engine_for(Model([rig], "stiffness"), SolverOptions()) == "compiled"
+    batch = Model([rig] * 2, "mass")
+    assert engine_for(batch, SolverOptions()) == "scipy"  # a batch without output times
+    assert engine_for(batch, SolverOptions(), t_eval=np.linspace(0, 1, 3)) == "compiled"
+
+
+def test_quarter_car_stays_on_scipy():
+    from pathlib import Path
+
+    qc = load_config(Path(__file__).parents[2] / "examples" / "quarter_car.toml").with_pipe("cr1e-6")
+    model = Model([qc], "quarter")
+    assert "rig 'quarter'" in unsupported(model)
+    assert engine_for(model, SolverOptions()) == "scipy"
+    with pytest.raises(InputError, match="engine = 'compiled': not available.*rig 'quarter'"):
+        engine_for(model, SolverOptions(engine="compiled"))
+
+
+class Leak(air.FlowLaw):
+    """Linear leak ``mdot = G (P_up - P_down)``, no compiled form."""
+
+    parameters = {"conductance": air.Param("kg/(s*Pa)", doc="G")}
+
+    def __init__(self, conductance):
+        self.conductance = conductance
+
+    def mass_flow(self, p_up, p_down, q=()):
+        g = self.conductance
+        return g * (p_up - p_down), g + 0.0 * p_up, -g + 0.0 * p_up, None
+
+
+class SlowPipe(PipeFlow):
+    """A plug-in subclass of a built-in law that changes its flow: the inherited compiled form must
+    not be used."""
+
+    @classmethod
+    def law_class(cls, pipe):
+        return cls
+
+    def mass_flow(self, p_up, p_down, q=(), T=None):
+        out = super().mass_flow(p_up, p_down, q, T)
+        return (0.5 * out[0], 0.5 * out[1], 0.5 * out[2]) + tuple(out[3:])
+
+
+def test_plug_in_laws_without_a_compiled_form_march_through_the_core():
+    air.register_flow_law("test-jit-leak", Leak)
+    air.register_flow_law("test-jit-slow", SlowPipe)
+    try:
+        base = load_config("nieto2008")
+        leak = base.replace(pipes=(air.Pipe("leak", law="test-jit-leak", parameters={"conductance": 3e-7}),))
+        slow = base.replace(pipes=(air.Pipe("slow", law="test-jit-slow", diameter=4e-3, length=1.0,
+                                            parameters={"inertance": 0.0}),))
+        for s, name in ((leak, "Leak"), (slow, "SlowPipe")):
+            model = Model([s], "mass")
+            assert unsupported(model) == f"flow law {name} has no compiled form"
+            assert engine_for(model, SolverOptions()) == "scipy"
+            r = simulate(s, Step(1e-3), 0.2, n_points=21, warn=False)
+            assert r.success
+    finally:
+        air.FLOW_LAWS.unregister("test-jit-leak")
+        air.FLOW_LAWS.unregister("test-jit-slow")
+
+
+@njit(cache=True)
+def leak_mass_flow(p_up, p_down, q, T, par, out):
+    """The compiled form of :class:`Leak`: ``out = [mdot, d_up, d_down, d_T]``, par = [G]."""
+    g = par[0]
+    out[0] = g * (p_up - p_down)
+    out[1] = g
+    out[2] = -g
+    out[3] = 0.0
+
+
+class FastLeak(Leak):
+    """:class:`Leak` with a compiled form: the fast path of a plug-in law (README, "Adding a law")."""
+
+    def compiled(self):
+        return Compiled({"mass_flow": leak_mass_flow, "state_rates": kernels.no_state_rates},
+                        self._floats("conductance"))
+
+
+@pytest.mark.acceptance  # compiles a new assembly for the plug-in's kernel on a cold cache (~20 s)
+def test_plug_in_law_with_a_compiled_form_takes_the_fast_path():
+    air.register_flow_law("test-jit-fast-leak", FastLeak)
+    try:
+        s = load_config("nieto2008").replace(
+            pipes=(air.Pipe("leak", law="test-jit-fast-leak", parameters={"conductance": 3e-7}),))
+        model = Model([s], "mass")
+        assert unsupported(model) is None and engine_for(model, SolverOptions()) == "compiled"
+        cm = CompiledModel(model)
+        assert cm.module.__name__.startswith("airspring_assembly_")  # its own assembly, not the built-in one
+        u = model.equilibrium()[0]
+        u[model.layout.chamber_mass[1]] *= 0.99
+        r_ref, J_ref = _reference(model, u, 1e-3, 0.0)
+        r, J = cm.evaluate(u, 1e-3, 0.0, jacobian=True)
+        assert np.allclose(r, r_ref, rtol=1e-12, atol=1e-14 * np.abs(r_ref).max())
+        assert np.allclose(J, J_ref, rtol=1e-12, atol=1e-14 * np.abs(J_ref).max())
+        t = np.linspace(0, 0.5, 51)
+        a, b = (simulate(s, Step(1e-3), 0.5, t_eval=t, options=SolverOptions(engine=eng), warn=False)
+                for eng in ("compiled", "scipy"))
+        assert np.max(np.abs(a.x - b.x)) < 1e-5 * np.max(np.abs(b.x))
+    finally:
+        air.FLOW_LAWS.unregister("test-jit-fast-leak")
