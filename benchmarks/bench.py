@@ -20,6 +20,10 @@ Cases (issue "Fast periodic steady states"):
    (the thermal modes are slow: minutes a point), so it runs on every 10th frequency (every 15th
    with ``--quick``) and its time is scaled by the periods marched (said in the report); the
    reference (time marching at rtol 1e-10) is on the same frequencies.
+8. time marching at compiled speed (issue 18): the bus spring's 10 mm step, 20 s, on hand-written
+   code of its equations (numba + CVODE, CasADi + CVODES, numba + scipy Radau) and on airspring's
+   two engines (compiled, scipy) end to end, with the step command's computation
+   (``benchmarks/case8_compiled.py``).
 
 The baseline of cases 1 and 2 is what one would write by hand with SciPy: for each pipe and
 frequency one ``solve_ivp`` (Radau, rtol 1e-8, the model's analytic Jacobian) from static
@@ -57,6 +61,7 @@ HERE = Path(__file__).parent
 sys.path.insert(0, str(HERE))
 
 import startup  # noqa: E402  (benchmarks/startup.py, case 6)
+import case8_compiled  # noqa: E402  (benchmarks/case8_compiled.py, case 8)
 
 
 # --- the straightforward baseline ---------------------------------------------------------------
@@ -375,10 +380,10 @@ def _sec7(r, quick, sizes):
             "marched): the turbulent friction G|G| makes the harmonics decay algebraically.", ""]
 
 
-_SECTIONS = {1: _sec12, 3: _sec3, 4: _sec4, 5: _sec5, 6: _sec6, 7: _sec7}
+_SECTIONS = {1: _sec12, 3: _sec3, 4: _sec4, 5: _sec5, 6: _sec6, 7: _sec7, 8: lambda r, q, s: case8_compiled.section(r["case8"])}
 
 
-CASES = (1, 2, 3, 4, 5, 6, 7)
+CASES = (1, 2, 3, 4, 5, 6, 7, 8)
 
 
 def _cases(text: str) -> list[int]:
@@ -401,7 +406,7 @@ def main():
     sizes = [100, 1000] if args.quick else [100, 1000, 10000]
     run = {1: lambda: case_frequency("stiffness", args.quick), 2: lambda: case_frequency("transmissibility", args.quick),
            3: case_reproduce, 4: case_linear, 5: lambda: case_sweep(sizes), 6: startup.measure,
-           7: lambda: case_richest(args.quick)}
+           7: lambda: case_richest(args.quick), 8: case8_compiled.measure}
     r = {}
     for k in args.cases:
         key = f"case{k}"
