@@ -5,6 +5,7 @@ scipy's on the same runs."""
 from __future__ import annotations
 
 import tomllib
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -178,14 +179,57 @@ def test_engine_option_and_fallbacks():
     assert engine_for(batch, SolverOptions(), t_eval=np.linspace(0, 1, 3)) == "compiled"
 
 
-def test_quarter_car_stays_on_scipy():
-    from pathlib import Path
+QUARTER = Path(__file__).parents[2] / "examples" / "quarter_car.toml"
 
-    qc = load_config(Path(__file__).parents[2] / "examples" / "quarter_car.toml").with_pipe("cr1e-6")
-    model = Model([qc], "quarter")
-    assert "rig 'quarter'" in unsupported(model)
+
+@pytest.mark.parametrize("damper", ["linear", "table"])
+def test_compiled_quarter_car_matches_the_core(damper):
+    """The quarter car (body, wheel, one-sided tyre with damping, damper, stops): rates and
+    Jacobian to 1e-12, the tyre on the road and lifted off it."""
+    qc = load_config(QUARTER).with_pipe("cr1e-6")
+    if damper == "table":
+        qc = qc.replace(damper=TABLE)
+    for s in (qc, qc.replace(pipes=(air.Pipe("pipe", diameter=4e-3, length=1.0),))):
+        model = Model([s], "quarter")
+        assert unsupported(model) is None
+        cm = CompiledModel(model)
+        rng = np.random.default_rng(7)
+        u0, sc = model.equilibrium()[0], model.scales()[0]
+        for k in range(6):
+            u = u0 + sc * rng.normal(size=u0.size) * 0.05
+            u[:4] = 0.01 * rng.normal(size=4)
+            u[2] = 0.05 if k % 2 else u[2]  # the wheel 50 mm up: the tyre off the road
+            e, ed = 0.01 * rng.normal(), 0.3 * rng.normal()
+            r_ref, J_ref = _reference(model, u, e, ed)
+            r, J = cm.evaluate(u, e, ed, jacobian=True)
+            assert np.all(np.abs(r - r_ref) <= 1e-12 * np.abs(r_ref) + 1e-14 * np.abs(r_ref).max()), k
+            row = 1e-13 * np.abs(J_ref).max(axis=1, keepdims=True) + 1e-300
+            assert np.all(np.abs(J - J_ref) <= 1e-12 * np.abs(J_ref) + row), k
+        assert cm.height(u, e) == pytest.approx(float(model.height(u[None], np.array([e]))[0]), rel=1e-15)
+
+
+def test_compiled_road_run_agrees_with_scipy():
+    """A 1.5 s class-C road run of the quarter car (tyre damping: the road's rate as input) on both
+    engines, within 1e-5 of the travel's size of a tight scipy reference."""
+    from airspring.signals.road import RoadExcitation
+
+    qc = load_config(QUARTER).with_pipe("cr1e-6")
+    ex = RoadExcitation("C", 20.0, 1.5, seed=3)
+    t = np.linspace(0.0, 1.5, 301)
+    a = simulate(qc, ex, 1.5, rig="quarter", t_eval=t, options=SolverOptions(engine="compiled"), warn=False)
+    ref = simulate(qc, ex, 1.5, rig="quarter", t_eval=t,
+                   options=SolverOptions(method="BDF", engine="scipy", rtol=1e-10, atol=1e-12), warn=False)
+    travel = ref.signals["travel"]
+    assert np.max(np.abs(a.signals["travel"] - travel)) < 1e-5 * np.max(np.abs(travel))
+    assert np.max(np.abs(a.signals["tyre_force"] - ref.signals["tyre_force"])) < 1e-5 * np.ptp(ref.signals["tyre_force"])
+
+
+def test_levelling_valve_stays_on_scipy():
+    qc = load_config(QUARTER).with_pipe("cr1e-6")
+    model = Model([qc], "quarter", levelling=True)
+    assert unsupported(model) == "the levelling valve"
     assert engine_for(model, SolverOptions()) == "scipy"
-    with pytest.raises(InputError, match="engine = 'compiled': not available.*rig 'quarter'"):
+    with pytest.raises(InputError, match="engine = 'compiled': not available.*levelling valve"):
         engine_for(model, SolverOptions(engine="compiled"))
 
 

@@ -41,6 +41,8 @@ def height(u, e, P):
     """Spring height z [m] of states u at input e."""
     if P[0] == 0.0:
         return P[int(P[8])] + u[0] - e
+    if P[0] == 2.0:
+        return P[int(P[8])] + u[0] - u[2]
     return P[int(P[8])] + e
 
 
@@ -92,6 +94,7 @@ def evaluate(u, e, ed, P, rates, J, want):
     n = u.size
     N = n + 2
     mass_rig = P[0] == 0.0
+    quarter = P[0] == 2.0
     nch = int(P[1])
     thermal = P[2] > 0.0
     hot = P[3] > 0.0
@@ -115,6 +118,11 @@ def evaluate(u, e, ed, P, rates, J, want):
         z = P[orig] + u[0] - e
         gz[0] = 1.0
         gz[n] = -1.0
+    elif quarter:  # QuarterCarRig: z = z0 + x - x_w
+        nr = 4
+        z = P[orig] + u[0] - u[2]
+        gz[0] = 1.0
+        gz[2] = -1.0
     else:
         nr = 0
         z = P[orig] + e
@@ -250,13 +258,17 @@ def evaluate(u, e, ed, P, rates, J, want):
     if dkind > 0:
         if mass_rig:
             zd, dzd_u, dzd_ed = u[1] - ed, 1.0, -1.0
+        elif quarter:
+            zd, dzd_u, dzd_ed = u[1] - u[3], 1.0, 0.0
         else:
             zd, dzd_u, dzd_ed = ed, 0.0, 1.0
         Fd, dFd = _damper(zd, P, oel)
         F -= Fd
         if want:
-            if mass_rig:
+            if mass_rig or quarter:
                 gF[1] -= dFd * dzd_u
+            if quarter:
+                gF[3] += dFd
             gF[n + 1] -= dFd * dzd_ed
     if stops:
         Fs, dFs = _stops(z, P[oel + 1], P[oel + 2], P[oel + 3], P[oel + 4])
@@ -264,7 +276,7 @@ def evaluate(u, e, ed, P, rates, J, want):
         if want:
             for j in range(N):
                 gF[j] += dFs * gz[j]
-    if mass_rig:
+    if mass_rig or quarter:
         M = P[orig + 1]
         rates[0] = u[1]
         rates[1] = F / M - P[orig + 2]
@@ -272,4 +284,18 @@ def evaluate(u, e, ed, P, rates, J, want):
             J[0, 1] = 1.0
             for j in range(N):
                 J[1, j] = gF[j] / M
+    if quarter:  # the wheel on its one-sided tyre: F_t = max(0, F_t0 + k_t (y - x_w) + c_t (dy/dt - v_w))
+        mw, kt, ct, Ft0 = P[orig + 3], P[orig + 4], P[orig + 5], P[orig + 6]
+        raw = Ft0 + kt * (e - u[2]) + ct * (ed - u[3])
+        on = 1.0 if raw > 0.0 else 0.0
+        rates[2] = u[3]
+        rates[3] = (raw * on - F) / mw - P[orig + 2]
+        if want:
+            J[2, 3] = 1.0
+            for j in range(N):
+                J[3, j] = -gF[j] / mw
+            J[3, 2] += -on * kt / mw
+            J[3, 3] += -on * ct / mw
+            J[3, n] += on * kt / mw
+            J[3, n + 1] += on * ct / mw
     return F

@@ -11,7 +11,7 @@ bound to them is written into the cache directory and compiled once the same way
 
 On the compiled path (:func:`unsupported` says why a model is not):
 
-* rigs: ``mass`` and ``stiffness`` (not yet the quarter car);
+* rigs: ``mass``, ``stiffness`` and ``quarter`` (the quarter car, its one-sided tyre);
 * a spring with linear ``A_s(z)``, ``V_s(z)`` (not a characterization table), closed or with one
   pipe to a reservoir; no levelling valve;
 * every chamber and flow law with a compiled form: all the built-in ones (isothermal,
@@ -58,8 +58,8 @@ def _compiled_form(law, methods):
 
 def unsupported(model) -> str | None:
     """Why ``model`` (:class:`~airspring.model.core.Model`) cannot use the compiled engine, or None."""
-    if model.rig.name not in ("mass", "stiffness"):
-        return f"rig {model.rig.name!r} (the compiled engine has the mass and stiffness rigs)"
+    if model.rig.name not in ("mass", "stiffness", "quarter"):
+        return f"rig {model.rig.name!r} (the compiled engine has the mass and stiffness rigs and the quarter car)"
     if not model.geometry.linear:
         return "a characterization table of the spring (the compiled engine has linear A_s(z), V_s(z))"
     if model.levelling is not None:
@@ -162,7 +162,9 @@ def pack(model, chamber_forms, flow_form, codes=(0, 0)) -> np.ndarray:
 
     rig, geo, el = model.rig, model.geometry, model.elements
     f0 = lambda x: float(np.asarray(x, float).reshape(-1)[0])  # noqa: E731
-    rig_block = [f0(rig.z0)] + ([f0(rig.M), f0(rig.g)] if rig.name == "mass" else [])
+    rig_block = [f0(rig.z0)] + ([f0(rig.M), f0(rig.g)] if rig.name in ("mass", "quarter") else [])
+    if rig.name == "quarter":
+        rig_block += [f0(rig.mw), f0(rig.kt), f0(rig.ct), f0(rig.Ft0)]
     geo_block = [f0(geo.z0), f0(geo.A0), f0(geo.lam), f0(geo.V0), f0(geo.kap)]
     c0 = list(chamber_forms[0].params)
     c1 = list(chamber_forms[1].params) if len(chamber_forms) > 1 else []
@@ -189,7 +191,7 @@ def pack(model, chamber_forms, flow_form, codes=(0, 0)) -> np.ndarray:
     for b in blocks:
         offs.append(o)
         o += len(b)
-    head = [0.0 if rig.name == "mass" else 1.0, float(len(model.chamber_laws)), float(thermal), float(hot),
+    head = [{"mass": 0.0, "stiffness": 1.0, "quarter": 2.0}[rig.name], float(len(model.chamber_laws)), float(thermal), float(hot),
             float(dkind), float(el.stops), float(len(claw.state_names)),
             float(len(flaw.state_names)) if flaw is not None else 0.0, *map(float, offs), float(model.n),
             float(codes[0]), float(codes[1])]

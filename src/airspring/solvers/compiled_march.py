@@ -61,7 +61,7 @@ def march_compiled(core, excitations, t_span, u0, *, options, t_eval, outside, f
         ex = excitations[k]
         e_of, ed_of, constant = scalar_input(ex)
         z0 = float(one.rig.z0[0])
-        mass_rig = one.rig.name == "mass"
+        rig_kind = one.rig.name
         lo, hi = float(lo_all[k]), float(hi_all[k])
         max_step = options.max_step or ex.max_step()
         buf, rates_tmp, Jbuf = np.empty(n), np.empty(n), np.zeros((n, n + 2))
@@ -101,8 +101,9 @@ def march_compiled(core, excitations, t_span, u0, *, options, t_eval, outside, f
                 kern(buf, e, ed, P, rates_tmp, Jbuf, True)
                 JJ[:, :] = Jbuf[:, :n]
 
-            def event(t, yy, g):  # the rig's height (MassRig/StiffnessRig.height), in Python floats
-                zz = z0 + yy[0] - inputs(t)[0] if mass_rig else z0 + inputs(t)[0]
+            def event(t, yy, g):  # the rig's height (Rig.height), in Python floats
+                zz = (z0 + yy[0] - inputs(t)[0] if rig_kind == "mass" else z0 + yy[0] - yy[2] if rig_kind == "quarter"
+                      else z0 + inputs(t)[0])
                 g[0] = min(zz - lo, hi - zz)
                 if k == 0:  # CVODE evaluates it at every step: the states there, for the validity checks
                     step_t.append(t)
