@@ -4,7 +4,7 @@ The Python core (:meth:`airspring.model.core.Model.evaluate`) stays the referenc
 fast form for the time-marching engine ``"compiled"`` (:func:`airspring.solvers.simulate.march`).
 It is assembled from the laws' compiled forms (:meth:`airspring.physics.registry.Law.compiled`:
 numba kernels with fixed signatures and a packed parameter vector,
-:mod:`airspring.physics.kernels`) by :mod:`airspring.model._assembly`, which serves all the
+:mod:`airspring.physics.kernels`) by :mod:`airspring.model.assembly`, which serves all the
 built-in laws (by code) and is compiled once and cached on disk by numba (``cache=True``): later
 runs load machine code instead of compiling. For a plug-in law's kernels a copy of that module
 bound to them is written into the cache directory and compiled once the same way.
@@ -111,17 +111,17 @@ def _codes(kernels: dict):
 
 
 def _assembly(kernels: dict):
-    """The assembly module for the kernels ``{slot: dispatcher}``: :mod:`._assembly` itself for
+    """The assembly module for the kernels ``{slot: dispatcher}``: :mod:`.assembly` itself for
     the built-in laws, else a copy of it bound to the given kernels (generated into
     :func:`cache_dir`, imported once per process)."""
     if _codes(kernels) is not None:
-        from . import _assembly as builtin
+        from . import assembly as builtin
 
         return builtin
     refs = tuple(_ref(kernels[s]) for s in _SLOTS)
     if refs in _MODULES:
         return _MODULES[refs]
-    from . import _assembly as template
+    from . import assembly as template
     import numba
 
     src = inspect.getsource(template)
@@ -157,8 +157,8 @@ def _assembly(kernels: dict):
 
 
 def pack(model, chamber_forms, flow_form, codes=(0, 0)) -> np.ndarray:
-    """The packed parameter vector P of design 0 of ``model`` (layout: :mod:`._assembly`)."""
-    from ._assembly import HEADER
+    """The packed parameter vector P of design 0 of ``model`` (layout: :mod:`.assembly`)."""
+    from .assembly import HEADER
 
     rig, geo, el = model.rig, model.geometry, model.elements
     f0 = lambda x: float(np.asarray(x, float).reshape(-1)[0])  # noqa: E731
