@@ -208,6 +208,7 @@ def test_compiled_quarter_car_matches_the_core(damper):
         assert cm.height(u, e) == pytest.approx(float(model.height(u[None], np.array([e]))[0]), rel=1e-15)
 
 
+@pytest.mark.acceptance  # the scipy reference at rtol 1e-10 takes minutes
 def test_compiled_road_run_agrees_with_scipy():
     """A 1.5 s class-C road run of the quarter car (tyre damping: the road's rate as input) on both
     engines, within 1e-5 of the travel's size of a tight scipy reference."""
