@@ -37,6 +37,13 @@ def scalar_input(ex):
     return (lambda t: float(ex(t))), ex.rate, False
 
 
+#: CVODE's tolerances are this factor of the options' rtol/atol: its variable-order BDF (order
+#: <= 5) controls the local error more loosely than scipy's Radau IIA (order 5) at the same rtol
+#: (on the bus step at rtol 1e-8: 1.8e-8 against 4e-10 from an rtol-1e-10 reference), so the
+#: compiled engine is held to at least the reference engine's accuracy for the same options.
+CVODE_TIGHTEN = 0.01
+
+
 def march_compiled(core, excitations, t_span, u0, *, options, t_eval, outside, failed):
     """:func:`~airspring.solvers.simulate.march` on the compiled engine (same arguments and
     returns; ``outside(k, z, t)`` and ``failed(when, why)`` build its errors)."""
@@ -116,7 +123,7 @@ def march_compiled(core, excitations, t_span, u0, *, options, t_eval, outside, f
                 keep = t_eval[(t_eval >= a) & ((t_eval <= b) if b == t1 else (t_eval < b))]
                 span = np.unique(np.concatenate([[a], keep, [b]]))
             ms = min(max_step, b - a)
-            solver = CVODE(rhs, method="BDF", rtol=options.rtol, atol=atol_all[k], jacfn=jac, eventsfn=event,
+            solver = CVODE(rhs, method="BDF", rtol=options.rtol * CVODE_TIGHTEN, atol=atol_all[k] * CVODE_TIGHTEN, jacfn=jac, eventsfn=event,
                            num_events=1, max_step=0.0 if not math.isfinite(ms) else ms, max_num_steps=10**7)
             try:
                 with np.errstate(all="ignore"):
