@@ -15,7 +15,12 @@ import numpy as np
 
 from ..model.core import Model
 
-__all__ = ["Collocation", "spectral_differentiation"]
+__all__ = ["Collocation", "spectral_differentiation", "spectral_derivative"]
+
+#: Above this many collocation points the spectral derivative in the residuals is applied by FFT
+#: (N log N) rather than by the dense matrix D (N^2); below, by D, as it always was (the results
+#: of the paper's cases stay bit for bit).
+FFT_POINTS = 400
 
 
 @lru_cache(maxsize=32)
@@ -34,6 +39,23 @@ def spectral_differentiation(N: int) -> np.ndarray:
     D[d == 0] = 0.0
     D.setflags(write=False)
     return D
+
+
+def spectral_derivative(X: np.ndarray, N: int) -> np.ndarray:
+    """d/dtheta of periodic samples ``X`` (last axis, N odd points of [0, 2 pi), endpoint
+    excluded) by FFT: ``irfft(i h rfft(X))``, the same as ``X @ D.T`` with D of
+    :func:`spectral_differentiation` (exact for trigonometric polynomials of degree < N/2), in
+    N log N operations."""
+    c = np.fft.rfft(X, axis=-1)
+    c *= 1j * np.arange(c.shape[-1])
+    return np.fft.irfft(c, n=N, axis=-1)
+
+
+def _derivative(X: np.ndarray, N: int) -> np.ndarray:
+    """d/dtheta along the last axis: by the matrix D up to :data:`FFT_POINTS` points, else by FFT."""
+    if N <= FFT_POINTS:
+        return X @ spectral_differentiation(N).T
+    return spectral_derivative(X, N)
 
 
 class Collocation:
@@ -108,9 +130,8 @@ class Collocation:
         B = Y.shape[0]
         W = np.empty((B, self.m, N))
         W[:, self.keep] = Y.reshape(B, self.m_red, N)
-        D = spectral_differentiation(N)
         for (x, v), alpha in zip(self.pairs, self.alpha):
-            W[:, v] = alpha[:B, None] * (W[:, x] @ D.T)
+            W[:, v] = alpha[:B, None] * _derivative(W[:, x], N)
         return W
 
     def states(self, Y, N):
@@ -128,18 +149,26 @@ class Collocation:
         dU = np.imag(X[:, None, :] * np.exp(1j * theta)[None, :, None]) / self.s[:, None, :]
         return (dU @ self.Q)[:, :, self.keep].transpose(0, 2, 1).reshape(self.B, self.m_red * N)
 
-    def circulant(self, N: int):
+    def circulant(self, N: int, blocks=None):
         """The inverse, harmonic by harmonic, of the collocation Jacobian linearized at the static
         state: constant in time there, so block-circulant, diagonal in the Fourier basis (D -> i h).
-        (B, H + 1, m_red, m_red) complex, or None where singular."""
+        (B, H + 1, m_red, m_red) complex, or None where singular.
+
+        ``blocks`` (B, m_red, m), optional: reduced point Jacobians constant in time to use in
+        place of the static state's (the preconditioner of the Newton-Krylov solve uses their
+        mean over the period)."""
         B, n, m, mr = self.B, self.n, self.m, self.m_red
-        ev = self.core.evaluate(self.u_eq, np.zeros(B), jacobian=True)
-        Jr = (ev.jacobian.reshape(B, 1, n * n) @ self.T).reshape(B, 1, mr, m)
+        if blocks is None:
+            ev = self.core.evaluate(self.u_eq, np.zeros(B), jacobian=True)
+            Jr = (ev.jacobian.reshape(B, 1, n * n) @ self.T).reshape(B, 1, mr, m)
+        else:
+            B = blocks.shape[0]
+            Jr = blocks[:, None]
         ih = 1j * np.arange((N - 1) // 2 + 1)[None, :, None, None]
         P = np.zeros((B, ih.shape[1], m, mr), complex)  # components from the unknowns, per harmonic
         P[:, :, self.keep, np.arange(mr)] = 1.0
         for (x, v), alpha in zip(self.pairs, self.alpha):
-            P[:, :, v, self.keep.index(x)] = alpha[:, None] * ih[0, :, 0, 0]
+            P[:, :, v, self.keep.index(x)] = alpha[:B, None] * ih[0, :, 0, 0]
         try:
             with np.errstate(all="ignore"):
                 Minv = np.linalg.inv(ih * P[:, :, self.rows, :] - Jr @ P)
@@ -147,26 +176,51 @@ class Collocation:
             return None
         return Minv if np.all(np.isfinite(Minv)) else None
 
-    def residual(self, Y, e, N, *, jacobian=False):
-        """Scaled collocation residuals (B, m_red N) and, with ``jacobian``, their Jacobian."""
+    def circulant_solve(self, Minv, R, N):
+        """``M^-1 R`` for residuals R (B, m_red N) with M^-1 of :meth:`circulant`: harmonic by
+        harmonic, two FFTs."""
+        B, mr = R.shape[0], self.m_red
+        Rh = np.fft.rfft(R.reshape(B, mr, N), axis=-1)
+        X = (Minv @ Rh.transpose(0, 2, 1)[..., None])[..., 0].transpose(0, 2, 1)
+        return np.fft.irfft(X, n=N, axis=-1).reshape(B, mr * N)
+
+    def jvp(self, Jr, V, N):
+        """The collocation Jacobian times V (B, m_red N), matrix-free: ``D v - blocks(df/du) v``
+        with the spectral derivative D by FFT and the reduced point Jacobians ``Jr`` (B, N,
+        m_red, m) of :meth:`residual` (``blocks=True``): N log N operations, no N^2 matrix."""
+        B, mr = V.shape[0], self.m_red
+        W = np.empty((B, self.m, N))
+        W[:, self.keep] = V.reshape(B, mr, N)
+        for (x, v), alpha in zip(self.pairs, self.alpha):
+            W[:, v] = alpha[:B, None] * spectral_derivative(W[:, x], N)
+        out = spectral_derivative(W[:, self.rows], N)
+        out -= (Jr @ W.transpose(0, 2, 1)[..., None])[..., 0].transpose(0, 2, 1)
+        return out.reshape(B, mr * N)
+
+    def residual(self, Y, e, N, *, jacobian=False, blocks=False):
+        """Scaled collocation residuals (B, m_red N) and, with ``jacobian``, their Jacobian (dense,
+        (B, m_red N, m_red N)); with ``blocks``, in its place the reduced point Jacobians (B, N,
+        m_red, m) that :meth:`jvp` takes."""
         B, n, m, mr = Y.shape[0], self.n, self.m, self.m_red
-        D = spectral_differentiation(N)
         W = self.expand(Y, N)
         U = self.u_eq[:B, None, :] + W.transpose(0, 2, 1) @ self.Sq[:B]
         core = self.repeated(N) if B == self.B else self.core.take(np.repeat(np.arange(B), N))
         # the input's rate by the spectral derivative, where a part (damper, tyre damping) uses it
-        edot = (self.w[:B, None] * (e @ D.T)).reshape(B * N) if self.core.uses_input_rate else None
+        edot = (self.w[:B, None] * _derivative(e, N)).reshape(B * N) if self.core.uses_input_rate else None
         with np.errstate(all="ignore"):
-            ev = core.evaluate(U.reshape(B * N, n), e.reshape(B * N), edot=edot, jacobian=jacobian)
+            ev = core.evaluate(U.reshape(B * N, n), e.reshape(B * N), edot=edot, jacobian=jacobian or blocks)
         F = ev.rates.reshape(B, N, n) @ self.Lt[:B]  # (B, N, m_red): the kept equations' rates
-        R = (W[:, self.rows].reshape(B * mr, N) @ D.T).reshape(B, mr, N) - F.transpose(0, 2, 1)
+        R = _derivative(W[:, self.rows].reshape(B * mr, N), N).reshape(B, mr, N) - F.transpose(0, 2, 1)
         R = R.reshape(B, mr * N)
         R[~ev.signals["physical"].reshape(B, N).all(axis=1)] = np.nan  # outside the physical domain
         # there is no root: the line search never steps there
-        if not jacobian:
+        if not (jacobian or blocks):
             return R, ev
         # the reduced blocks Q^T Jf Q (rows kept, all components) at every point: (B, N, m_red, m)
         Jr = (ev.jacobian.reshape(B, N, n * n) @ self.T[:B]).reshape(B, N, mr, m)
+        if not jacobian:
+            return R, ev, Jr
+        D = spectral_differentiation(N)
         K = _kron_select(N, tuple(self.rows), tuple(self.keep))  # D in the kept equations, (mr, N, mr, N)
         J = np.empty((B, mr, N, mr, N))
         xcols = [self.keep.index(x) for x, _ in self.pairs]

@@ -89,7 +89,7 @@ class HarmonicOptions:
     """
 
     harmonics: int = 12
-    max_harmonics: int = 192
+    max_harmonics: int = 768
     newton_tol: float = 1e-11
     tail_tol: float = 1e-9
     first_harmonic_tol: float = 1e-6
@@ -197,7 +197,7 @@ def _solve(p: Collocation, e, N, Y0, opts: HarmonicOptions):
         Y, start, ok, iters = _chord(p, e, N, Y0, opts)
         rest = np.flatnonzero(~ok)
         if rest.size:
-            Yr, okr, itr = _newton(_sub(p, rest), e[rest], N, start[rest], opts)
+            Yr, okr, itr = _newton(_sub(p, rest), e[rest], N, start[rest], opts, krylov=_krylov(p, N))
             Y[rest], ok[rest], iters[rest] = Yr, okr, iters[rest] + itr
         return Y, ok, iters
 
@@ -260,8 +260,98 @@ def _sub(p: Collocation, idx) -> Collocation:
     return p if idx.size == p.B else p.take(idx)
 
 
-def _newton(p: Collocation, e, N, Y0, opts: HarmonicOptions):
-    """Damped Newton (see :func:`_solve`): ``(Y, converged, iterations)``."""
+#: Unknowns per problem above which Newton's linear systems are solved matrix-free (GMRES) rather
+#: than by dense LU: dense LU costs (m_red N)^3, GMRES about m_red N log N a product (measured on the bus spring, 60 points: 2 s against 22 s with dense LU up to 192 harmonics).
+DENSE_MAX = 300
+
+
+def _krylov(p: Collocation, N: int) -> bool:
+    """Whether the problems of ``p`` at N points are solved by Newton-Krylov (:func:`_gmres`)."""
+    return p.m_red * N > DENSE_MAX
+
+
+def _gmres(matvec, precond, b, *, rtol: float = 1e-10, restart: int = 30, restarts: int = 8):
+    """Batched right-preconditioned GMRES(restart) for B systems ``A x = b`` (b: (B, n)).
+
+    ``matvec`` and ``precond`` map (B, n) to (B, n): A and the preconditioner's inverse M^-1;
+    GMRES minimizes ``|b - A M^-1 z|`` over the Krylov space of ``A M^-1`` (Arnoldi with modified
+    Gram-Schmidt, Givens rotations per system; Saad, *Iterative Methods for Sparse Linear
+    Systems*, 2nd ed., alg. 6.9 and sec. 9.3.2) and returns ``x = M^-1 z`` where every system's
+    residual is below ``rtol |b|`` or the restarts ran out. The systems are iterated together
+    (a product costs one batched FFT), each stops contributing once converged.
+    """
+    B, n = b.shape
+    x = np.zeros_like(b)
+    bnorm = np.linalg.norm(b, axis=1)
+    target = rtol * bnorm
+    r = b.copy()
+    for _ in range(restarts):
+        beta = np.linalg.norm(r, axis=1)
+        todo = np.isfinite(beta) & (beta > target)
+        if not todo.any():
+            break
+        V = np.zeros((restart + 1, B, n))
+        Hs = np.zeros((B, restart + 1, restart))
+        cs, sn = np.zeros((B, restart)), np.zeros((B, restart))
+        g = np.zeros((B, restart + 1))
+        g[:, 0] = np.where(todo, beta, 0.0)
+        V[0] = np.where(todo[:, None], r / np.where(beta > 0, beta, 1.0)[:, None], 0.0)
+        k_used = 0
+        for k in range(restart):
+            w = matvec(precond(V[k]))
+            for j in range(k + 1):
+                h = np.einsum("bi,bi->b", w, V[j])
+                Hs[:, j, k] = h
+                w -= h[:, None] * V[j]
+            hn = np.linalg.norm(w, axis=1)
+            Hs[:, k + 1, k] = hn
+            V[k + 1] = w / np.where(hn > 0, hn, 1.0)[:, None]
+            for j in range(k):  # the earlier rotations on the new column
+                a, c = Hs[:, j, k].copy(), Hs[:, j + 1, k].copy()
+                Hs[:, j, k] = cs[:, j] * a + sn[:, j] * c
+                Hs[:, j + 1, k] = -sn[:, j] * a + cs[:, j] * c
+            a, c = Hs[:, k, k], Hs[:, k + 1, k]
+            d = np.hypot(a, c)
+            safe = np.where(d > 0, d, 1.0)
+            cs[:, k], sn[:, k] = np.where(d > 0, a / safe, 1.0), np.where(d > 0, c / safe, 0.0)
+            Hs[:, k, k], Hs[:, k + 1, k] = d, 0.0
+            g[:, k + 1] = -sn[:, k] * g[:, k]
+            g[:, k] = cs[:, k] * g[:, k]
+            k_used = k + 1
+            if np.all(~todo | (np.abs(g[:, k + 1]) <= target) | ~np.isfinite(g[:, k + 1])):
+                break
+        # the least-squares solution y of the triangular system, per system
+        Rt = Hs[:, :k_used, :k_used]
+        with np.errstate(all="ignore"):
+            diag = np.abs(np.diagonal(Rt, axis1=1, axis2=2))
+            ok = todo & np.all(diag > 1e-300, axis=1)
+            y = np.zeros((B, k_used))
+            if ok.any():
+                y[ok] = np.linalg.solve(Rt[ok], g[ok, :k_used][..., None])[..., 0]
+        z = np.einsum("kbi,bk->bi", V[:k_used], y)
+        x += precond(z)
+        r = b - matvec(x)
+    return x
+
+
+def _newton_step(p: Collocation, Jr, R, N):
+    """Newton's step ``J^-1 R`` by GMRES (:func:`_gmres`), matrix-free (:meth:`Collocation.jvp`),
+    preconditioned by the block-circulant inverse of the Jacobian averaged over the period (the
+    static state's where that is singular)."""
+    Minv = p.circulant(N, blocks=Jr.mean(axis=1))
+    if Minv is None:
+        Minv = p.circulant(N)
+    if Minv is None:
+        precond = lambda V: V  # noqa: E731
+    else:
+        precond = lambda V: p.circulant_solve(Minv, V, N)  # noqa: E731
+    return _gmres(lambda V: p.jvp(Jr, V, N), precond, R)
+
+
+def _newton(p: Collocation, e, N, Y0, opts: HarmonicOptions, krylov: bool = False):
+    """Damped Newton (see :func:`_solve`): ``(Y, converged, iterations)``. With ``krylov`` the
+    linear systems are solved by GMRES on matrix-free products (:func:`_newton_step`), whose cost
+    grows as N log N, in place of dense LU (N^3)."""
     B = Y0.shape[0]
     if Y0.shape[1] == 0:  # nothing left to solve (a closed spring driven in height): the states are fixed
         ok = p.residual(Y0, e, N)[1].signals["physical"].reshape(B, N).all(axis=1)
@@ -270,18 +360,22 @@ def _newton(p: Collocation, e, N, Y0, opts: HarmonicOptions):
     iters = np.zeros(B, int)
     done = np.zeros(B, bool)
     bad = np.zeros(B, bool)
-    R, _, J = p.residual(Y, e, N, jacobian=True)
+    jac = {"blocks": True} if krylov else {"jacobian": True}
+    R, _, J = p.residual(Y, e, N, **jac)
     norm = np.max(np.abs(R), axis=1)
-    ia = np.arange(B)  # the active problems; J holds their Jacobians
+    ia = np.arange(B)  # the active problems; J holds their Jacobians (or, krylov, point blocks)
     for it in range(opts.max_iter):
         if not ia.size:
             break
         pa = _sub(p, ia)
         with np.errstate(all="ignore"):
-            try:
-                step = np.linalg.solve(J, R[ia][..., None])[..., 0]
-            except np.linalg.LinAlgError:
-                step = np.stack([_lstsq(Ji, R[i]) for Ji, i in zip(J, ia)])
+            if krylov:
+                step = _newton_step(pa, J, R[ia], N)
+            else:
+                try:
+                    step = np.linalg.solve(J, R[ia][..., None])[..., 0]
+                except np.linalg.LinAlgError:
+                    step = np.stack([_lstsq(Ji, R[i]) for Ji, i in zip(J, ia)])
         Ya = Y[ia]
         scale = 1.0 + np.max(np.abs(Ya), axis=1)
         Yn = Ya - step  # where no decrease is found the full step is taken (a local minimum of |R| is no root)
@@ -307,7 +401,7 @@ def _newton(p: Collocation, e, N, Y0, opts: HarmonicOptions):
             conv = err < opts.newton_tol
         go = np.flatnonzero(~conv & np.isfinite(err))  # these need the Jacobian at the new point
         if go.size:
-            Rn[go], _, J = _sub(pa, go).residual(Yn[go], e[ia[go]], N, jacobian=True)
+            Rn[go], _, J = _sub(pa, go).residual(Yn[go], e[ia[go]], N, **jac)
             known[go] = True
         rest = np.flatnonzero(~known)
         if rest.size:
@@ -343,7 +437,10 @@ def _arclength(p1: Collocation, N, Y0, alpha0: float):
     """Pseudo-arclength continuation in amplitude for one problem, from a solution ``Y0`` at
     ``alpha0`` times the amplitude to the full amplitude, through folds of the response (where
     the amplitude, as a function of the branch, turns back). Returns the unknowns at the first
-    point of the branch that reaches the full amplitude, or None."""
+    point of the branch that reaches the full amplitude, or None (also where the problem is too
+    large for the dense Jacobians this needs: :func:`_krylov`)."""
+    if _krylov(p1, N):
+        return None
     sin = np.sin(2 * np.pi * np.arange(N) / N)[None, :]
     amp = float(p1.amp[0])
 
