@@ -200,13 +200,17 @@ def test_harmonic_balance_at_the_defaults_is_right_or_declines():
     # issue 9 (regression): at the defaults the tail test on the output alone accepted 48
     # harmonics at 2.5 Hz, 1.5 mm (output tail 8.7e-10), 3e-5 off time marching; the first harmonics
     # are now compared with the solution at half the harmonics, and the engine declines (the
-    # callers march) where they do not agree to 1e-6
-    from airspring.solvers.harmonic import harmonic_balance
+    # callers march) where they do not agree to 1e-6. Issue 18: with up to 768 harmonics (Newton-
+    # Krylov) it reaches 1e-6 here, and agrees with marching.
+    from airspring.solvers.harmonic import HarmonicOptions, harmonic_balance
 
     s = _suspension()
+    capped = harmonic_balance([s], [2.5], 1.5e-3, rig="mass", options=HarmonicOptions(max_harmonics=48))
+    assert not capped.converged[0] and capped.error[0] > 1e-6
     sol = harmonic_balance([s], [2.5], 1.5e-3, rig="mass")
-    assert not sol.converged[0] and sol.error[0] > 1e-6
+    assert sol.converged[0] and sol.error[0] <= 1e-6
     auto = air.transmissibility(s, np.array([2.5]), amplitude=1.5e-3, show_progress=False)
+    assert auto.method[0, 0] == "harmonic"
     march = air.transmissibility(s, np.array([2.5]), amplitude=1.5e-3, show_progress=False,
                                  options=air.SteadyStateOptions(method="march", tolerance=1e-9,
                                                                 solver=air.SolverOptions(rtol=1e-10, atol=1e-12)))
