@@ -20,6 +20,14 @@ Cases (issue "Fast periodic steady states"):
    (the thermal modes are slow: minutes a point), so it runs on every 10th frequency (every 15th
    with ``--quick``) and its time is scaled by the periods marched (said in the report); the
    reference (time marching at rtol 1e-10) is on the same frequencies.
+8. a user's own spring (issue 18): ``examples/bus.toml`` (10 mm x 1.5 m pipe, ``pipe`` law with
+   turbulent friction and inertance, isothermal), transmissibility (0.5-7 Hz, 1.5 mm) and dynamic
+   stiffness (0.1-25 Hz, 5 mm), 60 log-spaced frequencies each, at the engine's defaults; against
+   the old path run in the same process: the engine before issue 18 (dense Newton, at most 192
+   harmonics: ``HarmonicOptions(max_harmonics=192, linear_solver="dense")``) with its time-marching
+   fallback for the points it declines, on every 6th frequency (every 12th with ``--quick``),
+   its time scaled by the count; accuracy of both against time marching at rtol 1e-10 on every
+   10th frequency.
 
 The baseline of cases 1 and 2 is what one would write by hand with SciPy: for each pipe and
 frequency one ``solve_ivp`` (Radau, rtol 1e-8, the model's analytic Jacobian) from static
@@ -177,6 +185,32 @@ def case_richest(quick):
             "baseline_points": n_base, "points": len(f) * len(variants), "baseline_by_count_s": t_count, "methods": methods,
             "harmonics_max": int(np.max(res.periods[res.method == "harmonic"], initial=0)),
             "default_hb_s": t_def, "default_hb_accepted": int(sol.converged.sum()), "tolerance": tol}
+
+
+def case_bus(quick):
+    from airspring.solvers.harmonic import HarmonicOptions
+
+    susp = air.load_config(HERE.parent / "examples" / "bus.toml")
+    old = SteadyStateOptions(harmonic=HarmonicOptions(max_harmonics=192, linear_solver="dense"))
+    stride = 12 if quick else 6
+    out = {}
+    for kind, band, a in (("transmissibility", (0.5, 7.0), 1.5e-3), ("stiffness", (0.1, 25.0), 5e-3)):
+        fn = air.dynamic_stiffness if kind == "stiffness" else air.transmissibility
+        f = np.geomspace(*band, 60)
+        fn(susp, f[:2], amplitude=a, show_progress=False)  # warm-up
+        t_fast, res = timed(lambda: fn(susp, f, amplitude=a, show_progress=False), repeat=3)
+        t_old, res_old = timed(lambda: fn(susp, f[::stride], amplitude=a, options=old, show_progress=False))
+        sub = slice(0, 60, 10)
+        ref = reference(susp, f[sub], a, kind)
+        common = [j for j in range(0, 60, 10) if j % stride == 0]  # the reference's points the old path ran
+        out[kind] = {"fast_s": t_fast, "old_s": t_old * stride, "old_points": len(f[::stride]),
+                     "ratio": t_old * stride / t_fast, "err_fast": errors(res.response[:, sub], ref),
+                     "err_old": errors(res_old.response[:, [j // stride for j in common]],
+                                       ref[:, [j // 10 for j in common]]),
+                     "methods": {m: int(np.sum(res.method == m)) for m in ("harmonic", "march")},
+                     "methods_old": {m: int(np.sum(res_old.method == m)) for m in ("harmonic", "march")},
+                     "harmonics_max": int(np.max(res.periods[res.method == "harmonic"], initial=0))}
+    return out
 
 
 def case_reproduce():
@@ -375,10 +409,26 @@ def _sec7(r, quick, sizes):
             "marched): the turbulent friction G|G| makes the harmonics decay algebraically.", ""]
 
 
-_SECTIONS = {1: _sec12, 3: _sec3, 4: _sec4, 5: _sec5, 6: _sec6, 7: _sec7}
+def _sec8(r, quick, sizes):
+    c = r["case8"]
+    L = ["## 8: a user's own spring (examples/bus.toml: `pipe` law with turbulent friction and inertance), 60 points", "",
+         "| analysis | airspring [s] | points by harmonic balance | old path [s] (scaled) | old path's points by HB | ratio | "
+         "max error vs rtol 1e-10 reference: airspring | old path |",
+         "|---|---|---|---|---|---|---|---|"]
+    for kind, k in c.items():
+        L.append(f"| {kind} | {k['fast_s']:.2f} | {k['methods']['harmonic']} of 60 | {k['old_s']:.0f} (from "
+                 f"{k['old_points']} points) | {k['methods_old']['harmonic']} of {k['old_points']} | **{k['ratio']:.0f}x** | "
+                 f"{k['err_fast'][0]:.1e} modulus, {k['err_fast'][1]:.1e} deg | {k['err_old'][0]:.1e} modulus, "
+                 f"{k['err_old'][1]:.1e} deg |")
+    return L + ["", "The old path: the engine before issue 18 (dense Newton, at most 192 harmonics) and time marching "
+                "for the points it declines. airspring: at most "
+                + ", ".join(f"{k['harmonics_max']} ({kind})" for kind, k in c.items()) + " harmonics (Newton-Krylov).", ""]
 
 
-CASES = (1, 2, 3, 4, 5, 6, 7)
+_SECTIONS = {1: _sec12, 3: _sec3, 4: _sec4, 5: _sec5, 6: _sec6, 7: _sec7, 8: _sec8}
+
+
+CASES = (1, 2, 3, 4, 5, 6, 7, 8)
 
 
 def _cases(text: str) -> list[int]:
@@ -401,7 +451,7 @@ def main():
     sizes = [100, 1000] if args.quick else [100, 1000, 10000]
     run = {1: lambda: case_frequency("stiffness", args.quick), 2: lambda: case_frequency("transmissibility", args.quick),
            3: case_reproduce, 4: case_linear, 5: lambda: case_sweep(sizes), 6: startup.measure,
-           7: lambda: case_richest(args.quick)}
+           7: lambda: case_richest(args.quick), 8: lambda: case_bus(args.quick)}
     r = {}
     for k in args.cases:
         key = f"case{k}"

@@ -23,6 +23,19 @@ Jacobian at the static state (constant in time, so solved harmonic by harmonic b
 they contract fast, damped Newton where they do not (the collocation problem:
 :mod:`airspring.solvers.collocation`).
 
+Many harmonics: Newton-Krylov. Where a law has a sharp feature (the `pipe` law's turbulent
+friction G|G|, whose curvature jumps at each flow reversal; the orifice's turn there) the
+harmonics decay algebraically and 1e-6 needs hundreds of them (the bus spring of
+``examples/bus.toml``: 384; the orifice at 2.5 Hz: 768). Dense LU of the collocation Jacobian
+costs (m N)^3 a Newton step; above :data:`DENSE_MAX` unknowns a problem the steps are found by
+GMRES instead (:func:`_gmres`, batched over the problems), on matrix-free products
+``J v = D v - blocks(df/du) v``: the Jacobian is block-diagonal in time apart from the spectral
+derivative D, which is applied by FFT (:meth:`Collocation.jvp`), so a product costs N log N.
+The preconditioner is the block-circulant inverse of the point Jacobians averaged over the period
+(exact for a Jacobian constant in time, solved harmonic by harmonic); measured on the bus spring,
+GMRES needs about 15 products a Newton step, independent of N. The acceptance test below is
+unchanged.
+
 Hard cases. Where Newton from the linear solution fails (a sharp resonance at a large amplitude),
 the amplitude is raised in steps, each solution starting the next; where that stops at a fold of
 the response (the branch turns back in amplitude: a jump phenomenon, typically with the stroke
@@ -86,6 +99,11 @@ class HarmonicOptions:
         Newton iterations per attempt.
     continuation_steps : int
         Amplitude steps of the continuation tried when Newton from the linear solution fails.
+    linear_solver : {"auto", "dense"}
+        Newton's linear systems: "auto" solves them by dense LU up to :data:`DENSE_MAX` unknowns
+        per problem and by matrix-free GMRES above (Newton-Krylov); "dense" always by dense LU
+        (the engine before issue 18; with ``max_harmonics=192`` its old behaviour, kept for the
+        benchmarks' comparison).
     """
 
     harmonics: int = 12
@@ -95,8 +113,11 @@ class HarmonicOptions:
     first_harmonic_tol: float = 1e-6
     max_iter: int = 40
     continuation_steps: int = 6
+    linear_solver: str = "auto"
 
     def __post_init__(self) -> None:
+        if self.linear_solver not in ("auto", "dense"):
+            raise InputError(f"linear_solver = {self.linear_solver!r}: must be 'auto' or 'dense'")
         checks.whole("max_harmonics", self.max_harmonics, "harmonics")
         if not 2 <= self.harmonics <= self.max_harmonics:
             raise InputError(f"harmonics = {self.harmonics}, max_harmonics = {self.max_harmonics}: "
@@ -197,7 +218,7 @@ def _solve(p: Collocation, e, N, Y0, opts: HarmonicOptions):
         Y, start, ok, iters = _chord(p, e, N, Y0, opts)
         rest = np.flatnonzero(~ok)
         if rest.size:
-            Yr, okr, itr = _newton(_sub(p, rest), e[rest], N, start[rest], opts, krylov=_krylov(p, N))
+            Yr, okr, itr = _newton(_sub(p, rest), e[rest], N, start[rest], opts, krylov=_krylov(p, N, opts))
             Y[rest], ok[rest], iters[rest] = Yr, okr, iters[rest] + itr
         return Y, ok, iters
 
@@ -265,8 +286,10 @@ def _sub(p: Collocation, idx) -> Collocation:
 DENSE_MAX = 300
 
 
-def _krylov(p: Collocation, N: int) -> bool:
+def _krylov(p: Collocation, N: int, opts: HarmonicOptions | None = None) -> bool:
     """Whether the problems of ``p`` at N points are solved by Newton-Krylov (:func:`_gmres`)."""
+    if opts is not None and opts.linear_solver == "dense":
+        return False
     return p.m_red * N > DENSE_MAX
 
 
@@ -334,10 +357,23 @@ def _gmres(matvec, precond, b, *, rtol: float = 1e-10, restart: int = 30, restar
     return x
 
 
+#: Floats of the Krylov bases held at once (:func:`_newton_step`): 8e6, 64 MB.
+_KRYLOV_FLOATS = 8e6
+
+
 def _newton_step(p: Collocation, Jr, R, N):
     """Newton's step ``J^-1 R`` by GMRES (:func:`_gmres`), matrix-free (:meth:`Collocation.jvp`),
     preconditioned by the block-circulant inverse of the Jacobian averaged over the period (the
-    static state's where that is singular)."""
+    static state's where that is singular). The problems go in chunks that keep the Krylov
+    basis (restart + 1 vectors a problem) under about 64 MB."""
+    n = R.shape[1]
+    chunk = max(1, int(_KRYLOV_FLOATS // (31 * n)))
+    if R.shape[0] > chunk:
+        out = np.empty_like(R)
+        for a in range(0, R.shape[0], chunk):
+            idx = np.arange(a, min(a + chunk, R.shape[0]))
+            out[idx] = _newton_step(p.take(idx), Jr[idx], R[idx], N)
+        return out
     Minv = p.circulant(N, blocks=Jr.mean(axis=1))
     if Minv is None:
         Minv = p.circulant(N)
@@ -433,13 +469,13 @@ def _signals(p: Collocation, Y, e, N):
     return sig, tail, finite & sig["physical"].all(axis=1)
 
 
-def _arclength(p1: Collocation, N, Y0, alpha0: float):
+def _arclength(p1: Collocation, N, Y0, alpha0: float, opts: HarmonicOptions | None = None):
     """Pseudo-arclength continuation in amplitude for one problem, from a solution ``Y0`` at
     ``alpha0`` times the amplitude to the full amplitude, through folds of the response (where
     the amplitude, as a function of the branch, turns back). Returns the unknowns at the first
     point of the branch that reaches the full amplitude, or None (also where the problem is too
     large for the dense Jacobians this needs: :func:`_krylov`)."""
-    if _krylov(p1, N):
+    if _krylov(p1, N, opts):
         return None
     sin = np.sin(2 * np.pi * np.arange(N) / N)[None, :]
     amp = float(p1.amp[0])
@@ -530,7 +566,7 @@ def _attempt(p: Collocation, N, Y_start, opts: HarmonicOptions):
             continue
         p1 = sub.take([r])
         alpha0, Y0 = last_ok[int(r)]
-        Yf = _arclength(p1, N, Y0, alpha0)
+        Yf = _arclength(p1, N, Y0, alpha0, opts)
         if Yf is None:
             continue
         Y1, ok1, it1 = _solve(p1, e[[i]], N, Yf[None, :], opts)
