@@ -160,3 +160,10 @@ def test_bus_transmissibility_by_harmonic_balance_on_a_coarse_grid():
 def test_bus_grid_by_harmonic_balance(kind):
     # the 60 points: >= 95 % by harmonic balance (measured: all 60)
     assert _share(kind, 60) >= 0.95
+
+
+def test_linear_solver_option_is_checked():
+    from airspring.errors import InputError
+
+    with pytest.raises(InputError, match=r"linear_solver = 'lu': must be 'auto' or 'dense'"):
+        HarmonicOptions(linear_solver="lu")
