@@ -31,7 +31,7 @@ Cases (issue "Fast periodic steady states"):
 9. time marching at compiled speed (issue 18): the bus spring's 10 mm step, 20 s, on hand-written
    code of its equations (numba + CVODE, CasADi + CVODES, numba + scipy Radau) and on airspring's
    two engines (compiled, scipy) end to end, with the step command's computation
-   (``benchmarks/case8_compiled.py``, run as case 9).
+   (``benchmarks/case9_compiled.py``, run as case 9).
 
 The baseline of cases 1 and 2 is what one would write by hand with SciPy: for each pipe and
 frequency one ``solve_ivp`` (Radau, rtol 1e-8, the model's analytic Jacobian) from static
@@ -69,7 +69,7 @@ HERE = Path(__file__).parent
 sys.path.insert(0, str(HERE))
 
 import startup  # noqa: E402  (benchmarks/startup.py, case 6)
-import case8_compiled  # noqa: E402  (benchmarks/case8_compiled.py, case 9)
+import case9_compiled  # noqa: E402  (benchmarks/case9_compiled.py, case 9)
 
 
 # --- the straightforward baseline ---------------------------------------------------------------
@@ -431,7 +431,7 @@ def _sec8(r, quick, sizes):
 
 
 _SECTIONS = {1: _sec12, 3: _sec3, 4: _sec4, 5: _sec5, 6: _sec6, 7: _sec7, 8: _sec8,
-             9: lambda r, q, s: case8_compiled.section(r["case9"])}
+             9: lambda r, q, s: case9_compiled.section(r["case9"])}
 
 
 CASES = (1, 2, 3, 4, 5, 6, 7, 8, 9)
@@ -457,7 +457,7 @@ def main():
     sizes = [100, 1000] if args.quick else [100, 1000, 10000]
     run = {1: lambda: case_frequency("stiffness", args.quick), 2: lambda: case_frequency("transmissibility", args.quick),
            3: case_reproduce, 4: case_linear, 5: lambda: case_sweep(sizes), 6: startup.measure,
-           7: lambda: case_richest(args.quick), 8: lambda: case_bus(args.quick), 9: case8_compiled.measure}
+           7: lambda: case_richest(args.quick), 8: lambda: case_bus(args.quick), 9: case9_compiled.measure}
     r = {}
     for k in args.cases:
         key = f"case{k}"

@@ -1,4 +1,4 @@
-"""Case 8: time marching at compiled speed (issue 18 item 2), on the bus spring's 10 mm step, 20 s.
+"""Case 9: time marching at compiled speed (issue 18 item 2), on the bus spring's 10 mm step, 20 s.
 
 The bus spring (examples/bus.toml: mass rig, 2039 kg, 6 L spring, 20 L tank, a 10 mm x 1.5 m
 pipe, `pipe` law with inertance, isothermal chambers): states x, v, m_s, m_r, mdot. Measured in
