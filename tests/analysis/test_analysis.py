@@ -2,8 +2,8 @@
 tables, plots and error messages, and atomic file writing.
 
 Outside truth: the energy of an elliptic loop pi a^2 |k| sin(phi) with the linear model's k; an
-exactly known damped sinusoid for the logarithmic decrement (Rao; MODEL_NOTES 8); the fixed point
-of eq. (33) at the transition frequency (MODEL_NOTES 9); the static equilibrium after a step.
+exactly known damped sinusoid for the logarithmic decrement (Rao; docs/theory.md section 8); the fixed point
+of eq. (33) at the transition frequency (docs/theory.md section 9); the static equilibrium after a step.
 """
 
 from __future__ import annotations
@@ -129,7 +129,7 @@ def test_log_decrement_on_exact_damped_sinusoid(f_n, xi):
     x_f = 0.01
     x = x_f - 0.01 * np.exp(-xi * wn * t) * np.cos(wd * t)
     # successive maxima of A e^(-sigma t) cos(wd t) are exactly one damped period apart, their
-    # ratio exactly e^(sigma T_d): delta and the formulas of MODEL_NOTES 8 are exact; only the
+    # ratio exactly e^(sigma T_d): delta and the formulas of docs/theory.md section 8 are exact; only the
     # parabolic peak refinement on 0.5 ms samples errs (measured <= 5e-7). The brief's 1e-4.
     f, z, peaks = log_decrement(t, x, x_f)
     assert f == pytest.approx(f_n, rel=1e-4)
@@ -210,7 +210,7 @@ def test_frequency_response_csv(kind, mag, tmp_path):
 
 def test_linear_transmissibility_passes_through_transition_point():
     lm0 = LinearModel.from_suspension(MASS_RIG.with_pipe(PIPES[0]))
-    # MODEL_NOTES 9, from the definitions: w_tr = w_s sqrt(2 / (theta^2 + 1)), |X/Y| = (th^2+1)/(th^2-1)
+    # docs/theory.md section 9, from the definitions: w_tr = w_s sqrt(2 / (theta^2 + 1)), |X/Y| = (th^2+1)/(th^2-1)
     theta2 = lm0.K_S / lm0.K
     f_tr = math.sqrt(lm0.K_S / MASS_RIG.mass) * math.sqrt(2 / (theta2 + 1)) / (2 * math.pi)
     T_tr = (theta2 + 1) / (theta2 - 1)

@@ -177,7 +177,7 @@ def test_transition_objective_equals_brute_force(limits, spring_volume):
             assert ftr[0] * (1 - 1e-9) <= lm.transition_frequency <= ftr[1] * (1 + 1e-9)
         worst = max(worst, lm.transmissibility_at_transition)
     assert res.objective == pytest.approx(worst, rel=1e-10)
-    # eq. (40) is the same for every pipe, and the extreme pair is best at every frequency (MODEL_NOTES 9)
+    # eq. (40) is the same for every pipe, and the extreme pair is best at every frequency (docs/theory.md section 9)
     assert (res.pipe_below.name, res.pipe_above.name) == ("d2-l2m", "d8-l50cm")
 
 

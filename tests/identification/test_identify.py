@@ -1,4 +1,4 @@
-"""Identification of unknown parameters from modes (MODEL_NOTES 7) and the shipped presets.
+"""Identification of unknown parameters from modes (docs/theory.md section 7) and the shipped presets.
 
 The paper's rig is identified from Table 1's linear-model modes (f_n = 2.26 Hz, xi = 0.102 for the
 largest C_r; 3.054 Hz, 0.075 for the smallest); the presets must hold exactly that result.
@@ -57,7 +57,7 @@ def test_rig_identified_values(rig):
     # in the last digit is 0.0005 L and 0.0005 m^2/m.
     assert abs(v["spring.volume"] - 0.875e-3) < 0.0005e-3
     assert abs(v["spring.area_slope"] - -0.134) < 0.0005
-    # MODEL_NOTES 7: the labels' magnitudes cannot reproduce Table 1, so only their order is a
+    # docs/theory.md section 7: the labels' magnitudes cannot reproduce Table 1, so only their order is a
     # fact: the pipe labelled cr1e-5 has the larger C_r.
     assert v["pipes.cr1e-5.restriction"] > v["pipes.cr1e-8.restriction"] > 0
 
@@ -72,7 +72,7 @@ def test_presets_hold_the_identification(rig, name):
     pipes = data["pipes"]
     assert _num(pipes["cr1e-5"]["restriction"]) == pytest.approx(v["pipes.cr1e-5.restriction"], rel=PRESET_REL)
     assert _num(pipes["cr1e-8"]["restriction"]) == pytest.approx(v["pipes.cr1e-8.restriction"], rel=PRESET_REL)
-    # kappa = A_s(z0) = M g / p_g = 120 * 9.81 / 1e5 m^2 (MODEL_NOTES 7), V_r = 2 L, z0 = 130 mm
+    # kappa = A_s(z0) = M g / p_g = 120 * 9.81 / 1e5 m^2 (docs/theory.md section 7), V_r = 2 L, z0 = 130 mm
     assert _num(sp["volume_slope"]) == pytest.approx(120 * 9.81 / 1e5, rel=1e-12)
     assert _num(data["reservoir"]["volume"]) == pytest.approx(2e-3, rel=1e-12)
     assert _num(sp["height"]) == pytest.approx(0.130, rel=1e-12)

@@ -336,7 +336,7 @@ def test_defaults_as_in_schema(tmp_path):
     assert gas.gas_constant == pytest.approx(287.05, rel=1e-12)
     assert gas.atmospheric_pressure == pytest.approx(101325.0, rel=1e-12)
     assert gas.viscosity is None
-    # Sutherland at 20 C (MODEL_NOTES 4): 1.81e-5 Pa s to the 3 digits quoted there
+    # Sutherland at 20 C (docs/theory.md section 4): 1.81e-5 Pa s to the 3 digits quoted there
     assert gas.mu == pytest.approx(1.458e-6 * 293.15**1.5 / (293.15 + 110.4), rel=1e-12)
     assert gas.mu == pytest.approx(1.81e-5, abs=0.005e-5)
     assert ld.pressure == pytest.approx(1e5, rel=1e-12) and ld.gravity == pytest.approx(9.81, rel=1e-12)
@@ -345,7 +345,7 @@ def test_defaults_as_in_schema(tmp_path):
     assert sp.area == pytest.approx(117.7e-4, rel=1e-12)
     assert sp.area_slope == pytest.approx(-0.134, rel=1e-12)
     assert sp.volume == pytest.approx(0.875e-3, rel=1e-12)
-    assert sp.volume_slope == sp.area  # kappa = A_s(z0) by default (MODEL_NOTES 7)
+    assert sp.volume_slope == sp.area  # kappa = A_s(z0) by default (docs/theory.md section 7)
     assert sp.min_height == pytest.approx(0.090, rel=1e-12)
     assert sp.max_height == pytest.approx(0.175, rel=1e-12)
     assert s.is_closed and s.pipes == ()

@@ -1,6 +1,6 @@
 """Linear model (Nieto et al. 2008, section 3, eqs. 24-40) against outside truth.
 
-Hand formulas are those of MODEL_NOTES 1, 5, 9, 10; the nieto2008 preset's numbers are read from
+Hand formulas are those of docs/theory.md section 1, 5, 9, 10; the nieto2008 preset's numbers are read from
 the TOML file with a converter written here, so the checks do not go through airspring.units.
 
 Tolerances: the model and the hand formulas evaluate the same closed forms with a different order
@@ -33,7 +33,7 @@ from airspring.model.linear import (
 )
 from airspring.model.suspension import Suspension
 
-P_ATM = 101325.0  # [Pa], MODEL_NOTES 1
+P_ATM = 101325.0  # [Pa], docs/theory.md section 1
 GAMMA = 1.4
 PIPES = ("cr1e-8", "cr1e-7", "cr1e-6", "cr1e-5")
 
@@ -62,7 +62,7 @@ def raw_preset(name: str) -> dict:
     }
     if "mass" in ld:
         out["M"] = _num(ld["mass"])
-        out["A"] = out["M"] * out["g"] / out["pg"]  # equilibrium p_g A_s = M g (MODEL_NOTES 6)
+        out["A"] = out["M"] * out["g"] / out["pg"]  # equilibrium p_g A_s = M g (docs/theory.md section 6)
     else:
         out["A"] = _num(sp["area"])
     return out
@@ -72,7 +72,7 @@ RAW = raw_preset("nieto2008")
 
 
 def hand_terms(pipe: str, n: float = 1.0) -> dict:
-    """MODEL_NOTES 1 and 5, written out."""
+    """docs/theory.md sections 1 and 5, written out."""
     r = RAW
     pg, P = r["pg"], r["pg"] + P_ATM
     K_AS = -pg * r["lam"]
@@ -211,7 +211,7 @@ def test_poles_roots_equal_state_space_eigenvalues(models, pipe):
     scale = np.max(np.abs(roots))
     assert np.max(np.abs(eig - roots)) / scale < 1e-10  # well-separated roots: condition ~1
     assert np.max(np.abs(_sorted(lm.poles()) - roots)) / scale < 1e-10
-    # f_n, xi from the complex pair s = -xi w_n +- j w_n sqrt(1 - xi^2) (MODEL_NOTES 7)
+    # f_n, xi from the complex pair s = -xi w_n +- j w_n sqrt(1 - xi^2) (docs/theory.md section 7)
     c = roots[np.argmax(roots.imag)]
     wn = abs(c)
     assert lm.natural_frequency == pytest.approx(wn / (2 * math.pi), rel=1e-10)
@@ -243,7 +243,7 @@ def test_several_pipes_must_be_chosen(preset):
         LinearModel.from_suspension(preset)
 
 
-# --- eqs. (36), (37): limits in epsilon (MODEL_NOTES 10) ----------------------------------------
+# --- eqs. (36), (37): limits in epsilon (docs/theory.md section 10) ----------------------------------------
 F_AWAY = np.array([0.5, 1.0, 1.5, 4.0, 5.0, 7.0, 10.0])  # away from both 2.2 Hz and 3.09 Hz
 
 
@@ -265,7 +265,7 @@ def test_epsilon_to_infinity_is_undamped_with_K(preset, models):
     assert errs[2] < 1e-4  # 1/epsilon ~ 1e-5 here
 
 
-# --- eqs. (39), (40): the transition point (MODEL_NOTES 9) -------------------------------------
+# --- eqs. (39), (40): the transition point (docs/theory.md section 9) -------------------------------------
 CR_DECADES = (1e-10, 1e-9, 1e-8, 1e-7, 1e-6, 1e-5, 1e-4)
 
 
@@ -325,7 +325,7 @@ def test_smallest_restriction_transmits_least_below_transition(models):
     assert np.all(np.abs(large.transmissibility(above)) < np.abs(small.transmissibility(above)))
 
 
-# --- closed spring (MODEL_NOTES 10) ------------------------------------------------------------
+# --- closed spring (docs/theory.md section 10) ------------------------------------------------------------
 @pytest.fixture(scope="module")
 def closed():
     spring = AirSpring(height=0.13, area=117.72e-4, area_slope=-0.134, volume=0.875e-3)
@@ -373,7 +373,7 @@ def test_table1_linear_model(models, pipe, f_n, xi):
     assert lm.damping_ratio == pytest.approx(xi, rel=1e-6)
 
 
-# --- polytropic index (MODEL_NOTES 5) ---------------------------------------------------------
+# --- polytropic index (docs/theory.md section 5) ---------------------------------------------------------
 def test_polytropic_index_scales_volume_terms_and_W(preset):
     base = preset.with_pipe("cr1e-6")
     iso = LinearModel.from_suspension(base)

@@ -3,7 +3,7 @@
 Every check compares with something the code does not compute itself: conservation of the air
 mass recomputed from the output pressures, the static equilibrium, a finite-difference Jacobian,
 the poles of eq. (30), the closed spring's f_n = sqrt(K_S/M)/(2 pi), the Reynolds number from its
-definition, the analytic phase of a chirp and the solver's own convergence (MODEL_NOTES 4, 5, 10).
+definition, the analytic phase of a chirp and the solver's own convergence (docs/theory.md section 4, 5, 10).
 """
 
 from __future__ import annotations
@@ -63,7 +63,7 @@ def _tabulated(n: float = 1.0, rig: Suspension = MASS_RIG) -> Suspension:
 
 
 def _air_mass_from_outputs(sus: Suspension, res) -> np.ndarray:
-    """(P_s V_s(z) + P_r V_r) / (R T) from the *output* pressures and heights (MODEL_NOTES 10)."""
+    """(P_s V_s(z) + P_r V_r) / (R T) from the *output* pressures and heights (docs/theory.md section 10)."""
     vs = sus.spring.volume_at(res.z)
     m = res.ps * vs
     if not sus.is_closed:
@@ -71,7 +71,7 @@ def _air_mass_from_outputs(sus: Suspension, res) -> np.ndarray:
     return m / sus.gas.RT
 
 
-# --- air mass conservation (MODEL_NOTES 5, 10) ---------------------------------------------------
+# --- air mass conservation (docs/theory.md section 5, 10) ---------------------------------------------------
 EXCITATIONS = {
     "step": Step(10e-3),
     "square": Square(5e-3, 1.0),  # four jumps of 5 mm in 2 s
@@ -86,7 +86,7 @@ def test_air_mass_conserved(pipe, kind):
     res = simulate(sus, EXCITATIONS[kind], 2.0, n_points=801)
     # the initial air mass follows from the static state alone: P0 (V_s(z0) + V_r) / (R T)
     m0 = sus.static_pressure * (sus.spring.volume + sus.reservoir.volume) / sus.gas.RT
-    # 1e-9 relative is the requirement of MODEL_NOTES 5; with q = m R T as states the model
+    # 1e-9 relative is the requirement of docs/theory.md section 5; with q = m R T as states the model
     # conserves the sum to rounding (a few 1e-15), so 1e-9 leaves a wide margin yet fails at once
     # if a volume jump is integrated as a pressure state (which loses ~1e-3 at a 10 mm step).
     assert np.max(np.abs(res.air_mass / m0 - 1.0)) < 1e-9
@@ -305,8 +305,8 @@ def test_static_equilibrium_without_step_is_zero():
 def test_closed_spring_free_oscillation_frequency(n):
     sus = _closed(n)
     lm = LinearModel.from_suspension(sus)
-    f_n = math.sqrt(lm.K_S / sus.mass) / (2 * math.pi)  # MODEL_NOTES 10
-    # and K_S from MODEL_NOTES 1, independently: -p_g lambda + n P A_s kappa / V_s
+    f_n = math.sqrt(lm.K_S / sus.mass) / (2 * math.pi)  # docs/theory.md section 10
+    # and K_S from docs/theory.md section 1, independently: -p_g lambda + n P A_s kappa / V_s
     sp = sus.spring
     K_S = -sus.gauge_pressure * sp.area_slope + n * sus.static_pressure * sp.area * sp.volume_slope / sp.volume
     assert math.isclose(lm.K_S, K_S, rel_tol=1e-12)
@@ -358,7 +358,7 @@ def test_turbulent_pipe_flow_warns_naming_reynolds():
     assert any(re.search(r"Reynolds number up to \d+ \(> 2300\) in run 'wide'", m) for m in msgs), msgs
     # this flow is also far from incompressible (Mach > 0.3), which is reported the same way
     assert any(re.search(r"Mach number up to [\d.]+ \(> 0.3\)", m) for m in msgs), msgs
-    # Re from its definition, 4 |mdot| / (pi D mu) (MODEL_NOTES 4)
+    # Re from its definition, 4 |mdot| / (pi D mu) (docs/theory.md section 4)
     re_def = 4 * np.abs(res.mass_flow) / (math.pi * 8e-3 * sus.gas.mu)
     assert np.allclose(res.reynolds, re_def, rtol=1e-12, atol=0)
     assert re_def.max() > 2300
@@ -376,7 +376,7 @@ def test_laminar_pipe_flow_does_not_warn():
 
 
 def test_turbulent_flow_between_output_samples_warns():
-    # MODEL_NOTES 4: checked "along every simulation", not only at the output samples
+    # docs/theory.md section 4: checked "along every simulation", not only at the output samples
     # Step at 0.55 s through a 4 mm x 1 m pipe: the flow peaks right after the step (Re ~ 2e4 for
     # 0.3 mm) and decays in ~6 ms, between the 0.1 s output samples (Re ~ 1e3 at the samples).
     sus = MASS_RIG.replace(pipes=(Pipe(name="mid", diameter=4e-3, length=1.0, law="nieto2008"),))

@@ -1,8 +1,8 @@
 """Periodic steady state (airspring.steady) and the nonlinear frequency responses built on it.
 
 Outside truth: the closed forms of the linear model, eqs. (24) and (30), evaluated here from the
-suspension's parameters (MODEL_NOTES 1, 5), which the nonlinear model must approach at small
-amplitude (MODEL_NOTES 10); the a^2 law of the first-harmonic nonlinearity; periodicity of the
+suspension's parameters (docs/theory.md section 1, 5), which the nonlinear model must approach at small
+amplitude (docs/theory.md section 10); the a^2 law of the first-harmonic nonlinearity; periodicity of the
 returned period; and convergence as the solver tolerance tightens.
 """
 
@@ -29,7 +29,7 @@ assert PIPES == [p.name for p in STIFF_RIG.pipes] == ["cr1e-8", "cr1e-7", "cr1e-
 
 
 def _terms(sus: Suspension) -> dict:
-    """Stiffness terms written out from MODEL_NOTES 1 and 5 (not from airspring.linear):
+    """Stiffness terms written out from docs/theory.md sections 1 and 5 (not from airspring.linear):
     gauge p_g in the area term, absolute P in the volume and flow terms."""
     sp, gas = sus.spring, sus.gas
     n = gas.polytropic_index
@@ -45,7 +45,7 @@ def _terms(sus: Suspension) -> dict:
 
 
 def _k_eq24(f, t: dict):
-    """Eq. (24) as printed (right as printed, MODEL_NOTES 2), via airspring.linear's function."""
+    """Eq. (24) as printed (right as printed, docs/theory.md section 2), via airspring.linear's function."""
     s = 2j * np.pi * np.asarray(f, float)
     return lin.dynamic_stiffness(s, t["K_AS"], t["K_VS"], t["K_VSR"], t["W"])
 
@@ -101,7 +101,7 @@ def test_small_amplitude_stiffness_matches_eq24(pipe, method):
     k = res.response[0]
     assert np.max(np.abs(np.abs(k) / np.abs(k_ref) - 1.0)) < 1e-3
     assert np.max(np.abs(np.degrees(np.angle(k / k_ref)))) < 0.1
-    # MODEL_NOTES 3: |k| between K and K_S, phase between 0 and 90 deg
+    # docs/theory.md section 3: |k| between K and K_S, phase between 0 and 90 deg
     assert np.all((np.abs(k) > K * (1 - 1e-3)) & (np.abs(k) < K_S * (1 + 1e-3)))
     assert np.all((np.angle(k) > 0) & (np.angle(k) < np.pi / 2))
 
@@ -126,7 +126,7 @@ def test_small_amplitude_transmissibility_matches_eq30(pipe, method):
 
 
 def test_closed_spring_stiffness_is_K_S():
-    # MODEL_NOTES 10: without reservoir and pipe, k = K_S at every frequency, with zero phase (the
+    # docs/theory.md section 10: without reservoir and pipe, k = K_S at every frequency, with zero phase (the
     # force is an algebraic function of the height: no loop, no loss)
     sus = Suspension(spring=STIFF_RIG.spring, gas=STIFF_RIG.gas, load=STIFF_RIG.load)
     sp = sus.spring
@@ -141,7 +141,7 @@ def test_small_amplitude_stiffness_matches_eq24_polytropic():
 
     sus = STIFF_RIG.with_pipe("cr1e-6").replace(gas=Gas(polytropic_index=1.3))
     res = analysis.dynamic_stiffness(sus, [3.0], amplitude=0.1e-3, show_progress=False)
-    k_ref = _k_eq24([3.0], _terms(sus))  # eq. (24) with n in K_VS, K_VSR and W (MODEL_NOTES 5)
+    k_ref = _k_eq24([3.0], _terms(sus))  # eq. (24) with n in K_VS, K_VSR and W (docs/theory.md section 5)
     assert np.allclose(res.linear[0], k_ref, rtol=1e-12)
     assert abs(abs(res.response[0, 0]) / abs(k_ref[0]) - 1.0) < 1e-3
     assert abs(np.degrees(np.angle(res.response[0, 0] / k_ref[0]))) < 0.1

@@ -1,7 +1,7 @@
 """Parameter sweeps: the spec, results against the linear model's closed form, Latin hypercube
 samples, Dask clusters, resume after a kill, design charts and the two commands.
 
-Linear results are compared with hand formulas of the linear model (MODEL_NOTES 1, 5; the same
+Linear results are compared with hand formulas of the linear model (docs/theory.md section 1, 5; the same
 closed forms as test_linear.py) evaluated here, so they agree to rounding: 1e-10 relative covers the
 cubic's root finder. Linear runs on clusters must equal serial runs exactly (the same code on the
 same floats).

@@ -9,7 +9,7 @@ that has the same first harmonic in the periodic steady state of the **stiffness
 the spring height ``z = z0 + a sin(w t)`` (a is the spring's travel amplitude: a base amplitude
 names no definite travel, since at resonance it is magnified 1/(2 xi) times):
 
-    k_eq(a, f) = -F_1 / Z_1 = K_eq + j w C_eq      [N/m]   (MODEL_NOTES 3)
+    k_eq(a, f) = -F_1 / Z_1 = K_eq + j w C_eq      [N/m]   (docs/theory.md section 3)
 
 ``K_eq`` [N/m] the equivalent stiffness, ``C_eq = Im(k_eq)/w`` [N s/m] the equivalent (viscous)
 damping (Den Hartog, *Mechanical Vibrations*, 1956, sec. 8.2). On a mass M, the equivalent linear

@@ -6,7 +6,7 @@ is compiled once and cached on disk (numba ``cache=True``). For a plug-in law wi
 form, :mod:`airspring.model.compiled` writes a copy of this file whose import block (between the
 markers) binds the plug-in's kernels instead, and compiles that copy once. The equations are those of
 :meth:`airspring.model.core.Model.evaluate` (Nieto et al. 2008, eq. 20 as corrected in
-MODEL_NOTES 2, 4, 5: air masses as states, ``dm_up/dt = -mdot``, ``dm_down/dt = +mdot``, the
+docs/theory.md sections 2, 4, 5: air masses as states, ``dm_up/dt = -mdot``, ``dm_down/dt = +mdot``, the
 spring unit's force ``F = (P_s - p_atm) A_s(z) - F_d(dz/dt) + F_stop(z)``), for the mass and
 stiffness rigs, a spring with linear ``A_s(z)``, ``V_s(z)``, one connection to a reservoir (or a
 closed spring), a linear or tabulated damper and the stops; they are tested against the Python
