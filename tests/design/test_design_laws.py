@@ -89,6 +89,7 @@ def test_pipe_law_design_result_is_the_pipe_law(tmp_path, capsys):
     d = _linear_json(out, capsys)
     assert d["f_n"] == pytest.approx(lm_b.natural_frequency, rel=1e-9)
     assert "air column resonates" in res.report()
+    assert "zero-amplitude limit of the flow law pipe" in res.report()  # issue 17: said in every linear output
     assert res.to_dict()["pipe_below"]["law"] == res.to_dict()["pipe_above"]["law"] == "pipe"
 
 

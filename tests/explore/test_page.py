@@ -279,3 +279,31 @@ def test_png_download_titles_are_the_quarter_cars(monkeypatch):
     curves_png(compute_all(s, Settings(fmax=30.0)))
     assert "Transmissibility |X/Y| of the body from the road (quarter car)" in titles
     assert not any("mass rig" in t for t in titles)
+
+
+def test_summary_says_the_linear_numbers_are_the_zero_amplitude_limit():
+    # issue 17: every linear output of a law whose conductance depends on the amplitude says so
+    from pathlib import Path
+
+    from airspring.explore.app import summary_html
+    from airspring.io.config import load_config
+
+    bus = load_config(str(Path(__file__).parents[2] / "examples" / "bus.toml"))
+    html = summary_html(bus)
+    assert "zero-amplitude limit" in html and "'pipe'" in html.replace("&#x27;", "'")
+    assert "zero-amplitude limit" not in summary_html(load_config("nieto2008"))  # the paper's laminar law
+
+
+def test_no_text_of_the_page_is_typeset_as_tex():
+    # a design's text can hold "$$...$$": the page's Divs render it as text, never as TeX
+    pytest.importorskip("bokeh")
+    from bokeh.document import Document
+    from bokeh.models import Markup
+
+    from airspring.explore.app import make_document
+    from airspring.io.config import load_config
+
+    doc = Document()
+    ex = make_document(doc, load_config("nieto2008"))
+    marks = list(ex.layout.select({"type": Markup}))
+    assert marks and all(m.disable_math for m in marks)

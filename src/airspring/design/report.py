@@ -27,9 +27,25 @@ def masses_text(masses) -> str:
 
 
 def model_used(spec) -> str:
-    """Which linear model the design's numbers come from, in words: the paper's closed forms
-    (eqs. 25-40) for the paper's laws, the closed forms with each pipe's own law through its
-    conductance where they hold, else the linear model of every design point."""
+    """Which linear model the design's numbers come from, in words (:func:`_model_used`), and, where
+    a pipe's flow law has a conductance that depends on the amplitude
+    (:attr:`~airspring.physics.flow.FlowLaw.amplitude_dependent`), that they are its zero-amplitude
+    limit."""
+    text = _model_used(spec)
+    amp = sorted({p.law for p in spec.pipes if getattr(p.flow_law_class(), "amplitude_dependent", True)})
+    if amp:
+        text += (f". These numbers are the zero-amplitude limit of the flow law{'s' if len(amp) > 1 else ''} "
+                 f"{', '.join(amp)}: {'their conductances depend' if len(amp) > 1 else 'its conductance depends'} "
+                 "on the amplitude, so the damping and the peak |X/Y| hold only as the amplitude tends to 0; check "
+                 "the chosen design at a real amplitude with the nonlinear model (airspring transmissibility) or "
+                 "the equivalent linearization (airspring linear CONFIG --amplitude A)")
+    return text
+
+
+def _model_used(spec) -> str:
+    """The linear model in words: the paper's closed forms (eqs. 25-40) for the paper's laws, the
+    closed forms with each pipe's own law through its conductance where they hold, else the linear
+    model of every design point."""
     laws = sorted({p.law for p in spec.pipes})
     if paper_laws(spec):
         return (f"the paper's closed forms, eqs. (25)-(40) (eq. 13 flow in every pipe, {spec.base.gas.thermal} "

@@ -120,6 +120,16 @@ def _keys(design: dict) -> list | None:
     return fs + [k for k in design if k not in set(fs)]
 
 
+def linear_limit_html(s: Suspension) -> str:
+    """The note that the linear numbers are the zero-amplitude limit, for each pipe whose flow law's
+    conductance depends on the amplitude (:func:`~airspring.model.validity.small_amplitude_notes`;
+    empty for laminar laws and a closed spring), as escaped HTML below the summary."""
+    from ..model.validity import small_amplitude_notes
+
+    notes = small_amplitude_notes(s, advice="for a real amplitude run the nonlinear overlay")
+    return _join([_tag("p", "NOTE: " + n.message, cls="linear-limit") for n in notes], sep="")
+
+
 def quarter_summary_html(s: Suspension) -> str:
     """A quarter car's numbers per pipe as an HTML table: its body and wheel-hop modes
     (:class:`~airspring.model.linear_quarter_car.QuarterCarLinear`), the air spring's K and K_S."""
@@ -141,7 +151,8 @@ def quarter_summary_html(s: Suspension) -> str:
     head = ("<tr><th>pipe</th><th>f_body [Hz]</th><th>body damping ratio</th><th>f_wheel [Hz]</th>"
             "<th>wheel-hop damping ratio</th><th>K [N/m]</th><th>K_S [N/m]</th></tr>")
     return (f"<table class='summary quarter-car'><caption style='text-align:left'>the quarter car "
-            f"(linear): body and wheel-hop modes; K, K_S: the air spring alone</caption>{head}{''.join(rows)}</table>")
+            f"(linear): body and wheel-hop modes; K, K_S: the air spring alone</caption>{head}{''.join(rows)}</table>"
+            + linear_limit_html(s))
 
 
 def summary_html(s: Suspension) -> str:
@@ -165,7 +176,7 @@ def summary_html(s: Suspension) -> str:
                     f"<td>{num(lm.K_S, '.5g')}</td></tr>")
     head = ("<tr><th>pipe</th><th>f_n [Hz]</th><th>damping ratio</th><th>f_tr [Hz]</th><th>|X/Y|_tr</th>"
             "<th>K [N/m]</th><th>K_S [N/m]</th></tr>")
-    return f"<table class='summary'>{head}{''.join(rows)}</table>"
+    return f"<table class='summary'>{head}{''.join(rows)}</table>" + linear_limit_html(s)
 
 
 class Explorer:
@@ -193,8 +204,8 @@ class Explorer:
         self.valid_design = dict(self.base_design)
         self.design, message = designs.apply_link(self.base_design, arguments or {})
         self._quiet = False  # set while the app itself changes a control's value
-        self.status = Div(text="", name="status", css_classes=["status"], width=900)
-        self.summary = Div(text="", name="summary", width=900)
+        self.status = Div(disable_math=True, text="", name="status", css_classes=["status"], width=900)
+        self.summary = Div(disable_math=True, text="", name="summary", width=900)
         self.download = ColumnDataSource(data={"name": [], "mime": [], "b64": []}, name="download")
         self.download.js_on_change("data", CustomJS(args={"source": self.download}, code=_DOWNLOAD_JS))
         self.url = ColumnDataSource(data={"q": [""]}, name="url")
@@ -206,7 +217,7 @@ class Explorer:
                           placeholder=_OPTIONAL.get(name, ""))
             w.on_change("value", lambda attr, old, new: None if self._quiet else self.refresh())
             self.setting_inputs[name] = w
-            self.setting_errors[name] = Div(text="", css_classes=["error", css_class("err.set." + name)], width=165,
+            self.setting_errors[name] = Div(disable_math=True, text="", css_classes=["error", css_class("err.set." + name)], width=165,
                                             styles={"color": "#b00020"}, visible=False)
         self._fmax_auto = SETTINGS["fmax"][2]  # the band's top follows the design until the user sets it
         self.settings = Settings()
@@ -214,7 +225,7 @@ class Explorer:
                                     active=[i for i, t in enumerate(designs.OPTIONAL_TABLES)
                                             if t in designs.tables(self.design)])
         self.tables.on_change("active", lambda attr, old, new: None if self._quiet else self.set_tables(new))
-        self.toml_reason = Div(text="", name="toml-reason", css_classes=["toml-reason"], width=260,
+        self.toml_reason = Div(disable_math=True, text="", name="toml-reason", css_classes=["toml-reason"], width=260,
                                styles={"color": "#b00020"}, visible=False)
 
         self.controls = column(name="controls", width=300)
@@ -233,10 +244,10 @@ class Explorer:
                 buttons.append(self.toml_reason)
         self.figures = self._figures()
         cells = [column(self.setting_inputs[n], self.setting_errors[n]) for n in SETTINGS]
-        settings = column([Div(text="<b>Settings</b>")] + [row(cells[i:i + 6]) for i in range(0, len(cells), 6)],
+        settings = column([Div(disable_math=True, text="<b>Settings</b>")] + [row(cells[i:i + 6]) for i in range(0, len(cells), 6)],
                           name="settings")
         views = column([settings, self.status, self.summary] + self.figures["layout"])
-        tables = column(Div(text="<b>Tables</b> (tick to add, untick to remove)"), self.tables)
+        tables = column(Div(disable_math=True, text="<b>Tables</b> (tick to add, untick to remove)"), self.tables)
         design_tab = row(column(buttons + [tables, self.controls]), views)
         from .sweep_tab import SweepTab
 
@@ -264,7 +275,7 @@ class Explorer:
         for key, f in [(f.key, f) for f in fs] + [(k, None) for k in extra]:
             sec = f.section if f is not None else key.rpartition(".")[0]
             if sec != section:
-                children.append(Div(text=f"<b>[{_esc(sec)}]</b>"))
+                children.append(Div(disable_math=True, text=f"<b>[{_esc(sec)}]</b>"))
                 section = sec
             name = f.name if f is not None else key.rpartition(".")[2]
             unit = f" [{f.unit}]" if f is not None and f.unit else ""
@@ -273,7 +284,7 @@ class Explorer:
             w = TextInput(title=f"{name}{unit}", value=self.design.get(key, ""), placeholder=hint,
                           width=280, css_classes=[css_class(key)], description=f.doc if f is not None and f.doc else None)
             w.on_change("value", lambda attr, old, new, key=key: self.set_key(key, new))
-            err = Div(text="", css_classes=["error", css_class("err." + key)], width=280, name=f"err:{key}",
+            err = Div(disable_math=True, text="", css_classes=["error", css_class("err." + key)], width=280, name=f"err:{key}",
                       styles={"color": "#b00020"})
             self.inputs[key], self.errors[key] = w, err
             children += [w, err]
@@ -415,7 +426,7 @@ class Explorer:
             if view.group == "frequency":  # a click on a frequency sets the Carding loop's frequency
                 fig.add_tools(TapTool())
                 fig.on_event(Tap, self._tap_frequency)
-            note = Div(text="", name=f"note:{name}", width=1010, css_classes=[f"note-{name}"])
+            note = Div(disable_math=True, text="", name=f"note:{name}", width=1010, css_classes=[f"note-{name}"])
             out["sources"][name] = (fig, src, note)
             out["layout"] += [fig, note]
         return out
@@ -544,6 +555,15 @@ class Explorer:
         self._send("curves.png", "image/png", curves_png(self.data))
 
 
+def disable_math(layout) -> None:
+    """Turn off TeX typesetting in every text model under ``layout`` (a Div's ``$$...$$`` would
+    otherwise be typeset, and a design's text can hold it)."""
+    from bokeh.models import Markup
+
+    for m in layout.select({"type": Markup}):
+        m.disable_math = True
+
+
 def make_document(doc, base: Suspension) -> Explorer:
     """Build a session's document (Bokeh's application handler calls this)."""
     request = getattr(doc.session_context, "request", None)
@@ -552,5 +572,6 @@ def make_document(doc, base: Suspension) -> Explorer:
     doc.add_root(ex.layout)
     for model in (ex.download, ex.url):  # drawn by nothing: roots, so the page has them and their callbacks
         doc.add_root(model)
+    disable_math(ex.layout)  # every Div is made with disable_math=True; this catches any other text model
     doc.title = "airspring explore"
     return ex

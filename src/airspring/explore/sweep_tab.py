@@ -30,7 +30,7 @@ class SweepTab:
         self.table = None
         self.file = FileInput(accept=".nc", css_classes=["sweep-file"])
         self.file.on_change("value", self._opened)
-        self.info = Div(text="Open a sweep's NetCDF (the output of <code>airspring sweep</code>).", name="sweep-info",
+        self.info = Div(disable_math=True, text="Open a sweep's NetCDF (the output of <code>airspring sweep</code>).", name="sweep-info",
                         width=900)
         self.var = Select(title="variable (colour)", options=[], css_classes=["sweep-var"])
         self.x = Select(title="x parameter", options=[], css_classes=["sweep-x"])

@@ -333,12 +333,15 @@ def step_view(s: Suspension, st: Settings) -> ViewData:
     _need_mass(s, "the step response")
     from ..analysis.step import step_response
 
-    r = step_response(s, size=st.step_size, duration=st.step_duration, model="linear", n_points=400)
+    with warnings.catch_warnings():  # the run's validity notes are shown beside the curves, not warned
+        warnings.simplefilter("ignore", ValidityWarning)
+        r = step_response(s, size=st.step_size, duration=st.step_duration, model="linear", n_points=400)
     out = ViewData(curves=[Curve(p, r.t, r.x[i] * 1e3, p) for i, p in enumerate(r.pipes)],
                    title="Step response (linear): the quarter car's body after a road step" if s.is_quarter_car
                    else None)
     out.notes = [f"{p}: f_n = {r.f_n[i]:.4g} Hz, damping ratio {r.damping_ratio[i]:.4g} (log decrement)"
                  for i, p in enumerate(r.pipes) if np.isfinite(r.f_n[i])]
+    out.notes += list(dict.fromkeys(r.notes))  # the validity notes (thermal, small-amplitude limit), once each
     return out
 
 
