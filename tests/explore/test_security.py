@@ -183,8 +183,25 @@ def test_live_sessions_are_capped_and_freed():
             raise AssertionError("the closed page's session was not freed within 60 s")
         second.close()
 
+    def in_own_thread():  # Playwright's sync API may hold this thread's event loop (same worker)
+        import threading
+
+        errors = []
+
+        def body():
+            try:
+                asyncio.run(scenario())
+            except BaseException as exc:  # re-raised in the test's thread
+                errors.append(exc)
+        t = threading.Thread(target=body)
+        t.start()
+        t.join(180)
+        assert not t.is_alive(), "the session scenario did not finish within 180 s"
+        if errors:
+            raise errors[0]
+
     try:
-        asyncio.run(scenario())
+        in_own_thread()
     finally:
         stop(proc)
 
@@ -197,7 +214,7 @@ def test_a_link_with_markup_in_a_pipe_name_runs_no_script(page, explorer_url):
     page.wait_for_selector(".design-ok")
     page.wait_for_function("() => Bokeh.documents[0].get_model_by_name('note:step').text.length > 0")
     note = page.evaluate("() => Bokeh.documents[0].get_model_by_name('note:step').text")
-    assert note.startswith(esc(PAYLOAD))  # the step note names the pipe, as text
+    assert esc(PAYLOAD) in note  # the step note names the pipe (added by the link), as text
     page.wait_for_timeout(500)
     assert page.evaluate("() => typeof window.pwned") == "undefined"
     assert fetched == []  # the <img> was never made

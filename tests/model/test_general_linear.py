@@ -208,7 +208,7 @@ def test_every_command_accepts_a_law_with_states(tmp_path, capsys):
     assert [r["pipe"] for r in rows] == ["wide", "narrow"]
     assert all(r["model"] == "general" and r["helmholtz_frequency"] and r["f_n"] for r in rows)
     assert all(abs(r["equivalent_linearization"]["ratio"] - 1) < 1e-3 for r in rows)  # a linear column law
-    assert "helmholtz_frequency [Hz]" in run("linear", cfg, "--amplitude", "0.1 mm", "--frequency", "5")
+    assert "air column (Helmholtz) mode [Hz]" in run("linear", cfg, "--amplitude", "0.1 mm", "--frequency", "5")
     for cmd in ("stiffness", "transmissibility"):
         for model in ("linear", "nonlinear"):
             res = json.loads(run(cmd, cfg, "--json", "--model", model, "--frequencies", "1,3"))
