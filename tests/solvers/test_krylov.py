@@ -16,6 +16,7 @@ import pytest
 
 import airspring as air
 from airspring.solvers import harmonic as hm
+from airspring.solvers import krylov
 from airspring.solvers.collocation import Collocation, spectral_derivative, spectral_differentiation
 from airspring.solvers.harmonic import HarmonicOptions, harmonic_balance
 from airspring.solvers.simulate import NonlinearModel, SolverOptions, integrate
@@ -57,7 +58,7 @@ def test_batched_gmres_solves_like_dense_lu():
     A = np.eye(n)[None] * 3 + rng.standard_normal((B, n, n)) / np.sqrt(n)
     b = rng.standard_normal((B, n))
     d = np.diagonal(A, axis1=1, axis2=2)
-    x = hm._gmres(lambda V: (A @ V[..., None])[..., 0], lambda V: V / d, b, rtol=1e-12, restart=15, restarts=20)
+    x = krylov.batched_gmres(lambda V: (A @ V[..., None])[..., 0], lambda V: V / d, b, rtol=1e-12, restart=15, restarts=20)
     assert np.allclose(x, np.linalg.solve(A, b[..., None])[..., 0], rtol=0, atol=1e-10)
 
 

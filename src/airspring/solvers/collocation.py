@@ -15,7 +15,7 @@ import numpy as np
 
 from ..model.core import Model
 
-__all__ = ["Collocation", "spectral_differentiation", "spectral_derivative"]
+__all__ = ["Collocation", "spectral_differentiation", "spectral_derivative", "trig_interpolate"]
 
 #: Above this many collocation points the spectral derivative in the residuals is applied by FFT
 #: (N log N) rather than by the dense matrix D (N^2); below, by D, as it always was (the results
@@ -56,6 +56,14 @@ def _derivative(X: np.ndarray, N: int) -> np.ndarray:
     if N <= FFT_POINTS:
         return X @ spectral_differentiation(N).T
     return spectral_derivative(X, N)
+
+
+def trig_interpolate(values: np.ndarray, M: int) -> np.ndarray:
+    """Resample periodic samples (last axis, N odd, endpoint excluded) to M points, exactly for a
+    trigonometric polynomial of degree < N/2 (zero-padded FFT)."""
+    N = values.shape[-1]
+    c = np.fft.rfft(values, axis=-1)
+    return np.fft.irfft(c, n=M, axis=-1) * (M / N)
 
 
 class Collocation:
