@@ -39,3 +39,16 @@ def test_spline_road_needs_enough_samples_and_a_known_interpolation():
     with pytest.raises(InputError, match="interpolation = 'akima'"):
         RoadExcitation("C", 20.0, 1.0, interpolation="akima")
     assert RoadExcitation(None, 10.0, 0.4, measured=prof).interpolation == "linear"
+
+
+@pytest.mark.parametrize("interpolation", ["linear", "quintic"])
+def test_rates_are_the_scalar_rate_at_each_time(interpolation):
+    """``rates(t)`` (the vectorised form the outputs use) gives exactly ``rate`` at each time,
+    inside and outside the duration."""
+    from airspring.signals.excitation import Sine
+
+    ex = RoadExcitation("C", 20.0, 1.0, seed=4, interpolation=interpolation)
+    t = np.concatenate([np.random.default_rng(1).uniform(-0.1, 1.1, 200), [0.0, 1.0]])
+    assert np.array_equal(ex.rates(t), [ex.rate(float(tt)) for tt in t])
+    sine = Sine(0.01, 2.0)
+    assert np.array_equal(sine.rates(t), [sine.rate(float(tt)) for tt in t])

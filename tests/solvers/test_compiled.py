@@ -319,3 +319,57 @@ def test_plug_in_law_with_a_compiled_form_takes_the_fast_path():
         assert np.max(np.abs(a.x - b.x)) < 1e-5 * np.max(np.abs(b.x))
     finally:
         air.FLOW_LAWS.unregister("test-jit-fast-leak")
+
+
+def test_compiled_excitation_matches_python():
+    """The kernel's excitation (a spline road, a sine, a ramped step) equals the Python one, input
+    and rate, to 1e-12 at random times (inside and outside the road's duration); excitations
+    without a compiled form stay in Python."""
+    from airspring.model import assembly
+    from airspring.signals.excitation import Bump
+    from airspring.signals.road import RoadExcitation
+    from airspring.solvers.compiled_march import pack_input
+
+    rng = np.random.default_rng(7)
+    cases = [RoadExcitation("C", 20.0, 1.0, seed=2, interpolation="quintic"),
+             RoadExcitation("D", 15.0, 0.8, seed=5, interpolation="cubic"),
+             Sine(0.01, 3.0, 0.4), Step(0.01, 0.1, 0.05)]
+    for ex in cases:
+        X = pack_input(ex)
+        ts = np.concatenate([rng.uniform(-0.2, 1.2, 300), [0.0, 0.1, 0.15, 0.8, 1.0]])
+        e = np.array([assembly.excitation(t, X) for t in ts])
+        ref_e = np.array([float(ex(t)) for t in ts])
+        ref_r = np.array([ex.rate(t) for t in ts])
+        assert np.max(np.abs(e[:, 0] - ref_e)) <= 1e-12 * np.max(np.abs(ref_e)), ex
+        assert np.max(np.abs(e[:, 1] - ref_r)) <= 1e-12 * np.max(np.abs(ref_r)), ex
+        X[3] = 0.0  # a model that does not use the rate
+        assert all(assembly.excitation(t, X)[1] == 0.0 for t in ts[:20])
+    assert pack_input(RoadExcitation("C", 20.0, 1.0)) is None  # linear interpolation: Python
+    assert pack_input(Bump(0.05, 0.5, 5.0)) is None
+    assert pack_input(Step(0.01)) is None  # ideal: a constant per segment
+
+
+def test_compiled_spline_road_input_in_the_kernel():
+    """A quintic-spline road run of the quarter car: the input evaluated in the kernel gives the
+    run of the Python input (same solver, same equations, to 1e-9) and agrees with the scipy engine
+    at the solvers' tolerance."""
+    import airspring.solvers.compiled_march as cmarch
+    from airspring.signals.road import RoadExcitation
+
+    qc = load_config(QUARTER).with_pipe("cr1e-6")
+    ex = RoadExcitation("C", 20.0, 0.3, seed=3, interpolation="quintic")
+    t = np.linspace(0.0, 0.3, 61)
+    run = lambda engine: simulate(qc, ex, 0.3, rig="quarter", t_eval=t,  # noqa: E731
+                                  options=SolverOptions(method="BDF", engine=engine), warn=False)
+    a = run("compiled")
+    pack = cmarch.pack_input
+    try:
+        cmarch.pack_input = lambda ex, uses_rate=True: None
+        py = run("compiled")
+    finally:
+        cmarch.pack_input = pack
+    ref = run("scipy")
+    travel = ref.signals["travel"]
+    assert np.max(np.abs(a.signals["travel"] - py.signals["travel"])) < 1e-9 * np.max(np.abs(travel))
+    assert np.max(np.abs(a.signals["travel"] - travel)) < 1e-5 * np.max(np.abs(travel))
+    assert np.max(np.abs(a.signals["tyre_force"] - ref.signals["tyre_force"])) < 1e-5 * np.ptp(ref.signals["tyre_force"])

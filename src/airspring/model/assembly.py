@@ -299,3 +299,79 @@ def evaluate(u, e, ed, P, rates, J, want):
             J[3, n] += on * kt / mw
             J[3, n + 1] += on * ct / mw
     return F
+
+
+#: Kinds of a packed excitation X (:func:`airspring.solvers.compiled_march.pack_input`).
+INPUT_CONSTANT, INPUT_RAMP, INPUT_SINE, INPUT_SPLINE = 0, 1, 2, 3
+
+
+@_jit
+def _horner(X, o, i, d, deg):
+    acc = 0.0
+    base = o + i * (deg + 1)
+    for j in range(deg + 1):
+        acc = acc * d + X[base + j]
+    return acc
+
+
+@_jit
+def excitation(t, X):
+    """``(e [m], edot [m/s])`` of the packed excitation X at time t [s], clamped to the segment
+    ``[X[1], X[2]]``; the rate is 0 when ``X[3] == 0`` (a model that does not use it).
+
+    Layout ``[kind, lo, hi, uses_rate, ...]`` with, by kind (the equations of
+    :mod:`airspring.signals.excitation` and :class:`airspring.signals.road.RoadExcitation`):
+
+    * 0, constant: ``e = X[4]``, ``edot = 0``;
+    * 1, ramped step (size s, start t0, rise r): ``e = s clip((t - t0)/r, 0, 1)``, ``edot = s/r``
+      for ``t0 <= t < t0 + r``, else 0;
+    * 2, sine (a, w = 2 pi f, phase): ``e = a sin(w t + phase)``, ``edot = a w cos(w t + phase)``;
+    * 3, spline road (duration T, speed v, x0, h0, m intervals, degree k, then the m breaks, the
+      m (k + 1) coefficients highest power first, the m k coefficients of the slope):
+      ``e = h(x0 + v clip(t, 0, T)) - h0``, ``edot = v h'(x0 + v t)`` for ``0 <= t <= T``, else 0,
+      h the piecewise polynomial on its interval (bisection, the end intervals extended).
+    """
+    tt = min(max(t, X[1]), X[2])
+    kind = int(X[0])
+    rate = X[3] > 0.0
+    if kind == 0:
+        return X[4], 0.0
+    if kind == 1:
+        s, t0, r = X[4], X[5], X[6]
+        e = s * min(max((tt - t0) / r, 0.0), 1.0)
+        return e, (s / r if rate and t0 <= tt < t0 + r else 0.0)
+    if kind == 2:
+        a, w, ph = X[4], X[5], X[6]
+        e = a * math.sin(w * tt + ph)
+        return e, (a * w * math.cos(w * tt + ph) if rate else 0.0)
+    T, v, x0, h0 = X[4], X[5], X[6], X[7]
+    m, k = int(X[8]), int(X[9])
+    ob = 10
+    oc = ob + m
+    od = oc + m * (k + 1)
+    x = x0 + v * min(max(tt, 0.0), T)
+    lo, hi = 0, m  # the last break <= x: X[ob + lo] <= x < X[ob + hi]
+    while hi - lo > 1:
+        mid = (lo + hi) // 2
+        if X[ob + mid] <= x:
+            lo = mid
+        else:
+            hi = mid
+    e = _horner(X, oc, lo, x - X[ob + lo], k) - h0
+    if not rate or not 0.0 <= tt <= T:
+        return e, 0.0
+    return e, v * _horner(X, od, lo, x - X[ob + lo], k - 1)
+
+
+@_jit
+def evaluate_at(t, u, X, P, rates, J, want):
+    """:func:`evaluate` at time t [s] with the input of the packed excitation X (:func:`excitation`)."""
+    e, ed = excitation(t, X)
+    evaluate(u, e, ed, P, rates, J, want)
+
+
+@_jit
+def height_at(t, u, X, P):
+    """:func:`height` at time t [s] with the input of the packed excitation X."""
+    e, _ = excitation(t, X)
+    return height(u, e, P)

@@ -43,6 +43,11 @@ class Excitation:
             return 0.0
         return (float(self(b)) - float(self(a))) / (b - a)
 
+    def rates(self, t) -> np.ndarray:
+        """:meth:`rate` at each of the times t [s] (1-D), as an array [m/s]; excitations with a
+        vectorised form override it with the same numbers."""
+        return np.array([self.rate(float(tt)) for tt in np.asarray(t, float)], float)
+
     def max_step(self) -> float:
         """Largest integrator step that resolves the excitation [s]."""
         return math.inf

@@ -419,6 +419,16 @@ class RoadExcitation(Excitation):
             return 0.0
         return self.speed * self._spline.slope(float(self._profile.x[0]) + self.speed * t)
 
+    def rates(self, t) -> np.ndarray:
+        """:meth:`rate` at each of the times t [s], vectorised for a spline road (the same numbers)."""
+        if self._spline is None:
+            return super().rates(t)
+        t = np.asarray(t, float)
+        inside = (t >= 0.0) & (t <= self.duration)
+        out = np.zeros(t.shape)
+        out[inside] = self.speed * self._spline.slope(float(self._profile.x[0]) + self.speed * t[inside])
+        return out
+
     def max_step(self) -> float:
         """One sample spacing of the profile at the vehicle speed [s]."""
         return self._profile.spacing / self.speed

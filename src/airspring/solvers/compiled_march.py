@@ -18,9 +18,39 @@ import math
 
 import numpy as np
 
-from ..signals.excitation import Step
+from ..signals.excitation import Sine, Step
 
-__all__ = ["march_compiled", "scalar_input"]
+__all__ = ["march_compiled", "scalar_input", "pack_input"]
+
+
+def pack_input(ex, uses_rate: bool = True):
+    """The excitation ``ex`` packed for the compiled kernel (:func:`airspring.model.assembly.excitation`,
+    which gives the layout), or None when it has no compiled form (it is then evaluated in Python).
+
+    Compiled: a :class:`~airspring.signals.excitation.Step` (ideal or ramped), a
+    :class:`~airspring.signals.excitation.Sine`, and a :class:`~airspring.signals.road.RoadExcitation`
+    interpolated by a spline (``"cubic"``, ``"quintic"``: its piecewise polynomial's breaks and
+    coefficients). Exact classes only (a subclass may change the equations). The segment's
+    clamp ``X[1], X[2]`` is set per segment by the caller.
+    """
+    from ..model import assembly as a
+    from ..signals.road import RoadExcitation
+
+    head = [0.0, -math.inf, math.inf, 1.0 if uses_rate else 0.0]
+    if type(ex) is Step:
+        if ex.rise_time == 0.0:
+            return None  # constant between its breakpoints: packed per segment by the caller
+        return np.array([a.INPUT_RAMP] + head[1:] + [float(ex.size), float(ex.time), float(ex.rise_time)])
+    if type(ex) is Sine:
+        w = 2 * np.pi * ex.frequency
+        return np.array([a.INPUT_SINE] + head[1:] + [float(ex.amplitude), float(w), float(ex.phase)])
+    if type(ex) is RoadExcitation and ex._spline is not None:
+        sp, prof = ex._spline, ex.profile
+        m, k = sp.breaks.size, sp.coeffs.shape[0] - 1
+        return np.concatenate([[a.INPUT_SPLINE] + head[1:] + [float(ex.duration), float(ex.speed), float(prof.x[0]),
+                                                              float(prof.height[0]), float(m), float(k)],
+                               sp.breaks, sp.coeffs.T.ravel(), sp.slope_coeffs.T.ravel()]).astype(float)
+    return None
 
 
 def scalar_input(ex):
@@ -65,13 +95,15 @@ def march_compiled(core, excitations, t_span, u0, *, options, t_eval, outside, f
         one = core.take(np.array([k]))
         cm = CompiledModel(one)
         P, kern, height = cm.P, cm.evaluate_kernel, cm.height_kernel
+        kern_at, height_at = cm.module.evaluate_at, cm.module.height_at
         ex = excitations[k]
         e_of, ed_of, constant = scalar_input(ex)
+        X = pack_input(ex, uses_rate)
         z0 = float(one.rig.z0[0])
         rig_kind = one.rig.name
         lo, hi = float(lo_all[k]), float(hi_all[k])
         max_step = options.max_step or ex.max_step()
-        buf, rates_tmp, Jbuf = np.empty(n), np.empty(n), np.zeros((n, n + 2))
+        buf, ebuf, rates_tmp, Jbuf = np.empty(n), np.empty(n), np.empty(n), np.zeros((n, n + 2))
         y = np.asarray(u0, float)[k].copy()
         ts, Us = [], []
         for a, b in zip(bps[:-1], bps[1:]):
@@ -80,8 +112,10 @@ def march_compiled(core, excitations, t_span, u0, *, options, t_eval, outside, f
             d = 1e-10 * (b - a)
             ca, cb = a + d, b - d
 
+            Xs = None  # the excitation in compiled form over this segment, if it has one
             if constant:  # the input and its rate (0) are the same over the whole segment
                 e_c = e_of(0.5 * (ca + cb))
+                Xs = np.array([0.0, ca, cb, 0.0, e_c])
 
                 def inputs(t, _e=e_c):
                     return _e, 0.0
@@ -93,28 +127,49 @@ def march_compiled(core, excitations, t_span, u0, *, options, t_eval, outside, f
                 def inputs(t, _a=ca, _b=cb):
                     return e_of(min(max(t, _a), _b)), 0.0
 
+            if Xs is None and X is not None:
+                X[1], X[2] = ca, cb
+                Xs = X
             z = height(y, inputs(a)[0], P)
             if not lo < z < hi:
                 raise outside(k, z, a)
 
-            def rhs(t, yy, yp):
-                e, ed = inputs(t)
-                buf[:] = yy
-                kern(buf, e, ed, P, yp, Jbuf, False)
+            if Xs is not None:  # one compiled call per evaluation: the input evaluated in the kernel
+                def rhs(t, yy, yp):
+                    buf[:] = yy
+                    kern_at(t, buf, Xs, P, yp, Jbuf, False)
 
-            def jac(t, yy, yp, JJ):
-                e, ed = inputs(t)
-                buf[:] = yy
-                kern(buf, e, ed, P, rates_tmp, Jbuf, True)
-                JJ[:, :] = Jbuf[:, :n]
+                def jac(t, yy, yp, JJ):
+                    buf[:] = yy
+                    kern_at(t, buf, Xs, P, rates_tmp, Jbuf, True)
+                    JJ[:, :] = Jbuf[:, :n]
 
-            def event(t, yy, g):  # the rig's height (Rig.height), in Python floats
-                zz = (z0 + yy[0] - inputs(t)[0] if rig_kind == "mass" else z0 + yy[0] - yy[2] if rig_kind == "quarter"
-                      else z0 + inputs(t)[0])
-                g[0] = min(zz - lo, hi - zz)
-                if k == 0:  # CVODE evaluates it at every step: the states there, for the validity checks
-                    step_t.append(t)
-                    step_y.append(yy.copy())
+                def event(t, yy, g):
+                    ebuf[:] = yy
+                    zz = height_at(t, ebuf, Xs, P)
+                    g[0] = min(zz - lo, hi - zz)
+                    if k == 0:  # CVODE evaluates it at every step: the states there, for the validity checks
+                        step_t.append(t)
+                        step_y.append(yy.copy())
+            else:
+                def rhs(t, yy, yp):
+                    e, ed = inputs(t)
+                    buf[:] = yy
+                    kern(buf, e, ed, P, yp, Jbuf, False)
+
+                def jac(t, yy, yp, JJ):
+                    e, ed = inputs(t)
+                    buf[:] = yy
+                    kern(buf, e, ed, P, rates_tmp, Jbuf, True)
+                    JJ[:, :] = Jbuf[:, :n]
+
+                def event(t, yy, g):  # the rig's height (Rig.height), in Python floats
+                    zz = (z0 + yy[0] - inputs(t)[0] if rig_kind == "mass" else z0 + yy[0] - yy[2] if rig_kind == "quarter"
+                          else z0 + inputs(t)[0])
+                    g[0] = min(zz - lo, hi - zz)
+                    if k == 0:  # CVODE evaluates it at every step: the states there, for the validity checks
+                        step_t.append(t)
+                        step_y.append(yy.copy())
 
             event.terminal = [True]
             if t_eval is None:

@@ -148,7 +148,7 @@ class NonlinearModel:
     def outputs(self, t, U, excitation: Excitation) -> dict:
         """Physical signals along a trajectory U (n, n_t) at times t."""
         t = np.asarray(t, float)
-        edot = np.array([excitation.rate(float(tt)) for tt in t]) if self.core.uses_input_rate else None
+        edot = excitation.rates(t) if self.core.uses_input_rate else None
         return _signals(self.core, self.suspension, U, excitation(t), edot)
 
 
