@@ -311,6 +311,101 @@ def section(r) -> list[str]:
     return rows
 
 
+QUARTER = ROOT / "examples" / "quarter_car.toml"
+
+
+def road(duration=20.0, scipy_duration=None) -> dict:
+    """Road runs (issue 18 item 3): ``road_run`` of examples/quarter_car.toml (4 pipes, class C,
+    20 m/s, BDF at rtol 1e-8; what ``airspring road examples/quarter_car.toml`` computes) on the
+    compiled engine with the excitation in the kernel, on the compiled engine with the excitation
+    evaluated in Python per call (the engine before it had a compiled excitation) and on the scipy
+    engine (over ``scipy_duration`` s of road, default the same), each against a reference of the
+    same run at rtol 1e-10 (the compiled engine; CVODE then at 1e-12). Error: the largest relative
+    difference of the comfort values, travel r.m.s. and tyre load r.m.s. of the 4 pipes."""
+    from unittest import mock
+
+    import airspring.solvers.compiled_march as cm
+    from airspring.analysis.quarter_car import road_run
+    from airspring.io.config import load_config
+    from airspring.signals.excitation import Excitation
+    from airspring.signals.road import RoadExcitation
+    from airspring.solvers.simulate import SolverOptions
+
+    warnings.simplefilter("ignore")
+    s = load_config(QUARTER)
+    scipy_duration = scipy_duration or duration
+
+    def run(d, engine, rtol=1e-8):
+        return road_run(s, "C", 20.0, d, options=SolverOptions(method="BDF", rtol=rtol, engine=engine))
+
+    def values(r):
+        return np.concatenate([r.comfort, r.travel_rms, r.tyre_load_rms])
+
+    def err(r, ref):
+        return float(np.max(np.abs(values(r) - values(ref)) / np.abs(values(ref))))
+
+    run(0.5, "compiled")  # numba's cache loaded
+    out = {"duration": duration, "scipy_duration": scipy_duration}
+    ref = run(duration, "compiled", 1e-10)
+    t_new, r_new = _best(lambda: run(duration, "compiled"), repeat=2)
+    with mock.patch.object(cm, "pack_input", lambda ex, uses_rate=True: None), \
+            mock.patch.object(RoadExcitation, "rates", Excitation.rates):
+        t_old, r_old = _best(lambda: run(duration, "compiled"), repeat=1)
+    out["compiled"] = {"time": t_new, "error": err(r_new, ref)}
+    out["compiled_python_input"] = {"time": t_old, "error": err(r_old, ref)}
+    ref_s = ref if scipy_duration == duration else run(scipy_duration, "compiled", 1e-10)
+    t_c = t_new if scipy_duration == duration else _best(lambda: run(scipy_duration, "compiled"), repeat=2)[0]
+    t_s, r_s = _best(lambda: run(scipy_duration, "scipy"), repeat=1)
+    out["scipy"] = {"time": t_s, "error": err(r_s, ref_s), "compiled_time": t_c}
+    # where the compiled run's time goes: one design's run, its RHS evaluations, the kernel alone
+    from airspring.model.compiled import CompiledModel
+    from airspring.model.core import Model
+    from airspring.solvers.simulate import simulate
+
+    one = s.variants()[0]
+    ex = RoadExcitation("C", 20.0, duration, interpolation="quintic")
+    t_eval = np.arange(0.0, duration + 1e-12, 1.0 / 200.0)
+    t1, sim = _best(lambda: simulate(one, ex, duration, rig="quarter", t_eval=t_eval,
+                                     options=SolverOptions(method="BDF", engine="compiled"), warn=False), repeat=1)
+    model = Model([one], "quarter")
+    k = CompiledModel(model)
+    X = cm.pack_input(ex)
+    u = model.equilibrium()[0]
+    rates, J = np.zeros(model.n), np.zeros((model.n, model.n + 2))
+    k.module.evaluate_at(0.1, u, X, k.P, rates, J, False)
+    n_calls = 100000
+    t0 = time.perf_counter()
+    for i in range(n_calls):
+        k.module.evaluate_at(0.1 + 1e-6 * i, u, X, k.P, rates, J, False)
+    out["one_design"] = {"time": t1, "nfev": int(sim.nfev), "kernel_us": (time.perf_counter() - t0) / n_calls * 1e6}
+    return out
+
+
+def road_section(r) -> list[str]:
+    c, o, s, one = r["compiled"], r["compiled_python_input"], r["scipy"], r["one_design"]
+    d, ds = r["duration"], r["scipy_duration"]
+    rows = [f"### 9b: road runs (issue 18 item 3): `road_run` of examples/quarter_car.toml, 4 pipes, class C, 20 m/s", "",
+            "BDF at rtol 1e-8 (the road command's default); error: the largest relative difference of the 4 pipes' "
+            "comfort values, travel and tyre-load r.m.s. from the same run at rtol 1e-10 (compiled engine). "
+            "`python benchmarks/case9_compiled.py --road`.", "",
+            "| engine | road [s] | time [s] | error |", "|---|---|---|---|",
+            f"| compiled, excitation in the kernel | {d:g} | {c['time']:.2f} | {c['error']:.1e} |",
+            f"| compiled, excitation in Python per call (before) | {d:g} | {o['time']:.2f} | {o['error']:.1e} |"]
+    if ds != d:
+        rows.append(f"| compiled, excitation in the kernel | {ds:g} | {s['compiled_time']:.2f} | |")
+    rows += [f"| scipy (BDF + Python core) | {ds:g} | {s['time']:.2f} | {s['error']:.1e} |", "",
+             f"- Compiled excitation: {o['time'] / c['time']:.1f}x the engine with the excitation in Python; "
+             f"{s['time'] / s['compiled_time']:.0f}x the scipy engine on {ds:g} s of road.",
+             f"- One design ({d:g} s): {one['time']:.2f} s, {one['nfev']} RHS evaluations, "
+             f"{one['time'] / one['nfev'] * 1e6:.1f} us per evaluation of the whole run; the compiled "
+             f"right-hand side with its excitation alone {one['kernel_us']:.2f} us per call from Python.", ""]
+    return rows
+
+
 if __name__ == "__main__":
-    res = measure()
-    print("\n".join(section(res)))
+    if "--road" in sys.argv:
+        scipy_d = float(sys.argv[sys.argv.index("--scipy-duration") + 1]) if "--scipy-duration" in sys.argv else None
+        print("\n".join(road_section(road(scipy_duration=scipy_d))))
+    else:
+        res = measure()
+        print("\n".join(section(res)))
