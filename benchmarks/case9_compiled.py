@@ -384,7 +384,7 @@ def road(duration=20.0, scipy_duration=None) -> dict:
 def road_section(r) -> list[str]:
     c, o, s, one = r["compiled"], r["compiled_python_input"], r["scipy"], r["one_design"]
     d, ds = r["duration"], r["scipy_duration"]
-    rows = [f"### 9b: road runs (issue 18 item 3): `road_run` of examples/quarter_car.toml, 4 pipes, class C, 20 m/s", "",
+    rows = ["### 9b: road runs (issue 18 item 3): `road_run` of examples/quarter_car.toml, 4 pipes, class C, 20 m/s", "",
             "BDF at rtol 1e-8 (the road command's default); error: the largest relative difference of the 4 pipes' "
             "comfort values, travel and tyre-load r.m.s. from the same run at rtol 1e-10 (compiled engine). "
             "`python benchmarks/case9_compiled.py --road`.", "",
