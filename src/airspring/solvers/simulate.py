@@ -148,7 +148,10 @@ class NonlinearModel:
     def outputs(self, t, U, excitation: Excitation) -> dict:
         """Physical signals along a trajectory U (n, n_t) at times t."""
         t = np.asarray(t, float)
-        edot = excitation.rates(t) if self.core.uses_input_rate else None
+        edot = None
+        if self.core.uses_input_rate:  # vectorised where the excitation has it (Excitation.rates)
+            edot = (excitation.rates(t) if hasattr(excitation, "rates")
+                    else np.array([excitation.rate(float(tt)) for tt in t]))
         return _signals(self.core, self.suspension, U, excitation(t), edot)
 
 
