@@ -395,7 +395,7 @@ def _sec5(r, quick, sizes):
 
 
 def _sec6(r, quick, sizes):
-    return ["## 6: start-up of a closed-form command", "", startup.line(r["case6"]), ""]
+    return ["## 6: start-up of the commands", "", startup.line(r["case6"]), ""]
 
 
 def _sec7(r, quick, sizes):

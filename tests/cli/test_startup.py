@@ -90,3 +90,82 @@ def test_linear_loads_no_plotting_dask_or_xarray(linear_modules, baseline):
 
 def test_linear_loads_no_scipy_beyond_pint(linear_modules, baseline):
     assert _heavy(linear_modules - baseline) == []
+
+
+# --- every command up to the point where it computes (issue 18 item 4) -----------------------------------
+# ``benchmarks/startup.py`` runs each command in a fresh process and stops it at the first call of the
+# function that computes; here the same stop, and the modules loaded by then.
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "benchmarks"))
+import startup as startup_bench  # noqa: E402  (benchmarks/startup.py)
+
+#: Loaded by no command before it computes: the compiled engine's compiler and solver (only a march on
+#: the compiled engine imports them), scipy's signal/optimize/integrate/stats (only the analyses that
+#: use them, when they run), plotting (only --plot), sweeps (only the sweep command).
+NOT_BEFORE_COMPUTING = ("numba", "llvmlite", "sksundae", "matplotlib", "xarray", "h5netcdf", "distributed",
+                        "dask.array", "dask.dataframe", "scipy.signal", "scipy.optimize", "scipy.integrate",
+                        "scipy.stats", "scipy.sparse", "scipy.linalg", "bokeh", "tqdm",
+                        "airspring.plotting.common", "airspring.sweep.run", "airspring.solvers.compiled_march",
+                        "airspring.model.compiled", "airspring.physics.kernels", "airspring.model.assembly")
+
+def _modules_at_compute(name: str) -> set[str]:
+    """The modules loaded by command ``name`` of the benchmark when its computation starts."""
+    argv, stop = startup_bench.COMMANDS[name]
+    module, function = stop
+    # the benchmark's wrapper, but the stop prints sys.modules instead of only exiting
+    wrapper = startup_bench._WRAPPER.replace("sys.stdout.flush()", "print('\\nMODULES ' + json.dumps(sorted(sys.modules)))"
+                                              "; sys.stdout.flush()", 1)
+    out = subprocess.run([sys.executable, "-c", wrapper, json.dumps([argv, stop])], capture_output=True, text=True,
+                         env=_env(), timeout=120)
+    assert out.returncode == 0, out.stderr[-2000:]  # 0: the stop was reached (3: the command ended without it)
+    line = [x for x in out.stdout.splitlines() if x.startswith("MODULES ")]
+    assert line, out.stdout[-2000:]
+    return set(json.loads(line[-1][len("MODULES "):]))
+
+
+def _loaded(mods, names):
+    return sorted(n for n in names if n in mods or any(m.startswith(n + ".") for m in mods))
+
+
+@pytest.mark.parametrize("name", ["stiffness", "transmissibility", "step", "road", "fit"])
+def test_command_loads_no_heavy_module_before_it_computes(name, baseline):
+    mods = _modules_at_compute(name)
+    assert _loaded(mods - baseline, NOT_BEFORE_COMPUTING) == []
+
+
+def test_the_stop_is_where_the_command_computes():
+    # the stop is reached after the command's own modules are in: the benchmark stops at the right place
+    mods = _modules_at_compute("step")
+    assert "airspring.analysis.step" in mods and "airspring.solvers.simulate" in mods
+
+
+def test_analysis_and_plotting_reexports_are_lazy():
+    code = ("import json, sys; from airspring import analysis, plotting; import airspring as air; "
+            "f = air.dynamic_stiffness; p = plotting.plot_step; "
+            "print(json.dumps(sorted(sys.modules)))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=_env(), check=True)
+    mods = set(json.loads(out.stdout))
+    assert "airspring.analysis.frequency" in mods and "airspring.plotting.common" in mods
+    assert "airspring.analysis.step" not in mods and "airspring.plotting.design" not in mods
+    assert _loaded(mods, ("matplotlib", "scipy.signal", "scipy.optimize", "numba")) == []
+
+
+def test_lazy_packages_keep_every_name_and_submodule():
+    from airspring import analysis, plotting
+
+    for pkg in (analysis, plotting):
+        for n in pkg.__all__:
+            assert getattr(pkg, n) is not None, (pkg.__name__, n)
+    assert callable(analysis.carding) and analysis.carding is airspring.carding  # the function, not the module
+    assert analysis.frequency.__name__ == "airspring.analysis.frequency"  # submodules as attributes, as before
+    assert plotting.design.plot_design is plotting.plot_design
+    with pytest.raises(AttributeError):
+        analysis.no_such_name
+
+
+def test_closed_form_runs_load_no_compiled_engine_signal_or_plotting():
+    # whole runs, computation included: the linear model needs neither the compiled march nor scipy.signal
+    for argv in (["stiffness", "nieto2008", "--model", "linear", "--json"],
+                 ["transmissibility", "nieto2008", "--model", "linear", "--json"]):
+        mods = _modules_of(*argv)
+        assert _loaded(mods, ("numba", "sksundae", "matplotlib", "scipy.signal", "scipy.optimize", "xarray")) == [], argv

@@ -12,12 +12,39 @@
 A suspension with several pipes is analysed pipe by pipe; results hold one row per pipe. The
 evaluation of the switching strategy against its oracle and the passive pipes lives in
 :mod:`.strategy` (not re-exported here); :mod:`.common` holds the helpers the analyses share.
+
+The re-exports are lazy (PEP 562): ``from airspring import analysis`` imports no analysis module;
+``analysis.X`` imports the one that defines X (a command loads only what it uses).
 """
 
-from .carding import CardingResult, carding
-from .frequency import FrequencyResponse, dynamic_stiffness, transmissibility
-from .load import LoadRangeResult, load_range
-from .step import StepResult, bump_response, log_decrement, static_equilibrium, step_response
+import importlib as _importlib
+from importlib.util import find_spec as _find_spec
+
+# `carding` is both a submodule and its function: imported eagerly, so that importing the submodule
+# (which binds the package attribute to the module) cannot hide the function. It is light.
+from .carding import CardingResult, carding  # noqa: E402
+
+#: Public name -> the module (relative to this package) that defines it.
+_LAZY = {
+    **dict.fromkeys(("FrequencyResponse", "dynamic_stiffness", "transmissibility"), ".frequency"),
+    **dict.fromkeys(("LoadRangeResult", "load_range"), ".load"),
+    **dict.fromkeys(("StepResult", "bump_response", "log_decrement", "static_equilibrium", "step_response"), ".step"),
+}
 
 __all__ = ["FrequencyResponse", "dynamic_stiffness", "transmissibility", "CardingResult", "carding",
            "StepResult", "step_response", "bump_response", "log_decrement", "static_equilibrium", "LoadRangeResult", "load_range"]
+
+
+def __getattr__(name: str):
+    module = _LAZY.get(name)
+    if module is None:
+        if not name.startswith("_") and _find_spec(f"{__name__}.{name}") is not None:
+            return _importlib.import_module(f".{name}", __name__)  # a submodule, as an eager import gave it
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(_importlib.import_module(module, __name__), name)
+    globals()[name] = value  # cache: later lookups do not come here
+    return value
+
+
+def __dir__():
+    return sorted(set(globals()) | set(__all__))

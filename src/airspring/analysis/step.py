@@ -13,7 +13,6 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy import optimize, signal
 
 from .. import plotting
 from ..errors import InputError, SimulationError
@@ -59,6 +58,8 @@ def static_equilibrium(suspension: Suspension, base_displacement: float = 0.0) -
         P = law.rest_pressure(m_total, sp.volume_at(z) + Vr)
         return (P - gas.atmospheric_pressure) * sp.area_at(z) - W
 
+    from scipy import optimize
+
     lo, hi = sp.physical_range
     lo = max(lo + 1e-9, sp.height - 0.5 * sp.height)
     hi = min(hi - 1e-9, sp.height + 0.5 * sp.height)
@@ -89,6 +90,8 @@ def log_decrement(t: np.ndarray, x: np.ndarray, x_final: float):
         [-].
     peaks : list of (t, r)
     """
+    from scipy import signal
+
     r = np.asarray(x) - x_final
     # the sign of the first overshoot: the first extremum after the start
     idx_all, _ = signal.find_peaks(np.abs(r))
@@ -298,6 +301,8 @@ def _base_response(suspension, exc, size, final_base, duration, model, n_points,
     """The response of every pipe to a base (road) input ``exc`` ending at ``final_base`` [m]; a
     pipe whose nonlinear run fails is recorded in ``failures`` (``on_failure="record"``: the others
     are kept; every pipe failed: the error) or raised (``"raise"``)."""
+    from scipy import signal
+
     check_on_failure(on_failure)
     t = np.linspace(0.0, duration, int(n_points))
     variants = suspension.variants()
@@ -381,6 +386,8 @@ def _linear_step(lm: LinearModel, v: Suspension, exc, t):
     """Linear step response: x(t) and the absolute pressures from the state-space form (the
     closed forms' states, or for any other laws the core's linearization with its pressures as
     outputs)."""
+    from scipy import signal
+
     A, B, C, D = lm.state_space("mass")
     y = exc(t)
     if not isinstance(lm, LinearModel):
