@@ -5,8 +5,9 @@ a command cannot do without.
 
 Each command runs in a fresh process with this interpreter: ``airspring linear nieto2008 --json``
 to its end (closed form, it computes nothing worth timing); the others (``stiffness``,
-``transmissibility``, ``step``, ``road``, ``fit``) up to the moment their computation starts, i.e.
-the first call of the function that computes (``dynamic_stiffness``, ``step_response``,
+``transmissibility``, ``step``, ``road``, ``fit``, ``carding``, ``strategy``, ``level``,
+``design``) up to the moment their computation starts, i.e. the first call of the function that
+computes (``dynamic_stiffness``, ``step_response``,
 ``road_run``, ``fit``, ...): the process is stopped there, after parsing the arguments, loading
 the config and importing everything the command imports before it computes. (What the computation
 itself imports, e.g. numba for the compiled march, is its own time, not start-up.)
@@ -51,6 +52,12 @@ COMMANDS: dict[str, tuple[list[str], tuple[str, str] | None]] = {
     "fit": (["fit", "nieto2008", f"step@cr1e-7:{EXAMPLES / 'identification' / 'step.csv'}",
              "--free", "pipes.cr1e-7.restriction", "--model", "nonlinear", "--json"],
             ("airspring.fit.solve", "fit")),
+    "carding": (["carding", "nieto2008", "--json"], ("airspring.analysis.carding", "carding")),
+    "strategy": (["strategy", str(EXAMPLES / "quarter_car.toml"), "--json"],
+                 ("airspring.analysis.strategy.evaluate", "evaluate_strategy")),
+    "level": (["level", str(EXAMPLES / "quarter_car.toml"), "--load", "400kg", "--json"],
+              ("airspring.analysis.levelling", "level")),
+    "design": (["design", str(EXAMPLES / "design" / "bus.toml"), "--json"], ("airspring.design.search", "design")),
 }
 
 #: Runs ``python -m airspring ARGV`` in this process; if a (module, function) is given, the first

@@ -127,7 +127,8 @@ def _loaded(mods, names):
     return sorted(n for n in names if n in mods or any(m.startswith(n + ".") for m in mods))
 
 
-@pytest.mark.parametrize("name", ["stiffness", "transmissibility", "step", "road", "fit"])
+@pytest.mark.parametrize("name", ["stiffness", "transmissibility", "step", "road", "fit", "carding", "strategy",
+                                  "level", "design"])
 def test_command_loads_no_heavy_module_before_it_computes(name, baseline):
     mods = _modules_at_compute(name)
     assert _loaded(mods - baseline, NOT_BEFORE_COMPUTING) == []

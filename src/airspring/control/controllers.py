@@ -20,7 +20,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import signal
 
 from ..errors import InputError
 from ..model.linear import LinearModel
@@ -304,7 +303,9 @@ class PSDRule(_TwoPipeRule):
         """The score of a base-acceleration record sampled at the control rate."""
         if accel.size < self.nperseg:
             return None
-        f, S = signal.welch(accel, fs=1.0 / self.dt, nperseg=self.nperseg)
+        from scipy.signal import welch  # here: loading scipy.signal costs start-up
+
+        f, S = welch(accel, fs=1.0 / self.dt, nperseg=self.nperseg)
         return psd_score(f, self.weight * S, self.f_tr)
 
     def update(self, m):

@@ -60,7 +60,6 @@ from dataclasses import dataclass
 from types import MappingProxyType
 
 import numpy as np
-from scipy import signal
 
 from .. import checks
 from ..errors import InputError
@@ -327,7 +326,9 @@ def weighted_acceleration(acceleration, fs: float, weighting="k") -> np.ndarray:
         Weighted acceleration [m/s^2], same length.
     """
     sos = weighting_filter(fs, weighting)
-    return signal.sosfilt(sos, _series(acceleration))
+    from scipy.signal import sosfilt  # here: loading scipy.signal costs start-up
+
+    return sosfilt(sos, _series(acceleration))
 
 
 def weighted_rms(acceleration, fs: float, weighting="k", *, discard: float = 0.0) -> float:

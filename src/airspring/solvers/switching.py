@@ -34,7 +34,6 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.integrate import BDF, Radau
 
 from ..control.controllers import Controller, Measurement
 from ..errors import InputError, SimulationError
@@ -141,6 +140,8 @@ def simulate_switching(suspension: Suspension, excitation: Excitation, duration:
     if suspension.mass is None:
         raise InputError("the switching suspension runs on the mass rig or the quarter car: load.mass is not set")
     rig = "quarter" if suspension.is_quarter_car else "mass"
+    from scipy.integrate import BDF, Radau  # here: loading scipy.integrate costs start-up
+
     stepper = {"Radau": Radau, "BDF": BDF}.get(options.method)
     if stepper is None:
         raise InputError(f"options.method = {options.method!r}: the switching engine steps with Radau or BDF")

@@ -8,7 +8,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy import signal
 
 from ...errors import InputError
 from ...signals.comfort import weighted_rms
@@ -106,8 +105,10 @@ def h1_transmissibility(y, x, fs: float, nperseg: int):
         [Hz].
     H : ndarray of complex
     """
-    f, p_yx = signal.csd(y, x, fs=fs, nperseg=nperseg)
-    _, p_yy = signal.welch(y, fs=fs, nperseg=nperseg)
+    from scipy.signal import csd, welch  # here: loading scipy.signal costs start-up
+
+    f, p_yx = csd(y, x, fs=fs, nperseg=nperseg)
+    _, p_yy = welch(y, fs=fs, nperseg=nperseg)
     with np.errstate(divide="ignore", invalid="ignore"):
         h = np.where(p_yy > 0, p_yx / p_yy, np.nan)
     return f, h
