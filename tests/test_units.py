@@ -131,3 +131,39 @@ def test_angular_rates_as_frequency(text, expected):
                                           (2.912e-5, "0.02912 L")])
 def test_format_litres(volume, text):
     assert format_litres(volume) == text
+
+
+# --- the disk cache of pint's parsed definitions (start-up, issue 18 item 4) ----------------------------
+_CONVERT = ("import json; from airspring.units import to_si; "
+            "print(json.dumps([to_si(t, k) for t, k in [('130 mm', 'length'), ('3 bar', 'pressure'), "
+            "('20 degC', 'temperature'), ('2 L', 'volume'), ('1e-7 m^3/(Pa*s)', 'm^3/(Pa*s)'), ('5 Hz', 'frequency')]]))")
+
+
+def _convert_with_cache(folder) -> list[float]:
+    import json
+    import os
+    import subprocess
+    import sys
+
+    env = dict(os.environ, AIRSPRING_UNIT_CACHE=str(folder))
+    out = subprocess.run([sys.executable, "-c", _CONVERT], capture_output=True, text=True, env=env, timeout=60)
+    assert out.returncode == 0, out.stderr
+    return json.loads(out.stdout)
+
+
+def test_unit_cache_is_written_and_gives_the_same_values(tmp_path):
+    plain = _convert_with_cache("off")
+    assert _convert_with_cache(tmp_path / "c") == plain  # builds and writes the cache
+    assert list((tmp_path / "c").glob("*.pickle"))
+    assert _convert_with_cache(tmp_path / "c") == plain  # reads it
+
+
+def test_a_broken_unit_cache_only_costs_time(tmp_path):
+    plain = _convert_with_cache("off")
+    _convert_with_cache(tmp_path)
+    for f in tmp_path.glob("*.pickle"):  # a file cut short (a process killed while writing it)
+        f.write_bytes(f.read_bytes()[:100])
+    assert _convert_with_cache(tmp_path) == plain
+    blocked = tmp_path / "file"
+    blocked.write_text("not a folder")
+    assert _convert_with_cache(blocked) == plain  # a cache folder that cannot be made

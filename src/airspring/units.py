@@ -50,11 +50,30 @@ def unit_of(kind: str) -> str:
     return UNITS.get(kind, kind)
 
 
+#: Environment variable naming the folder of pint's cache of its parsed unit definitions; ``off``: no
+#: cache. Default: pint's own (``:auto:``, the user's cache folder).
+UNIT_CACHE_ENV = "AIRSPRING_UNIT_CACHE"
+
+
 @lru_cache(maxsize=1)
 def _registry() -> pint.UnitRegistry:
-    """The unit registry, built on the first string with units (pint is imported here, not before)."""
+    """The unit registry, built on the first string with units (pint is imported here, not before).
+
+    Parsing pint's unit definitions costs about 0.2 s, half of a command's start-up; pint's disk
+    cache of the parsed definitions (keyed by their content hash) makes it about 0.01 s. Any
+    failure of the cache (a folder that cannot be written, a file another process is writing)
+    builds the registry without it: the same registry, only slower.
+    """
+    import os
+
     import pint
 
+    folder = os.environ.get(UNIT_CACHE_ENV, ":auto:")
+    if folder.strip().lower() not in ("", "off", "0", "none"):
+        try:
+            return pint.UnitRegistry(autoconvert_offset_to_baseunit=True, cache_folder=folder)
+        except Exception:  # noqa: BLE001  (any cache trouble: build as without one)
+            pass
     return pint.UnitRegistry(autoconvert_offset_to_baseunit=True)
 
 
