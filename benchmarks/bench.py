@@ -10,8 +10,10 @@ Cases (issue "Fast periodic steady states"):
 3. ``airspring reproduce``, whole;
 4. linear model, 10^6 design-frequency points;
 5. a sweep of nonlinear variants, serial and on a 2-worker LocalCluster; 100, 1000, 10000 variants;
-6. start-up (issue "Fast start"): ``airspring linear nieto2008 --json`` in a fresh process against a
-   fresh ``python -c "import numpy, pint"``, best of 7 each (``benchmarks/startup.py``);
+6. start-up (issue "Fast start", issue 18 item 4): ``linear``, ``stiffness``, ``transmissibility``,
+   ``step``, ``road``, ``fit``, ``carding``, ``strategy``, ``level``, ``design``, each in a fresh
+   process up to where it computes, against a fresh ``python -c "import numpy, pint"``, best of 7
+   each (``benchmarks/startup.py``);
 7. the richest model (issue "Beyond the paper's physics"): the stiffness rig with the two extreme
    pipes as physical pipes, law ``pipe`` + inertance, chambers with heat transfer
    (``airspring.paper.beyond._variant("nieto2008-rig", "pipe_heat")``), dynamic stiffness at 30
