@@ -163,7 +163,8 @@ def line(r: dict) -> str:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=7, help="runs of each command; the best counts (default 7)")
-    ap.add_argument("--only", default=None, help="comma-separated commands (default: all of " + ", ".join(COMMANDS) + ")")
+    ap.add_argument("--only", default=None,
+                    help="comma-separated commands (default: all of " + ", ".join(COMMANDS) + ")")
     ap.add_argument("--before", metavar="SRC", help="also measure the airspring in SRC (another checkout's src)")
     ap.add_argument("--json", action="store_true", help="print the figures as JSON")
     a = ap.parse_args()

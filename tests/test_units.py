@@ -136,7 +136,8 @@ def test_format_litres(volume, text):
 # --- the disk cache of pint's parsed definitions (start-up, issue 18 item 4) ----------------------------
 _CONVERT = ("import json; from airspring.units import to_si; "
             "print(json.dumps([to_si(t, k) for t, k in [('130 mm', 'length'), ('3 bar', 'pressure'), "
-            "('20 degC', 'temperature'), ('2 L', 'volume'), ('1e-7 m^3/(Pa*s)', 'm^3/(Pa*s)'), ('5 Hz', 'frequency')]]))")
+            "('20 degC', 'temperature'), ('2 L', 'volume'), ('1e-7 m^3/(Pa*s)', 'm^3/(Pa*s)'), "
+            "('5 Hz', 'frequency')]]))")
 
 
 def _convert_with_cache(folder) -> list[float]:

@@ -51,7 +51,8 @@ def unit_of(kind: str) -> str:
 
 
 #: Environment variable naming the folder of pint's cache of its parsed unit definitions; ``off``: no
-#: cache. Default: pint's own (``:auto:``, the user's cache folder).
+#: cache. Default: ``airspring/pint-VERSION`` in the user's cache folder (one per pint version, whose
+#: pickled objects another version may not read).
 UNIT_CACHE_ENV = "AIRSPRING_UNIT_CACHE"
 
 
@@ -68,9 +69,13 @@ def _registry() -> pint.UnitRegistry:
 
     import pint
 
-    folder = os.environ.get(UNIT_CACHE_ENV, ":auto:")
-    if folder.strip().lower() not in ("", "off", "0", "none"):
+    folder = os.environ.get(UNIT_CACHE_ENV)
+    if folder is None or folder.strip().lower() not in ("", "off", "0", "none"):
         try:
+            if folder is None:
+                import platformdirs  # pint's own dependency
+
+                folder = platformdirs.user_cache_path("airspring", appauthor=False) / f"pint-{pint.__version__}"
             return pint.UnitRegistry(autoconvert_offset_to_baseunit=True, cache_folder=folder)
         except Exception:  # noqa: BLE001  (any cache trouble: build as without one)
             pass

@@ -113,8 +113,8 @@ def _modules_at_compute(name: str) -> set[str]:
     argv, stop = startup_bench.COMMANDS[name]
     module, function = stop
     # the benchmark's wrapper, but the stop prints sys.modules instead of only exiting
-    wrapper = startup_bench._WRAPPER.replace("sys.stdout.flush()", "print('\\nMODULES ' + json.dumps(sorted(sys.modules)))"
-                                              "; sys.stdout.flush()", 1)
+    printing = "print('\\nMODULES ' + json.dumps(sorted(sys.modules))); sys.stdout.flush()"
+    wrapper = startup_bench._WRAPPER.replace("sys.stdout.flush()", printing, 1)
     out = subprocess.run([sys.executable, "-c", wrapper, json.dumps([argv, stop])], capture_output=True, text=True,
                          env=_env(), timeout=120)
     assert out.returncode == 0, out.stderr[-2000:]  # 0: the stop was reached (3: the command ended without it)
@@ -169,4 +169,5 @@ def test_closed_form_runs_load_no_compiled_engine_signal_or_plotting():
     for argv in (["stiffness", "nieto2008", "--model", "linear", "--json"],
                  ["transmissibility", "nieto2008", "--model", "linear", "--json"]):
         mods = _modules_of(*argv)
-        assert _loaded(mods, ("numba", "sksundae", "matplotlib", "scipy.signal", "scipy.optimize", "xarray")) == [], argv
+        heavy = ("numba", "sksundae", "matplotlib", "scipy.signal", "scipy.optimize", "xarray")
+        assert _loaded(mods, heavy) == [], argv
