@@ -17,8 +17,7 @@ The re-exports are lazy (PEP 562): ``from airspring import analysis`` imports no
 ``analysis.X`` imports the one that defines X (a command loads only what it uses).
 """
 
-import importlib as _importlib
-from importlib.util import find_spec as _find_spec
+from ..lazy import lazy_exports
 
 # `carding` is both a submodule and its function: imported eagerly, so that importing the submodule
 # (which binds the package attribute to the module) cannot hide the function. It is light.
@@ -35,16 +34,4 @@ __all__ = ["FrequencyResponse", "dynamic_stiffness", "transmissibility", "Cardin
            "StepResult", "step_response", "bump_response", "log_decrement", "static_equilibrium", "LoadRangeResult", "load_range"]
 
 
-def __getattr__(name: str):
-    module = _LAZY.get(name)
-    if module is None:
-        if not name.startswith("_") and _find_spec(f"{__name__}.{name}") is not None:
-            return _importlib.import_module(f".{name}", __name__)  # a submodule, as an eager import gave it
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    value = getattr(_importlib.import_module(module, __name__), name)
-    globals()[name] = value  # cache: later lookups do not come here
-    return value
-
-
-def __dir__():
-    return sorted(set(globals()) | set(__all__))
+__getattr__, __dir__ = lazy_exports(__name__, globals(), _LAZY, __all__)

@@ -6,8 +6,7 @@ plotting.save(...)`` keeps working.
 The re-exports are lazy (PEP 562): ``from airspring import plotting`` loads no matplotlib; the first
 ``plotting.X`` imports the module that defines X."""
 
-import importlib as _importlib
-from importlib.util import find_spec as _find_spec
+from ..lazy import lazy_exports
 
 #: Public name -> the module (relative to this package) that defines it.
 _LAZY = {
@@ -22,16 +21,4 @@ __all__ = ["save", "plot_frequency_response", "plot_carding", "plot_step", "plot
            "log_frequency_axis", "plot_design", "plot_strategy", "plot_load_range"]
 
 
-def __getattr__(name: str):
-    module = _LAZY.get(name)
-    if module is None:
-        if not name.startswith("_") and _find_spec(f"{__name__}.{name}") is not None:
-            return _importlib.import_module(f".{name}", __name__)  # a submodule, as an eager import gave it
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    value = getattr(_importlib.import_module(module, __name__), name)
-    globals()[name] = value  # cache: later lookups do not come here
-    return value
-
-
-def __dir__():
-    return sorted(set(globals()) | set(__all__))
+__getattr__, __dir__ = lazy_exports(__name__, globals(), _LAZY, __all__)
