@@ -119,7 +119,7 @@ def beyond_the_paper(out: Path, *, points: int = 40, options=None, show_progress
         for key, label in VARIANTS:
             say(f"Beyond the paper: {label} ...")
             mass, rig = _variant("nieto2008", key), _variant("nieto2008-rig", key)
-            steps = {size: analysis.step_response(mass, size, 6.0) for size in RIG["steps"]}
+            steps = {size: analysis.step_response(mass, size, 6.0, on_failure="raise") for size in RIG["steps"]}
             for r in TABLE1:
                 v = mass.with_pipe(r.label)
                 lm = LinearModel.from_suspension(v)
@@ -133,7 +133,7 @@ def beyond_the_paper(out: Path, *, points: int = 40, options=None, show_progress
                     row[f"damping_ratio_{size * 1e3:g}mm"] = float(res.damping_ratio[i])
                 row["experiment_f_n_hz"], row["experiment_damping_ratio"] = r.experiment_fn, r.experiment_xi
                 rows.append(row)
-            stiff[key] = analysis.dynamic_stiffness(rig, f3, amplitude=RIG["stiffness_amplitude"],
+            stiff[key] = analysis.dynamic_stiffness(rig, f3, on_failure="raise", amplitude=RIG["stiffness_amplitude"],
                                                     show_progress=show_progress, **kwargs)
     for w in caught:
         if str(w.message) not in notes:

@@ -185,7 +185,7 @@ def reproduce(outdir: str | Path = "out/nieto2008", *, points: int = 60, show_pr
 
         _say("Fig. 3: nonlinear dynamic stiffness (4 pipes, 0.1-25 Hz, 5 mm) ...", verbose)
         f3 = np.geomspace(*RIG["stiffness_band"], points)
-        stiff = analysis.dynamic_stiffness(rig, f3, amplitude=RIG["stiffness_amplitude"], options=options,
+        stiff = analysis.dynamic_stiffness(rig, f3, on_failure="raise", amplitude=RIG["stiffness_amplitude"], options=options,
                                            show_progress=show_progress)
         figs.submit(_plot, stiff, out / "fig3_stiffness.png", layout="grid",
                     title="Fig. 3 / Fig. 8: dynamic stiffness, nonlinear (black) and linear (red), 5 mm, 3 bar")
@@ -194,7 +194,7 @@ def reproduce(outdir: str | Path = "out/nieto2008", *, points: int = 60, show_pr
         written["fig3"] = out / "fig3_stiffness.png"
 
         _say("Fig. 4: Carding diagrams (4 pipes x 4 frequencies, +-5 mm) ...", verbose)
-        card = analysis.carding(rig, RIG["carding_frequencies"], amplitude=RIG["stiffness_amplitude"], options=options,
+        card = analysis.carding(rig, RIG["carding_frequencies"], on_failure="raise", amplitude=RIG["stiffness_amplitude"], options=options,
                                 show_progress=show_progress)
         figs.submit(_plot, card, out / "fig4_carding.png", title="Fig. 4: Carding diagrams (nonlinear, +-5 mm, 3 bar)")
         card.to_csv(out / "fig4_carding.csv")
@@ -202,7 +202,7 @@ def reproduce(outdir: str | Path = "out/nieto2008", *, points: int = 60, show_pr
         written["fig4"] = out / "fig4_carding.png"
 
         _say("Fig. 5, 11: step responses (10 and 2.5 mm) ...", verbose)
-        steps = {size: analysis.step_response(mass, size, 6.0) for size in RIG["steps"]}
+        steps = {size: analysis.step_response(mass, size, 6.0, on_failure="raise") for size in RIG["steps"]}
         lin_step = analysis.step_response(mass, RIG["steps"][0], 6.0, model="linear")
         figs.submit(_fig5, steps, out / "fig5_step.png")
         figs.submit(_fig11, steps, lin_step, out / "fig11_normalized_step.png")
@@ -214,12 +214,12 @@ def reproduce(outdir: str | Path = "out/nieto2008", *, points: int = 60, show_pr
 
         _say("Fig. 6, 12: transmissibility (4 pipes, 0.5-7 Hz, 1.5 mm) ...", verbose)
         f6 = np.geomspace(*RIG["transmissibility_band"], points)
-        trans = analysis.transmissibility(mass, f6, amplitude=RIG["transmissibility_amplitude"], options=options,
+        trans = analysis.transmissibility(mass, f6, on_failure="raise", amplitude=RIG["transmissibility_amplitude"], options=options,
                                           show_progress=show_progress)
         # the figures' curves: the same grid with points added at the peaks (refine_grid), so a sharp
         # peak is drawn at its height rather than flat-topped between two grid points; the table
         # (fig6_transmissibility.csv) keeps the log grid
-        trans_fig = analysis.transmissibility(mass, f6, amplitude=RIG["transmissibility_amplitude"],
+        trans_fig = analysis.transmissibility(mass, f6, on_failure="raise", amplitude=RIG["transmissibility_amplitude"],
                                               options=options, show_progress=show_progress, refine=True)
         figs.submit(_fig6, trans_fig, out / "fig6_transmissibility.png")
         figs.submit(_plot, trans_fig, out / "fig12_transmissibility.png", layout="grid",
