@@ -122,3 +122,25 @@ def test_no_traceback_in_a_subprocess():
     r = cli(*LIN, "--csv", "/dev/full")
     assert r.returncode == 2 and "/dev/full: cannot write (No space left on device)" in r.stderr
     assert "Traceback" not in r.stderr
+
+
+def test_a_note_repeated_by_many_runs_is_printed_once(capsys, monkeypatch):
+    # a fit or design runs the model many times: each validity note reaches stderr once
+    import warnings
+
+    from airspring.cli import commands
+    from airspring.errors import ValidityWarning
+
+    def twice(args):
+        for _ in range(3):
+            warnings.warn("the same note", ValidityWarning)
+        warnings.warn("another note", ValidityWarning)
+        return 0
+
+    parser = commands.build_parser()
+    monkeypatch.setattr(commands, "build_parser", lambda: parser)
+    args = parser.parse_args(["presets"])
+    monkeypatch.setattr(parser, "parse_args", lambda argv: (setattr(args, "func", twice), args)[1])
+    assert commands._run(["presets"], False) == 0
+    err = capsys.readouterr().err
+    assert err.count("the same note") == 1 and err.count("another note") == 1

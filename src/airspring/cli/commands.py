@@ -489,7 +489,8 @@ def _run(argv: list[str], debug: bool) -> int:
     args = parser.parse_args(argv)
     with warnings.catch_warnings():
         warnings.simplefilter("always", ValidityWarning)
-        warnings.showwarning = _show_warning
+        shown: set = set()  # a command that runs a model many times (fit, design) says each note once
+        warnings.showwarning = lambda message, category, *a, **k: _show_warning(message, category, shown)
         try:
             check_targets(args)  # every output refused before the computation, not after
             return int(args.func(args) or 0)
@@ -509,9 +510,13 @@ def _run(argv: list[str], debug: bool) -> int:
             return 1
 
 
-def _show_warning(message, category, filename, lineno, file=None, line=None):
+def _show_warning(message, category, shown: set) -> None:
+    """Print a warning as one line on stderr, unless ``shown`` (this command's) already holds it."""
     label = "warning" if category is ValidityWarning else category.__name__
-    print(f"airspring: {label}: {message}", file=sys.stderr)
+    text = f"airspring: {label}: {message}"
+    if text not in shown:
+        shown.add(text)
+        print(text, file=sys.stderr)
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -13,11 +13,13 @@ to the Jacobian's largest entry, is ``jacobian_check``).
 
 from __future__ import annotations
 
+import warnings as _warnings_module
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import InputError
+from ..errors import InputError, ValidityWarning
 from .model import PENALTY, Problem, free_parameters
 
 __all__ = ["FitOptions", "FitResult", "fit", "fit_problem"]
@@ -228,6 +230,15 @@ def _solve(W: _Weighted, x0, lb, ub, options: FitOptions):
                          loss=options.loss, xtol=1e-12, ftol=1e-12, gtol=1e-12, max_nfev=options.max_nfev)
 
 
+@contextmanager
+def _quiet():
+    """No validity warnings from the many model runs of the search (the model at the solution says
+    its notes once, :func:`fit_problem`)."""
+    with _warnings_module.catch_warnings():
+        _warnings_module.simplefilter("ignore", ValidityWarning)
+        yield
+
+
 def fit_problem(problem: Problem, options: FitOptions = FitOptions(), *, start=None) -> FitResult:
     """Fit a :class:`~airspring.fit.model.Problem` (see :func:`fit`)."""
     from .uncertainty import analyse, log_likelihood
@@ -242,29 +253,30 @@ def fit_problem(problem: Problem, options: FitOptions = FitOptions(), *, start=N
     n_starts = options.starts or (8 if problem.model == "linear" and start is None else 1)
     x0 = problem.start() if start is None else np.asarray(start, float)
     starts = [x0] + list(lb + _halton(n_starts - 1, lb.size, options.seed) * (ub - lb))
-    W = _Weighted(problem, sigma, step)
-    ends = []
-    for s in starts:
-        r = _solve(W, s, lb, ub, options)
-        ends.append((r.x, float(r.cost)))
-    theta = min(ends, key=lambda e: e[1])[0]
-    for _ in range(options.reweight if np.any(estimated) else 0):
-        u = problem.residuals(theta[None, :])[0]
-        new = sigma.copy()
-        for g in np.flatnonzero(estimated):
-            m = problem.group_of == g
-            new[g] = max(float(np.sqrt(np.mean(u[m] ** 2))), floor[g])
-        change = np.max(np.abs(np.log(new / sigma)))
-        sigma = new
+    with _quiet():  # the search's many runs: no notes (the solution's are said below)
         W = _Weighted(problem, sigma, step)
-        theta = _solve(W, theta, lb, ub, options).x
-        if change < 1e-3:
-            break
-    res = W.fun(theta)
-    J = W.jac(theta)
-    J2 = W.jac(theta, 2 * step)
-    check = float(np.max(np.abs(J - J2)) / max(np.max(np.abs(J)), 1e-300))
-    u = problem.residuals(theta[None, :])[0]
+        ends = []
+        for s in starts:
+            r = _solve(W, s, lb, ub, options)
+            ends.append((r.x, float(r.cost)))
+        theta = min(ends, key=lambda e: e[1])[0]
+        for _ in range(options.reweight if np.any(estimated) else 0):
+            u = problem.residuals(theta[None, :])[0]
+            new = sigma.copy()
+            for g in np.flatnonzero(estimated):
+                m = problem.group_of == g
+                new[g] = max(float(np.sqrt(np.mean(u[m] ** 2))), floor[g])
+            change = np.max(np.abs(np.log(new / sigma)))
+            sigma = new
+            W = _Weighted(problem, sigma, step)
+            theta = _solve(W, theta, lb, ub, options).x
+            if change < 1e-3:
+                break
+        res = W.fun(theta)
+        J = W.jac(theta)
+        J2 = W.jac(theta, 2 * step)
+        check = float(np.max(np.abs(J - J2)) / max(np.max(np.abs(J)), 1e-300))
+    u = problem.residuals(theta[None, :])[0]  # the model at the solution: its validity notes, once
     warnings = []
     if np.any(np.abs(u) >= PENALTY * (1 - 1e-12)):
         warnings.append("the model could not be evaluated at the solution for some records (outside the laws' range, "
@@ -289,7 +301,8 @@ def fit_problem(problem: Problem, options: FitOptions = FitOptions(), *, start=N
                        bic=-2 * ll + k * np.log(N), starts=ends, jacobian_check=check, warnings=warnings,
                        exact=_exact(problem, u, floor))
     profile = options.profile if options.profile is not None else problem.model == "linear"
-    result.uncertainty = analyse(result, W, lb, ub, profile=profile, options=options)
+    with _quiet():
+        result.uncertainty = analyse(result, W, lb, ub, profile=profile, options=options)
     result.warnings.extend(result.uncertainty.warnings)
     from .adequacy import adequacy_warnings
 
