@@ -16,7 +16,8 @@ import numpy as np
 from .. import plotting
 from ..errors import InputError
 from ..model.linear import LinearModel
-from ..io.results import stack_tables, write_table
+from ..io.results import finite_list, result_dict, stack_tables, write_table
+from ..io.tables import text_table
 from ..solvers.steady import SteadyStateOptions, check_on_failure, settle_failures, steady_states
 from ..model.suspension import Suspension
 from ..model.validity import notes_to_dicts
@@ -98,23 +99,36 @@ class CardingResult:
     def to_csv(self, path) -> None:
         write_table(path, self.columns())
 
-    def to_dict(self) -> list:
-        """One object per pipe and frequency: ``pipe, frequency_hz, energy_per_cycle_j,
-        stiffness_n_per_m, loss_angle_deg, validity`` (the pipe's validity notes)."""
-        def num(v):
-            return float(v) if np.isfinite(v) else None
+    def to_dict(self) -> dict:
+        """The one JSON shape (:func:`~airspring.io.results.result_dict`): ``frequency_hz`` and
+        ``amplitude_m`` at the top; per pipe ``energy_per_cycle_j``, ``stiffness_n_per_m``,
+        ``loss_angle_deg`` (lists over ``frequency_hz``, null where the loop failed) and
+        ``failed`` (frequency -> why) where any did; ``validity``, ``failures``."""
+        pipes = {}
+        for i, p in enumerate(self.pipes):
+            d = {"energy_per_cycle_j": finite_list(self.energy[i]), "stiffness_n_per_m": finite_list(self.stiffness[i]),
+                 "loss_angle_deg": finite_list(self.loss_angle[i])}
+            failed = {f"{float(f):g}": self.failure(p, f) for f in self.frequency if self.failure(p, f) is not None}
+            if failed:  # no steady state there: the values are null
+                d["failed"] = failed
+            pipes[p] = d
+        return result_dict("carding", pipes, frequency_hz=self.frequency.tolist(), amplitude_m=float(self.amplitude),
+                           notes=list(self.notes), validity=notes_to_dicts(self.validity),
+                           failures=[x.to_dict() for x in self.failures])
 
-        out = []
+    def table(self) -> str:
+        """The text table: one row per pipe and frequency, energy per cycle, stiffness and loss
+        angle (``failed`` where the loop failed)."""
+        several = self.frequency.size > 1
+        rows = []
         for i, p in enumerate(self.pipes):
             for j, f in enumerate(self.frequency):
-                d = {"pipe": p, "frequency_hz": float(f), "energy_per_cycle_j": num(self.energy[i, j]),
-                     "stiffness_n_per_m": num(self.stiffness[i, j]), "loss_angle_deg": num(self.loss_angle[i, j]),
-                     "validity": notes_to_dicts(self.validity, p)}
-                why = self.failure(p, f)
-                if why is not None:  # no steady state here: the values are null
-                    d["failed"] = why
-                out.append(d)
-        return out
+                values = [self.energy[i, j], self.stiffness[i, j], self.loss_angle[i, j]]
+                rows.append([p] + ([float(f)] if several else [])
+                            + ["failed" if not np.isfinite(v) else float(v) for v in values])
+        head = ["pipe"] + (["frequency [Hz]"] if several else []) + ["energy/cycle [J]", "stiffness [N/m]",
+                                                                     "loss angle [deg]"]
+        return text_table(rows, head)
 
     def plot(self, path=None, *, title: str | None = None):
         """Grid of loops: one row per pipe, one column per frequency (paper Fig. 4)."""

@@ -15,7 +15,8 @@ import numpy as np
 from .. import plotting
 from ..errors import InputError
 from ..model.linear import LinearModel
-from ..io.results import finite_list, stack_tables, write_table
+from ..io.results import finite_list, result_dict, stack_tables, write_table
+from ..io.tables import text_table
 from ..solvers.steady import SteadyStateOptions, check_on_failure, settle_failures, steady_states
 from ..model.suspension import Suspension
 from ..model.validity import band_notes, notes_to_dicts, regime as flow_regime, small_amplitude_notes
@@ -121,20 +122,46 @@ class FrequencyResponse:
         points their values empty and a ``status`` column (``ok`` or ``failed: REASON``)."""
         write_table(path, self.columns())
 
+    #: The key of the response's modulus (:mod:`airspring.io.glossary`), by kind.
+    _MAGNITUDE = {"stiffness": "magnitude_n_per_m", "transmissibility": "magnitude"}
+    #: The key of the modulus of each of the quarter car's outputs per road displacement.
+    _OUTPUT_KEYS = {"x": "x_magnitude", "a": "a_magnitude_per_s2", "travel": "travel_magnitude",
+                    "tyre_force": "tyre_force_magnitude_n_per_m"}
+
     def to_dict(self) -> dict:
-        out = {"kind": self.kind, "model": self.model, "amplitude_m": self.amplitude,
-               "frequency_hz": self.frequency.tolist(),
-               "pipes": {p: {"magnitude": finite_list(self.magnitude[i]), "phase_deg": finite_list(self.phase_deg[i])}
-                         for i, p in enumerate(self.pipes)},
-               "notes": list(self.notes), "validity": notes_to_dicts(self.validity),
-               "regime": {p: g.to_dict() for p, g in self.regime.items()},
-               "failures": [x.to_dict() for x in self.failures]}
+        """The one JSON shape (:func:`~airspring.io.results.result_dict`): ``frequency_hz`` at the
+        top; per pipe ``magnitude`` (|X/Y|) or ``magnitude_n_per_m`` (|k|) and ``phase_deg``,
+        null at a failed point (and on a quarter car the modulus of each output per road
+        displacement); ``kind``, ``model``, ``rig``, ``amplitude_m``, ``notes``, ``validity``,
+        ``regime`` (per pipe), ``failures``."""
+        mag = self._MAGNITUDE.get(self.kind, "magnitude")
+        pipes = {p: {mag: finite_list(self.magnitude[i]), "phase_deg": finite_list(self.phase_deg[i])}
+                 for i, p in enumerate(self.pipes)}
         if self.rig == "quarter":  # body acceleration, travel and dynamic tyre load per road displacement
-            out["rig"] = "quarter"
             for i, p in enumerate(self.pipes):
                 for k, v in self.outputs.items():
-                    out["pipes"][p][f"{k}_magnitude"] = finite_list(np.abs(v[i]))
-        return out
+                    pipes[p][self._OUTPUT_KEYS.get(k, f"{k}_magnitude")] = finite_list(np.abs(v[i]))
+        for p, g in self.regime.items():
+            if p in pipes:
+                pipes[p]["regime"] = g.to_dict()
+        return result_dict("frequency_response", pipes, kind=self.kind, model=self.model, rig=self.rig or None,
+                           amplitude_m=self.amplitude, frequency_hz=self.frequency.tolist(),
+                           notes=list(self.notes), validity=notes_to_dicts(self.validity),
+                           failures=[x.to_dict() for x in self.failures])
+
+    def table(self) -> str:
+        """The text table: one row per frequency, each pipe's modulus and phase (``failed`` where
+        the point failed)."""
+        what = "|k| [N/m]" if self.kind == "stiffness" else "|X/Y|"
+        head = (["frequency [Hz]"] + [f"{p} {what}" for p in self.pipes]
+                + [f"{p} phase [deg]" for p in self.pipes])
+
+        def cell(v):
+            return float(v) if np.isfinite(v) else "failed"
+
+        rows = [[float(f)] + [cell(m) for m in self.magnitude[:, j]] + [cell(p) for p in self.phase_deg[:, j]]
+                for j, f in enumerate(self.frequency)]
+        return text_table(rows, head)
 
     def plot(self, path=None, *, layout: str = "overlay", title: str | None = None):
         """Bode plot (modulus and phase) of every pipe; the linear model dashed when nonlinear.

@@ -182,13 +182,23 @@ class LevelResult:
     def notes(self) -> list[str]:
         return [n for r in self.runs for n in r.notes]
 
-    def to_dict(self) -> list[dict]:
-        """One object per pipe (:meth:`LevelRun.to_dict`)."""
-        return [r.to_dict() for r in self.runs]
+    def to_dict(self) -> dict:
+        """The one JSON shape (:func:`~airspring.io.results.result_dict`): per pipe the measures of
+        :meth:`LevelRun.to_dict` (``relevel_time_s`` ... ``static_pressure_pa``, its ``notes`` and
+        ``validity``); ``load_kg``, ``mass_kg`` and ``duration_s`` at the top."""
+        pipes = {r.pipe: {k: v for k, v in r.to_dict().items() if k not in ("pipe", "load_kg", "mass_kg", "duration_s")}
+                 for r in self.runs}
+        first = self.runs[0].to_dict() if self.runs else {}
+        return result_dict("level", pipes, **{k: first.get(k) for k in ("load_kg", "mass_kg", "duration_s")},
+                           notes=self.notes)
+
+    def table(self) -> str:
+        """The measures as a text table, one column per pipe (:meth:`report`)."""
+        return self.report()
 
     def to_csv(self, path) -> None:
         """Write ``pipe, time_s, z_m, height_error_m, sensed_height_m, ps_pa, pr_pa, fill_opening,
-        exhaust_opening, fill_flow_kg_s, exhaust_flow_kg_s, air_in_kg, air_out_kg, air_mass_kg``
+        exhaust_opening, fill_flow_kg_per_s, exhaust_flow_kg_per_s, air_in_kg, air_out_kg, air_mass_kg``
         (pressures absolute), the runs one after the other, atomically."""
         from ..io.results import write_table
 
@@ -198,8 +208,8 @@ class LevelResult:
                            "sensed_height_m": cat(lambda r: r.sensed_height), "ps_pa": cat(lambda r: r.ps),
                            "pr_pa": cat(lambda r: r.pr), "fill_opening": cat(lambda r: r.fill_opening),
                            "exhaust_opening": cat(lambda r: r.exhaust_opening),
-                           "fill_flow_kg_s": cat(lambda r: r.fill_flow),
-                           "exhaust_flow_kg_s": cat(lambda r: r.exhaust_flow), "air_in_kg": cat(lambda r: r.air_in),
+                           "fill_flow_kg_per_s": cat(lambda r: r.fill_flow),
+                           "exhaust_flow_kg_per_s": cat(lambda r: r.exhaust_flow), "air_in_kg": cat(lambda r: r.air_in),
                            "air_out_kg": cat(lambda r: r.air_out), "air_mass_kg": cat(lambda r: r.air_mass)})
 
     def plot(self, path=None, *, title: str | None = None):
@@ -213,7 +223,7 @@ class LevelResult:
         """The measures as a text table, one column per pipe."""
         from ..io.tables import text_table
 
-        rows = self.to_dict()
+        rows = [r.to_dict() for r in self.runs]
         keys = [("relevel_time_s", "relevel time [s]", 1.0), ("overshoot_m", "overshoot [mm]", 1e3),
                 ("final_height_error_m", "final height error [mm]", 1e3), ("air_in_kg", "air in [g]", 1e3),
                 ("air_out_kg", "air out [g]", 1e3), ("air_used_nl", "air used [Nl]", 1.0),

@@ -18,7 +18,7 @@ import numpy as np
 
 from .. import checks
 from ..errors import InputError
-from ..io.results import stack_tables, write_table
+from ..io.results import result_dict, stack_tables, write_table
 from ..io.tables import text_table
 from ..model.linear import LinearModel
 from ..model.suspension import Suspension
@@ -181,19 +181,21 @@ class LoadRangeResult:
         where undefined (overdamped, a closed spring's transition, its infinite peak); a quarter car
         adds ``"f_body_hz"``, ``"damping_ratio_body"`` (its body mode; ``f_n_hz`` is the air spring
         alone on the mass rig); ``"validity"``: the notes (:func:`small_amplitude_notes`). With
-        ``curves``: also ``"frequency_hz"`` and, per pipe, ``"transmissibility"`` (|X/Y|, one list
-        over frequency per mass).
+        ``curves``: also ``"frequency_hz"`` and, per pipe, ``"magnitude"`` (|X/Y|, one list
+        over frequency per mass). The one shape (:func:`~airspring.io.results.result_dict`), with
+        ``"result": "load_range"`` and ``"units"``.
         """
-        out = {"mass_kg": self.mass.tolist(), "gauge_pressure_pa": self.gauge_pressure.tolist(),
-               "air_mass_kg": self.air_mass.tolist(), "pipes": {}, "validity": notes_to_dicts(self.validity)}
-        if curves:
-            out["frequency_hz"] = self.frequency.tolist()
+        pipes = {}
         for i, p in enumerate(self.pipes):
             d = {key: [_json(v) for v in getattr(self, k)[i]] for k, (key, _) in self._shown().items()}
             if curves:
-                d["transmissibility"] = np.abs(self.transmissibility[i]).tolist()
-            out["pipes"][p] = d
-        return out
+                d["magnitude"] = np.abs(self.transmissibility[i]).tolist()
+            pipes[p] = d
+        shared = {"mass_kg": self.mass.tolist(), "gauge_pressure_pa": self.gauge_pressure.tolist(),
+                  "air_mass_kg": self.air_mass.tolist()}
+        if curves:
+            shared["frequency_hz"] = self.frequency.tolist()
+        return result_dict("load_range", pipes, **shared, validity=notes_to_dicts(self.validity))
 
     to_json = to_dict
 

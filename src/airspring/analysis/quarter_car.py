@@ -14,6 +14,7 @@ body feels and how the tyre holds the road.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -102,14 +103,50 @@ class RoadRun:
     results: list = field(default_factory=list, repr=False)
     notes: list = field(default_factory=list)
 
+    def _measures(self, i: int) -> dict:
+        return {"comfort_m_per_s2": float(self.comfort[i]), "travel_rms_m": float(self.travel_rms[i]),
+                "tyre_load_rms": float(self.tyre_load_rms[i]), "lift_time_s": float(self.lift_time[i]),
+                "first_lift_s": self.first_lift[i]}
+
     def to_dict(self) -> dict:
-        """JSON-ready, one row a pipe."""
-        return {"road_class": self.road_class, "speed_m_s": self.speed, "duration_s": self.duration,
-                "pipes": [{"pipe": p, "comfort_wk_m_s2": float(c), "travel_rms_m": float(t),
-                           "tyre_load_rms_ratio": float(r), "lift_time_s": float(lt), "first_lift_s": fl}
-                          for p, c, t, r, lt, fl in zip(self.pipes, self.comfort, self.travel_rms,
-                                                        self.tyre_load_rms, self.lift_time, self.first_lift)],
-                "notes": list(self.notes)}
+        """The one JSON shape (:func:`~airspring.io.results.result_dict`): per pipe
+        ``comfort_m_per_s2``, ``travel_rms_m``, ``tyre_load_rms``, ``lift_time_s``,
+        ``first_lift_s`` (null: never); ``road_class``, ``speed_m_per_s``, ``duration_s``, ``notes``."""
+        from ..io.results import result_dict
+
+        return result_dict("road", {p: self._measures(i) for i, p in enumerate(self.pipes)},
+                           road_class=self.road_class, speed_m_per_s=float(self.speed), duration_s=float(self.duration),
+                           notes=list(self.notes))
+
+    def to_csv(self, path) -> None:
+        """Write ``pipe, comfort_m_per_s2, travel_rms_m, tyre_load_rms, lift_time_s, first_lift_s``,
+        one row per pipe, atomically."""
+        from ..io.results import write_table
+
+        rows = [self._measures(i) for i in range(len(self.pipes))]
+        cols = {"pipe": np.array(self.pipes, dtype=object)}
+        for k in rows[0] if rows else ():
+            cols[k] = np.array([math.nan if r[k] is None else r[k] for r in rows], float)
+        write_table(path, cols)
+
+    def table(self) -> str:
+        """The text the command line prints: the road, then one row per pipe, then the notes."""
+        from ..io.tables import text_table
+
+        rows = [[p, float(c), float(t) * 1e3, float(r), float(lt), "-" if fl is None else f"{fl:.4g}"]
+                for p, c, t, r, lt, fl in zip(self.pipes, self.comfort, self.travel_rms, self.tyre_load_rms,
+                                              self.lift_time, self.first_lift)]
+        lines = [f"ISO 8608 class {self.road_class} at {self.speed:g} m/s for {self.duration:g} s",
+                 text_table(rows, ["pipe", "comfort a_w [m/s^2]", "travel RMS [mm]", "tyre_load_rms",
+                                   "lift_time [s]", "first_lift [s]"])]
+        return "\n".join(lines + [f"note: {n}" for n in self.notes])
+
+    def plot(self, path=None, *, title: str | None = None):
+        """Body acceleration, travel and dynamic tyre load against time, one line per pipe
+        (:func:`airspring.plotting.runs.plot_road_run`)."""
+        from ..plotting.runs import plot_road_run
+
+        return plot_road_run(self, path=path, title=title)
 
 
 #: How a road run integrates by default: BDF (on a smooth road 2-3 times fewer right-hand sides than

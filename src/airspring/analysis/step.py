@@ -21,7 +21,8 @@ from ..model.linear import LinearModel
 from ..solvers.simulate import simulate_batch
 from ..solvers.simulate import SolverOptions
 from ..solvers.steady import PointFailure, check_on_failure, settle_failures
-from ..io.results import stack_tables, write_table
+from ..io.results import number, result_dict, stack_tables, write_table
+from ..io.tables import text_table
 from ..model.suspension import Suspension
 from ..model.validity import (notes_to_dicts, regime as flow_regime, reraise_out_of_range, response_thermal_notes,
                               small_amplitude_notes, warn as warn_validity)
@@ -201,22 +202,38 @@ class StepResult:
         """Write ``pipe,time_s,x_m,ps_pa,pr_pa`` (absolute pressures), atomically."""
         write_table(path, self.columns())
 
-    def to_dict(self) -> list:
-        """One object per pipe: ``pipe, f_n, damping_ratio, x_final`` (None where undefined) and
-        ``validity`` (the pipe's validity notes), ``regime`` (its flow regime)."""
-        def opt(v):
-            return None if not np.isfinite(v) else float(v)
-
-        out = [{"pipe": p, "f_n": opt(self.f_n[i]), "damping_ratio": opt(self.damping_ratio[i]),
-                "mode": self.mode,
-                "x_final": opt(self.x_final[i]), "validity": notes_to_dicts(self.validity, p),
-                "regime": self.regime[p].to_dict() if p in self.regime else None}
-               for i, p in enumerate(self.pipes)]
-        for d in out:
-            why = self.failure(d["pipe"])
+    def to_dict(self) -> dict:
+        """The one JSON shape (:func:`~airspring.io.results.result_dict`): per pipe ``f_n_hz``,
+        ``damping_ratio`` (by log decrement; null where undefined), ``x_final_m``,
+        ``linear_f_n_hz``, ``linear_damping_ratio``, ``regime`` and ``failed`` (why) if the run
+        failed; ``mode`` (what f_n is of), ``model``, ``size_m``, ``notes``, ``validity``, ``failures``."""
+        pipes = {}
+        for i, p in enumerate(self.pipes):
+            d = {"f_n_hz": number(self.f_n[i]), "damping_ratio": number(self.damping_ratio[i]),
+                 "x_final_m": number(self.x_final[i]), "linear_f_n_hz": number(self.linear_f_n[i]),
+                 "linear_damping_ratio": number(self.linear_damping_ratio[i])}
+            if self.air_mass_error is not None:
+                d["air_mass_error"] = number(self.air_mass_error[i])
+            d["regime"] = self.regime[p].to_dict() if p in self.regime else None
+            why = self.failure(p)
             if why is not None:  # the run failed: its values are null
                 d["failed"] = why
-        return out
+            pipes[p] = d
+        return result_dict("step", pipes, mode=self.mode, model=self.model, size_m=float(self.size),
+                           notes=list(self.notes), validity=notes_to_dicts(self.validity),
+                           failures=[x.to_dict() for x in self.failures])
+
+    def table(self) -> str:
+        """The text table: one row per pipe, f_n and damping ratio by log decrement, x_final and the
+        linear model's f_n and damping ratio (``failed`` for a failed run)."""
+        def cell(v, i):
+            return "failed" if self.failure(self.pipes[i]) is not None else float(v)
+
+        rows = [[p, cell(self.f_n[i], i), cell(self.damping_ratio[i], i), cell(self.x_final[i], i),
+                 float(self.linear_f_n[i]), float(self.linear_damping_ratio[i])] for i, p in enumerate(self.pipes)]
+        m = f", {self.mode}"  # what f_n and the damping are of: the quarter car's body mode on a quarter car
+        return text_table(rows, ["pipe", f"f_n [Hz]{m}", "damping ratio", "x_final [m]", f"linear f_n [Hz]{m}",
+                                 "linear damping ratio"])
 
     def plot(self, path=None, *, normalized: bool = False, title: str | None = None):
         """x(t) per pipe (or x/x_final), with x_final marked."""

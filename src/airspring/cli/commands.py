@@ -19,7 +19,7 @@ from .. import __version__
 from ..errors import FailureWarning, InputError, SimulationError, ValidityWarning
 from .args import (AMPLITUDE, FREQ, HEIGHT, LENGTH, RESTRICTION, TIME, VELOCITY, frequency_list, mass_list,
                    positive_int, quantity, suspension_from)
-from .output import check_targets, emit, print_json, report_failures, save, save_text, text_table, wrote
+from .output import check_targets, emit, report_failures, save, save_text
 from .validity import HeldValidity, with_warnings
 
 __all__ = ["main", "build_parser", "DEBUG_ENV"]
@@ -62,8 +62,7 @@ def cmd_presets(args) -> int:
 
 
 def cmd_linear(args) -> int:
-    from ..model.linear_quarter_car import QUARTER_CAR_KEYS, linear_rows
-    from ..model.validity import notes_to_dicts, small_amplitude_notes
+    from ..model.linear_result import linear_result
 
     if args.mass is not None:
         return _load_range(args)
@@ -71,71 +70,16 @@ def cmd_linear(args) -> int:
         if value is not None:
             raise InputError(f"{option} {value}: only with --mass (the load range)")
     s = suspension_from(args)
-    rows = linear_rows(s)  # a quarter car ([wheel]): + its poles, body and wheel-hop modes
-    notes = small_amplitude_notes(s)  # the zero-amplitude limit of a pipe, orifice... law
     equivalent = None
-    if args.amplitude is not None:  # the describing function at --amplitude: its own result
+    if args.amplitude is not None:  # the describing function at --amplitude: its own table
         from ..analysis.conductance import equivalent_linearization
 
         equivalent = equivalent_linearization(s, args.amplitude, args.frequency)
-    if args.json:
-        for i, r in enumerate(rows):
-            r["validity"] = notes_to_dicts(notes, run=r["pipe"])
-            if equivalent is not None:
-                r["equivalent_linearization"] = {k: v for k, v in equivalent[i].items() if k != "pipe"}
-        print_json(rows)
-        return 0
-    keys = ["K_AS", "K_VS", "K_VSR", "K_S", "K", "W", "theta", "epsilon", "omega_s", "omega", "f_n",
-            "damping_ratio", "f_transition", "transmissibility_at_transition"]
-    if any("helmholtz_frequency" in r for r in rows):  # laws with a pipe's air column: its mode too
-        keys += ["helmholtz_frequency", "helmholtz_damping_ratio"]
-        for r in rows:
-            r.setdefault("helmholtz_frequency", None)
-            r.setdefault("helmholtz_damping_ratio", None)
-    keys += [k for k in QUARTER_CAR_KEYS if k in rows[0]]
-    units = {"K_AS": "N/m", "K_VS": "N/m", "K_VSR": "N/m", "K_S": "N/m", "K": "N/m", "W": "1/s",
-             "omega_s": "rad/s", "omega": "rad/s", "f_n": "Hz", "f_transition": "Hz", "helmholtz_frequency": "Hz",
-             "f_body": "Hz", "f_wheel": "Hz"}
-    # the modes by what they are; on a quarter car, f_n is the air spring alone on the mass rig and
-    # f_body the quarter car's body mode
-    quarter = "f_body" in rows[0]
-    labels = {"f_n": "f_n, body mode", "damping_ratio": "damping_ratio, body mode",
-              "helmholtz_frequency": "f, air column (Helmholtz) mode",
-              "helmholtz_damping_ratio": "damping_ratio, air column (Helmholtz) mode"}
-    if quarter:
-        labels.update({"f_n": "f_n, spring alone on the mass rig", "damping_ratio": "damping_ratio, spring alone on "
-                       "the mass rig", "f_body": "f_body, quarter car body mode", "damping_ratio_body":
-                       "damping_ratio_body, quarter car body mode", "f_wheel": "f_wheel, quarter car wheel hop",
-                       "damping_ratio_wheel": "damping_ratio_wheel, quarter car wheel hop"})
-    header = ["quantity"] + [r["pipe"] for r in rows]
-    table = [[f"{labels.get(k, k)} [{units.get(k, '-')}]"] + [("-" if r[k] is None else float(r[k]))
-                                                             for r in rows] for k in keys]
-    # the poles of X/Y(s) (mass rig; of the whole quarter car with [wheel]), one row each: complex
-    # pairs first, then the real poles, each named by its mode
-    n_poles = max((len(r["poles"]) for r in rows if r["poles"]), default=0)
-    for k in range(n_poles):
-        table.append([f"pole {k + 1} [1/s]"] + [_pole_text(r["poles"], k, r.get("pole_modes")) for r in rows])
-    text = with_warnings(text_table(table, header), notes)
-    if equivalent is not None:
-        text += "\n\n" + _equivalent_table(equivalent, args.amplitude)
-    print(text)
+    # a quarter car ([wheel]): + its poles, body and wheel-hop modes; notes: the zero-amplitude
+    # limit of a pipe, orifice... law
+    res = linear_result(s, equivalent=equivalent, amplitude=args.amplitude)
+    emit(args, res, lambda: with_warnings(res.table(), res.validity))
     return 0
-
-
-def _equivalent_table(rows, amplitude) -> str:
-    """The equivalent linearization at ``amplitude`` [m] (travel), one column per pipe: its own
-    table, under a title that says it is not the linear model."""
-    gkeys = [("frequency", "Hz", "at frequency"), ("K_eq", "N/m", "K_eq"), ("C_eq", "N*s/m", "C_eq"),
-             ("loss_angle_deg", "deg", "loss angle"), ("f_n", "Hz", "f_n"), ("damping_ratio", "-", "damping_ratio"),
-             ("peak_transmissibility", "-", "peak |X/Y|"), ("conductance", "kg/(s*Pa)", "G_eq"),
-             ("phase_deg", "deg", "G_eq phase"), ("linear_conductance", "kg/(s*Pa)", "G_lin"),
-             ("linear_phase_deg", "deg", "G_lin phase"), ("ratio", "-", "G_eq/G_lin"),
-             ("pressure_amplitude", "Pa", "|P_s - P_r|_1")]
-    table = [[f"{label} [{unit}]"] + [("-" if r[k] is None else float(r[k])) for r in rows] for k, unit, label in gkeys]
-    table.append(["steady state"] + [r["method"] for r in rows])
-    title = (f"equivalent linearization at amplitude {amplitude * 1e3:.4g} mm (the spring's travel on the stiffness "
-             "rig; from the nonlinear periodic steady state, not the zero-amplitude linear model above):")
-    return title + "\n" + text_table(table, ["quantity"] + [r["pipe"] for r in rows])
 
 
 def _load_range(args) -> int:
@@ -164,16 +108,6 @@ def _notes_to_stderr(validity) -> None:
         print(f"airspring: {line}", file=sys.stderr)
 
 
-def _pole_text(poles, k: int, modes=None) -> str:
-    """Pole ``k`` of a list of ``[re, im]`` as ``-1.23+4.56j`` [1/s], with its mode's name from
-    ``modes`` (``-1.23+4.56j (body)``); ``-`` if none."""
-    if not poles or k >= len(poles):
-        return "-"
-    re_, im = poles[k]
-    text = f"{re_:.6g}" if im == 0 else f"{re_:.6g}{im:+.6g}j"
-    return f"{text} ({modes[k]})" if modes and k < len(modes) else text
-
-
 def _freq_command(args, kind: str) -> int:
     from .. import analysis
 
@@ -187,27 +121,15 @@ def _freq_command(args, kind: str) -> int:
         else:
             f = _frequencies(args, (0.5, 7.0))
             res = analysis.transmissibility(s, f, amplitude=args.amplitude, model=args.model, refine=refine)
-        _emit(args, res, lambda: _freq_table(res), held=held)
+        _emit(args, res, held=held)
         return report_failures(res)
 
 
-def _freq_table(res) -> str:
-    head = ["frequency [Hz]"] + [f"{p} {'|k| [N/m]' if res.kind == 'stiffness' else '|X/Y|'}" for p in res.pipes] \
-        + [f"{p} phase [deg]" for p in res.pipes]
-    def cell(v):
-        return float(v) if np.isfinite(v) else "failed"
-
-    rows = [[float(f)] + [cell(m) for m in res.magnitude[:, j]] + [cell(p) for p in res.phase_deg[:, j]]
-            for j, f in enumerate(res.frequency)]
-    return text_table(rows, head)
-
-
-def _emit(args, res, text, *, plot_kw=None, to_json=None, held: HeldValidity | None = None) -> int:
-    """:func:`~airspring.cli.output.emit` with the text table under the result's validity warnings;
+def _emit(args, res, *, held: HeldValidity | None = None) -> int:
+    """:func:`~airspring.cli.output.emit` with the result's table under its validity warnings;
     ``held``: the command's validity warnings, shown on stderr only when nothing printed carries
     them."""
-    printed = emit(args, res, lambda: with_warnings(text(), res.validity), to_json=to_json,
-                   plot=lambda p: res.plot(p, **(plot_kw or {})))
+    printed = emit(args, res, lambda: with_warnings(res.table(), res.validity))
     if printed and held is not None:
         held.shown = True
     if not printed:
@@ -238,21 +160,11 @@ def cmd_step(args) -> int:
 
 
 def _emit_step(args, res, held) -> int:
-    def text():
-        def cell(v, i):
-            return "failed" if res.failure(res.pipes[i]) is not None else float(v)
-
-        rows = [[p, cell(res.f_n[i], i), cell(res.damping_ratio[i], i), cell(res.x_final[i], i),
-                 float(res.linear_f_n[i]), float(res.linear_damping_ratio[i])] for i, p in enumerate(res.pipes)]
-        m = f", {res.mode}"  # what f_n and the damping are of: the quarter car's body mode on a quarter car
-        return text_table(rows, ["pipe", f"f_n [Hz]{m}", "damping", "x_final [m]", f"linear f_n [Hz]{m}",
-                                 "linear damping"])
-
     validity = {n.message for n in res.validity}
     for note in res.notes:
         if note not in validity:  # validity notes are warnings, shown once with the result
             print(f"note: {note}", file=sys.stderr)
-    return _emit(args, res, text, held=held)
+    return _emit(args, res, held=held)
 
 
 def cmd_carding(args) -> int:
@@ -267,26 +179,16 @@ def cmd_carding(args) -> int:
 
 
 def _emit_carding(args, res, held) -> int:
-    def text():
-        rows = [[d["pipe"]] + ["failed" if d[k] is None else d[k]
-                               for k in ("energy_per_cycle_j", "stiffness_n_per_m", "loss_angle_deg")]
-                for d in res.to_dict()]
-        return text_table(rows, ["pipe", "energy/cycle [J]", "stiffness [N/m]", "loss angle [deg]"])
-
-    def to_json():
-        return [{k: v for k, v in d.items() if k != "frequency_hz"} for d in res.to_dict()]
-
-    return _emit(args, res, text, to_json=to_json, held=held)
+    return _emit(args, res, held=held)
 
 
 def cmd_characterize(args) -> int:
     from ..identification.characterization import characterize
 
     res = characterize(args.area_csv, args.volume_csv, degree=args.degree)
-    print(res.report())
     save_text(args.out, lambda: res.to_toml(args.height) if args.height is not None else res.to_toml())
-    save(args.table, res.write_table_csv)
-    save(args.plot, res.plot)
+    save(args.table, res.to_csv)
+    emit(args, res)
     return 0
 
 
@@ -343,7 +245,7 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("linear", help="linear model: stiffness terms, theta, epsilon, modes, transition")
     _common(p)
     p.add_argument("--json", action="store_true",
-                   help="print a JSON list, one object per pipe (with --mass: lists against mass per pipe)")
+                   help="print JSON, a pipe's quantities under its name in 'pipes' (with --mass: lists against mass)")
     p.add_argument("--amplitude", type=AMPLITUDE, default=None,
                    help="also the equivalent linearization at this amplitude of the spring's travel (describing "
                         "function from the nonlinear periodic steady state of the stiffness rig): K_eq, C_eq, f_n, "
@@ -407,6 +309,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--table", metavar="TABLE.csv",
                    help="write A_s(z), V_s(z) of the fit as a table for `characterization = \"TABLE.csv\"`")
     p.add_argument("--plot", metavar="OUT.png", help="plot the data and fits (paper Fig. 1)")
+    p.add_argument("--json", action="store_true", help="print the fit as JSON instead of the report")
     p.set_defaults(func=cmd_characterize)
 
     p = sub.add_parser("reproduce", help="the paper's figures, Table 1 and a report")

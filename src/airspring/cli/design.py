@@ -2,9 +2,7 @@
 
 from __future__ import annotations
 
-import sys
-
-from .output import print_json, save, save_text
+from .output import emit, save_text
 
 __all__ = ["add_cli", "cmd_design"]
 
@@ -14,13 +12,9 @@ def cmd_design(args) -> int:
     from ..design import design, load_design_spec
 
     res = design(load_design_spec(args.spec))
-    save(args.plot, res.plot)
     save_text(args.out, res.to_toml)
     save_text(args.report, res.report)
-    if args.json:
-        print_json(res.to_dict())
-    else:
-        sys.stdout.write(res.report())
+    emit(args, res)
     return 0
 
 
@@ -35,4 +29,5 @@ def add_cli(subparsers) -> None:
     p.add_argument("--plot", metavar="OUT.png", help="write the design chart (with [objectives]: the Pareto front)")
     p.add_argument("--out", metavar="design.toml", help="write a config with the recommended volumes and pipes")
     p.add_argument("--report", metavar="OUT.md", help="write the Markdown report")
+    p.add_argument("--csv", metavar="OUT", help="write f_tr, |X/Y|_tr and the envelope against mass")
     p.set_defaults(func=cmd_design)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import sys
 
 from ..errors import InputError
-from .output import print_json, save_text
+from .output import emit, save_text
 
 __all__ = ["add_cli", "cmd_fit"]
 
@@ -43,15 +43,18 @@ def cmd_fit(args) -> int:
         from .output import wrote
 
         wrote(write_report(res, args.report, comparison))
-    if args.json:
+    def to_json():
         out = res.to_dict()
         if comparison is not None:
             out["compare"] = comparison.to_dict()
-        print_json(out)
-    else:
+        return out
+
+    def text():
         from ..fit.report import summary_text
 
-        sys.stdout.write(summary_text(res, comparison))
+        return summary_text(res, comparison).rstrip("\n")
+
+    emit(args, res, text, to_json=to_json)
     return 0
 
 
@@ -77,4 +80,5 @@ def add_cli(subparsers) -> None:
     p.add_argument("--out", metavar="fitted.toml", help="write the fitted config")
     p.add_argument("--report", metavar="DIR", help="write report.md and its plots into DIR")
     p.add_argument("--json", action="store_true", help="print parameters, correlation, cost, aic, bic, dof, warnings")
+    p.add_argument("--csv", metavar="OUT", help="write the fitted parameters with their intervals")
     p.set_defaults(func=cmd_fit, output_kinds={"report": "folder"})

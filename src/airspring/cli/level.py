@@ -33,7 +33,7 @@ def cmd_level(args) -> int:
     res = level(s, args.load, args.duration, warn=False)  # its notes are printed here, once
     for note in res.notes:
         print(f"airspring: warning: {note}", file=sys.stderr)
-    emit(args, res, res.report)
+    emit(args, res)
     return 0
 
 
@@ -51,7 +51,7 @@ def add_cli(subparsers) -> None:
     p.add_argument("--duration", type=DURATION, default=60.0,
                    help="simulated time with units (default 60s; a warning if not re-levelled by then)")
     p.add_argument("--json", action="store_true",
-                   help="print a JSON list, one object per pipe: relevel_time_s, overshoot_m, final_height_error_m, "
+                   help="print JSON, per pipe under its name in 'pipes': relevel_time_s, overshoot_m, final_height_error_m, "
                         "air_in_kg, air_out_kg, air_balance_error, final_pressure_pa, ...")
     p.add_argument("--plot", metavar="OUT.png", help="write height, pressures and valve openings against time")
     p.add_argument("--csv", metavar="OUT", help="write the time histories of every pipe")

@@ -8,7 +8,7 @@ from collections.abc import Callable
 
 from ..io.tables import text_table
 
-__all__ = ["print_json", "text_table", "wrote", "save", "save_text", "check_targets", "report_failures",
+__all__ = ["emit", "print_json", "text_table", "wrote", "save", "save_text", "check_targets", "report_failures",
            "OUTPUT_OPTIONS"]
 
 #: The options (argparse dests) that name what a command writes, and what each is: ``file``,
@@ -40,10 +40,11 @@ def save(path, write: Callable[[str], object]) -> bool:
     return True
 
 
-def emit(args, res, text: Callable[[], str], *, to_json=None, plot=None) -> bool:
-    """A command's outputs: ``--csv`` (``res.to_csv``) and ``--plot`` (``plot``, default
-    ``res.plot``) written, then with ``--json`` the JSON (``to_json()``, default ``res.to_dict()``)
-    printed, else ``text()``, unless a file went to standard output (``-``). Returns whether it
+def emit(args, res, text: Callable[[], str] | None = None, *, to_json=None, plot=None) -> bool:
+    """Every command's outputs, from the result's protocol (:class:`airspring.io.results.Result`):
+    ``--csv`` (``res.to_csv``) and ``--plot`` (``plot``, default ``res.plot``) written, then with
+    ``--json`` the JSON (``to_json()``, default ``res.to_dict()``) printed, else ``text()``
+    (default ``res.table()``), unless a file went to standard output (``-``). Returns whether it
     printed."""
     targets = [getattr(args, "csv", None), getattr(args, "plot", None)]
     save(targets[0], res.to_csv)
@@ -51,7 +52,7 @@ def emit(args, res, text: Callable[[], str], *, to_json=None, plot=None) -> bool
     if getattr(args, "json", False):
         print_json((to_json or res.to_dict)())
     elif "-" not in targets:
-        print(text())
+        print((text or res.table)())
     else:
         return False
     return True

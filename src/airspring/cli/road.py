@@ -4,7 +4,7 @@
 from __future__ import annotations
 
 from .args import quantity, road_class_arg, whole_number
-from .output import print_json, text_table
+from .output import emit
 from .validity import HeldValidity
 
 __all__ = ["add_cli", "cmd_road"]
@@ -19,17 +19,7 @@ def cmd_road(args) -> int:
     with HeldValidity() as held:  # the table and the JSON carry the validity notes
         res = road_run(s, args.road_class, args.speed, args.duration, seed=args.seed)
         held.shown = True
-    if args.json:
-        print_json(res.to_dict())
-        return 0
-    rows = [[p, float(c), float(t) * 1e3, float(r), float(lt), "-" if fl is None else f"{fl:.4g}"]
-            for p, c, t, r, lt, fl in zip(res.pipes, res.comfort, res.travel_rms, res.tyre_load_rms, res.lift_time,
-                                          res.first_lift)]
-    print(f"ISO 8608 class {res.road_class} at {res.speed:g} m/s for {res.duration:g} s")
-    print(text_table(rows, ["pipe", "Wk a_w [m/s^2]", "RMS travel [mm]", "RMS dF_t/F_t0", "lifted [s]",
-                            "first lift [s]"]))
-    for n in res.notes:
-        print(f"note: {n}")
+    emit(args, res)
     return 0
 
 
@@ -44,4 +34,6 @@ def add_cli(subparsers) -> None:
     p.add_argument("--duration", type=quantity("time"), default=10.0, help="simulated time with units (default 10s)")
     p.add_argument("--seed", type=whole_number(0), default=0, help="seed of the generated road (default 0)")
     p.add_argument("--json", action="store_true", help="print the result as JSON")
+    p.add_argument("--csv", metavar="OUT", help="write the measures, one row per pipe")
+    p.add_argument("--plot", metavar="OUT.png", help="write body acceleration, travel and tyre load against time")
     p.set_defaults(func=cmd_road)

@@ -8,7 +8,7 @@ from ..control.names import CONTROLLERS, KINDS
 from ..errors import InputError
 from ..parallel import available_cores
 from .args import quantity, road_class_arg, whole_number
-from .output import print_json, save
+from .output import emit
 from .validity import HeldValidity
 
 __all__ = ["add_cli", "cmd_strategy"]
@@ -31,13 +31,9 @@ def cmd_strategy(args) -> int:
                                 amplitude=args.amplitude, seed=args.seed, road_csv=args.road_csv, band=band,
                                 show_progress=None, workers=args.workers)
         held.shown = True
-    save(args.csv, res.to_csv)
-    if args.plot and res.run("switching").success:
-        save(args.plot, res.plot)
-    if args.json:
-        print_json(res.to_dict())
-    else:
-        print(res.report())
+    if not res.run("switching").success:
+        args.plot = None  # nothing to draw without the switching run
+    emit(args, res)
     failed = [r.name for r in res.runs if not r.success]
     if failed:
         print(f"airspring: simulation failed in run(s) {', '.join(failed)} (see the notes)", file=sys.stderr)

@@ -8,6 +8,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..io.results import result_dict, write_table
 from ..io.toml_writer import suspension_to_toml
 from ..model.components import Pipe
 from ..model.linear import LinearModel
@@ -174,32 +175,39 @@ class DesignResult:
 
         best_map = np.nanmin(np.where(np.isfinite(self.grid_objective), self.grid_objective, np.inf), axis=2)
         best_map = np.where(np.isfinite(best_map), best_map, np.nan)
+        def pipe(role, p, restriction):
+            return {"role": role, "law": p.law, "restriction_m3_per_pa_s": restriction, "diameter_m": p.diameter,
+                    "length_m": p.length}
+
+        pipes = {self.pipe_below.name: pipe("below", self.pipe_below, self.restriction_below)}
+        pipes.setdefault(self.pipe_above.name, pipe("above", self.pipe_above, self.restriction_above))
+        gb = self.grid_best
+        ref = {k: v for k, v in self.refinement.items() if k not in ("start", "end")}
+        ref.update(objective_start=self.refinement.get("start"), objective_end=self.refinement.get("end"))
         d = {
             "title": self.spec.title,
             "source": self.spec.source,
             "base": self.spec.base_source,
             "objective_kind": self.kind,
             "objective": float(self.objective),
-            "objective_units": "1" if self.kind == "transition" else "m/s^2",
+            "objective_unit": "1" if self.kind == "transition" else "m/s^2",
             "envelope_rms": float(self.envelope_rms),
-            "envelope_band_hz": list(self.spec.objective.band),
+            "band_hz": list(self.spec.objective.band),
             "spring_volume_m3": float(self.spring_volume),
             "reservoir_volume_m3": float(self.reservoir_volume),
-            "pipe_below": {"name": self.pipe_below.name, "law": self.pipe_below.law, "restriction": self.restriction_below,
-                           "diameter_m": self.pipe_below.diameter, "length_m": self.pipe_below.length},
-            "pipe_above": {"name": self.pipe_above.name, "law": self.pipe_above.law, "restriction": self.restriction_above,
-                           "diameter_m": self.pipe_above.diameter, "length_m": self.pipe_above.length},
+            "pipe_below": self.pipe_below.name,
+            "pipe_above": self.pipe_above.name,
             "worst_mass_kg": float(self.worst_mass),
-            "masses_kg": fl(self.masses),
+            "mass_kg": fl(self.masses),
             "gauge_pressure_pa": fl(self.gauge_pressure),
             "theta": fl(self.theta),
-            "transition_frequency_hz": fl(self.transition_frequency),
+            "f_transition_hz": fl(self.transition_frequency),
             "transmissibility_at_transition": fl(self.transmissibility_at_transition),
             "envelope_rms_by_mass": fl(self.envelope_by_mass),
-            "transition_frequency_range_hz": [float(self.transition_frequency.min()),
-                                              float(self.transition_frequency.max())],
-            "binding": [{k: (None if isinstance(v, float) and not math.isfinite(v) else v) for k, v in b.items()}
-                        for b in self.binding()],
+            "f_transition_range_hz": [float(self.transition_frequency.min()),
+                                      float(self.transition_frequency.max())],
+            "binding": [{("mass_kg" if k == "mass" else k): (None if isinstance(v, float) and not math.isfinite(v) else v)
+                         for k, v in b.items()} for b in self.binding()],
             "grid": {
                 "points": self.spec.grid, "spacing": self.spec.spacing,
                 "spring_volume_m3": fl(self.grid_spring_volume),
@@ -207,18 +215,31 @@ class DesignResult:
                 "best_objective": [fl(row) for row in best_map],
                 "reasons": self.grid_reasons.tolist(),
                 "n_infeasible": int(np.count_nonzero(self.grid_reasons)),
-                "best": self.grid_best,
+                "best": {"spring_volume_m3": gb["spring_volume"], "reservoir_volume_m3": gb["reservoir_volume"],
+                         "pair": gb["pair"], "objective": gb["objective"], "envelope_rms": gb["envelope_rms"]},
             },
-            "refinement": self.refinement,
+            "refinement": ref,
             "validity": [n.to_dict() for n in self.validity],
             "runtime_s": float(self.runtime),
         }
         if self.kind == "road":
             d["road"] = {"road_class": self.spec.objective.road_class, "speed_m_per_s": self.spec.objective.speed,
-                         "aw_by_mass": [fl(r) for r in self.aw_by_mass], "pipe_by_mass": list(self.road_pipe)}
+                         "comfort_by_mass_m_per_s2": [fl(r) for r in self.aw_by_mass], "pipe_by_mass": list(self.road_pipe)}
         if self.tradeoff is not None:
-            d["tradeoff"] = self.tradeoff.to_dict()
-        return d
+            d["tradeoff"] = {k: v for k, v in self.tradeoff.to_dict().items() if k not in ("result", "pipes")}
+        return result_dict("design", pipes, **d)
+
+    def to_csv(self, path) -> None:
+        """Write the recommendation across the masses: ``mass_kg, gauge_pressure_pa, theta,
+        f_transition_hz, transmissibility_at_transition, envelope_rms_by_mass``, atomically."""
+        write_table(path, {"mass_kg": self.masses, "gauge_pressure_pa": self.gauge_pressure, "theta": self.theta,
+                           "f_transition_hz": self.transition_frequency,
+                           "transmissibility_at_transition": self.transmissibility_at_transition,
+                           "envelope_rms_by_mass": self.envelope_by_mass})
+
+    def table(self) -> str:
+        """The text the command line prints (:meth:`report`, Markdown)."""
+        return self.report().rstrip("\n")
 
     def to_toml(self) -> str:
         """The config of the recommended suspension (:meth:`suspension`): the base with the

@@ -207,14 +207,28 @@ class Tradeoff:
 
     def to_dict(self) -> dict:
         """The front, the chosen design and the reference designs (JSON-ready)."""
+        from ..io.results import result_dict
+
         t = self.spec.tradeoff
-        return {"objectives": list(self.objectives), "units": dict(UNITS, stop_probability="1"),
-                "road": {"road_class": t.road_class, "speed_m_per_s": t.speed, "points": t.points},
-                "n_designs": self.n_designs, "n_infeasible": self.n_infeasible,
-                "front": [self.design(int(i)) for i in self.front],
-                "chosen": None if self.chosen is None else self.design(self.chosen),
-                "rule": self.rule,
-                "marked": [{"label": k, **_values({key: [x] for key, x in v.items()}, 0)} for k, v in self.marked]}
+        return result_dict("tradeoff", {}, objectives=list(self.objectives),
+                           objective_units=dict(UNITS, stop_probability="1"),
+                           road={"road_class": t.road_class, "speed_m_per_s": t.speed, "points": t.points},
+                           n_designs=self.n_designs, n_infeasible=self.n_infeasible,
+                           front=[self.design(int(i)) for i in self.front],
+                           chosen=None if self.chosen is None else self.design(self.chosen), rule=self.rule,
+                           marked=[{"label": k, **_values({key: [x] for key, x in v.items()}, 0)} for k, v in self.marked])
+
+    def to_csv(self, path) -> None:
+        """Write the Pareto front, one row per design (:meth:`design`'s keys), atomically."""
+        from ..io.results import write_table
+
+        rows = [self.design(int(i)) for i in self.front]
+        keys = list(rows[0]) if rows else ["spring_volume_m3"]
+        write_table(path, {k: np.array([r[k] for r in rows], dtype=object if k == "pipe" else float) for k in keys})
+
+    def table(self) -> str:
+        """The text (:meth:`report`, Markdown)."""
+        return self.report().rstrip("\n")
 
     @property
     def rule(self) -> str | None:

@@ -10,7 +10,7 @@ import numpy as np
 
 from .records import FrequencyRecord, StepRecord
 
-__all__ = ["summary_text", "report_text", "write_report"]
+__all__ = ["summary_text", "report_text", "write_report", "model_curves"]
 
 
 def _rows(res):
@@ -43,7 +43,7 @@ def summary_text(res, comparison=None) -> str:
     return "\n".join(lines) + "\n"
 
 
-def _model_curves(res):
+def model_curves(res):
     """Per record: (record, model values) reconstructed from the unweighted residuals."""
     prob = res.problem
     u = prob.residuals(res.theta[None, :])[0]
@@ -90,76 +90,21 @@ def report_text(res, comparison=None, figures=()) -> str:
 
 def write_report(res, outdir, comparison=None) -> str:
     """Write ``report.md``, ``fit.png`` (records against the fit, residuals) and, where a pair
-    is correlated above 0.5, ``ellipses.png`` into ``outdir``; returns the report's path."""
-    import matplotlib
-
-    matplotlib.use("Agg", force=False)
-    import matplotlib.pyplot as plt
-
-    from ..io.files import atomic_path, atomic_write
+    is correlated above 0.5, ``ellipses.png`` into ``outdir``; returns the report's path. The
+    figures are drawn by :mod:`airspring.plotting.fit`."""
+    from ..io.files import atomic_write
+    from ..plotting.fit import correlated_pairs, plot_fit, plot_fit_ellipses
 
     out = Path(outdir)
     out.mkdir(parents=True, exist_ok=True)
-    curves = _model_curves(res)
     figs = []
-    n = len(curves)
-    fig, axes = plt.subplots(2, n, figsize=(4.5 * n, 6.5), squeeze=False)
-    for j, (r, model, pieces) in enumerate(curves):
-        top, bottom = axes[0, j], axes[1, j]
-        if isinstance(r, FrequencyRecord):
-            top.loglog(r.frequency, np.abs(r.response), "o", ms=3, label="record")
-            top.loglog(r.frequency, np.abs(model), "-", label="fit")
-            top.set_ylabel("|k| [N/m]" if r.kind == "stiffness" else "|X/Y| [-]")
-            bottom.semilogx(r.frequency, pieces[0], "o", ms=3, label="log |model/record|")
-            bottom.semilogx(r.frequency, pieces[1], "s", ms=3, label="phase [rad]")
-            bottom.set_xlabel("frequency [Hz]")
-        elif isinstance(r, StepRecord):
-            top.plot(r.time, r.x * 1e3, ".", ms=2, label="record")
-            top.plot(r.time, model * 1e3, "-", label="fit")
-            top.set_ylabel("x [mm]")
-            bottom.plot(r.time, pieces[0] * 1e3, ".", ms=2, label="residual [mm]")
-            bottom.set_xlabel("time [s]")
-        else:
-            top.bar(["f_n", "xi"], [pieces[0][0], pieces[1][0]])
-            top.set_ylabel("log(model/record)")
-        top.set_title(r.source[-40:], fontsize=8)
-        top.legend(fontsize=7)
-        bottom.legend(fontsize=7)
-        bottom.axhline(0, color="k", lw=0.5)
-    fig.tight_layout()
-    with atomic_path(out / "fit.png") as p:
-        fig.savefig(p, format="png", dpi=110)
-    plt.close(fig)
+    plot_fit(res, model_curves(res), out / "fit.png")
     figs.append("fit.png")
-    pairs = _correlated(res, 0.5)
+    pairs = correlated_pairs(res, 0.5)
     if pairs:
-        fig, axes = plt.subplots(1, len(pairs), figsize=(4.2 * len(pairs), 4), squeeze=False)
-        t = np.linspace(0, 2 * np.pi, 200)
-        for ax, (i, j) in zip(axes[0], pairs):
-            C = res.uncertainty.covariance[np.ix_([i, j], [i, j])]
-            w, V = np.linalg.eigh(C)
-            r95 = math.sqrt(5.991)  # chi^2 with 2 dof, 95 %
-            e = (V @ (np.sqrt(np.maximum(w, 0))[:, None] * np.vstack([np.cos(t), np.sin(t)]))) * r95
-            qi, qj = res.problem.free[i], res.problem.free[j]
-            x = qi.from_theta(res.theta[i] + e[0])
-            y = qj.from_theta(res.theta[j] + e[1])
-            ax.plot(x, y)
-            ax.plot([res.values[qi.name]], [res.values[qj.name]], "k+")
-            ax.set_xlabel(qi.name)
-            ax.set_ylabel(qj.name)
-            ax.set_title(f"95 % region, correlation {res.uncertainty.correlation[i, j]:+.2f}", fontsize=8)
-        fig.tight_layout()
-        with atomic_path(out / "ellipses.png") as p:
-            fig.savefig(p, format="png", dpi=110)
-        plt.close(fig)
+        plot_fit_ellipses(res, pairs, out / "ellipses.png")
         figs.append("ellipses.png")
     path = out / "report.md"
     with atomic_write(path) as fh:
         fh.write(report_text(res, comparison, figs))
     return str(path)
-
-
-def _correlated(res, limit):
-    c = res.uncertainty.correlation
-    p = c.shape[0]
-    return [(i, j) for i in range(p) for j in range(i + 1, p) if np.isfinite(c[i, j]) and abs(c[i, j]) > limit][:4]

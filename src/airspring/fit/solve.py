@@ -127,8 +127,11 @@ class FitResult:
     model_warnings: list = field(default_factory=list)
 
     def to_dict(self) -> dict:
-        """The JSON summary: ``parameters`` (name -> value, stderr, ci_low, ci_high [SI]),
-        ``correlation``, ``cost``, ``aic``, ``bic``, ``dof``, ``warnings``."""
+        """The one JSON shape (:func:`~airspring.io.results.result_dict`, ``"pipes": {}``):
+        ``parameters`` (name -> value, stderr, ci_low, ci_high [SI]), ``correlation``, ``cost``,
+        ``aic``, ``bic``, ``dof``, ``model``, ``warnings``."""
+        from ..io.results import result_dict
+
         u = self.uncertainty
         names = list(self.values)
 
@@ -138,8 +141,34 @@ class FitResult:
         params = {n: {"value": self.values[n], "stderr": num(u.stderr[i]), "ci_low": num(u.ci_low[i]),
                       "ci_high": num(u.ci_high[i])} for i, n in enumerate(names)}
         corr = {a: {b: num(u.correlation[i, j]) for j, b in enumerate(names)} for i, a in enumerate(names)}
-        return {"parameters": params, "correlation": corr, "cost": float(self.cost), "aic": num(self.aic),
-                "bic": num(self.bic), "dof": int(self.dof), "warnings": list(self.warnings)}
+        return result_dict("fit", {}, parameters=params, correlation=corr, cost=float(self.cost), aic=num(self.aic),
+                           bic=num(self.bic), dof=int(self.dof), model=self.problem.model,
+                           warnings=list(self.warnings))
+
+    def to_csv(self, path) -> None:
+        """Write ``parameter, value, stderr, ci_low, ci_high`` (SI), one row per free parameter,
+        atomically."""
+        from ..io.results import write_table
+
+        u = self.uncertainty
+        names = list(self.values)
+        write_table(path, {"parameter": np.array(names, dtype=object),
+                           "value": np.array([float(self.values[n]) for n in names]),
+                           "stderr": np.asarray(u.stderr, float), "ci_low": np.asarray(u.ci_low, float),
+                           "ci_high": np.asarray(u.ci_high, float)})
+
+    def table(self) -> str:
+        """The text the command line prints (:func:`airspring.fit.report.summary_text`)."""
+        from .report import summary_text
+
+        return summary_text(self).rstrip("\n")
+
+    def plot(self, path=None, *, title=None):
+        """Each record against the fit, with its residuals (:func:`airspring.plotting.fit.plot_fit`)."""
+        from ..plotting.fit import plot_fit
+        from .report import model_curves
+
+        return plot_fit(self, model_curves(self), path, title=title)
 
     def to_toml(self) -> str:
         """The fitted config (:func:`~airspring.io.toml_writer.suspension_to_toml`)."""

@@ -318,6 +318,33 @@ class CharacterizationResult:
             for row in zip(table.height, table.area, table.volume):
                 w.writerow([repr(float(x)) for x in row])
 
+    # -- the result protocol (:class:`airspring.io.results.Result`) -----------------------------
+    def to_dict(self, n: int = 101) -> dict:
+        """The one JSON shape (:func:`~airspring.io.results.result_dict`, ``"pipes": {}``):
+        ``degree``, the coefficients of A_s(z) and V_s(z) in increasing powers of z [m], the valid
+        ``height_range_m``, the residuals (RMS and largest relative), and the table of
+        :meth:`to_table` (``height_m``, ``area_m2``, ``volume_m3`` at ``n`` heights)."""
+        from ..io.results import finite_list, number, result_dict
+
+        t = self.to_table(n)
+        return result_dict(
+            "characterization", {}, degree=int(self.degree),
+            area_coefficients=finite_list(self.area_coefficients), volume_coefficients=finite_list(self.volume_coefficients),
+            height_range_m=[float(self.height_range[0]), float(self.height_range[1])],
+            area_residual_rms=number(self.area_residuals.rms_relative),
+            volume_residual_rms=number(self.volume_residuals.rms_relative),
+            area_pressure_spread=number(self.area_pressure_spread),
+            volume_pressure_spread=number(self.volume_pressure_spread),
+            height_m=finite_list(t.height), area_m2=finite_list(t.area), volume_m3=finite_list(t.volume))
+
+    def to_csv(self, path, n: int = 101) -> None:
+        """:meth:`write_table_csv` (the table a config reads as ``spring.characterization``)."""
+        self.write_table_csv(path, n)
+
+    def table(self) -> str:
+        """The text the command line prints (:meth:`report`)."""
+        return self.report()
+
     # -- for people -----------------------------------------------------------------------------
     def report(self) -> str:
         """A readable summary: data, fitted curves, values at z0, residuals, pressure dependence."""

@@ -115,6 +115,43 @@ class IdentificationResult:
     message: str = ""
     solutions: list = field(default_factory=list)
 
+    def _rows(self) -> list:
+        return [(t, f, x) for t, (f, x) in zip(self.targets, self.achieved)]
+
+    def to_dict(self) -> dict:
+        """The one JSON shape (:func:`~airspring.io.results.result_dict`): per target pipe the
+        identified ``f_n_hz``, ``damping_ratio`` and the targets' (``target_f_n_hz``,
+        ``target_damping_ratio``); ``values`` (name -> identified value, SI), ``success``,
+        ``unique``, ``n_starts``, ``n_converged``, ``message``."""
+        from ..io.results import number, result_dict
+
+        pipes = {t.pipe: {"f_n_hz": number(f), "damping_ratio": number(x), "target_f_n_hz": number(t.natural_frequency),
+                          "target_damping_ratio": number(t.damping_ratio)} for t, f, x in self._rows()}
+        return result_dict("identification", pipes, values={k: number(v) for k, v in self.values.items()},
+                           success=bool(self.success), unique=bool(self.unique), n_starts=int(self.n_starts),
+                           n_converged=int(self.n_converged), message=self.message)
+
+    def to_csv(self, path) -> None:
+        """Write ``pipe, f_n_hz, damping_ratio, target_f_n_hz, target_damping_ratio``, atomically."""
+        from ..io.results import write_table
+
+        rows = self._rows()
+        write_table(path, {"pipe": np.array([t.pipe for t, _, _ in rows], dtype=object),
+                           "f_n_hz": np.array([f for _, f, _ in rows], float),
+                           "damping_ratio": np.array([x for _, _, x in rows], float),
+                           "target_f_n_hz": np.array([t.natural_frequency for t, _, _ in rows], float),
+                           "target_damping_ratio": np.array([t.damping_ratio for t, _, _ in rows], float)})
+
+    def table(self) -> str:
+        """The text (:meth:`report`)."""
+        return self.report()
+
+    def plot(self, path=None, *, title=None):
+        """Targets against the identified modes (:func:`airspring.plotting.runs.plot_identification`)."""
+        from ..plotting.runs import plot_identification
+
+        return plot_identification(self, path=path, title=title)
+
     def report(self) -> str:
         """A readable summary."""
         lines = [f"identification: {'converged' if self.success else 'FAILED'}; "

@@ -417,7 +417,32 @@ class LinearModel(StiffnessRatios):
         return signal.StateSpace(*self.state_space(rig))
 
     # -- output ------------------------------------------------------------------------------
+    # -- the result protocol: one pipe's :class:`~airspring.model.linear_result.LinearResult` --
     def to_dict(self) -> dict:
+        """The one JSON shape (:meth:`LinearResult.to_dict <airspring.model.linear_result.LinearResult.to_dict>`)."""
+        from .linear_result import single
+
+        return single(self).to_dict()
+
+    def to_csv(self, path) -> None:
+        """One row of quantities (:meth:`LinearResult.to_csv <airspring.model.linear_result.LinearResult.to_csv>`)."""
+        from .linear_result import single
+
+        single(self).to_csv(path)
+
+    def table(self) -> str:
+        """The quantities as text (:meth:`LinearResult.table <airspring.model.linear_result.LinearResult.table>`)."""
+        from .linear_result import single
+
+        return single(self).table()
+
+    def plot(self, path=None, *, title=None):
+        """The linear X/Y (:func:`airspring.plotting.runs.plot_linear`)."""
+        from .linear_result import single
+
+        return single(self).plot(path, title=title)
+
+    def quantities(self) -> dict:
         """Every quantity of the CLI's ``linear --json`` (SI units, f in Hz, None where undefined)."""
         def opt(x):
             return None if x is None or not math.isfinite(x) else float(x)

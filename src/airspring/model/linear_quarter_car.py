@@ -273,12 +273,37 @@ class QuarterCarLinear:
             raise InputError(f"output = {output!r}: must be one of {', '.join(QUARTER_CAR_OUTPUTS)}") from None
 
     # -- output ----------------------------------------------------------------------------------
+    # -- the result protocol: one pipe's :class:`~airspring.model.linear_result.LinearResult` --
     def to_dict(self) -> dict:
+        """The one JSON shape (:meth:`LinearResult.to_dict <airspring.model.linear_result.LinearResult.to_dict>`)."""
+        from .linear_result import single
+
+        return single(self).to_dict()
+
+    def to_csv(self, path) -> None:
+        """One row of quantities (:meth:`LinearResult.to_csv <airspring.model.linear_result.LinearResult.to_csv>`)."""
+        from .linear_result import single
+
+        single(self).to_csv(path)
+
+    def table(self) -> str:
+        """The quantities as text (:meth:`LinearResult.table <airspring.model.linear_result.LinearResult.table>`)."""
+        from .linear_result import single
+
+        return single(self).table()
+
+    def plot(self, path=None, *, title=None):
+        """The linear X/Y (:func:`airspring.plotting.runs.plot_linear`)."""
+        from .linear_result import single
+
+        return single(self).plot(path, title=title)
+
+    def quantities(self) -> dict:
         """The air spring's ``linear --json`` keys (:meth:`LinearModel.to_dict`) with ``poles``
         those of the whole quarter car (``[re, im]`` pairs [1/s], :meth:`poles`' order) and
         :data:`QUARTER_CAR_KEYS` (the body and wheel-hop modes: f [Hz], damping ratio [-]; None
         if overdamped)."""
-        d = self.spring.to_dict()
+        d = self.spring.quantities()
         d["poles"] = [[float(p.real), float(p.imag)] for p in self.poles()]
         d["pole_modes"] = self.pole_modes()
         body, wheel = self._modes()
@@ -305,5 +330,5 @@ def linear_rows(suspension: Suspension) -> list[dict]:
     from .linear import LinearModel
 
     if suspension.wheel is None:
-        return [LinearModel.from_suspension(v).to_dict() for v in suspension.variants()]
-    return [QuarterCarLinear.from_suspension(v).to_dict() for v in suspension.variants()]
+        return [LinearModel.from_suspension(v).quantities() for v in suspension.variants()]
+    return [QuarterCarLinear.from_suspension(v).quantities() for v in suspension.variants()]

@@ -1,6 +1,6 @@
 """Figures of the result objects (matplotlib, no pyplot state), a module per kind of figure: the
 common ones in :mod:`.common`, the design chart in :mod:`.design`, the load range's in :mod:`.load`, the strategy's in
-:mod:`.strategy`. Their functions are re-exported here, so ``from airspring import plotting;
+:mod:`.strategy`, a fit's in :mod:`.fit`, the road run's, switching run's, linear model's and identification's in :mod:`.runs`. Their functions are re-exported here, so ``from airspring import plotting;
 plotting.save(...)`` keeps working.
 
 The re-exports are lazy (PEP 562): ``from airspring import plotting`` loads no matplotlib; the first
@@ -15,10 +15,13 @@ _LAZY = {
     "plot_design": ".design",
     "plot_load_range": ".load",
     "plot_strategy": ".strategy",
+    **dict.fromkeys(("plot_fit", "plot_fit_ellipses"), ".fit"),
+    **dict.fromkeys(("plot_road_run", "plot_switching", "plot_linear", "plot_identification"), ".runs"),
 }
 
 __all__ = ["save", "plot_frequency_response", "plot_carding", "plot_step", "plot_simulation", "pipe_colors",
-           "log_frequency_axis", "plot_design", "plot_strategy", "plot_load_range"]
+           "log_frequency_axis", "plot_design", "plot_strategy", "plot_load_range", "plot_fit", "plot_fit_ellipses", "plot_road_run",
+           "plot_switching", "plot_linear", "plot_identification"]
 
 
 __getattr__, __dir__ = lazy_exports(__name__, globals(), _LAZY, __all__)

@@ -248,7 +248,7 @@ class SimulationResult:
     signals: dict = field(default_factory=dict)
 
     def to_csv(self, path) -> None:
-        """Write ``time_s, [x_m, y_m,] z_m, ps_pa, pr_pa, force_n, mass_flow_kg_s[, ts_k, tr_k]``
+        """Write ``time_s, [x_m, y_m,] z_m, ps_pa, pr_pa, force_n, mass_flow_kg_per_s[, ts_k, tr_k]``
         atomically."""
         from ..io.results import write_table
 
@@ -257,10 +257,40 @@ class SimulationResult:
             cols["x_m"] = self.x
             cols["y_m"] = self.y
         cols.update({"z_m": self.z, "ps_pa": self.ps, "pr_pa": self.pr, "force_n": self.force,
-                     "mass_flow_kg_s": self.mass_flow})
+                     "mass_flow_kg_per_s": self.mass_flow})
         if self.ts is not None:
             cols.update({"ts_k": self.ts, "tr_k": self.tr})
         write_table(path, cols)
+
+    def to_dict(self) -> dict:
+        """The one JSON shape (:func:`~airspring.io.results.result_dict`): the run under its name in
+        ``pipes`` (``time_s``, ``z_m``, ``ps_pa``, ``pr_pa``, ``force_n``, ``mass_flow_kg_per_s``,
+        ``air_mass_kg`` and on the mass rig ``x_m``, ``y_m``); ``rig``, ``success``, ``message``,
+        ``nfev``, ``notes``, ``validity``."""
+        from ..io.results import finite_list, result_dict
+        from ..model.validity import notes_to_dicts
+
+        d = {"time_s": finite_list(self.t)}
+        if self.x is not None:
+            d.update(x_m=finite_list(self.x), y_m=finite_list(self.y))
+        d.update(z_m=finite_list(self.z), ps_pa=finite_list(self.ps), pr_pa=finite_list(self.pr),
+                 force_n=finite_list(self.force), mass_flow_kg_per_s=finite_list(self.mass_flow),
+                 air_mass_kg=finite_list(self.air_mass))
+        return result_dict("simulation", {self.name or "run": d}, rig=self.rig, success=bool(self.success),
+                           message=self.message, nfev=int(self.nfev), notes=list(self.notes),
+                           validity=notes_to_dicts(self.validity))
+
+    def table(self) -> str:
+        """A summary: how the run ended, its span and the final state."""
+        from ..io.tables import text_table
+
+        rows = [["time [s]", float(self.t[0]), float(self.t[-1])], ["z [m]", float(self.z[0]), float(self.z[-1])],
+                ["ps [Pa]", float(self.ps[0]), float(self.ps[-1])]]
+        if self.x is not None:
+            rows.insert(1, ["x [m]", float(self.x[0]), float(self.x[-1])])
+        status = "ok" if self.success else f"failed: {self.message}"
+        return f"{self.name or 'run'} ({self.rig} rig): {status}, {self.nfev} evaluations\n" + text_table(
+            rows, ["quantity", "start", "end"])
 
     def plot(self, path=None, *, title: str | None = None):
         """Plot displacement (or height) and gauge pressures against time; returns (fig, axes) and

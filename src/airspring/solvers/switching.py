@@ -100,6 +100,39 @@ class SwitchingResult:
     def switches(self) -> int:
         return int(self.switch_times.size)
 
+    def to_dict(self) -> dict:
+        """The one JSON shape: the time history's (:meth:`SimulationResult.to_dict`) with the
+        ``valve`` position over ``time_s``, ``positions``, ``switch_times_s`` and ``switches``."""
+        d = self.result.to_dict()
+        d["result"] = "switching"
+        run = next(iter(d["pipes"].values()))
+        run["valve"] = [int(v) for v in self.valve]
+        d.update(positions=[str(p) for p in self.positions], switch_times_s=[float(t) for t in self.switch_times],
+                 switches=self.switches)
+        d["units"].update(valve="1", switch_times_s="s", switches="1")
+        return d
+
+    def to_csv(self, path) -> None:
+        """Write ``time_s, [x_m, y_m,] z_m, ps_pa, pr_pa, force_n, valve``, atomically."""
+        from ..io.results import write_table
+
+        r = self.result
+        cols = {"time_s": r.t}
+        if r.x is not None:
+            cols.update(x_m=r.x, y_m=r.y)
+        cols.update(z_m=r.z, ps_pa=r.ps, pr_pa=r.pr, force_n=r.force, valve=np.asarray(self.valve))
+        write_table(path, cols)
+
+    def table(self) -> str:
+        """The run's summary (:meth:`SimulationResult.table`) and its switches."""
+        return self.result.table() + f"\n{self.switches} switches between {', '.join(map(str, self.positions))}"
+
+    def plot(self, path=None, *, title: str | None = None):
+        """Displacements and the valve against time (:func:`airspring.plotting.runs.plot_switching`)."""
+        from ..plotting.runs import plot_switching
+
+        return plot_switching(self, path=path, title=title)
+
 
 def simulate_switching(suspension: Suspension, excitation: Excitation, duration: float,
                        controller: Controller, *, control_period: float = 0.005, closed_position: bool = False,

@@ -28,7 +28,7 @@ def _analyse(spec: SweepSpec, s: Suspension) -> dict[str, np.ndarray]:
 
     out: dict[str, np.ndarray] = {}
     if spec.linear:
-        rows = [LinearModel.from_suspension(v).to_dict() for v in s.variants()]
+        rows = [LinearModel.from_suspension(v).quantities() for v in s.variants()]
         for name, _, _ in LINEAR_VARS:
             out[name] = np.array([_nan(r.get(name)) for r in rows])  # helmholtz_frequency: general laws only
     for key, fn in (("transmissibility", analysis.transmissibility), ("stiffness", analysis.dynamic_stiffness)):

@@ -65,23 +65,23 @@ def _build_excitation(kind, band, duration, amplitude, road_class, speed, seed, 
                              f"{f.min():g} Hz ({1 / f.min():.6g} s); give duration >= {f.size / f.min():.6g} s "
                              f"for {f.size} dwells")
         ex = SteppedSine(amplitude, tuple(f), dwell)
-        info = {"kind": kind, "amplitude_m": amplitude, "frequencies_hz": [float(v) for v in f], "dwell_s": dwell}
+        info = {"kind": kind, "amplitude_m": amplitude, "frequency_hz": [float(v) for v in f], "dwell_s": dwell}
         return ex, ex.duration, info
     T = DEFAULT_DURATION if duration is None else duration
     if kind == "chirp":
         ex = Chirp(amplitude, band[0], band[1], T)
-        return ex, T, {"kind": kind, "amplitude_m": amplitude, "f0_hz": band[0], "f1_hz": band[1],
+        return ex, T, {"kind": kind, "amplitude_m": amplitude, "band_hz": [band[0], band[1]],
                        "method": "logarithmic"}
     if kind == "startstop":
         ex = RunUpDown(amplitude, band[0], band[1], T / 2)
-        return ex, T, {"kind": kind, "amplitude_m": amplitude, "f_min_hz": band[0], "f_max_hz": band[1],
+        return ex, T, {"kind": kind, "amplitude_m": amplitude, "band_hz": [band[0], band[1]],
                        "ramp_s": T / 2}
     if road_csv is not None:
         ex = RoadExcitation.from_csv(road_csv, speed, duration, interpolation=interpolation)
-        return ex, ex.duration, {"kind": kind, "profile": str(road_csv), "speed_m_s": speed,
+        return ex, ex.duration, {"kind": kind, "profile": str(road_csv), "speed_m_per_s": speed,
                                  "interpolation": interpolation}
     ex = RoadExcitation(road_class, speed, T, seed=seed, interpolation=interpolation)
-    return ex, T, {"kind": kind, "road_class": ex.road_class, "speed_m_s": speed, "seed": seed,
+    return ex, T, {"kind": kind, "road_class": ex.road_class, "speed_m_per_s": speed, "seed": seed,
                    "interpolation": interpolation}
 
 

@@ -11,12 +11,13 @@ from pathlib import Path
 import numpy as np
 
 from ...errors import InputError
+from ...io.results import result_dict
 from ...io.tables import text_table
 from ...model.validity import notes_to_dicts, warning_lines
 from ...signals.excitation import Excitation
 from ...solvers.switching import SwitchingResult
 
-__all__ = ["METRICS", "QUARTER_CAR_METRICS", "METRIC_UNITS", "StrategyRun", "StrategyResult"]
+__all__ = ["METRICS", "QUARTER_CAR_METRICS", "METRIC_UNITS", "METRIC_KEYS", "StrategyRun", "StrategyResult"]
 
 #: The metrics of every run, in the order of tables and :meth:`StrategyResult.to_dict`.
 METRICS = ("rms_transmissibility", "peak_transmissibility", "wk_rms_acceleration", "rms_rattle",
@@ -24,6 +25,10 @@ METRICS = ("rms_transmissibility", "peak_transmissibility", "wk_rms_acceleration
 #: Units of the metrics, for tables.
 METRIC_UNITS = {"rms_transmissibility": "-", "peak_transmissibility": "-", "wk_rms_acceleration": "m/s^2",
                 "rms_rattle": "m", "max_rattle": "m", "switches": "-", "tyre_load_rms": "-", "lift_time": "s"}
+#: The key of each metric in JSON, CSV headers and tables (:mod:`airspring.io.glossary`).
+METRIC_KEYS = {"rms_transmissibility": "rms_transmissibility", "peak_transmissibility": "peak_transmissibility",
+               "wk_rms_acceleration": "comfort_m_per_s2", "rms_rattle": "rms_rattle_m", "max_rattle": "max_rattle_m",
+               "switches": "switches", "tyre_load_rms": "tyre_load_rms", "lift_time": "lift_time_s"}
 #: The metrics a quarter car's runs add (road holding): RMS dynamic tyre load over the static tyre
 #: load (M + m_w) g, and the time with the tyre off the road.
 QUARTER_CAR_METRICS = ("tyre_load_rms", "lift_time")
@@ -109,8 +114,10 @@ class StrategyRun:
         return {k: getattr(self, k) for k in self.metric_names}
 
     def to_dict(self) -> dict:
+        """The run's metrics by their keys (:data:`METRIC_KEYS`), ``kind``, ``controller``,
+        ``delay_s``, ``switch_delay_s``, ``elapsed_s``, ``success`` (and ``error`` if it failed)."""
         d = {"name": self.name}
-        d.update({k: _json_number(v) for k, v in self.metrics().items()})
+        d.update({METRIC_KEYS[k]: _json_number(v) for k, v in self.metrics().items()})
         d.update({"kind": self.kind, "controller": self.controller, "delay_s": _json_number(self.delay),
                   "switch_delay_s": _json_number(self.switch_delay), "elapsed_s": round(self.elapsed, 3),
                   "success": self.success})
@@ -224,31 +231,35 @@ class StrategyResult:
 
     # -- output -------------------------------------------------------------------------------
     def to_dict(self) -> dict:
-        """JSON-ready: ``f_transition`` [Hz], ``transmissibility_at_transition``, ``below``,
-        ``above``, ``runs`` (``name`` and the :data:`METRICS`, plus ``kind``, ``controller``,
-        ``delay_s``, ``switch_delay_s``, ``elapsed_s``), and ``excitation``, ``controller``,
-        ``duration_s``, ``band_hz``, ``best_passive``, ``improvement_vs_best_passive``,
-        ``penalty_vs_oracle``, ``notes``, ``validity`` (kind, worst value, limit, run, where,
-        message), ``elapsed_s``. Non-finite numbers become null. A quarter car's runs add
-        :data:`QUARTER_CAR_METRICS` and ``first_lift_s``."""
+        """The one JSON shape (:func:`~airspring.io.results.result_dict`): ``pipes`` holds the runs by
+        name (``switching``, ``oracle``, each pipe passive; :meth:`StrategyRun.to_dict`); at the top
+        ``f_transition_hz``, ``transmissibility_at_transition``, ``below``, ``above``,
+        ``excitation``, ``controller``, ``duration_s``, ``band_hz``, ``best_passive``,
+        ``improvement_vs_best_passive``, ``penalty_vs_oracle`` (by metric key), ``notes``,
+        ``validity``, ``elapsed_s``. Non-finite numbers become null."""
         metrics = tuple(m for m in self.metric_names if m != "switches")
-        return {
-            "f_transition": self.f_transition,
-            "transmissibility_at_transition": self.transmissibility_at_transition,
-            "below": self.below,
-            "above": self.above,
-            "runs": [r.to_dict() for r in self.runs],
-            "excitation": dict(self.excitation_info),
-            "controller": self.controller,
-            "duration_s": self.duration,
-            "band_hz": list(self.band),
-            "best_passive": {m: getattr(self.best_passive(m), "name", None) for m in metrics},
-            "improvement_vs_best_passive": {m: _json_number(self.improvement(m)) for m in metrics},
-            "penalty_vs_oracle": {m: _json_number(self.penalty(m)) for m in metrics},
-            "notes": list(self.notes),
-            "validity": notes_to_dicts(self.validity),
-            "elapsed_s": round(self.elapsed, 3),
-        }
+        runs = {r.name: {k: v for k, v in r.to_dict().items() if k != "name"} for r in self.runs}
+        return result_dict(
+            "strategy", runs,
+            f_transition_hz=self.f_transition,
+            transmissibility_at_transition=self.transmissibility_at_transition,
+            below=self.below,
+            above=self.above,
+            excitation=dict(self.excitation_info),
+            controller=self.controller,
+            duration_s=self.duration,
+            band_hz=list(self.band),
+            best_passive={METRIC_KEYS[m]: getattr(self.best_passive(m), "name", None) for m in metrics},
+            improvement_vs_best_passive={METRIC_KEYS[m]: _json_number(self.improvement(m)) for m in metrics},
+            penalty_vs_oracle={METRIC_KEYS[m]: _json_number(self.penalty(m)) for m in metrics},
+            notes=list(self.notes),
+            validity=notes_to_dicts(self.validity),
+            elapsed_s=round(self.elapsed, 3),
+        )
+
+    def table(self) -> str:
+        """The text the command line prints (:meth:`report`)."""
+        return self.report()
 
     def to_csv(self, path: str | Path) -> None:
         """Write the metrics table, one row per run (columns ``name``, ``kind``, the
@@ -257,7 +268,7 @@ class StrategyResult:
 
         cols = {"name": [r.name for r in self.runs], "kind": [r.kind for r in self.runs]}
         for m in self.metric_names:
-            cols[m] = np.array([getattr(r, m) for r in self.runs], dtype=float if m != "switches" else int)
+            cols[METRIC_KEYS[m]] = np.array([getattr(r, m) for r in self.runs], dtype=float if m != "switches" else int)
         cols["delay_s"] = np.array([np.nan if r.delay is None else r.delay for r in self.runs])
         cols["switch_delay_s"] = np.array([np.nan if r.switch_delay is None else r.switch_delay for r in self.runs])
         write_table(path, cols)
@@ -269,17 +280,17 @@ class StrategyResult:
                 f"transition: f_tr = {self.f_transition:.6g} Hz, |X/Y|_tr = "
                 f"{self.transmissibility_at_transition:.6g}; below: {self.below}, above: {self.above}")
         names = self.metric_names
-        header = ["run"] + [f"{m} [{METRIC_UNITS[m]}]" for m in names] + ["delay [s]"]
+        header = ["run"] + [METRIC_KEYS[m] for m in names] + ["delay_s"]
         rows = [[r.name] + ([getattr(r, m) for m in names] if r.success else ["failed"] * len(names))
                 + ["-" if r.delay is None else r.delay] for r in self.runs]
         lines = warning_lines(self.validity) + [head, text_table(rows, header)]
         for m in ("rms_transmissibility", "wk_rms_acceleration") + names[len(METRICS):len(METRICS) + 1]:
             best, imp, pen = self.best_passive(m), self.improvement(m), self.penalty(m)
             if best is None or not math.isfinite(imp):
-                lines.append(f"{m}: no comparison with the passive pipes (runs failed)")
+                lines.append(f"{METRIC_KEYS[m]}: no comparison with the passive pipes (runs failed)")
                 continue
             against = f"{100 * pen:+.1f} % against the oracle" if math.isfinite(pen) else "oracle failed"
-            lines.append(f"{m}: switching {-100 * imp:+.1f} % against the best passive pipe ({best.name}), "
+            lines.append(f"{METRIC_KEYS[m]}: switching {-100 * imp:+.1f} % against the best passive pipe ({best.name}), "
                          f"{against} (negative: switching lower)")
         for n in self.notes:
             lines.append(f"note: {n}")
