@@ -186,6 +186,8 @@ class LevelResult:
         """The one JSON shape (:func:`~airspring.io.results.result_dict`): per pipe the measures of
         :meth:`LevelRun.to_dict` (``relevel_time_s`` ... ``static_pressure_pa``, its ``notes`` and
         ``validity``); ``load_kg``, ``mass_kg`` and ``duration_s`` at the top."""
+        from ..io.results import result_dict
+
         pipes = {r.pipe: {k: v for k, v in r.to_dict().items() if k not in ("pipe", "load_kg", "mass_kg", "duration_s")}
                  for r in self.runs}
         first = self.runs[0].to_dict() if self.runs else {}

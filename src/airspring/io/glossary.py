@@ -185,6 +185,7 @@ GLOSSARY: dict[str, Quantity] = dict([
     _q("ci_low", "-", "varies", "low end of the 95 % interval, in the parameter's unit (SI)"),
     _q("ci_high", "-", "varies", "high end of the 95 % interval, in the parameter's unit (SI)"),
     _q("correlation", "rho", "1", "correlation of two fitted parameters"),
+    _q("values", "-", "varies", "parameter name -> identified value, in the parameter's unit (SI)"),
     _q("cost", "-", "1", "0.5 sum of squared weighted residuals"),
     _q("aic", "AIC", "1", "Akaike information criterion"),
     _q("bic", "BIC", "1", "Bayesian information criterion"),

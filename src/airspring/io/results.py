@@ -64,8 +64,8 @@ def _numeric(v) -> bool:
     return False
 
 
-def result_dict(kind: str, pipes: dict | None = None, **shared) -> dict:
-    """The one JSON shape: ``{"result": kind, "units": ..., "pipes": pipes, **shared}``, ``units``
+def result_dict(result: str, pipes: dict | None = None, **shared) -> dict:
+    """The one JSON shape: ``{"result": result, "units": ..., "pipes": pipes, **shared}``, ``units``
     naming the unit of every numeric key of ``shared`` and of the pipes' objects that the glossary
     knows (:func:`~airspring.io.glossary.units_for`)."""
     from .glossary import units_for
@@ -74,7 +74,7 @@ def result_dict(kind: str, pipes: dict | None = None, **shared) -> dict:
     keys = [k for k, v in shared.items() if _numeric(v)]
     for d in pipes.values():
         keys += [k for k, v in d.items() if _numeric(v) and k not in keys]
-    return {"result": kind, "units": units_for(keys), "pipes": pipes, **shared}
+    return {"result": result, "units": units_for(keys), "pipes": pipes, **shared}
 
 
 def number(v):
@@ -93,6 +93,8 @@ def number(v):
 #: notes (:meth:`~airspring.model.validity.ValidityNote.to_dict`) and flow regimes, each with its own
 #: documented keys.
 RECORD_KEYS = ("validity", "regime")
+#: Keys whose object maps parameter names (``spring.volume``) to values in each one's own unit.
+NAMED_KEYS = ("correlation", "values")
 
 
 def check_result_dict(d) -> list[str]:
@@ -118,8 +120,10 @@ def check_result_dict(d) -> list[str]:
                 if k in RECORD_KEYS or k == "units" and where == "":
                     continue
                 here = f"{where}.{k}" if where else k
-                if where.endswith("pipes") or where.endswith("correlation") or where.endswith("parameters"):
-                    walk(v, here)  # keys there are names (of pipes, parameters), not quantities
+                if where.endswith(("pipes", "parameters")):
+                    walk(v, here)  # keys there are names (of pipes, runs, parameters), not quantities
+                    continue
+                if k in NAMED_KEYS:  # name -> value, in the named parameter's unit (the glossary's k)
                     continue
                 if _numeric(v) or (isinstance(v, list) and v and all(_numeric(x) for x in v if x is not None)
                                    and any(x is not None for x in v)):
