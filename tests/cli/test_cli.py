@@ -39,28 +39,31 @@ def test_presets_list_and_show(capsys):
     assert code == 2 and "preset 'nope' does not exist" in err
 
 
-LINEAR_KEYS = {"pole_modes", "validity", "pipe", "K_AS", "K_VS", "K_VSR", "K_S", "K", "W", "theta", "epsilon", "omega_s", "omega", "f_n",
-               "damping_ratio", "f_transition", "transmissibility_at_transition", "poles"}
+LINEAR_KEYS = {"pole_modes", "K_AS_n_per_m", "K_VS_n_per_m", "K_VSR_n_per_m", "K_S_n_per_m", "K_n_per_m", "W_per_s", "theta",
+               "epsilon", "omega_s_rad_per_s", "omega_rad_per_s", "f_n_hz", "damping_ratio", "f_transition_hz",
+               "transmissibility_at_transition", "poles_per_s"}
 
 
 def test_linear_json(capsys):
     code, out, _ = run(capsys, "linear", "nieto2008", "--json")
     data = json.loads(out)
-    assert code == 0 and [d["pipe"] for d in data] == ["cr1e-8", "cr1e-7", "cr1e-6", "cr1e-5"]
-    assert all(set(d) == LINEAR_KEYS for d in data)
-    big = data[3]
-    assert big["f_n"] == pytest.approx(2.26, rel=5e-3) and big["damping_ratio"] == pytest.approx(0.102, rel=5e-3)
-    assert all(len(p) == 2 for p in big["poles"])
+    assert code == 0 and data["result"] == "linear" and list(data["pipes"]) == ["cr1e-8", "cr1e-7", "cr1e-6", "cr1e-5"]
+    assert all(set(d) == LINEAR_KEYS for d in data["pipes"].values())
+    assert data["units"]["f_n_hz"] == "Hz" and data["units"]["K_S_n_per_m"] == "N/m"
+    big = data["pipes"]["cr1e-5"]
+    assert big["f_n_hz"] == pytest.approx(2.26, rel=5e-3) and big["damping_ratio"] == pytest.approx(0.102, rel=5e-3)
+    assert all(len(p) == 2 for p in big["poles_per_s"])
     # the stiffness rig has no mass: modal quantities are null
     code, out, _ = run(capsys, "linear", "nieto2008-rig", "--pipe", "cr1e-8", "--json")
-    d = json.loads(out)[0]
-    assert d["f_n"] is None and d["omega_s"] is None and d["poles"] is None and d["K"] > 0
+    d = json.loads(out)["pipes"]["cr1e-8"]
+    assert d["f_n_hz"] is None and d["omega_s_rad_per_s"] is None and d["poles_per_s"] is None and d["K_n_per_m"] > 0
 
 
 def test_linear_restriction_override(capsys):
     code, out, _ = run(capsys, "linear", "nieto2008", "--restriction", "1.372e-7 m^3/(Pa*s)", "--json")
     data = json.loads(out)
-    assert code == 0 and len(data) == 1 and data[0]["f_n"] == pytest.approx(2.26, rel=1e-3)
+    (d,) = data["pipes"].values()
+    assert code == 0 and d["f_n_hz"] == pytest.approx(2.26, rel=1e-3)
 
 
 def test_stiffness_csv_and_plot(capsys, tmp_path):
@@ -100,8 +103,10 @@ def test_step_json_and_csv(capsys, tmp_path):
     code, out, _ = run(capsys, "step", "nieto2008", "--pipe", "cr1e-5", "--size", "10 mm", "--duration", "3s",
                        "--json", "--csv", str(out_csv))
     data = json.loads(out)
-    assert code == 0 and set(data[0]) == {"pipe", "f_n", "damping_ratio", "mode", "x_final", "validity", "regime"}
-    assert data[0]["f_n"] == pytest.approx(2.26, rel=0.01)
+    d = data["pipes"]["cr1e-5"]
+    assert code == 0 and set(d) == {"f_n_hz", "damping_ratio", "x_final_m", "linear_f_n_hz", "linear_damping_ratio",
+                                    "air_mass_error", "regime"}
+    assert data["mode"] == "mass-rig body mode" and d["f_n_hz"] == pytest.approx(2.26, rel=0.01)
     assert header(out_csv) == ["pipe", "time_s", "x_m", "ps_pa", "pr_pa"]
     assert float(rows(out_csv)[0]["ps_pa"]) > 1.5e5  # absolute pressure
 
@@ -110,9 +115,9 @@ def test_carding_json_csv(capsys, tmp_path):
     out_csv = tmp_path / "c.csv"
     code, out, _ = run(capsys, "carding", "nieto2008-rig", "--frequency", "1Hz", "--json", "--csv", str(out_csv))
     data = json.loads(out)
-    assert code == 0 and len(data) == 4
-    assert all(set(d) == {"pipe", "energy_per_cycle_j", "stiffness_n_per_m", "loss_angle_deg", "validity"} for d in data)
-    assert all(d["energy_per_cycle_j"] > 0 for d in data)
+    assert code == 0 and len(data["pipes"]) == 4 and data["frequency_hz"] == [1.0]
+    assert all(set(d) == {"energy_per_cycle_j", "stiffness_n_per_m", "loss_angle_deg"} for d in data["pipes"].values())
+    assert all(d["energy_per_cycle_j"][0] > 0 for d in data["pipes"].values())
     assert header(out_csv) == ["pipe", "height_m", "force_n"]
 
 

@@ -35,13 +35,13 @@ def test_every_linear_output_says_it_is_the_zero_amplitude_limit(capsys, argv):
     text = run(capsys, argv[0], BUS, *argv[1:])
     assert text.startswith(NOTE) and "--amplitude" in text.splitlines()[0]
     data = json.loads(run(capsys, argv[0], BUS, *argv[1:], "--json"))
-    notes = (data[0]["validity"] if isinstance(data, list) else data["validity"])
+    notes = data["validity"]
     assert "small_amplitude_limit" in _kinds(notes)
 
 
 def test_no_such_note_for_a_laminar_law(capsys):
     assert "zero-amplitude" not in run(capsys, "linear", "nieto2008")
-    assert all(r["validity"] == [] for r in json.loads(run(capsys, "linear", "nieto2008", "--json")))
+    assert json.loads(run(capsys, "linear", "nieto2008", "--json"))["validity"] == []
     res = json.loads(run(capsys, "transmissibility", "nieto2008", "--model", "linear", "--points", "4", "--json"))
     assert "small_amplitude_limit" not in _kinds(res["validity"])
 
@@ -51,10 +51,10 @@ def test_linear_amplitude_is_the_equivalent_linearization(capsys):
     text = run(capsys, "linear", BUS, "--amplitude", "10mm")
     lin, eq = text.split("equivalent linearization at amplitude 10 mm")
     assert "f_n, body mode [Hz]" in lin and "not the zero-amplitude linear model" in eq
-    assert "K_eq [N/m]" in eq and "damping_ratio [-]" in eq and "steady state" in eq
-    row, = json.loads(run(capsys, "linear", BUS, "--amplitude", "1mm", "--json"))
+    assert "K_eq_n_per_m [N/m]" in eq and "damping_ratio [1]" in eq and "steady state" in eq
+    row, = json.loads(run(capsys, "linear", BUS, "--amplitude", "1mm", "--json"))["pipes"].values()
     e = row["equivalent_linearization"]
-    assert e["amplitude"] == pytest.approx(1e-3) and e["method"] in ("harmonic", "march")
+    assert e["amplitude_m"] == pytest.approx(1e-3) and e["method"] in ("harmonic", "march")
     assert e["damping_ratio"] > 4 * row["damping_ratio"]  # 0.024 against the linear 0.0048
 
 
@@ -66,9 +66,9 @@ def test_quarter_car_labels_say_which_rig(capsys):
     assert "f_n, spring on mass rig [Hz]" in text and "f_body, quarter car [Hz]" in text
     text = run(capsys, "step", QUARTER, "--pipe", "cr1e-8", "--model", "linear", "--duration", "2s")
     assert "f_n [Hz], quarter-car body mode" in text
-    row, = json.loads(run(capsys, "step", QUARTER, "--pipe", "cr1e-8", "--model", "linear", "--duration", "2s",
-                          "--json"))
-    assert row["mode"] == "quarter-car body mode"
+    d = json.loads(run(capsys, "step", QUARTER, "--pipe", "cr1e-8", "--model", "linear", "--duration", "2s",
+                       "--json"))
+    assert d["mode"] == "quarter-car body mode"
 
 
 @pytest.mark.parametrize("argv", [["linear", "--mass", "2000kg"], ["transmissibility", "--model", "linear",

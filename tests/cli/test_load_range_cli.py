@@ -80,4 +80,4 @@ def test_bad_input_exits_2_naming_the_option(capsys, tmp_path, monkeypatch, argv
 
 def test_plain_linear_is_unchanged(capsys):
     code, out, _ = run(capsys, "linear", "nieto2008", "--json")
-    assert code == 0 and [d["pipe"] for d in json.loads(out)] == ["cr1e-8", "cr1e-7", "cr1e-6", "cr1e-5"]
+    assert code == 0 and list(json.loads(out)["pipes"]) == ["cr1e-8", "cr1e-7", "cr1e-6", "cr1e-5"]

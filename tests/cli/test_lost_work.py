@@ -165,7 +165,7 @@ def test_level_prints_with_files(capsys, tmp_path, monkeypatch):
         notes: list = []
         validity: list = []
 
-        def report(self):
+        def table(self):
             return "re-levelled in 4.2 s"
 
         def to_csv(self, path):
@@ -196,9 +196,9 @@ def test_step_failed_pipe_keeps_the_others(capsys, tmp_path, monkeypatch):
     out_csv = tmp_path / "s.csv"
     code, out, err = run(capsys, "step", "nieto2008", "--duration", "0.5s", "--json", "--csv", out_csv)
     assert code == 1 and "simulation failed at 1 of 4 pipes" in err and "pipe 'cr1e-8': spring height" in err
-    d = {r["pipe"]: r for r in json.loads(out)}
-    assert d["cr1e-8"]["x_final"] is None and "made up" in d["cr1e-8"]["failed"]
-    assert d["cr1e-5"]["x_final"] == pytest.approx(0.01) and "failed" not in d["cr1e-5"]
+    d = json.loads(out)["pipes"]
+    assert d["cr1e-8"]["x_final_m"] is None and "made up" in d["cr1e-8"]["failed"]
+    assert d["cr1e-5"]["x_final_m"] == pytest.approx(0.01) and "failed" not in d["cr1e-5"]
     with open(out_csv, newline="") as fh:
         status = {r["pipe"]: r["status"] for r in csv.DictReader(fh)}
     assert status["cr1e-5"] == "ok" and status["cr1e-8"].startswith("failed: spring height")

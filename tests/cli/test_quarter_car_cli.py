@@ -22,8 +22,8 @@ def test_road_json(capsys):
     assert code == 0
     d = json.loads(out)
     assert d["road_class"] == "A" and len(d["pipes"]) == 4
-    row = d["pipes"][0]
-    assert {"comfort_wk_m_s2", "travel_rms_m", "tyre_load_rms_ratio", "lift_time_s", "first_lift_s"} <= set(row)
+    row = d["pipes"]["cr1e-8"]
+    assert {"comfort_m_per_s2", "travel_rms_m", "tyre_load_rms", "lift_time_s", "first_lift_s"} <= set(row)
 
 
 def test_road_needs_a_wheel(capsys):
@@ -36,4 +36,4 @@ def test_transmissibility_of_a_quarter_car(capsys):
     assert code == 0
     d = json.loads(out)
     assert d["rig"] == "quarter"
-    assert {"a_magnitude", "travel_magnitude", "tyre_force_magnitude"} <= set(d["pipes"]["cr1e-6"])
+    assert {"a_magnitude_per_s2", "travel_magnitude", "tyre_force_magnitude_n_per_m"} <= set(d["pipes"]["cr1e-6"])

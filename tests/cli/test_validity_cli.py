@@ -63,7 +63,9 @@ def test_step_far_outside_says_so_once(capsys, tmp_path):
     assert head[1].startswith(WARNING) and "Mach number up to 45.9" in head[1]
     assert "note:" not in err and "Reynolds" not in err and "Mach" not in err
     code, out, err = run(capsys, "step", TRUCK_, "--json")
-    (pipe,) = json.loads(out)
+    d = json.loads(out)
+    (pipe,) = d["pipes"].values()
+    pipe = dict(pipe, validity=d["validity"])
     # and its isothermal chambers at the step's own frequency (issue 17)
     assert [n["kind"] for n in pipe["validity"]] == ["reynolds", "mach", "thermal"]
     assert pipe["validity"][1]["value"] > 45 and pipe["validity"][1]["limit"] == 0.3

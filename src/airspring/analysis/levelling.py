@@ -184,15 +184,15 @@ class LevelResult:
 
     def to_dict(self) -> dict:
         """The one JSON shape (:func:`~airspring.io.results.result_dict`): per pipe the measures of
-        :meth:`LevelRun.to_dict` (``relevel_time_s`` ... ``static_pressure_pa``, its ``notes`` and
-        ``validity``); ``load_kg``, ``mass_kg`` and ``duration_s`` at the top."""
+        :meth:`LevelRun.to_dict` (``relevel_time_s`` ... ``static_pressure_pa``, its ``notes``);
+        ``load_kg``, ``mass_kg``, ``duration_s`` and every run's ``validity`` notes at the top."""
         from ..io.results import result_dict
 
-        pipes = {r.pipe: {k: v for k, v in r.to_dict().items() if k not in ("pipe", "load_kg", "mass_kg", "duration_s")}
-                 for r in self.runs}
+        shared = ("pipe", "load_kg", "mass_kg", "duration_s", "validity")
+        pipes = {r.pipe: {k: v for k, v in r.to_dict().items() if k not in shared} for r in self.runs}
         first = self.runs[0].to_dict() if self.runs else {}
         return result_dict("level", pipes, **{k: first.get(k) for k in ("load_kg", "mass_kg", "duration_s")},
-                           notes=self.notes)
+                           notes=self.notes, validity=[n for r in self.runs for n in r.to_dict()["validity"]])
 
     def table(self) -> str:
         """The measures as a text table, one column per pipe (:meth:`report`)."""

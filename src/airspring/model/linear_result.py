@@ -89,18 +89,18 @@ class LinearResult:
     def to_dict(self) -> dict:
         """The one JSON shape (:func:`~airspring.io.results.result_dict`): per pipe the linear
         quantities by their glossary keys (:data:`LINEAR_KEYS`: ``K_S_n_per_m``, ``f_n_hz``,
-        ``damping_ratio``, ``f_transition_hz``, ``poles_per_s``...), its ``validity`` notes and,
-        with an amplitude, ``equivalent_linearization`` (:data:`EQUIVALENT_JSON_KEYS`)."""
+        ``damping_ratio``, ``f_transition_hz``, ``poles_per_s``...) and, with an amplitude,
+        ``equivalent_linearization`` (:data:`EQUIVALENT_JSON_KEYS`); ``validity``: the notes, each
+        naming its pipe (``run``)."""
         from .validity import notes_to_dicts
 
         pipes = {}
         for i, (p, r) in enumerate(zip(self.pipes, self.rows)):
             d = _renamed(r, LINEAR_KEYS)
-            d["validity"] = notes_to_dicts(self.validity, run=p)
             if self.equivalent is not None:
                 d["equivalent_linearization"] = _renamed(self.equivalent[i], EQUIVALENT_JSON_KEYS)
             pipes[p] = d
-        return result_dict("linear", pipes, amplitude_m=self.amplitude)
+        return result_dict("linear", pipes, amplitude_m=self.amplitude, validity=notes_to_dicts(self.validity))
 
     def _keys(self) -> list:
         keys = list(_TABLE_KEYS)
