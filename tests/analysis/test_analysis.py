@@ -107,9 +107,9 @@ def test_carding_csv_and_dict(tmp_path):
     z = np.array([float(r[1]) for r in rows])
     assert np.array_equal(z, one.height[0, 0])  # repr() round-trips floats exactly
     d = one.to_dict()
-    assert len(d) == 1
-    assert set(d[0]) == {"pipe", "frequency_hz", "energy_per_cycle_j", "stiffness_n_per_m", "loss_angle_deg", "validity"}
-    assert d[0]["frequency_hz"] == 2.0 and d[0]["energy_per_cycle_j"] == float(one.energy[0, 0])
+    assert list(d["pipes"]) == ["cr1e-6"] and d["result"] == "carding"
+    assert set(d["pipes"]["cr1e-6"]) == {"energy_per_cycle_j", "stiffness_n_per_m", "loss_angle_deg"}
+    assert d["frequency_hz"] == [2.0] and d["pipes"]["cr1e-6"]["energy_per_cycle_j"] == [float(one.energy[0, 0])]
 
 
 def test_carding_csv_several_frequencies(card, tmp_path):
@@ -187,8 +187,9 @@ def test_step_csv_and_dict(steps, tmp_path):
     # absolute pressures: ~2 bar abs at t = 0 on the mass rig
     assert float(rows[0][3]) == pytest.approx(MASS_RIG.static_pressure, rel=0.2)
     d = nl.to_dict()
-    assert [set(e) for e in d] == [{"pipe", "f_n", "damping_ratio", "mode", "x_final", "validity", "regime"}] * 4
-    assert [e["pipe"] for e in d] == PIPES
+    assert [set(e) for e in d["pipes"].values()] == [{"f_n_hz", "damping_ratio", "x_final_m", "linear_f_n_hz",
+                                                      "linear_damping_ratio", "air_mass_error", "regime"}] * 4
+    assert list(d["pipes"]) == PIPES and d["mode"] == "mass-rig body mode"
 
 
 # --- frequency responses ------------------------------------------------------------------------

@@ -211,11 +211,12 @@ def test_cli_json_keys_csv_and_plot(capsys, tmp_path):
     code, out, err = _run(capsys, "level", str(EXAMPLE), "--pipe", "cr1e-6", "--load", "+30 kg", "--duration", "8s",
                           "--json", "--csv", str(csv), "--plot", str(png))
     assert code == 0, err
-    (d,) = json.loads(out)
+    full = json.loads(out)
+    (d,) = full["pipes"].values()
     for k in ("relevel_time_s", "overshoot_m", "final_height_error_m", "air_in_kg", "air_out_kg",
               "air_balance_error", "final_pressure_pa"):
         assert isinstance(d[k], float), k
-    assert d["pipe"] == "cr1e-6" and abs(d["air_balance_error"]) <= 1e-9
+    assert list(full["pipes"]) == ["cr1e-6"] and abs(d["air_balance_error"]) <= 1e-9
     assert csv.read_text().splitlines()[0].startswith("pipe,time_s,z_m,height_error_m")
     assert png.stat().st_size > 1000
 

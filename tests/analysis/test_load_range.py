@@ -115,7 +115,7 @@ def test_general_laws_use_the_cores_linearization(preset):
     r = air.load_range(s, [80.0, 200.0], points=3)
     for j, M in enumerate(r.mass):
         lm = air.LinearModel.from_suspension(s.at_mass(M))
-        assert lm.to_dict()["model"] == "general"
+        assert lm.quantities()["model"] == "general"
         assert r.f_n[0, j] == pytest.approx(lm.natural_frequency, rel=1e-12)
         assert r.damping_ratio[0, j] == pytest.approx(lm.damping_ratio, rel=1e-12)
 
@@ -157,14 +157,15 @@ def test_table_json_csv_plot(result, tmp_path):
     with pytest.raises(air.InputError, match="no such pipe"):
         result.table("nope")
     d = json.loads(json.dumps(result.to_dict()))
-    assert set(d) == {"mass_kg", "gauge_pressure_pa", "air_mass_kg", "pipes", "validity"}
+    assert set(d) == {"result", "units", "mass_kg", "gauge_pressure_pa", "air_mass_kg", "pipes", "validity"}
+    assert d["result"] == "load_range" and d["units"]["f_n_hz"] == "Hz"
     assert list(d["pipes"]) == ["cr1e-8", "cr1e-7", "cr1e-6", "cr1e-5"]
     keys = {"f_n_hz", "damping_ratio", "peak_transmissibility", "peak_frequency_hz", "f_transition_hz",
             "transmissibility_at_transition", "K_n_per_m", "K_S_n_per_m"}
     assert all(set(p) == keys and all(len(v) == 9 for v in p.values()) for p in d["pipes"].values())
     c = result.to_dict(curves=True)
     assert len(c["frequency_hz"]) == result.frequency.size
-    assert np.array(c["pipes"]["cr1e-5"]["transmissibility"]).shape == (9, result.frequency.size)
+    assert np.array(c["pipes"]["cr1e-5"]["magnitude"]).shape == (9, result.frequency.size)
     path = tmp_path / "load.csv"
     result.to_csv(path)
     with open(path, newline="") as fh:

@@ -34,9 +34,9 @@ def test_transmissibility_is_body_over_road_with_the_quarter_car_outputs():
     w = 2 * np.pi * f
     assert np.allclose(q["a"], -(w ** 2) * q["x"], rtol=1e-12)
     d = nl.to_dict()
-    assert d["rig"] == "quarter" and "tyre_force_magnitude" in d["pipes"]["cr1e-6"]
+    assert d["rig"] == "quarter" and "tyre_force_magnitude_n_per_m" in d["pipes"]["cr1e-6"]
     # a suspension without a wheel: the mass rig as before, no extra keys
-    assert "rig" not in transmissibility(one.replace(wheel=None), f, model="linear").to_dict()
+    assert transmissibility(one.replace(wheel=None), f, model="linear").to_dict()["rig"] in (None, "mass")
 
 
 def test_step_response_on_the_quarter_car():
@@ -61,4 +61,4 @@ def test_road_run_reports_comfort_travel_and_road_holding():
     keep = res.t >= 0.5
     static = (QC.mass + QC.wheel.mass) * QC.load.gravity
     assert r.tyre_load_rms[0] == pytest.approx(np.sqrt(np.mean(res.signals["tyre_force"][keep] ** 2)) / static)
-    assert r.to_dict()["pipes"][0]["first_lift_s"] is None and r.lift_time[0] == 0.0
+    assert r.to_dict()["pipes"][r.pipes[0]]["first_lift_s"] is None and r.lift_time[0] == 0.0

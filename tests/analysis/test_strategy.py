@@ -37,9 +37,9 @@ from airspring.cli.strategy import add_cli
 from airspring.control.controllers import Measurement, PSDRule, psd_score, psd_weight
 from airspring.solvers.switching import valve_positions
 
-RUN_KEYS = {"name", "rms_transmissibility", "peak_transmissibility", "wk_rms_acceleration", "rms_rattle",
-            "max_rattle", "switches"}
-TOP_KEYS = {"f_transition", "transmissibility_at_transition", "below", "above", "runs"}
+RUN_KEYS = {"rms_transmissibility", "peak_transmissibility", "comfort_m_per_s2", "rms_rattle_m", "max_rattle_m",
+            "switches"}
+TOP_KEYS = {"result", "units", "pipes", "f_transition_hz", "transmissibility_at_transition", "below", "above"}
 
 
 @pytest.fixture(scope="module")
@@ -155,8 +155,8 @@ def test_estimator_delay_and_penalty(chirp):
     assert sw.switch_delay is not None and sw.switch_delay >= sw.delay
     d = chirp.to_dict()
     pen = d["penalty_vs_oracle"]
-    assert all(math.isfinite(pen[m]) for m in ("rms_transmissibility", "wk_rms_acceleration"))
-    assert d["runs"][0]["delay_s"] == pytest.approx(sw.delay)
+    assert all(math.isfinite(pen[m]) for m in ("rms_transmissibility", "comfort_m_per_s2"))
+    assert d["pipes"]["switching"]["delay_s"] == pytest.approx(sw.delay)
     print(f"\nchirp 1.5-4 Hz in 12 s: estimator delay {sw.delay:.3f} s, switch delay {sw.switch_delay:.3f} s; "
           f"penalty vs oracle: Wk {100 * pen['wk_rms_acceleration']:+.1f} %, "
           f"RMS |X/Y| {100 * pen['rms_transmissibility']:+.1f} %")
@@ -184,9 +184,9 @@ def test_psd_controller_on_iso_road(rig):
     best = res.best_passive("wk_rms_acceleration")
     sw = res.run("switching")
     d = res.to_dict()
-    assert d["best_passive"]["wk_rms_acceleration"] == best.name
-    assert math.isfinite(d["improvement_vs_best_passive"]["wk_rms_acceleration"])
-    assert "wk_rms_acceleration" in res.report()
+    assert d["best_passive"]["comfort_m_per_s2"] == best.name
+    assert math.isfinite(d["improvement_vs_best_passive"]["comfort_m_per_s2"])
+    assert "comfort_m_per_s2" in res.report()
     # the true-PSD oracle decides once for a stationary road and never switches
     assert res.run("oracle").switches == 0
     print(f"\nroad C, 20 m/s, 10 s: Wk switching {sw.wk_rms_acceleration:.3f} m/s^2, oracle "
@@ -279,8 +279,8 @@ def test_stepped_frequencies_include_transition():
 def test_to_dict_keys(chirp):
     d = chirp.to_dict()
     assert TOP_KEYS <= set(d)
-    assert [r["name"] for r in d["runs"]] == ["switching", "oracle", "cr1e-8", "cr1e-7", "cr1e-6", "cr1e-5"]
-    for r in d["runs"]:
+    assert list(d["pipes"]) == ["switching", "oracle", "cr1e-8", "cr1e-7", "cr1e-6", "cr1e-5"]
+    for r in d["pipes"].values():
         assert RUN_KEYS <= set(r)
         assert isinstance(r["switches"], int)
     json.dumps(d, allow_nan=False)

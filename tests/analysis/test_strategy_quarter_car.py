@@ -82,7 +82,7 @@ def test_strategy_on_the_quarter_car_road_has_road_holding():
     for m in ("wk_rms_acceleration", "rms_rattle", "tyre_load_rms"):
         assert getattr(sw, m) == getattr(below, m), m
     d = res.to_dict()
-    assert {"tyre_load_rms", "lift_time", "first_lift_s"} <= set(d["runs"][0])
+    assert {"tyre_load_rms", "lift_time_s", "first_lift_s"} <= set(d["pipes"]["switching"])
     assert "tyre_load_rms" in d["best_passive"]
 
 
@@ -94,5 +94,5 @@ def test_cli_strategy_on_a_quarter_car(capsys):
                               "--json"])
     assert _quiet(args.func, args) == 0
     d = json.loads(capsys.readouterr().out)
-    assert d["excitation"]["kind"] == "road" and len(d["runs"]) == 2 + len(QC.pipes)
-    assert all(r["tyre_load_rms"] > 0 for r in d["runs"])
+    assert d["excitation"]["kind"] == "road" and len(d["pipes"]) == 2 + len(QC.pipes)
+    assert all(r["tyre_load_rms"] > 0 for r in d["pipes"].values())

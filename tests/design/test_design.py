@@ -248,7 +248,7 @@ def test_to_toml_round_trip(example):
     lm = LinearModel.from_suspension(s.with_pipe(res.pipe_above.name))
     assert lm.transmissibility_at_transition == pytest.approx(res.objective, rel=1e-8)
     d = json.loads(json.dumps(res.to_dict()))
-    assert d["worst_mass_kg"] == 200 and d["pipe_above"]["name"] == "d8-l50cm"
+    assert d["worst_mass_kg"] == 200 and d["pipe_above"] == "d8-l50cm" and "d8-l50cm" in d["pipes"]
 
 
 

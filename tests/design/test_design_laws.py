@@ -44,7 +44,7 @@ def _bus_config(tmp_path, vs: str, vr: str, pipe: str, mass: str) -> Path:
 def _linear_json(path, capsys) -> dict:
     capsys.readouterr()
     assert main(["linear", str(path), "--json"]) == 0
-    return json.loads(capsys.readouterr().out)[0]
+    return next(iter(json.loads(capsys.readouterr().out)["pipes"].values()))
 
 
 def test_pipe_law_base_designs_pipe_law_pipes(tmp_path, capsys):
@@ -59,7 +59,7 @@ def test_pipe_law_base_designs_pipe_law_pipes(tmp_path, capsys):
     theta, f_tr, T_tr, K, K_S = (a[i, 0] for a in ev.transition(np.array([5e-3]), np.array([25e-3])))
     path = _bus_config(tmp_path, "5 L", "25 L", 'diameter = "5 mm"\nlength = "3 m"', "2050 kg")
     d = _linear_json(path, capsys)
-    assert d["model"] == "general" and d["helmholtz_frequency"] is not None  # the air column is in the model
+    assert d["model"] == "general" and d["f_helmholtz_hz"] is not None  # the air column is in the model
     for name, value in (("K", K), ("K_S", K_S), ("theta", theta), ("f_transition", f_tr),
                         ("transmissibility_at_transition", T_tr)):
         assert value == pytest.approx(d[name], rel=1e-9), name
@@ -87,10 +87,11 @@ def test_pipe_law_design_result_is_the_pipe_law(tmp_path, capsys):
     assert {p.law for p in s.pipes} == {"pipe"}
     lm_b, lm_a = res.linear_models()
     d = _linear_json(out, capsys)
-    assert d["f_n"] == pytest.approx(lm_b.natural_frequency, rel=1e-9)
+    assert d["f_n_hz"] == pytest.approx(lm_b.natural_frequency, rel=1e-9)
     assert "air column resonates" in res.report()
     assert "zero-amplitude limit of the flow law pipe" in res.report()  # issue 17: said in every linear output
-    assert res.to_dict()["pipe_below"]["law"] == res.to_dict()["pipe_above"]["law"] == "pipe"
+    d = res.to_dict()
+    assert d["pipes"][d["pipe_below"]]["law"] == d["pipes"][d["pipe_above"]]["law"] == "pipe"
 
 
 ORIFICE_SPEC = """

@@ -24,7 +24,7 @@ MARKS = "() => Bokeh.documents[0].get_model_by_name('marks:transmissibility').da
 def _linear_cli(path):
     out = subprocess.run([sys.executable, "-m", "airspring", "linear", str(path), "--json"], capture_output=True,
                          text=True, env=_env(), check=True)
-    return [r["f_transition"] for r in json.loads(out.stdout)]
+    return [r["f_transition_hz"] for r in json.loads(out.stdout)["pipes"].values()]
 
 
 def _set(page, key, text):

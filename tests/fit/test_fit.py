@@ -45,7 +45,8 @@ def test_noise_free_recovery_to_1e_6(rig):
         assert abs(res.values[n] / truth[n] - 1) < 1e-6
     assert res.jacobian_check < 1e-6
     out = res.to_dict()
-    assert set(out) == {"parameters", "correlation", "cost", "aic", "bic", "dof", "warnings"}
+    assert set(out) == {"result", "units", "pipes", "parameters", "correlation", "cost", "aic", "bic", "dof", "model",
+                        "warnings"}
     assert set(out["parameters"]["spring.volume"]) == {"value", "stderr", "ci_low", "ci_high"}
 
 
@@ -198,7 +199,8 @@ def test_cli_json_out_and_report(tmp_path):
     out = subprocess.run(cmd, capture_output=True, text=True, timeout=300, cwd=ROOT)
     assert out.returncode == 0, out.stderr
     d = json.loads(out.stdout)
-    assert set(d) == {"parameters", "correlation", "cost", "aic", "bic", "dof", "warnings"}
+    assert set(d) == {"result", "units", "pipes", "parameters", "correlation", "cost", "aic", "bic", "dof", "model",
+                      "warnings"}
     assert d["dof"] == 48
     import tomllib
 

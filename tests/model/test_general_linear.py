@@ -141,7 +141,7 @@ def test_helmholtz_mode_against_its_closed_form(paper):
                                                    rel=1e-9)
     assert gm.helmholtz_damping_ratio == pytest.approx(xi, rel=1e-9)
     assert gm.natural_frequency is None
-    d = gm.to_dict()
+    d = gm.quantities()
     assert d["helmholtz_frequency"] == pytest.approx(w / (2 * math.pi), rel=1e-9) and d["W"] is None
     # the mass rig: body mode near the paper's and the Helmholtz mode ~19 Hz (the issue's 19-22 Hz)
     m = air.LinearModel.from_suspension(paper.replace(pipes=(column(),)))
@@ -204,10 +204,11 @@ def test_every_command_accepts_a_law_with_states(tmp_path, capsys):
         assert code == 0, argv
         return out
 
-    rows = json.loads(run("linear", cfg, "--json", "--amplitude", "0.1 mm", "--frequency", "5"))
-    assert [r["pipe"] for r in rows] == ["wide", "narrow"]
-    assert all(r["model"] == "general" and r["helmholtz_frequency"] and r["f_n"] for r in rows)
-    assert all(abs(r["equivalent_linearization"]["ratio"] - 1) < 1e-3 for r in rows)  # a linear column law
+    rows = json.loads(run("linear", cfg, "--json", "--amplitude", "0.1 mm", "--frequency", "5"))["pipes"]
+    assert list(rows) == ["wide", "narrow"]
+    rows = list(rows.values())
+    assert all(r["model"] == "general" and r["f_helmholtz_hz"] and r["f_n_hz"] for r in rows)
+    assert all(abs(r["equivalent_linearization"]["conductance_ratio"] - 1) < 1e-3 for r in rows)  # a linear column law
     assert "air column (Helmholtz) mode [Hz]" in run("linear", cfg, "--amplitude", "0.1 mm", "--frequency", "5")
     for cmd in ("stiffness", "transmissibility"):
         for model in ("linear", "nonlinear"):
@@ -215,10 +216,10 @@ def test_every_command_accepts_a_law_with_states(tmp_path, capsys):
             assert res
     for model in ("linear", "nonlinear"):
         steps = json.loads(run("step", cfg, "--json", "--model", model, "--size", "2mm", "--duration", "2s"))
-        assert all(st["f_n"] > 0 for st in steps)
+        assert all(st["f_n_hz"] > 0 for st in steps["pipes"].values())
     out = json.loads(run("strategy", cfg, "--json", "--workers", "1", "--excitation", "chirp",
                          "--duration", "8s"))
-    assert out["f_transition"] > 0
+    assert out["f_transition_hz"] > 0
     spec = tmp_path / "design.toml"
     spec.write_text(f'base = "{cfg}"\n[mass]\nvalues = ["100 kg", "140 kg"]\n[limits]\n'
                     'spring_volume = ["0.6 L", "1 L"]\nreservoir_volume = ["1 L", "3 L"]\n'

@@ -348,7 +348,7 @@ def test_closed_spring(closed):
 
 
 def test_closed_spring_to_dict(closed):
-    d = closed.to_dict()
+    d = closed.quantities()
     undefined = {"K_VSR", "W", "theta", "epsilon", "omega", "f_transition",
                  "transmissibility_at_transition"}
     assert {k for k, v in d.items() if v is None} == undefined
@@ -393,7 +393,7 @@ KEYS = {"pole_modes", "pipe", "K_AS", "K_VS", "K_VSR", "K_S", "K", "W", "theta",
 @pytest.mark.parametrize("pipe", PIPES)
 def test_to_dict_keys_values_and_json(models, pipe):
     lm = models[pipe]
-    d = lm.to_dict()
+    d = lm.quantities()
     assert set(d) == KEYS
     back = json.loads(json.dumps(d))
     assert back["pipe"] == pipe
@@ -407,7 +407,7 @@ def test_to_dict_keys_values_and_json(models, pipe):
 
 def test_to_dict_without_mass(stiffness_rig):
     rig = stiffness_rig.with_pipe("cr1e-5")
-    d = LinearModel.from_suspension(rig).to_dict()
+    d = LinearModel.from_suspension(rig).quantities()
     assert set(d) == KEYS
     assert all(d[k] is None for k in ("epsilon", "omega_s", "omega", "f_n", "damping_ratio",
                                       "f_transition", "transmissibility_at_transition", "poles"))

@@ -151,19 +151,23 @@ def _cli(*args):
 
 
 def test_cli_linear_quarter_car_keys(quarter):
-    rows = json.loads(_cli("linear", str(EXAMPLE), "--json"))
-    assert [r["pipe"] for r in rows] == [p.name for p in quarter.pipes]
+    from airspring.model.linear_result import LINEAR_KEYS
+
+    rows = json.loads(_cli("linear", str(EXAMPLE), "--json"))["pipes"]
+    assert list(rows) == [p.name for p in quarter.pipes]
     spring_rows = [LinearModel.from_suspension(v.replace(wheel=None, damper=None, stops=None, levelling=None))
-                   .to_dict() for v in quarter.variants()]
-    for r, sr in zip(rows, spring_rows):
-        assert set(r) == set(sr) | set(QUARTER_CAR_KEYS) | {"validity"}
-        whole = QUARTER_CAR_KEYS + ("poles", "pole_modes", "validity")  # the whole quarter car's, and the notes
+                   .quantities() for v in quarter.variants()]
+    keys = {LINEAR_KEYS[k] for k in QUARTER_CAR_KEYS}
+    for (name, r), sr in zip(rows.items(), spring_rows):
+        sr = {LINEAR_KEYS.get(k, k): v for k, v in sr.items() if k != "pipe"}
+        assert set(r) == set(sr) | keys
+        whole = keys | {"poles_per_s", "pole_modes"}  # the whole quarter car's
         assert {k: v for k, v in r.items() if k not in whole} == \
-               {k: v for k, v in sr.items() if k not in ("poles", "pole_modes")}
-        q = QuarterCarLinear.from_suspension(quarter.with_pipe(r["pipe"]))
-        assert r["poles"] == [[p.real, p.imag] for p in q.poles()] and len(r["poles"]) == 5
-        assert r["f_body"] == q.body_frequency and r["damping_ratio_wheel"] == q.wheel_damping_ratio
-        assert 1.5 < r["f_body"] < 3.5 and 12.0 < r["f_wheel"] < 20.0
+               {k: v for k, v in sr.items() if k not in whole}
+        q = QuarterCarLinear.from_suspension(quarter.with_pipe(name))
+        assert r["poles_per_s"] == [[p.real, p.imag] for p in q.poles()] and len(r["poles_per_s"]) == 5
+        assert r["f_body_hz"] == q.body_frequency and r["damping_ratio_wheel"] == q.wheel_damping_ratio
+        assert 1.5 < r["f_body_hz"] < 3.5 and 12.0 < r["f_wheel_hz"] < 20.0
     text = _cli("linear", str(EXAMPLE))
     for k in QUARTER_CAR_KEYS:
         assert k in text
@@ -171,7 +175,7 @@ def test_cli_linear_quarter_car_keys(quarter):
 
 
 def test_cli_linear_without_wheel_unchanged(mass_rig):
-    rows = json.loads(_cli("linear", "nieto2008", "--json"))
-    assert rows == [{**LinearModel.from_suspension(v).to_dict(), "validity": []} for v in mass_rig.variants()]
-    assert not any(k in rows[0] for k in QUARTER_CAR_KEYS)
+    d = json.loads(_cli("linear", "nieto2008", "--json"))
+    assert d["pipes"] == {v.name: LinearModel.from_suspension(v).to_dict()["pipes"][v.name] for v in mass_rig.variants()}
+    assert d["validity"] == [] and not any(k in d["pipes"]["cr1e-8"] for k in ("f_body_hz", "f_wheel_hz"))
     assert "f_body" not in _cli("linear", "nieto2008")

@@ -91,7 +91,7 @@ def test_an_overdamped_body_mode_is_none_not_the_air_columns_frequency():
 
 def test_bus_modes_are_named_and_f_n_is_the_body_mode(bus):
     lm = LinearModel.from_suspension(bus)
-    d = lm.to_dict()
+    d = lm.quantities()
     assert d["pole_modes"] == ["air column (Helmholtz)"] * 2 + ["body"] * 2
     body = [complex(*p) for p, m in zip(d["poles"], d["pole_modes"]) if m == "body"][0]
     assert d["f_n"] == pytest.approx(abs(body) / (2 * math.pi), rel=1e-12)

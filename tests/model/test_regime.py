@@ -50,7 +50,7 @@ def test_linear_response_over_the_papers_band_reports_the_helmholtz_mode():
     fr = air.transmissibility(s, np.geomspace(0.1, 25, 7), model="linear")
     (n,) = [n for n in fr.validity if n.kind == "helmholtz"]
     assert n.value == pytest.approx(helmholtz_frequency(s)) and "use law = \"pipe\"" in n.message
-    d = fr.to_dict()["regime"]["p8"]
+    d = fr.to_dict()["pipes"]["p8"]["regime"]
     assert d["helmholtz_hz"] == pytest.approx(helmholtz_frequency(s)) and d["band_hz"] == [0.1, 25.0]
     assert d["law"] == "nieto2008" and d["reynolds_peak"] is None and d["inertance"] is False
 
@@ -105,7 +105,7 @@ def test_regime_of_an_orifice_choked_fraction():
 def test_a_nonlinear_response_carries_its_regime_in_json():
     s = _piped(diameter=2.7e-3, length=2.0)
     fr = air.transmissibility(s, [1.0, 2.0], amplitude=2e-3, show_progress=False)
-    d = fr.to_dict()["regime"]["p8"]
+    d = fr.to_dict()["pipes"]["p8"]["regime"]
     assert d["reynolds_peak"] > 2300 and d["mach_peak"] > 0 and d["band_hz"] == [1.0, 2.0]
     assert any("use law = \"pipe\"" in n["message"] for n in fr.to_dict()["validity"])
 
@@ -113,7 +113,7 @@ def test_a_nonlinear_response_carries_its_regime_in_json():
 def test_a_step_carries_its_regime():
     s = _piped(diameter=2.7e-3, length=2.0)
     st = air.step_response(s, size=5e-3, duration=1.0)
-    (row,) = st.to_dict()
+    (row,) = st.to_dict()["pipes"].values()
     assert row["regime"]["reynolds_peak"] > 0 and row["regime"]["helmholtz_hz"] > 0
 
 
@@ -142,7 +142,7 @@ def test_isothermal_chambers_in_an_adiabatic_band_say_which_law():
     (n,) = [n for n in fr.validity if n.kind == "thermal"][:1]
     assert n.value > 10 and 'use thermal = "adiabatic" or "heat_transfer"' in n.message
     assert "estimated for natural convection" in n.message
-    d = fr.to_dict()["regime"]["cr1e-8"]
+    d = fr.to_dict()["pipes"]["cr1e-8"]["regime"]
     assert d["thermal"] == "isothermal" and d["tau_estimated"] and set(d["omega_tau"]) == {"spring", "reservoir"}
     # with the chambers' heat exchange modelled there is no note
     ht = s.replace(gas=dataclasses.replace(s.gas, thermal="heat_transfer"))

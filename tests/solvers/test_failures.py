@@ -105,7 +105,9 @@ def test_carding_keeps_finished_loops(monkeypatch):
                              options=SteadyStateOptions(method="march"))
     assert np.isfinite(c.energy[0, 0]) and np.isnan(c.energy[0, 1])
     d = c.to_dict()
-    assert d[1]["energy_per_cycle_j"] is None and "made to fail" in d[1]["failed"] and "failed" not in d[0]
+    (p,) = d["pipes"].values()
+    assert p["energy_per_cycle_j"][0] is not None and p["energy_per_cycle_j"][1] is None
+    assert list(p["failed"]) == ["3"] and "made to fail" in p["failed"]["3"]
 
 
 def test_no_dynamics_needs_no_solver():
