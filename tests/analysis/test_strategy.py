@@ -291,7 +291,7 @@ def test_csv_and_plot(chirp, tmp_path):
     with open(tmp_path / "m.csv", newline="") as fh:
         rows = list(csv.DictReader(fh))
     assert [r["name"] for r in rows] == [r.name for r in chirp.runs]
-    assert float(rows[0]["wk_rms_acceleration"]) == pytest.approx(chirp.runs[0].wk_rms_acceleration, rel=1e-12)
+    assert float(rows[0]["comfort_m_per_s2"]) == pytest.approx(chirp.runs[0].wk_rms_acceleration, rel=1e-12)
     fig, axes = chirp.plot(tmp_path / "s.png")
     assert len(axes) == 4 and (tmp_path / "s.png").stat().st_size > 10_000
     labels = [line.get_label() for line in axes[3].get_lines()]

@@ -60,7 +60,7 @@ def test_pipe_law_base_designs_pipe_law_pipes(tmp_path, capsys):
     path = _bus_config(tmp_path, "5 L", "25 L", 'diameter = "5 mm"\nlength = "3 m"', "2050 kg")
     d = _linear_json(path, capsys)
     assert d["model"] == "general" and d["f_helmholtz_hz"] is not None  # the air column is in the model
-    for name, value in (("K", K), ("K_S", K_S), ("theta", theta), ("f_transition", f_tr),
+    for name, value in (("K_n_per_m", K), ("K_S_n_per_m", K_S), ("theta", theta), ("f_transition_hz", f_tr),
                         ("transmissibility_at_transition", T_tr)):
         assert value == pytest.approx(d[name], rel=1e-9), name
     # the candidate's X/Y (the envelope's and the road's input) against the same linear model
@@ -71,7 +71,7 @@ def test_pipe_law_base_designs_pipe_law_pipes(tmp_path, capsys):
     # its peak is the body mode that `linear` reports (f_n, damping ratio 0.17: peak within 3 %)
     fine = np.linspace(0.3, 1.2, 4000)
     body = np.abs(ev._transmissibility([5e-3], [25e-3], fine, [k])[i, 0, 0])
-    assert fine[np.argmax(body)] == pytest.approx(d["f_n"] * np.sqrt(1 - 2 * d["damping_ratio"] ** 2), rel=3e-2)
+    assert fine[np.argmax(body)] == pytest.approx(d["f_n_hz"] * np.sqrt(1 - 2 * d["damping_ratio"] ** 2), rel=3e-2)
     # the paper's law would be far off: its X/Y differs by more than 10 % somewhere in the band
     paper = load_config(_bus_config(tmp_path, "5 L", "25 L", 'law = "nieto2008"\ndiameter = "5 mm"\nlength = "3 m"',
                                     "2050 kg"))
