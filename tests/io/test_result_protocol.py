@@ -296,3 +296,16 @@ def test_strategy_prints_the_one_shape(capsys):
     d = json.loads(capsys.readouterr().out)
     assert check_result_dict(d) == [], check_result_dict(d)
     assert set(d["pipes"]) >= {"switching", "oracle"}
+
+
+def test_no_drawing_outside_plotting():
+    """Figures are drawn in plotting/ only, and nothing sets a matplotlib backend (a library must not)."""
+    src = ROOT / "src" / "airspring"
+    offenders = []
+    for path in src.rglob("*.py"):
+        text = path.read_text()
+        if "matplotlib.use(" in text or "pyplot" in text.replace("no pyplot", "").replace("pyplot state", ""):
+            offenders.append(f"{path.relative_to(src)}: pyplot or a backend")
+        if path.parent.name != "plotting" and ("from matplotlib" in text or "import matplotlib" in text):
+            offenders.append(f"{path.relative_to(src)}: draws outside plotting/")
+    assert not offenders, offenders

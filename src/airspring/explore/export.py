@@ -3,8 +3,6 @@ reads back), the curves as CSV (:func:`airspring.explore.views.curves_csv`) and 
 
 from __future__ import annotations
 
-import io
-
 from ..io.toml_writer import suspension_to_toml
 from ..model.suspension import Suspension
 from .views import VIEWS, ViewData
@@ -19,26 +17,8 @@ def design_toml(suspension: Suspension) -> str:
 
 def curves_png(data: dict, title: str = "airspring explore") -> bytes:
     """Every drawable view of ``data`` (name -> ViewData) in one PNG figure [bytes]."""
-    from matplotlib.figure import Figure
+    from ..plotting.explore import plot_views, png_bytes
 
     drawn = [(VIEWS[n], d) for n, d in data.items() if isinstance(d, ViewData) and n in VIEWS and (d.curves or d.marks)]
-    cols = 2
-    rows = max(1, (len(drawn) + cols - 1) // cols)
-    fig = Figure(figsize=(11, 3.2 * rows), layout="constrained")
-    fig.suptitle(title)
-    for i, (view, d) in enumerate(drawn):
-        ax = fig.add_subplot(rows, cols, i + 1)
-        for c in d.curves:
-            ax.plot(c.x, c.y, linestyle={"dashed": "--", "dotted": ":"}.get(c.dash, "-"), label=c.label)
-        for m in d.marks:
-            ax.plot([m.x], [m.y], "o", color="k", markersize=4)
-        if view.x_log:
-            ax.set_xscale("log")
-        if view.y_log:
-            ax.set_yscale("log")
-        ax.set(title=d.title or view.title, xlabel=view.x_label, ylabel=view.y_label)
-        if d.curves and len(d.curves) <= 12:
-            ax.legend(fontsize=6, loc="upper left", bbox_to_anchor=(1.01, 1.0))  # beside the axes, over no curve
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=90)
-    return buf.getvalue()
+    return png_bytes(plot_views(drawn, title), dpi=90)
+

@@ -28,7 +28,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import analysis, plotting
+from .. import analysis
 from ..errors import ValidityWarning
 from ..io.config import parse_config, preset_text
 from ..io.results import write_table
@@ -152,56 +152,11 @@ def beyond_the_paper(out: Path, *, points: int = 40, options=None, show_progress
 
 
 def _figure(rows, stiff, f, path=None):
-    """The section's figure (stiffness of each variant, step tests against the experiment);
-    returns ``(fig, axes)`` and saves it to ``path`` if given."""
-    from matplotlib.figure import Figure
+    """The section's figure (:func:`airspring.plotting.paper.plot_beyond`); returns ``(fig, axes)``."""
+    from ..plotting.paper import plot_beyond
 
-    fig = Figure(figsize=(12, 9), layout="constrained")
-    ax = fig.subplots(3, 2)
-    styles = {"identified": ("k", "-"), "laminar": ("tab:blue", "--"), "pipe": ("tab:red", "-"),
-              "pipe_heat": ("tab:green", "-.")}
-    labels = dict(VARIANTS)
-    for j, p in enumerate(PHYSICAL_PIPES):
-        for key, res in stiff.items():
-            i = res.pipes.index(p)
-            c, ls = styles[key]
-            ax[0, j].semilogx(f, res.magnitude[i] / 1e3, color=c, ls=ls, lw=1.2, label=labels[key])
-            ax[1, j].semilogx(f, res.phase_deg[i], color=c, ls=ls, lw=1.2)
-        d, l = PHYSICAL_PIPES[p]
-        ax[0, j].set_title(f"{p}: {d * 1e3:g} mm x {l:g} m (stiffness rig, 3 bar, 5 mm)", fontsize=10)
-        ax[0, j].set_ylabel("|k| [kN/m]")
-        ax[1, j].set_ylabel("phase [deg]")
-        ax[1, j].set_xlabel("frequency [Hz]")
-        # step tests: f_n and xi of each variant against the experiment
-        sel = [r for r in rows if r["pipe"] == p]
-        x = np.arange(len(sel))
-        for k, (size, mk) in enumerate(zip(RIG["steps"], ("o", "s"))):
-            ax[2, j].plot(x + 0.1 * k, [r[f"f_n_{size * 1e3:g}mm_hz"] for r in sel], mk, color="tab:blue",
-                          label=f"f_n, {size * 1e3:g} mm step")
-        ax[2, j].axhline(sel[0]["experiment_f_n_hz"], color="tab:blue", lw=0.8, ls=":", label="f_n, experiment")
-        ax2 = ax[2, j].twinx()
-        for k, (size, mk) in enumerate(zip(RIG["steps"], ("o", "s"))):
-            ax2.plot(x + 0.3 + 0.1 * k, [r[f"damping_ratio_{size * 1e3:g}mm"] for r in sel], mk, color="tab:red",
-                     mfc="none", label=f"xi, {size * 1e3:g} mm step")
-        ax2.axhline(sel[0]["experiment_damping_ratio"], color="tab:red", lw=0.8, ls=":", label="xi, experiment")
-        ax[2, j].set_xticks(x + 0.2, [SHORT_LABELS[r["variant"]] for r in sel], fontsize=8)
-        ax[2, j].set_ylabel("f_n [Hz]", color="tab:blue")
-        ax2.set_ylabel("damping ratio [-]", color="tab:red")
-        ax[2, j].set_title(f"{p}: step tests (mass rig, 120 kg, 1 bar), log decrement", fontsize=10)
-        if j == 0:
-            h1, l1 = ax[2, j].get_legend_handles_labels()
-            h2, l2 = ax2.get_legend_handles_labels()
-            steps_legend = (h1 + h2, l1 + l2)
-        for a in ax[:2, j]:
-            a.grid(True, which="both", alpha=0.3)
-    # the legends outside the panels, so that none covers a curve or a point (the title is the top
-    # legend's: a suptitle and an "outside" legend overlap in matplotlib's constrained layout)
-    fig.legend(*ax[0, 0].get_legend_handles_labels(), loc="outside upper center", ncols=2, fontsize=8,
-               title="Beyond the paper: the extreme pipes as physical pipes", title_fontsize=12, frameon=False)
-    fig.legend(*steps_legend, loc="outside lower center", ncols=6, fontsize=8)
-    if path is not None:
-        plotting.save(fig, path)
-    return fig, ax
+    return plot_beyond(rows, stiff, f, path, pipes=PHYSICAL_PIPES, variants=VARIANTS, short_labels=SHORT_LABELS,
+                       steps=RIG["steps"])
 
 
 def _fmt(x, spec=".4g") -> str:

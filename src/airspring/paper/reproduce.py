@@ -24,9 +24,7 @@ import warnings
 from pathlib import Path
 
 import numpy as np
-from matplotlib.figure import Figure
-
-from .. import analysis, plotting
+from .. import analysis
 from ..io.config import load_config
 from ..errors import ValidityWarning
 from ..io.files import atomic_write
@@ -82,62 +80,27 @@ def _table1_md(rows) -> str:
 
 
 def _fig5(steps, path):
-    fig = Figure(figsize=(10, 4), layout="constrained")
-    axes = fig.subplots(1, len(steps), sharey=False, squeeze=False)[0]
-    for ax, (size, res) in zip(axes, steps.items()):
-        for i, p in enumerate(res.pipes):
-            if p in EXTREMES:
-                ax.plot(res.t, res.x[i] * 1e3, lw=1.2, label=f"{p}: f_n {res.f_n[i]:.3f} Hz, xi {res.damping_ratio[i]:.3f}")
-        ax.set_title(f"step {size * 1e3:g} mm (nonlinear)", fontsize=10)
-        ax.set_xlabel("time [s]")
-        ax.set_ylabel("x [mm]")
-        ax.grid(True, alpha=0.3)
-        ax.legend(fontsize=8)
-    fig.suptitle("Fig. 5: nonlinear step response of the mass rig")
-    plotting.save(fig, path)
+    from ..plotting.paper import plot_paper_steps
+
+    plot_paper_steps(steps, path, extremes=EXTREMES)
 
 
 def _fig11(steps, linear_step, path):
-    fig = Figure(figsize=(10, 4), layout="constrained")
-    axes = fig.subplots(1, 2, sharey=True)
-    for ax, p, lab in zip(axes, EXTREMES, ("(a)", "(b)")):
-        i = linear_step.pipes.index(p)
-        for size, res in steps.items():
-            j = res.pipes.index(p)
-            ax.plot(res.t, res.normalized[j], lw=1.0, label=f"nonlinear, {size * 1e3:g} mm")
-        ax.plot(linear_step.t, linear_step.normalized[i], color="k", lw=1.2, ls="--", label="linear model")
-        ax.set_title(f"{lab} {p}", fontsize=10)
-        ax.set_xlabel("time [s]")
-        ax.grid(True, alpha=0.3)
-        ax.legend(fontsize=8)
-    axes[0].set_ylabel("x / x_final [-]")
-    fig.suptitle("Fig. 11: normalized step responses")
-    plotting.save(fig, path)
+    from ..plotting.paper import plot_normalized_steps
+
+    plot_normalized_steps(steps, linear_step, path, extremes=EXTREMES)
 
 
 def _fig13(mass, path):
+    from ..plotting.paper import plot_transition_family
+
     lm_ref = LinearModel.from_suspension(mass.with_pipe("cr1e-8"))
     f = np.geomspace(0.5, 7.0, 400)
     crs = np.geomspace(mass.with_pipe("cr1e-8").restriction / 10, mass.with_pipe("cr1e-5").restriction * 10, 9)
-    fig = Figure(figsize=(7, 5), layout="constrained")
-    ax = fig.subplots()
-    colors = plotting.pipe_colors(len(crs))
-    for c, col in zip(crs, colors):
-        lm = LinearModel.from_suspension(mass.with_pipe("cr1e-8").with_restriction(c))
-        ax.plot(f, np.abs(lm.transmissibility(f)), color=col, lw=1.2, label=f"C_r = {c:.2e}")
+    curves = {c: np.abs(LinearModel.from_suspension(mass.with_pipe("cr1e-8").with_restriction(c)).transmissibility(f))
+              for c in crs}
     ftr, ttr = lm_ref.transition_frequency, lm_ref.transmissibility_at_transition
-    ax.plot([ftr], [ttr], "o", color="C3", ms=8, zorder=5,
-            label=f"transition: {ftr:.3f} Hz, |X/Y| = {ttr:.3f}")
-    ax.axvline(ftr, color="C3", ls=":", lw=0.8)
-    plotting.log_frequency_axis(ax)
-    ax.set_yscale("log")
-    ax.set_xlabel("frequency [Hz]")
-    ax.set_ylabel("|X/Y| [-]")
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=7, title="C_r in m^3/(Pa s)", title_fontsize=7)
-    ax.set_title("Fig. 13: linear transmissibility for many C_r; every curve passes the transition point",
-                 fontsize=9)
-    plotting.save(fig, path)
+    plot_transition_family(f, curves, ftr, ttr, path)
     return ftr, ttr
 
 
@@ -298,18 +261,9 @@ class _Figures:
 
 
 def _fig6(trans, path):
-    fig = Figure(figsize=(7, 5), layout="constrained")
-    ax = fig.subplots()
-    colors = plotting.pipe_colors(len(trans.pipes))
-    for i, p in enumerate(trans.pipes):
-        ax.plot(trans.frequency, trans.magnitude[i], color=colors[i], lw=1.4, label=p)
-    plotting.log_frequency_axis(ax)
-    ax.set_xlabel("frequency [Hz]")
-    ax.set_ylabel("|X/Y| [-]")
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=8)
-    ax.set_title("Fig. 6: nonlinear transmissibility, 1.5 mm base amplitude, 120 kg", fontsize=10)
-    plotting.save(fig, path)
+    from ..plotting.paper import plot_paper_transmissibility
+
+    plot_paper_transmissibility(trans, path)
 
 
 def _report(mass, rig, ident, rows, stiff, trans, steps, ftr, ttr, notes, elapsed, beyond=None) -> str:

@@ -1,6 +1,7 @@
 """Figures of the result objects (matplotlib, no pyplot state), a module per kind of figure: the
 common ones in :mod:`.common`, the design chart in :mod:`.design`, the load range's in :mod:`.load`, the strategy's in
-:mod:`.strategy`, a fit's in :mod:`.fit`, the road run's, switching run's, linear model's and identification's in :mod:`.runs`. Their functions are re-exported here, so ``from airspring import plotting;
+:mod:`.strategy`, a fit's in :mod:`.fit`, the road run's, switching run's, linear model's and identification's in :mod:`.runs`, the paper's own
+figures in :mod:`.paper`, the explorer's in :mod:`.explore`. Their functions are re-exported here, so ``from airspring import plotting;
 plotting.save(...)`` keeps working.
 
 The re-exports are lazy (PEP 562): ``from airspring import plotting`` loads no matplotlib; the first
@@ -16,12 +17,16 @@ _LAZY = {
     "plot_load_range": ".load",
     "plot_strategy": ".strategy",
     **dict.fromkeys(("plot_fit", "plot_fit_ellipses"), ".fit"),
+    **dict.fromkeys(("plot_paper_steps", "plot_normalized_steps", "plot_paper_transmissibility",
+                     "plot_transition_family", "plot_beyond"), ".paper"),
+    **dict.fromkeys(("plot_views", "png_bytes"), ".explore"),
     **dict.fromkeys(("plot_road_run", "plot_switching", "plot_linear", "plot_identification"), ".runs"),
 }
 
 __all__ = ["save", "plot_frequency_response", "plot_carding", "plot_step", "plot_simulation", "pipe_colors",
            "log_frequency_axis", "plot_design", "plot_strategy", "plot_load_range", "plot_fit", "plot_fit_ellipses", "plot_road_run",
-           "plot_switching", "plot_linear", "plot_identification"]
+           "plot_switching", "plot_linear", "plot_identification", "plot_paper_steps", "plot_normalized_steps",
+           "plot_paper_transmissibility", "plot_transition_family", "plot_beyond", "plot_views", "png_bytes"]
 
 
 __getattr__, __dir__ = lazy_exports(__name__, globals(), _LAZY, __all__)
