@@ -158,7 +158,7 @@ def test_estimator_delay_and_penalty(chirp):
     assert all(math.isfinite(pen[m]) for m in ("rms_transmissibility", "comfort_m_per_s2"))
     assert d["pipes"]["switching"]["delay_s"] == pytest.approx(sw.delay)
     print(f"\nchirp 1.5-4 Hz in 12 s: estimator delay {sw.delay:.3f} s, switch delay {sw.switch_delay:.3f} s; "
-          f"penalty vs oracle: Wk {100 * pen['wk_rms_acceleration']:+.1f} %, "
+          f"penalty vs oracle: Wk {100 * pen['comfort_m_per_s2']:+.1f} %, "
           f"RMS |X/Y| {100 * pen['rms_transmissibility']:+.1f} %")
 
 

@@ -286,7 +286,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--model", choices=("linear", "nonlinear"), default="nonlinear",
                    help="nonlinear: time marching; linear: the state-space model (default nonlinear)")
     p.add_argument("--csv", metavar="OUT", help="write pipe,time_s,x_m,ps_pa,pr_pa")
-    p.add_argument("--json", action="store_true", help="print pipe, f_n, damping_ratio, x_final, validity")
+    p.add_argument("--json", action="store_true", help="print JSON: per pipe f_n_hz, damping_ratio, x_final_m, ...; validity")
     p.add_argument("--plot", metavar="OUT.png", help="write x(t) of every pipe")
     p.set_defaults(func=cmd_step)
 
@@ -296,7 +296,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--amplitude", type=AMPLITUDE, default=5e-3, help="height amplitude (default 5mm)")
     p.add_argument("--csv", metavar="OUT", help="write pipe,height_m,force_n")
     p.add_argument("--json", action="store_true",
-                   help="print pipe, energy_per_cycle_j, stiffness_n_per_m, loss_angle_deg, validity")
+                   help="print JSON: per pipe energy_per_cycle_j, stiffness_n_per_m, loss_angle_deg; validity")
     p.add_argument("--plot", metavar="OUT.png", help="write the force-height loops")
     p.set_defaults(func=cmd_carding)
 
