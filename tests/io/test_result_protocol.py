@@ -88,7 +88,7 @@ def _road():
 
 
 def _linear():
-    from airspring.model.linear_result import linear_result
+    from airspring.model.linear_quarter_car import linear_result
 
     return linear_result(_suspension())
 

@@ -62,7 +62,7 @@ def cmd_presets(args) -> int:
 
 
 def cmd_linear(args) -> int:
-    from ..model.linear_result import linear_result
+    from ..model.linear_quarter_car import linear_result
 
     if args.mass is not None:
         return _load_range(args)

@@ -41,7 +41,7 @@ import numpy as np
 from ..errors import InputError
 from .suspension import Suspension
 
-__all__ = ["QuarterCarLinear", "QUARTER_CAR_KEYS", "QUARTER_CAR_OUTPUTS", "damper_coefficient", "linear_rows"]
+__all__ = ["QuarterCarLinear", "QUARTER_CAR_KEYS", "QUARTER_CAR_OUTPUTS", "damper_coefficient", "linear_rows", "linear_result"]
 
 #: The keys the quarter car adds to the air spring's ``linear --json`` (``poles`` replaced).
 QUARTER_CAR_KEYS = ("f_body", "damping_ratio_body", "f_wheel", "damping_ratio_wheel")
@@ -332,3 +332,20 @@ def linear_rows(suspension: Suspension) -> list[dict]:
     if suspension.wheel is None:
         return [LinearModel.from_suspension(v).quantities() for v in suspension.variants()]
     return [QuarterCarLinear.from_suspension(v).quantities() for v in suspension.variants()]
+
+
+def linear_result(suspension, *, equivalent=None, amplitude=None):
+    """The :class:`LinearResult` of every pipe of ``suspension`` (a quarter car's with ``[wheel]``),
+    with its small-amplitude notes; ``equivalent``: the equivalent linearization's rows at
+    ``amplitude`` [m], if computed."""
+    from .linear import LinearModel
+    from .linear_result import LinearResult
+    from .validity import small_amplitude_notes
+
+    variants = list(suspension.variants())
+    if suspension.wheel is None:
+        models = [LinearModel.from_suspension(v) for v in variants]
+    else:
+        models = [QuarterCarLinear.from_suspension(v) for v in variants]
+    rows = [m.quantities() for m in models]
+    return LinearResult([r["pipe"] for r in rows], models, rows, small_amplitude_notes(suspension), equivalent, amplitude)

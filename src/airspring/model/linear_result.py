@@ -1,4 +1,5 @@
-"""The linear model of every pipe as one result (``airspring linear``): :class:`LinearResult`.
+"""The linear model of every pipe as one result (``airspring linear``): :class:`LinearResult`
+(built by :func:`airspring.model.linear_quarter_car.linear_result`).
 
 Per pipe the closed forms' quantities (:meth:`LinearModel.quantities`, or the general linear
 model's, or a quarter car's with its body and wheel-hop modes), the notes that qualify them (the
@@ -17,7 +18,7 @@ from ..io.glossary import GLOSSARY
 from ..io.results import result_dict, write_table
 from ..io.tables import text_table
 
-__all__ = ["LinearResult", "LINEAR_KEYS", "EQUIVALENT_JSON_KEYS", "linear_result"]
+__all__ = ["LinearResult", "LINEAR_KEYS", "EQUIVALENT_JSON_KEYS", "single"]
 
 #: The key of each linear quantity (:meth:`LinearModel.quantities`) in JSON, CSV and tables.
 LINEAR_KEYS = {
@@ -162,23 +163,6 @@ def _pole_text(poles, k: int, modes=None) -> str:
     re_, im = poles[k]
     text = f"{re_:.6g}" if im == 0 else f"{re_:.6g}{im:+.6g}j"
     return f"{text} ({modes[k]})" if modes and k < len(modes) else text
-
-
-def linear_result(suspension, *, equivalent=None, amplitude=None) -> LinearResult:
-    """The :class:`LinearResult` of every pipe of ``suspension`` (a quarter car's with ``[wheel]``),
-    with its small-amplitude notes; ``equivalent``: the equivalent linearization's rows at
-    ``amplitude`` [m], if computed."""
-    from .linear import LinearModel
-    from .linear_quarter_car import QuarterCarLinear
-    from .validity import small_amplitude_notes
-
-    variants = list(suspension.variants())
-    if suspension.wheel is None:
-        models = [LinearModel.from_suspension(v) for v in variants]
-    else:
-        models = [QuarterCarLinear.from_suspension(v) for v in variants]
-    rows = [m.quantities() for m in models]
-    return LinearResult([r["pipe"] for r in rows], models, rows, small_amplitude_notes(suspension), equivalent, amplitude)
 
 
 def single(model) -> LinearResult:

@@ -15,7 +15,7 @@ from ..io.files import atomic_write
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
-__all__ = ["save", "plot_frequency_response", "plot_carding", "plot_step", "plot_simulation",
+__all__ = ["save", "new_figure", "finish_figure", "plot_frequency_response", "plot_carding", "plot_step", "plot_simulation",
            "pipe_colors", "label_contours", "magnitude_limits"]
 
 
@@ -41,7 +41,7 @@ def save(fig: Figure, path, *, dpi: int = 120) -> None:
         fig.savefig(fh, format=fmt, dpi=dpi)
 
 
-def _figure(**kwargs) -> Figure:
+def new_figure(**kwargs) -> Figure:
     """A new :class:`matplotlib.figure.Figure`; matplotlib is imported on the first figure."""
     from matplotlib.figure import Figure
 
@@ -108,7 +108,8 @@ def log_frequency_axis(ax) -> None:
     ax.xaxis.set_minor_formatter(NullFormatter())
 
 
-def _finish(fig, path, title):
+def finish_figure(fig, path, title):
+    """``fig`` with ``title`` (if any) as its suptitle, saved to ``path`` if given; returns it."""
     if title:
         fig.suptitle(title)
     if path is not None:
@@ -208,7 +209,7 @@ def plot_frequency_response(res, path=None, *, layout: str = "overlay", title=No
     poles = list(res.undamped or [None] * npp)
     lin_mag = np.abs(res.linear)
     if layout == "grid":
-        fig = _figure(figsize=(3.2 * npp, 5.2), layout="constrained")
+        fig = new_figure(figsize=(3.2 * npp, 5.2), layout="constrained")
         axes = fig.subplots(2, npp, sharex=True, squeeze=False)
         for i, p in enumerate(res.pipes):
             am, ap = axes[0, i], axes[1, i]
@@ -237,7 +238,7 @@ def plot_frequency_response(res, path=None, *, layout: str = "overlay", title=No
         if handles:  # below the panels: in one, it would cover a peak
             fig.legend(handles, labels, fontsize=8, loc="outside lower center", ncols=len(handles))
     else:
-        fig = _figure(figsize=(7, 6), layout="constrained")
+        fig = new_figure(figsize=(7, 6), layout="constrained")
         axes = fig.subplots(2, 1, sharex=True)
         am, ap = axes
         for i, p in enumerate(res.pipes):
@@ -261,7 +262,7 @@ def plot_frequency_response(res, path=None, *, layout: str = "overlay", title=No
         ap.grid(True, which="both", alpha=0.3)
         _limit_magnitude(am, res.frequency, list(res.magnitude), list(lin_mag) if show_linear else [], poles, short)
         am.legend(fontsize=8, title="dashed: linear" if show_linear else None, title_fontsize=8)
-    return _finish(fig, path, title), axes
+    return finish_figure(fig, path, title), axes
 
 
 def _mark_failures(ax, frequencies, color, label="failed points") -> None:
@@ -278,7 +279,7 @@ def _mark_failures(ax, frequencies, color, label="failed points") -> None:
 def plot_carding(res, path=None, *, title=None):
     """Force against height, one panel per pipe (rows) and frequency (columns)."""
     npp, nf = len(res.pipes), res.frequency.size
-    fig = _figure(figsize=(2.6 * nf + 0.5, 2.3 * npp + 0.5), layout="constrained")
+    fig = new_figure(figsize=(2.6 * nf + 0.5, 2.3 * npp + 0.5), layout="constrained")
     axes = fig.subplots(npp, nf, squeeze=False, sharex=True)
     for i, p in enumerate(res.pipes):
         for j, f in enumerate(res.frequency):
@@ -297,13 +298,13 @@ def plot_carding(res, path=None, *, title=None):
                 ax.set_xlabel("height z [mm]")
             if j == 0:
                 ax.set_ylabel("force [N]")
-    return _finish(fig, path, title), axes
+    return finish_figure(fig, path, title), axes
 
 
 def plot_step(res, path=None, *, normalized=False, title=None, ax=None):
     """Mass displacement after a base step, per pipe."""
     if ax is None:
-        fig = _figure(figsize=(7, 4), layout="constrained")
+        fig = new_figure(figsize=(7, 4), layout="constrained")
         ax = fig.subplots()
     else:
         fig = ax.figure
@@ -319,12 +320,12 @@ def plot_step(res, path=None, *, normalized=False, title=None, ax=None):
     ax.set_ylabel("x / x_final [-]" if normalized else "x [mm]")
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=8, title=f"{res.model}, step {res.size * 1e3:g} mm", title_fontsize=8)
-    return _finish(fig, path, title), ax
+    return finish_figure(fig, path, title), ax
 
 
 def plot_simulation(res, path=None, title=None):
     """Displacement (or height) and pressures of a SimulationResult."""
-    fig = _figure(figsize=(7, 5), layout="constrained")
+    fig = new_figure(figsize=(7, 5), layout="constrained")
     a1, a2 = fig.subplots(2, 1, sharex=True)
     if res.x is not None:
         a1.plot(res.t, res.x * 1e3, label="x (mass)")
@@ -341,4 +342,4 @@ def plot_simulation(res, path=None, title=None):
     a2.legend(fontsize=8)
     for a in (a1, a2):
         a.grid(True, alpha=0.3)
-    return _finish(fig, path, title or res.name), (a1, a2)
+    return finish_figure(fig, path, title or res.name), (a1, a2)

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import io
 
-from .common import _figure
+from .common import new_figure
 
 __all__ = ["plot_views", "png_bytes"]
 
@@ -15,7 +15,7 @@ def plot_views(drawn, title: str = "airspring explore"):
     marks), two columns. Returns the figure."""
     cols = 2
     rows = max(1, (len(drawn) + cols - 1) // cols)
-    fig = _figure(figsize=(11, 3.2 * rows), layout="constrained")
+    fig = new_figure(figsize=(11, 3.2 * rows), layout="constrained")
     fig.suptitle(title)
     for i, (view, d) in enumerate(drawn):
         ax = fig.add_subplot(rows, cols, i + 1)

@@ -8,7 +8,7 @@ import math
 
 import numpy as np
 
-from .common import _figure, _finish
+from .common import finish_figure, new_figure
 
 __all__ = ["plot_fit", "plot_fit_ellipses", "correlated_pairs"]
 
@@ -20,7 +20,7 @@ def plot_fit(res, curves, path=None, *, title=None):
     from ..fit.records import FrequencyRecord, StepRecord
 
     n = len(curves)
-    fig = _figure(figsize=(4.5 * n, 6.5), layout="tight")
+    fig = new_figure(figsize=(4.5 * n, 6.5), layout="tight")
     axes = fig.subplots(2, n, squeeze=False)
     for j, (r, model, pieces) in enumerate(curves):
         top, bottom = axes[0, j], axes[1, j]
@@ -44,7 +44,7 @@ def plot_fit(res, curves, path=None, *, title=None):
         top.legend(fontsize=7)
         bottom.legend(fontsize=7)
         bottom.axhline(0, color="k", lw=0.5)
-    return _finish(fig, path, title), axes
+    return finish_figure(fig, path, title), axes
 
 
 def correlated_pairs(res, limit: float = 0.5) -> list:
@@ -57,7 +57,7 @@ def correlated_pairs(res, limit: float = 0.5) -> list:
 def plot_fit_ellipses(res, pairs, path=None, *, title=None):
     """The 95 % confidence region of each pair of ``pairs`` (:func:`correlated_pairs`) of the fit
     ``res``. Returns ``(fig, axes)``; saves to ``path`` if given."""
-    fig = _figure(figsize=(4.2 * len(pairs), 4), layout="tight")
+    fig = new_figure(figsize=(4.2 * len(pairs), 4), layout="tight")
     axes = fig.subplots(1, len(pairs), squeeze=False)
     t = np.linspace(0, 2 * np.pi, 200)
     for ax, (i, j) in zip(axes[0], pairs):
@@ -73,4 +73,4 @@ def plot_fit_ellipses(res, pairs, path=None, *, title=None):
         ax.set_xlabel(qi.name)
         ax.set_ylabel(qj.name)
         ax.set_title(f"95 % region, correlation {res.uncertainty.correlation[i, j]:+.2f}", fontsize=8)
-    return _finish(fig, path, title), axes
+    return finish_figure(fig, path, title), axes

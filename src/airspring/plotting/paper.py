@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .common import _figure, _finish, log_frequency_axis, pipe_colors, save
+from .common import finish_figure, new_figure, log_frequency_axis, pipe_colors, save
 
 __all__ = ["plot_paper_steps", "plot_normalized_steps", "plot_paper_transmissibility", "plot_transition_family",
            "plot_beyond"]
@@ -15,7 +15,7 @@ __all__ = ["plot_paper_steps", "plot_normalized_steps", "plot_paper_transmissibi
 def plot_paper_steps(steps, path=None, *, extremes=("cr1e-8", "cr1e-5")):
     """Fig. 5: the nonlinear step responses (a panel per step size, ``steps``: size [m] -> StepResult) of the
     pipes ``extremes``. Returns the figure; saves to ``path`` if given."""
-    fig = _figure(figsize=(10, 4), layout="constrained")
+    fig = new_figure(figsize=(10, 4), layout="constrained")
     axes = fig.subplots(1, len(steps), sharey=False, squeeze=False)[0]
     for ax, (size, res) in zip(axes, steps.items()):
         for i, p in enumerate(res.pipes):
@@ -27,14 +27,14 @@ def plot_paper_steps(steps, path=None, *, extremes=("cr1e-8", "cr1e-5")):
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=8)
     fig.suptitle("Fig. 5: nonlinear step response of the mass rig")
-    _finish(fig, path, None)
+    finish_figure(fig, path, None)
     return fig
 
 
 def plot_normalized_steps(steps, linear_step, path=None, *, extremes=("cr1e-8", "cr1e-5")):
     """Fig. 11: x / x_final of the nonlinear steps (``steps``: size [m] -> StepResult) and of the linear model
     (``linear_step``), a panel per pipe of ``extremes``. Returns the figure; saves to ``path`` if given."""
-    fig = _figure(figsize=(10, 4), layout="constrained")
+    fig = new_figure(figsize=(10, 4), layout="constrained")
     axes = fig.subplots(1, 2, sharey=True)
     for ax, p, lab in zip(axes, extremes, ("(a)", "(b)")):
         i = linear_step.pipes.index(p)
@@ -48,14 +48,14 @@ def plot_normalized_steps(steps, linear_step, path=None, *, extremes=("cr1e-8", 
         ax.legend(fontsize=8)
     axes[0].set_ylabel("x / x_final [-]")
     fig.suptitle("Fig. 11: normalized step responses")
-    _finish(fig, path, None)
+    finish_figure(fig, path, None)
     return fig
 
 
 def plot_paper_transmissibility(trans, path=None):
     """Fig. 6: the nonlinear transmissibility of every pipe of ``trans`` (a FrequencyResponse). Returns the
     figure; saves to ``path`` if given."""
-    fig = _figure(figsize=(7, 5), layout="constrained")
+    fig = new_figure(figsize=(7, 5), layout="constrained")
     ax = fig.subplots()
     colors = pipe_colors(len(trans.pipes))
     for i, p in enumerate(trans.pipes):
@@ -66,7 +66,7 @@ def plot_paper_transmissibility(trans, path=None):
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=8)
     ax.set_title("Fig. 6: nonlinear transmissibility, 1.5 mm base amplitude, 120 kg", fontsize=10)
-    _finish(fig, path, None)
+    finish_figure(fig, path, None)
     return fig
 
 
@@ -74,7 +74,7 @@ def plot_transition_family(f, curves, f_transition, transmissibility_at_transiti
     """Fig. 13: the linear |X/Y| at frequencies ``f`` [Hz] of several restrictions (``curves``: C_r
     [m^3/(Pa s)] -> |X/Y|), every one through the transition point (``f_transition`` [Hz],
     ``transmissibility_at_transition`` [-]). Returns the figure; saves to ``path`` if given."""
-    fig = _figure(figsize=(7, 5), layout="constrained")
+    fig = new_figure(figsize=(7, 5), layout="constrained")
     ax = fig.subplots()
     colors = pipe_colors(len(curves))
     for (c, mag), col in zip(curves.items(), colors):
@@ -91,7 +91,7 @@ def plot_transition_family(f, curves, f_transition, transmissibility_at_transiti
     ax.legend(fontsize=7, title="C_r in m^3/(Pa s)", title_fontsize=7)
     ax.set_title("Fig. 13: linear transmissibility for many C_r; every curve passes the transition point",
                  fontsize=9)
-    return _finish(fig, path, None)
+    return finish_figure(fig, path, None)
 
 
 def plot_beyond(rows, stiff, f, path=None, *, pipes, variants, short_labels, steps):
@@ -100,7 +100,7 @@ def plot_beyond(rows, stiff, f, path=None, *, pipes, variants, short_labels, ste
     experiment, a column per pipe of ``pipes`` (label -> (diameter [m], length [m])); ``variants``:
     (key, label) pairs, ``short_labels``: key -> tick label, ``steps``: the step sizes [m]. Returns
     ``(fig, axes)``; saves to ``path`` if given."""
-    fig = _figure(figsize=(12, 9), layout="constrained")
+    fig = new_figure(figsize=(12, 9), layout="constrained")
     ax = fig.subplots(3, 2)
     styles = {"identified": ("k", "-"), "laminar": ("tab:blue", "--"), "pipe": ("tab:red", "-"),
               "pipe_heat": ("tab:green", "-.")}

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .common import _figure, _finish, log_frequency_axis, pipe_colors
+from .common import finish_figure, new_figure, log_frequency_axis, pipe_colors
 
 __all__ = ["plot_road_run", "plot_switching", "plot_linear", "plot_identification"]
 
@@ -14,7 +14,7 @@ __all__ = ["plot_road_run", "plot_switching", "plot_linear", "plot_identificatio
 def plot_road_run(res, path=None, *, title=None):
     """A :class:`~airspring.analysis.quarter_car.RoadRun`: body acceleration, suspension travel
     and dynamic tyre load against time, one line per pipe."""
-    fig = _figure(figsize=(7, 6.5), layout="constrained")
+    fig = new_figure(figsize=(7, 6.5), layout="constrained")
     axes = fig.subplots(3, 1, sharex=True)
     for run, color, name in zip(res.results, pipe_colors(len(res.pipes)), res.pipes):
         sig = run.signals
@@ -27,14 +27,14 @@ def plot_road_run(res, path=None, *, title=None):
     axes[0].legend(fontsize=8)
     axes[-1].set_xlabel("time [s]")
     default = f"ISO 8608 class {res.road_class} at {res.speed:g} m/s"
-    return _finish(fig, path, title or default), axes
+    return finish_figure(fig, path, title or default), axes
 
 
 def plot_switching(res, path=None, *, title=None):
     """A :class:`~airspring.solvers.switching.SwitchingResult`: the displacements and the valve's
     position against time."""
     r = res.result
-    fig = _figure(figsize=(7, 5), layout="constrained")
+    fig = new_figure(figsize=(7, 5), layout="constrained")
     a1, a2 = fig.subplots(2, 1, sharex=True)
     if r.x is not None:
         a1.plot(r.t, r.x * 1e3, label="x (mass)")
@@ -50,13 +50,13 @@ def plot_switching(res, path=None, *, title=None):
     a2.set_xlabel("time [s]")
     for a in (a1, a2):
         a.grid(True, alpha=0.3)
-    return _finish(fig, path, title or r.name), (a1, a2)
+    return finish_figure(fig, path, title or r.name), (a1, a2)
 
 
 def plot_linear(res, path=None, *, title=None):
     """A :class:`~airspring.analysis.linear.LinearResult`: each pipe's linear X/Y (mass rig; the
     quarter car's body over road with ``[wheel]``) from 0.1 to 30 Hz, its f_n marked."""
-    fig = _figure(figsize=(7, 4.5), layout="constrained")
+    fig = new_figure(figsize=(7, 4.5), layout="constrained")
     ax = fig.subplots()
     f = np.geomspace(0.1, 30.0, 400)
     for model, color, name in zip(res.models, pipe_colors(len(res.pipes)), res.pipes):
@@ -66,13 +66,13 @@ def plot_linear(res, path=None, *, title=None):
     log_frequency_axis(ax)
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=8)
-    return _finish(fig, path, title or "linear model"), ax
+    return finish_figure(fig, path, title or "linear model"), ax
 
 
 def plot_identification(res, path=None, *, title=None):
     """An :class:`~airspring.identification.identify.IdentificationResult`: each target's f_n and
     damping ratio against the identified model's."""
-    fig = _figure(figsize=(7, 3.5), layout="constrained")
+    fig = new_figure(figsize=(7, 3.5), layout="constrained")
     a1, a2 = fig.subplots(1, 2)
     names = [t.pipe for t in res.targets]
     x = np.arange(len(names))
@@ -84,4 +84,4 @@ def plot_identification(res, path=None, *, title=None):
         ax.set_xticks(x, names)
         ax.set_ylabel(label)
     a1.legend(fontsize=8)
-    return _finish(fig, path, title or "identification"), (a1, a2)
+    return finish_figure(fig, path, title or "identification"), (a1, a2)
