@@ -1,5 +1,5 @@
-"""Analyses of a suspension, each returning a result object with ``.plot()``, ``.to_csv()`` and
-``.to_dict()``.
+"""Analyses of a suspension, each returning a result object with ``.plot()``, ``.to_csv()``,
+``.to_dict()`` and ``.table()`` (:class:`airspring.io.results.Result`).
 
 * :func:`dynamic_stiffness` -- stiffness rig, modulus and phase, linear (eq. 24) or nonlinear;
 * :func:`transmissibility` -- mass rig, X/Y, linear (eq. 30) or nonlinear;
