@@ -225,13 +225,96 @@ def test_compiled_road_run_agrees_with_scipy():
     assert np.max(np.abs(a.signals["tyre_force"] - ref.signals["tyre_force"])) < 1e-5 * np.ptp(ref.signals["tyre_force"])
 
 
-def test_levelling_valve_stays_on_scipy():
-    qc = load_config(QUARTER).with_pipe("cr1e-6")
-    model = Model([qc], "quarter", levelling=True)
-    assert unsupported(model) == "the levelling valve"
-    assert engine_for(model, SolverOptions()) == "scipy"
-    with pytest.raises(InputError, match="engine = 'compiled': not available.*levelling valve"):
-        engine_for(model, SolverOptions(engine="compiled"))
+def _tabulated(s):
+    """``s`` with a curved characterization table of its spring (A_s with a quadratic term, V_s its
+    integral), tabulated every 5 mm over +-40 mm about the ride height, which is a knot."""
+    from airspring.model.components import AirSpring, SpringTable
+
+    sp = s.spring
+    z = np.round(sp.height + np.linspace(-0.04, 0.04, 17), 12)
+    dz = z - sp.height
+    area = sp.area + sp.area_slope * dz + 0.8 * dz**2
+    vol = sp.volume + sp.area * dz + 0.5 * sp.area_slope * dz**2 + 0.8 * dz**3 / 3
+    return s.replace(spring=AirSpring(height=sp.height, table=SpringTable(tuple(z), tuple(area), tuple(vol))))
+
+
+def _levelling(s, **changes):
+    import dataclasses
+
+    return s.replace(levelling=dataclasses.replace(s.levelling, **changes))
+
+
+def _check_kernel(model, u, e, ed):
+    r_ref, J_ref = _reference(model, u, e, ed)
+    r, J = CompiledModel(model).evaluate(u, e, ed, jacobian=True)
+    assert np.all(np.abs(r - r_ref) <= 1e-12 * np.abs(r_ref) + 1e-14 * np.abs(r_ref).max())
+    row = 1e-13 * np.abs(J_ref).max(axis=1, keepdims=True) + 1e-300
+    assert np.all(np.abs(J - J_ref) <= 1e-12 * np.abs(J_ref) + row)
+
+
+@pytest.mark.parametrize("rig", ["mass", "stiffness", "quarter"])
+def test_compiled_spring_table_matches_the_core(rig):
+    """A characterization table (PCHIP A_s(z), V_s(z)): rates and Jacobian to 1e-12 at heights on
+    knots, between them and beyond the table (its end cubics extended)."""
+    base = load_config(QUARTER).with_pipe("cr1e-6") if rig == "quarter" else suspension("pipe", "polytropic", "table", True)
+    model = Model([_tabulated(base)], rig)
+    assert not model.geometry.linear and unsupported(model) is None
+    u0 = model.equilibrium()[0]
+    rng = np.random.default_rng(3)
+    for dz in (0.0, 0.005, -0.0123, 0.0371, 0.045, -0.047):
+        u = u0 * (1.0 + 0.01 * rng.normal(size=u0.size))
+        if rig != "stiffness":
+            u[0] = dz + (u[2] if rig == "quarter" else 0.0)
+        e = dz if rig == "stiffness" else 0.0
+        _check_kernel(model, u, e, 0.2 * rng.normal())
+
+
+@pytest.mark.parametrize("rig", ["mass", "quarter"])
+@pytest.mark.parametrize("kind, into", [("lag", "spring"), ("dead_time", "reservoir")])
+def test_compiled_levelling_valve_matches_the_core(rig, kind, into):
+    """The levelling valve (sensor lags, fill and exhaust valves closed, opening and fully open,
+    air counters): rates and Jacobian to 1e-12; a supply below the chamber's pressure takes air
+    back through the fill valve as in the core."""
+    s = _levelling(load_config(QUARTER).with_pipe("cr1e-6"), delay_kind=kind, into=into)
+    model = Model([s], rig, levelling=True)
+    assert unsupported(model) is None
+    lv = model.levelling
+    u0 = model.equilibrium()[0]
+    rng = np.random.default_rng(5)
+    for sensed in (-3.15e-3, -3.2e-3, -4e-3, 0.0, 1e-3, 3.1e-3, 3.25e-3, 8e-3):
+        u = u0 * (1.0 + 0.01 * rng.normal(size=u0.size))
+        u[0] = 0.004 * rng.normal()
+        u[lv.start:lv.start + lv.stages] = sensed * (1.0 + 0.02 * rng.normal(size=lv.stages))
+        u[lv.air_in], u[lv.air_in + 1] = 1e-4, 2e-5
+        _check_kernel(model, u, 1e-4, 0.1)
+    low = Model([_levelling(s, supply_pressure=0.5e5)], rig, levelling=True)
+    u = low.equilibrium()[0]
+    u[low.levelling.start:low.levelling.start + low.levelling.stages] = -5e-3
+    _check_kernel(low, u, 0.0, 0.0)
+
+
+def test_compiled_level_run_agrees_with_scipy():
+    """The documented level run (examples/quarter_car.toml, pipe cr1e-6, +30 kg, here 6 s) on both
+    engines: the same heights to 1e-6 of the excursion, the same relevel time, the exact air
+    balance on each."""
+    from airspring.analysis.levelling import level
+
+    car = load_config(QUARTER).with_pipe("cr1e-6")
+    a, b = (level(car, 30.0, 6.0, n_points=601, options=SolverOptions(rtol=1e-7, engine=eng), warn=False).runs[0]
+            for eng in ("compiled", "scipy"))
+    assert np.max(np.abs(a.z - b.z)) < 1e-6 * np.ptp(b.z)
+    assert a.relevel_time == pytest.approx(b.relevel_time, abs=2e-3)
+    for r in (a, b):
+        assert abs(r.to_dict()["air_balance_error"]) <= 1e-9
+
+
+def test_compiled_table_spring_step_agrees_with_scipy():
+    s = _tabulated(suspension("pipe-inertance", "polytropic", "linear", True))
+    t = np.linspace(0.0, 0.4, 81)
+    a, b = (simulate(s, Step(0.01), 0.4, t_eval=t, options=SolverOptions(engine=eng, rtol=1e-8), warn=False)
+            for eng in ("compiled", "scipy"))
+    assert np.max(np.abs(a.x - b.x)) < 1e-5 * np.max(np.abs(b.x))
+    assert np.max(np.abs(a.ps - b.ps)) < 1e-5 * np.ptp(b.ps)
 
 
 class Leak(air.FlowLaw):

@@ -8,13 +8,18 @@ markers) binds the plug-in's kernels instead, and compiles that copy once. The e
 :meth:`airspring.model.core.Model.evaluate` (Nieto et al. 2008, eq. 20 as corrected in
 docs/theory.md sections 2, 4, 5: air masses as states, ``dm_up/dt = -mdot``, ``dm_down/dt = +mdot``, the
 spring unit's force ``F = (P_s - p_atm) A_s(z) - F_d(dz/dt) + F_stop(z)``), for the mass and
-stiffness rigs, a spring with linear ``A_s(z)``, ``V_s(z)``, one connection to a reservoir (or a
-closed spring), a linear or tabulated damper and the stops; they are tested against the Python
-core to 1e-12 (tests/solvers/test_compiled.py).
+stiffness rigs and the quarter car, a spring with linear ``A_s(z)``, ``V_s(z)`` or a
+characterization table (its PCHIP cubics, :class:`airspring.model.components.SpringTable`), one
+connection to a reservoir (or a closed spring), a linear or tabulated damper, the stops and the
+levelling valve (:mod:`airspring.model.levelling`: the sensor's lags, the fill and exhaust ISO 6358
+valves with their C1 openings, the air counters); they are tested against the Python core to
+1e-12 (tests/solvers/test_compiled.py).
 
 ``P`` is the packed parameter vector built by :func:`airspring.model.compiled.pack`: a header of
 :data:`HEADER` slots (structure flags, counts and offsets), then the blocks of the rig, the
-geometry, the two chambers' laws, the flow law, the force elements and the scalars.
+geometry, the two chambers' laws, the flow law, the force elements and the scalars; then, where
+present, the spring's table (header slot 18: its offset, 0 for linear laws) and the levelling
+valve (slot 19: its offset, 0 without one).
 """
 
 import math
@@ -23,6 +28,8 @@ import numpy as np
 from numba import njit
 
 _jit = njit(cache=True, error_model="numpy")
+
+from airspring.physics.kernels import orifice_mass_flow as _orifice  # noqa: E402  (the levelling valve's law)
 
 # --- kernels ---
 from airspring.physics.kernels import builtin_chamber_pressure as chamber_pressure  # noqa: E402,F401
@@ -33,7 +40,7 @@ from airspring.physics.kernels import builtin_flow_state_rates as flow_state_rat
 # --- end kernels ---
 
 #: Slots of the header of P.
-HEADER = 18
+HEADER = 20
 
 
 @_jit
@@ -44,6 +51,41 @@ def height(u, e, P):
     if P[0] == 2.0:
         return P[int(P[8])] + u[0] - u[2]
     return P[int(P[8])] + e
+
+
+@_jit
+def _ppoly(z, P, o, which):
+    """``(f, df/dz)`` of a spring table's PCHIP piecewise cubic (scipy ``PPoly``, extrapolated by
+    its end pieces) at height z: block ``[m, x_0..x_m, c_A (m x 4), c_V (m x 4)]`` at ``o``,
+    ``which`` 0 the area, 1 the volume; the sums of scipy's ``evaluate_poly1``."""
+    m = int(P[o])
+    ob = o + 1
+    lo, hi = 0, m  # the last break <= z, within the m pieces
+    while hi - lo > 1:
+        mid = (lo + hi) // 2
+        if P[ob + mid] <= z:
+            lo = mid
+        else:
+            hi = mid
+    oc = ob + m + 1 + which * 4 * m + 4 * lo
+    s = z - P[ob + lo]
+    f, df, zk, zd = 0.0, 0.0, 1.0, 1.0
+    for kp in range(4):
+        f += P[oc + 3 - kp] * zk
+        if kp >= 1:
+            df += P[oc + 3 - kp] * zd * kp
+            if kp < 3:
+                zd *= s
+        if kp < 3:
+            zk *= s
+    return f, df
+
+
+@_jit
+def _smoothstep(x):
+    """:func:`airspring.model.levelling.opening`: ``(s, ds/dx)``, ``s = 3 x^2 - 2 x^3`` on [0, 1]."""
+    x = min(max(x, 0.0), 1.0)
+    return x * x * (3.0 - 2.0 * x), 6.0 * x * (1.0 - x)
 
 
 @_jit
@@ -127,11 +169,16 @@ def evaluate(u, e, ed, P, rates, J, want):
         nr = 0
         z = P[orig] + e
         gz[n] = 1.0
-    dz = z - P[ogeo]
-    A = P[ogeo + 1] + P[ogeo + 2] * dz
-    dA = P[ogeo + 2]
-    Vs = P[ogeo + 3] + P[ogeo + 4] * dz
-    dVs = P[ogeo + 4]
+    otab, olv = int(P[18]), int(P[19])
+    if otab == 0:
+        dz = z - P[ogeo]
+        A = P[ogeo + 1] + P[ogeo + 2] * dz
+        dA = P[ogeo + 2]
+        Vs = P[ogeo + 3] + P[ogeo + 4] * dz
+        dVs = P[ogeo + 4]
+    else:  # the characterization table (components.SpringTable)
+        A, dA = _ppoly(z, P, otab, 0)
+        Vs, dVs = _ppoly(z, P, otab, 1)
     # chambers: pressures (and temperatures) with their gradients
     Pc = np.zeros(2)
     Tc = np.zeros(2)
@@ -225,6 +272,48 @@ def evaluate(u, e, ed, P, rates, J, want):
                     gdT = gT[0, j] - gT[1, j]
                     gpow[0, j] += cp * (1.0 - w) * dT * gm[j] + cp * mdot * (1.0 - w) * gdT - cp * mdot * dT * gw[j]
                     gpow[1, j] += cp * w * dT * gm[j] + cp * mdot * w * gdT + cp * mdot * dT * gw[j]
+    if olv > 0:  # the levelling valve (model/levelling.py: LevellingValve.add)
+        ns, kr, zl, db, wd = int(P[olv]), P[olv + 1], P[olv + 2], P[olv + 3], P[olv + 4]
+        psup, patm_l, c, s0 = P[olv + 5], P[olv + 6], int(P[olv + 7]), int(P[olv + 8])
+        up = z - zl
+        for j in range(ns):
+            rates[s0 + j] = kr * (up - u[s0 + j])
+            if want:
+                if j == 0:
+                    for jj in range(N):
+                        J[s0, jj] = kr * gz[jj]
+                else:
+                    J[s0 + j, s0 + j - 1] += kr
+                J[s0 + j, s0 + j] -= kr
+            up = u[s0 + j]
+        isens = s0 + ns - 1
+        hs = u[isens]
+        o_f, do_f = _smoothstep((-hs - db) / wd)
+        o_e, do_e = _smoothstep((hs - db) / wd)
+        lout = np.zeros(4)
+        noq = np.zeros(0)
+        mf, mf_dn, me, me_up = 0.0, 0.0, 0.0, 0.0
+        if o_f > 0.0:  # a closed valve passes nothing: its law is not evaluated
+            _orifice(psup, Pc[c], noq, math.nan, P[olv + 9:olv + 16], lout)
+            mf, mf_dn = lout[0], lout[2]
+        if o_e > 0.0:
+            _orifice(Pc[c], patm_l, noq, math.nan, P[olv + 16:olv + 23], lout)
+            me, me_up = lout[0], lout[1]
+        qf, qe = o_f * mf, o_e * me
+        ia = isens + 1
+        rates[im[c]] = rates[im[c]] + qf - qe
+        rates[ia] = qf
+        rates[ia + 1] = qe
+        if want:
+            for j in range(N):
+                gf = o_f * mf_dn * gP[c, j]
+                ge = o_e * me_up * gP[c, j]
+                J[ia, j] = gf
+                J[ia + 1, j] = ge
+                gdm[c, j] += gf - ge
+            J[ia, isens] -= mf * do_f / wd
+            J[ia + 1, isens] += me * do_e / wd
+            gdm[c, isens] += -mf * do_f / wd - me * do_e / wd
     if want:
         for i in range(nch):
             for j in range(N):

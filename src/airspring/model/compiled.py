@@ -12,8 +12,9 @@ bound to them is written into the cache directory and compiled once the same way
 On the compiled path (:func:`unsupported` says why a model is not):
 
 * rigs: ``mass``, ``stiffness`` and ``quarter`` (the quarter car, its one-sided tyre);
-* a spring with linear ``A_s(z)``, ``V_s(z)`` (not a characterization table), closed or with one
-  pipe to a reservoir; no levelling valve;
+* a spring with linear ``A_s(z)``, ``V_s(z)`` or a characterization table (its PCHIP
+  interpolants), closed or with one pipe to a reservoir; the levelling valve (its sensor lags,
+  its two ISO 6358 valves' smooth openings, the air counters);
 * every chamber and flow law with a compiled form: all the built-in ones (isothermal,
   polytropic, adiabatic, heat_transfer; nieto2008, laminar and pipe with or without inertance,
   orifice), and a plug-in law that defines :meth:`~airspring.physics.registry.Law.compiled`;
@@ -60,10 +61,6 @@ def unsupported(model) -> str | None:
     """Why ``model`` (:class:`~airspring.model.core.Model`) cannot use the compiled engine, or None."""
     if model.rig.name not in ("mass", "stiffness", "quarter"):
         return f"rig {model.rig.name!r} (the compiled engine has the mass and stiffness rigs and the quarter car)"
-    if not model.geometry.linear:
-        return "a characterization table of the spring (the compiled engine has linear A_s(z), V_s(z))"
-    if model.levelling is not None:
-        return "the levelling valve"
     if len(model.connections) > 1:
         return "more than one connection"
     if _compiled_form(model.chamber_laws[0], _CHAMBER_METHODS) is None:
@@ -156,6 +153,34 @@ def _assembly(kernels: dict):
     return mod
 
 
+def _table_block(geo) -> list:
+    """The spring's characterization table of design 0 as its two PCHIP piecewise cubics (the
+    ``PchipInterpolator`` objects of :class:`~airspring.model.components.SpringTable`):
+    ``[m, breaks (m + 1), area coefficients (m x 4, highest power first), volume's]``; empty for
+    linear laws."""
+    if geo.linear:
+        return []
+    table = geo.springs[int(np.asarray(geo.index).reshape(-1)[0])].table
+    if table is None:
+        return []
+    a, v = table._a, table._v
+    m = a.x.size - 1
+    return [float(m), *map(float, a.x), *map(float, a.c.T.ravel()), *map(float, v.c.T.ravel())]
+
+
+def _levelling_block(model) -> list:
+    """The levelling valve of design 0 (:class:`~airspring.model.levelling.LevellingValve`):
+    ``[stages, 1/(stage time constant), z0, dead band, opening width, supply pressure, p_atm,
+    chamber, first state, fill orifice (7), exhaust orifice (7)]``; empty without one."""
+    lv = model.levelling
+    if lv is None:
+        return []
+    f0 = lambda x: float(np.asarray(x, float).reshape(-1)[0])  # noqa: E731
+    return ([float(lv.stages), f0(lv.rate), f0(lv.z0), f0(lv.dead_band), f0(lv.width), f0(lv.p_supply),
+             f0(lv.p_atm), float(lv.chamber), float(lv.start)]
+            + list(lv.fill.compiled().params) + list(lv.exhaust.compiled().params))
+
+
 def pack(model, chamber_forms, flow_form, codes=(0, 0)) -> np.ndarray:
     """The packed parameter vector P of design 0 of ``model`` (layout: :mod:`.assembly`)."""
     from .assembly import HEADER
@@ -186,15 +211,17 @@ def pack(model, chamber_forms, flow_form, codes=(0, 0)) -> np.ndarray:
     misc = [f0(model.p_atm), f0(model.blend), f0(model.open[0]) if model.open else 1.0,
             f0(claw.cp) if thermal else 0.0,
             f0(model.fixed_volume[1]) if len(model.fixed_volume) > 1 else 0.0]
-    blocks = [rig_block, geo_block, c0, c1, fl, elem, misc]
+    blocks = [rig_block, geo_block, c0, c1, fl, elem, misc, _table_block(geo), _levelling_block(model)]
     offs, o = [], HEADER
     for b in blocks:
         offs.append(o)
         o += len(b)
+    extra = [float(offs[7]) if blocks[7] else 0.0, float(offs[8]) if blocks[8] else 0.0]
+    offs = offs[:7]
     head = [{"mass": 0.0, "stiffness": 1.0, "quarter": 2.0}[rig.name], float(len(model.chamber_laws)), float(thermal), float(hot),
             float(dkind), float(el.stops), float(len(claw.state_names)),
             float(len(flaw.state_names)) if flaw is not None else 0.0, *map(float, offs), float(model.n),
-            float(codes[0]), float(codes[1])]
+            float(codes[0]), float(codes[1]), *extra]
     assert len(head) == HEADER
     return np.array(head + [x for b in blocks for x in b], float)
 
