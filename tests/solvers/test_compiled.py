@@ -277,7 +277,7 @@ def test_compiled_levelling_valve_matches_the_core(rig, kind, into):
     back through the fill valve as in the core."""
     s = _levelling(load_config(QUARTER).with_pipe("cr1e-6"), delay_kind=kind, into=into)
     model = Model([s], rig, levelling=True)
-    assert unsupported(model) is None
+    assert unsupported(model) is None and engine_for(model, SolverOptions()) == "compiled"
     lv = model.levelling
     u0 = model.equilibrium()[0]
     rng = np.random.default_rng(5)
@@ -432,6 +432,30 @@ def test_compiled_excitation_matches_python():
     assert pack_input(Step(0.01)) is None  # ideal: a constant per segment
 
 
+def test_compiled_sweeps_match_python():
+    """The stepped sine, the chirp (logarithmic, linear, held at f1 after the sweep) and the
+    run-up-down in the kernel equal the Python ones to 1e-12, inside a segment (a stepped sine's
+    dwell); their rate is the Python central difference to 1e-6 of its size."""
+    from airspring.model import assembly
+    from airspring.signals.excitation import Chirp, RunUpDown, SteppedSine
+    from airspring.solvers.compiled_march import pack_input
+
+    rng = np.random.default_rng(11)
+    ss = SteppedSine(0.005, (0.5, 1.2, 3.0, 7.0), 1.5)
+    cases = [(ss, (1.5, 3.0)), (ss, (4.5, 6.0)), (Chirp(0.005, 0.5, 7.0, 4.0), (0.0, 5.0)),
+             (Chirp(0.002, 1.0, 3.0, 2.0, method="linear"), (0.0, 3.0)), (RunUpDown(0.004, 0.5, 6.0, 1.0, 0.5), (0.0, 3.0))]
+    for ex, (lo, hi) in cases:
+        X = pack_input(ex)
+        d = 1e-10 * (hi - lo)
+        X[1], X[2] = lo + d, hi - d
+        ts = rng.uniform(lo + 1e-3, hi - 1e-3, 200)
+        e = np.array([assembly.excitation(t, X) for t in ts])
+        ref_e = np.array([float(ex(t)) for t in ts])
+        ref_r = np.array([ex.rate(t, lo + d, hi - d) for t in ts])
+        assert np.max(np.abs(e[:, 0] - ref_e)) <= 1e-12 * np.max(np.abs(ref_e)), ex
+        assert np.max(np.abs(e[:, 1] - ref_r)) <= 1e-6 * np.max(np.abs(ref_r)), ex
+
+
 def test_compiled_spline_road_input_in_the_kernel():
     """A quintic-spline road run of the quarter car: the input evaluated in the kernel gives the
     run of the Python input (same solver, same equations, to 1e-9) and agrees with the scipy engine
@@ -456,3 +480,35 @@ def test_compiled_spline_road_input_in_the_kernel():
     assert np.max(np.abs(a.signals["travel"] - py.signals["travel"])) < 1e-9 * np.max(np.abs(travel))
     assert np.max(np.abs(a.signals["travel"] - travel)) < 1e-5 * np.max(np.abs(travel))
     assert np.max(np.abs(a.signals["tyre_force"] - ref.signals["tyre_force"])) < 1e-5 * np.ptp(ref.signals["tyre_force"])
+
+
+def test_compiled_switching_run_agrees_with_scipy():
+    """The switching suspension (nieto2008, a chirp through the transition, the known-frequency
+    rule) on both engines: the same switch, the states to 1e-5 of their size, the exact air
+    balance through the switch; a stepped sine (a restart at every dwell) too."""
+    import warnings
+
+    from airspring.control.controllers import KnownFrequency
+    from airspring.signals.excitation import Chirp, SteppedSine
+    from airspring.solvers.switching import _engine, simulate_switching, strategy_pipes
+
+    s = load_config("nieto2008")
+    below, above = strategy_pipes(s)
+    for ex, T in ((Chirp(5e-3, 1.0, 5.0, 3.0), 3.0), (SteppedSine(5e-3, (1.5, 2.0, 3.5), 1.0), 3.0)):
+        runs = {}
+        for eng in ("compiled", "scipy"):
+            ctrl = KnownFrequency(2.6, below, above, hysteresis=0.0, min_dwell=0.0)
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")
+                runs[eng] = simulate_switching(s, ex, T, ctrl, options=SolverOptions(rtol=1e-8, engine=eng))
+        a, b = runs["compiled"], runs["scipy"]
+        assert a.switches == b.switches == 1 and np.allclose(a.switch_times, b.switch_times, rtol=0, atol=1e-12)
+        assert np.array_equal(a.valve, b.valve)
+        scale = np.max(np.abs(b.result.states), axis=1, keepdims=True)
+        assert np.max(np.abs(a.result.states - b.result.states) / scale) < 1e-5
+        assert np.max(np.abs(a.result.air_mass / a.result.air_mass[0] - 1.0)) < 1e-12
+    from airspring.solvers.simulate import NonlinearModel
+
+    nm = NonlinearModel(s.with_pipe(below), "mass")
+    assert _engine([nm], SolverOptions(), np.linspace(0, 1, 3)) == "compiled"
+    assert _engine([nm], SolverOptions(engine="scipy"), np.linspace(0, 1, 3)) == "scipy"

@@ -43,7 +43,7 @@ from ..model.rigs import rig_class
 from ..model.validity import (flow_numbers, notes_to_dicts, regime as flow_regime, response_thermal_notes,
                               validity_notes)
 from ..physics.orifice import ISO_REFERENCE_DENSITY
-from ..signals.excitation import Excitation
+from ..signals.excitation import Step
 from .common import response_frequency
 
 __all__ = ["LevelRun", "LevelResult", "level", "DEFAULT_DURATION", "normal_litres"]
@@ -59,11 +59,17 @@ def normal_litres(mass: float) -> float:
     return mass / ISO_REFERENCE_DENSITY * 1e3
 
 
-class _Rest(Excitation):
-    """The base at rest: y(t) = 0."""
+@dataclass(frozen=True)
+class _Rest(Step):
+    """The base at rest: y(t) = 0, an ideal step of size 0 at t = 0 (a step's own check refuses
+    size 0). As a :class:`Step` it is a constant input between breakpoints to the marching engines
+    (:func:`airspring.solvers.compiled_march.scalar_input`): the compiled engine evaluates it in
+    the kernel, with no Python call for the input."""
 
-    def __call__(self, t):
-        return np.zeros_like(np.asarray(t, float))
+    size: float = 0.0
+
+    def __post_init__(self) -> None:
+        pass
 
 
 @dataclass

@@ -392,6 +392,70 @@ def evaluate(u, e, ed, P, rates, J, want):
 
 #: Kinds of a packed excitation X (:func:`airspring.solvers.compiled_march.pack_input`).
 INPUT_CONSTANT, INPUT_RAMP, INPUT_SINE, INPUT_SPLINE = 0, 1, 2, 3
+#: The frequency sweeps of :mod:`airspring.signals.excitation` (:func:`pack_sweep`).
+INPUT_STEPPED, INPUT_CHIRP, INPUT_RUNUPDOWN = 4, 5, 6
+
+
+def pack_sweep(ex, uses_rate: bool = True):
+    """A :class:`~airspring.signals.excitation.SteppedSine`, ``Chirp`` or ``RunUpDown`` (exact
+    classes) packed for :func:`excitation`, or None for any other excitation. Layout after
+    ``[kind, lo, hi, uses_rate]``: stepped ``[a, dwell, n, f_1..f_n, phase0_1..phase0_n]``;
+    chirp ``[a, f0, f1, T, linear, phi]``; run-up-down ``[a, f_min, f_max, ramp, hold]``."""
+    from airspring.signals.excitation import Chirp, RunUpDown, SteppedSine
+
+    head = [-math.inf, math.inf, 1.0 if uses_rate else 0.0]
+    if type(ex) is SteppedSine:
+        f = np.asarray(ex.frequencies, float)
+        body = [float(ex.amplitude), float(ex.dwell), float(f.size), *f, *np.asarray(ex._phase0, float)[:f.size]]
+        return np.array([INPUT_STEPPED] + head + body, float)
+    if type(ex) is Chirp:
+        return np.array([INPUT_CHIRP] + head + [float(ex.amplitude), float(ex.f0), float(ex.f1), float(ex.duration),
+                                                1.0 if ex.method == "linear" else 0.0, float(np.deg2rad(-90))])
+    if type(ex) is RunUpDown:
+        return np.array([INPUT_RUNUPDOWN] + head + [float(ex.amplitude), float(ex.f_min), float(ex.f_max),
+                                                    float(ex.ramp), float(ex.hold)])
+    return None
+
+
+@_jit
+def _sweep(t, X):
+    """The displacement [m] of a packed sweep (kinds 4-6) at t [s]: the equations of
+    ``SteppedSine.__call__``, ``Chirp.__call__`` (scipy's ``chirp`` with ``phi = -90``, the
+    frequency held at f1 after the sweep) and ``RunUpDown.__call__``."""
+    kind = int(X[0])
+    a = X[4]
+    if kind == INPUT_STEPPED:
+        dwell, nf = X[5], int(X[6])
+        k = min(max(int(math.floor(t / dwell)), 0), nf - 1)
+        f = X[7 + k]
+        return a * math.sin(X[7 + nf + k] + 2 * math.pi * f * (t - k * dwell))
+    if kind == INPUT_CHIRP:
+        f0, f1, T, lin, phi = X[5], X[6], X[7], X[8] > 0.0, X[9]
+        tc = min(max(t, 0.0), T)
+        if lin:
+            beta = (f1 - f0) / T
+            ph = 2 * math.pi * (f0 * tc + 0.5 * beta * tc * tc)
+            ph_T = 2 * math.pi * (f0 * T + 0.5 * (f1 - f0) * T)
+        elif f0 == f1:
+            ph = 2 * math.pi * f0 * tc
+            ph_T = 2 * math.pi * f0 * T
+        else:
+            beta = T / math.log(f1 / f0)
+            ph = 2 * math.pi * beta * f0 * ((f1 / f0) ** (tc / T) - 1.0)
+            ph_T = 2 * math.pi * beta * f0 * ((f1 / f0) - 1.0)
+        if t > T:
+            return a * math.sin(ph_T + 2 * math.pi * f1 * (t - T))
+        return a * math.cos(ph + phi)
+    fmin, fmax, r, h = X[5], X[6], X[7], X[8]
+    tt = max(t, 0.0)
+    df = fmax - fmin
+    t1 = min(tt, r)
+    ph = fmin * t1 + 0.5 * df * t1**2 / r
+    ph = ph + fmax * min(max(tt - r, 0.0), h)
+    t3 = min(max(tt - r - h, 0.0), r)
+    ph = ph + fmax * t3 - 0.5 * df * t3**2 / r
+    ph = ph + fmin * max(tt - 2 * r - h, 0.0)
+    return a * math.sin(2 * math.pi * ph)
 
 
 @_jit
@@ -418,11 +482,20 @@ def excitation(t, X):
     * 3, spline road (duration T, speed v, x0, h0, m intervals, degree k, then the m breaks, the
       m (k + 1) coefficients highest power first, the m k coefficients of the slope):
       ``e = h(x0 + v clip(t, 0, T)) - h0``, ``edot = v h'(x0 + v t)`` for ``0 <= t <= T``, else 0,
-      h the piecewise polynomial on its interval (bisection, the end intervals extended).
+      h the piecewise polynomial on its interval (bisection, the end intervals extended);
+    * 4-6, the sweeps (stepped sine, chirp, run-up-down): :func:`_sweep`, their rate a central
+      difference (step ``1e-6 max(1, |t|)`` s, kept inside the segment) as ``Excitation.rate``.
     """
     tt = min(max(t, X[1]), X[2])
     kind = int(X[0])
     rate = X[3] > 0.0
+    if kind >= INPUT_STEPPED:  # a sweep; its rate as Excitation.rate: a central difference inside the segment
+        e = _sweep(tt, X)
+        if not rate:
+            return e, 0.0
+        h = 1e-6 * max(1.0, abs(tt))
+        lo, hi = max(tt - h, X[1]), min(tt + h, X[2])
+        return e, ((_sweep(hi, X) - _sweep(lo, X)) / (hi - lo) if hi > lo else 0.0)
     if kind == 0:
         return X[4], 0.0
     if kind == 1:

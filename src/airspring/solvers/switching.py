@@ -189,6 +189,12 @@ def simulate_switching(suspension: Suspension, excitation: Excitation, duration:
 
     quarter = rig == "quarter"
     u = model.equilibrium()
+    if _engine(models, options, t_eval) == "compiled":
+        U, valve, switch_times, nfev, steps_t, steps_u = _switch_compiled(
+            models, excitation, duration, controller, pos, control_period, t_eval, options, max_step, lo, hi, u,
+            quarter, bps)
+        return _finish(suspension, excitation, controller, models, positions, rig, run_name, t_eval, U, valve,
+                       switch_times, nfev, steps_t, steps_u, warn)
     t = 0.0
     solver, ex = make_solver(t, u, pos)
     pieces = []  # (t_start, t_end, interpolant, position)
@@ -252,6 +258,16 @@ def simulate_switching(suspension: Suspension, excitation: Excitation, duration:
         U[:, sel] = np.atleast_2d(pieces[i][2](t_eval[sel])).reshape(len(u), -1)
         valve[sel] = pieces[i][3]
     del starts
+    return _finish(suspension, excitation, controller, models, positions, rig, run_name, t_eval, U, valve,
+                   switch_times, nfev, steps_t, steps_u, warn)
+
+
+def _finish(suspension, excitation, controller, models, positions, rig, run_name, t_eval, U, valve, switch_times,
+            nfev, steps_t, steps_u, warn) -> SwitchingResult:
+    """The result of a switching run from its states U (n, n_t) at ``t_eval``, the valve there, the
+    switch times and the states at the solver's steps (both engines)."""
+    model = models[0]
+    quarter = rig == "quarter"
     out = model.outputs(t_eval, U, excitation)
     # pipe flow with the valve actually open at each time, and its Reynolds and Mach numbers
     mdot = np.zeros(t_eval.size)
@@ -278,7 +294,8 @@ def simulate_switching(suspension: Suspension, excitation: Excitation, duration:
     res = SimulationResult(t=t_eval, states=U, success=True, message="ok", nfev=int(nfev), rig=rig,
                            name=run_name, atmospheric_pressure=suspension.gas.atmospheric_pressure,
                            state_names=list(model.state_names), **out)
-    z_steps = model.outputs(np.array(steps_t), np.array(steps_u).T, excitation)["z"]
+    z_steps = model.outputs(np.asarray(steps_t, float), np.asarray(steps_u, float).reshape(-1, U.shape[0]).T,
+                            excitation)["z"]
     res.validity = flow_notes + validity_notes(
         run_name, model.spring, np.concatenate([res.z, z_steps]), t=np.concatenate([t_eval, np.asarray(steps_t, float)]),
         **({"stop_force": res.signals["stop_force"]} if suspension.stops else {}),
@@ -289,3 +306,156 @@ def simulate_switching(suspension: Suspension, excitation: Excitation, duration:
     return SwitchingResult(result=res, valve=valve, positions=positions, switch_times=np.array(switch_times),
                            estimate_t=np.array(controller.log_t), estimate=np.array(controller.log_estimate),
                            notes=list(res.notes), validity=list(res.validity))
+
+
+def _engine(models, options: SolverOptions, t_eval) -> str:
+    """The marching engine of a switching run (:func:`airspring.solvers.simulate.engine_for` of
+    every valve position's model: compiled only when all are)."""
+    from .simulate import engine_for
+
+    engines = {engine_for(m.core, options, t_eval) for m in models}
+    return "compiled" if engines == {"compiled"} else "scipy"
+
+
+def _switch_compiled(models, excitation, duration, controller, pos, control_period, t_eval, options, max_step, lo,
+                     hi, u, quarter, bps):
+    """The switching run on the compiled engine: SUNDIALS CVODE (BDF) step by step over each
+    position's compiled right-hand side and Jacobian (:mod:`airspring.model.compiled`), with the
+    same control instants, restarts (at a switch, from the state there, and at the excitation's
+    breakpoints) and stroke-limit check (at every control instant and output time, which are
+    also the states the validity checks see) as the scipy loop above, and CVODE's tolerances tightened
+    as the compiled engine's march (:data:`~airspring.solvers.compiled_march.CVODE_TIGHTEN`).
+    Returns ``(U, valve, switch_times, nfev, steps_t, steps_u)``."""
+    from sksundae.cvode import CVODE
+
+    from ..model.compiled import CompiledModel
+    from .compiled_march import CVODE_TIGHTEN, pack_input
+
+    n = u.size
+    uses_rate = models[0].core.uses_input_rate
+    cms = [CompiledModel(m.core) for m in models]
+    X = pack_input(excitation, uses_rate)  # None: the input evaluated in Python
+    clip = [0.0, duration]  # the current segment, strictly inside (as the scipy loop's ex(t))
+    buf, tmp, Jbuf = np.empty(n), np.empty(n), np.zeros((n, n + 2))
+    steps_t, steps_u = [0.0], [u.copy()]
+
+    def inputs(t):
+        tt = min(max(t, clip[0]), clip[1])
+        return float(excitation(tt)), (excitation.rate(tt, clip[0], clip[1]) if uses_rate else 0.0)
+
+    def make(cm):
+        P, kern, kern_at = cm.P, cm.module.evaluate, cm.module.evaluate_at
+        if X is not None:
+            def rhs(t, yy, yp):
+                buf[:] = yy
+                kern_at(t, buf, X, P, yp, Jbuf, False)
+
+            def jac(t, yy, yp, JJ):
+                buf[:] = yy
+                kern_at(t, buf, X, P, tmp, Jbuf, True)
+                JJ[:, :] = Jbuf[:, :n]
+        else:
+            def rhs(t, yy, yp):
+                e, ed = inputs(t)
+                buf[:] = yy
+                kern(buf, e, ed, P, yp, Jbuf, False)
+
+            def jac(t, yy, yp, JJ):
+                e, ed = inputs(t)
+                buf[:] = yy
+                kern(buf, e, ed, P, tmp, Jbuf, True)
+                JJ[:, :] = Jbuf[:, :n]
+
+        atol = options.atol * models[0].scales() * CVODE_TIGHTEN
+        return CVODE(rhs, method="BDF", rtol=options.rtol * CVODE_TIGHTEN, atol=atol, jacfn=jac,
+                     max_step=max_step if math.isfinite(max_step) else 0.0, max_num_steps=10**7)
+
+    solvers: dict = {}
+    nfev = 0
+
+    def height(t, yy):
+        cm = cms[pos]
+        if X is not None:
+            return cm.module.height_at(t, yy.copy(), X, cm.P)
+        return cm.module.height(yy.copy(), inputs(t)[0], cm.P)
+    bounds = sorted({b for b in bps if 0.0 < b < duration} | {duration})
+
+    def start(t0, y0, p):
+        """(Re)start CVODE at t0 from y0 on position p, up to the next breakpoint."""
+        nonlocal nfev
+        for sv in solvers.values():
+            nfev += sv[1]
+            sv[1] = 0
+        t_bound = next((b for b in bounds if b > t0 + 1e-12), duration)
+        d = 1e-10 * max(t_bound - t0, 1e-9)
+        clip[0], clip[1] = t0 + d, t_bound - d
+        if X is not None:
+            X[1], X[2] = clip
+        if p not in solvers:
+            solvers[p] = [make(cms[p]), 0]
+        solvers[p][0].init_step(t0, np.asarray(y0, float).copy())
+        return solvers[p][0], t_bound
+
+    # the times to stop at, in order: outputs (before a control instant at the same time), control
+    # instants, the excitation's breakpoints
+    stops = [(float(te), 0) for te in t_eval]
+    k = 1
+    while k * control_period <= duration + 1e-12:
+        stops.append((k * control_period, 1))
+        k += 1
+    stops += [(b, 2) for b in bounds[:-1]]
+    stops.sort()
+    U = np.empty((n, t_eval.size))
+    valve = np.empty(t_eval.size, int)
+    switch_times = []
+    t_cur, y = 0.0, u.copy()
+    solver, t_bound = start(t_cur, y, pos)
+    i_out = 0
+    with np.errstate(all="ignore"):  # a failed trial step is the solver's to handle
+        for tk, kind in stops:
+            if tk > t_cur:
+                try:
+                    sol = solver.step(min(tk, t_bound), tstop=t_bound)
+                except (ValueError, ZeroDivisionError, FloatingPointError, RuntimeError) as exc:
+                    raise SimulationError(f"the solver failed at t in [{t_cur:.6g}, {tk:.6g}] s: {exc}") from None
+                solvers[pos][1] = int(sol.nfev)
+                yk = np.asarray(sol.y, float).reshape(-1)[-n:]
+                # the height checked at every stop (a control instant at least), as the scipy loop at its steps
+                z_k = height(tk, yk) if sol.success else math.nan
+                if not sol.success or not (lo < z_k < hi) or not math.isfinite(float(np.sum(yk))):
+                    z_k = height(t_cur, y) if math.isnan(z_k) else z_k
+                    if not lo < z_k < hi:
+                        raise SimulationError(f"spring height z = {z_k * 1e3:.2f} mm at t = {tk:.4g} s left the physical "
+                                              f"range of the spring laws [{lo * 1e3:.2f} mm, {hi * 1e3:.2f} mm]")
+                    raise SimulationError(f"the solver failed at t in [{t_cur:.6g}, {tk:.6g}] s: "
+                                          + (sol.message if not sol.success else "the solution became non-finite"))
+                y, t_cur = yk.copy(), tk
+                steps_t.append(tk)
+                steps_u.append(y)
+            if kind == 0:
+                U[:, i_out] = y
+                valve[i_out] = pos
+                i_out += 1
+            elif kind == 1:
+                cm = cms[pos]
+                if X is not None:  # the input in the kernel too (clamped to the segment as inputs())
+                    e = float(cm.module.excitation(tk, X)[0])
+                    cm.module.evaluate_at(tk, y.copy(), X, cm.P, tmp, Jbuf, False)
+                else:
+                    e, _ = inputs(tk)
+                    cm.module.evaluate(y.copy(), e, excitation.rate(tk) if uses_rate else 0.0, cm.P, tmp, Jbuf, False)
+                m = Measurement(t=tk, base_displacement=e, mass_displacement=float(y[0]), mass_velocity=float(y[1]),
+                                mass_acceleration=float(tmp[1]),
+                                relative_displacement=float(y[0] - (y[2] if quarter else e)))
+                new = int(controller.update(m))
+                if new != pos and tk < duration - 1e-12:  # (a decision at the run's end moves nothing)
+                    pos = new
+                    switch_times.append(tk)
+                    steps_t.append(tk)
+                    steps_u.append(y.copy())
+                    solver, t_bound = start(tk, y, pos)
+            elif tk >= t_bound - 1e-12 and tk < duration - 1e-12:  # a breakpoint: restart past it
+                solver, t_bound = start(tk, y, pos)
+    for sv in solvers.values():
+        nfev += sv[1]
+    return U, valve, switch_times, nfev, steps_t, steps_u
