@@ -306,6 +306,11 @@ def test_compiled_level_run_agrees_with_scipy():
     assert a.relevel_time == pytest.approx(b.relevel_time, abs=2e-3)
     for r in (a, b):
         assert abs(r.to_dict()["air_balance_error"]) <= 1e-9
+    # the base at rest is a constant input: evaluated in the kernel, no Python call per evaluation
+    from airspring.analysis.levelling import _Rest
+    from airspring.solvers.compiled_march import scalar_input
+
+    assert scalar_input(_Rest())[2] and float(_Rest()(3.0)) == 0.0 and _Rest().breakpoints(0.0, 60.0) == []
 
 
 def test_compiled_table_spring_step_agrees_with_scipy():
@@ -405,18 +410,18 @@ def test_plug_in_law_with_a_compiled_form_takes_the_fast_path():
 
 
 def test_compiled_excitation_matches_python():
-    """The kernel's excitation (a spline road, a sine, a ramped step) equals the Python one, input
+    """The kernel's excitation (a spline road, a sine, a ramped step, a bump) equals the Python one, input
     and rate, to 1e-12 at random times (inside and outside the road's duration); excitations
     without a compiled form stay in Python."""
     from airspring.model import assembly
-    from airspring.signals.excitation import Bump
+    from airspring.signals.excitation import Bump, Square
     from airspring.signals.road import RoadExcitation
     from airspring.solvers.compiled_march import pack_input
 
     rng = np.random.default_rng(7)
     cases = [RoadExcitation("C", 20.0, 1.0, seed=2, interpolation="quintic"),
              RoadExcitation("D", 15.0, 0.8, seed=5, interpolation="cubic"),
-             Sine(0.01, 3.0, 0.4), Step(0.01, 0.1, 0.05)]
+             Sine(0.01, 3.0, 0.4), Step(0.01, 0.1, 0.05), Bump(0.05, 0.5, 5.0, time=0.2)]
     for ex in cases:
         X = pack_input(ex)
         ts = np.concatenate([rng.uniform(-0.2, 1.2, 300), [0.0, 0.1, 0.15, 0.8, 1.0]])
@@ -428,7 +433,7 @@ def test_compiled_excitation_matches_python():
         X[3] = 0.0  # a model that does not use the rate
         assert all(assembly.excitation(t, X)[1] == 0.0 for t in ts[:20])
     assert pack_input(RoadExcitation("C", 20.0, 1.0)) is None  # linear interpolation: Python
-    assert pack_input(Bump(0.05, 0.5, 5.0)) is None
+    assert pack_input(Square(0.01, 1.0)) is None
     assert pack_input(Step(0.01)) is None  # ideal: a constant per segment
 
 
@@ -443,7 +448,8 @@ def test_compiled_sweeps_match_python():
     rng = np.random.default_rng(11)
     ss = SteppedSine(0.005, (0.5, 1.2, 3.0, 7.0), 1.5)
     cases = [(ss, (1.5, 3.0)), (ss, (4.5, 6.0)), (Chirp(0.005, 0.5, 7.0, 4.0), (0.0, 5.0)),
-             (Chirp(0.002, 1.0, 3.0, 2.0, method="linear"), (0.0, 3.0)), (RunUpDown(0.004, 0.5, 6.0, 1.0, 0.5), (0.0, 3.0))]
+             (Chirp(0.002, 1.0, 3.0, 2.0, method="linear"), (0.0, 3.0)),
+             (RunUpDown(0.004, 0.5, 6.0, 1.0, 0.5), (0.0, 3.0))]
     for ex, (lo, hi) in cases:
         X = pack_input(ex)
         d = 1e-10 * (hi - lo)

@@ -285,8 +285,8 @@ def level(suspension, load: float, duration: float = DEFAULT_DURATION, *, n_poin
     n_points : int, optional
         Output points (default 100 a second, at least 2001, at most 100001).
     options : SolverOptions, optional
-        The integrator's (default: Radau, rtol 1e-7; the air balance holds to rounding at any
-        tolerance).
+        The integrator's (default: rtol 1e-7 on the compiled engine, Radau on the scipy one; the
+        air balance holds to rounding at any tolerance).
     warn : bool
         Issue a :class:`ValidityWarning` for a run that ends outside the dead band, leaves the
         stroke (or hits a stop), or whose chambers' law misses their heat exchange at its frequency.

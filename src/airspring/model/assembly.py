@@ -392,18 +392,21 @@ def evaluate(u, e, ed, P, rates, J, want):
 
 #: Kinds of a packed excitation X (:func:`airspring.solvers.compiled_march.pack_input`).
 INPUT_CONSTANT, INPUT_RAMP, INPUT_SINE, INPUT_SPLINE = 0, 1, 2, 3
-#: The frequency sweeps of :mod:`airspring.signals.excitation` (:func:`pack_sweep`).
-INPUT_STEPPED, INPUT_CHIRP, INPUT_RUNUPDOWN = 4, 5, 6
+#: The frequency sweeps and the bump of :mod:`airspring.signals.excitation` (:func:`pack_signal`).
+INPUT_STEPPED, INPUT_CHIRP, INPUT_RUNUPDOWN, INPUT_BUMP = 4, 5, 6, 7
 
 
-def pack_sweep(ex, uses_rate: bool = True):
-    """A :class:`~airspring.signals.excitation.SteppedSine`, ``Chirp`` or ``RunUpDown`` (exact
-    classes) packed for :func:`excitation`, or None for any other excitation. Layout after
+def pack_signal(ex, uses_rate: bool = True):
+    """A :class:`~airspring.signals.excitation.SteppedSine`, ``Chirp``, ``RunUpDown`` or ``Bump``
+    (exact classes) packed for :func:`excitation`, or None for any other excitation. Layout after
     ``[kind, lo, hi, uses_rate]``: stepped ``[a, dwell, n, f_1..f_n, phase0_1..phase0_n]``;
-    chirp ``[a, f0, f1, T, linear, phi]``; run-up-down ``[a, f_min, f_max, ramp, hold]``."""
-    from airspring.signals.excitation import Chirp, RunUpDown, SteppedSine
+    chirp ``[a, f0, f1, T, linear, phi]``; run-up-down ``[a, f_min, f_max, ramp, hold]``; bump
+    ``[h, t0, L/V]``."""
+    from airspring.signals.excitation import Bump, Chirp, RunUpDown, SteppedSine
 
     head = [-math.inf, math.inf, 1.0 if uses_rate else 0.0]
+    if type(ex) is Bump:
+        return np.array([INPUT_BUMP] + head + [float(ex.height), float(ex.time), float(ex.duration)])
     if type(ex) is SteppedSine:
         f = np.asarray(ex.frequencies, float)
         body = [float(ex.amplitude), float(ex.dwell), float(f.size), *f, *np.asarray(ex._phase0, float)[:f.size]]
@@ -484,11 +487,20 @@ def excitation(t, X):
       ``e = h(x0 + v clip(t, 0, T)) - h0``, ``edot = v h'(x0 + v t)`` for ``0 <= t <= T``, else 0,
       h the piecewise polynomial on its interval (bisection, the end intervals extended);
     * 4-6, the sweeps (stepped sine, chirp, run-up-down): :func:`_sweep`, their rate a central
-      difference (step ``1e-6 max(1, |t|)`` s, kept inside the segment) as ``Excitation.rate``.
+      difference (step ``1e-6 max(1, |t|)`` s, kept inside the segment) as ``Excitation.rate``;
+    * 7, bump (height h, start t0, crossing time d = L/V): ``e = h/2 (1 - cos(2 pi u))``,
+      ``edot = pi h / d sin(2 pi u)``, ``u = (t - t0)/d``, for ``0 <= u <= 1``, else 0.
     """
     tt = min(max(t, X[1]), X[2])
     kind = int(X[0])
     rate = X[3] > 0.0
+    if kind == INPUT_BUMP:  # Bump: y = h/2 (1 - cos(2 pi u)), u = (t - t0) / (L/V) in [0, 1], else 0
+        h, t0, d = X[4], X[5], X[6]
+        u = (tt - t0) / d
+        if not 0.0 <= u <= 1.0:
+            return 0.0, 0.0
+        ed = math.pi * h / d * math.sin(2 * math.pi * u) if rate else 0.0
+        return 0.5 * h * (1.0 - math.cos(2 * math.pi * u)), ed
     if kind >= INPUT_STEPPED:  # a sweep; its rate as Excitation.rate: a central difference inside the segment
         e = _sweep(tt, X)
         if not rate:

@@ -50,7 +50,7 @@ def pack_input(ex, uses_rate: bool = True):
         return np.concatenate([[a.INPUT_SPLINE] + head[1:] + [float(ex.duration), float(ex.speed), float(prof.x[0]),
                                                               float(prof.height[0]), float(m), float(k)],
                                sp.breaks, sp.coeffs.T.ravel(), sp.slope_coeffs.T.ravel()]).astype(float)
-    return a.pack_sweep(ex, uses_rate)  # a stepped sine, chirp or run-up-down; else None
+    return a.pack_signal(ex, uses_rate)  # a stepped sine, chirp, run-up-down or bump; else None
 
 
 def scalar_input(ex):

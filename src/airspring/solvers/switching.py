@@ -13,7 +13,11 @@ Integration. One stiff solver (Radau) steps through the run; at every control in
 ``control_period``) the controller reads what a real controller could measure, interpolated from
 the solver's dense output, and picks the valve position. When the position changes, the solver is
 restarted at that instant from the interpolated state, so each stretch of constant valve position
-is integrated as a smooth problem.
+is integrated as a smooth problem. On the compiled engine (``SolverOptions(engine="auto")``, the
+default, where every position's model is on the compiled path,
+:func:`airspring.model.compiled.unsupported`) the solver is SUNDIALS CVODE over the positions'
+compiled right-hand sides, stepped from one control instant or output time to the next and
+restarted at a switch; ``engine="scipy"`` keeps scipy's Radau or BDF over the Python core.
 
 What the controller measures (:class:`~airspring.control.controllers.Measurement`): the input
 (base displacement; on the quarter car the road height under the tyre), the mass's (the body's)
@@ -125,7 +129,8 @@ def simulate_switching(suspension: Suspension, excitation: Excitation, duration:
     t_eval : array_like, optional
         Output times [s]; default ``n_points`` (or 200 per second) uniform points.
     options : SolverOptions
-        Tolerances and the method (Radau or BDF; LSODA is not offered here).
+        Tolerances, the engine and, on the scipy engine, the method (Radau or BDF; LSODA is not
+        offered here).
     warn : bool
         Issue :class:`~airspring.errors.ValidityWarning` (one a kind) when the run leaves laminar flow or the stroke
         (or hits a stop, or the tyre leaves the road).
@@ -425,8 +430,9 @@ def _switch_compiled(models, excitation, duration, controller, pos, control_peri
                 if not sol.success or not (lo < z_k < hi) or not math.isfinite(float(np.sum(yk))):
                     z_k = height(t_cur, y) if math.isnan(z_k) else z_k
                     if not lo < z_k < hi:
-                        raise SimulationError(f"spring height z = {z_k * 1e3:.2f} mm at t = {tk:.4g} s left the physical "
-                                              f"range of the spring laws [{lo * 1e3:.2f} mm, {hi * 1e3:.2f} mm]")
+                        raise SimulationError(f"spring height z = {z_k * 1e3:.2f} mm at t = {tk:.4g} s left the "
+                                              f"physical range of the spring laws [{lo * 1e3:.2f} mm, "
+                                              f"{hi * 1e3:.2f} mm]")
                     raise SimulationError(f"the solver failed at t in [{t_cur:.6g}, {tk:.6g}] s: "
                                           + (sol.message if not sol.success else "the solution became non-finite"))
                 y, t_cur = yk.copy(), tk
