@@ -518,3 +518,32 @@ def test_compiled_switching_run_agrees_with_scipy():
     nm = NonlinearModel(s.with_pipe(below), "mass")
     assert _engine([nm], SolverOptions(), np.linspace(0, 1, 3)) == "compiled"
     assert _engine([nm], SolverOptions(engine="scipy"), np.linspace(0, 1, 3)) == "scipy"
+
+
+def test_compiled_switching_run_out_of_the_stroke_says_so_as_scipy():
+    """A 60 mm chirp drives the spring past its stroke: both engines stop with the same error at
+    the same control instant."""
+    from airspring.control.controllers import KnownFrequency
+    from airspring.signals.excitation import Chirp
+    from airspring.solvers.switching import simulate_switching, strategy_pipes
+
+    s = load_config("nieto2008")
+    below, above = strategy_pipes(s)
+    times = []
+    for eng in ("compiled", "scipy"):
+        with pytest.raises(SimulationError, match=r"left the physical range") as err:
+            simulate_switching(s, Chirp(0.06, 1.0, 4.0, 3.0), 3.0, KnownFrequency(2.6, below, above),
+                               options=SolverOptions(engine=eng), warn=False)
+        times.append(float(str(err.value).split(" at t = ")[1].split(" s")[0]))
+    assert times[0] == pytest.approx(times[1], abs=0.01)
+
+
+def test_compiled_switching_keeps_the_order_of_the_output_times():
+    from airspring.control.controllers import FixedValve
+    from airspring.solvers.switching import simulate_switching
+
+    s = load_config("nieto2008")
+    t = np.array([0.3, 0.1, 0.2, 0.0])
+    a = simulate_switching(s, Sine(0.005, 2.0), 0.3, FixedValve(s.pipes[0].name), t_eval=t, warn=False)
+    b = simulate_switching(s, Sine(0.005, 2.0), 0.3, FixedValve(s.pipes[0].name), t_eval=np.sort(t), warn=False)
+    assert np.allclose(a.result.states[:, [3, 1, 2, 0]], b.result.states, rtol=1e-12, atol=0)

@@ -403,21 +403,20 @@ def _switch_compiled(models, excitation, duration, controller, pos, control_peri
 
     # the times to stop at, in order: outputs (before a control instant at the same time), control
     # instants, the excitation's breakpoints
-    stops = [(float(te), 0) for te in t_eval]
+    stops = [(float(te), 0, i) for i, te in enumerate(t_eval)]
     k = 1
     while k * control_period <= duration + 1e-12:
-        stops.append((k * control_period, 1))
+        stops.append((k * control_period, 1, 0))
         k += 1
-    stops += [(b, 2) for b in bounds[:-1]]
+    stops += [(b, 2, 0) for b in bounds[:-1]]
     stops.sort()
     U = np.empty((n, t_eval.size))
     valve = np.empty(t_eval.size, int)
     switch_times = []
     t_cur, y = 0.0, u.copy()
     solver, t_bound = start(t_cur, y, pos)
-    i_out = 0
     with np.errstate(all="ignore"):  # a failed trial step is the solver's to handle
-        for tk, kind in stops:
+        for tk, kind, i_out in stops:
             if tk > t_cur:
                 try:
                     sol = solver.step(min(tk, t_bound), tstop=t_bound)
@@ -441,7 +440,6 @@ def _switch_compiled(models, excitation, duration, controller, pos, control_peri
             if kind == 0:
                 U[:, i_out] = y
                 valve[i_out] = pos
-                i_out += 1
             elif kind == 1:
                 cm = cms[pos]
                 if X is not None:  # the input in the kernel too (clamped to the segment as inputs())
