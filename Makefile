@@ -3,7 +3,7 @@ VENV   ?= .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 
-.PHONY: demo test acceptance bench clean
+.PHONY: demo test acceptance bench docs clean
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -23,8 +23,18 @@ test: $(STAMP)
 acceptance: $(STAMP)
 	$(BIN)/python -m pytest -n 2 -q -m acceptance
 
+# the documentation (docs/, Sphinx + MyST): warnings are errors; open docs/_build/html/index.html
+DOCS_STAMP := $(VENV)/.installed-docs
+
+$(DOCS_STAMP): $(STAMP) pyproject.toml
+	$(BIN)/python -m pip install --quiet -e ".[test,docs]"
+	touch $(DOCS_STAMP)
+
+docs: $(DOCS_STAMP)
+	MPLBACKEND=Agg $(BIN)/python -m sphinx -W --keep-going -q -b html docs docs/_build/html
+
 clean:
-	rm -rf $(VENV) out build src/*.egg-info
+	rm -rf $(VENV) out build src/*.egg-info docs/_build docs/api/generated docs/api/modules.rst
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/bench.py

@@ -1,19 +1,23 @@
 """airspring: modelling, analysis and design of pneumatic suspensions.
 
-An air spring, an auxiliary reservoir and the pipe that connects them, carrying a sprung mass or
-driven on a test rig, after Nieto et al., J. Sound Vib. 313 (2008) 290-307.
+An air spring, an auxiliary reservoir and the pipes that connect them, carrying a sprung mass or a
+quarter car, or driven on a test rig, after Nieto et al., J. Sound Vib. 313 (2008) 290-307.
 
-Rooms: the physics of the air (:mod:`.physics`); components assembled into a :class:`Suspension`
-and the linear model, eqs. 21-40 (:mod:`.model`); the nonlinear engines, eq. 20 corrected
-(:mod:`.solvers`); excitations, roads and comfort (:mod:`.signals`); valve controllers
-(:mod:`.control`); analyses returning result objects (:mod:`.analysis`); design, sweeps and
-identification (:mod:`.design`, :mod:`.sweep`, :mod:`.identification`); files (:mod:`.io`); the
-paper (:mod:`.paper`); the command line at the edge (:mod:`.cli`).
+Rooms: the physics of the air, its flow and chamber laws and their registries (:mod:`.physics`);
+components assembled into a :class:`Suspension`, the rigs, the one model core and the linear
+models, eqs. 21-40 (:mod:`.model`); the nonlinear engines, eq. 20 corrected (:mod:`.solvers`);
+excitations, roads and comfort (:mod:`.signals`); valve controllers (:mod:`.control`); analyses
+returning result objects (:mod:`.analysis`); design (:mod:`.design`), sweeps (:mod:`.sweep`),
+characterization and identification (:mod:`.identification`), fitting to measured records
+(:mod:`.fit`); files (:mod:`.io`); figures (:mod:`.plotting`); the paper (:mod:`.paper`); the design
+explorer in the browser (:mod:`.explore`); the command line at the edge (:mod:`.cli`). Beside
+them: units at the edge (:mod:`.units`), the checks and limits of every value (:mod:`.checks`),
+errors and warnings (:mod:`.errors`), worker processes (:mod:`.parallel`) and the lazy re-exports
+(:mod:`.lazy`); ``python -m airspring`` is the command line.
 All numbers are SI floats; units are parsed only at the edge (:func:`load_config`, the CLI).
 
 The public names below are imported lazily (PEP 562): ``import airspring`` is cheap and loads
-neither scipy nor matplotlib; ``airspring.X`` or ``from airspring import X`` imports X's module.
-"""
+neither scipy nor matplotlib; ``airspring.X`` or ``from airspring import X`` imports X's module."""
 
 __version__ = "0.1.0"
 

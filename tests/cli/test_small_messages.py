@@ -55,7 +55,8 @@ def test_theory_citations_resolve():
     theory = (ROOT / "docs" / "theory.md").read_text()
     sections = {int(n) for n in re.findall(r"^## (\d+)\. ", theory, re.M)}
     assert sections == set(range(1, 12))
-    texts = [p.read_text() for p in [ROOT / "README.md", *(ROOT / "src").rglob("*.py"), *(ROOT / "src").rglob("*.toml")]]
+    texts = [p.read_text() for p in [ROOT / "README.md", *(ROOT / "docs").rglob("*.md"), *(ROOT / "src").rglob("*.py"),
+                                   *(ROOT / "src").rglob("*.toml")]]
     assert not any("MODEL_NOTES" in t for t in texts)  # the repository does not hold it
     cited = set()
     for t in texts:

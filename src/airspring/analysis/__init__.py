@@ -1,21 +1,25 @@
-"""Analyses of a suspension, each returning a result object with ``.plot()``, ``.to_csv()`` and
-``.to_dict()``.
+"""Analyses of a suspension, each returning a result object (arrays per pipe, the linear model for
+comparison, validity notes; ``.to_dict()``, and ``.plot()`` and ``.to_csv()`` where the result has
+a figure and a table).
 
 * :func:`dynamic_stiffness` -- stiffness rig, modulus and phase, linear (eq. 24) or nonlinear;
-* :func:`transmissibility` -- mass rig, X/Y, linear (eq. 30) or nonlinear;
+* :func:`transmissibility` -- mass rig or quarter car, X/Y, linear (eq. 30) or nonlinear;
 * :func:`carding` -- the steady-state force-height loop, energy per cycle, loss angle;
 * :func:`step_response` -- mass rig step, f_n and damping by logarithmic decrement;
 * :func:`bump_response` -- a (1 - cos) bump of the base or road crossed at a speed;
 * :func:`load_range` -- the linear suspension across a range of sprung masses at the levelling
   valve's static solution (same height): f_n, damping ratio, transmissibility against load.
 
-A suspension with several pipes is analysed pipe by pipe; results hold one row per pipe. The
-evaluation of the switching strategy against its oracle and the passive pipes lives in
-:mod:`.strategy` (not re-exported here); :mod:`.common` holds the helpers the analyses share.
+Modules: :mod:`.frequency` (dynamic stiffness and transmissibility), :mod:`.carding`,
+:mod:`.step` (step and bump responses), :mod:`.load` (the load range), :mod:`.conductance` (the
+equivalent linearization at an amplitude and a pipe's equivalent conductance), :mod:`.levelling`
+(a load step and the levelling valve re-levelling, ``airspring level``), :mod:`.quarter_car` (the
+quarter car's road runs and linear responses), :mod:`.strategy` (the switching strategy against
+its oracle and the passive pipes; not re-exported here) and :mod:`.common` (the helpers the analyses
+share). A suspension with several pipes is analysed pipe by pipe; results hold one row per pipe.
 
 The re-exports are lazy (PEP 562): ``from airspring import analysis`` imports no analysis module;
-``analysis.X`` imports the one that defines X (a command loads only what it uses).
-"""
+``analysis.X`` imports the one that defines X (a command loads only what it uses)."""
 
 from ..lazy import lazy_exports
 

@@ -1,3 +1,4 @@
 """Controllers of the switching valve (:mod:`.controllers`): what a controller measures, the
 paper's known-frequency rule, the zero-crossing frequency estimator and the PSD rule for
-broadband input. The simulation that runs them is :mod:`airspring.solvers.switching`."""
+broadband input; :mod:`.names` holds the names of the excitation kinds and controllers, importable
+without the engines. The simulation that runs them is :mod:`airspring.solvers.switching`."""

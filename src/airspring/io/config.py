@@ -7,7 +7,7 @@ raise :class:`~airspring.errors.ConfigError` naming the key, the value and what 
 The spring is the user's hardware and has no default: ``spring.height``, ``spring.volume`` and
 ``spring.area_slope`` (or a ``spring.characterization`` CSV) must be given, and a spring without
 ``min_height``/``max_height`` has no stroke limits (a characterization: its measured range). The
-paper's rig is the preset ``nieto2008`` (``airspring show-preset nieto2008``), not a default.
+paper's rig is the preset ``nieto2008`` (``airspring presets show nieto2008``), not a default.
 
 Of ``load.mass``, ``load.pressure`` and ``spring.area`` any two fix the third through
 ``p_g A_s = M g``; three that disagree by more than 0.5 % are an error. Without ``load.mass`` (the

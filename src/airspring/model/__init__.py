@@ -1,4 +1,16 @@
-"""The suspension model: the components (air spring with its A_s(z), V_s(z) laws or a measured
-table, reservoir, pipes, load; :mod:`.components`), their assembly into a :class:`Suspension`
-(:mod:`.suspension`) and the linear model of Nieto et al. (2008), eqs. 21-40, with stiffness
-terms, modes and the transition frequency (:mod:`.linear`)."""
+"""The suspension model.
+
+* Components and their assembly: the air spring with its A_s(z), V_s(z) laws or a measured table,
+  reservoir, pipes, load (:mod:`.components`); the vehicle parts, wheel, damper, stops and
+  levelling valve (:mod:`.vehicle`); the :class:`Suspension` and its static operating point
+  (:mod:`.suspension`).
+* The one model core (:mod:`.core`): a vectorised right-hand side with its analytic Jacobian,
+  assembled from the rigs (:mod:`.rigs`: mass rig, stiffness rig, quarter car), the spring's
+  geometry (:mod:`.geometry`), the chambers' and connections' laws, the force elements beside the
+  spring (:mod:`.force_elements`: damper, stops) and the levelling valve (:mod:`.levelling`); its
+  compiled form for the time-marching engine (:mod:`.compiled`, assembled in :mod:`.assembly`).
+* The linear models: the paper's closed forms, eqs. 21-40 (:mod:`.linear`), what they share with
+  the general model (:mod:`.ratios`: theta, the undamped frequencies, the transition point), the
+  linearization of the core for any laws (:mod:`.linearize`, with the closed forms' interface in
+  :mod:`.linear_general`) and the linear quarter car (:mod:`.linear_quarter_car`).
+* Where a run leaves the model's validity: pipe-flow regime, thermal regime, stroke (:mod:`.validity`)."""

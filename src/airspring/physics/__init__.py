@@ -1,10 +1,12 @@
-"""The physics of the air: the gas and its polytropic chamber law (:mod:`.gas`) and the flow
-through the pipe between spring and reservoir, laminar Poiseuille restriction with its Reynolds
-and Mach checks (:mod:`.flow`), the ISO 6358 orifice (:mod:`.orifice`). Pure functions and small
-value objects, no model assembly.
+"""The physics of the air: the gas, its viscosity and the name of its chamber law (:mod:`.gas`);
+the chamber laws, a chamber's pressure from its states (:mod:`.chambers`: isothermal, polytropic,
+adiabatic, heat transfer); the flow laws through a connection (:mod:`.flow`: ``nieto2008``,
+``laminar``, ``pipe`` and the air column's inertance), the numerics of compressible pipe flow
+(:mod:`.pipe_flow`) and the ISO 6358 orifice (:mod:`.orifice`); the registries of named laws
+(:mod:`.registry`) and the built-in laws' compiled kernels (:mod:`.kernels`). Pure functions and
+small value objects, no model assembly.
 
 The built-in law modules are imported here, so that their laws are in the registries whenever
-any part of :mod:`airspring.physics` is (a config naming ``law = "orifice"`` finds it).
-"""
+any part of :mod:`airspring.physics` is (a config naming ``law = "orifice"`` finds it)."""
 
 from . import orifice  # noqa: F401  (registers the "orifice" flow law)

@@ -1,7 +1,9 @@
 """Figures of the result objects (matplotlib, no pyplot state), a module per kind of figure: the
-common ones in :mod:`.common`, the design chart in :mod:`.design`, the load range's in :mod:`.load`, the strategy's in
-:mod:`.strategy`. Their functions are re-exported here, so ``from airspring import plotting;
-plotting.save(...)`` keeps working.
+common ones in :mod:`.common`, a spring's characterization in :mod:`.characterization`, the design
+chart in :mod:`.design`, the quarter car's trade-off in :mod:`.tradeoff`, the load range's in
+:mod:`.load`, the level run's in :mod:`.levelling`, the strategy's in :mod:`.strategy` and a
+sweep's design charts in :mod:`.sweep`. Their functions are re-exported here, so ``from airspring
+import plotting; plotting.save(...)`` keeps working.
 
 The re-exports are lazy (PEP 562): ``from airspring import plotting`` loads no matplotlib; the first
 ``plotting.X`` imports the module that defines X."""

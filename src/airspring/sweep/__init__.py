@@ -1,7 +1,8 @@
 """Parameter sweeps from a TOML spec, run serially or on Dask, resumable, written as NetCDF, and
 design charts of their results. The spec is read in :mod:`.spec`; :mod:`.variables` names the
 results of a variant, :mod:`.chunk` computes them, :mod:`.store` keeps finished chunks on disk,
-:mod:`.cluster` provides the Dask client, :mod:`.assemble` builds the Dataset and :mod:`.run` drives
+:mod:`.cluster` provides the Dask client (its workers die with their parent through the plugin
+of :mod:`.worker_plugin`), :mod:`.assemble` builds the Dataset and :mod:`.run` drives
 it all (:func:`run_sweep`). The chart is :func:`airspring.plotting.sweep.design_chart`, re-exported
 here lazily (importing this package loads no matplotlib). The public names are re-exported here."""
 

@@ -296,7 +296,11 @@ class StrategyResult:
         title : str, optional
             Figure title (default: the excitation kind).
 
-        Returns ``(fig, axes)`` (axes: displacement, deflection, valve, transmissibility)."""
+        Returns
+        -------
+        fig, axes
+            The figure and its axes (displacement, deflection, valve, transmissibility).
+        """
         from ...plotting.strategy import plot_strategy
 
         return plot_strategy(self, path, title=title)
