@@ -125,7 +125,7 @@ def preset_suspension(result: IdentificationResult, rig: str) -> Suspension:
 _PRESET_HEAD = """\
 Nieto et al. (2008), J. Sound Vib. 313, 290-307: the paper's rig.
 IDENTIFIED, NOT MEASURED. The paper's measured A_s(z), V_s(z) are lost and its C_r labels
-(1e-8 ... 1e-5) cannot reproduce its Table 1 (see docs/theory.md section 7 and the README). Fixed by the
+(1e-8 ... 1e-5) cannot reproduce its Table 1 (see docs/theory.md section 7 and docs/guide/reproduce.md). Fixed by the
 text: M = 120 kg at 1 bar gauge (A_s(z0) = M g / p_g), V_r = 2 L, z0 = 130 mm, isothermal,
 volume_slope = A_s(z0), the characterized stroke 90-175 mm. Identified by
 airspring.paper.identify_rig() so that the linear model gives Table 1: f_n = 2.26 Hz, xi = 0.102

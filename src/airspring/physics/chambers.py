@@ -3,7 +3,7 @@
 A chamber (the spring's bellows, the reservoir) holds air of mass ``m`` in a volume ``V``; its
 chamber law gives the absolute pressure and its derivatives. The paper's chamber is isothermal
 (Nieto et al. 2008, eq. 10): ``P = m R T / V``. The polytropic law generalizes it (docs/theory.md section 5,
-with the deviation the README explains): ``P = P0 (rho / rho0)^n``, ``rho = m / V``. Each law is
+with the deviation docs/guide/reproduce.md explains): ``P = P0 (rho / rho0)^n``, ``rho = m / V``. Each law is
 one class in :data:`CHAMBER_LAWS`, chosen by ``[gas] thermal``; a user registers their own with
 :func:`register_chamber_law`. ``adiabatic`` is the polytropic law with ``n = gamma``;
 ``heat_transfer`` (:class:`HeatTransfer`) adds each chamber's entropy as a state
@@ -180,7 +180,7 @@ class Polytropic(ChamberLaw):
     Its time derivative ``dP/dt = n P (mdot_in / m - (dV/dt) / V)`` equals docs/theory.md section 5's chamber
     law ``n (R T mdot_in - P dV/dt) / V`` at the static state, so both linearize to the same
     K_VS, K_VSR and W; unlike that law it is a function of the state, so air is conserved exactly
-    and periodic steady states exist for every n (README, "where it departs").
+    and periodic steady states exist for every n (docs/guide/reproduce.md, "where it departs").
 
     Parameters
     ----------

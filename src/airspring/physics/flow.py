@@ -102,7 +102,7 @@ class FlowLaw(Law):
     are analytic: the model's Jacobian is assembled from them.
 
     Subclass it, declare :attr:`parameters` (the keys a config's ``[pipe]`` table may give, with
-    their units) and register it with :func:`register_flow_law`; see the README's "adding a law".
+    their units) and register it with :func:`register_flow_law`; see docs/developer/adding-a-law.md.
     """
 
     kind = "flow law"
