@@ -42,7 +42,7 @@ _LAZY = {
     "run_sweep": ".sweep.run",
     "simulate_batch": ".solvers.simulate",
     "HarmonicOptions": ".solvers.harmonic",
-    **dict.fromkeys(("FlowLaw", "register_flow_law", "flow_law", "FLOW_LAWS"), ".physics.flow"),
+    **dict.fromkeys(("FlowLaw", "FlowEval", "StateEval", "register_flow_law", "flow_law", "FLOW_LAWS"), ".physics.flow"),
     **dict.fromkeys(("ChamberLaw", "register_chamber_law", "chamber_law", "CHAMBER_LAWS"), ".physics.chambers"),
     "Param": ".physics.registry",
     **dict.fromkeys(("Model", "StateLayout"), ".model.core"),
@@ -64,7 +64,7 @@ __all__ = [
     "identify", "ModalTarget", "Unknown", "IdentificationResult",
     "run_sweep", "load_spec", "design_chart", "simulate_batch", "HarmonicOptions",
     "load_design_spec", "DesignResult",
-    "FlowLaw", "ChamberLaw", "Param", "register_flow_law", "register_chamber_law", "flow_law", "chamber_law",
+    "FlowLaw", "FlowEval", "StateEval", "ChamberLaw", "Param", "register_flow_law", "register_chamber_law", "flow_law", "chamber_law",
     "FLOW_LAWS", "CHAMBER_LAWS", "Model", "StateLayout", "linearize", "LinearSystem",
     "AirspringError", "InputError", "ConfigError", "SimulationError", "ValidityWarning",
 ]

@@ -80,7 +80,7 @@ def test_choked_rate_equals_isothermal_choking_closed_form():
     G = brentq(residual, 1.0, p1 / math.sqrt(RT) * 0.999, xtol=1e-14, rtol=1e-14)
     m_star = G * A
     for p2 in (1.01e5, 0.5e5):
-        m, d_up, d_dn, _ = law.mass_flow(p1, p2)
+        m, d_up, d_dn, _, _ = law.mass_flow(p1, p2)
         assert m == pytest.approx(m_star, rel=1e-9)
         assert d_dn == 0.0
     p2_star = G * math.sqrt(RT)

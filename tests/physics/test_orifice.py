@@ -50,7 +50,7 @@ def test_equals_iso_6358_outside_the_laminar_band(r, b, m):
 
 def test_choked_flow_is_the_sonic_conductance_at_the_reference_state():
     # 2.5 dm^3/(s bar) at 6 bar, choked, at the reference temperature: 2.5e-8 * 1.185 * 6e5 kg/s
-    mdot, d_up, d_dn, _ = _law().mass_flow(6.0e5, 1.0e5)
+    mdot, d_up, d_dn, _, _ = _law().mass_flow(6.0e5, 1.0e5)
     assert mdot == pytest.approx(0.017775, rel=1e-12)
     assert d_dn == 0.0 and d_up == pytest.approx(C * RHO0, rel=1e-12)
 
@@ -78,7 +78,7 @@ def test_derivatives_by_finite_differences(r, sign):
 def test_smooth_through_equal_pressures():
     law, P = _law(), 4.0e5
     dp = np.linspace(-3 * LAMINAR_BAND * P, 3 * LAMINAR_BAND * P, 2001)
-    mdot, d_up, d_dn, _ = law.mass_flow(P + 0.5 * dp, P - 0.5 * dp)
+    mdot, d_up, d_dn, _, _ = law.mass_flow(P + 0.5 * dp, P - 0.5 * dp)
     assert mdot[1000] == 0.0 and np.all(np.diff(mdot) > 0)           # zero, increasing
     assert np.allclose(mdot, -mdot[::-1], rtol=1e-12, atol=0)       # odd: both directions alike
     slope = 0.5 * (d_up - d_dn)                                      # d mdot / d dp

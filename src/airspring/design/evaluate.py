@@ -44,13 +44,11 @@ LIMIT_RTOL = 1e-9
 
 def paper_laws(spec: DesignSpec) -> bool:
     """Whether the spec's laws are the paper's (eq. 13 flow in every pipe of the catalogue; an
-    isothermal or polytropic gas): the closed forms are then the paper's own."""
+    isothermal or polytropic gas), as the laws declare it (their ``paper_law``): the closed forms
+    are then the paper's own."""
     from ..physics.chambers import chamber_law
-    from ..physics.flow import flow_law
 
-    gas = spec.base.gas
-    return (chamber_law(gas.thermal) in (chamber_law("isothermal"), chamber_law("polytropic"))
-            and all(flow_law(p.law) is flow_law("nieto2008") for p in spec.pipes))
+    return chamber_law(spec.base.gas.thermal).paper_law and all(p.flow_law_class().paper_law for p in spec.pipes)
 
 
 def closed_forms(spec: DesignSpec) -> bool:
@@ -61,6 +59,8 @@ def closed_forms(spec: DesignSpec) -> bool:
     base = spec.base
     # the chamber law alone: the closed spring (a valve into the reservoir would need one)
     if not closed_forms_apply(Suspension(spring=base.spring, gas=base.gas, load=base.load)):
+        return False
+    if not all(p.flow_law_class().linear_conductance for p in spec.pipes):
         return False
     try:
         for p in spec.pipes:

@@ -429,28 +429,25 @@ class Model:
                 if jacobian:
                     gw = _comb((dw, gP[a]), (-dw, gP[b]))
                     gTc = _comb((w, gT[a]), (1.0 - w, gT[b]), (T[a] - T[b], gw))
-            if hot:
-                mdot, d_up, d_dn, d_q, d_T = law.mass_flow(P[a], P[b], q, T=Tc)
-            else:
-                mdot, d_up, d_dn, d_q = law.mass_flow(P[a], P[b], q)
-            mdot = o * mdot
+            flow = law.mass_flow(P[a], P[b], q, Tc if hot else None)  # a FlowEval
+            mdot = o * flow.mdot
             if k == 0:
                 mdot0 = mdot
             rates[L.chamber_mass[a]] = rates[L.chamber_mass[a]] - mdot
             rates[L.chamber_mass[b]] = rates[L.chamber_mass[b]] + mdot
             if law.state_names:
-                if hot:
-                    r, r_up, r_dn, r_q, r_T = law.state_rates(P[a], P[b], q, T=Tc)
-                else:
-                    r, r_up, r_dn, r_q = law.state_rates(P[a], P[b], q)
+                st = law.state_rates(P[a], P[b], q, Tc if hot else None)  # a StateEval
+                st_hot = hot and st.d_T is not None
                 for c, j in enumerate(ks):
-                    rates[j] = r[c]
+                    rates[j] = st.rate[c]
                     if jacobian:
-                        grads[j] = _comb((r_up[c], gP[a]), (r_dn[c], gP[b]), *(((r_T[c], gTc),) if hot else ()))
-                        _add(grads[j], zip(ks, r_q[c]))
+                        grads[j] = _comb((st.d_up[c], gP[a]), (st.d_down[c], gP[b]),
+                                         *(((st.d_T[c], gTc),) if st_hot else ()))
+                        _add(grads[j], zip(ks, st.d_q[c]))
             if jacobian:
-                gm = _comb((o * d_up, gP[a]), (o * d_dn, gP[b]), *(((o * d_T, gTc),) if hot else ()))
-                _add(gm, ((j, o * c) for j, c in zip(ks, d_q or ())))
+                hot_T = hot and flow.d_T is not None
+                gm = _comb((o * flow.d_up, gP[a]), (o * flow.d_down, gP[b]), *(((o * flow.d_T, gTc),) if hot_T else ()))
+                _add(gm, ((j, o * c) for j, c in zip(ks, flow.d_q)))
                 gdm[a] = _comb((1.0, gdm[a]), (-1.0, gm))
                 gdm[b] = _comb((1.0, gdm[b]), (1.0, gm))
             if thermal:  # m T ds/dt: a gets mdot (h_a - h_c), b gets mdot (h_c - h_b), h = c_p T

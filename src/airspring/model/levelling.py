@@ -44,6 +44,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import InputError
+from ..physics.flow import FlowEval
 from ..physics.orifice import OrificeFlow
 
 __all__ = ["LevellingValve", "DEAD_TIME_STAGES", "OPENING_WIDTH", "opening"]
@@ -184,8 +185,10 @@ class LevellingValve:
         o_f, do_f = opening((-hs - self.dead_band) / self.width)
         o_e, do_e = opening((hs - self.dead_band) / self.width)
         # a closed valve (o = 0, and then do/dh = 0) passes nothing: its law is not evaluated
-        mf, _, mf_dn, _ = self.fill.mass_flow(self.p_supply, Pc) if _open(o_f) else (0.0, 0.0, 0.0, ())
-        me, me_up, _, _ = self.exhaust.mass_flow(Pc, self.p_atm) if _open(o_e) else (0.0, 0.0, 0.0, ())
+        closed = FlowEval(0.0, 0.0, 0.0)
+        fill = self.fill.mass_flow(self.p_supply, Pc) if _open(o_f) else closed
+        exhaust = self.exhaust.mass_flow(Pc, self.p_atm) if _open(o_e) else closed
+        mf, mf_dn, me, me_up = fill.mdot, fill.d_down, exhaust.mdot, exhaust.d_up
         qf, qe = o_f * mf, o_e * me
         im = chamber_mass[c]
         rates[im] = rates[im] + qf - qe

@@ -139,11 +139,14 @@ def _law_constants(suspension: Suspension, P: float) -> tuple[float, float]:
     if pipe is None:
         return n, 0.0
     flaw = pipe.flow_law_class()
+    if not flaw.linear_conductance:
+        raise _NoClosedForm(f"flow law {flaw.name!r} of pipe {pipe.name!r} declares no linear conductance: the "
+                            "closed forms of eqs. 21-40 do not apply; use airspring.linearize")
     if flaw.state_names:
         raise _NoClosedForm(f"flow law {flaw.name!r} of pipe {pipe.name!r} has states "
                             f"({', '.join(flaw.state_names)}): the closed forms of eqs. 21-40 do not apply; "
                             "use airspring.linearize")
-    _, G, _, _ = flaw.from_pipe(pipe, gas).mass_flow(P, P, ())
+    G = flaw.from_pipe(pipe, gas).mass_flow(P, P, ()).d_up
     Vr = suspension.reservoir.volume
     dPr_dm = claw.pressure(claw.mass(P, Vr), Vr)[1]
     return n, float(dPr_dm * G)
@@ -189,13 +192,13 @@ def conductance_response(pipe, gas, pressure: float, s=0.0, *, symmetric: bool =
     law = pipe.flow_law_class().from_pipe(pipe, gas)
     P = float(pressure)
     q = tuple(float(v) for v in np.ravel(law.initial_state(P, P)))
-    _, d_up, d_dn, d_q = law.mass_flow(P, P, q)[:4]
+    _, d_up, d_dn, d_q, _ = law.mass_flow(P, P, q)
     s = np.asarray(s, complex)
     G = np.full(s.shape, complex(float(d_up)))
     ok = math.isclose(float(d_dn), -float(d_up), rel_tol=1e-9, abs_tol=1e-300)
     if law.state_names:
         nq = len(law.state_names)
-        _, r_up, r_dn, r_q = law.state_rates(P, P, q)[:4]
+        _, r_up, r_dn, r_q, _ = law.state_rates(P, P, q)
         r_up, r_dn = np.asarray(r_up, float).reshape(nq), np.asarray(r_dn, float).reshape(nq)
         r_q, d_q = np.asarray(r_q, float).reshape(nq, nq), np.asarray(d_q, float).reshape(nq)
         ok = ok and bool(np.allclose(r_dn, -r_up, rtol=1e-9, atol=0.0))

@@ -7,12 +7,16 @@ checks the spring height against its stroke.
 Every run also has a :class:`Regime` (:func:`regime`): the peak Reynolds and Mach numbers of the
 pipe flow, the time fraction choked (a pipe: isothermal choking, Ma >= 1/sqrt(gamma); an
 orifice: P_down/P_up <= b), and the pipe's Helmholtz frequency against the excitation band. When
-a law's assumption fails, the note says which law to use: ``Re 1.1e4 > 2300`` on a laminar law
-(``nieto2008``, ``laminar``): ``use law = "pipe"``; the air column resonating inside the band on a
-law without inertance: ``set inertance = true``; chambers whose thermal time constant tau puts
-``w tau`` above 1 inside the band while their law is isothermal (or below 1 while it is
-adiabatic): ``use thermal = "heat_transfer"`` (or ``"adiabatic"``). A law that models the regime (``pipe``: all
-Reynolds numbers and choking; ``orifice``: choking) raises no note for it; its regime is reported.
+a law's assumption fails, the note says which law to use. Each law declares what it assumes and
+what to advise (:attr:`FlowLaw.assumptions <airspring.physics.flow.FlowLaw.assumptions>`,
+``advice``, ``helmholtz_advice``, ``inertance_of``, ``choked_fraction``;
+:attr:`ChamberLaw.omega_tau_range <airspring.physics.chambers.ChamberLaw.omega_tau_range>`,
+``thermal_advice``, ``fast_index``, ``models_heat_exchange``), and this module loops over those
+declarations, naming no law: ``Re 1.1e4 > 2300`` on a laminar law: ``use law = "pipe"``; the air
+column resonating inside the band on a law without inertance: ``set inertance = true``; chambers
+whose thermal time constant tau puts ``w tau`` outside their law's range inside the band:
+``use thermal = "heat_transfer"``. A law that models the regime raises no note for it; its
+regime is reported.
 
 A linear result of a pipe whose flow law's conductance depends on the amplitude (``pipe``,
 ``orifice``: :attr:`~airspring.physics.flow.FlowLaw.amplitude_dependent`) carries a
@@ -35,7 +39,8 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from ..errors import ValidityWarning
-from ..physics.flow import INCOMPRESSIBLE_MACH_LIMIT, LAMINAR_REYNOLDS_LIMIT, mach_number, reynolds_number
+from ..physics.chambers import chamber_law
+from ..physics.flow import FlowLaw, flow_law, mach_number, reynolds_number
 
 __all__ = ["ValidityNote", "KINDS", "Regime", "regime", "merge_regimes", "helmholtz_frequency", "flow_numbers",
            "validity_notes", "small_amplitude_notes", "helmholtz_notes", "thermal_notes", "band_notes", "response_thermal_notes", "thermal_time_constants", "gather", "warn", "warning_lines", "notes_to_dicts", "out_of_range",
@@ -46,10 +51,6 @@ KINDS = ("small_amplitude_limit", "reynolds", "mach", "helmholtz", "thermal", "s
 #: Kinds that qualify a result rather than say it left the model's validity: a text output starts
 #: with ``NOTE:`` for them (``WARNING: computed outside the model's validity`` for the others).
 NOTE_KINDS = ("small_amplitude_limit",)
-#: Flow laws that assume laminar, slow flow (Re < 2300, Ma < 0.3): a run beyond is a note.
-LAMINAR_LAWS = (None, "nieto2008", "laminar")
-#: Flow laws whose default is inertance on.
-INERTANCE_BY_DEFAULT = ("pipe",)
 
 
 @dataclass(frozen=True)
@@ -192,7 +193,7 @@ def helmholtz_frequency(suspension) -> float | None:
     gas = suspension.gas
     # the air column's frequencies are far above the chambers' thermal relaxation: heat_transfer
     # chambers are adiabatic there
-    n = gas.gamma if gas.thermal in ("adiabatic", "heat_transfer") else gas.polytropic_index
+    n = chamber_law(gas.thermal).fast_index(gas)
     area = math.pi * pipe.diameter**2 / 4.0
     k = area / pipe.length * n * gas.RT * (1.0 / suspension.spring.volume + 1.0 / res.volume)
     return math.sqrt(k) / (2.0 * math.pi)
@@ -211,7 +212,7 @@ def thermal_time_constants(suspension) -> tuple[dict, bool]:
 
     gas = suspension.gas
     cv = gas.gas_constant / (gas.gamma - 1.0)
-    estimated = gas.thermal != "heat_transfer"
+    estimated = not chamber_law(gas.thermal).models_heat_exchange
     out = {}
     for ch in suspension.chambers():
         given = {} if estimated else dict(ch.parameters)
@@ -232,7 +233,7 @@ class Regime:
     ----------
     run : str
     law : str
-        The pipe's flow law (``"nieto2008"`` when it names none; ``""`` for a closed spring).
+        The pipe's flow law (its registry name; ``""`` for a closed spring).
     reynolds, mach : float or None
         Peak Reynolds and Mach numbers of the pipe flow [-] (None: diameter unknown, or no flow run).
     choked_fraction : float or None
@@ -285,11 +286,6 @@ class Regime:
                                                                   for k, (a, b) in self.omega_tau.items()}}
 
 
-def _inertance(pipe) -> bool:
-    given = dict(pipe.parameters).get("inertance")
-    return bool(given) if given is not None else (pipe.law in INERTANCE_BY_DEFAULT)
-
-
 def regime(suspension, mass_flow=None, ps=None, pr=None, *, band=None, name: str | None = None) -> Regime:
     """The :class:`Regime` of a run of ``suspension``: its pipe flow ``mass_flow`` [kg/s] between
     absolute pressures ``ps``, ``pr`` [Pa] (samples equispaced in time; None: no flow run, only
@@ -301,19 +297,16 @@ def regime(suspension, mass_flow=None, ps=None, pr=None, *, band=None, name: str
     th = {"thermal": suspension.gas.thermal, "tau": tau, "tau_estimated": est}
     if pipe is None:
         return Regime(name, "", band=band, **th)
-    law = pipe.law or "nieto2008"
+    law = flow_law(pipe.law)
     re = ma = chk = None
     if mass_flow is not None:
         r, m = flow_numbers(suspension, mass_flow, ps, pr)
         if r is not None:
             re, ma = _worst(r)[1], _worst(m)[1]
             chk = float(np.mean(np.asarray(m) >= 1.0 / math.sqrt(suspension.gas.gamma)))
-        b = dict(pipe.parameters).get("critical_pressure_ratio")
-        if law == "orifice" and b is not None:
-            from ..physics.orifice import orifice_choked
-
-            chk = float(np.mean(orifice_choked(np.asarray(ps, float), np.asarray(pr, float), b)))
-    return Regime(name, law, re, ma, chk, helmholtz_frequency(suspension), band, _inertance(pipe), **th)
+        own = law.choked_fraction(pipe, ps, pr)
+        chk = chk if own is None else own
+    return Regime(name, pipe.law, re, ma, chk, helmholtz_frequency(suspension), band, law.inertance_of(pipe), **th)
 
 
 def merge_regimes(regimes) -> dict:
@@ -335,18 +328,9 @@ def merge_regimes(regimes) -> dict:
     return out
 
 
-def _advice(kind: str, regime: Regime | None, gamma: float = 1.4, value: float = 0.0) -> str | None:
-    """What to use instead when a laminar law meets turbulent or fast flow; None: no note (the law
-    models it)."""
-    if regime is None:
-        return ""
-    if regime.law not in LAMINAR_LAWS and regime.law != "":
-        return None if regime.law in ("pipe", "orifice") else ""
-    if kind == "reynolds":
-        return 'turbulent; use law = "pipe"'
-    if value >= 1.0 / math.sqrt(gamma):
-        return f'the pipe chokes (Ma >= 1/sqrt(gamma) = {1.0 / math.sqrt(gamma):.3f}, isothermal); use law = "pipe"'
-    return 'compressible; use law = "pipe"'
+def _flow_law(regime: Regime | None):
+    """The flow-law class of ``regime``'s pipe; None without a regime or a pipe."""
+    return None if regime is None or not regime.law else flow_law(regime.law)
 
 
 def small_amplitude_notes(suspension, *, advice: str | None = None) -> list:
@@ -365,9 +349,8 @@ def small_amplitude_notes(suspension, *, advice: str | None = None) -> list:
             continue
         law = pipe.flow_law_class()
         if getattr(law, "amplitude_dependent", True):
-            name = pipe.law or "nieto2008"
             notes.append(ValidityNote("small_amplitude_limit", 0.0, 0.0, v.name, advice=advice,
-                                      detail=f"the flow law {name!r}"))
+                                      detail=f"the flow law {pipe.law!r}"))
     return notes
 
 
@@ -379,40 +362,33 @@ def helmholtz_notes(regime: Regime | None, at: str = "") -> list:
     lo, hi = regime.band
     if not lo <= regime.helmholtz <= hi:
         return []
-    if regime.law in ("laminar", "pipe"):
-        advice = "set inertance = true"
-    else:
-        advice = f'law {regime.law!r} has no inertance; use law = "pipe" (inertance on) or "laminar" with inertance = true'
+    advice = _flow_law(regime).helmholtz_advice()
     return [ValidityNote("helmholtz", regime.helmholtz, hi, regime.run, at, advice=advice, band=(lo, hi))]
 
 
 def thermal_notes(regime: Regime | None, at: str = "") -> list:
-    """The note of chambers whose law misses their heat exchange inside ``regime``'s band: an
-    isothermal chamber where ``w tau > 1`` somewhere in the band (it is stiffer there, up to
-    gamma times), an adiabatic one where ``w tau < 1``. None for ``heat_transfer`` and
-    ``polytropic`` (an index the user chose)."""
+    """The note of chambers whose law misses their heat exchange inside ``regime``'s band: ``w tau``
+    outside the law's :attr:`~airspring.physics.chambers.ChamberLaw.omega_tau_range` somewhere in
+    the band (an isothermal chamber where ``w tau > 1``: stiffer there, up to gamma times; an
+    adiabatic one where ``w tau < 1``), with the law's ``thermal_advice``. None for a law without
+    a range (``heat_transfer`` models the exchange; ``polytropic``: an index the user chose)."""
     wt = None if regime is None else regime.omega_tau
-    if not wt or regime.thermal not in ("isothermal", "adiabatic"):
+    law = chamber_law(regime.thermal) if wt else None
+    if law is None or law.omega_tau_range is None:
         return []
-    chamber, (lo, hi) = max(wt.items(), key=lambda kv: kv[1][1])
-    tau = regime.tau[chamber]
+    low, high = law.omega_tau_range
     how = "estimated for natural convection" if regime.tau_estimated else "given"
-    f_t = 1.0 / (2 * math.pi * tau)
-    if regime.thermal == "isothermal" and hi > 1.0:
-        if lo > 10.0:
-            span = "at this frequency" if regime.band[0] == regime.band[1] else "over the whole band"
-            advice = f'the chambers are near adiabatic {span}: use thermal = "adiabatic" or "heat_transfer"'
-        else:
-            advice = 'the band spans the isothermal-adiabatic transition: use thermal = "heat_transfer"'
-        return [ValidityNote("thermal", hi, 1.0, regime.run, at, advice=advice, band=regime.band,
-                             detail=f"{chamber}: tau = {tau:.3g} s, {how}; isothermal only below about {f_t:.2g} Hz")]
-    chamber, (lo, hi) = min(wt.items(), key=lambda kv: kv[1][0])
-    tau = regime.tau[chamber]
-    if regime.thermal == "adiabatic" and lo < 1.0:
-        return [ValidityNote("thermal", lo, 1.0, regime.run, at, advice='heat exchange matters at the band\'s low end: '
-                             'use thermal = "heat_transfer"', band=regime.band,
-                             detail=f"{chamber}: tau = {tau:.3g} s, {how}; adiabatic only above about "
-                                    f"{1.0 / (2 * math.pi * tau):.2g} Hz")]
+    one = regime.band[0] == regime.band[1]
+    for worst, beyond in ((max(wt.items(), key=lambda kv: kv[1][1]), True),
+                          (min(wt.items(), key=lambda kv: kv[1][0]), False)):
+        chamber, (lo, hi) = worst
+        tau = regime.tau[chamber]
+        value, limit = (hi, high) if beyond else (lo, low)
+        if (value > limit) if beyond else (value < limit):
+            f = limit / (2 * math.pi * tau)
+            return [ValidityNote("thermal", value, limit, regime.run, at, advice=law.thermal_advice(lo, hi, one),
+                                 band=regime.band, detail=f"{chamber}: tau = {tau:.3g} s, {how}; {law.name} only "
+                                                          f"{'below' if beyond else 'above'} about {f:.2g} Hz")]
     return []
 
 
@@ -483,15 +459,15 @@ def validity_notes(name: str, spring, z, reynolds=None, mach=None, *, t=None, at
         is False, a ``"lift"`` note says when and for how long the tyre left the road.
     """
     notes = []
-    for kind, values, limit in (("reynolds", reynolds, LAMINAR_REYNOLDS_LIMIT),
-                                ("mach", mach, INCOMPRESSIBLE_MACH_LIMIT)):
-        if values is None or not np.size(values):
-            continue
+    law = _flow_law(regime)
+    for kind, values in (("reynolds", reynolds), ("mach", mach)):
+        limit = (FlowLaw if law is None else law).assumptions.get(kind)
+        if limit is None or values is None or not np.size(values):
+            continue  # the law models this regime (or no values)
         k, worst = _worst(values)
         if k is not None and worst > limit:
-            advice = _advice(kind, regime, gamma, worst)
-            if advice is not None:
-                notes.append(ValidityNote(kind, worst, limit, name, _at(t, k, at), advice=advice))
+            advice = "" if law is None else law.advice(kind, worst, gamma)
+            notes.append(ValidityNote(kind, worst, limit, name, _at(t, k, at), advice=advice))
     notes += helmholtz_notes(regime, at)
     lo, hi = spring.stroke
     z = np.asarray(z, float)

@@ -64,6 +64,18 @@ class ChamberLaw(Law):
     has_temperature: ClassVar[bool] = False
     #: Keys of the chamber's own table (``[spring]``, ``[reservoir]``) the law reads.
     chamber_parameters: ClassVar[dict[str, Param]] = {}
+    #: The range of ``w tau`` (the excitation's angular frequency times the chambers' thermal
+    #: time constant) where the law's heat exchange holds: ``(0, 1)`` isothermal (complete
+    #: exchange), ``(1, inf)`` adiabatic (none); beyond it a frequency response carries a
+    #: ``thermal`` note with :meth:`thermal_advice` (:func:`airspring.model.validity.thermal_notes`).
+    #: None: no note (a law that models the exchange, or an index the user chose).
+    omega_tau_range: ClassVar[tuple | None] = None
+    #: True for a law that models the chambers' heat exchange with their own time constants
+    #: (the diagnostics then read them rather than estimate them).
+    models_heat_exchange: ClassVar[bool] = False
+    #: True for a law of the paper's (isothermal, polytropic): with it the closed forms are the
+    #: paper's own.
+    paper_law: ClassVar[bool] = False
 
     @classmethod
     def from_gas(cls, gas, static_pressure: float) -> "ChamberLaw":
@@ -91,6 +103,19 @@ class ChamberLaw(Law):
     def check_gas(cls, gas) -> None:
         """Raise :class:`InputError` if ``gas`` gives keys the law does not know or lacks one."""
         cls.check_parameters(gas.parameters, "gas")
+
+    @classmethod
+    def fast_index(cls, gas) -> float:
+        """The chambers' index at frequencies far above their thermal relaxation (a pipe's air
+        column): the gas's polytropic index (1 isothermal); gamma for laws whose fast limit is
+        adiabatic."""
+        return gas.polytropic_index
+
+    @classmethod
+    def thermal_advice(cls, low: float, high: float, one_frequency: bool) -> str:
+        """What to use when ``w tau`` spans ``[low, high]`` over the band (``one_frequency``: a
+        time-domain run at one frequency) outside :attr:`omega_tau_range`."""
+        return 'use thermal = "heat_transfer"'
 
     def pressure(self, m, V, q=()):
         """Absolute pressure and its derivatives.
@@ -152,12 +177,29 @@ class Isothermal(ChamberLaw):
         R T [J/kg].
     """
 
+    omega_tau_range = (0.0, 1.0)
+    paper_law = True
+
     def __init__(self, RT: float) -> None:
         self.RT = RT
 
     @classmethod
     def from_gas(cls, gas, static_pressure):
         return cls(gas.RT)
+
+    @classmethod
+    def check_gas(cls, gas) -> None:
+        super().check_gas(gas)
+        if gas.polytropic_index != 1.0:
+            raise InputError(f"gas.thermal = {cls.name!r} with gas.polytropic_index = {gas.polytropic_index}: "
+                             "an isothermal chamber has n = 1; use thermal = \"polytropic\"")
+
+    @classmethod
+    def thermal_advice(cls, low, high, one_frequency):
+        if low > 10.0:
+            span = "at this frequency" if one_frequency else "over the whole band"
+            return f'the chambers are near adiabatic {span}: use thermal = "adiabatic" or "heat_transfer"'
+        return 'the band spans the isothermal-adiabatic transition: use thermal = "heat_transfer"'
 
     def pressure(self, m, V, q=()):
         P = m * self.RT / V
@@ -192,6 +234,8 @@ class Polytropic(ChamberLaw):
         Polytropic index [-].
     """
 
+    paper_law = True
+
     def __init__(self, p_ref: float, RT: float, n: float) -> None:
         self.p_ref, self.RT, self.n = p_ref, RT, n
 
@@ -220,10 +264,20 @@ class Adiabatic(Polytropic):
     Fundamentals of Engineering Thermodynamics, isentropic ideal-gas process)."""
 
     name = "adiabatic"
+    omega_tau_range = (1.0, math.inf)
+    paper_law = False
 
     @classmethod
     def from_gas(cls, gas, static_pressure):
         return cls(static_pressure, gas.RT, gas.gamma)
+
+    @classmethod
+    def fast_index(cls, gas) -> float:
+        return gas.gamma
+
+    @classmethod
+    def thermal_advice(cls, low, high, one_frequency):
+        return 'heat exchange matters at the band\'s low end: use thermal = "heat_transfer"'
 
     @classmethod
     def check_gas(cls, gas) -> None:
@@ -310,6 +364,11 @@ class HeatTransfer(ChamberLaw):
     }
     state_names = ("entropy",)
     has_temperature = True
+    models_heat_exchange = True
+
+    @classmethod
+    def fast_index(cls, gas) -> float:
+        return gas.gamma  # the air column's frequencies are far above the thermal relaxation
 
     def __init__(self, p_ref, T_ref, R, gamma, T_wall, hA) -> None:
         self.p_ref, self.T_ref, self.R, self.gamma, self.T_wall, self.hA = p_ref, T_ref, R, gamma, T_wall, hA

@@ -18,8 +18,11 @@ is held fixed.
 
 from __future__ import annotations
 
+import functools
+import inspect
 import math
-from typing import ClassVar
+import warnings
+from typing import Any, ClassVar, NamedTuple
 
 import numpy as np
 
@@ -28,6 +31,8 @@ from .gas import SUTHERLAND_S, sutherland_viscosity
 from .registry import Compiled, Law, Param, Registry
 
 __all__ = [
+    "FlowEval",
+    "StateEval",
     "FlowLaw",
     "Nieto2008Flow",
     "LaminarFlow",
@@ -91,6 +96,102 @@ def mach_number(mass_flow, diameter: float, pressure, RT: float, gamma: float):
     return np.abs(mass_flow) / (rho * area * math.sqrt(gamma * RT))
 
 
+# --- the evaluation records: one fixed contract for every flow law ----------------------------------
+class FlowEval(NamedTuple):
+    """What :meth:`FlowLaw.mass_flow` returns: the mass flow and its derivatives.
+
+    Attributes
+    ----------
+    mdot : ndarray (B,) or float
+        Mass flow from the upstream to the downstream chamber [kg/s].
+    d_up, d_down : ndarray (B,) or float
+        ``d mdot/d p_up``, ``d mdot/d p_down`` [kg/(s Pa)].
+    d_q : tuple
+        ``d mdot/d q``, one entry per state of the law (:attr:`FlowLaw.state_names`); the empty
+        tuple ``()`` for a law without states (the one convention: never None).
+    d_T : ndarray (B,), float or None
+        ``d mdot/dT`` [kg/(s K)] when the law was given a temperature ``T``; None when it was not
+        (``T = None``) or the law does not depend on temperature.
+    """
+
+    mdot: Any
+    d_up: Any
+    d_down: Any
+    d_q: tuple = ()
+    d_T: Any = None
+
+
+class StateEval(NamedTuple):
+    """What :meth:`FlowLaw.state_rates` returns: the rates of the law's own states and their
+    derivatives, each a tuple over the states (``d_q`` a tuple of rows, ``d_q[i][j] = d r_i/d q_j``;
+    ``d_T`` a tuple, or None without a temperature)."""
+
+    rate: tuple
+    d_up: tuple
+    d_down: tuple
+    d_q: tuple
+    d_T: tuple | None = None
+
+
+#: The contract, for the deprecation message of a law written to the old tuple one.
+_CONTRACT = {"mass_flow": ("mass_flow(p_up, p_down, q, T) -> FlowEval(mdot, d_up, d_down, d_q, d_T)", FlowEval),
+             "state_rates": ("state_rates(p_up, p_down, q, T) -> StateEval(rate, d_up, d_down, d_q, d_T)",
+                             StateEval)}
+_WARNED: set = set()
+
+
+def _takes_temperature(f) -> bool:
+    """Whether ``f(self, p_up, p_down, q, T)`` accepts ``T`` (a fifth positional argument)."""
+    try:
+        params = list(inspect.signature(f).parameters.values())
+    except (TypeError, ValueError):
+        return True
+    if any(p.kind is p.VAR_POSITIONAL for p in params):
+        return True
+    return len([p for p in params if p.kind in (p.POSITIONAL_ONLY, p.POSITIONAL_OR_KEYWORD)]) >= 5
+
+
+def _deprecated(cls, method: str, what: str) -> None:
+    if (cls, method) in _WARNED:
+        return
+    _WARNED.add((cls, method))
+    warnings.warn(f"flow law {cls.name or cls.__qualname__!r} ({cls.__module__}.{cls.__qualname__}): {method} "
+                  f"{what}; the contract is now {_CONTRACT[method][0]} (airspring.physics.flow); the old form "
+                  "still works but is deprecated", DeprecationWarning, stacklevel=4)
+
+
+def _upgrade(cls, method: str, out, takes_T: bool):
+    """A result of the old tuple contract (4 items, or 5 with ``d/dT``; ``d/dq`` None for none) as
+    the record of ``method``."""
+    record = _CONTRACT[method][1]
+    if isinstance(out, record):
+        if not takes_T:
+            _deprecated(cls, method, "takes no T")
+        return out
+    if not isinstance(out, tuple) or len(out) not in (4, 5):
+        raise TypeError(f"flow law {cls.name or cls.__qualname__!r}: {method} returned {type(out).__name__}"
+                        f"{f' of {len(out)} items' if isinstance(out, tuple) else ''}; must return "
+                        f"{_CONTRACT[method][0]}")
+    _deprecated(cls, method, f"returned a {len(out)}-tuple" + ("" if takes_T else " and takes no T"))
+    d_q = () if out[3] is None else tuple(out[3])
+    return record(out[0], out[1], out[2], d_q, out[4] if len(out) == 5 else None)
+
+
+def _adapt(cls, method: str, f):
+    """``f`` (a plug-in law's :meth:`~FlowLaw.mass_flow` or :meth:`~FlowLaw.state_rates`) behind the
+    fixed contract: called with ``T`` only if it takes it, its result a record (an old tuple
+    upgraded, with a :class:`DeprecationWarning` that names the law and the contract)."""
+    takes_T = _takes_temperature(f)
+
+    @functools.wraps(f)
+    def call(self, p_up, p_down, q=(), T=None):
+        out = f(self, p_up, p_down, q, T) if takes_T else f(self, p_up, p_down, q)
+        return out if type(out) is _CONTRACT[method][1] and takes_T else _upgrade(cls, method, out, takes_T)
+
+    call._contract_adapted = True
+    return call
+
+
 # --- flow laws: the connection between two chambers -------------------------------------------------
 class FlowLaw(Law):
     """Base class of a flow law: the mass flow through a connection between two chambers.
@@ -117,6 +218,30 @@ class FlowLaw(Law):
     #: pressure difference at any amplitude (the laminar laws) sets it False; the default is True,
     #: the safe side for a law that does not say.
     amplitude_dependent: ClassVar[bool] = True
+    #: The regime the law assumes, by validity-note kind: ``{"reynolds": 2300, "mach": 0.3}``
+    #: (laminar, slow flow); a run beyond a limit is a note (:mod:`airspring.model.validity`), with
+    #: :meth:`advice`. A law that models a regime (``pipe``: every Reynolds number and choking;
+    #: ``orifice``) leaves it out. The default is laminar and slow, the safe side for a law that
+    #: does not say.
+    assumptions: ClassVar[dict] = {"reynolds": LAMINAR_REYNOLDS_LIMIT, "mach": INCOMPRESSIBLE_MACH_LIMIT}
+    #: True if the law's linearization at rest is a conductance of the pressure difference,
+    #: ``G(s)`` (:func:`airspring.model.linear.conductance_response`): the closed-form linear
+    #: formulas (eqs. 21-40 through ``W = n R T G / V_r``) and the design's vectorised path apply.
+    #: False: the general linearization, point by point.
+    linear_conductance: ClassVar[bool] = True
+    #: True for the paper's own law (eq. 13): with it the closed forms are the paper's.
+    paper_law: ClassVar[bool] = False
+
+    def __init_subclass__(cls, **kwargs) -> None:
+        super().__init_subclass__(**kwargs)
+        # a plug-in's mass_flow / state_rates behind the fixed contract (the built-in laws return
+        # the records themselves)
+        if cls.__module__.startswith("airspring."):
+            return
+        for method in ("mass_flow", "state_rates"):
+            f = cls.__dict__.get(method)
+            if f is not None and not getattr(f, "_contract_adapted", False):
+                setattr(cls, method, _adapt(cls, method, f))
 
     @classmethod
     def law_class(cls, pipe) -> type:
@@ -140,7 +265,40 @@ class FlowLaw(Law):
         parameter without a default is given, and no other key)."""
         cls.check_parameters(pipe.parameters, pipe.key)
 
-    def mass_flow(self, p_up, p_down, q=(), T=None):
+    # -- the law's declarations for diagnostics (airspring.model.validity) ----------------------
+    @classmethod
+    def advice(cls, kind: str, value: float, gamma: float = 1.4) -> str:
+        """What to use instead when a run leaves the law's :attr:`assumptions` (``kind``
+        ``"reynolds"`` or ``"mach"``, ``value`` the worst number, ``gamma`` the gas's ratio of
+        specific heats); ``""``: nothing to advise (the default)."""
+        return ""
+
+    @classmethod
+    def inertance_of(cls, pipe) -> bool:
+        """Whether the law of ``pipe`` carries the air column's momentum: its ``inertance`` key, or
+        the key's declared default (False for a law without the key)."""
+        param = cls.parameters.get("inertance")
+        if param is None:
+            return False
+        return bool(dict(pipe.parameters).get("inertance", param.default))
+
+    @classmethod
+    def helmholtz_advice(cls) -> str:
+        """What to do when the pipe's air column resonates inside the band and the law has no
+        inertance: set its ``inertance`` key, or use a law that has one."""
+        if "inertance" in cls.parameters:
+            return "set inertance = true"
+        return (f'law {cls.name!r} has no inertance; use law = "pipe" (inertance on) or "laminar" with '
+                "inertance = true")
+
+    @classmethod
+    def choked_fraction(cls, pipe, p_up, p_down) -> float | None:
+        """The time fraction the connection is choked along a run of pressures ``p_up``,
+        ``p_down`` [Pa], by the law's own criterion; None: the law has none (then the pipe's
+        isothermal choking, ``Ma >= 1/sqrt(gamma)``, is reported where the diameter is known)."""
+        return None
+
+    def mass_flow(self, p_up, p_down, q=(), T=None) -> FlowEval:
         """Mass flow from the upstream to the downstream chamber and its derivatives.
 
         Parameters
@@ -155,17 +313,17 @@ class FlowLaw(Law):
 
         Returns
         -------
-        tuple
-            ``(mdot [kg/s], d mdot/d p_up [kg/(s Pa)], d mdot/d p_down [kg/(s Pa)], d mdot/d q)``;
-            the last a tuple over the law's states (empty, or None, when it has none). With ``T``
-            given, a fifth item ``d mdot/dT`` [kg/(s K)].
+        FlowEval
+            ``(mdot [kg/s], d_up, d_down [kg/(s Pa)], d_q, d_T)``: ``d_q`` a tuple over the law's
+            states (``()`` for none), ``d_T`` [kg/(s K)] None unless ``T`` was given. (A plug-in
+            law returning the old 4- or 5-tuple still works, with a :class:`DeprecationWarning`.)
         """
         raise NotImplementedError
 
-    def state_rates(self, p_up, p_down, q, T=None):
-        """Rates of the law's own states: ``(dq/dt, d/dp_up, d/dp_down, d/dq)``, tuples over the
-        states (``d/dq`` a tuple of tuples, row by row); with ``T`` [K] given, a fifth item
-        ``d/dT`` (a tuple). Only for laws with :attr:`state_names`."""
+    def state_rates(self, p_up, p_down, q, T=None) -> StateEval:
+        """Rates of the law's own states and their derivatives, a :class:`StateEval`:
+        ``(rate, d_up, d_down, d_q, d_T)``, tuples over the states (``d_q`` a tuple of tuples, row
+        by row; ``d_T`` None unless ``T`` [K] was given). Only for laws with :attr:`state_names`."""
         raise NotImplementedError
 
     def initial_state(self, p_up, p_down):
@@ -197,10 +355,30 @@ def _check_restriction_or_geometry(pipe) -> None:
                          f"(got diameter = {pipe.diameter}, length = {pipe.length})")
 
 
+def _laminar_advice(kind: str, value: float, gamma: float = 1.4) -> str:
+    """The advice of a laminar law (``nieto2008``, ``laminar``) when a run is turbulent or fast."""
+    if kind == "reynolds":
+        return 'turbulent; use law = "pipe"'
+    if value >= 1.0 / math.sqrt(gamma):
+        return f'the pipe chokes (Ma >= 1/sqrt(gamma) = {1.0 / math.sqrt(gamma):.3f}, isothermal); use law = "pipe"'
+    return 'compressible; use law = "pipe"'
+
+
 class _PoiseuilleCoefficient:
     """``c(T) = c0 (T0 / T) (mu(T0) / mu(T))`` [kg/(s Pa^2)]: the coefficient of eq. (13)-type laws,
     ``mdot = c (P_up^2 - P_down^2)``, at the air's temperature (``1/(R T)`` of the density, and
-    the viscosity of eq. 14 when the pipe is given by its geometry)."""
+    the viscosity of eq. 14 when the pipe is given by its geometry). Shared by ``nieto2008`` and
+    ``laminar`` (their :meth:`mass_flow`, their advice beyond the laminar regime)."""
+
+    @classmethod
+    def advice(cls, kind: str, value: float, gamma: float = 1.4) -> str:
+        return _laminar_advice(kind, value, gamma)
+
+    def mass_flow(self, p_up, p_down, q=(), T=None) -> FlowEval:
+        """``mdot = c(T) (P_up^2 - P_down^2)`` and its derivatives (:class:`FlowEval`)."""
+        c, c_T = self._coefficient(T)
+        dp2 = p_up * p_up - p_down * p_down
+        return FlowEval(c * dp2, 2.0 * c * p_up, -2.0 * c * p_down, (), None if T is None else c_T * dp2)
 
     def _coefficient(self, T):
         c0 = self.coefficient
@@ -236,6 +414,7 @@ class Nieto2008Flow(_PoiseuilleCoefficient, FlowLaw):
     uses_temperature = True
     takes_restriction = True
     amplitude_dependent = False  # laminar: C_r does not depend on the flow
+    paper_law = True
 
     def __init__(self, coefficient: float, temperature: float = 293.15, viscosity: float = 1.81e-5,
                  follows: float = 0.0) -> None:
@@ -253,11 +432,6 @@ class Nieto2008Flow(_PoiseuilleCoefficient, FlowLaw):
     def check_pipe(cls, pipe) -> None:
         super().check_pipe(pipe)
         _check_restriction_or_geometry(pipe)
-
-    def mass_flow(self, p_up, p_down, q=(), T=None):
-        c, c_T = self._coefficient(T)
-        out = (c * (p_up * p_up - p_down * p_down), 2.0 * c * p_up, -2.0 * c * p_down, ())
-        return out if T is None else out + (c_T * (p_up * p_up - p_down * p_down),)
 
     def compiled(self):
         from . import kernels as k
@@ -283,21 +457,19 @@ class InertanceMixin:
         """The law without inertance."""
         return next(c for c in cls.__mro__[1:] if issubclass(c, FlowLaw) and not issubclass(c, InertanceMixin))
 
-    def steady_flow(self, p_up, p_down, T=None):
-        """The steady law's :meth:`mass_flow` (no state)."""
-        return self.steady_class().mass_flow(self, p_up, p_down, (), T)
+    def steady_flow(self, p_up, p_down, T=None) -> FlowEval:
+        """The steady law's :meth:`mass_flow` (no state): the next class in the MRO."""
+        return super().mass_flow(p_up, p_down, (), T)
 
-    def mass_flow(self, p_up, p_down, q=(), T=None):
+    def mass_flow(self, p_up, p_down, q=(), T=None) -> FlowEval:
         m = q[0]
         zero = 0.0 * m
-        out = (m, zero, zero, (1.0 + zero,))
-        return out if T is None else out + (zero,)
+        return FlowEval(m, zero, zero, (1.0 + zero,), None if T is None else zero)
 
-    def state_rates(self, p_up, p_down, q, T=None):
+    def state_rates(self, p_up, p_down, q, T=None) -> StateEval:
         d, d_m, d_up, d_dn, d_T = self._drive(q[0], p_up, p_down, T)
         k = 1.0 / self.inductance
-        out = ((k * d,), (k * d_up,), (k * d_dn,), ((k * d_m,),))
-        return out if T is None else out + ((k * d_T,),)
+        return StateEval((k * d,), (k * d_up,), (k * d_dn,), ((k * d_m,),), None if T is None else (k * d_T,))
 
     def initial_state(self, p_up, p_down):
         return np.zeros(np.shape(p_up) + (1,))
@@ -364,7 +536,7 @@ class LaminarFlow(_PoiseuilleCoefficient, FlowLaw):
 
     @classmethod
     def law_class(cls, pipe) -> type:
-        return LaminarInertanceFlow if _check_inertance(cls, pipe) else LaminarFlow
+        return _with_inertance(cls, _check_inertance(cls, pipe))
 
     @classmethod
     def from_pipe(cls, pipe, gas) -> "LaminarFlow":
@@ -375,12 +547,9 @@ class LaminarFlow(_PoiseuilleCoefficient, FlowLaw):
 
     @classmethod
     def check_pipe(cls, pipe) -> None:
-        FlowLaw.check_pipe.__func__(cls, pipe)
+        super().check_pipe(pipe)
         _check_restriction_or_geometry(pipe)
         _check_inertance(cls, pipe)
-
-    def mass_flow(self, p_up, p_down, q=(), T=None):
-        return Nieto2008Flow.mass_flow(self, p_up, p_down, q, T)
 
     def compiled(self):
         from . import kernels as k
@@ -440,6 +609,7 @@ class PipeFlow(FlowLaw):
     """
 
     amplitude_dependent = True  # turbulent friction, minor losses, choking
+    assumptions: ClassVar[dict] = {}  # every Reynolds number, compressible, choking: no regime note
 
     parameters = {
         "roughness": Param("length", 1.5e-6, "wall roughness eps"),
@@ -462,7 +632,7 @@ class PipeFlow(FlowLaw):
 
     @classmethod
     def law_class(cls, pipe) -> type:
-        return PipeInertanceFlow if _check_inertance(cls, pipe) else PipeFlow
+        return _with_inertance(cls, _check_inertance(cls, pipe))
 
     @classmethod
     def from_pipe(cls, pipe, gas) -> "PipeFlow":
@@ -506,10 +676,8 @@ class PipeFlow(FlowLaw):
 
         mu, mu_T, c, c_T, k = self._scales(T)
         rho, r_up, r_dn, r_c = steady_reynolds(p_up, p_down, c, *self._geometry())
-        out = (_scalar(k * rho), _scalar(k * r_up), _scalar(k * r_dn), ())
-        if T is None:
-            return out
-        return out + (_scalar(math.pi * self.diameter / 4.0 * (mu_T * rho + mu * r_c * c_T)),)
+        d_T = None if T is None else _scalar(math.pi * self.diameter / 4.0 * (mu_T * rho + mu * r_c * c_T))
+        return FlowEval(_scalar(k * rho), _scalar(k * r_up), _scalar(k * r_dn), (), d_T)
 
     def compiled(self):
         from . import kernels as k
@@ -535,6 +703,26 @@ class PipeInertanceFlow(InertanceMixin, PipeFlow):
     """``pipe`` with ``inertance = true``: ``(L/A_p) d(mdot)/dt = P_up - P_down - loss(mdot)``,
     the loss that of :class:`PipeFlow` (friction, minor losses, acceleration, choke), so that the
     steady state is :class:`PipeFlow`."""
+
+
+LaminarFlow._inertance_class = LaminarInertanceFlow
+PipeFlow._inertance_class = PipeInertanceFlow
+
+
+def _with_inertance(cls, inertance: bool) -> type:
+    """``cls`` (or its steady class) with or without the air column's state: the steady law, or its
+    inertance variant (the built-in one declared beside it, :attr:`_inertance_class`; for a plug-in
+    subclass one made once, ``InertanceMixin`` mixed before it), so a subclass keeps its own class."""
+    steady = cls.steady_class() if issubclass(cls, InertanceMixin) else cls
+    if not inertance:
+        return steady
+    variant = steady.__dict__.get("_inertance_class")
+    if variant is None:
+        variant = type(f"{steady.__name__}Inertance", (InertanceMixin, steady),
+                       {"__module__": steady.__module__, "__qualname__": f"{steady.__qualname__}Inertance",
+                        "__doc__": f"{steady.__qualname__} with inertance = true (the air column's state)."})
+        steady._inertance_class = variant
+    return variant
 
 
 def _scalar(x):
@@ -567,9 +755,9 @@ def register_flow_law(name: str, cls: type | None = None, *, replace: bool = Fal
     ... class Leak(FlowLaw):
     ...     parameters = {"conductance": Param("kg/(s*Pa)")}
     ...     def __init__(self, conductance): self.conductance = conductance
-    ...     def mass_flow(self, p_up, p_down, q=()):
+    ...     def mass_flow(self, p_up, p_down, q=(), T=None):
     ...         g = self.conductance
-    ...         return g * (p_up - p_down), g + 0 * p_up, -g + 0 * p_up, None
+    ...         return FlowEval(g * (p_up - p_down), g + 0 * p_up, -g + 0 * p_up, (), None)
     """
     return FLOW_LAWS.register(name, cls, replace=replace)
 

@@ -90,13 +90,7 @@ class Gas:
         if self.thermal is None:
             object.__setattr__(self, "thermal", default_chamber_law(self.polytropic_index))
         object.__setattr__(self, "parameters", tuple(sorted((str(k), float(v)) for k, v in dict(self.parameters).items())))
-        law = chamber_law(self.thermal)
-        if law.name == "isothermal" and self.polytropic_index != 1.0:
-            from ..errors import InputError
-
-            raise InputError(f"gas.thermal = 'isothermal' with gas.polytropic_index = {self.polytropic_index}: "
-                             "an isothermal chamber has n = 1; use thermal = \"polytropic\"")
-        law.check_gas(self)
+        chamber_law(self.thermal).check_gas(self)
 
     @property
     def mu(self) -> float:

@@ -34,7 +34,7 @@ import numpy as np
 
 from .. import checks
 from ..errors import InputError
-from .flow import FLOW_LAWS, FlowLaw
+from .flow import FLOW_LAWS, FlowEval, FlowLaw
 from .registry import Compiled, Param
 
 __all__ = ["OrificeFlow", "ISO_REFERENCE_TEMPERATURE", "ISO_REFERENCE_DENSITY", "LAMINAR_BAND",
@@ -87,6 +87,7 @@ class OrificeFlow(FlowLaw):
     """
 
     amplitude_dependent = True  # linear only in its laminar band; subsonic and choked beyond
+    assumptions: ClassVar[dict] = {}  # compressible, chokes: no Reynolds or Mach note
 
     parameters = {
         "sonic_conductance": Param("sonic_conductance", None,
@@ -162,9 +163,15 @@ class OrificeFlow(FlowLaw):
         d_dn = K * np.where(fwd, dF_lo, -dF_hi)
         if isinstance(p_up, float) and isinstance(p_down, float) and np.ndim(K) == 0:
             mdot, d_up, d_dn = float(mdot), float(d_up), float(d_dn)
-        if T is None:
-            return mdot, d_up, d_dn, ()
-        return mdot, d_up, d_dn, (), -0.5 * mdot / T1
+        return FlowEval(mdot, d_up, d_dn, (), None if T is None else -0.5 * mdot / T1)
+
+    @classmethod
+    def choked_fraction(cls, pipe, p_up, p_down) -> float | None:
+        """The time fraction with ``P_low / P_high <= b`` (:func:`orifice_choked`)."""
+        b = dict(pipe.parameters).get("critical_pressure_ratio")
+        if b is None:
+            return None
+        return float(np.mean(orifice_choked(np.asarray(p_up, float), np.asarray(p_down, float), b)))
 
 
 def _iso_phi(u, b, m):
