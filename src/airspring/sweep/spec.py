@@ -234,7 +234,7 @@ def _flatten_vary(table: dict, prefix: str = "") -> dict:
 def _axis(name: str, entry, method: str, base: Suspension) -> VaryAxis:
     key = f"vary.{name}"
     try:
-        kind = Suspension.parameter_kind(name)
+        kind = base.kind_of(name)  # the laws' keys too (pipe.minor_loss, spring.thermal_time_constant)
     except InputError as exc:
         raise ConfigError(f"{key}: {exc}") from None
     parts = name.split(".")
