@@ -23,7 +23,7 @@ import airspring as air
 from airspring.design import parse_design_spec
 from airspring.design.evaluate import Evaluator
 from airspring.model import validity
-from airspring.physics.flow import FlowEval, LaminarFlow, PipeFlow, StateEval
+from airspring.physics.flow import DIAMETER, FlowEval, LaminarFlow, PipeFlow, StateEval
 
 SRC = Path(__file__).resolve().parents[2] / "src" / "airspring"
 #: The law classes themselves: the only place a law's name may be spelled in a comparison.
@@ -34,11 +34,11 @@ class Capillary(air.FlowLaw):
     """A linear leak ``mdot = G (P_up - P_down)`` that declares its own regime: laminar below
     Re = 1000 (its own limit), no Mach assumption, and its own advice."""
 
-    parameters = {"conductance": air.Param("kg/(s*Pa)", doc="G")}
+    parameters = {"conductance": air.Param("kg/(s*Pa)", doc="G"), "diameter": DIAMETER}  # D: its Reynolds number
     assumptions = {"reynolds": 1000.0}
     amplitude_dependent = False
 
-    def __init__(self, conductance):
+    def __init__(self, conductance, diameter=None):
         self.conductance = conductance
 
     @classmethod

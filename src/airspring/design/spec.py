@@ -320,7 +320,7 @@ def _catalogue_law(entry: dict, key: str, base: Suspension):
         law = flow_law(name)
     except InputError as exc:
         raise ConfigError(f"{key}.law = {name!r}: {exc}") from None
-    inherited = dict(template.parameters) if template is not None and flow_law(template.law) is law else {}
+    inherited = template.law_keys if template is not None and flow_law(template.law) is law else {}
     return name, law, inherited
 
 

@@ -151,7 +151,8 @@ def _pipe_fields(data: dict) -> list[Field]:
         except InputError:
             continue
         for name, p in law.parameters.items():
-            out.append(_field(section, name, p.unit, p.default, f"{law.name}: {p.doc}", p.default is None))
+            if name not in SCHEMA["pipe"]:  # the geometry keys are the table's fields above
+                out.append(_field(section, name, p.unit, p.default, f"{law.name}: {p.doc}", p.default is None))
     return out
 
 

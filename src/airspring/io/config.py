@@ -103,8 +103,9 @@ def _section(data: dict, name: str, source: str, law=None, keys=None) -> dict:
             err = _unknown(f"{name}.{k}", valid)
             owners = _chamber_key_owners(name, k) if name in ("gas", "spring", "reservoir") else []
             if law is not None and law.kind == "flow law":
+                adds = sorted(set(own) - set(SCHEMA["pipe"]))  # the geometry keys are the table's own
                 err = ConfigError(f"{err} ({law.kind} {law.name!r} adds: "
-                                  f"{', '.join(sorted(own)) or 'none'}{_other_laws(k, law)})")
+                                  f"{', '.join(adds) or 'none'}{_other_laws(k, law)})")
             elif law is not None and (own or owners):
                 err = ConfigError(f"{err} ({law.kind} {law.name!r} adds: {', '.join(sorted(own)) or 'none'})")
             if owners:

@@ -158,7 +158,7 @@ def _law_lines(section: str, key: str, name: str | None, law: type, given, notes
 
 
 def _pipe_lines(header: str, section: str, pipe: Pipe, notes: Mapping[str, str]) -> list[str]:
-    return ([header] + _law_lines(section, "law", pipe.law, flow_law(pipe.law), pipe.parameters, notes)
+    return ([header] + _law_lines(section, "law", pipe.law, flow_law(pipe.law), sorted(pipe.law_keys.items()), notes)
             + _quantities(section, [("diameter", pipe.diameter, "length"), ("length", pipe.length, "length"),
                                     ("restriction", pipe.restriction, "restriction")], notes))
 

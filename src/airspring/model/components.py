@@ -16,7 +16,7 @@ import numpy as np
 
 from .. import checks
 from ..errors import InputError
-from ..physics.flow import default_flow_law, flow_law, poiseuille_restriction
+from ..physics.flow import GEOMETRY, default_flow_law, flow_law, poiseuille_restriction
 from ..physics.gas import Gas
 
 if TYPE_CHECKING:
@@ -283,12 +283,15 @@ class Reservoir:
         checks.within("reservoir.volume", self.volume, "volume")
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, init=False)
 class Pipe:
-    """A pipe connecting the spring to the reservoir.
+    """A connection between two chambers: its name, its flow law and the law's parameters.
 
-    Give ``diameter`` and ``length`` (default law ``"pipe"``: compressible flow in every regime),
-    or the restriction coefficient ``restriction`` directly (default law ``"laminar"``; then
+    The geometry is the law's: ``diameter``, ``length`` and ``restriction`` are keys of the laws
+    that use them (:data:`airspring.physics.flow.GEOMETRY`), held in :attr:`parameters` with the
+    law's other keys; they may still be given as keywords (and are read as attributes). Give
+    ``diameter`` and ``length`` (default law ``"pipe"``: compressible flow in every regime), or
+    the restriction coefficient ``restriction`` directly (default law ``"laminar"``; then
     ``diameter``, if also given, is used only for the Reynolds and Mach numbers). The paper's
     law, eq. (13), is ``law = "nieto2008"`` (explicitly).
 
@@ -296,52 +299,61 @@ class Pipe:
     ----------
     name : str
         A label ("cr1e-8").
-    diameter : float or None
-        Inner diameter D [m].
-    length : float or None
-        Length l [m].
-    restriction : float or None
-        C_r [m^3/(Pa s)].
+    diameter, length, restriction : float or None
+        Inner diameter D [m], length l [m], C_r [m^3/(Pa s)]: the law's keys of these names
+        (a keyword given here replaces the same key in ``parameters``).
     law : str or None
         The flow law by its registry name (:mod:`airspring.physics.flow`); None: the default,
         ``"laminar"`` for a pipe given by ``restriction``, else ``"pipe"`` (set on construction).
-    parameters : tuple of (str, float)
-        Parameters of a registered flow law beyond diameter, length and restriction [SI]
-        (``inertance`` as 1.0 or 0.0); the law's defaults are filled in on construction.
+    parameters : mapping or tuple of (str, float)
+        The flow law's keys [SI] (``inertance`` as 1.0 or 0.0), checked by the law; its defaults
+        are filled in on construction.
     """
 
-    name: str = "pipe"
-    diameter: float | None = None
-    length: float | None = None
-    restriction: float | None = None
-    law: str | None = None
-    parameters: tuple = ()
+    name: str
+    law: str | None
+    parameters: tuple
+
+    def __init__(self, name: str = "pipe", diameter: float | None = None, length: float | None = None,
+                 restriction: float | None = None, law: str | None = None, parameters=()) -> None:
+        given = {str(k): float(v) for k, v in dict(parameters).items()}
+        given.update({k: float(v) for k, v in (("diameter", diameter), ("length", length),
+                                               ("restriction", restriction)) if v is not None})
+        if law is None:
+            law = default_flow_law("restriction" in given)
+        object.__setattr__(self, "name", name)
+        object.__setattr__(self, "law", law)
+        object.__setattr__(self, "parameters", tuple(sorted(given.items())))
+        cls = flow_law(law)
+        cls.check_pipe(self)
+        filled = {k: float(p.default) for k, p in cls.parameters.items() if p.default is not None and k not in given}
+        if filled:
+            object.__setattr__(self, "parameters", tuple(sorted({**given, **filled}.items())))
 
     @property
     def key(self) -> str:
         """The pipe's config table: ``"pipe"`` or ``"pipes.NAME"``."""
         return f"pipes.{self.name}" if self.name != "pipe" else "pipe"
 
-    def __post_init__(self) -> None:
-        key = f"pipes.{self.name}" if self.name != "pipe" else "pipe"
-        if self.diameter is not None:
-            checks.within(f"{key}.diameter", self.diameter, "diameter")
-        if self.length is not None:
-            checks.within(f"{key}.length", self.length, "pipe_length")
-        if self.restriction is not None:
-            checks.within(f"{key}.restriction", self.restriction, "restriction")
-            if self.length is not None:
-                raise InputError(f"{key}: give restriction, or diameter and length, not both "
-                                 f"(restriction = {self.restriction:.6g} m^3/(Pa*s), length = {self.length:.6g} m)")
-        object.__setattr__(self, "parameters", tuple(sorted((str(k), float(v)) for k, v in dict(self.parameters).items())))
-        if self.law is None:
-            object.__setattr__(self, "law", default_flow_law(self.restriction is not None))
-        law = flow_law(self.law)
-        law.check_pipe(self)
-        given = dict(self.parameters)
-        filled = {k: float(p.default) for k, p in law.parameters.items() if p.default is not None and k not in given}
-        if filled:
-            object.__setattr__(self, "parameters", tuple(sorted({**given, **filled}.items())))
+    @property
+    def diameter(self) -> float | None:
+        """Inner diameter D [m] (the law's ``diameter`` key), or None."""
+        return dict(self.parameters).get("diameter")
+
+    @property
+    def length(self) -> float | None:
+        """Length l [m] (the law's ``length`` key), or None."""
+        return dict(self.parameters).get("length")
+
+    @property
+    def restriction(self) -> float | None:
+        """C_r [m^3/(Pa s)] as given (the law's ``restriction`` key), or None."""
+        return dict(self.parameters).get("restriction")
+
+    @property
+    def law_keys(self) -> dict:
+        """The law's keys beyond the geometry (name -> SI value)."""
+        return {k: v for k, v in self.parameters if k not in GEOMETRY}
 
     def flow_law_class(self) -> type:
         """The flow-law class that models this pipe (its law, or the law's variant with

@@ -348,7 +348,7 @@ class Suspension:
                 elif field == "restriction":
                     keep = _restriction_law({p.law})
                     new.append(Pipe(name=p.name, restriction=value, diameter=p.diameter, law=keep,
-                                    parameters=p.parameters if keep == p.law else ()))
+                                    parameters=p.law_keys if keep == p.law else ()))
                 else:
                     if p.restriction is not None:
                         raise InputError(f"parameter {name!r}: pipe {p.name!r} is given by its restriction")

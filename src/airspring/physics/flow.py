@@ -26,6 +26,7 @@ from typing import Any, ClassVar, NamedTuple
 
 import numpy as np
 
+from .. import checks
 from ..errors import InputError
 from .gas import SUTHERLAND_S, sutherland_viscosity
 from .registry import Compiled, Law, Param, Registry
@@ -50,12 +51,26 @@ __all__ = [
     "mach_number",
     "LAMINAR_REYNOLDS_LIMIT",
     "INCOMPRESSIBLE_MACH_LIMIT",
+    "DIAMETER",
+    "LENGTH",
+    "RESTRICTION",
+    "GEOMETRY",
 ]
 
 #: Reynolds number above which pipe flow is no longer reliably laminar [-].
 LAMINAR_REYNOLDS_LIMIT = 2300.0
 #: Mach number above which the incompressible pipe-flow assumption fails [-].
 INCOMPRESSIBLE_MACH_LIMIT = 0.3
+
+
+#: A pipe's geometry, keys of the laws that use it (declared in their :attr:`~FlowLaw.parameters`):
+#: the inner diameter D [m], the length l [m] and the restriction coefficient C_r [m^3/(Pa s)].
+DIAMETER = Param("length", None, "inner diameter D", optional=True, limit="diameter")
+LENGTH = Param("length", None, "length l", optional=True, limit="pipe_length")
+RESTRICTION = Param("restriction", None, "restriction coefficient C_r, instead of diameter and length",
+                    optional=True, limit="restriction")
+#: The geometry keys, in the order a config writes them (after the law's other keys).
+GEOMETRY = ("diameter", "length", "restriction")
 
 
 def poiseuille_restriction(diameter: float, length: float, viscosity: float) -> float:
@@ -262,8 +277,12 @@ class FlowLaw(Law):
     @classmethod
     def check_pipe(cls, pipe) -> None:
         """Raise :class:`InputError` if ``pipe`` lacks what the law needs (default: every declared
-        parameter without a default is given, and no other key)."""
+        parameter without a default is given, no other key, and each within its ``limit``)."""
         cls.check_parameters(pipe.parameters, pipe.key)
+        for k, v in pipe.parameters:
+            limit = cls.parameters[k].limit
+            if limit is not None:
+                checks.within(f"{pipe.key}.{k}", v, limit)
 
     # -- the law's declarations for diagnostics (airspring.model.validity) ----------------------
     @classmethod
@@ -350,6 +369,9 @@ def _follows_sutherland(pipe, gas) -> float:
 
 
 def _check_restriction_or_geometry(pipe) -> None:
+    if pipe.restriction is not None and pipe.length is not None:
+        raise InputError(f"{pipe.key}: give restriction, or diameter and length, not both "
+                         f"(restriction = {pipe.restriction:.6g} m^3/(Pa*s), length = {pipe.length:.6g} m)")
     if pipe.restriction is None and (pipe.diameter is None or pipe.length is None):
         raise InputError(f"{pipe.key}: needs diameter and length, or restriction "
                          f"(got diameter = {pipe.diameter}, length = {pipe.length})")
@@ -411,6 +433,7 @@ class Nieto2008Flow(_PoiseuilleCoefficient, FlowLaw):
         1.0 if C_r follows Sutherland's viscosity at ``T`` (geometry given, viscosity not), else 0.0.
     """
 
+    parameters = {"diameter": DIAMETER, "length": LENGTH, "restriction": RESTRICTION}
     uses_temperature = True
     takes_restriction = True
     amplitude_dependent = False  # laminar: C_r does not depend on the flow
@@ -524,7 +547,7 @@ class LaminarFlow(_PoiseuilleCoefficient, FlowLaw):
         ``l / A_p`` [1/m] (NaN if the pipe has no diameter and length).
     """
 
-    parameters = {"inertance": INERTANCE}
+    parameters = {"diameter": DIAMETER, "length": LENGTH, "restriction": RESTRICTION, "inertance": INERTANCE}
     uses_temperature = True
     amplitude_dependent = False  # laminar (the inertance is linear too)
     takes_restriction = True
@@ -612,6 +635,8 @@ class PipeFlow(FlowLaw):
     assumptions: ClassVar[dict] = {}  # every Reynolds number, compressible, choking: no regime note
 
     parameters = {
+        "diameter": DIAMETER,
+        "length": LENGTH,
         "roughness": Param("length", 1.5e-6, "wall roughness eps"),
         "minor_loss": Param("dimensionless", 1.5, "sum of minor-loss coefficients (entrance + exit)"),
         "inertance": Param("bool", 1.0, INERTANCE.doc),
@@ -642,11 +667,11 @@ class PipeFlow(FlowLaw):
 
     @classmethod
     def check_pipe(cls, pipe) -> None:
-        super().check_pipe(pipe)
         if pipe.diameter is None or pipe.length is None or pipe.restriction is not None:
             raise InputError(f"{pipe.key}: flow law 'pipe' needs diameter and length, or restriction with "
                              f"law = \"laminar\" (got diameter = {pipe.diameter}, length = {pipe.length}, "
                              f"restriction = {pipe.restriction})")
+        super().check_pipe(pipe)
         p = dict(pipe.parameters)
         eps, K = p.get("roughness", 1.5e-6), p.get("minor_loss", 1.5)
         if not 0.0 <= eps < pipe.diameter / 2:

@@ -35,14 +35,22 @@ class Param:
         ``"dimensionless"``...) or a unit expression (``"kg/(s*Pa)"``) whose SI form the value is
         converted to.
     default : float or None
-        The SI value when the key is absent; None: the key is required.
+        The SI value when the key is absent; None: the key is required (unless ``optional``).
     doc : str
         One line for messages and documentation.
+    optional : bool
+        With no default: the key may be absent (the law then does without it, e.g. a pipe given
+        by its ``restriction`` has no ``length``).
+    limit : str or None
+        The :mod:`airspring.checks` limit the value must lie within (``"diameter"``,
+        ``"pipe_length"``); None: none beyond the law's own checks.
     """
 
     unit: str
     default: float | None = None
     doc: str = ""
+    optional: bool = False
+    limit: str | None = None
 
 
 @dataclass(frozen=True)
@@ -105,7 +113,7 @@ class Law:
             if k not in cls.parameters:
                 raise InputError(f"{table}.{k}: not a key of {cls.kind} {cls.name!r}; its keys: "
                                  f"{', '.join(sorted(cls.parameters)) or 'none'}")
-        missing = [k for k, p in cls.parameters.items() if p.default is None and k not in given]
+        missing = [k for k, p in cls.parameters.items() if p.default is None and not p.optional and k not in given]
         if missing:
             docs = {m: f" ({cls.parameters[m].doc})" if cls.parameters[m].doc else "" for m in missing}
             raise InputError(f"{table}: {cls.kind} {cls.name!r} needs "
