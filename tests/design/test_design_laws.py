@@ -50,7 +50,7 @@ def _linear_json(path, capsys) -> dict:
 def test_pipe_law_base_designs_pipe_law_pipes(tmp_path, capsys):
     spec = load_design_spec(BUS_SPEC)
     assert [p.law for p in spec.pipes] == ["pipe"] * 3
-    assert all(dict(p.parameters) == {"inertance": 1.0, "minor_loss": 1.5, "roughness": 1.5e-6} for p in spec.pipes)
+    assert all(p.law_keys == {"inertance": 1.0, "minor_loss": 1.5, "roughness": 1.5e-6} for p in spec.pipes)
     ev = Evaluator(spec)
     assert not ev.general  # the closed forms with the law's conductance G(s), vectorised
     # one candidate: V_s = 5 L, V_r = 25 L, pipe d5-l3m, 2050 kg

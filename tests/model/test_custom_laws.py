@@ -22,9 +22,9 @@ class Leak(air.FlowLaw):
     def __init__(self, conductance):
         self.conductance = conductance
 
-    def mass_flow(self, p_up, p_down, q=()):
+    def mass_flow(self, p_up, p_down, q=(), T=None):
         g = self.conductance
-        return g * (p_up - p_down), g + 0.0 * p_up, -g + 0.0 * p_up, None
+        return air.FlowEval(g * (p_up - p_down), g + 0.0 * p_up, -g + 0.0 * p_up, (), None)
 
 
 class OwnIndex(air.ChamberLaw):

@@ -117,6 +117,11 @@ def test_an_old_tuple_law_works_with_a_deprecation_warning_naming_it():
         ev_old = air.Model(old).evaluate(_light(old), np.zeros(1))
     ev_new = air.Model(new).evaluate(_light(new), np.zeros(1))
     assert ev_old.signals["mass_flow"][0] == ev_new.signals["mass_flow"][0]
+    # through the linearization and harmonic balance too, equal to the law written to the new contract
+    f = np.array([0.7, 2.0])
+    assert np.array_equal(air.linearize(old).frequency_response(f), air.linearize(new).frequency_response(f))
+    hb = [air.transmissibility(s, f, amplitude=1e-3, show_progress=False).response for s in (old, new)]
+    assert np.allclose(hb[0], hb[1], rtol=1e-12, atol=0)
     law = OldLeak(G)
     with warnings.catch_warnings():
         warnings.simplefilter("error")  # warned once per law, then silent
