@@ -192,7 +192,7 @@ def _upgrade(cls, method: str, out, takes_T: bool):
     return record(out[0], out[1], out[2], d_q, out[4] if len(out) == 5 else None)
 
 
-def _adapt(cls, method: str, f):
+def _adapt(method: str, f):
     """``f`` (a plug-in law's :meth:`~FlowLaw.mass_flow` or :meth:`~FlowLaw.state_rates`) behind the
     fixed contract: called with ``T`` only if it takes it, its result a record (an old tuple
     upgraded, with a :class:`DeprecationWarning` that names the law and the contract)."""
@@ -201,7 +201,7 @@ def _adapt(cls, method: str, f):
     @functools.wraps(f)
     def call(self, p_up, p_down, q=(), T=None):
         out = f(self, p_up, p_down, q, T) if takes_T else f(self, p_up, p_down, q)
-        return out if type(out) is _CONTRACT[method][1] and takes_T else _upgrade(cls, method, out, takes_T)
+        return out if type(out) is _CONTRACT[method][1] and takes_T else _upgrade(type(self), method, out, takes_T)
 
     call._contract_adapted = True
     return call
@@ -256,7 +256,7 @@ class FlowLaw(Law):
         for method in ("mass_flow", "state_rates"):
             f = cls.__dict__.get(method)
             if f is not None and not getattr(f, "_contract_adapted", False):
-                setattr(cls, method, _adapt(cls, method, f))
+                setattr(cls, method, _adapt(method, f))
 
     @classmethod
     def law_class(cls, pipe) -> type:
