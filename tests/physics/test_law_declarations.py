@@ -13,6 +13,7 @@ from __future__ import annotations
 import dataclasses
 import re
 import textwrap
+import tomllib
 import warnings
 from pathlib import Path
 
@@ -288,3 +289,24 @@ def test_a_sweep_can_vary_a_pipe_laws_key(tmp_path):
     (axis,) = spec.axes
     assert axis.name == "pipe.minor_loss" and axis.kind == "dimensionless" and axis.values == (0.5, 3.0)
     assert spec.base.with_parameter("pipe.minor_loss", 3.0).parameter("pipe.minor_loss") == 3.0
+
+
+# --- the geometry is the law's ----------------------------------------------------------------------
+def test_pipe_geometry_is_the_laws_parameters():
+    from airspring.io.toml_writer import suspension_to_toml
+
+    assert {"diameter", "length", "restriction"} <= set(air.flow_law("nieto2008").parameters)
+    assert {"diameter", "length"} <= set(air.flow_law("pipe").parameters)
+    assert not {"diameter", "length", "restriction"} & set(air.flow_law("orifice").parameters)
+    assert [f.name for f in dataclasses.fields(air.Pipe)] == ["name", "law", "parameters"]
+    p = air.Pipe("p", diameter=4e-3, length=1.0)
+    assert dict(p.parameters)["diameter"] == 4e-3 and p.diameter == 4e-3 and p.restriction is None
+    assert p.law_keys == {"inertance": 1.0, "minor_loss": 1.5, "roughness": 1.5e-6}
+    assert air.Pipe("p", law="pipe", parameters={"diameter": 4e-3, "length": 1.0}) == p
+    with pytest.raises(air.InputError, match=r"pipe\.diameter = -0\.003 m: must be > 0"):
+        air.Pipe(diameter=-3e-3, length=1.0)
+    # configs keep their keys and meaning; the writer writes them as before
+    bus = air.load_config(Path(__file__).resolve().parents[2] / "examples" / "bus.toml")
+    text = suspension_to_toml(bus)
+    assert air.parse_config(tomllib.loads(text)).pipes == bus.pipes
+    assert text.index("roughness") < text.index('diameter = "10 mm"')  # law keys, then the geometry
