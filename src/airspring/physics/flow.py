@@ -9,6 +9,14 @@ with :func:`register_flow_law`. Also here: the textbook isothermal Hagen-Poiseui
 air column's inertance (:class:`InertanceMixin`) shared by ``"laminar"`` and ``"pipe"``
 (:mod:`.pipe_flow`, compressible pipe flow in every regime).
 
+The contract is one record for every law: ``mass_flow(p_up, p_down, q, T)`` returns a
+:class:`FlowEval` ``(mdot, d_up, d_down, d_q, d_T)`` and ``state_rates`` a :class:`StateEval`;
+the model core reads nothing else (a plug-in returning the old 4- or 5-tuple is adapted, with a
+:class:`DeprecationWarning`). A pipe's geometry (``diameter``, ``length``, ``restriction``:
+:data:`DIAMETER`, :data:`LENGTH`, :data:`RESTRICTION`) is a key of the laws that use it, and each
+law declares its regime and advice (:attr:`FlowLaw.assumptions`, :meth:`FlowLaw.advice`, ...),
+which the diagnostics (:mod:`airspring.model.validity`) and the design read instead of its name.
+
 Temperature: every built-in law takes ``T`` [K], the temperature of the air it carries (contract
 of issue 9); with ``T = None`` it uses the gas temperature it was built with. When a law's
 ``C_r`` comes from the pipe's diameter and length and the gas's viscosity was not given
@@ -218,7 +226,10 @@ class FlowLaw(Law):
     are analytic: the model's Jacobian is assembled from them.
 
     Subclass it, declare :attr:`parameters` (the keys a config's ``[pipe]`` table may give, with
-    their units) and register it with :func:`register_flow_law`; see the README's "adding a law".
+    their units; :data:`DIAMETER` and :data:`LENGTH` if it uses the pipe's geometry), return a
+    :class:`FlowEval` from :meth:`mass_flow`, declare what it assumes (:attr:`assumptions`,
+    :meth:`advice`, :attr:`amplitude_dependent`, :attr:`linear_conductance`) and register it with
+    :func:`register_flow_law`; see the README's "adding a law".
     """
 
     kind = "flow law"
