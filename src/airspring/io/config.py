@@ -7,7 +7,7 @@ raise :class:`~airspring.errors.ConfigError` naming the key, the value and what 
 The spring is the user's hardware and has no default: ``spring.height``, ``spring.volume`` and
 ``spring.area_slope`` (or a ``spring.characterization`` CSV) must be given, and a spring without
 ``min_height``/``max_height`` has no stroke limits (a characterization: its measured range). The
-paper's rig is the preset ``nieto2008`` (``airspring show-preset nieto2008``), not a default.
+paper's rig is the preset ``nieto2008`` (``airspring presets show nieto2008``), not a default.
 
 Of ``load.mass``, ``load.pressure`` and ``spring.area`` any two fix the third through
 ``p_g A_s = M g``; three that disagree by more than 0.5 % are an error. Without ``load.mass`` (the
@@ -103,8 +103,9 @@ def _section(data: dict, name: str, source: str, law=None, keys=None) -> dict:
             err = _unknown(f"{name}.{k}", valid)
             owners = _chamber_key_owners(name, k) if name in ("gas", "spring", "reservoir") else []
             if law is not None and law.kind == "flow law":
+                adds = sorted(set(own) - set(SCHEMA["pipe"]))  # the geometry keys are the table's own
                 err = ConfigError(f"{err} ({law.kind} {law.name!r} adds: "
-                                  f"{', '.join(sorted(own)) or 'none'}{_other_laws(k, law)})")
+                                  f"{', '.join(adds) or 'none'}{_other_laws(k, law)})")
             elif law is not None and (own or owners):
                 err = ConfigError(f"{err} ({law.kind} {law.name!r} adds: {', '.join(sorted(own)) or 'none'})")
             if owners:

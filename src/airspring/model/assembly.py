@@ -8,13 +8,18 @@ markers) binds the plug-in's kernels instead, and compiles that copy once. The e
 :meth:`airspring.model.core.Model.evaluate` (Nieto et al. 2008, eq. 20 as corrected in
 docs/theory.md sections 2, 4, 5: air masses as states, ``dm_up/dt = -mdot``, ``dm_down/dt = +mdot``, the
 spring unit's force ``F = (P_s - p_atm) A_s(z) - F_d(dz/dt) + F_stop(z)``), for the mass and
-stiffness rigs, a spring with linear ``A_s(z)``, ``V_s(z)``, one connection to a reservoir (or a
-closed spring), a linear or tabulated damper and the stops; they are tested against the Python
-core to 1e-12 (tests/solvers/test_compiled.py).
+stiffness rigs and the quarter car, a spring with linear ``A_s(z)``, ``V_s(z)`` or a
+characterization table (its PCHIP cubics, :class:`airspring.model.components.SpringTable`), one
+connection to a reservoir (or a closed spring), a linear or tabulated damper, the stops and the
+levelling valve (:mod:`airspring.model.levelling`: the sensor's lags, the fill and exhaust ISO 6358
+valves with their C1 openings, the air counters); they are tested against the Python core to
+1e-12 (tests/solvers/test_compiled.py).
 
 ``P`` is the packed parameter vector built by :func:`airspring.model.compiled.pack`: a header of
 :data:`HEADER` slots (structure flags, counts and offsets), then the blocks of the rig, the
-geometry, the two chambers' laws, the flow law, the force elements and the scalars.
+geometry, the two chambers' laws, the flow law, the force elements and the scalars; then, where
+present, the spring's table (header slot 18: its offset, 0 for linear laws) and the levelling
+valve (slot 19: its offset, 0 without one).
 """
 
 import math
@@ -23,6 +28,8 @@ import numpy as np
 from numba import njit
 
 _jit = njit(cache=True, error_model="numpy")
+
+from airspring.physics.kernels import orifice_mass_flow as _orifice  # noqa: E402  (the levelling valve's law)
 
 # --- kernels ---
 from airspring.physics.kernels import builtin_chamber_pressure as chamber_pressure  # noqa: E402,F401
@@ -33,7 +40,7 @@ from airspring.physics.kernels import builtin_flow_state_rates as flow_state_rat
 # --- end kernels ---
 
 #: Slots of the header of P.
-HEADER = 18
+HEADER = 20
 
 
 @_jit
@@ -44,6 +51,41 @@ def height(u, e, P):
     if P[0] == 2.0:
         return P[int(P[8])] + u[0] - u[2]
     return P[int(P[8])] + e
+
+
+@_jit
+def _ppoly(z, P, o, which):
+    """``(f, df/dz)`` of a spring table's PCHIP piecewise cubic (scipy ``PPoly``, extrapolated by
+    its end pieces) at height z: block ``[m, x_0..x_m, c_A (m x 4), c_V (m x 4)]`` at ``o``,
+    ``which`` 0 the area, 1 the volume; the sums of scipy's ``evaluate_poly1``."""
+    m = int(P[o])
+    ob = o + 1
+    lo, hi = 0, m  # the last break <= z, within the m pieces
+    while hi - lo > 1:
+        mid = (lo + hi) // 2
+        if P[ob + mid] <= z:
+            lo = mid
+        else:
+            hi = mid
+    oc = ob + m + 1 + which * 4 * m + 4 * lo
+    s = z - P[ob + lo]
+    f, df, zk, zd = 0.0, 0.0, 1.0, 1.0
+    for kp in range(4):
+        f += P[oc + 3 - kp] * zk
+        if kp >= 1:
+            df += P[oc + 3 - kp] * zd * kp
+            if kp < 3:
+                zd *= s
+        if kp < 3:
+            zk *= s
+    return f, df
+
+
+@_jit
+def _smoothstep(x):
+    """:func:`airspring.model.levelling.opening`: ``(s, ds/dx)``, ``s = 3 x^2 - 2 x^3`` on [0, 1]."""
+    x = min(max(x, 0.0), 1.0)
+    return x * x * (3.0 - 2.0 * x), 6.0 * x * (1.0 - x)
 
 
 @_jit
@@ -127,11 +169,16 @@ def evaluate(u, e, ed, P, rates, J, want):
         nr = 0
         z = P[orig] + e
         gz[n] = 1.0
-    dz = z - P[ogeo]
-    A = P[ogeo + 1] + P[ogeo + 2] * dz
-    dA = P[ogeo + 2]
-    Vs = P[ogeo + 3] + P[ogeo + 4] * dz
-    dVs = P[ogeo + 4]
+    otab, olv = int(P[18]), int(P[19])
+    if otab == 0:
+        dz = z - P[ogeo]
+        A = P[ogeo + 1] + P[ogeo + 2] * dz
+        dA = P[ogeo + 2]
+        Vs = P[ogeo + 3] + P[ogeo + 4] * dz
+        dVs = P[ogeo + 4]
+    else:  # the characterization table (components.SpringTable)
+        A, dA = _ppoly(z, P, otab, 0)
+        Vs, dVs = _ppoly(z, P, otab, 1)
     # chambers: pressures (and temperatures) with their gradients
     Pc = np.zeros(2)
     Tc = np.zeros(2)
@@ -225,6 +272,48 @@ def evaluate(u, e, ed, P, rates, J, want):
                     gdT = gT[0, j] - gT[1, j]
                     gpow[0, j] += cp * (1.0 - w) * dT * gm[j] + cp * mdot * (1.0 - w) * gdT - cp * mdot * dT * gw[j]
                     gpow[1, j] += cp * w * dT * gm[j] + cp * mdot * w * gdT + cp * mdot * dT * gw[j]
+    if olv > 0:  # the levelling valve (model/levelling.py: LevellingValve.add)
+        ns, kr, zl, db, wd = int(P[olv]), P[olv + 1], P[olv + 2], P[olv + 3], P[olv + 4]
+        psup, patm_l, c, s0 = P[olv + 5], P[olv + 6], int(P[olv + 7]), int(P[olv + 8])
+        up = z - zl
+        for j in range(ns):
+            rates[s0 + j] = kr * (up - u[s0 + j])
+            if want:
+                if j == 0:
+                    for jj in range(N):
+                        J[s0, jj] = kr * gz[jj]
+                else:
+                    J[s0 + j, s0 + j - 1] += kr
+                J[s0 + j, s0 + j] -= kr
+            up = u[s0 + j]
+        isens = s0 + ns - 1
+        hs = u[isens]
+        o_f, do_f = _smoothstep((-hs - db) / wd)
+        o_e, do_e = _smoothstep((hs - db) / wd)
+        lout = np.zeros(4)
+        noq = np.zeros(0)
+        mf, mf_dn, me, me_up = 0.0, 0.0, 0.0, 0.0
+        if o_f > 0.0:  # a closed valve passes nothing: its law is not evaluated
+            _orifice(psup, Pc[c], noq, math.nan, P[olv + 9:olv + 16], lout)
+            mf, mf_dn = lout[0], lout[2]
+        if o_e > 0.0:
+            _orifice(Pc[c], patm_l, noq, math.nan, P[olv + 16:olv + 23], lout)
+            me, me_up = lout[0], lout[1]
+        qf, qe = o_f * mf, o_e * me
+        ia = isens + 1
+        rates[im[c]] = rates[im[c]] + qf - qe
+        rates[ia] = qf
+        rates[ia + 1] = qe
+        if want:
+            for j in range(N):
+                gf = o_f * mf_dn * gP[c, j]
+                ge = o_e * me_up * gP[c, j]
+                J[ia, j] = gf
+                J[ia + 1, j] = ge
+                gdm[c, j] += gf - ge
+            J[ia, isens] -= mf * do_f / wd
+            J[ia + 1, isens] += me * do_e / wd
+            gdm[c, isens] += -mf * do_f / wd - me * do_e / wd
     if want:
         for i in range(nch):
             for j in range(N):
@@ -303,6 +392,73 @@ def evaluate(u, e, ed, P, rates, J, want):
 
 #: Kinds of a packed excitation X (:func:`airspring.solvers.compiled_march.pack_input`).
 INPUT_CONSTANT, INPUT_RAMP, INPUT_SINE, INPUT_SPLINE = 0, 1, 2, 3
+#: The frequency sweeps and the bump of :mod:`airspring.signals.excitation` (:func:`pack_signal`).
+INPUT_STEPPED, INPUT_CHIRP, INPUT_RUNUPDOWN, INPUT_BUMP = 4, 5, 6, 7
+
+
+def pack_signal(ex, uses_rate: bool = True):
+    """A :class:`~airspring.signals.excitation.SteppedSine`, ``Chirp``, ``RunUpDown`` or ``Bump``
+    (exact classes) packed for :func:`excitation`, or None for any other excitation. Layout after
+    ``[kind, lo, hi, uses_rate]``: stepped ``[a, dwell, n, f_1..f_n, phase0_1..phase0_n]``;
+    chirp ``[a, f0, f1, T, linear, phi]``; run-up-down ``[a, f_min, f_max, ramp, hold]``; bump
+    ``[h, t0, L/V]``."""
+    from airspring.signals.excitation import Bump, Chirp, RunUpDown, SteppedSine
+
+    head = [-math.inf, math.inf, 1.0 if uses_rate else 0.0]
+    if type(ex) is Bump:
+        return np.array([INPUT_BUMP] + head + [float(ex.height), float(ex.time), float(ex.duration)])
+    if type(ex) is SteppedSine:
+        f = np.asarray(ex.frequencies, float)
+        body = [float(ex.amplitude), float(ex.dwell), float(f.size), *f, *np.asarray(ex._phase0, float)[:f.size]]
+        return np.array([INPUT_STEPPED] + head + body, float)
+    if type(ex) is Chirp:
+        return np.array([INPUT_CHIRP] + head + [float(ex.amplitude), float(ex.f0), float(ex.f1), float(ex.duration),
+                                                1.0 if ex.method == "linear" else 0.0, float(np.deg2rad(-90))])
+    if type(ex) is RunUpDown:
+        return np.array([INPUT_RUNUPDOWN] + head + [float(ex.amplitude), float(ex.f_min), float(ex.f_max),
+                                                    float(ex.ramp), float(ex.hold)])
+    return None
+
+
+@_jit
+def _sweep(t, X):
+    """The displacement [m] of a packed sweep (kinds 4-6) at t [s]: the equations of
+    ``SteppedSine.__call__``, ``Chirp.__call__`` (scipy's ``chirp`` with ``phi = -90``, the
+    frequency held at f1 after the sweep) and ``RunUpDown.__call__``."""
+    kind = int(X[0])
+    a = X[4]
+    if kind == INPUT_STEPPED:
+        dwell, nf = X[5], int(X[6])
+        k = min(max(int(math.floor(t / dwell)), 0), nf - 1)
+        f = X[7 + k]
+        return a * math.sin(X[7 + nf + k] + 2 * math.pi * f * (t - k * dwell))
+    if kind == INPUT_CHIRP:
+        f0, f1, T, lin, phi = X[5], X[6], X[7], X[8] > 0.0, X[9]
+        tc = min(max(t, 0.0), T)
+        if lin:
+            beta = (f1 - f0) / T
+            ph = 2 * math.pi * (f0 * tc + 0.5 * beta * tc * tc)
+            ph_T = 2 * math.pi * (f0 * T + 0.5 * (f1 - f0) * T)
+        elif f0 == f1:
+            ph = 2 * math.pi * f0 * tc
+            ph_T = 2 * math.pi * f0 * T
+        else:
+            beta = T / math.log(f1 / f0)
+            ph = 2 * math.pi * beta * f0 * ((f1 / f0) ** (tc / T) - 1.0)
+            ph_T = 2 * math.pi * beta * f0 * ((f1 / f0) - 1.0)
+        if t > T:
+            return a * math.sin(ph_T + 2 * math.pi * f1 * (t - T))
+        return a * math.cos(ph + phi)
+    fmin, fmax, r, h = X[5], X[6], X[7], X[8]
+    tt = max(t, 0.0)
+    df = fmax - fmin
+    t1 = min(tt, r)
+    ph = fmin * t1 + 0.5 * df * t1**2 / r
+    ph = ph + fmax * min(max(tt - r, 0.0), h)
+    t3 = min(max(tt - r - h, 0.0), r)
+    ph = ph + fmax * t3 - 0.5 * df * t3**2 / r
+    ph = ph + fmin * max(tt - 2 * r - h, 0.0)
+    return a * math.sin(2 * math.pi * ph)
 
 
 @_jit
@@ -329,11 +485,29 @@ def excitation(t, X):
     * 3, spline road (duration T, speed v, x0, h0, m intervals, degree k, then the m breaks, the
       m (k + 1) coefficients highest power first, the m k coefficients of the slope):
       ``e = h(x0 + v clip(t, 0, T)) - h0``, ``edot = v h'(x0 + v t)`` for ``0 <= t <= T``, else 0,
-      h the piecewise polynomial on its interval (bisection, the end intervals extended).
+      h the piecewise polynomial on its interval (bisection, the end intervals extended);
+    * 4-6, the sweeps (stepped sine, chirp, run-up-down): :func:`_sweep`, their rate a central
+      difference (step ``1e-6 max(1, |t|)`` s, kept inside the segment) as ``Excitation.rate``;
+    * 7, bump (height h, start t0, crossing time d = L/V): ``e = h/2 (1 - cos(2 pi u))``,
+      ``edot = pi h / d sin(2 pi u)``, ``u = (t - t0)/d``, for ``0 <= u <= 1``, else 0.
     """
     tt = min(max(t, X[1]), X[2])
     kind = int(X[0])
     rate = X[3] > 0.0
+    if kind == INPUT_BUMP:  # Bump: y = h/2 (1 - cos(2 pi u)), u = (t - t0) / (L/V) in [0, 1], else 0
+        h, t0, d = X[4], X[5], X[6]
+        u = (tt - t0) / d
+        if not 0.0 <= u <= 1.0:
+            return 0.0, 0.0
+        ed = math.pi * h / d * math.sin(2 * math.pi * u) if rate else 0.0
+        return 0.5 * h * (1.0 - math.cos(2 * math.pi * u)), ed
+    if kind >= INPUT_STEPPED:  # a sweep; its rate as Excitation.rate: a central difference inside the segment
+        e = _sweep(tt, X)
+        if not rate:
+            return e, 0.0
+        h = 1e-6 * max(1.0, abs(tt))
+        lo, hi = max(tt - h, X[1]), min(tt + h, X[2])
+        return e, ((_sweep(hi, X) - _sweep(lo, X)) / (hi - lo) if hi > lo else 0.0)
     if kind == 0:
         return X[4], 0.0
     if kind == 1:
