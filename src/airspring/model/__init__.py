@@ -12,5 +12,6 @@
 * The linear models: the paper's closed forms, eqs. 21-40 (:mod:`.linear`), what they share with
   the general model (:mod:`.ratios`: theta, the undamped frequencies, the transition point), the
   linearization of the core for any laws (:mod:`.linearize`, with the closed forms' interface in
-  :mod:`.linear_general`) and the linear quarter car (:mod:`.linear_quarter_car`).
+  :mod:`.linear_general`), the linear quarter car (:mod:`.linear_quarter_car`) and every pipe's
+  linear model as one result, ``airspring linear``'s (:mod:`.linear_result`).
 * Where a run leaves the model's validity: pipe-flow regime, thermal regime, stroke (:mod:`.validity`)."""
