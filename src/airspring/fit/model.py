@@ -187,6 +187,8 @@ class Problem:
         self.group_of = np.repeat(np.arange(len(self.sizes)), self.sizes)
         self.n = int(sum(self.sizes))
         self.evaluations = 0
+        self.requested = 0
+        self._memo: dict = {}
 
     @staticmethod
     def _channels(r):
@@ -218,10 +220,38 @@ class Problem:
         return v.without_mass() if r.rig == "stiffness" else v
 
     # -- evaluation ----------------------------------------------------------------------------
-    def residuals(self, thetas) -> np.ndarray:
+    #: Parameter sets whose residuals are kept (:meth:`residuals`).
+    MEMO = 512
+
+    def residuals(self, thetas, *, memo: bool = True) -> np.ndarray:
         """Unweighted residuals, (B, n), for parameter sets ``thetas`` (B, p); a set the model
-        cannot evaluate (outside the laws' range, no steady state) gets :data:`PENALTY`."""
+        cannot evaluate (outside the laws' range, no steady state) gets :data:`PENALTY`.
+
+        A parameter set evaluated before (the same floats) is not run again: its residuals are
+        kept (the last :data:`MEMO` sets). The search asks for the same sets many times (each
+        noise re-estimation restarts the solver and its Jacobian at the solution so far; the
+        solution's Jacobian is asked for again by the intervals), and a time-marched record costs
+        one march per set. ``memo=False`` runs every set (e.g. for the model's validity notes).
+        ``evaluations`` counts the sets run, ``requested`` the sets asked for.
+        """
         thetas = np.atleast_2d(np.asarray(thetas, float))
+        self.requested += thetas.shape[0]
+        if not memo:
+            return self._evaluate(thetas)
+        keys = [th.tobytes() for th in thetas]
+        first: dict = {}  # key -> its first row, for the sets not kept
+        for i, k in enumerate(keys):
+            if k not in self._memo and k not in first:
+                first[k] = i
+        if first:
+            self._memo.update(zip(first, self._evaluate(thetas[list(first.values())])))
+        out = np.array([self._memo[k] for k in keys]).reshape(thetas.shape[0], self.n)
+        while len(self._memo) > self.MEMO:  # the oldest go
+            del self._memo[next(iter(self._memo))]
+        return out
+
+    def _evaluate(self, thetas) -> np.ndarray:
+        """:meth:`residuals` of sets not kept, all run."""
         B = thetas.shape[0]
         self.evaluations += B
         susp = []

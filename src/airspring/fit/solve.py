@@ -240,7 +240,23 @@ def _quiet():
 
 
 def fit_problem(problem: Problem, options: FitOptions = FitOptions(), *, start=None) -> FitResult:
-    """Fit a :class:`~airspring.fit.model.Problem` (see :func:`fit`)."""
+    """Fit a :class:`~airspring.fit.model.Problem` (see :func:`fit`).
+
+    The search runs with one BLAS thread: its linear algebra is on matrices of a few states (a
+    linear step response's matrix exponential, a Jacobian of a few columns), where OpenBLAS's
+    threads cost more than they give (``scipy.linalg.expm`` of a 5 x 5 matrix: 6-8 ms with the
+    default threads on this 2-core machine, 0.03-0.3 ms with one; the step-record fit's linear
+    start took 11.5 s, 2.3 s with one thread). SciPy's BLAS is a library of its own, loaded with
+    ``scipy.linalg``: it is loaded first, so that the limit finds it.
+    """
+    import scipy.linalg  # noqa: F401  (its BLAS loaded, for the limit below)
+    from threadpoolctl import threadpool_limits
+
+    with threadpool_limits(limits=1, user_api="blas"):
+        return _fit_problem(problem, options, start)
+
+
+def _fit_problem(problem: Problem, options: FitOptions, start) -> FitResult:
     from .uncertainty import analyse, log_likelihood
 
     step = options.step or (1e-6 if problem.model == "linear" else 1e-3)
@@ -276,7 +292,7 @@ def fit_problem(problem: Problem, options: FitOptions = FitOptions(), *, start=N
         J = W.jac(theta)
         J2 = W.jac(theta, 2 * step)
         check = float(np.max(np.abs(J - J2)) / max(np.max(np.abs(J)), 1e-300))
-    u = problem.residuals(theta[None, :])[0]  # the model at the solution: its validity notes, once
+    u = problem.residuals(theta[None, :], memo=False)[0]  # the model at the solution: its validity notes, once
     warnings = []
     if np.any(np.abs(u) >= PENALTY * (1 - 1e-12)):
         warnings.append("the model could not be evaluated at the solution for some records (outside the laws' range, "
