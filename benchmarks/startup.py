@@ -27,6 +27,7 @@ import math
 import os
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -34,6 +35,8 @@ import airspring  # light: locates the package to run, imports nothing heavy
 
 ROOT = Path(__file__).resolve().parent.parent
 EXAMPLES = ROOT / "examples"
+#: The results file ``chart`` opens: a small linear sweep written by :func:`chart_results` (once).
+CHART_RESULTS = Path(tempfile.gettempdir()) / "airspring-startup-chart.nc"
 
 BASELINE = ["-c", "import numpy, pint"]
 
@@ -58,6 +61,18 @@ COMMANDS: dict[str, tuple[list[str], tuple[str, str] | None]] = {
     "level": (["level", str(EXAMPLES / "quarter_car.toml"), "--load", "400kg", "--json"],
               ("airspring.analysis.levelling", "level")),
     "design": (["design", str(EXAMPLES / "design" / "bus.toml"), "--json"], ("airspring.design.search", "design")),
+    "presets": (["presets"], None),
+    "characterize": (["characterize", str(EXAMPLES / "characterization" / "area_test.csv"),
+                      str(EXAMPLES / "characterization" / "volume_test.csv")],
+                     ("airspring.identification.characterization", "characterize")),
+    "reproduce": (["reproduce", str(Path(tempfile.gettempdir()) / "airspring-startup-reproduce")],
+                  ("airspring.paper.reproduce", "reproduce")),
+    "sweep": (["sweep", str(EXAMPLES / "sweeps" / "volumes.toml"), "--serial", "--out",
+               str(Path(tempfile.gettempdir()) / "airspring-startup-sweep.nc")], ("airspring.sweep.run", "run_sweep")),
+    "chart": (["chart", str(CHART_RESULTS), "--var", "transmissibility_at_transition", "--x", "reservoir.volume",
+               "--y", "spring.volume", "--pipe", "cr1e-5", "--plot", str(Path(tempfile.gettempdir()) / "airspring-startup-chart.png")],
+              ("airspring.cli.sweep", "_open_results")),
+    "explore": (["explore", "nieto2008", "--no-browser"], ("airspring.explore.server", "serve")),
 }
 
 #: Runs ``python -m airspring ARGV`` in this process; if a (module, function) is given, the first
@@ -116,11 +131,27 @@ def command_args(name: str) -> list[str]:
     return ["-c", _WRAPPER, json.dumps([argv, stop])]
 
 
-def _wall(args: list[str], env: dict[str, str]) -> float:
+def _wall(args: list[str], env: dict[str, str]) -> tuple[float, float]:
+    """(wall, CPU) seconds of one run: ``time.perf_counter`` around the subprocess, and the
+    child's user + system time (``os.wait4``), which a loaded machine inflates far less."""
     t0 = time.perf_counter()
-    subprocess.run([sys.executable, *args], env=env, check=True, stdout=subprocess.DEVNULL,
-                   stderr=subprocess.DEVNULL)
-    return time.perf_counter() - t0
+    p = subprocess.Popen([sys.executable, *args], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    _, status, usage = os.wait4(p.pid, 0)
+    wall = time.perf_counter() - t0
+    p.returncode = os.waitstatus_to_exitcode(status)
+    if p.returncode != 0:
+        raise subprocess.CalledProcessError(p.returncode, p.args)
+    return wall, usage.ru_utime + usage.ru_stime
+
+
+def chart_results(env: dict[str, str]) -> Path:
+    """The results file of ``chart`` (:data:`CHART_RESULTS`): ``examples/sweeps/volumes.toml`` run
+    serially once, if not there."""
+    if not CHART_RESULTS.exists():
+        subprocess.run([sys.executable, "-m", "airspring", "sweep", str(EXAMPLES / "sweeps" / "volumes.toml"),
+                        "--serial", "--out", str(CHART_RESULTS)], env=env, check=True, stdout=subprocess.DEVNULL,
+                       stderr=subprocess.DEVNULL)
+    return CHART_RESULTS
 
 
 def measure(repeat: int = 7, only: list[str] | None = None, before: str | None = None) -> dict:
@@ -128,20 +159,29 @@ def measure(repeat: int = 7, only: list[str] | None = None, before: str | None =
     with ``before`` (another checkout's ``src``) that version's too, in the same run."""
     env, env_before = _env(), (_env(before) if before else None)
     names = only or list(COMMANDS)
-    best = dict.fromkeys(["baseline", *names], math.inf)
-    best_before = dict.fromkeys(names, math.inf)
+    if "chart" in names:
+        chart_results(env)
+    inf = (math.inf, math.inf)
+    best = dict.fromkeys(["baseline", *names], inf)
+    best_before = dict.fromkeys(names, inf)
+
+    def better(a, b):  # the best wall and the best CPU time, each over the runs
+        return min(a[0], b[0]), min(a[1], b[1])
+
     for _ in range(repeat):
-        best["baseline"] = min(best["baseline"], _wall(BASELINE, env))
+        best["baseline"] = better(best["baseline"], _wall(BASELINE, env))
         for n in names:
-            best[n] = min(best[n], _wall(command_args(n), env))
+            best[n] = better(best[n], _wall(command_args(n), env))
             if env_before is not None:
-                best_before[n] = min(best_before[n], _wall(command_args(n), env_before))
-    base = best["baseline"]
-    out = {"baseline_s": base, "repeat": repeat, "before": before, "commands": {}}
+                best_before[n] = better(best_before[n], _wall(command_args(n), env_before))
+    base, base_cpu = best["baseline"]
+    out = {"baseline_s": base, "baseline_cpu_s": base_cpu, "repeat": repeat, "before": before, "commands": {}}
     for n in names:
-        row = {"argv": COMMANDS[n][0], "stop": COMMANDS[n][1], "s": best[n], "ratio": best[n] / base}
+        row = {"argv": COMMANDS[n][0], "stop": COMMANDS[n][1], "s": best[n][0], "ratio": best[n][0] / base,
+               "cpu_s": best[n][1], "cpu_ratio": best[n][1] / base_cpu}
         if env_before is not None:
-            row.update(before_s=best_before[n], before_ratio=best_before[n] / base)
+            row.update(before_s=best_before[n][0], before_ratio=best_before[n][0] / base,
+                       before_cpu_s=best_before[n][1], before_cpu_ratio=best_before[n][1] / base_cpu)
         out["commands"][n] = row
     return out
 
@@ -149,14 +189,16 @@ def measure(repeat: int = 7, only: list[str] | None = None, before: str | None =
 def line(r: dict) -> str:
     """The Markdown table of the results file."""
     cmp = r.get("before") is not None
-    rows = [f"`python -c \"import numpy, pint\"`: {r['baseline_s']:.3f} s (best of {r['repeat']}, all run "
-            "alternately in one run). Target: ratio <= 2.", "",
-            "| command | " + ("before [s] | before ratio | " if cmp else "") + "start-up [s] | ratio |",
-            "|---|" + ("---:|---:|" if cmp else "") + "---:|---:|"]
+    rows = [f"`python -c \"import numpy, pint\"`: {r['baseline_s']:.3f} s wall, {r['baseline_cpu_s']:.3f} s CPU "
+            f"(best of {r['repeat']}, all run alternately in one run). Target: ratio <= 2.", "",
+            "| command | " + ("before [s] | before ratio | before CPU ratio | " if cmp else "")
+            + "start-up [s] | ratio | CPU [s] | CPU ratio |",
+            "|---|" + ("---:|---:|---:|" if cmp else "") + "---:|---:|---:|---:|"]
     for n, c in r["commands"].items():
         where = "to its end" if c["stop"] is None else f"to `{c['stop'][1]}()`"
-        was = f"{c['before_s']:.3f} | {c['before_ratio']:.2f} | " if cmp else ""
-        rows.append(f"| `{n}` ({where}) | {was}{c['s']:.3f} | **{c['ratio']:.2f}** |")
+        was = f"{c['before_s']:.3f} | {c['before_ratio']:.2f} | {c['before_cpu_ratio']:.2f} | " if cmp else ""
+        rows.append(f"| `{n}` ({where}) | {was}{c['s']:.3f} | **{c['ratio']:.2f}** | {c['cpu_s']:.3f} | "
+                    f"**{c['cpu_ratio']:.2f}** |")
     return "\n".join(rows)
 
 

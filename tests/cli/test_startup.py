@@ -171,3 +171,37 @@ def test_closed_form_runs_load_no_compiled_engine_signal_or_plotting():
         mods = _modules_of(*argv)
         heavy = ("numba", "sksundae", "matplotlib", "scipy.signal", "scipy.optimize", "xarray")
         assert _loaded(mods, heavy) == [], argv
+
+
+# --- the other commands (issue 18 item 4, every command of `airspring --help`) -------------------------------
+@pytest.mark.parametrize("name", ["characterize", "reproduce"])
+def test_more_commands_load_no_heavy_module_before_they_compute(name, baseline):
+    # reproduce imported Matplotlib (its figures) and scipy.optimize (Table 1's identification) with its
+    # module: now where it draws and where it identifies
+    mods = _modules_at_compute(name)
+    assert _loaded(mods - baseline, NOT_BEFORE_COMPUTING) == []
+
+
+def test_sweep_loads_no_cluster_or_engine_before_it_runs(baseline):
+    mods = _modules_at_compute("sweep")  # at run_sweep(): its own module is in, the rest comes when it runs
+    assert _loaded(mods - baseline, set(NOT_BEFORE_COMPUTING) - {"airspring.sweep.run"}) == []
+
+
+def test_chart_loads_only_matplotlib_before_it_reads_the_results(baseline):
+    # the --plot target is checked before the work (matplotlib's list of formats); xarray comes with the results
+    startup_bench.chart_results(_env())
+    mods = _modules_at_compute("chart")
+    assert _loaded(mods - baseline, NOT_BEFORE_COMPUTING) == ["airspring.plotting.common", "matplotlib"]
+
+
+def test_explore_loads_only_bokeh_before_it_serves(baseline):
+    mods = _modules_at_compute("explore")  # bokeh: the explorer's server, checked first
+    assert _loaded(mods - baseline, set(NOT_BEFORE_COMPUTING) - {"bokeh", "tornado"}) == []
+
+
+def test_every_command_is_in_the_startup_benchmark():
+    from airspring.cli.commands import build_parser
+
+    sub = next(a for a in build_parser()._actions if a.dest == "command" or getattr(a, "choices", None)
+               and "linear" in (a.choices or {}))
+    assert set(sub.choices) == set(startup_bench.COMMANDS)

@@ -15,7 +15,6 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.optimize import least_squares
 
 from ..errors import InputError
 from ..model.linear import LinearModel
@@ -153,6 +152,8 @@ def identify(suspension: Suspension, targets: list[ModalTarget], unknowns: list[
     -------
     IdentificationResult
     """
+    from scipy.optimize import least_squares  # here: loading scipy.optimize costs start-up
+
     if suspension.mass is None:
         raise InputError("identification from modes needs the mass rig: load.mass is not set")
     if not targets or not unknowns:

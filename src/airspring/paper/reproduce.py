@@ -24,7 +24,6 @@ import warnings
 from pathlib import Path
 
 import numpy as np
-from matplotlib.figure import Figure
 
 from .. import analysis, plotting
 from ..io.config import load_config
@@ -72,6 +71,13 @@ def table1_rows(mass, steps: dict) -> list[dict]:
     return rows
 
 
+def _figure(**kwargs):
+    """A Matplotlib figure (matplotlib imported here, when a figure is drawn, not at start-up)."""
+    from matplotlib.figure import Figure
+
+    return Figure(**kwargs)
+
+
 def _table1_md(rows) -> str:
     header = ["pipe", "method", "f_n [Hz]", "xi [-]", "dev f_n vs paper model", "dev xi vs paper model",
               "dev f_n vs experiment", "dev xi vs experiment"]
@@ -82,7 +88,7 @@ def _table1_md(rows) -> str:
 
 
 def _fig5(steps, path):
-    fig = Figure(figsize=(10, 4), layout="constrained")
+    fig = _figure(figsize=(10, 4), layout="constrained")
     axes = fig.subplots(1, len(steps), sharey=False, squeeze=False)[0]
     for ax, (size, res) in zip(axes, steps.items()):
         for i, p in enumerate(res.pipes):
@@ -98,7 +104,7 @@ def _fig5(steps, path):
 
 
 def _fig11(steps, linear_step, path):
-    fig = Figure(figsize=(10, 4), layout="constrained")
+    fig = _figure(figsize=(10, 4), layout="constrained")
     axes = fig.subplots(1, 2, sharey=True)
     for ax, p, lab in zip(axes, EXTREMES, ("(a)", "(b)")):
         i = linear_step.pipes.index(p)
@@ -119,7 +125,7 @@ def _fig13(mass, path):
     lm_ref = LinearModel.from_suspension(mass.with_pipe("cr1e-8"))
     f = np.geomspace(0.5, 7.0, 400)
     crs = np.geomspace(mass.with_pipe("cr1e-8").restriction / 10, mass.with_pipe("cr1e-5").restriction * 10, 9)
-    fig = Figure(figsize=(7, 5), layout="constrained")
+    fig = _figure(figsize=(7, 5), layout="constrained")
     ax = fig.subplots()
     colors = plotting.pipe_colors(len(crs))
     for c, col in zip(crs, colors):
@@ -179,6 +185,8 @@ def reproduce(outdir: str | Path = "out/nieto2008", *, points: int = 60, show_pr
     notes: list[str] = []
     written: dict[str, Path] = {}
     tables: list[Path] = []  # the CSVs beside the figures
+    import matplotlib.figure  # noqa: F401  (loaded before the drawing processes fork: they inherit it)
+
     figs = _Figures(parallel)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", ValidityWarning)
@@ -298,7 +306,7 @@ class _Figures:
 
 
 def _fig6(trans, path):
-    fig = Figure(figsize=(7, 5), layout="constrained")
+    fig = _figure(figsize=(7, 5), layout="constrained")
     ax = fig.subplots()
     colors = plotting.pipe_colors(len(trans.pipes))
     for i, p in enumerate(trans.pipes):
