@@ -34,6 +34,8 @@ Cases (issue "Fast periodic steady states"):
    code of its equations (numba + CVODE, CasADi + CVODES, numba + scipy Radau) and on airspring's
    two engines (compiled, scipy) end to end, with the step command's computation
    (``benchmarks/case9_compiled.py``, run as case 9).
+10. the step-record fit and a 50-design sweep with a step objective on Dask, each against the code
+   before issue 18 in a subprocess (``benchmarks/case10_fit_sweep.py``, run as case 10).
 
 The baseline of cases 1 and 2 is what one would write by hand with SciPy: for each pipe and
 frequency one ``solve_ivp`` (Radau, rtol 1e-8, the model's analytic Jacobian) from static
@@ -72,6 +74,7 @@ sys.path.insert(0, str(HERE))
 
 import startup  # noqa: E402  (benchmarks/startup.py, case 6)
 import case9_compiled  # noqa: E402  (benchmarks/case9_compiled.py, case 9)
+import case10_fit_sweep  # noqa: E402  (benchmarks/case10_fit_sweep.py, case 10)
 
 
 # --- the straightforward baseline ---------------------------------------------------------------
@@ -433,10 +436,11 @@ def _sec8(r, quick, sizes):
 
 
 _SECTIONS = {1: _sec12, 3: _sec3, 4: _sec4, 5: _sec5, 6: _sec6, 7: _sec7, 8: _sec8,
-             9: lambda r, q, s: case9_compiled.section(r["case9"])}
+             9: lambda r, q, s: case9_compiled.section(r["case9"]),
+             10: lambda r, q, s: case10_fit_sweep.section(r["case10"])}
 
 
-CASES = (1, 2, 3, 4, 5, 6, 7, 8, 9)
+CASES = (1, 2, 3, 4, 5, 6, 7, 8, 9, 10)
 
 
 def _cases(text: str) -> list[int]:
@@ -459,7 +463,8 @@ def main():
     sizes = [100, 1000] if args.quick else [100, 1000, 10000]
     run = {1: lambda: case_frequency("stiffness", args.quick), 2: lambda: case_frequency("transmissibility", args.quick),
            3: case_reproduce, 4: case_linear, 5: lambda: case_sweep(sizes), 6: startup.measure,
-           7: lambda: case_richest(args.quick), 8: lambda: case_bus(args.quick), 9: case9_compiled.measure}
+           7: lambda: case_richest(args.quick), 8: lambda: case_bus(args.quick), 9: case9_compiled.measure,
+           10: case10_fit_sweep.measure}
     r = {}
     for k in args.cases:
         key = f"case{k}"

@@ -205,3 +205,11 @@ def test_every_command_is_in_the_startup_benchmark():
     sub = next(a for a in build_parser()._actions if a.dest == "command" or getattr(a, "choices", None)
                and "linear" in (a.choices or {}))
     assert set(sub.choices) == set(startup_bench.COMMANDS)
+
+
+def test_the_parser_reads_the_record_kinds_without_the_fit():
+    # every command builds the whole parser; the fit's help names its record kinds (fit.records), and
+    # the package re-exports lazily, so the solve and the model side wait for the fit command
+    mods = _modules_of("presets")
+    assert "airspring.fit.records" in mods
+    assert _loaded(mods, ("airspring.fit.solve", "airspring.fit.model", "airspring.model.linear")) == []

@@ -1,10 +1,20 @@
 """Fitting any named parameters of any model to measured records, with uncertainty and a choice
 of physics: records (:mod:`.records`), the model side (:mod:`.model`), the solve (:mod:`.solve`),
 intervals and identifiability (:mod:`.uncertainty`), whether the model can describe the records
-(:mod:`.adequacy`), variants compared (:mod:`.compare`), the report (:mod:`.report`)."""
+(:mod:`.adequacy`), variants compared (:mod:`.compare`), the report (:mod:`.report`).
 
-from .records import FrequencyRecord, ModalRecord, StepRecord, read_record, read_records
-from .solve import FitOptions, FitResult, fit
+The re-exports are lazy (PEP 562): the command line's parser reads the record kinds from
+:mod:`.records` without importing the solve and the model side (start-up of every command)."""
+
+from ..lazy import lazy_exports
+
+#: Public name -> the module (relative to this package) that defines it.
+_LAZY = {
+    **dict.fromkeys(("FrequencyRecord", "ModalRecord", "StepRecord", "read_record", "read_records"), ".records"),
+    **dict.fromkeys(("FitOptions", "FitResult", "fit"), ".solve"),
+}
 
 __all__ = ["FrequencyRecord", "ModalRecord", "StepRecord", "read_record", "read_records", "FitOptions",
            "FitResult", "fit"]
+
+__getattr__, __dir__ = lazy_exports(__name__, globals(), _LAZY, __all__)
