@@ -94,7 +94,7 @@ LIMITS: dict[str, Limit] = {
     "points": Limit(1, 10**6, "dimensionless",
                     "number of frequencies (--points, and the length of --frequencies); --workers and --chunk of "
                     "sweep: 1 to 1e6"),
-    "harmonics": Limit(2, 1000, "dimensionless", "harmonics of the harmonic balance (max_harmonics): 2 to 1000"),
+    "harmonics": Limit(2, 10000, "dimensionless", "harmonics of the harmonic balance (max_harmonics): 2 to 10000"),
     "whole": Limit(0, 2**63 - 1, "dimensionless",
                    "random seeds and other whole numbers without a limit of their own: 0 to 2^63 - 1"),
 }

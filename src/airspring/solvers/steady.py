@@ -27,6 +27,7 @@ import numpy as np
 
 from ..errors import InputError, SimulationError
 from ..signals.excitation import Sine
+from .dead_band import dead_band_reason
 from .harmonic import HarmonicOptions, harmonic_balance
 from ..model.rigs import rig_class
 from ..model.validity import (flow_numbers, gather, band_notes, merge_regimes, out_of_range, regime,
@@ -464,6 +465,8 @@ def steady_states(variants: list[Suspension], frequencies, amplitude: float, *, 
             if bar is not None:
                 bar.update()
             return
+        if valve_opens(i, j, sol1.result.z):
+            return
         for k in keys:
             harm[k][i, j] = sol1.harmonics[k]
         height[i, j], force[i, j] = sol1.result.z, sol1.result.force
@@ -472,6 +475,22 @@ def steady_states(variants: list[Suspension], frequencies, amplitude: float, *, 
         regimes.append(sol1.result.regime)
         if bar is not None:
             bar.update()
+
+    shut: set = set()  # points whose solution opens the levelling valve (solved with it shut): failed
+
+    def valve_opens(i, j, z) -> bool:
+        """Whether the solution's sensed height leaves design i's dead band (solvers.dead_band);
+        if so the point fails (raises, or is recorded) and is not marched."""
+        why = dead_band_reason(variants[i], z, float(f[j]), amplitude)
+        if why is None:
+            return False
+        shut.add((i, j))
+        if on_failure == "raise":
+            raise SimulationError(f"pipe {variants[i].name!r}: {why}")
+        failures.append(PointFailure(variants[i].name, float(f[j]), why))
+        if bar is not None:
+            bar.update()
+        return True
 
     modes: dict = {}
 
@@ -507,6 +526,8 @@ def steady_states(variants: list[Suspension], frequencies, amplitude: float, *, 
                     # periods; an undamped system settles on none: its branch is kept)
                     march(i, j, sol.states[b][:, 0])
                     continue
+                if valve_opens(i, j, sol.z[b]):
+                    continue
                 for k in keys:
                     harm[k][i, j] = hx[k][b]
                 height[i, j], force[i, j] = sol.z[b], sol.force[b]
@@ -529,7 +550,7 @@ def steady_states(variants: list[Suspension], frequencies, amplitude: float, *, 
                     failures.append(PointFailure(variants[i].name, float(f[j]), err))
                     if bar is not None:
                         bar.update()
-        todo = [] if options.method == "harmonic" else [(i, j) for (i, j) in todo if method[i, j] == ""]
+        todo = [] if options.method == "harmonic" else [(i, j) for (i, j) in todo if method[i, j] == "" and (i, j) not in shut]
     for i, j in todo:
         march(i, j)
     band = (float(f.min()), float(f.max()))
