@@ -23,8 +23,9 @@ Jacobian at the static state (constant in time, so solved harmonic by harmonic b
 they contract fast, damped Newton where they do not (the collocation problem:
 :mod:`airspring.solvers.collocation`).
 
-Many harmonics: Newton-Krylov. Where a law has a sharp feature (the `pipe` law's G|G|, the
-orifice's turn at each flow reversal) hundreds of harmonics are needed, and above a size Newton's
+Many harmonics: Newton-Krylov. A sharp feature (the `pipe` law's G|G|, the orifice's turn at each
+flow reversal, a tyre's lift: :mod:`airspring.solvers.krylov` says why) needs hundreds to thousands of
+harmonics (``max_harmonics`` 6144), and above a size Newton's
 linear systems are solved matrix-free by GMRES (:mod:`airspring.solvers.krylov`, which says how).
 The acceptance test below is unchanged.
 
@@ -100,7 +101,7 @@ class HarmonicOptions:
     """
 
     harmonics: int = 12
-    max_harmonics: int = 768
+    max_harmonics: int = 6144
     newton_tol: float = 1e-11
     tail_tol: float = 1e-9
     first_harmonic_tol: float = 1e-6
@@ -293,7 +294,7 @@ def _newton(p: Collocation, e, N, Y0, opts: HarmonicOptions, krylov: bool = Fals
                 try:
                     step = np.linalg.solve(J, R[ia][..., None])[..., 0]
                 except np.linalg.LinAlgError:
-                    step = np.stack([_lstsq(Ji, R[i]) for Ji, i in zip(J, ia)])
+                    step = np.stack([np.linalg.lstsq(Ji, R[i], rcond=None)[0] for Ji, i in zip(J, ia)])
         Ya = Y[ia]
         scale = 1.0 + np.max(np.abs(Ya), axis=1)
         Yn = Ya - step  # where no decrease is found the full step is taken (a local minimum of |R| is no root)
@@ -335,10 +336,6 @@ def _newton(p: Collocation, e, N, Y0, opts: HarmonicOptions, krylov: bool = Fals
     return Y, done & ~bad, iters
 
 
-def _lstsq(J, R):
-    return np.linalg.lstsq(J, R, rcond=None)[0]
-
-
 def _signals(p: Collocation, Y, e, N):
     """Signals (B, N) of the solutions and the decay of their primary output's harmonics."""
     _, ev = p.residual(Y, e, N)
@@ -373,8 +370,11 @@ def _arclength(p1: Collocation, N, Y0, alpha0: float, opts: HarmonicOptions | No
 
     def tangent(X, prev):
         _, Ja = RJ(X)
-        # the tangent spans the null space of the n-1 x n Jacobian [dR/dY, dR/dalpha]
-        t = np.linalg.svd(Ja)[2][-1]
+        # the null space of the n-1 x n [dR/dY, dR/dalpha]: SVD first, then [Ja; t_prev] t = e_n (LU)
+        try:
+            t = np.linalg.svd(Ja)[2][-1] if prev is None else np.linalg.solve(np.vstack([Ja, prev]), np.eye(len(X))[-1])
+        except np.linalg.LinAlgError:
+            t = np.linalg.svd(Ja)[2][-1]
         if (prev is not None and t @ prev < 0) or (prev is None and t[-1] < 0):
             t = -t
         return t / np.linalg.norm(t)

@@ -12,6 +12,15 @@ preconditioner is the block-circulant inverse of the point Jacobians averaged ov
 (:meth:`~airspring.solvers.collocation.Collocation.circulant`: exact for a Jacobian constant in
 time, solved harmonic by harmonic); measured on the bus spring, GMRES needs about 15 products a
 Newton step, independent of N. Used by :mod:`airspring.solvers.harmonic`.
+
+Why so many harmonics (measured: benchmarks/results.md, section "Issue 18 item 1: every law").
+The `pipe` law without inertance: in the turbulent regime ``dp ~ G|G|``, so the flow follows
+``G ~ sign(dp) sqrt(|dp|)`` through each reversal (rounded only by the narrow laminar window):
+its harmonics decay like h^-1.5 and the first harmonics' change from H/2 to H roughly like H^-1.5
+(the bus spring's stiffness rig at 2.9 Hz: 1.8e-5 at 768, 4.6e-7 at 3072 harmonics), so 1e-6
+needs 1536 to 6144 harmonics; with inertance the air column's momentum smooths the flow (384
+suffice). The quarter car's tyre lifting off the road (the contact force's kink ``max(0, .)``)
+needs 1536 to 3072 (10 mm road, 14-25 Hz). The stops are smoothed (C1) by the model.
 """
 
 from __future__ import annotations
