@@ -198,8 +198,8 @@ def test_harmonic_balance_equals_time_marching(law, params):
     # inertance the solution is accepted at 384 harmonics (first-harmonic change from 192: 4e-7);
     # without it the flow follows sqrt(dp) through each reversal (a sharp turn like the
     # orifice's) and the change is still 3e-6 at 768, so it is accepted here only at a looser
-    # first_harmonic_tol. At the defaults (192 before issue 18, 768 since) the engine declined
-    # for both; now it accepts the one with inertance and declines the other. The earlier
+    # first_harmonic_tol. At the defaults (192 before issue 18, then 768) the engine declined
+    # for both, then accepted the one with inertance; with up to 6144 (issue 18) both. The earlier
     # 2e-6..1e-5 were harmonic balance's own error (Churchill's
     # steep switch, accepted by the output's tail test), not the marching's.
     from airspring.solvers.harmonic import HarmonicOptions, harmonic_balance
@@ -219,12 +219,11 @@ def test_harmonic_balance_equals_time_marching(law, params):
                               t_eval=np.arange(N) / N / f, options=SolverOptions(rtol=1e-12, atol=1e-15))
     h_hb, h_tm = np.fft.rfft(Y, axis=1)[:, 1], np.fft.rfft(U, axis=1)[:, 1]
     assert np.all(np.abs(h_tm - h_hb) <= 1e-6 * np.abs(h_hb)), np.abs(h_tm - h_hb) / np.abs(h_hb)
-    if law == "pipe":  # at the defaults (up to 768 harmonics, Newton-Krylov: issue 18)
+    if law == "pipe":  # at the defaults (up to 6144 harmonics, Newton-Krylov: issue 18)
         d = harmonic_balance([sus], [f], a, rig="stiffness", samples=N)
-        if params:  # without inertance still 3e-6 apart at 768: the engine declines rather than err
-            assert not d.converged[0]
-        else:  # with inertance accepted (at 384), and as right as above
-            assert d.converged[0]
-            h_d = np.fft.rfft(d.states[0], axis=1)[:, 1]
-            assert np.all(np.abs(h_tm - h_d) <= 1e-6 * np.abs(h_d)), np.abs(h_tm - h_d) / np.abs(h_d)
+        # with inertance accepted at 384; without, still 3e-6 apart at 768 (declined up to that cap),
+        # accepted with more: as right as above either way
+        assert d.converged[0] and (d.harmonics[0] > 768 if params else True)
+        h_d = np.fft.rfft(d.states[0], axis=1)[:, 1]
+        assert np.all(np.abs(h_tm - h_d) <= 1e-6 * np.abs(h_d)), np.abs(h_tm - h_d) / np.abs(h_d)
     assert np.max(np.abs(sol.mass_flow[0])) * 4 / (math.pi * 4e-3 * GAS.mu) > 3e3  # beyond laminar
