@@ -372,7 +372,8 @@ def _arclength(p1: Collocation, N, Y0, alpha0: float, opts: HarmonicOptions | No
         _, Ja = RJ(X)
         # the null space of the n-1 x n [dR/dY, dR/dalpha]: SVD first, then [Ja; t_prev] t = e_n (LU)
         try:
-            t = np.linalg.svd(Ja)[2][-1] if prev is None else np.linalg.solve(np.vstack([Ja, prev]), np.eye(len(X))[-1])
+            t = np.linalg.svd(Ja)[2][-1] if prev is None else \
+                np.linalg.solve(np.vstack([Ja, prev]), np.eye(len(X))[-1])
         except np.linalg.LinAlgError:
             t = np.linalg.svd(Ja)[2][-1]
         if (prev is not None and t @ prev < 0) or (prev is None and t[-1] < 0):

@@ -550,7 +550,8 @@ def steady_states(variants: list[Suspension], frequencies, amplitude: float, *, 
                     failures.append(PointFailure(variants[i].name, float(f[j]), err))
                     if bar is not None:
                         bar.update()
-        todo = [] if options.method == "harmonic" else [(i, j) for (i, j) in todo if method[i, j] == "" and (i, j) not in shut]
+        todo = [] if options.method == "harmonic" else [(i, j) for (i, j) in todo
+                                                         if method[i, j] == "" and (i, j) not in shut]
     for i, j in todo:
         march(i, j)
     band = (float(f.min()), float(f.max()))
