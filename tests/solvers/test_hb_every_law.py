@@ -56,7 +56,6 @@ def _marched(s, f, a, rig, sol, N=256):
 
 
 # --- the `pipe` law without inertance ---------------------------------------------------------------
-@pytest.mark.acceptance  # ~20 s: the marching at rtol 1e-10 through the flow's sqrt(dp) reversals
 def test_pipe_law_without_inertance_by_harmonic_balance_against_marching():
     # the bus spring's 10 mm x 1.5 m pipe without the air column's inertance, stiffness rig,
     # 5 mm at 2.9 Hz: the flow follows sqrt(dp) through each reversal, so the first harmonics
@@ -71,7 +70,6 @@ def test_pipe_law_without_inertance_by_harmonic_balance_against_marching():
 
 
 # --- the quarter car: tyre lift and stops -------------------------------------------------------------
-@pytest.mark.acceptance  # ~8 s: 1536 harmonics and a march at rtol 1e-10 through the lift
 def test_quarter_car_with_tyre_lift_by_harmonic_balance_against_marching():
     # 10 mm road at 14.3 Hz (the wheel hop): the tyre leaves the road once a period (its force's
     # kink max(0, .)): 1e-6 needs more than 768 harmonics (declined there before, marched)
