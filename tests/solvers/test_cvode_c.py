@@ -1,0 +1,178 @@
+"""The C-level CVODE path of the compiled engine (solvers/sundials.py, solvers/cvode_callbacks.py,
+``_design_c`` in solvers/compiled_march.py): SUNDIALS calls numba cfunc callbacks, no Python per
+evaluation. Checked against scikit-sundae's Python-callback path (the same solver: the same
+numbers) and the scipy reference engine."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import airspring.solvers.compiled_march as cmarch
+from airspring.errors import SimulationError
+from airspring.io.config import load_config
+from airspring.signals.excitation import Bump, Sine, Step
+from airspring.signals.road import RoadExcitation
+from airspring.solvers.simulate import SolverOptions, simulate
+
+from test_compiled import suspension  # noqa: E402 (tests/solvers on sys.path, rootdir importmode)
+
+QUARTER = Path(__file__).parents[2] / "examples" / "quarter_car.toml"
+COMPILED = SolverOptions(engine="compiled")
+
+
+@pytest.fixture
+def paths(monkeypatch):
+    """Which path each design took: counts of ``_design_c`` and ``_design_sksundae`` calls."""
+    seen = {"c": 0, "py": 0}
+    c, py = cmarch._design_c, cmarch._design_sksundae
+
+    def c_(*a, **k):
+        seen["c"] += 1
+        return c(*a, **k)
+
+    def py_(*a, **k):
+        seen["py"] += 1
+        return py(*a, **k)
+
+    monkeypatch.setattr(cmarch, "_design_c", c_)
+    monkeypatch.setattr(cmarch, "_design_sksundae", py_)
+    return seen
+
+
+def _both(run, monkeypatch):
+    """``(C-level result, scikit-sundae result)`` of ``run()``."""
+    a = run()
+    monkeypatch.setattr(cmarch, "C_LEVEL", False)
+    b = run()
+    monkeypatch.setattr(cmarch, "C_LEVEL", True)
+    return a, b
+
+
+def test_the_c_engine_loads():
+    lib, why = cmarch.engine_c()
+    assert lib is not None, why
+
+
+@pytest.mark.parametrize("pipe,gas", [("pipe-inertance", "isothermal"), ("orifice", "heat_transfer")])
+def test_c_path_equals_the_python_callback_path_and_agrees_with_scipy(pipe, gas, paths, monkeypatch):
+    """A 10 mm step (ideal: a constant input per segment) and a ramped one: the same solver, so
+    the same numbers as through scikit-sundae's callbacks (to 1e-12), and within 1e-5 of a tight
+    scipy reference; the recorded steps are the same."""
+    s = suspension(pipe, gas, "linear", True)
+    t = np.linspace(0.0, 0.2, 41)
+    for ex in (Step(0.01, time=0.05), Step(0.01, time=0.05, rise_time=0.02)):
+        run = lambda: simulate(s, ex, 0.2, t_eval=t, options=COMPILED, warn=False)  # noqa: E731
+        a, b = _both(run, monkeypatch)
+        assert np.max(np.abs(a.states - b.states) / np.max(np.abs(b.states), axis=1, keepdims=True)) < 1e-12
+        assert a.nfev == b.nfev
+        assert np.max(np.abs(a.air_mass / a.air_mass[0] - 1.0)) < 1e-12
+    ref = simulate(s, ex, 0.2, t_eval=t, options=SolverOptions(engine="scipy", rtol=1e-10, atol=1e-12), warn=False)
+    assert np.max(np.abs(a.x - ref.x)) < 1e-5 * np.max(np.abs(ref.x))
+    assert paths["c"] == 2 and paths["py"] == 2
+
+
+def test_quarter_car_road_on_the_c_path(paths, monkeypatch):
+    """A spline road on the quarter car (a batch of 2 pipes with output times: no step record):
+    the C path equals the Python-callback path and agrees with scipy."""
+    qc = load_config(QUARTER)
+    ex = RoadExcitation("C", 20.0, 0.3, seed=3, interpolation="quintic")
+    t = np.linspace(0.0, 0.3, 61)
+    from airspring.solvers.simulate import simulate_batch
+
+    variants = qc.variants()[:2]
+    run = lambda eng="compiled": simulate_batch(variants, ex, 0.3, rig="quarter", t_eval=t,  # noqa: E731
+                                                options=SolverOptions(method="BDF", engine=eng), warn=False)
+    a, b = _both(run, monkeypatch)
+    ref = run("scipy")
+    for ra, rb, rr in zip(a, b, ref):
+        travel = rr.signals["travel"]
+        assert np.max(np.abs(ra.signals["travel"] - rb.signals["travel"])) < 1e-12 * np.max(np.abs(travel))
+        assert np.max(np.abs(ra.signals["travel"] - travel)) < 1e-5 * np.max(np.abs(travel))
+    assert paths["c"] == 2 and paths["py"] == 2
+
+
+def test_excitation_without_a_compiled_form_uses_the_python_callbacks(paths):
+    s = suspension("nieto2008", "isothermal")
+    res = simulate(s, Bump(0.005, 0.2, 5.0), 0.4, n_points=21, options=COMPILED, warn=False)
+    assert res.success and paths == {"c": 0, "py": 1}
+
+
+def test_stroke_exit_on_the_c_path(paths):
+    """A sine on the stiffness rig past V_s(z) = 0 (z = 100 mm): the root stops CVODE at the
+    crossing, the same SimulationError as the scipy engine's."""
+    s = suspension("nieto2008", "isothermal")
+    with pytest.raises(SimulationError, match="left the physical range") as err:
+        simulate(s, Sine(amplitude=0.2, frequency=1.0), 1.0, rig="stiffness", options=COMPILED, warn=False)
+    t_cross = 0.5 + np.arcsin((0.15 - 1e-6) / 0.2) / (2 * np.pi)
+    assert err.value.outside["time"] == pytest.approx(t_cross, abs=1e-6)
+    assert err.value.outside["height"] == pytest.approx(0.1, abs=1e-5)
+    assert paths["c"] == 1
+    # starting outside: the same error before CVODE runs
+    with pytest.raises(SimulationError, match="left the physical range"):
+        simulate(s, Step(-0.2), 0.1, rig="stiffness", options=COMPILED, warn=False)
+
+
+@pytest.mark.parametrize("record", [True, False])
+def test_cvode_failure_is_a_simulation_error_naming_the_flag(record, monkeypatch):
+    """CVODE's negative flag (here CV_TOO_MUCH_WORK: the step limit, counted over the recording
+    runs' chunks) becomes the engine's ``failed`` error with the flag's name."""
+    monkeypatch.setattr(cmarch, "MAX_STEPS", 40)
+    monkeypatch.setattr(cmarch, "RECORD_CHUNK", 15)
+    s = suspension("pipe-inertance", "isothermal")
+    t = np.linspace(0.0, 0.5, 11)
+    from airspring.solvers.simulate import simulate_batch
+
+    with pytest.raises(SimulationError, match="the solver failed at t = .*CV_TOO_MUCH_WORK"):
+        if record:
+            simulate(s, Step(0.01), 0.5, t_eval=t, options=COMPILED, warn=False)
+        else:
+            simulate_batch([s, s], Step(0.01), 0.5, t_eval=t, options=COMPILED, warn=False)
+
+
+def test_step_record_over_chunks(monkeypatch):
+    """The root function records every step's state into the buffer; over many small CVode calls
+    (a chunk of 7 steps each, the record emptied when 20 rows are left) the run and its steps are
+    those of one long call, and those of scikit-sundae's path."""
+    s = suspension("pipe-inertance", "isothermal")
+    t = np.linspace(0.0, 0.3, 7)
+    ex = Step(0.01, time=0.02)
+    from airspring.model.core import Model
+    from airspring.solvers.simulate import march
+
+    core = Model([s], "mass")
+
+    def steps():
+        _, U, _, (st, su), _ = march(core, [ex], (0.0, 0.3), core.equilibrium(), options=COMPILED, t_eval=t)
+        return U, st, su
+
+    U1, st1, su1 = steps()
+    monkeypatch.setattr(cmarch, "RECORD_CHUNK", 7)
+    monkeypatch.setattr(cmarch, "RECORD_SPARE", 20)
+    U2, st2, su2 = steps()
+    monkeypatch.setattr(cmarch, "C_LEVEL", False)
+    U3, st3, su3 = steps()
+    assert st1.size > 100 and su1.shape == (1, core.n, st1.size)
+    assert np.array_equal(U1, U2) and np.array_equal(st1, st2) and np.array_equal(su1, su2)
+    assert np.allclose(U1, U3, rtol=1e-12, atol=0) and np.array_equal(st1, st3)
+    assert np.allclose(su1, su3, rtol=1e-12, atol=0)
+    assert np.all(np.diff(st1) > 0) and st1[0] == 0.0
+
+
+def test_many_short_runs():
+    """200 integrations in a row (each makes and frees its SUNContext, vectors, matrix, linear
+    solver and CVODE memory): no error, the same answer every time."""
+    from airspring.model.core import Model
+    from airspring.solvers.simulate import march
+
+    s = suspension("nieto2008", "isothermal")
+    core = Model([s], "mass")
+    u0 = core.equilibrium()
+    t = np.array([0.0, 0.01, 0.02])
+    first = None
+    for _ in range(200):
+        _, U, nfev, _, _ = march(core, [Step(0.001)], (0.0, 0.02), u0, options=COMPILED, t_eval=t)
+        first = U if first is None else first
+        assert nfev > 0 and np.array_equal(U, first)
