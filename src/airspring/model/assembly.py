@@ -20,9 +20,48 @@ geometry, the two chambers' laws, the flow law, the force elements and the scala
 import math
 
 import numpy as np
-from numba import njit
+from numba import float64, int64, njit
 
 _jit = njit(cache=True, error_model="numpy")
+
+
+def _stack_array(dtype, ndim):
+    """A numba intrinsic ``(shape...) -> zeros`` of ``dtype`` whose data live on the stack of the
+    calling function (no heap allocation per evaluation: the work arrays of :func:`evaluate`,
+    which never leave it; with the heap they cost about half the kernel's time)."""
+    from numba.core import cgutils, types
+    from numba.extending import intrinsic
+
+    arrty = types.Array(dtype, ndim, "C")
+
+    def codegen(context, builder, sig, args):
+        n = args[0]
+        for a in args[1:]:
+            n = builder.mul(n, a)
+        item = context.get_data_type(dtype)
+        isz = context.get_constant(types.intp, context.get_abi_sizeof(item))
+        ptr = builder.alloca(item, size=n)
+        cgutils.memset(builder, ptr, builder.mul(n, isz), 0)
+        ary = context.make_array(arrty)(context, builder)
+        strides = [isz] if ndim == 1 else [builder.mul(args[1], isz), isz]
+        context.populate_array(ary, data=ptr, shape=list(args), strides=strides, itemsize=isz, meminfo=None)
+        return ary._getvalue()
+
+    if ndim == 1:
+        @intrinsic
+        def zeros(typingctx, n):
+            return arrty(types.intp), codegen
+    else:
+        @intrinsic
+        def zeros(typingctx, rows, cols):
+            return arrty(types.intp, types.intp), codegen
+
+    return zeros
+
+
+_zeros = _stack_array(float64, 1)
+_zeros2 = _stack_array(float64, 2)
+_izeros = _stack_array(int64, 1)
 
 # --- kernels ---
 from airspring.physics.kernels import builtin_chamber_pressure as chamber_pressure  # noqa: E402,F401
@@ -112,7 +151,7 @@ def evaluate(u, e, ed, P, rates, J, want):
         for i in range(n):
             for j in range(N):
                 J[i, j] = 0.0
-    gz = np.zeros(N)
+    gz = _zeros(N)
     if mass_rig:
         nr = 2
         z = P[orig] + u[0] - e
@@ -133,14 +172,14 @@ def evaluate(u, e, ed, P, rates, J, want):
     Vs = P[ogeo + 3] + P[ogeo + 4] * dz
     dVs = P[ogeo + 4]
     # chambers: pressures (and temperatures) with their gradients
-    Pc = np.zeros(2)
-    Tc = np.zeros(2)
-    Vc = np.zeros(2)
-    gP = np.zeros((2, N))
-    gT = np.zeros((2, N))
-    gV = np.zeros((2, N))
-    im = np.zeros(2, np.int64)
-    cout = np.zeros(3 + nqc)
+    Pc = _zeros(2)
+    Tc = _zeros(2)
+    Vc = _zeros(2)
+    gP = _zeros2(2, N)
+    gT = _zeros2(2, N)
+    gV = _zeros2(2, N)
+    im = _izeros(2)
+    cout = _zeros(3 + nqc)
     for i in range(nch):
         cpar = P[oc0:oc1] if i == 0 else P[oc1:ofl]
         imi = nr + i * (1 + nqc)
@@ -169,16 +208,16 @@ def evaluate(u, e, ed, P, rates, J, want):
                 for c in range(nqc):
                     gT[i, imi + 1 + c] += cout[3 + c]
     # the connection spring -> reservoir: mass flow, its states, the enthalpy it carries
-    power = np.zeros(2)
-    gpow = np.zeros((2, N))
-    gdm = np.zeros((2, N))
+    power = _zeros(2)
+    gpow = _zeros2(2, N)
+    gdm = _zeros2(2, N)
     if nch == 2:
         fpar = P[ofl:oel]
         ks = nr + 2 * (1 + nqc)
         q = u[ks:ks + nqf]
         w, dw, Tcon = 0.0, 0.0, math.nan
-        gw = np.zeros(N)
-        gTc = np.zeros(N)
+        gw = _zeros(N)
+        gTc = _zeros(N)
         if thermal:
             th = math.tanh((Pc[0] - Pc[1]) / blend)
             w, dw = 0.5 * (1.0 + th), 0.5 * (1.0 - th * th) / blend
@@ -188,13 +227,13 @@ def evaluate(u, e, ed, P, rates, J, want):
                     gw[j] = dw * gP[0, j] - dw * gP[1, j]
                     gTc[j] = w * gT[0, j] + (1.0 - w) * gT[1, j] + (Tc[0] - Tc[1]) * gw[j]
         Targ = Tcon if hot else math.nan
-        fout = np.zeros(4 + nqf)
+        fout = _zeros(4 + nqf)
         flow_mass_flow(fcode, Pc[0], Pc[1], q, Targ, fpar, fout)
         mdot = opn * fout[0]
         rates[im[0]] -= mdot
         rates[im[1]] += mdot
         if nqf > 0:
-            fsr = np.zeros((nqf, 4 + nqf))
+            fsr = _zeros2(nqf, 4 + nqf)
             flow_state_rates(fcode, Pc[0], Pc[1], q, Targ, fpar, fsr)
             for c in range(nqf):
                 rates[ks + c] = fsr[c, 0]
@@ -205,7 +244,7 @@ def evaluate(u, e, ed, P, rates, J, want):
                             J[ks + c, j] += fsr[c, 3] * gTc[j]
                     for cc in range(nqf):
                         J[ks + c, ks + cc] += fsr[c, 4 + cc]
-        gm = np.zeros(N)
+        gm = _zeros(N)
         if want:
             for j in range(N):
                 gm[j] = opn * fout[1] * gP[0, j] + opn * fout[2] * gP[1, j]
@@ -231,7 +270,7 @@ def evaluate(u, e, ed, P, rates, J, want):
                 J[im[i], j] = gdm[i, j]
     # the chambers' own states (with temperature: driven by the enthalpy flows)
     if nqc > 0:
-        cso = np.zeros((nqc, 4 + nqc))
+        cso = _zeros2(nqc, 4 + nqc)
         for i in range(nch):
             cpar = P[oc0:oc1] if i == 0 else P[oc1:ofl]
             imi = im[i]
@@ -251,7 +290,7 @@ def evaluate(u, e, ed, P, rates, J, want):
     # the spring unit's force (air, damper, stops) and the rig
     Ps = Pc[0]
     F = (Ps - p_atm) * A
-    gF = np.zeros(N)
+    gF = _zeros(N)
     if want:
         for j in range(N):
             gF[j] = A * gP[0, j] + (Ps - p_atm) * dA * gz[j]
