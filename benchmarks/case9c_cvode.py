@@ -196,7 +196,8 @@ def step(base: Path) -> dict:
     step_response(s, 0.01, 20.0)
     w, c, r = _timed(lambda: step_response(s, 0.01, 20.0), repeat=3)
     b = base_run(base, "step")
-    diff = float(np.max(np.abs(np.interp(b["t"], r.t, r.x) - np.asarray(b["x"]))) / np.max(np.abs(r.x)))
+    x, xb = np.asarray(r.x, float).reshape(-1, np.size(r.t))[0], np.asarray(b["x"], float).reshape(-1, len(b["t"]))[0]
+    diff = float(np.max(np.abs(np.interp(b["t"], r.t, x) - xb)) / np.max(np.abs(x)))
     return {"c": {"time": w, "cpu": c}, "base": {"time": b["time"], "cpu": b["cpu"]}, "difference": diff}
 
 

@@ -176,3 +176,26 @@ def test_many_short_runs():
         _, U, nfev, _, _ = march(core, [Step(0.001)], (0.0, 0.02), u0, options=COMPILED, t_eval=t)
         first = U if first is None else first
         assert nfev > 0 and np.array_equal(U, first)
+
+
+@pytest.mark.acceptance  # compiles the plug-in's assembly and its callbacks on a cold cache (minutes)
+def test_plug_in_law_with_a_compiled_form_gets_c_level_callbacks(paths, monkeypatch):
+    """A plug-in flow law with a compiled form: its own assembly and a generated callbacks module
+    (in the cache directory), the C path, the numbers of the scikit-sundae path."""
+    import airspring as air
+    from airspring.model.compiled import CompiledModel
+    from airspring.model.core import Model
+    from test_compiled import FastLeak  # noqa: E402
+
+    air.register_flow_law("test-cvode-fast-leak", FastLeak)
+    try:
+        s = load_config("nieto2008").replace(
+            pipes=(air.Pipe("leak", law="test-cvode-fast-leak", parameters={"conductance": 3e-7}),))
+        cb = cmarch.callbacks(CompiledModel(Model([s], "mass")).module)
+        assert cb.__name__.startswith("airspring_cvode_") and cb.rhs.address
+        t = np.linspace(0, 0.5, 51)
+        a, b = _both(lambda: simulate(s, Step(1e-3), 0.5, t_eval=t, options=COMPILED, warn=False), monkeypatch)
+        assert np.max(np.abs(a.x - b.x)) <= 1e-12 * np.max(np.abs(b.x))
+        assert paths == {"c": 1, "py": 1}
+    finally:
+        air.FLOW_LAWS.unregister("test-cvode-fast-leak")

@@ -1,5 +1,5 @@
-"""The compiled marching engine: SUNDIALS CVODE (BDF, dense direct solver, scikit-sundae) over the
-model core's compiled right-hand side and Jacobian (:mod:`airspring.model.compiled`).
+"""The compiled marching engine: SUNDIALS CVODE (BDF, dense direct solver) over the model core's
+compiled right-hand side and Jacobian (:mod:`airspring.model.compiled`).
 
 Chosen by measurement on the bus spring's 10 mm step (benchmarks/results.md, case 8): the same
 equations as the Python core, the same exact air balance, the same restarts at the excitation's
@@ -10,6 +10,18 @@ sqrt(B) to reach the same per-design error). ``steps`` are the states at which C
 the stroke-limit root function (every internal step, and the points of any root search), so the
 validity checks of ``make_result`` see the run between output samples as on the scipy engine (for
 one design; a batch's steps, on their own time grids, are not kept).
+
+Two paths, the same solver and the same numbers (tests/solvers/test_cvode_c.py):
+
+* **C level** (the default, :func:`_design_c`): SUNDIALS' own libraries (those scikit-sundae
+  ships) driven through ctypes (:mod:`.sundials`), one call per output point; CVODE calls the
+  right-hand side, the exact Jacobian and the root function as numba ``cfunc`` callbacks
+  (:mod:`.cvode_callbacks`, over the assembly's kernels), with no Python per evaluation. The
+  step record goes into a buffer in the callbacks' user data, emptied between CVode calls (of
+  :data:`RECORD_CHUNK` steps each while recording).
+* **scikit-sundae** (:func:`_design_sksundae`): a Python callback per evaluation; for an
+  excitation without a compiled form (:func:`pack_input`), when SUNDIALS cannot be loaded through
+  ctypes (:func:`engine_c` says why), or with :data:`C_LEVEL` False.
 """
 
 from __future__ import annotations
@@ -112,7 +124,7 @@ def march_compiled(core, excitations, t_span, u0, *, options, t_eval, outside, f
         rtol, atol = options.rtol * CVODE_TIGHTEN, atol_all[k] * CVODE_TIGHTEN
         if lib is not None and (constant or X is not None):
             t, Uk, yk, nf, (st, sy) = _design_c(
-                lib, cm, ex, X, constant, e_of, bps, t_eval, y, lo=lo, hi=hi, rtol=rtol, atol=atol,
+                lib, cm, X, constant, e_of, bps, t_eval, y, lo=lo, hi=hi, rtol=rtol, atol=atol,
                 max_step=max_step, record=B == 1, outside=lambda z, t, _k=k: outside(_k, z, t), failed=failed)
         else:
             t, Uk, yk, nf, (st, sy) = _design_sksundae(
@@ -261,8 +273,8 @@ RECORD_SPARE = RECORD_CHUNK + 1000
 
 
 def engine_c():
-    """The C-level engine (:class:`_CEngine`) or None with the reason: SUNDIALS through ctypes
-    (:mod:`.sundials`) with numba ``cfunc`` callbacks (:mod:`.cvode_callbacks`)."""
+    """``(lib, why)``: the SUNDIALS functions for the C-level engine (:func:`.sundials.load`), or
+    None and why they cannot serve it."""
     from . import sundials
 
     lib = sundials.load()
@@ -323,6 +335,7 @@ class _Cvode:
     (:mod:`.cvode_callbacks`). Free it with :meth:`close` (also on error)."""
 
     def __init__(self, lib, cb, n, W, t0, rtol, atol):
+        import ctypes
         from ctypes import byref, c_double, c_long, c_void_p
 
         import numpy.ctypeslib as npc
@@ -336,7 +349,9 @@ class _Cvode:
             lib.SUNContext_ClearErrHandlers(self.ctx)  # CVODE's flags are the errors: nothing printed
             self.y = self._new(lib.N_VNew_Serial(n, self.ctx), "N_VNew_Serial")
             self.atol = self._new(lib.N_VNew_Serial(n, self.ctx), "N_VNew_Serial")
-            self.yv = npc.as_array(ctypes_ptr(lib.N_VGetArrayPointer(self.y)), (n,))
+            self.y_data = lib.N_VGetArrayPointer(self.y)
+            self.yv = npc.as_array(ctypes_ptr(self.y_data), (n,))
+            self.t_address = ctypes.addressof(self._t)
             npc.as_array(ctypes_ptr(lib.N_VGetArrayPointer(self.atol)), (n,))[:] = atol
             self.mem = c_void_p(self._new(lib.CVodeCreate(2, self.ctx), "CVodeCreate"))  # CV_BDF
             self._ok(lib.CVodeSetUserData(self.mem, W.ctypes.data), "CVodeSetUserData")
@@ -423,7 +438,7 @@ def _flag_message(flag: int) -> str:
     return f"{text} (CVODE {name}, {flag})" if text else f"CVODE {name} ({flag})"
 
 
-def _design_c(lib, cm, ex, X, constant, e_of, bps, t_eval, y, *, lo, hi, rtol, atol, max_step, record,
+def _design_c(lib, cm, X, constant, e_of, bps, t_eval, y, *, lo, hi, rtol, atol, max_step, record,
               outside, failed):
     """One design on the C-level engine: ``(t, U (n, T), y_end, nfev, (step_t, step_U))``."""
     from .cvode_callbacks import HEADER
@@ -446,8 +461,9 @@ def _design_c(lib, cm, ex, X, constant, e_of, bps, t_eval, y, *, lo, hi, rtol, a
     def flush():
         seen = int(W[HEADER - 2])
         if seen:
-            step_parts.append(rec[:min(seen, cap)].copy())
+            step_parts.append(rec[:min(seen, cap)].copy())  # (more than cap: not possible, see RECORD_SPARE)
             W[HEADER - 2] = 0.0
+
     t1 = bps[-1]
     ts, Us = [], []
     nfev = 0
@@ -484,14 +500,16 @@ def _design_c(lib, cm, ex, X, constant, e_of, bps, t_eval, y, *, lo, hi, rtol, a
             m = 1
             with np.errstate(all="ignore"):
                 while True:
-                    tout = float(b if one_step else span[m])
-                    while True:
-                        flag, tt = solver.advance(tout, one_step)
-                        if record and W[HEADER - 2] > cap - RECORD_SPARE:  # room for one more CVode call
-                            flush()
-                        if flag == -1 and record and solver.count("CVodeGetNumSteps") < MAX_STEPS:
-                            continue  # CV_TOO_MUCH_WORK after a chunk of steps: go on
-                        break
+                    if one_step:
+                        flag, tt = solver.advance(float(b), True)
+                    else:  # the output loop in compiled code, back here for the record or a flag
+                        m, flag = cb.outputs(solver.mem.value, solver.y, solver.y_data, solver.t_address, span, m, T, Y, W,
+                                             cap - RECORD_SPARE)
+                        tt = solver._t.value
+                    if record and W[HEADER - 2] > cap - RECORD_SPARE:  # room for one more CVode call
+                        flush()
+                    if flag == -1 and record and solver.count("CVodeGetNumSteps") < MAX_STEPS:
+                        continue  # CV_TOO_MUCH_WORK after a chunk of steps: go on
                     if flag == 2:  # CV_ROOT_RETURN: the height reached the end of its range
                         ye = solver.yv.copy()
                         raise outside(cm.module.height_at(tt, ye, Xw, P), tt)
@@ -502,9 +520,7 @@ def _design_c(lib, cm, ex, X, constant, e_of, bps, t_eval, y, *, lo, hi, rtol, a
                             raise failed(f"t = {tt:.6g} s", _flag_message(-1))
                         T.append(tt)
                         Y.append(solver.yv.copy())
-                    else:
-                        T[m], Y[m] = tt, solver.yv
-                    m += 1
+                        m += 1
                     if flag == 1 or (not one_step and m == span.size):  # CV_TSTOP_RETURN: at b
                         break
             T, Y = (np.array(T), np.array(Y)) if one_step else (T[:m], Y[:m])

@@ -21,9 +21,9 @@ every internal step (and in a root search); with ``W[7] = 1`` each call appends 
 """
 
 import numpy as np
-from numba import carray, cfunc, types
+from numba import carray, cfunc, njit, types
 
-from airspring.solvers.sundials import dense_data, load, nv_data, offset
+from airspring.solvers.sundials import as_pointer, cvode, dense_data, load, nv_data, offset
 
 load()  # the SUNDIALS symbols the callbacks call, before they are compiled or loaded
 
@@ -94,3 +94,26 @@ def root(t, y, g, ud):
                 R[i + 1] = u[i]
         H[10] = k + 1
     return 0
+
+
+@njit(cache=True)
+def outputs(mem, yvec, y, tret, span, m, T, Y, W, limit):
+    """CVode in CV_NORMAL mode to ``span[m], span[m + 1], ...``, each output into ``T[m]``,
+    ``Y[m]`` (``mem``, ``yvec``, ``y``: the CVODE memory, the state N_Vector and its data, ``tret``:
+    a double, all as addresses). Returns ``(m, flag)`` at the end, at a flag other than CV_SUCCESS
+    (not stored unless CV_TSTOP_RETURN), or once the step record holds more than ``limit`` rows
+    (for the driver to empty it)."""
+    n = Y.shape[1]
+    yv = carray(as_pointer(y), n, np.float64)
+    tr = carray(as_pointer(tret), 1, np.float64)
+    while m < span.size:
+        flag = cvode(mem, span[m], yvec, tret, 1)
+        if flag < 0 or flag == 2:
+            return m, flag
+        T[m] = tr[0]
+        for i in range(n):
+            Y[m, i] = yv[i]
+        m += 1
+        if flag == 1 or (W[7] > 0.0 and W[10] > limit):
+            return m, flag
+    return m, 0

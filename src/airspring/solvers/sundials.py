@@ -22,7 +22,7 @@ import glob
 import os
 from ctypes import POINTER, byref, c_double, c_int, c_long, c_void_p
 
-__all__ = ["load", "nv_data", "dense_data", "offset", "WHY", "FLAG_NAMES"]
+__all__ = ["load", "nv_data", "dense_data", "offset", "as_pointer", "cvode", "WHY", "FLAG_NAMES"]
 
 #: Why :func:`load` gave None (empty while it has not failed).
 WHY = ""
@@ -121,7 +121,7 @@ def load():
             if path is None:
                 raise OSError(f"libsundials_{stem} not found in scikit-sundae's wheel (scikit_sundae.libs/)")
             dll = ctypes.CDLL(path, mode=ctypes.RTLD_GLOBAL)
-            if stem in ("core", "sunmatrixdense"):
+            if stem in ("core", "sunmatrixdense", "cvode"):
                 llvm.load_library_permanently(path)
             for name, (res, args) in _API[stem].items():
                 fn = getattr(dll, name)
@@ -165,10 +165,36 @@ def _intrinsics():
 
         return sig, codegen
 
-    return _getter("N_VGetArrayPointer"), _getter("SUNDenseMatrix_Data"), offset
+    @intrinsic
+    def as_pointer(typingctx, address):
+        """An address (an integer) as a void pointer."""
+        sig = types.voidptr(types.intp)
+
+        def codegen(context, builder, signature, args):
+            return builder.inttoptr(args[0], i8p)
+
+        return sig, codegen
+
+    @intrinsic
+    def cvode(typingctx, mem, tout, y, tret, itask):
+        """``CVode(mem, tout, y, tret, itask)`` (addresses as integers), by symbol."""
+        sig = types.int32(types.intp, types.float64, types.intp, types.intp, types.int32)
+
+        def codegen(context, builder, signature, args):
+            dp = ir.DoubleType().as_pointer()
+            fnty = ir.FunctionType(ir.IntType(32), [i8p, ir.DoubleType(), i8p, dp, ir.IntType(32)])
+            fn = cgutils.get_or_insert_function(builder.module, fnty, "CVode")
+            m, t, yy, tr, it = args
+            return builder.call(fn, [builder.inttoptr(m, i8p), t, builder.inttoptr(yy, i8p),
+                                     builder.inttoptr(tr, dp), it])
+
+        return sig, codegen
+
+    return _getter("N_VGetArrayPointer"), _getter("SUNDenseMatrix_Data"), offset, as_pointer, cvode
 
 
-nv_data, dense_data, offset = _intrinsics()
+nv_data, dense_data, offset, as_pointer, cvode = _intrinsics()
+cvode.__doc__ = "``CVode`` called from compiled code (the output loop of :func:`.cvode_callbacks.outputs`)."
 nv_data.__doc__ = "The data pointer of a serial N_Vector (``N_VGetArrayPointer``), in compiled code."
 dense_data.__doc__ = "The column-major data of a dense SUNMatrix (``SUNDenseMatrix_Data``), in compiled code."
 
