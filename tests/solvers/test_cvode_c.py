@@ -199,3 +199,16 @@ def test_plug_in_law_with_a_compiled_form_gets_c_level_callbacks(paths, monkeypa
         assert paths == {"c": 1, "py": 1}
     finally:
         air.FLOW_LAWS.unregister("test-cvode-fast-leak")
+
+
+@pytest.mark.parametrize("c_level", [True, False])
+def test_every_output_time_is_kept_at_a_breakpoint_within_roundoff(c_level, monkeypatch):
+    """A ramp ending at 0.05 + 0.01 = 0.060000000000000005 s, an output time at 0.06 s: CVODE
+    returns the stop time for it (within roundoff), and the output is still kept; a segment with
+    no output time inside (0.05 to 0.06 with outputs every 0.1 s) gives its ends only."""
+    monkeypatch.setattr(cmarch, "C_LEVEL", c_level)
+    s = suspension("nieto2008", "isothermal")
+    ex = Step(0.01, time=0.05, rise_time=0.01)
+    for t in (np.linspace(0.0, 0.2, 201), np.linspace(0.0, 0.2, 3)):
+        res = simulate(s, ex, 0.2, t_eval=t, options=COMPILED, warn=False)
+        assert res.t.size == t.size and np.allclose(res.t, t, rtol=0, atol=1e-15)

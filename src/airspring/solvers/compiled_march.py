@@ -251,7 +251,9 @@ def _design_sksundae(one, cm, k, ex, X, scalar, bps, t_eval, y, *, lo, hi, rtol,
             ts.append(tt)
             Us.append(YY.T)
         else:
-            sel = np.isin(tt, keep)  # (two times: every step was returned)
+            # the requested times (CVODE may return a time within roundoff of one, e.g. at tstop);
+            # for two times every step was returned
+            sel = np.isin(span[:tt.size] if span.size > 2 else tt, keep)
             ts.append(tt[sel])
             Us.append(YY[sel].T)
         y = YY[-1].copy()
@@ -534,7 +536,7 @@ def _design_c(lib, cm, X, constant, e_of, bps, t_eval, y, *, lo, hi, rtol, atol,
                 ts.append(T)
                 Us.append(Y.T)
             else:
-                sel = np.isin(T, keep)
+                sel = np.isin(T if one_step else span[:m], keep)  # (the requested times, as above)
                 ts.append(T[sel])
                 Us.append(Y[sel].T)
             y = Y[-1].copy()
