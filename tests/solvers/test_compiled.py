@@ -225,13 +225,101 @@ def test_compiled_road_run_agrees_with_scipy():
     assert np.max(np.abs(a.signals["tyre_force"] - ref.signals["tyre_force"])) < 1e-5 * np.ptp(ref.signals["tyre_force"])
 
 
-def test_levelling_valve_stays_on_scipy():
-    qc = load_config(QUARTER).with_pipe("cr1e-6")
-    model = Model([qc], "quarter", levelling=True)
-    assert unsupported(model) == "the levelling valve"
-    assert engine_for(model, SolverOptions()) == "scipy"
-    with pytest.raises(InputError, match="engine = 'compiled': not available.*levelling valve"):
-        engine_for(model, SolverOptions(engine="compiled"))
+def _tabulated(s):
+    """``s`` with a curved characterization table of its spring (A_s with a quadratic term, V_s its
+    integral), tabulated every 5 mm over +-40 mm about the ride height, which is a knot."""
+    from airspring.model.components import AirSpring, SpringTable
+
+    sp = s.spring
+    z = np.round(sp.height + np.linspace(-0.04, 0.04, 17), 12)
+    dz = z - sp.height
+    area = sp.area + sp.area_slope * dz + 0.8 * dz**2
+    vol = sp.volume + sp.area * dz + 0.5 * sp.area_slope * dz**2 + 0.8 * dz**3 / 3
+    return s.replace(spring=AirSpring(height=sp.height, table=SpringTable(tuple(z), tuple(area), tuple(vol))))
+
+
+def _levelling(s, **changes):
+    import dataclasses
+
+    return s.replace(levelling=dataclasses.replace(s.levelling, **changes))
+
+
+def _check_kernel(model, u, e, ed):
+    r_ref, J_ref = _reference(model, u, e, ed)
+    r, J = CompiledModel(model).evaluate(u, e, ed, jacobian=True)
+    assert np.all(np.abs(r - r_ref) <= 1e-12 * np.abs(r_ref) + 1e-14 * np.abs(r_ref).max())
+    row = 1e-13 * np.abs(J_ref).max(axis=1, keepdims=True) + 1e-300
+    assert np.all(np.abs(J - J_ref) <= 1e-12 * np.abs(J_ref) + row)
+
+
+@pytest.mark.parametrize("rig", ["mass", "stiffness", "quarter"])
+def test_compiled_spring_table_matches_the_core(rig):
+    """A characterization table (PCHIP A_s(z), V_s(z)): rates and Jacobian to 1e-12 at heights on
+    knots, between them and beyond the table (its end cubics extended)."""
+    base = load_config(QUARTER).with_pipe("cr1e-6") if rig == "quarter" else suspension("pipe", "polytropic", "table", True)
+    model = Model([_tabulated(base)], rig)
+    assert not model.geometry.linear and unsupported(model) is None
+    u0 = model.equilibrium()[0]
+    rng = np.random.default_rng(3)
+    for dz in (0.0, 0.005, -0.0123, 0.0371, 0.045, -0.047):
+        u = u0 * (1.0 + 0.01 * rng.normal(size=u0.size))
+        if rig != "stiffness":
+            u[0] = dz + (u[2] if rig == "quarter" else 0.0)
+        e = dz if rig == "stiffness" else 0.0
+        _check_kernel(model, u, e, 0.2 * rng.normal())
+
+
+@pytest.mark.parametrize("rig", ["mass", "quarter"])
+@pytest.mark.parametrize("kind, into", [("lag", "spring"), ("dead_time", "reservoir")])
+def test_compiled_levelling_valve_matches_the_core(rig, kind, into):
+    """The levelling valve (sensor lags, fill and exhaust valves closed, opening and fully open,
+    air counters): rates and Jacobian to 1e-12; a supply below the chamber's pressure takes air
+    back through the fill valve as in the core."""
+    s = _levelling(load_config(QUARTER).with_pipe("cr1e-6"), delay_kind=kind, into=into)
+    model = Model([s], rig, levelling=True)
+    assert unsupported(model) is None and engine_for(model, SolverOptions()) == "compiled"
+    lv = model.levelling
+    u0 = model.equilibrium()[0]
+    rng = np.random.default_rng(5)
+    for sensed in (-3.15e-3, -3.2e-3, -4e-3, 0.0, 1e-3, 3.1e-3, 3.25e-3, 8e-3):
+        u = u0 * (1.0 + 0.01 * rng.normal(size=u0.size))
+        u[0] = 0.004 * rng.normal()
+        u[lv.start:lv.start + lv.stages] = sensed * (1.0 + 0.02 * rng.normal(size=lv.stages))
+        u[lv.air_in], u[lv.air_in + 1] = 1e-4, 2e-5
+        _check_kernel(model, u, 1e-4, 0.1)
+    low = Model([_levelling(s, supply_pressure=0.5e5)], rig, levelling=True)
+    u = low.equilibrium()[0]
+    u[low.levelling.start:low.levelling.start + low.levelling.stages] = -5e-3
+    _check_kernel(low, u, 0.0, 0.0)
+
+
+def test_compiled_level_run_agrees_with_scipy():
+    """The documented level run (examples/quarter_car.toml, pipe cr1e-6, +30 kg, here 6 s) on both
+    engines: the same heights to 1e-6 of the excursion, the same relevel time, the exact air
+    balance on each."""
+    from airspring.analysis.levelling import level
+
+    car = load_config(QUARTER).with_pipe("cr1e-6")
+    a, b = (level(car, 30.0, 6.0, n_points=601, options=SolverOptions(rtol=1e-7, engine=eng), warn=False).runs[0]
+            for eng in ("compiled", "scipy"))
+    assert np.max(np.abs(a.z - b.z)) < 1e-6 * np.ptp(b.z)
+    assert a.relevel_time == pytest.approx(b.relevel_time, abs=2e-3)
+    for r in (a, b):
+        assert abs(r.to_dict()["air_balance_error"]) <= 1e-9
+    # the base at rest is a constant input: evaluated in the kernel, no Python call per evaluation
+    from airspring.analysis.levelling import _Rest
+    from airspring.solvers.compiled_march import scalar_input
+
+    assert scalar_input(_Rest())[2] and float(_Rest()(3.0)) == 0.0 and _Rest().breakpoints(0.0, 60.0) == []
+
+
+def test_compiled_table_spring_step_agrees_with_scipy():
+    s = _tabulated(suspension("pipe-inertance", "polytropic", "linear", True))
+    t = np.linspace(0.0, 0.4, 81)
+    a, b = (simulate(s, Step(0.01), 0.4, t_eval=t, options=SolverOptions(engine=eng, rtol=1e-8), warn=False)
+            for eng in ("compiled", "scipy"))
+    assert np.max(np.abs(a.x - b.x)) < 1e-5 * np.max(np.abs(b.x))
+    assert np.max(np.abs(a.ps - b.ps)) < 1e-5 * np.ptp(b.ps)
 
 
 class Leak(air.FlowLaw):
@@ -322,18 +410,18 @@ def test_plug_in_law_with_a_compiled_form_takes_the_fast_path():
 
 
 def test_compiled_excitation_matches_python():
-    """The kernel's excitation (a spline road, a sine, a ramped step) equals the Python one, input
+    """The kernel's excitation (a spline road, a sine, a ramped step, a bump) equals the Python one, input
     and rate, to 1e-12 at random times (inside and outside the road's duration); excitations
     without a compiled form stay in Python."""
     from airspring.model import assembly
-    from airspring.signals.excitation import Bump
+    from airspring.signals.excitation import Bump, Square
     from airspring.signals.road import RoadExcitation
     from airspring.solvers.compiled_march import pack_input
 
     rng = np.random.default_rng(7)
     cases = [RoadExcitation("C", 20.0, 1.0, seed=2, interpolation="quintic"),
              RoadExcitation("D", 15.0, 0.8, seed=5, interpolation="cubic"),
-             Sine(0.01, 3.0, 0.4), Step(0.01, 0.1, 0.05)]
+             Sine(0.01, 3.0, 0.4), Step(0.01, 0.1, 0.05), Bump(0.05, 0.5, 5.0, time=0.2)]
     for ex in cases:
         X = pack_input(ex)
         ts = np.concatenate([rng.uniform(-0.2, 1.2, 300), [0.0, 0.1, 0.15, 0.8, 1.0]])
@@ -345,8 +433,33 @@ def test_compiled_excitation_matches_python():
         X[3] = 0.0  # a model that does not use the rate
         assert all(assembly.excitation(t, X)[1] == 0.0 for t in ts[:20])
     assert pack_input(RoadExcitation("C", 20.0, 1.0)) is None  # linear interpolation: Python
-    assert pack_input(Bump(0.05, 0.5, 5.0)) is None
+    assert pack_input(Square(0.01, 1.0)) is None
     assert pack_input(Step(0.01)) is None  # ideal: a constant per segment
+
+
+def test_compiled_sweeps_match_python():
+    """The stepped sine, the chirp (logarithmic, linear, held at f1 after the sweep) and the
+    run-up-down in the kernel equal the Python ones to 1e-12, inside a segment (a stepped sine's
+    dwell); their rate is the Python central difference to 1e-6 of its size."""
+    from airspring.model import assembly
+    from airspring.signals.excitation import Chirp, RunUpDown, SteppedSine
+    from airspring.solvers.compiled_march import pack_input
+
+    rng = np.random.default_rng(11)
+    ss = SteppedSine(0.005, (0.5, 1.2, 3.0, 7.0), 1.5)
+    cases = [(ss, (1.5, 3.0)), (ss, (4.5, 6.0)), (Chirp(0.005, 0.5, 7.0, 4.0), (0.0, 5.0)),
+             (Chirp(0.002, 1.0, 3.0, 2.0, method="linear"), (0.0, 3.0)),
+             (RunUpDown(0.004, 0.5, 6.0, 1.0, 0.5), (0.0, 3.0))]
+    for ex, (lo, hi) in cases:
+        X = pack_input(ex)
+        d = 1e-10 * (hi - lo)
+        X[1], X[2] = lo + d, hi - d
+        ts = rng.uniform(lo + 1e-3, hi - 1e-3, 200)
+        e = np.array([assembly.excitation(t, X) for t in ts])
+        ref_e = np.array([float(ex(t)) for t in ts])
+        ref_r = np.array([ex.rate(t, lo + d, hi - d) for t in ts])
+        assert np.max(np.abs(e[:, 0] - ref_e)) <= 1e-12 * np.max(np.abs(ref_e)), ex
+        assert np.max(np.abs(e[:, 1] - ref_r)) <= 1e-6 * np.max(np.abs(ref_r)), ex
 
 
 def test_compiled_spline_road_input_in_the_kernel():
@@ -373,3 +486,64 @@ def test_compiled_spline_road_input_in_the_kernel():
     assert np.max(np.abs(a.signals["travel"] - py.signals["travel"])) < 1e-9 * np.max(np.abs(travel))
     assert np.max(np.abs(a.signals["travel"] - travel)) < 1e-5 * np.max(np.abs(travel))
     assert np.max(np.abs(a.signals["tyre_force"] - ref.signals["tyre_force"])) < 1e-5 * np.ptp(ref.signals["tyre_force"])
+
+
+def test_compiled_switching_run_agrees_with_scipy():
+    """The switching suspension (nieto2008, a chirp through the transition, the known-frequency
+    rule) on both engines: the same switch, the states to 1e-5 of their size, the exact air
+    balance through the switch; a stepped sine (a restart at every dwell) too."""
+    import warnings
+
+    from airspring.control.controllers import KnownFrequency
+    from airspring.signals.excitation import Chirp, SteppedSine
+    from airspring.solvers.switching import _engine, simulate_switching, strategy_pipes
+
+    s = load_config("nieto2008")
+    below, above = strategy_pipes(s)
+    for ex, T in ((Chirp(5e-3, 1.0, 5.0, 3.0), 3.0), (SteppedSine(5e-3, (1.5, 2.0, 3.5), 1.0), 3.0)):
+        runs = {}
+        for eng in ("compiled", "scipy"):
+            ctrl = KnownFrequency(2.6, below, above, hysteresis=0.0, min_dwell=0.0)
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")
+                runs[eng] = simulate_switching(s, ex, T, ctrl, options=SolverOptions(rtol=1e-8, engine=eng))
+        a, b = runs["compiled"], runs["scipy"]
+        assert a.switches == b.switches == 1 and np.allclose(a.switch_times, b.switch_times, rtol=0, atol=1e-12)
+        assert np.array_equal(a.valve, b.valve)
+        scale = np.max(np.abs(b.result.states), axis=1, keepdims=True)
+        assert np.max(np.abs(a.result.states - b.result.states) / scale) < 1e-5
+        assert np.max(np.abs(a.result.air_mass / a.result.air_mass[0] - 1.0)) < 1e-12
+    from airspring.solvers.simulate import NonlinearModel
+
+    nm = NonlinearModel(s.with_pipe(below), "mass")
+    assert _engine([nm], SolverOptions(), np.linspace(0, 1, 3)) == "compiled"
+    assert _engine([nm], SolverOptions(engine="scipy"), np.linspace(0, 1, 3)) == "scipy"
+
+
+def test_compiled_switching_run_out_of_the_stroke_says_so_as_scipy():
+    """A 60 mm chirp drives the spring past its stroke: both engines stop with the same error at
+    the same control instant."""
+    from airspring.control.controllers import KnownFrequency
+    from airspring.signals.excitation import Chirp
+    from airspring.solvers.switching import simulate_switching, strategy_pipes
+
+    s = load_config("nieto2008")
+    below, above = strategy_pipes(s)
+    times = []
+    for eng in ("compiled", "scipy"):
+        with pytest.raises(SimulationError, match=r"left the physical range") as err:
+            simulate_switching(s, Chirp(0.06, 1.0, 4.0, 3.0), 3.0, KnownFrequency(2.6, below, above),
+                               options=SolverOptions(engine=eng), warn=False)
+        times.append(float(str(err.value).split(" at t = ")[1].split(" s")[0]))
+    assert times[0] == pytest.approx(times[1], abs=0.01)
+
+
+def test_compiled_switching_keeps_the_order_of_the_output_times():
+    from airspring.control.controllers import FixedValve
+    from airspring.solvers.switching import simulate_switching
+
+    s = load_config("nieto2008")
+    t = np.array([0.3, 0.1, 0.2, 0.0])
+    a = simulate_switching(s, Sine(0.005, 2.0), 0.3, FixedValve(s.pipes[0].name), t_eval=t, warn=False)
+    b = simulate_switching(s, Sine(0.005, 2.0), 0.3, FixedValve(s.pipes[0].name), t_eval=np.sort(t), warn=False)
+    assert np.allclose(a.result.states[:, [3, 1, 2, 0]], b.result.states, rtol=1e-12, atol=0)

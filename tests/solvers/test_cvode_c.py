@@ -95,9 +95,14 @@ def test_quarter_car_road_on_the_c_path(paths, monkeypatch):
 
 
 def test_excitation_without_a_compiled_form_uses_the_python_callbacks(paths):
+    """A road with linear interpolation has no compiled form: scikit-sundae's path; a bump has one."""
     s = suspension("nieto2008", "isothermal")
-    res = simulate(s, Bump(0.005, 0.2, 5.0), 0.4, n_points=21, options=COMPILED, warn=False)
+    road = RoadExcitation("C", 20.0, 0.3, seed=1)
+    assert cmarch.pack_input(road) is None
+    res = simulate(s, road, 0.3, n_points=21, options=COMPILED, warn=False)
     assert res.success and paths == {"c": 0, "py": 1}
+    res = simulate(s, Bump(0.005, 0.2, 5.0), 0.4, n_points=21, options=COMPILED, warn=False)
+    assert res.success and paths == {"c": 1, "py": 1}
 
 
 def test_stroke_exit_on_the_c_path(paths):
@@ -212,3 +217,29 @@ def test_every_output_time_is_kept_at_a_breakpoint_within_roundoff(c_level, monk
     for t in (np.linspace(0.0, 0.2, 201), np.linspace(0.0, 0.2, 3)):
         res = simulate(s, ex, 0.2, t_eval=t, options=COMPILED, warn=False)
         assert res.t.size == t.size and np.allclose(res.t, t, rtol=0, atol=1e-15)
+
+
+def test_callbacks_follow_the_assembly_source(monkeypatch):
+    """numba's cache does not see a change in the functions a cached cfunc calls: the callbacks'
+    module is named by the assembly's source (an edited assembly gives new callbacks, not stale
+    machine code: the level run's valve was missing from stale callbacks once)."""
+    import inspect
+
+    from airspring.model import assembly
+
+    name, text = cmarch._callbacks_source(assembly)
+    assert name.startswith("airspring_cvode_") and "from airspring.model.assembly import evaluate_at" in text
+    real = inspect.getsource
+    monkeypatch.setattr(inspect, "getsource", lambda m: real(m) + ("# edited\n" if m is assembly else ""))
+    assert cmarch._callbacks_source(assembly)[0] != name
+
+
+def test_level_run_on_the_c_path(monkeypatch):
+    """The levelling valve in the kernel: the C path gives the Python-callback path's run."""
+    from airspring.analysis.levelling import level
+
+    car = load_config(QUARTER).with_pipe("cr1e-6")
+    run = lambda: level(car, 30.0, 2.0, n_points=201,  # noqa: E731
+                        options=SolverOptions(rtol=1e-7, engine="compiled"), warn=False).runs[0]
+    a, b = _both(run, monkeypatch)
+    assert np.max(np.abs(a.z - b.z)) <= 1e-12 * np.ptp(b.z)

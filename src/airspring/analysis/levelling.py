@@ -43,7 +43,7 @@ from ..model.rigs import rig_class
 from ..model.validity import (flow_numbers, notes_to_dicts, regime as flow_regime, response_thermal_notes,
                               validity_notes)
 from ..physics.orifice import ISO_REFERENCE_DENSITY
-from ..signals.excitation import Excitation
+from ..signals.excitation import Step
 from .common import response_frequency
 
 __all__ = ["LevelRun", "LevelResult", "level", "DEFAULT_DURATION", "normal_litres"]
@@ -59,11 +59,17 @@ def normal_litres(mass: float) -> float:
     return mass / ISO_REFERENCE_DENSITY * 1e3
 
 
-class _Rest(Excitation):
-    """The base at rest: y(t) = 0."""
+@dataclass(frozen=True)
+class _Rest(Step):
+    """The base at rest: y(t) = 0, an ideal step of size 0 at t = 0 (a step's own check refuses
+    size 0). As a :class:`Step` it is a constant input between breakpoints to the marching engines
+    (:func:`airspring.solvers.compiled_march.scalar_input`): the compiled engine evaluates it in
+    the kernel, with no Python call for the input."""
 
-    def __call__(self, t):
-        return np.zeros_like(np.asarray(t, float))
+    size: float = 0.0
+
+    def __post_init__(self) -> None:
+        pass
 
 
 @dataclass
@@ -279,8 +285,8 @@ def level(suspension, load: float, duration: float = DEFAULT_DURATION, *, n_poin
     n_points : int, optional
         Output points (default 100 a second, at least 2001, at most 100001).
     options : SolverOptions, optional
-        The integrator's (default: Radau, rtol 1e-7; the air balance holds to rounding at any
-        tolerance).
+        The integrator's (default: rtol 1e-7 on the compiled engine, Radau on the scipy one; the
+        air balance holds to rounding at any tolerance).
     warn : bool
         Issue a :class:`ValidityWarning` for a run that ends outside the dead band, leaves the
         stroke (or hits a stop), or whose chambers' law misses their heat exchange at its frequency.

@@ -62,7 +62,7 @@ def pack_input(ex, uses_rate: bool = True):
         return np.concatenate([[a.INPUT_SPLINE] + head[1:] + [float(ex.duration), float(ex.speed), float(prof.x[0]),
                                                               float(prof.height[0]), float(m), float(k)],
                                sp.breaks, sp.coeffs.T.ravel(), sp.slope_coeffs.T.ravel()]).astype(float)
-    return None
+    return a.pack_signal(ex, uses_rate)  # a stepped sine, chirp, run-up-down or bump; else None
 
 
 def scalar_input(ex):
@@ -295,40 +295,59 @@ STATS = {"steps": 0, "rhs": 0, "jac": 0, "setups": 0}
 
 
 def callbacks(module):
-    """The cfunc callbacks (a module with ``rhs``, ``jac``, ``root``) for the assembly
-    ``module`` (:func:`airspring.model.compiled._assembly`): :mod:`.cvode_callbacks` for the
-    built-in one, else a copy of it importing the kernels from ``module``, written into
-    :func:`airspring.model.compiled.cache_dir` and compiled once (numba's cache)."""
+    """The cfunc callbacks (a module with ``rhs``, ``jac``, ``root``, ``outputs``) for the assembly
+    ``module`` (:func:`airspring.model.compiled._assembly`): a copy of :mod:`.cvode_callbacks`
+    importing the kernels from ``module``, written into :func:`airspring.model.compiled.cache_dir`
+    and compiled once (numba's cache). Its name hashes the callbacks' source, the assembly's and
+    the kernels' sources and numba's version: numba's cache does not track the functions a cached
+    one calls, so a changed assembly must give new callbacks, not the old machine code."""
     if module.__name__ in _CALLBACKS:
         return _CALLBACKS[module.__name__]
-    if module.__name__ == "airspring.model.assembly":
-        from . import cvode_callbacks as cb
-    else:
-        import hashlib
-        import importlib.util
-        import inspect
-        import sys
+    import importlib.util
+    import sys
 
-        from ..io.files import atomic_write
-        from ..model.compiled import cache_dir
-        from . import cvode_callbacks as template
+    from ..io.files import atomic_write
+    from ..model.compiled import cache_dir
 
-        src = inspect.getsource(template)
-        head, rest = src.split("# --- assembly ---\n", 1)
-        _, tail = rest.split("# --- end assembly ---\n", 1)
-        text = (head + "# --- assembly ---\n" + f"from {module.__name__} import evaluate_at, height_at  # noqa: E402\n"
-                + "# --- end assembly ---\n" + tail)
-        name = f"airspring_cvode_{hashlib.sha256(text.encode()).hexdigest()[:16]}"
-        path = cache_dir() / f"{name}.py"
-        if not path.exists():
-            with atomic_write(path) as f:
-                f.write(text)
-        spec = importlib.util.spec_from_file_location(name, path)
-        cb = importlib.util.module_from_spec(spec)
-        sys.modules[name] = cb
-        spec.loader.exec_module(cb)
+    name, text = _callbacks_source(module)
+    path = cache_dir() / f"{name}.py"
+    if not path.exists():
+        with atomic_write(path) as f:
+            f.write(text)
+    spec = importlib.util.spec_from_file_location(name, path)
+    cb = importlib.util.module_from_spec(spec)
+    sys.modules[name] = cb
+    spec.loader.exec_module(cb)
     _CALLBACKS[module.__name__] = cb
     return cb
+
+
+def _callbacks_source(module):
+    """``(module name, source)`` of the callbacks for the assembly ``module`` (:func:`callbacks`)."""
+    import hashlib
+    import importlib.util
+    import inspect
+    from pathlib import Path
+
+    import numba
+
+    from ..physics import kernels
+    from . import sundials
+
+    # the template's text, not the module (importing it would compile its cfuncs)
+    src = Path(importlib.util.find_spec(f"{__package__}.cvode_callbacks").origin).read_text()
+    head, rest = src.split("# --- assembly ---\n", 1)
+    _, tail = rest.split("# --- end assembly ---\n", 1)
+    text = (head + "# --- assembly ---\n" + f"from {module.__name__} import evaluate_at, height_at  # noqa: E402\n"
+            + "# --- end assembly ---\n" + tail)
+    h = hashlib.sha256(text.encode())
+    h.update(numba.__version__.encode())
+    for m in (module, kernels, sundials):
+        try:
+            h.update(inspect.getsource(m).encode())
+        except (OSError, TypeError):
+            h.update(m.__name__.encode())
+    return f"airspring_cvode_{h.hexdigest()[:16]}", text
 
 
 class _Cvode:
@@ -443,10 +462,9 @@ def _flag_message(flag: int) -> str:
 def _design_c(lib, cm, X, constant, e_of, bps, t_eval, y, *, lo, hi, rtol, atol, max_step, record,
               outside, failed):
     """One design on the C-level engine: ``(t, U (n, T), y_end, nfev, (step_t, step_U))``."""
-    from .cvode_callbacks import HEADER
-
     n, P = cm.n, cm.P
     cb = callbacks(cm.module)
+    HEADER = cb.HEADER
     nX = max(5, 0 if X is None else X.size)
     cap = 4 * RECORD_SPARE if record else 0
     oX = HEADER

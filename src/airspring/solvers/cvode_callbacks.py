@@ -2,10 +2,11 @@
 and the stroke-limit root, called by SUNDIALS with no Python in between.
 
 They evaluate the assembly's kernels (:func:`airspring.model.assembly.evaluate_at`,
-:func:`~airspring.model.assembly.height_at`): no physics of their own. This file serves the
-built-in laws; for a plug-in law's assembly :func:`airspring.solvers.compiled_march.callbacks`
-writes a copy of it into :func:`airspring.model.compiled.cache_dir` whose import block (between
-the markers) names that assembly. Compiled once and cached on disk by numba (``cache=True``).
+:func:`~airspring.model.assembly.height_at`): no physics of their own. This file is a
+template: :func:`airspring.solvers.compiled_march.callbacks` writes a copy of it into
+:func:`airspring.model.compiled.cache_dir` whose import block (between the markers) names the
+model's assembly (the built-in one or a plug-in law's), under a name that changes with the
+assembly's source; each copy is compiled once and cached on disk by numba (``cache=True``).
 
 ``user_data`` points to one float64 buffer W: a header of :data:`HEADER` slots, then the
 packed excitation X, the packed parameters P, scratch space and the step record::
