@@ -1,6 +1,7 @@
 """The physics of the air: the gas, its viscosity and the name of its chamber law (:mod:`.gas`);
 the chamber laws, a chamber's pressure from its states (:mod:`.chambers`: isothermal, polytropic,
-adiabatic, heat transfer); the flow laws through a connection (:mod:`.flow`: ``nieto2008``,
+adiabatic, heat transfer); the flow-law contract (:mod:`.flow_law`: :class:`FlowLaw`, the :class:`FlowEval` record, the
+pipe's Reynolds and Mach numbers) and the built-in flow laws through a connection (:mod:`.flow`: ``nieto2008``,
 ``laminar``, ``pipe`` and the air column's inertance), the numerics of compressible pipe flow
 (:mod:`.pipe_flow`) and the ISO 6358 orifice (:mod:`.orifice`); the registries of named laws
 (:mod:`.registry`) and the built-in laws' compiled kernels (:mod:`.kernels`). Pure functions and
