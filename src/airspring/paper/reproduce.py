@@ -142,7 +142,9 @@ def reproduce(outdir: str | Path = "out/nieto2008", *, points: int = 60, show_pr
     notes: list[str] = []
     written: dict[str, Path] = {}
     tables: list[Path] = []  # the CSVs beside the figures
-    import matplotlib.figure  # noqa: F401  (loaded before the drawing processes fork: they inherit it)
+    from ..plotting.common import preload
+
+    preload()  # matplotlib loaded before the drawing processes fork: they inherit it
 
     figs = _Figures(parallel)
     with warnings.catch_warnings(record=True) as caught:

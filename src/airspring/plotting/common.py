@@ -19,6 +19,13 @@ __all__ = ["save", "new_figure", "finish_figure", "plot_frequency_response", "pl
            "pipe_colors", "label_contours", "magnitude_limits"]
 
 
+def preload() -> None:
+    """Import matplotlib's figure and canvas now (not at start-up): a caller that forks drawing
+    processes calls this first, so that they inherit the loaded modules."""
+    import matplotlib.figure  # noqa: F401
+    from matplotlib.backend_bases import FigureCanvasBase  # noqa: F401
+
+
 def check_figure_path(path) -> str:
     """The format of a figure written to ``path`` (its suffix, PNG without one); an
     :class:`OutputError` naming ``path`` if matplotlib cannot write that format."""
