@@ -2,7 +2,7 @@
 designs pipes of the `pipe` law (its roughness, minor loss and inertance), an orifice base designs
 orifices by their sonic conductance; every candidate is evaluated with that law.
 
-Outside truth: the `airspring linear` command (the core's linearization, GeneralLinearModel for
+Outside truth: the `airspring linear` command (the core's linearization, LinearModel.general for
 the pipe's air column) on a config written by hand with the same volumes, pipe and mass. The
 vectorised closed forms with the law's conductance G(s) agree with it to round-off (1e-12
 measured; 1e-8 asserted: the core's linearization is analytic, its output rows central

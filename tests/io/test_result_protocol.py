@@ -174,7 +174,7 @@ def _fit():
 CASES = {
     "FrequencyResponse": _frequency, "CardingResult": _carding, "StepResult": _step, "LoadRangeResult": _load_range,
     "LevelResult": _level, "RoadRun": _road, "LinearResult": _linear, "LinearModel": _linear_model,
-    "QuarterCarLinear": _quarter_linear, "GeneralLinearModel": _general_linear, "SimulationResult": _simulation,
+    "QuarterCarLinear": _quarter_linear, "LinearModel (general)": _general_linear, "SimulationResult": _simulation,
     "SwitchingResult": _switching, "CharacterizationResult": _characterization,
     "IdentificationResult": _identification, "DesignResult": _design, "FitResult": _fit,
 }

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 import airspring as air
-from airspring.model.linear_general import GeneralLinearModel
+from airspring.model.linear import LinearModel
 
 
 class Column(air.FlowLaw):
@@ -107,7 +107,7 @@ def paper():
 @pytest.mark.parametrize("pipe", ["cr1e-8", "cr1e-7", "cr1e-6", "cr1e-5"])
 def test_general_model_equals_the_closed_forms(paper, pipe):
     s = paper.with_pipe(pipe)
-    lm, gm = air.LinearModel.from_suspension(s), GeneralLinearModel.from_suspension(s)
+    lm, gm = air.LinearModel.from_suspension(s), LinearModel.general(s)
     assert isinstance(lm, air.LinearModel)
     f = np.geomspace(0.05, 30, 40)
     assert np.allclose(gm.transmissibility(f), lm.transmissibility(f), rtol=1e-9, atol=0)
@@ -123,7 +123,7 @@ def test_a_frozen_chamber_state_is_projected_out(paper):
     s = paper.with_pipe("cr1e-6")
     lm = air.LinearModel.from_suspension(s)
     gm = air.LinearModel.from_suspension(s.replace(gas=air.Gas(thermal="test-frozen", polytropic_index=1.0)))
-    assert isinstance(gm, GeneralLinearModel)
+    assert not gm.is_closed_form
     assert gm.poles().size == 3  # x, v and the pressure: the frozen q is no mode
     assert gm.K == pytest.approx(lm.K, rel=1e-9) and gm.natural_frequency == pytest.approx(lm.natural_frequency,
                                                                                            rel=1e-9)

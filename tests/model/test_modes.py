@@ -13,7 +13,6 @@ import pytest
 import airspring as air
 from airspring.io.config import load_config
 from airspring.model.linear import LinearModel
-from airspring.model.linear_general import GeneralLinearModel, complex_pair, participation
 from airspring.model.linear_quarter_car import QuarterCarLinear, linear_rows
 from airspring.model.linearize import LinearSystem, mode_frequency, mode_pole, participation_weights
 from airspring.model.validity import small_amplitude_notes, warning_lines
@@ -57,7 +56,7 @@ def test_closed_spring_mode_is_the_closed_form(mass_rig):
     P = closed.gauge_pressure + g.atmospheric_pressure
     K_S = -closed.gauge_pressure * sp.area_slope + P * sp.area * sp.volume_slope / sp.volume  # eqs. 26, 28 (n = 1)
     f = math.sqrt(K_S / closed.mass) / (2 * math.pi)
-    for lm in (LinearModel.closed_form(closed), GeneralLinearModel.from_suspension(closed)):
+    for lm in (LinearModel.closed_form(closed), LinearModel.general(closed)):
         assert lm.natural_frequency == pytest.approx(f, rel=1e-9)
         assert lm.damping_ratio == pytest.approx(0.0, abs=1e-9)
         assert lm.pole_modes() == ["body", "body"]
@@ -82,8 +81,7 @@ def test_an_overdamped_body_mode_is_none_not_the_air_columns_frequency():
     # before: the complex pair with the largest imaginary part (or with the most x, v among the
     # complex pairs only), the air column's 3 Hz
     assert system.natural_frequency is None and system.damping_ratio is None
-    lam, w = participation(system, ("x", "v"))
-    body = complex_pair(lam, w)
+    body = system.mode("body")
     assert body is not None and body.imag == 0.0 and mode_frequency(body) is None
     lam, w = participation_weights(system.A, system.state_names, ("pipe.",))
     assert mode_frequency(mode_pole(lam, w, (body,))) == pytest.approx(3.0, rel=1e-3)

@@ -168,10 +168,10 @@ def equivalent_linearization(suspension: Suspension, amplitude: float, frequency
         ``linear_phase_deg``, ``ratio`` (|G_eq| / |G_lin| [-]), ``pressure_amplitude`` (the first
         harmonic of P_s - P_r [Pa]); the pipe's keys None for a closed spring.
     """
-    from ..model.linear_general import signal_rows
+    from ..model.linearize import signal_rows
     from ..model.linear_quarter_car import air_spring_only
     from ..model.linear import LinearModel
-    from ..model.linearize import linearize
+    from ..model.linearize import damp, linearize
     from ..solvers.steady import first_harmonic
 
     if not amplitude > 0:
@@ -203,7 +203,7 @@ def equivalent_linearization(suspension: Suspension, amplitude: float, frequency
                     raise SimulationError(f"pipe {v.name!r}: equivalent stiffness K_eq = {k.real:.6g} N/m at "
                                           f"{f:.4g} Hz, amplitude {amplitude * 1e3:.4g} mm: no equivalent "
                                           "body mode")
-                return abs(pole) / (2 * math.pi), (k, per, method)
+                return float(damp(pole)[0]), (k, per, method)
 
             fa, (ga, got) = f0, g(f0)
             fb = ga

@@ -15,6 +15,7 @@ import numpy as np
 from .. import plotting
 from ..errors import InputError
 from ..model.linear import LinearModel
+from ..model.linearize import linearize
 from ..io.results import finite_list, result_dict, stack_tables, write_table
 from ..io.tables import text_table
 from ..solvers.steady import SteadyStateOptions, check_on_failure, settle_failures, steady_states
@@ -22,7 +23,7 @@ from ..model.suspension import Suspension
 from ..model.validity import band_notes, notes_to_dicts, regime as flow_regime, small_amplitude_notes
 from ..parallel import progress_bar
 from .common import check_frequencies, check_model
-from .quarter_car import QUARTER_CAR_OUTPUTS, analysis_rig, quarter_car_linear
+from .quarter_car import QUARTER_CAR_OUTPUTS, analysis_rig
 
 __all__ = ["FrequencyResponse", "dynamic_stiffness", "transmissibility", "refine_grid", "POLE_GAP"]
 
@@ -260,11 +261,14 @@ def _response(suspension: Suspension, kind: str, frequencies, amplitude: float, 
         raise InputError("transmissibility needs a sprung mass: load.mass is not set")
     names = [v.name for v in variants]
     lms = [LinearModel.from_suspension(v) for v in variants]
-    if rig == "quarter":  # the linear quarter car's body/road in place of the mass rig's X/Y (and travel)
-        lms = [_QuarterLinear(v) for v in variants]
+    # the linear curve of each variant: k (stiffness rig), X/Y (mass rig), the linearized quarter
+    # car's body/road (quarter car: one LinearSystem of every output)
+    quarter = [linearize(v, "quarter") for v in variants] if rig == "quarter" else None
+    curves = ([q.frequency_response for q in quarter] if quarter else
+              [lm.stiffness if rig == "stiffness" else lm.transmissibility for lm in lms])
     undamped = [_undamped_resonance(lm) if rig == "mass" else None for lm in lms]
     if refine:
-        g = refine_grid(f, [lm.stiffness if rig == "stiffness" else lm.transmissibility for lm in lms])
+        g = refine_grid(f, curves)
         for fp in undamped:  # no added point on an undamped pole: |X/Y| is infinite there, not a number
             if fp:
                 g = g[np.isin(g, f) | (np.abs(g / fp - 1.0) >= POLE_GAP)]
@@ -274,18 +278,17 @@ def _response(suspension: Suspension, kind: str, frequencies, amplitude: float, 
             keep = np.isin(g, f)
             inside = np.ones_like(keep)
             with np.errstate(all="ignore"):
-                for v, lm in zip(variants, lms):
+                for i, v in enumerate(variants):
                     lo, hi = v.spring.physical_range
-                    dz = amplitude * np.abs(lm.transmissibility(g) - 1.0 if rig == "mass" else lm.travel(g))
+                    dz = amplitude * np.abs(curves[i](g) - 1.0 if rig == "mass" else quarter[i].frequency_response(g, "travel"))
                     inside &= (v.spring.height - dz > lo) & (v.spring.height + dz < hi)
             g = g[keep | inside]
         f = g
-    lin = np.array([lm.stiffness(f) if rig == "stiffness" else lm.transmissibility(f) for lm in lms])
+    lin = np.array([curve(f) for curve in curves])
     ftr = [lm.transition_frequency for lm in lms]
     outputs, linear_outputs = {}, {}
     if rig == "quarter":
-        qs = [quarter_car_linear(v, f) for v in variants]
-        linear_outputs = {k: np.array([q[k] for q in qs]) for k in QUARTER_CAR_OUTPUTS}
+        linear_outputs = {k: np.array([q.frequency_response(f, k) for q in quarter]) for k in QUARTER_CAR_OUTPUTS}
     periods = None
     validity: list = []
     method = None
@@ -322,21 +325,6 @@ def _undamped_resonance(lm) -> float | None:
     except (AttributeError, InputError):
         return None
     return float(fn) if xi == 0 and fn else None
-
-
-class _QuarterLinear:
-    """The linear quarter car in the place of the air spring's closed forms: ``transmissibility``
-    (body/road), ``travel`` (per road) and the air spring's ``transition_frequency``."""
-
-    def __init__(self, suspension: Suspension) -> None:
-        self.suspension = suspension
-        self.transition_frequency = LinearModel.from_suspension(suspension).transition_frequency
-
-    def transmissibility(self, f):
-        return quarter_car_linear(self.suspension, f)["x"].reshape(np.shape(f))
-
-    def travel(self, f):
-        return quarter_car_linear(self.suspension, f)["travel"].reshape(np.shape(f))
 
 
 def dynamic_stiffness(suspension: Suspension, frequencies, *, amplitude: float = 5e-3,

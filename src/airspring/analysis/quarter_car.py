@@ -5,8 +5,8 @@ body feels and how the tyre holds the road.
   else ``"mass"``;
 * :func:`quarter_car_linear` -- the linearized quarter car's responses to the road, per unit road
   displacement: body displacement ``x`` [-], body acceleration ``a`` [1/s^2], travel [-] and
-  dynamic tyre load ``tyre_force`` [N/m] (from :func:`airspring.model.linearize.linearize`,
-  with the tyre's and the damper's rates);
+  dynamic tyre load ``tyre_force`` [N/m] (the outputs of the quarter car's
+  :class:`~airspring.model.linearize.LinearSystem` from :func:`airspring.model.linearize.linearize`);
 * :func:`road_run` -- time marching over an ISO 8608 road (:mod:`airspring.signals.road`) for every
   pipe: ISO 2631 Wk-weighted RMS body acceleration (comfort), RMS travel, RMS dynamic tyre load
   over the static tyre load (road holding), and when the tyre left the road.
@@ -43,17 +43,7 @@ def quarter_car_linear(suspension: Suspension, frequencies) -> dict:
     if not suspension.is_quarter_car:
         raise InputError(f"pipe {suspension.name!r}: the quarter car's responses need [wheel]")
     lin = linearize(suspension, "quarter")
-    f = np.asarray(frequencies, float).ravel()
-    s = 2j * np.pi * f
-    n = lin.A.shape[0]
-    rhs = np.broadcast_to(lin.B, (s.size, n, 1)) + (0.0 if lin.B1 is None else s[:, None, None] * lin.B1[None])
-    W = np.linalg.solve(s[:, None, None] * np.eye(n)[None] - lin.A[None], rhs)[..., 0]
-    U = (W @ lin.basis.T) * lin.scales[None, :]  # state deviations per unit road
-    names = list(lin.state_names)
-    X, Xw = U[:, names.index("x")], U[:, names.index("x_w")]
-    w = suspension.wheel
-    return {"x": X, "a": s * s * X, "travel": X - Xw,
-            "tyre_force": (w.tyre_stiffness + s * w.tyre_damping) * (1.0 - Xw)}
+    return {k: lin.frequency_response(np.asarray(frequencies, float).ravel(), k) for k in ("x", "a", "travel", "tyre_force")}
 
 
 def road_holding(result, suspension: Suspension, fs: float, discard: float = 0.0) -> tuple:

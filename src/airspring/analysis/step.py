@@ -407,7 +407,7 @@ def _linear_step(lm: LinearModel, v: Suspension, exc, t):
 
     A, B, C, D = lm.state_space("mass")
     y = exc(t)
-    if not isinstance(lm, LinearModel):
+    if not lm.is_closed_form:
         names = ("ps",) if v.is_closed else ("ps", "pr")
         Cp, Dp = lm.outputs(names)
         sys = signal.StateSpace(A, B, np.vstack([C, Cp]), np.vstack([D, Dp[:, None]]))

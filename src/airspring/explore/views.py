@@ -9,7 +9,7 @@ shown in the view instead of a curve (a part not built yet, a mass rig view with
 The curves come from the same engines as the command line: the linear model
 (:meth:`airspring.model.linear.LinearModel.from_suspension`: the closed forms of eqs. 21-40, or
 the core's linearization for other laws), the transition point of eqs. 39-40
-(:mod:`airspring.model.ratios`), the validity checks of :mod:`airspring.model.validity`, and on
+(:mod:`airspring.model.closed_forms`), the validity checks of :mod:`airspring.model.validity`, and on
 demand harmonic balance (:mod:`airspring.analysis.frequency`, :mod:`airspring.analysis.carding`).
 """
 
@@ -239,7 +239,7 @@ def _mass_flow(v: Suspension, f: np.ndarray, amplitude: float, rig: str):
     [m]; None where the Reynolds number is unknown (no diameter) or the spring is closed."""
     if v.pipe is None or v.pipe.diameter is None or v.is_closed:
         return None
-    from ..model.linear_general import signal_rows
+    from ..model.linearize import signal_rows
     from ..model.linearize import linearize
 
     system = linearize(v, rig)

@@ -9,9 +9,10 @@
   geometry (:mod:`.geometry`), the chambers' and connections' laws, the force elements beside the
   spring (:mod:`.force_elements`: damper, stops) and the levelling valve (:mod:`.levelling`); its
   compiled form for the time-marching engine (:mod:`.compiled`, assembled in :mod:`.assembly`).
-* The linear models: the paper's closed forms, eqs. 21-40 (:mod:`.linear`), what they share with
-  the general model (:mod:`.ratios`: theta, the undamped frequencies, the transition point), the
-  linearization of the core for any laws (:mod:`.linearize`, with the closed forms' interface in
-  :mod:`.linear_general`), the linear quarter car (:mod:`.linear_quarter_car`) and every pipe's
-  linear model as one result, ``airspring linear``'s (:mod:`.linear_result`).
+* The linear layer: the paper's closed forms, eqs. 21-40, as pure vectorised functions
+  (:mod:`.closed_forms`); the one linear system type of every rig, ``LinearSystem``, with poles,
+  damp, frequency response and scipy's LTI, returned by the core's linearization for any laws
+  (:mod:`.linearize`); the paper's quantities of one suspension as a view over them
+  (:mod:`.linear`: ``LinearModel``); the linear quarter car (:mod:`.linear_quarter_car`) and every
+  pipe's linear model as one result, ``airspring linear``'s (:mod:`.linear_result`).
 * Where a run leaves the model's validity: pipe-flow regime, thermal regime, stroke (:mod:`.validity`)."""

@@ -1,20 +1,25 @@
-"""The linearized model about static equilibrium (Nieto et al. 2008, section 3, eqs. 21-40).
+"""The linear model about static equilibrium (Nieto et al. 2008, section 3, eqs. 21-40).
 
-Pure, vectorised functions of the stiffness terms come first (each equation in one place); the
-:class:`LinearModel` class evaluates them for one suspension. Pressures follow docs/theory.md section 1: gauge
-``p_g`` in the area term, absolute ``P = p_g + p_atm`` in the volume and flow terms; the polytropic
-index n enters as in docs/theory.md section 5.
+The layering of the linear layer: the paper's closed forms are pure vectorised functions
+(:mod:`airspring.model.closed_forms`, re-exported here); the one linear system type of every rig
+is :class:`airspring.model.linearize.LinearSystem` (:func:`~airspring.model.linearize.linearize`);
+:class:`LinearModel` here is the paper's quantities (K, K_S, theta, epsilon, f_tr, the body mode)
+of one suspension as a view over them: the closed forms where they hold (the fast path), else the
+core's linearization on both rigs. Pressures follow docs/theory.md section 1.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
 from ..errors import InputError
-from .ratios import StiffnessRatios, transition_frequency, transmissibility_at_transition
+from .closed_forms import (characteristic_coefficients, dynamic_stiffness, epsilon, stiffness_ratio, stiffness_terms,
+                           transition_frequency, transmissibility, transmissibility_at_transition,
+                           transmissibility_dimensionless)
+from .linearize import LinearSystem, linearize, mode_damping_ratio, mode_frequency, order_poles, signal_rows
 from .suspension import Suspension
 
 __all__ = [
@@ -29,86 +34,12 @@ __all__ = [
     "closed_forms_apply",
     "conductance_response",
     "equivalent_restriction",
+    "negative_stiffness",
 ]
 
 
 class _NoClosedForm(InputError):
     """The closed forms of eqs. 21-40 do not apply to these laws."""
-
-
-# --- equations -------------------------------------------------------------------------------
-def stiffness_terms(p_gauge, p_abs, area, area_slope, volume, volume_slope, reservoir_volume,
-                    restriction, n=1.0, gamma=1.4):
-    """Stiffness terms of the linear model, eqs. (25)-(29) and W (after eq. 24).
-
-    Parameters
-    ----------
-    p_gauge, p_abs : float or array_like
-        Static gauge and absolute pressures [Pa].
-    area, area_slope : float or array_like
-        A_s(z0) [m^2], lambda = dA_s/dz [m^2/m].
-    volume, volume_slope : float or array_like
-        V_s(z0) [m^3], kappa = dV_s/dz [m^3/m].
-    reservoir_volume : float or array_like
-        V_r [m^3]; 0 for a closed spring.
-    restriction : float or array_like
-        C_r [m^3/(Pa s)].
-    n, gamma : float
-        Polytropic index and ratio of specific heats [-].
-
-    Returns
-    -------
-    dict
-        ``K_AS = -p_g lambda``, ``K_VS = n P A kappa / V_s``, ``K_VSR = n P A kappa/(V_s + V_r)``,
-        ``K_S = K_AS + K_VS``, ``K = K_AS + K_VSR`` [N/m], ``W = n gamma C_r P / V_r`` [1/s]
-        (0 for a closed spring).
-    """
-    K_AS = -p_gauge * area_slope
-    K_VS = n * p_abs * area * volume_slope / volume
-    K_VSR = n * p_abs * area * volume_slope / (volume + reservoir_volume)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        W = np.where(np.asarray(reservoir_volume) > 0,
-                     n * gamma * restriction * p_abs / np.where(np.asarray(reservoir_volume) > 0, reservoir_volume, 1.0),
-                     0.0)
-    if np.ndim(W) == 0:
-        W = float(W)
-    return {"K_AS": K_AS, "K_VS": K_VS, "K_VSR": K_VSR, "K_S": K_AS + K_VS, "K": K_AS + K_VSR, "W": W}
-
-
-def dynamic_stiffness(s, K_AS, K_VS, K_VSR, W):
-    """Dynamic stiffness ``k(s) = -F(s)/Z(s)`` [N/m], eq. (24).
-
-    ``k(s) = [s (K_AS + K_VS) + W K_VS (1 + K_AS/K_VSR)] / [s + W K_VS/K_VSR]``;
-    ``k(0) = K``, ``k(inf) = K_S`` (eqs. 34, 35). Broadcasts over all arguments.
-    """
-    return (s * (K_AS + K_VS) + W * K_VS * (1.0 + K_AS / K_VSR)) / (s + W * K_VS / K_VSR)
-
-
-def characteristic_coefficients(M, K_AS, K_VS, K_VSR, W):
-    """Coefficients (a2, a1, a0) of the denominator of eq. (30): ``s^3 + a2 s^2 + a1 s + a0``."""
-    a2 = W * K_VS / K_VSR
-    a1 = (K_AS + K_VS) / M
-    a0 = W * K_VS / M * (1.0 + K_AS / K_VSR)
-    return a2, a1, a0
-
-
-def transmissibility(s, M, K_AS, K_VS, K_VSR, W):
-    """Transmissibility ``X(s)/Y(s)`` [-] of the mass rig, eq. (30). Broadcasts.
-
-    Equal to ``k(s) / (M s^2 + k(s))`` with k from eq. (24).
-    """
-    a2, a1, a0 = characteristic_coefficients(M, K_AS, K_VS, K_VSR, W)
-    return (s * a1 + a0) / (s**3 + a2 * s**2 + a1 * s + a0)
-
-
-def transmissibility_dimensionless(s, omega_s, theta, epsilon):
-    """Dimensionless transmissibility, eq. (33).
-
-    ``X/Y = (s/(w_s eps) + 1) / (s^3/(w_s^3 eps) + s^2 theta^2/w_s^2 + s/(w_s eps) + 1)``.
-    """
-    ws = omega_s
-    return (s / (ws * epsilon) + 1.0) / (s**3 / (ws**3 * epsilon) + s**2 * theta**2 / ws**2
-                                        + s / (ws * epsilon) + 1.0)
 
 
 def _law_constants(suspension: Suspension, P: float) -> tuple[float, float]:
@@ -228,38 +159,60 @@ def equivalent_restriction(pipe, suspension: Suspension) -> float:
     return G * gas.RT / (gas.gamma * P)
 
 
+def negative_stiffness(K: float, form: str, K_AS: float, gauge_pressure: float, area_slope: float) -> str:
+    """The message of a design whose static stiffness ``K`` [N/m] (written ``K = form``) is not
+    positive, and why: the area term ``K_AS = -p_g dA_s/dz`` [N/m] (gauge pressure [Pa], area
+    slope [m^2/m]) against the air's ``K - K_AS``."""
+    air = K - K_AS
+    text = (f"static stiffness K = {form} = {K:.6g} N/m at the static height: must be > 0 for a stable "
+            f"suspension (statically unstable: a displacement grows, whatever the step or amplitude)")
+    if K_AS < 0:
+        text += (f"; the area term K_AS = -p_g dA_s/dz = {K_AS:.6g} N/m (gauge pressure "
+                 f"{gauge_pressure / 1e5:.4g} bar, spring.area_slope = {area_slope:.6g} m^2/m: an area that grows with the height) outweighs the "
+                 f"air's {air:.6g} N/m; make spring.area_slope negative or smaller, or stiffen the air (a smaller "
+                 "volume)")
+    else:
+        text += f" (K_AS = {K_AS:.6g} N/m from spring.area_slope = {area_slope:.6g} m^2/m, the air's {air:.6g} N/m)"
+    return text
+
+
 # --- the model of one suspension -----------------------------------------------------------
 @dataclass(frozen=True)
-class LinearModel(StiffnessRatios):
-    """Linear model of one single-pipe suspension (or closed spring) about static equilibrium.
+class LinearModel:
+    """The paper's linear quantities of one single-pipe suspension (or closed spring) at its static
+    point: a view over the closed forms or a :class:`~airspring.model.linearize.LinearSystem`.
 
-    Build it with :meth:`from_suspension`. Stiffness terms in [N/m], W in [1/s], frequencies
-    omega in [rad/s]; ``mass`` may be None (stiffness rig only: transmissibility, poles and
-    frequencies are then undefined).
+    Build it with :meth:`from_suspension` (:meth:`closed_form` or :meth:`general`). Stiffness terms
+    in [N/m], W in [1/s], frequencies omega in [rad/s], f in [Hz]; ``mass`` may be None (stiffness
+    rig only: transmissibility, poles and frequencies are then undefined). For the general model
+    (:attr:`is_closed_form` False) the paper's K_VS, K_VSR, W, epsilon are None, ``K = k(0)`` and
+    ``K_S = k(infinity)`` of its stiffness rig, and theta, omega, f_tr follow from them by the
+    paper's formulas.
     """
 
     name: str
     K_AS: float
-    K_VS: float
-    K_VSR: float
-    W: float
+    K_VS: float | None
+    K_VSR: float | None
+    W: float | None
     mass: float | None
     area: float
     volume: float
     reservoir_volume: float
     closed: bool
+    stiffness_system: LinearSystem | None = field(default=None, repr=False, compare=False)
+    mass_system: LinearSystem | None = field(default=None, repr=False, compare=False)
+    suspension: Suspension | None = field(default=None, repr=False, compare=False)
 
     @classmethod
-    def from_suspension(cls, suspension: Suspension, *, pressure: float | None = None):
+    def from_suspension(cls, suspension: Suspension, *, pressure: float | None = None) -> "LinearModel":
         """The linear model of ``suspension`` (a single pipe or closed) at its static point.
 
         For laws the closed forms hold for (chamber laws that are functions of the density, flow
         laws without states: the paper's and its polytropic, adiabatic, laminar and orifice
-        variants) the closed forms, a :class:`LinearModel`; for any other laws (a pipe's air
-        column, heat transfer) the core's linearization with the same interface, a
-        :class:`~airspring.model.linear_general.GeneralLinearModel` (K = k(0), K_S = k(infinity);
-        None for the paper's W, epsilon, K_VS, K_VSR). Every analysis builds its linear model
-        here, so it accepts every law.
+        variants) :meth:`closed_form`; for any other laws (a pipe's air column, heat transfer)
+        :meth:`general`, the core's linearization. Every analysis builds its linear model here, so
+        it accepts every law.
 
         Parameters
         ----------
@@ -270,9 +223,7 @@ class LinearModel(StiffnessRatios):
         try:
             return cls.closed_form(suspension, pressure=pressure)
         except _NoClosedForm:
-            from .linear_general import GeneralLinearModel
-
-            return GeneralLinearModel.from_suspension(suspension, pressure=pressure)
+            return cls.general(suspension, pressure=pressure)
 
     @classmethod
     def closed_form(cls, suspension: Suspension, *, pressure: float | None = None) -> "LinearModel":
@@ -286,35 +237,95 @@ class LinearModel(StiffnessRatios):
         terms = stiffness_terms(pg, P, sp.area, sp.area_slope, sp.volume, sp.volume_slope, Vr, 0.0, n, gas.gamma)
         terms["W"] = W
         if not terms["K"] > 0:
-            from .linear_general import negative_stiffness
-
             raise InputError(f"pipe {suspension.name!r}: " + negative_stiffness(
                 float(terms["K"]), "K_AS + K_VSR", float(terms["K_AS"]), pg, sp.area_slope))
         return cls(name=suspension.name, K_AS=float(terms["K_AS"]), K_VS=float(terms["K_VS"]),
                    K_VSR=float(terms["K_VSR"]), W=float(terms["W"]), mass=suspension.mass,
                    area=sp.area, volume=sp.volume, reservoir_volume=Vr, closed=suspension.is_closed)
 
+    @classmethod
+    def general(cls, suspension: Suspension, *, pressure: float | None = None) -> "LinearModel":
+        """The core's linearization of ``suspension`` on the stiffness rig (and with a mass the mass
+        rig; :func:`~airspring.model.linearize.linearize`), any laws."""
+        if pressure is not None:
+            suspension = suspension.replace(load=replace(suspension.load, pressure=float(pressure)))
+        stiff = linearize(suspension, "stiffness")
+        massys = linearize(suspension, "mass") if suspension.mass is not None else None
+        sp = suspension.spring
+        Vr = 0.0 if suspension.reservoir is None else suspension.reservoir.volume
+        new = cls(name=suspension.name, K_AS=float(-suspension.gauge_pressure * sp.area_slope), K_VS=None, K_VSR=None,
+                  W=None, mass=suspension.mass, area=sp.area, volume=sp.volume, reservoir_volume=Vr,
+                  closed=suspension.is_closed, stiffness_system=stiff, mass_system=massys, suspension=suspension)
+        if not new.K > 0:
+            raise InputError(f"pipe {suspension.name!r}: "
+                             + negative_stiffness(new.K, "k(0)", new.K_AS, suspension.gauge_pressure, sp.area_slope))
+        return new
+
+    @property
+    def is_closed_form(self) -> bool:
+        """The closed forms of eqs. 21-40 (else the core's linearization)."""
+        return self.stiffness_system is None
+
     # -- stiffness terms -------------------------------------------------------------------
     @property
     def K_S(self) -> float:
-        """Closed-spring stiffness ``K_AS + K_VS`` [N/m], eq. (28)."""
-        return self.K_AS + self.K_VS
+        """Closed-spring stiffness ``K_AS + K_VS`` [N/m], eq. (28); in general ``k(infinity) = D``
+        of the stiffness rig (the closed spring at the fastest gas law the chambers have)."""
+        if self.is_closed_form:
+            return self.K_AS + self.K_VS
+        return float(self.stiffness_system.D[0, 0])
 
     @property
     def K(self) -> float:
-        """Static (slow) stiffness ``K_AS + K_VSR`` [N/m], eq. (29)."""
-        return self.K_AS + self.K_VSR
+        """Static (slow) stiffness ``K_AS + K_VSR`` [N/m], eq. (29); in general ``k(0)`` of the
+        stiffness rig (slow enough for the pipe to equalize the pressures)."""
+        if self.is_closed_form:
+            return self.K_AS + self.K_VSR
+        return self.stiffness_system.dc_gain()
+
+    @property
+    def theta(self) -> float:
+        """``theta = sqrt(K_S / K)`` [-], eq. (31)."""
+        return float(stiffness_ratio(self.K_S, self.K))
+
+    @property
+    def omega_s(self) -> float | None:
+        """``w_s = sqrt(K_S/M)`` [rad/s]; None without mass."""
+        return None if self.mass is None else math.sqrt(self.K_S / self.mass)
+
+    @property
+    def omega(self) -> float | None:
+        """``w = sqrt(K/M)`` [rad/s]; None without mass."""
+        return None if self.mass is None else math.sqrt(self.K / self.mass)
 
     @property
     def epsilon(self) -> float | None:
-        """``eps = W K_VS / (w_s theta^2 K_VSR)`` [-], eq. (32); None without mass; 0 if closed."""
-        if self.mass is None:
+        """``eps = W K_VS / (w_s theta^2 K_VSR)`` [-], eq. (32); None without mass or for the general
+        model; 0 if closed."""
+        if self.mass is None or not self.is_closed_form:
             return None
-        return self.W / (self.omega_s * self.theta**2) * self.K_VS / self.K_VSR
+        return float(epsilon(self.W, self.K_VS, self.K_VSR, self.omega_s, self.theta))
+
+    @property
+    def transition_frequency(self) -> float | None:
+        """f_tr = w_tr/(2 pi) [Hz], eq. (39); None without mass or for a closed spring."""
+        if self.mass is None or self.closed:
+            return None
+        return float(transition_frequency(self.omega_s, self.theta)) / (2 * math.pi)
+
+    @property
+    def transmissibility_at_transition(self) -> float | None:
+        """|X/Y| at the transition frequency [-], eq. (40) (infinite for theta = 1); None where
+        undefined."""
+        if self.mass is None or self.closed:
+            return None
+        return float(transmissibility_at_transition(np.float64(self.theta)))
 
     # -- transfer functions ------------------------------------------------------------------
     def stiffness(self, frequency):
         """Complex dynamic stiffness k(j 2 pi f) = -F/Z [N/m] at frequencies f [Hz], eq. (24)."""
+        if not self.is_closed_form:
+            return self.stiffness_system.frequency_response(frequency)
         s = 2j * np.pi * np.asarray(frequency, float)
         if self.closed:
             return np.full(np.shape(s), complex(self.K_S))
@@ -323,72 +334,112 @@ class LinearModel(StiffnessRatios):
     def transmissibility(self, frequency):
         """Complex transmissibility X/Y at frequencies f [Hz], eq. (30)."""
         M = self._need_mass("transmissibility")
+        if not self.is_closed_form:
+            return self.mass_system.frequency_response(frequency)
         s = 2j * np.pi * np.asarray(frequency, float)
         if self.closed:
             return self.K_S / (M * s**2 + self.K_S)
         return transmissibility(s, M, self.K_AS, self.K_VS, self.K_VSR, self.W)
 
-    # -- poles and the modal pair -----------------------------------------------------------
+    # -- poles and modes ------------------------------------------------------------------------
     def poles(self) -> np.ndarray:
-        """Poles of X/Y [rad/s]: roots of the denominator of eq. (30) (2 for a closed spring)."""
+        """Poles of X/Y [rad/s] (:func:`~airspring.model.linearize.order_poles`' order): the roots
+        of the denominator of eq. (30) (2 for a closed spring), in general the eigenvalues of the
+        mass rig's system."""
         M = self._need_mass("poles")
+        if not self.is_closed_form:
+            return self.mass_system.poles()
         if self.closed:
             w = math.sqrt(self.K_S / M)
             return np.array([1j * w, -1j * w])
         a2, a1, a0 = characteristic_coefficients(M, self.K_AS, self.K_VS, self.K_VSR, self.W)
-        r = np.roots([1.0, a2, a1, a0])
-        return r[np.argsort(-np.abs(r.imag))]
+        return order_poles(np.roots([1.0, a2, a1, a0]))
 
-    @property
-    def _mass_state_names(self) -> tuple:
-        return ("x", "v") if self.closed else ("x", "v", "pr")
-
-    def _complex_pair(self) -> complex | None:
-        """The body mode's pole: by the participation of x, v in the state space of
-        :meth:`state_space` (:func:`airspring.model.linearize.body_pole`); real if overdamped."""
-        from .linearize import body_pole
-
-        if self.closed:  # undamped: the pair +- j sqrt(K_S/M) exactly
+    def _body(self) -> complex | None:
+        """The body mode's pole: by the participation of x, v in the mass rig's system
+        (:meth:`LinearSystem.mode`); real if overdamped; None without mass."""
+        if self.mass is None:
+            return None
+        if self.is_closed_form and self.closed:  # undamped: the pair +- j sqrt(K_S/M) exactly
             return complex(self.poles()[0])
-        return body_pole(self.state_space("mass")[0], self._mass_state_names)
+        return self.system("mass").mode("body")
+
+    def _helmholtz(self) -> complex | None:
+        """The pipe's air-column mode (the states ``pipe.*``), other than the body's; None without."""
+        if self.is_closed_form:
+            return None
+        return (self.mass_system or self.stiffness_system).mode("air column (Helmholtz)", (self._body(),))
 
     @property
     def natural_frequency(self) -> float | None:
-        """f_n = |s|/(2 pi) of the body mode [Hz] (the pole pair x, v take most part in); None if
-        it is overdamped (real poles) or without mass."""
-        from .linearize import mode_frequency
-
-        return None if self.mass is None else mode_frequency(self._complex_pair())
+        """f_n of the body mode [Hz] (the pole pair x, v take most part in;
+        :func:`~airspring.model.linearize.damp`); None if it is overdamped (real poles) or without
+        mass."""
+        return mode_frequency(self._body())
 
     @property
     def damping_ratio(self) -> float | None:
-        """xi = -Re(s)/|s| of the body mode [-]; None if overdamped or without mass."""
-        from .linearize import mode_damping_ratio
+        """zeta of the body mode [-] (:func:`~airspring.model.linearize.damp`); None if overdamped
+        or without mass."""
+        return mode_damping_ratio(self._body())
 
-        return None if self.mass is None else mode_damping_ratio(self._complex_pair())
+    @property
+    def helmholtz_frequency(self) -> float | None:
+        """f of the pipe's air-column (Helmholtz) mode [Hz]; None if the laws have none."""
+        return mode_frequency(self._helmholtz())
+
+    @property
+    def helmholtz_damping_ratio(self) -> float | None:
+        """zeta of the Helmholtz mode [-]; None if the laws have none."""
+        return mode_damping_ratio(self._helmholtz())
 
     def pole_modes(self) -> list[str]:
-        """What each of :meth:`poles` is: ``"body"`` or ``"pipe flow"`` (the reservoir's pressure
-        relaxation; :func:`airspring.model.linearize.mode_names`)."""
-        from .linearize import label_poles
-
-        if self.closed:
+        """What each of :meth:`poles` is: ``"body"``, ``"air column (Helmholtz)"``, ``"thermal"``
+        or ``"pipe flow"`` (the reservoir's pressure relaxation;
+        :func:`airspring.model.linearize.label_poles`)."""
+        if self.is_closed_form and self.closed:
             return ["body", "body"]
-        return label_poles(self.poles(), {"body": self._complex_pair()}, self.state_space("mass")[0],
-                           self._mass_state_names)
+        picked = {"body": self._body()}
+        if not self.is_closed_form:
+            picked["air column (Helmholtz)"] = self._helmholtz()
+        return self.system("mass").pole_modes(picked, self.poles())
 
     # -- state space ------------------------------------------------------------------------
+    def system(self, rig: str = "mass") -> LinearSystem:
+        """The :class:`~airspring.model.linearize.LinearSystem` on ``rig``: the core's
+        linearization (general model) or the closed forms' :meth:`state_space` (states named
+        ``x, v, pr`` on the mass rig, ``pr`` on the stiffness rig)."""
+        if not self.is_closed_form:
+            if rig == "mass":
+                self._need_mass("the mass-rig state space")
+                return self.mass_system
+            if rig == "stiffness":
+                return self.stiffness_system
+            raise InputError(f"rig = {rig!r}: must be 'mass' or 'stiffness'")
+        A, B, C, D = self.state_space(rig)
+        names = {"mass": ("x", "v") if self.closed else ("x", "v", "pr"),
+                 "stiffness": () if self.closed else ("pr",)}[rig]
+        return LinearSystem(name=self.name, rig=rig, A=A, B=B, C=C, D=D, state_names=names,
+                            basis=np.eye(len(names)), scales=np.ones(len(names)),
+                            input="y [m]" if rig == "mass" else "z - z0 [m]",
+                            output="x [m]" if rig == "mass" else "-F [N]")
+
     def state_space(self, rig: str = "mass"):
         """State-space matrices (A, B, C, D).
 
-        ``rig="mass"``: states ``[x [m], v [m/s], p_r [Pa]]`` (p_r: reservoir pressure perturbation;
-        the spring's follows from air-mass conservation, ``p_s = sigma - (K_VS/A) z`` with
-        ``sigma = -(V_r/V_s) p_r``), input base displacement y [m], output x [m]. A closed spring
-        has states ``[x, v]``.
+        Closed forms, ``rig="mass"``: states ``[x [m], v [m/s], p_r [Pa]]`` (p_r: reservoir
+        pressure perturbation; the spring's follows from air-mass conservation,
+        ``p_s = sigma - (K_VS/A) z`` with ``sigma = -(V_r/V_s) p_r``), input base displacement
+        y [m], output x [m]. A closed spring has states ``[x, v]``.
 
         ``rig="stiffness"``: state ``[p_r]``, input height change z - z0 [m], output -F [N] (so the
         transfer function is k(s) of eq. 24); no state for a closed spring.
+
+        General model: the core's states, reduced and scaled (:meth:`system`).
         """
+        if not self.is_closed_form:
+            s = self.system(rig)
+            return s.A, s.B, s.C, s.D
         A_s, Vs, Vr = self.area, self.volume, self.reservoir_volume
         a = self.W * self.K_VS / self.K_VSR if not self.closed else 0.0
         if rig == "mass":
@@ -415,11 +466,20 @@ class LinearModel(StiffnessRatios):
 
     def to_lti(self, rig: str = "mass"):
         """The model as a :class:`scipy.signal.StateSpace` system (see :meth:`state_space`)."""
+        if not self.is_closed_form:
+            return self.system(rig).to_lti()
         from scipy import signal
 
         return signal.StateSpace(*self.state_space(rig))
 
-    # -- output ------------------------------------------------------------------------------
+    def outputs(self, names, rig: str = "mass") -> tuple[np.ndarray, np.ndarray]:
+        """Output rows ``(C, D)`` of the core's signals ``names`` in the general model's states
+        (:func:`~airspring.model.linearize.signal_rows`)."""
+        if self.is_closed_form:
+            raise InputError("LinearModel.outputs: the closed forms have their own states (state_space); "
+                             "use LinearModel.general for the core's signals")
+        return signal_rows(self.suspension, self.system(rig), names)
+
     # -- the result protocol: one pipe's :class:`~airspring.model.linear_result.LinearResult` --
     def to_dict(self) -> dict:
         """The one JSON shape (:meth:`LinearResult.to_dict <airspring.model.linear_result.LinearResult.to_dict>`)."""
@@ -446,19 +506,19 @@ class LinearModel(StiffnessRatios):
         return single(self).plot(path, title=title)
 
     def quantities(self) -> dict:
-        """Every quantity of the CLI's ``linear --json`` (SI units, f in Hz, None where undefined)."""
+        """Every quantity of the CLI's ``linear --json`` (SI units, f in Hz, None where undefined);
+        the general model adds its Helmholtz mode and ``model = "general"``."""
         def opt(x):
             return None if x is None or not math.isfinite(x) else float(x)
 
-        poles = None
-        if self.mass is not None:
-            poles = [[float(p.real), float(p.imag)] for p in self.poles()]
-        return {
+        poles = None if self.mass is None else [[float(p.real), float(p.imag)] for p in self.poles()]
+        general = not self.is_closed_form
+        d = {
             "pipe": self.name,
-            "K_AS": self.K_AS, "K_VS": self.K_VS,
-            "K_VSR": None if self.closed else self.K_VSR,
+            "K_AS": self.K_AS, "K_VS": None if general else self.K_VS,
+            "K_VSR": None if self.closed or general else self.K_VSR,
             "K_S": self.K_S, "K": self.K,
-            "W": None if self.closed else self.W,
+            "W": None if self.closed or general else self.W,
             "theta": None if self.closed else self.theta,
             "epsilon": None if self.closed else opt(self.epsilon),
             "omega_s": opt(self.omega_s),
@@ -470,6 +530,10 @@ class LinearModel(StiffnessRatios):
             "poles": poles,
             "pole_modes": None if self.mass is None else self.pole_modes(),
         }
+        if general:
+            d.update(helmholtz_frequency=opt(self.helmholtz_frequency),
+                     helmholtz_damping_ratio=opt(self.helmholtz_damping_ratio), model="general")
+        return d
 
     def _need_mass(self, what: str) -> float:
         if self.mass is None:

@@ -39,14 +39,14 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import InputError
+from .linearize import QUARTER_CAR_OUTPUTS, LinearSystem, mode_damping_ratio, mode_frequency
 from .suspension import Suspension
 
-__all__ = ["QuarterCarLinear", "QUARTER_CAR_KEYS", "QUARTER_CAR_OUTPUTS", "damper_coefficient", "linear_rows", "linear_result"]
+__all__ = ["QuarterCarLinear", "quarter_car_system", "QUARTER_CAR_KEYS", "QUARTER_CAR_OUTPUTS", "damper_coefficient",
+           "linear_rows", "linear_result"]
 
 #: The keys the quarter car adds to the air spring's ``linear --json`` (``poles`` replaced).
 QUARTER_CAR_KEYS = ("f_body", "damping_ratio_body", "f_wheel", "damping_ratio_wheel")
-#: The outputs of :class:`QuarterCarLinear`, in the order of the rows of C, with units.
-QUARTER_CAR_OUTPUTS = {"x": "m", "a": "m/s^2", "travel": "m", "tyre_force": "N"}
 
 
 def damper_coefficient(damper) -> float:
@@ -66,9 +66,57 @@ def air_spring_only(suspension: Suspension) -> Suspension:
     return suspension.replace(wheel=None, damper=None, stops=None, levelling=None)
 
 
+def quarter_car_system(suspension: Suspension, spring=None) -> LinearSystem:
+    """The linear quarter car of ``suspension`` as a :class:`~airspring.model.linearize.LinearSystem`
+    (rig ``"quarter"``): the air spring's own stiffness-rig system (``spring``, default its
+    :class:`~airspring.model.linear.LinearModel`) between the body and the wheel (module
+    docstring). States ``x, v, wheel.x, wheel.v, spring.0...`` (SI, unscaled); input the road y
+    with its rate (``B1``, ``D1``); outputs :data:`QUARTER_CAR_OUTPUTS`."""
+    from .linear import LinearModel
+
+    spring = LinearModel.from_suspension(air_spring_only(suspension)) if spring is None else spring
+    As, Bs, Cs, Ds = (np.atleast_2d(np.asarray(m, float)) for m in spring.state_space("stiffness"))
+    nq = As.shape[0] if As.size else 0
+    As, Bs, Cs = As.reshape(nq, nq), Bs.reshape(nq, 1), Cs.reshape(1, nq)
+    M, w = float(suspension.mass), suspension.wheel
+    mw, kt, ct = float(w.mass), float(w.tyre_stiffness), float(w.tyre_damping)
+    c = damper_coefficient(suspension.damper)
+    n = 4 + nq
+    # F = -(Cs q + Ds (x - x_w)) - c (v - v_w): its row over the states
+    F = np.zeros(n)
+    F[0], F[1], F[2], F[3] = -Ds[0, 0], -c, Ds[0, 0], c
+    F[4:] = -Cs[0]
+    A = np.zeros((n, n))
+    A[0, 1] = A[2, 3] = 1.0
+    A[1] = F / M
+    A[3] = -F / mw
+    A[3, 2] -= kt / mw
+    A[3, 3] -= ct / mw
+    A[4:, 0] = Bs[:, 0]
+    A[4:, 2] = -Bs[:, 0]
+    A[4:, 4:] = As
+    B0 = np.zeros((n, 1))
+    B1 = np.zeros((n, 1))
+    B0[3, 0], B1[3, 0] = kt / mw, ct / mw
+    C = np.zeros((4, n))
+    C[0, 0] = 1.0
+    C[1] = A[1]
+    C[2, 0], C[2, 2] = 1.0, -1.0
+    C[3, 2], C[3, 3] = -kt, -ct
+    D0 = np.zeros((4, 1))
+    D1 = np.zeros((4, 1))
+    D0[3, 0], D1[3, 0] = kt, ct
+    names = ("x", "v", "wheel.x", "wheel.v") + tuple(f"spring.{k}" for k in range(nq))
+    return LinearSystem(name=suspension.name, rig="quarter", A=A, B=B0, C=C, D=D0, state_names=names,
+                        basis=np.eye(n), scales=np.ones(n), input="y [m]", output="x [m]", B1=B1, D1=D1,
+                        outputs=tuple(QUARTER_CAR_OUTPUTS))
+
+
 @dataclass(frozen=True)
 class QuarterCarLinear:
-    """The linear quarter car of one single-pipe (or closed) suspension with a ``[wheel]``.
+    """The linear quarter car of one single-pipe (or closed) suspension with a ``[wheel]``: the
+    paper's spring in a two-mass system, as a view over its
+    :class:`~airspring.model.linearize.LinearSystem` (:func:`quarter_car_system`).
 
     Build it with :meth:`from_suspension`. Matrices in SI units; states ``[x [m], v [m/s], x_w [m],
     v_w [m/s]]`` (named ``x, v, wheel.x, wheel.v``) and then the spring's (``spring.0``...,
@@ -83,9 +131,9 @@ class QuarterCarLinear:
         M and m_w [kg].
     tyre_stiffness, tyre_damping, damping : float
         k_t [N/m], c_t [N s/m] and the damper's linear coefficient c [N s/m].
-    A, B0, B1, C, D0, D1 : ndarray
-        The state space (see the module docstring).
-    spring : LinearModel or GeneralLinearModel
+    system : LinearSystem
+        The quarter car's state space (``A``, ``B0 = B``, ``B1``, ``C``, ``D0 = D``, ``D1``).
+    spring : LinearModel
         The air spring's own linear model (its stiffness rig is the spring element).
     """
 
@@ -95,13 +143,7 @@ class QuarterCarLinear:
     tyre_stiffness: float
     tyre_damping: float
     damping: float
-    A: np.ndarray
-    B0: np.ndarray
-    B1: np.ndarray
-    C: np.ndarray
-    D0: np.ndarray
-    D1: np.ndarray
-    state_names: tuple
+    system: LinearSystem = field(repr=False)
     spring: object = field(repr=False, compare=False)
 
     @classmethod
@@ -121,45 +163,25 @@ class QuarterCarLinear:
             raise InputError(f"the linear quarter car takes one pipe, got {len(suspension.pipes)} "
                              f"({', '.join(p.name for p in suspension.pipes)}): use Suspension.variants()")
         spring = LinearModel.from_suspension(air_spring_only(suspension))
-        As, Bs, Cs, Ds = (np.atleast_2d(np.asarray(m, float)) for m in spring.state_space("stiffness"))
-        nq = As.shape[0] if As.size else 0
-        As, Bs, Cs = As.reshape(nq, nq), Bs.reshape(nq, 1), Cs.reshape(1, nq)
-        M, w = float(suspension.mass), suspension.wheel
-        mw, kt, ct = float(w.mass), float(w.tyre_stiffness), float(w.tyre_damping)
-        c = damper_coefficient(suspension.damper)
-        n = 4 + nq
-        # F = -(Cs q + Ds (x - x_w)) - c (v - v_w): its row over the states
-        F = np.zeros(n)
-        F[0], F[1], F[2], F[3] = -Ds[0, 0], -c, Ds[0, 0], c
-        F[4:] = -Cs[0]
-        A = np.zeros((n, n))
-        A[0, 1] = A[2, 3] = 1.0
-        A[1] = F / M
-        A[3] = -F / mw
-        A[3, 2] -= kt / mw
-        A[3, 3] -= ct / mw
-        A[4:, 0] = Bs[:, 0]
-        A[4:, 2] = -Bs[:, 0]
-        A[4:, 4:] = As
-        B0 = np.zeros((n, 1))
-        B1 = np.zeros((n, 1))
-        B0[3, 0], B1[3, 0] = kt / mw, ct / mw
-        C = np.zeros((4, n))
-        C[0, 0] = 1.0
-        C[1] = A[1]
-        C[2, 0], C[2, 2] = 1.0, -1.0
-        C[3, 2], C[3, 3] = -kt, -ct
-        D0 = np.zeros((4, 1))
-        D1 = np.zeros((4, 1))
-        D0[3, 0], D1[3, 0] = kt, ct
-        q_names = tuple(f"spring.{k}" for k in range(nq))
-        return cls(name=suspension.name, mass=M, wheel_mass=mw, tyre_stiffness=kt, tyre_damping=ct, damping=c,
-                   A=A, B0=B0, B1=B1, C=C, D0=D0, D1=D1, state_names=("x", "v", "wheel.x", "wheel.v") + q_names,
+        w = suspension.wheel
+        return cls(name=suspension.name, mass=float(suspension.mass), wheel_mass=float(w.mass),
+                   tyre_stiffness=float(w.tyre_stiffness), tyre_damping=float(w.tyre_damping),
+                   damping=damper_coefficient(suspension.damper), system=quarter_car_system(suspension, spring),
                    spring=spring)
+
+    # -- the state space, from the system --------------------------------------------------------
+    A = property(lambda self: self.system.A, doc="State matrix (n, n).")
+    B0 = property(lambda self: self.system.B, doc="Gain of the road y (n, 1).")
+    B1 = property(lambda self: self.system.B1, doc="Gain of the road's rate dy/dt (n, 1).")
+    C = property(lambda self: self.system.C, doc="Output rows (4, n), :data:`QUARTER_CAR_OUTPUTS`.")
+    D0 = property(lambda self: self.system.D, doc="Outputs' direct gain of y (4, 1).")
+    D1 = property(lambda self: self.system.D1, doc="Outputs' direct gain of dy/dt (4, 1).")
+    state_names = property(lambda self: self.system.state_names, doc="The states' names.")
 
     # -- transfer functions ------------------------------------------------------------------------
     def frequency_response(self, frequency, output: str = "x"):
-        """The complex transfer function from the road y to ``output`` at frequencies f [Hz].
+        """The complex transfer function from the road y to ``output`` at frequencies f [Hz]
+        (:meth:`LinearSystem.frequency_response`).
 
         Parameters
         ----------
@@ -169,15 +191,7 @@ class QuarterCarLinear:
             Body displacement X/Y [-], body acceleration A/Y [1/s^2], travel Z/Y [-] or dynamic
             tyre load F_t/Y [N/m].
         """
-        i = self._row(output)
-        f = np.asarray(frequency, float)
-        s = 2j * np.pi * f.ravel()
-        n = self.A.shape[0]
-        Ms = s[:, None, None] * np.eye(n)[None] - self.A[None]
-        rhs = self.B0[None] + s[:, None, None] * self.B1[None]
-        X = np.linalg.solve(Ms, rhs)
-        H = (self.C[i][None, None, :] @ X)[:, 0, 0] + self.D0[i, 0] + s * self.D1[i, 0]
-        return H.reshape(f.shape)
+        return self.system.frequency_response(frequency, output)
 
     def transmissibility(self, frequency):
         """Body displacement over road X/Y [-] at frequencies f [Hz]."""
@@ -195,50 +209,48 @@ class QuarterCarLinear:
         """Dynamic tyre load over road (F_t - F_t0)/Y [N/m] at frequencies f [Hz]."""
         return self.frequency_response(frequency, "tyre_force")
 
+    @property
+    def transition_frequency(self) -> float | None:
+        """The air spring's own transition frequency on the mass rig [Hz] (eq. 39)."""
+        return self.spring.transition_frequency
+
     # -- poles and modes ---------------------------------------------------------------------------
     def poles(self) -> np.ndarray:
-        """Poles of the whole quarter car [rad/s]: complex pairs first (largest |imaginary part|
-        first, the positive one of a pair first), then the real poles."""
-        r = np.linalg.eigvals(self.A)
-        return r[np.lexsort((-r.imag, -np.abs(r.imag)))]
+        """Poles of the whole quarter car [rad/s] (:meth:`LinearSystem.poles`): complex pairs first
+        (largest |imaginary part| first, the positive one of a pair first), then the real poles."""
+        return self.system.poles()
 
     def _modes(self):
-        """(body pole, wheel-hop pole) by participation (:func:`airspring.model.linearize.mode_pole`):
-        the pole with positive imaginary part, a real one if the mode is overdamped, or None."""
-        from .linearize import MODE_STATES, mode_pole, participation_weights
-
-        lam, body_w = participation_weights(self.A, self.state_names, MODE_STATES["body"])
-        body = mode_pole(lam, body_w)
-        wheel_w = participation_weights(self.A, self.state_names, MODE_STATES["wheel hop"])[1]
-        return body, mode_pole(lam, wheel_w, (body,))
+        """(body pole, wheel-hop pole) by participation (:meth:`LinearSystem.mode`): the pole with
+        positive imaginary part, a real one if the mode is overdamped, or None."""
+        body = self.system.mode("body")
+        return body, self.system.mode("wheel hop", (body,))
 
     def pole_modes(self) -> list[str]:
         """What each of :meth:`poles` is: ``"body"``, ``"wheel hop"`` or ``"pipe flow"``
         (:func:`airspring.model.linearize.mode_names`)."""
-        from .linearize import label_poles
-
         body, wheel = self._modes()
-        return label_poles(self.poles(), {"body": body, "wheel hop": wheel}, self.A, self.state_names)
+        return self.system.pole_modes({"body": body, "wheel hop": wheel})
 
     @property
     def body_frequency(self) -> float | None:
-        """|s| / (2 pi) of the body mode [Hz]; None if overdamped."""
-        return _f(self._modes()[0])
+        """f_n of the body mode [Hz] (:func:`~airspring.model.linearize.damp`); None if overdamped."""
+        return mode_frequency(self._modes()[0])
 
     @property
     def body_damping_ratio(self) -> float | None:
-        """-Re(s) / |s| of the body mode [-]; None if overdamped."""
-        return _xi(self._modes()[0])
+        """zeta of the body mode [-]; None if overdamped."""
+        return mode_damping_ratio(self._modes()[0])
 
     @property
     def wheel_frequency(self) -> float | None:
-        """|s| / (2 pi) of the wheel-hop mode [Hz]; None if overdamped."""
-        return _f(self._modes()[1])
+        """f_n of the wheel-hop mode [Hz]; None if overdamped."""
+        return mode_frequency(self._modes()[1])
 
     @property
     def wheel_damping_ratio(self) -> float | None:
-        """-Re(s) / |s| of the wheel-hop mode [-]; None if overdamped."""
-        return _xi(self._modes()[1])
+        """zeta of the wheel-hop mode [-]; None if overdamped."""
+        return mode_damping_ratio(self._modes()[1])
 
     # -- state space ---------------------------------------------------------------------------------
     def state_space(self):
@@ -250,27 +262,20 @@ class QuarterCarLinear:
         """The quarter car as a :class:`scipy.signal.StateSpace`.
 
         ``output=None``: :meth:`state_space` (two inputs y and dy/dt, four outputs). ``output`` one
-        of :data:`QUARTER_CAR_OUTPUTS`: the single-input single-output system from y, with the
-        wheel's state ``v_w - (c_t/m_w) y`` in place of v_w so that dy/dt does not appear (the
-        same poles); the tyre load with ``tyre_damping > 0`` is improper (grows like c_t s) and
-        has no such system.
+        of :data:`QUARTER_CAR_OUTPUTS`: the single-input single-output system from y
+        (:meth:`LinearSystem.to_lti`: the wheel's state ``v_w - (c_t/m_w) y`` in place of v_w so
+        that dy/dt does not appear, the same poles); the tyre load with ``tyre_damping > 0`` is
+        improper (grows like c_t s) and has no such system.
         """
         from scipy import signal
 
         if output is None:
             return signal.StateSpace(*self.state_space())
-        i = self._row(output)
-        if self.D1[i, 0] != 0.0:
+        i = self.system._row(output)
+        if self.system._d1(i) != 0.0:
             raise InputError(f"output {output!r} with wheel.tyre_damping = {self.tyre_damping:.6g} N*s/m is improper "
                              "in the road y (it grows like c_t s): use to_lti() with the inputs y and dy/dt")
-        E = self.B1  # w = w' + E y removes dy/dt: dw'/dt = A w' + (A E + B0) y
-        return signal.StateSpace(self.A, self.A @ E + self.B0, self.C[i:i + 1], self.C[i:i + 1] @ E + self.D0[i:i + 1])
-
-    def _row(self, output: str) -> int:
-        try:
-            return list(QUARTER_CAR_OUTPUTS).index(output)
-        except ValueError:
-            raise InputError(f"output = {output!r}: must be one of {', '.join(QUARTER_CAR_OUTPUTS)}") from None
+        return self.system.to_lti(output)
 
     # -- output ----------------------------------------------------------------------------------
     # -- the result protocol: one pipe's :class:`~airspring.model.linear_result.LinearResult` --
@@ -307,20 +312,9 @@ class QuarterCarLinear:
         d["poles"] = [[float(p.real), float(p.imag)] for p in self.poles()]
         d["pole_modes"] = self.pole_modes()
         body, wheel = self._modes()
-        d.update(f_body=_f(body), damping_ratio_body=_xi(body), f_wheel=_f(wheel), damping_ratio_wheel=_xi(wheel))
+        d.update(f_body=mode_frequency(body), damping_ratio_body=mode_damping_ratio(body),
+                 f_wheel=mode_frequency(wheel), damping_ratio_wheel=mode_damping_ratio(wheel))
         return d
-
-
-def _f(c):
-    from .linearize import mode_frequency
-
-    return mode_frequency(c)
-
-
-def _xi(c):
-    from .linearize import mode_damping_ratio
-
-    return mode_damping_ratio(c)
 
 
 def linear_rows(suspension: Suspension) -> list[dict]:

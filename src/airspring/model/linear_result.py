@@ -1,8 +1,8 @@
 """The linear model of every pipe as one result (``airspring linear``): :class:`LinearResult`
 (built by :func:`airspring.model.linear_quarter_car.linear_result`).
 
-Per pipe the closed forms' quantities (:meth:`LinearModel.quantities`, or the general linear
-model's, or a quarter car's with its body and wheel-hop modes), the notes that qualify them (the
+Per pipe the closed forms' quantities (:meth:`LinearModel.quantities`, closed form or general, or a
+quarter car's with its body and wheel-hop modes), the notes that qualify them (the
 zero-amplitude limit of an amplitude-dependent flow law) and, when asked for, the equivalent
 linearization at an amplitude (:func:`airspring.analysis.conductance.equivalent_linearization`).
 Its JSON, CSV headers and table rows use the glossary's keys (:data:`LINEAR_KEYS`).
@@ -63,9 +63,8 @@ class LinearResult:
     ----------
     pipes : list of str
     models : list
-        Per pipe its linear model (:class:`~airspring.model.linear.LinearModel`,
-        :class:`~airspring.model.linear_general.GeneralLinearModel` or
-        :class:`~airspring.model.linear_quarter_car.QuarterCarLinear`).
+        Per pipe its linear model (:class:`~airspring.model.linear.LinearModel`, closed form or
+        general, or :class:`~airspring.model.linear_quarter_car.QuarterCarLinear`).
     rows : list of dict
         Per pipe :meth:`quantities` of its model (SI, f in Hz; None where undefined).
     validity : list of ValidityNote

@@ -29,7 +29,7 @@ from ..errors import InputError
 from .core import Model
 from .suspension import Suspension
 
-__all__ = ["LinearSystem", "linearize", "MODE_STATES", "participation_weights", "mode_pole", "mode_frequency",
+__all__ = ["LinearSystem", "linearize", "damp", "order_poles", "QUARTER_CAR_OUTPUTS", "signal_rows", "MODE_STATES", "participation_weights", "mode_pole", "mode_frequency",
            "mode_damping_ratio", "mode_names", "label_poles", "body_pole"]
 
 #: The modes a linear suspension has, by what they are, and the states (name prefixes) whose
@@ -82,20 +82,53 @@ def mode_pole(lam, weight, exclude=()) -> complex | None:
     return complex(lam[idx[np.argmax(weight[idx])]])
 
 
+def damp(poles) -> tuple[np.ndarray, np.ndarray]:
+    """Natural frequency and damping ratio of each pole: the one place they are computed.
+
+    ``f_n = |s| / (2 pi)`` [Hz] and ``zeta = -Re(s) / |s|`` [-] of a pole s [rad/s], as
+    python-control's ``LTI.damp`` (control/lti.py), with f in Hz: a pole pair
+    ``s = w_n (-zeta +- j sqrt(1 - zeta^2))`` of ``s^2 + 2 zeta w_n s + w_n^2`` gives back its w_n and
+    zeta. A real pole has ``zeta = -sign(s)`` (1 for s = 0).
+
+    Parameters
+    ----------
+    poles : complex or array_like
+        [rad/s], any shape.
+
+    Returns
+    -------
+    f_n, zeta : ndarray
+        Of the shape of ``poles``.
+    """
+    p = np.asarray(poles, complex)
+    w = np.abs(p)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        zeta = np.where(w > 0, -p.real / np.where(w > 0, w, 1.0), 1.0) + 0.0  # + 0.0: no "-0.0"
+    return w / (2 * math.pi), zeta
+
+
 def _oscillating(pole) -> bool:
     return pole is not None and pole.imag > 1e-12 * max(abs(pole), 1e-300)
 
 
 def mode_frequency(pole) -> float | None:
-    """Natural frequency ``|s| / (2 pi)`` [Hz] of a mode's pole; None if there is no such mode or
+    """Natural frequency [Hz] of a mode's pole (:func:`damp`); None if there is no such mode or
     it is overdamped (a real pole)."""
-    return abs(pole) / (2 * math.pi) if _oscillating(pole) else None
+    return float(damp(pole)[0]) if _oscillating(pole) else None
 
 
 def mode_damping_ratio(pole) -> float | None:
-    """Damping ratio ``-Re(s) / |s|`` [-] of a mode's pole; None if there is no such mode or it is
+    """Damping ratio [-] of a mode's pole (:func:`damp`); None if there is no such mode or it is
     overdamped (a real pole)."""
-    return -pole.real / abs(pole) + 0.0 if _oscillating(pole) else None  # + 0.0: no "-0.0"
+    return float(damp(pole)[1]) if _oscillating(pole) else None
+
+
+def order_poles(poles) -> np.ndarray:
+    """``poles`` in the one order every linear model reports: complex pairs first (largest
+    |imaginary part| first, the positive one of a pair first), then the real poles (in the given
+    order)."""
+    r = np.asarray(poles, complex)
+    return r[np.lexsort((-r.imag, -np.abs(r.imag)))]
 
 
 def mode_names(A, state_names, basis=None, scales=None) -> list[str]:
@@ -145,26 +178,38 @@ def body_pole(A, state_names, basis=None, scales=None) -> complex | None:
 
 @dataclass(frozen=True)
 class LinearSystem:
-    """A linearized suspension: ``dw/dt = A w + B e + B1 de/dt``, output ``C w + D e + D1 de/dt``.
+    """The one linear system of every rig: ``dw/dt = A w + B e + B1 de/dt``, outputs
+    ``y = C w + D e + D1 de/dt``.
+
+    :func:`linearize` returns it for the mass rig, the stiffness rig and the quarter car; the
+    closed forms' state space (:meth:`airspring.model.linear.LinearModel.system`) and the linear
+    quarter car (:class:`airspring.model.linear_quarter_car.QuarterCarLinear`) are one too. In the
+    manner of python-control's ``LTI`` (control/lti.py): :meth:`poles`, :meth:`damp`,
+    :meth:`frequency_response`, :meth:`to_lti`, and the modes by participation (:meth:`mode`).
 
     Attributes
     ----------
     name : str
         The pipe's name.
     rig : str
+        ``"mass"``, ``"stiffness"`` or ``"quarter"``.
     A, B, C, D : ndarray
-        The state space in the reduced, scaled coordinates ``w`` (invariants removed).
+        The state space, (n_w, n_w), (n_w, 1), (p, n_w), (p, 1), in the reduced, scaled
+        coordinates ``w`` (invariants removed).
     state_names : tuple of str
-        The core's states (before reduction).
+        The states (before reduction).
     basis : ndarray, (n, n_w)
         ``u - u0 = diag(scales) basis w``.
     scales : ndarray, (n,)
     input, output : str
-        What e and the output are, with units.
+        What e and the first output are, with units.
     B1 : ndarray (n_w, 1) or None
         The input rate's gain (None: no part uses it).
-    D1 : float
-        The output's direct gain of the input rate [N s/m] (a damper on the stiffness rig).
+    D1 : float or ndarray (p, 1)
+        The outputs' direct gain of the input rate (a damper on the stiffness rig [N s/m], the
+        tyre's damping in the quarter car's tyre load).
+    outputs : tuple of str
+        The outputs' names, one per row of C (default: the first word of ``output``).
     """
 
     name: str
@@ -179,58 +224,120 @@ class LinearSystem:
     input: str
     output: str
     B1: np.ndarray | None = None
-    D1: float = 0.0
+    D1: float | np.ndarray = 0.0
+    outputs: tuple = ()
 
-    def frequency_response(self, frequency):
-        """The complex transfer function at frequencies f [Hz]: X/Y [-] (mass rig) or k [N/m]
-        (stiffness rig)."""
+    @property
+    def output_names(self) -> tuple:
+        """The outputs' names, one per row of C."""
+        return tuple(self.outputs) or (self.output.split()[0],)
+
+    def _row(self, output) -> int:
+        if output is None:
+            return 0
+        names = self.output_names
+        if output not in names:
+            raise InputError(f"output = {output!r}: must be one of {', '.join(names)}")
+        return names.index(output)
+
+    def _d1(self, i: int) -> float:
+        return float(np.ravel(np.asarray(self.D1, float))[i] if np.ndim(self.D1) else self.D1)
+
+    def frequency_response(self, frequency, output: str | None = None):
+        """The complex transfer function ``H(s) = C (sI - A)^-1 (B + s B1) + D + s D1`` at
+        frequencies f [Hz] (any shape), of ``output`` (default the first: X/Y [-] on the mass rig
+        and the quarter car, k = -F/Z [N/m] on the stiffness rig)."""
+        i = self._row(output)
         f = np.asarray(frequency, float)
         s = 2j * np.pi * f.ravel()
+        d, d1 = float(self.D[i, 0]), self._d1(i)
         n = self.A.shape[0]
         if n == 0:
-            return (self.D[0, 0] + s * self.D1 + 0j).reshape(f.shape)
+            return (d + s * d1 + 0j).reshape(f.shape)
+        X = self.state_response(f.ravel())
+        H = X @ self.C[i] + d + s * d1
+        return H.reshape(f.shape)
+
+    def state_response(self, frequency) -> np.ndarray:
+        """The states ``W(s) = (sI - A)^-1 (B + s B1)`` per unit input at frequencies f [Hz] (1-d):
+        (n_f, n_w) complex, in the reduced, scaled coordinates (``diag(scales) basis W`` are the
+        state deviations)."""
+        s = 2j * np.pi * np.asarray(frequency, float).ravel()
+        n = self.A.shape[0]
         M = s[:, None, None] * np.eye(n)[None] - self.A[None]
         b = np.broadcast_to(self.B, (s.size, n, 1))
         if self.B1 is not None:
             b = b + s[:, None, None] * self.B1[None]
-        X = np.linalg.solve(M, b)
-        H = (self.C[None] @ X)[:, 0, 0] + self.D[0, 0] + s * self.D1
-        return H.reshape(f.shape)
+        return np.linalg.solve(M, b)[..., 0]
+
+    def dc_gain(self, output: str | None = None) -> float:
+        """``H(0) = D - C A^-1 B`` of ``output`` (the static stiffness K on the stiffness rig)."""
+        i = self._row(output)
+        if self.A.shape[0] == 0:
+            return float(self.D[i, 0])
+        return float(self.D[i, 0] - (self.C[i:i + 1] @ np.linalg.solve(self.A, self.B))[0, 0])
 
     def poles(self) -> np.ndarray:
-        """Poles [rad/s], complex pairs first (largest imaginary part first)."""
+        """Poles [rad/s], the eigenvalues of A in :func:`order_poles`' order."""
         if self.A.shape[0] == 0:
             return np.zeros(0, complex)
-        r = np.linalg.eigvals(self.A)
-        return r[np.argsort(-r.imag)]
+        return order_poles(np.linalg.eigvals(self.A))
 
-    def _pair(self):
+    def damp(self) -> tuple[np.ndarray, np.ndarray]:
+        """(f_n [Hz], zeta [-]) of each of :meth:`poles` (:func:`damp`)."""
+        return damp(self.poles())
+
+    def mode(self, group: str, exclude=()) -> complex | None:
+        """The pole of the mode ``group`` of :data:`MODE_STATES` (``"body"``, ``"wheel hop"``,
+        ``"air column (Helmholtz)"``...) by participation (:func:`mode_pole`), other than the
+        modes ``exclude``; None if its states are not in the system. The body mode of a system
+        without x, v is its complex pole of largest imaginary part (:func:`body_pole`)."""
         if self.A.shape[0] == 0:
             return None
-        return body_pole(self.A, self.state_names, self.basis, self.scales)
+        if group == "body":
+            return body_pole(self.A, self.state_names, self.basis, self.scales)
+        prefixes = MODE_STATES[group]
+        if not any(nm.startswith(px) for nm in self.state_names for px in prefixes):
+            return None
+        lam, w = participation_weights(self.A, self.state_names, prefixes, self.basis, self.scales)
+        return mode_pole(lam, w, exclude)
+
+    def pole_modes(self, picked: dict, poles=None) -> list[str]:
+        """What each of ``poles`` (default :meth:`poles`) is (:func:`label_poles`): the modes
+        ``picked`` (name -> pole) by name, the others by participation."""
+        poles = self.poles() if poles is None else poles
+        return label_poles(poles, picked, self.A, self.state_names, self.basis, self.scales)
+
+    def _pair(self):
+        return self.mode("body")
 
     @property
     def natural_frequency(self) -> float | None:
-        """|s| / (2 pi) of the body mode [Hz] (the pole x, v take most part in; without them the
-        complex pair of largest imaginary part); None if none or overdamped."""
+        """f_n of the body mode [Hz] (the pole x, v take most part in; without them the complex
+        pair of largest imaginary part; :func:`damp`); None if none or overdamped."""
         return mode_frequency(self._pair())
 
     @property
     def damping_ratio(self) -> float | None:
-        """-Re(s) / |s| of that mode [-]; None if none or overdamped."""
+        """zeta of that mode [-] (:func:`damp`); None if none or overdamped."""
         return mode_damping_ratio(self._pair())
 
-    def to_lti(self):
-        """The system as a :class:`scipy.signal.StateSpace` (with an input rate: in the states
-        ``w - B1 e``, which need none; an output's own input rate, ``D1``, has no proper form)."""
+    def to_lti(self, output: str | None = None):
+        """The system from e to ``output`` (default: the first) as a
+        :class:`scipy.signal.StateSpace`; with an input rate in the states ``w - B1 e``, which need
+        none (the same poles). An output's own input rate (``D1``: a damper on the stiffness rig,
+        the tyre load with tyre damping) has no proper state space: :class:`InputError`."""
         from scipy import signal
 
-        if self.D1:
-            raise InputError(f"pipe {self.name!r}: the output depends on the input's rate (a damper on the "
-                             "stiffness rig): no proper state space; use frequency_response")
+        rows = [self._row(output)]
+        for i in rows:
+            if self._d1(i):
+                raise InputError(f"pipe {self.name!r}: output {self.output_names[i]!r} depends on the input's rate "
+                                 f"(direct gain {self._d1(i):.6g}): no proper state space; use frequency_response")
+        C, D = self.C[rows], self.D[rows]
         if self.B1 is None:
-            return signal.StateSpace(self.A, self.B, self.C, self.D)
-        return signal.StateSpace(self.A, self.A @ self.B1 + self.B, self.C, self.C @ self.B1 + self.D)
+            return signal.StateSpace(self.A, self.B, C, D)
+        return signal.StateSpace(self.A, self.A @ self.B1 + self.B, C, C @ self.B1 + D)
 
 
 def linearize(suspension: Suspension, rig: str = "mass") -> LinearSystem:
@@ -240,12 +347,14 @@ def linearize(suspension: Suspension, rig: str = "mass") -> LinearSystem:
     ----------
     suspension : Suspension
         Any laws the core knows.
-    rig : {"mass", "stiffness"}
-        The mass rig needs ``load.mass``; on the stiffness rig any mass is ignored.
+    rig : {"mass", "stiffness", "quarter"}
+        The mass rig needs ``load.mass``; on the stiffness rig any mass is ignored; the quarter
+        car needs ``[wheel]`` (outputs :data:`QUARTER_CAR_OUTPUTS`, input the road y and its rate).
 
     Returns
     -------
     LinearSystem
+        The one linear system type, for every rig.
     """
     if rig == "stiffness" and suspension.mass is not None:
         suspension = suspension.without_mass()
@@ -256,12 +365,15 @@ def linearize(suspension: Suspension, rig: str = "mass") -> LinearSystem:
     A = ev.jacobian[0] * s[None, :] / s[:, None]
     Bv = (ev.input_jacobian[0] / s)[:, None]
     B1 = None if ev.input_rate_jacobian is None else (ev.input_rate_jacobian[0] / s)[:, None]
+    names = ()
     if core.rig.primary_output == "x":
         C = np.zeros((1, core.n))
         C[0, core.layout.index("x")] = s[core.layout.index("x")]
         D = np.zeros((1, 1))
         output = "x [m]"
         D1 = 0.0
+        if core.rig.name == "quarter":
+            C, D, D1, names = _quarter_outputs(suspension, core.state_names, s, A, Bv, B1, C)
     else:
         g = ev.force_gradient[0]
         C = -(g[:-1] * s)[None, :]
@@ -287,5 +399,57 @@ def linearize(suspension: Suspension, rig: str = "mass") -> LinearSystem:
     return LinearSystem(name=suspension.name, rig=core.rig.name, A=Q.T @ A @ Q, B=Q.T @ Bv, C=C @ Q, D=D,
                         state_names=core.state_names, basis=Q, scales=s,
                         input="z - z0 [m]" if core.rig.name == "stiffness" else "y [m]", output=output,
-                        B1=None if B1 is None else Q.T @ B1, D1=D1)
+                        B1=None if B1 is None else Q.T @ B1, D1=D1, outputs=names)
+
+
+def signal_rows(suspension: Suspension, system: LinearSystem, names) -> tuple[np.ndarray, np.ndarray]:
+    """Output rows of the core's signals ``names`` (e.g. ``"ps"``, ``"pr"``, ``"mass_flow"``) in
+    the reduced coordinates of ``system``: ``signal - signal0 = C w + D e``.
+
+    The core gives no gradient of its signals, so they are central differences of
+    :meth:`airspring.model.core.Model.evaluate` in the scaled coordinates (step 1e-6 of a state's
+    typical magnitude: error ~1e-10 relative).
+    """
+    core = Model([suspension if system.rig in ("mass", "quarter") else suspension.without_mass()], system.rig)
+    u0 = core.equilibrium()[0]
+    S = system.scales * system.basis.T  # (n_w, n): row k is the state direction of w_k
+    h = 1e-6
+    n_w = S.shape[0]
+    U = np.concatenate([u0 + h * S, u0 - h * S, u0[None], u0[None], u0[None]])
+    e = np.zeros(U.shape[0])
+    e[2 * n_w + 1], e[2 * n_w + 2] = h, -h
+    with np.errstate(all="ignore"):
+        sig = core.take(np.zeros(U.shape[0], int)).evaluate(U, e).signals
+    C = np.empty((len(names), n_w))
+    D = np.empty(len(names))
+    for i, name in enumerate(names):
+        v = np.asarray(sig[name], float)
+        C[i] = (v[:n_w] - v[n_w:2 * n_w]) / (2 * h)
+        D[i] = (v[2 * n_w + 1] - v[2 * n_w + 2]) / (2 * h)
+    return C, D
+
+
+#: The quarter car's outputs (rows of its :class:`LinearSystem`), with units: body displacement,
+#: body acceleration, travel ``x - x_w`` and dynamic tyre load ``F_t - F_t0``.
+QUARTER_CAR_OUTPUTS = {"x": "m", "a": "m/s^2", "travel": "m", "tyre_force": "N"}
+
+
+def _quarter_outputs(suspension, state_names, s, A, Bv, B1, Cx):
+    """The rows (C, D, D1, names) of the quarter car's :data:`QUARTER_CAR_OUTPUTS` in the scaled
+    states (before reduction): ``a = dv/dt`` (v's row of the state equation),
+    ``travel = x - x_w``, ``F_t - F_t0 = k_t (y - x_w) + c_t (dy/dt - v_w)``."""
+    names = list(state_names)
+    iv, iw, ivw = names.index("v"), names.index("x_w"), names.index("v_w")
+    n = len(names)
+    w = suspension.wheel
+    kt, ct = float(w.tyre_stiffness), float(w.tyre_damping)
+    C = np.zeros((4, n))
+    C[0] = Cx[0]
+    C[1] = s[iv] * A[iv]
+    C[2] = Cx[0]
+    C[2, iw] -= s[iw]
+    C[3, iw], C[3, ivw] = -kt * s[iw], -ct * s[ivw]
+    D = np.array([[0.0], [s[iv] * Bv[iv, 0]], [0.0], [kt]])
+    D1 = np.array([[0.0], [0.0 if B1 is None else s[iv] * B1[iv, 0]], [0.0], [ct]])
+    return C, D, D1, tuple(QUARTER_CAR_OUTPUTS)
 

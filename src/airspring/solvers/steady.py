@@ -218,9 +218,11 @@ def slowest_mode(model: NonlinearModel) -> tuple[float, float]:
     lam = lam[size > 1e-9 * max(float(size.max(initial=0.0)), 1e-300)]
     if lam.size == 0:
         return math.nan, math.inf
-    zeta = -lam.real / np.abs(lam)
+    from ..model.linearize import damp
+
+    f_n, zeta = damp(lam)
     k = int(np.argmin(zeta))
-    return float(abs(lam[k]) / (2 * math.pi)), float(max(zeta[k], 0.0)) + 0.0
+    return float(f_n[k]), float(max(zeta[k], 0.0)) + 0.0
 
 
 def _decay_advice(excitation, mode, options) -> str:
