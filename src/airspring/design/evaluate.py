@@ -26,6 +26,7 @@ import numpy as np
 
 from ..errors import InputError
 from ..physics.chambers import chamber_index
+from ..model.closed_forms import stiffness_ratio
 from ..model.linear import (closed_forms_apply, conductance_response, stiffness_terms, transition_frequency,
                             transmissibility, transmissibility_at_transition)
 from ..model.suspension import Suspension
@@ -169,7 +170,7 @@ class Evaluator:
         else:
             t = self.terms(np.asarray(Vs, float)[None, :], np.asarray(Vr, float)[None, :])
         with np.errstate(invalid="ignore", divide="ignore"):
-            theta = np.sqrt(t["K_S"] / t["K"])                                     # eq. (31)
+            theta = stiffness_ratio(t["K_S"], t["K"])                              # eq. (31)
             omega_s = np.sqrt(t["K_S"] / self.M[:, None])
             f_tr = transition_frequency(omega_s, theta) / (2 * math.pi)            # eq. (39)
             T_tr = transmissibility_at_transition(theta)                            # eq. (40)

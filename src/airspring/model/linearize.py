@@ -101,7 +101,7 @@ def damp(poles) -> tuple[np.ndarray, np.ndarray]:
         Of the shape of ``poles``.
     """
     p = np.asarray(poles, complex)
-    w = np.abs(p)
+    w = np.hypot(p.real, p.imag)  # |s|, as Python's abs (numpy's complex abs may differ in the last bit)
     with np.errstate(divide="ignore", invalid="ignore"):
         zeta = np.where(w > 0, -p.real / np.where(w > 0, w, 1.0), 1.0) + 0.0  # + 0.0: no "-0.0"
     return w / (2 * math.pi), zeta
