@@ -228,7 +228,7 @@ def test_result_follows_the_protocol(name, tmp_path):
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         res = CASES[name]()
-    assert type(res).__name__ == name
+    assert type(res).__name__ == name.split(" (")[0]  # "LinearModel (general)": a second case of one class
     _check(res, tmp_path)
 
 
