@@ -1,21 +1,23 @@
-"""The linear model of any combination of laws, from the core's analytic Jacobian.
+"""The one linear system type (:class:`LinearSystem`) of every rig, and the linear model of any
+combination of laws from the core's analytic Jacobian (:func:`linearize`).
 
 At the static equilibrium ``u0`` the core (:class:`airspring.model.core.Model`) gives
 ``A = df/du``, ``B = df/de`` and the force's gradient; the state space of the rig's input to its
 output follows. The model's invariants (the air mass of chambers joined by pipes) are modes at
 s = 0 that the input neither excites nor shows (``c A = 0``, ``c B = 0``); they are projected out,
 so that the poles are those of the paper's eq. (30) and of its generalizations. For the paper's
-laws this system equals the closed forms of :mod:`airspring.model.linear` (eqs. 21-40), tested
-to 1e-9.
+laws this system equals the closed forms of :mod:`airspring.model.closed_forms` (eqs. 21-40),
+tested to 1e-9. Natural frequency and damping ratio of a pole are computed here only (:func:`damp`).
 
 Input rate: a damper (mass and stiffness rigs) or the tyre's damping (quarter car) makes the
 rates depend on the input's derivative, ``dw/dt = A w + B e + B1 de/dt`` (and on the stiffness rig
 the force, ``D1``); the transfer function gains ``s B1`` and ``s D1``:
 ``H(s) = C (sI - A)^-1 (B + s B1) + D + s D1``.
 
-Outputs: on the mass rig and the quarter car, the (body) mass's displacement x (so the transfer function is the
-transmissibility X/Y, eq. 30); on the stiffness rig, ``-F`` (so it is the dynamic stiffness
-k(s) = -F/Z, eq. 24).
+Outputs: on the mass rig, the mass's displacement x (so the transfer function is the
+transmissibility X/Y, eq. 30); on the quarter car, the body's x, its acceleration, the travel and
+the dynamic tyre load (:data:`QUARTER_CAR_OUTPUTS`); on the stiffness rig, ``-F`` (so it is the
+dynamic stiffness k(s) = -F/Z, eq. 24).
 """
 
 from __future__ import annotations
