@@ -5,7 +5,8 @@ A design is a flat mapping ``"section.key" -> text`` (``"spring.height" -> "130 
 mapping :func:`airspring.io.config.parse_config` reads, so a design is validated by the config
 reader itself and its errors are the reader's messages. :func:`fields` lists every key a design can
 have, generated from the schemas (:data:`airspring.io.config.SCHEMA`, the laws' ``parameters`` from
-the registries, :data:`airspring.io.vehicle_config.VEHICLE_SCHEMA`). No Bokeh here: the browser app
+the registries, :data:`airspring.io.vehicle_config.VEHICLE_SCHEMA`), which follow from the keys the
+components declare (:func:`airspring.physics.registry.key`), with their doc lines. No Bokeh here: the browser app
 (:mod:`.app`) is a view of these functions.
 """
 
@@ -17,13 +18,15 @@ from dataclasses import dataclass
 from urllib.parse import urlencode
 
 from ..errors import ConfigError, InputError
-from ..io.config import SCHEMA, parse_config
+from ..io.config import COMPONENTS, SCHEMA, parse_config
 from ..io.toml_writer import suspension_to_toml
 from ..io.vehicle_config import VEHICLE_REQUIRED as _VEHICLE_REQUIRED
-from ..io.vehicle_config import VEHICLE_SCHEMA
+from ..io.vehicle_config import VEHICLE_COMPONENTS, VEHICLE_SCHEMA
+from ..model.components import Pipe
 from ..model.suspension import Suspension
 from ..physics.chambers import chamber_law
 from ..physics.flow import FLOW_LAWS, default_flow_law, flow_law
+from ..physics.registry import declared_keys
 from ..units import UNITS
 
 __all__ = ["Field", "fields", "from_suspension", "to_data", "build", "error_key", "to_query", "from_query",
@@ -118,9 +121,10 @@ def fields(data: dict) -> list[Field]:
     for section in _TABLES:
         if section == "reservoir" and "reservoir" not in data:
             continue
+        docs = declared_keys(COMPONENTS[section])
         for name, (kind, default) in SCHEMA[section].items():
             if name not in _NOT_EDITABLE:
-                out.append(_field(section, name, kind, default))
+                out.append(_field(section, name, kind, default, docs[name].doc))
         if claw is not None:
             own = claw.parameters if section == "gas" else claw.chamber_parameters if section != "load" else {}
             for name, p in own.items():
@@ -131,7 +135,9 @@ def fields(data: dict) -> list[Field]:
         out.extend(_pipe_fields(data))
     for table, keys in VEHICLE_SCHEMA.items():
         if table in data:
-            out.extend(_field(table, name, kind, default, required=f"{table}.{name}" in _VEHICLE_REQUIRED)
+            docs = declared_keys(VEHICLE_COMPONENTS[table])
+            out.extend(_field(table, name, kind, default, docs[name].doc,
+                              required=f"{table}.{name}" in _VEHICLE_REQUIRED)
                        for name, (kind, default) in keys.items() if name not in _NOT_EDITABLE)
     return out
 
@@ -144,7 +150,7 @@ def _pipe_fields(data: dict) -> list[Field]:
         sec = data["pipe"] if section == "pipe" else pipes[section.split(".", 1)[1]]
         for name, (kind, default) in SCHEMA["pipe"].items():
             out.append(_field(section, name, kind, default, "flow law: " + ", ".join(FLOW_LAWS.names())
-                              if name == "law" else ""))
+                              if name == "law" else declared_keys(Pipe)[name].doc))
         given = _law_name(data, section, "law")
         try:
             law = flow_law(given if given else default_flow_law(isinstance(sec, dict) and "restriction" in sec))

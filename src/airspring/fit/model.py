@@ -22,7 +22,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..checks import LIMITS
 from ..errors import InputError, SimulationError
 from ..model.linear import LinearModel
 from ..model.suspension import Suspension
@@ -34,8 +33,6 @@ __all__ = ["FreeParameter", "free_parameters", "parse_bounds", "Problem", "PENAL
 #: Residual [record units] given to every channel of a parameter set the model cannot evaluate.
 PENALTY = 10.0
 
-#: The physical limit (:data:`airspring.checks.LIMITS`) of a parameter's kind, or by its name.
-_LIMIT_BY_NAME = {"spring.height": "height", "pipe.diameter": "diameter", "pipe.length": "pipe_length"}
 _LINEAR_KINDS = ("area_slope",)
 
 
@@ -48,7 +45,7 @@ class FreeParameter:
     name : str
         Its config key (``spring.volume``, ``pipes.NAME.restriction``, ``pipe.minor_loss``...).
     kind : str
-        Its kind of quantity or unit (:meth:`Suspension.kind_of`).
+        Its kind of quantity or unit (its :class:`~airspring.model.parameters.Parameter`'s).
     log : bool
         Fitted as its logarithm (the physics keeps it positive).
     lower, upper : float
@@ -73,11 +70,6 @@ class FreeParameter:
     @property
     def theta_bounds(self) -> tuple[float, float]:
         return float(self.to_theta(self.lower)), float(self.to_theta(self.upper))
-
-
-def _generic(name: str) -> str:
-    parts = name.split(".")
-    return "pipe." + parts[2] if parts[0] == "pipes" and len(parts) == 3 else name
 
 
 def parse_bounds(items, suspension: Suspension) -> dict:
@@ -109,17 +101,12 @@ def free_parameters(suspension: Suspension, names, bounds: dict | None = None) -
     if unknown:
         raise InputError(f"--bounds for {', '.join(sorted(unknown))}: not a free parameter (free: {', '.join(names)})")
     out = []
+    space = suspension.parameters()
     for name in names:
-        kind = suspension.kind_of(name)
-        try:
-            value = suspension.parameter(name)
-        except InputError:
-            if name not in bounds:
-                raise
-            value = None
-        lim = LIMITS.get(_LIMIT_BY_NAME.get(_generic(name), kind))
-        positive = kind not in _LINEAR_KINDS and name != "gas.polytropic_index" and (
-            (lim is not None and (lim.lo > 0 or lim.lo_open)) or value is None or value > 0)
+        par = space[name]  # the one parameter space: unit, value, limit, log scale
+        kind, value, lim, positive = par.unit, par.value, par.limit, par.log
+        if value is None and name not in bounds:
+            suspension.parameter(name)  # raises: why it has no value
         if name in bounds:
             lo, hi = bounds[name]
             if positive and lo <= 0:

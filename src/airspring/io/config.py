@@ -25,59 +25,24 @@ from .. import checks
 from ..model.components import AirSpring, Load, Pipe, Reservoir, SpringTable
 from ..errors import ConfigError, InputError
 from .files import MAX_CONFIG_BYTES, input_stat, read_csv_columns, read_text
-from .keys import build as _build, unknown_key
+from .keys import build as _build, required_of, schema_of, unknown_key
 from . import toml_writer
 from ..physics.chambers import chamber_law
 from ..physics.flow import default_flow_law, flow_law
 from ..physics.gas import Gas
+from ..physics.registry import key_fields
 from ..model.suspension import EQUILIBRIUM_TOLERANCE, Suspension
 from ..units import to_si
 
 __all__ = ["load_config", "parse_config", "list_presets", "preset_text", "spring_to_toml", "SCHEMA", "law_parameters"]
 
+#: The component of each table; its dataclass declares the table's keys once
+#: (:func:`~airspring.physics.registry.key`), and what follows is derived from them.
+COMPONENTS = {"spring": AirSpring, "reservoir": Reservoir, "pipe": Pipe, "gas": Gas, "load": Load}
 #: Every accepted key: section -> key -> (kind of quantity, default as written in a config).
-SCHEMA: dict[str, dict[str, tuple[str, object]]] = {
-    "spring": {
-        "height": ("length", None),
-        "area": ("area", None),
-        "area_slope": ("area_slope", None),
-        "volume": ("volume", None),
-        "volume_slope": ("volume_slope", None),
-        "min_height": ("length", None),
-        "max_height": ("length", None),
-        "characterization": ("path", None),
-    },
-    "reservoir": {"volume": ("volume", None)},
-    "pipe": {
-        "law": ("name", None),
-        "diameter": ("length", None),
-        "length": ("length", None),
-        "restriction": ("restriction", None),
-    },
-    "gas": {
-        "temperature": ("temperature", "20 degC"),
-        "gamma": ("dimensionless", 1.4),
-        "polytropic_index": ("dimensionless", 1.0),
-        "gas_constant": ("gas_constant", "287.05 J/(kg*K)"),
-        "viscosity": ("viscosity", None),
-        "atmospheric_pressure": ("pressure", "101325 Pa"),
-        "thermal": ("name", None),
-    },
-    "load": {
-        "mass": ("mass", None),
-        "pressure": ("pressure", None),
-        "gravity": ("acceleration", "9.81 m/s^2"),
-    },
-}
+SCHEMA: dict[str, dict[str, tuple[str, object]]] = {sec: schema_of(cls) for sec, cls in COMPONENTS.items()}
 #: What each required key is, with an example, for the message when it is missing.
-REQUIRED = {
-    "spring.height": ("the spring's static height z0", "130 mm"),
-    "spring.volume": ("the spring's volume at its static height", "0.875 L"),
-    "spring.area_slope": ("dA_s/dz, the change of the effective area with height, at the static height",
-                          "-0.134 m^2/m"),
-    "spring.area": ("the spring's effective area at its static height", "117.7 cm^2"),
-    "load.pressure": ("the static gauge pressure", "3 bar"),
-}
+REQUIRED = {k: v for cls in COMPONENTS.values() for k, v in required_of(cls).items()}
 #: What gives A_s(z) and V_s(z) instead of the linear laws.
 _TABLE_HINT = "or spring.characterization, a CSV of A_s(z) and V_s(z)"
 TOP_LEVEL = {"spring", "reservoir", "pipe", "pipes", "gas", "load", "title", "description", "wheel", "damper", "stops",
@@ -192,6 +157,15 @@ def _value(sec: dict, section: str, key: str, *, default: bool = True):
         raise ConfigError(str(exc)) from None
 
 
+def _values(cls, sec: dict, section: str) -> dict:
+    """A component's declared quantities in a table, in SI by field name (a key absent: its default
+    as written, or None); names and paths (``law``, ``characterization``) are read by the caller."""
+    fields = key_fields(cls)
+    table = "pipe" if section.startswith("pipes.") else section
+    return {fields.get(k, k): _value(sec, section, k) for k, (kind, _) in SCHEMA[table].items()
+            if kind not in ("name", "path")}
+
+
 def _missing(keys, note: str = "") -> ConfigError:
     """The error for required keys not given: each named, with what it is and an example."""
     parts = [f"{k} is missing: give {REQUIRED[k][0]}, e.g. \"{REQUIRED[k][1]}\"" for k in keys]
@@ -228,12 +202,7 @@ def parse_config(data: dict, *, source: str = "config", base_dir: Path | None = 
     claw = _law(data, "gas", "thermal", chamber_law) if named else None  # None: the default law, no keys of its own
     gsec = _section(data, "gas", source, claw if claw is not None else _default_chamber_law(data))
     gas = _build(Gas, thermal=gsec.get("thermal"), parameters=law_parameters(gsec, "gas", claw) if claw else {},
-                 temperature=_value(gsec, "gas", "temperature"),
-                 gamma=_value(gsec, "gas", "gamma"),
-                 polytropic_index=_value(gsec, "gas", "polytropic_index"),
-                 gas_constant=_value(gsec, "gas", "gas_constant"),
-                 viscosity=_value(gsec, "gas", "viscosity"),
-                 atmospheric_pressure=_value(gsec, "gas", "atmospheric_pressure"))
+                 **_values(Gas, gsec, "gas"))
 
     claw = chamber_law(gas.thermal)
     ssec = _section(data, "spring", source, claw, claw.chamber_parameters)
@@ -299,17 +268,9 @@ def parse_config(data: dict, *, source: str = "config", base_dir: Path | None = 
                 f"{weight:.6g} N; they must agree within {EQUILIBRIUM_TOLERANCE:.1%} (or give only two of them)"
             )
 
-    if table is not None:
-        spring = _build(AirSpring, height=height,
-                        min_height=_value(ssec, "spring", "min_height"),
-                        max_height=_value(ssec, "spring", "max_height"), table=table, thermal=sthermal)
-    else:
-        spring = _build(AirSpring, height=height, area=area,
-                        area_slope=_value(ssec, "spring", "area_slope"),
-                        volume=_value(ssec, "spring", "volume"),
-                        volume_slope=_value(ssec, "spring", "volume_slope"),
-                        min_height=_value(ssec, "spring", "min_height"),
-                        max_height=_value(ssec, "spring", "max_height"), thermal=sthermal)
+    # the table's other keys as declared (with a characterization, those it replaces are absent)
+    spring = _build(AirSpring, **{**_values(AirSpring, ssec, "spring"), "height": height,
+                                  "area": None if table is not None else area}, table=table, thermal=sthermal)
     load = _build(Load, mass=mass, pressure=pressure, gravity=gravity)
 
     reservoir = None
@@ -343,8 +304,7 @@ def _pipe(data: dict, section: str, name: str, source: str) -> Pipe:
     law = _law(data, section, "law", lambda n: flow_law(default_flow_law(given) if n is None else n))
     sec = _section(data, section, source, law)
     return _build(Pipe, name=name, law=sec.get("law"), parameters=law_parameters(sec, section, law),
-                  diameter=_value(sec, section, "diameter"), length=_value(sec, section, "length"),
-                  restriction=_value(sec, section, "restriction"))
+                  **_values(Pipe, sec, section))
 
 
 def list_presets() -> list[str]:

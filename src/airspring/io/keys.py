@@ -1,5 +1,6 @@
 """Low-level helpers for the keys of TOML files, shared by configs (:mod:`.config`) and specs
-(:mod:`.spec`) without either importing the other."""
+(:mod:`.spec`) without either importing the other; and the config schema of a component, derived
+from the keys its dataclass declares (:func:`airspring.physics.registry.key`)."""
 
 from __future__ import annotations
 
@@ -7,7 +8,33 @@ import difflib
 
 from ..errors import ConfigError, InputError
 
-__all__ = ["unknown_key", "build"]
+__all__ = ["unknown_key", "build", "schema_of", "required_of", "written_default"]
+
+
+def written_default(param):
+    """A declared key's default as written in a config (``"20 degC"``; a number for a
+    dimensionless key, the text of a name), or None."""
+    if param.default is None or param.unit in ("name", "path", "bool", "dimensionless"):
+        return param.default
+    from .toml_writer import quantity_text
+
+    return quantity_text(param.default, param.unit)
+
+
+def schema_of(cls) -> dict:
+    """The schema of a component's table: key -> (kind of quantity, default as written), from the
+    keys the class declares (:func:`~airspring.physics.registry.declared_keys`)."""
+    from ..physics.registry import declared_keys
+
+    return {k: (p.unit, written_default(p)) for k, p in declared_keys(cls).items()}
+
+
+def required_of(cls) -> dict:
+    """The required keys of a component's table (those declared with an example): ``"table.key"``
+    -> (what it is, an example as written), for the message when one is missing."""
+    from ..physics.registry import declared_keys
+
+    return {f"{cls.SECTION}.{k}": (p.doc, p.example) for k, p in declared_keys(cls).items() if p.example is not None}
 
 
 def unknown_key(key: str, valid) -> ConfigError:

@@ -21,6 +21,7 @@ from ..model.suspension import Suspension
 from ..physics.gas import Gas
 from ..physics.chambers import chamber_law, default_chamber_law
 from ..physics.flow import flow_law
+from ..physics.registry import declared_keys, key_fields
 from ..units import UNITS, to_si, unit_of
 
 __all__ = ["suspension_to_toml", "spring_to_toml", "quantity_text", "toml_key", "toml_string"]
@@ -36,6 +37,10 @@ READABLE_UNITS: dict[str, tuple[str, ...]] = {
     "stiffness": ("kN/m",),
     "sonic_conductance": ("dm^3/(s*bar)",),
 }
+
+
+#: The spring's keys a measured characterization gives (not written beside it).
+TABLE_GIVES = ("area", "area_slope", "volume", "volume_slope")
 
 
 def _number(x: float) -> str:
@@ -110,10 +115,20 @@ def _quantities(section: str, pairs, notes: Mapping[str, str]) -> list[str]:
             continue
         if kind == "bool":
             text = "true" if value else "false"
+        elif kind == "name":
+            text = toml_string(value)
         else:
             text = repr(float(value)) if kind == "dimensionless" else toml_string(quantity_text(value, kind))
         out.append(_line(key, text, notes, f"{section}.{key}"))
     return out
+
+
+def _declared(obj, skip=()) -> list[tuple]:
+    """``(key, value, kind)`` of the quantities and names a component declares
+    (:func:`~airspring.physics.registry.declared_keys`), in their order; paths and ``skip`` left out."""
+    fields = key_fields(type(obj))
+    return [(k, getattr(obj, fields.get(k, k)), p.unit) for k, p in declared_keys(type(obj)).items()
+            if p.unit != "path" and k not in skip]
 
 
 def _comment(comment: str | None) -> list[str]:
@@ -121,19 +136,15 @@ def _comment(comment: str | None) -> list[str]:
 
 
 def _spring_lines(spring: AirSpring, notes: Mapping[str, str]) -> list[str]:
-    lines = ["[spring]"] + _quantities("spring", [("height", spring.height, "length")], notes)
-    if spring.table is not None:
-        if spring.table.source == "table":
-            raise InputError("spring.characterization: the spring's table was not read from a CSV file (source = "
-                             "'table'); write it as CSV (height, area, volume) and build the table with "
-                             "source = its path")
-        lines.append(_line("characterization", toml_string(spring.table.source), notes, "spring.characterization"))
-    else:
-        lines += _quantities("spring", [("area", spring.area, "area"), ("area_slope", spring.area_slope, "area_slope"),
-                                        ("volume", spring.volume, "volume"),
-                                        ("volume_slope", spring.volume_slope, "volume_slope")], notes)
-    return lines + _quantities("spring", [("min_height", spring.min_height, "length"),
-                                          ("max_height", spring.max_height, "length")], notes)
+    if spring.table is None:
+        return ["[spring]"] + _quantities("spring", _declared(spring), notes)
+    if spring.table.source == "table":
+        raise InputError("spring.characterization: the spring's table was not read from a CSV file (source = "
+                         "'table'); write it as CSV (height, area, volume) and build the table with "
+                         "source = its path")
+    # the table gives A_s(z) and V_s(z): the keys it replaces are not written
+    return (["[spring]"] + _quantities("spring", _declared(spring, TABLE_GIVES), notes)
+            + [_line("characterization", toml_string(spring.table.source), notes, "spring.characterization")])
 
 
 def spring_to_toml(spring: AirSpring, *, comment: str | None = None,
@@ -159,53 +170,36 @@ def _law_lines(section: str, key: str, name: str | None, law: type, given, notes
 
 def _pipe_lines(header: str, section: str, pipe: Pipe, notes: Mapping[str, str]) -> list[str]:
     return ([header] + _law_lines(section, "law", pipe.law, flow_law(pipe.law), sorted(pipe.law_keys.items()), notes)
-            + _quantities(section, [("diameter", pipe.diameter, "length"), ("length", pipe.length, "length"),
-                                    ("restriction", pipe.restriction, "restriction")], notes))
+            + _quantities(section, _declared(pipe, ("law",)), notes))
 
 
 def _gas_lines(gas: Gas, notes: Mapping[str, str]) -> list[str]:
-    return ["[gas]"] + _quantities("gas", [
-        ("temperature", gas.temperature, "temperature"), ("gamma", gas.gamma, "dimensionless"),
-        ("polytropic_index", gas.polytropic_index, "dimensionless"),
-        ("gas_constant", gas.gas_constant, "gas_constant"), ("viscosity", gas.viscosity, "viscosity"),
-        ("atmospheric_pressure", gas.atmospheric_pressure, "pressure")], notes) + _law_lines(
+    return ["[gas]"] + _quantities("gas", _declared(gas, ("thermal",)), notes) + _law_lines(
         "gas", "thermal", None if gas.thermal == default_chamber_law(gas.polytropic_index) else gas.thermal,
         chamber_law(gas.thermal), gas.parameters, notes)
 
 
 def _load_lines(load: Load, notes: Mapping[str, str]) -> list[str]:
-    return ["[load]"] + _quantities("load", [("mass", load.mass, "mass"), ("pressure", load.pressure, "pressure"),
-                                             ("gravity", load.gravity, "acceleration")], notes)
+    return ["[load]"] + _quantities("load", _declared(load), notes)
 
 
 def _vehicle_lines(s: Suspension, notes: Mapping[str, str]) -> list[str]:
     """``[wheel]``, ``[damper]``, ``[stops]``, ``[levelling]`` (those the suspension has)."""
     lines: list[str] = []
     if s.wheel is not None:
-        w = s.wheel
-        lines += ["", "[wheel]"] + _quantities("wheel", [("mass", w.mass, "mass"),
-                                                        ("tyre_stiffness", w.tyre_stiffness, "stiffness"),
-                                                        ("tyre_damping", w.tyre_damping, "damping")], notes)
+        lines += ["", "[wheel]"] + _quantities("wheel", _declared(s.wheel), notes)
     if s.damper is not None:
         d = s.damper
         if d.is_linear:
-            lines += ["", "[damper]"] + _quantities("damper", [("coefficient", d.coefficient, "damping")], notes)
+            lines += ["", "[damper]"] + _quantities("damper", _declared(d), notes)
         else:
             if not d.source:
                 raise InputError("damper: a table not read from a CSV file cannot be written to a config")
             lines += ["", "[damper]", _line("table", toml_string(d.source), notes, "damper.table")]
     if s.stops is not None:
-        lines += ["", "[stops]"] + _quantities("stops", [("stiffness", s.stops.stiffness, "stiffness")], notes)
+        lines += ["", "[stops]"] + _quantities("stops", _declared(s.stops), notes)
     if s.levelling is not None:
-        v = s.levelling
-        lines += ["", "[levelling]"] + _quantities("levelling", [
-            ("supply_pressure", v.supply_pressure, "pressure"),
-            ("fill_conductance", v.fill_conductance, "sonic_conductance"),
-            ("exhaust_conductance", v.exhaust_conductance, "sonic_conductance"),
-            ("critical_pressure_ratio", v.critical_pressure_ratio, "dimensionless"),
-            ("dead_band", v.dead_band, "length"), ("delay", v.delay, "time")], notes)
-        lines += [_line("delay_kind", toml_string(v.delay_kind), notes, "levelling.delay_kind"),
-                  _line("into", toml_string(v.into), notes, "levelling.into")]
+        lines += ["", "[levelling]"] + _quantities("levelling", _declared(s.levelling), notes)
     return lines
 
 

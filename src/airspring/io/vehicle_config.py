@@ -10,41 +10,20 @@ from pathlib import Path
 
 from ..errors import ConfigError, InputError
 from ..model.vehicle import Damper, Levelling, Stops, Wheel
+from ..physics.registry import key_fields
 from ..units import to_si
 from .files import read_csv_columns
-from .keys import build as _build, unknown_key
+from .keys import build as _build, required_of, schema_of, unknown_key
 
 __all__ = ["VEHICLE_SCHEMA", "VEHICLE_REQUIRED", "parse_vehicle"]
 
+#: The component of each vehicle table (its dataclass declares the table's keys once).
+VEHICLE_COMPONENTS = {"wheel": Wheel, "damper": Damper, "stops": Stops, "levelling": Levelling}
 #: Every key of the vehicle tables: table -> key -> (kind of quantity, default as written; None: required
 #: unless said otherwise in the component).
-VEHICLE_SCHEMA: dict[str, dict[str, tuple[str, object]]] = {
-    "wheel": {"mass": ("mass", None), "tyre_stiffness": ("stiffness", None), "tyre_damping": ("damping", "0 N*s/m")},
-    "damper": {"coefficient": ("damping", None), "table": ("path", None)},
-    "stops": {"stiffness": ("stiffness", None)},
-    "levelling": {
-        "supply_pressure": ("pressure", None),
-        "fill_conductance": ("sonic_conductance", None),
-        "exhaust_conductance": ("sonic_conductance", None),
-        "critical_pressure_ratio": ("dimensionless", None),
-        "dead_band": ("length", None),
-        "delay": ("time", None),
-        "delay_kind": ("name", "lag"),
-        "into": ("name", "spring"),
-    },
-}
+VEHICLE_SCHEMA: dict[str, dict[str, tuple[str, object]]] = {t: schema_of(c) for t, c in VEHICLE_COMPONENTS.items()}
 #: What each required key is, with an example, for the message when it is missing.
-VEHICLE_REQUIRED = {
-    "wheel.mass": ("the unsprung mass (wheel, hub, brake)", "40 kg"),
-    "wheel.tyre_stiffness": ("the tyre's radial stiffness", "200 kN/m"),
-    "levelling.supply_pressure": ("the supply's gauge pressure", "10 bar"),
-    "levelling.fill_conductance": ("the fill valve's ISO 6358 sonic conductance", "0.1 dm^3/(s*bar)"),
-    "levelling.exhaust_conductance": ("the exhaust valve's ISO 6358 sonic conductance", "0.1 dm^3/(s*bar)"),
-    "levelling.critical_pressure_ratio": ("the valves' ISO 6358 critical pressure ratio b", "0.4"),
-    "levelling.dead_band": ("the half-width of the height dead band", "5 mm"),
-    "levelling.delay": ("the height sensor's delay", "0.5 s"),
-}
-
+VEHICLE_REQUIRED = {k: v for c in VEHICLE_COMPONENTS.values() for k, v in required_of(c).items()}
 
 def _table(data: dict, name: str, source: str) -> dict:
     sec = data[name]
@@ -76,6 +55,11 @@ def _si(sec: dict, table: str, key: str):
         raise ConfigError(str(exc)) from None
 
 
+def _fields(cls, sec: dict) -> dict:
+    """A component's declared keys of its table, by field name (absent: the default as written)."""
+    return {f: _si(sec, cls.SECTION, k) for k, f in key_fields(cls).items()}
+
+
 def _damper(sec: dict, base_dir: Path | None) -> Damper:
     if "table" not in sec:
         return _build(Damper, coefficient=_si(sec, "damper", "coefficient"))
@@ -100,7 +84,7 @@ def parse_vehicle(data: dict, *, source: str = "config", base_dir: Path | None =
     out: dict = {k: None for k in VEHICLE_SCHEMA}
     if "wheel" in data:
         sec = _table(data, "wheel", source)
-        out["wheel"] = _build(Wheel, **{k: _si(sec, "wheel", k) for k in VEHICLE_SCHEMA["wheel"]})
+        out["wheel"] = _build(Wheel, **_fields(Wheel, sec))
     if "damper" in data:
         sec = _table(data, "damper", source)
         if not sec:
@@ -109,8 +93,8 @@ def parse_vehicle(data: dict, *, source: str = "config", base_dir: Path | None =
         out["damper"] = _damper(sec, base_dir)
     if "stops" in data:
         sec = _table(data, "stops", source)
-        out["stops"] = _build(Stops, stiffness=_si(sec, "stops", "stiffness"))
+        out["stops"] = _build(Stops, **_fields(Stops, sec))
     if "levelling" in data:
         sec = _table(data, "levelling", source)
-        out["levelling"] = _build(Levelling, **{k: _si(sec, "levelling", k) for k in VEHICLE_SCHEMA["levelling"]})
+        out["levelling"] = _build(Levelling, **_fields(Levelling, sec))
     return out

@@ -10,14 +10,15 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, ClassVar
 
 import numpy as np
 
 from .. import checks
 from ..errors import InputError
-from ..physics.flow import GEOMETRY, default_flow_law, flow_law, poiseuille_restriction
+from ..physics.flow import DIAMETER, GEOMETRY, LENGTH, RESTRICTION, default_flow_law, flow_law, poiseuille_restriction
 from ..physics.gas import Gas
+from ..physics.registry import Param, key
 
 if TYPE_CHECKING:
     from scipy.interpolate import PchipInterpolator
@@ -151,14 +152,24 @@ class AirSpring:
         [W/(m^2 K)] and ``wall_area`` [m^2] (:class:`~airspring.physics.chambers.HeatTransfer`).
     """
 
-    height: float
-    area: float | None = None
-    area_slope: float | None = None
-    volume: float | None = None
-    volume_slope: float | None = None
-    min_height: float | None = None
-    max_height: float | None = None
-    table: SpringTable | None = None
+    #: The config table of the spring's keys (declared once, below, as :func:`~airspring.physics.registry.key`).
+    SECTION: ClassVar[str] = "spring"
+
+    height: float = key("length", doc="the spring's static height z0", example="130 mm", limit="height",
+                        parameter=True)
+    area: float | None = key("area", None, "the spring's effective area at its static height",
+                             example="117.7 cm^2", parameter=True)
+    area_slope: float | None = key("area_slope", None,
+                                   "dA_s/dz, the change of the effective area with height, at the static height",
+                                   example="-0.134 m^2/m", log=False, parameter=True)
+    volume: float | None = key("volume", None, "the spring's volume at its static height", example="0.875 L",
+                               parameter=True)
+    volume_slope: float | None = key("volume_slope", None, "dV_s/dz at the static height (default: the area)",
+                                     parameter=True)
+    min_height: float | None = key("length", None, "the lower stroke limit (compression)", limit="height")
+    max_height: float | None = key("length", None, "the upper stroke limit (rebound)", limit="height")
+    table: SpringTable | None = key("path", None, "a CSV of A_s(z) and V_s(z) (height, area, volume)",
+                                    name="characterization")
     thermal: tuple = ()
 
     def __post_init__(self) -> None:
@@ -275,7 +286,9 @@ class Reservoir:
         Keys of the chamber law for this chamber, by name [SI] (see :class:`AirSpring`).
     """
 
-    volume: float
+    SECTION: ClassVar[str] = "reservoir"
+
+    volume: float = key("volume", doc="the reservoir's volume", example="2 L", parameter=True)
     thermal: tuple = ()
 
     def __post_init__(self) -> None:
@@ -310,9 +323,15 @@ class Pipe:
         are filled in on construction.
     """
 
+    SECTION: ClassVar[str] = "pipe"
+    #: The geometry keys of a pipe's table: the flow laws' :class:`~airspring.physics.registry.Param`s.
+    KEYS: ClassVar[dict[str, Param]] = {"diameter": DIAMETER, "length": LENGTH, "restriction": RESTRICTION}
+    #: Which of :attr:`KEYS` are named parameters (``pipes.NAME.diameter``).
+    PARAMETER_KEYS: ClassVar[tuple[str, ...]] = GEOMETRY
+
     name: str
-    law: str | None
-    parameters: tuple
+    law: str | None = key("name", None, "the flow law (a registered name)")
+    parameters: tuple = ()
 
     def __init__(self, name: str = "pipe", diameter: float | None = None, length: float | None = None,
                  restriction: float | None = None, law: str | None = None, parameters=()) -> None:
@@ -383,9 +402,11 @@ class Load:
         Acceleration of gravity g [m/s^2].
     """
 
-    mass: float | None = None
-    pressure: float
-    gravity: float = 9.81
+    SECTION: ClassVar[str] = "load"
+
+    mass: float | None = key("mass", None, "the sprung mass", parameter=True)
+    pressure: float = key("pressure", doc="the static gauge pressure", example="3 bar", parameter=True)
+    gravity: float = key("acceleration", 9.81, "the acceleration of gravity", limit="gravity")
 
     def __post_init__(self) -> None:
         if self.mass is not None:

@@ -7,6 +7,7 @@ from dataclasses import dataclass
 
 from .. import checks
 from .components import AirSpring, Load, Pipe, Reservoir
+from .parameters import Parameters, component_parameters, names as parameter_names, resolve
 from .vehicle import Damper, Levelling, Stops, Wheel
 from ..errors import InputError
 from ..physics.gas import Gas
@@ -210,16 +211,15 @@ class Suspension:
         return self.replace(pipes=(Pipe(name=label, restriction=restriction, law=_restriction_law(laws)),))
 
     # -- named parameters (identification, sweeps, design) -------------------------------------
-    #: Parameters addressable by name, with their kind of quantity (units at the edge).
-    PARAMETERS = {
-        "spring.height": "length", "spring.area": "area", "spring.area_slope": "area_slope",
-        "spring.volume": "volume", "spring.volume_slope": "volume_slope",
-        "reservoir.volume": "volume", "load.mass": "mass", "load.pressure": "pressure",
-        "gas.temperature": "temperature", "gas.polytropic_index": "dimensionless",
-        "pipe.restriction": "restriction", "pipe.diameter": "length", "pipe.length": "length",
-        "wheel.mass": "mass", "wheel.tyre_stiffness": "stiffness", "wheel.tyre_damping": "damping",
-        "damper.coefficient": "damping", "stops.stiffness": "stiffness",
-    }
+    #: Parameters addressable by name, with their kind of quantity (units at the edge): the keys the
+    #: components declare as parameters (:func:`~airspring.physics.registry.key`), pipes as ``pipe.*``.
+    PARAMETERS = component_parameters()
+
+    def parameters(self) -> Parameters:
+        """The parameter space: name -> :class:`~airspring.model.parameters.Parameter` (value, unit,
+        bounds, log scale, vary) of every named parameter of this suspension, the laws' keys included;
+        a valid name not listed (``pipe.minor_loss``: every pipe) is resolved on lookup."""
+        return Parameters(self, ((n, resolve(self, n)) for n in parameter_names(self)))
 
     def law_parameter(self, name: str):
         """The law's :class:`~airspring.physics.registry.Param` a name addresses, or None.
@@ -260,14 +260,14 @@ class Suspension:
 
     def kind_of(self, name: str) -> str:
         """The kind of quantity (or the unit expression) of a named parameter, the laws' keys
-        included (:meth:`law_parameter`); else as :meth:`parameter_kind`."""
-        param = self.law_parameter(name)
-        return param.unit if param is not None else self.parameter_kind(name)
+        included: its :class:`~airspring.model.parameters.Parameter`'s ``unit``."""
+        return Parameters(self)[name].unit
 
     @classmethod
     def parameter_kind(cls, name: str) -> str:
-        """The kind of quantity of a named parameter (``"volume"``, ...); pipes as
-        ``pipes.NAME.restriction|diameter|length`` or ``pipe.*`` (every pipe)."""
+        """The kind of quantity of a component's named parameter (``"volume"``, ...); pipes as
+        ``pipes.NAME.restriction|diameter|length`` or ``pipe.*`` (every pipe). The laws' keys:
+        :meth:`kind_of`."""
         parts = name.split(".")
         if parts[0] == "pipes" and len(parts) == 3:
             name = "pipe." + parts[2]

@@ -14,11 +14,13 @@ equations. Sign conventions, used everywhere:
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 
 from .. import checks
 from ..errors import InputError
+from ..physics.registry import key
 
 __all__ = ["Wheel", "Damper", "Stops", "Levelling", "LEVELLING_TARGETS", "DELAY_KINDS"]
 
@@ -48,9 +50,11 @@ class Wheel:
     tyre leaves the road and ``F_t = 0``.
     """
 
-    mass: float
-    tyre_stiffness: float
-    tyre_damping: float = 0.0
+    SECTION: ClassVar[str] = "wheel"
+
+    mass: float = key("mass", doc="the unsprung mass (wheel, hub, brake)", example="40 kg", parameter=True)
+    tyre_stiffness: float = key("stiffness", doc="the tyre's radial stiffness", example="200 kN/m", parameter=True)
+    tyre_damping: float = key("damping", 0.0, "the tyre's radial damping", parameter=True)
 
     def __post_init__(self) -> None:
         checks.within("wheel.mass", self.mass, "mass")
@@ -77,8 +81,10 @@ class Damper:
     Exactly one of ``coefficient`` and the table is given.
     """
 
-    coefficient: float | None = None
-    velocity: tuple[float, ...] = ()
+    SECTION: ClassVar[str] = "damper"
+
+    coefficient: float | None = key("damping", None, "the linear damping coefficient c", parameter=True)
+    velocity: tuple[float, ...] = key("path", (), "a CSV of the damper's force against velocity", name="table")
     force: tuple[float, ...] = ()
     source: str = ""
 
@@ -129,7 +135,10 @@ class Stops:
         Contact stiffness k [N/m] of each stop; None: the default (:meth:`default_stiffness`).
     """
 
-    stiffness: float | None = None
+    SECTION: ClassVar[str] = "stops"
+
+    stiffness: float | None = key("stiffness", None, "each stop's contact stiffness (default: 10 times the "
+                                  "closed spring's rate)", parameter=True)
 
     def __post_init__(self) -> None:
         if self.stiffness is not None:
@@ -167,14 +176,20 @@ class Levelling:
         The chamber the valve fills and exhausts.
     """
 
-    supply_pressure: float
-    fill_conductance: float
-    exhaust_conductance: float
-    critical_pressure_ratio: float
-    dead_band: float
-    delay: float
-    delay_kind: str = "lag"
-    into: str = "spring"
+    SECTION: ClassVar[str] = "levelling"
+
+    supply_pressure: float = key("pressure", doc="the supply's gauge pressure", example="10 bar")
+    fill_conductance: float = key("sonic_conductance", doc="the fill valve's ISO 6358 sonic conductance",
+                                  example="0.1 dm^3/(s*bar)")
+    exhaust_conductance: float = key("sonic_conductance", doc="the exhaust valve's ISO 6358 sonic conductance",
+                                     example="0.1 dm^3/(s*bar)")
+    critical_pressure_ratio: float = key("dimensionless", doc="the valves' ISO 6358 critical pressure ratio b",
+                                         example="0.4")
+    dead_band: float = key("length", doc="the half-width of the height dead band", example="5 mm",
+                           limit="dead_band")
+    delay: float = key("time", doc="the height sensor's delay", example="0.5 s")
+    delay_kind: str = key("name", "lag", "how the sensor is delayed: lag or dead_time")
+    into: str = key("name", "spring", "the chamber the valve fills and exhausts: spring or reservoir")
 
     def __post_init__(self) -> None:
         checks.within("levelling.supply_pressure", self.supply_pressure, "pressure")

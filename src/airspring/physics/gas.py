@@ -8,8 +8,10 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import ClassVar
 
 from .. import checks
+from .registry import key
 
 __all__ = ["Gas", "sutherland_viscosity"]
 
@@ -63,13 +65,17 @@ class Gas:
         Parameters of a registered chamber law beyond the gas's own, by name [SI].
     """
 
-    temperature: float = 293.15
-    gamma: float = 1.4
-    polytropic_index: float = 1.0
-    gas_constant: float = 287.05
-    viscosity: float | None = None
-    atmospheric_pressure: float = 101325.0
-    thermal: str | None = None
+    SECTION: ClassVar[str] = "gas"
+
+    temperature: float = key("temperature", 293.15, "the gas temperature T", parameter=True)
+    gamma: float = key("dimensionless", 1.4, "the ratio of specific heats")
+    polytropic_index: float = key("dimensionless", 1.0, "the chamber law's polytropic index n, 1 to gamma",
+                                  log=False, parameter=True)
+    gas_constant: float = key("gas_constant", 287.05, "the specific gas constant R")
+    viscosity: float | None = key("viscosity", None, "the dynamic viscosity (default: Sutherland's law)")
+    atmospheric_pressure: float = key("pressure", 101325.0, "the ambient absolute pressure",
+                                      limit="atmospheric_pressure")
+    thermal: str | None = key("name", None, "the chamber law (a registered name)")
     parameters: tuple = ()
     _mu: float = field(init=False, repr=False, compare=False)
 

@@ -12,6 +12,7 @@ The pattern is scipy's ``solve_ivp(method=...)``: a name or the class itself.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 from typing import ClassVar, Generic, TypeVar
 
@@ -19,7 +20,7 @@ import numpy as np
 
 from ..errors import InputError
 
-__all__ = ["Param", "Law", "Compiled", "Registry", "stack_laws", "take_law"]
+__all__ = ["Param", "Law", "Compiled", "Registry", "stack_laws", "take_law", "key", "declared_keys", "parameter_keys", "key_fields"]
 
 T = TypeVar("T", bound=type)
 
@@ -43,7 +44,15 @@ class Param:
         by its ``restriction`` has no ``length``).
     limit : str or None
         The :mod:`airspring.checks` limit the value must lie within (``"diameter"``,
-        ``"pipe_length"``); None: none beyond the law's own checks.
+        ``"pipe_length"``); None: none beyond the law's own checks (a component's key: its
+        ``unit``, where that names a limit).
+    example : str or None
+        A value as written in a config (``"130 mm"``), for the message when a required key is
+        missing; a component's key with an example is required (or required in some case: the
+        component's table says when).
+    log : bool or None
+        Whether a fit or sweep moves the value on a log scale (the physics keeps it positive);
+        None: decided from the limit and the value.
     """
 
     unit: str
@@ -51,6 +60,77 @@ class Param:
     doc: str = ""
     optional: bool = False
     limit: str | None = None
+    example: str | None = None
+    log: bool | None = None
+
+
+_NO_DEFAULT = dataclasses.MISSING
+
+
+def key(unit: str, default=_NO_DEFAULT, doc: str = "", *, example: str | None = None, limit: str | None = None,
+        log: bool | None = None, name: str | None = None, parameter: bool = False, **field_kw):
+    """A component's dataclass field that is a config key, declared once: the field and its
+    :class:`Param` (as ``metadata["param"]``).
+
+    Parameters
+    ----------
+    unit, doc, example, limit, log
+        As :class:`Param`.
+    default : object
+        The field's default [SI] (None: the key may be absent); no default: the key is required
+        (give an ``example``).
+    name : str or None
+        The config key when it is not the field's name (``spring.characterization`` is the field
+        ``table``).
+    parameter : bool
+        A named parameter (``spring.volume``) that fits, sweeps and designs may vary
+        (:meth:`airspring.model.suspension.Suspension.parameters`).
+    **field_kw
+        Passed to :func:`dataclasses.field` (``default_factory``...).
+
+    Examples
+    --------
+    >>> from dataclasses import dataclass
+    >>> @dataclass(frozen=True)
+    ... class Tank:
+    ...     volume: float = key("volume", doc="volume V", example="2 L")
+    >>> declared_keys(Tank)["volume"].example
+    '2 L'
+    """
+    si = None if default is _NO_DEFAULT or not isinstance(default, (int, float, str)) else default
+    param = Param(unit, si, doc, optional=default is not _NO_DEFAULT and si is None and example is None, limit=limit,
+                  example=example, log=log)
+    metadata = {"param": param, "key": name, "parameter": parameter}
+    if default is _NO_DEFAULT:
+        return dataclasses.field(metadata=metadata, **field_kw)
+    return dataclasses.field(default=default, metadata=metadata, **field_kw)
+
+
+def declared_keys(cls) -> dict[str, Param]:
+    """A component class's config keys (:func:`key`), in the order of its fields: key -> Param.
+
+    A class may add keys that are not its own fields through a ``KEYS`` mapping (a pipe's
+    geometry, declared by the flow laws), listed after the fields'."""
+    out = {}
+    for f in dataclasses.fields(cls):
+        param = f.metadata.get("param")
+        if param is not None:
+            out[f.metadata.get("key") or f.name] = param
+    out.update(getattr(cls, "KEYS", {}))
+    return out
+
+
+def parameter_keys(cls) -> tuple[str, ...]:
+    """The keys of ``cls`` that are named parameters (``key(..., parameter=True)``, and a class's
+    ``PARAMETER_KEYS`` among its ``KEYS``)."""
+    own = tuple(f.metadata.get("key") or f.name for f in dataclasses.fields(cls) if f.metadata.get("parameter"))
+    return own + tuple(getattr(cls, "PARAMETER_KEYS", ()))
+
+
+def key_fields(cls) -> dict[str, str]:
+    """Config key -> the field of ``cls`` that holds it (where they differ: ``characterization`` ->
+    ``table``)."""
+    return {f.metadata.get("key") or f.name: f.name for f in dataclasses.fields(cls) if "param" in f.metadata}
 
 
 @dataclass(frozen=True)

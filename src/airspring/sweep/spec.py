@@ -234,7 +234,7 @@ def _flatten_vary(table: dict, prefix: str = "") -> dict:
 def _axis(name: str, entry, method: str, base: Suspension) -> VaryAxis:
     key = f"vary.{name}"
     try:
-        kind = base.kind_of(name)  # the laws' keys too (pipe.minor_loss, spring.thermal_time_constant)
+        kind = base.parameters()[name].unit  # the one parameter space: the laws' keys too (pipe.minor_loss)
     except InputError as exc:
         raise ConfigError(f"{key}: {exc}") from None
     parts = name.split(".")

@@ -1,0 +1,141 @@
+"""One parameter space over a suspension: every named parameter with its value, unit, bounds and
+scale, for fit, sweep, design and the explorer alike (in the spirit of lmfit's ``Parameters``).
+
+Names are config keys: a component's keys declared as parameters
+(:func:`airspring.physics.registry.key` with ``parameter=True``: ``spring.volume``,
+``wheel.tyre_stiffness``), a pipe's geometry (``pipes.NAME.diameter``, or ``pipe.diameter`` for
+every pipe) and the laws' own keys (``pipes.NAME.minor_loss``, ``spring.thermal_time_constant``,
+``gas.wall_temperature``). :meth:`Suspension.parameters` gives the mapping; a name it does not
+list (``pipe.minor_loss`` for every pipe) is still resolved on lookup.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+from ..checks import LIMITS
+from ..errors import InputError
+
+__all__ = ["Parameter", "Parameters", "resolve"]
+
+
+@dataclass(frozen=True)
+class Parameter:
+    """A named parameter of a suspension.
+
+    Attributes
+    ----------
+    name : str
+        Its config key.
+    value : float or None
+        Its value in the suspension [SI]; None where it is not set (a law's key without default).
+    unit : str
+        Its kind of quantity or unit expression (:mod:`airspring.units`).
+    bounds : tuple of float
+        Its physical limits [SI] (:data:`airspring.checks.LIMITS`); (-inf, inf) where none.
+    log : bool
+        Moved on a log scale by fits and sweeps (the physics keeps it positive).
+    vary : bool
+        Free in a fit (set by the caller).
+    doc : str
+        What it is.
+    """
+
+    name: str
+    value: float | None
+    unit: str
+    bounds: tuple[float, float] = (-math.inf, math.inf)
+    log: bool = False
+    vary: bool = False
+    doc: str = ""
+    #: The :class:`~airspring.checks.Limit` of the bounds, or None.
+    limit: object = field(default=None, compare=False, repr=False)
+
+
+class Parameters(dict):
+    """Name -> :class:`Parameter` of one suspension; a valid name not listed is resolved on lookup."""
+
+    def __init__(self, suspension, items=()) -> None:
+        super().__init__(items)
+        self.suspension = suspension
+
+    def __missing__(self, name: str) -> Parameter:
+        return resolve(self.suspension, name)
+
+    def valuesdict(self) -> dict:
+        """Name -> value [SI], as lmfit's ``Parameters.valuesdict``."""
+        return {k: p.value for k, p in self.items()}
+
+
+def _components():
+    from .components import AirSpring, Load, Pipe, Reservoir
+    from .vehicle import Damper, Stops, Wheel
+    from ..physics.gas import Gas
+
+    return (AirSpring, Reservoir, Load, Gas, Pipe, Wheel, Damper, Stops)
+
+
+def component_parameters() -> dict[str, str]:
+    """Every component key that is a named parameter -> its kind of quantity (pipes as ``pipe.*``)."""
+    from ..physics.registry import declared_keys, parameter_keys
+
+    return {f"{c.SECTION}.{k}": declared_keys(c)[k].unit for c in _components() for k in parameter_keys(c)}
+
+
+def resolve(suspension, name: str) -> Parameter:
+    """The :class:`Parameter` ``name`` addresses in ``suspension``.
+
+    Raises
+    ------
+    InputError
+        If no component or law of the suspension has a parameter of that name.
+    """
+    from ..physics.registry import declared_keys
+
+    param = suspension.law_parameter(name)
+    if param is None:
+        suspension.parameter_kind(name)  # unknown names: the message listing the valid ones
+        parts = name.split(".")
+        table = "pipe" if parts[0] in ("pipe", "pipes") else parts[0]
+        param = next(declared_keys(c)[parts[-1]] for c in _components() if c.SECTION == table)
+    try:
+        value = suspension.parameter(name)
+    except InputError:
+        value = None
+    lim = LIMITS.get(param.limit or param.unit)
+    bounds = (lim.lo, lim.hi) if lim is not None else (-math.inf, math.inf)
+    if param.log is not None:
+        log = param.log
+    else:
+        log = (lim is not None and (lim.lo > 0 or lim.lo_open)) or value is None or value > 0
+    return Parameter(name, value, param.unit, bounds, bool(log), False, param.doc, lim)
+
+
+def names(suspension) -> list[str]:
+    """Every parameter name of ``suspension``: its components' (those it has), each pipe's
+    geometry and law keys as ``pipes.NAME.key`` (``pipe.key`` for a single pipe called ``pipe``),
+    the chamber law's keys."""
+    from ..physics.chambers import chamber_law
+    from ..physics.flow import flow_law
+    from ..physics.registry import parameter_keys
+
+    out = []
+    for c in _components():
+        if c.SECTION == "pipe":
+            for p in suspension.pipes:
+                prefix = p.key
+                keys = [k for k in parameter_keys(c) if getattr(p, k) is not None or k == "restriction"]
+                keys += [k for k, q in flow_law(p.law).parameters.items() if k not in keys and q.unit != "bool"
+                         and k not in parameter_keys(c)]
+                out += [f"{prefix}.{k}" for k in keys]
+            continue
+        if getattr(suspension, c.SECTION, None) is None:
+            continue
+        out += [f"{c.SECTION}.{k}" for k in parameter_keys(c)]
+    claw = chamber_law(suspension.gas.thermal)
+    out += [f"gas.{k}" for k in claw.parameters]
+    out += [f"spring.{k}" for k in claw.chamber_parameters]
+    if suspension.reservoir is not None:
+        out += [f"reservoir.{k}" for k in claw.chamber_parameters]
+    return list(dict.fromkeys(out))
