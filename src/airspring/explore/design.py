@@ -21,8 +21,7 @@ from ..errors import ConfigError, InputError
 from ..io.config import COMPONENTS, SCHEMA, parse_config
 from ..io.toml_writer import suspension_to_toml
 from ..io.vehicle_config import VEHICLE_REQUIRED as _VEHICLE_REQUIRED
-from ..io.vehicle_config import VEHICLE_COMPONENTS, VEHICLE_SCHEMA
-from ..model.components import Pipe
+from ..io.vehicle_config import VEHICLE_SCHEMA
 from ..model.suspension import Suspension
 from ..physics.chambers import chamber_law
 from ..physics.flow import FLOW_LAWS, default_flow_law, flow_law
@@ -135,7 +134,7 @@ def fields(data: dict) -> list[Field]:
         out.extend(_pipe_fields(data))
     for table, keys in VEHICLE_SCHEMA.items():
         if table in data:
-            docs = declared_keys(VEHICLE_COMPONENTS[table])
+            docs = declared_keys(COMPONENTS[table])
             out.extend(_field(table, name, kind, default, docs[name].doc,
                               required=f"{table}.{name}" in _VEHICLE_REQUIRED)
                        for name, (kind, default) in keys.items() if name not in _NOT_EDITABLE)
@@ -150,7 +149,7 @@ def _pipe_fields(data: dict) -> list[Field]:
         sec = data["pipe"] if section == "pipe" else pipes[section.split(".", 1)[1]]
         for name, (kind, default) in SCHEMA["pipe"].items():
             out.append(_field(section, name, kind, default, "flow law: " + ", ".join(FLOW_LAWS.names())
-                              if name == "law" else declared_keys(Pipe)[name].doc))
+                              if name == "law" else declared_keys(COMPONENTS["pipe"])[name].doc))
         given = _law_name(data, section, "law")
         try:
             law = flow_law(given if given else default_flow_law(isinstance(sec, dict) and "restriction" in sec))

@@ -18,18 +18,19 @@ constants of the gas and gravity have defaults (:data:`SCHEMA`).
 from __future__ import annotations
 
 import tomllib
+from collections.abc import Mapping
 from importlib import resources
 from pathlib import Path
 
 from .. import checks
-from ..model.components import AirSpring, Load, Pipe, Reservoir, SpringTable
+from ..model.components import AirSpring, SpringTable
+from ..model.parameters import COMPONENTS, Derived
 from ..errors import ConfigError, InputError
 from .files import MAX_CONFIG_BYTES, input_stat, read_csv_columns, read_text
 from .keys import build as _build, required_of, schema_of, unknown_key
 from . import toml_writer
 from ..physics.chambers import chamber_law
 from ..physics.flow import default_flow_law, flow_law
-from ..physics.gas import Gas
 from ..physics.registry import key_fields
 from ..model.suspension import EQUILIBRIUM_TOLERANCE, Suspension
 from ..units import to_si
@@ -38,11 +39,14 @@ __all__ = ["load_config", "parse_config", "list_presets", "preset_text", "spring
 
 #: The component of each table; its dataclass declares the table's keys once
 #: (:func:`~airspring.physics.registry.key`), and what follows is derived from them.
-COMPONENTS = {"spring": AirSpring, "reservoir": Reservoir, "pipe": Pipe, "gas": Gas, "load": Load}
+#: (:data:`airspring.model.parameters.COMPONENTS` holds every table's class.)
+CONFIG_TABLES = ("spring", "reservoir", "pipe", "gas", "load")
 #: Every accepted key: section -> key -> (kind of quantity, default as written in a config).
-SCHEMA: dict[str, dict[str, tuple[str, object]]] = {sec: schema_of(cls) for sec, cls in COMPONENTS.items()}
+SCHEMA: Mapping[str, dict[str, tuple[str, object]]] = Derived(lambda: {t: schema_of(COMPONENTS[t])
+                                                                       for t in CONFIG_TABLES})
 #: What each required key is, with an example, for the message when it is missing.
-REQUIRED = {k: v for cls in COMPONENTS.values() for k, v in required_of(cls).items()}
+REQUIRED: Mapping[str, tuple[str, str]] = Derived(lambda: {k: v for t in CONFIG_TABLES
+                                                           for k, v in required_of(COMPONENTS[t]).items()})
 #: What gives A_s(z) and V_s(z) instead of the linear laws.
 _TABLE_HINT = "or spring.characterization, a CSV of A_s(z) and V_s(z)"
 TOP_LEVEL = {"spring", "reservoir", "pipe", "pipes", "gas", "load", "title", "description", "wheel", "damper", "stops",
@@ -157,11 +161,11 @@ def _value(sec: dict, section: str, key: str, *, default: bool = True):
         raise ConfigError(str(exc)) from None
 
 
-def _values(cls, sec: dict, section: str) -> dict:
-    """A component's declared quantities in a table, in SI by field name (a key absent: its default
-    as written, or None); names and paths (``law``, ``characterization``) are read by the caller."""
-    fields = key_fields(cls)
-    table = "pipe" if section.startswith("pipes.") else section
+def _values(table: str, sec: dict, section: str) -> dict:
+    """The quantities the component of ``table`` declares, read from its table ``section``, in SI
+    by field name (a key absent: its default as written, or None); names and paths (``law``,
+    ``characterization``) are read by the caller."""
+    fields = key_fields(COMPONENTS[table])
     return {fields.get(k, k): _value(sec, section, k) for k, (kind, _) in SCHEMA[table].items()
             if kind not in ("name", "path")}
 
@@ -201,8 +205,8 @@ def parse_config(data: dict, *, source: str = "config", base_dir: Path | None = 
     named = isinstance(data.get("gas"), dict) and data["gas"].get("thermal") is not None
     claw = _law(data, "gas", "thermal", chamber_law) if named else None  # None: the default law, no keys of its own
     gsec = _section(data, "gas", source, claw if claw is not None else _default_chamber_law(data))
-    gas = _build(Gas, thermal=gsec.get("thermal"), parameters=law_parameters(gsec, "gas", claw) if claw else {},
-                 **_values(Gas, gsec, "gas"))
+    gas = _build(COMPONENTS["gas"], thermal=gsec.get("thermal"),
+                 parameters=law_parameters(gsec, "gas", claw) if claw else {}, **_values("gas", gsec, "gas"))
 
     claw = chamber_law(gas.thermal)
     ssec = _section(data, "spring", source, claw, claw.chamber_parameters)
@@ -269,9 +273,10 @@ def parse_config(data: dict, *, source: str = "config", base_dir: Path | None = 
             )
 
     # the table's other keys as declared (with a characterization, those it replaces are absent)
-    spring = _build(AirSpring, **{**_values(AirSpring, ssec, "spring"), "height": height,
+    spring = _build(COMPONENTS["spring"], **{**_values("spring", ssec, "spring"), "height": height,
                                   "area": None if table is not None else area}, table=table, thermal=sthermal)
-    load = _build(Load, mass=mass, pressure=pressure, gravity=gravity)
+    load = _build(COMPONENTS["load"], **{**_values("load", lsec, "load"), "mass": mass, "pressure": pressure,
+                                         "gravity": gravity})
 
     reservoir = None
     if "reservoir" in data:
@@ -279,7 +284,8 @@ def parse_config(data: dict, *, source: str = "config", base_dir: Path | None = 
         vol = _value(rsec, "reservoir", "volume")
         if vol is None:
             raise ConfigError("reservoir.volume is missing: give it (e.g. \"2 L\"), or remove [reservoir]")
-        reservoir = _build(Reservoir, vol, thermal=law_parameters(rsec, "reservoir", claw, claw.chamber_parameters))
+        reservoir = _build(COMPONENTS["reservoir"], **{**_values("reservoir", rsec, "reservoir"), "volume": vol},
+                           thermal=law_parameters(rsec, "reservoir", claw, claw.chamber_parameters))
 
     pipes = []
     if "pipe" in data:
@@ -298,13 +304,13 @@ def parse_config(data: dict, *, source: str = "config", base_dir: Path | None = 
     return _build(Suspension, spring=spring, gas=gas, load=load, reservoir=reservoir, pipes=tuple(pipes), **vehicle)
 
 
-def _pipe(data: dict, section: str, name: str, source: str) -> Pipe:
+def _pipe(data: dict, section: str, name: str, source: str):
     sec = data.get(section, {}) if "." not in section else data["pipes"][name]
     given = isinstance(sec, dict) and "restriction" in sec
     law = _law(data, section, "law", lambda n: flow_law(default_flow_law(given) if n is None else n))
     sec = _section(data, section, source, law)
-    return _build(Pipe, name=name, law=sec.get("law"), parameters=law_parameters(sec, section, law),
-                  **_values(Pipe, sec, section))
+    return _build(COMPONENTS["pipe"], name=name, law=sec.get("law"), parameters=law_parameters(sec, section, law),
+                  **_values("pipe", sec, section))
 
 
 def list_presets() -> list[str]:

@@ -5,6 +5,7 @@ from the keys its dataclass declares (:func:`airspring.physics.registry.key`).""
 from __future__ import annotations
 
 import difflib
+import functools
 
 from ..errors import ConfigError, InputError
 
@@ -21,6 +22,7 @@ def written_default(param):
     return quantity_text(param.default, param.unit)
 
 
+@functools.lru_cache(maxsize=None)
 def schema_of(cls) -> dict:
     """The schema of a component's table: key -> (kind of quantity, default as written), from the
     keys the class declares (:func:`~airspring.physics.registry.declared_keys`)."""

@@ -6,10 +6,11 @@ Read by :func:`airspring.io.config.parse_config`; units and messages as for ever
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from pathlib import Path
 
 from ..errors import ConfigError, InputError
-from ..model.vehicle import Damper, Levelling, Stops, Wheel
+from ..model.parameters import COMPONENTS, Derived
 from ..physics.registry import key_fields
 from ..units import to_si
 from .files import read_csv_columns
@@ -17,13 +18,16 @@ from .keys import build as _build, required_of, schema_of, unknown_key
 
 __all__ = ["VEHICLE_SCHEMA", "VEHICLE_REQUIRED", "parse_vehicle"]
 
-#: The component of each vehicle table (its dataclass declares the table's keys once).
-VEHICLE_COMPONENTS = {"wheel": Wheel, "damper": Damper, "stops": Stops, "levelling": Levelling}
+#: The vehicle tables (their classes: :data:`airspring.model.parameters.COMPONENTS`; each dataclass
+#: declares its table's keys once, and what follows is derived from them).
+VEHICLE_TABLES = ("wheel", "damper", "stops", "levelling")
 #: Every key of the vehicle tables: table -> key -> (kind of quantity, default as written; None: required
 #: unless said otherwise in the component).
-VEHICLE_SCHEMA: dict[str, dict[str, tuple[str, object]]] = {t: schema_of(c) for t, c in VEHICLE_COMPONENTS.items()}
+VEHICLE_SCHEMA: Mapping[str, dict[str, tuple[str, object]]] = Derived(
+    lambda: {t: schema_of(COMPONENTS[t]) for t in VEHICLE_TABLES})
 #: What each required key is, with an example, for the message when it is missing.
-VEHICLE_REQUIRED = {k: v for c in VEHICLE_COMPONENTS.values() for k, v in required_of(c).items()}
+VEHICLE_REQUIRED: Mapping[str, tuple[str, str]] = Derived(
+    lambda: {k: v for t in VEHICLE_TABLES for k, v in required_of(COMPONENTS[t]).items()})
 
 def _table(data: dict, name: str, source: str) -> dict:
     sec = data[name]
@@ -55,14 +59,15 @@ def _si(sec: dict, table: str, key: str):
         raise ConfigError(str(exc)) from None
 
 
-def _fields(cls, sec: dict) -> dict:
-    """A component's declared keys of its table, by field name (absent: the default as written)."""
-    return {f: _si(sec, cls.SECTION, k) for k, f in key_fields(cls).items()}
+def _fields(table: str, sec: dict) -> dict:
+    """The keys the component of ``table`` declares, read from its table, by field name (absent:
+    the default as written)."""
+    return {f: _si(sec, table, k) for k, f in key_fields(COMPONENTS[table]).items()}
 
 
-def _damper(sec: dict, base_dir: Path | None) -> Damper:
+def _damper(sec: dict, base_dir: Path | None):
     if "table" not in sec:
-        return _build(Damper, coefficient=_si(sec, "damper", "coefficient"))
+        return _build(COMPONENTS["damper"], **{k: v for k, v in _fields("damper", sec).items() if k != "velocity"})
     path = sec["table"]
     if not isinstance(path, str):
         raise ConfigError(f"damper.table = {path!r}: must be a CSV file name")
@@ -75,16 +80,16 @@ def _damper(sec: dict, base_dir: Path | None) -> Damper:
         v, f = read_csv_columns(p, ("velocity", "force"), names=("velocity", "force"))
     except InputError as exc:
         raise ConfigError(f"damper.table: {exc}") from None
-    return _build(Damper, velocity=tuple(map(float, v)), force=tuple(map(float, f)), source=str(path))
+    return _build(COMPONENTS["damper"], velocity=tuple(map(float, v)), force=tuple(map(float, f)), source=str(path))
 
 
 def parse_vehicle(data: dict, *, source: str = "config", base_dir: Path | None = None) -> dict:
     """The vehicle components a config gives: ``{"wheel": Wheel | None, "damper": ..., "stops": ...,
     "levelling": ...}`` (absent tables are None)."""
-    out: dict = {k: None for k in VEHICLE_SCHEMA}
+    out: dict = {k: None for k in VEHICLE_TABLES}
     if "wheel" in data:
         sec = _table(data, "wheel", source)
-        out["wheel"] = _build(Wheel, **_fields(Wheel, sec))
+        out["wheel"] = _build(COMPONENTS["wheel"], **_fields("wheel", sec))
     if "damper" in data:
         sec = _table(data, "damper", source)
         if not sec:
@@ -93,8 +98,8 @@ def parse_vehicle(data: dict, *, source: str = "config", base_dir: Path | None =
         out["damper"] = _damper(sec, base_dir)
     if "stops" in data:
         sec = _table(data, "stops", source)
-        out["stops"] = _build(Stops, **_fields(Stops, sec))
+        out["stops"] = _build(COMPONENTS["stops"], **_fields("stops", sec))
     if "levelling" in data:
         sec = _table(data, "levelling", source)
-        out["levelling"] = _build(Levelling, **_fields(Levelling, sec))
+        out["levelling"] = _build(COMPONENTS["levelling"], **_fields("levelling", sec))
     return out

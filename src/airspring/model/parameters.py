@@ -11,13 +11,20 @@ list (``pipe.minor_loss`` for every pipe) is still resolved on lookup.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, field
 
+from collections.abc import Mapping
+
 from ..checks import LIMITS
 from ..errors import InputError
+from ..physics.gas import Gas
+from ..physics.registry import declared_keys, parameter_keys
+from .components import AirSpring, Load, Pipe, Reservoir
+from .vehicle import Damper, Levelling, Stops, Wheel
 
-__all__ = ["Parameter", "Parameters", "resolve"]
+__all__ = ["Parameter", "Parameters", "resolve", "names", "COMPONENTS", "Derived", "component_parameters"]
 
 
 @dataclass(frozen=True)
@@ -68,19 +75,45 @@ class Parameters(dict):
         return {k: p.value for k, p in self.items()}
 
 
-def _components():
-    from .components import AirSpring, Load, Pipe, Reservoir
-    from .vehicle import Damper, Stops, Wheel
-    from ..physics.gas import Gas
+#: Every component of a config, by its table: the one registry the schemas, the config reader, the
+#: TOML writer and the parameter space read (each class declares its keys,
+#: :func:`~airspring.physics.registry.key`).
+COMPONENTS: dict[str, type] = {"spring": AirSpring, "reservoir": Reservoir, "pipe": Pipe, "gas": Gas, "load": Load,
+                               "wheel": Wheel, "damper": Damper, "stops": Stops, "levelling": Levelling}
 
-    return (AirSpring, Reservoir, Load, Gas, Pipe, Wheel, Damper, Stops)
+
+class Derived(Mapping):
+    """A read-only mapping computed from :data:`COMPONENTS` on each access (``build()`` returns a
+    dict), so that what is derived from the components' keys never drifts from them."""
+
+    def __init__(self, build) -> None:
+        self._build = build
+
+    def __getitem__(self, k):
+        return self._build()[k]
+
+    def __iter__(self):
+        return iter(self._build())
+
+    def __len__(self) -> int:
+        return len(self._build())
+
+    def __repr__(self) -> str:
+        return repr(self._build())
+
+
+def _components():
+    return tuple(COMPONENTS.values())
 
 
 def component_parameters() -> dict[str, str]:
     """Every component key that is a named parameter -> its kind of quantity (pipes as ``pipe.*``)."""
-    from ..physics.registry import declared_keys, parameter_keys
+    return _component_parameters(_components())
 
-    return {f"{c.SECTION}.{k}": declared_keys(c)[k].unit for c in _components() for k in parameter_keys(c)}
+
+@functools.lru_cache(maxsize=8)
+def _component_parameters(classes: tuple) -> dict[str, str]:
+    return {f"{c.SECTION}.{k}": declared_keys(c)[k].unit for c in classes for k in parameter_keys(c)}
 
 
 def resolve(suspension, name: str) -> Parameter:
@@ -91,8 +124,6 @@ def resolve(suspension, name: str) -> Parameter:
     InputError
         If no component or law of the suspension has a parameter of that name.
     """
-    from ..physics.registry import declared_keys
-
     param = suspension.law_parameter(name)
     if param is None:
         suspension.parameter_kind(name)  # unknown names: the message listing the valid ones
@@ -118,7 +149,6 @@ def names(suspension) -> list[str]:
     the chamber law's keys."""
     from ..physics.chambers import chamber_law
     from ..physics.flow import flow_law
-    from ..physics.registry import parameter_keys
 
     out = []
     for c in _components():

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 from .. import checks
 from .components import AirSpring, Load, Pipe, Reservoir
-from .parameters import Parameters, component_parameters, names as parameter_names, resolve
+from .parameters import Derived, Parameters, component_parameters, names as parameter_names, resolve
 from .vehicle import Damper, Levelling, Stops, Wheel
 from ..errors import InputError
 from ..physics.gas import Gas
@@ -213,7 +213,7 @@ class Suspension:
     # -- named parameters (identification, sweeps, design) -------------------------------------
     #: Parameters addressable by name, with their kind of quantity (units at the edge): the keys the
     #: components declare as parameters (:func:`~airspring.physics.registry.key`), pipes as ``pipe.*``.
-    PARAMETERS = component_parameters()
+    PARAMETERS = Derived(component_parameters)
 
     def parameters(self) -> Parameters:
         """The parameter space: name -> :class:`~airspring.model.parameters.Parameter` (value, unit,
