@@ -77,7 +77,7 @@ _MASS_KEYS = ("range", "points", "values")
 _LIMIT_KEYS = ("spring_volume", "reservoir_volume", "pressure", "transition_frequency", "damper_coefficient")
 _OBJECTIVES_KEYS = TRADEOFF_OBJECTIVES + ("grid", "damper_points", "max_travel", "weights")
 _ROAD_KEYS = ("class", "speed", "points")
-_PIPE_KEYS = ("name", "diameter", "length", "restriction")
+_PIPE_KEYS = ("name",) + tuple(Pipe.KEYS)  # a pipe's geometry keys, as the flow laws declare them
 _OBJECTIVE_KEYS = {"transition": ("kind", "band", "points"),
                    "road": ("kind", "band", "points", "road_class", "speed", "road_points")}
 _SEARCH_KEYS = ("grid", "spacing", "refine")
@@ -347,8 +347,7 @@ def _catalogue(raw, base: Suspension) -> tuple[Pipe, ...]:
         if name in names:
             raise ConfigError(f"{key}.name = {name!r}: pipe names must be unique")
         names.add(name)
-        vals = {k: quantity(entry[k], kind, f"{key}.{k}") for k, kind in
-                (("diameter", "length"), ("length", "length"), ("restriction", "restriction")) if k in entry}
+        vals = {k: quantity(entry[k], p.unit, f"{key}.{k}") for k, p in Pipe.KEYS.items() if k in entry}
         params = {**inherited, **law_parameters(entry, key, law)}
         try:
             out.append(Pipe(name=name, law=law_name, parameters=params, **vals))

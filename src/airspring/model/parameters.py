@@ -47,6 +47,8 @@ class Parameter:
         Free in a fit (set by the caller).
     doc : str
         What it is.
+    limit : Limit or None
+        The :class:`~airspring.checks.Limit` the bounds come from (None: none).
     """
 
     name: str
@@ -56,7 +58,6 @@ class Parameter:
     log: bool = False
     vary: bool = False
     doc: str = ""
-    #: The :class:`~airspring.checks.Limit` of the bounds, or None.
     limit: object = field(default=None, compare=False, repr=False)
 
 
