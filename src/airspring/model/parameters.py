@@ -79,16 +79,40 @@ class Parameters(dict):
 #: Every component of a config, by its table: the one registry the schemas, the config reader, the
 #: TOML writer and the parameter space read (each class declares its keys,
 #: :func:`~airspring.physics.registry.key`).
-COMPONENTS: dict[str, type] = {"spring": AirSpring, "reservoir": Reservoir, "pipe": Pipe, "gas": Gas, "load": Load,
-                               "wheel": Wheel, "damper": Damper, "stops": Stops, "levelling": Levelling}
+class _Components(dict):
+    """A dict that counts its changes (item assignment and deletion), so that what is derived
+    from it is rebuilt only when a class is replaced."""
+
+    version = 0
+
+    def __setitem__(self, k, v) -> None:
+        super().__setitem__(k, v)
+        self.version += 1
+
+    def __delitem__(self, k) -> None:
+        super().__delitem__(k)
+        self.version += 1
+
+
+COMPONENTS: dict[str, type] = _Components(spring=AirSpring, reservoir=Reservoir, pipe=Pipe, gas=Gas, load=Load,
+                                          wheel=Wheel, damper=Damper, stops=Stops, levelling=Levelling)
 
 
 class Derived(Mapping):
-    """A read-only mapping computed from :data:`COMPONENTS` on each access (``build()`` returns a
-    dict), so that what is derived from the components' keys never drifts from them."""
+    """A read-only mapping computed from :data:`COMPONENTS` (``build()`` returns a dict), again
+    whenever a class there is replaced, so that what is derived from the components' keys never
+    drifts from them."""
 
     def __init__(self, build) -> None:
-        self._build = build
+        self._build_fn, self._cache = build, (None, None)
+
+    def _build(self) -> dict:
+        """``build()``, again only when a class of :data:`COMPONENTS` has been replaced (by item
+        assignment)."""
+        state = COMPONENTS.version
+        if self._cache[0] != state:
+            self._cache = (state, self._build_fn())
+        return self._cache[1]
 
     def __getitem__(self, k):
         return self._build()[k]

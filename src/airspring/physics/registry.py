@@ -13,6 +13,7 @@ The pattern is scipy's ``solve_ivp(method=...)``: a name or the class itself.
 from __future__ import annotations
 
 import dataclasses
+import functools
 from dataclasses import dataclass
 from typing import ClassVar, Generic, TypeVar
 
@@ -127,6 +128,7 @@ def parameter_keys(cls) -> tuple[str, ...]:
     return own + tuple(getattr(cls, "PARAMETER_KEYS", ()))
 
 
+@functools.lru_cache(maxsize=None)
 def key_fields(cls) -> dict[str, str]:
     """Config key -> the field of ``cls`` that holds it (where they differ: ``characterization`` ->
     ``table``)."""
