@@ -6,45 +6,28 @@ Read by :func:`airspring.io.config.parse_config`; units and messages as for ever
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from pathlib import Path
 
 from ..errors import ConfigError, InputError
-from ..model.vehicle import Damper, Levelling, Stops, Wheel
+from ..model.parameters import COMPONENTS, Derived
+from ..physics.registry import key_fields
 from ..units import to_si
 from .files import read_csv_columns
-from .keys import build as _build, unknown_key
+from .keys import build as _build, required_of, schema_of, unknown_key
 
 __all__ = ["VEHICLE_SCHEMA", "VEHICLE_REQUIRED", "parse_vehicle"]
 
+#: The vehicle tables (their classes: :data:`airspring.model.parameters.COMPONENTS`; each dataclass
+#: declares its table's keys once, and what follows is derived from them).
+VEHICLE_TABLES = ("wheel", "damper", "stops", "levelling")
 #: Every key of the vehicle tables: table -> key -> (kind of quantity, default as written; None: required
 #: unless said otherwise in the component).
-VEHICLE_SCHEMA: dict[str, dict[str, tuple[str, object]]] = {
-    "wheel": {"mass": ("mass", None), "tyre_stiffness": ("stiffness", None), "tyre_damping": ("damping", "0 N*s/m")},
-    "damper": {"coefficient": ("damping", None), "table": ("path", None)},
-    "stops": {"stiffness": ("stiffness", None)},
-    "levelling": {
-        "supply_pressure": ("pressure", None),
-        "fill_conductance": ("sonic_conductance", None),
-        "exhaust_conductance": ("sonic_conductance", None),
-        "critical_pressure_ratio": ("dimensionless", None),
-        "dead_band": ("length", None),
-        "delay": ("time", None),
-        "delay_kind": ("name", "lag"),
-        "into": ("name", "spring"),
-    },
-}
+VEHICLE_SCHEMA: Mapping[str, dict[str, tuple[str, object]]] = Derived(
+    lambda: {t: schema_of(COMPONENTS[t]) for t in VEHICLE_TABLES})
 #: What each required key is, with an example, for the message when it is missing.
-VEHICLE_REQUIRED = {
-    "wheel.mass": ("the unsprung mass (wheel, hub, brake)", "40 kg"),
-    "wheel.tyre_stiffness": ("the tyre's radial stiffness", "200 kN/m"),
-    "levelling.supply_pressure": ("the supply's gauge pressure", "10 bar"),
-    "levelling.fill_conductance": ("the fill valve's ISO 6358 sonic conductance", "0.1 dm^3/(s*bar)"),
-    "levelling.exhaust_conductance": ("the exhaust valve's ISO 6358 sonic conductance", "0.1 dm^3/(s*bar)"),
-    "levelling.critical_pressure_ratio": ("the valves' ISO 6358 critical pressure ratio b", "0.4"),
-    "levelling.dead_band": ("the half-width of the height dead band", "5 mm"),
-    "levelling.delay": ("the height sensor's delay", "0.5 s"),
-}
-
+VEHICLE_REQUIRED: Mapping[str, tuple[str, str]] = Derived(
+    lambda: {k: v for t in VEHICLE_TABLES for k, v in required_of(COMPONENTS[t]).items()})
 
 def _table(data: dict, name: str, source: str) -> dict:
     sec = data[name]
@@ -76,9 +59,15 @@ def _si(sec: dict, table: str, key: str):
         raise ConfigError(str(exc)) from None
 
 
-def _damper(sec: dict, base_dir: Path | None) -> Damper:
+def _fields(table: str, sec: dict) -> dict:
+    """The keys the component of ``table`` declares, read from its table, by field name (absent:
+    the default as written)."""
+    return {f: _si(sec, table, k) for k, f in key_fields(COMPONENTS[table]).items()}
+
+
+def _damper(sec: dict, base_dir: Path | None):
     if "table" not in sec:
-        return _build(Damper, coefficient=_si(sec, "damper", "coefficient"))
+        return _build(COMPONENTS["damper"], **{k: v for k, v in _fields("damper", sec).items() if k != "velocity"})
     path = sec["table"]
     if not isinstance(path, str):
         raise ConfigError(f"damper.table = {path!r}: must be a CSV file name")
@@ -91,16 +80,16 @@ def _damper(sec: dict, base_dir: Path | None) -> Damper:
         v, f = read_csv_columns(p, ("velocity", "force"), names=("velocity", "force"))
     except InputError as exc:
         raise ConfigError(f"damper.table: {exc}") from None
-    return _build(Damper, velocity=tuple(map(float, v)), force=tuple(map(float, f)), source=str(path))
+    return _build(COMPONENTS["damper"], velocity=tuple(map(float, v)), force=tuple(map(float, f)), source=str(path))
 
 
 def parse_vehicle(data: dict, *, source: str = "config", base_dir: Path | None = None) -> dict:
     """The vehicle components a config gives: ``{"wheel": Wheel | None, "damper": ..., "stops": ...,
     "levelling": ...}`` (absent tables are None)."""
-    out: dict = {k: None for k in VEHICLE_SCHEMA}
+    out: dict = {k: None for k in VEHICLE_TABLES}
     if "wheel" in data:
         sec = _table(data, "wheel", source)
-        out["wheel"] = _build(Wheel, **{k: _si(sec, "wheel", k) for k in VEHICLE_SCHEMA["wheel"]})
+        out["wheel"] = _build(COMPONENTS["wheel"], **_fields("wheel", sec))
     if "damper" in data:
         sec = _table(data, "damper", source)
         if not sec:
@@ -109,8 +98,8 @@ def parse_vehicle(data: dict, *, source: str = "config", base_dir: Path | None =
         out["damper"] = _damper(sec, base_dir)
     if "stops" in data:
         sec = _table(data, "stops", source)
-        out["stops"] = _build(Stops, stiffness=_si(sec, "stops", "stiffness"))
+        out["stops"] = _build(COMPONENTS["stops"], **_fields("stops", sec))
     if "levelling" in data:
         sec = _table(data, "levelling", source)
-        out["levelling"] = _build(Levelling, **{k: _si(sec, "levelling", k) for k in VEHICLE_SCHEMA["levelling"]})
+        out["levelling"] = _build(COMPONENTS["levelling"], **_fields("levelling", sec))
     return out
