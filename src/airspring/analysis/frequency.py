@@ -7,6 +7,7 @@ harmonics: ``k = -F1/Z1`` (docs/theory.md section 3), ``T = X1/Y1``.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, field
 
@@ -15,6 +16,8 @@ import numpy as np
 from .. import plotting
 from ..errors import InputError
 from ..model.linear import LinearModel
+from ..model.problem import Problem
+from ..model.rigs import rig_class
 from ..io.results import finite_list, result_dict, stack_tables, write_table
 from ..io.tables import text_table
 from ..solvers.steady import SteadyStateOptions, check_on_failure, settle_failures, steady_states
@@ -22,7 +25,7 @@ from ..model.suspension import Suspension
 from ..model.validity import band_notes, notes_to_dicts, regime as flow_regime, small_amplitude_notes
 from ..parallel import progress_bar
 from .common import check_frequencies, check_model
-from .quarter_car import QUARTER_CAR_OUTPUTS, analysis_rig, quarter_car_linear
+from .quarter_car import analysis_rig, quarter_car_linear
 
 __all__ = ["FrequencyResponse", "dynamic_stiffness", "transmissibility", "refine_grid", "POLE_GAP"]
 
@@ -137,7 +140,7 @@ class FrequencyResponse:
         mag = self._MAGNITUDE.get(self.kind, "magnitude")
         pipes = {p: {mag: finite_list(self.magnitude[i]), "phase_deg": finite_list(self.phase_deg[i])}
                  for i, p in enumerate(self.pipes)}
-        if self.rig == "quarter":  # body acceleration, travel and dynamic tyre load per road displacement
+        if self.outputs:  # a quarter car's body acceleration, travel and dynamic tyre load per road displacement
             for i, p in enumerate(self.pipes):
                 for k, v in self.outputs.items():
                     pipes[p][self._OUTPUT_KEYS.get(k, f"{k}_magnitude")] = finite_list(np.abs(v[i]))
@@ -252,23 +255,20 @@ def _response(suspension: Suspension, kind: str, frequencies, amplitude: float, 
     f = check_frequencies(frequencies)
     if not amplitude > 0:
         raise InputError(f"amplitude = {amplitude!r} m: must be > 0")
-    rig = "stiffness" if kind == "stiffness" else analysis_rig(suspension)
-    variants = suspension.variants()
-    if rig == "stiffness":
-        variants = [v.without_mass() for v in variants]
-    elif suspension.mass is None:
-        raise InputError("transmissibility needs a sprung mass: load.mass is not set")
+    rig = rig_class("stiffness" if kind == "stiffness" else analysis_rig(suspension))
+    if rig.requires_mass and suspension.mass is None:
+        raise InputError(f"{kind} needs a sprung mass: load.mass is not set")
+    variants = [rig.on_rig(v) for v in suspension.variants()]
     names = [v.name for v in variants]
-    lms = [LinearModel.from_suspension(v) for v in variants]
-    if rig == "quarter":  # the linear quarter car's body/road in place of the mass rig's X/Y (and travel)
-        lms = [_QuarterLinear(v) for v in variants]
-    undamped = [_undamped_resonance(lm) if rig == "mass" else None for lm in lms]
+    # the linear quarter car's body/road in place of the mass rig's X/Y (and travel)
+    lms = [_QuarterLinear(v) if rig.extra_outputs else LinearModel.from_suspension(v) for v in variants]
+    undamped = [_undamped_resonance(lm) if rig.undamped_pole else None for lm in lms]
     if refine:
-        g = refine_grid(f, [lm.stiffness if rig == "stiffness" else lm.transmissibility for lm in lms])
+        g = refine_grid(f, [functools.partial(rig.linear_response, lm) for lm in lms])
         for fp in undamped:  # no added point on an undamped pole: |X/Y| is infinite there, not a number
             if fp:
                 g = g[np.isin(g, f) | (np.abs(g / fp - 1.0) >= POLE_GAP)]
-        if model == "nonlinear" and rig in ("mass", "quarter"):
+        if model == "nonlinear" and not rig.drives_height:
             # an added point never makes the run fail: none where the linear model's height
             # z0 +- a |X/Y - 1| leaves the spring laws' range (the sharp peak of a light damping)
             keep = np.isin(g, f)
@@ -276,16 +276,16 @@ def _response(suspension: Suspension, kind: str, frequencies, amplitude: float, 
             with np.errstate(all="ignore"):
                 for v, lm in zip(variants, lms):
                     lo, hi = v.spring.physical_range
-                    dz = amplitude * np.abs(lm.transmissibility(g) - 1.0 if rig == "mass" else lm.travel(g))
+                    dz = amplitude * np.abs(rig.linear_travel(lm, g))
                     inside &= (v.spring.height - dz > lo) & (v.spring.height + dz < hi)
             g = g[keep | inside]
         f = g
-    lin = np.array([lm.stiffness(f) if rig == "stiffness" else lm.transmissibility(f) for lm in lms])
+    lin = np.array([rig.linear_response(lm, f) for lm in lms])
     ftr = [lm.transition_frequency for lm in lms]
     outputs, linear_outputs = {}, {}
-    if rig == "quarter":
+    if rig.extra_outputs:
         qs = [quarter_car_linear(v, f) for v in variants]
-        linear_outputs = {k: np.array([q[k] for q in qs]) for k in QUARTER_CAR_OUTPUTS}
+        linear_outputs = {k: np.array([q[k] for q in qs]) for k in rig.extra_outputs}
     periods = None
     validity: list = []
     method = None
@@ -299,19 +299,19 @@ def _response(suspension: Suspension, kind: str, frequencies, amplitude: float, 
         validity = small_amplitude_notes(suspension) + [n for g in regimes.values() for n in band_notes(g)]
     else:
         with progress_bar(len(variants) * f.size, f"{kind} ({model})", show_progress) as bar:
-            batch = steady_states(variants, f, amplitude, rig=rig, options=options,
+            batch = steady_states(Problem(variants, rig), f, amplitude, options=options,
                                   bar=bar, on_failure=on_failure)
         settle_failures(batch.failures, len(variants) * f.size, kind)
         h = batch.harmonics
         with np.errstate(invalid="ignore"):  # a failed point: NaN
-            resp = -h["force"] / h["z"] if rig == "stiffness" else h["x"] / h["excitation"]
-            outputs = {k: h[k] / h["excitation"] for k in QUARTER_CAR_OUTPUTS if k in h}
+            resp = rig.response(h)
+            outputs = rig.extra_responses(h)
         periods, validity, method, failures = batch.work, batch.validity, batch.method, batch.failures
         regimes = batch.regime
     return FrequencyResponse(kind=kind, model=model, pipes=names, frequency=f, response=resp, linear=lin,
                              amplitude=amplitude if model == "nonlinear" else None, periods=periods,
                              notes=[n.message for n in validity], f_transition=ftr, method=method,
-                             validity=validity, regime=regimes, rig=rig, outputs=outputs,
+                             validity=validity, regime=regimes, rig=rig.name, outputs=outputs,
                              linear_outputs=linear_outputs, undamped=undamped, failures=failures)
 
 

@@ -20,6 +20,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import InputError
+from ..model.rigs import QuarterCarRig
 from ..model.suspension import Suspension
 from ..model.validity import response_thermal_notes, warn as warn_validity
 from .common import response_frequency
@@ -27,7 +28,7 @@ from .common import response_frequency
 __all__ = ["analysis_rig", "quarter_car_linear", "QUARTER_CAR_OUTPUTS", "RoadRun", "road_run", "road_holding"]
 
 #: The quarter car's outputs a frequency response gives beside the body's transmissibility.
-QUARTER_CAR_OUTPUTS = ("a", "travel", "tyre_force")
+QUARTER_CAR_OUTPUTS = QuarterCarRig.extra_outputs
 
 
 def analysis_rig(suspension: Suspension) -> str:

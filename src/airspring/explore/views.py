@@ -26,6 +26,7 @@ import numpy as np
 
 from ..errors import InputError, SimulationError, ValidityWarning
 from ..model.linear import LinearModel
+from ..model.rigs import rig_class
 from ..model.suspension import Suspension
 from ..model.validity import band_notes, flow_numbers, gather, regime, validity_notes
 
@@ -170,8 +171,9 @@ def _models(s: Suspension, rig: str = "mass"):
     from ..model.linear_quarter_car import air_spring_only
 
     variants = s.variants()
-    if rig == "stiffness":
-        variants = [air_spring_only(v).without_mass() for v in variants]
+    on = rig_class(rig)
+    if not on.requires_mass:  # the air spring alone, no mass
+        variants = [on.on_rig(air_spring_only(v)) for v in variants]
     return [(v, LinearModel.from_suspension(v)) for v in variants]
 
 
@@ -444,7 +446,7 @@ def load_range_view(s: Suspension, st: Settings) -> ViewData:
     what a levelling valve gives; a quarter car's body mode), one curve per pipe, with the damping
     ratio and the peak |X/Y| over the band in the notes."""
     r = _load_table(s, st)
-    qc = r.rig == "quarter car"
+    qc = s.is_quarter_car
     out = ViewData(curves=[Curve(p, r.mass, r.f_n[i], p) for i, p in enumerate(r.pipes)],
                    title="Load range: the quarter car's body-mode f_n over the sprung mass" if qc else None)
     out.notes = [f"{p}: damping ratio {np.nanmin(r.damping_ratio[i]):.3g} to {np.nanmax(r.damping_ratio[i]):.3g}, "
@@ -459,7 +461,7 @@ def load_band_view(s: Suspension, st: Settings) -> ViewData:
     r = _load_table(s, st)
     f = st.frequencies
     out = ViewData(title="Load range: the quarter car's |X/Y| (body from road) band over the masses"
-                   if r.rig == "quarter car" else None)
+                   if s.is_quarter_car else None)
     for i, p in enumerate(r.pipes):
         out.curves.append(Curve(f"{p}: lightest to heaviest, lower edge", f, np.nanmin(r.transmissibility[i], axis=0),
                                 p, "dashed"))

@@ -25,6 +25,7 @@ import numpy as np
 from ..checks import LIMITS
 from ..errors import InputError, SimulationError
 from ..model.linear import LinearModel
+from ..model.rigs import rig_class
 from ..model.suspension import Suspension
 from ..units import to_si
 from .records import FrequencyRecord, ModalRecord, StepRecord
@@ -176,7 +177,7 @@ class Problem:
                                  "record's pipe as KIND@PIPE:PATH")
             if r.pipe is not None and r.pipe not in pipes:
                 raise InputError(f"{r.source}: pipe {r.pipe!r} is not in the config; pipes: {', '.join(pipes) or '(none)'}")
-            if r.rig == "mass" and suspension.mass is None:
+            if rig_class(r.rig).requires_mass and suspension.mass is None:
                 raise InputError(f"{r.source}: a {r.kind} record needs the mass rig: load.mass is not set in the config")
         self.groups, self.labels, self.sizes = [], [], []
         for i, r in enumerate(self.records):
@@ -217,7 +218,7 @@ class Problem:
 
     def _variant(self, s: Suspension, r) -> Suspension:
         v = s.with_pipe(r.pipe) if r.pipe is not None else s
-        return v.without_mass() if r.rig == "stiffness" else v
+        return rig_class(r.rig).on_rig(v)
 
     # -- evaluation ----------------------------------------------------------------------------
     #: Parameter sets whose residuals are kept (:meth:`residuals`).
@@ -318,7 +319,7 @@ class Problem:
 
         def run(vs):
             h = steady_states(vs, r.frequency, r.amplitude, rig=r.rig, options=opts).harmonics
-            return -h["force"] / h["z"] if r.rig == "stiffness" else h["x"] / h["excitation"]
+            return rig_class(r.rig).response(h)
 
         out = self._batch(run, variants) if variants else None
         return np.full((len(variants), r.frequency.size), np.nan + 0j) if out is None else out

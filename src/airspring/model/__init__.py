@@ -9,6 +9,7 @@
   geometry (:mod:`.geometry`), the chambers' and connections' laws, the force elements beside the
   spring (:mod:`.force_elements`: damper, stops) and the levelling valve (:mod:`.levelling`); its
   compiled form for the time-marching engine (:mod:`.compiled`, assembled in :mod:`.assembly`).
+  The problem an engine solves, designs on a rig with their cores built once (:mod:`.problem`).
 * The linear models: the paper's closed forms, eqs. 21-40 (:mod:`.linear`), what they share with
   the general model (:mod:`.ratios`: theta, the undamped frequencies, the transition point), the
   linearization of the core for any laws (:mod:`.linearize`, with the closed forms' interface in

@@ -57,9 +57,19 @@ def _compiled_form(law, methods):
     return law.compiled()
 
 
+def _rig_codes() -> dict:
+    """The rigs the kernel has (exactly these classes: a subclass may change the physics), by code."""
+    from .rigs import MassRig, QuarterCarRig, StiffnessRig
+
+    return {MassRig: 0.0, StiffnessRig: 1.0, QuarterCarRig: 2.0}
+
+
+_RIG_CODES = _rig_codes()
+
+
 def unsupported(model) -> str | None:
     """Why ``model`` (:class:`~airspring.model.core.Model`) cannot use the compiled engine, or None."""
-    if model.rig.name not in ("mass", "stiffness", "quarter"):
+    if type(model.rig) not in _RIG_CODES:
         return f"rig {model.rig.name!r} (the compiled engine has the mass and stiffness rigs and the quarter car)"
     if len(model.connections) > 1:
         return "more than one connection"
@@ -187,9 +197,7 @@ def pack(model, chamber_forms, flow_form, codes=(0, 0)) -> np.ndarray:
 
     rig, geo, el = model.rig, model.geometry, model.elements
     f0 = lambda x: float(np.asarray(x, float).reshape(-1)[0])  # noqa: E731
-    rig_block = [f0(rig.z0)] + ([f0(rig.M), f0(rig.g)] if rig.name in ("mass", "quarter") else [])
-    if rig.name == "quarter":
-        rig_block += [f0(rig.mw), f0(rig.kt), f0(rig.ct), f0(rig.Ft0)]
+    rig_block = rig.packed()
     geo_block = [f0(geo.z0), f0(geo.A0), f0(geo.lam), f0(geo.V0), f0(geo.kap)]
     c0 = list(chamber_forms[0].params)
     c1 = list(chamber_forms[1].params) if len(chamber_forms) > 1 else []
@@ -218,7 +226,7 @@ def pack(model, chamber_forms, flow_form, codes=(0, 0)) -> np.ndarray:
         o += len(b)
     extra = [float(offs[7]) if blocks[7] else 0.0, float(offs[8]) if blocks[8] else 0.0]
     offs = offs[:7]
-    head = [{"mass": 0.0, "stiffness": 1.0, "quarter": 2.0}[rig.name], float(len(model.chamber_laws)), float(thermal), float(hot),
+    head = [_RIG_CODES[type(rig)], float(len(model.chamber_laws)), float(thermal), float(hot),
             float(dkind), float(el.stops), float(len(claw.state_names)),
             float(len(flaw.state_names)) if flaw is not None else 0.0, *map(float, offs), float(model.n),
             float(codes[0]), float(codes[1]), *extra]

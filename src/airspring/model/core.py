@@ -185,7 +185,7 @@ class Model:
     suspensions : Suspension or sequence of Suspension
         Each with one pipe (or none: a closed spring); all with the same laws (see
         :func:`group_by_structure`).
-    rig : {"mass", "stiffness"} or Rig subclass
+    rig : {"mass", "stiffness", "quarter"} or Rig subclass
     levelling : bool
         Include the levelling valve of ``[levelling]`` (:mod:`airspring.model.levelling`; only the
         level run does; every other engine leaves it out, as a closed valve).
@@ -269,7 +269,7 @@ class Model:
     def uses_input_rate(self) -> bool:
         """True when the rates depend on the input's derivative ``edot`` (a damper on a rig whose
         height moves with the input; the tyre's damping)."""
-        return self.rig.uses_input_rate or (self.elements.kind is not None and self.rig.name != "quarter")
+        return self.rig.uses_input_rate or (self.elements.kind is not None and self.rig.lower_state is None)
 
     def take(self, index) -> "Model":
         """The designs ``index`` (an int array; repeats allowed: collocation points)."""

@@ -17,6 +17,14 @@ time derivative ``edot`` (the tyre's damping): the core's input-rate contract.
 A rig is built for a batch of B suspensions (its parameters are arrays of shape (B,)); the core
 (:mod:`airspring.model.core`) asks it for the height and its derivatives, and for its own states'
 rates given the spring force.
+
+A rig also owns what the analyses decide by it (class attributes and class methods, so that they
+need no built rig): its input and output (names and labels), whether it needs a sprung mass, the
+suspension as it drives it (:meth:`Rig.on_rig`), its frequency response from the periodic steady
+state's first harmonics (:meth:`Rig.response`: ``X1/Y1`` or ``-F1/Z1``) and from the linear model
+(:meth:`Rig.linear_response`), the spring's extension per unit input (:meth:`Rig.linear_travel`:
+the height band the run needs, its validity band) and its parameter block in the compiled kernel
+(:meth:`Rig.packed`). A new rig is one subclass here; the analyses and engines need no change.
 """
 
 from __future__ import annotations
@@ -44,12 +52,86 @@ class Rig:
     state_names : tuple of str
     primary_output : str
         The output whose harmonics measure a periodic steady state ("x" or "force").
+    response_kind : str
+        The frequency response the rig gives (``FrequencyResponse.kind``): "transmissibility"
+        (X1/Y1) or "stiffness" (k = -F1/Z1 [N/m]).
+    input_name, input_label, output_name, output_label : str
+        The input (``"y"``, base or road displacement, or ``"z"``, the driven height) and the
+        output of the response (``"x"``, the mass's displacement, or ``"force"``), and their labels.
+    requires_mass : bool
+        The rig needs ``load.mass`` (a rig without it ignores any mass: :meth:`on_rig`).
+    drives_height : bool
+        The height is the input, ``z = z0 + e``: the band ``z0 +- a`` must lie in the spring
+        laws' range before a run.
+    undamped_pole : bool
+        A closed spring on this rig has an undamped resonance (the linear response is infinite at
+        its natural frequency).
+    extra_outputs : tuple of str
+        Further outputs the rig's frequency response gives per unit input (the quarter car's body
+        acceleration, travel and dynamic tyre load): each a signal and a first harmonic.
+    lower_state : int or None
+        The rig state the spring's lower end follows (the wheel's ``x_w``), None where it is the
+        input (the base); the spring's deflection is ``x - that`` (:meth:`deflection`).
     """
 
     name: ClassVar[str] = ""
     state_names: ClassVar[tuple[str, ...]] = ()
     primary_output: ClassVar[str] = "force"
     kinematic: ClassVar[tuple[tuple[int, int], ...]] = ()
+    response_kind: ClassVar[str] = "stiffness"
+    input_name: ClassVar[str] = "z"
+    input_label: ClassVar[str] = "z - z0 [m]"
+    output_name: ClassVar[str] = "force"
+    output_label: ClassVar[str] = "k = -F1/Z1 [N/m]"
+    requires_mass: ClassVar[bool] = False
+    drives_height: ClassVar[bool] = True
+    undamped_pole: ClassVar[bool] = False
+    extra_outputs: ClassVar[tuple[str, ...]] = ()
+    lower_state: ClassVar[int | None] = None
+
+    # -- what the analyses take from the rig (no built rig needed) ---------------------------------
+    @classmethod
+    def on_rig(cls, suspension):
+        """The suspension as the rig drives it: without its mass on a rig that needs none (a
+        rig that needs one checks it when built)."""
+        return suspension if cls.requires_mass else suspension.without_mass()
+
+    @classmethod
+    def response(cls, harmonics: dict):
+        """The frequency response from the periodic steady state's first harmonics
+        (:func:`airspring.solvers.steady.steady_states`): ``-F1/Z1`` [N/m] on a driven height,
+        else ``X1/Y1`` [-] (the mass's displacement over the input's; docs/theory.md section 3)."""
+        h = harmonics
+        if cls.output_name == "force":
+            return -h["force"] / h["z"]
+        return h[cls.output_name] / h["excitation"]
+
+    @classmethod
+    def extra_responses(cls, harmonics: dict) -> dict:
+        """:attr:`extra_outputs` per unit input, from the first harmonics (those present)."""
+        return {k: harmonics[k] / harmonics["excitation"] for k in cls.extra_outputs if k in harmonics}
+
+    @classmethod
+    def linear_response(cls, lm, f):
+        """The linear model ``lm``'s response at f [Hz]: ``lm.stiffness(f)`` (eq. 24) or
+        ``lm.transmissibility(f)`` (eq. 30, or the quarter car's body over road)."""
+        return lm.stiffness(f) if cls.response_kind == "stiffness" else lm.transmissibility(f)
+
+    @classmethod
+    def linear_travel(cls, lm, f):
+        """The spring's extension per unit input at f [Hz] in the linear model: 1 on a driven
+        height, ``X/Y - 1`` on the mass rig (the rig's height band is ``z0 +- a |this|``)."""
+        return np.ones(np.shape(f)) if cls.drives_height else lm.transmissibility(f) - 1.0
+
+    def deflection(self, ur, e):
+        """The spring's deflection ``z - z0`` [m] from the rig's states and the input."""
+        if self.drives_height:
+            return e
+        return ur[0] - (e if self.lower_state is None else ur[self.lower_state])
+
+    def packed(self) -> list:
+        """Design 0's parameter block in the compiled kernel (layout: :mod:`.assembly`)."""
+        return [_first(self.z0)]
 
     def __init__(self, suspensions) -> None:
         self.z0 = np.array([s.spring.height for s in suspensions], float)
@@ -117,6 +199,12 @@ class MassRig(Rig):
     primary_output = "x"
     #: (position, velocity) pairs of rig states: d x/dt = v exactly (harmonic balance uses it)
     kinematic = ((0, 1),)
+    response_kind = "transmissibility"
+    input_name, input_label = "y", "y [m]"
+    output_name, output_label = "x", "X1/Y1 [-]"
+    requires_mass = True
+    drives_height = False
+    undamped_pole = True
 
     def __init__(self, suspensions) -> None:
         super().__init__(suspensions)
@@ -144,6 +232,9 @@ class MassRig(Rig):
     def state_scales(self) -> np.ndarray:
         return np.column_stack([np.full(self.M.size, 1e-3), self._vscale])
 
+    def packed(self) -> list:
+        return [_first(self.z0), _first(self.M), _first(self.g)]
+
 
 class QuarterCarRig(Rig):
     """The quarter car: the body (sprung mass M = ``load.mass``) on the spring unit, the wheel
@@ -164,6 +255,19 @@ class QuarterCarRig(Rig):
     state_names = ("x", "v", "x_w", "v_w")
     primary_output = "x"
     kinematic = ((0, 1), (2, 3))
+    response_kind = "transmissibility"
+    input_name, input_label = "y", "y (road) [m]"
+    output_name, output_label = "x", "X1/Y1 (body over road) [-]"
+    requires_mass = True
+    drives_height = False
+    #: body acceleration [1/s^2], travel [-] and dynamic tyre load [N/m] per road displacement
+    extra_outputs = ("a", "travel", "tyre_force")
+    lower_state = 2
+
+    @classmethod
+    def linear_travel(cls, lm, f):
+        """The suspension's travel per road displacement, ``(X - X_w)/Y`` (``lm.travel``)."""
+        return lm.travel(f)
 
     def __init__(self, suspensions) -> None:
         super().__init__(suspensions)
@@ -212,6 +316,14 @@ class QuarterCarRig(Rig):
     def state_scales(self) -> np.ndarray:
         B = self.M.size
         return np.column_stack([np.full(B, 1e-3), self._vscale, np.full(B, 1e-3), self._wscale])
+
+    def packed(self) -> list:
+        return [_first(x) for x in (self.z0, self.M, self.g, self.mw, self.kt, self.ct, self.Ft0)]
+
+
+def _first(x) -> float:
+    """Design 0's value of a rig parameter (an array of shape (B,) or a float)."""
+    return float(np.asarray(x, float).reshape(-1)[0])
 
 
 RIGS: dict[str, type[Rig]] = {"mass": MassRig, "stiffness": StiffnessRig, "quarter": QuarterCarRig}

@@ -17,6 +17,7 @@ import numpy as np
 
 from ..io.toml_writer import suspension_to_toml
 from ..model.components import AirSpring, Load, Pipe, Reservoir
+from ..model.rigs import rig_class
 from ..identification.identify import IdentificationResult, ModalTarget, Unknown, identify
 from ..model.suspension import Suspension
 from ..units import to_si
@@ -112,7 +113,7 @@ def preset_suspension(result: IdentificationResult, rig: str) -> Suspension:
                        volume=_written(v["spring.volume"], "L", "volume"), volume_slope=area,
                        min_height=_written(RIG["min_height"], "mm", "length"),
                        max_height=_written(RIG["max_height"], "mm", "length"))
-    if rig == "mass":
+    if rig_class(rig).requires_mass:
         load = Load(mass=mass, pressure=mass_pressure, gravity=gravity)
     else:
         load = Load(pressure=_written(RIG["stiffness_rig_pressure"], "bar", "pressure"), gravity=gravity)
@@ -136,13 +137,15 @@ values. Every value is written out: nothing comes from a default but the gas con
 Regenerate: python -m airspring.paper"""
 
 
+#: The first comment line and the title of each preset, by its rig.
+_PRESET_FIRST = {"mass": ("preset nieto2008: mass rig (Fig. 7b), 120 kg at 1 bar gauge.", "mass rig"),
+                 "stiffness": ("preset nieto2008-rig: stiffness rig (Fig. 7a), no mass, 3 bar gauge.", "stiffness rig")}
+
+
 def preset_toml(result: IdentificationResult, rig: str) -> str:
     """The TOML text of preset ``nieto2008`` (rig="mass") or ``nieto2008-rig`` (rig="stiffness"),
     written by :func:`airspring.io.toml_writer.suspension_to_toml`."""
-    if rig == "mass":
-        first, title = "preset nieto2008: mass rig (Fig. 7b), 120 kg at 1 bar gauge.", "mass rig"
-    else:
-        first, title = "preset nieto2008-rig: stiffness rig (Fig. 7a), no mass, 3 bar gauge.", "stiffness rig"
+    first, title = _PRESET_FIRST[rig]
     notes = {"spring.area": "A_s(z0) from 120 kg at 1 bar", "spring.area_slope": "identified",
              "spring.volume": "identified", "spring.volume_slope": "= A_s(z0)",
              "spring.min_height": "the characterized stroke", "spring.max_height": "the characterized stroke"}

@@ -152,7 +152,7 @@ def _design_sksundae(one, cm, k, ex, X, scalar, bps, t_eval, y, *, lo, hi, rtol,
     kern_at, height_at = cm.module.evaluate_at, cm.module.height_at
     e_of, ed_of, constant = scalar
     z0 = float(one.rig.z0[0])
-    rig_kind = one.rig.name
+    deflection = one.rig.deflection  # z - z0 from the states and the input
     t1 = bps[-1]
     step_t, step_y = [], []
     nfev = 0
@@ -216,8 +216,7 @@ def _design_sksundae(one, cm, k, ex, X, scalar, bps, t_eval, y, *, lo, hi, rtol,
                 JJ[:, :] = Jbuf[:, :n]
 
             def event(t, yy, g):  # the rig's height (Rig.height), in Python floats
-                zz = (z0 + yy[0] - inputs(t)[0] if rig_kind == "mass" else z0 + yy[0] - yy[2] if rig_kind == "quarter"
-                      else z0 + inputs(t)[0])
+                zz = z0 + deflection(yy, inputs(t)[0])
                 g[0] = min(zz - lo, hi - zz)
                 if record:  # CVODE evaluates it at every step: the states there, for the validity checks
                     step_t.append(t)

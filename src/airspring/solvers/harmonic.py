@@ -63,7 +63,7 @@ import numpy as np
 
 from .. import checks
 from ..errors import InputError
-from ..model.core import Model, group_by_structure
+from ..model.problem import Problem, as_problem
 from ..model.suspension import Suspension
 from .collocation import Collocation, spectral_differentiation, trig_interpolate
 from .krylov import newton_step, use_krylov
@@ -458,19 +458,20 @@ def _attempt(p: Collocation, N, Y_start, opts: HarmonicOptions):
     return Y, ok, iters, followed
 
 
-def harmonic_balance(variants: list[Suspension], frequencies, amplitudes, *, rig: str,
+def harmonic_balance(variants: "list[Suspension] | Problem", frequencies, amplitudes, *, rig: str | None = None,
                      options: HarmonicOptions = HarmonicOptions(), samples: int | None = None) -> HarmonicSolution:
     """Periodic steady states for B problems (one design and one frequency each).
 
     Parameters
     ----------
-    variants : list of Suspension
-        One single-pipe suspension (or closed spring) per problem; any laws the core knows.
+    variants : list of Suspension, or Problem
+        One single-pipe suspension (or closed spring) per problem; any laws the core knows. A
+        :class:`~airspring.model.problem.Problem` brings its rig and its models, built once.
     frequencies : array_like, (B,)
         Excitation frequency [Hz] per problem.
     amplitudes : array_like, (B,) or float
         Excitation amplitude [m]: base (mass rig) or height (stiffness rig), ``a sin(2 pi f t)``.
-    rig : {"mass", "stiffness"}
+    rig : {"mass", "stiffness", "quarter"} or Rig subclass (with a list of Suspension)
     options : HarmonicOptions
     samples : int, optional
         Resample the period to this many points (default: the collocation points).
@@ -480,7 +481,8 @@ def harmonic_balance(variants: list[Suspension], frequencies, amplitudes, *, rig
     HarmonicSolution
         ``converged`` says which problems were solved; the others must not be used.
     """
-    B = len(variants)
+    problem = as_problem(variants, rig)
+    B = len(problem)
     f = np.asarray(frequencies, float).reshape(B)
     amp = np.broadcast_to(np.asarray(amplitudes, float), (B,)).copy()
     M = samples or (2 * options.harmonics + 1)  # one sample count for every attempt
@@ -488,9 +490,9 @@ def harmonic_balance(variants: list[Suspension], frequencies, amplitudes, *, rig
     res = {"converged": np.zeros(B, bool), "harmonics": np.zeros(B, int), "tail": np.full(B, np.inf),
            "iterations": np.zeros(B, int), "arclength": np.zeros(B, bool), "error": np.full(B, np.inf)}
     states: list = [None] * B  # per problem: designs of different structure have different layouts
-    for idx in group_by_structure(variants, rig):
+    for idx in problem.groups():
         idx = np.asarray(idx)
-        p_all = Collocation(_model([variants[i] for i in idx], rig), 2 * np.pi * f[idx], amp[idx])
+        p_all = Collocation(problem.core(idx), 2 * np.pi * f[idx], amp[idx])
         pending = np.arange(idx.size)
         prev_Y = prev_c1 = None  # of the pending problems: the coarser Newton-converged solutions
         has = np.zeros(idx.size, bool)  # (not accepted) and their first harmonics; which have one
@@ -573,17 +575,6 @@ def _first_harmonics(U, sig, p: Collocation):
     mu = np.broadcast_to(np.max(np.abs(cu), axis=1, keepdims=True) + 1e-300, cu.shape)
     ms = [np.maximum(np.abs(c), 1e-9 * np.max(np.abs(v), axis=1, keepdims=True) + 1e-300) for c, v in zip(cs, sigs)]
     return np.concatenate([cu] + cs, axis=1), np.concatenate([mu] + ms, axis=1)
-
-
-def _model(designs: list, rig) -> Model:
-    """The core of ``designs`` (one structure), built once per distinct design object and
-    repeated (a frequency response passes each design once per frequency)."""
-    first: dict[int, int] = {}
-    index = np.array([first.setdefault(id(d), len(first)) for d in designs])
-    if len(first) == len(designs):
-        return Model(designs, rig)
-    unique = list({id(d): d for d in designs}.values())
-    return Model(unique, rig).take(index)
 
 
 def _changes(c, mag, c_prev, has) -> np.ndarray:

@@ -22,6 +22,7 @@ import numpy as np
 
 from ..errors import InputError, SimulationError
 from ..model.core import Model, group_by_structure
+from ..model.problem import as_problem
 from ..model.suspension import Suspension
 from ..model.validity import flow_numbers, regime as flow_regime, validity_notes, warn as warn_validity
 from ..signals.excitation import Excitation
@@ -109,17 +110,16 @@ class NonlinearModel:
 
     Parameters
     ----------
-    suspension : Suspension
-        A single pipe or a closed spring.
-    rig : {"mass", "stiffness"}
+    suspension : Suspension, Problem or Model
+        A single pipe or a closed spring (a problem or built core of one design: its rig is used).
+    rig : {"mass", "stiffness", "quarter"} or Rig subclass
     """
 
-    def __init__(self, suspension: Suspension, rig: str = "mass") -> None:
-        self.core = Model([suspension], rig)
-        self.suspension = suspension
+    def __init__(self, suspension, rig: str = "mass") -> None:
+        self.suspension, self.core = as_problem(suspension, rig).single()
         self.rig = self.core.rig.name
-        self.spring = suspension.spring
-        self.closed = suspension.is_closed
+        self.spring = self.suspension.spring
+        self.closed = self.suspension.is_closed
         self.state_names = list(self.core.state_names)
 
     def equilibrium(self) -> np.ndarray:
@@ -493,13 +493,13 @@ def simulate(suspension: Suspension, excitation: Excitation, duration: float, *,
 
     Parameters
     ----------
-    suspension : Suspension
-        A single-pipe suspension or closed spring.
+    suspension : Suspension, Problem or Model
+        A single-pipe suspension or closed spring (or a problem or built core of one: its rig used).
     excitation : Excitation
         Base displacement y(t) [m] (mass rig) or height change z(t) - z0 [m] (stiffness rig).
     duration : float
         Simulated time [s], from t = 0.
-    rig : {"mass", "stiffness"}
+    rig : {"mass", "stiffness", "quarter"} or Rig subclass
     t_eval : array_like, optional
         Output times [s]; default ``n_points`` uniform points.
     initial_state : array_like, optional
@@ -534,7 +534,7 @@ def simulate_batch(suspensions: list[Suspension], excitations, duration: float, 
         One for all, or one per suspension.
     duration : float
         [s].
-    rig : {"mass", "stiffness"}
+    rig : {"mass", "stiffness", "quarter"} or Rig subclass
     t_eval : array_like, optional
         Output times [s] (default ``n_points`` uniform points).
     options : SolverOptions

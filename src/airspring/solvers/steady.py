@@ -29,7 +29,8 @@ from ..errors import InputError, SimulationError
 from ..signals.excitation import Sine
 from .dead_band import dead_band_reason
 from .harmonic import HarmonicOptions, harmonic_balance
-from ..model.rigs import rig_class
+from ..model.problem import Problem, as_problem
+from ..model.rigs import QuarterCarRig, rig_class
 from ..model.validity import (flow_numbers, gather, band_notes, merge_regimes, out_of_range, regime,
                               reraise_out_of_range, validity_notes, warn as warn_validity)
 from .simulate import NonlinearModel, SimulationResult, SolverOptions, integrate, make_result
@@ -249,11 +250,11 @@ def periodic_steady_state(suspension: Suspension, excitation: Sine, *, rig: str 
 
     Parameters
     ----------
-    suspension : Suspension
-        Single pipe or closed spring.
+    suspension : Suspension, Problem or Model
+        Single pipe or closed spring (a problem or built core of one design: its rig is used).
     excitation : Sine
         Base displacement (mass rig) or height change (stiffness rig).
-    rig : {"mass", "stiffness"}
+    rig : {"mass", "stiffness", "quarter"} or Rig subclass
     options : SteadyStateOptions
     warn : bool
         Issue validity warnings for the returned period.
@@ -275,7 +276,7 @@ def periodic_steady_state(suspension: Suspension, excitation: Sine, *, rig: str 
     T = excitation.period
     N = options.samples
     tau = np.arange(N + 1) * (T / N)
-    if initial_state is None and _no_dynamics(suspension, rig):
+    if initial_state is None and _no_dynamics(model.core):
         # no state but the air masses (a closed spring on the stiffness rig, no heat transfer): the
         # state is the static one at all times, the outputs follow the driven height; nothing to march
         U = np.repeat(model.equilibrium()[:, None], N, axis=1)
@@ -283,7 +284,7 @@ def periodic_steady_state(suspension: Suspension, excitation: Sine, *, rig: str 
     mode = slowest_mode(model)
     if mode[1] < UNDAMPED:  # nothing decays: 400 periods would be marched in vain
         err = SimulationError(f"no periodic steady state at f = {excitation.frequency:.6g} Hz for pipe "
-                              f"{suspension.name!r} by time marching" + _decay_advice(excitation, mode, options))
+                              f"{model.suspension.name!r} by time marching" + _decay_advice(excitation, mode, options))
         err.undamped = mode
         raise err
     u = linear_periodic_state(model, excitation) if initial_state is None else np.asarray(initial_state, float)
@@ -316,13 +317,12 @@ def periodic_steady_state(suspension: Suspension, excitation: Sine, *, rig: str 
     raise SimulationError(
         f"no periodic steady state at f = {excitation.frequency:.6g} Hz within {options.max_periods} periods "
         f"(last relative change {change:.2e}, estimated remaining {est:.2e}, tolerance {options.tolerance:.1e}) "
-        f"for pipe {suspension.name!r}" + _decay_advice(excitation, mode, options)
+        f"for pipe {model.suspension.name!r}" + _decay_advice(excitation, mode, options)
     )
 
 
-def _no_dynamics(suspension: Suspension, rig: str) -> bool:
-    """Whether the model's only states are its invariant air masses (its state is then constant)."""
-    core = NonlinearModel(suspension, rig).core
+def _no_dynamics(core) -> bool:
+    """Whether the model core's only states are its invariant air masses (its state is then constant)."""
     return core.n == len(core.invariants())
 
 
@@ -342,7 +342,7 @@ def _solution(model, excitation, t, t0, U, nfev, steps, periods, change, est, wa
 
 
 #: The quarter car's outputs whose first harmonics a steady state keeps.
-QUARTER_CAR_HARMONICS = ("a", "travel", "tyre_force")
+QUARTER_CAR_HARMONICS = QuarterCarRig.extra_outputs
 
 
 @dataclass
@@ -396,20 +396,22 @@ class SteadyBatch:
         return self.method != ""
 
 
-def steady_states(variants: list[Suspension], frequencies, amplitude: float, *, rig: str,
+def steady_states(variants: "list[Suspension] | Problem", frequencies, amplitude: float, *, rig=None,
                   options: SteadyStateOptions = SteadyStateOptions(), bar=None,
                   on_failure: str = "raise") -> SteadyBatch:
     """Periodic steady states of every design in ``variants`` at every frequency.
 
     Parameters
     ----------
-    variants : list of Suspension
-        Single-pipe suspensions (or closed springs); for ``rig="stiffness"`` any mass is unused.
+    variants : list of Suspension, or Problem
+        Single-pipe suspensions (or closed springs); for ``rig="stiffness"`` any mass is unused. A
+        :class:`~airspring.model.problem.Problem` brings its rig and its models, built once for
+        every engine the points need.
     frequencies : array_like
         [Hz].
     amplitude : float
         Sine amplitude [m] (base displacement, or height on the stiffness rig).
-    rig : {"mass", "stiffness"}
+    rig : {"mass", "stiffness", "quarter"} or Rig subclass (with a list of Suspension)
     options : SteadyStateOptions
     bar : tqdm-like, optional
         Updated as problems finish (harmonic balance: per call of :data:`HB_CHUNK` problems).
@@ -427,19 +429,20 @@ def steady_states(variants: list[Suspension], frequencies, amplitude: float, *, 
         If a problem has no verified periodic steady state (``on_failure="raise"``).
     """
     check_on_failure(on_failure)
+    problem = as_problem(variants, rig)
+    variants, rig = problem.suspensions, problem.rig
     failures: list = []
     f = np.asarray(frequencies, float)
     nd, nf, S = len(variants), f.size, options.samples
     keys = ["excitation", "z", "force"] + (["x"] if "x" in rig_class(rig).state_names else [])
-    if rig_class(rig).name == "quarter":
-        keys += list(QUARTER_CAR_HARMONICS)
+    keys += list(rig_class(rig).extra_outputs)
     harm = {k: np.full((nd, nf), np.nan + 0j) for k in keys}
     height = np.full((nd, nf, S), np.nan)
     force = np.full_like(height, np.nan)
     method = np.full((nd, nf), "", dtype=object)
     work = np.zeros((nd, nf), int)
     found, regimes = [], []
-    if rig == "stiffness":  # the height is driven: z = z0 +- a must stay inside the laws' range
+    if rig_class(rig).drives_height:  # z = z0 +- a must stay inside the laws' range
         for v in variants:
             lo, hi = v.spring.physical_range
             z0 = v.spring.height
@@ -451,7 +454,7 @@ def steady_states(variants: list[Suspension], frequencies, amplitude: float, *, 
     def march(i, j, initial_state=None):
         """Time marching for problem (i, j), its results stored."""
         try:
-            sol1 = periodic_steady_state(variants[i], Sine(amplitude, float(f[j])), rig=rig, options=options,
+            sol1 = periodic_steady_state(problem.select([i]), Sine(amplitude, float(f[j])), options=options,
                                          warn=False, initial_state=initial_state)
         except SimulationError as exc:
             err = reraise_out_of_range(exc, f"amplitude {amplitude * 1e3:.4g} mm at {f[j]:.4g} Hz",
@@ -497,12 +500,12 @@ def steady_states(variants: list[Suspension], frequencies, amplitude: float, *, 
     def undamped(i) -> bool:
         """Whether design i's linearization has an undamped mode."""
         if i not in modes:
-            modes[i] = slowest_mode(NonlinearModel(variants[i], rig))[1] < UNDAMPED
+            modes[i] = slowest_mode(NonlinearModel(problem.select([i])))[1] < UNDAMPED
         return modes[i]
 
     todo = [(i, j) for i in range(nd) for j in range(nf)]
     if options.method == "auto":  # a design with no state but its air masses needs no solver (march: at once)
-        held = {i for i in range(nd) if _no_dynamics(variants[i], rig)}
+        held = {i for i in range(nd) if _no_dynamics(problem.core([i]))}
         todo = [(i, j) for (i, j) in todo if i not in held]
         for i, j in [(i, j) for i in sorted(held) for j in range(nf)]:
             march(i, j)
@@ -510,7 +513,7 @@ def steady_states(variants: list[Suspension], frequencies, amplitude: float, *, 
         chunk = max(HB_CHUNK, -(-len(todo) // 100))  # progress in at most 100 steps
         for start in range(0, len(todo), chunk):
             hb = todo[start:start + chunk]
-            sol = harmonic_balance([variants[i] for i, _ in hb], [f[j] for _, j in hb], amplitude, rig=rig,
+            sol = harmonic_balance(problem.select([i for i, _ in hb]), [f[j] for _, j in hb], amplitude,
                                    options=options.harmonic, samples=S)
             hx = {"excitation": first_harmonic(sol.excitation), "z": first_harmonic(sol.z),
                   "force": first_harmonic(sol.force)}

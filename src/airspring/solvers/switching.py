@@ -41,6 +41,7 @@ import numpy as np
 
 from ..control.controllers import Controller, Measurement
 from ..errors import InputError, SimulationError
+from ..model.problem import Problem
 from ..model.suspension import Suspension
 from ..model.validity import flow_numbers, regime as flow_regime, validity_notes, warn as warn_validity
 from ..signals.excitation import Excitation
@@ -189,9 +190,12 @@ def simulate_switching(suspension: Suspension, excitation: Excitation, duration:
         raise InputError(f"control_period = {control_period} s: must be in (0, duration]")
     positions = valve_positions(suspension, closed_position)
     first = suspension.with_pipe(positions[0])
+    # one problem of the valve positions: a model core per structure, built once
+    problem = Problem([first if name in (CLOSED, positions[0]) else suspension.with_pipe(name) for name in positions],
+                      rig)
     models = []
-    for name in positions:
-        m = NonlinearModel(first if name == CLOSED else suspension.with_pipe(name), rig)
+    for j, name in enumerate(positions):
+        m = NonlinearModel(problem.select([j]))
         if name == CLOSED:
             m.core = m.core.with_open(0, 0.0)
         if models and m.state_names != models[0].state_names:
@@ -225,12 +229,12 @@ def simulate_switching(suspension: Suspension, excitation: Excitation, duration:
         return stepper(lambda t, u: model.rhs(t, u, ex(t), rate(t)), t0, u0, t_bound, rtol=options.rtol, atol=atol,
                      max_step=min(max_step, t_bound - t0), jac=lambda t, u: model.jac(t, u, ex(t), rate(t))), ex
 
-    quarter = rig == "quarter"
+    lower = model.core.rig.lower_state  # the state the spring's lower end follows (None: the base)
     u = model.equilibrium()
     if _engine(models, options, t_eval) == "compiled":
         U, valve, switch_times, nfev, steps_t, steps_u = _switch_compiled(
             models, excitation, duration, controller, pos, control_period, t_eval, options, max_step, lo, hi, u,
-            quarter, bps)
+            lower, bps)
         return _finish(suspension, excitation, controller, models, positions, rig, run_name, t_eval, U, valve,
                        switch_times, nfev, steps_t, steps_u, warn)
     t = 0.0
@@ -264,7 +268,7 @@ def simulate_switching(suspension: Suspension, excitation: Excitation, duration:
             du = models[pos].rhs(tk, uk, e, excitation.rate(tk) if model.core.uses_input_rate else 0.0)
             m = Measurement(t=tk, base_displacement=e, mass_displacement=float(uk[0]), mass_velocity=float(uk[1]),
                             mass_acceleration=float(du[1]),
-                            relative_displacement=float(uk[0] - (uk[2] if quarter else e)))
+                            relative_displacement=float(uk[0] - (e if lower is None else uk[lower])))
             new = int(controller.update(m))
             k += 1
             if new != pos and tk < duration - 1e-12:  # (a decision at the run's end moves nothing)
@@ -305,7 +309,6 @@ def _finish(suspension, excitation, controller, models, positions, rig, run_name
     """The result of a switching run from its states U (n, n_t) at ``t_eval``, the valve there, the
     switch times and the states at the solver's steps (both engines)."""
     model = models[0]
-    quarter = rig == "quarter"
     out = model.outputs(t_eval, U, excitation)
     # pipe flow with the valve actually open at each time, and its Reynolds and Mach numbers
     mdot = np.zeros(t_eval.size)
@@ -337,7 +340,7 @@ def _finish(suspension, excitation, controller, models, positions, rig, run_name
     res.validity = flow_notes + validity_notes(
         run_name, model.spring, np.concatenate([res.z, z_steps]), t=np.concatenate([t_eval, np.asarray(steps_t, float)]),
         **({"stop_force": res.signals["stop_force"]} if suspension.stops else {}),
-        **({"contact": res.signals["contact"]} if quarter else {}))
+        **({"contact": res.signals["contact"]} if "contact" in res.signals else {}))
     res.notes = [n.message for n in res.validity]
     if warn:
         warn_validity(res.validity, stacklevel=2)
@@ -356,7 +359,7 @@ def _engine(models, options: SolverOptions, t_eval) -> str:
 
 
 def _switch_compiled(models, excitation, duration, controller, pos, control_period, t_eval, options, max_step, lo,
-                     hi, u, quarter, bps):
+                     hi, u, lower, bps):
     """The switching run on the compiled engine: SUNDIALS CVODE (BDF) step by step over each
     position's compiled right-hand side and Jacobian (:mod:`airspring.model.compiled`), with the
     same control instants, restarts (at a switch, from the state there, and at the excitation's
@@ -483,7 +486,7 @@ def _switch_compiled(models, excitation, duration, controller, pos, control_peri
                     cm.module.evaluate(y.copy(), e, excitation.rate(tk) if uses_rate else 0.0, cm.P, tmp, Jbuf, False)
                 m = Measurement(t=tk, base_displacement=e, mass_displacement=float(y[0]), mass_velocity=float(y[1]),
                                 mass_acceleration=float(tmp[1]),
-                                relative_displacement=float(y[0] - (y[2] if quarter else e)))
+                                relative_displacement=float(y[0] - (e if lower is None else y[lower])))
                 new = int(controller.update(m))
                 if new != pos and tk < duration - 1e-12:  # (a decision at the run's end moves nothing)
                     pos = new

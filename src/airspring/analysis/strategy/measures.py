@@ -262,7 +262,7 @@ def measure_run(name, kind, label, sw: SwitchingResult, elapsed, excitation, exc
                              f"{band[0]:g}-{band[1]:g} Hz: Welch bins are {fs / nperseg:.3g} Hz apart")
         freq, T = f[inside], h[inside]
     mag = np.abs(T)
-    quarter = res.rig == "quarter"
+    quarter = "tyre_force" in res.signals  # a rig with a tyre (the quarter car): its road holding
     accel = res.force / suspension.mass - suspension.load.gravity
     rattle = res.signals["travel"] if quarter else res.x - res.y
     tyre, lift, first = road_holding(res, suspension, fs) if quarter else (None, None, None)
