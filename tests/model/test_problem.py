@@ -82,3 +82,14 @@ def test_a_problem_names_what_is_wrong():
     closed = vs[0].replace(pipes=(), reservoir=None)  # a closed spring: another structure
     with pytest.raises(InputError, match="structures"):
         Problem([vs[0], closed], "mass").core()
+
+
+def test_a_batch_simulation_takes_a_problem_and_builds_once(builds):
+    from airspring.solvers.simulate import simulate_batch
+
+    vs = air.load_config("nieto2008").variants()[:2]
+    ex = Sine(1e-3, 2.0)
+    new = simulate_batch(Problem(vs, "mass"), ex, 0.3, n_points=7)
+    assert builds[0] == 1  # before: the batch's core and one more per design
+    old = simulate_batch(vs, ex, 0.3, n_points=7, rig="mass")
+    assert all(np.array_equal(a.x, b.x) for a, b in zip(new, old))

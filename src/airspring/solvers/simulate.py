@@ -21,8 +21,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import InputError, SimulationError
-from ..model.core import Model, group_by_structure
-from ..model.problem import as_problem
+from ..model.core import Model
+from ..model.problem import Problem, as_problem
 from ..model.suspension import Suspension
 from ..model.validity import flow_numbers, regime as flow_regime, validity_notes, warn as warn_validity
 from ..signals.excitation import Excitation
@@ -521,14 +521,14 @@ def simulate(suspension: Suspension, excitation: Excitation, duration: float, *,
     return make_result(model, excitation, t, U, nfev, warn=warn, steps=steps)
 
 
-def simulate_batch(suspensions: list[Suspension], excitations, duration: float, *, rig: str = "mass",
+def simulate_batch(suspensions: "list[Suspension] | Problem", excitations, duration: float, *, rig: str = "mass",
                    t_eval=None, n_points: int = 2001, options: SolverOptions = SolverOptions(),
                    warn: bool = True) -> list[SimulationResult]:
     """Simulate several designs (and/or excitations) together, each from its static equilibrium.
 
     Parameters
     ----------
-    suspensions : list of Suspension
+    suspensions : list of Suspension, or Problem (its rig and built models used)
         Single-pipe suspensions or closed springs (designs of one structure share a solver call).
     excitations : Excitation or list of Excitation
         One for all, or one per suspension.
@@ -547,23 +547,22 @@ def simulate_batch(suspensions: list[Suspension], excitations, duration: float, 
         In the order of ``suspensions``; the same as :func:`simulate` gives for each, to the
         solver's tolerance.
     """
-    B = len(suspensions)
+    problem = as_problem(suspensions, rig)
+    suspensions, B = problem.suspensions, len(problem)
     if B == 0:
         return []
-    if isinstance(excitations, Excitation):
-        excitations = [excitations] * B
-    excitations = list(excitations)
+    excitations = [excitations] * B if isinstance(excitations, Excitation) else list(excitations)
     if len(excitations) != B:
         raise InputError(f"{len(excitations)} excitations for {B} suspensions: give one, or one each")
     duration = _check_duration(duration)
     t_eval = np.linspace(0.0, duration, int(n_points)) if t_eval is None else np.asarray(t_eval, float)
     results: list[SimulationResult | None] = [None] * B
     found = []
-    for idx in group_by_structure(suspensions, rig):
-        core = Model([suspensions[i] for i in idx], rig)
+    for idx in problem.groups():
+        core = problem.core(idx)
         if engine_for(core, options, t_eval) == "compiled":  # one design at a time, each with its steps
             for i in idx:
-                model = NonlinearModel(suspensions[i], rig)
+                model = NonlinearModel(problem.select([i]))
                 t, U, nfev, steps, _ = integrate(model, excitations[i], (0.0, duration), model.equilibrium(),
                                                  options=options, t_eval=t_eval)
                 results[i] = make_result(model, excitations[i], t, U, nfev, warn=False, steps=steps)
@@ -572,7 +571,7 @@ def simulate_batch(suspensions: list[Suspension], excitations, duration: float, 
         t, U, nfev, (st, su), _ = march(core, [excitations[i] for i in idx], (0.0, duration), core.equilibrium(),
                                         options=options, t_eval=t_eval)
         for k, i in enumerate(idx):
-            model = NonlinearModel(suspensions[i], rig)
+            model = NonlinearModel(problem.select([i]))
             results[i] = make_result(model, excitations[i], t, U[k], nfev // len(idx), warn=False,
                                      steps=(st, su[k]))
             found += results[i].validity
