@@ -21,7 +21,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import InputError, SimulationError
-from ..model.core import Model, group_by_structure
+from ..model.core import Model
+from ..model.problem import Problem, as_problem
 from ..model.suspension import Suspension
 from ..model.validity import flow_numbers, regime as flow_regime, validity_notes, warn as warn_validity
 from ..signals.excitation import Excitation
@@ -109,17 +110,16 @@ class NonlinearModel:
 
     Parameters
     ----------
-    suspension : Suspension
-        A single pipe or a closed spring.
-    rig : {"mass", "stiffness"}
+    suspension : Suspension, Problem or Model
+        A single pipe or a closed spring (a problem or built core of one design: its rig is used).
+    rig : {"mass", "stiffness", "quarter"} or Rig subclass
     """
 
-    def __init__(self, suspension: Suspension, rig: str = "mass") -> None:
-        self.core = Model([suspension], rig)
-        self.suspension = suspension
+    def __init__(self, suspension, rig: str = "mass") -> None:
+        self.suspension, self.core = as_problem(suspension, rig).single()
         self.rig = self.core.rig.name
-        self.spring = suspension.spring
-        self.closed = suspension.is_closed
+        self.spring = self.suspension.spring
+        self.closed = self.suspension.is_closed
         self.state_names = list(self.core.state_names)
 
     def equilibrium(self) -> np.ndarray:
@@ -493,13 +493,13 @@ def simulate(suspension: Suspension, excitation: Excitation, duration: float, *,
 
     Parameters
     ----------
-    suspension : Suspension
-        A single-pipe suspension or closed spring.
+    suspension : Suspension, Problem or Model
+        A single-pipe suspension or closed spring (or a problem or built core of one: its rig used).
     excitation : Excitation
         Base displacement y(t) [m] (mass rig) or height change z(t) - z0 [m] (stiffness rig).
     duration : float
         Simulated time [s], from t = 0.
-    rig : {"mass", "stiffness"}
+    rig : {"mass", "stiffness", "quarter"} or Rig subclass
     t_eval : array_like, optional
         Output times [s]; default ``n_points`` uniform points.
     initial_state : array_like, optional
@@ -521,20 +521,20 @@ def simulate(suspension: Suspension, excitation: Excitation, duration: float, *,
     return make_result(model, excitation, t, U, nfev, warn=warn, steps=steps)
 
 
-def simulate_batch(suspensions: list[Suspension], excitations, duration: float, *, rig: str = "mass",
+def simulate_batch(suspensions: "list[Suspension] | Problem", excitations, duration: float, *, rig: str = "mass",
                    t_eval=None, n_points: int = 2001, options: SolverOptions = SolverOptions(),
                    warn: bool = True) -> list[SimulationResult]:
     """Simulate several designs (and/or excitations) together, each from its static equilibrium.
 
     Parameters
     ----------
-    suspensions : list of Suspension
+    suspensions : list of Suspension, or Problem (its rig and built models used)
         Single-pipe suspensions or closed springs (designs of one structure share a solver call).
     excitations : Excitation or list of Excitation
         One for all, or one per suspension.
     duration : float
         [s].
-    rig : {"mass", "stiffness"}
+    rig : {"mass", "stiffness", "quarter"} or Rig subclass
     t_eval : array_like, optional
         Output times [s] (default ``n_points`` uniform points).
     options : SolverOptions
@@ -547,23 +547,22 @@ def simulate_batch(suspensions: list[Suspension], excitations, duration: float, 
         In the order of ``suspensions``; the same as :func:`simulate` gives for each, to the
         solver's tolerance.
     """
-    B = len(suspensions)
+    problem = as_problem(suspensions, rig)
+    suspensions, B = problem.suspensions, len(problem)
     if B == 0:
         return []
-    if isinstance(excitations, Excitation):
-        excitations = [excitations] * B
-    excitations = list(excitations)
+    excitations = [excitations] * B if isinstance(excitations, Excitation) else list(excitations)
     if len(excitations) != B:
         raise InputError(f"{len(excitations)} excitations for {B} suspensions: give one, or one each")
     duration = _check_duration(duration)
     t_eval = np.linspace(0.0, duration, int(n_points)) if t_eval is None else np.asarray(t_eval, float)
     results: list[SimulationResult | None] = [None] * B
     found = []
-    for idx in group_by_structure(suspensions, rig):
-        core = Model([suspensions[i] for i in idx], rig)
+    for idx in problem.groups():
+        core = problem.core(idx)
         if engine_for(core, options, t_eval) == "compiled":  # one design at a time, each with its steps
             for i in idx:
-                model = NonlinearModel(suspensions[i], rig)
+                model = NonlinearModel(problem.select([i]))
                 t, U, nfev, steps, _ = integrate(model, excitations[i], (0.0, duration), model.equilibrium(),
                                                  options=options, t_eval=t_eval)
                 results[i] = make_result(model, excitations[i], t, U, nfev, warn=False, steps=steps)
@@ -572,7 +571,7 @@ def simulate_batch(suspensions: list[Suspension], excitations, duration: float, 
         t, U, nfev, (st, su), _ = march(core, [excitations[i] for i in idx], (0.0, duration), core.equilibrium(),
                                         options=options, t_eval=t_eval)
         for k, i in enumerate(idx):
-            model = NonlinearModel(suspensions[i], rig)
+            model = NonlinearModel(problem.select([i]))
             results[i] = make_result(model, excitations[i], t, U[k], nfev // len(idx), warn=False,
                                      steps=(st, su[k]))
             found += results[i].validity
