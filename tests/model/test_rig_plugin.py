@@ -17,7 +17,7 @@ SRC = Path(air.__file__).resolve().parent
 
 #: Modules being rewritten by the linear-layer work (issue 19 item 3): their rig branches go with
 #: it. Remove each from here when that work lands.
-KNOWN = {"model/linear.py", "model/linear_general.py", "model/linear_quarter_car.py", "model/linearize.py"}
+KNOWN: set[str] = set()  # none left (the linear layer branched on names until issue 19 item 3 landed)
 
 #: A comparison of a rig (its name, a record's or result's rig) with a string, or a membership test
 #: of it in a literal tuple/list/set (a ``for ... in`` loop is not one).

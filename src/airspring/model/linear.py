@@ -19,6 +19,7 @@ from ..errors import InputError
 from .closed_forms import (characteristic_coefficients, dynamic_stiffness, epsilon, stiffness_ratio, stiffness_terms,
                            transition_frequency, transmissibility, transmissibility_at_transition,
                            transmissibility_dimensionless)
+from .rigs import rig_class
 from .linearize import LinearSystem, linearize, mode_damping_ratio, mode_frequency, order_poles, signal_rows
 from .suspension import Suspension
 
@@ -177,6 +178,18 @@ def negative_stiffness(K: float, form: str, K_AS: float, gauge_pressure: float, 
 
 
 # --- the model of one suspension -----------------------------------------------------------
+
+def _closed_form_rig(rig) -> bool:
+    """Whether ``rig`` is the mass rig (True) or the stiffness rig (False): the two rigs the closed
+    forms' state spaces have (a rig that drives the height is the stiffness rig's; one that needs
+    a mass and has no further outputs the mass rig's)."""
+    R = rig_class(rig)
+    if R.drives_height:
+        return False
+    if R.requires_mass and not R.extra_outputs:
+        return True
+    raise InputError(f"rig = {R.name!r}: the closed forms' state space is the mass or the stiffness rig's")
+
 @dataclass(frozen=True)
 class LinearModel:
     """The paper's linear quantities of one single-pipe suspension (or closed spring) at its static
@@ -409,20 +422,18 @@ class LinearModel:
         """The :class:`~airspring.model.linearize.LinearSystem` on ``rig``: the core's
         linearization (general model) or the closed forms' :meth:`state_space` (states named
         ``x, v, pr`` on the mass rig, ``pr`` on the stiffness rig)."""
+        mass = _closed_form_rig(rig)
         if not self.is_closed_form:
-            if rig == "mass":
+            if mass:
                 self._need_mass("the mass-rig state space")
                 return self.mass_system
-            if rig == "stiffness":
-                return self.stiffness_system
-            raise InputError(f"rig = {rig!r}: must be 'mass' or 'stiffness'")
+            return self.stiffness_system
         A, B, C, D = self.state_space(rig)
-        names = {"mass": ("x", "v") if self.closed else ("x", "v", "pr"),
-                 "stiffness": () if self.closed else ("pr",)}[rig]
-        return LinearSystem(name=self.name, rig=rig, A=A, B=B, C=C, D=D, state_names=names,
+        names = (("x", "v") if self.closed else ("x", "v", "pr")) if mass else (() if self.closed else ("pr",))
+        return LinearSystem(name=self.name, rig=rig_class(rig).name, A=A, B=B, C=C, D=D, state_names=names,
                             basis=np.eye(len(names)), scales=np.ones(len(names)),
-                            input="y [m]" if rig == "mass" else "z - z0 [m]",
-                            output="x [m]" if rig == "mass" else "-F [N]")
+                            input="y [m]" if mass else "z - z0 [m]",
+                            output="x [m]" if mass else "-F [N]")
 
     def state_space(self, rig: str = "mass"):
         """State-space matrices (A, B, C, D).
@@ -442,7 +453,7 @@ class LinearModel:
             return s.A, s.B, s.C, s.D
         A_s, Vs, Vr = self.area, self.volume, self.reservoir_volume
         a = self.W * self.K_VS / self.K_VSR if not self.closed else 0.0
-        if rig == "mass":
+        if _closed_form_rig(rig):
             M = self._need_mass("the mass-rig state space")
             if self.closed:
                 A = np.array([[0.0, 1.0], [-self.K_S / M, 0.0]])
@@ -456,13 +467,12 @@ class LinearModel:
             B = np.array([[0.0], [self.K_S / M], [g]])
             C = np.array([[1.0, 0.0, 0.0]])
             return A, B, C, np.zeros((1, 1))
-        if rig == "stiffness":
-            if self.closed:
-                return np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0)), np.array([[self.K_S]])
-            g = self.W * self.K_VS / A_s
-            return (np.array([[-a]]), np.array([[-g]]), np.array([[A_s * Vr / Vs]]),
-                    np.array([[self.K_S]]))
-        raise InputError(f"rig = {rig!r}: must be 'mass' or 'stiffness'")
+        # the stiffness rig (_closed_form_rig raised for any other)
+        if self.closed:
+            return np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0)), np.array([[self.K_S]])
+        g = self.W * self.K_VS / A_s
+        return (np.array([[-a]]), np.array([[-g]]), np.array([[A_s * Vr / Vs]]),
+                np.array([[self.K_S]]))
 
     def to_lti(self, rig: str = "mass"):
         """The model as a :class:`scipy.signal.StateSpace` system (see :meth:`state_space`)."""

@@ -29,6 +29,7 @@ import numpy as np
 
 from ..errors import InputError
 from .core import Model
+from .rigs import rig_class
 from .suspension import Suspension
 
 __all__ = ["LinearSystem", "linearize", "damp", "order_poles", "QUARTER_CAR_OUTPUTS", "signal_rows", "MODE_STATES", "participation_weights", "mode_pole", "mode_frequency",
@@ -358,8 +359,7 @@ def linearize(suspension: Suspension, rig: str = "mass") -> LinearSystem:
     LinearSystem
         The one linear system type, for every rig.
     """
-    if rig == "stiffness" and suspension.mass is not None:
-        suspension = suspension.without_mass()
+    suspension = rig_class(rig).on_rig(suspension)  # no mass on a rig that needs none
     core = Model([suspension], rig)
     u0 = core.equilibrium()
     ev = core.evaluate(u0, np.zeros(1), jacobian=True)
@@ -368,13 +368,13 @@ def linearize(suspension: Suspension, rig: str = "mass") -> LinearSystem:
     Bv = (ev.input_jacobian[0] / s)[:, None]
     B1 = None if ev.input_rate_jacobian is None else (ev.input_rate_jacobian[0] / s)[:, None]
     names = ()
-    if core.rig.primary_output == "x":
+    if not core.rig.drives_height:  # the body x is the output (a driven height: the force)
         C = np.zeros((1, core.n))
         C[0, core.layout.index("x")] = s[core.layout.index("x")]
         D = np.zeros((1, 1))
         output = "x [m]"
         D1 = 0.0
-        if core.rig.name == "quarter":
+        if core.rig.extra_outputs:
             C, D, D1, names = _quarter_outputs(suspension, core.state_names, s, A, Bv, B1, C)
     else:
         g = ev.force_gradient[0]
@@ -400,7 +400,7 @@ def linearize(suspension: Suspension, rig: str = "mass") -> LinearSystem:
         raise InputError(f"pipe {suspension.name!r}: the linearization is not finite at the static state")
     return LinearSystem(name=suspension.name, rig=core.rig.name, A=Q.T @ A @ Q, B=Q.T @ Bv, C=C @ Q, D=D,
                         state_names=core.state_names, basis=Q, scales=s,
-                        input="z - z0 [m]" if core.rig.name == "stiffness" else "y [m]", output=output,
+                        input="z - z0 [m]" if core.rig.drives_height else "y [m]", output=output,
                         B1=None if B1 is None else Q.T @ B1, D1=D1, outputs=names)
 
 
@@ -412,7 +412,7 @@ def signal_rows(suspension: Suspension, system: LinearSystem, names) -> tuple[np
     :meth:`airspring.model.core.Model.evaluate` in the scaled coordinates (step 1e-6 of a state's
     typical magnitude: error ~1e-10 relative).
     """
-    core = Model([suspension if system.rig in ("mass", "quarter") else suspension.without_mass()], system.rig)
+    core = Model([rig_class(system.rig).on_rig(suspension)], system.rig)
     u0 = core.equilibrium()[0]
     S = system.scales * system.basis.T  # (n_w, n): row k is the state direction of w_k
     h = 1e-6
