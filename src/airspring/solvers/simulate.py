@@ -581,6 +581,23 @@ def simulate_batch(suspensions: list[Suspension], excitations, duration: float, 
     return results
 
 
+def step_numbers(model: NonlinearModel, t, U, excitation: Excitation):
+    """``(z, reynolds, mach)`` at the solver's steps ``t`` (states U (n, n_t)): what
+    :func:`~airspring.model.validity.validity_notes` checks there. The spring height from the
+    rig alone (:meth:`Model.height <airspring.model.core.Model.height>`, the same floats as the
+    outputs' ``z``); the Reynolds and Mach numbers (from the full :meth:`NonlinearModel.outputs`)
+    only where the pipe's diameter makes them known (:func:`~airspring.model.validity.flow_numbers`),
+    else None."""
+    t = np.asarray(t, float)
+    U = np.asarray(U, float)
+    none = np.zeros(0)
+    if flow_numbers(model.suspension, none, none, none)[0] is not None:
+        o = model.outputs(t, U, excitation)
+        return o["z"], o["reynolds"], o["mach"]
+    e = np.zeros(t.size) if model.rig == "quarter" else np.asarray(excitation(t), float)  # (z = z0 + x - x_w)
+    return np.asarray(model.core.height(U.T, e), float), None, None
+
+
 def make_result(model: NonlinearModel, excitation: Excitation, t, U, nfev, *, warn=True,
                 steps=None, name: str | None = None, at: str = "") -> SimulationResult:
     """Wrap states into a :class:`SimulationResult` and check validity, at the output times and,
@@ -593,10 +610,10 @@ def make_result(model: NonlinearModel, excitation: Excitation, t, U, nfev, *, wa
                            state_names=list(model.state_names), **out)
     z, re, ma, tt = res.z, res.reynolds, res.mach, t
     if steps is not None and steps[0].size:
-        o2 = model.outputs(steps[0], steps[1], excitation)
-        z, tt = np.concatenate([z, o2["z"]]), np.concatenate([t, steps[0]])
+        z2, re2, ma2 = step_numbers(model, steps[0], steps[1], excitation)
+        z, tt = np.concatenate([z, z2]), np.concatenate([t, steps[0]])
         if re is not None:
-            re, ma = np.concatenate([re, o2["reynolds"]]), np.concatenate([ma, o2["mach"]])
+            re, ma = np.concatenate([re, re2]), np.concatenate([ma, ma2])
     res.regime = flow_regime(model.suspension, res.mass_flow, res.ps, res.pr, name=res.name)
     res.validity = validity_notes(res.name, model.spring, z, re, ma, t=tt, at=at, regime=res.regime,
                                   gamma=model.suspension.gas.gamma,
