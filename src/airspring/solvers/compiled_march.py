@@ -351,11 +351,11 @@ def _callbacks_source(module):
 
 
 class _Cvode:
-    """One CVODE instance (BDF, dense direct solver, exact Jacobian, the stroke-limit root) over
-    the cfunc callbacks ``cb``, for states of size n; ``W`` is the user-data buffer
-    (:mod:`.cvode_callbacks`). Free it with :meth:`close` (also on error)."""
+    """One CVODE instance (BDF, dense direct solver, exact Jacobian, with ``roots`` the
+    stroke-limit root) over the cfunc callbacks ``cb``, for states of size n; ``W`` is the
+    user-data buffer (:func:`user_data`). Free it with :meth:`close` (also on error)."""
 
-    def __init__(self, lib, cb, n, W, t0, rtol, atol):
+    def __init__(self, lib, cb, n, W, t0, rtol, atol, roots=True):
         import ctypes
         from ctypes import byref, c_double, c_long, c_void_p
 
@@ -382,7 +382,8 @@ class _Cvode:
             self.LS = self._new(lib.SUNLinSol_Dense(self.y, self.A, self.ctx), "SUNLinSol_Dense")
             self._ok(lib.CVodeSetLinearSolver(self.mem, self.LS, self.A), "CVodeSetLinearSolver")
             self._ok(lib.CVodeSetJacFn(self.mem, cb.jac.address), "CVodeSetJacFn")
-            self._ok(lib.CVodeRootInit(self.mem, 1, cb.root.address), "CVodeRootInit")
+            if roots:  # the stroke-limit root (and the step record)
+                self._ok(lib.CVodeRootInit(self.mem, 1, cb.root.address), "CVodeRootInit")
         except BaseException:
             self.close()
             raise
@@ -459,23 +460,31 @@ def _flag_message(flag: int) -> str:
     return f"{text} (CVODE {name}, {flag})" if text else f"CVODE {name} ({flag})"
 
 
+def user_data(cb, n, P, X, lo, hi, cap=0):
+    """``(W, Xw, rec)``: the callbacks' user-data buffer (:mod:`.cvode_callbacks`) for states of
+    size n, parameters P, room for the packed excitation X (None: an input constant per segment,
+    5 slots), the height range ``(lo, hi)`` [m] and ``cap`` rows of step record (0: none); ``Xw``
+    is its excitation's slice (set per segment), ``rec`` the record's rows (None without)."""
+    HEADER = cb.HEADER
+    nX = max(5, 0 if X is None else X.size)
+    oX = HEADER
+    oP = oX + nX
+    oS = oP + P.size
+    oR = oS + n * (n + 2) + n
+    W = np.zeros(oR + cap * (n + 1))
+    W[:HEADER] = [n, oX, oP, P.size, oS, lo, hi, 1.0 if cap else 0.0, oR, cap, 0.0, nX]
+    W[oP:oP + P.size] = P
+    return W, W[oX:oX + nX], (W[oR:].reshape(cap, n + 1) if cap else None)
+
+
 def _design_c(lib, cm, X, constant, e_of, bps, t_eval, y, *, lo, hi, rtol, atol, max_step, record,
               outside, failed):
     """One design on the C-level engine: ``(t, U (n, T), y_end, nfev, (step_t, step_U))``."""
     n, P = cm.n, cm.P
     cb = callbacks(cm.module)
     HEADER = cb.HEADER
-    nX = max(5, 0 if X is None else X.size)
     cap = 4 * RECORD_SPARE if record else 0
-    oX = HEADER
-    oP = oX + nX
-    oS = oP + P.size
-    oR = oS + n * (n + 2) + n
-    W = np.zeros(oR + cap * (n + 1))
-    W[:HEADER] = [n, oX, oP, P.size, oS, lo, hi, 1.0 if record else 0.0, oR, cap, 0.0, nX]
-    W[oP:oP + P.size] = P
-    Xw = W[oX:oX + nX]
-    rec = W[oR:].reshape(cap, n + 1) if record else None
+    W, Xw, rec = user_data(cb, n, P, X, lo, hi, cap)
     step_parts = []
 
     def flush():

@@ -1,0 +1,78 @@
+"""The switching run on the C-level CVODE path (``_switch_c`` in solvers/switching.py): the same
+CVODE calls as through scikit-sundae's Python callbacks, so the same numbers."""
+
+from __future__ import annotations
+
+import warnings
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import airspring.solvers.compiled_march as cmarch
+import airspring.solvers.switching as sw
+from airspring.control.controllers import FixedValve, KnownFrequency
+from airspring.errors import SimulationError
+from airspring.io.config import load_config
+from airspring.signals.excitation import Chirp, SteppedSine, Step
+from airspring.solvers.simulate import SolverOptions
+
+QUARTER = Path(__file__).parents[2] / "examples" / "quarter_car.toml"
+
+
+def _runs(s, ex, T, make_ctrl, monkeypatch, **kw):
+    """``(C level, scikit-sundae)`` results of one switching run, and how often ``_switch_c`` ran."""
+    seen = []
+    c = sw._switch_c
+
+    def spy(*a, **k):
+        seen.append(1)
+        return c(*a, **k)
+
+    monkeypatch.setattr(sw, "_switch_c", spy)
+    out = []
+    for level in (True, False):
+        monkeypatch.setattr(cmarch, "C_LEVEL", level)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            out.append(sw.simulate_switching(s, ex, T, make_ctrl(), options=SolverOptions(rtol=1e-8), **kw))
+    return out[0], out[1], len(seen)
+
+
+@pytest.mark.parametrize("ex", [Chirp(5e-3, 1.0, 5.0, 3.0), SteppedSine(5e-3, (1.5, 2.0, 3.5), 1.0)],
+                         ids=["chirp", "stepped"])
+def test_c_switching_equals_the_python_callback_path(ex, monkeypatch):
+    """The known-frequency rule through the transition (one switch; the stepped sine restarts at
+    every dwell): states, valve, switch times, nfev and notes identical on both paths."""
+    s = load_config("nieto2008")
+    below, above = sw.strategy_pipes(s)
+    a, b, c_runs = _runs(s, ex, 3.0, lambda: KnownFrequency(2.6, below, above, hysteresis=0.0, min_dwell=0.0),
+                         monkeypatch)
+    assert c_runs == 1
+    assert a.switches == b.switches == 1 and a.switch_times == b.switch_times
+    assert np.array_equal(a.result.states, b.result.states)
+    assert np.array_equal(a.valve, b.valve)
+    assert a.result.nfev == b.result.nfev
+    assert a.result.validity == b.result.validity
+
+
+def test_c_switching_with_an_ideal_step_and_the_quarter_car(monkeypatch):
+    """An ideal step (no packed form: the input packed constant per segment) on the mass rig, and
+    a stepped sine on the quarter car: the C path, the same numbers."""
+    s = load_config("nieto2008")
+    a, b, c_runs = _runs(s, Step(0.005, time=0.5), 1.0, lambda: FixedValve(s.pipes[0].name), monkeypatch)
+    assert c_runs == 1 and np.array_equal(a.result.states, b.result.states) and a.result.nfev == b.result.nfev
+    qc = load_config(QUARTER)
+    below, above = sw.strategy_pipes(qc)
+    a, b, c_runs = _runs(qc, SteppedSine(5e-3, (1.0, 3.0), 0.5), 1.0,
+                         lambda: KnownFrequency(2.0, below, above, hysteresis=0.0, min_dwell=0.0), monkeypatch)
+    assert c_runs == 1 and a.switches == 1
+    assert np.array_equal(a.result.states, b.result.states) and np.array_equal(a.valve, b.valve)
+
+
+def test_c_switching_out_of_the_stroke_says_so():
+    """A 60 mm chirp past the stroke: the same error as before, from the C path."""
+    s = load_config("nieto2008")
+    below, above = sw.strategy_pipes(s)
+    with pytest.raises(SimulationError, match=r"left the physical range"):
+        sw.simulate_switching(s, Chirp(0.06, 1.0, 4.0, 3.0), 3.0, KnownFrequency(2.6, below, above), warn=False)
