@@ -36,6 +36,12 @@ Cases (issue "Fast periodic steady states"):
    (``benchmarks/case9_compiled.py``, run as case 9).
 10. the step-record fit and a 50-design sweep with a step objective on Dask, each against the code
    before issue 18 in a subprocess (``benchmarks/case10_fit_sweep.py``, run as case 10).
+9c. the C-level CVODE path (issue 18): the 20 s road run of ``examples/quarter_car.toml`` and the bus
+   spring's step on it, against main's scikit-sundae path, the scipy engine and the code before
+   issue 18 (/work/base) in a subprocess, wall and CPU time; the cost per step against hand-written
+   C-level CVODE (``benchmarks/case9c_cvode.py``, run as case 9c: ``--cases 9c``).
+11. a level run, the strategy's runs and a step response against the code before issue 18, each
+   job in a subprocess (``benchmarks/case11_level_strategy.py``, run as case 11).
 
 The baseline of cases 1 and 2 is what one would write by hand with SciPy: for each pipe and
 frequency one ``solve_ivp`` (Radau, rtol 1e-8, the model's analytic Jacobian) from static
@@ -75,6 +81,7 @@ sys.path.insert(0, str(HERE))
 import startup  # noqa: E402  (benchmarks/startup.py, case 6)
 import case9_compiled  # noqa: E402  (benchmarks/case9_compiled.py, case 9)
 import case10_fit_sweep  # noqa: E402  (benchmarks/case10_fit_sweep.py, case 10)
+import case11_level_strategy  # noqa: E402  (benchmarks/case11_level_strategy.py, case 11)
 
 
 # --- the straightforward baseline ---------------------------------------------------------------
@@ -333,13 +340,13 @@ def machine():
 
 
 def report(r, quick, sizes, cases=None) -> str:
-    cases = cases or sorted(CASES)
+    cases = cases or list(CASES)
     L = ["# airspring benchmarks", "",
          f"Machine: {machine()}.", f"Run: {time.strftime('%Y-%m-%d %H:%M:%S %Z')}, `python benchmarks/bench.py"
          f"{' --quick' if quick else ''}{'' if len(cases) == len(CASES) else ' --cases ' + ','.join(map(str, cases))}`. "
          f"Times are the best of 5 (fast paths; 3 in case 7) or one run (baselines), wall clock, in one process. "
          f"Load average at the end: {_load()}.", ""]
-    for k in sorted({1 if k == 2 else k for k in cases}):  # 1 and 2 share a section
+    for k in sorted({1 if k == 2 else k for k in cases}, key=CASES.index):  # 1 and 2 share a section
         L += _SECTIONS[k](r, quick, sizes)
     return "\n".join(L)
 
@@ -437,20 +444,29 @@ def _sec8(r, quick, sizes):
 
 _SECTIONS = {1: _sec12, 3: _sec3, 4: _sec4, 5: _sec5, 6: _sec6, 7: _sec7, 8: _sec8,
              9: lambda r, q, s: case9_compiled.section(r["case9"]),
-             10: lambda r, q, s: case10_fit_sweep.section(r["case10"])}
+             10: lambda r, q, s: case10_fit_sweep.section(r["case10"]),
+             "9c": lambda r, q, s: _case9c().section(r["case9c"]),
+             11: lambda r, q, s: case11_level_strategy.section(r["case11"])}
 
 
-CASES = (1, 2, 3, 4, 5, 6, 7, 8, 9, 10)
+#: The cases, in the order they run and are reported ("9c": case9c_cvode.py).
+CASES = (1, 2, 3, 4, 5, 6, 7, 8, 9, "9c", 10, 11)
 
 
-def _cases(text: str) -> list[int]:
-    try:
-        out = sorted({int(k) for k in text.split(",") if k.strip()})
-    except ValueError:
-        out = []
-    if not out or not set(out) <= set(CASES):
-        raise argparse.ArgumentTypeError(f"--cases {text!r}: give case numbers from {CASES}, comma-separated (e.g. 1,2,7)")
-    return out
+def _case9c():
+    """benchmarks/case9c_cvode.py, imported when run (it compiles its own cfunc on import)."""
+    import case9c_cvode
+
+    return case9c_cvode
+
+
+def _cases(text: str) -> list:
+    names = {str(k): k for k in CASES}
+    given = [k.strip() for k in text.split(",") if k.strip()]
+    if not given or not set(given) <= set(names):
+        raise argparse.ArgumentTypeError(f"--cases {text!r}: give case numbers from "
+                                         f"{', '.join(map(str, CASES))}, comma-separated (e.g. 1,2,7 or 9c,11)")
+    return sorted({names[k] for k in given}, key=CASES.index)
 
 
 def main():
@@ -464,7 +480,8 @@ def main():
     run = {1: lambda: case_frequency("stiffness", args.quick), 2: lambda: case_frequency("transmissibility", args.quick),
            3: case_reproduce, 4: case_linear, 5: lambda: case_sweep(sizes), 6: startup.measure,
            7: lambda: case_richest(args.quick), 8: lambda: case_bus(args.quick), 9: case9_compiled.measure,
-           10: case10_fit_sweep.measure}
+           10: case10_fit_sweep.measure, "9c": lambda: _case9c().measure(Path("/work/base")),
+           11: case11_level_strategy.measure}
     r = {}
     for k in args.cases:
         key = f"case{k}"

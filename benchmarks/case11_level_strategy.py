@@ -44,7 +44,8 @@ JOBS = ("level", "strategy", "step")
 
 
 def _run(name: str, rtol: float | None):
-    """Run job ``name`` once: ``(seconds, result dict of lists)``; rtol None: the job's default."""
+    """Run job ``name`` once: ``(wall seconds, CPU seconds, result dict of lists)``; rtol None: the
+    job's default."""
     import airspring as air
 
     warnings.simplefilter("ignore")
@@ -54,31 +55,31 @@ def _run(name: str, rtol: float | None):
 
         car = air.load_config(QUARTER).with_pipe("cr1e-6")
         opts = None if rtol is None else SolverOptions(rtol=rtol, atol=1e-12)
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         r = level(car, 30.0, 60.0, options=opts, warn=False).runs[0]
-        dt = time.perf_counter() - t0
-        return dt, {"z": r.z.tolist(), "z0": float(car.spring.height), "relevel_time": r.relevel_time}
+        dt, cpu = time.perf_counter() - t0, time.process_time() - c0
+        return dt, cpu, {"z": r.z.tolist(), "z0": float(car.spring.height), "relevel_time": r.relevel_time}
     if name == "strategy":
         from airspring.analysis.strategy import evaluate_strategy
         from airspring.analysis.strategy.options import StrategyOptions
 
         s = air.load_config("nieto2008")
         opts = StrategyOptions() if rtol is None else StrategyOptions(rtol=rtol)
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         res = evaluate_strategy(s, "stepped", options=opts, workers=1, show_progress=False)
-        dt = time.perf_counter() - t0
+        dt, cpu = time.perf_counter() - t0, time.process_time() - c0
         keys = ("rms_transmissibility", "peak_transmissibility", "wk_rms_acceleration", "rms_rattle", "max_rattle")
-        return dt, {"runs": {r.name: {k: float(getattr(r, k)) for k in keys} | {"switches": int(r.switches)}
+        return dt, cpu, {"runs": {r.name: {k: float(getattr(r, k)) for k in keys} | {"switches": int(r.switches)}
                              for r in res.runs}}
     from airspring.analysis.step import step_response
     from airspring.solvers.simulate import SolverOptions
 
     s = air.load_config(BUS)
     opts = SolverOptions() if rtol is None else SolverOptions(rtol=rtol, atol=1e-12)
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     r = step_response(s, size=0.01, duration=20.0, options=opts)
-    dt = time.perf_counter() - t0
-    return dt, {"x": np.asarray(r.x).reshape(-1).tolist()}
+    dt, cpu = time.perf_counter() - t0, time.process_time() - c0
+    return dt, cpu, {"x": np.asarray(r.x).reshape(-1).tolist()}
 
 
 def _error(name: str, a: dict, ref: dict) -> float:
@@ -115,17 +116,27 @@ def main(argv=None) -> None:
     if a.job:
         if a.warm:
             _run(a.job, a.rtol)
-        dt, res = _run(a.job, a.rtol)
-        print(json.dumps({"time": dt, "result": res}))
+        dt, cpu, res = _run(a.job, a.rtol)
+        print(json.dumps({"time": dt, "cpu": cpu, "result": res}))
         return
+    r = measure(a.base, a.jobs.split(","))
+    for row in r["rows"]:
+        print(json.dumps(row), flush=True)
+    print(f"\nRun: {r['start']}, `python benchmarks/case11_level_strategy.py`. Load average at the end: "
+          f"{' '.join(f'{x:.2f}' for x in r['load'])}.\n")
+    print(table(r["rows"]))
+
+
+def measure(base: str = "/work/base/.venv/bin/python", jobs=JOBS) -> dict:
+    """Every job before and after (as :func:`main`), for benchmarks/bench.py: ``{"rows", "load", "start"}``."""
     start = time.strftime("%Y-%m-%d %H:%M:%S UTC", time.gmtime())
     rows = []
-    for name in a.jobs.split(","):
-        before = _subprocess(a.base, name, cwd=Path("/tmp"))
+    for name in jobs:
+        before = _subprocess(base, name, cwd=Path("/tmp"))
         after = _subprocess(sys.executable, name, warm=True)
         ref = _subprocess(sys.executable, name, rtol=1e-10, warm=False)
-        row = dict(job=name, before=before["time"], after=after["time"],
-                   err_before=_error(name, before["result"], ref["result"]),
+        row = dict(job=name, before=before["time"], after=after["time"], cpu_before=before["cpu"],
+                   cpu_after=after["cpu"], err_before=_error(name, before["result"], ref["result"]),
                    err_after=_error(name, after["result"], ref["result"]))
         if name == "strategy":
             row["switches"] = {k: (before["result"]["runs"][k]["switches"], v["switches"])
@@ -134,14 +145,27 @@ def main(argv=None) -> None:
             row["relevel"] = (before["result"]["relevel_time"], after["result"]["relevel_time"],
                               ref["result"]["relevel_time"])
         rows.append(row)
-        print(json.dumps(row), flush=True)
-    print(f"\nRun: {start}, `python benchmarks/case11_level_strategy.py`. Load average at the end: "
-          f"{' '.join(f'{x:.2f}' for x in os.getloadavg())}.\n")
-    print("| job | before [s] | after [s] | ratio | error before | error after |")
-    print("|---|---|---|---|---|---|")
+    return {"rows": rows, "load": os.getloadavg(), "start": start}
+
+
+def table(rows) -> str:
+    """The rows as a Markdown table (wall and CPU time, their ratios, the errors)."""
+    out = ["| job | before [s] | after [s] | ratio | CPU before [s] | CPU after [s] | CPU ratio | error before | "
+           "error after |", "|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
-        print(f"| {r['job']} | {r['before']:.3f} | {r['after']:.3f} | {r['before'] / r['after']:.1f}x | "
-              f"{r['err_before']:.1e} | {r['err_after']:.1e} |")
+        out.append(f"| {r['job']} | {r['before']:.3f} | {r['after']:.3f} | {r['before'] / r['after']:.1f}x | "
+                   f"{r['cpu_before']:.3f} | {r['cpu_after']:.3f} | {r['cpu_before'] / r['cpu_after']:.1f}x | "
+                   f"{r['err_before']:.1e} | {r['err_after']:.1e} |")
+    return "\n".join(out)
+
+
+def section(r: dict) -> list[str]:
+    """The case's section of benchmarks/results.md."""
+    return ["## 11: a level run, the strategy's runs and a step response against the code before issue 18", "",
+            f"Run: {r['start']}, `python benchmarks/bench.py --cases 11`. Load average at the end: "
+            f"{' '.join(f'{x:.2f}' for x in r['load'])} (2 cores, shared). Before: /work/base in a subprocess; "
+            "after: this code, each job warmed up once in its subprocess, only the computation timed.", "",
+            table(r["rows"]), ""]
 
 
 if __name__ == "__main__":
