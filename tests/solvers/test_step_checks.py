@@ -82,3 +82,16 @@ def test_step_checks_on_the_quarter_car(monkeypatch):
     b = run()
     assert a.validity == b.validity
     assert "stop" in {n.kind for n in a.validity}
+
+
+def test_step_numbers_on_the_stiffness_rig():
+    """z = z0 + e there: the excitation evaluated at the steps, equal to the outputs' z."""
+    from airspring.signals.excitation import Sine
+
+    s = suspension("nieto2008", "isothermal")
+    model = sim.NonlinearModel(s, "stiffness")
+    t = np.linspace(0.0, 0.5, 40)
+    ex = Sine(amplitude=0.02, frequency=2.0)
+    res = simulate(s, ex, 0.5, t_eval=t, rig="stiffness", options=SolverOptions(engine="scipy"), warn=False)
+    z = sim.step_numbers(model, t, res.states, ex)[0]
+    assert np.array_equal(z, _full(model, t, res.states, ex)[0]) and np.ptp(z) > 0.03

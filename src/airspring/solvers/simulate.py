@@ -584,8 +584,8 @@ def simulate_batch(suspensions: list[Suspension], excitations, duration: float, 
 def step_numbers(model: NonlinearModel, t, U, excitation: Excitation):
     """``(z, reynolds, mach)`` at the solver's steps ``t`` (states U (n, n_t)): what
     :func:`~airspring.model.validity.validity_notes` checks there. The spring height from the
-    rig alone (:meth:`Model.height <airspring.model.core.Model.height>`, the same floats as the
-    outputs' ``z``); the Reynolds and Mach numbers (from the full :meth:`NonlinearModel.outputs`)
+    rig alone (its :meth:`~airspring.model.rigs.Rig.height`, the same floats as the outputs' ``z``;
+    the excitation evaluated only where the height depends on it); the Reynolds and Mach numbers (from the full :meth:`NonlinearModel.outputs`)
     only where the pipe's diameter makes them known (:func:`~airspring.model.validity.flow_numbers`),
     else None."""
     t = np.asarray(t, float)
@@ -594,8 +594,12 @@ def step_numbers(model: NonlinearModel, t, U, excitation: Excitation):
     if flow_numbers(model.suspension, none, none, none)[0] is not None:
         o = model.outputs(t, U, excitation)
         return o["z"], o["reynolds"], o["mach"]
-    e = np.zeros(t.size) if model.rig == "quarter" else np.asarray(excitation(t), float)  # (z = z0 + x - x_w)
-    return np.asarray(model.core.height(U.T, e), float), None, None
+    core = model.core
+    ur = [U[j] for j in range(core.layout.rig.start, core.layout.rig.stop)]
+    z, _, dz_de = core.rig.height(ur, np.zeros(t.size))
+    if np.any(np.asarray(dz_de) != 0.0):  # the height depends on the input (not on the quarter car)
+        z = core.rig.height(ur, np.asarray(excitation(t), float))[0]
+    return np.broadcast_to(np.asarray(z, float), t.shape).copy(), None, None
 
 
 def make_result(model: NonlinearModel, excitation: Excitation, t, U, nfev, *, warn=True,
