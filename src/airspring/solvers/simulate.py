@@ -584,10 +584,10 @@ def simulate_batch(suspensions: list[Suspension], excitations, duration: float, 
 def step_numbers(model: NonlinearModel, t, U, excitation: Excitation):
     """``(z, reynolds, mach)`` at the solver's steps ``t`` (states U (n, n_t)): what
     :func:`~airspring.model.validity.validity_notes` checks there. The spring height from the
-    rig alone (its :meth:`~airspring.model.rigs.Rig.height`, the same floats as the outputs' ``z``;
-    the excitation evaluated only where the height depends on it); the Reynolds and Mach numbers (from the full :meth:`NonlinearModel.outputs`)
-    only where the pipe's diameter makes them known (:func:`~airspring.model.validity.flow_numbers`),
-    else None."""
+    rig alone (its :meth:`~airspring.model.rigs.Rig.height`, the same floats as the outputs'
+    ``z``; the excitation evaluated only where the height depends on it); the Reynolds and Mach
+    numbers (from the full :meth:`NonlinearModel.outputs`) only where the pipe's diameter makes
+    them known (:func:`~airspring.model.validity.flow_numbers`), else None."""
     t = np.asarray(t, float)
     U = np.asarray(U, float)
     none = np.zeros(0)
