@@ -1,4 +1,4 @@
-"""The switching run on the C-level CVODE path (``_switch_c`` in solvers/switching.py): the same
+"""The switching run on the C-level CVODE path (``switch_c`` in solvers/switching_c.py): the same
 CVODE calls as through scikit-sundae's Python callbacks, so the same numbers."""
 
 from __future__ import annotations
@@ -11,6 +11,7 @@ import pytest
 
 import airspring.solvers.compiled_march as cmarch
 import airspring.solvers.switching as sw
+import airspring.solvers.switching_c as swc
 from airspring.control.controllers import FixedValve, KnownFrequency
 from airspring.errors import SimulationError
 from airspring.io.config import load_config
@@ -21,15 +22,15 @@ QUARTER = Path(__file__).parents[2] / "examples" / "quarter_car.toml"
 
 
 def _runs(s, ex, T, make_ctrl, monkeypatch, **kw):
-    """``(C level, scikit-sundae)`` results of one switching run, and how often ``_switch_c`` ran."""
+    """``(C level, scikit-sundae)`` results of one switching run, and how often ``switch_c`` ran."""
     seen = []
-    c = sw._switch_c
+    c = swc.switch_c
 
     def spy(*a, **k):
         seen.append(1)
         return c(*a, **k)
 
-    monkeypatch.setattr(sw, "_switch_c", spy)
+    monkeypatch.setattr(swc, "switch_c", spy)
     out = []
     for level in (True, False):
         monkeypatch.setattr(cmarch, "C_LEVEL", level)

@@ -1,7 +1,7 @@
 """The engines that integrate the nonlinear model: time marching of one or many designs
-(:mod:`.simulate`, on scipy's integrators or the compiled engine of :mod:`.compiled_march`, which
+(:mod:`.simulate`, its result in :mod:`.simulation_result`, on scipy's integrators or the compiled engine of :mod:`.compiled_march`, which
 drives SUNDIALS CVODE at C level through :mod:`.sundials` with the numba callbacks generated from
 :mod:`.cvode_callbacks`), the periodic steady state by marching or harmonic balance
 (:mod:`.steady`, :mod:`.harmonic` with its collocation problem in :mod:`.collocation`, its
 Newton-Krylov solves in :mod:`.krylov` and the levelling valve's dead-band check in
-:mod:`.dead_band`) and the switching-valve suspension driven by a controller (:mod:`.switching`)."""
+:mod:`.dead_band`) and the switching-valve suspension driven by a controller (:mod:`.switching`, on the C-level engine in :mod:`.switching_c`)."""

@@ -349,7 +349,7 @@ def _callbacks_source(module):
     return f"airspring_cvode_{h.hexdigest()[:16]}", text
 
 
-class _Cvode:
+class Cvode:
     """One CVODE instance (BDF, dense direct solver, exact Jacobian, with ``roots`` the
     stroke-limit root) over the cfunc callbacks ``cb``, for states of size n; ``W`` is the
     user-data buffer (:func:`user_data`). Free it with :meth:`close` (also on error)."""
@@ -446,7 +446,7 @@ def ctypes_ptr(address):
     return ctypes.cast(address, ctypes.POINTER(ctypes.c_double))
 
 
-def _flag_message(flag: int) -> str:
+def flag_message(flag: int) -> str:
     from .sundials import FLAG_NAMES
 
     name = FLAG_NAMES.get(flag, f"flag {flag}")
@@ -495,7 +495,7 @@ def _design_c(lib, cm, X, constant, e_of, bps, t_eval, y, *, lo, hi, rtol, atol,
     t1 = bps[-1]
     ts, Us = [], []
     nfev = 0
-    solver = _Cvode(lib, cb, n, W, bps[0], rtol, atol)
+    solver = Cvode(lib, cb, n, W, bps[0], rtol, atol)
     try:
         for a, b in zip(bps[:-1], bps[1:]):
             if b <= a:
@@ -542,10 +542,10 @@ def _design_c(lib, cm, X, constant, e_of, bps, t_eval, y, *, lo, hi, rtol, atol,
                         ye = solver.yv.copy()
                         raise outside(cm.module.height_at(tt, ye, Xw, P), tt)
                     if flag < 0:
-                        raise failed(f"t = {tt:.6g} s", _flag_message(flag))
+                        raise failed(f"t = {tt:.6g} s", flag_message(flag))
                     if one_step:
                         if m > MAX_STEPS:
-                            raise failed(f"t = {tt:.6g} s", _flag_message(-1))
+                            raise failed(f"t = {tt:.6g} s", flag_message(-1))
                         T.append(tt)
                         Y.append(solver.yv.copy())
                         m += 1

@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import math
 import numbers
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -26,6 +26,7 @@ from ..model.problem import Problem, as_problem
 from ..model.suspension import Suspension
 from ..model.validity import flow_numbers, regime as flow_regime, validity_notes, warn as warn_validity
 from ..signals.excitation import Excitation
+from .simulation_result import SimulationResult
 
 __all__ = ["NonlinearModel", "SimulationResult", "simulate", "simulate_batch", "SolverOptions", "integrate",
            "march", "make_result", "engine_for", "ENGINES"]
@@ -167,137 +168,6 @@ def _signals(core: Model, suspension: Suspension, U, e, edot=None) -> dict:
     out.update(reynolds=re, mach=ma, ts=sig.get("ts"), tr=sig.get("tr"))
     out["signals"] = {k: sig[k] for k in EXTRA_SIGNALS if k in sig}
     return out
-
-
-@dataclass
-class SimulationResult:
-    """A time history of the nonlinear model.
-
-    Attributes
-    ----------
-    t : ndarray
-        Time [s].
-    x, v : ndarray or None
-        Absolute displacement [m] and velocity [m/s] of the mass (mass rig only).
-    y : ndarray or None
-        Base displacement [m] (mass rig).
-    z : ndarray
-        Spring height [m].
-    ps, pr : ndarray
-        Absolute pressures in spring and reservoir [Pa] (pr NaN for a closed spring).
-    force : ndarray
-        The spring unit's force on its ends [N]: the air spring's ``(P_s - p_atm) A_s``, less a
-        damper's, plus the stops' (each in ``signals``).
-    mass_flow : ndarray
-        Mass flow spring -> reservoir [kg/s].
-    reynolds, mach : ndarray or None
-        Pipe Reynolds and Mach numbers; None when the pipe's diameter is unknown.
-    air_mass : ndarray
-        Total air mass [kg], conserved.
-    states : ndarray
-        Raw states (n_states, n_times), in the order of ``state_names``.
-    success : bool
-    message : str
-    nfev : int
-        Right-hand-side evaluations.
-    rig, name : str
-    notes : list of str
-        Validity notes (laminar flow, stroke), also issued as :class:`ValidityWarning`: the
-        messages of ``validity``.
-    validity : list of ValidityNote
-        Where the run left the model's validity, one note a kind
-        (:mod:`airspring.model.validity`).
-    regime : Regime or None
-        The run's flow regime: peak Reynolds and Mach numbers, time fraction choked, the pipe's
-        Helmholtz frequency (:func:`airspring.model.validity.regime`).
-    state_names : list of str
-    ts, tr : ndarray or None
-        Air temperatures in spring and reservoir [K] (a chamber law with a temperature,
-        ``heat_transfer``; tr NaN for a closed spring); None for the others.
-    signals : dict of ndarray
-        ``air_force``, ``damper_force``, ``stop_force`` [N], and on the quarter car ``a`` (body
-        acceleration [m/s^2]), ``x_w``, ``v_w`` (wheel), ``travel`` (z - z0 [m]), ``tyre_force``
-        (dynamic tyre load F_t - F_t0 [N]), ``contact`` (bool).
-    """
-
-    t: np.ndarray
-    x: np.ndarray | None
-    v: np.ndarray | None
-    y: np.ndarray | None
-    z: np.ndarray
-    ps: np.ndarray
-    pr: np.ndarray
-    force: np.ndarray
-    mass_flow: np.ndarray
-    reynolds: np.ndarray | None
-    mach: np.ndarray | None
-    air_mass: np.ndarray
-    states: np.ndarray
-    success: bool
-    message: str
-    nfev: int
-    rig: str
-    name: str
-    atmospheric_pressure: float = 101325.0
-    notes: list[str] = field(default_factory=list)
-    state_names: list[str] = field(default_factory=list)
-    validity: list = field(default_factory=list)
-    ts: np.ndarray | None = None
-    tr: np.ndarray | None = None
-    regime: object = None
-    signals: dict = field(default_factory=dict)
-
-    def to_csv(self, path) -> None:
-        """Write ``time_s, [x_m, y_m,] z_m, ps_pa, pr_pa, force_n, mass_flow_kg_per_s[, ts_k, tr_k]``
-        atomically."""
-        from ..io.results import write_table
-
-        cols = {"time_s": self.t}
-        if self.x is not None:
-            cols["x_m"] = self.x
-            cols["y_m"] = self.y
-        cols.update({"z_m": self.z, "ps_pa": self.ps, "pr_pa": self.pr, "force_n": self.force,
-                     "mass_flow_kg_per_s": self.mass_flow})
-        if self.ts is not None:
-            cols.update({"ts_k": self.ts, "tr_k": self.tr})
-        write_table(path, cols)
-
-    def to_dict(self) -> dict:
-        """The one JSON shape (:func:`~airspring.io.results.result_dict`): the run under its name in
-        ``pipes`` (``time_s``, ``z_m``, ``ps_pa``, ``pr_pa``, ``force_n``, ``mass_flow_kg_per_s``,
-        ``air_mass_kg`` and on the mass rig ``x_m``, ``y_m``); ``rig``, ``success``, ``message``,
-        ``nfev``, ``notes``, ``validity``."""
-        from ..io.results import finite_list, result_dict
-        from ..model.validity import notes_to_dicts
-
-        d = {"time_s": finite_list(self.t)}
-        if self.x is not None:
-            d.update(x_m=finite_list(self.x), y_m=finite_list(self.y))
-        d.update(z_m=finite_list(self.z), ps_pa=finite_list(self.ps), pr_pa=finite_list(self.pr),
-                 force_n=finite_list(self.force), mass_flow_kg_per_s=finite_list(self.mass_flow),
-                 air_mass_kg=finite_list(self.air_mass))
-        return result_dict("simulation", {self.name or "run": d}, rig=self.rig, success=bool(self.success),
-                           message=self.message, nfev=int(self.nfev), notes=list(self.notes),
-                           validity=notes_to_dicts(self.validity))
-
-    def table(self) -> str:
-        """A summary: how the run ended, its span and the final state."""
-        from ..io.tables import text_table
-
-        rows = [["time [s]", float(self.t[0]), float(self.t[-1])], ["z [m]", float(self.z[0]), float(self.z[-1])],
-                ["ps [Pa]", float(self.ps[0]), float(self.ps[-1])]]
-        if self.x is not None:
-            rows.insert(1, ["x [m]", float(self.x[0]), float(self.x[-1])])
-        status = "ok" if self.success else f"failed: {self.message}"
-        return f"{self.name or 'run'} ({self.rig} rig): {status}, {self.nfev} evaluations\n" + text_table(
-            rows, ["quantity", "start", "end"])
-
-    def plot(self, path=None, *, title: str | None = None):
-        """Plot displacement (or height) and gauge pressures against time; returns (fig, axes) and
-        saves to ``path`` if given."""
-        from ..plotting import plot_simulation
-
-        return plot_simulation(self, path=path, title=title)
 
 
 def describe_excitation(ex) -> str:
