@@ -35,7 +35,7 @@ from ..io.results import write_table
 from ..io.tables import markdown_table
 from ..model.linear import LinearModel
 from ..physics.flow import poiseuille_restriction
-from .identified import RIG, TABLE1
+from .identified import STEP_OPTIONS, RIG, TABLE1
 
 __all__ = ["PHYSICAL_PIPES", "VARIANTS", "SHORT_LABELS", "beyond_the_paper"]
 
@@ -119,7 +119,7 @@ def beyond_the_paper(out: Path, *, points: int = 40, options=None, show_progress
         for key, label in VARIANTS:
             say(f"Beyond the paper: {label} ...")
             mass, rig = _variant("nieto2008", key), _variant("nieto2008-rig", key)
-            steps = {size: analysis.step_response(mass, size, 6.0, on_failure="raise") for size in RIG["steps"]}
+            steps = {size: analysis.step_response(mass, size, 6.0, on_failure="raise", options=STEP_OPTIONS) for size in RIG["steps"]}
             for r in TABLE1:
                 v = mass.with_pipe(r.label)
                 lm = LinearModel.from_suspension(v)

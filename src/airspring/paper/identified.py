@@ -20,6 +20,7 @@ from ..model.components import AirSpring, Load, Pipe, Reservoir
 from ..model.rigs import rig_class
 from ..identification.identify import IdentificationResult, ModalTarget, Unknown, identify
 from ..model.suspension import Suspension
+from ..solvers.simulate import SolverOptions
 from ..units import to_si
 
 __all__ = ["TABLE1", "Table1Row", "PIPE_LABELS", "identify_rig", "preset_suspension", "preset_toml", "RIG"]
@@ -62,6 +63,13 @@ RIG = {
     "steps": (10e-3, 2.5e-3),  # [m]
     "carding_frequencies": (0.1, 1.0, 5.0, 25.0),  # [Hz] (the paper does not give them)
 }
+
+#: The tolerances of the paper's nonlinear step runs (``reproduce`` and its Beyond section): 100x
+#: tighter than the engines' defaults, which costs little on the compiled engine and puts the steps
+#: within 7e-11-9e-11 of the motion's range from an rtol-1e-12 Radau reference (3.7e-9-3.9e-9 at
+#: the defaults; the code before issue 18 was 2.2e-9-2.7e-9 from it: benchmarks/results.md,
+#: "The reproduction's step CSVs").
+STEP_OPTIONS = SolverOptions(rtol=1e-10, atol=1e-12)
 
 
 def _unidentified_suspension() -> Suspension:

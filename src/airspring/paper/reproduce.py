@@ -30,7 +30,7 @@ from ..errors import ValidityWarning
 from ..io.files import atomic_write
 from ..model.linear import LinearModel
 from ..parallel import available_cores, can_fork, process_pool
-from .identified import PIPE_LABELS, RIG, TABLE1, identify_rig
+from .identified import STEP_OPTIONS, PIPE_LABELS, RIG, TABLE1, identify_rig
 from ..io.results import write_table
 from ..io.tables import markdown_table
 from ..solvers.steady import SteadyStateOptions
@@ -169,7 +169,7 @@ def reproduce(outdir: str | Path = "out/nieto2008", *, points: int = 60, show_pr
         written["fig4"] = out / "fig4_carding.png"
 
         _say("Fig. 5, 11: step responses (10 and 2.5 mm) ...", verbose)
-        steps = {size: analysis.step_response(mass, size, 6.0, on_failure="raise") for size in RIG["steps"]}
+        steps = {size: analysis.step_response(mass, size, 6.0, on_failure="raise", options=STEP_OPTIONS) for size in RIG["steps"]}
         lin_step = analysis.step_response(mass, RIG["steps"][0], 6.0, model="linear")
         figs.submit(_fig5, steps, out / "fig5_step.png")
         figs.submit(_fig11, steps, lin_step, out / "fig11_normalized_step.png")
