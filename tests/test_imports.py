@@ -97,7 +97,7 @@ def _find_cycle(graph: dict[str, set[str]]) -> list[str] | None:
 
 
 def test_walk_finds_the_rooms():
-    for room in ("physics", "model", "solvers", "control", "signals", "analysis", "design", "sweep",
+    for room in ("physics", "diagnostics", "model", "solvers", "control", "signals", "analysis", "design", "sweep",
                  "identification", "io", "paper", "cli", "plotting"):
         assert MODULES[f"airspring.{room}"][1], room
     # `from .commands import main` in cli/__init__ is an edge to the submodule

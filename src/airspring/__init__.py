@@ -5,7 +5,8 @@ quarter car, or driven on a test rig, after Nieto et al., J. Sound Vib. 313 (200
 
 Rooms: the physics of the air, its flow and chamber laws and their registries (:mod:`.physics`);
 components assembled into a :class:`Suspension`, the rigs, the one model core and the linear
-models, eqs. 21-40 (:mod:`.model`); the nonlinear engines, eq. 20 corrected (:mod:`.solvers`);
+models, eqs. 21-40 (:mod:`.model`); run diagnostics, where a run leaves the model's validity
+(:mod:`.diagnostics`); the nonlinear engines, eq. 20 corrected (:mod:`.solvers`);
 excitations, roads and comfort (:mod:`.signals`); valve controllers (:mod:`.control`); analyses
 returning result objects (:mod:`.analysis`); design (:mod:`.design`), sweeps (:mod:`.sweep`),
 characterization and identification (:mod:`.identification`), fitting to measured records

@@ -15,7 +15,7 @@ from airspring.io.config import load_config
 from airspring.model.linear import LinearModel
 from airspring.model.linear_quarter_car import QuarterCarLinear, linear_rows
 from airspring.model.linearize import LinearSystem, mode_frequency, mode_pole, participation_weights
-from airspring.model.validity import small_amplitude_notes, warning_lines
+from airspring.diagnostics.validity import small_amplitude_notes, warning_lines
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 

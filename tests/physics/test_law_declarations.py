@@ -23,7 +23,7 @@ import pytest
 import airspring as air
 from airspring.design import parse_design_spec
 from airspring.design.evaluate import Evaluator
-from airspring.model import validity
+from airspring.diagnostics import validity
 from airspring.physics.flow import DIAMETER, FlowEval, LaminarFlow, PipeFlow, StateEval
 
 SRC = Path(__file__).resolve().parents[2] / "src" / "airspring"

@@ -20,7 +20,7 @@ from ..io.results import finite_list, result_dict, stack_tables, write_table
 from ..io.tables import text_table
 from ..solvers.steady import SteadyStateOptions, check_on_failure, settle_failures, steady_states
 from ..model.suspension import Suspension
-from ..model.validity import notes_to_dicts
+from ..diagnostics.validity import notes_to_dicts
 from ..parallel import progress_bar
 from .common import check_frequencies
 

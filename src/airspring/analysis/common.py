@@ -29,7 +29,7 @@ def response_frequency(suspension) -> float | None:
     """The frequency a time-domain run of ``suspension`` responds at [Hz]: the linear quarter
     car's body mode (``[wheel]``), else the linear mass rig's f_n; None without a sprung mass,
     for an overdamped mode, or where the linear model cannot be built. What the thermal check
-    of a step, road or load step uses (:func:`airspring.model.validity.response_thermal_notes`)."""
+    of a step, road or load step uses (:func:`airspring.diagnostics.validity.response_thermal_notes`)."""
     if suspension.mass is None:
         return None
     try:

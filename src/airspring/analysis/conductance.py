@@ -63,7 +63,7 @@ def _default_frequency(v: Suspension) -> float:
 def _periodic(v: Suspension, f: float, amplitude: float, options) -> tuple[dict, str]:
     """One period of the stiffness rig's steady state at ``f`` [Hz], height amplitude [m]:
     arrays ``z, force, ps, pr, mass_flow`` and the method (``"harmonic"`` or ``"march"``)."""
-    from ..model.validity import reraise_out_of_range
+    from ..diagnostics.validity import reraise_out_of_range
     from ..signals.excitation import Sine
     from ..solvers.harmonic import harmonic_balance
     from ..solvers.steady import SteadyStateOptions, periodic_steady_state
@@ -71,7 +71,7 @@ def _periodic(v: Suspension, f: float, amplitude: float, options) -> tuple[dict,
     lo, hi = v.spring.physical_range
     z0 = v.spring.height
     if not (lo < z0 - amplitude and z0 + amplitude < hi):
-        from ..model.validity import out_of_range
+        from ..diagnostics.validity import out_of_range
 
         raise InputError(out_of_range(f"amplitude = {amplitude * 1e3:.4g} mm", "reduce the amplitude",
                                       z0 - amplitude if not lo < z0 - amplitude else z0 + amplitude, (lo, hi),

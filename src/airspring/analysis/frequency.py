@@ -23,7 +23,7 @@ from ..io.results import finite_list, result_dict, stack_tables, write_table
 from ..io.tables import text_table
 from ..solvers.steady import SteadyStateOptions, check_on_failure, settle_failures, steady_states
 from ..model.suspension import Suspension
-from ..model.validity import band_notes, notes_to_dicts, regime as flow_regime, small_amplitude_notes
+from ..diagnostics.validity import band_notes, notes_to_dicts, regime as flow_regime, small_amplitude_notes
 from ..parallel import progress_bar
 from .common import check_frequencies, check_model
 from .quarter_car import analysis_rig
@@ -61,7 +61,7 @@ class FrequencyResponse:
         Validity notes (laminar flow, stroke): the messages of ``validity``.
     validity : list of ValidityNote
         Where the response was computed outside the model's validity, one note per pipe and kind
-        (the worst frequency named; :mod:`airspring.model.validity`).
+        (the worst frequency named; :mod:`airspring.diagnostics.validity`).
     regime : dict of str -> Regime
         Each pipe's flow regime: peak Reynolds and Mach numbers and time fraction choked (the
         nonlinear model), the Helmholtz frequency against the band of ``frequency``.

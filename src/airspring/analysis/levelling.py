@@ -40,7 +40,7 @@ from .. import checks
 from ..errors import InputError, SimulationError, ValidityWarning
 from ..model.core import Model
 from ..model.rigs import rig_class
-from ..model.validity import (flow_numbers, notes_to_dicts, regime as flow_regime, response_thermal_notes,
+from ..diagnostics.validity import (flow_numbers, notes_to_dicts, regime as flow_regime, response_thermal_notes,
                               validity_notes)
 from ..physics.orifice import ISO_REFERENCE_DENSITY
 from ..signals.excitation import Step
@@ -91,7 +91,7 @@ class LevelRun:
     air_in, air_out, air_mass : ndarray
         The counters and the chambers' air mass [kg].
     validity : list of ValidityNote
-        Where the run left the model's validity (:mod:`airspring.model.validity`): the stroke (or
+        Where the run left the model's validity (:mod:`airspring.diagnostics.validity`): the stroke (or
         a stop hit, with its largest force and when), laminar flow, the chambers' heat exchange
         at the loaded body's own frequency; their messages lead ``notes``.
     """
@@ -271,8 +271,8 @@ def _check_load(suspension, load: float) -> float:
 
 def _validity(v, loaded, run: LevelRun, sig: dict) -> list:
     """The validity notes of a level run: the spring's stroke (a stop hit, with stops), laminar
-    flow (:func:`~airspring.model.validity.validity_notes`), and the chambers' law at the loaded
-    body's frequency (:func:`~airspring.model.validity.response_thermal_notes`)."""
+    flow (:func:`~airspring.diagnostics.validity.validity_notes`), and the chambers' law at the loaded
+    body's frequency (:func:`~airspring.diagnostics.validity.response_thermal_notes`)."""
     re, ma = flow_numbers(v, sig["mass_flow"], sig["ps"], sig["pr"])
     g = flow_regime(v, sig["mass_flow"], sig["ps"], sig["pr"], name=run.pipe)
     stop = np.broadcast_to(sig["stop_force"], run.t.shape) if v.stops else None

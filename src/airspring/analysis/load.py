@@ -22,7 +22,7 @@ from ..io.results import result_dict, stack_tables, write_table
 from ..io.tables import text_table
 from ..model.linear import LinearModel
 from ..model.suspension import Suspension
-from ..model.validity import notes_to_dicts, small_amplitude_notes
+from ..diagnostics.validity import notes_to_dicts, small_amplitude_notes
 from .common import check_frequencies
 from .frequency import refine_grid
 
@@ -101,7 +101,7 @@ class LoadRangeResult:
         X/Y at each mass [-].
     validity : list of ValidityNote
         What qualifies these linear results: a ``small_amplitude_limit`` note per pipe whose flow
-        law's conductance depends on the amplitude (:func:`~airspring.model.validity.small_amplitude_notes`).
+        law's conductance depends on the amplitude (:func:`~airspring.diagnostics.validity.small_amplitude_notes`).
     """
 
     pipes: list

@@ -22,7 +22,7 @@ import numpy as np
 from ..errors import InputError
 from ..model.rigs import QuarterCarRig
 from ..model.suspension import Suspension
-from ..model.validity import response_thermal_notes, warn as warn_validity
+from ..diagnostics.validity import response_thermal_notes, warn as warn_validity
 from .common import response_frequency
 
 __all__ = ["analysis_rig", "quarter_car_linear", "QUARTER_CAR_OUTPUTS", "RoadRun", "road_run", "road_holding"]

@@ -24,7 +24,7 @@ from ..solvers.steady import PointFailure, check_on_failure, settle_failures
 from ..io.results import number, result_dict, stack_tables, write_table
 from ..io.tables import text_table
 from ..model.suspension import Suspension
-from ..model.validity import (notes_to_dicts, regime as flow_regime, reraise_out_of_range, response_thermal_notes,
+from ..diagnostics.validity import (notes_to_dicts, regime as flow_regime, reraise_out_of_range, response_thermal_notes,
                               small_amplitude_notes, warn as warn_validity)
 from ..model.linearize import linearize
 from ..model.linear_quarter_car import QuarterCarLinear
@@ -149,7 +149,7 @@ class StepResult:
         The messages of ``validity``, then why f_n or the damping is undefined for a pipe.
     validity : list of ValidityNote
         Where the runs left the model's validity, one note per pipe and kind (the time of the
-        worst value named; :mod:`airspring.model.validity`).
+        worst value named; :mod:`airspring.diagnostics.validity`).
     regime : dict of str -> Regime
         Each pipe's flow regime (peak Reynolds and Mach numbers, time fraction choked: the
         nonlinear model; the Helmholtz frequency).

@@ -102,7 +102,7 @@ def _load_range(args) -> int:
 def _notes_to_stderr(validity) -> None:
     """The ``NOTE:`` lines of ``validity`` (notes never issued as warnings: the zero-amplitude
     limit of a linear result) on stderr, when only ``--csv`` or ``--plot`` was written."""
-    from ..model.validity import NOTE_KINDS, warning_lines
+    from ..diagnostics.validity import NOTE_KINDS, warning_lines
 
     for line in warning_lines([n for n in validity if n.kind in NOTE_KINDS]):
         print(f"airspring: {line}", file=sys.stderr)

@@ -42,7 +42,7 @@ class HeldValidity:
 
 def with_warnings(text: str, validity) -> str:
     """``text`` under the ``WARNING: computed outside the model's validity`` lines of
-    ``validity`` (a list of :class:`~airspring.model.validity.ValidityNote`), one a kind."""
-    from ..model.validity import warning_lines
+    ``validity`` (a list of :class:`~airspring.diagnostics.validity.ValidityNote`), one a kind."""
+    from ..diagnostics.validity import warning_lines
 
     return "\n".join(warning_lines(validity) + [text])

@@ -264,7 +264,7 @@ class DesignResult:
     @property
     def validity(self) -> list:
         """Where the design was computed outside the model's validity
-        (:class:`~airspring.model.validity.ValidityNote`): none, as the design runs the linear
+        (:class:`~airspring.diagnostics.validity.ValidityNote`): none, as the design runs the linear
         model only (closed forms, no flow or stroke along a run); the nonlinear check of a design
         is ``airspring strategy`` on its config."""
         return []

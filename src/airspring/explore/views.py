@@ -9,7 +9,7 @@ shown in the view instead of a curve (a part not built yet, a mass rig view with
 The curves come from the same engines as the command line: the linear model
 (:meth:`airspring.model.linear.LinearModel.from_suspension`: the closed forms of eqs. 21-40, or
 the core's linearization for other laws), the transition point of eqs. 39-40
-(:mod:`airspring.model.closed_forms`), the validity checks of :mod:`airspring.model.validity`, and on
+(:mod:`airspring.model.closed_forms`), the validity checks of :mod:`airspring.diagnostics.validity`, and on
 demand harmonic balance (:mod:`airspring.analysis.frequency`, :mod:`airspring.analysis.carding`).
 """
 
@@ -28,7 +28,7 @@ from ..errors import InputError, SimulationError, ValidityWarning
 from ..model.linear import LinearModel
 from ..model.rigs import rig_class
 from ..model.suspension import Suspension
-from ..model.validity import band_notes, flow_numbers, gather, regime, validity_notes
+from ..diagnostics.validity import band_notes, flow_numbers, gather, regime, validity_notes
 
 __all__ = ["Settings", "Curve", "Mark", "Flag", "ViewData", "View", "Unavailable", "VIEWS", "register_view",
            "compute_all", "nonlinear_overlay", "curves_csv", "mass_range", "default_fmax", "LOAD_RANGE_FACTORS"]

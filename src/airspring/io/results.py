@@ -90,7 +90,7 @@ def number(v):
 
 
 #: Sub-objects of a result's JSON that are records of another kind, not quantities: the validity
-#: notes (:meth:`~airspring.model.validity.ValidityNote.to_dict`) and flow regimes, each with its own
+#: notes (:meth:`~airspring.diagnostics.validity.ValidityNote.to_dict`) and flow regimes, each with its own
 #: documented keys.
 RECORD_KEYS = ("validity", "regime")
 #: Keys whose object maps parameter names (``spring.volume``) to values in each one's own unit.

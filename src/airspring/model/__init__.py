@@ -17,4 +17,6 @@
   (:mod:`.linearize`); the paper's quantities of one suspension as a view over them
   (:mod:`.linear`: ``LinearModel``); the linear quarter car (:mod:`.linear_quarter_car`) and every
   pipe's linear model as one result, ``airspring linear``'s (:mod:`.linear_result`).
-* Where a run leaves the model's validity: pipe-flow regime, thermal regime, stroke (:mod:`.validity`)."""
+
+Where a run leaves the model's validity (pipe-flow regime, thermal regime, stroke) is the
+diagnostics' room, :mod:`airspring.diagnostics`."""

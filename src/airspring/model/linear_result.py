@@ -68,7 +68,7 @@ class LinearResult:
     rows : list of dict
         Per pipe :meth:`quantities` of its model (SI, f in Hz; None where undefined).
     validity : list of ValidityNote
-        What qualifies these zero-amplitude results (:func:`~airspring.model.validity.small_amplitude_notes`).
+        What qualifies these zero-amplitude results (:func:`~airspring.diagnostics.validity.small_amplitude_notes`).
     equivalent : list of dict or None
         Per pipe the equivalent linearization at ``amplitude`` [m], if asked for.
     amplitude : float or None
@@ -92,7 +92,7 @@ class LinearResult:
         ``damping_ratio``, ``f_transition_hz``, ``poles_per_s``...) and, with an amplitude,
         ``equivalent_linearization`` (:data:`EQUIVALENT_JSON_KEYS`); ``validity``: the notes, each
         naming its pipe (``run``)."""
-        from .validity import notes_to_dicts
+        from ..diagnostics.validity import notes_to_dicts
 
         pipes = {}
         for i, (p, r) in enumerate(zip(self.pipes, self.rows)):

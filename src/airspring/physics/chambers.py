@@ -67,7 +67,7 @@ class ChamberLaw(Law):
     #: The range of ``w tau`` (the excitation's angular frequency times the chambers' thermal
     #: time constant) where the law's heat exchange holds: ``(0, 1)`` isothermal (complete
     #: exchange), ``(1, inf)`` adiabatic (none); beyond it a frequency response carries a
-    #: ``thermal`` note with :meth:`thermal_advice` (:func:`airspring.model.validity.thermal_notes`).
+    #: ``thermal`` note with :meth:`thermal_advice` (:func:`airspring.diagnostics.validity.thermal_notes`).
     #: None: no note (a law that models the exchange, or an index the user chose).
     omega_tau_range: ClassVar[tuple | None] = None
     #: True for a law that models the chambers' heat exchange with their own time constants

@@ -15,7 +15,7 @@ the model core reads nothing else (a plug-in returning the old 4- or 5-tuple is 
 :class:`DeprecationWarning`). A pipe's geometry (``diameter``, ``length``, ``restriction``:
 :data:`DIAMETER`, :data:`LENGTH`, :data:`RESTRICTION`) is a key of the laws that use it, and each
 law declares its regime and advice (:attr:`FlowLaw.assumptions`, :meth:`FlowLaw.advice`, ...),
-which the diagnostics (:mod:`airspring.model.validity`) and the design read instead of its name.
+which the diagnostics (:mod:`airspring.diagnostics.validity`) and the design read instead of its name.
 
 Temperature: every built-in law takes ``T`` [K], the temperature of the air it carries (contract
 of issue 9); with ``T = None`` it uses the gas temperature it was built with. When a law's

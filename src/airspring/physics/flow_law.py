@@ -214,12 +214,12 @@ class FlowLaw(Law):
     #: True if the law's conductance depends on the amplitude of the flow (turbulent friction,
     #: minor losses, an orifice, choking): its linearization is then only the zero-amplitude
     #: limit, and every linear result says so (``small_amplitude_limit`` note,
-    #: :func:`airspring.model.validity.small_amplitude_notes`). A law whose flow is linear in the
+    #: :func:`airspring.diagnostics.validity.small_amplitude_notes`). A law whose flow is linear in the
     #: pressure difference at any amplitude (the laminar laws) sets it False; the default is True,
     #: the safe side for a law that does not say.
     amplitude_dependent: ClassVar[bool] = True
     #: The regime the law assumes, by validity-note kind: ``{"reynolds": 2300, "mach": 0.3}``
-    #: (laminar, slow flow); a run beyond a limit is a note (:mod:`airspring.model.validity`), with
+    #: (laminar, slow flow); a run beyond a limit is a note (:mod:`airspring.diagnostics.validity`), with
     #: :meth:`advice`. A law that models a regime (``pipe``: every Reynolds number and choking;
     #: ``orifice``) leaves it out. The default is laminar and slow, the safe side for a law that
     #: does not say.
@@ -269,7 +269,7 @@ class FlowLaw(Law):
             if limit is not None:
                 checks.within(f"{pipe.key}.{k}", v, limit)
 
-    # -- the law's declarations for diagnostics (airspring.model.validity) ----------------------
+    # -- the law's declarations for diagnostics (airspring.diagnostics.validity) ----------------------
     @classmethod
     def advice(cls, kind: str, value: float, gamma: float = 1.4) -> str:
         """What to use instead when a run leaves the law's :attr:`assumptions` (``kind``

@@ -24,7 +24,7 @@ from ..errors import InputError, SimulationError
 from ..model.core import Model
 from ..model.problem import Problem, as_problem
 from ..model.suspension import Suspension
-from ..model.validity import flow_numbers, regime as flow_regime, validity_notes, warn as warn_validity
+from ..diagnostics.validity import flow_numbers, regime as flow_regime, validity_notes, warn as warn_validity
 from ..signals.excitation import Excitation
 from .simulation_result import SimulationResult
 
@@ -452,11 +452,11 @@ def simulate_batch(suspensions: "list[Suspension] | Problem", excitations, durat
 
 def step_numbers(model: NonlinearModel, t, U, excitation: Excitation):
     """``(z, reynolds, mach)`` at the solver's steps ``t`` (states U (n, n_t)): what
-    :func:`~airspring.model.validity.validity_notes` checks there. The spring height from the
+    :func:`~airspring.diagnostics.validity.validity_notes` checks there. The spring height from the
     rig alone (its :meth:`~airspring.model.rigs.Rig.height`, the same floats as the outputs'
     ``z``; the excitation evaluated only where the height depends on it); the Reynolds and Mach
     numbers (from the full :meth:`NonlinearModel.outputs`) only where the pipe's diameter makes
-    them known (:func:`~airspring.model.validity.flow_numbers`), else None."""
+    them known (:func:`~airspring.diagnostics.validity.flow_numbers`), else None."""
     t = np.asarray(t, float)
     U = np.asarray(U, float)
     none = np.zeros(0)

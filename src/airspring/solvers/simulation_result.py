@@ -48,10 +48,10 @@ class SimulationResult:
         messages of ``validity``.
     validity : list of ValidityNote
         Where the run left the model's validity, one note a kind
-        (:mod:`airspring.model.validity`).
+        (:mod:`airspring.diagnostics.validity`).
     regime : Regime or None
         The run's flow regime: peak Reynolds and Mach numbers, time fraction choked, the pipe's
-        Helmholtz frequency (:func:`airspring.model.validity.regime`).
+        Helmholtz frequency (:func:`airspring.diagnostics.validity.regime`).
     state_names : list of str
     ts, tr : ndarray or None
         Air temperatures in spring and reservoir [K] (a chamber law with a temperature,
@@ -110,7 +110,7 @@ class SimulationResult:
         ``air_mass_kg`` and on the mass rig ``x_m``, ``y_m``); ``rig``, ``success``, ``message``,
         ``nfev``, ``notes``, ``validity``."""
         from ..io.results import finite_list, result_dict
-        from ..model.validity import notes_to_dicts
+        from ..diagnostics.validity import notes_to_dicts
 
         d = {"time_s": finite_list(self.t)}
         if self.x is not None:

@@ -31,7 +31,7 @@ from .dead_band import dead_band_reason
 from .harmonic import HarmonicOptions, harmonic_balance
 from ..model.problem import Problem, as_problem
 from ..model.rigs import QuarterCarRig, rig_class
-from ..model.validity import (flow_numbers, gather, band_notes, merge_regimes, out_of_range, regime,
+from ..diagnostics.validity import (flow_numbers, gather, band_notes, merge_regimes, out_of_range, regime,
                               reraise_out_of_range, validity_notes, warn as warn_validity)
 from .simulate import NonlinearModel, SimulationResult, SolverOptions, integrate, make_result
 from ..model.suspension import Suspension

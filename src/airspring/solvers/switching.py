@@ -43,7 +43,7 @@ from ..control.controllers import Controller, Measurement
 from ..errors import InputError, SimulationError
 from ..model.problem import Problem
 from ..model.suspension import Suspension
-from ..model.validity import flow_numbers, regime as flow_regime, validity_notes, warn as warn_validity
+from ..diagnostics.validity import flow_numbers, regime as flow_regime, validity_notes, warn as warn_validity
 from ..signals.excitation import Excitation
 from .simulate import NonlinearModel, SimulationResult, SolverOptions
 
@@ -89,7 +89,7 @@ class SwitchingResult:
     notes : list of str
         The messages of ``validity``.
     validity : list of ValidityNote
-        Where the run left the model's validity (:mod:`airspring.model.validity`).
+        Where the run left the model's validity (:mod:`airspring.diagnostics.validity`).
     """
 
     result: SimulationResult

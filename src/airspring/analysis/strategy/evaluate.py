@@ -16,7 +16,7 @@ from ...control.controllers import FixedValve, KnownFrequency, PSDRule, ZeroCros
 from ...errors import InputError, SimulationError
 from ...model.linear import LinearModel
 from ...model.suspension import Suspension
-from ...model.validity import warn as warn_validity
+from ...diagnostics.validity import warn as warn_validity
 from ...parallel import check_workers, run_parallel
 from ...signals.excitation import Chirp, RunUpDown, SteppedSine
 from ...signals.road import ROAD_CLASSES, RoadExcitation

@@ -13,7 +13,7 @@ import numpy as np
 from ...errors import InputError
 from ...io.results import result_dict
 from ...io.tables import text_table
-from ...model.validity import notes_to_dicts, warning_lines
+from ...diagnostics.validity import notes_to_dicts, warning_lines
 from ...signals.excitation import Excitation
 from ...solvers.switching import SwitchingResult
 
@@ -170,7 +170,7 @@ class StrategyResult:
         Wall time of the evaluation [s].
     validity : list of ValidityNote
         Where the runs left the model's validity (laminar flow, stroke), one note per run and
-        kind, each named by the run that raised it (:mod:`airspring.model.validity`).
+        kind, each named by the run that raised it (:mod:`airspring.diagnostics.validity`).
     """
 
     f_transition: float

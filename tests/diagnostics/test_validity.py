@@ -11,7 +11,7 @@ from airspring.analysis.frequency import refine_grid
 from airspring.errors import ValidityWarning
 from airspring.io.config import load_config
 from airspring.model.linear import LinearModel
-from airspring.model.validity import ValidityNote, gather, validity_notes, warn, warning_lines
+from airspring.diagnostics.validity import ValidityNote, gather, validity_notes, warn, warning_lines
 
 
 class _Spring:

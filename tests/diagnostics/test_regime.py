@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 import airspring as air
-from airspring.model.validity import (Regime, helmholtz_frequency, helmholtz_notes, regime, validity_notes)
+from airspring.diagnostics.validity import (Regime, helmholtz_frequency, helmholtz_notes, regime, validity_notes)
 
 
 def _piped(diameter=8e-3, length=0.5, law="nieto2008"):
@@ -120,7 +120,7 @@ def test_a_step_carries_its_regime():
 def test_thermal_time_constant_against_its_definition():
     # tau = m0 c_v / (h A_w) at the static state: estimated (isothermal law) with the heat_transfer
     # law's defaults, or the law's own
-    from airspring.model.validity import thermal_time_constants
+    from airspring.diagnostics.validity import thermal_time_constants
     from airspring.physics.chambers import DEFAULT_HEAT_TRANSFER_COEFFICIENT, default_wall_area
 
     s = air.load_config("nieto2008")
