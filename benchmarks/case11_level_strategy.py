@@ -50,7 +50,7 @@ def _run(name: str, rtol: float | None):
 
     warnings.simplefilter("ignore")
     if name == "level":
-        from airspring.analysis.levelling import level
+        from airspring.analysis.load_step import level
         from airspring.solvers.simulate import SolverOptions
 
         car = air.load_config(QUARTER).with_pipe("cr1e-6")

@@ -59,7 +59,7 @@ COMMANDS: dict[str, tuple[list[str], tuple[str, str] | None]] = {
     "strategy": (["strategy", str(EXAMPLES / "quarter_car.toml"), "--json"],
                  ("airspring.analysis.strategy.evaluate", "evaluate_strategy")),
     "level": (["level", str(EXAMPLES / "quarter_car.toml"), "--load", "400kg", "--json"],
-              ("airspring.analysis.levelling", "level")),
+              ("airspring.analysis.load_step", "level")),
     "design": (["design", str(EXAMPLES / "design" / "bus.toml"), "--json"], ("airspring.design.search", "design")),
     "presets": (["presets"], None),
     "characterize": (["characterize", str(EXAMPLES / "characterization" / "area_test.csv"),

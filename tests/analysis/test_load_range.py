@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 import airspring as air
-from airspring.analysis.load import mass_grid
+from airspring.analysis.load_range import mass_grid
 from airspring.model import linear as lin
 
 
@@ -185,3 +185,17 @@ def test_a_config_without_mass_keeps_its_gravity(preset):
     s = s.replace(load=dataclasses.replace(s.load, gravity=5.0))
     r = air.load_range(s, 100.0)
     assert r.gauge_pressure[0] == pytest.approx(100.0 * 5.0 / s.spring.area, rel=1e-14)
+
+
+def test_the_module_does_not_hide_the_function():
+    """The module is analysis/load_range.py, named as its function: importing the submodule must not
+    replace the package's ``load_range`` (the function) by the module (issue 19 item 5)."""
+    import importlib
+
+    import airspring.analysis
+
+    module = importlib.import_module("airspring.analysis.load_range")
+    assert airspring.analysis.load_range is module.load_range and callable(airspring.analysis.load_range)
+    assert air.load_range is module.load_range
+    from airspring.analysis import load_range
+    assert load_range is module.load_range

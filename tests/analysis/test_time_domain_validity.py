@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 import airspring as air
-from airspring.analysis.levelling import level
+from airspring.analysis.load_step import level
 from airspring.analysis.quarter_car import road_run
 from airspring.control.controllers import FixedValve
 from airspring.errors import ValidityWarning

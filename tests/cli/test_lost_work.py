@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 import airspring.analysis
-import airspring.analysis.levelling
+import airspring.analysis.load_step
 from airspring.cli import main
 from airspring.solvers import steady
 
@@ -139,7 +139,7 @@ def test_every_command_checks_first(capsys, tmp_path, monkeypatch):
     monkeypatch.setattr(airspring.analysis, "step_response", _not_called)
     code, _, err = run(capsys, "step", "nieto2008", "--plot", tmp_path / "x.pngg")
     assert code == 2 and "cannot write a figure as 'pngg'" in err
-    monkeypatch.setattr(airspring.analysis.levelling, "level", _not_called)
+    monkeypatch.setattr(airspring.analysis.load_step, "level", _not_called)
     code, _, err = run(capsys, "level", EXAMPLES / "quarter_car.toml", "--load", "+300kg", "--csv", tmp_path)
     assert code == 2 and "it is a folder" in err
     (tmp_path / "report").write_text("a file")  # fit --report is a folder
@@ -174,7 +174,7 @@ def test_level_prints_with_files(capsys, tmp_path, monkeypatch):
         def plot(self, path):
             pytest.fail("no --plot given")
 
-    monkeypatch.setattr(airspring.analysis.levelling, "level", lambda *a, **k: Fake())
+    monkeypatch.setattr(airspring.analysis.load_step, "level", lambda *a, **k: Fake())
     code, out, err = run(capsys, "level", EXAMPLES / "quarter_car.toml", "--load", "+300kg", "--csv", tmp_path / "l.csv")
     assert code == 0 and "re-levelled in 4.2 s" in out and "wrote" in err
 

@@ -192,7 +192,9 @@ def test_load_range_defaults_around_the_designs_own_mass():
 # -- 8. plots ----------------------------------------------------------------------------------------
 @pytest.mark.parametrize("config", ["nieto2008", QUARTER])
 def test_load_range_is_computed_once_per_change(monkeypatch, config):
-    import airspring.analysis.load as load
+    import importlib
+
+    load = importlib.import_module("airspring.analysis.load_range")  # the module (the package's attribute is the function)
     from airspring.model import linear_quarter_car as lqc
 
     calls = []

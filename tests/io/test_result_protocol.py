@@ -70,13 +70,13 @@ def _step():
 
 
 def _load_range():
-    from airspring.analysis.load import load_range
+    from airspring.analysis.load_range import load_range
 
     return load_range(_suspension(), [200.0, 300.0], points=3)
 
 
 def _level():
-    from airspring.analysis.levelling import level
+    from airspring.analysis.load_step import level
 
     return level(_suspension(EXAMPLES / "quarter_car.toml").with_pipe("cr1e-7"), 100.0, 2.0, warn=False)
 

@@ -297,7 +297,7 @@ def test_compiled_level_run_agrees_with_scipy():
     """The documented level run (examples/quarter_car.toml, pipe cr1e-6, +30 kg, here 6 s) on both
     engines: the same heights to 1e-6 of the excursion, the same relevel time, the exact air
     balance on each."""
-    from airspring.analysis.levelling import level
+    from airspring.analysis.load_step import level
 
     car = load_config(QUARTER).with_pipe("cr1e-6")
     a, b = (level(car, 30.0, 6.0, n_points=601, options=SolverOptions(rtol=1e-7, engine=eng), warn=False).runs[0]
@@ -307,7 +307,7 @@ def test_compiled_level_run_agrees_with_scipy():
     for r in (a, b):
         assert abs(r.to_dict()["air_balance_error"]) <= 1e-9
     # the base at rest is a constant input: evaluated in the kernel, no Python call per evaluation
-    from airspring.analysis.levelling import _Rest
+    from airspring.analysis.load_step import _Rest
     from airspring.solvers.compiled_march import scalar_input
 
     assert scalar_input(_Rest())[2] and float(_Rest()(3.0)) == 0.0 and _Rest().breakpoints(0.0, 60.0) == []

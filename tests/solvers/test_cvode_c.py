@@ -236,7 +236,7 @@ def test_callbacks_follow_the_assembly_source(monkeypatch):
 
 def test_level_run_on_the_c_path(monkeypatch):
     """The levelling valve in the kernel: the C path gives the Python-callback path's run."""
-    from airspring.analysis.levelling import level
+    from airspring.analysis.load_step import level
 
     car = load_config(QUARTER).with_pipe("cr1e-6")
     run = lambda: level(car, 30.0, 2.0, n_points=201,  # noqa: E731

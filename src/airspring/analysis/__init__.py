@@ -11,8 +11,8 @@ result protocol, :class:`airspring.io.results.Result`).
   valve's static solution (same height): f_n, damping ratio, transmissibility against load.
 
 Modules: :mod:`.frequency` (dynamic stiffness and transmissibility), :mod:`.carding`,
-:mod:`.step` (step and bump responses), :mod:`.load` (the load range), :mod:`.conductance` (the
-equivalent linearization at an amplitude and a pipe's equivalent conductance), :mod:`.levelling`
+:mod:`.step` (step and bump responses), :mod:`.load_range` (the load range), :mod:`.conductance` (the
+equivalent linearization at an amplitude and a pipe's equivalent conductance), :mod:`.load_step`
 (a load step and the levelling valve re-levelling, ``airspring level``), :mod:`.quarter_car` (the
 quarter car's road runs and linear responses), :mod:`.strategy` (the switching strategy against
 its oracle and the passive pipes; not re-exported here) and :mod:`.common` (the helpers the analyses
@@ -23,14 +23,15 @@ The re-exports are lazy (PEP 562): ``from airspring import analysis`` imports no
 
 from ..lazy import lazy_exports
 
-# `carding` is both a submodule and its function: imported eagerly, so that importing the submodule
-# (which binds the package attribute to the module) cannot hide the function. It is light.
+# `carding` and `load_range` are both a submodule and its function: imported eagerly, so that
+# importing the submodule (which binds the package attribute to the module) cannot hide the
+# function. They are light.
 from .carding import CardingResult, carding  # noqa: E402
+from .load_range import LoadRangeResult, load_range  # noqa: E402
 
 #: Public name -> the module (relative to this package) that defines it.
 _LAZY = {
     **dict.fromkeys(("FrequencyResponse", "dynamic_stiffness", "transmissibility"), ".frequency"),
-    **dict.fromkeys(("LoadRangeResult", "load_range"), ".load"),
     **dict.fromkeys(("StepResult", "bump_response", "log_decrement", "static_equilibrium", "step_response"), ".step"),
 }
 

@@ -84,7 +84,7 @@ def cmd_linear(args) -> int:
 
 def _load_range(args) -> int:
     """``linear CONFIG --mass ...``: the suspension across the load range (one table per pipe)."""
-    from ..analysis.load import DEFAULT_MASS_POINTS, load_range
+    from ..analysis.load_range import DEFAULT_MASS_POINTS, load_range
 
     for option, value in (("--amplitude", args.amplitude), ("--frequency", args.frequency)):
         if value is not None:

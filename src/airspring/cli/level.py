@@ -1,5 +1,5 @@
 """The ``level`` command: a step of the sprung mass and the levelling valve re-levelling
-(:func:`airspring.analysis.levelling.level`) on the command line."""
+(:func:`airspring.analysis.load_step.level`) on the command line."""
 
 from __future__ import annotations
 
@@ -27,7 +27,7 @@ def signed_mass(text: str) -> float:
 
 def cmd_level(args) -> int:
     """``airspring level CONFIG --load "+300 kg" [--duration 60s] [--json] [--plot FILE] [--csv FILE]``."""
-    from ..analysis.levelling import level
+    from ..analysis.load_step import level
 
     s = suspension_from(args)
     res = level(s, args.load, args.duration, warn=False)  # its notes are printed here, once

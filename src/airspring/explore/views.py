@@ -406,7 +406,7 @@ def _grid_peak(h, f: np.ndarray, mag: np.ndarray, points: int = 64) -> float:
 
 def _load_table(s: Suspension, st: Settings) -> _LoadTable:
     """The load range, once per :func:`compute_all`: the mass rig's from
-    :func:`airspring.analysis.load.load_range`, or a quarter car's from its linear model
+    :func:`airspring.analysis.load_range.load_range`, or a quarter car's from its linear model
     (:class:`~airspring.model.linear_quarter_car.QuarterCarLinear`, body mode) at each mass of
     :meth:`Suspension.at_mass` (the levelling valve's static state)."""
     shared = _SHARED.get()
@@ -416,13 +416,13 @@ def _load_table(s: Suspension, st: Settings) -> _LoadTable:
     lo, hi = mass_range(s, st)
     f = st.frequencies
     if not s.is_quarter_car:
-        from ..analysis.load import load_range
+        from ..analysis.load_range import load_range
 
         r = load_range(s, (lo, hi), frequencies=f)
         table = _LoadTable(list(r.pipes), np.asarray(r.mass), np.asarray(r.f_n), np.asarray(r.damping_ratio),
                            np.asarray(r.peak_transmissibility), np.abs(r.transmissibility), "mass rig")
     else:
-        from ..analysis.load import mass_grid
+        from ..analysis.load_range import mass_grid
         from ..model.linear_quarter_car import QuarterCarLinear
 
         masses = mass_grid((lo, hi), name="load range")
@@ -442,7 +442,7 @@ def _load_table(s: Suspension, st: Settings) -> _LoadTable:
 
 
 def load_range_view(s: Suspension, st: Settings) -> ViewData:
-    """f_n across the mass range at the ride height (:func:`airspring.analysis.load.load_range`:
+    """f_n across the mass range at the ride height (:func:`airspring.analysis.load_range.load_range`:
     what a levelling valve gives; a quarter car's body mode), one curve per pipe, with the damping
     ratio and the peak |X/Y| over the band in the notes."""
     r = _load_table(s, st)

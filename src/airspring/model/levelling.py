@@ -32,7 +32,7 @@ Equations (B designs, SI):
   integrators (they keep linear invariants exactly with the analytic Jacobian).
 
 Where the valve is not: the model core includes it only when asked (``Model(...,
-levelling=True)``, the level run of :mod:`airspring.analysis.levelling`). The linearization, the
+levelling=True)``, the level run of :mod:`airspring.analysis.load_step`). The linearization, the
 closed forms, harmonic balance and every other run leave it out: the valve acts over seconds to
 minutes, far below the suspension's modes, and inside its dead band (where a small excitation
 about the ride height stays) it is exactly closed, so leaving it out is the valve closed. A

@@ -1,5 +1,5 @@
 """The level run's figure: height error with the dead band, gauge pressures and valve openings
-against time (:class:`airspring.analysis.levelling.LevelResult`)."""
+against time (:class:`airspring.analysis.load_step.LevelResult`)."""
 
 from __future__ import annotations
 

@@ -11,7 +11,7 @@ __all__ = ["plot_load_range"]
 
 
 def plot_load_range(res, path=None, *, title=None):
-    """Figure of a :class:`~airspring.analysis.load.LoadRangeResult`; returns (fig, axes) with
+    """Figure of a :class:`~airspring.analysis.load_range.LoadRangeResult`; returns (fig, axes) with
     axes ``(top, bottom)``: the three trends, then one curve panel per pipe."""
     import matplotlib
     from matplotlib.figure import Figure

@@ -6,7 +6,7 @@ at ``spring.height``, ``P0 - p_atm = M g / A_s(z0)``, the static air masses from
 volumes. Its linear model (:meth:`~airspring.model.linear.LinearModel.from_suspension`, so that
 every law works: the closed forms of eqs. 21-40, or the core's linearization) gives the body
 mode's natural frequency and damping ratio, the transition point (eqs. 39, 40) and the
-transmissibility X/Y of the mass rig, whose peak is located exactly (:func:`refine_grid`).
+transmissibility X/Y of the mass rig, whose peak is located exactly (:func:`~airspring.analysis.frequency.refine_grid`).
 """
 
 from __future__ import annotations
@@ -24,7 +24,6 @@ from ..model.linear import LinearModel
 from ..model.suspension import Suspension
 from ..diagnostics.validity import notes_to_dicts, small_amplitude_notes
 from .common import check_frequencies
-from .frequency import refine_grid
 
 __all__ = ["LoadRangeResult", "load_range", "mass_grid"]
 
@@ -222,9 +221,11 @@ def _num(x) -> float:
 
 def _peak(lm, frequency: np.ndarray) -> tuple[float, float]:
     """The largest |X/Y| over the band of ``frequency`` and where it is (golden section at each
-    local maximum, :func:`refine_grid`); infinite at f_n for an undamped (closed) spring."""
+    local maximum, :func:`~airspring.analysis.frequency.refine_grid`); infinite at f_n for an undamped (closed) spring."""
     if lm.closed and lm.damping_ratio == 0.0:
         return math.inf, float(lm.natural_frequency)
+    from .frequency import refine_grid  # here, not at the top: `from airspring import analysis` imports this module
+
     grid = refine_grid(frequency, [lm.transmissibility], tolerance=math.inf)
     mag = np.abs(lm.transmissibility(grid))
     k = int(np.argmax(mag))

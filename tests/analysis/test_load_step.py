@@ -1,4 +1,4 @@
-"""The levelling valve (model/levelling.py) and the level run (analysis/levelling.py): it re-levels
+"""The levelling valve (model/levelling.py) and the level run (analysis/load_step.py): it re-levels
 after load steps up and down, keeps the exact air balance, its valves flow as ISO 6358 says, its
 Jacobian is exact, and a suspension without it (or a model that leaves it out) is unchanged."""
 
@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 import airspring as air
-from airspring.analysis.levelling import level, normal_litres
+from airspring.analysis.load_step import level, normal_litres
 from airspring.cli import main
 from airspring.errors import InputError
 from airspring.model.core import Model
@@ -73,7 +73,7 @@ def test_the_static_solution_after_levelling(runs, car, case):
 
 def test_overshoot_is_the_excursion_past_z0_on_the_other_side():
     t = np.linspace(0.0, 4.0, 5)
-    run = air.analysis.levelling.LevelRun(
+    run = air.analysis.load_step.LevelRun(
         pipe="p", load=1.0, mass=2.0, ride_height=0.1, dead_band=0.003, atmospheric_pressure=1e5, t=t,
         z=0.1 + np.array([0.0, -0.01, 0.002, -0.001, 0.0005]), ps=np.ones(5), pr=np.ones(5),
         sensed_height=np.zeros(5), fill_opening=np.zeros(5), exhaust_opening=np.zeros(5),
