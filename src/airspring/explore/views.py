@@ -9,7 +9,7 @@ shown in the view instead of a curve (a part not built yet, a mass rig view with
 The curves come from the same engines as the command line: the linear model
 (:meth:`airspring.model.linear.LinearModel.from_suspension`: the closed forms of eqs. 21-40, or
 the core's linearization for other laws), the transition point of eqs. 39-40
-(:mod:`airspring.model.closed_forms`), the validity checks of :mod:`airspring.model.validity`, and on
+(:mod:`airspring.model.closed_forms`), the validity checks of :mod:`airspring.diagnostics.validity`, and on
 demand harmonic balance (:mod:`airspring.analysis.frequency`, :mod:`airspring.analysis.carding`).
 """
 
@@ -28,7 +28,7 @@ from ..errors import InputError, SimulationError, ValidityWarning
 from ..model.linear import LinearModel
 from ..model.rigs import rig_class
 from ..model.suspension import Suspension
-from ..model.validity import band_notes, flow_numbers, gather, regime, validity_notes
+from ..diagnostics.validity import band_notes, flow_numbers, gather, regime, validity_notes
 
 __all__ = ["Settings", "Curve", "Mark", "Flag", "ViewData", "View", "Unavailable", "VIEWS", "register_view",
            "compute_all", "nonlinear_overlay", "curves_csv", "mass_range", "default_fmax", "LOAD_RANGE_FACTORS"]
@@ -406,7 +406,7 @@ def _grid_peak(h, f: np.ndarray, mag: np.ndarray, points: int = 64) -> float:
 
 def _load_table(s: Suspension, st: Settings) -> _LoadTable:
     """The load range, once per :func:`compute_all`: the mass rig's from
-    :func:`airspring.analysis.load.load_range`, or a quarter car's from its linear model
+    :func:`airspring.analysis.load_range.load_range`, or a quarter car's from its linear model
     (:class:`~airspring.model.linear_quarter_car.QuarterCarLinear`, body mode) at each mass of
     :meth:`Suspension.at_mass` (the levelling valve's static state)."""
     shared = _SHARED.get()
@@ -416,13 +416,13 @@ def _load_table(s: Suspension, st: Settings) -> _LoadTable:
     lo, hi = mass_range(s, st)
     f = st.frequencies
     if not s.is_quarter_car:
-        from ..analysis.load import load_range
+        from ..analysis.load_range import load_range
 
         r = load_range(s, (lo, hi), frequencies=f)
         table = _LoadTable(list(r.pipes), np.asarray(r.mass), np.asarray(r.f_n), np.asarray(r.damping_ratio),
                            np.asarray(r.peak_transmissibility), np.abs(r.transmissibility), "mass rig")
     else:
-        from ..analysis.load import mass_grid
+        from ..analysis.load_range import mass_grid
         from ..model.linear_quarter_car import QuarterCarLinear
 
         masses = mass_grid((lo, hi), name="load range")
@@ -442,7 +442,7 @@ def _load_table(s: Suspension, st: Settings) -> _LoadTable:
 
 
 def load_range_view(s: Suspension, st: Settings) -> ViewData:
-    """f_n across the mass range at the ride height (:func:`airspring.analysis.load.load_range`:
+    """f_n across the mass range at the ride height (:func:`airspring.analysis.load_range.load_range`:
     what a levelling valve gives; a quarter car's body mode), one curve per pipe, with the damping
     ratio and the peak |X/Y| over the band in the notes."""
     r = _load_table(s, st)
