@@ -324,7 +324,7 @@ class Pipe:
     """
 
     SECTION: ClassVar[str] = "pipe"
-    #: The geometry keys of a pipe's table: the flow laws' :class:`~airspring.physics.registry.Param`s.
+    #: The geometry keys of a pipe's table: the flow laws' :class:`~airspring.physics.registry.Param` objects.
     KEYS: ClassVar[dict[str, Param]] = {"diameter": DIAMETER, "length": LENGTH, "restriction": RESTRICTION}
     #: Which of :attr:`KEYS` are named parameters (``pipes.NAME.diameter``).
     PARAMETER_KEYS: ClassVar[tuple[str, ...]] = GEOMETRY
