@@ -35,10 +35,7 @@ from ..errors import InputError
 from .gas import SUTHERLAND_S, sutherland_viscosity
 from .registry import Compiled, Param, Registry
 
-__all__ = [
-    "FlowEval",
-    "StateEval",
-    "FlowLaw",
+__all__ = [  # the built-in laws and their registry (the contract, re-exported below, is flow_law's)
     "Nieto2008Flow",
     "LaminarFlow",
     "LaminarInertanceFlow",
@@ -50,15 +47,6 @@ __all__ = [
     "FLOW_LAWS",
     "register_flow_law",
     "flow_law",
-    "poiseuille_restriction",
-    "reynolds_number",
-    "mach_number",
-    "LAMINAR_REYNOLDS_LIMIT",
-    "INCOMPRESSIBLE_MACH_LIMIT",
-    "DIAMETER",
-    "LENGTH",
-    "RESTRICTION",
-    "GEOMETRY",
 ]
 
 from .flow_law import (  # noqa: F401  (the contract, re-exported: flow.FlowLaw and the rest stay importable here)
