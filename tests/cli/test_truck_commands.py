@@ -79,6 +79,6 @@ def test_every_command_runs_on_a_truck_spring(capsys, truck2, command):
     assert code == 0, out.err
     assert out.out.strip() or (truck2 / "s.nc").exists()
     if command[0] == "linear":
-        modes = json.loads(out.out)
+        pipes = json.loads(out.out)["pipes"]
         # about 1.4 Hz: sqrt(K / M) of a 1500 kg truck corner, far from the paper's 2-3 Hz
-        assert all(1.0 < m["f_n"] < 2.0 for m in modes)
+        assert pipes and all(1.0 < m["f_n_hz"] < 2.0 for m in pipes.values())
