@@ -36,5 +36,13 @@ docs: $(DOCS_STAMP)
 clean:
 	rm -rf $(VENV) out build src/*.egg-info docs/_build docs/api/generated docs/api/modules.rst
 
-bench: $(STAMP)
-	$(BIN)/python benchmarks/bench.py
+# the code before issue 18 (the baseline of benchmarks 9c, 10, 11): a clone at that commit with its own venv
+BASE := build/base
+BASE_COMMIT := 1906c10
+$(BASE)/.venv/.installed:
+	rm -rf $(BASE) && git clone -q . $(BASE) && git -C $(BASE) checkout -q --detach $(BASE_COMMIT)
+	python3 -m venv $(BASE)/.venv && $(BASE)/.venv/bin/python -m pip install --quiet -e $(BASE)
+	touch $@
+
+bench: $(STAMP) $(BASE)/.venv/.installed
+	AIRSPRING_BENCH_BASE=$(BASE) $(BIN)/python benchmarks/bench.py

@@ -82,6 +82,7 @@ import startup  # noqa: E402  (benchmarks/startup.py, case 6)
 import case9_compiled  # noqa: E402  (benchmarks/case9_compiled.py, case 9)
 import case10_fit_sweep  # noqa: E402  (benchmarks/case10_fit_sweep.py, case 10)
 import case11_level_strategy  # noqa: E402  (benchmarks/case11_level_strategy.py, case 11)
+import baseline  # noqa: E402  (benchmarks/baseline.py: where the code before issue 18 is)
 
 
 # --- the straightforward baseline ---------------------------------------------------------------
@@ -480,7 +481,7 @@ def main():
     run = {1: lambda: case_frequency("stiffness", args.quick), 2: lambda: case_frequency("transmissibility", args.quick),
            3: case_reproduce, 4: case_linear, 5: lambda: case_sweep(sizes), 6: startup.measure,
            7: lambda: case_richest(args.quick), 8: lambda: case_bus(args.quick), 9: case9_compiled.measure,
-           10: case10_fit_sweep.measure, "9c": lambda: _case9c().measure(Path("/work/base")),
+           10: case10_fit_sweep.measure, "9c": lambda: _case9c().measure(baseline.base_dir()),
            11: case11_level_strategy.measure}
     r = {}
     for k in args.cases:

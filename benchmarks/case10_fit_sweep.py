@@ -12,7 +12,7 @@ compiled engine, against the code before issue 18, in one run.
   compilation in that worker).
 
 Each job runs in a fresh subprocess of this venv's Python ("new") and of the pre-issue venv
-(``--base``, default /work/base/.venv/bin/python), one after the other in the same run. The time
+(``--base``, default: benchmarks/baseline.py's), one after the other in the same run. The time
 is the computation only: inside the subprocess the modules are imported first (airspring's, SciPy's
 and, where present, the compiled engine's numba and scikit-sundae), and for the sweep the cluster is
 started before the clock (the workers' own imports and their first load of the compiled model are
@@ -31,7 +31,7 @@ import textwrap
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-BASE_PYTHON = "/work/base/.venv/bin/python"
+BASE_PYTHON = None  # the pre-issue Python: benchmarks/baseline.py (resolved when a case runs)
 STEP = ROOT / "examples" / "identification" / "step.csv"
 FREE = "pipes.cr1e-7.restriction"
 
@@ -107,7 +107,11 @@ print(json.dumps({"time": t, "variants": int(ds.sizes["variant"]), "failed": int
 """
 
 
-def _run(python: str, job: str, *args) -> dict:
+def _run(python: str | None, job: str, *args) -> dict:
+    if python is None:  # the pre-issue code's Python (benchmarks/baseline.py)
+        from baseline import base_python
+
+        python = base_python()
     env = dict(os.environ, PYTHONWARNINGS="ignore")
     r = subprocess.run([python, "-c", job, *map(str, args)], capture_output=True, text=True, env=env,
                        cwd=tempfile.gettempdir())
@@ -173,7 +177,7 @@ def section(r: dict) -> list[str]:
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--base", default=BASE_PYTHON, help="the pre-issue Python (default %(default)s)")
+    ap.add_argument("--base", default=None, help="the pre-issue Python (default: benchmarks/baseline.py)")
     ap.add_argument("--only", choices=("fit", "sweep"), help="one of the two jobs")
     args = ap.parse_args()
     r = measure(args.base, args.only)

@@ -110,7 +110,7 @@ def main(argv=None) -> None:
     ap.add_argument("--job", choices=JOBS)
     ap.add_argument("--rtol", type=float)
     ap.add_argument("--warm", action="store_true", help="run the job once before the timed run")
-    ap.add_argument("--base", default="/work/base/.venv/bin/python")
+    ap.add_argument("--base", default=None)
     ap.add_argument("--jobs", default=",".join(JOBS))
     a = ap.parse_args(argv)
     if a.job:
@@ -127,8 +127,12 @@ def main(argv=None) -> None:
     print(table(r["rows"]))
 
 
-def measure(base: str = "/work/base/.venv/bin/python", jobs=JOBS) -> dict:
+def measure(base: str | None = None, jobs=JOBS) -> dict:
     """Every job before and after (as :func:`main`), for benchmarks/bench.py: ``{"rows", "load", "start"}``."""
+    if base is None:  # the pre-issue code's Python (benchmarks/baseline.py)
+        from baseline import base_python
+
+        base = base_python()
     start = time.strftime("%Y-%m-%d %H:%M:%S UTC", time.gmtime())
     rows = []
     for name in jobs:

@@ -337,7 +337,12 @@ def section(r) -> list[str]:
 
 
 if __name__ == "__main__":
-    base = Path(sys.argv[sys.argv.index("--base") + 1]) if "--base" in sys.argv else Path("/work/base")
+    if "--base" in sys.argv:
+        base = Path(sys.argv[sys.argv.index("--base") + 1])
+    else:
+        from baseline import base_dir
+
+        base = base_dir()
     res = measure(base)
     print(json.dumps(res, default=float), file=sys.stderr)
     print("\n".join(section(res)))
