@@ -46,6 +46,7 @@ from ..model.suspension import Suspension
 from ..diagnostics.validity import flow_numbers, regime as flow_regime, validity_notes, warn as warn_validity
 from ..signals.excitation import Excitation
 from .simulate import NonlinearModel, SimulationResult, SolverOptions
+from .switching_c import stop_schedule
 
 __all__ = ["SwitchingResult", "simulate_switching", "valve_positions", "strategy_pipes", "CLOSED"]
 
@@ -453,15 +454,7 @@ def _switch_compiled(models, excitation, duration, controller, pos, control_peri
         solvers[p][0].init_step(t0, np.asarray(y0, float).copy())
         return solvers[p][0], t_bound
 
-    # the times to stop at, in order: outputs (before a control instant at the same time), control
-    # instants, the excitation's breakpoints
-    stops = [(float(te), 0, i) for i, te in enumerate(t_eval)]
-    k = 1
-    while k * control_period <= duration + 1e-12:
-        stops.append((k * control_period, 1, 0))
-        k += 1
-    stops += [(b, 2, 0) for b in bounds[:-1]]
-    stops.sort()
+    stops = stop_schedule(t_eval, control_period, duration, bounds)
     U = np.empty((n, t_eval.size))
     valve = np.empty(t_eval.size, int)
     switch_times = []

@@ -12,7 +12,22 @@ import numpy as np
 from ..control.controllers import Measurement
 from ..errors import SimulationError
 
-__all__ = ["switch_c"]
+__all__ = ["switch_c", "stop_schedule"]
+
+
+def stop_schedule(t_eval, control_period: float, duration: float, bounds) -> list[tuple]:
+    """The times a compiled switching loop stops at, in order, as ``(t, kind, i)``: the output
+    times (kind 0, ``i`` the output's index; before a control instant at the same time), the
+    control instants ``k * control_period`` (kind 1) and the excitation's breakpoints (kind 2:
+    ``bounds`` without its last, the run's end)."""
+    stops = [(float(te), 0, i) for i, te in enumerate(t_eval)]
+    k = 1
+    while k * control_period <= duration + 1e-12:
+        stops.append((k * control_period, 1, 0))
+        k += 1
+    stops += [(b, 2, 0) for b in bounds[:-1]]
+    stops.sort()
+    return stops
 
 
 def switch_c(lib, models, excitation, duration, controller, pos, control_period, t_eval, options, max_step, lo,
@@ -62,13 +77,7 @@ def switch_c(lib, models, excitation, duration, controller, pos, control_period,
     def height(t, yy, Xw):
         return cms[pos].module.height_at(t, yy.copy(), Xw, cms[pos].P)
 
-    stops = [(float(te), 0, i) for i, te in enumerate(t_eval)]
-    k = 1
-    while k * control_period <= duration + 1e-12:
-        stops.append((k * control_period, 1, 0))
-        k += 1
-    stops += [(b, 2, 0) for b in bounds[:-1]]
-    stops.sort()
+    stops = stop_schedule(t_eval, control_period, duration, bounds)
     U = np.empty((n, t_eval.size))
     valve = np.empty(t_eval.size, int)
     switch_times = []
