@@ -36,7 +36,7 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["CompiledModel", "unsupported", "pack", "cache_dir"]
+__all__ = ["CompiledModel", "unsupported", "pack", "cache_dir", "load_generated"]
 
 #: The interface methods whose override in a plug-in subclass voids an inherited compiled form.
 _FLOW_METHODS = ("mass_flow", "state_rates", "_drive", "_coefficient", "_scales", "compiled")
@@ -148,7 +148,15 @@ def _assembly(kernels: dict):
             h.update(inspect.getsource(sys.modules[m]).encode())
         except (KeyError, OSError, TypeError):
             h.update(m.encode())
-    name = f"airspring_assembly_{h.hexdigest()[:16]}"
+    mod = load_generated(f"airspring_assembly_{h.hexdigest()[:16]}", text)
+    _MODULES[refs] = mod
+    return mod
+
+
+def load_generated(name: str, text: str):
+    """The module ``name`` of source ``text``, written (atomically) into :func:`cache_dir` if it is
+    not there yet and imported from there, so that numba's ``cache=True`` caches its functions
+    beside it. ``name`` must change with ``text`` (the callers hash it)."""
     path = cache_dir() / f"{name}.py"
     if not path.exists():
         from ..io.files import atomic_write
@@ -159,7 +167,6 @@ def _assembly(kernels: dict):
     mod = importlib.util.module_from_spec(spec)
     sys.modules[name] = mod
     spec.loader.exec_module(mod)
-    _MODULES[refs] = mod
     return mod
 
 

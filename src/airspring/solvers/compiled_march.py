@@ -302,21 +302,9 @@ def callbacks(module):
     one calls, so a changed assembly must give new callbacks, not the old machine code."""
     if module.__name__ in _CALLBACKS:
         return _CALLBACKS[module.__name__]
-    import importlib.util
-    import sys
+    from ..model.compiled import load_generated
 
-    from ..io.files import atomic_write
-    from ..model.compiled import cache_dir
-
-    name, text = _callbacks_source(module)
-    path = cache_dir() / f"{name}.py"
-    if not path.exists():
-        with atomic_write(path) as f:
-            f.write(text)
-    spec = importlib.util.spec_from_file_location(name, path)
-    cb = importlib.util.module_from_spec(spec)
-    sys.modules[name] = cb
-    spec.loader.exec_module(cb)
+    cb = load_generated(*_callbacks_source(module))
     _CALLBACKS[module.__name__] = cb
     return cb
 
