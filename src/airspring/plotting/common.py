@@ -330,18 +330,24 @@ def plot_step(res, path=None, *, normalized=False, title=None, ax=None):
     return finish_figure(fig, path, title), ax
 
 
+def motion_axes(ax, res) -> None:
+    """The motion of a :class:`~airspring.solvers.simulate.SimulationResult` on ``ax`` [mm]: the
+    mass's x and the base's y on the mass rig, the height z on a driven one."""
+    if res.x is not None:
+        ax.plot(res.t, res.x * 1e3, label="x (mass)")
+        ax.plot(res.t, res.y * 1e3, label="y (base)", lw=0.8)
+        ax.set_ylabel("displacement [mm]")
+    else:
+        ax.plot(res.t, res.z * 1e3, label="z (height)")
+        ax.set_ylabel("height [mm]")
+    ax.legend(fontsize=8)
+
+
 def plot_simulation(res, path=None, title=None):
     """Displacement (or height) and pressures of a SimulationResult."""
     fig = new_figure(figsize=(7, 5), layout="constrained")
     a1, a2 = fig.subplots(2, 1, sharex=True)
-    if res.x is not None:
-        a1.plot(res.t, res.x * 1e3, label="x (mass)")
-        a1.plot(res.t, res.y * 1e3, label="y (base)", lw=0.8)
-        a1.set_ylabel("displacement [mm]")
-    else:
-        a1.plot(res.t, res.z * 1e3, label="z (height)")
-        a1.set_ylabel("height [mm]")
-    a1.legend(fontsize=8)
+    motion_axes(a1, res)
     a2.plot(res.t, (res.ps - res.atmospheric_pressure) / 1e5, label="P_s - p_atm")
     a2.plot(res.t, (res.pr - res.atmospheric_pressure) / 1e5, label="P_r - p_atm")
     a2.set_ylabel("gauge pressure [bar]")

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .common import finish_figure, new_figure, log_frequency_axis, pipe_colors
+from .common import finish_figure, log_frequency_axis, motion_axes, new_figure, pipe_colors
 
 __all__ = ["plot_road_run", "plot_switching", "plot_linear", "plot_identification"]
 
@@ -36,14 +36,7 @@ def plot_switching(res, path=None, *, title=None):
     r = res.result
     fig = new_figure(figsize=(7, 5), layout="constrained")
     a1, a2 = fig.subplots(2, 1, sharex=True)
-    if r.x is not None:
-        a1.plot(r.t, r.x * 1e3, label="x (mass)")
-        a1.plot(r.t, r.y * 1e3, label="y (base)", lw=0.8)
-        a1.set_ylabel("displacement [mm]")
-    else:
-        a1.plot(r.t, r.z * 1e3, label="z (height)")
-        a1.set_ylabel("height [mm]")
-    a1.legend(fontsize=8)
+    motion_axes(a1, r)
     a2.step(r.t, res.valve, where="post")
     a2.set_yticks(range(len(res.positions)), [str(p) for p in res.positions])
     a2.set_ylabel("valve")
