@@ -85,6 +85,10 @@ LIMITS: dict[str, Limit] = {
     "stiffness": Limit(1.0, 1e10, "stiffness", "tyre and stop stiffness: 1 N/m to 1e10 N/m (a car tyre ~2e5, a "
                        "rubber stop ~1e6)"),
     "damping": Limit(0.0, 1e7, "damping", "damper and tyre damping: 0 to 1e7 N*s/m (a car damper ~1e3-5e3)"),
+    "friction_force": Limit(0.0, 1e6, "force", "friction and Coulomb forces: > 0 to 1 MN (a bus bellows: "
+                            "tens of N)", lo_open=True),
+    "friction_length": Limit(1e-7, 1.0, "length", "friction's characteristic displacement: 0.1 um to 1 m (a "
+                             "bellows: about 0.1-2 mm)"),
     "dead_band": Limit(0.0, 0.5, "length", "levelling dead band (half-width): > 0 to 0.5 m", lo_open=True),
     "frequency": Limit(1e-4, 1e4, "frequency", "excitation frequencies and bands: 1e-4 Hz to 10 kHz"),
     "amplitude": Limit(0.0, 10.0, "length", "excitation amplitude: > 0 to 10 m", lo_open=True),

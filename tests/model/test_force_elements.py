@@ -24,12 +24,13 @@ TABLE = Damper(velocity=(-1.0, -0.2, 0.0, 0.1, 0.5), force=(-800.0, -200.0, 0.0,
 def test_linear_damper_closed_form():
     el = ForceElements([QC])
     v = np.linspace(-2, 2, 9)
-    F, dF = el.damper(v)
-    assert np.allclose(F, 300.0 * v, rtol=1e-15) and np.allclose(dF, 300.0)
+    ev = el.laws[0].force(0.1 + 0 * v, v)  # the "damper" force law: F_e = -c v
+    assert el.slots == ["damper", "stops"]
+    assert np.allclose(-ev.force, 300.0 * v, rtol=1e-15) and np.allclose(-ev.d_zd, 300.0)
 
 
 def test_table_damper_pchip_with_linear_extension():
-    el = ForceElements([QC.replace(damper=TABLE)])
+    el = ForceElements([QC.replace(damper=TABLE)]).laws[0]
     v = np.linspace(-0.99, 0.49, 301)
     F, dF = damper_force(el.tables[0], v)
     ref = PchipInterpolator(TABLE.velocity, TABLE.force)
@@ -43,8 +44,8 @@ def test_table_damper_pchip_with_linear_extension():
     lo, hi = damper_force(el.tables[0], np.array([0.5 - 1e-9, 0.5 + 1e-9]))
     assert abs(hi[1] - hi[0]) < 1e-6 * abs(d_end)  # the slope is continuous
     # the scalar path (one design) and the batch path give the same
-    two = ForceElements([QC.replace(damper=TABLE), QC.replace(damper=TABLE)])
-    assert np.allclose(two.damper(np.array([0.3, -0.7]))[0], ref([0.3, -0.7]), rtol=1e-12)
+    two = ForceElements([QC.replace(damper=TABLE), QC.replace(damper=TABLE)]).laws[0]
+    assert np.allclose(-two.force(np.zeros(2), np.array([0.3, -0.7])).force, ref([0.3, -0.7]), rtol=1e-12)
     assert damper_force(el.tables[0], 0.3) == pytest.approx((float(ref(0.3)), float(ref.derivative()(0.3))))
 
 

@@ -33,6 +33,7 @@ from ..physics.chambers import chamber_law
 from ..physics.flow import default_flow_law, flow_law
 from ..physics.registry import key_fields
 from ..model.suspension import EQUILIBRIUM_TOLERANCE, Suspension
+from ..model.vehicle import FORCE_SLOTS
 from ..units import to_si
 
 __all__ = ["load_config", "parse_config", "list_presets", "preset_text", "spring_to_toml", "SCHEMA", "law_parameters"]
@@ -67,6 +68,8 @@ def _section(data: dict, name: str, source: str, law=None, keys=None) -> dict:
     valid = set(SCHEMA["pipe" if name.startswith("pipes.") else name])
     own = {} if law is None else law.parameters if keys is None else keys
     valid |= set(own)
+    if name == "spring":  # [spring.friction], [spring.rubber]: read by vehicle_config.parse_vehicle
+        valid |= set(FORCE_SLOTS)
     for k in sec:
         if k not in valid:
             err = _unknown(f"{name}.{k}", valid)

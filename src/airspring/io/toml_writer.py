@@ -200,6 +200,10 @@ def _vehicle_lines(s: Suspension, notes: Mapping[str, str]) -> list[str]:
         lines += ["", "[stops]"] + _quantities("stops", _declared(s.stops), notes)
     if s.levelling is not None:
         lines += ["", "[levelling]"] + _quantities("levelling", _declared(s.levelling), notes)
+    for f in s.forces:
+        from ..physics.force import force_law
+
+        lines += ["", f"[{f.key}]"] + _law_lines(f.key, "law", f.law, force_law(f.law), sorted(f.given.items()), notes)
     return lines
 
 

@@ -102,4 +102,38 @@ def parse_vehicle(data: dict, *, source: str = "config", base_dir: Path | None =
     if "levelling" in data:
         sec = _table(data, "levelling", source)
         out["levelling"] = _build(COMPONENTS["levelling"], **_fields("levelling", sec))
+    out["forces"] = _forces(data.get("spring", {}), source)
     return out
+
+
+def _forces(spring: dict, source: str) -> tuple:
+    """The force elements of ``[spring.friction]`` and ``[spring.rubber]`` (each names its force
+    law with ``law`` and gives the law's keys in their units)."""
+    from ..model.vehicle import FORCE_SLOTS, ForceElement
+    from ..physics.force import FORCE_LAWS
+    from .config import law_parameters
+
+    out = []
+    for slot in FORCE_SLOTS:
+        sec = spring.get(slot) if isinstance(spring, dict) else None
+        if sec is None:
+            continue
+        table = f"spring.{slot}"
+        if not isinstance(sec, dict):
+            raise ConfigError(f"{source}: {table} must be a table [{table}], got {sec!r}")
+        name = sec.get("law")
+        if not isinstance(name, str):
+            raise ConfigError(f"{table}.law = {name!r}: name a force law: {', '.join(FORCE_LAWS.names())}")
+        try:
+            cls = FORCE_LAWS.get(name)
+        except InputError as exc:
+            raise ConfigError(f"{table}.law = {name!r}: {exc}") from None
+        for k in sec:
+            if k != "law" and k not in cls.parameters:
+                raise ConfigError(f"{unknown_key(f'{table}.{k}', sorted(['law', *cls.parameters]))} "
+                                  f"(force law {name!r})")
+        try:
+            out.append(_build(ForceElement, slot=slot, law=name, parameters=law_parameters(sec, table, cls)))
+        except InputError as exc:
+            raise ConfigError(str(exc)) from None
+    return tuple(out)

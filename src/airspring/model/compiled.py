@@ -18,7 +18,8 @@ On the compiled path (:func:`unsupported` says why a model is not):
 * every chamber and flow law with a compiled form: all the built-in ones (isothermal,
   polytropic, adiabatic, heat_transfer; nieto2008, laminar and pipe with or without inertance,
   orifice), and a plug-in law that defines :meth:`~airspring.physics.registry.Law.compiled`;
-* a linear or tabulated damper, and the stops.
+* a linear or tabulated damper, and the stops (the force laws ``"damper"``, ``"damper_table"``,
+  ``"stops"``); a model with another force law (friction, rubber) marches through the Python core.
 
 Cache directory: ``$AIRSPRING_CACHE_DIR``, else ``$XDG_CACHE_HOME/airspring`` (``~/.cache``), else
 the temporary directory when that is not writable.
@@ -77,6 +78,11 @@ def unsupported(model) -> str | None:
         return f"chamber law {type(model.chamber_laws[0]).__name__} has no compiled form"
     if model.connections and _compiled_form(model.connections[0][0], _FLOW_METHODS) is None:
         return f"flow law {type(model.connections[0][0]).__name__} has no compiled form"
+    from ..physics.force import LinearDamper, Stops, TableDamper
+
+    for slot, law in zip(model.elements.slots, model.elements.laws):
+        if type(law) not in (LinearDamper, TableDamper, Stops):
+            return f"force law {law.name!r} of [spring.{slot}] has no compiled form"
     return None
 
 
@@ -209,14 +215,15 @@ def pack(model, chamber_forms, flow_form, codes=(0, 0)) -> np.ndarray:
     c0 = list(chamber_forms[0].params)
     c1 = list(chamber_forms[1].params) if len(chamber_forms) > 1 else []
     fl = [] if flow_form is None else list(flow_form.params)
-    dkind = {None: 0, "linear": 1, "table": 2}[el.kind]
-    from .force_elements import STOP_SMOOTHING
+    from ..physics.force import STOP_SMOOTHING, LinearDamper, Stops, TableDamper
 
-    elem = [f0(el.c) if dkind == 1 else 0.0,
-            f0(el.lo) if el.stops else 0.0, f0(el.hi) if el.stops else 0.0, f0(el.k) if el.stops else 0.0,
-            STOP_SMOOTHING, 0.0]
+    lin, tab, stops = el.law_of(LinearDamper), el.law_of(TableDamper), el.law_of(Stops)
+    dkind = 1 if lin is not None else 2 if tab is not None else 0
+    elem = [f0(lin.coefficient) if lin is not None else 0.0,
+            f0(stops.lower) if stops else 0.0, f0(stops.upper) if stops else 0.0, f0(stops.stiffness) if stops else 0.0,
+            f0(stops.smoothing) if stops else STOP_SMOOTHING, 0.0]
     if dkind == 2:
-        v, f, d = el.tables[int(np.asarray(el.index).reshape(-1)[0])]
+        v, f, d = tab.tables[int(np.asarray(tab.table).reshape(-1)[0])]
         elem[5] = float(v.size)
         elem += list(v) + list(f) + list(d)
     claw = model.chamber_laws[0]
@@ -234,7 +241,7 @@ def pack(model, chamber_forms, flow_form, codes=(0, 0)) -> np.ndarray:
     extra = [float(offs[7]) if blocks[7] else 0.0, float(offs[8]) if blocks[8] else 0.0]
     offs = offs[:7]
     head = [_RIG_CODES[type(rig)], float(len(model.chamber_laws)), float(thermal), float(hot),
-            float(dkind), float(el.stops), float(len(claw.state_names)),
+            float(dkind), float(stops is not None), float(len(claw.state_names)),
             float(len(flaw.state_names)) if flaw is not None else 0.0, *map(float, offs), float(model.n),
             float(codes[0]), float(codes[1]), *extra]
     assert len(head) == HEADER

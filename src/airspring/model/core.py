@@ -61,6 +61,9 @@ class StateLayout:
         Index of each chamber's air mass.
     chamber_states : tuple of slice
     connection_states : tuple of slice
+    force_states : tuple of slice
+        Each force element's states (:mod:`airspring.model.force_elements`), after every other
+        state (``"friction.F"``...).
     """
 
     names: tuple[str, ...]
@@ -68,6 +71,7 @@ class StateLayout:
     chamber_mass: tuple[int, ...]
     chamber_states: tuple[slice, ...]
     connection_states: tuple[slice, ...]
+    force_states: tuple[slice, ...] = ()
 
     @property
     def size(self) -> int:
@@ -255,7 +259,13 @@ class Model:
         if self.levelling is not None:
             self.levelling.start = len(names)
             names += [f"level.{q}" for q in self.levelling.state_names]
-        return StateLayout(tuple(names), rig, tuple(cm), tuple(cs), tuple(ks))
+        fs = []
+        for slot, law in zip(self.elements.slots, self.elements.laws):
+            start = len(names)
+            names += [f"{slot}.{q}" for q in law.state_names]
+            fs.append(slice(start, len(names)))
+        self.elements.states = fs
+        return StateLayout(tuple(names), rig, tuple(cm), tuple(cs), tuple(ks), tuple(fs))
 
     @property
     def state_names(self) -> tuple[str, ...]:
@@ -269,7 +279,7 @@ class Model:
     def uses_input_rate(self) -> bool:
         """True when the rates depend on the input's derivative ``edot`` (a damper on a rig whose
         height moves with the input; the tyre's damping)."""
-        return self.rig.uses_input_rate or (self.elements.kind is not None and self.rig.lower_state is None)
+        return self.rig.uses_input_rate or (self.elements.uses_rate and self.rig.lower_state is None)
 
     def take(self, index) -> "Model":
         """The designs ``index`` (an int array; repeats allowed: collocation points)."""
@@ -311,6 +321,8 @@ class Model:
             u[:, L.chamber_states[i]] = law.initial_state(self.P0, V)
         for k, (law, _, _) in enumerate(self.connections):
             u[:, L.connection_states[k]] = law.initial_state(self.P0, self.P0)
+        for law, sl in zip(self.elements.laws, L.force_states):
+            u[:, sl] = law.initial_state((self.B,))
         return u
 
     def scales(self) -> np.ndarray:
@@ -325,6 +337,8 @@ class Model:
             s[:, L.connection_states[k]] = law.state_scales(self.P0)
         if self.levelling is not None:
             s[:, self.levelling.states] = self.levelling.state_scales(sum(s[:, i] for i in L.chamber_mass))
+        for law, sl in zip(self.elements.laws, L.force_states):
+            s[:, sl] = law.state_scales((self.B,))
         return s
 
     def invariants(self) -> list[np.ndarray]:
@@ -481,7 +495,8 @@ class Model:
         F = F_air = (Ps - parts.p_atm) * A
         gF = _comb((A, gP[0]), ((Ps - parts.p_atm) * dA, gz)) if jacobian else None
         if parts.elements.active:
-            dF, gdF, esig = element_forces(parts.elements, parts.rig, ur, ee, ed, z, gz, r0, n, jacobian)
+            dF, gdF, esig = element_forces(parts.elements, parts.rig, ur, cols, ee, ed, z, gz, r0, n, jacobian,
+                                           rates, grads)
             F = F_air + dF
             gF = _comb((1.0, gF), (1.0, gdF)) if jacobian else None
         rr, dr_dur, dr_dF, dr_de, dr_ded = parts.rig.rates(ur, ee, F, ed)

@@ -1,163 +1,165 @@
-"""Force elements beside the air spring: the damper and the bump and rebound stops.
+"""Force elements beside the air spring, each modelled by a force law (:mod:`airspring.physics.force`).
 
 They act along the spring's axis, between the same two points as the air spring (the stiffness
 rig's force cell and its driven end; the mass rig's base and mass; the quarter car's body and
 wheel), so the force the spring unit exerts is
 
-``F = F_air - F_d(dz/dt) + F_stop(z)``
+``F = F_air + sum_e F_e(z, dz/dt, q_e)``
 
-(:mod:`airspring.model.vehicle` for the signs: ``dz/dt`` > 0 in rebound; ``F_d`` opposes it).
+(:mod:`airspring.model.vehicle` for the signs: ``dz/dt`` > 0 in rebound; a damper's
+``F_e = -F_d(dz/dt)`` opposes it). The elements of a suspension, in order: the damper
+(``[damper]``: law ``"damper"`` or ``"damper_table"``), the stops (``[stops]``: ``"stops"``) and
+the force elements of ``[spring.friction]`` and ``[spring.rubber]`` (any registered force law).
+A law may own states (a friction force, a Maxwell branch's force); the model core holds them
+after its other states, named ``"<slot>.<state>"`` (``"friction.F"``).
 
-* **Damper** (:class:`~airspring.model.vehicle.Damper`): ``F_d = c dz/dt``, or a force-velocity
-  table through its points as a monotone cubic (PCHIP, Fritsch-Carlson slopes; C1) and beyond
-  them along the end slopes (linear extension, C1 at the end points).
-* **Stops** (:class:`~airspring.model.vehicle.Stops`): one-sided springs of stiffness k
-  (:attr:`Suspension.stop_stiffness`) at ``spring.min_height`` (bump: pushes the spring open) and
-  ``spring.max_height`` (rebound: pulls it shut). The contact is made C1 over the first
-  :data:`STOP_SMOOTHING` of penetration p: ``k p^2 / (2 d)`` for ``0 < p < d`` and ``k (p - d/2)``
-  beyond, so Newton and harmonic balance see a law with a continuous slope.
-
-:func:`element_forces` is what the model core calls: the added force, its sparse gradient and
-the signals ``air_force``, ``damper_force``, ``stop_force``.
+:func:`element_forces` is what the model core calls: the added force, its sparse gradient, the
+states' rates and gradients, and the signals (``damper_force``, ``stop_force``,
+``friction_force``...).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["ForceElements", "STOP_SMOOTHING", "element_key", "element_forces", "damper_force", "stop_force"]
+from ..physics.force import STOP_SMOOTHING, LinearDamper, Stops, TableDamper, damper_force, stop_force
 
-#: Penetration over which a stop's contact stiffness rises smoothly from 0 to k [m].
-STOP_SMOOTHING = 1e-3
+__all__ = ["ForceElements", "STOP_SMOOTHING", "element_key", "element_laws", "element_forces", "damper_force",
+           "stop_force", "linear_elements"]
+
+
+def element_laws(suspension) -> list[tuple[str, type, object]]:
+    """``(slot, law class, element)`` of each force element of ``suspension``, in order."""
+    out = []
+    d = suspension.damper
+    if d is not None:
+        out.append(("damper", LinearDamper if d.is_linear else TableDamper, d))
+    if suspension.stops is not None:
+        out.append(("stops", Stops, suspension.stops))
+    for f in getattr(suspension, "forces", ()):
+        out.append((f.slot, f.law_class(), f))
+    return out
 
 
 def element_key(suspension) -> tuple:
-    """What of the force elements must agree for designs to share a model: the damper's kind
-    (None, "linear", "table") and whether there are stops."""
-    d = suspension.damper
-    return (None if d is None else "linear" if d.is_linear else "table", suspension.stops is not None)
-
-
-def _pchip(v, f):
-    """Knots, values and the (Fritsch-Carlson, SciPy's) PCHIP slopes of a damper table."""
-    from scipy.interpolate import PchipInterpolator
-
-    v, f = np.asarray(v, float), np.asarray(f, float)
-    return v, f, PchipInterpolator(v, f).derivative()(v)
-
-
-def damper_force(table, vel):
-    """``(F_d, dF_d/dv)`` of a PCHIP table ``(v, f, slopes)`` (:func:`_pchip`) at velocities
-    ``vel`` [m/s] (array or float), linearly extended beyond its end points."""
-    v, f, d = table
-    x = np.asarray(vel, float)
-    k = np.clip(np.searchsorted(v, x) - 1, 0, v.size - 2)
-    h = v[k + 1] - v[k]
-    t = np.clip((x - v[k]) / h, 0.0, 1.0)
-    h00, h10, h01, h11 = 2 * t**3 - 3 * t**2 + 1, t**3 - 2 * t**2 + t, -2 * t**3 + 3 * t**2, t**3 - t**2
-    F = h00 * f[k] + h10 * h * d[k] + h01 * f[k + 1] + h11 * h * d[k + 1]
-    dF = ((6 * t**2 - 6 * t) * f[k] + (3 * t**2 - 4 * t + 1) * h * d[k] + (-6 * t**2 + 6 * t) * f[k + 1]
-          + (3 * t**2 - 2 * t) * h * d[k + 1]) / h
-    lo, hi = x < v[0], x > v[-1]
-    F = np.where(lo, f[0] + d[0] * (x - v[0]), np.where(hi, f[-1] + d[-1] * (x - v[-1]), F))
-    dF = np.where(lo, d[0], np.where(hi, d[-1], dF))
-    if np.ndim(vel) == 0:
-        return float(F), float(dF)
-    return F, dF
-
-
-def stop_force(z, lo, hi, k, d=STOP_SMOOTHING):
-    """``(F_stop, dF_stop/dz)`` of the stops at heights z [m]: positive (pushing the spring open)
-    below ``lo``, negative above ``hi``; C1 over the first ``d`` of penetration."""
-    if np.ndim(z) == 0:
-        F, dF = 0.0, 0.0
-        for p, sign in ((lo - z, 1.0), (z - hi, -1.0)):
-            if p > 0.0:
-                f, s = (k * p * p / (2 * d), k * p / d) if p < d else (k * (p - 0.5 * d), k)
-                F += sign * f
-                dF += s  # dp/dz = -sign: d(sign f)/dz = -s for both
-        return F, -dF
-    F, dF = np.zeros_like(z), np.zeros_like(z)
-    for p, sign in ((lo - z, 1.0), (z - hi, -1.0)):
-        pp = np.maximum(p, 0.0)
-        small = pp < d
-        f = np.where(small, k * pp * pp / (2 * d), k * (pp - 0.5 * d))
-        s = np.where(small, k * pp / d, k)
-        F = F + sign * f
-        dF = dF - s
-    return F, dF
+    """What of the force elements must agree for designs to share a model: each element's slot
+    and law class."""
+    return tuple((slot, cls) for slot, cls, _ in element_laws(suspension))
 
 
 class ForceElements:
-    """The damper and stops of B designs of one structure (:func:`element_key`)."""
+    """The force elements of B designs of one structure (:func:`element_key`): one stacked law
+    per element.
+
+    Attributes
+    ----------
+    slots : list of str
+        ``"damper"``, ``"stops"``, ``"friction"``, ``"rubber"``.
+    laws : list of ForceLaw
+        Each element's law, its parameters arrays (B,) (floats after :meth:`scalar`).
+    """
 
     def __init__(self, suspensions) -> None:
-        first = suspensions[0]
-        self.kind = element_key(first)[0]
-        self.stops = first.stops is not None
-        col = lambda f: np.array([f(s) for s in suspensions], float)  # noqa: E731
-        self.c = col(lambda s: s.damper.coefficient) if self.kind == "linear" else None
-        self.tables = [_pchip(s.damper.velocity, s.damper.force) for s in suspensions] if self.kind == "table" \
-            else None
-        self.index = np.arange(len(suspensions))
-        if self.stops:
-            self.lo = col(lambda s: s.spring.min_height)
-            self.hi = col(lambda s: s.spring.max_height)
-            self.k = col(lambda s: s.stop_stiffness)
+        per = [element_laws(s) for s in suspensions]
+        first = per[0]
+        self.slots = [slot for slot, _, _ in first]
+        self.laws = [cls.stack([cls.from_element(p[k][2], s) for p, s in zip(per, suspensions)])
+                     for k, (_, cls, _) in enumerate(first)]
+        self.states: list[slice] = [slice(0, 0) for _ in self.laws]  # set by the model's layout
 
     @property
     def active(self) -> bool:
-        return self.kind is not None or self.stops
+        return bool(self.laws)
+
+    @property
+    def uses_rate(self) -> bool:
+        """True if an element's force or states depend on the extension velocity."""
+        return any(law.uses_rate or law.state_names for law in self.laws)
+
+    def law_of(self, cls):
+        """The first element's law of class ``cls`` (exactly), or None."""
+        return next((law for law in self.laws if type(law) is cls), None)
 
     def take(self, index) -> "ForceElements":
         new = object.__new__(ForceElements)
-        for key, v in vars(self).items():
-            setattr(new, key, v[index] if isinstance(v, np.ndarray) else v)
+        new.slots, new.states = self.slots, self.states
+        new.laws = [law.take(index) for law in self.laws]
         return new
 
     def scalar(self) -> "ForceElements":
         """This one-design part with float parameters."""
+        from ..physics.force_law import _first
+
         new = object.__new__(ForceElements)
-        for key, v in vars(self).items():
-            setattr(new, key, v.reshape(-1)[0].item() if isinstance(v, np.ndarray) else v)
+        new.slots, new.states = self.slots, self.states
+        new.laws = [_first(law) for law in self.laws]
         return new
 
-    def damper(self, vel):
-        """``(F_d, dF_d/dv)`` at extension velocities ``vel`` [m/s] ((B,) or a float)."""
-        if self.kind is None:
-            return 0.0, 0.0
-        if self.kind == "linear":
-            return self.c * vel, self.c
-        if np.ndim(vel) == 0:
-            return damper_force(self.tables[int(self.index)], vel)
-        F, dF = np.empty_like(vel), np.empty_like(vel)
-        for i in np.unique(self.index):
-            sel = self.index == i
-            F[sel], dF[sel] = damper_force(self.tables[i], vel[sel])
-        return F, dF
 
-    def stop(self, z):
-        """``(F_stop, dF_stop/dz)`` at heights z [m]."""
-        if not self.stops:
-            return 0.0, 0.0
-        return stop_force(z, self.lo, self.hi, self.k)
+def _plus(g: dict, c, grad: dict) -> None:
+    for k, v in grad.items():
+        g[k] = g.get(k, 0.0) + c * v
 
 
-def element_forces(elements: ForceElements, rig, ur, e, edot, z, gz, r0: int, n: int, jacobian: bool):
-    """The force the elements add to the air spring's, ``-F_d(dz/dt) + F_stop(z)`` [N], its sparse
-    gradient (columns: states, n the input, n + 1 the input's rate) and the signals
-    ``damper_force``, ``stop_force``."""
-    Fd, dFd = 0.0, 0.0
-    g: dict = {}
-    if elements.kind is not None:
+def element_forces(elements: ForceElements, rig, ur, cols, e, edot, z, gz, r0: int, n: int, jacobian: bool,
+                   rates: list, grads: list):
+    """The force the elements add to the air spring's, ``sum F_e`` [N], and its sparse gradient
+    (columns: states, n the input, n + 1 the input's rate); the rates of the elements' states
+    into ``rates`` (and their gradients into ``grads``); and the signals."""
+    zd, gzd = 0.0, {}
+    if elements.uses_rate:
         zd, dzd_dur, dzd_dedot = rig.height_rate(ur, e, edot)
-        Fd, dFd = elements.damper(zd)
+        gzd = {r0 + j: c for j, c in dzd_dur.items()}
+        gzd[n + 1] = gzd.get(n + 1, 0.0) + dzd_dedot
+    F = 0.0
+    g: dict = {}
+    sig: dict = {}
+    for law, sl in zip(elements.laws, elements.states):
+        idx = range(sl.start, sl.stop)
+        q = tuple(cols[j] for j in idx)
+        ev = law.force(z, zd, q)
+        F = F + ev.force
+        sig[law.signal] = sig.get(law.signal, 0.0) + law.signal_sign * ev.force
         if jacobian:
-            for j, c in dzd_dur.items():
-                g[r0 + j] = g.get(r0 + j, 0.0) - dFd * c
-            g[n + 1] = g.get(n + 1, 0.0) - dFd * dzd_dedot
-    Fs, dFs = elements.stop(z)
-    if jacobian and elements.stops:
-        for j, c in gz.items():
-            g[j] = g.get(j, 0.0) + dFs * c
-    return Fs - Fd, g, {"damper_force": Fd, "stop_force": Fs}
+            _plus(g, ev.d_z, gz)
+            if gzd:
+                _plus(g, ev.d_zd, gzd)
+            for j, c in zip(idx, ev.d_q):
+                g[j] = g.get(j, 0.0) + c
+        if not law.state_names:
+            continue
+        st = law.state_rates(z, zd, q)
+        for c, j in enumerate(idx):
+            rates[j] = st.rate[c]
+            if jacobian:
+                gj: dict = {}
+                _plus(gj, st.d_z[c], gz)
+                if gzd:
+                    _plus(gj, st.d_zd[c], gzd)
+                for i, d in zip(idx, st.d_q[c]):
+                    gj[i] = gj.get(i, 0.0) + d
+                grads[j] = gj
+    return F, g, sig
+
+
+def linear_elements(suspension, amplitude: float | None = None, frequency: float = 1.0):
+    """``suspension`` with each force element whose law is not linear (:attr:`ForceLaw.linear`
+    False: friction) in ``[spring.friction]``/``[spring.rubber]`` replaced by a ``"kelvin_voigt"``
+    element: the law's tangent at rest (``amplitude`` None: the small-amplitude limit) or its
+    equivalent at ``amplitude`` [m] and ``frequency`` [Hz] (:meth:`ForceLaw.equivalent`). Returns
+    ``(suspension, [(slot, law, k, c)])`` (the replaced elements)."""
+    from .vehicle import ForceElement
+
+    new, done = [], []
+    for f in suspension.forces:
+        cls = f.law_class()
+        if cls.linear:
+            new.append(f)
+            continue
+        law = cls.from_element(f, suspension)
+        k, c = law.tangent() if amplitude is None else law.equivalent(amplitude, frequency)
+        done.append((f.slot, f.law, k, c))
+        new.append(ForceElement(f.slot, "kelvin_voigt", (("stiffness", max(k, 0.0)), ("damping", max(c, 0.0)))))
+    if not done:
+        return suspension, []
+    return suspension.replace(forces=tuple(new)), done

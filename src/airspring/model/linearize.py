@@ -29,6 +29,7 @@ import numpy as np
 
 from ..errors import InputError
 from .core import Model
+from .force_elements import linear_elements
 from .rigs import rig_class
 from .suspension import Suspension
 
@@ -360,6 +361,9 @@ def linearize(suspension: Suspension, rig: str = "mass") -> LinearSystem:
         The one linear system type, for every rig.
     """
     suspension = rig_class(rig).on_rig(suspension)  # no mass on a rig that needs none
+    # a friction law is linearized at its tangent (the small-amplitude limit; the linear results
+    # say so: diagnostics.validity.small_amplitude_notes)
+    suspension = linear_elements(suspension)[0]
     core = Model([suspension], rig)
     u0 = core.equilibrium()
     ev = core.evaluate(u0, np.zeros(1), jacobian=True)

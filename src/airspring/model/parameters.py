@@ -5,7 +5,7 @@ Names are config keys: a component's keys declared as parameters
 (:func:`airspring.physics.registry.key` with ``parameter=True``: ``spring.volume``,
 ``wheel.tyre_stiffness``), a pipe's geometry (``pipes.NAME.diameter``, or ``pipe.diameter`` for
 every pipe) and the laws' own keys (``pipes.NAME.minor_loss``, ``spring.thermal_time_constant``,
-``gas.wall_temperature``). :meth:`Suspension.parameters` gives the mapping; a name it does not
+``gas.wall_temperature``, a force law's ``spring.friction.max_force``). :meth:`Suspension.parameters` gives the mapping; a name it does not
 list (``pipe.minor_loss`` for every pipe) is still resolved on lookup.
 """
 
@@ -193,4 +193,8 @@ def names(suspension) -> list[str]:
     out += [f"spring.{k}" for k in claw.chamber_parameters]
     if suspension.reservoir is not None:
         out += [f"reservoir.{k}" for k in claw.chamber_parameters]
+    from ..physics.force import force_law
+
+    for f in suspension.forces:  # the force laws' keys: spring.friction.max_force
+        out += [f"{f.key}.{k}" for k, q in force_law(f.law).parameters.items() if q.unit != "bool"]
     return list(dict.fromkeys(out))

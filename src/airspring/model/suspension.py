@@ -8,9 +8,10 @@ from dataclasses import dataclass
 from .. import checks
 from .components import AirSpring, Load, Pipe, Reservoir
 from .parameters import Derived, Parameters, component_parameters, names as parameter_names, resolve
-from .vehicle import Damper, Levelling, Stops, Wheel
+from .vehicle import Damper, ForceElement, Levelling, Stops, Wheel
 from ..errors import InputError
 from ..physics.gas import Gas
+from ..physics.force import force_law
 
 __all__ = ["Suspension", "EQUILIBRIUM_TOLERANCE"]
 
@@ -43,6 +44,9 @@ class Suspension:
         A damper beside the air spring (every rig).
     stops : Stops or None
         Bump and rebound stops at the spring's stroke limits.
+    forces : tuple of ForceElement
+        Force elements modelled by force laws: the bellows' friction (``[spring.friction]``) and
+        the rubber's hysteresis (``[spring.rubber]``), :mod:`airspring.physics.force`.
     levelling : Levelling or None
         A levelling valve.
 
@@ -61,10 +65,15 @@ class Suspension:
     damper: Damper | None = None
     stops: Stops | None = None
     levelling: Levelling | None = None
+    forces: tuple[ForceElement, ...] = ()
 
     def __post_init__(self) -> None:
         pipes = tuple(self.pipes)
         object.__setattr__(self, "pipes", pipes)
+        object.__setattr__(self, "forces", tuple(self.forces))
+        slots = [f.slot for f in self.forces]
+        if len(set(slots)) != len(slots):
+            raise InputError(f"force elements: one per table, got {', '.join('spring.' + s for s in slots)}")
         if pipes and self.reservoir is None:
             raise InputError(f"pipe {pipes[0].name!r} given but no reservoir: add [reservoir] with a "
                              "volume, or remove the pipe for a closed spring")
@@ -233,6 +242,13 @@ class Suspension:
         from ..physics.flow import flow_law
 
         parts = name.split(".")
+        if parts[0] == "spring" and len(parts) == 3:  # a force law's key: spring.friction.max_force
+            f = self._force_element(name)
+            param = force_law(f.law).parameters.get(parts[2])
+            if param is None:
+                raise InputError(f"parameter {name!r}: not a key of force law {f.law!r}; its keys: "
+                                 f"{', '.join(force_law(f.law).parameters)}")
+            return param
         if parts[0] in ("pipe", "pipes") and len(parts) == (2 if parts[0] == "pipe" else 3):
             if parts[-1] in ("restriction", "diameter", "length"):
                 return None
@@ -249,6 +265,14 @@ class Suspension:
         if parts[0] == "gas":
             return claw.parameters.get(parts[1])
         return None
+
+    def _force_element(self, name: str):
+        slot = name.split(".")[1]
+        for f in self.forces:
+            if f.slot == slot:
+                return f
+        raise InputError(f"parameter {name!r}: the suspension has no [spring.{slot}]; force elements: "
+                         f"{', '.join(f.key for f in self.forces) or 'none'}")
 
     def _named_pipes(self, name: str) -> list:
         parts = name.split(".")
@@ -282,7 +306,9 @@ class Suspension:
         parts = name.split(".")
         param = self.law_parameter(name)
         if param is not None:
-            if parts[0] in ("pipe", "pipes"):
+            if len(parts) == 3 and parts[0] == "spring":
+                given = dict(self._force_element(name).parameters)
+            elif parts[0] in ("pipe", "pipes"):
                 given = dict(self._named_pipes(name)[0].parameters)
             else:
                 given = dict(getattr(self, parts[0]).thermal if parts[0] != "gas" else self.gas.parameters)
@@ -326,6 +352,11 @@ class Suspension:
         parts = name.split(".")
         if self.law_parameter(name) is not None:
             key = parts[-1]
+            if len(parts) == 3 and parts[0] == "spring":
+                f = self._force_element(name)
+                return self.replace(forces=tuple(
+                    ForceElement(g.slot, g.law, {**dict(g.parameters), key: value}) if g is f else g
+                    for g in self.forces))
             if parts[0] in ("pipe", "pipes"):
                 chosen = {p.name for p in self._named_pipes(name)}
                 return self.replace(pipes=tuple(

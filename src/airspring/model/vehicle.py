@@ -22,7 +22,10 @@ from .. import checks
 from ..errors import InputError
 from ..physics.registry import key
 
-__all__ = ["Wheel", "Damper", "Stops", "Levelling", "LEVELLING_TARGETS", "DELAY_KINDS"]
+__all__ = ["Wheel", "Damper", "Stops", "ForceElement", "FORCE_SLOTS", "Levelling", "LEVELLING_TARGETS", "DELAY_KINDS"]
+
+#: The config tables of the force elements a force law models: ``[spring.friction]``, ``[spring.rubber]``.
+FORCE_SLOTS = ("friction", "rubber")
 
 #: Where a levelling valve fills and exhausts.
 LEVELLING_TARGETS = ("spring", "reservoir")
@@ -150,6 +153,69 @@ class Stops:
         ``1.4 P A_s^2 / V_s`` at its static point (P absolute [Pa], A_s [m^2], V_s [m^3]): a rubber
         bump stop is an order of magnitude stiffer than the air spring it protects."""
         return 10.0 * 1.4 * pressure * area * area / volume
+
+
+@dataclass(frozen=True)
+class ForceElement:
+    """A force element on the spring's axis modelled by a force law (:mod:`airspring.physics.force`):
+    the bellows' friction (``[spring.friction]``) or the rubber's hysteresis (``[spring.rubber]``).
+
+    Parameters
+    ----------
+    slot : {"friction", "rubber"}
+        Its config table, ``spring.<slot>``.
+    law : str
+        The force law by its registry name (``"berg"``, ``"dahl"``, ``"lugre"``, ``"maxwell"``,
+        ``"fractional"``, or a registered plug-in).
+    parameters : mapping or tuple of (str, float)
+        The law's keys [SI], checked by the law (each within its limit); its defaults are filled
+        in on construction.
+    """
+
+    slot: str
+    law: str
+    parameters: tuple = ()
+
+    def __post_init__(self) -> None:
+        from ..physics.force import force_law
+
+        if self.slot not in FORCE_SLOTS:
+            raise InputError(f"force element {self.slot!r}: must be one of {', '.join(FORCE_SLOTS)} "
+                             "([spring.friction], [spring.rubber])")
+        given = {str(k): float(v) for k, v in dict(self.parameters).items()}
+        cls = force_law(self.law)
+        cls.check_parameters(given, self.key)
+        for k, v in given.items():
+            limit = cls.parameters[k].limit
+            if limit is not None:
+                checks.within(f"{self.key}.{k}", v, limit)
+            else:
+                checks.finite(f"{self.key}.{k}", v, cls.parameters[k].unit)
+                if v < 0.0:
+                    raise InputError(f"{self.key}.{k} = {v:.6g}: must be >= 0 ({cls.parameters[k].doc})")
+        filled = {k: float(p.default) for k, p in cls.parameters.items() if p.default is not None and k not in given}
+        full = {**given, **filled}
+        cls.check(full, self.key)
+        object.__setattr__(self, "parameters", tuple(sorted(full.items())))
+
+    @property
+    def key(self) -> str:
+        """Its config table: ``"spring.friction"``."""
+        return f"spring.{self.slot}"
+
+    def law_class(self) -> type:
+        """The force law's class for this element (:meth:`ForceLaw.law_class`: a variant by its keys)."""
+        from ..physics.force import force_law
+
+        return force_law(self.law).law_class(self)
+
+    @property
+    def given(self) -> dict:
+        """The keys that differ from the law's defaults (what a config writes)."""
+        from ..physics.force import force_law
+
+        params = force_law(self.law).parameters
+        return {k: v for k, v in self.parameters if params[k].default is None or v != params[k].default}
 
 
 @dataclass(frozen=True, kw_only=True)
