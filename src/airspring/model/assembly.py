@@ -1,16 +1,18 @@
 """The compiled assembly of the model core's right-hand side and dense Jacobian.
 
 As it stands, this module serves every built-in law: its kernels are the built-in laws'
-dispatchers by code (:data:`airspring.physics.kernels.BUILTIN_FLOW`, ``BUILTIN_CHAMBER``), and it
+dispatchers by code (:data:`airspring.physics.kernels.BUILTIN_FLOW`, ``BUILTIN_CHAMBER``,
+:data:`airspring.physics.force_kernels.BUILTIN_FORCE`), and it
 is compiled once and cached on disk (numba ``cache=True``). For a plug-in law with a compiled
 form, :mod:`airspring.model.compiled` writes a copy of this file whose import block (between the
 markers) binds the plug-in's kernels instead, and compiles that copy once. The equations are those of
 :meth:`airspring.model.core.Model.evaluate` (Nieto et al. 2008, eq. 20 as corrected in
 docs/theory.md sections 2, 4, 5: air masses as states, ``dm_up/dt = -mdot``, ``dm_down/dt = +mdot``, the
-spring unit's force ``F = (P_s - p_atm) A_s(z) - F_d(dz/dt) + F_stop(z)``), for the mass and
+spring unit's force ``F = (P_s - p_atm) A_s(z) + sum_e F_e(z, dz/dt, q_e)``), for the mass and
 stiffness rigs and the quarter car, a spring with linear ``A_s(z)``, ``V_s(z)`` or a
 characterization table (its PCHIP cubics, :class:`airspring.model.components.SpringTable`), one
-connection to a reservoir (or a closed spring), a linear or tabulated damper, the stops and the
+connection to a reservoir (or a closed spring), the force elements (damper, stops, friction,
+rubber: each a force law's kernels, its states ``q_e`` after all other states) and the
 levelling valve (:mod:`airspring.model.levelling`: the sensor's lags, the fill and exhaust ISO 6358
 valves with their C1 openings, the air counters); they are tested against the Python core to
 1e-12 (tests/solvers/test_compiled.py).
@@ -19,7 +21,10 @@ valves with their C1 openings, the air counters); they are tested against the Py
 :data:`HEADER` slots (structure flags, counts and offsets), then the blocks of the rig, the
 geometry, the two chambers' laws, the flow law, the force elements and the scalars; then, where
 present, the spring's table (header slot 18: its offset, 0 for linear laws) and the levelling
-valve (slot 19: its offset, 0 without one).
+valve (slot 19: its offset, 0 without one). The force elements' block (header slot 4: their
+number, slot 5: 1 if one uses ``dz/dt``) is ``[max states of an element, then per element: code,
+first state, number of states, offset of its parameters (from the block's start), their
+number; then the parameters]``.
 """
 
 import math
@@ -76,6 +81,8 @@ from airspring.physics.kernels import builtin_chamber_temperature as chamber_tem
 from airspring.physics.kernels import builtin_chamber_state_rates as chamber_state_rates  # noqa: E402,F401
 from airspring.physics.kernels import builtin_flow_mass_flow as flow_mass_flow  # noqa: E402,F401
 from airspring.physics.kernels import builtin_flow_state_rates as flow_state_rates  # noqa: E402,F401
+from airspring.physics.force_kernels import builtin_force as force_force  # noqa: E402,F401
+from airspring.physics.force_kernels import builtin_force_state_rates as force_state_rates  # noqa: E402,F401
 # --- end kernels ---
 
 #: Slots of the header of P.
@@ -128,47 +135,6 @@ def _smoothstep(x):
 
 
 @_jit
-def _damper(zd, P, o):
-    """``(F_d, dF_d/d zd)``: linear ``c zd``, or the PCHIP table (force_elements.damper_force)."""
-    kind = int(P[4])
-    if kind == 1:
-        return P[o] * zd, P[o]
-    nk = int(P[o + 5])
-    v = P[o + 6:o + 6 + nk]
-    f = P[o + 6 + nk:o + 6 + 2 * nk]
-    d = P[o + 6 + 2 * nk:o + 6 + 3 * nk]
-    if zd < v[0]:
-        return f[0] + d[0] * (zd - v[0]), d[0]
-    if zd > v[nk - 1]:
-        return f[nk - 1] + d[nk - 1] * (zd - v[nk - 1]), d[nk - 1]
-    k = min(max(np.searchsorted(v, zd) - 1, 0), nk - 2)
-    h = v[k + 1] - v[k]
-    t = min(max((zd - v[k]) / h, 0.0), 1.0)
-    F = ((2 * t**3 - 3 * t**2 + 1) * f[k] + (t**3 - 2 * t**2 + t) * h * d[k] + (-2 * t**3 + 3 * t**2) * f[k + 1]
-         + (t**3 - t**2) * h * d[k + 1])
-    dF = ((6 * t**2 - 6 * t) * f[k] + (3 * t**2 - 4 * t + 1) * h * d[k] + (-6 * t**2 + 6 * t) * f[k + 1]
-          + (3 * t**2 - 2 * t) * h * d[k + 1]) / h
-    return F, dF
-
-
-@_jit
-def _stops(z, lo, hi, k, dd):
-    """force_elements.stop_force for one design: ``(F_stop, dF_stop/dz)``."""
-    F, dF = 0.0, 0.0
-    for j in range(2):
-        p = lo - z if j == 0 else z - hi
-        sign = 1.0 if j == 0 else -1.0
-        if p > 0.0:
-            if p < dd:
-                f, s = k * p * p / (2 * dd), k * p / dd
-            else:
-                f, s = k * (p - 0.5 * dd), k
-            F += sign * f
-            dF += s
-    return F, -dF
-
-
-@_jit
 def evaluate(u, e, ed, P, rates, J, want):
     """Rates (n,) into ``rates`` and, with ``want``, d(rates)/d(u, e, edot) (n, n + 2) into ``J``
     at states u, input e [m] and its rate ed [m/s]."""
@@ -179,8 +145,6 @@ def evaluate(u, e, ed, P, rates, J, want):
     nch = int(P[1])
     thermal = P[2] > 0.0
     hot = P[3] > 0.0
-    dkind = int(P[4])
-    stops = P[5] > 0.0
     nqc = int(P[6])
     nqf = int(P[7])
     orig, ogeo, oc0, oc1, ofl, oel, omisc = (int(P[8]), int(P[9]), int(P[10]), int(P[11]), int(P[12]),
@@ -376,34 +340,53 @@ def evaluate(u, e, ed, P, rates, J, want):
                     J[imi + 1 + c, imi] += cso[c, 1]
                     for cc in range(nqc):
                         J[imi + 1 + c, imi + 1 + cc] += cso[c, 4 + cc]
-    # the spring unit's force (air, damper, stops) and the rig
+    # the spring unit's force (air and the force elements) and the rig
     Ps = Pc[0]
     F = (Ps - p_atm) * A
     gF = _zeros(N)
     if want:
         for j in range(N):
             gF[j] = A * gP[0, j] + (Ps - p_atm) * dA * gz[j]
-    if dkind > 0:
-        if mass_rig:
-            zd, dzd_u, dzd_ed = u[1] - ed, 1.0, -1.0
-        elif quarter:
-            zd, dzd_u, dzd_ed = u[1] - u[3], 1.0, 0.0
-        else:
-            zd, dzd_u, dzd_ed = ed, 0.0, 1.0
-        Fd, dFd = _damper(zd, P, oel)
-        F -= Fd
-        if want:
-            if mass_rig or quarter:
-                gF[1] -= dFd * dzd_u
-            if quarter:
-                gF[3] += dFd
-            gF[n + 1] -= dFd * dzd_ed
-    if stops:
-        Fs, dFs = _stops(z, P[oel + 1], P[oel + 2], P[oel + 3], P[oel + 4])
-        F += Fs
-        if want:
-            for j in range(N):
-                gF[j] += dFs * gz[j]
+    ne = int(P[4])  # the force elements (physics/force_kernels.py): F += F_e(z, dz/dt, q_e)
+    if ne > 0:
+        zd = 0.0
+        gzd = _zeros(N)
+        if P[5] > 0.0:  # an element uses dz/dt (the rig's height_rate)
+            if mass_rig:
+                zd = u[1] - ed
+                gzd[1] = 1.0
+                gzd[n + 1] = -1.0
+            elif quarter:
+                zd = u[1] - u[3]
+                gzd[1] = 1.0
+                gzd[3] = -1.0
+            else:
+                zd = ed
+                gzd[n + 1] = 1.0
+        mq = int(P[oel])
+        fo = _zeros(3 + mq)
+        fr = _zeros2(max(mq, 1), 3 + mq)
+        for k in range(ne):
+            ob = oel + 1 + 5 * k
+            code, s0, nq, op = int(P[ob]), int(P[ob + 1]), int(P[ob + 2]), oel + int(P[ob + 3])
+            par = P[op:op + int(P[ob + 4])]
+            q = u[s0:s0 + nq]
+            force_force(code, z, zd, q, par, fo)
+            F += fo[0]
+            if want:
+                for j in range(N):
+                    gF[j] += fo[1] * gz[j] + fo[2] * gzd[j]
+                for c in range(nq):
+                    gF[s0 + c] += fo[3 + c]
+            if nq > 0:
+                force_state_rates(code, z, zd, q, par, fr)
+                for c in range(nq):
+                    rates[s0 + c] = fr[c, 0]
+                    if want:
+                        for j in range(N):
+                            J[s0 + c, j] = fr[c, 1] * gz[j] + fr[c, 2] * gzd[j]
+                        for cc in range(nq):
+                            J[s0 + c, s0 + cc] += fr[c, 3 + cc]
     if mass_rig or quarter:
         M = P[orig + 1]
         rates[0] = u[1]

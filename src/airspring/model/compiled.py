@@ -18,8 +18,10 @@ On the compiled path (:func:`unsupported` says why a model is not):
 * every chamber and flow law with a compiled form: all the built-in ones (isothermal,
   polytropic, adiabatic, heat_transfer; nieto2008, laminar and pipe with or without inertance,
   orifice), and a plug-in law that defines :meth:`~airspring.physics.registry.Law.compiled`;
-* a linear or tabulated damper, and the stops (the force laws ``"damper"``, ``"damper_table"``,
-  ``"stops"``); a model with another force law (friction, rubber) marches through the Python core.
+* every force law with a compiled form (:mod:`airspring.physics.force_kernels`): all the built-in
+  ones (damper, damper_table, stops, kelvin_voigt, berg, dahl, lugre, maxwell, fractional), their
+  states after all others, and a plug-in force law that defines
+  :meth:`~airspring.physics.registry.Law.compiled` (kernels ``force`` and ``state_rates``).
 
 Cache directory: ``$AIRSPRING_CACHE_DIR``, else ``$XDG_CACHE_HOME/airspring`` (``~/.cache``), else
 the temporary directory when that is not writable.
@@ -42,6 +44,9 @@ __all__ = ["CompiledModel", "unsupported", "pack", "cache_dir", "load_generated"
 #: The interface methods whose override in a plug-in subclass voids an inherited compiled form.
 _FLOW_METHODS = ("mass_flow", "state_rates", "_drive", "_coefficient", "_scales", "compiled")
 _CHAMBER_METHODS = ("pressure", "temperature", "state_rates", "compiled")
+_FORCE_METHODS = ("force", "state_rates", "compiled", "_delta", "_g", "_bdot", "_branches")
+#: Codes of plug-in force laws in a generated assembly: this plus their index among the model's.
+PLUGIN_FORCE = 100
 
 
 def _compiled_form(law, methods):
@@ -78,11 +83,10 @@ def unsupported(model) -> str | None:
         return f"chamber law {type(model.chamber_laws[0]).__name__} has no compiled form"
     if model.connections and _compiled_form(model.connections[0][0], _FLOW_METHODS) is None:
         return f"flow law {type(model.connections[0][0]).__name__} has no compiled form"
-    from ..physics.force import LinearDamper, Stops, TableDamper
-
     for slot, law in zip(model.elements.slots, model.elements.laws):
-        if type(law) not in (LinearDamper, TableDamper, Stops):
-            return f"force law {law.name!r} of [spring.{slot}] has no compiled form"
+        if _compiled_form(law, _FORCE_METHODS) is None:
+            where = f"[spring.{slot}]" if slot in ("friction", "rubber") else f"[{slot}]"
+            return f"force law {law.name!r} of {where} has no compiled form"
     return None
 
 
@@ -123,15 +127,52 @@ def _codes(kernels: dict):
     return None
 
 
-def _assembly(kernels: dict):
-    """The assembly module for the kernels ``{slot: dispatcher}``: :mod:`.assembly` itself for
-    the built-in laws, else a copy of it bound to the given kernels (generated into
-    :func:`cache_dir`, imported once per process)."""
-    if _codes(kernels) is not None:
+def force_codes(forms) -> tuple[list, list]:
+    """``(codes, plug-ins)`` of the force elements' compiled forms: each element's code, its index
+    in :data:`~airspring.physics.force_kernels.BUILTIN_FORCE` for a built-in law's kernels, else
+    :data:`PLUGIN_FORCE` plus its index among the plug-ins ``[(force, state_rates)...]`` (one
+    entry per distinct pair)."""
+    from ..physics.force_kernels import BUILTIN_FORCE
+
+    codes, plug = [], []
+    for form in forms:
+        pair = (form.kernels["force"], form.kernels["state_rates"])
+        if pair in BUILTIN_FORCE:
+            codes.append(BUILTIN_FORCE.index(pair))
+            continue
+        if pair not in plug:
+            plug.append(pair)
+        codes.append(PLUGIN_FORCE + plug.index(pair))
+    return codes, plug
+
+
+def _force_lines(plug) -> list:
+    """The generated copy's force-law slots: the plug-ins' kernels by code, else the built-ins'."""
+    lines = []
+    for slot, k, builtin in (("force_force", 0, "builtin_force"), ("force_state_rates", 1, "builtin_force_state_rates")):
+        lines += [f"from airspring.physics.force_kernels import {builtin} as _{slot}_builtin  # noqa: E402"]
+        body = []
+        for i, pair in enumerate(plug):
+            m, f = _ref(pair[k])
+            lines += [f"from {m} import {f} as _{slot}_{i}  # noqa: E402"]
+            body += [f"    {'if' if i == 0 else 'elif'} code == {PLUGIN_FORCE + i}:",
+                     f"        _{slot}_{i}(z, zd, q, par, out)"]
+        body += (["    else:", f"        _{slot}_builtin(code, z, zd, q, par, out)"] if body
+                 else [f"    _{slot}_builtin(code, z, zd, q, par, out)"])
+        lines += ["", "", "@_jit", f"def {slot}(code, z, zd, q, par, out):", *body, "", ""]
+    return lines
+
+
+def _assembly(kernels: dict, plug=()):
+    """The assembly module for the kernels ``{slot: dispatcher}`` and the plug-in force laws'
+    kernels ``plug`` (:func:`force_codes`): :mod:`.assembly` itself for the built-in laws, else a
+    copy of it bound to the given kernels (generated into :func:`cache_dir`, imported once per
+    process)."""
+    if _codes(kernels) is not None and not plug:
         from . import assembly as builtin
 
         return builtin
-    refs = tuple(_ref(kernels[s]) for s in _SLOTS)
+    refs = tuple(_ref(kernels[s]) for s in _SLOTS) + tuple(_ref(f) for pair in plug for f in pair)
     if refs in _MODULES:
         return _MODULES[refs]
     from . import assembly as template
@@ -144,12 +185,13 @@ def _assembly(kernels: dict):
     for (slot, args), (m, f) in zip(_SLOTS.items(), refs):
         lines += [f"from {m} import {f} as _{slot}  # noqa: E402", "", "", "@_jit",
                   f"def {slot}(code, {args}):", f"    _{slot}({args})", "", ""]
+    lines += _force_lines(plug)
     text = head + "# --- kernels ---\n" + "\n".join(lines) + "# --- end kernels ---\n" + tail
     # the name covers the template, the kernels' sources and numba's version: a change in any
     # makes a new file (numba's cache does not track the functions a cached one calls)
     h = hashlib.sha256(text.encode())
     h.update(numba.__version__.encode())
-    for m in sorted({m for m, _ in refs}):
+    for m in sorted({m for m, _ in refs} | {"airspring.physics.force_kernels"}):
         try:
             h.update(inspect.getsource(sys.modules[m]).encode())
         except (KeyError, OSError, TypeError):
@@ -204,8 +246,24 @@ def _levelling_block(model) -> list:
             + list(lv.fill.compiled().params) + list(lv.exhaust.compiled().params))
 
 
-def pack(model, chamber_forms, flow_form, codes=(0, 0)) -> np.ndarray:
-    """The packed parameter vector P of design 0 of ``model`` (layout: :mod:`.assembly`)."""
+def _force_block(model, forms, codes) -> list:
+    """The force elements' block of P (layout: :mod:`.assembly`) of their compiled ``forms`` and
+    ``codes`` (:func:`force_codes`)."""
+    el = model.elements
+    ne = len(el.laws)
+    mq = max([len(law.state_names) for law in el.laws] + [0])
+    head, pars, o = [float(mq)], [], 1 + 5 * ne
+    for law, sl, form, code in zip(el.laws, el.states, forms, codes):
+        p = [float(x) for x in np.asarray(form.params, float).reshape(-1)]
+        head += [float(code), float(sl.start), float(sl.stop - sl.start), float(o), float(len(p))]
+        pars += p
+        o += len(p)
+    return head + pars
+
+
+def pack(model, chamber_forms, flow_form, codes=(0, 0), force_forms=None, fcodes=None) -> np.ndarray:
+    """The packed parameter vector P of design 0 of ``model`` (layout: :mod:`.assembly`); the
+    force elements' compiled forms and codes (:func:`force_codes`) default to their laws'."""
     from .assembly import HEADER
 
     rig, geo, el = model.rig, model.geometry, model.elements
@@ -215,17 +273,10 @@ def pack(model, chamber_forms, flow_form, codes=(0, 0)) -> np.ndarray:
     c0 = list(chamber_forms[0].params)
     c1 = list(chamber_forms[1].params) if len(chamber_forms) > 1 else []
     fl = [] if flow_form is None else list(flow_form.params)
-    from ..physics.force import STOP_SMOOTHING, LinearDamper, Stops, TableDamper
-
-    lin, tab, stops = el.law_of(LinearDamper), el.law_of(TableDamper), el.law_of(Stops)
-    dkind = 1 if lin is not None else 2 if tab is not None else 0
-    elem = [f0(lin.coefficient) if lin is not None else 0.0,
-            f0(stops.lower) if stops else 0.0, f0(stops.upper) if stops else 0.0, f0(stops.stiffness) if stops else 0.0,
-            f0(stops.smoothing) if stops else STOP_SMOOTHING, 0.0]
-    if dkind == 2:
-        v, f, d = tab.tables[int(np.asarray(tab.table).reshape(-1)[0])]
-        elem[5] = float(v.size)
-        elem += list(v) + list(f) + list(d)
+    if force_forms is None:
+        force_forms = [_compiled_form(law, _FORCE_METHODS) for law in el.laws]
+        fcodes = force_codes(force_forms)[0]
+    elem = _force_block(model, force_forms, fcodes)
     claw = model.chamber_laws[0]
     thermal = bool(model.thermal)
     flaw = model.connections[0][0] if model.connections else None
@@ -241,7 +292,7 @@ def pack(model, chamber_forms, flow_form, codes=(0, 0)) -> np.ndarray:
     extra = [float(offs[7]) if blocks[7] else 0.0, float(offs[8]) if blocks[8] else 0.0]
     offs = offs[:7]
     head = [_RIG_CODES[type(rig)], float(len(model.chamber_laws)), float(thermal), float(hot),
-            float(dkind), float(stops is not None), float(len(claw.state_names)),
+            float(len(el.laws)), float(el.uses_rate), float(len(claw.state_names)),
             float(len(flaw.state_names)) if flaw is not None else 0.0, *map(float, offs), float(model.n),
             float(codes[0]), float(codes[1]), *extra]
     assert len(head) == HEADER
@@ -280,8 +331,10 @@ class CompiledModel:
                    "chamber_temperature": chambers[0].kernels["temperature"],
                    "chamber_state_rates": chambers[0].kernels["state_rates"],
                    "flow_mass_flow": kern["mass_flow"], "flow_state_rates": kern["state_rates"]}
-        self.module = _assembly(kernels)
-        self.P = pack(model, chambers, flow, _codes(kernels) or (0, 0))
+        forces = [_compiled_form(law, _FORCE_METHODS) for law in model.elements.laws]
+        fcodes, plug = force_codes(forces)
+        self.module = _assembly(kernels, plug)
+        self.P = pack(model, chambers, flow, _codes(kernels) or (0, 0), forces, fcodes)
         self.n = model.n
         self._rates = np.zeros(self.n)
         self._J = np.zeros((self.n, self.n + 2))

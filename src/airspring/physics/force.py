@@ -136,6 +136,11 @@ class LinearDamper(ForceLaw):
     def force(self, z, zd, q=()):
         return ForceEval(-self.coefficient * zd, 0.0 * zd, -self.coefficient + 0.0 * zd)
 
+    def compiled(self):
+        from . import force_kernels as k
+
+        return _compiled(k.damper_force, k.no_state_rates, self._floats("coefficient"))
+
 
 class TableDamper(ForceLaw):
     """A damper given by its force-velocity table (config ``[damper] table``): ``F_e = -F_d(dz/dt)``,
@@ -181,6 +186,12 @@ class TableDamper(ForceLaw):
         v, f, d = self.tables[int(np.asarray(self.table).reshape(-1)[0])]
         return 0.0, float(damper_force((v, f, d), 0.0)[1])
 
+    def compiled(self):
+        from . import force_kernels as k
+
+        v, f, d = self.tables[int(np.asarray(self.table).reshape(-1)[0])]
+        return _compiled(k.damper_table_force, k.no_state_rates, np.concatenate([[float(v.size)], v, f, d]))
+
 
 def _without(law, name):
     new = object.__new__(type(law))
@@ -214,6 +225,11 @@ class Stops(ForceLaw):
         F, dF = stop_force(z, self.lower, self.upper, self.stiffness, self.smoothing)
         return ForceEval(F, dF, 0.0 * F)
 
+    def compiled(self):
+        from . import force_kernels as k
+
+        return _compiled(k.stops_force, k.no_state_rates, self._floats("lower", "upper", "stiffness", "smoothing"))
+
     def tangent(self):
         return 0.0, 0.0
 
@@ -232,6 +248,11 @@ class KelvinVoigt(ForceLaw):
         x = z - self.rest_height
         return ForceEval(-(self.stiffness * x + self.damping * zd), -self.stiffness + 0.0 * zd,
                          -self.damping + 0.0 * zd)
+
+    def compiled(self):
+        from . import force_kernels as k
+
+        return _compiled(k.kelvin_voigt_force, k.no_state_rates, self._floats("stiffness", "damping", "rest_height"))
 
     def tangent(self):
         return _f0(self.stiffness), _f0(self.damping)
@@ -367,6 +388,14 @@ class BergFriction(ForceLaw):
         s[..., 0] = s[..., 1] = np.asarray(self.max_force, float)
         return s
 
+    def compiled(self):
+        from . import force_kernels as k
+
+        par = self._floats("max_force", "half_displacement", "regularization", "elastic_stiffness", "rest_height",
+                           "viscous_stiffness", "viscous_damping")
+        par[2] = float(np.asarray(self._delta(), float).reshape(-1)[0])
+        return _compiled(k.berg_force, k.berg_state_rates, par)
+
     def tangent(self):
         # F_f = (F_max/x_2) x at zero amplitude (from rest: sigma = 0, F_s = 0), plus k_e; the
         # viscous branch is linear (its own states: the linear layer keeps them)
@@ -401,6 +430,13 @@ class BergViscousFriction(BergFriction):
 
 def _f0(x) -> float:
     return float(np.asarray(x, float).reshape(-1)[0])
+
+
+def _compiled(force, state_rates, params):
+    """A force law's compiled form (kernels of :mod:`.force_kernels`, packed parameters)."""
+    from .registry import Compiled
+
+    return Compiled({"force": force, "state_rates": state_rates}, np.asarray(params, float))
 
 
 class DahlFriction(ForceLaw):
@@ -444,6 +480,11 @@ class DahlFriction(ForceLaw):
     def state_scales(self, shape=()):
         return np.ones(tuple(shape) + (1,)) * np.asarray(self.coulomb_force, float)[..., None] \
             if np.ndim(self.coulomb_force) else np.full(tuple(shape) + (1,), float(self.coulomb_force))
+
+    def compiled(self):
+        from . import force_kernels as k
+
+        return _compiled(k.dahl_force, k.dahl_state_rates, self._floats("coulomb_force", "stiffness", "exponent"))
 
     def tangent(self):
         return _f0(self.stiffness), 0.0
@@ -502,6 +543,14 @@ class LuGreFriction(ForceLaw):
     def state_scales(self, shape=()):
         sc = np.asarray(self.coulomb_force, float) / np.asarray(self.stiffness, float)
         return np.ones(tuple(shape) + (1,)) * (sc[..., None] if np.ndim(sc) else float(sc))
+
+    def compiled(self):
+        from . import force_kernels as k
+
+        par = self._floats("coulomb_force", "static_force", "stribeck_velocity", "stiffness", "bristle_damping",
+                           "viscous_damping")
+        par[1] = par[1] if par[1] > 0.0 else par[0]  # F_s = 0: F_c (as _g)
+        return _compiled(k.lugre_force, k.lugre_state_rates, par)
 
     def tangent(self):
         return _f0(self.stiffness), _f0(self.bristle_damping) + _f0(self.viscous_damping)
@@ -573,6 +622,13 @@ class MaxwellRubber(ForceLaw):
 
     def state_scales(self, shape=()):
         return np.ones(tuple(shape) + (self.branches,)) * 100.0
+
+    def compiled(self):
+        from . import force_kernels as k
+
+        return _compiled(k.chain_force, k.maxwell_state_rates, self._floats(
+            "stiffness", "rest_height", "branch_stiffness", "branch_damping", "branch_stiffness_2", "branch_damping_2",
+            "branch_stiffness_3", "branch_damping_3"))
 
     def complex_stiffness(self, frequency):
         """``K*(w)`` [N/m] (complex) at ``frequency`` [Hz] (design 0): storage + i loss stiffness."""
@@ -696,6 +752,13 @@ class FractionalRubber(ForceLaw):
 
     def state_scales(self, shape=()):
         return np.ones(tuple(shape) + (self.BRANCHES,)) * 100.0
+
+    def compiled(self):
+        from . import force_kernels as k
+
+        n = self.BRANCHES
+        return _compiled(k.chain_force, k.fractional_state_rates, self._floats(
+            "static", "rest_height", *(f"k{j}" for j in range(n)), *(f"r{j}" for j in range(n))))
 
     def complex_stiffness(self, frequency):
         """The realized chain's ``K*(w)`` [N/m] at ``frequency`` [Hz] (design 0)."""

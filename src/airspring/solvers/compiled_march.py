@@ -318,7 +318,7 @@ def _callbacks_source(module):
 
     import numba
 
-    from ..physics import kernels
+    from ..physics import force_kernels, kernels
     from . import sundials
 
     # the template's text, not the module (importing it would compile its cfuncs)
@@ -329,7 +329,7 @@ def _callbacks_source(module):
             + "# --- end assembly ---\n" + tail)
     h = hashlib.sha256(text.encode())
     h.update(numba.__version__.encode())
-    for m in (module, kernels, sundials):
+    for m in (module, kernels, force_kernels, sundials):
         try:
             h.update(inspect.getsource(m).encode())
         except (OSError, TypeError):
