@@ -19,6 +19,8 @@ from airspring.model.core import Model
 from airspring.model.vehicle import Damper
 from airspring.physics import kernels
 from airspring.physics.flow import PipeFlow
+from airspring.physics.force import FORCE_LAWS, BergFriction, register_force_law
+from airspring.physics.force_law import ForceEval, ForceLaw, ForceStateEval
 from airspring.physics.registry import Compiled
 from airspring.signals.excitation import Sine, Step
 from airspring.solvers.simulate import SolverOptions, engine_for, simulate
@@ -206,6 +208,208 @@ def test_compiled_quarter_car_matches_the_core(damper):
             row = 1e-13 * np.abs(J_ref).max(axis=1, keepdims=True) + 1e-300
             assert np.all(np.abs(J - J_ref) <= 1e-12 * np.abs(J_ref) + row), k
         assert cm.height(u, e) == pytest.approx(float(model.height(u[None], np.array([e]))[0]), rel=1e-15)
+
+
+#: One force element of each built-in force law (issue 20), in its config table.
+FORCES = {
+    "berg": '[spring.friction]\nlaw = "berg"\nmax_force = "150 N"\nhalf_displacement = "0.5 mm"\n',
+    "berg-viscous": '[spring.friction]\nlaw = "berg"\nmax_force = "150 N"\nhalf_displacement = "0.5 mm"\n'
+                    'regularization = "2 um"\nviscous_stiffness = "50 kN/m"\nviscous_damping = "500 N*s/m"\n'
+                    'elastic_stiffness = "10 kN/m"\n',
+    "dahl": '[spring.friction]\nlaw = "dahl"\ncoulomb_force = "20 N"\nstiffness = "20 kN/m"\nexponent = 1.5\n',
+    "lugre": '[spring.friction]\nlaw = "lugre"\ncoulomb_force = "20 N"\nstatic_force = "30 N"\nstiffness = "100 kN/m"\n'
+             'bristle_damping = "30 N*s/m"\nviscous_damping = "10 N*s/m"\n',
+    "maxwell": '[spring.rubber]\nlaw = "maxwell"\nstiffness = "5 kN/m"\nbranch_stiffness = "50 kN/m"\n'
+               'branch_damping = "500 N*s/m"\n',
+    "maxwell-3": '[spring.rubber]\nlaw = "maxwell"\nbranch_stiffness = "50 kN/m"\nbranch_damping = "500 N*s/m"\n'
+                 'branch_stiffness_2 = "20 kN/m"\nbranch_damping_2 = "50 N*s/m"\nbranch_stiffness_3 = "5 kN/m"\n'
+                 'branch_damping_3 = "5 N*s/m"\n',
+    "fractional": '[spring.rubber]\nlaw = "fractional"\nstiffness = "5 kN/m"\nfractional_stiffness = "20 kN/m"\n'
+                  'order = 0.3\n',
+    "kelvin_voigt": '[spring.rubber]\nlaw = "kelvin_voigt"\nstiffness = "5 kN/m"\ndamping = "300 N*s/m"\n',
+}
+
+
+def _forced(*names, damper=None, pipe="pipe-inertance"):
+    """The test suspension with the stops and the force elements ``names`` of :data:`FORCES`."""
+    s = parse_config(tomllib.loads(BASE + PIPES[pipe] + "[stops]\n" + "".join(FORCES[n] for n in names)))
+    return s.replace(damper=TABLE) if damper == "table" else s
+
+
+def _force_states(model, rng, k):
+    """Random states about equilibrium with the force laws' states spread over their range: Berg's
+    direction sigma at +-1 (and its force past F_max, the pull-back branch) for some k."""
+    u = model.equilibrium()[0] + model.scales()[0] * rng.normal(size=model.n) * 0.3
+    for name, i in zip(model.state_names, range(model.n)):
+        if name.endswith(".sigma") and k in (1, 2):
+            u[i] = (-1.0) ** k
+        if name == "friction.F" and k == 2:
+            u[i] = 1.2 * 150.0
+    return u
+
+
+@pytest.mark.parametrize("law", list(FORCES))
+def test_compiled_force_laws_match_the_core(law):
+    """Each built-in force law (friction, rubber; issue 20) in the compiled assembly: rates and
+    d(rates)/d(u, e, edot) to 1e-12 of the Python core on the three rigs, its states after all
+    others, at rest (dz/dt = 0: the laws' sgn(v) = 0) and moving both ways."""
+    rng = np.random.default_rng(sum(map(ord, law)))
+    s = _forced(law)
+    qc = load_config(QUARTER).with_pipe("cr1e-6").replace(forces=s.forces)
+    for rig, sus in (("mass", s), ("stiffness", s), ("quarter", qc)):
+        model = Model([sus], rig)
+        assert unsupported(model) is None, rig
+        sl = model.elements.states[-1]
+        assert sl.stop == model.n and all(q.startswith(s.forces[0].slot + ".") for q in model.state_names[sl])
+        for k in range(6):
+            u = _force_states(model, rng, k)
+            e, ed = 0.01 * rng.normal(), 0.3 * rng.normal()
+            if rig == "quarter":
+                u[:4] = 0.01 * rng.normal(size=4)
+            if k == 0:  # at rest: dz/dt = 0 exactly
+                ed = 0.0
+                if rig != "stiffness":
+                    u[1] = u[3] if rig == "quarter" else 0.0
+            _check_kernel(model, u, e, ed)
+
+
+def test_compiled_force_elements_together_match_the_core():
+    """A table damper, the stops, Berg's friction with its viscous branch and a fractional rubber
+    element at once: each element's states at their own offsets, the forces summed."""
+    rng = np.random.default_rng(20)
+    model = Model([_forced("berg-viscous", "fractional", damper="table")], "mass")
+    assert model.elements.slots == ["damper", "stops", "friction", "rubber"]
+    assert unsupported(model) is None
+    for k in range(4):
+        _check_kernel(model, _force_states(model, rng, k), 0.01 * rng.normal(), 0.3 * rng.normal())
+
+
+@pytest.mark.parametrize("law", ["berg", "maxwell", *(pytest.param(x, marks=pytest.mark.acceptance)
+                                                    for x in ("berg-viscous", "dahl", "lugre", "fractional"))])
+def test_compiled_engine_with_a_force_law_agrees_with_scipy(law):
+    """A 10 mm step with friction or rubber (issue 20): the compiled engine (no longer the Python
+    core) within 1e-5 of the motion's size of a tight scipy reference (rtol 1e-10)."""
+    s = _forced(law)
+    assert engine_for(Model([s], "mass"), SolverOptions()) == "compiled"
+    t = np.linspace(0.0, 0.2, 41)
+    a = simulate(s, Step(0.01), 0.2, t_eval=t, options=SolverOptions(engine="compiled"), warn=False)
+    ref = simulate(s, Step(0.01), 0.2, t_eval=t, options=SolverOptions(engine="scipy", rtol=1e-10, atol=1e-12),
+                   warn=False)
+    assert a.state_names == ref.state_names
+    assert np.max(np.abs(a.x - ref.x)) < 1e-5 * np.max(np.abs(ref.x))
+    assert np.max(np.abs(a.ps - ref.ps)) < 1e-5 * np.ptp(ref.ps)
+
+
+@pytest.mark.acceptance  # the scipy reference takes ~30 s
+def test_compiled_engine_through_berg_reversals_agrees_with_scipy():
+    """A 3 mm, 5 Hz sine through Berg's friction: reversals every 0.1 s, each a fast transient of
+    its direction state over a travel delta = x_2/1000; the compiled engine within 1e-5 of the
+    motion's size of a tight scipy reference."""
+    s = _forced("berg")
+    t = np.linspace(0.0, 0.3, 61)
+    a, ref = (simulate(s, Sine(0.003, 5.0), 0.3, t_eval=t, options=o, warn=False)
+              for o in (SolverOptions(engine="compiled"), SolverOptions(engine="scipy", rtol=1e-10, atol=1e-12)))
+    assert np.max(np.abs(a.x - ref.x)) < 1e-5 * np.max(np.abs(ref.x))
+    assert np.max(np.abs(a.ps - ref.ps)) < 1e-5 * np.ptp(ref.ps)
+
+
+class Hardening(ForceLaw):
+    """A plug-in force law with a state: a cubic spring and a relaxing branch,
+    ``F_e = -(k x + k_3 x^3 + f)``, ``df/dt = c v - f / tau``."""
+
+    signal = "element_force"
+    state_names = ("f",)
+    parameters = {"stiffness": air.Param("stiffness", 1e4, "k"), "cubic": air.Param("N/m^3", 1e9, "k_3"),
+                  "damping": air.Param("damping", 200.0, "c"), "time": air.Param("time", 0.05, "tau")}
+
+    def force(self, z, zd, q=()):
+        x = z - self.rest_height
+        return ForceEval(-(self.stiffness * x + self.cubic * x**3 + q[0]),
+                         -(self.stiffness + 3.0 * self.cubic * x**2) + 0.0 * zd, 0.0 * zd, (-1.0 + 0.0 * zd,))
+
+    def state_rates(self, z, zd, q):
+        zero = 0.0 * zd
+        return ForceStateEval((self.damping * zd - q[0] / self.time,), (zero,), (self.damping + zero,),
+                              ((-1.0 / self.time + zero,),))
+
+
+@njit(cache=True)
+def hardening_force(z, zd, q, par, out):
+    """The compiled form of :class:`Hardening`; par = [k, k_3, c, tau, rest]."""
+    x = z - par[4]
+    out[0] = -(par[0] * x + par[1] * x**3 + q[0])
+    out[1] = -(par[0] + 3.0 * par[1] * x**2)
+    out[2] = 0.0
+    out[3] = -1.0
+
+
+@njit(cache=True)
+def hardening_state_rates(z, zd, q, par, out):
+    out[0, 0] = par[2] * zd - q[0] / par[3]
+    out[0, 1] = 0.0
+    out[0, 2] = par[2]
+    out[0, 3] = -1.0 / par[3]
+
+
+class FastHardening(Hardening):
+    def compiled(self):
+        return Compiled({"force": hardening_force, "state_rates": hardening_state_rates},
+                        self._floats("stiffness", "cubic", "damping", "time", "rest_height"))
+
+
+class SlowBerg(BergFriction):
+    """A plug-in subclass of Berg's law that changes its rates: the inherited compiled form must not
+    be used."""
+
+    def state_rates(self, z, zd, q):
+        ev = super().state_rates(z, zd, q)
+        return ForceStateEval(tuple(0.5 * r for r in ev.rate), ev.d_z, ev.d_zd, ev.d_q)
+
+
+def _with_force(slot, law, **params):
+    from airspring.model.vehicle import ForceElement
+
+    return _forced().replace(forces=(ForceElement(slot, law, tuple(params.items())),))
+
+
+def test_plug_in_force_laws_without_a_compiled_form_march_through_the_core():
+    register_force_law("test-jit-hardening", Hardening)
+    register_force_law("test-jit-slow-berg", SlowBerg)
+    try:
+        for s, name in ((_with_force("rubber", "test-jit-hardening"), "'test-jit-hardening' (Hardening)"),
+                        (_with_force("friction", "test-jit-slow-berg", max_force=150.0, half_displacement=5e-4),
+                         "'berg' (SlowBerg)")):
+            model = Model([s], "mass")
+            slot = s.forces[0].slot
+            assert unsupported(model) == f"force law {name} of [spring.{slot}] has no compiled form"
+            assert engine_for(model, SolverOptions()) == "scipy"
+    finally:
+        FORCE_LAWS.unregister("test-jit-hardening")
+        FORCE_LAWS.unregister("test-jit-slow-berg")
+
+
+@pytest.mark.acceptance  # compiles a new assembly and its callbacks for the plug-in's kernels (a minute)
+def test_plug_in_force_law_with_a_compiled_form_takes_the_fast_path():
+    """A plug-in force law with a compiled form, beside a built-in one (the stops, a table damper):
+    its own assembly, its kernels dispatched by its code, to 1e-12 of the core; marching agrees
+    with scipy."""
+    register_force_law("test-jit-fast-hardening", FastHardening)
+    try:
+        s = _with_force("rubber", "test-jit-fast-hardening").replace(damper=TABLE)
+        model = Model([s], "mass")
+        assert unsupported(model) is None and engine_for(model, SolverOptions()) == "compiled"
+        cm = CompiledModel(model)
+        assert cm.module.__name__.startswith("airspring_assembly_")
+        rng = np.random.default_rng(3)
+        for k in range(4):
+            u = model.equilibrium()[0] + model.scales()[0] * rng.normal(size=model.n) * 0.3
+            _check_kernel(model, u, 0.01 * rng.normal(), 0.3 * rng.normal())
+        t = np.linspace(0.0, 0.2, 41)
+        a, b = (simulate(s, Step(0.01), 0.2, t_eval=t, options=o, warn=False)
+                for o in (SolverOptions(engine="compiled"), SolverOptions(engine="scipy", rtol=1e-10, atol=1e-12)))
+        assert np.max(np.abs(a.x - b.x)) < 1e-5 * np.max(np.abs(b.x))
+    finally:
+        FORCE_LAWS.unregister("test-jit-fast-hardening")
 
 
 @pytest.mark.acceptance  # the scipy reference at rtol 1e-10 takes minutes

@@ -86,7 +86,7 @@ def unsupported(model) -> str | None:
     for slot, law in zip(model.elements.slots, model.elements.laws):
         if _compiled_form(law, _FORCE_METHODS) is None:
             where = f"[spring.{slot}]" if slot in ("friction", "rubber") else f"[{slot}]"
-            return f"force law {law.name!r} of {where} has no compiled form"
+            return f"force law {law.name!r} ({type(law).__name__}) of {where} has no compiled form"
     return None
 
 
