@@ -4,7 +4,9 @@ adiabatic, heat transfer); the flow-law contract (:mod:`.flow_law`: :class:`Flow
 pipe's Reynolds and Mach numbers) and the built-in flow laws through a connection (:mod:`.flow`: ``nieto2008``,
 ``laminar``, ``pipe`` and the air column's inertance), the numerics of compressible pipe flow
 (:mod:`.pipe_flow`) and the ISO 6358 orifice (:mod:`.orifice`); the registries of named laws
-(:mod:`.registry`) and the built-in laws' compiled kernels (:mod:`.kernels`). Pure functions and
+(:mod:`.registry`) and the built-in laws' compiled kernels (:mod:`.kernels`); the force-law contract
+(:mod:`.force_law`), the force laws beside the spring (:mod:`.force`) and their compiled kernels
+(:mod:`.force_kernels`). Pure functions and
 small value objects, no model assembly.
 
 The built-in law modules are imported here, so that their laws are in the registries whenever
