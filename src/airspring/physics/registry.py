@@ -145,7 +145,8 @@ class Compiled:
     kernels : dict of str -> numba dispatcher
         A flow law's ``mass_flow`` and ``state_rates``; a chamber law's ``pressure``,
         ``temperature`` and ``state_rates``, with the fixed signatures of
-        :mod:`airspring.physics.kernels`. Each must be a module-level ``numba.njit`` function
+        :mod:`airspring.physics.kernels`; a force law's ``force`` and ``state_rates``
+        (:mod:`airspring.physics.force_kernels`). Each must be a module-level ``numba.njit`` function
         (importable by its module and name: the engine imports it into the model's assembly).
     params : ndarray
         The law's parameters [SI], in the order its kernels read them.

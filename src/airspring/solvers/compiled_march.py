@@ -289,8 +289,9 @@ def engine_c():
 
 _CALLBACKS: dict = {}
 #: Counters of the C-level engine's runs in this process (CVODE's steps, right-hand-side and
-#: Jacobian evaluations, linear-solver setups), for the benchmarks' cost per step.
-STATS = {"steps": 0, "rhs": 0, "jac": 0, "setups": 0}
+#: Jacobian evaluations, linear-solver setups, error-test and Newton convergence failures), for
+#: the benchmarks' cost per step.
+STATS = {"steps": 0, "rhs": 0, "jac": 0, "setups": 0, "errfails": 0, "convfails": 0}
 
 
 def callbacks(module):
@@ -542,7 +543,9 @@ def _design_c(lib, cm, X, constant, e_of, bps, t_eval, y, *, lo, hi, rtol, atol,
             T, Y = (np.array(T), np.array(Y)) if one_step else (T[:m], Y[:m])
             nfev += solver.count("CVodeGetNumRhsEvals")  # CVodeReInit sets them to 0
             for key, name in (("steps", "CVodeGetNumSteps"), ("rhs", "CVodeGetNumRhsEvals"),
-                              ("jac", "CVodeGetNumJacEvals"), ("setups", "CVodeGetNumLinSolvSetups")):
+                              ("jac", "CVodeGetNumJacEvals"), ("setups", "CVodeGetNumLinSolvSetups"),
+                              ("errfails", "CVodeGetNumErrTestFails"),
+                              ("convfails", "CVodeGetNumNonlinSolvConvFails")):
                 STATS[key] += solver.count(name)
             if not np.all(np.isfinite(Y)):
                 raise failed(f"t <= {b:.6g} s", "the solution became non-finite")

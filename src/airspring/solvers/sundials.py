@@ -72,6 +72,8 @@ _API = {
               "CVodeGetNumSteps": (c_int, [c_void_p, POINTER(c_long)]),
               "CVodeGetNumJacEvals": (c_int, [c_void_p, POINTER(c_long)]),
               "CVodeGetNumLinSolvSetups": (c_int, [c_void_p, POINTER(c_long)]),
+              "CVodeGetNumErrTestFails": (c_int, [c_void_p, POINTER(c_long)]),
+              "CVodeGetNumNonlinSolvConvFails": (c_int, [c_void_p, POINTER(c_long)]),
               "CVodeFree": (None, [POINTER(c_void_p)])},
 }
 
