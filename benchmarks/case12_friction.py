@@ -7,7 +7,8 @@ a force element; the jobs march the mass rig from equilibrium with :func:`airspr
 
 * ``step``: a 10 mm base step, 10 s, 6001 output points (``airspring step examples/bus.toml
   --size 10mm --duration 10s`` with the element);
-* ``road``: a class C road profile at 20 m/s under the base, 20 s, 4001 output points (seed 3).
+* ``road``: a class C road profile at 20 m/s under the base, 20 s, 4001 output points (seed 3,
+  cubic spline: the road command's default, evaluated in the compiled code).
 
 Elements: none (the bus as it is), ``berg`` (``[spring.friction] law = "berg" max_force = "150 N"
 half_displacement = "0.5 mm"``, its reversal detector's travel delta = x_2/1000 = 0.5 um),
@@ -60,7 +61,7 @@ def excitation(job: str):
     from airspring.signals.excitation import Step
     from airspring.signals.road import RoadExcitation
 
-    return Step(0.01) if job == "step" else RoadExcitation("C", 20.0, JOBS["road"][0], seed=3)
+    return Step(0.01) if job == "step" else RoadExcitation("C", 20.0, JOBS["road"][0], seed=3, interpolation="cubic")
 
 
 def run(job: str, element: str, engine: str, rtol: float = 1e-8, atol: float = 1e-8):
