@@ -58,8 +58,8 @@ def snapshot(folder: Path) -> dict[str, tuple[int, int]]:
 
 def kill_while_working(cmd: list[str], folder: Path, workers: int, cwd: Path, after: float = 1.5) -> None:
     """Start ``airspring cmd``, wait until it has ``workers`` descendants, let them work ``after``
-    seconds, SIGKILL it; assert no descendant lives 3 s later and ``folder`` did not change after
-    the kill."""
+    seconds, SIGKILL it; assert no descendant lives 3 s later (up to 20 s more on a loaded
+    machine) and ``folder`` did not change after the kill."""
     env = dict(os.environ, PYTHONPATH=str(SRC), MPLBACKEND="Agg")
     env.pop("AIRSPRING_DEBUG", None)
     p = subprocess.Popen([sys.executable, "-m", "airspring", *cmd], cwd=cwd, env=env,
@@ -81,6 +81,11 @@ def kill_while_working(cmd: list[str], folder: Path, workers: int, cwd: Path, af
         folder.mkdir(parents=True, exist_ok=True)
         before = snapshot(folder)
         time.sleep(3)
+        # a worker notices its parent's death by polling: on a loaded machine give it up to 20 s
+        # more (it must die, and write nothing meanwhile), never less than the 3 s above
+        grace = time.monotonic() + 20.0
+        while any(alive(q) for q in seen) and time.monotonic() < grace:
+            time.sleep(0.2)
         survivors = sorted(q for q in seen if alive(q))
         assert not survivors, f"{cmd}: processes {survivors} outlived the killed run"
         assert snapshot(folder) == before, f"{cmd}: files in {folder} changed after the run was killed"

@@ -88,11 +88,11 @@ class ForceElements:
 
     def scalar(self) -> "ForceElements":
         """This one-design part with float parameters."""
-        from ..physics.force_law import _first
+        from ..physics.force_law import first_design
 
         new = object.__new__(ForceElements)
         new.slots, new.states = self.slots, self.states
-        new.laws = [_first(law) for law in self.laws]
+        new.laws = [first_design(law) for law in self.laws]
         return new
 
 

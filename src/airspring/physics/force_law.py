@@ -31,7 +31,7 @@ import numpy as np
 
 from .registry import Law
 
-__all__ = ["ForceEval", "ForceStateEval", "ForceLaw", "first_harmonic_equivalent"]
+__all__ = ["ForceEval", "ForceStateEval", "ForceLaw", "first_harmonic_equivalent", "first_design"]
 
 
 class ForceEval(NamedTuple):
@@ -140,7 +140,7 @@ class ForceLaw(Law):
         (design 0), the small-amplitude limit of :meth:`equivalent`. The default linearizes
         :meth:`force` at rest (a stateless law)."""
         z0 = float(np.asarray(getattr(self, "rest_height", 0.0)).reshape(-1)[0])
-        one = _first(self)
+        one = first_design(self)
         ev = one.force(z0, 0.0, tuple(one.initial_state()))
         return -float(ev.d_z), -float(ev.d_zd)
 
@@ -152,7 +152,7 @@ class ForceLaw(Law):
         motion (``F_e = -(k_eq x + c_eq dx/dt)``). ``amplitude = 0``: :meth:`tangent`."""
         if amplitude <= 0.0:
             return self.tangent()
-        return first_harmonic_equivalent(_first(self), amplitude, frequency)
+        return first_harmonic_equivalent(first_design(self), amplitude, frequency)
 
     # -- the diagnostics -----------------------------------------------------------------------------
     def notes(self, signals: dict) -> list[str]:
@@ -161,7 +161,7 @@ class ForceLaw(Law):
         return []
 
 
-def _first(law: ForceLaw) -> ForceLaw:
+def first_design(law: ForceLaw) -> ForceLaw:
     """Design 0 of ``law`` with float parameters."""
     new = object.__new__(type(law))
     for k, v in vars(law).items():
