@@ -64,7 +64,7 @@ COMMANDS: dict[str, tuple[list[str], tuple[str, str] | None]] = {
     "presets": (["presets"], None),
     "characterize": (["characterize", str(EXAMPLES / "characterization" / "area_test.csv"),
                       str(EXAMPLES / "characterization" / "volume_test.csv")],
-                     ("airspring.identification.characterization", "characterize")),
+                     ("airspring.characterization.curves", "characterize")),
     "reproduce": (["reproduce", str(Path(tempfile.gettempdir()) / "airspring-startup-reproduce")],
                   ("airspring.paper.reproduce", "reproduce")),
     "sweep": (["sweep", str(EXAMPLES / "sweeps" / "volumes.toml"), "--serial", "--out",

@@ -1,7 +1,7 @@
 """Regenerate the SYNTHETIC characterization tests area_test.csv and volume_test.csv.
 
 SYNTHETIC DATA, NOT MEASUREMENTS. The paper's measured curves (Nieto et al. 2008, Fig. 1) are lost
-with its figures; these files only exercise ``airspring.identification.characterization`` with data shaped like
+with its figures; these files only exercise ``airspring.characterization`` with data shaped like
 the paper's tests (section 2.1): heights 90-175 mm, gauge pressures 2, 3 and 4 bar.
 
 The made-up spring, z in m, z0 = 0.130 m, p in bar (gauge):

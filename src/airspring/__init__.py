@@ -9,8 +9,8 @@ models, eqs. 21-40 (:mod:`.model`); run diagnostics, where a run leaves the mode
 (:mod:`.diagnostics`); the nonlinear engines, eq. 20 corrected (:mod:`.solvers`);
 excitations, roads and comfort (:mod:`.signals`); valve controllers (:mod:`.control`); analyses
 returning result objects (:mod:`.analysis`); design (:mod:`.design`), sweeps (:mod:`.sweep`),
-characterization and identification (:mod:`.identification`), fitting to measured records
-(:mod:`.fit`); files (:mod:`.io`); figures (:mod:`.plotting`); the paper (:mod:`.paper`); the design
+a spring's characterization from its bench tests (:mod:`.characterization`), fitting to measured
+records and identification from modes (:mod:`.fit`); the deprecated alias :mod:`.identification`; files (:mod:`.io`); figures (:mod:`.plotting`); the paper (:mod:`.paper`); the design
 explorer in the browser (:mod:`.explore`); the command line at the edge (:mod:`.cli`). Beside
 them: units at the edge (:mod:`.units`), the checks and limits of every value (:mod:`.checks`),
 errors and warnings (:mod:`.errors`), worker processes (:mod:`.parallel`) and the lazy re-exports
@@ -36,7 +36,9 @@ _LAZY = {
     **dict.fromkeys(("Bump", "Chirp", "Excitation", "RunUpDown", "Sampled", "Sine", "Square", "Step", "SteppedSine"),
                     ".signals.excitation"),
     "Gas": ".physics.gas",
-    **dict.fromkeys(("IdentificationResult", "ModalTarget", "Unknown", "identify"), ".identification.identify"),
+    **dict.fromkeys(("IdentificationResult", "Unknown", "identify"), ".fit.identification"),
+    "ModalRecord": ".fit.records",
+    "ModalTarget": ".identification.identify",  # deprecated: ModalRecord (not in __all__)
     "LinearModel": ".model.linear",
     "QuarterCarLinear": ".model.linear_quarter_car",
     **dict.fromkeys(("NonlinearModel", "SimulationResult", "SolverOptions", "simulate"), ".solvers.simulate"),
@@ -67,7 +69,7 @@ __all__ = [
     "Excitation", "Sine", "Step", "Bump", "Square", "Chirp", "Sampled", "SteppedSine", "RunUpDown",
     "dynamic_stiffness", "transmissibility", "carding", "step_response", "bump_response", "log_decrement",
     "static_equilibrium", "FrequencyResponse", "CardingResult", "StepResult", "load_range", "LoadRangeResult",
-    "identify", "ModalTarget", "Unknown", "IdentificationResult",
+    "identify", "ModalRecord", "Unknown", "IdentificationResult",
     "run_sweep", "load_spec", "design_chart", "simulate_batch", "HarmonicOptions",
     "load_design_spec", "DesignResult",
     "FlowLaw", "FlowEval", "StateEval", "ChamberLaw", "Param", "register_flow_law", "register_chamber_law", "flow_law", "chamber_law",

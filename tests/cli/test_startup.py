@@ -69,7 +69,8 @@ def test_presets_loads_no_heavy_library_and_no_pint():
     assert "pint" not in mods
     assert not [m for m in mods if m.startswith(("airspring.solvers", "airspring.analysis", "airspring.sweep",
                                                  "airspring.design", "airspring.plotting",
-                                                 "airspring.identification", "airspring.control.controllers",
+                                                 "airspring.identification", "airspring.characterization",
+                                                 "airspring.fit.identification", "airspring.control.controllers",
                                                  "airspring.explore"))]
 
 
@@ -78,7 +79,8 @@ def test_linear_loads_only_the_model(linear_modules):
     assert "airspring.model.linear" in loaded and "airspring.io.config" in loaded
     assert not [m for m in loaded if m.startswith(("airspring.solvers", "airspring.analysis", "airspring.sweep",
                                                    "airspring.design", "airspring.plotting",
-                                                   "airspring.identification", "airspring.control.controllers",
+                                                   "airspring.identification", "airspring.characterization",
+                                                   "airspring.fit.identification", "airspring.control.controllers",
                                                    "airspring.paper"))]
 
 

@@ -128,7 +128,7 @@ def _switching():
 
 
 def _characterization():
-    from airspring.identification.characterization import characterize
+    from airspring.characterization import characterize
 
     return characterize(EXAMPLES / "characterization" / "area_test.csv", EXAMPLES / "characterization" / "volume_test.csv")
 

@@ -183,7 +183,7 @@ def _emit_carding(args, res, held) -> int:
 
 
 def cmd_characterize(args) -> int:
-    from ..identification.characterization import characterize
+    from ..characterization import characterize
 
     res = characterize(args.area_csv, args.volume_csv, degree=args.degree)
     save_text(args.out, lambda: res.to_toml(args.height) if args.height is not None else res.to_toml())

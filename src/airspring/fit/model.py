@@ -267,7 +267,7 @@ class Problem:
             fx = np.full((B, 2), np.nan)
             for i in ok:
                 lm = _linear(self._variant(susp[i], r))
-                if lm is not None and lm.natural_frequency is not None:
+                if lm is not None and lm.natural_frequency is not None and lm.damping_ratio > 0:  # else no such mode
                     fx[i] = np.log([lm.natural_frequency / r.natural_frequency, lm.damping_ratio / r.damping_ratio])
             return [fx[:, :1], fx[:, 1:]]
         if isinstance(r, FrequencyRecord):

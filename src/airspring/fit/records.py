@@ -153,6 +153,13 @@ class ModalRecord:
     noise: dict = field(default_factory=dict)
     kind: str = "modes"
 
+    def __post_init__(self) -> None:
+        where = f"{self.source}: " if self.source else ""
+        if not self.natural_frequency > 0:
+            raise InputError(f"{where}natural_frequency = {self.natural_frequency!r} Hz: must be > 0")
+        if not 0 < self.damping_ratio < 1:
+            raise InputError(f"{where}damping_ratio = {self.damping_ratio!r}: must be in (0, 1) (an underdamped mode)")
+
     @property
     def rig(self) -> str:
         return "mass"

@@ -22,7 +22,7 @@ import numpy as np
 from ..errors import InputError, ValidityWarning
 from .model import PENALTY, Problem, free_parameters
 
-__all__ = ["FitOptions", "FitResult", "fit", "fit_problem"]
+__all__ = ["FitOptions", "FitResult", "fit", "fit_problem", "Weighted", "least_squares_solve"]
 
 
 @dataclass(frozen=True)
@@ -233,8 +233,10 @@ def _typical_scale(problem: Problem) -> np.ndarray:
     return np.array(out)
 
 
-class _Weighted:
-    """Weighted residuals and their batched central-difference Jacobian."""
+class Weighted:
+    """A problem's residuals divided by each channel's noise ``sigma`` (:attr:`Problem.groups`),
+    and their batched central-difference Jacobian in the fit's coordinates (step ``step``): all
+    ``2 p`` parameter sets of a Jacobian in one call of :meth:`Problem.residuals`."""
 
     def __init__(self, problem: Problem, sigma, step: float):
         self.problem, self.step = problem, step
@@ -251,12 +253,46 @@ class _Weighted:
         return ((r[:p] - r[p:]) / (2 * h)).T
 
 
-def _solve(W: _Weighted, x0, lb, ub, options: FitOptions):
+def least_squares_solve(W: Weighted, x0, *, bounds=None, loss: str = "linear", tol: float = 1e-12,
+                        max_nfev: int = 400):
+    """The one least-squares solve of the package's fits (:func:`fit`, :func:`~airspring.fit.identification.identify`).
+
+    :func:`scipy.optimize.least_squares`, trust-region reflective, on ``W``'s residuals with its
+    batched Jacobian, the variables scaled by the Jacobian's columns.
+
+    Parameters
+    ----------
+    W : Weighted
+        The residuals and their Jacobian.
+    x0 : array_like
+        The start, in the fit's coordinates (clipped into the bounds).
+    bounds : (ndarray, ndarray) or None
+        Lower and upper bounds in the fit's coordinates; None: unbounded.
+    loss : str
+        ``least_squares``'s loss.
+    tol : float
+        Its ``xtol``, ``ftol`` and ``gtol``.
+    max_nfev : int
+        Residual evaluations allowed.
+
+    Returns
+    -------
+    scipy.optimize.OptimizeResult
+    """
     from scipy.optimize import least_squares
 
-    x0 = np.clip(x0, lb + 1e-12 * (ub - lb), ub - 1e-12 * (ub - lb))
-    return least_squares(W.fun, x0, jac=lambda th: W.jac(th), bounds=(lb, ub), x_scale="jac", method="trf",
-                         loss=options.loss, xtol=1e-12, ftol=1e-12, gtol=1e-12, max_nfev=options.max_nfev)
+    x0 = np.asarray(x0, float)
+    if bounds is None:
+        bounds = (-np.inf, np.inf)
+    else:
+        lb, ub = bounds
+        x0 = np.clip(x0, lb + 1e-12 * (ub - lb), ub - 1e-12 * (ub - lb))
+    return least_squares(W.fun, x0, jac=lambda th: W.jac(th), bounds=bounds, x_scale="jac", method="trf",
+                         loss=loss, xtol=tol, ftol=tol, gtol=tol, max_nfev=max_nfev)
+
+
+def _solve(W: Weighted, x0, lb, ub, options: FitOptions):
+    return least_squares_solve(W, x0, bounds=(lb, ub), loss=options.loss, max_nfev=options.max_nfev)
 
 
 @contextmanager
@@ -299,7 +335,7 @@ def _fit_problem(problem: Problem, options: FitOptions, start) -> FitResult:
     x0 = problem.start() if start is None else np.asarray(start, float)
     starts = [x0] + list(lb + _halton(n_starts - 1, lb.size, options.seed) * (ub - lb))
     with _quiet():  # the search's many runs: no notes (the solution's are said below)
-        W = _Weighted(problem, sigma, step)
+        W = Weighted(problem, sigma, step)
         ends = []
         for s in starts:
             r = _solve(W, s, lb, ub, options)
@@ -313,7 +349,7 @@ def _fit_problem(problem: Problem, options: FitOptions, start) -> FitResult:
                 new[g] = max(float(np.sqrt(np.mean(u[m] ** 2))), floor[g])
             change = np.max(np.abs(np.log(new / sigma)))
             sigma = new
-            W = _Weighted(problem, sigma, step)
+            W = Weighted(problem, sigma, step)
             theta = _solve(W, theta, lb, ub, options).x
             if change < 1e-3:
                 break

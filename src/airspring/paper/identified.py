@@ -15,10 +15,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..fit.identification import IdentificationResult, Unknown, identify
+from ..fit.records import ModalRecord
 from ..io.toml_writer import suspension_to_toml
 from ..model.components import AirSpring, Load, Pipe, Reservoir
 from ..model.rigs import rig_class
-from ..identification.identify import IdentificationResult, ModalTarget, Unknown, identify
 from ..model.suspension import Suspension
 from ..solvers.simulate import SolverOptions
 from ..units import to_si
@@ -84,7 +85,7 @@ def _unidentified_suspension() -> Suspension:
 
 def identify_rig() -> IdentificationResult:
     """Identify V_s(z0), lambda and the extreme pipes' C_r from Table 1's linear-model values."""
-    targets = [ModalTarget(r.label, r.model_fn, r.model_xi) for r in TABLE1]
+    targets = [ModalRecord(r.model_fn, r.model_xi, pipe=r.label) for r in TABLE1]
     unknowns = [
         Unknown("spring.volume", (0.5e-3, 2e-3)),
         Unknown("spring.area_slope", (-0.2, 0.05), positive=False),

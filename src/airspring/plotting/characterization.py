@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 from matplotlib.figure import Figure
 
-from ..io.spring_tests import format_bar
+from ..characterization.spring_tests import format_bar
 from .common import save
 
 __all__ = ["plot_characterization"]
@@ -20,7 +20,7 @@ def plot_characterization(result, path: str | Path | None = None):
     Parameters
     ----------
     result : CharacterizationResult
-        The fit (:func:`airspring.identification.characterization.characterize`).
+        The fit (:func:`airspring.characterization.curves.characterize`).
     path : str or Path or None
         If given, the figure is saved there (format from the suffix, png by default, 150 dpi),
         atomically.

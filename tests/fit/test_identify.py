@@ -1,4 +1,5 @@
-"""Identification of unknown parameters from modes (docs/theory.md section 7) and the shipped presets.
+"""Identification of unknown parameters from modes (docs/theory.md section 7) and the shipped presets
+(:mod:`airspring.fit.identification`).
 
 The paper's rig is identified from Table 1's linear-model modes (f_n = 2.26 Hz, xi = 0.102 for the
 largest C_r; 3.054 Hz, 0.075 for the smallest); the presets must hold exactly that result.
@@ -8,6 +9,7 @@ from __future__ import annotations
 
 import math
 import tomllib
+import warnings
 from importlib import resources
 
 import numpy as np
@@ -15,7 +17,8 @@ import pytest
 
 from airspring.model.components import AirSpring, Load, Pipe, Reservoir
 from airspring.errors import InputError
-from airspring.identification.identify import ModalTarget, Unknown, identify
+from airspring.fit.identification import Unknown, identify
+from airspring.fit.records import ModalRecord
 from airspring.model.linear import LinearModel
 from airspring.paper.identified import TABLE1, identify_rig, preset_toml
 from airspring.model.suspension import Suspension
@@ -38,7 +41,11 @@ def raw(name: str) -> dict:
 
 @pytest.fixture(scope="module")
 def rig():
-    return identify_rig()
+    # the search passes through parameter sets whose pole pair has xi <= 0: the fit's mode
+    # residual must call them "no such mode" (the penalty), not take the log of a negative ratio
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", RuntimeWarning)
+        return identify_rig()
 
 
 def test_rig_identification_converges_to_a_unique_solution(rig):
@@ -128,7 +135,7 @@ def test_round_trip_recovers_known_parameters():
     targets = []
     for pipe in ("big", "small"):
         lm = LinearModel.from_suspension(truth.with_pipe(pipe))
-        targets.append(ModalTarget(pipe, lm.natural_frequency, lm.damping_ratio))
+        targets.append(ModalRecord(lm.natural_frequency, lm.damping_ratio, pipe=pipe))
     # start from a suspension with wrong values: they must be ignored
     start = _synthetic(**{"spring.volume": 0.7e-3, "spring.area_slope": 0.0,
                           "pipes.big.restriction": 1e-7, "pipes.small.restriction": 1e-7})
@@ -143,20 +150,49 @@ def test_round_trip_recovers_known_parameters():
 
 
 def test_too_many_unknowns_is_an_error():
-    target = [ModalTarget("big", 2.0, 0.1)]
+    target = [ModalRecord(2.0, 0.1, pipe="big")]
     with pytest.raises(InputError, match="3 unknowns but only 2 equations"):
         identify(_synthetic(), target, UNKNOWNS[:3])
     with pytest.raises(InputError, match="5 unknowns but only 4 equations"):
-        identify(_synthetic(), [ModalTarget("big", 2.0, 0.1), ModalTarget("small", 2.1, 0.1)],
+        identify(_synthetic(), [ModalRecord(2.0, 0.1, pipe="big"), ModalRecord(2.1, 0.1, pipe="small")],
                  UNKNOWNS + [Unknown("reservoir.volume", (1e-3,))])
 
 
 def test_identification_needs_the_mass_rig():
     with pytest.raises(InputError, match="load.mass"):
-        identify(_synthetic().without_mass(), [ModalTarget("big", 2.0, 0.1)], UNKNOWNS[:1])
+        identify(_synthetic().without_mass(), [ModalRecord(2.0, 0.1, pipe="big")], UNKNOWNS[:1])
 
 
 @pytest.mark.parametrize("f, xi", [(0.0, 0.1), (-1.0, 0.1), (2.0, 0.0), (2.0, 1.0), (2.0, 1.5)])
-def test_modal_target_rejects_nonphysical_modes(f, xi):
+def test_modal_record_rejects_nonphysical_modes(f, xi):
     with pytest.raises(InputError):
-        ModalTarget("big", f, xi)
+        ModalRecord(f, xi, pipe="big")
+
+
+def test_unknown_takes_the_parameter_spaces_scale():
+    # positive=None: the value itself where the one parameter space says so (a slope may be
+    # negative), log coordinates where the physics keeps it positive (a volume)
+    truth = _synthetic()
+    lm = LinearModel.from_suspension(truth.with_pipe("big"))
+    target = [ModalRecord(lm.natural_frequency, lm.damping_ratio, pipe="big")]
+    res = identify(_synthetic(**{"spring.area_slope": 0.0}), target, [Unknown("spring.area_slope", (-0.01, 0.01))])
+    assert res.success and res.values["spring.area_slope"] == pytest.approx(TRUE["spring.area_slope"], rel=1e-9)
+    with pytest.raises(InputError, match="spring.volume: guesses"):
+        identify(truth, target, [Unknown("spring.volume", (-1e-3,))])
+
+
+def test_the_old_identification_module_is_a_deprecated_alias():
+    import importlib
+    import sys
+
+    for name in [m for m in sys.modules if m.startswith("airspring.identification")]:
+        del sys.modules[name]
+    with pytest.warns(DeprecationWarning, match="airspring.fit.identify"):
+        old = importlib.import_module("airspring.identification.identify")
+    assert old.identify is identify
+    t = old.ModalTarget("big", 2.0, 0.1)
+    assert isinstance(t, ModalRecord) and (t.pipe, t.natural_frequency, t.damping_ratio) == ("big", 2.0, 0.1)
+    chars = importlib.import_module("airspring.identification.characterization")
+    from airspring.characterization import characterize
+
+    assert chars.characterize is characterize

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 from numpy.polynomial import Polynomial
 
-from airspring.identification.characterization import (CharacterizationResult, characterize, effective_area,
+from airspring.characterization import (CharacterizationResult, characterize, effective_area,
                                         read_area_test)
 from airspring.model.components import SpringTable
 from airspring.io.config import parse_config

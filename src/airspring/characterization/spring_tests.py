@@ -27,7 +27,7 @@ import numpy as np
 
 from ..errors import InputError
 from ..model.components import effective_area
-from .files import read_csv_table
+from ..io.files import read_csv_table
 
 __all__ = ["SpringTest", "read_area_test", "read_volume_test", "format_bar", "PRESSURE_TOLERANCE"]
 
