@@ -48,7 +48,7 @@ def _best(fn, repeat=3):
 
 
 def _bus():
-    from airspring.io.config import load_config
+    from airspring.config import load_config
     from airspring.model.core import Model
 
     s = load_config(BUS)
@@ -237,7 +237,7 @@ _FIRST_RUN = """
 import time, warnings
 t0 = time.perf_counter()
 warnings.simplefilter("ignore")
-from airspring.io.config import load_config
+from airspring.config import load_config
 from airspring.signals.excitation import Step
 from airspring.solvers.simulate import SolverOptions, simulate
 s = load_config({bus!r})
@@ -326,7 +326,7 @@ def road(duration=20.0, scipy_duration=None) -> dict:
 
     import airspring.solvers.compiled_march as cm
     from airspring.analysis.quarter_car import road_run
-    from airspring.io.config import load_config
+    from airspring.config import load_config
     from airspring.signals.excitation import Excitation
     from airspring.signals.road import RoadExcitation
     from airspring.solvers.simulate import SolverOptions

@@ -124,7 +124,7 @@ _BASE = r"""
 import json, sys, time, warnings
 warnings.simplefilter("ignore")
 import numpy as np
-from airspring.io.config import load_config
+from airspring.config import load_config
 what, path = sys.argv[1], sys.argv[2]
 s = load_config(path)
 if what == "road":
@@ -156,7 +156,7 @@ def base_run(base: Path, what: str, *args) -> dict:
 def road(base: Path) -> dict:
     import airspring.solvers.compiled_march as cm
     from airspring.analysis.quarter_car import road_run
-    from airspring.io.config import load_config
+    from airspring.config import load_config
     from airspring.solvers.simulate import SolverOptions
 
     s = load_config(QUARTER)
@@ -190,7 +190,7 @@ def road(base: Path) -> dict:
 
 def step(base: Path) -> dict:
     from airspring.analysis.step import step_response
-    from airspring.io.config import load_config
+    from airspring.config import load_config
 
     s = load_config(BUS)
     step_response(s, 0.01, 20.0)

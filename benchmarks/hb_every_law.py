@@ -28,7 +28,7 @@ from pathlib import Path
 import numpy as np
 
 import airspring as air
-from airspring.io.config import parse_config, preset_text
+from airspring.config import parse_config, preset_text
 from airspring.paper.beyond import PHYSICAL_PIPES
 from airspring.solvers.harmonic import harmonic_balance
 from airspring.solvers.steady import SteadyStateOptions

@@ -5,7 +5,7 @@ from contextlib import contextmanager
 
 import pytest
 
-from airspring.io.config import load_config
+from airspring.config import load_config
 
 
 @pytest.fixture(scope="session")

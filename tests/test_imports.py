@@ -98,7 +98,7 @@ def _find_cycle(graph: dict[str, set[str]]) -> list[str] | None:
 
 def test_walk_finds_the_rooms():
     for room in ("physics", "diagnostics", "model", "solvers", "control", "signals", "analysis", "design", "sweep",
-                 "characterization", "identification", "io", "paper", "cli", "plotting"):
+                 "characterization", "identification", "config", "io", "paper", "cli", "plotting"):
         assert MODULES[f"airspring.{room}"][1], room
     # `from .commands import main` in cli/__init__ is an edge to the submodule
     assert "airspring.cli.commands" in _graph()["airspring.cli"]

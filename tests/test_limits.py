@@ -14,7 +14,7 @@ import pytest
 from airspring import checks
 from airspring.cli import main
 from airspring.errors import ConfigError, InputError, SimulationError, ValidityWarning
-from airspring.io.config import load_config
+from airspring.config import load_config
 from airspring.signals.excitation import Sine, Step
 from airspring.solvers.simulate import simulate
 from airspring.units import MAX_LENGTH, to_si

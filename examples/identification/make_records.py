@@ -9,7 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
-from airspring.io.config import load_config
+from airspring.config import load_config
 from airspring.model.linear import LinearModel
 from airspring.solvers.simulate import simulate_batch
 from airspring.solvers.steady import steady_states

@@ -10,11 +10,13 @@ models, eqs. 21-40 (:mod:`.model`); run diagnostics, where a run leaves the mode
 excitations, roads and comfort (:mod:`.signals`); valve controllers (:mod:`.control`); analyses
 returning result objects (:mod:`.analysis`); design (:mod:`.design`), sweeps (:mod:`.sweep`),
 a spring's characterization from its bench tests (:mod:`.characterization`), fitting to measured
-records and identification from modes (:mod:`.fit`); the deprecated alias :mod:`.identification`; files (:mod:`.io`); figures (:mod:`.plotting`); the paper (:mod:`.paper`); the design
-explorer in the browser (:mod:`.explore`); the command line at the edge (:mod:`.cli`). Beside
-them: units at the edge (:mod:`.units`), the checks and limits of every value (:mod:`.checks`),
-errors and warnings (:mod:`.errors`), worker processes (:mod:`.parallel`) and the lazy re-exports
-(:mod:`.lazy`); ``python -m airspring`` is the command line.
+records and identification from modes (:mod:`.fit`; :mod:`.identification` is its deprecated
+alias); configs and presets read into components and written back (:mod:`.config`); files and
+tables, the ground utilities (:mod:`.io`); figures (:mod:`.plotting`); the paper (:mod:`.paper`);
+the design explorer in the browser (:mod:`.explore`); the command line at the edge (:mod:`.cli`).
+Beside them: units at the edge (:mod:`.units`), the checks and limits of every value
+(:mod:`.checks`), errors and warnings (:mod:`.errors`), worker processes (:mod:`.parallel`) and the
+lazy re-exports (:mod:`.lazy`); ``python -m airspring`` is the command line.
 All numbers are SI floats; units are parsed only at the edge (:func:`load_config`, the CLI).
 
 The public names below are imported lazily (PEP 562): ``import airspring`` is cheap and loads
@@ -30,7 +32,7 @@ _LAZY = {
                      "log_decrement", "static_equilibrium", "step_response", "bump_response", "transmissibility",
                      "LoadRangeResult", "load_range"), ".analysis"),
     **dict.fromkeys(("AirSpring", "Load", "Pipe", "Reservoir", "SpringTable"), ".model.components"),
-    **dict.fromkeys(("list_presets", "load_config", "parse_config"), ".io.config"),
+    **dict.fromkeys(("list_presets", "load_config", "parse_config"), ".config.reader"),
     **dict.fromkeys(("AirspringError", "ConfigError", "InputError", "SimulationError", "ValidityWarning"),
                     ".errors"),
     **dict.fromkeys(("Bump", "Chirp", "Excitation", "RunUpDown", "Sampled", "Sine", "Square", "Step", "SteppedSine"),

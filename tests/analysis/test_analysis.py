@@ -18,7 +18,7 @@ from matplotlib.figure import Figure
 from airspring import analysis
 from airspring.analysis import log_decrement, static_equilibrium
 from airspring.analysis.carding import loop_energy
-from airspring.io.config import load_config
+from airspring.config import load_config
 from airspring.errors import InputError
 from airspring.signals.excitation import Sampled, Step
 from airspring.io.files import atomic_write

@@ -12,7 +12,7 @@ import pytest
 
 import airspring as air
 from airspring.analysis.conductance import equivalent_conductance, equivalent_linearization
-from airspring.io.config import load_config
+from airspring.config import load_config
 from airspring.model.linear import LinearModel
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"

@@ -15,7 +15,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 import airspring as air
 from airspring import analysis
 from airspring.analysis.frequency import POLE_GAP
-from airspring.io.config import parse_config
+from airspring.config import parse_config
 from airspring.plotting.common import label_contours, magnitude_limits
 
 ROOT = Path(__file__).resolve().parents[2]

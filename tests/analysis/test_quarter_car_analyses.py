@@ -10,7 +10,7 @@ import pytest
 
 from airspring.analysis import step_response, transmissibility
 from airspring.analysis.quarter_car import analysis_rig, quarter_car_linear, road_run
-from airspring.io.config import load_config
+from airspring.config import load_config
 
 QC = load_config(Path(__file__).parents[2] / "examples" / "quarter_car.toml")
 

@@ -19,7 +19,7 @@ from airspring.analysis.strategy.result import QUARTER_CAR_METRICS
 from airspring.cli.strategy import add_cli
 from airspring.control.controllers import FixedValve, KnownFrequency
 from airspring.errors import ValidityWarning
-from airspring.io.config import load_config
+from airspring.config import load_config
 from airspring.signals.comfort import weighted_rms
 from airspring.signals.excitation import Chirp
 from airspring.signals.road import RoadExcitation

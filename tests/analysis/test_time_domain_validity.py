@@ -14,7 +14,7 @@ from airspring.analysis.load_step import level
 from airspring.analysis.quarter_car import road_run
 from airspring.control.controllers import FixedValve
 from airspring.errors import ValidityWarning
-from airspring.io.config import parse_config
+from airspring.config import parse_config
 from airspring.model.linear import LinearModel
 from airspring.model.linear_quarter_car import QuarterCarLinear
 from airspring.signals.excitation import Sine

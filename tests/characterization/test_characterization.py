@@ -14,7 +14,7 @@ from numpy.polynomial import Polynomial
 from airspring.characterization import (CharacterizationResult, characterize, effective_area,
                                         read_area_test)
 from airspring.model.components import SpringTable
-from airspring.io.config import parse_config
+from airspring.config import parse_config
 from airspring.errors import InputError
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples" / "characterization"

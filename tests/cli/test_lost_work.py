@@ -95,7 +95,7 @@ def test_progress_on_a_terminal_only(capsys, monkeypatch):
 
 def test_progress_per_harmonic_balance_call(monkeypatch):
     # a large run is solved in calls of HB_CHUNK problems, the bar moved after each
-    from airspring.io.config import load_config
+    from airspring.config import load_config
 
     monkeypatch.setattr(steady, "HB_CHUNK", 2)
     calls, seen = [], []

@@ -8,8 +8,8 @@ from pathlib import Path
 import pytest
 
 from airspring.cli import main
-from airspring.io.config import load_config
-from airspring.io.toml_writer import suspension_to_toml
+from airspring.config import load_config
+from airspring.config.toml_writer import suspension_to_toml
 
 TRUCK = Path(__file__).resolve().parents[2] / "examples" / "truck.toml"
 

@@ -76,7 +76,7 @@ def test_presets_loads_no_heavy_library_and_no_pint():
 
 def test_linear_loads_only_the_model(linear_modules):
     loaded = [m for m in linear_modules if m.startswith("airspring.")]
-    assert "airspring.model.linear" in loaded and "airspring.io.config" in loaded
+    assert "airspring.model.linear" in loaded and "airspring.config.reader" in loaded
     assert not [m for m in loaded if m.startswith(("airspring.solvers", "airspring.analysis", "airspring.sweep",
                                                    "airspring.design", "airspring.plotting",
                                                    "airspring.identification", "airspring.characterization",

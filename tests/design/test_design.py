@@ -28,7 +28,7 @@ from scipy import integrate
 
 from airspring.signals.comfort import wk_response
 from airspring.model.components import Pipe
-from airspring.io.config import load_config, parse_config
+from airspring.config import load_config, parse_config
 from airspring.cli.design import add_cli
 from airspring.design import InfeasibleDesignError, design, load_design_spec, parse_design_spec
 from airspring.errors import ConfigError, InputError

@@ -22,7 +22,7 @@ from airspring.cli.commands import main
 from airspring.design import design, load_design_spec, parse_design_spec
 from airspring.design.evaluate import Evaluator
 from airspring.errors import ConfigError
-from airspring.io.config import load_config
+from airspring.config import load_config
 from airspring.model.linear import LinearModel
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -165,7 +165,7 @@ def test_conductance_response_of_the_air_column():
 
 def test_heat_transfer_base_takes_the_general_path(tmp_path):
     """Chambers with states (heat transfer): one linear model per point, as before."""
-    from airspring.io.config import preset_text
+    from airspring.config import preset_text
 
     text = preset_text("nieto2008").replace("[gas]", '[gas]\nthermal = "heat_transfer"')
     text = re.sub(r"polytropic_index = .*\n", "", text)

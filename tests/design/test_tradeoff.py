@@ -24,7 +24,7 @@ from airspring.cli import main
 from airspring.design import design, load_design_spec, parse_design_spec
 from airspring.design.tradeoff import pareto_mask, quarter_car_objectives, rms_responses
 from airspring.errors import ConfigError
-from airspring.io.config import load_config
+from airspring.config import load_config
 from airspring.model.linear_quarter_car import QuarterCarLinear
 from airspring.model.vehicle import Damper, Wheel
 from airspring.signals.comfort import weighted_rms

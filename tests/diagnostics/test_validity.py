@@ -9,7 +9,7 @@ import pytest
 
 from airspring.analysis.frequency import refine_grid
 from airspring.errors import ValidityWarning
-from airspring.io.config import load_config
+from airspring.config import load_config
 from airspring.model.linear import LinearModel
 from airspring.diagnostics.validity import ValidityNote, gather, validity_notes, warn, warning_lines
 

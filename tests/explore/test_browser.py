@@ -12,7 +12,7 @@ import pytest
 
 from airspring.explore.app import css_class
 from airspring.explore.design import build, from_suspension
-from airspring.io.config import load_config
+from airspring.config import load_config
 
 from conftest import _env
 
@@ -70,7 +70,7 @@ def test_control_moves_transition_point_to_what_linear_gives(page, explorer_url,
 
 
 def _written(tmp_path, volume):
-    from airspring.io.toml_writer import suspension_to_toml
+    from airspring.config.toml_writer import suspension_to_toml
 
     d = from_suspension(load_config("nieto2008"))
     d["reservoir.volume"] = volume

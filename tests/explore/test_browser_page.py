@@ -11,7 +11,7 @@ import pytest
 
 from airspring.explore.app import css_class
 from airspring.explore.design import from_suspension
-from airspring.io.config import load_config
+from airspring.config import load_config
 from airspring.model.linear_quarter_car import QuarterCarLinear
 
 from conftest import start_explorer, stop

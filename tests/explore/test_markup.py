@@ -30,7 +30,7 @@ def test_the_explorers_notes_and_tables_escape_a_pipe_named_with_markup():
     pytest.importorskip("bokeh")
     from airspring.explore.app import Explorer, summary_html
     from airspring.explore.design import build, from_suspension, to_query
-    from airspring.io.config import load_config
+    from airspring.config import load_config
 
     d = from_suspension(load_config("nieto2008"))
     d = {k.replace("pipes.cr1e-8.", f"pipes.{PAYLOAD}."): v for k, v in d.items()}

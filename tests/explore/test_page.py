@@ -16,7 +16,7 @@ import airspring as air
 from airspring.explore import design as designs
 from airspring.explore import views
 from airspring.explore.views import VIEWS, Settings, compute_all, default_fmax, mass_range
-from airspring.io.toml_writer import suspension_to_toml
+from airspring.config.toml_writer import suspension_to_toml
 from airspring.model.linear_quarter_car import QuarterCarLinear
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
@@ -288,7 +288,7 @@ def test_summary_says_the_linear_numbers_are_the_zero_amplitude_limit():
     from pathlib import Path
 
     from airspring.explore.app import summary_html
-    from airspring.io.config import load_config
+    from airspring.config import load_config
 
     bus = load_config(str(Path(__file__).parents[2] / "examples" / "bus.toml"))
     html = summary_html(bus)
@@ -303,7 +303,7 @@ def test_no_text_of_the_page_is_typeset_as_tex():
     from bokeh.models import Markup
 
     from airspring.explore.app import make_document
-    from airspring.io.config import load_config
+    from airspring.config import load_config
 
     doc = Document()
     ex = make_document(doc, load_config("nieto2008"))

@@ -15,7 +15,7 @@ import pytest
 from airspring.explore.design import from_suspension, to_query
 from airspring.explore.markup import esc
 from airspring.explore.server import MAX_SESSIONS, allowed_hosts
-from airspring.io.config import load_config
+from airspring.config import load_config
 
 from conftest import start_explorer, stop
 

@@ -8,7 +8,7 @@ from urllib.parse import urlparse
 import pytest
 
 from airspring.explore.design import build, fields, from_query, from_suspension, to_data, to_query, MAX_QUERY_KEYS
-from airspring.io.config import SCHEMA, load_config
+from airspring.config import SCHEMA, load_config
 
 
 def _get(url, path, headers=None):

@@ -10,7 +10,7 @@ import pytest
 
 from airspring.fit import FitOptions, FrequencyRecord, fit, read_record
 from airspring.fit.adequacy import structure_tests
-from airspring.io.config import load_config
+from airspring.config import load_config
 from airspring.model.linear import LinearModel
 
 ROOT = Path(__file__).resolve().parents[2]

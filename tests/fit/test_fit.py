@@ -13,7 +13,7 @@ from airspring.errors import InputError
 from airspring.fit import FitOptions, FrequencyRecord, ModalRecord, StepRecord, fit, read_record
 from airspring.fit.compare import compare_results
 from airspring.fit.records import harmonic_fit
-from airspring.io.config import load_config, parse_config
+from airspring.config import load_config, parse_config
 from airspring.model.linear import LinearModel
 
 ROOT = Path(__file__).resolve().parents[2]

@@ -12,7 +12,7 @@ from airspring.errors import ValidityWarning
 from airspring.fit import FitOptions, ModalRecord, StepRecord, read_record
 from airspring.fit.model import Problem, free_parameters
 from airspring.fit.solve import fit_problem
-from airspring.io.config import load_config
+from airspring.config import load_config
 from airspring.model.linear import LinearModel
 
 STEP = Path(__file__).resolve().parents[2] / "examples" / "identification" / "step.csv"

@@ -36,7 +36,7 @@ def _num(text: str) -> float:
 
 
 def raw(name: str) -> dict:
-    return tomllib.loads(resources.files("airspring.io.presets").joinpath(f"{name}.toml").read_text())
+    return tomllib.loads(resources.files("airspring.config.presets").joinpath(f"{name}.toml").read_text())
 
 
 @pytest.fixture(scope="module")
@@ -88,7 +88,7 @@ def test_presets_hold_the_identification(rig, name):
 @pytest.mark.parametrize("name, kind", [("nieto2008", "mass"), ("nieto2008-rig", "stiffness")])
 def test_presets_are_the_generators_output(rig, name, kind):
     # `python -m airspring.paper` rewrites the files with exactly this text
-    text = resources.files("airspring.io.presets").joinpath(f"{name}.toml").read_text()
+    text = resources.files("airspring.config.presets").joinpath(f"{name}.toml").read_text()
     assert preset_toml(rig, kind) == text
     # the paper's values are explicit, stroke included
     sp = raw(name)["spring"]

@@ -10,7 +10,7 @@ import pytest
 
 from airspring.errors import ConfigError, InputError, OutputError
 from airspring.io import files
-from airspring.io.config import load_config
+from airspring.config import load_config
 from airspring.io.files import atomic_path, atomic_write, read_csv_table, read_text
 
 SPRING = '[spring]\nheight = "130 mm"\nvolume = "1 L"\narea_slope = "-0.1 m^2/m"\n[load]\npressure = "1 bar"\nmass = "100 kg"\n'

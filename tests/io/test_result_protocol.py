@@ -46,7 +46,7 @@ def test_the_checker_refuses_the_old_shapes():
 
 # -- every result class -----------------------------------------------------------------------------
 def _suspension(name="nieto2008"):
-    from airspring.io.config import load_config
+    from airspring.config import load_config
 
     return load_config(name)
 

@@ -14,9 +14,9 @@ import pytest
 from airspring.errors import ConfigError, InputError
 from airspring.explore.design import fields, from_suspension, to_data
 from airspring.fit.model import free_parameters
-from airspring.io.config import REQUIRED, SCHEMA, list_presets, load_config, parse_config, preset_text
-from airspring.io.toml_writer import quantity_text, suspension_to_toml
-from airspring.io.vehicle_config import VEHICLE_REQUIRED, VEHICLE_SCHEMA
+from airspring.config.reader import REQUIRED, SCHEMA, list_presets, load_config, parse_config, preset_text
+from airspring.config.toml_writer import quantity_text, suspension_to_toml
+from airspring.config.vehicle import VEHICLE_REQUIRED, VEHICLE_SCHEMA
 from airspring.model.parameters import COMPONENTS, Parameter
 from airspring.model.suspension import Suspension
 from airspring.model.vehicle import Stops, Wheel

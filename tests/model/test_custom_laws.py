@@ -154,7 +154,7 @@ def test_a_config_names_only_registered_laws():
 
 
 def _config_text():
-    from airspring.io.config import preset_text
+    from airspring.config import preset_text
 
     import re
 
@@ -166,8 +166,8 @@ def _config_text():
 def test_a_config_names_the_laws_and_gives_their_keys_with_units():
     import tomllib
 
-    from airspring.io.config import parse_config
-    from airspring.io.toml_writer import suspension_to_toml
+    from airspring.config import parse_config
+    from airspring.config.toml_writer import suspension_to_toml
 
     s = parse_config(tomllib.loads(_config_text()))
     assert s.gas.thermal == "test-own-index" and dict(s.gas.parameters) == {"index": K}
@@ -190,7 +190,7 @@ def test_a_config_names_the_laws_and_gives_their_keys_with_units():
 def test_config_errors_name_the_law_and_its_keys(change, message):
     import tomllib
 
-    from airspring.io.config import parse_config
+    from airspring.config import parse_config
 
     text = _config_text().replace(*change)
     with pytest.raises(air.ConfigError, match=message.replace("(", r"\(").replace(")", r"\)")):

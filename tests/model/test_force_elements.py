@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from scipy.interpolate import PchipInterpolator
 
-from airspring.io.config import load_config
+from airspring.config import load_config
 from airspring.model.core import Model, group_by_structure, structure_key
 from airspring.model.force_elements import STOP_SMOOTHING, ForceElements, damper_force, stop_force
 from airspring.model.linearize import linearize

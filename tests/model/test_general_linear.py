@@ -193,7 +193,7 @@ def _config(tmp_path, paper_text):
 @pytest.mark.acceptance
 def test_every_command_accepts_a_law_with_states(tmp_path, capsys):
     from airspring.cli.commands import main
-    from airspring.io.config import preset_text
+    from airspring.config import preset_text
 
     cfg = str(_config(tmp_path, preset_text("nieto2008")))
 

@@ -48,7 +48,7 @@ def _num(text: str) -> float:
 
 def raw_preset(name: str) -> dict:
     """The preset's numbers in SI, read from its TOML file independently of airspring.units."""
-    data = tomllib.loads(resources.files("airspring.io.presets").joinpath(f"{name}.toml").read_text())
+    data = tomllib.loads(resources.files("airspring.config.presets").joinpath(f"{name}.toml").read_text())
     sp, ld = data["spring"], data["load"]
     out = {
         "lam": _num(sp["area_slope"]),

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 import airspring as air
-from airspring.io.config import load_config
+from airspring.config import load_config
 from airspring.model.linear import LinearModel
 from airspring.model.linear_quarter_car import QuarterCarLinear, linear_rows
 from airspring.model.linearize import LinearSystem, mode_frequency, mode_pole, participation_weights

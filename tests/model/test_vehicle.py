@@ -7,8 +7,8 @@ import pytest
 
 import airspring as air
 from airspring.errors import ConfigError, InputError
-from airspring.io.config import parse_config
-from airspring.io.toml_writer import suspension_to_toml
+from airspring.config import parse_config
+from airspring.config.toml_writer import suspension_to_toml
 from airspring.model.vehicle import Damper, Levelling, Stops, Wheel
 
 ROOT = Path(__file__).resolve().parents[2]

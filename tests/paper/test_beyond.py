@@ -6,7 +6,7 @@ import math
 
 import pytest
 
-from airspring.io.config import load_config
+from airspring.config import load_config
 from airspring.paper.beyond import PHYSICAL_PIPES, VARIANTS, _variant
 from airspring.paper.identified import TABLE1
 from airspring.paper.reproduce import reproduce

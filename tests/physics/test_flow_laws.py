@@ -12,8 +12,8 @@ import pytest
 from scipy.optimize import brentq
 
 import airspring as air
-from airspring.io.config import parse_config
-from airspring.io.toml_writer import suspension_to_toml
+from airspring.config import parse_config
+from airspring.config.toml_writer import suspension_to_toml
 from airspring.model.linearize import linearize
 from airspring.physics import flow
 from airspring.physics.gas import sutherland_viscosity

@@ -293,7 +293,7 @@ def test_a_sweep_can_vary_a_pipe_laws_key(tmp_path):
 
 # --- the geometry is the law's ----------------------------------------------------------------------
 def test_pipe_geometry_is_the_laws_parameters():
-    from airspring.io.toml_writer import suspension_to_toml
+    from airspring.config.toml_writer import suspension_to_toml
 
     assert {"diameter", "length", "restriction"} <= set(air.flow_law("nieto2008").parameters)
     assert {"diameter", "length"} <= set(air.flow_law("pipe").parameters)

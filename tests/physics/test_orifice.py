@@ -121,7 +121,7 @@ def test_batch_arrays_and_floats_agree():
 def _config(extra: str) -> str:
     import re
 
-    from airspring.io.config import preset_text
+    from airspring.config import preset_text
 
     text = re.sub(r"\[pipes\.[^\]]+\]\n(?:[^\[\n].*\n|\n)*", "", preset_text("nieto2008"))
     return text + '\n[pipes.valve]\nlaw = "orifice"\n' + extra
@@ -131,8 +131,8 @@ def _config(extra: str) -> str:
 def test_config_reads_the_sonic_conductance(given):
     import tomllib
 
-    from airspring.io.config import parse_config
-    from airspring.io.toml_writer import suspension_to_toml
+    from airspring.config import parse_config
+    from airspring.config.toml_writer import suspension_to_toml
 
     s = parse_config(tomllib.loads(_config(f"sonic_conductance = {given}\ncritical_pressure_ratio = 0.3\n")))
     p = dict(s.pipe.parameters)
@@ -159,7 +159,7 @@ def test_config_reads_the_sonic_conductance(given):
 def test_config_errors(extra, message):
     import tomllib
 
-    from airspring.io.config import parse_config
+    from airspring.config import parse_config
 
     with pytest.raises(air.InputError, match=message):
         parse_config(tomllib.loads(_config(extra)))

@@ -21,8 +21,8 @@ import numpy as np
 import pytest
 
 import airspring as air
-from airspring.io.config import parse_config, preset_text
-from airspring.io.toml_writer import suspension_to_toml
+from airspring.config import parse_config, preset_text
+from airspring.config.toml_writer import suspension_to_toml
 from airspring.physics.chambers import HeatTransfer, default_wall_area
 from airspring.solvers.steady import steady_states
 

@@ -13,7 +13,7 @@ from numba import njit
 
 import airspring as air
 from airspring.errors import InputError, SimulationError
-from airspring.io.config import load_config, parse_config
+from airspring.config import load_config, parse_config
 from airspring.model.compiled import CompiledModel, unsupported
 from airspring.model.core import Model
 from airspring.model.vehicle import Damper

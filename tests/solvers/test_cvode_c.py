@@ -12,7 +12,7 @@ import pytest
 
 import airspring.solvers.compiled_march as cmarch
 from airspring.errors import SimulationError
-from airspring.io.config import load_config
+from airspring.config import load_config
 from airspring.signals.excitation import Bump, Sine, Step
 from airspring.signals.road import RoadExcitation
 from airspring.solvers.simulate import SolverOptions, simulate

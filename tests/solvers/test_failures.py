@@ -9,7 +9,7 @@ import pytest
 
 from airspring import analysis
 from airspring.errors import FailureWarning, SimulationError
-from airspring.io.config import load_config
+from airspring.config import load_config
 from airspring.signals.excitation import Sine
 from airspring.solvers import steady
 from airspring.solvers.simulate import NonlinearModel

@@ -19,7 +19,7 @@ import pytest
 
 import airspring as air
 from airspring.errors import SimulationError
-from airspring.io.config import parse_config
+from airspring.config import parse_config
 from airspring.signals.excitation import Sine
 from airspring.solvers import simulate
 from airspring.solvers.dead_band import dead_band_excursion, sensed_height

@@ -20,7 +20,7 @@ from scipy.integrate import cumulative_trapezoid
 
 from airspring.analysis import static_equilibrium
 from airspring.model.components import AirSpring, Load, Pipe, SpringTable
-from airspring.io.config import load_config
+from airspring.config import load_config
 from airspring.errors import InputError, SimulationError, ValidityWarning
 from airspring.signals.excitation import Chirp, Sampled, Sine, Square, Step
 from airspring.physics.gas import Gas

@@ -11,7 +11,7 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from airspring.errors import ValidityWarning
-from airspring.io.config import load_config
+from airspring.config import load_config
 from airspring.model.core import Model
 from airspring.model.rigs import QuarterCarRig
 from airspring.model.vehicle import Damper, Wheel

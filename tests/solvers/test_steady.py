@@ -14,7 +14,7 @@ import pytest
 
 from airspring import analysis
 from airspring.model import linear as lin
-from airspring.io.config import load_config
+from airspring.config import load_config
 from airspring.errors import SimulationError
 from airspring.signals.excitation import Sine
 from airspring.solvers.simulate import NonlinearModel, SolverOptions, integrate

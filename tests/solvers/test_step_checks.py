@@ -72,7 +72,7 @@ def test_step_checks_on_the_quarter_car(monkeypatch):
     output times; the same notes as with the full outputs at the steps."""
     from pathlib import Path
 
-    from airspring.io.config import load_config
+    from airspring.config import load_config
 
     qc = load_config(Path(__file__).parents[2] / "examples" / "quarter_car.toml").variants()[0]
     run = lambda: simulate(qc, Step(0.06, time=0.01, rise_time=0.01), 0.6, rig="quarter", n_points=7,  # noqa: E731

@@ -14,7 +14,7 @@ import airspring.solvers.switching as sw
 import airspring.solvers.switching_c as swc
 from airspring.control.controllers import FixedValve, KnownFrequency
 from airspring.errors import SimulationError
-from airspring.io.config import load_config
+from airspring.config import load_config
 from airspring.signals.excitation import Chirp, SteppedSine, Step
 from airspring.solvers.simulate import SolverOptions
 

@@ -30,7 +30,7 @@ from airspring.cli import commands as cli  # noqa: E402
 from airspring.cli.sweep import add_cli as add_sweep_cli  # noqa: E402
 import airspring.sweep as sweep  # noqa: E402
 from airspring.sweep import run as sweep_run  # noqa: E402
-from airspring.io.config import load_config  # noqa: E402
+from airspring.config import load_config  # noqa: E402
 from airspring.errors import ConfigError, InputError  # noqa: E402
 from airspring.model.linear import LinearModel  # noqa: E402
 

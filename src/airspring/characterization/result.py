@@ -18,7 +18,7 @@ from numpy.polynomial import Polynomial
 from ..errors import InputError
 from ..io.files import atomic_write
 from .spring_tests import SpringTest, format_bar
-from ..io.toml_writer import spring_to_toml
+from ..config.toml_writer import spring_to_toml
 from ..model.components import AirSpring, SpringTable
 
 __all__ = ["CharacterizationResult", "FitResiduals", "SpringPoint", "DEFAULT_HEIGHT"]

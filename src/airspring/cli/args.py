@@ -66,7 +66,7 @@ def mass_list(text: str) -> list[float]:
 def suspension_from(args):
     """The suspension a command's arguments name: ``args.config`` (a file or preset), with one
     pipe (``--pipe NAME``) or one pipe of a given restriction (``--restriction``) if asked."""
-    from ..io.config import load_config
+    from ..config.reader import load_config
 
     s = load_config(args.config)
     if getattr(args, "restriction", None) is not None:

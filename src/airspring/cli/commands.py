@@ -44,7 +44,7 @@ def _frequencies(args, default_band, default_points=60):
 
 # --- commands ---------------------------------------------------------------------------------
 def cmd_presets(args) -> int:
-    from ..io.config import list_presets, preset_text
+    from ..config.reader import list_presets, preset_text
 
     if args.action == "show":
         if not args.name:

@@ -14,7 +14,7 @@ INSTALL_HINT = 'pip install "airspring[explore]"'
 
 def cmd_explore(args) -> int:
     """``airspring explore [CONFIG] [--port N] [--no-browser] [--max-sessions N]``: serve until Ctrl-C."""
-    from ..io.config import load_config
+    from ..config.reader import load_config
 
     base = load_config(args.config)
     try:

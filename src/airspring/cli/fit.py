@@ -24,7 +24,7 @@ def cmd_fit(args) -> int:
     from ..fit.model import parse_bounds
     from ..fit.records import read_records
     from ..fit.solve import fit
-    from ..io.config import load_config
+    from ..config.reader import load_config
 
     s = load_config(args.config)
     records = read_records(args.records)

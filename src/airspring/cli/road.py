@@ -13,7 +13,7 @@ __all__ = ["add_cli", "cmd_road"]
 def cmd_road(args) -> int:
     """``airspring road QUARTERCAR [--road-class C] [--speed 20m/s] [--duration 10s] [--json]``."""
     from ..analysis.quarter_car import road_run
-    from ..io.config import load_config
+    from ..config.reader import load_config
 
     s = load_config(args.config)
     with HeldValidity() as held:  # the table and the JSON carry the validity notes

@@ -17,7 +17,7 @@ __all__ = ["add_cli", "cmd_strategy"]
 def cmd_strategy(args) -> int:
     """``airspring strategy CONFIG [--excitation ...] ...``: evaluate and print a table or JSON."""
     from ..analysis.strategy import evaluate_strategy
-    from ..io.config import load_config
+    from ..config.reader import load_config
 
     if args.road_csv is not None and args.road_class is not None:
         raise InputError("--road-class and --road-csv: give one of them (a generated or a measured road)")

@@ -9,7 +9,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..io.results import result_dict, write_table
-from ..io.toml_writer import suspension_to_toml
+from ..config.toml_writer import suspension_to_toml
 from ..model.components import Pipe
 from ..model.linear import LinearModel
 from ..model.suspension import Suspension
@@ -244,7 +244,7 @@ class DesignResult:
     def to_toml(self) -> str:
         """The config of the recommended suspension (:meth:`suspension`): the base with the
         recommended volumes and the two pipes, loaded at the worst-case mass, written exactly
-        (:func:`~airspring.io.toml_writer.suspension_to_toml`), with a comment on the design."""
+        (:func:`~airspring.config.toml_writer.suspension_to_toml`), with a comment on the design."""
         spec = self.spec
         lo, hi = self.transition_frequency.min(), self.transition_frequency.max()
         unit = "" if self.kind == "transition" else " m/s^2"

@@ -58,8 +58,8 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import ConfigError, InputError
-from ..io.config import law_parameters
-from ..io.spec import check_keys, choice, count, load_spec_file, quantity, read_spec
+from ..config.reader import law_parameters
+from ..config.spec import check_keys, choice, count, load_spec_file, quantity, read_spec
 from ..model.components import AirSpring, Pipe, Reservoir
 from ..model.suspension import Suspension
 

@@ -2,10 +2,10 @@
 
 A design is a flat mapping ``"section.key" -> text`` (``"spring.height" -> "130 mm"``,
 ``"pipes.NAME.restriction" -> "1.4e-7 m^3/(Pa*s)"``); :func:`to_data` turns it into the nested
-mapping :func:`airspring.io.config.parse_config` reads, so a design is validated by the config
+mapping :func:`airspring.config.reader.parse_config` reads, so a design is validated by the config
 reader itself and its errors are the reader's messages. :func:`fields` lists every key a design can
-have, generated from the schemas (:data:`airspring.io.config.SCHEMA`, the laws' ``parameters`` from
-the registries, :data:`airspring.io.vehicle_config.VEHICLE_SCHEMA`), which follow from the keys the
+have, generated from the schemas (:data:`airspring.config.reader.SCHEMA`, the laws' ``parameters`` from
+the registries, :data:`airspring.config.vehicle.VEHICLE_SCHEMA`), which follow from the keys the
 components declare (:func:`airspring.physics.registry.key`), with their doc lines. No Bokeh here: the browser app
 (:mod:`.app`) is a view of these functions.
 """
@@ -18,10 +18,10 @@ from dataclasses import dataclass
 from urllib.parse import urlencode
 
 from ..errors import ConfigError, InputError
-from ..io.config import COMPONENTS, SCHEMA, parse_config
-from ..io.toml_writer import suspension_to_toml
-from ..io.vehicle_config import VEHICLE_REQUIRED as _VEHICLE_REQUIRED
-from ..io.vehicle_config import VEHICLE_SCHEMA
+from ..config.reader import COMPONENTS, SCHEMA, parse_config
+from ..config.toml_writer import suspension_to_toml
+from ..config.vehicle import VEHICLE_REQUIRED as _VEHICLE_REQUIRED
+from ..config.vehicle import VEHICLE_SCHEMA
 from ..model.suspension import Suspension
 from ..physics.chambers import chamber_law
 from ..physics.flow import FLOW_LAWS, default_flow_law, flow_law

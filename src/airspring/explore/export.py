@@ -3,7 +3,7 @@ reads back), the curves as CSV (:func:`airspring.explore.views.curves_csv`) and 
 
 from __future__ import annotations
 
-from ..io.toml_writer import suspension_to_toml
+from ..config.toml_writer import suspension_to_toml
 from ..model.suspension import Suspension
 from .views import VIEWS, ViewData
 
@@ -11,7 +11,7 @@ __all__ = ["design_toml", "curves_png"]
 
 
 def design_toml(suspension: Suspension) -> str:
-    """The design as a config: :func:`airspring.io.toml_writer.suspension_to_toml`."""
+    """The design as a config: :func:`airspring.config.toml_writer.suspension_to_toml`."""
     return suspension_to_toml(suspension)
 
 

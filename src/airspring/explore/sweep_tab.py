@@ -9,7 +9,7 @@ import binascii
 import numpy as np
 
 from ..errors import InputError
-from ..io.config import list_presets, load_config
+from ..config.reader import list_presets, load_config
 from .design import from_suspension
 from .markup import esc
 from .sweeps import MAX_SWEEP_BYTES, display_axis, open_sweep

@@ -171,8 +171,8 @@ class FitResult:
         return plot_fit(self, model_curves(self), path, title=title)
 
     def to_toml(self) -> str:
-        """The fitted config (:func:`~airspring.io.toml_writer.suspension_to_toml`)."""
-        from ..io.toml_writer import suspension_to_toml
+        """The fitted config (:func:`~airspring.config.toml_writer.suspension_to_toml`)."""
+        from ..config.toml_writer import suspension_to_toml
 
         notes = {}
         for i, n in enumerate(self.values):

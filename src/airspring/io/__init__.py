@@ -1,6 +1,4 @@
-"""Files in and out: TOML configs and the built-in presets (:mod:`.config`, :mod:`.presets`), the
-vehicle tables of a config (:mod:`.vehicle_config`), the one TOML writer of configs, the exact
-inverse of the reader (:mod:`.toml_writer`), the shared helpers of sweep and design specs
-(:mod:`.spec`, :mod:`.keys`), atomic writes and CSV reading (:mod:`.files`), the result protocol and result tables as CSV
+"""Ground utilities for files and tables, used by every room above: atomic writes and CSV reading
+with units in the headers (:mod:`.files`), the result protocol and result tables as CSV
 (:mod:`.results`), the names and units of the reported quantities (:mod:`.glossary`) and tables as
-text (:mod:`.tables`). Units are parsed here, at the edge."""
+text (:mod:`.tables`). Reading configs into components is :mod:`airspring.config`'s job."""

@@ -30,7 +30,7 @@ import numpy as np
 
 from .. import analysis
 from ..errors import ValidityWarning
-from ..io.config import parse_config, preset_text
+from ..config.reader import parse_config, preset_text
 from ..io.results import write_table
 from ..io.tables import markdown_table
 from ..model.linear import LinearModel
@@ -164,7 +164,7 @@ def _fmt(x, spec=".4g") -> str:
 
 
 def _markdown(rows, stiff, notes) -> str:
-    from ..io.config import load_config
+    from ..config.reader import load_config
 
     preset = load_config("nieto2008")
     gas = preset.gas

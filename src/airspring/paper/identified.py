@@ -17,7 +17,7 @@ import numpy as np
 
 from ..fit.identification import IdentificationResult, Unknown, identify
 from ..fit.records import ModalRecord
-from ..io.toml_writer import suspension_to_toml
+from ..config.toml_writer import suspension_to_toml
 from ..model.components import AirSpring, Load, Pipe, Reservoir
 from ..model.rigs import rig_class
 from ..model.suspension import Suspension
@@ -153,7 +153,7 @@ _PRESET_FIRST = {"mass": ("preset nieto2008: mass rig (Fig. 7b), 120 kg at 1 bar
 
 def preset_toml(result: IdentificationResult, rig: str) -> str:
     """The TOML text of preset ``nieto2008`` (rig="mass") or ``nieto2008-rig`` (rig="stiffness"),
-    written by :func:`airspring.io.toml_writer.suspension_to_toml`."""
+    written by :func:`airspring.config.toml_writer.suspension_to_toml`."""
     first, title = _PRESET_FIRST[rig]
     notes = {"spring.area": "A_s(z0) from 120 kg at 1 bar", "spring.area_slope": "identified",
              "spring.volume": "identified", "spring.volume_slope": "= A_s(z0)",
@@ -173,7 +173,7 @@ def main() -> None:  # pragma: no cover - maintenance script
     print(res.report())
     if not res.success:
         raise SystemExit("identification failed; presets not written")
-    base = resources.files("airspring.io.presets")
+    base = resources.files("airspring.config.presets")
     from ..io.files import atomic_write
 
     for name, rig in (("nieto2008", "mass"), ("nieto2008-rig", "stiffness")):

@@ -25,7 +25,7 @@ from pathlib import Path
 
 import numpy as np
 from .. import analysis
-from ..io.config import load_config
+from ..config.reader import load_config
 from ..errors import ValidityWarning
 from ..io.files import atomic_write
 from ..model.linear import LinearModel

@@ -33,11 +33,11 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import ConfigError, InputError
-from ..io.spec import check_keys as _check_keys
-from ..io.spec import choice as _choice
-from ..io.spec import count as _count
-from ..io.spec import quantity as _quantity
-from ..io.spec import load_spec_file, read_spec
+from ..config.spec import check_keys as _check_keys
+from ..config.spec import choice as _choice
+from ..config.spec import count as _count
+from ..config.spec import quantity as _quantity
+from ..config.spec import load_spec_file, read_spec
 from ..model.suspension import Suspension
 from ..units import UNITS
 

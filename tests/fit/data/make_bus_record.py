@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from airspring.analysis.frequency import dynamic_stiffness
-from airspring.io.config import load_config
+from airspring.config import load_config
 
 HERE = Path(__file__).parent
 ROOT = HERE.parents[2]

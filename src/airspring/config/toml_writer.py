@@ -1,4 +1,4 @@
-"""Suspension -> TOML: the one writer of configs, the exact inverse of :func:`~.config.parse_config`.
+"""Suspension -> TOML: the one writer of configs, the exact inverse of :func:`~.reader.parse_config`.
 
 ``parse_config(tomllib.loads(suspension_to_toml(s))) == s`` for every suspension: each quantity is
 written with the shortest ``repr`` of its float, in a readable unit (mm, cm^2, L, bar) when reading

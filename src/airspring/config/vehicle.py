@@ -1,7 +1,7 @@
 """The vehicle tables of a config: ``[wheel]``, ``[damper]``, ``[stops]``, ``[levelling]``
 (components in :mod:`airspring.model.vehicle`).
 
-Read by :func:`airspring.io.config.parse_config`; units and messages as for every other table.
+Read by :func:`airspring.config.reader.parse_config`; units and messages as for every other table.
 """
 
 from __future__ import annotations
@@ -13,7 +13,7 @@ from ..errors import ConfigError, InputError
 from ..model.parameters import COMPONENTS, Derived
 from ..physics.registry import key_fields
 from ..units import to_si
-from .files import read_csv_columns
+from ..io.files import read_csv_columns
 from .keys import build as _build, required_of, schema_of, unknown_key
 
 __all__ = ["VEHICLE_SCHEMA", "VEHICLE_REQUIRED", "parse_vehicle"]

@@ -26,7 +26,7 @@ from .. import checks
 from ..model.components import AirSpring, SpringTable
 from ..model.parameters import COMPONENTS, Derived
 from ..errors import ConfigError, InputError
-from .files import MAX_CONFIG_BYTES, input_stat, read_csv_columns, read_text
+from ..io.files import MAX_CONFIG_BYTES, input_stat, read_csv_columns, read_text
 from .keys import build as _build, required_of, schema_of, unknown_key
 from . import toml_writer
 from ..physics.chambers import chamber_law
@@ -51,7 +51,7 @@ REQUIRED: Mapping[str, tuple[str, str]] = Derived(lambda: {k: v for t in CONFIG_
 _TABLE_HINT = "or spring.characterization, a CSV of A_s(z) and V_s(z)"
 TOP_LEVEL = {"spring", "reservoir", "pipe", "pipes", "gas", "load", "title", "description", "wheel", "damper", "stops",
              "levelling"}
-PRESET_PACKAGE = "airspring.io.presets"
+PRESET_PACKAGE = "airspring.config.presets"
 
 
 def _unknown(key: str, valid) -> ConfigError:
@@ -298,7 +298,7 @@ def parse_config(data: dict, *, source: str = "config", base_dir: Path | None = 
                 raise ConfigError(f"pipes.{name} = {psec!r}: must be a table [pipes.{name}]")
             pipes.append(_pipe(data, f"pipes.{name}", name, source))
 
-    from .vehicle_config import parse_vehicle
+    from .vehicle import parse_vehicle
 
     vehicle = parse_vehicle(data, source=source, base_dir=base_dir)
     return _build(Suspension, spring=spring, gas=gas, load=load, reservoir=reservoir, pipes=tuple(pipes), **vehicle)
@@ -370,7 +370,7 @@ def spring_to_toml(height: float, area: float, area_slope: float, volume: float,
                    min_height: float | None = None, max_height: float | None = None,
                    comment: str | None = None) -> str:
     """A ``[spring]`` section from SI values: the old signature of
-    :func:`airspring.io.toml_writer.spring_to_toml`, kept for its callers (deprecated: build an
+    :func:`airspring.config.toml_writer.spring_to_toml`, kept for its callers (deprecated: build an
     :class:`AirSpring` and call that)."""
     spring = AirSpring(height=height, area=area, area_slope=area_slope, volume=volume, volume_slope=volume_slope,
                        min_height=min_height, max_height=max_height)

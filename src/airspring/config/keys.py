@@ -1,4 +1,4 @@
-"""Low-level helpers for the keys of TOML files, shared by configs (:mod:`.config`) and specs
+"""Low-level helpers for the keys of TOML files, shared by configs (:mod:`.reader`) and specs
 (:mod:`.spec`) without either importing the other; and the config schema of a component, derived
 from the keys its dataclass declares (:func:`airspring.physics.registry.key`)."""
 

@@ -11,7 +11,7 @@ import tomllib
 
 import pytest
 
-from airspring.io.config import list_presets, load_config, parse_config, preset_text
+from airspring.config import list_presets, load_config, parse_config, preset_text
 from airspring.errors import ConfigError, InputError
 
 G = 9.81

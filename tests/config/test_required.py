@@ -12,7 +12,7 @@ import tomllib
 import pytest
 
 from airspring.errors import ConfigError, InputError
-from airspring.io.config import parse_config
+from airspring.config import parse_config
 from airspring.model.components import AirSpring, Load
 from airspring.model.suspension import Suspension
 

@@ -21,7 +21,7 @@ from hypothesis import HealthCheck, given, settings, strategies as st  # noqa: E
 
 from airspring import checks  # noqa: E402
 from airspring.errors import ConfigError, InputError  # noqa: E402
-from airspring.io.config import SCHEMA, TOP_LEVEL, parse_config  # noqa: E402
+from airspring.config.reader import SCHEMA, TOP_LEVEL, parse_config  # noqa: E402
 from airspring.model.suspension import Suspension  # noqa: E402
 from airspring.units import MAX_LENGTH, UNITS, to_si  # noqa: E402
 

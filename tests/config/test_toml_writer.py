@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 from airspring.errors import InputError
-from airspring.io.config import load_config, parse_config, spring_to_toml as legacy_spring_to_toml
-from airspring.io.toml_writer import quantity_text, spring_to_toml, suspension_to_toml
+from airspring.config.reader import load_config, parse_config, spring_to_toml as legacy_spring_to_toml
+from airspring.config.toml_writer import quantity_text, spring_to_toml, suspension_to_toml
 from airspring.model.components import AirSpring, Load, Pipe, Reservoir, SpringTable
 from airspring.model.suspension import Suspension
 from airspring.physics.gas import Gas

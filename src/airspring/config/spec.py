@@ -11,7 +11,7 @@ from typing import TypeVar
 from ..errors import ConfigError, InputError
 from ..model.suspension import Suspension
 from ..units import to_si
-from .files import input_stat, read_text
+from ..io.files import input_stat, read_text
 from .keys import unknown_key
 
 T = TypeVar("T")
@@ -51,7 +51,7 @@ def choice(value, key: str, choices) -> str:
 def resolve_base(base, base_dir: Path | None) -> tuple[Suspension, str]:
     """The suspension of a spec's ``base`` (a preset name or a config path, relative to
     ``base_dir``) and its TOML text."""
-    from .config import list_presets, load_config, preset_text
+    from .reader import list_presets, load_config, preset_text
 
     if not isinstance(base, str) or not base:
         raise ConfigError(f"base = {base!r}: must be a preset name ({', '.join(list_presets())}) "
