@@ -1,4 +1,4 @@
-"""The levelling valve (model/levelling.py) and the level run (analysis/load_step.py): it re-levels
+"""The levelling valve (model/levelling_valve.py) and the level run (analysis/load_step.py): it re-levels
 after load steps up and down, keeps the exact air balance, its valves flow as ISO 6358 says, its
 Jacobian is exact, and a suspension without it (or a model that leaves it out) is unchanged."""
 
@@ -14,7 +14,7 @@ from airspring.analysis.load_step import level, normal_litres
 from airspring.cli import main
 from airspring.errors import InputError
 from airspring.model.core import Model
-from airspring.model.levelling import DEAD_TIME_STAGES, chain_step_fractions, opening
+from airspring.model.levelling_valve import DEAD_TIME_STAGES, chain_step_fractions, opening
 from airspring.physics.orifice import iso6358_mass_flow
 
 EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "quarter_car.toml"

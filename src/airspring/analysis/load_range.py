@@ -202,7 +202,7 @@ class LoadRangeResult:
         """f_n, damping ratio and peak |X/Y| against mass (one line per pipe), and the
         transmissibility curves across the load range (a panel per pipe). Returns (fig, axes);
         saves to ``path`` if given."""
-        from ..plotting.load import plot_load_range
+        from ..plotting.load_range import plot_load_range
 
         return plot_load_range(self, path=path, title=title)
 

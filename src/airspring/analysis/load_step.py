@@ -5,7 +5,7 @@ The run: the suspension rests at its static state (ride height z0, static pressu
 sensor at rest, its counters at 0); at t = 0 the sprung mass steps from M to ``M + load``; the
 body sinks (or rises), the sensor sees it through its delay, the valve fills from the supply (or
 exhausts to the atmosphere) until the sensed height is back inside the dead band
-(:mod:`airspring.model.levelling`). The rig is the mass rig with its base at rest (a quarter car
+(:mod:`airspring.model.levelling_valve`). The rig is the mass rig with its base at rest (a quarter car
 with ``[wheel]`` stands on its wheel on a road at rest: the quarter-car rig, the tyre at its
 static deflection under the old load, so the wheel sinks with the body). The chamber laws keep
 their static state before the step (the polytropic reference); only the rig carries the new mass.
@@ -223,9 +223,9 @@ class LevelResult:
     def plot(self, path=None, *, title: str | None = None):
         """Height error, gauge pressures and valve openings against time; returns the figure and
         saves it to ``path`` if given."""
-        from ..plotting.levelling import plot_levelling
+        from ..plotting.load_step import plot_load_step
 
-        return plot_levelling(self, path=path, title=title)
+        return plot_load_step(self, path=path, title=title)
 
     def report(self) -> str:
         """The measures as a text table, one column per pipe."""

@@ -8,9 +8,10 @@
 * The one model core (:mod:`.core`): a vectorised right-hand side with its analytic Jacobian,
   assembled from the rigs (:mod:`.rigs`: mass rig, stiffness rig, quarter car), the spring's
   geometry (:mod:`.geometry`), the chambers' and connections' laws, the force elements beside the
-  spring (:mod:`.force_elements`: damper, stops) and the levelling valve (:mod:`.levelling`); its
-  compiled form for the time-marching engine (:mod:`.compiled`, assembled in :mod:`.assembly`).
-  The problem an engine solves, designs on a rig with their cores built once (:mod:`.problem`).
+  spring (:mod:`.force_elements`: damper, stops) and the levelling valve's equations
+  (:mod:`.levelling_valve`); its compiled form for the time-marching engine (:mod:`.compiled`,
+  assembled in :mod:`.assembly`). The problem an engine solves, designs on a rig with their cores
+  built once (:mod:`.problem`).
 * The linear layer: the paper's closed forms, eqs. 21-40, as pure vectorised functions
   (:mod:`.closed_forms`); the one linear system type of every rig, ``LinearSystem``, with poles,
   damp, frequency response and scipy's LTI, returned by the core's linearization for any laws

@@ -11,7 +11,7 @@ spring unit's force ``F = (P_s - p_atm) A_s(z) - F_d(dz/dt) + F_stop(z)``), for 
 stiffness rigs and the quarter car, a spring with linear ``A_s(z)``, ``V_s(z)`` or a
 characterization table (its PCHIP cubics, :class:`airspring.model.components.SpringTable`), one
 connection to a reservoir (or a closed spring), a linear or tabulated damper, the stops and the
-levelling valve (:mod:`airspring.model.levelling`: the sensor's lags, the fill and exhaust ISO 6358
+levelling valve (:mod:`airspring.model.levelling_valve`: the sensor's lags, the fill and exhaust ISO 6358
 valves with their C1 openings, the air counters); they are tested against the Python core to
 1e-12 (tests/solvers/test_compiled.py).
 
@@ -122,7 +122,7 @@ def _ppoly(z, P, o, which):
 
 @_jit
 def _smoothstep(x):
-    """:func:`airspring.model.levelling.opening`: ``(s, ds/dx)``, ``s = 3 x^2 - 2 x^3`` on [0, 1]."""
+    """:func:`airspring.model.levelling_valve.opening`: ``(s, ds/dx)``, ``s = 3 x^2 - 2 x^3`` on [0, 1]."""
     x = min(max(x, 0.0), 1.0)
     return x * x * (3.0 - 2.0 * x), 6.0 * x * (1.0 - x)
 
@@ -311,7 +311,7 @@ def evaluate(u, e, ed, P, rates, J, want):
                     gdT = gT[0, j] - gT[1, j]
                     gpow[0, j] += cp * (1.0 - w) * dT * gm[j] + cp * mdot * (1.0 - w) * gdT - cp * mdot * dT * gw[j]
                     gpow[1, j] += cp * w * dT * gm[j] + cp * mdot * w * gdT + cp * mdot * dT * gw[j]
-    if olv > 0:  # the levelling valve (model/levelling.py: LevellingValve.add)
+    if olv > 0:  # the levelling valve (model/levelling_valve.py: LevellingValve.add)
         ns, kr, zl, db, wd = int(P[olv]), P[olv + 1], P[olv + 2], P[olv + 3], P[olv + 4]
         psup, patm_l, c, s0 = P[olv + 5], P[olv + 6], int(P[olv + 7]), int(P[olv + 8])
         up = z - zl

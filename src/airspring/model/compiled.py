@@ -186,7 +186,7 @@ def _table_block(geo) -> list:
 
 
 def _levelling_block(model) -> list:
-    """The levelling valve of design 0 (:class:`~airspring.model.levelling.LevellingValve`):
+    """The levelling valve of design 0 (:class:`~airspring.model.levelling_valve.LevellingValve`):
     ``[stages, 1/(stage time constant), z0, dead band, opening width, supply pressure, p_atm,
     chamber, first state, fill orifice (7), exhaust orifice (7)]``; empty without one."""
     lv = model.levelling

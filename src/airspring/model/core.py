@@ -41,7 +41,7 @@ from ..errors import InputError
 from ..physics.chambers import UPWIND_BLEND, chamber_law
 from .geometry import Geometry as _Geometry, scalar_copy as _floats
 from .force_elements import ForceElements, element_forces, element_key
-from .levelling import LevellingValve
+from .levelling_valve import LevellingValve
 from .rigs import Rig, rig_class
 
 __all__ = ["Model", "StateLayout", "Evaluation", "structure_key", "group_by_structure"]

@@ -1,7 +1,7 @@
 """Whether a periodic steady state stays inside the levelling valve's dead band.
 
 The periodic-steady-state engines (harmonic balance, and the time marching they fall back to)
-leave the levelling valve out (:mod:`airspring.model.levelling`): that is the valve closed, which
+leave the levelling valve out (:mod:`airspring.model.levelling_valve`): that is the valve closed, which
 is exact while the sensed height stays inside the dead band, where both valves are exactly shut.
 A periodic solution whose sensed height leaves the dead band would open a valve at some instant
 of every period; the closed-valve solution is then not the suspension's, and is declined (never
@@ -9,9 +9,9 @@ returned as a result).
 
 The sensed height of a periodic height error ``e_h(t) = z(t) - z0`` is itself periodic: the
 sensor is ``n`` equal first-order lags of time constant ``tau = delay / n`` (n = 1 for
-``delay_kind = "lag"``, :data:`~airspring.model.levelling.DEAD_TIME_STAGES` for ``"dead_time"``),
+``delay_kind = "lag"``, :data:`~airspring.model.levelling_valve.DEAD_TIME_STAGES` for ``"dead_time"``),
 so its k-th harmonic is ``h_k = e_k / (1 + j k w tau)^n`` (source: the sensor's equation,
-``dh/dt = (e_h - h) / tau`` per stage, :mod:`airspring.model.levelling`). The valve stays shut iff
+``dh/dt = (e_h - h) / tau`` per stage, :mod:`airspring.model.levelling_valve`). The valve stays shut iff
 ``max_t |h(t)| <= dead_band``; the maximum is taken on the samples trigonometrically interpolated
 to :data:`OVERSAMPLE` times as many points.
 """
@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..model.levelling import DEAD_TIME_STAGES
+from ..model.levelling_valve import DEAD_TIME_STAGES
 from .collocation import trig_interpolate
 
 __all__ = ["OVERSAMPLE", "sensed_height", "dead_band_excursion", "dead_band_reason"]

@@ -1,5 +1,5 @@
-"""The level run's figure: height error with the dead band, gauge pressures and valve openings
-against time (:class:`airspring.analysis.load_step.LevelResult`)."""
+"""The load step's figure (the level run, ``airspring level``): height error with the dead band,
+gauge pressures and valve openings against time (:class:`airspring.analysis.load_step.LevelResult`)."""
 
 from __future__ import annotations
 
@@ -7,10 +7,10 @@ from matplotlib.figure import Figure
 
 from .common import pipe_colors, save
 
-__all__ = ["plot_levelling"]
+__all__ = ["plot_load_step"]
 
 
-def plot_levelling(res, path=None, *, title=None):
+def plot_load_step(res, path=None, *, title=None):
     """Three panels against time, a colour per pipe: the height error ``z - z0`` [mm] between the
     dead band's edges, the spring's (solid) and reservoir's (dashed) gauge pressures [bar], and the
     fill (solid) and exhaust (dashed) valves' openings [-]. Returns the figure."""
