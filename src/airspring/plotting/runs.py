@@ -63,7 +63,7 @@ def plot_linear(res, path=None, *, title=None):
 
 
 def plot_identification(res, path=None, *, title=None):
-    """An :class:`~airspring.identification.identify.IdentificationResult`: each target's f_n and
+    """An :class:`~airspring.fit.identification.IdentificationResult`: each target's f_n and
     damping ratio against the identified model's."""
     fig = new_figure(figsize=(7, 3.5), layout="constrained")
     a1, a2 = fig.subplots(1, 2)
