@@ -14,8 +14,8 @@ from ..lazy import lazy_exports
 
 #: Public name -> the module (relative to this package) that defines it.
 _LAZY = {
-    **dict.fromkeys(("load_config", "parse_config", "list_presets", "preset_text", "SCHEMA", "law_parameters"),
-                    ".reader"),
+    **dict.fromkeys(("load_config", "parse_config", "list_presets", "preset_text", "SCHEMA"), ".reader"),
+    "law_parameters": ".keys",
     "suspension_to_toml": ".toml_writer",
 }
 

@@ -1,6 +1,8 @@
 """Low-level helpers for the keys of TOML files, shared by configs (:mod:`.reader`) and specs
 (:mod:`.spec`) without either importing the other; and the config schema of a component, derived
-from the keys its dataclass declares (:func:`airspring.physics.registry.key`)."""
+from the keys its dataclass declares (:func:`airspring.physics.registry.key`); and a law's own keys
+of a table, read in SI (:func:`law_parameters`, for the reader, the vehicle tables and the design
+spec alike)."""
 
 from __future__ import annotations
 
@@ -8,8 +10,9 @@ import difflib
 import functools
 
 from ..errors import ConfigError, InputError
+from ..units import to_si
 
-__all__ = ["unknown_key", "build", "schema_of", "required_of", "written_default"]
+__all__ = ["unknown_key", "build", "schema_of", "required_of", "written_default", "law_parameters"]
 
 
 def written_default(param):
@@ -55,3 +58,23 @@ def build(fn, *args, **kwargs):
         raise
     except InputError as exc:
         raise ConfigError(str(exc)) from None
+
+
+def law_parameters(sec: dict, section: str, law, keys=None) -> dict:
+    """The law's own keys of a table (``keys``, default its :attr:`parameters`), in SI (units as
+    the law declares them; a ``"bool"`` parameter is a TOML boolean, 1.0 or 0.0)."""
+    keys = law.parameters if keys is None else keys
+    out = {}
+    for k, p in keys.items():
+        if k not in sec:
+            continue
+        if p.unit == "bool":
+            if not isinstance(sec[k], bool):
+                raise ConfigError(f"{section}.{k} = {sec[k]!r}: must be true or false")
+            out[k] = float(sec[k])
+            continue
+        try:
+            out[k] = to_si(sec[k], p.unit, name=f"{section}.{k}")
+        except InputError as exc:
+            raise ConfigError(str(exc)) from None
+    return out

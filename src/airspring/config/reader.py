@@ -27,7 +27,7 @@ from ..model.components import AirSpring, SpringTable
 from ..model.parameters import COMPONENTS, Derived
 from ..errors import ConfigError, InputError
 from ..io.files import MAX_CONFIG_BYTES, input_stat, read_csv_columns, read_text
-from .keys import build as _build, required_of, schema_of, unknown_key
+from .keys import build as _build, law_parameters, required_of, schema_of, unknown_key
 from . import toml_writer
 from ..physics.chambers import chamber_law
 from ..physics.flow import default_flow_law, flow_law
@@ -36,7 +36,7 @@ from ..model.suspension import EQUILIBRIUM_TOLERANCE, Suspension
 from ..model.vehicle import FORCE_SLOTS
 from ..units import to_si
 
-__all__ = ["load_config", "parse_config", "list_presets", "preset_text", "spring_to_toml", "SCHEMA", "law_parameters"]
+__all__ = ["load_config", "parse_config", "list_presets", "preset_text", "spring_to_toml", "SCHEMA"]
 
 #: The component of each table; its dataclass declares the table's keys once
 #: (:func:`~airspring.physics.registry.key`), and what follows is derived from them.
@@ -119,26 +119,6 @@ def _law(data: dict, name: str, key: str, lookup):
         return lookup(given)
     except InputError as exc:
         raise ConfigError(f"{name}.{key} = {given!r}: {exc}") from None
-
-
-def law_parameters(sec: dict, section: str, law, keys=None) -> dict:
-    """The law's own keys of a table (``keys``, default its :attr:`parameters`), in SI (units as
-    the law declares them; a ``"bool"`` parameter is a TOML boolean, 1.0 or 0.0)."""
-    keys = law.parameters if keys is None else keys
-    out = {}
-    for k, p in keys.items():
-        if k not in sec:
-            continue
-        if p.unit == "bool":
-            if not isinstance(sec[k], bool):
-                raise ConfigError(f"{section}.{k} = {sec[k]!r}: must be true or false")
-            out[k] = float(sec[k])
-            continue
-        try:
-            out[k] = to_si(sec[k], p.unit, name=f"{section}.{k}")
-        except InputError as exc:
-            raise ConfigError(str(exc)) from None
-    return out
 
 
 def _default_chamber_law(data: dict):

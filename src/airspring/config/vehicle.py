@@ -14,7 +14,7 @@ from ..model.parameters import COMPONENTS, Derived
 from ..physics.registry import key_fields
 from ..units import to_si
 from ..io.files import read_csv_columns
-from .keys import build as _build, required_of, schema_of, unknown_key
+from .keys import build as _build, law_parameters, required_of, schema_of, unknown_key
 
 __all__ = ["VEHICLE_SCHEMA", "VEHICLE_REQUIRED", "parse_vehicle"]
 
@@ -111,7 +111,6 @@ def _forces(spring: dict, source: str) -> tuple:
     law with ``law`` and gives the law's keys in their units)."""
     from ..model.vehicle import FORCE_SLOTS, ForceElement
     from ..physics.force import FORCE_LAWS
-    from .reader import law_parameters
 
     out = []
     for slot in FORCE_SLOTS:

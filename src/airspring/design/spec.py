@@ -58,7 +58,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import ConfigError, InputError
-from ..config.reader import law_parameters
+from ..config.keys import law_parameters
 from ..config.spec import check_keys, choice, count, load_spec_file, quantity, read_spec
 from ..model.components import AirSpring, Pipe, Reservoir
 from ..model.suspension import Suspension
