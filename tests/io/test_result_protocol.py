@@ -46,7 +46,7 @@ def test_the_checker_refuses_the_old_shapes():
 
 # -- every result class -----------------------------------------------------------------------------
 def _suspension(name="nieto2008"):
-    from airspring.io.config import load_config
+    from airspring.config import load_config
 
     return load_config(name)
 
@@ -128,7 +128,7 @@ def _switching():
 
 
 def _characterization():
-    from airspring.identification.characterization import characterize
+    from airspring.characterization import characterize
 
     return characterize(EXAMPLES / "characterization" / "area_test.csv", EXAMPLES / "characterization" / "volume_test.csv")
 

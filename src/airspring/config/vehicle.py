@@ -1,7 +1,7 @@
 """The vehicle tables of a config: ``[wheel]``, ``[damper]``, ``[stops]``, ``[levelling]``
 (components in :mod:`airspring.model.vehicle`).
 
-Read by :func:`airspring.io.config.parse_config`; units and messages as for every other table.
+Read by :func:`airspring.config.reader.parse_config`; units and messages as for every other table.
 """
 
 from __future__ import annotations
@@ -13,8 +13,8 @@ from ..errors import ConfigError, InputError
 from ..model.parameters import COMPONENTS, Derived
 from ..physics.registry import key_fields
 from ..units import to_si
-from .files import read_csv_columns
-from .keys import build as _build, required_of, schema_of, unknown_key
+from ..io.files import read_csv_columns
+from .keys import build as _build, law_parameters, required_of, schema_of, unknown_key
 
 __all__ = ["VEHICLE_SCHEMA", "VEHICLE_REQUIRED", "parse_vehicle"]
 
@@ -111,7 +111,6 @@ def _forces(spring: dict, source: str) -> tuple:
     law with ``law`` and gives the law's keys in their units)."""
     from ..model.vehicle import FORCE_SLOTS, ForceElement
     from ..physics.force import FORCE_LAWS
-    from .config import law_parameters
 
     out = []
     for slot in FORCE_SLOTS:
