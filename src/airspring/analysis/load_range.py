@@ -21,6 +21,7 @@ from ..errors import InputError
 from ..io.results import result_dict, stack_tables, write_table
 from ..io.tables import text_table
 from ..model.linear import LinearModel
+from ..model.linear_quarter_car import air_spring_only
 from ..model.suspension import Suspension
 from ..diagnostics.validity import notes_to_dicts, small_amplitude_notes
 from .common import check_frequencies
@@ -268,7 +269,8 @@ def load_range(suspension: Suspension, masses, *, points: int = DEFAULT_MASS_POI
     for M in given:  # a range's ends first: the error names a mass the caller gave
         variants[0].at_mass(float(M), name=name)
     loaded = [[v.at_mass(float(M), name=name) for M in m] for v in variants]  # (n_pipes, n_m)
-    models = [[_linear(at, name) for at in row] for row in loaded]
+    # the air spring alone on the mass rig (a quarter car's damper aside, as its linear rows)
+    models = [[_linear(at if at.wheel is None else air_spring_only(at), name) for at in row] for row in loaded]
     if frequencies is None:
         fn = [lm.natural_frequency or lm.omega / (2 * math.pi) for col in models for lm in col]
         frequency = np.geomspace(min(fn) / 4, max(fn) * 4, DEFAULT_FREQUENCY_POINTS)

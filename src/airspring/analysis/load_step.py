@@ -278,7 +278,8 @@ def _validity(v, loaded, run: LevelRun, sig: dict) -> list:
     stop = np.broadcast_to(sig["stop_force"], run.t.shape) if v.stops else None
     notes = validity_notes(run.pipe, v.spring, run.z, re, ma, t=run.t, regime=g, gamma=v.gas.gamma,
                            stop_force=stop, contact=sig.get("contact"))
-    return notes + response_thermal_notes(v, response_frequency(loaded), name=run.pipe)
+    f, what = response_frequency(loaded)
+    return notes + response_thermal_notes(v, f, name=run.pipe, frequency_of=what + " at the new load" if what else "")
 
 
 def level(suspension, load: float, duration: float = DEFAULT_DURATION, *, n_points: int | None = None,

@@ -145,6 +145,13 @@ class RoadRun:
 ROAD_SOLVER = ("BDF", 1e-8)
 
 
+def _own_thermal_notes(v) -> list:
+    """The thermal note of a run of ``v`` at its linear body mode's frequency
+    (:func:`~airspring.analysis.common.response_frequency`)."""
+    f, what = response_frequency(v)
+    return response_thermal_notes(v, f, name=v.name, frequency_of=what)
+
+
 def road_run(suspension: Suspension, road_class: str = "C", speed: float = 20.0, duration: float = 20.0, *,
              seed: int = 0, fs: float = 200.0, discard: float | None = None, options=None,
              interpolation: str = "quintic") -> RoadRun:
@@ -179,8 +186,8 @@ def road_run(suspension: Suspension, road_class: str = "C", speed: float = 20.0,
     first = [h[2] for h in held]
     # the chambers' law over the road's band (a measured road: at the body mode), as a frequency run's
     band = (ex.n_min * ex.speed, ex.n_max * ex.speed) if ex.road_class is not None else None
-    own = [n for v in variants
-           for n in response_thermal_notes(v, band or response_frequency(v), name=v.name)]
+    own = [n for v in variants for n in (response_thermal_notes(v, band, name=v.name) if band else
+                                         _own_thermal_notes(v))]
     warn_validity(own, stacklevel=2)
     for r, v in zip(sims, variants):
         r.validity += [n for n in own if n.run == v.name]

@@ -28,6 +28,7 @@ from ..diagnostics.validity import (notes_to_dicts, regime as flow_regime, rerai
                               small_amplitude_notes, warn as warn_validity)
 from ..model.linearize import linearize
 from ..model.linear_quarter_car import QuarterCarLinear
+from ..model.linear_result import mode_notes
 from .common import check_model, response_frequency
 from .quarter_car import analysis_rig
 
@@ -384,13 +385,20 @@ def _base_response(suspension, exc, size, final_base, duration, model, n_points,
             X[i], PS[i], PR[i] = _linear_step(lm, v, exc, t)
             xf[i] = final_base  # the linear model's static gain is 1
             regimes[v.name] = flow_regime(v)
-        own = response_thermal_notes(v, response_frequency(v), name=v.name)  # at the run's own frequency
-        validity.extend(own)
-        thermal.extend(own)
         try:
             fn[i], xi[i], _ = log_decrement(t, X[i], xf[i])
         except SimulationError as exc_:
             notes.append(f"pipe {v.name}: {exc_}")
+        # the chambers' law at the run's own frequency: its oscillation's, else the linear model's
+        if np.isfinite(fn[i]):
+            own_f = fn[i], f"the {'step' if final_base else 'free vibration'}'s oscillation, by log decrement"
+        else:
+            own_f = response_frequency(v)
+        own = response_thermal_notes(v, float(own_f[0]) if own_f[0] is not None else None, name=v.name,
+                                     frequency_of=own_f[1])
+        validity.extend(own)
+        thermal.extend(own)
+        validity.extend(mode_notes(lm if body is None else body))  # no linear f_n: an overdamped body mode
     warn_validity(thermal, stacklevel=3)
     return StepResult(model=model, pipes=[v.name for v in variants], size=size, t=t, x=X, ps=PS, pr=PR,
                       x_final=xf, f_n=fn, damping_ratio=xi, linear_f_n=lfn, linear_damping_ratio=lxi,

@@ -43,14 +43,14 @@ from ..physics.chambers import chamber_law
 from ..physics.flow import FlowLaw, flow_law, mach_number, reynolds_number
 
 __all__ = ["ValidityNote", "KINDS", "Regime", "regime", "merge_regimes", "helmholtz_frequency", "flow_numbers",
-           "validity_notes", "small_amplitude_notes", "helmholtz_notes", "thermal_notes", "band_notes", "response_thermal_notes", "thermal_time_constants", "gather", "warn", "warning_lines", "notes_to_dicts", "out_of_range",
+           "validity_notes", "small_amplitude_notes", "helmholtz_notes", "thermal_notes", "band_notes", "response_thermal_notes", "overdamped_notes", "thermal_time_constants", "gather", "warn", "warning_lines", "notes_to_dicts", "out_of_range",
            "reraise_out_of_range"]
 
 #: Kinds of notes, in the order they are reported.
-KINDS = ("small_amplitude_limit", "reynolds", "mach", "helmholtz", "thermal", "stroke", "stop", "lift")
+KINDS = ("small_amplitude_limit", "overdamped", "reynolds", "mach", "helmholtz", "thermal", "stroke", "stop", "lift")
 #: Kinds that qualify a result rather than say it left the model's validity: a text output starts
 #: with ``NOTE:`` for them (``WARNING: computed outside the model's validity`` for the others).
-NOTE_KINDS = ("small_amplitude_limit",)
+NOTE_KINDS = ("small_amplitude_limit", "overdamped")
 
 
 @dataclass(frozen=True)
@@ -59,10 +59,12 @@ class ValidityNote:
 
     Attributes
     ----------
-    kind : {"small_amplitude_limit", "reynolds", "mach", "helmholtz", "thermal", "stroke", "stop", "lift"}
+    kind : {"small_amplitude_limit", "overdamped", "reynolds", "mach", "helmholtz", "thermal", "stroke", "stop", "lift"}
         ``small_amplitude_limit``: a linear result of a pipe whose flow law's conductance depends
         on the amplitude (:attr:`~airspring.physics.flow.FlowLaw.amplitude_dependent`): it is the
-        zero-amplitude limit (value and limit 0).
+        zero-amplitude limit (value and limit 0). ``overdamped``: a linear model whose body mode
+        has real poles (:func:`overdamped_notes`): no f_n or damping ratio; value its time
+        constant [s], limit 0.
     value : float
         The worst value: the largest Reynolds or Mach number [-], the pipe's Helmholtz frequency
         [Hz], for the stroke the spring height furthest outside it [m], with stops the largest
@@ -85,7 +87,12 @@ class ValidityNote:
     band : (float, float) or None
         Helmholtz and thermal notes: the excitation band [Hz].
     detail : str
-        Thermal notes: the chamber and its tau.
+        Thermal notes: the chamber and its tau; overdamped notes: the mode (``"mass mode"``).
+    frequency_of : str
+        Thermal notes of a time-domain run: what its one frequency is (``"the step's oscillation,
+        by log decrement"``, ``"the linear body mode"``...).
+    poles : tuple or None
+        Overdamped notes: the mode's real poles [1/s], slowest first.
     """
 
     kind: str
@@ -99,6 +106,8 @@ class ValidityNote:
     advice: str = ""
     band: tuple | None = None
     detail: str = ""
+    frequency_of: str = ""
+    poles: tuple | None = None
 
     @property
     def excess(self) -> float:
@@ -107,7 +116,7 @@ class ValidityNote:
             return abs(self.value - self.limit)
         if self.kind == "small_amplitude_limit":
             return 1.0
-        if self.kind in ("stop", "lift"):
+        if self.kind in ("stop", "lift", "overdamped"):
             return self.value
         if self.kind == "helmholtz":
             return 1.0
@@ -131,6 +140,12 @@ class ValidityNote:
             return (f"the linear model is the zero-amplitude limit of {self.detail} of pipe {self.run!r}{more}: its "
                     f"conductance depends on the amplitude (laminar at rest), so the linear damping and peak "
                     f"|X/Y| hold only as the amplitude tends to 0{tail}")
+        if self.kind == "overdamped":
+            more = f" and {self.count - 1} more pipe{'s' if self.count > 2 else ''}" if self.count > 1 else ""
+            poles = " and ".join(f"{p:.4g}" for p in self.poles)
+            return (f"the {self.detail} of pipe {self.run!r}{more} is overdamped (real poles {poles} 1/s): it does "
+                    f"not oscillate, so it has no natural frequency or damping ratio (none reported); it settles "
+                    f"with time constant {self.value:.3g} s{tail}")
         if self.kind == "reynolds":
             return (f"pipe flow leaves the laminar model: Reynolds number up to {self.value:.0f} "
                     f"(> {self.limit:.0f}) {self.where}{tail}")
@@ -144,8 +159,9 @@ class ValidityNote:
         if self.kind == "thermal":
             lo, hi = self.band
             if lo == hi:  # a time-domain run: at the response's own frequency
+                of = f", {self.frequency_of}" if self.frequency_of else ""
                 return (f"the chambers' heat exchange is not what their law assumes: w tau = {self.value:.3g} at "
-                        f"{lo:.3g} Hz, the response's own frequency ({self.detail}) {self.where}{tail}")
+                        f"{lo:.3g} Hz, the response's own frequency{of} ({self.detail}) {self.where}{tail}")
             rel = "up to" if self.value > self.limit else "down to"
             return (f"the chambers' heat exchange is not what their law assumes: w tau {rel} {self.value:.3g} "
                     f"in the band [{lo:.3g} Hz, {hi:.3g} Hz] ({self.detail}) {self.where}{tail}")
@@ -397,16 +413,64 @@ def band_notes(regime: Regime | None, at: str = "") -> list:
     return helmholtz_notes(regime, at) + thermal_notes(regime, at)
 
 
-def response_thermal_notes(suspension, frequency, *, name: str | None = None, at: str = "") -> list:
+def response_thermal_notes(suspension, frequency, *, name: str | None = None, at: str = "",
+                           frequency_of: str = "") -> list:
     """The :func:`thermal_notes` of a time-domain run (a step, a road, a load step) at the
-    response's own ``frequency`` [Hz] (the linear model's f_n or body mode, or a road's band as
-    ``(low, high)``): its chambers checked as a frequency response's are over its band (an
-    isothermal chamber with ``w tau > 1`` there, an adiabatic one with ``w tau < 1``). None
-    (or a non-finite frequency, an overdamped mode): no note."""
+    response's own ``frequency`` [Hz] (a step's measured oscillation, the linear model's body mode
+    or, overdamped, ``1/(2 pi tau)`` of its time constant:
+    :func:`airspring.analysis.common.response_frequency`; or a road's band as ``(low, high)``): its
+    chambers checked by their law's declared :attr:`~airspring.physics.chambers.ChamberLaw.omega_tau_range`
+    as a frequency response's are over its band (an isothermal chamber with ``w tau > 1`` there,
+    an adiabatic one with ``w tau < 1``), the one criterion of every run. ``frequency_of``: what
+    that frequency is, for the note's message. None (or a non-finite frequency): no note."""
     band = frequency if isinstance(frequency, tuple) else (frequency, frequency)
     if band[0] is None or band[1] is None or not (0 < band[0] <= band[1] < math.inf):
         return []
-    return thermal_notes(regime(suspension, band=band, name=name), at)
+    notes = thermal_notes(regime(suspension, band=band, name=name), at)
+    return [replace(n, frequency_of=frequency_of) for n in notes] if frequency_of else notes
+
+
+def overdamped_notes(name: str, system, body, *, mode: str = "mass mode", labels=None) -> list:
+    """The ``overdamped`` note of a linear model whose body mode is overdamped: its pole ``body``
+    (picked by the participation of x, v: :meth:`LinearSystem.mode
+    <airspring.model.linearize.LinearSystem.mode>`) is real, so the model reports no f_n or damping
+    ratio (never another mode's frequency). The note gives the mode's real poles
+    (:func:`~airspring.model.linearize.mode_real_poles`), the time constant of the slowest
+    (``tau = 1/|s|``, what a step settles with) and the modes that do oscillate (an air column,
+    a wheel hop), named as not the suspension's. None if ``body`` is None or oscillates.
+
+    Parameters
+    ----------
+    name : str
+        The pipe.
+    system : LinearSystem
+        The rig's linear system (the mass rig's, or the quarter car's).
+    body : complex or None
+        The body mode's pole.
+    mode : str
+        What the body mode is called in the message (``"mass mode"``, ``"quarter car's body mode"``).
+    labels : (poles, names), optional
+        The model's poles and their names as it reports them (its ``pole_modes``), to name the
+        oscillating ones alike; default the names by participation
+        (:func:`~airspring.model.linearize.mode_names`).
+    """
+    from ..model.linearize import damp, mode_names, mode_real_poles, time_constants
+
+    real = mode_real_poles(system.A, system.state_names, "body", body, system.basis, system.scales)
+    if not real.size:
+        return []
+    if labels is None:
+        lam = np.linalg.eig(np.asarray(system.A, float))[0]
+        names = mode_names(system.A, system.state_names, system.basis, system.scales)
+    else:
+        lam, names = np.asarray(labels[0], complex), list(labels[1])
+    others = sorted({(float(damp(p)[0]), n) for p, n in zip(lam, names) if p.imag > 1e-12 * abs(p)})
+    advice = ""
+    if others:
+        advice = ("the poles that oscillate are other modes', not the suspension's f_n: "
+                  + ", ".join(f"{f:.4g} Hz ({n})" for f, n in others))
+    return [ValidityNote("overdamped", float(time_constants(real)[0]), 0.0, name, advice=advice, detail=mode,
+                         poles=tuple(float(p) for p in real))]
 
 
 def _at(t, k, at: str) -> str:

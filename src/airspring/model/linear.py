@@ -20,7 +20,8 @@ from .closed_forms import (characteristic_coefficients, dynamic_stiffness, epsil
                            transition_frequency, transmissibility, transmissibility_at_transition,
                            transmissibility_dimensionless)
 from .rigs import rig_class
-from .linearize import LinearSystem, linearize, mode_damping_ratio, mode_frequency, order_poles, signal_rows
+from .linearize import (LinearSystem, linearize, mode_damping_ratio, mode_frequency, mode_real_poles, order_poles,
+                        signal_rows, time_constants)
 from .suspension import Suspension
 
 __all__ = [
@@ -51,10 +52,15 @@ def _law_constants(suspension: Suspension, P: float) -> tuple[float, float]:
     ``W = n gamma C_r P / V_r`` for the paper's law (eq. 13). The closed forms hold for chamber
     laws that are functions of the density and for flow laws without states; others raise
     :class:`_NoClosedForm` (:meth:`LinearModel.from_suspension` then builds the general model,
-    which keeps, e.g., the Helmholtz mode of a pipe with ``inertance = true``).
+    which keeps, e.g., the Helmholtz mode of a pipe with ``inertance = true``). A ``[damper]``
+    beside the spring is not in eqs. 21-40 either (the paper's rig has none): :class:`_NoClosedForm`
+    too, so that its damping is in the body mode and the transmissibility.
     """
     from ..physics.chambers import chamber_law
 
+    if suspension.damper is not None:
+        raise _NoClosedForm("a [damper] beside the spring: the closed forms of eqs. 21-40 have none; "
+                            "use airspring.linearize")
     gas, V = suspension.gas, suspension.spring.volume
     law = chamber_law(gas.thermal)
     claw = law.from_gas(gas, P)
@@ -395,6 +401,38 @@ class LinearModel:
         """zeta of the body mode [-] (:func:`~airspring.model.linearize.damp`); None if overdamped
         or without mass."""
         return mode_damping_ratio(self._body())
+
+    @property
+    def overdamped_poles(self) -> np.ndarray:
+        """The body mode's real poles [rad/s] when it is overdamped, slowest first
+        (:func:`~airspring.model.linearize.mode_real_poles`: the pick and the other real poles x, v
+        take most part in); empty if it oscillates or without mass."""
+        body = self._body()
+        if body is None or mode_frequency(body) is not None:
+            return np.zeros(0)
+        sy = self.system("mass")
+        return mode_real_poles(sy.A, sy.state_names, "body", body, sy.basis, sy.scales)
+
+    @property
+    def body_time_constant(self) -> float | None:
+        """The overdamped body mode's time constant ``1 / |s|`` of its slowest real pole [s]
+        (what a step settles with); None if the mode oscillates or without mass."""
+        p = self.overdamped_poles
+        return float(time_constants(p)[0]) if p.size else None
+
+    def mode_notes(self) -> list:
+        """The ``overdamped`` note of the body mode on the mass rig
+        (:func:`~airspring.diagnostics.validity.overdamped_notes`): none if it oscillates or
+        without mass."""
+        from ..diagnostics.validity import overdamped_notes
+
+        if self.mass is None:
+            return []
+        body = self._body()
+        if mode_frequency(body) is not None:
+            return []
+        return overdamped_notes(self.name, self.system("mass"), body, mode="mass mode",
+                                labels=(self.poles(), self.pole_modes()))
 
     @property
     def helmholtz_frequency(self) -> float | None:

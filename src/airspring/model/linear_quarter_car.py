@@ -333,7 +333,7 @@ def linear_result(suspension, *, equivalent=None, amplitude=None):
     with its small-amplitude notes; ``equivalent``: the equivalent linearization's rows at
     ``amplitude`` [m], if computed."""
     from .linear import LinearModel
-    from .linear_result import LinearResult
+    from .linear_result import LinearResult, mode_notes
     from ..diagnostics.validity import small_amplitude_notes
 
     variants = list(suspension.variants())
@@ -342,4 +342,5 @@ def linear_result(suspension, *, equivalent=None, amplitude=None):
     else:
         models = [QuarterCarLinear.from_suspension(v) for v in variants]
     rows = [m.quantities() for m in models]
-    return LinearResult([r["pipe"] for r in rows], models, rows, small_amplitude_notes(suspension), equivalent, amplitude)
+    notes = small_amplitude_notes(suspension) + [n for m in models for n in mode_notes(m)]  # + an overdamped body
+    return LinearResult([r["pipe"] for r in rows], models, rows, notes, equivalent, amplitude)

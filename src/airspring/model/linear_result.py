@@ -18,7 +18,7 @@ from ..io.glossary import GLOSSARY
 from ..io.results import result_dict, write_table
 from ..io.tables import text_table
 
-__all__ = ["LinearResult", "LINEAR_KEYS", "EQUIVALENT_JSON_KEYS", "single"]
+__all__ = ["LinearResult", "LINEAR_KEYS", "EQUIVALENT_JSON_KEYS", "single", "mode_notes"]
 
 #: The key of each linear quantity (:meth:`LinearModel.quantities`) in JSON, CSV and tables.
 LINEAR_KEYS = {
@@ -68,7 +68,8 @@ class LinearResult:
     rows : list of dict
         Per pipe :meth:`quantities` of its model (SI, f in Hz; None where undefined).
     validity : list of ValidityNote
-        What qualifies these zero-amplitude results (:func:`~airspring.diagnostics.validity.small_amplitude_notes`).
+        What qualifies these zero-amplitude results (:func:`~airspring.diagnostics.validity.small_amplitude_notes`),
+        and a body mode that does not oscillate (:func:`mode_notes`: no f_n, its time constant).
     equivalent : list of dict or None
         Per pipe the equivalent linearization at ``amplitude`` [m], if asked for.
     amplitude : float or None
@@ -164,7 +165,24 @@ def _pole_text(poles, k: int, modes=None) -> str:
     return f"{text} ({modes[k]})" if modes and k < len(modes) else text
 
 
+def mode_notes(model) -> list:
+    """The ``overdamped`` note of a linear model whose body mode does not oscillate
+    (:func:`~airspring.diagnostics.validity.overdamped_notes`): a
+    :class:`~airspring.model.linear.LinearModel`'s mass mode, a
+    :class:`~airspring.model.linear_quarter_car.QuarterCarLinear`'s body mode; none otherwise."""
+    from ..diagnostics.validity import overdamped_notes
+    from .linearize import mode_frequency
+
+    if hasattr(model, "mode_notes"):
+        return model.mode_notes()
+    body = model.system.mode("body")
+    if body is None or mode_frequency(body) is not None:
+        return []
+    return overdamped_notes(model.name, model.system, body, mode="quarter car's body mode",
+                            labels=(model.poles(), model.pole_modes()))
+
+
 def single(model) -> LinearResult:
     """The :class:`LinearResult` of one linear model (its ``to_dict``, ``to_csv``, ``table``, ``plot``)."""
     row = model.quantities()
-    return LinearResult([row["pipe"]], [model], [row])
+    return LinearResult([row["pipe"]], [model], [row], mode_notes(model))

@@ -33,7 +33,7 @@ from .rigs import rig_class
 from .suspension import Suspension
 
 __all__ = ["LinearSystem", "linearize", "damp", "order_poles", "QUARTER_CAR_OUTPUTS", "signal_rows", "MODE_STATES", "participation_weights", "mode_pole", "mode_frequency",
-           "mode_damping_ratio", "mode_names", "label_poles", "body_pole"]
+           "mode_damping_ratio", "mode_names", "label_poles", "body_pole", "mode_real_poles", "time_constants"]
 
 #: The modes a linear suspension has, by what they are, and the states (name prefixes) whose
 #: participation picks each: the body (the sprung mass), the wheel hop (a quarter car's wheel),
@@ -158,9 +158,37 @@ def label_poles(poles, picked: dict, A, state_names, basis=None, scales=None) ->
                      and min(abs(p - c), abs(p - np.conj(c))) <= 1e-9 * max(abs(c), 1e-300)), None)
         if name is None:  # not a reported mode: by participation, but never another reported mode's name
             name = names[int(np.argmin(np.abs(lam - p)))]
-            name = "pipe flow" if name in picked else name
+            # ... unless that mode is overdamped and this is its other real pole
+            overdamped = name in picked and picked[name] is not None and not _oscillating(picked[name])
+            name = "pipe flow" if name in picked and not (overdamped and _real(p)) else name
         out.append(name)
     return out
+
+
+def _real(pole) -> bool:
+    return abs(complex(pole).imag) <= 1e-12 * max(abs(pole), 1e-300)
+
+
+def mode_real_poles(A, state_names, group: str, pole, basis=None, scales=None) -> np.ndarray:
+    """The real poles of an overdamped mode: ``pole`` (the mode's pick, :func:`mode_pole`) and
+    the other real eigenvalues of ``A`` that :func:`mode_names` names ``group`` (an overdamped
+    body has two: on the mass rig with a damper c, about ``-c/M`` and ``-K/c``), slowest first
+    (smallest ``|s|``) [rad/s]. Empty if ``pole`` is None or oscillating (complex)."""
+    if pole is None or _oscillating(pole):
+        return np.zeros(0)
+    lam = np.linalg.eig(np.asarray(A, float))[0]
+    names = mode_names(A, state_names, basis, scales)
+    real = [float(l.real) for l, n in zip(lam, names) if n == group and _real(l)]
+    if not any(abs(r - pole.real) <= 1e-9 * max(abs(pole), 1e-300) for r in real):
+        real.append(float(pole.real))
+    return np.array(sorted(real, key=abs))
+
+
+def time_constants(poles) -> np.ndarray:
+    """``tau = 1 / |s|`` [s] of real poles ``s`` [rad/s] (inf for s = 0)."""
+    s = np.abs(np.asarray(poles, float))
+    with np.errstate(divide="ignore"):
+        return np.where(s > 0, 1.0 / np.where(s > 0, s, 1.0), np.inf)
 
 
 #: The least participation of a group of :data:`MODE_STATES` in a pole for :func:`mode_names` to
