@@ -389,6 +389,12 @@ def _base_response(suspension, exc, size, final_base, duration, model, n_points,
             fn[i], xi[i], _ = log_decrement(t, X[i], xf[i])
         except SimulationError as exc_:
             notes.append(f"pipe {v.name}: {exc_}")
+        other = measured_mode(lm if body is None else body, fn[i]) if np.isfinite(fn[i]) else None
+        if other is not None:  # the peaks are another mode's (an air column's ripple): no body f_n
+            notes.append(f"pipe {v.name}: the oscillation the log decrement measured ({fn[i]:.4g} Hz) is the "
+                         f"{other[0]}'s ({other[1]:.4g} Hz in the linear model), not the body's: no f_n or damping "
+                         "ratio by log decrement")
+            fn[i] = xi[i] = np.nan
         # the chambers' law at the run's own frequency: its oscillation's, else the linear model's
         if np.isfinite(fn[i]):
             own_f = fn[i], f"the {'step' if final_base else 'free vibration'}'s oscillation, by log decrement"
@@ -405,6 +411,23 @@ def _base_response(suspension, exc, size, final_base, duration, model, n_points,
                       air_mass_error=merr, notes=[n.message for n in validity] + notes, validity=validity,
                       regime=regimes, failures=failures,
                       mode="quarter-car body mode" if suspension.is_quarter_car else "mass-rig body mode")
+
+
+def measured_mode(model, frequency: float) -> tuple[str, float] | None:
+    """The mode of ``model``'s linear model (a :class:`LinearModel` or a :class:`QuarterCarLinear`)
+    nearest an oscillation measured at ``frequency`` [Hz] (by ``|ln(f / frequency)|`` over its
+    oscillating poles, ``f = |s| / (2 pi)``, named by participation: ``pole_modes``): its name and
+    f [Hz] if it is not the body's; None if it is, or if no pole oscillates. So that a step's
+    log decrement never reports another mode (an air column's ripple over an overdamped body)
+    as the body's f_n."""
+    from ..model.linearize import damp
+
+    poles, names = model.poles(), model.pole_modes()
+    osc = [(float(damp(p)[0]), n) for p, n in zip(poles, names) if p.imag > 1e-12 * abs(p)]
+    if not osc:
+        return None
+    f, name = min(osc, key=lambda fm: abs(math.log(fm[0] / frequency)))
+    return None if name == "body" else (name, f)
 
 
 def _linear_step(lm: LinearModel, v: Suspension, exc, t):
