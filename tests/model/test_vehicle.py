@@ -3,6 +3,7 @@
 import tomllib
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 import airspring as air
@@ -113,11 +114,12 @@ def test_named_parameters():
 
 def test_without_mass_drops_the_wheel():
     """The stiffness rig holds the spring unit alone: a quarter car's without_mass() has no wheel
-    (it used to fail: [wheel] needs load.mass), and its linear model is the spring's."""
+    (it used to fail: [wheel] needs load.mass), and its linear model is the spring's with the
+    damper's j w c beside it (as the nonlinear stiffness rig's; the closed forms used to drop it)."""
     s = air.load_config(EXAMPLE).with_pipe("cr1e-6")
     bare = s.without_mass()
     assert bare.mass is None and bare.wheel is None and bare.damper == s.damper
     k = air.LinearModel.from_suspension(bare).stiffness([1.0])
     k0 = air.LinearModel.from_suspension(s.replace(wheel=None, damper=None, stops=None, levelling=None)
                                          .without_mass()).stiffness([1.0])
-    assert abs(k[0] / k0[0] - 1) < 1e-12
+    assert abs(k[0] / (k0[0] + 2j * np.pi * s.damper.coefficient) - 1) < 1e-12
