@@ -51,7 +51,7 @@ def response_frequency(suspension) -> tuple[float | None, str]:
             system, what = lm.system("mass"), "the linear mass-rig body mode"
     except InputError:
         return None, ""
-    body = system.mode("body") if suspension.is_quarter_car else lm._body()
+    body = system.mode("body") if suspension.is_quarter_car else lm.body_pole
     f = mode_frequency(body)
     if f is not None:
         return f, f"{what}'s f_n"

@@ -403,6 +403,12 @@ class LinearModel:
         return mode_damping_ratio(self._body())
 
     @property
+    def body_pole(self) -> complex | None:
+        """The body mode's pole [rad/s] (picked by participation; real if overdamped; None
+        without mass)."""
+        return self._body()
+
+    @property
     def overdamped_poles(self) -> np.ndarray:
         """The body mode's real poles [rad/s] when it is overdamped, slowest first
         (:func:`~airspring.model.linearize.mode_real_poles`: the pick and the other real poles x, v
