@@ -16,7 +16,7 @@ import pytest
 import airspring as air
 import airspring.analysis  # noqa: F401  (air.analysis)
 from airspring.errors import ValidityWarning
-from airspring.io.config import load_config, parse_config
+from airspring.config import load_config, parse_config
 from airspring.model.linear import LinearModel
 from airspring.model.linear_quarter_car import QuarterCarLinear, linear_result
 from airspring.model.vehicle import Damper

@@ -191,7 +191,7 @@ class Model:
         :func:`group_by_structure`).
     rig : {"mass", "stiffness", "quarter"} or Rig subclass
     levelling : bool
-        Include the levelling valve of ``[levelling]`` (:mod:`airspring.model.levelling`; only the
+        Include the levelling valve of ``[levelling]`` (:mod:`airspring.model.levelling_valve`; only the
         level run does; every other engine leaves it out, as a closed valve).
 
     Attributes
