@@ -250,8 +250,9 @@ def berg_branch(x, x_s, F_s, F_max, x2):
     """
     d = np.asarray(x, float) - x_s
     a = F_s / F_max
-    up = F_s + d * (F_max - F_s) / (x2 * (1.0 - a) + d)
-    down = F_s + d * (F_max + F_s) / (x2 * (1.0 + a) - d)
+    with np.errstate(divide="ignore", invalid="ignore"):  # the branch not taken may divide by 0
+        up = F_s + d * (F_max - F_s) / (x2 * (1.0 - a) + d)
+        down = F_s + d * (F_max + F_s) / (x2 * (1.0 + a) - d)
     return np.where(d >= 0.0, up, down)
 
 
@@ -598,29 +599,31 @@ class _Maxwell3(MaxwellRubber):
     state_names = ("f1", "f2", "f3")
 
 
-def fractional_branches(alpha: float, band: tuple[float, float], n: int = 8):
+def fractional_branches(alpha: float, band: tuple[float, float], n: int = 12):
     """Maxwell branches ``(weights w_j, relaxation times tau_j [s])`` whose sum
     ``sum_j w_j i w tau_j / (1 + i w tau_j)`` approximates ``(i w / w_ref)^alpha`` for
     ``w_ref = 1`` rad/s over the band ``band`` [Hz] (0 < alpha < 1).
 
-    The relaxation times are spaced evenly in log over the band widened by a decade on each side
-    (``n`` of them); the weights are the non-negative least squares fit (scipy ``nnls``) of the
+    The relaxation times are spaced evenly in log over the band widened by a factor of 30 on each
+    side (``n`` of them); the weights are the non-negative least squares fit (scipy ``nnls``) of the
     real and imaginary parts, relative to ``|(i w)^alpha|``, at 64 frequencies log-spaced over the
     band; the parallel static part ``w_0`` (the limit at w -> 0, a spring) is fitted too and
     returned as ``weights[0]`` with ``tau[0] = inf``. Outside the band the chain is not the
-    fractional element (its modulus flattens).
+    fractional element (its modulus flattens). With the default 12 branches the chain is within
+    1 % of ``(i w)^alpha`` for 0 < alpha <= 0.95 over bands of up to four decades (0.09 % over
+    the default 0.1-100 Hz at alpha = 0.5, 0.65 % at 0.95; tests/physics/test_force_laws.py).
     """
     from scipy.optimize import nnls
 
     f_lo, f_hi = band
     w = 2.0 * np.pi * np.geomspace(f_lo, f_hi, 64)
-    tau = 1.0 / (2.0 * np.pi * np.geomspace(f_lo / 10.0, f_hi * 10.0, n))
+    tau = 1.0 / (2.0 * np.pi * np.geomspace(f_lo / 30.0, f_hi * 30.0, n))
     target = (1j * w) ** alpha
     scale = np.abs(target)
     cols = [np.ones_like(w) + 0j] + [1j * w * t / (1.0 + 1j * w * t) for t in tau]
     A = np.array([np.concatenate([(c / scale).real, (c / scale).imag]) for c in cols]).T
     b = np.concatenate([(target / scale).real, (target / scale).imag])
-    x, _ = nnls(A, b)
+    x, _ = nnls(A, b, maxiter=50 * A.shape[1])
     return x, np.concatenate([[np.inf], tau])
 
 
@@ -641,10 +644,10 @@ class FractionalRubber(ForceLaw):
     1 Hz), ``band_low``, ``band_high`` [Hz] (default 0.1 and 100 Hz).
     """
 
-    BRANCHES: ClassVar[int] = 8
+    BRANCHES: ClassVar[int] = 12
     signal = "rubber_force"
     linear = True
-    state_names = tuple(f"f{j + 1}" for j in range(8))
+    state_names = tuple(f"f{j + 1}" for j in range(12))
     parameters = {"stiffness": Param("stiffness", 0.0, "the parallel stiffness k"),
                   "fractional_stiffness": Param("stiffness", None, "the fractional part's stiffness k_f at f_ref",
                                                 limit="stiffness", example="20 kN/m"),
