@@ -147,7 +147,9 @@ def linear_elements(suspension, amplitude: float | None = None, frequency: float
     False: friction) in ``[spring.friction]``/``[spring.rubber]`` replaced by a ``"kelvin_voigt"``
     element: the law's tangent at rest (``amplitude`` None: the small-amplitude limit) or its
     equivalent at ``amplitude`` [m] and ``frequency`` [Hz] (:meth:`ForceLaw.equivalent`). Returns
-    ``(suspension, [(slot, law, k, c)])`` (the replaced elements)."""
+    ``(suspension, [(slot, law, k, c)])`` (the replaced elements). At zero amplitude the element is
+    the law's :meth:`~airspring.physics.force_law.ForceLaw.tangent_element` (a Kelvin-Voigt element
+    of its tangent, or a linear law that keeps its linear states: Berg's viscous branch)."""
     from .vehicle import ForceElement
 
     new, done = [], []
@@ -157,9 +159,14 @@ def linear_elements(suspension, amplitude: float | None = None, frequency: float
             new.append(f)
             continue
         law = cls.from_element(f, suspension)
-        k, c = law.tangent() if amplitude is None else law.equivalent(amplitude, frequency)
+        if amplitude is None:
+            k, c = law.tangent()
+            name, keys = law.tangent_element()
+        else:
+            k, c = law.equivalent(amplitude, frequency)
+            name, keys = "kelvin_voigt", {"stiffness": max(k, 0.0), "damping": max(c, 0.0)}
         done.append((f.slot, f.law, k, c))
-        new.append(ForceElement(f.slot, "kelvin_voigt", (("stiffness", max(k, 0.0)), ("damping", max(c, 0.0)))))
+        new.append(ForceElement(f.slot, name, tuple(keys.items())))
     if not done:
         return suspension, []
     return suspension.replace(forces=tuple(new)), done

@@ -399,6 +399,13 @@ class BergViscousFriction(BergFriction):
         k, _ = super().tangent()
         return k, 0.0
 
+    def tangent_element(self):
+        # the friction's tangent stiffness in parallel with the viscous branch, which is linear
+        # and frequency dependent (a Kelvin-Voigt element would drop it)
+        k, _ = self.tangent()
+        return "maxwell", {"stiffness": k, "branch_stiffness": _f0(self.viscous_stiffness),
+                           "branch_damping": _f0(self.viscous_damping)}
+
 
 def _f0(x) -> float:
     return float(np.asarray(x, float).reshape(-1)[0])

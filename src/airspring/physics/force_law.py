@@ -144,6 +144,14 @@ class ForceLaw(Law):
         ev = one.force(z0, 0.0, tuple(one.initial_state()))
         return -float(ev.d_z), -float(ev.d_zd)
 
+    def tangent_element(self) -> tuple[str, dict]:
+        """The linear force law and its keys [SI] the linear layer puts in this law's place at zero
+        amplitude (design 0): by default ``("kelvin_voigt", {"stiffness": k, "damping": c})`` of
+        :meth:`tangent`; a law whose small-amplitude limit keeps states of its own (Berg's viscous
+        branch) names a linear law that holds them (``"maxwell"``)."""
+        k, c = self.tangent()
+        return "kelvin_voigt", {"stiffness": max(k, 0.0), "damping": max(c, 0.0)}
+
     def equivalent(self, amplitude: float, frequency: float) -> tuple[float, float]:
         """``(k_eq, c_eq)``: the equivalent linear stiffness [N/m] and viscous damping [N s/m] of
         the element at deflection amplitude ``amplitude`` [m] and ``frequency`` [Hz] (design 0):
