@@ -158,7 +158,8 @@ class HarmonicSolution:
         different structure have different state layouts).
     signals : dict of ndarray (B, n_samples)
         The force elements' and the quarter car's signals over the period (``air_force``,
-        ``damper_force``, ``stop_force``, ``a``, ``x_w``, ``v_w``, ``travel``, ``tyre_force``:
+        ``damper_force``, ``stop_force``, ``friction_force``, ``rubber_force``, ``a``, ``x_w``,
+        ``v_w``, ``travel``, ``tyre_force``:
         :data:`airspring.solvers.simulate.EXTRA_SIGNALS` less ``contact``), NaN where not converged.
     """
 
@@ -557,7 +558,8 @@ def harmonic_balance(variants: "list[Suspension] | Problem", frequencies, amplit
 
 
 #: The force elements' and the quarter car's signals a solution keeps.
-_EXTRA = ("air_force", "damper_force", "stop_force", "a", "x_w", "v_w", "travel", "tyre_force")
+_EXTRA = ("air_force", "damper_force", "stop_force", "friction_force", "rubber_force", "element_force", "a", "x_w",
+          "v_w", "travel", "tyre_force")
 
 
 def _first_harmonics(U, sig, p: Collocation):

@@ -157,7 +157,8 @@ class NonlinearModel:
 
 
 #: Signals of the force elements and the quarter car kept in ``SimulationResult.signals``.
-EXTRA_SIGNALS = ("air_force", "damper_force", "stop_force", "a", "x_w", "v_w", "travel", "tyre_force", "contact")
+EXTRA_SIGNALS = ("air_force", "damper_force", "stop_force", "friction_force", "rubber_force", "element_force", "a",
+                 "x_w", "v_w", "travel", "tyre_force", "contact")
 
 
 def _signals(core: Model, suspension: Suspension, U, e, edot=None) -> dict:

@@ -57,7 +57,8 @@ class SimulationResult:
         Air temperatures in spring and reservoir [K] (a chamber law with a temperature,
         ``heat_transfer``; tr NaN for a closed spring); None for the others.
     signals : dict of ndarray
-        ``air_force``, ``damper_force``, ``stop_force`` [N], and on the quarter car ``a`` (body
+        ``air_force``, ``damper_force``, ``stop_force`` [N], a force law's ``friction_force``,
+        ``rubber_force`` [N] (resisting the motion, > 0 in rebound), and on the quarter car ``a`` (body
         acceleration [m/s^2]), ``x_w``, ``v_w`` (wheel), ``travel`` (z - z0 [m]), ``tyre_force``
         (dynamic tyre load F_t - F_t0 [N]), ``contact`` (bool).
     """
