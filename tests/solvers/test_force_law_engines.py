@@ -100,6 +100,22 @@ def test_berg_tangent_keeps_the_viscous_branch():
     assert done[0][:2] == ("friction", "berg")
 
 
+@pytest.mark.parametrize("case", ["berg", "dahl"])
+def test_signal_rows_of_a_friction_law_are_those_of_its_tangent(case):
+    # regression: `airspring linear --amplitude` failed on a spring with friction (the signal
+    # rows were built on the friction's own states, the linear system on its tangent's)
+    from airspring.model.force_elements import linear_elements
+    from airspring.model.linearize import linearize, signal_rows
+
+    s = _bus(case).variants()[0].without_mass()
+    sys_ = linearize(s, "stiffness")
+    C, D = signal_rows(s, sys_, ("mass_flow", "ps", "pr"))
+    tangent = linear_elements(s)[0]
+    C2, D2 = signal_rows(tangent, linearize(tangent, "stiffness"), ("mass_flow", "ps", "pr"))
+    assert C.shape == (3, sys_.A.shape[0])
+    assert np.array_equal(C, C2) and np.array_equal(D, D2)
+
+
 # --- harmonic balance against marching ------------------------------------------------------------------
 def _hb_against_march(case, f=2.0, a=5e-3, options=HarmonicOptions()):
     import sys

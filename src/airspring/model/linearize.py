@@ -414,8 +414,10 @@ def signal_rows(suspension: Suspension, system: LinearSystem, names) -> tuple[np
 
     The core gives no gradient of its signals, so they are central differences of
     :meth:`airspring.model.core.Model.evaluate` in the scaled coordinates (step 1e-6 of a state's
-    typical magnitude: error ~1e-10 relative).
+    typical magnitude: error ~1e-10 relative). A force law that is not linear is at its tangent,
+    as in :func:`linearize` (the same states).
     """
+    suspension = linear_elements(suspension)[0]
     core = Model([rig_class(system.rig).on_rig(suspension)], system.rig)
     u0 = core.equilibrium()[0]
     S = system.scales * system.basis.T  # (n_w, n): row k is the state direction of w_k
