@@ -9,8 +9,8 @@ complex stiffness added in parallel on the stiffness rig.
 The bus spring (examples/bus.toml: 10 mm x 1.5 m pipe, the ``pipe`` law with inertance) on the
 stiffness rig, 5 mm at 2 Hz. Measured (harmonics H accepted, |h_hb - h_march| / |h_march|):
 maxwell 192, 1.3e-7; fractional 192, 1.3e-7; dahl 1536, 5.8e-8 (its rate has |v|: a kink at
-each reversal); lugre without bristle damping see below; Berg: see
-test_berg_is_declined_by_harmonic_balance.
+each reversal); lugre without bristle damping 1536, 5.8e-8 (with sigma_1 = 500 N s/m it is
+declined: the tail is 1.5e-9 > 1e-9 at 6144); Berg: see test_berg_is_declined_by_harmonic_balance.
 """
 
 from __future__ import annotations
