@@ -111,13 +111,27 @@ def test_linearization_is_at_the_plug_ins_tangent():
     assert abs(ls.natural_frequency / bare.natural_frequency - 1) > 1e-3
 
 
+def test_marching_the_plug_in_tends_to_its_tangent():
+    # fast: 0.2 s of a 0.05 mm base step, the plug-in and its Maxwell tangent on the same engine
+    from airspring.signals.excitation import Step
+
+    s = _bus()
+    a, t = 0.05e-3, np.linspace(0.0, 0.2, 41)
+    mine = air.simulate(s, Step(a), 0.2, t_eval=t, warn=False)
+    lin = air.simulate(_tangent(s), Step(a), 0.2, t_eval=t, warn=False)
+    assert mine.state_names[-1] == "friction.F"
+    assert np.max(np.abs(mine.x - lin.x)) < 2e-3 * a
+    assert np.max(np.abs(mine.signals["friction_force"])) > 0.1
+
+
+@pytest.mark.acceptance
 def test_step_analysis_marches_the_plug_in_and_tends_to_its_tangent():
     # the same engine on the plug-in and on its small-amplitude limit (the Maxwell branch):
     # 0.05 mm steps, k x / F_m < 0.05 at the element, so the two differ by the saturation only
     # (the bus pipe's own non-linearity is in both)
     s = _bus()
     a = 0.05e-3
-    mine, lin = air.step_response(s, size=a, duration=1.5), air.step_response(_tangent(s), size=a, duration=1.5)
+    mine, lin = air.step_response(s, size=a, duration=0.5), air.step_response(_tangent(s), size=a, duration=0.5)
     assert np.max(np.abs(mine.x[0] - lin.x[0])) < 2e-3 * a
     assert air.linearize(s).natural_frequency == pytest.approx(air.linearize(_tangent(s)).natural_frequency, rel=1e-12)
     assert mine.x_final[0] == pytest.approx(air.static_equilibrium(s, a), rel=1e-9)

@@ -263,6 +263,9 @@ def test_fractional_energy_per_cycle_against_the_closed_form():
 # --- derivatives and the batch path -----------------------------------------------------------------------
 CASES = {
     "damper": ("damper", {"coefficient": 800.0}),
+    "damper_table": ("damper_table", {"velocity": [-1.0, -0.1, 0.0, 0.2, 1.0], "force": [-900.0, -200.0, 0.0, 300.0,
+                                                                                        1000.0]}),
+    "stops": ("stops", {"lower": Z0 - 2e-3, "upper": Z0 + 2.5e-3, "stiffness": 1e5, "smoothing": 1e-3}),
     "kelvin_voigt": ("kelvin_voigt", {"stiffness": 1e4, "damping": 300.0}),
     "berg": ("berg", {"max_force": 150.0, "half_displacement": 5e-4, "elastic_stiffness": 3e3}),
     "berg_viscous": ("berg", {"max_force": 150.0, "half_displacement": 5e-4, "viscous_stiffness": 2e4,
@@ -303,16 +306,31 @@ def _parts(lw, z, zd, q):
     return out
 
 
+def _direct(name, params, scale=1.0):
+    """The laws of [damper] and [stops], built directly (their tables are not [spring.*])."""
+    from airspring.model.vehicle import Damper
+    from airspring.physics.force import LinearDamper, Stops, TableDamper
+
+    sus = SimpleNamespace(spring=SimpleNamespace(height=Z0))
+    if name == "damper":
+        lw = LinearDamper(coefficient=params["coefficient"] * scale)
+    elif name == "stops":
+        lw = Stops(**{**params, "stiffness": params["stiffness"] * scale})
+    else:
+        return TableDamper.from_element(Damper(velocity=params["velocity"],
+                                               force=[f * scale for f in params["force"]]), sus)
+    object.__setattr__(lw, "rest_height", Z0)
+    return lw
+
+
+DIRECT = ("damper", "damper_table", "stops")
+
+
 @pytest.mark.parametrize("case", sorted(CASES))
 def test_analytic_derivatives_against_central_differences(case):
     name, params = CASES[case]
     slot = "rubber" if name in ("maxwell", "fractional") else "friction"
-    one = law(name, slot, **params) if name not in ("damper",) else None
-    if one is None:  # the damper's law comes from [damper]; build it directly
-        from airspring.physics.force import LinearDamper
-
-        one = LinearDamper(coefficient=params["coefficient"])
-        object.__setattr__(one, "rest_height", Z0)
+    one = _direct(name, params) if name in DIRECT else law(name, slot, **params)
     rng = np.random.default_rng(20)
     for z, zd, q in zip(*_random_point(one, rng, 12)):
         z, zd, q = float(z), float(zd), [float(x) for x in q]
@@ -340,13 +358,9 @@ def test_analytic_derivatives_against_central_differences(case):
 def test_batch_and_scalar_paths_agree(case):
     name, params = CASES[case]
     slot = "rubber" if name in ("maxwell", "fractional") else "friction"
-    if name == "damper":
-        from airspring.physics.force import LinearDamper
-
+    if name in DIRECT:
         def make(s):
-            lw = LinearDamper(coefficient=params["coefficient"] * s)
-            object.__setattr__(lw, "rest_height", Z0)
-            return lw
+            return _direct(name, params, s)
     else:
         def make(s):
             return law(name, slot, **{k: (v * s if k not in ("order", "exponent") else v)
