@@ -25,7 +25,7 @@ import pytest
 
 import airspring as air
 from airspring.errors import ConfigError
-from airspring.io.config import parse_config
+from airspring.config import parse_config
 from airspring.model.vehicle import ForceElement
 from airspring.physics.force import FORCE_LAWS, register_force_law
 from airspring.physics.force_law import ForceEval, ForceLaw, ForceStateEval

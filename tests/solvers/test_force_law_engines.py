@@ -23,7 +23,7 @@ import numpy as np
 import pytest
 
 import airspring as air
-from airspring.io.config import parse_config
+from airspring.config import parse_config
 from airspring.model.vehicle import ForceElement
 from airspring.solvers.harmonic import HarmonicOptions, harmonic_balance
 
