@@ -7,11 +7,13 @@ result protocol, :class:`airspring.io.results.Result`).
 * :func:`carding` -- the steady-state force-height loop, energy per cycle, loss angle;
 * :func:`step_response` -- mass rig step, f_n and damping by logarithmic decrement;
 * :func:`bump_response` -- a (1 - cos) bump of the base or road crossed at a speed;
+* :func:`amplitude_dependence` -- f_n and damping ratio against step size and sine amplitude
+  (log decrement of nonlinear steps; the describing function by harmonic balance);
 * :func:`load_range` -- the linear suspension across a range of sprung masses at the levelling
   valve's static solution (same height): f_n, damping ratio, transmissibility against load.
 
 Modules: :mod:`.frequency` (dynamic stiffness and transmissibility), :mod:`.carding`,
-:mod:`.step` (step and bump responses), :mod:`.load_range` (the load range), :mod:`.conductance` (the
+:mod:`.step` (step and bump responses), :mod:`.amplitude` (the amplitude dependence), :mod:`.load_range` (the load range), :mod:`.conductance` (the
 equivalent linearization at an amplitude and a pipe's equivalent conductance), :mod:`.load_step`
 (a load step and the levelling valve re-levelling, ``airspring level``), :mod:`.quarter_car` (the
 quarter car's road runs and linear responses), :mod:`.strategy` (the switching strategy against
@@ -33,10 +35,12 @@ from .load_range import LoadRangeResult, load_range  # noqa: E402
 _LAZY = {
     **dict.fromkeys(("FrequencyResponse", "dynamic_stiffness", "transmissibility"), ".frequency"),
     **dict.fromkeys(("StepResult", "bump_response", "log_decrement", "static_equilibrium", "step_response"), ".step"),
+    **dict.fromkeys(("AmplitudeResult", "amplitude_dependence"), ".amplitude"),
 }
 
 __all__ = ["FrequencyResponse", "dynamic_stiffness", "transmissibility", "CardingResult", "carding",
-           "StepResult", "step_response", "bump_response", "log_decrement", "static_equilibrium", "LoadRangeResult", "load_range"]
+           "StepResult", "step_response", "bump_response", "log_decrement", "static_equilibrium", "LoadRangeResult", "load_range",
+           "AmplitudeResult", "amplitude_dependence"]
 
 
 __getattr__, __dir__ = lazy_exports(__name__, globals(), _LAZY, __all__)

@@ -319,6 +319,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="leave out the section 'Beyond the paper' (physical pipes, real pipe flow, heat transfer)")
     p.set_defaults(func=cmd_reproduce)
 
+    from .amplitude import add_cli as add_amplitude_cli
     from .design import add_cli as add_design_cli
     from .fit import add_cli as add_fit_cli
     from .level import add_cli as add_level_cli
@@ -334,6 +335,7 @@ def build_parser() -> argparse.ArgumentParser:
     add_level_cli(sub)
     add_road_cli(sub)
     add_explore_cli(sub)
+    add_amplitude_cli(sub)
     return ap
 
 

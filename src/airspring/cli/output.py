@@ -77,12 +77,13 @@ def check_targets(args) -> None:
 
 
 def report_failures(res, what: str = "points") -> int:
-    """Name on stderr the points of ``res`` that failed (``res.failures``: pipe, frequency, why)
+    """Name on stderr the points of ``res`` that failed (``res.failures``: pipe, frequency, why; of
+    ``res.n_points`` if it says, else pipes x frequencies)
     after its other points were printed or written; the exit status: 1 if any failed, else 0."""
     failures = getattr(res, "failures", None) or []
     if not failures:
         return 0
-    total = len(res.pipes) * (len(res.frequency) if hasattr(res, "frequency") else 1)
+    total = getattr(res, "n_points", None) or len(res.pipes) * (len(res.frequency) if hasattr(res, "frequency") else 1)
     print(f"airspring: simulation failed at {len(failures)} of {total} {what} (the others are shown or "
           "written; the failed ones are empty/NaN in CSV, null in JSON, marked on the plot):", file=sys.stderr)
     for x in failures[:MAX_FAILURES_SHOWN]:

@@ -1,7 +1,7 @@
 """Figures of the result objects (matplotlib, no pyplot state), a module per kind of figure: the
 common ones in :mod:`.common`, a spring's characterization in :mod:`.characterization`, the design
 chart in :mod:`.design`, the quarter car's trade-off in :mod:`.tradeoff`, the load range's in
-:mod:`.load`, the level run's in :mod:`.levelling`, the strategy's in :mod:`.strategy`, a sweep's
+:mod:`.load`, the amplitude dependence's in :mod:`.amplitude`, the level run's in :mod:`.levelling`, the strategy's in :mod:`.strategy`, a sweep's
 design charts in :mod:`.sweep`, a fit's in :mod:`.fit`, the road run's, switching run's, linear
 model's and identification's in :mod:`.runs`, the paper's own figures in :mod:`.paper` and the
 explorer's in :mod:`.explore`. Their functions are re-exported here, so ``from airspring import
@@ -18,6 +18,7 @@ _LAZY = {
                      "plot_step", "save"), ".common"),
     "plot_design": ".design",
     "plot_load_range": ".load",
+    "plot_amplitude": ".amplitude",
     "plot_strategy": ".strategy",
     **dict.fromkeys(("plot_fit", "plot_fit_ellipses"), ".fit"),
     **dict.fromkeys(("plot_paper_steps", "plot_normalized_steps", "plot_paper_transmissibility",
@@ -29,7 +30,7 @@ _LAZY = {
 __all__ = ["save", "plot_frequency_response", "plot_carding", "plot_step", "plot_simulation", "pipe_colors",
            "log_frequency_axis", "plot_design", "plot_strategy", "plot_load_range", "plot_fit", "plot_fit_ellipses", "plot_road_run",
            "plot_switching", "plot_linear", "plot_identification", "plot_paper_steps", "plot_normalized_steps",
-           "plot_paper_transmissibility", "plot_transition_family", "plot_beyond", "plot_views", "png_bytes"]
+           "plot_paper_transmissibility", "plot_transition_family", "plot_beyond", "plot_views", "png_bytes", "plot_amplitude"]
 
 
 __getattr__, __dir__ = lazy_exports(__name__, globals(), _LAZY, __all__)
