@@ -69,6 +69,12 @@ def _step():
     return analysis.step_response(_suspension(), 5e-3, 1.0, model="linear", n_points=201)
 
 
+def _amplitude():
+    from airspring.analysis.amplitude import amplitude_dependence
+
+    return amplitude_dependence(_suspension().with_pipe("cr1e-7"), [2e-3], [2e-3])
+
+
 def _load_range():
     from airspring.analysis.load_range import load_range
 
@@ -173,6 +179,7 @@ def _fit():
 
 CASES = {
     "FrequencyResponse": _frequency, "CardingResult": _carding, "StepResult": _step, "LoadRangeResult": _load_range,
+    "AmplitudeResult": _amplitude,
     "LevelResult": _level, "RoadRun": _road, "LinearResult": _linear, "LinearModel": _linear_model,
     "QuarterCarLinear": _quarter_linear, "LinearModel (general)": _general_linear, "SimulationResult": _simulation,
     "SwitchingResult": _switching, "CharacterizationResult": _characterization,
@@ -267,6 +274,8 @@ COMMANDS = {
                                  "--model", "linear"],
     "step": ["step", "nieto2008", "--model", "linear", "--duration", "1s"],
     "carding": ["carding", "nieto2008-rig", "--pipe", "cr1e-7", "--amplitude", "2mm"],
+    "amplitude": ["amplitude", "nieto2008", "--pipe", "cr1e-7", "--steps", "2mm", "--amplitudes", "2mm"],
+    "amplitude-no-mass": ["amplitude", "nieto2008-rig", "--pipe", "cr1e-7", "--amplitudes", "2mm"],
     "level": ["level", str(EXAMPLES / "quarter_car.toml"), "--pipe", "cr1e-7", "--load", "+100kg", "--duration", "2s"],
     "road": ["road", str(EXAMPLES / "quarter_car.toml"), "--duration", "1s"],
     "characterize": ["characterize", str(EXAMPLES / "characterization" / "area_test.csv"),

@@ -21,14 +21,17 @@ vibration starts from. On a quarter car (``[wheel]``) the road steps and the bod
 measured (as ``airspring step`` does).
 
 **Sine sweep** (the equivalent linearization, or describing function, at the spring's travel
-amplitude; :func:`airspring.analysis.conductance.equivalent_linearization`). For each travel
-amplitude a [m] the periodic steady state of the stiffness rig driven at ``z = z0 + a sin(w t)``
+amplitude; :func:`airspring.analysis.conductance.equivalent_linearization` with ``unit=True``). The
+spring unit between base and mass (the air spring with every force element beside it: damper,
+stops, force laws; not a quarter car's wheel or levelling valve, :func:`spring_unit`) is driven on
+the stiffness rig. For each travel amplitude a [m] its periodic steady state at ``z = z0 + a sin(w t)``
 (harmonic balance, :func:`airspring.solvers.harmonic.harmonic_balance`, time marching where it
 does not converge) gives the first-harmonic dynamic stiffness::
 
     k_eq(a, f) = -F_1 / Z_1 = K_eq + j w C_eq         [N/m]    (Den Hartog 1956, sec. 8.2)
 
-and the sprung mass M on the linear spring scaled to it, ``c k(s)`` with ``c = k_eq(a, f) / k(j w)``,
+and the sprung mass M on the unit's linearization (:func:`airspring.model.linearize.linearize`)
+scaled to it, ``c k(s)`` with ``c = k_eq(a, f) / k(j w)``,
 has the body pole s: ``f_n = |s| / (2 pi)``, ``zeta = -Re(s) / |s|``, with k_eq taken at the
 resonance itself, ``f = f_n`` (a fixed point), unless a frequency is given. The loss angle
 ``delta = arg k_eq`` [deg] and ``K_eq``, ``C_eq`` are reported beside them, and for a pipe
@@ -41,11 +44,15 @@ one-degree-of-freedom spring and dashpot, which an air spring with a pipe (three
 have, so even at zero amplitude it is not the linear model's zeta. The describing function holds
 the travel amplitude fixed and tends to the linear model's body pole exactly as a -> 0.
 
-Both sweeps' x axis is thus the spring's travel amplitude. Their zero-amplitude limits are the
-linear model's body mode (:class:`airspring.model.linear.LinearModel`): the sine sweep's exactly,
-the step sweep's up to the logarithmic decrement's own bias on a response that is not a single
-damped sine (the pipe's real pole adds a slow creep; a few per cent in zeta for the paper's pipes:
-``linear_*`` of each sweep, the linear model's body pole, is reported for comparison).
+Both sweeps' x axis is thus the spring's travel amplitude (a step's free vibration then decays
+from h, so its log decrement sees amplitudes a little below h, where the sine holds a). Their
+zero-amplitude limits are the linear model's body mode: ``linear_*`` of each sweep, the body pole
+(by participation) of the core's linearization of what the sweep runs (the mass rig or quarter car
+for the steps, the spring unit on the mass for the sine), which for the paper's laws is the closed
+form of :class:`airspring.model.linear.LinearModel`. The sine sweep tends to it exactly; the step
+sweep up to the logarithmic decrement's own bias on a response that is not a single damped sine
+(the pipe's real pole adds a slow creep: 2-4 % in zeta for the paper's pipes, the same in the
+linear model's own step response).
 """
 
 from __future__ import annotations
@@ -104,11 +111,16 @@ class AmplitudeResult:
     step_f_n, step_damping_ratio : ndarray, shape (n_pipes, n_s)
         By logarithmic decrement [Hz], [-]; NaN where undefined (no two decaying peaks) or failed.
     step_linear_f_n, step_linear_damping_ratio : ndarray, shape (n_pipes,)
-        The linear model's body mode of the rig the steps ran on [Hz], [-] (NaN if overdamped).
+        The body mode of the core's linearization of the rig the steps ran on (mass rig or quarter
+        car) [Hz], [-] (NaN if overdamped or no mass).
+    mass : float or None
+        The sprung mass [kg] (None: none, so no f_n or damping ratio).
     step_mode : str
         What the step sweep's f_n is of (``"mass-rig body mode"``, ``"quarter-car body mode"``).
     duration : float or None
         Simulated time of each step run [s].
+    samples : int or None
+        Output samples of each step run (the log decrement's grid).
     amplitudes : ndarray, shape (n_a,)
         Travel amplitudes of the sine sweep [m] (empty: not run).
     frequency : float or None
@@ -124,7 +136,7 @@ class AmplitudeResult:
     sine_method : list of list of str
         Per pipe and amplitude the steady state's method (``"harmonic"``, ``"march"``; ``""`` failed).
     sine_linear_f_n, sine_linear_damping_ratio : ndarray, shape (n_pipes,)
-        The linear model's body mode of the air spring alone on the mass [Hz], [-].
+        The body mode of the core's linearization of the spring unit on the mass [Hz], [-].
     notes : list of str
         Why a value is undefined (per pipe and amplitude), and what the sweeps cannot give.
     validity : list of ValidityNote
@@ -151,7 +163,9 @@ class AmplitudeResult:
     sine_linear_f_n: np.ndarray
     sine_linear_damping_ratio: np.ndarray
     step_mode: str = "mass-rig body mode"
+    mass: float | None = None
     duration: float | None = None
+    samples: int | None = None
     frequency: float | None = None
     notes: list = field(default_factory=list)
     validity: list = field(default_factory=list)
@@ -161,7 +175,7 @@ class AmplitudeResult:
     def to_dict(self) -> dict:
         """The one JSON shape (:func:`~airspring.io.results.result_dict`): at the top the axes
         ``size_m`` (step sizes) and ``amplitude_m`` (sine travel amplitudes), ``frequency_hz``
-        (asked, or null: at resonance), ``duration_s``, ``step_mode``, ``definitions``, ``notes``,
+        (asked, or null: at resonance), ``duration_s``, ``mass_kg``, ``step_mode``, ``definitions``, ``notes``,
         ``validity``, ``failures``; per pipe ``step`` (``f_n_hz``, ``damping_ratio`` per size,
         ``linear_f_n_hz``, ``linear_damping_ratio``) and ``sine`` (per amplitude ``frequency_hz``,
         ``f_n_hz``, ``damping_ratio``, ``K_eq_n_per_m``, ``C_eq_n_s_per_m``, ``loss_angle_deg``,
@@ -191,6 +205,7 @@ class AmplitudeResult:
             pipes[p] = d
         out = result_dict("amplitude", pipes, size_m=finite_list(self.sizes), amplitude_m=finite_list(self.amplitudes),
                           frequency_hz=number(self.frequency), duration_s=number(self.duration),
+                          mass_kg=number(self.mass),
                           step_mode=self.step_mode, definitions=dict(DEFINITIONS), notes=list(self.notes),
                           validity=notes_to_dicts(self.validity), failures=[x.to_dict() for x in self.failures])
         nested = [k for d in pipes.values() for sweep in d.values() for k in sweep]
@@ -214,8 +229,9 @@ class AmplitudeResult:
                 base = dict(pipe=p, sweep=sweep, frequency=nan, K_eq=nan, C_eq=nan, loss_angle=nan,
                             conductance_ratio=nan, status="ok")
                 mode = self.step_mode if sweep == "step" else "mass-rig body mode"
-                out.append(dict(base, amplitude=0.0, f_n=lin_f, damping_ratio=lin_z,
-                                method=f"linear model, {mode} (a -> 0)"))
+                if self.mass is not None:
+                    out.append(dict(base, amplitude=0.0, f_n=lin_f, damping_ratio=lin_z,
+                                    method=f"linear model, {mode} (a -> 0)"))
                 for j, a in enumerate(axis):
                     why = self.failure(p, sweep, j)
                     r = dict(base, amplitude=float(a), status="ok" if why is None else f"failed: {why}")
@@ -288,7 +304,7 @@ def _check_amplitudes(values, name: str) -> np.ndarray:
         raise InputError(f"{name}: give a list of values [m]")
     for x in a:
         if not (math.isfinite(x) and x > 0):
-            raise InputError(f"{name} = {x!r} m: must be > 0 (a size, not a signed displacement)")
+            raise InputError(f"{name} = {float(x) * 1e3:.4g} mm: must be > 0 (a size, not a signed displacement)")
     return a
 
 
@@ -321,6 +337,19 @@ def _check_within_stroke(v: Suspension, sizes, amplitudes) -> None:
             raise InputError(f"sine amplitude = {a * 1e3:.4g} mm: takes the spring (pipe {v.name!r}) to "
                              f"{(z0 - a) * 1e3:.4g}-{(z0 + a) * 1e3:.4g} mm, outside {what} [{lo * 1e3:.4g} mm, "
                              f"{hi * 1e3:.4g} mm]; amplitudes must be within (0, {top * 1e3:.4g} mm)")
+
+
+def spring_unit(v: Suspension) -> Suspension:
+    """The spring unit between base and mass that the sine sweep linearizes: the air spring with
+    every force element beside it (damper, stops, force laws), without a quarter car's wheel or
+    a levelling valve."""
+    return v.replace(wheel=None, levelling=None)
+
+
+def _body_mode(system) -> tuple[float, float]:
+    """(f_n [Hz], zeta [-]) of a linear system's body mode (by participation); NaN if overdamped."""
+    f, z = system.natural_frequency, system.damping_ratio
+    return (np.nan if f is None else f), (np.nan if z is None else z)
 
 
 def _lossless_closed(v: Suspension) -> bool:
@@ -370,8 +399,7 @@ def amplitude_dependence(suspension: Suspension, sizes=DEFAULT_STEPS, amplitudes
         :class:`~airspring.errors.FailureWarning` says so); every point failed:
         :class:`~airspring.errors.SimulationError`.
     """
-    from ..model.linear import LinearModel
-    from ..model.linear_quarter_car import air_spring_only
+    from ..model.linearize import linearize
     from .conductance import equivalent_linearization
     from .step import step_response
 
@@ -430,11 +458,17 @@ def amplitude_dependence(suspension: Suspension, sizes=DEFAULT_STEPS, amplitudes
         n_points = int(np.clip(SAMPLES_PER_PERIOD * duration * max(fr, default=1.0), 1001, 20001))
     else:
         duration = None
-    if suspension.mass is not None:
+    if suspension.mass is not None:  # each sweep's a -> 0 limit: the core's linearization of what it runs
         for i, v in enumerate(variants):
-            lm = LinearModel.from_suspension(air_spring_only(v))
-            sine_lf[i] = lm.natural_frequency if lm.natural_frequency is not None else np.nan
-            sine_lx[i] = lm.damping_ratio if lm.damping_ratio is not None else np.nan
+            if v.is_quarter_car:  # as the step's own comparison (linearize's body pick takes x_w for x)
+                from ..model.linear_quarter_car import QuarterCarLinear
+
+                q = QuarterCarLinear.from_suspension(v)
+                step_lf[i], step_lx[i] = (np.nan if q.body_frequency is None else q.body_frequency,
+                                          np.nan if q.body_damping_ratio is None else q.body_damping_ratio)
+            else:
+                step_lf[i], step_lx[i] = _body_mode(linearize(v, "mass"))
+            sine_lf[i], sine_lx[i] = _body_mode(linearize(spring_unit(v), "mass"))
     total = ns + npp * na
     with progress_bar(total, "amplitude", show_progress) as bar, warnings.catch_warnings():
         warnings.simplefilter("ignore", FailureWarning)  # the failed points are gathered below
@@ -447,7 +481,6 @@ def amplitude_dependence(suspension: Suspension, sizes=DEFAULT_STEPS, amplitudes
                 bar.update(1)
                 continue
             step_fn[:, j], step_xi[:, j] = res.f_n, res.damping_ratio
-            step_lf, step_lx = res.linear_f_n, res.linear_damping_ratio
             step_mode = res.mode
             validity += res.validity
             failures += [PointFailure(x.pipe, None, f"{tag}: {x.reason}") for x in res.failures]
@@ -458,7 +491,7 @@ def amplitude_dependence(suspension: Suspension, sizes=DEFAULT_STEPS, amplitudes
             for j, a in enumerate(amplitudes):
                 tag = _tag("sine", a)
                 try:
-                    r, = equivalent_linearization(v, float(a), frequency, options=options)
+                    r, = equivalent_linearization(v, float(a), frequency, options=options, unit=True)
                 except SimulationError as exc:
                     failures.append(PointFailure(v.name, None, f"{tag}: {' '.join(str(exc).split())}"))
                     bar.update(1)
@@ -480,5 +513,6 @@ def amplitude_dependence(suspension: Suspension, sizes=DEFAULT_STEPS, amplitudes
                            sine_damping_ratio=sine["damping_ratio"], K_eq=sine["K_eq"], C_eq=sine["C_eq"],
                            loss_angle=sine["loss_angle"], conductance_ratio=sine["conductance_ratio"],
                            sine_method=methods, sine_linear_f_n=sine_lf, sine_linear_damping_ratio=sine_lx,
-                           step_mode=step_mode, duration=duration, frequency=frequency, notes=notes,
+                           step_mode=step_mode, mass=suspension.mass, duration=duration,
+                           samples=n_points if ns else None, frequency=frequency, notes=notes,
                            validity=gather(validity), failures=failures)

@@ -105,38 +105,55 @@ def _k_eq(v, f, amplitude, options):
 
 
 def _spring_block(lm):
-    """The linear spring's state space from travel z to -F: ``(As, Bs, Cs, Ds)``, 2-D arrays."""
-    As, Bs, Cs, Ds = (np.atleast_2d(np.asarray(m, float)) for m in lm.state_space("stiffness"))
+    """The linear spring's state space from travel z to -F: ``(As, Bs, B1s, Cs, Ds, D1s)``, 2-D
+    arrays, ``dq/dt = As q + Bs z + B1s dz/dt``, ``-F = Cs q + Ds z + D1s dz/dt`` (the input rate:
+    a damper's), from a :class:`~airspring.model.linear.LinearModel` or a stiffness-rig
+    :class:`~airspring.model.linearize.LinearSystem`."""
+    from ..model.linearize import LinearSystem
+
+    if isinstance(lm, LinearSystem):
+        As, Bs, Cs, Ds = lm.A, lm.B, lm.C[:1], lm.D[:1]
+        B1s = np.zeros_like(np.asarray(Bs, float)) if lm.B1 is None else lm.B1
+        D1s = lm._d1(0)
+    else:
+        As, Bs, Cs, Ds = lm.state_space("stiffness")
+        B1s, D1s = np.zeros_like(np.asarray(Bs, float)), 0.0
+    As, Bs, B1s, Cs, Ds, D1s = (np.atleast_2d(np.asarray(m, float)) for m in (As, Bs, B1s, Cs, Ds, D1s))
     nq = As.shape[0] if As.size else 0
-    return As.reshape(nq, nq), Bs.reshape(nq, 1), Cs.reshape(1, nq), Ds.reshape(1, 1)
+    return (As.reshape(nq, nq), Bs.reshape(nq, 1), B1s.reshape(nq, 1), Cs.reshape(1, nq), Ds.reshape(1, 1),
+            D1s.reshape(1, 1))
 
 
 def _k_lin(block, s: complex) -> complex:
     """The linear spring's k(s) = -F/Z [N/m] at a complex s [1/s]."""
-    As, Bs, Cs, Ds = block
+    As, Bs, B1s, Cs, Ds, D1s = block
+    direct = complex(Ds[0, 0] + s * D1s[0, 0])
     if not As.shape[0]:
-        return complex(Ds[0, 0])
-    return complex((Cs @ np.linalg.solve(s * np.eye(As.shape[0]) - As, Bs))[0, 0] + Ds[0, 0])
+        return direct
+    return complex((Cs @ np.linalg.solve(s * np.eye(As.shape[0]) - As, Bs + s * B1s))[0, 0]) + direct
 
 
 def _scaled_body_pole(block, M: float, c: complex) -> complex | None:
     """The body pole of a mass M on the spring ``c k(s)``: states ``[x, v, q]``,
-    ``M dv/dt = -c (Cs q + Ds x)``, ``dq/dt = As q + Bs x`` (complex when c is)."""
+    ``M dv/dt = -c (Cs q + Ds x + D1s v)``, ``dq/dt = As q + Bs x + B1s v`` (complex when c is)."""
     from ..model.linearize import body_pole
 
-    As, Bs, Cs, Ds = block
+    As, Bs, B1s, Cs, Ds, D1s = block
     nq = As.shape[0]
     A = np.zeros((2 + nq, 2 + nq), complex)
     A[0, 1] = 1.0
     A[1, 0] = -c * Ds[0, 0] / M
+    A[1, 1] = -c * D1s[0, 0] / M
     A[1, 2:] = -c * Cs[0] / M
     A[2:, 0] = Bs[:, 0]
+    A[2:, 1] = B1s[:, 0]
     A[2:, 2:] = As
     return body_pole(A, ("x", "v") + tuple(f"spring.{k}" for k in range(nq)))
 
 
 def equivalent_linearization(suspension: Suspension, amplitude: float, frequency: float | None = None,
-                             *, options=None, tolerance: float = 1e-4, max_iterations: int = 12) -> list[dict]:
+                             *, options=None, tolerance: float = 1e-4, max_iterations: int = 12,
+                             unit: bool = False) -> list[dict]:
     """The equivalent linearization of every pipe of ``suspension`` at the spring's travel amplitude.
 
     Parameters
@@ -156,6 +173,13 @@ def equivalent_linearization(suspension: Suspension, amplitude: float, frequency
         Relative tolerance of the fixed point in f [-].
     max_iterations : int
         Steady states computed at most for the fixed point.
+    unit : bool
+        False (default): the air spring alone. True: the spring unit between base and mass, the
+        air spring with every force element beside it (damper, stops, any force law the model
+        core runs; not a quarter car's wheel or levelling valve), its linear k(s) from the core's
+        linearization of the stiffness rig (:func:`~airspring.model.linearize.linearize`, with
+        the damper's input rate); as a -> 0 the body mode is that of the unit's linearization on
+        the mass.
 
     Returns
     -------
@@ -171,7 +195,7 @@ def equivalent_linearization(suspension: Suspension, amplitude: float, frequency
     from ..model.linearize import signal_rows
     from ..model.linear_quarter_car import air_spring_only
     from ..model.linear import LinearModel
-    from ..model.linearize import damp, linearize
+    from ..model.linearize import damp, linearize, mode_frequency
     from ..solvers.steady import first_harmonic
 
     if not amplitude > 0:
@@ -181,8 +205,12 @@ def equivalent_linearization(suspension: Suspension, amplitude: float, frequency
     rows = []
     for v in suspension.variants():
         M = v.mass
-        vs = air_spring_only(v).without_mass()
-        block = _spring_block(LinearModel.from_suspension(vs))
+        if unit:
+            vs = v.replace(wheel=None, levelling=None).without_mass()
+            block = _spring_block(linearize(vs, "stiffness"))
+        else:
+            vs = air_spring_only(v).without_mass()
+            block = _spring_block(LinearModel.from_suspension(vs))
         row = dict.fromkeys(EQUIVALENT_KEYS)
         row.update(pipe=v.name, amplitude=float(amplitude))
         if frequency is not None:
@@ -195,6 +223,8 @@ def equivalent_linearization(suspension: Suspension, amplitude: float, frequency
             # secant on h(f) = f_n(c(f)) - f from the linear body mode's frequency
             lm = LinearModel.from_suspension(air_spring_only(v))
             f0 = lm.natural_frequency or math.sqrt(lm.K / M) / (2 * math.pi)
+            if unit:
+                f0 = mode_frequency(_scaled_body_pole(block, M, 1.0)) or f0
 
             def g(f):
                 k, per, method = _k_eq(vs, f, amplitude, options)
@@ -227,7 +257,7 @@ def equivalent_linearization(suspension: Suspension, amplitude: float, frequency
         row.update(frequency=f, K_eq=k.real, C_eq=k.imag / w, loss_angle_deg=math.degrees(np.angle(k)),
                    method=method)
         if M is not None:
-            from ..model.linearize import mode_damping_ratio, mode_frequency
+            from ..model.linearize import mode_damping_ratio
 
             c = k / _k_lin(block, 1j * w)
             pole = _scaled_body_pole(block, M, c)
