@@ -73,6 +73,8 @@ COMMANDS: dict[str, tuple[list[str], tuple[str, str] | None]] = {
                "--y", "spring.volume", "--pipe", "cr1e-5", "--plot", str(Path(tempfile.gettempdir()) / "airspring-startup-chart.png")],
               ("airspring.cli.sweep", "_open_results")),
     "explore": (["explore", "nieto2008", "--no-browser"], ("airspring.explore.server", "serve")),
+    "amplitude": (["amplitude", str(EXAMPLES / "bus.toml"), "--json"],
+                  ("airspring.analysis.amplitude", "amplitude_dependence")),
 }
 
 #: Runs ``python -m airspring ARGV`` in this process; if a (module, function) is given, the first

@@ -76,7 +76,8 @@ def test_any_text_to_a_type(time_limit, name, text):
 
 OPTIONS = [("stiffness", "--points"), ("stiffness", "--frequencies"), ("stiffness", "--amplitude"),
            ("stiffness", "--restriction"), ("stiffness", "--fmin"), ("step", "--duration"), ("step", "--size"),
-           ("carding", "--frequency"), ("strategy", "--seed"), ("strategy", "--speed")]
+           ("carding", "--frequency"), ("strategy", "--seed"), ("strategy", "--speed"), ("amplitude", "--steps"),
+           ("amplitude", "--amplitudes")]
 
 
 @pytest.fixture(scope="module")
