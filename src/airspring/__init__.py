@@ -28,7 +28,7 @@ import importlib as _importlib
 _LAZY = {
     **dict.fromkeys(("CardingResult", "FrequencyResponse", "StepResult", "carding", "dynamic_stiffness",
                      "log_decrement", "static_equilibrium", "step_response", "bump_response", "transmissibility",
-                     "LoadRangeResult", "load_range"), ".analysis"),
+                     "LoadRangeResult", "load_range", "AmplitudeResult", "amplitude_dependence"), ".analysis"),
     **dict.fromkeys(("AirSpring", "Load", "Pipe", "Reservoir", "SpringTable"), ".model.components"),
     **dict.fromkeys(("list_presets", "load_config", "parse_config"), ".io.config"),
     **dict.fromkeys(("AirspringError", "ConfigError", "InputError", "SimulationError", "ValidityWarning"),
@@ -67,6 +67,7 @@ __all__ = [
     "Excitation", "Sine", "Step", "Bump", "Square", "Chirp", "Sampled", "SteppedSine", "RunUpDown",
     "dynamic_stiffness", "transmissibility", "carding", "step_response", "bump_response", "log_decrement",
     "static_equilibrium", "FrequencyResponse", "CardingResult", "StepResult", "load_range", "LoadRangeResult",
+    "amplitude_dependence", "AmplitudeResult",
     "identify", "ModalTarget", "Unknown", "IdentificationResult",
     "run_sweep", "load_spec", "design_chart", "simulate_batch", "HarmonicOptions",
     "load_design_spec", "DesignResult",

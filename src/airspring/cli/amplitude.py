@@ -11,7 +11,7 @@ import numpy as np
 from .. import checks
 from ..errors import FailureWarning, InputError
 from .args import DURATION, FREQ, positive_int, quantity, suspension_from
-from .output import report_failures
+from .output import emit, report_failures
 
 __all__ = ["add_cli", "cmd_amplitude", "length_list", "DEFAULT_POINTS"]
 
@@ -55,8 +55,7 @@ def cmd_amplitude(args) -> int:
     """``airspring amplitude CONFIG [--steps ...] [--amplitudes ...] [--frequency F] [--sweep both|step|sine]
     [--json] [--csv FILE] [--plot FILE]``."""
     from ..analysis.amplitude import DEFAULT_AMPLITUDES, DEFAULT_STEPS, amplitude_dependence
-    from .commands import _emit
-    from .validity import HeldValidity
+    from .validity import HeldValidity, with_warnings
 
     ranges = [a for a in (args.steps, args.amplitudes) if isinstance(a, tuple)]
     if args.points is not None and not ranges:
@@ -77,7 +76,8 @@ def cmd_amplitude(args) -> int:
     with HeldValidity() as held, warnings.catch_warnings():
         warnings.simplefilter("ignore", FailureWarning)  # the failed points are named below
         res = amplitude_dependence(s, sizes, amps, frequency=args.frequency, duration=args.duration, sweeps=sweeps)
-        _emit(args, res, held=held)
+        # the validity notes printed with the table or JSON are not repeated on stderr
+        held.shown = emit(args, res, lambda: with_warnings(res.table(), res.validity))
     return report_failures(res, "points")
 
 
