@@ -195,3 +195,30 @@ def test_command_errors_are_one_line(argv, match, capsys):
     assert rc == 2
     err = capsys.readouterr().err
     assert match in err and "Traceback" not in err
+
+
+def test_a_failed_point_is_named_and_the_others_kept(single_pipe, monkeypatch, capsys):
+    """A describing function that does not converge at one amplitude: that point NaN and named
+    (sweep, amplitude, why), the others computed; the command prints them and exits 1."""
+    from airspring.analysis import conductance
+    from airspring.cli import main
+    from airspring.errors import FailureWarning, SimulationError
+
+    real = conductance.equivalent_linearization
+
+    def flaky(v, a, *args, **kwargs):
+        if a > 4e-3:
+            raise SimulationError("harmonic balance did not converge (test)")
+        return real(v, a, *args, **kwargs)
+
+    monkeypatch.setattr(conductance, "equivalent_linearization", flaky)
+    with pytest.warns(FailureWarning, match="1 of 2 points failed"):
+        res = amplitude_dependence(single_pipe, sizes=[], amplitudes=[2e-3, 5e-3], sweeps=("sine",))
+    assert np.isfinite(res.sine_damping_ratio[0, 0]) and np.isnan(res.sine_damping_ratio[0, 1])
+    assert res.failure(single_pipe.name, "sine", 1) == "harmonic balance did not converge (test)"
+    assert res.failure(single_pipe.name, "sine", 0) is None
+    assert "failed" in res.table() and res.to_dict()["pipes"][single_pipe.name]["sine"]["damping_ratio"][1] is None
+    assert main(["amplitude", "nieto2008", "--pipe", single_pipe.name, "--sweep", "sine",
+                 "--amplitudes", "2mm, 5mm"]) == 1
+    err = capsys.readouterr().err
+    assert "1 of 2 points" in err and "sine amplitude 5 mm: harmonic balance did not converge (test)" in err
