@@ -131,7 +131,7 @@ def test_closed_spring_without_mass_says_why():
     assert res.sizes.size == 0 and np.all(np.isnan(res.sine_f_n))
     assert abs(res.loss_angle[0, 0]) < 1e-6 and res.K_eq[0, 0] > 0
     text = " ".join(res.notes)
-    assert "no sprung mass" in text and "nothing dissipates energy" in text
+    assert "no sprung mass" in text and "nothing beside it that dissipates" in text
     with pytest.raises(InputError, match="load.mass is not set"):
         amplitude_dependence(s, sizes=[5e-3], sweeps=("step",))
 
@@ -143,7 +143,7 @@ def test_closed_spring_with_mass_has_no_damping(tmp_path):
     res = _quiet(amplitude_dependence, load_config(path), sizes=[5e-3], amplitudes=[5e-3])
     assert res.sine_linear_damping_ratio[0] == 0.0
     assert abs(res.sine_damping_ratio[0, 0]) < 1e-6 and abs(res.step_damping_ratio[0, 0]) < 1e-6
-    assert any("nothing dissipates energy" in n for n in res.notes)
+    assert any("nothing beside it that dissipates" in n for n in res.notes)
 
 
 @pytest.mark.parametrize("kwargs, match", [
@@ -222,3 +222,26 @@ def test_a_failed_point_is_named_and_the_others_kept(single_pipe, monkeypatch, c
                  "--amplitudes", "2mm, 5mm"]) == 1
     err = capsys.readouterr().err
     assert "1 of 2 points" in err and "sine amplitude 5 mm: harmonic balance did not converge (test)" in err
+
+
+def test_the_sine_sweep_takes_the_force_elements_beside_the_spring():
+    """examples/quarter_car.toml has a damper and stops beside the air spring: the sine sweep
+    drives the whole spring unit (not the wheel or the valve), so at 1 um its k_eq is the core's
+    linearization of the unit, k(j w) + j w c (the damper's input rate), and its body mode that
+    linearization's on the mass, damped more than the air spring alone."""
+    import math
+
+    from airspring.analysis.amplitude import spring_unit
+    from airspring.analysis.conductance import equivalent_linearization
+    from airspring.model.linearize import linearize
+
+    s = load_config(EXAMPLES / "quarter_car.toml").with_pipe("cr1e-7")
+    r, = _quiet(equivalent_linearization, s, 1e-6, unit=True)
+    k = linearize(spring_unit(s).without_mass(), "stiffness").frequency_response(r["frequency"])
+    assert complex(r["K_eq"], 2 * math.pi * r["frequency"] * r["C_eq"]) == pytest.approx(complex(k), rel=1e-6)
+    res = _quiet(amplitude_dependence, s, sizes=[], amplitudes=[1e-6], sweeps=("sine",))
+    unit = linearize(spring_unit(s), "mass")
+    assert res.sine_f_n[0, 0] == pytest.approx(unit.natural_frequency, rel=1e-6)
+    assert res.sine_damping_ratio[0, 0] == pytest.approx(unit.damping_ratio, rel=1e-6)
+    air_alone = LinearModel.from_suspension(s.replace(wheel=None, damper=None, stops=None, levelling=None))
+    assert res.sine_damping_ratio[0, 0] > air_alone.damping_ratio + 0.02

@@ -352,15 +352,24 @@ def _body_mode(system) -> tuple[float, float]:
     return (np.nan if f is None else f), (np.nan if z is None else z)
 
 
-def _lossless_closed(v: Suspension) -> bool:
-    """A closed spring that dissipates nothing (no heat exchange in its chamber law, no damper):
-    its linear dynamic stiffness has no loss angle at any frequency."""
+#: A loss angle [deg] or damping ratio [-] below this is "nothing dissipates" (rounding and the
+#: solvers' tolerances; a pipe or heat exchange gives 1e-3 and more).
+LOSSLESS = 1e-6
+
+
+def _lossless_closed(v: Suspension, loss_angles, damping_ratios) -> bool:
+    """A closed spring unit that dissipated nothing: its linearization on the stiffness rig has no
+    loss angle (no heat exchange in its chamber law, no damper) and no computed loss angle or
+    damping ratio of the sweeps exceeds :data:`LOSSLESS` (so that a force law that dissipates
+    only at amplitude, such as friction, is not called lossless)."""
     if not v.is_closed:
         return False
-    from ..model.linear import LinearModel
+    from ..model.linearize import linearize
 
-    k = LinearModel.from_suspension(v.without_mass() if v.mass is not None else v).stiffness(np.array([0.1, 1.0, 10.0]))
-    return bool(np.all(np.abs(np.imag(k)) <= 1e-12 * np.abs(k)))
+    k = linearize(spring_unit(v).without_mass(), "stiffness").frequency_response(np.array([0.1, 1.0, 10.0]))
+    seen = np.r_[np.ravel(loss_angles), np.ravel(damping_ratios)]
+    seen = seen[np.isfinite(seen)]
+    return bool(np.all(np.abs(np.imag(k)) <= 1e-12 * np.abs(k)) and np.all(np.abs(seen) < LOSSLESS))
 
 
 def amplitude_dependence(suspension: Suspension, sizes=DEFAULT_STEPS, amplitudes=DEFAULT_AMPLITUDES, *,
@@ -429,12 +438,6 @@ def amplitude_dependence(suspension: Suspension, sizes=DEFAULT_STEPS, amplitudes
         sizes = np.empty(0)
     for v in variants:
         _check_within_stroke(v, sizes, amplitudes)
-        if _lossless_closed(v):
-            notes.append(f"pipe {v.name!r}: a closed spring with {v.gas.thermal} chambers has no pipe, no heat "
-                         "exchange and no damper: nothing dissipates energy, so its damping ratio and loss angle are 0 "
-                         "at every amplitude, and a step's oscillation does not decay (its logarithmic decrement is 0 to the "
-                         "solver's tolerance); damping needs a "
-                         "reservoir and pipe, the heat_transfer chamber law or a damper")
     npp, ns, na = len(variants), sizes.size, amplitudes.size
     if not ns + na:
         raise InputError("no step sizes and no sine amplitudes: nothing to sweep")
@@ -505,6 +508,13 @@ def amplitude_dependence(suspension: Suspension, sizes=DEFAULT_STEPS, amplitudes
                 sine["loss_angle"][i, j] = r["loss_angle_deg"]
                 bar.update(1)
     settle_failures(failures, npp * (ns + na), "amplitude sweep")
+    for i, v in enumerate(variants):
+        if _lossless_closed(v, sine["loss_angle"][i], np.r_[step_xi[i], sine["damping_ratio"][i]]):
+            notes.append(f"pipe {v.name!r}: a closed spring with {v.gas.thermal} chambers and nothing beside it that "
+                         "dissipates (no pipe, no heat exchange, no damper or friction): its damping ratio and loss angle "
+                         "are 0 at every amplitude, and a step's oscillation does not decay (its logarithmic decrement is "
+                         "0 to the solver's tolerance); damping needs a reservoir and pipe, the heat_transfer chamber law, "
+                         "a damper or a friction law")
     from ..diagnostics.validity import gather
 
     return AmplitudeResult(pipes=names, sizes=sizes, step_f_n=step_fn, step_damping_ratio=step_xi,
