@@ -245,3 +245,45 @@ def test_the_sine_sweep_takes_the_force_elements_beside_the_spring():
     assert res.sine_damping_ratio[0, 0] == pytest.approx(unit.damping_ratio, rel=1e-6)
     air_alone = LinearModel.from_suspension(s.replace(wheel=None, damper=None, stops=None, levelling=None))
     assert res.sine_damping_ratio[0, 0] > air_alone.damping_ratio + 0.02
+
+
+# -- force laws (issue 20 item 1) through the same engines ------------------------------------------------
+_BERG = '[spring.friction]\nlaw = "berg"\nmax_force = "20 N"\nhalf_displacement = "1 mm"\n\n'
+
+
+def _with_friction(tmp_path, pipe: str):
+    """The paper's rig with one pipe and Berg's friction (20 N, x_2 = 1 mm: issue 20's 1.7 % of the
+    load) beside the spring."""
+    s = _paper_rig_with(tmp_path, "plain", pipe)
+    path = tmp_path / "plain.toml"
+    path.write_text(path.read_text().replace("[reservoir]", _BERG + "[reservoir]"))
+    return load_config(path)
+
+
+def test_the_pipe_signals_of_a_spring_with_friction(tmp_path):
+    """The sine sweep's equivalent conductance reads the pipe's signals off the stiffness rig's
+    linearization, which takes a friction law at its tangent (its states replaced): the signal rows
+    are of that same model (they were of the full one, and did not broadcast)."""
+    from airspring.analysis.amplitude import spring_unit
+    from airspring.model.linearize import linearize, signal_rows
+
+    s = _with_friction(tmp_path, 'law = "pipe"\ndiameter = "8 mm"\nlength = "0.5 m"')
+    vs = spring_unit(s).without_mass()
+    system = linearize(vs, "stiffness")
+    C, D = signal_rows(vs, system, ("mass_flow", "ps", "pr"))
+    assert C.shape == (3, system.A.shape[0]) and np.all(np.isfinite(C)) and np.all(np.isfinite(D))
+
+
+@pytest.mark.acceptance
+def test_friction_share_falls_with_amplitude(tmp_path):
+    """Berg's friction beside a laminar pipe (amplitude-independent alone): the friction adds
+    damping and stiffness whose share falls as the step grows (a Coulomb-like force over a larger
+    swing), so f_n and zeta fall with the step size, and the friction's added damping is larger at
+    2.5 mm than at 20 mm. The analysis runs it unchanged (the step through the model core)."""
+    pipe = 'law = "laminar"\nrestriction = "1.30221763e-08 m^3/(Pa*s)"'
+    with_f = _quiet(amplitude_dependence, _with_friction(tmp_path, pipe), sizes=[2.5e-3, 20e-3], sweeps=("step",))
+    without = _quiet(amplitude_dependence, _paper_rig_with(tmp_path, "bare", pipe), sizes=[2.5e-3, 20e-3],
+                     sweeps=("step",))
+    assert np.all(np.diff(with_f.step_f_n[0]) < 0) and np.all(np.diff(with_f.step_damping_ratio[0]) < 0)
+    added = with_f.step_damping_ratio[0] - without.step_damping_ratio[0]
+    assert np.all(added > 0) and added[0] > added[1]

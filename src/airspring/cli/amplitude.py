@@ -53,7 +53,7 @@ def _values(given, points, default, option: str) -> np.ndarray:
 
 def cmd_amplitude(args) -> int:
     """``airspring amplitude CONFIG [--steps ...] [--amplitudes ...] [--frequency F] [--sweep both|step|sine]
-    [--json] [--csv FILE] [--plot FILE]``."""
+    [--method auto|harmonic|march] [--duration T] [--json] [--csv FILE] [--plot FILE]``."""
     from ..analysis.amplitude import DEFAULT_AMPLITUDES, DEFAULT_STEPS, amplitude_dependence
     from .validity import HeldValidity, with_warnings
 
@@ -70,12 +70,20 @@ def cmd_amplitude(args) -> int:
         raise InputError("--steps: only with --sweep step or both (the step sweep)")
     if args.frequency is not None and args.sweep == "step":
         raise InputError("--frequency: only with --sweep sine or both (the describing function's frequency)")
+    if args.method != "auto" and args.sweep == "step":
+        raise InputError(f"--method {args.method}: only with --sweep sine or both (the sine sweep's steady states)")
     if args.duration is not None and args.sweep == "sine":
         raise InputError("--duration: only with --sweep step or both (each step run's length)")
     s = suspension_from(args)
     with HeldValidity() as held, warnings.catch_warnings():
         warnings.simplefilter("ignore", FailureWarning)  # the failed points are named below
-        res = amplitude_dependence(s, sizes, amps, frequency=args.frequency, duration=args.duration, sweeps=sweeps)
+        options = None
+        if args.method != "auto":
+            from ..solvers.steady import SteadyStateOptions
+
+            options = SteadyStateOptions(method=args.method)
+        res = amplitude_dependence(s, sizes, amps, frequency=args.frequency, duration=args.duration, sweeps=sweeps,
+                                   options=options)
         # the validity notes printed with the table or JSON are not repeated on stderr
         held.shown = emit(args, res, lambda: with_warnings(res.table(), res.validity))
     return report_failures(res, "points")
@@ -105,6 +113,10 @@ def add_cli(subparsers) -> None:
     p.add_argument("--frequency", type=FREQ, default=None,
                    help="the sine sweep's frequency (bare number: Hz; default: at each amplitude's own resonance, "
                         "f = f_n)")
+    p.add_argument("--method", choices=("auto", "harmonic", "march"), default="auto",
+                   help="the sine sweep's periodic steady states: harmonic balance, time marching where it does not "
+                        "converge (auto), or only one of them (default auto; march is the faster for friction laws, "
+                        "which harmonic balance resolves slowly)")
     p.add_argument("--duration", type=DURATION, default=None,
                    help="simulated time of each step run with units (default four periods of the linear body mode)")
     p.add_argument("--json", action="store_true",

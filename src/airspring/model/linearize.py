@@ -416,7 +416,8 @@ def signal_rows(suspension: Suspension, system: LinearSystem, names) -> tuple[np
     :meth:`airspring.model.core.Model.evaluate` in the scaled coordinates (step 1e-6 of a state's
     typical magnitude: error ~1e-10 relative).
     """
-    core = Model([rig_class(system.rig).on_rig(suspension)], system.rig)
+    # the system's own model: a friction law at its tangent, as linearize builds it
+    core = Model([linear_elements(rig_class(system.rig).on_rig(suspension))[0]], system.rig)
     u0 = core.equilibrium()[0]
     S = system.scales * system.basis.T  # (n_w, n): row k is the state direction of w_k
     h = 1e-6
