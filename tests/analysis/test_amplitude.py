@@ -18,7 +18,7 @@ import pytest
 from airspring import analysis
 from airspring.analysis.amplitude import amplitude_dependence
 from airspring.errors import InputError
-from airspring.io.config import load_config, preset_text
+from airspring.config import load_config, preset_text
 from airspring.io.results import check_result_dict
 from airspring.model.linear import LinearModel
 
