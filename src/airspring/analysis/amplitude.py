@@ -454,7 +454,7 @@ def amplitude_dependence(suspension: Suspension, sizes=DEFAULT_STEPS, amplitudes
     if ns:
         from .common import response_frequency
 
-        fr = [f for f in (response_frequency(v) for v in variants) if f]
+        fr = [f for f, _ in (response_frequency(v) for v in variants) if f]
         if duration is None:
             duration = STEP_PERIODS / min(fr) if fr else 6.0
         # SAMPLES_PER_PERIOD of the fastest body mode, within [1001, 20001]
