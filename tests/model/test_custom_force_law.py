@@ -95,7 +95,7 @@ def test_the_config_names_the_plug_in_and_the_core_holds_its_state():
     core = air.Model(s)
     assert core.state_names[-1] == "friction.F"
     # the writer is the reader's inverse for the plug-in's table too
-    from airspring.io.toml_writer import suspension_to_toml
+    from airspring.config.toml_writer import suspension_to_toml
 
     assert parse_config(tomllib.loads(suspension_to_toml(s))) == s
 
