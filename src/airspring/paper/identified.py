@@ -23,7 +23,7 @@ from ..model.suspension import Suspension
 from ..solvers.simulate import SolverOptions
 from ..units import to_si
 
-__all__ = ["TABLE1", "Table1Row", "PIPE_LABELS", "identify_rig", "preset_suspension", "preset_toml", "RIG"]
+__all__ = ["TABLE1", "Table1Row", "PIPE_LABELS", "identify_rig", "RIG_UNKNOWNS", "preset_suspension", "preset_toml", "RIG"]
 
 
 @dataclass(frozen=True)
@@ -82,16 +82,32 @@ def _unidentified_suspension() -> Suspension:
                       reservoir=Reservoir(RIG["reservoir_volume"]), pipes=pipes)
 
 
-def identify_rig() -> IdentificationResult:
-    """Identify V_s(z0), lambda and the extreme pipes' C_r from Table 1's linear-model values."""
+#: The unknowns of :func:`identify_rig` and their starting values (all combinations are tried).
+RIG_UNKNOWNS = {"spring.volume": (0.5e-3, 2e-3), "spring.area_slope": (-0.2, 0.05),
+                "pipes.cr1e-5.restriction": (1e-8, 1e-6), "pipes.cr1e-8.restriction": (1e-10, 1e-8)}
+
+
+def identify_rig(thermal: str = "isothermal", guesses: dict | None = None) -> IdentificationResult:
+    """Identify V_s(z0), lambda and the extreme pipes' C_r from Table 1's linear-model values.
+
+    Parameters
+    ----------
+    thermal : str
+        The chambers' law (``[gas] thermal``) the identification assumes: the paper's
+        ``"isothermal"`` (the presets), or another chamber law, for a spring re-identified under
+        it against the same four equations (:mod:`airspring.paper.beyond`).
+    guesses : dict or None
+        Starting values by unknown (:data:`RIG_UNKNOWNS`' names); None: :data:`RIG_UNKNOWNS`.
+    """
+    import dataclasses
+
     targets = [ModalTarget(r.label, r.model_fn, r.model_xi) for r in TABLE1]
-    unknowns = [
-        Unknown("spring.volume", (0.5e-3, 2e-3)),
-        Unknown("spring.area_slope", (-0.2, 0.05), positive=False),
-        Unknown("pipes.cr1e-5.restriction", (1e-8, 1e-6)),
-        Unknown("pipes.cr1e-8.restriction", (1e-10, 1e-8)),
-    ]
-    return identify(_unidentified_suspension(), targets, unknowns)
+    starts = {**RIG_UNKNOWNS, **(guesses or {})}
+    unknowns = [Unknown(name, tuple(g), positive=name != "spring.area_slope") for name, g in starts.items()]
+    susp = _unidentified_suspension()
+    if thermal != susp.gas.thermal:
+        susp = dataclasses.replace(susp, gas=dataclasses.replace(susp.gas, thermal=thermal))
+    return identify(susp, targets, unknowns)
 
 
 def pipe_restrictions(result: IdentificationResult) -> dict[str, float]:
