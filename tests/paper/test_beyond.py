@@ -178,3 +178,16 @@ def test_findings_name_the_closed_spring_limit_and_the_construction():
     assert "closed-spring limit" not in "\n".join(_findings(_rows(2.9, 3.0914)))
     # the paper's observation: damping barely depends on the pipe
     assert "0.085-0.11 in Table 1" in text
+
+
+@pytest.mark.acceptance
+def test_the_friction_fit_from_a_far_start_reaches_the_same_keys():
+    # the start (FRICTION_START) only saves runs: from 50 N, 1 mm the fit on the wide pipe's
+    # experiment reaches the same friction
+    heat = respring("heat_transfer")
+    mass = _variant("nieto2008", "pipe_heat", {n: heat.values[n] for n in ("spring.volume", "spring.area_slope")})
+    near = fit_friction(mass.with_pipe(FIT_PIPE), 2.32, 0.110)
+    far = fit_friction(mass.with_pipe(FIT_PIPE), 2.32, 0.110, start={"max_force": 50.0, "half_displacement": 1e-3})
+    assert near["success"] and far["success"]
+    for k in ("max_force", "half_displacement"):
+        assert far["values"][k] == pytest.approx(near["values"][k], rel=1e-3)

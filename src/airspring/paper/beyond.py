@@ -538,8 +538,8 @@ def _prediction_md(rows, prediction, timing) -> list[str]:
           f"with it {pp['f_n_error_pct']:+.1f} %). The paper's measured spring (its Fig. 1, lost) would fix the open "
           "and closed limits independently; with the spring from the linear model and a rate-independent "
           "friction, the two f_n are not both matched.",
-          "- The step size. Friction's damping falls with the amplitude; the paper's 2.5 mm records (its Fig. 10) "
-          "carry no values in Table 1, so the friction's amplitude dependence is not tested here.",
+          "- The step size. Friction's share of the damping grows as the amplitude falls; the paper's 2.5 mm records "
+          "(its Fig. 10) carry no values in Table 1, so the friction's amplitude dependence is not tested here.",
           "- Which part of the friction is the bellows and which the rig's linear bearing (section 4) cannot be "
           "told from Table 1."]
     return L
