@@ -316,7 +316,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("outdir", nargs="?", default="out/nieto2008", metavar="OUTDIR",
                    help="folder for the figures, tables and report (default out/nieto2008)")
     p.add_argument("--no-beyond", action="store_true",
-                   help="leave out the section 'Beyond the paper' (physical pipes, real pipe flow, heat transfer)")
+                   help="leave out the section 'Beyond the paper' (physical pipes, real pipe flow, heat "
+                        "transfer, friction)")
     p.set_defaults(func=cmd_reproduce)
 
     from .design import add_cli as add_design_cli

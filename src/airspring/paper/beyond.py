@@ -483,7 +483,8 @@ def _findings(rows) -> list[str]:
     cr_ratio = max(cr) / min(cr)
     out.append(f"- The paper's observation (section 4, beside Table 1): the measured damping barely depends on "
                f"the pipe, xi {min(e):g}-{max(e):g} in Table 1 (0.085-0.119 over all four pipes), a ratio of "
-               f"{max(e) / min(e):.2f} between pipes whose Poiseuille C_r differ {cr_ratio:.3g} times. Without friction "
+               f"{max(e) / min(e):.2f} between pipes whose Poiseuille C_r differ {cr_ratio:.3g} times. "
+               "Without friction "
                "the physical-pipe models' damping moves far more, with the pipe and with the step:")
     for key, label in VARIANTS[1:]:
         xs = [sel[(key, p)][f"damping_ratio_{s}mm"] for p in PHYSICAL_PIPES for s in ("10", "2.5")]

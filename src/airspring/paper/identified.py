@@ -23,7 +23,8 @@ from ..model.suspension import Suspension
 from ..solvers.simulate import SolverOptions
 from ..units import to_si
 
-__all__ = ["TABLE1", "Table1Row", "PIPE_LABELS", "identify_rig", "RIG_UNKNOWNS", "preset_suspension", "preset_toml", "RIG"]
+__all__ = ["TABLE1", "Table1Row", "PIPE_LABELS", "identify_rig", "RIG_UNKNOWNS", "preset_suspension", "preset_toml",
+           "RIG"]
 
 
 @dataclass(frozen=True)

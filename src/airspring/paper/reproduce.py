@@ -12,8 +12,9 @@ Runs every analysis of Nieto et al. (2008) on the presets ``nieto2008`` (mass ri
 * ``fig11_normalized_step.png`` -- normalized step responses, linear and nonlinear;
 * ``fig13_transition.png`` -- the linear transmissibility family with the transition point;
 * ``table1.csv``, ``table1.md`` -- Table 1 with our linear and nonlinear values and deviations;
-* ``fig_beyond.png``, ``beyond_table.csv``, ``beyond_stiffness.csv`` -- "Beyond the paper": the
-  extreme pipes as physical pipes with the laws beyond the paper (:mod:`airspring.paper.beyond`);
+* ``fig_beyond.png``, ``beyond_table.csv``, ``beyond_stiffness.csv``, ``beyond_prediction.csv`` --
+  "Beyond the paper": the extreme pipes as physical pipes with the laws beyond the paper, and the
+  friction fitted on the wide pipe with the narrow pipe predicted (:mod:`airspring.paper.beyond`);
 * ``report.md`` -- all of it linked, with the identified parameters.
 """
 
