@@ -6,7 +6,7 @@ import math
 
 import pytest
 
-from airspring.io.config import load_config
+from airspring.config import load_config
 import dataclasses
 
 import numpy as np

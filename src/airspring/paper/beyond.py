@@ -41,7 +41,7 @@ import numpy as np
 
 from .. import analysis
 from ..errors import ValidityWarning
-from ..io.config import parse_config, preset_text
+from ..config.reader import parse_config, preset_text
 from ..io.results import write_table
 from ..io.tables import markdown_table
 from ..model.linear import LinearModel
@@ -79,10 +79,10 @@ SHORT_LABELS = {"identified": "identified C_r\n(nieto2008)", "laminar": "physica
 def respring(thermal: str):
     """The spring identified under chamber law ``thermal`` against the preset's target (Table 1's
     linear-model modes of the two extreme pipes, law ``nieto2008``): an
-    :class:`~airspring.identification.identify.IdentificationResult` whose ``values`` hold
+    :class:`~airspring.fit.identification.IdentificationResult` whose ``values`` hold
     ``spring.volume`` [m^3] and ``spring.area_slope`` [m^2/m] (and the two C_r). Started from
     the isothermal identification (the presets' values); ``"isothermal"`` gives the presets'."""
-    from ..io.config import load_config
+    from ..config.reader import load_config
 
     preset = load_config("nieto2008")
     guesses = {"spring.volume": (preset.spring.volume,), "spring.area_slope": (preset.spring.area_slope,),
@@ -173,14 +173,16 @@ def _step_mode(suspension) -> tuple[float, float]:
 
 
 def fit_friction(suspension, f_n: float, damping_ratio: float, *, start: dict | None = None, runner=None,
-                 tolerance: float = FRICTION_TOL, max_iterations: int = 12) -> dict:
+                 tolerance: float = FRICTION_TOL, max_iterations: int = 16) -> dict:
     """Fit Berg's ``max_force`` and ``half_displacement`` so that the single-pipe ``suspension``'s
     step gives ``f_n`` [Hz] and ``damping_ratio`` [-].
 
     Two equations, two unknowns, solved by Newton's method in log coordinates: a forward
     finite-difference Jacobian (relative step :data:`FRICTION_FD_STEP`) at the start, Broyden's
-    update after each step (each run is a nonlinear march: the fewest runs), until the largest
-    relative residual is below ``tolerance``.
+    update after each step that at least halves the largest residual (each run is a nonlinear
+    march: the fewest runs), a fresh Jacobian after a slower step and a shorter step after a
+    rejected one (steps of at most a factor e^0.5 in each key), until the largest relative
+    residual is below ``tolerance``.
 
     Parameters
     ----------
@@ -210,23 +212,32 @@ def fit_friction(suspension, f_n: float, damping_ratio: float, *, start: dict | 
         got = np.array(runner(with_friction(suspension, dict(zip(names, np.exp(p))))), float)
         return got / goal - 1.0, got
 
+    def jacobian(p, r):
+        J = np.empty((2, 2))
+        for j in range(2):
+            dp = np.zeros(2)
+            dp[j] = FRICTION_FD_STEP
+            J[:, j] = (residual(p + dp)[0] - r) / FRICTION_FD_STEP
+        return J
+
     p = np.log([start[n] for n in names])
     r, got = residual(p)
-    J = None
+    J, scale = None, 0.5
     for _ in range(max_iterations):
         if np.max(np.abs(r)) < tolerance:
             break
         if J is None:
-            J = np.empty((2, 2))
-            for j in range(2):
-                dp = np.zeros(2)
-                dp[j] = FRICTION_FD_STEP
-                J[:, j] = (residual(p + dp)[0] - r) / FRICTION_FD_STEP
-        step = np.linalg.solve(J, -r)
-        step *= min(1.0, 1.0 / max(np.max(np.abs(step)), 1e-300))  # at most a factor e per step
-        r_new, got = residual(p + step)
-        J = J + np.outer(r_new - r - J @ step, step) / float(step @ step)  # Broyden's update
-        p, r = p + step, r_new
+            J = jacobian(p, r)
+        step = np.linalg.lstsq(J, -r, rcond=None)[0]
+        step *= min(1.0, scale / max(np.max(np.abs(step)), 1e-300))  # a log step of at most `scale`
+        r_new, got_new = residual(p + step)
+        if np.max(np.abs(r_new)) < np.max(np.abs(r)):
+            # accepted: Broyden's update of the Jacobian, or a fresh one where progress is slow
+            slow = np.max(np.abs(r_new)) > 0.5 * np.max(np.abs(r))
+            J = None if slow else J + np.outer(r_new - r - J @ step, step) / float(step @ step)
+            p, r, got, scale = p + step, r_new, got_new, 0.5
+        else:  # rejected: a fresh Jacobian where we are, and a shorter step
+            J, scale = jacobian(p, r), 0.5 * min(scale, float(np.max(np.abs(step))))
     values = dict(zip(names, map(float, np.exp(p))))
     return {"values": values, "f_n": float(got[0]), "damping_ratio": float(got[1]), "residuals": r,
             "runs": runs[0], "success": bool(np.max(np.abs(r)) < tolerance)}
@@ -389,7 +400,7 @@ def _fmt(x, spec=".4g") -> str:
 
 
 def _markdown(rows, stiff, notes, *, springs, ratio, prediction=None, timing=None) -> str:
-    from ..io.config import load_config
+    from ..config.reader import load_config
 
     preset = load_config("nieto2008")
     gas = preset.gas
@@ -455,7 +466,7 @@ def _pct(a, b) -> str:
 
 def _findings(rows) -> list[str]:
     """What the numbers show, computed from them (no number is written by hand)."""
-    from ..io.config import load_config
+    from ..config.reader import load_config
 
     out = ["What it shows (10 mm step, against Table 1's experiment):", ""]
     sel = {(r["variant"], r["pipe"]): r for r in rows}

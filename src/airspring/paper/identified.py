@@ -15,10 +15,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..io.toml_writer import suspension_to_toml
+from ..fit.identification import IdentificationResult, Unknown, identify
+from ..fit.records import ModalRecord
+from ..config.toml_writer import suspension_to_toml
 from ..model.components import AirSpring, Load, Pipe, Reservoir
 from ..model.rigs import rig_class
-from ..identification.identify import IdentificationResult, ModalTarget, Unknown, identify
 from ..model.suspension import Suspension
 from ..solvers.simulate import SolverOptions
 from ..units import to_si
@@ -102,9 +103,10 @@ def identify_rig(thermal: str = "isothermal", guesses: dict | None = None) -> Id
     """
     import dataclasses
 
-    targets = [ModalTarget(r.label, r.model_fn, r.model_xi) for r in TABLE1]
+    targets = [ModalRecord(r.model_fn, r.model_xi, pipe=r.label) for r in TABLE1]
     starts = {**RIG_UNKNOWNS, **(guesses or {})}
-    unknowns = [Unknown(name, tuple(g), positive=name != "spring.area_slope") for name, g in starts.items()]
+    unknowns = [Unknown(name, tuple(g), positive=False if name == "spring.area_slope" else None)
+                for name, g in starts.items()]
     susp = _unidentified_suspension()
     if thermal != susp.gas.thermal:
         susp = dataclasses.replace(susp, gas=dataclasses.replace(susp.gas, thermal=thermal))
@@ -169,7 +171,7 @@ _PRESET_FIRST = {"mass": ("preset nieto2008: mass rig (Fig. 7b), 120 kg at 1 bar
 
 def preset_toml(result: IdentificationResult, rig: str) -> str:
     """The TOML text of preset ``nieto2008`` (rig="mass") or ``nieto2008-rig`` (rig="stiffness"),
-    written by :func:`airspring.io.toml_writer.suspension_to_toml`."""
+    written by :func:`airspring.config.toml_writer.suspension_to_toml`."""
     first, title = _PRESET_FIRST[rig]
     notes = {"spring.area": "A_s(z0) from 120 kg at 1 bar", "spring.area_slope": "identified",
              "spring.volume": "identified", "spring.volume_slope": "= A_s(z0)",
@@ -189,7 +191,7 @@ def main() -> None:  # pragma: no cover - maintenance script
     print(res.report())
     if not res.success:
         raise SystemExit("identification failed; presets not written")
-    base = resources.files("airspring.io.presets")
+    base = resources.files("airspring.config.presets")
     from ..io.files import atomic_write
 
     for name, rig in (("nieto2008", "mass"), ("nieto2008-rig", "stiffness")):
