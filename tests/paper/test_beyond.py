@@ -191,3 +191,17 @@ def test_the_friction_fit_from_a_far_start_reaches_the_same_keys():
     assert near["success"] and far["success"]
     for k in ("max_force", "half_displacement"):
         assert far["values"][k] == pytest.approx(near["values"][k], rel=1e-3)
+
+
+def test_a_step_with_friction_keeps_its_log_decrement():
+    # the narrow pipe with the fitted friction oscillates at 3.17 Hz; the linear model (Berg's
+    # tangent F_max/x_2 = 100 kN/m at zero amplitude) puts the body far above and the air column at
+    # 3.13 Hz, which the mode check took for the measured oscillation (f_n NaN) before
+    from airspring import analysis
+    from airspring.solvers.simulate import SolverOptions
+
+    heat = respring("heat_transfer")
+    mass = _variant("nieto2008", "pipe_heat", {n: heat.values[n] for n in ("spring.volume", "spring.area_slope")})
+    s = with_friction(mass.with_pipe(PREDICTED_PIPE), {"max_force": 26.18, "half_displacement": 0.2623e-3})
+    r = analysis.step_response(s, 10e-3, 1.0, on_failure="raise", options=SolverOptions(rtol=1e-6, atol=1e-8))
+    assert r.f_n[0] == pytest.approx(3.1735, rel=1e-3) and r.damping_ratio[0] == pytest.approx(0.0833, rel=1e-2)

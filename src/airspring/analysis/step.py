@@ -389,7 +389,11 @@ def _base_response(suspension, exc, size, final_base, duration, model, n_points,
             fn[i], xi[i], _ = log_decrement(t, X[i], xf[i])
         except SimulationError as exc_:
             notes.append(f"pipe {v.name}: {exc_}")
-        other = measured_mode(lm if body is None else body, fn[i]) if np.isfinite(fn[i]) else None
+        # a friction law's linear model is its tangent at zero amplitude (Berg: F_max/x_2), not what a
+        # finite step sees: its modes cannot say whose oscillation the log decrement measured
+        tangent_only = any(not f.law_class().linear for f in v.forces)
+        other = (measured_mode(lm if body is None else body, fn[i]) if np.isfinite(fn[i]) and not tangent_only
+                 else None)
         if other is not None:  # the peaks are another mode's (an air column's ripple): no body f_n
             notes.append(f"pipe {v.name}: the oscillation the log decrement measured ({fn[i]:.4g} Hz) is the "
                          f"{other[0]}'s ({other[1]:.4g} Hz in the linear model), not the body's: no f_n or damping "
