@@ -147,7 +147,8 @@ FRICTION_DURATION = 1.6
 #: redone"), and a run costs a few seconds instead of minutes.
 FRICTION_OPTIONS = SolverOptions(rtol=1e-7, atol=1e-9)
 #: Where the fit starts [SI]: round values near an earlier solution (from 50 N, 1 mm the same fit
-#: reaches the same solution in 18 runs: benchmarks/results.md); the fit re-solves from here.
+#: reaches the same keys to 3e-4 in 15 runs instead of 5: benchmarks/results.md); the fit re-solves
+#: from here.
 FRICTION_START = {"max_force": 25.0, "half_displacement": 0.25e-3}
 #: The fit's tolerance: largest relative residual of f_n and xi against the fitted pipe's experiment.
 FRICTION_TOL = 1e-4
