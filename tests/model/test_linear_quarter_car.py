@@ -45,7 +45,9 @@ def test_closed_spring_is_the_textbook_two_mass_model(quarter, ct):
     q = QuarterCarLinear.from_suspension(s)
     k = LinearModel.closed_form(s.replace(wheel=None, damper=None, stops=None)).K_S
     M, mw, kt, c = s.mass, s.wheel.mass, s.wheel.tyre_stiffness, 300.0
-    assert q.A.shape == (4, 4) and q.state_names == ("x", "v", "wheel.x", "wheel.v")
+    # the core's states (issue 19: the core's linearization is the one quarter car), the closed
+    # spring's air mass m_s an invariant projected out of the 4 x 4 system
+    assert q.A.shape == (4, 4) and q.state_names == ("x", "v", "x_w", "v_w", "m_s")
     want = np.roots([M * mw, M * (c + ct) + mw * c, M * (k + kt) + mw * k + c * ct, c * kt + ct * k, k * kt])
     got = q.poles()
     assert got.size == 4
@@ -179,3 +181,76 @@ def test_cli_linear_without_wheel_unchanged(mass_rig):
     assert d["pipes"] == {v.name: LinearModel.from_suspension(v).to_dict()["pipes"][v.name] for v in mass_rig.variants()}
     assert d["validity"] == [] and not any(k in d["pipes"]["cr1e-8"] for k in ("f_body_hz", "f_wheel_hz"))
     assert "f_body" not in _cli("linear", "nieto2008")
+
+
+def _same_system(a, b, rtol=1e-12):
+    assert (a.rig, a.state_names, a.output_names) == (b.rig, b.state_names, b.output_names)
+    for k in ("A", "B", "B1", "C", "D", "D1", "basis", "scales"):
+        x, y = getattr(a, k), getattr(b, k)
+        if x is None or y is None:
+            assert x is None and y is None, k
+        else:
+            np.testing.assert_allclose(x, y, rtol=rtol, atol=rtol * max(float(np.max(np.abs(y), initial=0.0)), 1e-300),
+                                       err_msg=k)
+
+
+def test_there_is_one_quarter_car_state_space(quarter):
+    """Issue 19: the quarter car's state space is built once, by the core's linearization
+    (``linearize(s, "quarter")``); QuarterCarLinear is a view over that system (before: a second,
+    hand-written state space, ``quarter_car_system``)."""
+    from airspring.model import linear_quarter_car
+    from airspring.model.linearize import linearize
+
+    table = Damper(velocity=(-1.0, -0.2, 0.0, 0.3, 1.0), force=(-900.0, -300.0, 0.0, 450.0, 1000.0))
+    cases = [quarter.with_pipe("cr1e-7"), _closed(quarter, ct=0.0), quarter.with_pipe("cr1e-5").replace(damper=table),
+             quarter.with_pipe("cr1e-6").replace(gas=dataclasses.replace(quarter.gas, thermal="heat_transfer"))]
+    for s in cases:
+        _same_system(QuarterCarLinear.from_suspension(s).system, linearize(s, "quarter"))
+    assert not hasattr(linear_quarter_car, "quarter_car_system")
+    # no module but the linear layer's builds a LinearSystem, and only linearize builds a quarter car's
+    src = Path(air.__file__).parent
+    builders = sorted(str(p.relative_to(src)) for p in src.rglob("*.py") if "LinearSystem(" in p.read_text())
+    assert builders == ["model/linear.py", "model/linearize.py"], builders
+    assert "QUARTER_CAR_OUTPUTS" not in (src / "model" / "linear.py").read_text()
+
+
+def test_the_quarter_cars_of_many_designs_are_linearized_together(quarter):
+    """``linearize_many`` (one core per structure, one evaluation) gives each design's system as
+    ``linearize`` alone does; QuarterCarLinear.from_suspensions uses it."""
+    from airspring.model.linearize import linearize, linearize_many
+
+    designs = [quarter.with_pipe("cr1e-8").at_mass(m) for m in (90.0, 150.0)] + [_closed(quarter)] \
+        + [quarter.with_pipe("cr1e-5").replace(damper=Damper(coefficient=c)) for c in (100.0, 900.0)]
+    for a, s in zip(linearize_many(designs, "quarter"), designs):
+        _same_system(a, linearize(s, "quarter"))
+    for q, s in zip(QuarterCarLinear.from_suspensions(designs), designs):
+        assert q.name == s.name and q.mass == s.mass
+        _same_system(q.system, linearize(s, "quarter"))
+    for a, s in zip(linearize_many(designs[:2], "mass"), designs[:2]):
+        _same_system(a, linearize(s.replace(wheel=None), "mass"))
+
+
+def test_the_core_quarter_car_names_its_wheel_hop(quarter):
+    """Regression: the modes' state groups match whole names (``x`` is the body's, not a prefix of
+    the wheel's ``x_w``): the core's quarter car has a wheel-hop mode (before: None, the group was
+    the hand-written system's ``wheel.*``) and its body mode is the body's, not the wheel's."""
+    from airspring.model.linearize import in_group, linearize
+
+    assert in_group("x", ("x", "v")) and not in_group("x_w", ("x", "v")) and in_group("pipe.mdot", ("pipe.",))
+    sys_ = linearize(quarter.with_pipe("cr1e-6"), "quarter")
+    body, wheel = sys_.mode("body"), sys_.mode("wheel hop", (sys_.mode("body"),))
+    assert body is not None and wheel is not None
+    assert 1.5 < abs(body) / (2 * math.pi) < 3.5 and 12.0 < abs(wheel) / (2 * math.pi) < 20.0
+    q = QuarterCarLinear.from_suspension(quarter.with_pipe("cr1e-6"))
+    assert q.pole_modes().count("wheel hop") == 2 and q.pole_modes().count("body") == 2
+
+
+def test_the_quarter_cars_spring_modes_are_named_by_their_states(quarter):
+    """The core's states name the spring's modes in the whole quarter car: a pipe's air column and
+    the chambers' heat transfer (before, in the hand-written system, anonymous ``spring.k`` states:
+    every such pole was "pipe flow"); the body and wheel-hop modes are unchanged."""
+    bus = air.load_config(Path(__file__).resolve().parents[2] / "examples" / "bus.toml")
+    pipe = QuarterCarLinear.from_suspension(quarter.replace(pipes=bus.pipes).variants()[0])
+    assert pipe.pole_modes().count("air column (Helmholtz)") == 2
+    ht = quarter.with_pipe("cr1e-6").replace(gas=dataclasses.replace(quarter.gas, thermal="heat_transfer"))
+    assert QuarterCarLinear.from_suspension(ht).pole_modes().count("thermal") == 2

@@ -296,7 +296,7 @@ def _evaluate(spec: DesignSpec, designs) -> dict:
     sp = spec.base.spring
     up = None if sp.max_height is None else sp.max_height - sp.height
     down = None if sp.min_height is None else sp.height - sp.min_height
-    models, where = [], []
+    candidates, of = [], []
     for k, (vs, vr, p, c) in enumerate(designs):
         if vmin is not None and vs <= vmin:
             continue
@@ -304,13 +304,22 @@ def _evaluate(spec: DesignSpec, designs) -> dict:
             s = spec.suspension(vs, vr, mass, pipes=(spec.pipes[p],))
             if c is not None:
                 s = s.replace(damper=Damper(coefficient=float(c)))
+            candidates.append(s)
+            of.append(k)
+    try:  # linearized together (one model core per structure)
+        cars = QuarterCarLinear.from_suspensions(candidates)
+    except InputError:  # one cannot be: each alone, without those
+        cars = []
+        for s in candidates:
             try:
-                q = QuarterCarLinear.from_suspension(s)
+                cars.append(QuarterCarLinear.from_suspension(s))
             except InputError:
-                continue
-            if np.all(np.linalg.eigvals(q.A).real < 0):
-                models.append(q)
-                where.append(k)
+                cars.append(None)
+    models, where = [], []
+    for q, k in zip(cars, of):
+        if q is not None and np.all(np.linalg.eigvals(q.A).real < 0):
+            models.append(q)
+            where.append(k)
     n = len(designs)
     worst = {key: np.full(n, -np.inf) for key in UNITS}
     count = np.zeros(n, int)

@@ -1,35 +1,36 @@
-"""The linear quarter car: the air spring's own linear model as the spring of a two-mass system.
+"""The linear quarter car: a view over the core's linearization of the rig ``"quarter"``.
 
-The body (sprung mass M = ``load.mass``) rests on the air spring and, beside it, a damper; the
+The body (sprung mass M = ``load.mass``) rests on the air spring and, beside it, the damper; the
 spring stands on the wheel (unsprung mass m_w), which stands on the tyre (stiffness k_t, damping
 c_t) driven by the road y. Everything is a small perturbation of the static state; positions are
 upward, the spring's travel is ``z - z0 = x - x_w``.
 
-* **The spring** is the air spring's dynamic stiffness k(s) = -F/Z from its linearization on the
-  stiffness rig (:meth:`airspring.model.linear.LinearModel.from_suspension`, then
-  ``state_space("stiffness")``: the closed forms of eqs. 21-40 for the paper's laws, the core's
-  linearization for any other law), as a state-space block ``dq/dt = A_s q + B_s z``,
-  ``-dF = C_s q + D_s z`` from travel to force: its states q (e.g. the reservoir's pressure) are
-  states of the quarter car.
-* **The damper** is linear: its coefficient, or for a force-velocity table the slope of the table's
-  PCHIP interpolant at zero velocity (the characteristic the engines use, linearized at rest).
-* **The tyre** stays on the road (a linear model cannot lift it): ``F_t - F_t0 = k_t (y - x_w) +
-  c_t (dy/dt - dx_w/dt)``.
+The state space is built in one place, :func:`airspring.model.linearize.linearize` with
+``rig="quarter"``: the model core (:class:`airspring.model.core.Model`, the equations of
+:class:`airspring.model.rigs.QuarterCarRig`) and its analytic Jacobian at the static equilibrium,
+the air masses' invariant projected out. So the spring is any law the core knows (the paper's, a
+pipe's air column, heat transfer: their states are states of the quarter car); the damper is the
+core's damper force linearized at rest (its ``coefficient``, or for a force-velocity table the
+slope at zero velocity of its PCHIP interpolant, :func:`damper_coefficient`); the tyre stays on the
+road (a linear model cannot lift it): ``F_t - F_t0 = k_t (y - x_w) + c_t (dy/dt - dx_w/dt)``.
 
-The equations (``F = -(C_s q + D_s z) - c dz/dt``, the force of spring and damper on the body)::
+The equations (F the force of spring and damper on the body)::
 
     M dv/dt     =  F
     m_w dv_w/dt = -F + k_t (y - x_w) + c_t (dy/dt - v_w)
 
-States ``[x, v, x_w, v_w, q...]``; the road enters as y and its rate dy/dt (the tyre's damping):
-``dw/dt = A w + B0 y + B1 dy/dt``, outputs ``C w + D0 y + D1 dy/dt`` (body displacement x [m], body
-acceleration a [m/s^2], travel z - z0 [m], dynamic tyre load F_t - F_t0 [N]); a transfer function
-is ``H(s) = C (sI - A)^-1 (B0 + s B1) + D0 + s D1``. With c_t > 0 the tyre load grows like
-``c_t s`` at high frequency (improper), the other outputs are proper in y.
+The road enters as y and its rate dy/dt (the tyre's damping): ``dw/dt = A w + B0 y + B1 dy/dt``,
+outputs ``C w + D0 y + D1 dy/dt`` (body displacement x [m], body acceleration a [m/s^2], travel
+z - z0 [m], dynamic tyre load F_t - F_t0 [N]: :data:`QUARTER_CAR_OUTPUTS`), in the
+:class:`~airspring.model.linearize.LinearSystem`'s reduced, scaled coordinates w
+(``u - u0 = diag(scales) basis w``); a transfer function is
+``H(s) = C (sI - A)^-1 (B0 + s B1) + D0 + s D1``. With c_t > 0 the tyre load grows like ``c_t s``
+at high frequency (improper), the other outputs are proper in y.
 
 The **modes** are the complex pole pairs picked by participation factors: the body mode is the
 pair in which the body's states (x, v) take the largest part, the wheel hop the other pair in which
-the wheel's (x_w, v_w) do.
+the wheel's (x_w, v_w) do. The paper's quantities of the air spring alone (K_S, theta, its f_n on
+the mass rig, f_tr) come from its own :class:`~airspring.model.linear.LinearModel` (:attr:`spring`).
 """
 
 from __future__ import annotations
@@ -39,10 +40,10 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import InputError
-from .linearize import QUARTER_CAR_OUTPUTS, LinearSystem, mode_damping_ratio, mode_frequency
+from .linearize import QUARTER_CAR_OUTPUTS, LinearSystem, linearize_many, mode_damping_ratio, mode_frequency
 from .suspension import Suspension
 
-__all__ = ["QuarterCarLinear", "quarter_car_system", "QUARTER_CAR_KEYS", "QUARTER_CAR_OUTPUTS", "damper_coefficient",
+__all__ = ["QuarterCarLinear", "QUARTER_CAR_KEYS", "QUARTER_CAR_OUTPUTS", "damper_coefficient",
            "linear_rows", "linear_result"]
 
 #: The keys the quarter car adds to the air spring's ``linear --json`` (``poles`` replaced).
@@ -66,62 +67,18 @@ def air_spring_only(suspension: Suspension) -> Suspension:
     return suspension.replace(wheel=None, damper=None, stops=None, levelling=None)
 
 
-def quarter_car_system(suspension: Suspension, spring=None) -> LinearSystem:
-    """The linear quarter car of ``suspension`` as a :class:`~airspring.model.linearize.LinearSystem`
-    (rig ``"quarter"``): the air spring's own stiffness-rig system (``spring``, default its
-    :class:`~airspring.model.linear.LinearModel`) between the body and the wheel (module
-    docstring). States ``x, v, wheel.x, wheel.v, spring.0...`` (SI, unscaled); input the road y
-    with its rate (``B1``, ``D1``); outputs :data:`QUARTER_CAR_OUTPUTS`."""
-    from .linear import LinearModel
-
-    spring = LinearModel.from_suspension(air_spring_only(suspension)) if spring is None else spring
-    As, Bs, Cs, Ds = (np.atleast_2d(np.asarray(m, float)) for m in spring.state_space("stiffness"))
-    nq = As.shape[0] if As.size else 0
-    As, Bs, Cs = As.reshape(nq, nq), Bs.reshape(nq, 1), Cs.reshape(1, nq)
-    M, w = float(suspension.mass), suspension.wheel
-    mw, kt, ct = float(w.mass), float(w.tyre_stiffness), float(w.tyre_damping)
-    c = damper_coefficient(suspension.damper)
-    n = 4 + nq
-    # F = -(Cs q + Ds (x - x_w)) - c (v - v_w): its row over the states
-    F = np.zeros(n)
-    F[0], F[1], F[2], F[3] = -Ds[0, 0], -c, Ds[0, 0], c
-    F[4:] = -Cs[0]
-    A = np.zeros((n, n))
-    A[0, 1] = A[2, 3] = 1.0
-    A[1] = F / M
-    A[3] = -F / mw
-    A[3, 2] -= kt / mw
-    A[3, 3] -= ct / mw
-    A[4:, 0] = Bs[:, 0]
-    A[4:, 2] = -Bs[:, 0]
-    A[4:, 4:] = As
-    B0 = np.zeros((n, 1))
-    B1 = np.zeros((n, 1))
-    B0[3, 0], B1[3, 0] = kt / mw, ct / mw
-    C = np.zeros((4, n))
-    C[0, 0] = 1.0
-    C[1] = A[1]
-    C[2, 0], C[2, 2] = 1.0, -1.0
-    C[3, 2], C[3, 3] = -kt, -ct
-    D0 = np.zeros((4, 1))
-    D1 = np.zeros((4, 1))
-    D0[3, 0], D1[3, 0] = kt, ct
-    names = ("x", "v", "wheel.x", "wheel.v") + tuple(f"spring.{k}" for k in range(nq))
-    return LinearSystem(name=suspension.name, rig="quarter", A=A, B=B0, C=C, D=D0, state_names=names,
-                        basis=np.eye(n), scales=np.ones(n), input="y [m]", output="x [m]", B1=B1, D1=D1,
-                        outputs=tuple(QUARTER_CAR_OUTPUTS))
-
-
 @dataclass(frozen=True)
 class QuarterCarLinear:
-    """The linear quarter car of one single-pipe (or closed) suspension with a ``[wheel]``: the
-    paper's spring in a two-mass system, as a view over its
-    :class:`~airspring.model.linearize.LinearSystem` (:func:`quarter_car_system`).
+    """The linear quarter car of one single-pipe (or closed) suspension with a ``[wheel]``: a view
+    over its :class:`~airspring.model.linearize.LinearSystem`, the one the core's linearization
+    gives (``linearize(suspension, "quarter")``, :attr:`system`), as
+    :class:`~airspring.model.linear.LinearModel` is over the mass and stiffness rigs' systems.
 
-    Build it with :meth:`from_suspension`. Matrices in SI units; states ``[x [m], v [m/s], x_w [m],
-    v_w [m/s]]`` (named ``x, v, wheel.x, wheel.v``) and then the spring's (``spring.0``...,
-    :attr:`state_names`); inputs road y [m] and its rate dy/dt
-    [m/s]; outputs :data:`QUARTER_CAR_OUTPUTS`.
+    Build it with :meth:`from_suspension`. The matrices are the system's, in its reduced, scaled
+    coordinates w (``u - u0 = diag(system.scales) system.basis w``; :attr:`state_names` are the
+    core's states before reduction: ``x, v, x_w, v_w``, then the chambers' air masses and the
+    laws' states); inputs road y [m] and its rate dy/dt [m/s]; outputs
+    :data:`QUARTER_CAR_OUTPUTS`.
 
     Attributes
     ----------
@@ -130,11 +87,13 @@ class QuarterCarLinear:
     mass, wheel_mass : float
         M and m_w [kg].
     tyre_stiffness, tyre_damping, damping : float
-        k_t [N/m], c_t [N s/m] and the damper's linear coefficient c [N s/m].
+        k_t [N/m], c_t [N s/m] and the damper's linear coefficient c [N s/m]
+        (:func:`damper_coefficient`: the slope at rest of the damper force the core linearizes).
     system : LinearSystem
-        The quarter car's state space (``A``, ``B0 = B``, ``B1``, ``C``, ``D0 = D``, ``D1``).
+        The quarter car's state space (``A``, ``B0 = B``, ``B1``, ``C``, ``D0 = D``, ``D1``) from
+        :func:`~airspring.model.linearize.linearize`.
     spring : LinearModel
-        The air spring's own linear model (its stiffness rig is the spring element).
+        The air spring's own linear model (the spring alone: its paper quantities).
     """
 
     name: str
@@ -153,26 +112,39 @@ class QuarterCarLinear:
         Raises
         ------
         InputError
-            Without ``[wheel]`` or with more than one pipe (use :meth:`Suspension.variants`).
+            Without ``[wheel]`` or ``load.mass``, or with more than one pipe (use
+            :meth:`Suspension.variants`).
         """
+        return cls.from_suspensions([suspension])[0]
+
+    @classmethod
+    def from_suspensions(cls, suspensions) -> list["QuarterCarLinear"]:
+        """:meth:`from_suspension` of each of ``suspensions``, their systems linearized together
+        (:func:`~airspring.model.linearize.linearize_many`: one core per structure)."""
         from .linear import LinearModel
 
-        if suspension.wheel is None:
-            raise InputError("the linear quarter car needs [wheel] (mass, tyre_stiffness): the suspension has none")
-        if len(suspension.pipes) > 1:
-            raise InputError(f"the linear quarter car takes one pipe, got {len(suspension.pipes)} "
-                             f"({', '.join(p.name for p in suspension.pipes)}): use Suspension.variants()")
-        spring = LinearModel.from_suspension(air_spring_only(suspension))
-        w = suspension.wheel
-        return cls(name=suspension.name, mass=float(suspension.mass), wheel_mass=float(w.mass),
-                   tyre_stiffness=float(w.tyre_stiffness), tyre_damping=float(w.tyre_damping),
-                   damping=damper_coefficient(suspension.damper), system=quarter_car_system(suspension, spring),
-                   spring=spring)
+        suspensions = list(suspensions)
+        for s in suspensions:
+            if s.wheel is None:
+                raise InputError("the linear quarter car needs [wheel] (mass, tyre_stiffness): the suspension has none")
+            if len(s.pipes) > 1:
+                raise InputError(f"the linear quarter car takes one pipe, got {len(s.pipes)} "
+                                 f"({', '.join(p.name for p in s.pipes)}): use Suspension.variants()")
+        systems = linearize_many(suspensions, "quarter")  # the one construction of the quarter car's state space
+        out = []
+        for s, system in zip(suspensions, systems):
+            w = s.wheel
+            out.append(cls(name=s.name, mass=float(s.mass), wheel_mass=float(w.mass),
+                           tyre_stiffness=float(w.tyre_stiffness), tyre_damping=float(w.tyre_damping),
+                           damping=damper_coefficient(s.damper), system=system,
+                           spring=LinearModel.from_suspension(air_spring_only(s))))
+        return out
 
     # -- the state space, from the system --------------------------------------------------------
     A = property(lambda self: self.system.A, doc="State matrix (n, n).")
     B0 = property(lambda self: self.system.B, doc="Gain of the road y (n, 1).")
-    B1 = property(lambda self: self.system.B1, doc="Gain of the road's rate dy/dt (n, 1).")
+    B1 = property(lambda self: np.zeros_like(self.system.B) if self.system.B1 is None else self.system.B1,
+                  doc="Gain of the road's rate dy/dt (n, 1); zeros without tyre damping.")
     C = property(lambda self: self.system.C, doc="Output rows (4, n), :data:`QUARTER_CAR_OUTPUTS`.")
     D0 = property(lambda self: self.system.D, doc="Outputs' direct gain of y (4, 1).")
     D1 = property(lambda self: self.system.D1, doc="Outputs' direct gain of dy/dt (4, 1).")
@@ -325,7 +297,7 @@ def linear_rows(suspension: Suspension) -> list[dict]:
 
     if suspension.wheel is None:
         return [LinearModel.from_suspension(v).quantities() for v in suspension.variants()]
-    return [QuarterCarLinear.from_suspension(v).quantities() for v in suspension.variants()]
+    return [q.quantities() for q in QuarterCarLinear.from_suspensions(suspension.variants())]
 
 
 def linear_result(suspension, *, equivalent=None, amplitude=None):
@@ -340,6 +312,6 @@ def linear_result(suspension, *, equivalent=None, amplitude=None):
     if suspension.wheel is None:
         models = [LinearModel.from_suspension(v) for v in variants]
     else:
-        models = [QuarterCarLinear.from_suspension(v) for v in variants]
+        models = QuarterCarLinear.from_suspensions(variants)
     rows = [m.quantities() for m in models]
     return LinearResult([r["pipe"] for r in rows], models, rows, small_amplitude_notes(suspension), equivalent, amplitude)

@@ -32,17 +32,25 @@ from .core import Model
 from .rigs import rig_class
 from .suspension import Suspension
 
-__all__ = ["LinearSystem", "linearize", "damp", "order_poles", "QUARTER_CAR_OUTPUTS", "signal_rows", "MODE_STATES", "participation_weights", "mode_pole", "mode_frequency",
+__all__ = ["LinearSystem", "linearize", "linearize_many", "damp", "order_poles", "QUARTER_CAR_OUTPUTS", "signal_rows", "MODE_STATES", "in_group", "participation_weights", "mode_pole", "mode_frequency",
            "mode_damping_ratio", "mode_names", "label_poles", "body_pole"]
 
-#: The modes a linear suspension has, by what they are, and the states (name prefixes) whose
-#: participation picks each: the body (the sprung mass), the wheel hop (a quarter car's wheel),
-#: the air column (the pipe's air between the volumes, its Helmholtz resonance), the thermal
-#: relaxation of chambers with heat transfer (their states ``s.*``, ``r.*``) and a levelling
-#: valve's states. Poles no group takes most part in are the pipe's
+#: The modes a linear suspension has, by what they are, and the states whose participation picks
+#: each (a name ending in ``.``: every state it prefixes; else that state alone,
+#: :func:`in_group`): the body (the sprung mass), the wheel hop (a quarter car's wheel, the core's
+#: ``x_w``, ``v_w``), the air column (the pipe's air between the volumes, its Helmholtz
+#: resonance), the thermal relaxation of chambers with heat transfer (their states ``s.*``,
+#: ``r.*``) and a levelling valve's states. Poles no group takes most part in are the pipe's
 #: (the reservoir's pressure relaxation).
-MODE_STATES = {"body": ("x", "v"), "wheel hop": ("wheel.",), "air column (Helmholtz)": ("pipe.",),
+MODE_STATES = {"body": ("x", "v"), "wheel hop": ("x_w", "v_w"), "air column (Helmholtz)": ("pipe.",),
                "thermal": ("s.", "r."), "levelling valve": ("level.",)}
+
+
+def in_group(name: str, prefixes) -> bool:
+    """Whether the state ``name`` is one of ``prefixes`` (a :data:`MODE_STATES` group): equal to
+    one, or prefixed by one that ends in ``.`` (``"pipe."`` takes ``pipe.mdot``; ``"x"`` takes
+    ``x`` only, not the wheel's ``x_w``)."""
+    return any(name == px or (px.endswith(".") and name.startswith(px)) for px in prefixes)
 
 
 def participation_weights(A, state_names, prefixes, basis=None, scales=None) -> tuple[np.ndarray, np.ndarray]:
@@ -63,7 +71,7 @@ def participation_weights(A, state_names, prefixes, basis=None, scales=None) -> 
     Lf = basis @ L / scales[:, None]
     p = np.abs(Lf * Rf)
     p = p / np.maximum(p.sum(axis=0, keepdims=True), 1e-300)
-    sel = np.array([any(nm.startswith(px) for px in prefixes) for nm in state_names], bool)
+    sel = np.array([in_group(nm, prefixes) for nm in state_names], bool)
     return lam, p[sel].sum(axis=0) if sel.any() else np.zeros(lam.size)
 
 
@@ -184,9 +192,10 @@ class LinearSystem:
     """The one linear system of every rig: ``dw/dt = A w + B e + B1 de/dt``, outputs
     ``y = C w + D e + D1 de/dt``.
 
-    :func:`linearize` returns it for the mass rig, the stiffness rig and the quarter car; the
-    closed forms' state space (:meth:`airspring.model.linear.LinearModel.system`) and the linear
-    quarter car (:class:`airspring.model.linear_quarter_car.QuarterCarLinear`) are one too. In the
+    :func:`linearize` returns it for the mass rig, the stiffness rig and the quarter car (the one
+    construction of the quarter car's: :class:`airspring.model.linear_quarter_car.QuarterCarLinear`
+    is a view over it); the closed forms' state space
+    (:meth:`airspring.model.linear.LinearModel.system`) is one too. In the
     manner of python-control's ``LTI`` (control/lti.py): :meth:`poles`, :meth:`damp`,
     :meth:`frequency_response`, :meth:`to_lti`, and the modes by participation (:meth:`mode`).
 
@@ -300,7 +309,7 @@ class LinearSystem:
         if group == "body":
             return body_pole(self.A, self.state_names, self.basis, self.scales)
         prefixes = MODE_STATES[group]
-        if not any(nm.startswith(px) for nm in self.state_names for px in prefixes):
+        if not any(in_group(nm, prefixes) for nm in self.state_names):
             return None
         lam, w = participation_weights(self.A, self.state_names, prefixes, self.basis, self.scales)
         return mode_pole(lam, w, exclude)
@@ -359,14 +368,43 @@ def linearize(suspension: Suspension, rig: str = "mass") -> LinearSystem:
     LinearSystem
         The one linear system type, for every rig.
     """
-    suspension = rig_class(rig).on_rig(suspension)  # no mass on a rig that needs none
-    core = Model([suspension], rig)
-    u0 = core.equilibrium()
-    ev = core.evaluate(u0, np.zeros(1), jacobian=True)
-    s = core.scales()[0]
-    A = ev.jacobian[0] * s[None, :] / s[:, None]
-    Bv = (ev.input_jacobian[0] / s)[:, None]
-    B1 = None if ev.input_rate_jacobian is None else (ev.input_rate_jacobian[0] / s)[:, None]
+    return linearize_many([suspension], rig)[0]
+
+
+def linearize_many(suspensions, rig: str = "mass") -> list[LinearSystem]:
+    """:func:`linearize` of many single-pipe suspensions at once: one model core per group of
+    equal structure (:func:`airspring.model.core.group_by_structure`), its equilibrium and analytic
+    Jacobian evaluated for the whole group in one call, then each design's system as
+    :func:`linearize` builds it (the same numbers: the core's arithmetic is per design).
+
+    Returns
+    -------
+    list of LinearSystem
+        In the order of ``suspensions``.
+    """
+    from .core import group_by_structure
+
+    on = rig_class(rig).on_rig
+    suspensions = [on(s) for s in suspensions]  # no mass on a rig that needs none
+    out: list = [None] * len(suspensions)
+    for idx in group_by_structure(suspensions, rig):
+        core = Model([suspensions[i] for i in idx], rig)
+        u0 = core.equilibrium()
+        ev = core.evaluate(u0, np.zeros(core.B), jacobian=True)
+        scales = core.scales()
+        invariants = core.invariants()
+        for b, i in enumerate(idx):
+            out[i] = _system(suspensions[i], core, ev, b, scales[b], invariants)
+    return out
+
+
+def _system(suspension: Suspension, core: Model, ev, b: int, s: np.ndarray, invariants) -> LinearSystem:
+    """The :class:`LinearSystem` of design ``b`` of ``core`` from its evaluation ``ev`` at the
+    static equilibrium (with the Jacobians) and its state scales ``s``: the scaled state space,
+    the rig's outputs, the invariants projected out."""
+    A = ev.jacobian[b] * s[None, :] / s[:, None]
+    Bv = (ev.input_jacobian[b] / s)[:, None]
+    B1 = None if ev.input_rate_jacobian is None else (ev.input_rate_jacobian[b] / s)[:, None]
     names = ()
     if not core.rig.drives_height:  # the body x is the output (a driven height: the force)
         C = np.zeros((1, core.n))
@@ -377,12 +415,12 @@ def linearize(suspension: Suspension, rig: str = "mass") -> LinearSystem:
         if core.rig.extra_outputs:
             C, D, D1, names = _quarter_outputs(suspension, core.state_names, s, A, Bv, B1, C)
     else:
-        g = ev.force_gradient[0]
+        g = ev.force_gradient[b]
         C = -(g[:-1] * s)[None, :]
         D = np.array([[-g[-1]]])
-        D1 = -float(ev.force_rate_gradient[0])
+        D1 = -float(ev.force_rate_gradient[b])
         output = "-F [N]"
-    inv = [c * s for c in core.invariants()]
+    inv = [c * s for c in invariants]
     # a law's state whose rate is identically zero (a state the dynamics keep constant) is an
     # invariant too: a mode at s = 0 the input never excites
     frozen = np.flatnonzero(~np.any(A, axis=1) & (Bv[:, 0] == 0) & ((B1 is None) or (B1[:, 0] == 0)))
