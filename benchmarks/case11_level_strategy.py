@@ -50,7 +50,10 @@ def _run(name: str, rtol: float | None):
 
     warnings.simplefilter("ignore")
     if name == "level":
-        from airspring.analysis.load_step import level
+        try:
+            from airspring.analysis.load_step import level
+        except ImportError:  # the code before issue 19 (the baseline): analysis/levelling.py
+            from airspring.analysis.levelling import level
         from airspring.solvers.simulate import SolverOptions
 
         car = air.load_config(QUARTER).with_pipe("cr1e-6")
