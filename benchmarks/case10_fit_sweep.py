@@ -61,7 +61,7 @@ except ImportError:
 """
 
 FIT_JOB = _PRELUDE + """
-from airspring.config import load_config
+from airspring import load_config
 from airspring.fit.records import read_records
 from airspring.fit.solve import fit
 s = load_config("nieto2008")

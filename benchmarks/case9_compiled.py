@@ -237,7 +237,7 @@ _FIRST_RUN = """
 import time, warnings
 t0 = time.perf_counter()
 warnings.simplefilter("ignore")
-from airspring.config import load_config
+from airspring import load_config
 from airspring.signals.excitation import Step
 from airspring.solvers.simulate import SolverOptions, simulate
 s = load_config({bus!r})

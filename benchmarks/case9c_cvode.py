@@ -124,7 +124,7 @@ _BASE = r"""
 import json, sys, time, warnings
 warnings.simplefilter("ignore")
 import numpy as np
-from airspring.config import load_config
+from airspring import load_config
 what, path = sys.argv[1], sys.argv[2]
 s = load_config(path)
 if what == "road":
