@@ -13,7 +13,7 @@ stiffness rigs and the quarter car, a spring with linear ``A_s(z)``, ``V_s(z)`` 
 characterization table (its PCHIP cubics, :class:`airspring.model.components.SpringTable`), one
 connection to a reservoir (or a closed spring), the force elements (damper, stops, friction,
 rubber: each a force law's kernels, its states ``q_e`` after all other states) and the
-levelling valve (:mod:`airspring.model.levelling`: the sensor's lags, the fill and exhaust ISO 6358
+levelling valve (:mod:`airspring.model.levelling_valve`: the sensor's lags, the fill and exhaust ISO 6358
 valves with their C1 openings, the air counters); they are tested against the Python core to
 1e-12 (tests/solvers/test_compiled.py).
 
@@ -129,7 +129,7 @@ def _ppoly(z, P, o, which):
 
 @_jit
 def _smoothstep(x):
-    """:func:`airspring.model.levelling.opening`: ``(s, ds/dx)``, ``s = 3 x^2 - 2 x^3`` on [0, 1]."""
+    """:func:`airspring.model.levelling_valve.opening`: ``(s, ds/dx)``, ``s = 3 x^2 - 2 x^3`` on [0, 1]."""
     x = min(max(x, 0.0), 1.0)
     return x * x * (3.0 - 2.0 * x), 6.0 * x * (1.0 - x)
 
@@ -275,7 +275,7 @@ def evaluate(u, e, ed, P, rates, J, want):
                     gdT = gT[0, j] - gT[1, j]
                     gpow[0, j] += cp * (1.0 - w) * dT * gm[j] + cp * mdot * (1.0 - w) * gdT - cp * mdot * dT * gw[j]
                     gpow[1, j] += cp * w * dT * gm[j] + cp * mdot * w * gdT + cp * mdot * dT * gw[j]
-    if olv > 0:  # the levelling valve (model/levelling.py: LevellingValve.add)
+    if olv > 0:  # the levelling valve (model/levelling_valve.py: LevellingValve.add)
         ns, kr, zl, db, wd = int(P[olv]), P[olv + 1], P[olv + 2], P[olv + 3], P[olv + 4]
         psup, patm_l, c, s0 = P[olv + 5], P[olv + 6], int(P[olv + 7]), int(P[olv + 8])
         up = z - zl

@@ -26,8 +26,8 @@ from .. import checks
 from ..model.components import AirSpring, SpringTable
 from ..model.parameters import COMPONENTS, Derived
 from ..errors import ConfigError, InputError
-from .files import MAX_CONFIG_BYTES, input_stat, read_csv_columns, read_text
-from .keys import build as _build, required_of, schema_of, unknown_key
+from ..io.files import MAX_CONFIG_BYTES, input_stat, read_csv_columns, read_text
+from .keys import build as _build, law_parameters, required_of, schema_of, unknown_key
 from . import toml_writer
 from ..physics.chambers import chamber_law
 from ..physics.flow import default_flow_law, flow_law
@@ -36,7 +36,7 @@ from ..model.suspension import EQUILIBRIUM_TOLERANCE, Suspension
 from ..model.vehicle import FORCE_SLOTS
 from ..units import to_si
 
-__all__ = ["load_config", "parse_config", "list_presets", "preset_text", "spring_to_toml", "SCHEMA", "law_parameters"]
+__all__ = ["load_config", "parse_config", "list_presets", "preset_text", "spring_to_toml", "SCHEMA"]
 
 #: The component of each table; its dataclass declares the table's keys once
 #: (:func:`~airspring.physics.registry.key`), and what follows is derived from them.
@@ -52,7 +52,7 @@ REQUIRED: Mapping[str, tuple[str, str]] = Derived(lambda: {k: v for t in CONFIG_
 _TABLE_HINT = "or spring.characterization, a CSV of A_s(z) and V_s(z)"
 TOP_LEVEL = {"spring", "reservoir", "pipe", "pipes", "gas", "load", "title", "description", "wheel", "damper", "stops",
              "levelling"}
-PRESET_PACKAGE = "airspring.io.presets"
+PRESET_PACKAGE = "airspring.config.presets"
 
 
 def _unknown(key: str, valid) -> ConfigError:
@@ -119,26 +119,6 @@ def _law(data: dict, name: str, key: str, lookup):
         return lookup(given)
     except InputError as exc:
         raise ConfigError(f"{name}.{key} = {given!r}: {exc}") from None
-
-
-def law_parameters(sec: dict, section: str, law, keys=None) -> dict:
-    """The law's own keys of a table (``keys``, default its :attr:`parameters`), in SI (units as
-    the law declares them; a ``"bool"`` parameter is a TOML boolean, 1.0 or 0.0)."""
-    keys = law.parameters if keys is None else keys
-    out = {}
-    for k, p in keys.items():
-        if k not in sec:
-            continue
-        if p.unit == "bool":
-            if not isinstance(sec[k], bool):
-                raise ConfigError(f"{section}.{k} = {sec[k]!r}: must be true or false")
-            out[k] = float(sec[k])
-            continue
-        try:
-            out[k] = to_si(sec[k], p.unit, name=f"{section}.{k}")
-        except InputError as exc:
-            raise ConfigError(str(exc)) from None
-    return out
 
 
 def _default_chamber_law(data: dict):
@@ -301,7 +281,7 @@ def parse_config(data: dict, *, source: str = "config", base_dir: Path | None = 
                 raise ConfigError(f"pipes.{name} = {psec!r}: must be a table [pipes.{name}]")
             pipes.append(_pipe(data, f"pipes.{name}", name, source))
 
-    from .vehicle_config import parse_vehicle
+    from .vehicle import parse_vehicle
 
     vehicle = parse_vehicle(data, source=source, base_dir=base_dir)
     return _build(Suspension, spring=spring, gas=gas, load=load, reservoir=reservoir, pipes=tuple(pipes), **vehicle)
@@ -373,7 +353,7 @@ def spring_to_toml(height: float, area: float, area_slope: float, volume: float,
                    min_height: float | None = None, max_height: float | None = None,
                    comment: str | None = None) -> str:
     """A ``[spring]`` section from SI values: the old signature of
-    :func:`airspring.io.toml_writer.spring_to_toml`, kept for its callers (deprecated: build an
+    :func:`airspring.config.toml_writer.spring_to_toml`, kept for its callers (deprecated: build an
     :class:`AirSpring` and call that)."""
     spring = AirSpring(height=height, area=area, area_slope=area_slope, volume=volume, volume_slope=volume_slope,
                        min_height=min_height, max_height=max_height)
