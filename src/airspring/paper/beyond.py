@@ -96,6 +96,13 @@ def respring(thermal: str):
     return res
 
 
+def _preset_law(preset: str) -> str:
+    """The chamber law the preset ``preset`` was identified under (its ``gas.thermal``)."""
+    from ..config.reader import load_config
+
+    return load_config(preset).gas.thermal
+
+
 def _variant(preset: str, key: str, spring: dict | None = None):
     """The preset with its two extreme pipes as model variant ``key``; ``spring``: the
     re-identified ``spring.volume`` and ``spring.area_slope`` [SI] to put in (None: the preset's)."""
@@ -110,7 +117,7 @@ def _variant(preset: str, key: str, spring: dict | None = None):
         else:
             data["pipes"][label] = {"law": "pipe", "diameter": f"{d * 1e3:g} mm", "length": f"{l:g} m",
                                     "inertance": True, "minor_loss": MINOR_LOSS}
-    if CHAMBER_LAWS[key] != "isothermal":
+    if CHAMBER_LAWS[key] != _preset_law(preset):
         data["gas"]["thermal"] = CHAMBER_LAWS[key]
         data["gas"].pop("polytropic_index", None)
     s = parse_config(data, source=f"{preset} ({key})")
@@ -331,7 +338,7 @@ def beyond_the_paper(out: Path, *, points: int = 40, options=None, show_progress
     kwargs = {"options": options}
     springs = {law: respring(law) for law in dict.fromkeys(CHAMBER_LAWS.values())}
     # the isothermal variants keep the presets' spring (its identification, to 10 digits)
-    spring_of = {key: None if law == "isothermal" else
+    spring_of = {key: None if law == _preset_law("nieto2008") else
                  {n: springs[law].values[n] for n in ("spring.volume", "spring.area_slope")}
                  for key, law in CHAMBER_LAWS.items()}
     prediction, timing = None, {}
