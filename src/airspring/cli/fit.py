@@ -19,7 +19,8 @@ def _free(text: str) -> list[str]:
 
 def cmd_fit(args) -> int:
     """``airspring fit CONFIG RECORD... --free KEY[,KEY...] [--bounds KEY=LO:HI ...] [--model
-    linear|nonlinear] [--compare VARIANT.toml ...] [--out fitted.toml] [--report DIR] [--json]``."""
+    linear|nonlinear] [--compare VARIANT.toml ...] [--without spring.friction] [--out fitted.toml]
+    [--report DIR] [--json]``."""
     from ..fit.compare import compare_variants
     from ..fit.model import parse_bounds
     from ..fit.records import read_records
@@ -34,9 +35,12 @@ def cmd_fit(args) -> int:
     for w in res.model_warnings:  # the model cannot describe the records: say so whatever the output
         print(f"airspring: warning: {w}", file=sys.stderr)
     comparison = None
-    if args.compare:
-        comparison = compare_variants(res, [(str(v), load_config(v)) for v in args.compare], records, free,
-                                      args.bounds, args.model)
+    if args.compare or args.without:
+        from ..fit.compare import without_element
+
+        variants = [(f"without {k.strip()}", without_element(s, k)) for k in args.without]
+        variants += [(str(v), load_config(v)) for v in args.compare]
+        comparison = compare_variants(res, variants, records, free, args.bounds, args.model)
     save_text(args.out, res.to_toml)
     if args.report:
         from ..fit.report import write_report
@@ -77,6 +81,9 @@ def add_cli(subparsers) -> None:
                         "time marching of steps (default linear)")
     p.add_argument("--compare", nargs="+", action="extend", default=[], metavar="VARIANT.toml",
                    help="fit the same records with these configs too and compare them (AIC, BIC); default: none")
+    p.add_argument("--without", nargs="+", action="extend", default=[], metavar="TABLE",
+                   help="fit the same records with the config without this force element too (spring.friction, "
+                        "spring.rubber) and compare (AIC, BIC): is it needed?; default: none")
     p.add_argument("--out", metavar="fitted.toml", help="write the fitted config")
     p.add_argument("--report", metavar="DIR", help="write report.md and its plots into DIR")
     p.add_argument("--json", action="store_true", help="print parameters, correlation, cost, aic, bic, dof, warnings")

@@ -10,11 +10,12 @@ from ..lazy import lazy_exports
 
 #: Public name -> the module (relative to this package) that defines it.
 _LAZY = {
-    **dict.fromkeys(("FrequencyRecord", "ModalRecord", "StepRecord", "read_record", "read_records"), ".records"),
+    **dict.fromkeys(("FrequencyRecord", "ModalRecord", "StepRecord", "LoopRecord", "read_record", "read_records"),
+                    ".records"),
     **dict.fromkeys(("FitOptions", "FitResult", "fit"), ".solve"),
 }
 
-__all__ = ["FrequencyRecord", "ModalRecord", "StepRecord", "read_record", "read_records", "FitOptions",
+__all__ = ["FrequencyRecord", "ModalRecord", "StepRecord", "LoopRecord", "read_record", "read_records", "FitOptions",
            "FitResult", "fit"]
 
 __getattr__, __dir__ = lazy_exports(__name__, globals(), _LAZY, __all__)

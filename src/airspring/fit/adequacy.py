@@ -7,7 +7,7 @@ estimated from the residuals absorbs the misfit); these tests say so. Each is on
 ``3 P_LIMIT`` per channel).
 
 * **Residual structure.** Within each channel of at least :data:`MIN_POINTS` residuals, ordered
-  by frequency or time: the Wald-Wolfowitz runs test of their signs (too few runs: mean
+  by frequency, time or (a loop) phase: the Wald-Wolfowitz runs test of their signs (too few runs: mean
   ``1 + 2 n+ n- / n``, variance ``2 n+ n- (2 n+ n- - n) / (n^2 (n - 1))``; Wald & Wolfowitz 1940)
   the lag-1 autocorrelation ``r1 = sum u_i u_(i+1) / sum u_i^2`` (``r1 sqrt(n)`` is standard
   normal for white residuals; Box & Jenkins, *Time Series Analysis*, sec. 2.1.6), and a robust
@@ -91,10 +91,12 @@ def structure_tests(u) -> tuple[float, float, float, float]:
 
 
 def _order(record, channel, n):
-    from .records import FrequencyRecord, StepRecord
+    from .records import FrequencyRecord, LoopRecord, StepRecord
 
     if isinstance(record, FrequencyRecord):
         return np.argsort(np.asarray(record.frequency, float), kind="stable")
+    if isinstance(record, LoopRecord):
+        return np.argsort(np.asarray(record.phase, float), kind="stable")
     if isinstance(record, StepRecord):
         return np.argsort(np.asarray(record.time, float), kind="stable")
     return np.arange(n)

@@ -6,7 +6,14 @@ transfer...); the free parameters that a variant has are fitted, the others name
 AIC and BIC are those of :class:`~airspring.fit.solve.FitResult` (the Gaussian likelihood with
 every record channel's noise estimated, so the variants' likelihoods are comparable). The variant
 of least AIC is the one the data supports; it is said to be clearly so when the next is more than
-:data:`CLEAR_DELTA` above it (Burnham and Anderson's rule of thumb), else the data cannot tell.
+:data:`CLEAR_DELTA` above it (Burnham and Anderson's rule of thumb), else the data cannot tell;
+the verdict says where BIC (which penalizes a parameter by ``ln n`` instead of 2) disagrees.
+
+Whether a force element is needed (``--without spring.friction``): the same config without the
+element (:func:`without_element`) is a variant; its free parameters are the others (none: the
+config's values are evaluated as they are, :func:`evaluate_fixed`, with every channel's noise
+still estimated, so the likelihoods compare). The element is needed when the config with it is
+the variant the data supports.
 """
 
 from __future__ import annotations
@@ -15,7 +22,7 @@ from dataclasses import dataclass, field
 
 from ..errors import InputError
 
-__all__ = ["Comparison", "compare_variants", "compare_results", "CLEAR_DELTA"]
+__all__ = ["Comparison", "compare_variants", "compare_results", "without_element", "evaluate_fixed", "CLEAR_DELTA"]
 
 #: AIC difference above which a variant is clearly better [-].
 CLEAR_DELTA = 10.0
@@ -58,12 +65,64 @@ def compare_results(results: dict, notes=()) -> Comparison:
         gap = rows[1][6]
         verdict = (f"the data supports {rows[0][0]} (AIC {gap:.1f} below {rows[1][0]})" if gap > CLEAR_DELTA else
                    f"the data cannot tell {rows[0][0]} from {rows[1][0]} (AIC {gap:.1f} apart, <= {CLEAR_DELTA:g})")
+        best_bic = min(rows, key=lambda row: row[5])
+        if best_bic[0] != rows[0][0]:
+            verdict += f"; BIC prefers {best_bic[0]} ({rows[0][7]:.1f} below {rows[0][0]})"
+        else:
+            verdict += f"; BIC agrees ({min(r[7] for r in rows[1:]):.1f} below the next)"
     return Comparison(rows, verdict, list(notes))
+
+
+def without_element(suspension, key: str):
+    """``suspension`` without its force element ``key`` (``"spring.friction"``, ``"spring.rubber"``).
+
+    Raises
+    ------
+    InputError
+        If it has no such element (naming the ones it has).
+    """
+    key = key.strip()
+    if not any(f.key == key for f in suspension.forces):
+        raise InputError(f"--without {key!r}: the config has no [{key}]; its force elements: "
+                         f"{', '.join(f.key for f in suspension.forces) or 'none'}")
+    return suspension.replace(forces=tuple(f for f in suspension.forces if f.key != key))
+
+
+def evaluate_fixed(suspension, records, model: str = "linear", *, name: str = ""):
+    """A :class:`~airspring.fit.solve.FitResult` of ``records`` with no free parameter: the
+    residuals of ``suspension`` as it is, every record channel's noise estimated (maximum
+    likelihood, ``sigma_g^2 = RSS_g / n_g``) or given, its log-likelihood, AIC and BIC (k counting
+    the estimated noises); no intervals."""
+    import numpy as np
+
+    from .model import Problem
+    from .solve import FitResult, _quiet
+    from .uncertainty import Uncertainty, log_likelihood
+
+    prob = Problem(suspension, records, [], model)
+    with _quiet():
+        u = prob.residuals(np.zeros((1, 0)))[0]
+    given = prob.given_noise()
+    estimated = ~np.isfinite(given)
+    sigma = given.copy()
+    for g in np.flatnonzero(estimated):
+        r = u[prob.group_of == g]
+        sigma[g] = max(float(np.sqrt(np.mean(r**2))), 1e-300)
+    w = u / sigma[prob.group_of]
+    ll = log_likelihood(u, prob.group_of, sigma, estimated)
+    k = int(estimated.sum())
+    empty = np.zeros(0)
+    res = FitResult(problem=prob, theta=empty, values={}, suspension=suspension, sigma=sigma, estimated=estimated,
+                    residuals=w, jacobian=np.zeros((prob.n, 0)), cost=0.5 * float(w @ w), dof=prob.n, loglik=ll,
+                    aic=-2 * ll + 2 * k, bic=-2 * ll + k * np.log(prob.n), name=name,
+                    uncertainty=Uncertainty(empty, empty, empty, np.zeros((0, 0)), np.zeros((0, 0))))
+    return res
 
 
 def compare_variants(base, variants, records, free, bounds_text, model: str) -> Comparison:
     """Fit ``records`` with every variant ``(name, Suspension)`` and compare with ``base`` (a
-    :class:`~airspring.fit.solve.FitResult` of the same records)."""
+    :class:`~airspring.fit.solve.FitResult` of the same records). A variant that has none of the
+    free parameters is evaluated at its values (:func:`evaluate_fixed`)."""
     from .model import parse_bounds
     from .solve import fit
 
@@ -82,7 +141,10 @@ def compare_variants(base, variants, records, free, bounds_text, model: str) -> 
                 else:
                     notes.append(f"{name}: {key} is not a parameter of this variant; not fitted")
         if not keep:
-            raise InputError(f"--compare {name}: none of the free parameters ({', '.join(free)}) is a parameter of it")
+            notes.append(f"{name}: none of the free parameters is a parameter of it: evaluated at its values")
+            r = evaluate_fixed(s, records, model, name=name)
+            results[name] = r
+            continue
         bounds = parse_bounds([b for b in bounds_text or () if b.partition("=")[0].strip() in keep], s)
         r = fit(s, records, keep, bounds=bounds, model=model)
         r.name = name

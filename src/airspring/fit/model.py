@@ -6,13 +6,17 @@ physics keeps it positive (volumes, areas, restrictions, conductances, masses, p
 temperatures, times, stiffnesses, a law's positive coefficients), the value itself otherwise
 (``spring.area_slope``, ``gas.polytropic_index``). Residuals are in each record's own units:
 ``log(|k_model| / |k|)`` and the phase difference [rad] per frequency of a frequency record,
-``x_model - x`` [m] (and pressures [Pa]) per sample of a step, ``log`` ratios of f_n and xi of a
-mode. Engines: the linear model (:class:`~airspring.model.linear.LinearModel`) for
+``x_model - x`` [m] (and pressures [Pa]) per sample of a step, ``F_model - F`` [N] per sample of a
+force-height loop (at the sample's phase of the sine), ``log`` ratios of f_n and xi of a mode. Engines: the linear model (:class:`~airspring.model.linear.LinearModel`) for
 ``model="linear"``, for modes, and for a frequency record without an amplitude; with
 ``model="nonlinear"`` the periodic steady state at the record's amplitude (harmonic balance or
 time marching, :func:`~airspring.solvers.steady.steady_states`) and time marching of steps
 (:func:`~airspring.solvers.simulate.simulate_batch`), each one batched call over the parameter
-sets.
+sets. A loop record's periodic steady state is marched for all parameter sets in one solver call
+(:func:`periodic_loops`) where the model has a force law that is not linear in the motion
+(friction: harmonic balance needs thousands of harmonics for a friction law's corners), else by
+:func:`~airspring.solvers.steady.steady_states`; with the linear model a loop is the ellipse of
+the dynamic stiffness about the static force.
 """
 
 from __future__ import annotations
@@ -27,9 +31,10 @@ from ..model.linear import LinearModel
 from ..model.rigs import rig_class
 from ..model.suspension import Suspension
 from ..units import to_si
-from .records import FrequencyRecord, ModalRecord, StepRecord
+from .records import FrequencyRecord, LoopRecord, ModalRecord, StepRecord
 
-__all__ = ["FreeParameter", "free_parameters", "parse_bounds", "Problem", "PENALTY"]
+__all__ = ["FreeParameter", "free_parameters", "parse_bounds", "Problem", "PENALTY", "periodic_loops",
+           "nonlinear_force_keys"]
 
 #: Residual [record units] given to every channel of a parameter set the model cannot evaluate.
 PENALTY = 10.0
@@ -177,6 +182,7 @@ class Problem:
         self.evaluations = 0
         self.requested = 0
         self._memo: dict = {}
+        self._warm: dict = {}  # per loop record: the force laws' states of its last periodic loop
 
     @staticmethod
     def _channels(r):
@@ -184,6 +190,8 @@ class Problem:
             return [("magnitude", r.frequency.size), ("phase", r.frequency.size)]
         if isinstance(r, StepRecord):
             return [("x", r.time.size)] + [(k, r.time.size) for k in r.pressures]
+        if isinstance(r, LoopRecord):
+            return [("force", r.force.size)]
         return [("f_n", 1), ("xi", 1)]
 
     def given_noise(self) -> np.ndarray:
@@ -284,6 +292,8 @@ class Problem:
             with np.errstate(all="ignore"):
                 ratio = resp / r.response[None, :]
                 return [np.log(np.abs(ratio)), np.angle(ratio)]
+        if isinstance(r, LoopRecord):
+            return [self._loop(r, susp, ok) - r.force[None, :]]
         return self._step(r, susp, ok)
 
     def _batch(self, fn, variants):
@@ -340,3 +350,156 @@ class Problem:
                 sim[ok] = out
         data = [r.x] + [r.pressures[c] for c in r.pressures]
         return [sim[:, j] - data[j][None, :] for j in range(len(chans))]
+
+
+    def _loop(self, r: LoopRecord, susp, ok) -> np.ndarray:
+        """The model's force [N] at the loop's samples, (B, n), NaN where it fails."""
+        out = np.full((len(susp), r.force.size), np.nan)
+        variants = [self._variant(susp[i], r) for i in ok]
+        if not variants:
+            return out
+        if self.model == "linear":
+            for i, v in zip(ok, variants):
+                lm = _linear(v)
+                if lm is None:
+                    continue
+                F0 = _static_force(v)
+                # z - z0 = a sin(phase) = Re(Z1 e^{j phase}), Z1 = -j a; the rig's force F1 = -k Z1
+                F1 = -lm.stiffness(np.array([r.frequency]))[0] * (-1j * r.amplitude)
+                out[i] = F0 + np.real(F1 * np.exp(1j * r.phase))
+            return out
+        friction = [bool(nonlinear_force_keys(v)) for v in variants]
+        march = [k for k, f in enumerate(friction) if f]
+        rest = [k for k, f in enumerate(friction) if not f]
+        if march:
+            warm = self._warm.setdefault(id(r), {})
+            solver = self.options.solver if self.options is not None else _loop_solver()
+            got = self._batch(lambda vs: periodic_loops(vs, r.frequency, r.amplitude, r.phase,
+                                                        options=solver, warm=warm),
+                              [variants[k] for k in march])
+            if got is not None:
+                out[[ok[k] for k in march]] = got
+        if rest:
+            from ..solvers.steady import SteadyStateOptions, steady_states
+
+            opts = self.options or SteadyStateOptions()
+
+            def run(vs):
+                b = steady_states(vs, [r.frequency], r.amplitude, rig="stiffness", options=opts)
+                return np.array([_periodic_at(b.force[k, 0], r.phase) for k in range(len(vs))])
+
+            got = self._batch(run, [variants[k] for k in rest])
+            if got is not None:
+                out[[ok[k] for k in rest]] = got
+        return out
+
+
+def nonlinear_force_keys(suspension: Suspension) -> list[str]:
+    """The parameter names (``spring.friction.max_force``...) of ``suspension``'s force laws that
+    are not linear in the motion (friction; :attr:`~airspring.physics.force_law.ForceLaw.linear`)."""
+    from ..physics.force import force_law
+
+    out = []
+    for f in suspension.forces:
+        law = force_law(f.law)
+        if not law.linear:
+            out += [f"{f.key}.{k}" for k, q in law.parameters.items() if q.unit != "bool"]
+    return out
+
+
+def _static_force(v: Suspension) -> float:
+    """The stiffness rig's force [N] at the static height (the nonlinear core at rest)."""
+    from ..solvers.simulate import NonlinearModel
+
+    m = NonlinearModel(v, "stiffness")
+    u0 = m.equilibrium()
+    return float(m.core.outputs(u0[:, None], np.zeros(1))["force"][0])
+
+
+def _periodic_at(samples, phase) -> np.ndarray:
+    """A periodic signal given at ``N`` uniform phases over one period (from 0, endpoint excluded)
+    at the phases ``phase`` [rad]: the periodic cubic spline through the samples."""
+    from scipy.interpolate import CubicSpline
+
+    y = np.asarray(samples, float)
+    N = y.size
+    th = 2 * np.pi * np.arange(N + 1) / N
+    return CubicSpline(th, np.append(y, y[0]), bc_type="periodic")(np.mod(phase, 2 * np.pi))
+
+
+#: Relative change of a loop's force between successive periods below which it is periodic [-],
+#: relative to the force's range over the period.
+LOOP_TOLERANCE = 1e-6
+#: Most periods :func:`periodic_loops` marches.
+LOOP_MAX_PERIODS = 40
+
+
+def _loop_solver():
+    from ..solvers.simulate import SolverOptions
+
+    return SolverOptions(rtol=1e-6, atol=1e-8)
+
+
+def periodic_loops(variants, frequency: float, amplitude: float, phase, *, options=None,
+                   tolerance: float = LOOP_TOLERANCE, max_periods: int = LOOP_MAX_PERIODS,
+                   warm: dict | None = None) -> np.ndarray:
+    """The stiffness rig's force [N] at the phases ``phase`` [rad] of the periodic steady state
+    under ``z = z0 + a sin(phase)``, for every design of ``variants`` marched together (one solver
+    call per structure, :func:`~airspring.solvers.simulate.march`), shape (B, n_phase).
+
+    Each design starts at its static equilibrium (friction states at rest) and is marched period
+    by period; it is periodic when its force at the phases changes between two successive
+    periods by less than ``tolerance`` of the force's range over the period (a rate-independent
+    friction law forgets its start at the first reversal, the air's transients decay with the
+    pipe's time constant; from the second period on). A design not periodic within
+    ``max_periods`` raises :class:`~airspring.errors.SimulationError` naming it.
+
+    ``warm``: a dict the caller keeps between calls (a fit's nearby parameter sets): the force
+    laws' states at phase 0 of the last periodic loop are kept in it, and the next call starts
+    its designs' force-law states there (every other state at the design's own equilibrium: the
+    air masses are the design's), which saves the periods of the first loading. The answer is
+    the same to ``tolerance``.
+    """
+    from ..model.problem import as_problem
+    from ..signals.excitation import Sine
+    from ..solvers.simulate import SolverOptions, march
+
+    options = options or SolverOptions()
+    ph = np.mod(np.asarray(phase, float), 2 * np.pi)
+    order = np.argsort(ph, kind="stable")
+    T = 1.0 / frequency
+    tau = ph[order] / (2 * np.pi) * T
+    exc = Sine(amplitude, frequency)
+    problem = as_problem(list(variants), "stiffness")
+    out = np.full((len(problem.suspensions), ph.size), np.nan)
+    for idx in problem.groups():
+        core = problem.core(idx)
+        B = len(idx)
+        u = core.equilibrium()
+        force_states = [i for sl in core.layout.force_states for i in range(core.n)[sl]]
+        key = (core.n, tuple(force_states))
+        if warm is not None and key in warm and force_states:
+            u[:, force_states] = warm[key]
+        prev = None
+        for k in range(max_periods):
+            t0 = k * T
+            t, U, _, _, u = march(core, [exc] * B, (t0, t0 + T), u, options=options, t_eval=t0 + tau)
+            e = exc(t)
+            edot = exc.rates(t) if hasattr(exc, "rates") else np.array([exc.rate(float(x)) for x in t])
+            F = np.array([core.take(np.full(t.size, b)).evaluate(U[b].T, e, edot=edot if core.uses_input_rate
+                                                                  else None).signals["force"] for b in range(B)])
+            if prev is not None:
+                scale = np.maximum(np.ptp(F, axis=1), 1e-12)
+                if np.all(np.max(np.abs(F - prev), axis=1) <= tolerance * scale):
+                    break
+            prev = F
+        else:
+            from ..errors import SimulationError
+
+            raise SimulationError(f"no periodic loop at {frequency:.6g} Hz, {amplitude * 1e3:.4g} mm within "
+                                  f"{max_periods} periods for pipe(s) "
+                                  f"{', '.join(repr(problem.suspensions[i].name) for i in idx)}")
+        out[np.asarray(idx)[:, None], order[None, :]] = F
+        if warm is not None and force_states:
+            warm[key] = u[0, force_states].copy()
+    return out

@@ -12,13 +12,18 @@ Three record types carry what the fit compares against a model:
 * :class:`StepRecord`: a step response of the mass rig (time, mass displacement ``x``; the
   absolute pressures ``ps``, ``pr`` where measured).
 * :class:`ModalRecord`: a measured mode (f_n, xi) of the mass rig with one pipe (Table 1).
+* :class:`LoopRecord`: a force-height loop of the stiffness rig (``loop``: height, force, and
+  optionally time, over whole periods of a sine, e.g. a quasi-static Carding record at 0.1 Hz),
+  compared sample by sample: the record that carries friction's hysteresis (its shape, not only
+  its first harmonic as ``carding`` does).
 
 Every CSV airspring writes is a record as it is: ``airspring stiffness --csv`` (``pipe,
 frequency_hz,magnitude_n_per_m,phase_deg``), ``transmissibility --csv``, ``step --csv``
 (``pipe,time_s,x_m,ps_pa,pr_pa``), ``carding --csv`` (``pipe,height_m,force_n``). A ``pipe`` column
 splits a file into one record per pipe. What a table cannot hold is given in comment lines above
 the header, ``# amplitude = 5 mm``, ``# frequency = 1 Hz`` (Carding), ``# size = 10 mm`` (step),
-``# noise_magnitude = 0.01`` (relative), ``# noise_phase = 0.5 deg``, ``# noise = 0.1 mm`` (step).
+``# noise_magnitude = 0.01`` (relative), ``# noise_phase = 0.5 deg``, ``# noise = 0.1 mm`` (step),
+``# noise_force = 0.5 N`` (loop).
 A phase is in degrees unless its header says ``[rad]``.
 """
 
@@ -35,7 +40,7 @@ from ..errors import InputError
 from ..io.files import MAX_CSV_BYTES, read_csv_table, read_text
 from ..units import to_si
 
-__all__ = ["FrequencyRecord", "StepRecord", "ModalRecord", "RECORD_KINDS", "parse_record_spec", "read_record",
+__all__ = ["FrequencyRecord", "StepRecord", "ModalRecord", "LoopRecord", "RECORD_KINDS", "parse_record_spec", "read_record",
            "read_records", "harmonic_fit", "h1_estimate"]
 
 #: Record kinds on the command line (``KIND:PATH`` or ``KIND@PIPE:PATH``), with what each file holds.
@@ -47,11 +52,13 @@ RECORD_KINDS = {
     "transmissibility-series": "time, base, mass displacements of the mass rig",
     "carding": "height, force over one period of the stiffness rig (# frequency = 1 Hz)",
     "modes": "pipe, frequency [Hz] (f_n), damping (xi) of the mass rig",
+    "loop": "height, force (optionally time) over whole periods of a sine on the stiffness rig, compared sample "
+            "by sample (# frequency = 0.1 Hz)",
 }
 
 #: Metadata keys of comment lines and their kinds of quantity.
 _META = {"amplitude": "length", "frequency": "frequency", "size": "length", "rise_time": "time",
-         "noise_magnitude": "dimensionless", "noise_phase": "deg", "noise": "length"}
+         "noise_magnitude": "dimensionless", "noise_phase": "deg", "noise": "length", "noise_force": "force"}
 
 
 @dataclass(frozen=True, eq=False)
@@ -156,6 +163,73 @@ class ModalRecord:
     @property
     def rig(self) -> str:
         return "mass"
+
+
+@dataclass(frozen=True, eq=False)
+class LoopRecord:
+    """A measured force-height loop of the stiffness rig under ``z = z0 + a sin(phase)``.
+
+    Attributes
+    ----------
+    height : ndarray
+        Spring height [m] per sample.
+    force : ndarray
+        Spring force [N] per sample (the rig's force signal, as ``airspring carding`` writes it).
+    phase : ndarray
+        The sine's phase [rad] in [0, 2 pi) of each sample, from the height's first harmonic
+        (:func:`loop_phase`): the model is compared at these phases of its periodic steady state.
+    frequency : float
+        [Hz].
+    amplitude : float
+        a [m] (the height's first harmonic, or the file's ``# amplitude``).
+    pipe, source
+        As for :class:`FrequencyRecord`.
+    noise : dict
+        ``{"force": [N]}`` where given (``# noise_force = 0.5 N``), else estimated.
+    """
+
+    height: np.ndarray
+    force: np.ndarray
+    phase: np.ndarray
+    frequency: float
+    amplitude: float
+    pipe: str | None = None
+    source: str = ""
+    noise: dict = field(default_factory=dict)
+    kind: str = "loop"
+
+    def __post_init__(self) -> None:
+        h, F, ph = (np.asarray(a, float) for a in (self.height, self.force, self.phase))
+        if not (h.shape == F.shape == ph.shape) or h.ndim != 1 or h.size < 8:
+            raise InputError(f"{self.source}: height, force and phase must be 1-D of one length >= 8, got "
+                             f"{h.shape}, {F.shape}, {ph.shape}")
+        if not (self.frequency > 0 and self.amplitude > 0):
+            raise InputError(f"{self.source}: frequency = {self.frequency!r} Hz and amplitude = {self.amplitude!r} m "
+                             "must be > 0")
+        object.__setattr__(self, "height", h)
+        object.__setattr__(self, "force", F)
+        object.__setattr__(self, "phase", np.mod(ph, 2 * np.pi))
+
+    @property
+    def rig(self) -> str:
+        return "stiffness"
+
+
+def loop_phase(height, frequency: float, time=None) -> tuple[np.ndarray, float]:
+    """The sine's phase [rad] of each sample of a loop, and its amplitude a [m].
+
+    The samples are at ``theta_k = 2 pi f t_k`` (with a time column) or, without, one period
+    sampled uniformly from its first row (``theta_k = 2 pi k / N``, endpoint excluded, as
+    ``airspring carding --csv`` writes). The height is fitted by least squares with
+    ``z0 + Re(c exp(j theta))``; ``z - z0 = |c| sin(theta + phi)`` with ``phi = arg(c) + pi/2``,
+    so the sample's phase is ``theta_k + phi``.
+    """
+    h = np.asarray(height, float)
+    theta = 2 * np.pi * np.arange(h.size) / h.size if time is None else 2 * np.pi * frequency * np.asarray(time, float)
+    M = np.column_stack([np.ones_like(theta), np.cos(theta), np.sin(theta)])
+    coef, *_ = np.linalg.lstsq(M, h, rcond=None)
+    c = coef[1] - 1j * coef[2]
+    return np.mod(theta + np.angle(c) + np.pi / 2, 2 * np.pi), float(abs(c))
 
 
 # --- reading ----------------------------------------------------------------------------------
@@ -309,6 +383,30 @@ def read_record(kind: str, path: str, pipe: str | None = None) -> list:
                 amps.append(abs(Z1))
             out.append(FrequencyRecord("stiffness", np.array(fr), np.array(ks), meta.get("amplitude", float(np.median(amps))),
                                        p, label + (f"@{p}" if p else ""), _noise(meta)))
+    elif kind == "loop":
+        table = read_csv_table(path, {"height": "length", "force": "force"}, min_rows=8)
+        freq = _optional_frequency(path, table)
+        try:
+            ttable = read_csv_table(path, {"time": "time"}, min_rows=8)
+            time = ttable.si["time"]
+        except InputError as exc:
+            if "no 'time' column" not in str(exc):
+                raise
+            time = None
+        if freq is None and "frequency" not in meta:
+            raise InputError(f"{src!r}: a loop record needs its frequency: a '# frequency = 0.1 Hz' line above the "
+                             "header, or a frequency column")
+        for p, m in _split_by_pipe(text, table, pipe, src):
+            fs = freq[m] if freq is not None else np.full(int(m.sum()), meta["frequency"])
+            for fv in dict.fromkeys(fs.tolist()):
+                sel = np.flatnonzero(m)[fs == fv]
+                if time is not None:
+                    _increasing(ttable, np.isin(np.arange(m.size), sel))
+                H, F = table.si["height"][sel], table.si["force"][sel]
+                ph, amp = loop_phase(H, fv, None if time is None else time[sel])
+                tag = (f"@{p}" if p else "") + (f" at {fv:.6g} Hz" if freq is not None else "")
+                out.append(LoopRecord(H, F, ph, float(fv), meta.get("amplitude", amp), p, label + tag,
+                                      {"force": meta["noise_force"]} if "noise_force" in meta else {}))
     elif kind == "step":
         table = read_csv_table(path, {"time": "time", "x": "length"}, min_rows=3)
         extra = {}

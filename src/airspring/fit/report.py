@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .records import FrequencyRecord, StepRecord
+from .records import FrequencyRecord, LoopRecord, StepRecord
 
 __all__ = ["summary_text", "report_text", "write_report", "model_curves"]
 
@@ -58,6 +58,8 @@ def model_curves(res):
             out.append((r, r.response * np.exp(pieces[0] + 1j * pieces[1]), pieces))
         elif isinstance(r, StepRecord):
             out.append((r, r.x + pieces[0], pieces))
+        elif isinstance(r, LoopRecord):
+            out.append((r, r.force + pieces[0], pieces))
         else:
             out.append((r, (r.natural_frequency * math.exp(pieces[0][0]), r.damping_ratio * math.exp(pieces[1][0])), pieces))
     return out

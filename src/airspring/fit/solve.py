@@ -20,7 +20,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import InputError, ValidityWarning
-from .model import PENALTY, Problem, free_parameters
+from .model import PENALTY, Problem, free_parameters, nonlinear_force_keys
 
 __all__ = ["FitOptions", "FitResult", "fit", "fit_problem"]
 
@@ -220,7 +220,7 @@ def _halton(n: int, d: int, seed: int) -> np.ndarray:
 
 def _typical_scale(problem: Problem) -> np.ndarray:
     """A first noise per channel before any estimate: 1 for log and phase channels, a step's
-    range for its displacement and pressures."""
+    range for its displacement and pressures, a loop's range for its force."""
     out = []
     for i, ch in problem.groups:
         r = problem.records[i]
@@ -228,6 +228,8 @@ def _typical_scale(problem: Problem) -> np.ndarray:
             out.append(float(np.ptp(r.x)) or 1.0)
         elif ch in ("ps", "pr"):
             out.append(float(np.ptp(r.pressures[ch])) or 1e3)
+        elif ch == "force":
+            out.append(float(np.ptp(r.force)) or 1.0)
         else:
             out.append(1.0)
     return np.array(out)
@@ -311,9 +313,13 @@ def _fit_problem(problem: Problem, options: FitOptions, start) -> FitResult:
             for g in np.flatnonzero(estimated):
                 m = problem.group_of == g
                 new[g] = max(float(np.sqrt(np.mean(u[m] ** 2))), floor[g])
-            change = np.max(np.abs(np.log(new / sigma)))
+            ratio = np.log(new / sigma)
+            change = np.max(np.abs(ratio))
+            uniform = np.all(estimated) and np.ptp(ratio) < 1e-12  # every weight scaled alike: same minimum
             sigma = new
             W = _Weighted(problem, sigma, step)
+            if uniform:
+                break
             theta = _solve(W, theta, lb, ub, options).x
             if change < 1e-3:
                 break
@@ -371,8 +377,10 @@ def fit(suspension, records, free, *, bounds: dict | None = None, model: str = "
     bounds : dict, optional
         name -> (lo, hi) [SI]; defaults from physics (:func:`~airspring.fit.model.free_parameters`).
     model : {"linear", "nonlinear"}
-        ``nonlinear`` starts from the linear model's fit, then evaluates frequency records at
-        their amplitude by the periodic steady state and steps by time marching.
+        ``nonlinear`` starts from the linear model's fit (of the parameters the linear model
+        sees: a friction law's keys start from the config's values), then evaluates frequency
+        records at their amplitude by the periodic steady state, steps by time marching and
+        loops by their periodic steady state.
     options : FitOptions
 
     Returns
@@ -381,8 +389,17 @@ def fit(suspension, records, free, *, bounds: dict | None = None, model: str = "
     """
     params = free_parameters(suspension, free, bounds)
     if model == "nonlinear":
-        lin = Problem(suspension, records, params, "linear")
-        start = fit_problem(lin, FitOptions(starts=options.starts or 8, seed=options.seed, profile=False)).theta
+        # the linear model sees a friction law only through its tangent (F_max / x_2 as a
+        # stiffness): its keys start from the config's values, the others from the linear fit
+        hidden = set(nonlinear_force_keys(suspension))
+        seen = [p for p in params if p.name not in hidden]
+        start = np.array([float(p.to_theta(p.start)) for p in params])
+        if seen:
+            lin = Problem(suspension, records, seen, "linear")
+            theta = fit_problem(lin, FitOptions(starts=options.starts or 8, seed=options.seed, profile=False)).theta
+            where = {p.name: i for i, p in enumerate(params)}
+            for p, t in zip(seen, theta):
+                start[where[p.name]] = t
         return fit_problem(Problem(suspension, records, params, "nonlinear", steady_options), options, start=start)
     if model != "linear":
         raise InputError(f"--model {model!r}: one of linear, nonlinear")

@@ -17,7 +17,7 @@ def plot_fit(res, curves, path=None, *, title=None):
     """Each record (a column) against the fit above, its residuals below. ``curves``: per record
     ``(record, model values, residual pieces)`` (:func:`airspring.fit.report.model_curves`).
     Returns ``(fig, axes)``; saves to ``path`` if given."""
-    from ..fit.records import FrequencyRecord, StepRecord
+    from ..fit.records import FrequencyRecord, LoopRecord, StepRecord
 
     n = len(curves)
     fig = new_figure(figsize=(4.5 * n, 6.5), layout="tight")
@@ -37,6 +37,14 @@ def plot_fit(res, curves, path=None, *, title=None):
             top.set_ylabel("x [mm]")
             bottom.plot(r.time, pieces[0] * 1e3, ".", ms=2, label="residual [mm]")
             bottom.set_xlabel("time [s]")
+        elif isinstance(r, LoopRecord):
+            o = np.argsort(r.phase)
+            top.plot(r.height * 1e3, r.force, ".", ms=2, label="record")
+            top.plot(r.height[o] * 1e3, model[o], "-", label="fit")
+            top.set_ylabel("force [N]")
+            top.set_xlabel("height [mm]")
+            bottom.plot(np.degrees(r.phase[o]), pieces[0][o], ".", ms=2, label="residual [N]")
+            bottom.set_xlabel("phase [deg]")
         else:
             top.bar(["f_n", "damping_ratio"], [pieces[0][0], pieces[1][0]])
             top.set_ylabel("log(model/record)")
