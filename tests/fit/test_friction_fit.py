@@ -21,7 +21,7 @@ from airspring.errors import InputError
 from airspring.fit import LoopRecord, StepRecord, fit, read_record
 from airspring.fit.compare import CLEAR_DELTA, compare_variants, without_element
 from airspring.fit.model import periodic_loops
-from airspring.io.config import parse_config
+from airspring.config import parse_config
 
 KEYS = ["spring.friction.max_force", "spring.friction.half_displacement"]
 TRUTH = {"spring.friction.max_force": 100.0, "spring.friction.half_displacement": 1e-3}

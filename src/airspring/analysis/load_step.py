@@ -5,7 +5,7 @@ The run: the suspension rests at its static state (ride height z0, static pressu
 sensor at rest, its counters at 0); at t = 0 the sprung mass steps from M to ``M + load``; the
 body sinks (or rises), the sensor sees it through its delay, the valve fills from the supply (or
 exhausts to the atmosphere) until the sensed height is back inside the dead band
-(:mod:`airspring.model.levelling`). The rig is the mass rig with its base at rest (a quarter car
+(:mod:`airspring.model.levelling_valve`). The rig is the mass rig with its base at rest (a quarter car
 with ``[wheel]`` stands on its wheel on a road at rest: the quarter-car rig, the tyre at its
 static deflection under the old load, so the wheel sinks with the body). The chamber laws keep
 their static state before the step (the polytropic reference); only the rig carries the new mass.
@@ -223,9 +223,9 @@ class LevelResult:
     def plot(self, path=None, *, title: str | None = None):
         """Height error, gauge pressures and valve openings against time; returns the figure and
         saves it to ``path`` if given."""
-        from ..plotting.levelling import plot_levelling
+        from ..plotting.load_step import plot_load_step
 
-        return plot_levelling(self, path=path, title=title)
+        return plot_load_step(self, path=path, title=title)
 
     def report(self) -> str:
         """The measures as a text table, one column per pipe."""
@@ -278,7 +278,8 @@ def _validity(v, loaded, run: LevelRun, sig: dict) -> list:
     stop = np.broadcast_to(sig["stop_force"], run.t.shape) if v.stops else None
     notes = validity_notes(run.pipe, v.spring, run.z, re, ma, t=run.t, regime=g, gamma=v.gas.gamma,
                            stop_force=stop, contact=sig.get("contact"))
-    return notes + response_thermal_notes(v, response_frequency(loaded), name=run.pipe)
+    f, what = response_frequency(loaded)
+    return notes + response_thermal_notes(v, f, name=run.pipe, frequency_of=what + " at the new load" if what else "")
 
 
 def level(suspension, load: float, duration: float = DEFAULT_DURATION, *, n_points: int | None = None,
