@@ -199,3 +199,24 @@ def test_loop_fit_coverage_over_20_seeds():
         for k, ok in covered(res).items():
             hits[k] += ok
     assert all(h >= 17 for h in hits.values()), hits
+
+
+def test_fixed_variant_is_evaluated_with_its_noise_estimated():
+    """A variant with none of the free parameters (the config without its friction) is evaluated
+    as it is: its noise is the residuals' r.m.s. (maximum likelihood) and its AIC counts that one
+    estimated noise, so its likelihood compares with a fit's; on a loop of the design without
+    friction it reproduces the record to its noise."""
+    from airspring.fit.compare import compare_results, evaluate_fixed
+
+    clean = without_element(design(), "spring.friction")
+    rec = loop_record(clean, 7, noise=0.5)
+    res = evaluate_fixed(clean, [rec], "nonlinear", name="without")
+    u = res.problem.residuals(np.zeros((1, 0)))[0]
+    assert res.sigma[0] == pytest.approx(np.sqrt(np.mean(u**2)), rel=1e-12)
+    assert 0.35 < res.sigma[0] < 0.65
+    n = rec.force.size
+    ll = -0.5 * n * (np.log(2 * np.pi * res.sigma[0] ** 2) + 1)
+    assert res.aic == pytest.approx(-2 * ll + 2, rel=1e-12) and res.bic == pytest.approx(-2 * ll + np.log(n), rel=1e-12)
+    worse = evaluate_fixed(design(), [rec], "nonlinear", name="with 100 N")
+    cmp = compare_results({"without": res, "with 100 N": worse})
+    assert cmp.rows[0][0] == "without" and cmp.verdict.startswith("the data supports without")
