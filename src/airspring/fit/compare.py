@@ -93,14 +93,18 @@ def evaluate_fixed(suspension, records, model: str = "linear", *, name: str = ""
     residuals of ``suspension`` as it is, every record channel's noise estimated (maximum
     likelihood, ``sigma_g^2 = RSS_g / n_g``) or given, its log-likelihood, AIC and BIC (k counting
     the estimated noises); no intervals."""
+    import warnings
+
     import numpy as np
 
+    from ..errors import ValidityWarning
     from .model import Problem
-    from .solve import FitResult, _quiet
+    from .solve import FitResult
     from .uncertainty import Uncertainty, log_likelihood
 
     prob = Problem(suspension, records, [], model)
-    with _quiet():
+    with warnings.catch_warnings():  # as in the fit's search: the model's notes are not the point here
+        warnings.simplefilter("ignore", ValidityWarning)
         u = prob.residuals(np.zeros((1, 0)))[0]
     given = prob.given_noise()
     estimated = ~np.isfinite(given)

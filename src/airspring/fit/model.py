@@ -7,8 +7,8 @@ temperatures, times, stiffnesses, a law's positive coefficients), the value itse
 (``spring.area_slope``, ``gas.polytropic_index``). Residuals are in each record's own units:
 ``log(|k_model| / |k|)`` and the phase difference [rad] per frequency of a frequency record,
 ``x_model - x`` [m] (and pressures [Pa]) per sample of a step, ``F_model - F`` [N] per sample of a
-force-height loop (at the sample's phase of the sine), ``log`` ratios of f_n and xi of a mode. Engines: the linear model (:class:`~airspring.model.linear.LinearModel`) for
-``model="linear"``, for modes, and for a frequency record without an amplitude; with
+force-height loop (at the sample's phase of the sine), ``log`` ratios of f_n and xi of a mode.
+Engines: the linear model (:class:`~airspring.model.linear.LinearModel`) for ``model="linear"``, for modes, and for a frequency record without an amplitude; with
 ``model="nonlinear"`` the periodic steady state at the record's amplitude (harmonic balance or
 time marching, :func:`~airspring.solvers.steady.steady_states`) and time marching of steps
 (:func:`~airspring.solvers.simulate.simulate_batch`), each one batched call over the parameter

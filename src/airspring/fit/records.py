@@ -40,8 +40,8 @@ from ..errors import InputError
 from ..io.files import MAX_CSV_BYTES, read_csv_table, read_text
 from ..units import to_si
 
-__all__ = ["FrequencyRecord", "StepRecord", "ModalRecord", "LoopRecord", "RECORD_KINDS", "parse_record_spec", "read_record",
-           "read_records", "harmonic_fit", "h1_estimate"]
+__all__ = ["FrequencyRecord", "StepRecord", "ModalRecord", "LoopRecord", "RECORD_KINDS", "parse_record_spec",
+           "read_record", "read_records", "loop_phase", "harmonic_fit", "h1_estimate"]
 
 #: Record kinds on the command line (``KIND:PATH`` or ``KIND@PIPE:PATH``), with what each file holds.
 RECORD_KINDS = {
