@@ -316,9 +316,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("outdir", nargs="?", default="out/nieto2008", metavar="OUTDIR",
                    help="folder for the figures, tables and report (default out/nieto2008)")
     p.add_argument("--no-beyond", action="store_true",
-                   help="leave out the section 'Beyond the paper' (physical pipes, real pipe flow, heat transfer)")
+                   help="leave out the section 'Beyond the paper' (physical pipes, real pipe flow, heat "
+                        "transfer, friction)")
     p.set_defaults(func=cmd_reproduce)
 
+    from .amplitude import add_cli as add_amplitude_cli
     from .design import add_cli as add_design_cli
     from .fit import add_cli as add_fit_cli
     from .level import add_cli as add_level_cli
@@ -334,6 +336,7 @@ def build_parser() -> argparse.ArgumentParser:
     add_level_cli(sub)
     add_road_cli(sub)
     add_explore_cli(sub)
+    add_amplitude_cli(sub)
     return ap
 
 

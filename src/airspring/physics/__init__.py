@@ -7,7 +7,8 @@ pipe's Reynolds and Mach numbers) and the built-in flow laws through a connectio
 :class:`ForceLaw`, the :class:`ForceEval` record, the describing function) and the built-in force laws
 beside the spring (:mod:`.force`: the damper, the stops, Berg's, Dahl's and the LuGre friction, the
 Maxwell and fractional rubber elements); the registries of named laws
-(:mod:`.registry`) and the built-in laws' compiled kernels (:mod:`.kernels`). Pure functions and
+(:mod:`.registry`) and the built-in laws' compiled kernels (:mod:`.kernels`, :mod:`.force_kernels`). Pure
+functions and
 small value objects, no model assembly.
 
 The built-in law modules are imported here, so that their laws are in the registries whenever

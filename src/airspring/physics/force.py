@@ -136,6 +136,11 @@ class LinearDamper(ForceLaw):
     def force(self, z, zd, q=()):
         return ForceEval(-self.coefficient * zd, 0.0 * zd, -self.coefficient + 0.0 * zd)
 
+    def compiled(self):
+        from . import force_kernels as k
+
+        return _compiled(k.damper_force, k.no_state_rates, self._floats("coefficient"))
+
 
 class TableDamper(ForceLaw):
     """A damper given by its force-velocity table (config ``[damper] table``): ``F_e = -F_d(dz/dt)``,
@@ -181,6 +186,12 @@ class TableDamper(ForceLaw):
         v, f, d = self.tables[int(np.asarray(self.table).reshape(-1)[0])]
         return 0.0, float(damper_force((v, f, d), 0.0)[1])
 
+    def compiled(self):
+        from . import force_kernels as k
+
+        v, f, d = self.tables[int(np.asarray(self.table).reshape(-1)[0])]
+        return _compiled(k.damper_table_force, k.no_state_rates, np.concatenate([[float(v.size)], v, f, d]))
+
 
 def _without(law, name):
     new = object.__new__(type(law))
@@ -214,6 +225,11 @@ class Stops(ForceLaw):
         F, dF = stop_force(z, self.lower, self.upper, self.stiffness, self.smoothing)
         return ForceEval(F, dF, 0.0 * F)
 
+    def compiled(self):
+        from . import force_kernels as k
+
+        return _compiled(k.stops_force, k.no_state_rates, self._floats("lower", "upper", "stiffness", "smoothing"))
+
     def tangent(self):
         return 0.0, 0.0
 
@@ -233,6 +249,11 @@ class KelvinVoigt(ForceLaw):
         return ForceEval(-(self.stiffness * x + self.damping * zd), -self.stiffness + 0.0 * zd,
                          -self.damping + 0.0 * zd)
 
+    def compiled(self):
+        from . import force_kernels as k
+
+        return _compiled(k.kelvin_voigt_force, k.no_state_rates, self._floats("stiffness", "damping", "rest_height"))
+
     def tangent(self):
         return _f0(self.stiffness), _f0(self.damping)
 
@@ -250,8 +271,9 @@ def berg_branch(x, x_s, F_s, F_max, x2):
     """
     d = np.asarray(x, float) - x_s
     a = F_s / F_max
-    up = F_s + d * (F_max - F_s) / (x2 * (1.0 - a) + d)
-    down = F_s + d * (F_max + F_s) / (x2 * (1.0 + a) - d)
+    with np.errstate(divide="ignore", invalid="ignore"):  # the branch not taken may divide by 0
+        up = F_s + d * (F_max - F_s) / (x2 * (1.0 - a) + d)
+        down = F_s + d * (F_max + F_s) / (x2 * (1.0 + a) - d)
     return np.where(d >= 0.0, up, down)
 
 
@@ -367,6 +389,14 @@ class BergFriction(ForceLaw):
         s[..., 0] = s[..., 1] = np.asarray(self.max_force, float)
         return s
 
+    def compiled(self):
+        from . import force_kernels as k
+
+        par = self._floats("max_force", "half_displacement", "regularization", "elastic_stiffness", "rest_height",
+                           "viscous_stiffness", "viscous_damping")
+        par[2] = float(np.asarray(self._delta(), float).reshape(-1)[0])
+        return _compiled(k.berg_force, k.berg_state_rates, par)
+
     def tangent(self):
         # F_f = (F_max/x_2) x at zero amplitude (from rest: sigma = 0, F_s = 0), plus k_e; the
         # viscous branch is linear (its own states: the linear layer keeps them)
@@ -398,9 +428,23 @@ class BergViscousFriction(BergFriction):
         k, _ = super().tangent()
         return k, 0.0
 
+    def tangent_element(self):
+        # the friction's tangent stiffness in parallel with the viscous branch, which is linear
+        # and frequency dependent (a Kelvin-Voigt element would drop it)
+        k, _ = self.tangent()
+        return "maxwell", {"stiffness": k, "branch_stiffness": _f0(self.viscous_stiffness),
+                           "branch_damping": _f0(self.viscous_damping)}
+
 
 def _f0(x) -> float:
     return float(np.asarray(x, float).reshape(-1)[0])
+
+
+def _compiled(force, state_rates, params):
+    """A force law's compiled form (kernels of :mod:`.force_kernels`, packed parameters)."""
+    from .registry import Compiled
+
+    return Compiled({"force": force, "state_rates": state_rates}, np.asarray(params, float))
 
 
 class DahlFriction(ForceLaw):
@@ -444,6 +488,11 @@ class DahlFriction(ForceLaw):
     def state_scales(self, shape=()):
         return np.ones(tuple(shape) + (1,)) * np.asarray(self.coulomb_force, float)[..., None] \
             if np.ndim(self.coulomb_force) else np.full(tuple(shape) + (1,), float(self.coulomb_force))
+
+    def compiled(self):
+        from . import force_kernels as k
+
+        return _compiled(k.dahl_force, k.dahl_state_rates, self._floats("coulomb_force", "stiffness", "exponent"))
 
     def tangent(self):
         return _f0(self.stiffness), 0.0
@@ -502,6 +551,14 @@ class LuGreFriction(ForceLaw):
     def state_scales(self, shape=()):
         sc = np.asarray(self.coulomb_force, float) / np.asarray(self.stiffness, float)
         return np.ones(tuple(shape) + (1,)) * (sc[..., None] if np.ndim(sc) else float(sc))
+
+    def compiled(self):
+        from . import force_kernels as k
+
+        par = self._floats("coulomb_force", "static_force", "stribeck_velocity", "stiffness", "bristle_damping",
+                           "viscous_damping")
+        par[1] = par[1] if par[1] > 0.0 else par[0]  # F_s = 0: F_c (as _g)
+        return _compiled(k.lugre_force, k.lugre_state_rates, par)
 
     def tangent(self):
         return _f0(self.stiffness), _f0(self.bristle_damping) + _f0(self.viscous_damping)
@@ -574,6 +631,13 @@ class MaxwellRubber(ForceLaw):
     def state_scales(self, shape=()):
         return np.ones(tuple(shape) + (self.branches,)) * 100.0
 
+    def compiled(self):
+        from . import force_kernels as k
+
+        return _compiled(k.chain_force, k.maxwell_state_rates, self._floats(
+            "stiffness", "rest_height", "branch_stiffness", "branch_damping", "branch_stiffness_2", "branch_damping_2",
+            "branch_stiffness_3", "branch_damping_3"))
+
     def complex_stiffness(self, frequency):
         """``K*(w)`` [N/m] (complex) at ``frequency`` [Hz] (design 0): storage + i loss stiffness."""
         w = 2.0 * np.pi * np.asarray(frequency, float)
@@ -598,29 +662,31 @@ class _Maxwell3(MaxwellRubber):
     state_names = ("f1", "f2", "f3")
 
 
-def fractional_branches(alpha: float, band: tuple[float, float], n: int = 8):
+def fractional_branches(alpha: float, band: tuple[float, float], n: int = 12):
     """Maxwell branches ``(weights w_j, relaxation times tau_j [s])`` whose sum
     ``sum_j w_j i w tau_j / (1 + i w tau_j)`` approximates ``(i w / w_ref)^alpha`` for
     ``w_ref = 1`` rad/s over the band ``band`` [Hz] (0 < alpha < 1).
 
-    The relaxation times are spaced evenly in log over the band widened by a decade on each side
-    (``n`` of them); the weights are the non-negative least squares fit (scipy ``nnls``) of the
+    The relaxation times are spaced evenly in log over the band widened by a factor of 30 on each
+    side (``n`` of them); the weights are the non-negative least squares fit (scipy ``nnls``) of the
     real and imaginary parts, relative to ``|(i w)^alpha|``, at 64 frequencies log-spaced over the
     band; the parallel static part ``w_0`` (the limit at w -> 0, a spring) is fitted too and
     returned as ``weights[0]`` with ``tau[0] = inf``. Outside the band the chain is not the
-    fractional element (its modulus flattens).
+    fractional element (its modulus flattens). With the default 12 branches the chain is within
+    1 % of ``(i w)^alpha`` for 0 < alpha <= 0.95 over bands of up to four decades (0.09 % over
+    the default 0.1-100 Hz at alpha = 0.5, 0.65 % at 0.95; tests/physics/test_force_laws.py).
     """
     from scipy.optimize import nnls
 
     f_lo, f_hi = band
     w = 2.0 * np.pi * np.geomspace(f_lo, f_hi, 64)
-    tau = 1.0 / (2.0 * np.pi * np.geomspace(f_lo / 10.0, f_hi * 10.0, n))
+    tau = 1.0 / (2.0 * np.pi * np.geomspace(f_lo / 30.0, f_hi * 30.0, n))
     target = (1j * w) ** alpha
     scale = np.abs(target)
     cols = [np.ones_like(w) + 0j] + [1j * w * t / (1.0 + 1j * w * t) for t in tau]
     A = np.array([np.concatenate([(c / scale).real, (c / scale).imag]) for c in cols]).T
     b = np.concatenate([(target / scale).real, (target / scale).imag])
-    x, _ = nnls(A, b)
+    x, _ = nnls(A, b, maxiter=50 * A.shape[1])
     return x, np.concatenate([[np.inf], tau])
 
 
@@ -641,10 +707,10 @@ class FractionalRubber(ForceLaw):
     1 Hz), ``band_low``, ``band_high`` [Hz] (default 0.1 and 100 Hz).
     """
 
-    BRANCHES: ClassVar[int] = 8
+    BRANCHES: ClassVar[int] = 12
     signal = "rubber_force"
     linear = True
-    state_names = tuple(f"f{j + 1}" for j in range(8))
+    state_names = tuple(f"f{j + 1}" for j in range(12))
     parameters = {"stiffness": Param("stiffness", 0.0, "the parallel stiffness k"),
                   "fractional_stiffness": Param("stiffness", None, "the fractional part's stiffness k_f at f_ref",
                                                 limit="stiffness", example="20 kN/m"),
@@ -696,6 +762,13 @@ class FractionalRubber(ForceLaw):
 
     def state_scales(self, shape=()):
         return np.ones(tuple(shape) + (self.BRANCHES,)) * 100.0
+
+    def compiled(self):
+        from . import force_kernels as k
+
+        n = self.BRANCHES
+        return _compiled(k.chain_force, k.fractional_state_rates, self._floats(
+            "static", "rest_height", *(f"k{j}" for j in range(n)), *(f"r{j}" for j in range(n))))
 
     def complex_stiffness(self, frequency):
         """The realized chain's ``K*(w)`` [N/m] at ``frequency`` [Hz] (design 0)."""
