@@ -121,9 +121,7 @@ def test_periodic_loops_agree_with_steady_state_march():
     assert np.max(np.abs(F - b.force[0, 0])) < 1e-3
 
 
-# a fit marches the friction through the Python core (about 40 parameter sets of 2 periods): one
-# seed in the fast suite, the second and the other fits in the acceptance run
-@pytest.mark.parametrize("seed", [0, pytest.param(1, marks=pytest.mark.acceptance)])
+@pytest.mark.parametrize("seed", [0, 1])
 def test_loop_fit_recovers_berg_within_intervals(seed):
     """A noisy quasi-static loop recovers F_max and x_2 within their 95 % intervals."""
     res = fit(design(GUESS), [loop_record(design(), seed)], KEYS, model="nonlinear")
@@ -132,7 +130,6 @@ def test_loop_fit_recovers_berg_within_intervals(seed):
     assert u.stderr[0] / res.values[KEYS[0]] < 0.01  # the loop places F_max to under 1 %
 
 
-@pytest.mark.acceptance
 def test_step_fit_recovers_berg_within_intervals():
     """Steps at 3 and 12 mm (damping falls with the size: friction) recover F_max and x_2
     within their 95 % intervals."""
@@ -147,7 +144,6 @@ def test_without_element_errors():
         without_element(s, "spring.rubber")
 
 
-@pytest.mark.acceptance
 def test_comparison_prefers_no_friction_for_records_without():
     """Records of the design without friction: the fit with friction finds nothing to gain (its
     two extra parameters buy less than AIC's and BIC's penalties), so the comparison does not
@@ -165,10 +161,10 @@ def test_comparison_prefers_no_friction_for_records_without():
     assert not cmp.verdict.startswith("the data supports config")
 
 
-@pytest.mark.acceptance
 def test_cli_chooses_friction_for_records_with_it(tmp_path):
     """``airspring fit CONFIG loop:PATH --free KEYS --model nonlinear --without spring.friction``:
-    one command that fits the friction and says it is needed (AIC and BIC)."""
+    one command that fits the friction and says it is needed (AIC and BIC). The file's first
+    sample is at phase 0 (a regression: the compiled march refused an output at its start time)."""
     rec = loop_record(design(), 5)
     path = tmp_path / "loop.csv"
     path.write_text("# frequency = 0.1 Hz\nheight [m],force [N]\n"

@@ -466,9 +466,13 @@ def periodic_loops(variants, frequency: float, amplitude: float, phase, *, optio
 
     options = options or SolverOptions()
     ph = np.mod(np.asarray(phase, float), 2 * np.pi)
-    order = np.argsort(ph, kind="stable")
     T = 1.0 / frequency
-    tau = ph[order] / (2 * np.pi) * T
+    # times in the period (0, T]: a sample at phase 0 is taken at the period's end (the same phase),
+    # never at its start (a solver's output time may not be its initial time)
+    tau = ph / (2 * np.pi) * T
+    tau = np.where(tau < 1e-9 * T, tau + T, tau)
+    order = np.argsort(tau, kind="stable")
+    tau = tau[order]
     exc = Sine(amplitude, frequency)
     problem = as_problem(list(variants), "stiffness")
     out = np.full((len(problem.suspensions), ph.size), np.nan)
@@ -483,7 +487,11 @@ def periodic_loops(variants, frequency: float, amplitude: float, phase, *, optio
         prev = None
         for k in range(max_periods):
             t0 = k * T
-            t, U, _, _, u = march(core, [exc] * B, (t0, t0 + T), u, options=options, t_eval=t0 + tau)
+            inner = tau < T * (1.0 - 1e-12)  # a sample at the period's end is its end state
+            t, U, _, _, u = march(core, [exc] * B, (t0, t0 + T), u, options=options, t_eval=t0 + tau[inner])
+            if not np.all(inner):
+                t = np.concatenate([t, np.full(int((~inner).sum()), t0 + T)])
+                U = np.concatenate([U, np.repeat(u[:, :, None], int((~inner).sum()), axis=2)], axis=2)
             e = exc(t)
             edot = exc.rates(t) if hasattr(exc, "rates") else np.array([exc.rate(float(x)) for x in t])
             F = np.array([core.take(np.full(t.size, b)).evaluate(U[b].T, e, edot=edot if core.uses_input_rate
