@@ -171,6 +171,21 @@ def test_berg_is_declined_by_harmonic_balance():
     assert np.all(np.isnan(sol.force[0]))
 
 
+def test_steady_state_marches_berg_at_once(monkeypatch):
+    # Berg declares it (ForceLaw.harmonic_balance False): method "auto" marches without trying
+    # harmonic balance first (which cost up to 245 s per point before failing)
+    import airspring.solvers.steady as steady
+
+    calls = []
+    real = steady.harmonic_balance
+    monkeypatch.setattr(steady, "harmonic_balance", lambda *a, **k: calls.append(1) or real(*a, **k))
+    s = _bus("berg").variants()[0].without_mass()
+    res = steady.steady_states([s], [1.0], 2e-3, rig="stiffness")
+    assert not calls
+    assert res.method[0][0] == "march"
+    assert not type(_law(_bus("berg"))).harmonic_balance and type(_law(_bus("dahl"))).harmonic_balance
+
+
 # --- switching with a friction law ------------------------------------------------------------------------
 def _nieto_with_friction():
     """The paper's mass rig with 20 N of Berg friction (x_2 = 1 mm)."""

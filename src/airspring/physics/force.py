@@ -312,6 +312,10 @@ class BergFriction(ForceLaw):
 
     signal = "friction_force"
     rate_independent = True
+    # measured (tests/solvers/test_force_law_engines.py): at the default delta Newton fails from
+    # 12 harmonics and from 384; at delta = x_2/10 the first harmonic still moves 1.4e-6 from
+    # 3072 to 6144 harmonics (the cap is 10000): it marches
+    harmonic_balance = False
     state_names = ("F", "F_s", "sigma")
     parameters = {
         "max_force": Param("force", None, "the maximum friction force F_max", limit="friction_force",

@@ -94,6 +94,11 @@ class ForceLaw(Law):
     #: True if its force depends on the path only, not the rate (dry friction: Berg's law):
     #: then :meth:`equivalent` does not depend on the frequency.
     rate_independent: ClassVar[bool] = False
+    #: False if harmonic balance cannot resolve the law's periodic state at a reasonable cost
+    #: (Berg's reversal detector swings within a few regularization lengths of travel: a near
+    #: square wave that needs more harmonics than the cap); the steady state then marches at once
+    #: instead of trying harmonic balance first (:func:`airspring.solvers.steady.steady_states`).
+    harmonic_balance: ClassVar[bool] = True
 
     # -- construction ------------------------------------------------------------------------------
     @classmethod

@@ -506,8 +506,10 @@ def steady_states(variants: "list[Suspension] | Problem", frequencies, amplitude
         return modes[i]
 
     todo = [(i, j) for i in range(nd) for j in range(nf)]
-    if options.method == "auto":  # a design with no state but its air masses needs no solver (march: at once)
-        held = {i for i in range(nd) if _no_dynamics(problem.core([i]))}
+    if options.method == "auto":  # a design with no state but its air masses needs no solver (march: at once),
+        # nor does one with a force law harmonic balance cannot resolve (ForceLaw.harmonic_balance)
+        held = {i for i in range(nd) if _no_dynamics(problem.core([i]))
+                or not all(type(law).harmonic_balance for law in problem.core([i]).elements.laws)}
         todo = [(i, j) for (i, j) in todo if i not in held]
         for i, j in [(i, j) for i in sorted(held) for j in range(nf)]:
             march(i, j)
