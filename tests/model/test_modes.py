@@ -15,7 +15,8 @@ from airspring.config import load_config
 from airspring.model.linear import LinearModel
 from airspring.model.linear_quarter_car import QuarterCarLinear, linear_rows
 from airspring.model.linearize import LinearSystem, mode_frequency, mode_pole, participation_weights
-from airspring.diagnostics.validity import small_amplitude_notes, warning_lines
+from airspring.diagnostics.linear_notes import small_amplitude_notes
+from airspring.diagnostics.validity import warning_lines
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 

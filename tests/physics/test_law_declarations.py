@@ -150,7 +150,9 @@ def test_a_plug_in_law_gets_its_own_diagnostics():
     # the Helmholtz advice is the law's own
     reg = dataclasses.replace(reg, helmholtz=50.0, band=(1.0, 100.0))
     assert validity.helmholtz_notes(reg)[0].advice == "the capillary has no air column"
-    assert validity.small_amplitude_notes(s) == []  # it declares amplitude_dependent = False
+    from airspring.diagnostics.linear_notes import small_amplitude_notes
+
+    assert small_amplitude_notes(s) == []  # it declares amplitude_dependent = False
 
 
 def test_builtin_declarations_give_the_notes_they_gave_by_name():

@@ -83,7 +83,7 @@ def test_linearization_adds_the_laws_tangent_in_parallel(case):
 
 
 def _notes(s):
-    from airspring.diagnostics.validity import small_amplitude_notes
+    from airspring.diagnostics.linear_notes import small_amplitude_notes
 
     return small_amplitude_notes(s)
 

@@ -23,7 +23,8 @@ from ..io.results import finite_list, result_dict, stack_tables, write_table
 from ..io.tables import text_table
 from ..solvers.steady import SteadyStateOptions, check_on_failure, settle_failures, steady_states
 from ..model.suspension import Suspension
-from ..diagnostics.validity import band_notes, notes_to_dicts, regime as flow_regime, small_amplitude_notes
+from ..diagnostics.linear_notes import small_amplitude_notes
+from ..diagnostics.validity import band_notes, notes_to_dicts, regime as flow_regime
 from ..parallel import progress_bar
 from .common import check_frequencies, check_model
 from .quarter_car import analysis_rig

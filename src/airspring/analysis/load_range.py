@@ -23,7 +23,8 @@ from ..io.tables import text_table
 from ..model.linear import LinearModel
 from ..model.linear_quarter_car import air_spring_only
 from ..model.suspension import Suspension
-from ..diagnostics.validity import notes_to_dicts, small_amplitude_notes
+from ..diagnostics.linear_notes import small_amplitude_notes
+from ..diagnostics.validity import notes_to_dicts
 from .common import check_frequencies
 
 __all__ = ["LoadRangeResult", "load_range", "mass_grid"]
@@ -101,7 +102,7 @@ class LoadRangeResult:
         X/Y at each mass [-].
     validity : list of ValidityNote
         What qualifies these linear results: a ``small_amplitude_limit`` note per pipe whose flow
-        law's conductance depends on the amplitude (:func:`~airspring.diagnostics.validity.small_amplitude_notes`).
+        law's conductance depends on the amplitude (:func:`~airspring.diagnostics.linear_notes.small_amplitude_notes`).
     """
 
     pipes: list

@@ -24,8 +24,9 @@ from ..solvers.steady import PointFailure, check_on_failure, settle_failures
 from ..io.results import number, result_dict, stack_tables, write_table
 from ..io.tables import text_table
 from ..model.suspension import Suspension
+from ..diagnostics.linear_notes import small_amplitude_notes
 from ..diagnostics.validity import (notes_to_dicts, regime as flow_regime, reraise_out_of_range, response_thermal_notes,
-                              small_amplitude_notes, warn as warn_validity)
+                                    warn as warn_validity)
 from ..model.linearize import linearize
 from ..model.linear_quarter_car import QuarterCarLinear
 from ..model.linear_result import mode_notes

@@ -43,7 +43,7 @@ from ..physics.chambers import chamber_law
 from ..physics.flow import FlowLaw, flow_law, mach_number, reynolds_number
 
 __all__ = ["ValidityNote", "KINDS", "Regime", "regime", "merge_regimes", "helmholtz_frequency", "flow_numbers",
-           "validity_notes", "small_amplitude_notes", "helmholtz_notes", "thermal_notes", "band_notes", "response_thermal_notes", "overdamped_notes", "thermal_time_constants", "gather", "warn", "warning_lines", "notes_to_dicts", "out_of_range",
+           "validity_notes", "helmholtz_notes", "thermal_notes", "band_notes", "response_thermal_notes", "thermal_time_constants", "gather", "warn", "warning_lines", "notes_to_dicts", "out_of_range",
            "reraise_out_of_range"]
 
 #: Kinds of notes, in the order they are reported.
@@ -349,33 +349,6 @@ def _flow_law(regime: Regime | None):
     return None if regime is None or not regime.law else flow_law(regime.law)
 
 
-def small_amplitude_notes(suspension, *, advice: str | None = None) -> list:
-    """The ``small_amplitude_limit`` notes of a linear result of ``suspension``: one per pipe
-    whose flow law's conductance depends on the amplitude (its class's
-    :attr:`~airspring.physics.flow.FlowLaw.amplitude_dependent`), none for laminar laws or a
-    closed spring. ``advice``: what to run instead (default: the nonlinear model, or the
-    equivalent linearization at an amplitude)."""
-    if advice is None:
-        advice = ("for a real amplitude use the nonlinear model (--model nonlinear) or the equivalent "
-                  "linearization at an amplitude (airspring linear CONFIG --amplitude A)")
-    notes = []
-    for v in suspension.variants():
-        pipe = v.pipe
-        if pipe is None:
-            continue
-        law = pipe.flow_law_class()
-        if getattr(law, "amplitude_dependent", True):
-            notes.append(ValidityNote("small_amplitude_limit", 0.0, 0.0, v.name, advice=advice,
-                                      detail=f"the flow law {pipe.law!r}"))
-    from ..model.force_elements import linear_elements
-
-    for slot, name, k, c in linear_elements(suspension)[1]:
-        notes.append(ValidityNote("small_amplitude_limit", 0.0, 0.0, suspension.name, advice=advice,
-                                  detail=f"the force law {name!r} of [spring.{slot}] (its tangent at rest: a "
-                                         f"stiffness of {k:.4g} N/m{f' and {c:.4g} N*s/m' if c else ', no damping'})"))
-    return notes
-
-
 def helmholtz_notes(regime: Regime | None, at: str = "") -> list:
     """The note of a pipe whose air column resonates inside ``regime``'s band, its law without
     inertance (none otherwise)."""
@@ -434,49 +407,6 @@ def response_thermal_notes(suspension, frequency, *, name: str | None = None, at
         return []
     notes = thermal_notes(regime(suspension, band=band, name=name), at)
     return [replace(n, frequency_of=frequency_of) for n in notes] if frequency_of else notes
-
-
-def overdamped_notes(name: str, system, body, *, mode: str = "mass mode", labels=None) -> list:
-    """The ``overdamped`` note of a linear model whose body mode is overdamped: its pole ``body``
-    (picked by the participation of x, v: :meth:`LinearSystem.mode
-    <airspring.model.linearize.LinearSystem.mode>`) is real, so the model reports no f_n or damping
-    ratio (never another mode's frequency). The note gives the mode's real poles
-    (:func:`~airspring.model.linearize.mode_real_poles`), the time constant of the slowest
-    (``tau = 1/|s|``, what a step settles with) and the modes that do oscillate (an air column,
-    a wheel hop), named as not the suspension's. None if ``body`` is None or oscillates.
-
-    Parameters
-    ----------
-    name : str
-        The pipe.
-    system : LinearSystem
-        The rig's linear system (the mass rig's, or the quarter car's).
-    body : complex or None
-        The body mode's pole.
-    mode : str
-        What the body mode is called in the message (``"mass mode"``, ``"quarter car's body mode"``).
-    labels : (poles, names), optional
-        The model's poles and their names as it reports them (its ``pole_modes``), to name the
-        oscillating ones alike; default the names by participation
-        (:func:`~airspring.model.linearize.mode_names`).
-    """
-    from ..model.linearize import damp, mode_names, mode_real_poles, time_constants
-
-    real = mode_real_poles(system.A, system.state_names, "body", body, system.basis, system.scales)
-    if not real.size:
-        return []
-    if labels is None:
-        lam = np.linalg.eig(np.asarray(system.A, float))[0]
-        names = mode_names(system.A, system.state_names, system.basis, system.scales)
-    else:
-        lam, names = np.asarray(labels[0], complex), list(labels[1])
-    others = sorted({(float(damp(p)[0]), n) for p, n in zip(lam, names) if p.imag > 1e-12 * abs(p)})
-    advice = ""
-    if others:
-        advice = ("the poles that oscillate are other modes', not the suspension's f_n: "
-                  + ", ".join(f"{f:.4g} Hz ({n})" for f, n in others))
-    return [ValidityNote("overdamped", float(time_constants(real)[0]), 0.0, name, advice=advice, detail=mode,
-                         poles=tuple(float(p) for p in real))]
 
 
 def _at(t, k, at: str) -> str:

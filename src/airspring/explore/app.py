@@ -122,9 +122,9 @@ def _keys(design: dict) -> list | None:
 
 def linear_limit_html(s: Suspension) -> str:
     """The note that the linear numbers are the zero-amplitude limit, for each pipe whose flow law's
-    conductance depends on the amplitude (:func:`~airspring.diagnostics.validity.small_amplitude_notes`;
+    conductance depends on the amplitude (:func:`~airspring.diagnostics.linear_notes.small_amplitude_notes`;
     empty for laminar laws and a closed spring), as escaped HTML below the summary."""
-    from ..diagnostics.validity import small_amplitude_notes
+    from ..diagnostics.linear_notes import small_amplitude_notes
 
     notes = small_amplitude_notes(s, advice="for a real amplitude run the nonlinear overlay")
     return _join([_tag("p", "NOTE: " + n.message, cls="linear-limit") for n in notes], sep="")

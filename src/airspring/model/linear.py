@@ -428,9 +428,9 @@ class LinearModel:
 
     def mode_notes(self) -> list:
         """The ``overdamped`` note of the body mode on the mass rig
-        (:func:`~airspring.diagnostics.validity.overdamped_notes`): none if it oscillates or
+        (:func:`~airspring.diagnostics.linear_notes.overdamped_notes`): none if it oscillates or
         without mass."""
-        from ..diagnostics.validity import overdamped_notes
+        from ..diagnostics.linear_notes import overdamped_notes
 
         if self.mass is None:
             return []

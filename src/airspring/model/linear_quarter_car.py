@@ -306,7 +306,7 @@ def linear_result(suspension, *, equivalent=None, amplitude=None):
     ``amplitude`` [m], if computed."""
     from .linear import LinearModel
     from .linear_result import LinearResult, mode_notes
-    from ..diagnostics.validity import small_amplitude_notes
+    from ..diagnostics.linear_notes import small_amplitude_notes
 
     variants = list(suspension.variants())
     if suspension.wheel is None:

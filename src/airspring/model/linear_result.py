@@ -68,7 +68,7 @@ class LinearResult:
     rows : list of dict
         Per pipe :meth:`quantities` of its model (SI, f in Hz; None where undefined).
     validity : list of ValidityNote
-        What qualifies these zero-amplitude results (:func:`~airspring.diagnostics.validity.small_amplitude_notes`),
+        What qualifies these zero-amplitude results (:func:`~airspring.diagnostics.linear_notes.small_amplitude_notes`),
         and a body mode that does not oscillate (:func:`mode_notes`: no f_n, its time constant).
     equivalent : list of dict or None
         Per pipe the equivalent linearization at ``amplitude`` [m], if asked for.
@@ -167,10 +167,10 @@ def _pole_text(poles, k: int, modes=None) -> str:
 
 def mode_notes(model) -> list:
     """The ``overdamped`` note of a linear model whose body mode does not oscillate
-    (:func:`~airspring.diagnostics.validity.overdamped_notes`): a
+    (:func:`~airspring.diagnostics.linear_notes.overdamped_notes`): a
     :class:`~airspring.model.linear.LinearModel`'s mass mode, a
     :class:`~airspring.model.linear_quarter_car.QuarterCarLinear`'s body mode; none otherwise."""
-    from ..diagnostics.validity import overdamped_notes
+    from ..diagnostics.linear_notes import overdamped_notes
     from .linearize import mode_frequency
 
     if hasattr(model, "mode_notes"):

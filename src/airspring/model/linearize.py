@@ -416,7 +416,7 @@ def linearize_many(suspensions, rig: str = "mass") -> list[LinearSystem]:
 
     on = rig_class(rig).on_rig
     # no mass on a rig that needs none; a friction law at its tangent (the small-amplitude limit;
-    # the linear results say so: diagnostics.validity.small_amplitude_notes)
+    # the linear results say so: diagnostics.linear_notes.small_amplitude_notes)
     suspensions = [linear_elements(on(s))[0] for s in suspensions]
     out: list = [None] * len(suspensions)
     for idx in group_by_structure(suspensions, rig):

@@ -214,7 +214,7 @@ class FlowLaw(Law):
     #: True if the law's conductance depends on the amplitude of the flow (turbulent friction,
     #: minor losses, an orifice, choking): its linearization is then only the zero-amplitude
     #: limit, and every linear result says so (``small_amplitude_limit`` note,
-    #: :func:`airspring.diagnostics.validity.small_amplitude_notes`). A law whose flow is linear in the
+    #: :func:`airspring.diagnostics.linear_notes.small_amplitude_notes`). A law whose flow is linear in the
     #: pressure difference at any amplitude (the laminar laws) sets it False; the default is True,
     #: the safe side for a law that does not say.
     amplitude_dependent: ClassVar[bool] = True

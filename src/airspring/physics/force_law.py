@@ -31,7 +31,8 @@ import numpy as np
 
 from .registry import Law
 
-__all__ = ["ForceEval", "ForceStateEval", "ForceLaw", "first_harmonic_equivalent", "first_design"]
+__all__ = ["ForceEval", "ForceStateEval", "ForceLaw", "first_harmonic_equivalent", "first_design", "fabs", "fsign", "fexp",
+           "first_float", "compiled_form"]
 
 
 class ForceEval(NamedTuple):
@@ -239,3 +240,32 @@ def first_harmonic_equivalent(law: ForceLaw, amplitude: float, frequency: float,
     a1 = 2.0 * float(np.mean(Fr * np.sin(ph)))
     b1 = 2.0 * float(np.mean(Fr * np.cos(ph)))
     return a1 / X, b1 / (w * X)
+
+
+# --- small helpers the built-in force laws share (a float for one design, arrays for a batch) ---------
+def fabs(x):
+    """``|x|`` of a float or an array."""
+    return abs(x) if isinstance(x, float) else np.abs(x)
+
+
+def fsign(x):
+    """``sgn(x)`` (0 at 0) of a float or an array."""
+    return math.copysign(1.0, x) if isinstance(x, float) and x != 0.0 else (0.0 if isinstance(x, float)
+                                                                            else np.sign(x))
+
+
+def fexp(x):
+    """``exp(x)`` of a float or an array."""
+    return math.exp(x) if isinstance(x, float) else np.exp(x)
+
+
+def first_float(x) -> float:
+    """Design 0's value of a parameter (a float, or an array over designs)."""
+    return float(np.asarray(x, float).reshape(-1)[0])
+
+
+def compiled_form(force, state_rates, params):
+    """A force law's compiled form: its kernels (:mod:`.force_kernels`) and packed parameters."""
+    from .registry import Compiled
+
+    return Compiled({"force": force, "state_rates": state_rates}, np.asarray(params, float))
