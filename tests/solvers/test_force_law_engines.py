@@ -88,6 +88,16 @@ def _notes(s):
     return small_amplitude_notes(s)
 
 
+def test_the_friction_tangent_has_its_own_note():
+    # regression: the friction's note was gathered into the pipe law's ("and 1 more pipe")
+    from airspring.diagnostics.validity import gather, warning_lines
+
+    notes = gather(_notes(_bus("berg_viscous").variants()[0]))
+    assert [n.kind for n in notes] == ["small_amplitude_limit", "friction_tangent"]
+    text = " ".join(warning_lines(notes)) if warning_lines(notes) else " ".join(n.message for n in notes)
+    assert "more pipe" not in text and "'berg' of [spring.friction]" in text and "law 'maxwell'" in text
+
+
 def test_berg_tangent_keeps_the_viscous_branch():
     # regression: the viscous (Maxwell) branch was dropped at zero amplitude (a Kelvin-Voigt
     # element of the friction's tangent replaced the whole element)

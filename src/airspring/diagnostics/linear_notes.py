@@ -31,10 +31,11 @@ def small_amplitude_notes(suspension, *, advice: str | None = None) -> list:
                                       detail=f"the flow law {pipe.law!r}"))
     from ..model.force_elements import linear_elements
 
-    for slot, name, k, c in linear_elements(suspension)[1]:
-        notes.append(ValidityNote("small_amplitude_limit", 0.0, 0.0, suspension.name, advice=advice,
-                                  detail=f"the force law {name!r} of [spring.{slot}] (its tangent at rest: a "
-                                         f"stiffness of {k:.4g} N/m{f' and {c:.4g} N*s/m' if c else ', no damping'})"))
+    for slot, name, k, c, kept in linear_elements(suspension)[1]:
+        what = (f"a stiffness of {k:.4g} N/m" + (f" and {c:.4g} N*s/m" if c else "")
+                + (f", its linear part kept as law {kept!r}" if kept != "kelvin_voigt" else "" if c else ", no damping"))
+        notes.append(ValidityNote("friction_tangent", 0.0, 0.0, suspension.name, advice=advice,
+                                  detail=f"the force law {name!r} of [spring.{slot}] at its tangent at rest ({what})"))
     return notes
 
 

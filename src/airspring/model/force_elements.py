@@ -147,7 +147,7 @@ def linear_elements(suspension, amplitude: float | None = None, frequency: float
     False: friction) in ``[spring.friction]``/``[spring.rubber]`` replaced by a ``"kelvin_voigt"``
     element: the law's tangent at rest (``amplitude`` None: the small-amplitude limit) or its
     equivalent at ``amplitude`` [m] and ``frequency`` [Hz] (:meth:`ForceLaw.equivalent`). Returns
-    ``(suspension, [(slot, law, k, c)])`` (the replaced elements). At zero amplitude the element is
+    ``(suspension, [(slot, law, k, c, linear law)])`` (the replaced elements). At zero amplitude the element is
     the law's :meth:`~airspring.physics.force_law.ForceLaw.tangent_element` (a Kelvin-Voigt element
     of its tangent, or a linear law that keeps its linear states: Berg's viscous branch)."""
     from .vehicle import ForceElement
@@ -165,7 +165,7 @@ def linear_elements(suspension, amplitude: float | None = None, frequency: float
         else:
             k, c = law.equivalent(amplitude, frequency)
             name, keys = "kelvin_voigt", {"stiffness": max(k, 0.0), "damping": max(c, 0.0)}
-        done.append((f.slot, f.law, k, c))
+        done.append((f.slot, f.law, k, c, name))
         new.append(ForceElement(f.slot, name, tuple(keys.items())))
     if not done:
         return suspension, []

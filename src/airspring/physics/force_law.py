@@ -187,16 +187,19 @@ def first_design(law: ForceLaw) -> ForceLaw:
     return new
 
 
-def first_harmonic_equivalent(law: ForceLaw, amplitude: float, frequency: float, *, cycles: int = 6,
-                              samples: int = 4096) -> tuple[float, float]:
+def first_harmonic_equivalent(law: ForceLaw, amplitude: float, frequency: float, *, cycles: int = 2,
+                              samples: int = 4096, tolerance: float = 1e-6,
+                              max_cycles: int = 300) -> tuple[float, float]:
     """The describing function of a force law: ``(k_eq, c_eq)`` from the first harmonic of its
     periodic force under the deflection ``x = X sin(w t)`` about its rest height.
 
     The law's states are integrated along the imposed motion (scipy ``solve_ivp``, LSODA, rtol
-    1e-9) for ``cycles`` periods from rest; the last period gives ``a_1 = (2/T) int F_r sin(w t)
-    dt`` and ``b_1 = (2/T) int F_r cos(w t) dt`` of the resisting force ``F_r = -F_e``, and
-    ``k_eq = a_1 / X``, ``c_eq = b_1 / (w X)``. The energy the element dissipates per cycle is
-    ``pi c_eq w X^2`` (the area of its force-deflection loop).
+    1e-9) from rest, period by period, until the first harmonic of a period changes by less than
+    ``tolerance`` (relative) from the previous one (at least ``cycles``, at most ``max_cycles``
+    periods: a friction loop at a small amplitude settles slowly); that period gives
+    ``a_1 = (2/T) int F_r sin(w t) dt`` and ``b_1 = (2/T) int F_r cos(w t) dt`` of the resisting
+    force ``F_r = -F_e``, and ``k_eq = a_1 / X``, ``c_eq = b_1 / (w X)``. The energy the element
+    dissipates per cycle is ``pi c_eq w X^2`` (the area of its force-deflection loop).
 
     Parameters
     ----------
@@ -215,30 +218,39 @@ def first_harmonic_equivalent(law: ForceLaw, amplitude: float, frequency: float,
     n = len(law.state_names)
 
     def motion(t):
-        return z0 + X * math.sin(w * t), X * w * math.cos(w * t)
+        return z0 + X * np.sin(w * t), X * w * np.cos(w * t)
 
-    if n:
-        def rhs(t, q):
-            z, zd = motion(t)
-            return np.array(law.state_rates(z, zd, tuple(q)).rate, float)
+    def harmonics(t, Q):
+        Fr = np.empty(t.size)
+        for i, ti in enumerate(t):
+            z, zd = motion(ti)
+            Fr[i] = -float(law.force(float(z), float(zd), tuple(Q[:, i])).force)
+        ph = w * (t - t[0])
+        Fr, ph = Fr[:-1], ph[:-1]
+        return 2.0 * float(np.mean(Fr * np.sin(ph))), 2.0 * float(np.mean(Fr * np.cos(ph)))
 
-        q0 = np.asarray(law.initial_state(), float).reshape(-1)
-        t_last = np.linspace((cycles - 1) * T, cycles * T, samples + 1)
-        sol = solve_ivp(rhs, (0.0, cycles * T), q0, method="LSODA", rtol=1e-9, atol=1e-12 * (1 + np.abs(q0)).max()
-                        * np.asarray(law.state_scales(), float).reshape(-1), t_eval=t_last, max_step=T / 200)
-        Q = sol.y
-        t = sol.t
-    else:
+    if not n:
         t = np.linspace(0.0, T, samples + 1)
-        Q = np.zeros((0, t.size))
-    Fr = np.empty(t.size)
-    for i, ti in enumerate(t):
-        z, zd = motion(ti)
-        Fr[i] = -float(law.force(z, zd, tuple(Q[:, i])).force)
-    ph = w * (t - t[0])
-    Fr, ph = Fr[:-1], ph[:-1]
-    a1 = 2.0 * float(np.mean(Fr * np.sin(ph)))
-    b1 = 2.0 * float(np.mean(Fr * np.cos(ph)))
+        a1, b1 = harmonics(t, np.zeros((0, t.size)))
+        return a1 / X, b1 / (w * X)
+
+    def rhs(t, q):
+        z, zd = motion(t)
+        return np.array(law.state_rates(float(z), float(zd), tuple(q)).rate, float)
+
+    q = np.asarray(law.initial_state(), float).reshape(-1)
+    atol = 1e-12 * (1 + np.abs(q)).max() * np.asarray(law.state_scales(), float).reshape(-1)
+    prev = None
+    for k in range(max_cycles):
+        t = np.linspace(k * T, (k + 1) * T, samples + 1)
+        sol = solve_ivp(rhs, (t[0], t[-1]), q, method="LSODA", rtol=1e-9, atol=atol, t_eval=t, max_step=T / 200)
+        q = sol.y[:, -1]
+        a1, b1 = harmonics(sol.t, sol.y)
+        if prev is not None and k + 1 >= cycles:
+            scale = abs(a1) + abs(b1) or 1.0
+            if abs(a1 - prev[0]) + abs(b1 - prev[1]) <= tolerance * scale:
+                break
+        prev = (a1, b1)
     return a1 / X, b1 / (w * X)
 
 

@@ -195,8 +195,6 @@ class BergViscousFriction(BergFriction):
                            "branch_damping": first_float(self.viscous_damping)}
 
 
-
-
 class DahlFriction(ForceLaw):
     """Dahl's friction model: ``dF_f/dt = sigma_0 v (1 - F_f sgn(v) / F_c)^i`` (Dahl 1968), the
     friction force ``F_f`` (resisting the deflection) its state; ``F_e = -F_f``.
