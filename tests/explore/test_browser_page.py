@@ -44,8 +44,10 @@ def _load(page, url):
 @pytest.fixture(scope="module")
 def served():
     """The explorer on the quarter car and on the bus (two servers)."""
-    base = 5850 + os.getpid() % 100
-    procs = [start_explorer(str(QUARTER), "--port", str(base)), start_explorer(str(BUS), "--port", str(base + 100))]
+    # 7100-7499 and 7600-7999: clear of the other explorer tests' ports and of the ports Chromium
+    # refuses (ERR_UNSAFE_PORT: 6000, 6566, 6665-6669, 6697...; the old 5950-6049 held 6000)
+    base = 7100 + os.getpid() % 400
+    procs = [start_explorer(str(QUARTER), "--port", str(base)), start_explorer(str(BUS), "--port", str(base + 500))]
     yield {"quarter": procs[0][1], "bus": procs[1][1]}
     for p, _ in procs:
         stop(p)
