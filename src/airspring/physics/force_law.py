@@ -220,11 +220,9 @@ def first_harmonic_equivalent(law: ForceLaw, amplitude: float, frequency: float,
     def motion(t):
         return z0 + X * np.sin(w * t), X * w * np.cos(w * t)
 
-    def harmonics(t, Q):
-        Fr = np.empty(t.size)
-        for i, ti in enumerate(t):
-            z, zd = motion(ti)
-            Fr[i] = -float(law.force(float(z), float(zd), tuple(Q[:, i])).force)
+    def harmonics(t, Q):  # the law's methods broadcast: one call for the whole period
+        z, zd = motion(t)
+        Fr = -np.broadcast_to(np.asarray(law.force(z, zd, tuple(Q)).force, float), t.shape)
         ph = w * (t - t[0])
         Fr, ph = Fr[:-1], ph[:-1]
         return 2.0 * float(np.mean(Fr * np.sin(ph))), 2.0 * float(np.mean(Fr * np.cos(ph)))

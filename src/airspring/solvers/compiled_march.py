@@ -32,7 +32,7 @@ import numpy as np
 
 from ..signals.excitation import Sine, Step
 
-__all__ = ["march_compiled", "scalar_input", "pack_input"]
+__all__ = ["march_compiled", "scalar_input", "pack_input", "segment_outputs"]
 
 
 def pack_input(ex, uses_rate: bool = True):
@@ -90,6 +90,12 @@ CVODE_TIGHTEN = 0.01
 #: run through scikit-sundae's Python callbacks (the engine before it, kept for excitations
 #: without a compiled form and for comparison).
 C_LEVEL = True
+
+
+def segment_outputs(t_eval, a: float, b: float, t_end: float) -> np.ndarray:
+    """The output times of ``t_eval`` inside the segment ``[a, b)`` between breakpoints (``[a, b]``
+    for the last segment, ``b == t_end``): each output time belongs to exactly one segment."""
+    return t_eval[(t_eval >= a) & ((t_eval <= b) if b == t_end else (t_eval < b))]
 
 
 def march_compiled(core, excitations, t_span, u0, *, options, t_eval, outside, failed):
@@ -226,7 +232,7 @@ def _design_sksundae(one, cm, k, ex, X, scalar, bps, t_eval, y, *, lo, hi, rtol,
         if t_eval is None:
             span = np.array([a, b])
         else:
-            keep = t_eval[(t_eval >= a) & ((t_eval <= b) if b == t1 else (t_eval < b))]
+            keep = segment_outputs(t_eval, a, b, t1)
             span = np.unique(np.concatenate([[a], keep, [b]]))
         ms = min(max_step, b - a)
         solver = CVODE(rhs, method="BDF", rtol=rtol, atol=atol, jacfn=jac, eventsfn=event,
@@ -503,7 +509,7 @@ def _design_c(lib, cm, X, constant, e_of, bps, t_eval, y, *, lo, hi, rtol, atol,
             if t_eval is None:
                 span = np.array([a, b])
             else:
-                keep = t_eval[(t_eval >= a) & ((t_eval <= b) if b == t1 else (t_eval < b))]
+                keep = segment_outputs(t_eval, a, b, t1)
                 span = np.unique(np.concatenate([[a], keep, [b]]))
             ms = min(max_step, b - a)
             solver.restart(a, y, b, ms if math.isfinite(ms) else 0.0, RECORD_CHUNK if record else MAX_STEPS)

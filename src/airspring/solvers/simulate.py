@@ -24,6 +24,7 @@ from ..errors import InputError, SimulationError
 from ..model.core import Model
 from ..model.problem import Problem, as_problem
 from ..model.suspension import Suspension
+from .compiled_march import segment_outputs
 from ..diagnostics.validity import flow_numbers, regime as flow_regime, validity_notes, warn as warn_validity
 from ..signals.excitation import Excitation
 from .simulation_result import SimulationResult
@@ -183,6 +184,7 @@ def describe_excitation(ex) -> str:
     return f"a {type(ex).__name__} excitation" + (f" ({', '.join(parts)})" if parts else "")
 
 
+
 def march(core: Model, excitations, t_span, u0, *, options: SolverOptions = SolverOptions(), t_eval=None,
           names=None):
     """Integrate the B designs of ``core`` together from states ``u0`` (B, n) over ``t_span`` [s],
@@ -324,7 +326,7 @@ def march(core: Model, excitations, t_span, u0, *, options: SolverOptions = Solv
         if not np.all(np.isfinite(sol.y)):
             raise failed(f"t <= {b:.6g} s", "the solution became non-finite")
         if t_eval is not None:
-            keep = t_eval[(t_eval >= a) & ((t_eval <= b) if b == t1 else (t_eval < b))]
+            keep = segment_outputs(t_eval, a, b, t1)
             if keep.size:
                 outs.append((keep, np.atleast_2d(sol.sol(keep)).reshape(B * n, -1)))
         else:
