@@ -31,8 +31,9 @@ import math
 import numpy as np
 
 from ..signals.excitation import Sine, Step
+from .simulation_result import segment_outputs
 
-__all__ = ["march_compiled", "scalar_input", "pack_input", "segment_outputs"]
+__all__ = ["march_compiled", "scalar_input", "pack_input"]
 
 
 def pack_input(ex, uses_rate: bool = True):
@@ -91,11 +92,6 @@ CVODE_TIGHTEN = 0.01
 #: without a compiled form and for comparison).
 C_LEVEL = True
 
-
-def segment_outputs(t_eval, a: float, b: float, t_end: float) -> np.ndarray:
-    """The output times of ``t_eval`` inside the segment ``[a, b)`` between breakpoints (``[a, b]``
-    for the last segment, ``b == t_end``): each output time belongs to exactly one segment."""
-    return t_eval[(t_eval >= a) & ((t_eval <= b) if b == t_end else (t_eval < b))]
 
 
 def march_compiled(core, excitations, t_span, u0, *, options, t_eval, outside, failed):

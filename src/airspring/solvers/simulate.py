@@ -24,10 +24,9 @@ from ..errors import InputError, SimulationError
 from ..model.core import Model
 from ..model.problem import Problem, as_problem
 from ..model.suspension import Suspension
-from .compiled_march import segment_outputs
 from ..diagnostics.validity import flow_numbers, regime as flow_regime, validity_notes, warn as warn_validity
 from ..signals.excitation import Excitation
-from .simulation_result import SimulationResult
+from .simulation_result import SimulationResult, segment_outputs
 
 __all__ = ["NonlinearModel", "SimulationResult", "simulate", "simulate_batch", "SolverOptions", "integrate",
            "march", "make_result", "engine_for", "ENGINES"]

@@ -1,6 +1,7 @@
 """The result of a time-marching run (:class:`SimulationResult`): the time history of the
 nonlinear model's states and signals, its validity notes, and the result protocol's methods
-(:mod:`airspring.io.results`). Re-exported by :mod:`.simulate`, which makes it."""
+(:mod:`airspring.io.results`). Re-exported by :mod:`.simulate`, which makes it. Also the output
+times a segment of a run records (:func:`segment_outputs`), shared by every marching engine."""
 
 from __future__ import annotations
 
@@ -8,7 +9,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-__all__ = ["SimulationResult"]
+__all__ = ["SimulationResult", "segment_outputs"]
 
 
 @dataclass
@@ -141,3 +142,9 @@ class SimulationResult:
         from ..plotting import plot_simulation
 
         return plot_simulation(self, path=path, title=title)
+
+
+def segment_outputs(t_eval, a: float, b: float, t_end: float) -> np.ndarray:
+    """The output times of ``t_eval`` inside the segment ``[a, b)`` between breakpoints (``[a, b]``
+    for the last segment, ``b == t_end``): each output time belongs to exactly one segment."""
+    return t_eval[(t_eval >= a) & ((t_eval <= b) if b == t_end else (t_eval < b))]
