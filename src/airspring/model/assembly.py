@@ -8,7 +8,7 @@ file whose import block (between the markers) binds the plug-in's kernels instea
 once. The equations are those of :meth:`airspring.model.core.Model.evaluate` (Nieto et al. 2008, eq. 20 as
 corrected in docs/theory.md sections 2, 4, 5: air masses as states, ``dm_up/dt = -mdot``, ``dm_down/dt =
 +mdot``, the spring unit's force ``F = (P_s - p_atm) A_s(z) + sum_e F_e(z, dz/dt, q_e)``), for the mass and
-stiffness rigs and the quarter car, a spring with linear ``A_s(z)``, ``V_s(z)`` or a characterization table
+stiffness rigs, the quarter car and the ports rig, a spring with linear ``A_s(z)``, ``V_s(z)`` or a characterization table
 (its PCHIP cubics, :class:`airspring.model.components.SpringTable`), a network of chambers (the spring,
 chamber 0, and rigid volumes) and connections between any two (:mod:`airspring.model.network`: each its own
 flow law by code, a check valve's too, parameters and open factor; one chamber law for all chambers, each chamber its own
@@ -29,8 +29,11 @@ state, parameters' offset, their number, fixed volume (-1 - k: spring k's V(z))]
 connections': per connection ``[from, to, flow-law code, first state, number of states, parameters' offset,
 their number, open factor, uses temperature]``, then the parameters. The force elements' block (header slot 4:
 their number, slot 5: 1 if one uses ``dz/dt``) is ``[max states of an element, then per element: code, first
-state, number of states, offset of its parameters (from the block's start), their number; then the
-parameters]``.
+state, number of states, offset of its parameters (from the block's start), their number, the spring it acts
+on (0 the first; k the network's further spring k: at its height z_k and rate dz_k/dt); then the parameters]``.
+Rig codes: 0 mass, 1 stiffness, 2 quarter car, 3 ports (:class:`airspring.model.rigs.PortsRig`: per spring k
+the states ``d_k, w_k`` at ``2k, 2k + 1``, ``z_k = z0_k + d_k``, ``dw_k/dt = F_k`` the spring's unit force; its
+block ``[z0]``, the further springs' z0 in their block).
 """
 
 import math
@@ -70,6 +73,8 @@ def height(u, e, P):
         return P[int(P[8])] + u[0] - e
     if P[0] == 2.0:
         return P[int(P[8])] + u[0] - u[2]
+    if P[0] == 3.0:
+        return P[int(P[8])] + u[0]
     return P[int(P[8])] + e
 
 
@@ -116,6 +121,7 @@ def evaluate(u, e, ed, P, rates, J, want):
     N = n + 2
     mass_rig = P[0] == 0.0
     quarter = P[0] == 2.0
+    ports = P[0] == 3.0  # PortsRig: per spring k, states d_k, w_k; dw_k/dt = F_k
     nch = int(P[1])
     thermal = P[2] > 0.0
     ncon = int(P[3])
@@ -132,17 +138,17 @@ def evaluate(u, e, ed, P, rates, J, want):
                 J[i, j] = 0.0
     gz = _zeros(N)
     if mass_rig:
-        nr = 2
         z = P[orig] + u[0] - e
         gz[0] = 1.0
         gz[n] = -1.0
     elif quarter:  # QuarterCarRig: z = z0 + x - x_w
-        nr = 4
         z = P[orig] + u[0] - u[2]
         gz[0] = 1.0
         gz[2] = -1.0
+    elif ports:  # PortsRig: z = z0 + d_0
+        z = P[orig] + u[0]
+        gz[0] = 1.0
     else:
-        nr = 0
         z = P[orig] + e
         gz[n] = 1.0
     otab, olv = int(P[18]), int(P[19])
@@ -156,19 +162,32 @@ def evaluate(u, e, ed, P, rates, J, want):
         A, dA = _ppoly(z, P, otab, 0)
         Vs, dVs = _ppoly(z, P, otab, 1)
     # further springs (block at P[12], P[17] of them, 7 slots each: z0, A0, lambda, V0, kappa,
-    # pattern, chamber): z_k = z0_k + pattern (z - z0), linear laws
+    # pattern, chamber): z_k = z0_k + pattern (z - z0) (the ports rig: z0_k + d_k), linear laws;
+    # spring k's height zx[k] and its gradient gzx[k] (spring 0: z, gz)
     nsx, osx = int(P[17]), int(P[12])
     Ax = _zeros(nsx + 1)
     dAx = _zeros(nsx + 1)
     Vx = _zeros(nsx + 1)
     dVx = _zeros(nsx + 1)
+    zx = _zeros(nsx + 1)
+    gzx = _zeros2(nsx + 1, N)
+    zx[0] = z
+    for j in range(N):
+        gzx[0, j] = gz[j]
     for k in range(nsx):
         o = osx + 7 * k
-        dzk = P[o + 5] * (z - P[ogeo])
+        if ports:
+            dzk = u[2 * k + 2]
+            gzx[k + 1, 2 * k + 2] = 1.0
+        else:
+            dzk = P[o + 5] * (z - P[ogeo])
+            for j in range(N):
+                gzx[k + 1, j] = P[o + 5] * gz[j]
+        zx[k + 1] = P[o] + dzk
         Ax[k + 1] = P[o + 1] + P[o + 2] * dzk
         dAx[k + 1] = P[o + 2]
         Vx[k + 1] = P[o + 3] + P[o + 4] * dzk
-        dVx[k + 1] = P[o + 4] * P[o + 5]  # dV_k/dz of the first spring's z
+        dVx[k + 1] = P[o + 4]  # dV_k/dz_k
     # chambers (block at och, 4 slots each: air mass's state, parameters' offset and number, fixed
     # volume or -1 - k for spring k's V(z)): pressures (and temperatures) with their gradients
     Pc = _zeros(nch)
@@ -192,7 +211,7 @@ def evaluate(u, e, ed, P, rates, J, want):
         if spring:
             dV = dVs if ksp == 0 else dVx[ksp]
             for j in range(N):
-                gV[i, j] = dV * gz[j]
+                gV[i, j] = dV * gzx[ksp, j]
         chamber_pressure(ccode, u[imi], V, q, cpar, cout)
         Pc[i] = cout[0]
         if want:
@@ -338,60 +357,98 @@ def evaluate(u, e, ed, P, rates, J, want):
                     J[imi + 1 + c, imi] += cso[c, 1]
                     for cc in range(nqc):
                         J[imi + 1 + c, imi + 1 + cc] += cso[c, 4 + cc]
-    # the spring unit's force (air and the force elements) and the rig
+    # the springs' unit forces F_k (air and the force elements attached to spring k) and the rig's
+    # generalized force F = sum_k pattern_k F_k (the ports rig: each F_k to its own state)
+    S = nsx + 1
+    wk = _zeros(S)  # each spring's weight in F: its pattern (the ports rig: F is spring 0's)
+    wk[0] = 1.0
+    Fk = _zeros(S)
+    gFk = _zeros2(S, N)
     Ps = Pc[0]
     F = (Ps - p_atm) * A
+    Fk[0] = F
     gF = _zeros(N)
     if want:
         for j in range(N):
             gF[j] = A * gP[0, j] + (Ps - p_atm) * dA * gz[j]
+            gFk[0, j] = gF[j]
     for k in range(nsx):  # the generalized force: F += pattern_k (P_k - p_atm) A_k
         o = osx + 7 * k
         pk, c = P[o + 5], int(P[o + 6])
-        F += pk * (Pc[c] - p_atm) * Ax[k + 1]
+        wk[k + 1] = 0.0 if ports else pk
+        Fa = (Pc[c] - p_atm) * Ax[k + 1]
+        Fk[k + 1] = Fa
+        F += wk[k + 1] * Fa
         if want:
             for j in range(N):
-                gF[j] += pk * Ax[k + 1] * gP[c, j] + pk * pk * (Pc[c] - p_atm) * dAx[k + 1] * gz[j]
-    ne = int(P[4])  # the force elements (physics/force_kernels.py): F += F_e(z, dz/dt, q_e)
+                gFk[k + 1, j] = Ax[k + 1] * gP[c, j] + (Pc[c] - p_atm) * dAx[k + 1] * gzx[k + 1, j]
+                gF[j] += wk[k + 1] * gFk[k + 1, j]
+    ne = int(P[4])  # the force elements (physics/force_kernels.py): F_k += F_e(z_k, dz_k/dt, q_e)
     if ne > 0:
-        zd = 0.0
-        gzd = _zeros(N)
+        zdx = _zeros(S)
+        gzdx = _zeros2(S, N)
         if P[5] > 0.0:  # an element uses dz/dt (the rig's height_rate)
             if mass_rig:
-                zd = u[1] - ed
-                gzd[1] = 1.0
-                gzd[n + 1] = -1.0
+                zdx[0] = u[1] - ed
+                gzdx[0, 1] = 1.0
+                gzdx[0, n + 1] = -1.0
             elif quarter:
-                zd = u[1] - u[3]
-                gzd[1] = 1.0
-                gzd[3] = -1.0
+                zdx[0] = u[1] - u[3]
+                gzdx[0, 1] = 1.0
+                gzdx[0, 3] = -1.0
+            elif ports:
+                zdx[0] = u[1]
+                gzdx[0, 1] = 1.0
             else:
-                zd = ed
-                gzd[n + 1] = 1.0
+                zdx[0] = ed
+                gzdx[0, n + 1] = 1.0
+            for k in range(nsx):
+                if ports:
+                    zdx[k + 1] = u[2 * k + 3]
+                    gzdx[k + 1, 2 * k + 3] = 1.0
+                else:
+                    pk = P[osx + 7 * k + 5]
+                    zdx[k + 1] = pk * zdx[0]
+                    for j in range(N):
+                        gzdx[k + 1, j] = pk * gzdx[0, j]
         mq = int(P[oel])
         fo = _zeros(3 + mq)
         fr = _zeros2(max(mq, 1), 3 + mq)
         for k in range(ne):
-            ob = oel + 1 + 5 * k
+            ob = oel + 1 + 6 * k
             code, s0, nq, op = int(P[ob]), int(P[ob + 1]), int(P[ob + 2]), oel + int(P[ob + 3])
             par = P[op:op + int(P[ob + 4])]
+            sp = int(P[ob + 5])  # the spring it acts on
             q = u[s0:s0 + nq]
-            force_force(code, z, zd, q, par, fo)
-            F += fo[0]
+            zs, zds = zx[sp], zdx[sp]
+            force_force(code, zs, zds, q, par, fo)
+            Fk[sp] += fo[0]
+            F += wk[sp] * fo[0]
             if want:
                 for j in range(N):
-                    gF[j] += fo[1] * gz[j] + fo[2] * gzd[j]
+                    ge = fo[1] * gzx[sp, j] + fo[2] * gzdx[sp, j]
+                    gFk[sp, j] += ge
+                    gF[j] += wk[sp] * ge
                 for c in range(nq):
-                    gF[s0 + c] += fo[3 + c]
+                    gFk[sp, s0 + c] += fo[3 + c]
+                    gF[s0 + c] += wk[sp] * fo[3 + c]
             if nq > 0:
-                force_state_rates(code, z, zd, q, par, fr)
+                force_state_rates(code, zs, zds, q, par, fr)
                 for c in range(nq):
                     rates[s0 + c] = fr[c, 0]
                     if want:
                         for j in range(N):
-                            J[s0 + c, j] = fr[c, 1] * gz[j] + fr[c, 2] * gzd[j]
+                            J[s0 + c, j] = fr[c, 1] * gzx[sp, j] + fr[c, 2] * gzdx[sp, j]
                         for cc in range(nq):
                             J[s0 + c, s0 + cc] += fr[c, 3 + cc]
+    if ports:  # dd_k/dt = w_k, dw_k/dt = F_k
+        for k in range(S):
+            rates[2 * k] = u[2 * k + 1]
+            rates[2 * k + 1] = Fk[k]
+            if want:
+                J[2 * k, 2 * k + 1] = 1.0
+                for j in range(N):
+                    J[2 * k + 1, j] = gFk[k, j]
     if mass_rig or quarter:
         M = P[orig + 1]
         rates[0] = u[1]
@@ -417,151 +474,9 @@ def evaluate(u, e, ed, P, rates, J, want):
     return F
 
 
-#: Kinds of a packed excitation X (:func:`airspring.solvers.compiled_march.pack_input`).
-INPUT_CONSTANT, INPUT_RAMP, INPUT_SINE, INPUT_SPLINE = 0, 1, 2, 3
-#: The frequency sweeps and the bump of :mod:`airspring.signals.excitation` (:func:`pack_signal`).
-INPUT_STEPPED, INPUT_CHIRP, INPUT_RUNUPDOWN, INPUT_BUMP = 4, 5, 6, 7
-
-
-def pack_signal(ex, uses_rate: bool = True):
-    """A :class:`~airspring.signals.excitation.SteppedSine`, ``Chirp``, ``RunUpDown`` or ``Bump``
-    (exact classes) packed for :func:`excitation`, or None for any other excitation. Layout after
-    ``[kind, lo, hi, uses_rate]``: stepped ``[a, dwell, n, f_1..f_n, phase0_1..phase0_n]``;
-    chirp ``[a, f0, f1, T, linear, phi]``; run-up-down ``[a, f_min, f_max, ramp, hold]``; bump
-    ``[h, t0, L/V]``."""
-    from airspring.signals.excitation import Bump, Chirp, RunUpDown, SteppedSine
-
-    head = [-math.inf, math.inf, 1.0 if uses_rate else 0.0]
-    if type(ex) is Bump:
-        return np.array([INPUT_BUMP] + head + [float(ex.height), float(ex.time), float(ex.duration)])
-    if type(ex) is SteppedSine:
-        f = np.asarray(ex.frequencies, float)
-        body = [float(ex.amplitude), float(ex.dwell), float(f.size), *f, *np.asarray(ex._phase0, float)[:f.size]]
-        return np.array([INPUT_STEPPED] + head + body, float)
-    if type(ex) is Chirp:
-        return np.array([INPUT_CHIRP] + head + [float(ex.amplitude), float(ex.f0), float(ex.f1), float(ex.duration),
-                                                1.0 if ex.method == "linear" else 0.0, float(np.deg2rad(-90))])
-    if type(ex) is RunUpDown:
-        return np.array([INPUT_RUNUPDOWN] + head + [float(ex.amplitude), float(ex.f_min), float(ex.f_max),
-                                                    float(ex.ramp), float(ex.hold)])
-    return None
-
-
-@_jit
-def _sweep(t, X):
-    """The displacement [m] of a packed sweep (kinds 4-6) at t [s]: the equations of
-    ``SteppedSine.__call__``, ``Chirp.__call__`` (scipy's ``chirp`` with ``phi = -90``, the
-    frequency held at f1 after the sweep) and ``RunUpDown.__call__``."""
-    kind = int(X[0])
-    a = X[4]
-    if kind == INPUT_STEPPED:
-        dwell, nf = X[5], int(X[6])
-        k = min(max(int(math.floor(t / dwell)), 0), nf - 1)
-        f = X[7 + k]
-        return a * math.sin(X[7 + nf + k] + 2 * math.pi * f * (t - k * dwell))
-    if kind == INPUT_CHIRP:
-        f0, f1, T, lin, phi = X[5], X[6], X[7], X[8] > 0.0, X[9]
-        tc = min(max(t, 0.0), T)
-        if lin:
-            beta = (f1 - f0) / T
-            ph = 2 * math.pi * (f0 * tc + 0.5 * beta * tc * tc)
-            ph_T = 2 * math.pi * (f0 * T + 0.5 * (f1 - f0) * T)
-        elif f0 == f1:
-            ph = 2 * math.pi * f0 * tc
-            ph_T = 2 * math.pi * f0 * T
-        else:
-            beta = T / math.log(f1 / f0)
-            ph = 2 * math.pi * beta * f0 * ((f1 / f0) ** (tc / T) - 1.0)
-            ph_T = 2 * math.pi * beta * f0 * ((f1 / f0) - 1.0)
-        if t > T:
-            return a * math.sin(ph_T + 2 * math.pi * f1 * (t - T))
-        return a * math.cos(ph + phi)
-    fmin, fmax, r, h = X[5], X[6], X[7], X[8]
-    tt = max(t, 0.0)
-    df = fmax - fmin
-    t1 = min(tt, r)
-    ph = fmin * t1 + 0.5 * df * t1**2 / r
-    ph = ph + fmax * min(max(tt - r, 0.0), h)
-    t3 = min(max(tt - r - h, 0.0), r)
-    ph = ph + fmax * t3 - 0.5 * df * t3**2 / r
-    ph = ph + fmin * max(tt - 2 * r - h, 0.0)
-    return a * math.sin(2 * math.pi * ph)
-
-
-@_jit
-def _horner(X, o, i, d, deg):
-    acc = 0.0
-    base = o + i * (deg + 1)
-    for j in range(deg + 1):
-        acc = acc * d + X[base + j]
-    return acc
-
-
-@_jit
-def excitation(t, X):
-    """``(e [m], edot [m/s])`` of the packed excitation X at time t [s], clamped to the segment
-    ``[X[1], X[2]]``; the rate is 0 when ``X[3] == 0`` (a model that does not use it).
-
-    Layout ``[kind, lo, hi, uses_rate, ...]`` with, by kind (the equations of
-    :mod:`airspring.signals.excitation` and :class:`airspring.signals.road.RoadExcitation`):
-
-    * 0, constant: ``e = X[4]``, ``edot = 0``;
-    * 1, ramped step (size s, start t0, rise r): ``e = s clip((t - t0)/r, 0, 1)``, ``edot = s/r``
-      for ``t0 <= t < t0 + r``, else 0;
-    * 2, sine (a, w = 2 pi f, phase): ``e = a sin(w t + phase)``, ``edot = a w cos(w t + phase)``;
-    * 3, spline road (duration T, speed v, x0, h0, m intervals, degree k, then the m breaks, the
-      m (k + 1) coefficients highest power first, the m k coefficients of the slope):
-      ``e = h(x0 + v clip(t, 0, T)) - h0``, ``edot = v h'(x0 + v t)`` for ``0 <= t <= T``, else 0,
-      h the piecewise polynomial on its interval (bisection, the end intervals extended);
-    * 4-6, the sweeps (stepped sine, chirp, run-up-down): :func:`_sweep`, their rate a central
-      difference (step ``1e-6 max(1, |t|)`` s, kept inside the segment) as ``Excitation.rate``;
-    * 7, bump (height h, start t0, crossing time d = L/V): ``e = h/2 (1 - cos(2 pi u))``,
-      ``edot = pi h / d sin(2 pi u)``, ``u = (t - t0)/d``, for ``0 <= u <= 1``, else 0.
-    """
-    tt = min(max(t, X[1]), X[2])
-    kind = int(X[0])
-    rate = X[3] > 0.0
-    if kind == INPUT_BUMP:  # Bump: y = h/2 (1 - cos(2 pi u)), u = (t - t0) / (L/V) in [0, 1], else 0
-        h, t0, d = X[4], X[5], X[6]
-        u = (tt - t0) / d
-        if not 0.0 <= u <= 1.0:
-            return 0.0, 0.0
-        ed = math.pi * h / d * math.sin(2 * math.pi * u) if rate else 0.0
-        return 0.5 * h * (1.0 - math.cos(2 * math.pi * u)), ed
-    if kind >= INPUT_STEPPED:  # a sweep; its rate as Excitation.rate: a central difference inside the segment
-        e = _sweep(tt, X)
-        if not rate:
-            return e, 0.0
-        h = 1e-6 * max(1.0, abs(tt))
-        lo, hi = max(tt - h, X[1]), min(tt + h, X[2])
-        return e, ((_sweep(hi, X) - _sweep(lo, X)) / (hi - lo) if hi > lo else 0.0)
-    if kind == 0:
-        return X[4], 0.0
-    if kind == 1:
-        s, t0, r = X[4], X[5], X[6]
-        e = s * min(max((tt - t0) / r, 0.0), 1.0)
-        return e, (s / r if rate and t0 <= tt < t0 + r else 0.0)
-    if kind == 2:
-        a, w, ph = X[4], X[5], X[6]
-        e = a * math.sin(w * tt + ph)
-        return e, (a * w * math.cos(w * tt + ph) if rate else 0.0)
-    T, v, x0, h0 = X[4], X[5], X[6], X[7]
-    m, k = int(X[8]), int(X[9])
-    ob = 10
-    oc = ob + m
-    od = oc + m * (k + 1)
-    x = x0 + v * min(max(tt, 0.0), T)
-    lo, hi = 0, m  # the last break <= x: X[ob + lo] <= x < X[ob + hi]
-    while hi - lo > 1:
-        mid = (lo + hi) // 2
-        if X[ob + mid] <= x:
-            lo = mid
-        else:
-            hi = mid
-    e = _horner(X, oc, lo, x - X[ob + lo], k) - h0
-    if not rate or not 0.0 <= tt <= T:
-        return e, 0.0
-    return e, v * _horner(X, od, lo, x - X[ob + lo], k - 1)
+from airspring.model.excitation_kernels import (  # noqa: E402,F401  (moved: the excitations' kernels)
+    INPUT_BUMP, INPUT_CHIRP, INPUT_CONSTANT, INPUT_RAMP, INPUT_RUNUPDOWN, INPUT_SINE, INPUT_SPLINE, INPUT_STEPPED,
+    excitation, pack_signal)
 
 
 @_jit

@@ -11,7 +11,8 @@ bound to them is written into the cache directory and compiled once the same way
 
 On the compiled path (:func:`unsupported` says why a model is not):
 
-* rigs: ``mass``, ``stiffness`` and ``quarter`` (the quarter car, its one-sided tyre);
+* rigs: ``mass``, ``stiffness``, ``quarter`` (the quarter car, its one-sided tyre) and ``ports``
+  (each spring of a network driven through its own states, :class:`~airspring.model.rigs.PortsRig`);
 * a spring with linear ``A_s(z)``, ``V_s(z)`` or a characterization table (its PCHIP
   interpolants), closed, with one pipe to a reservoir, or in a network of chambers and connections
   (:mod:`airspring.model.network`); the levelling valve (its sensor lags,
@@ -66,9 +67,9 @@ def _compiled_form(law, methods):
 
 def _rig_codes() -> dict:
     """The rigs the kernel has (exactly these classes: a subclass may change the physics), by code."""
-    from .rigs import MassRig, QuarterCarRig, StiffnessRig
+    from .rigs import MassRig, PortsRig, QuarterCarRig, StiffnessRig
 
-    return {MassRig: 0.0, StiffnessRig: 1.0, QuarterCarRig: 2.0}
+    return {MassRig: 0.0, StiffnessRig: 1.0, QuarterCarRig: 2.0, PortsRig: 3.0}
 
 
 _RIG_CODES = _rig_codes()
@@ -77,7 +78,7 @@ _RIG_CODES = _rig_codes()
 def unsupported(model) -> str | None:
     """Why ``model`` (:class:`~airspring.model.core.Model`) cannot use the compiled engine, or None."""
     if type(model.rig) not in _RIG_CODES:
-        return f"rig {model.rig.name!r} (the compiled engine has the mass and stiffness rigs and the quarter car)"
+        return f"rig {model.rig.name!r} (the compiled engine has the mass, stiffness and ports rigs and the quarter car)"
     if _compiled_form(model.chamber_laws[0], _CHAMBER_METHODS) is None:
         return f"chamber law {type(model.chamber_laws[0]).__name__} has no compiled form"
     forms = []
@@ -277,10 +278,10 @@ def _force_block(model, forms, codes) -> list:
     el = model.elements
     ne = len(el.laws)
     mq = max([len(law.state_names) for law in el.laws] + [0])
-    head, pars, o = [float(mq)], [], 1 + 5 * ne
-    for law, sl, form, code in zip(el.laws, el.states, forms, codes):
+    head, pars, o = [float(mq)], [], 1 + 6 * ne
+    for law, sl, form, code, sp in zip(el.laws, el.states, forms, codes, el.springs):
         p = [float(x) for x in np.asarray(form.params, float).reshape(-1)]
-        head += [float(code), float(sl.start), float(sl.stop - sl.start), float(o), float(len(p))]
+        head += [float(code), float(sl.start), float(sl.stop - sl.start), float(o), float(len(p)), float(sp)]
         pars += p
         o += len(p)
     return head + pars

@@ -40,10 +40,11 @@ import numpy as np
 from ..errors import InputError
 from ..physics.chambers import UPWIND_BLEND, chamber_law
 from .geometry import Geometry as _Geometry, scalar_copy as _floats
-from .force_elements import ForceElements, element_forces, element_key
+from .force_elements import ForceElements, element_key
 from .levelling_valve import LevellingValve
 from .network import core_parts
 from .rigs import Rig, rig_class
+from .spring_units import spring_units, unit_forces
 
 __all__ = ["Model", "StateLayout", "Evaluation", "structure_key", "group_by_structure"]
 
@@ -277,7 +278,8 @@ class Model:
     def uses_input_rate(self) -> bool:
         """True when the rates depend on the input's derivative ``edot`` (a damper on a rig whose
         height moves with the input; the tyre's damping)."""
-        return self.rig.uses_input_rate or (self.elements.uses_rate and self.rig.lower_state is None)
+        return self.rig.uses_input_rate or (self.elements.uses_rate and self.rig.lower_state is None
+                                                    and not self.rig.per_spring)
 
     def take(self, index) -> "Model":
         """The designs ``index`` (an int array; repeats allowed: collocation points)."""
@@ -409,19 +411,11 @@ class Model:
         L = self.layout
         r0 = L.rig.start
         ur = cols[L.rig]
-        z, dz_dur, dz_de = parts.rig.height(ur, ee)
-        A, dA, Vs, dVs = parts.geometry.evaluate(z)
-        # further springs: z_k = z0_k + pattern_k (z - z0); (A, dA/dz_k, V, dV/dz_k, pattern)
-        springs = [(Vs, dVs, 1.0)]
-        more = []
-        for geo, pk in zip(parts.spring_geometries, parts.pattern):
-            Ak, dAk, Vk, dVk = geo.evaluate(geo.z0 + pk * (z - parts.geometry.z0))
-            more.append((Ak, dAk, pk))
-            springs.append((Vk, dVk, pk))
+        units = spring_units(parts, ur, ee, r0, n)  # each spring's (z, gz, A, dA, V, dV): model/spring_units.py
+        z, gz, A, dA, Vs, dVs = units[0]
+        springs = [(u[4], u[5], u[1]) for u in units]  # (V_k, dV_k/dz_k, gz_k)
         rates: list = [0.0] * n
         grads: list[dict] = [{} for _ in range(n)]
-        gz = {r0 + j: c for j, c in dz_dur.items()}
-        gz[n] = dz_de
         # chambers: pressures (and temperatures) and their gradients
         P, gP, ch = [], [], []
         thermal = parts.thermal
@@ -433,7 +427,7 @@ class Model:
             P.append(p)
             gV = {}
             if jacobian and parts.fixed_volume[i] is None:
-                gV = _comb((dVs, gz)) if i == 0 else _comb((springs[i][1] * springs[i][2], gz))
+                gV = _comb((springs[i][1], springs[i][2]))
             if jacobian:
                 g = _comb((dp_dV, gV))
                 g[im] = g.get(im, 0.0) + dp_dm
@@ -503,27 +497,9 @@ class Model:
                     _add(g, [(im, r_m[c])])
                     _add(g, zip(qs, r_q[c]))
                     grads[j] = g
-        # the spring unit's force (air, damper, stops) and the rig
+        # the springs' unit forces (air, damper, stops...) and the rig: model/spring_units.py
         Ps = P[0]
-        F = F_air = (Ps - parts.p_atm) * A
-        gF = _comb((A, gP[0]), ((Ps - parts.p_atm) * dA, gz)) if jacobian else None
-        for k, (Ak, dAk, pk) in enumerate(more, 1):  # the generalized force: F += pattern_k F_k
-            F = F_air = F_air + pk * (P[k] - parts.p_atm) * Ak
-            if jacobian:
-                gF = _comb((1.0, gF), (pk * Ak, gP[k]), (pk * pk * (P[k] - parts.p_atm) * dAk, gz))
-        if parts.elements.active:
-            dF, gdF, esig = element_forces(parts.elements, parts.rig, ur, cols, ee, ed, z, gz, r0, n, jacobian,
-                                           rates, grads)
-            F = F_air + dF
-            gF = _comb((1.0, gF), (1.0, gdF)) if jacobian else None
-        rr, dr_dur, dr_dF, dr_de, dr_ded = parts.rig.rates(ur, ee, F, ed)
-        for i in range(len(rr)):
-            rates[r0 + i] = rr[i]
-            if jacobian:
-                g = _comb((dr_dF[i], gF))
-                _add(g, ((r0 + j, c) for j, c in dr_dur[i].items()))
-                _add(g, [(n, dr_de[i]), (n + 1, dr_ded[i])])
-                grads[r0 + i] = g
+        F, F_air, gF, esig = unit_forces(parts, units, P, gP, ur, cols, ee, ed, r0, n, jacobian, rates, grads)
         if want_signals:
             pr = P[1] if len(P) > 1 else np.nan
             signals = {"z": z, "area": A, "volume": Vs, "ps": Ps, "pr": pr, "force": F, "mass_flow": mdot0,
@@ -536,8 +512,8 @@ class Model:
             signals.update(parts.rig.signals(ur, ee, F, ed))
             signals.update(level or {})
             phys = (A > 0) & (Vs > 0)
-            for (Ak, _, _), (Vk, _, _) in zip(more, springs[1:]):
-                phys = phys & (Ak > 0) & (Vk > 0)
+            for u_k in units[1:]:
+                phys = phys & (u_k[2] > 0) & (u_k[4] > 0)
             for p in P:
                 phys = phys & (p > 0)
             for im in L.chamber_mass:

@@ -13,6 +13,11 @@ the force elements of ``[spring.friction]`` and ``[spring.rubber]`` (any registe
 A law may own states (a friction force, a Maxwell branch's force); the model core holds them
 after its other states, named ``"<slot>.<state>"`` (``"friction.F"``).
 
+A network's further springs (:class:`~airspring.model.network.SpringChamber`) may carry their
+own elements: each acts on its own spring, at that spring's height ``z_k`` and rate ``dz_k/dt``
+(:meth:`airspring.model.rigs.Rig.spring_heights`), and adds to that spring's force ``F_k``; their
+slots are prefixed by the chamber (``"FR.spring.damper"``, states ``"FR.spring.friction.F"``).
+
 :func:`element_forces` is what the model core calls: the added force, its sparse gradient, the
 states' rates and gradients, and the signals (``damper_force``, ``stop_force``,
 ``friction_force``...).
@@ -24,7 +29,8 @@ import numpy as np
 
 from ..physics.force import STOP_SMOOTHING, LinearDamper, Stops, TableDamper, damper_force, stop_force
 
-__all__ = ["ForceElements", "STOP_SMOOTHING", "element_key", "element_laws", "element_forces", "damper_force",
+__all__ = ["ForceElements", "STOP_SMOOTHING", "element_key", "element_laws", "spring_element_laws", "element_forces",
+           "damper_force",
            "stop_force", "linear_elements"]
 
 
@@ -41,10 +47,25 @@ def element_laws(suspension) -> list[tuple[str, type, object]]:
     return out
 
 
+def spring_element_laws(suspension) -> list[tuple[str, type, object, int, object]]:
+    """``(slot, law class, element, spring, its suspension)`` of every force element of
+    ``suspension``'s springs: the suspension's own (spring 0), then each further spring's
+    (spring k of the network, its slots prefixed by its chamber's name,
+    :meth:`~airspring.model.network.SpringChamber.elements_of`)."""
+    out = [(slot, cls, el, 0, suspension) for slot, cls, el in element_laws(suspension)]
+    if suspension.network is not None:
+        for k, sp in enumerate(suspension.network.springs, 1):
+            if sp.damper is None and sp.stops is None and not sp.forces:
+                continue
+            own = sp.elements_of(suspension)
+            out += [(f"{sp.name}.{slot}", cls, el, k, own) for slot, cls, el in element_laws(own)]
+    return out
+
+
 def element_key(suspension) -> tuple:
-    """What of the force elements must agree for designs to share a model: each element's slot
-    and law class."""
-    return tuple((slot, cls) for slot, cls, _ in element_laws(suspension))
+    """What of the force elements must agree for designs to share a model: each element's slot,
+    law class and spring."""
+    return tuple((slot, cls, k) for slot, cls, _, k, _ in spring_element_laws(suspension))
 
 
 class ForceElements:
@@ -54,17 +75,21 @@ class ForceElements:
     Attributes
     ----------
     slots : list of str
-        ``"damper"``, ``"stops"``, ``"friction"``, ``"rubber"``.
+        ``"damper"``, ``"stops"``, ``"friction"``, ``"rubber"`` (a further spring's prefixed by
+        its chamber: ``"FR.spring.damper"``).
     laws : list of ForceLaw
         Each element's law, its parameters arrays (B,) (floats after :meth:`scalar`).
+    springs : list of int
+        The spring each element acts on (0 the first, k the network's further spring k).
     """
 
     def __init__(self, suspensions) -> None:
-        per = [element_laws(s) for s in suspensions]
+        per = [spring_element_laws(s) for s in suspensions]
         first = per[0]
-        self.slots = [slot for slot, _, _ in first]
-        self.laws = [cls.stack([cls.from_element(p[k][2], s) for p, s in zip(per, suspensions)])
-                     for k, (_, cls, _) in enumerate(first)]
+        self.slots = [slot for slot, _, _, _, _ in first]
+        self.springs = [k for _, _, _, k, _ in first]
+        self.laws = [cls.stack([cls.from_element(p[i][2], p[i][4]) for p in per])
+                     for i, (_, cls, _, _, _) in enumerate(first)]
         self.states: list[slice] = [slice(0, 0) for _ in self.laws]  # set by the model's layout
 
     @property
@@ -82,7 +107,7 @@ class ForceElements:
 
     def take(self, index) -> "ForceElements":
         new = object.__new__(ForceElements)
-        new.slots, new.states = self.slots, self.states
+        new.slots, new.states, new.springs = self.slots, self.states, self.springs
         new.laws = [law.take(index) for law in self.laws]
         return new
 
@@ -91,7 +116,7 @@ class ForceElements:
         from ..physics.force_law import first_design
 
         new = object.__new__(ForceElements)
-        new.slots, new.states = self.slots, self.states
+        new.slots, new.states, new.springs = self.slots, self.states, self.springs
         new.laws = [first_design(law) for law in self.laws]
         return new
 
@@ -101,31 +126,43 @@ def _plus(g: dict, c, grad: dict) -> None:
         g[k] = g.get(k, 0.0) + c * v
 
 
-def element_forces(elements: ForceElements, rig, ur, cols, e, edot, z, gz, r0: int, n: int, jacobian: bool,
+def element_forces(elements: ForceElements, rig, ur, cols, e, edot, zs, further, r0: int, n: int, jacobian: bool,
                    rates: list, grads: list):
-    """The force the elements add to the air spring's, ``sum F_e`` [N], and its sparse gradient
-    (columns: states, n the input, n + 1 the input's rate); the rates of the elements' states
-    into ``rates`` (and their gradients into ``grads``); and the signals."""
-    zd, gzd = 0.0, {}
+    """The force the elements add to each spring's air force, ``sum F_e`` [N] per spring, and its
+    sparse gradient (columns: states, n the input, n + 1 the input's rate); the rates of the
+    elements' states into ``rates`` (and their gradients into ``grads``); and the signals (of the
+    first spring's elements).
+
+    ``zs`` holds each spring's ``(z_k, {column: dz_k/d column})``; ``further`` the further
+    springs' ``(z0_k, pattern_k)`` (:meth:`airspring.model.rigs.Rig.spring_height_rates`).
+    Returns ``(forces, gradients, signals)``, the first two lists over the springs.
+    """
+    S = len(zs)
+    zds = [(0.0, {})] * S
     if elements.uses_rate:
-        zd, dzd_dur, dzd_dedot = rig.height_rate(ur, e, edot)
-        gzd = {r0 + j: c for j, c in dzd_dur.items()}
-        gzd[n + 1] = gzd.get(n + 1, 0.0) + dzd_dedot
-    F = 0.0
-    g: dict = {}
+        zds = []
+        for zd, dzd_dur, dzd_dedot in rig.spring_height_rates(ur, e, edot, further):
+            gzd = {r0 + j: c for j, c in dzd_dur.items()}
+            gzd[n + 1] = gzd.get(n + 1, 0.0) + dzd_dedot
+            zds.append((zd, gzd))
+    F = [0.0] * S
+    g: list[dict] = [{} for _ in range(S)]
     sig: dict = {}
-    for law, sl in zip(elements.laws, elements.states):
+    for law, sl, k in zip(elements.laws, elements.states, elements.springs):
+        z, gz = zs[k]
+        zd, gzd = zds[k]
         idx = range(sl.start, sl.stop)
         q = tuple(cols[j] for j in idx)
         ev = law.force(z, zd, q)
-        F = F + ev.force
-        sig[law.signal] = sig.get(law.signal, 0.0) + law.signal_sign * ev.force
+        F[k] = F[k] + ev.force
+        if k == 0:
+            sig[law.signal] = sig.get(law.signal, 0.0) + law.signal_sign * ev.force
         if jacobian:
-            _plus(g, ev.d_z, gz)
+            _plus(g[k], ev.d_z, gz)
             if gzd:
-                _plus(g, ev.d_zd, gzd)
+                _plus(g[k], ev.d_zd, gzd)
             for j, c in zip(idx, ev.d_q):
-                g[j] = g.get(j, 0.0) + c
+                g[k][j] = g[k].get(j, 0.0) + c
         if not law.state_names:
             continue
         st = law.state_rates(z, zd, q)

@@ -58,9 +58,11 @@ class Volume:
 class SpringChamber:
     """A further air spring of the network (``[chambers.NAME] kind = "spring"``, after the first).
 
-    The rig moves it with the first spring: its height is ``z_k = z0_k + pattern (z - z0)``, z the
-    rig's height of the first spring (heave: all +1; roll: +1 and -1), and the rig's force is the
-    generalized force ``F = F_1 + sum_k pattern_k F_k`` (virtual work), ``F_k = (P_k - p_atm) A_k(z_k)``.
+    The stiffness rig moves it with the first spring: its height is ``z_k = z0_k + pattern (z - z0)``,
+    z the rig's height of the first spring (heave: all +1; roll: +1 and -1), and the rig's force is the
+    generalized force ``F = F_1 + sum_k pattern_k F_k`` (virtual work), ``F_k = (P_k - p_atm) A_k(z_k)``
+    plus the force elements attached to this spring at ``z_k``, ``dz_k/dt``. The ports rig
+    (:class:`~airspring.model.rigs.PortsRig`) drives it through its own states instead.
 
     Parameters
     ----------
@@ -69,13 +71,32 @@ class SpringChamber:
         Its geometry (linear laws) and chamber-law keys; at the network's static pressure.
     pattern : float
         Its displacement per unit displacement of the first spring [-].
+    damper, stops, forces
+        Its own force elements (a :class:`~airspring.model.vehicle.Damper`, ``Stops``, a tuple of
+        ``ForceElement``), as a suspension's (:mod:`airspring.model.force_elements`); the first
+        spring's are the suspension's.
     """
 
     name: str
     spring: object
     pattern: float = 1.0
+    damper: object = None
+    stops: object = None
+    forces: tuple = ()
+
+    def elements_of(self, suspension):
+        """The suspension of this spring's force elements (for their laws,
+        :func:`airspring.model.force_elements.element_laws`): ``suspension``'s gas, this spring
+        at the network's static gauge pressure, no mass, no air beyond it, its elements."""
+        from .components import Load
+
+        load = Load(pressure=suspension.gauge_pressure, gravity=suspension.load.gravity)
+        return suspension.replace(spring=self.spring, load=load, reservoir=None, pipes=(), wheel=None,
+                                  levelling=None, network=None, damper=self.damper, stops=self.stops,
+                                  forces=tuple(self.forces))
 
     def __post_init__(self) -> None:
+        object.__setattr__(self, "forces", tuple(self.forces))
         if not (isinstance(self.pattern, (int, float)) and abs(float(self.pattern)) < float("inf")):
             raise InputError(f"chambers.{self.name}.pattern = {self.pattern!r}: must be a finite number "
                              "(its displacement per unit displacement of the first spring)")
@@ -240,9 +261,9 @@ def core_parts(model, rig: str) -> None:
     model.pattern = [np.array([n.springs[k].pattern for n in nets], float) for k in range(len(net.springs))]
     from .rigs import rig_class
 
-    if net.springs and not rig_class(rig).drives_height:  # further springs move by the driven height's pattern
+    if net.springs and not (rig_class(rig).drives_height or rig_class(rig).per_spring):  # patterns of a driven height, or the ports
         raise InputError(f"a network of {1 + len(net.springs)} springs ({', '.join(net.chamber_names[:1 + len(net.springs)])}) "
-                         f"runs on the stiffness rig only for now (rig = {rig!r})")
+                         f"runs on the stiffness rig only, or the ports rig (rig = {rig!r})")
     model.fixed_volume = [None] * (1 + len(net.springs)) + [np.array([n.volumes[i].volume for n in nets], float)
                                                             for i in range(len(net.volumes))]
     model.connections = []

@@ -7,7 +7,16 @@
 * :class:`StiffnessRig` -- the height driven, ``z = z0 + e(t)``, no states; the output is the
   force (docs/theory.md section 6);
 * :class:`QuarterCarRig` -- the quarter car: the body (mass M) on the spring unit, the wheel
-  (mass m_w) on a one-sided tyre driven by the road ``y = e(t)``.
+  (mass m_w) on a one-sided tyre driven by the road ``y = e(t)``;
+* :class:`PortsRig` -- each spring of the network driven by a caller through its own port: a unit
+  mass per spring, no gravity, the rates of its velocity state the spring unit's force (the
+  vehicle's corners that share one network, :mod:`airspring.model.corner_group`).
+
+Spring heights: a rig gives the first spring's height; the further springs of a network move by
+their pattern, ``z_k = z0_k + pattern_k (z - z0)`` (:meth:`Rig.spring_heights`), and the rig's
+states move under the generalized force ``F = sum_k pattern_k F_k`` -- except on a rig with
+:attr:`Rig.per_spring` (the ports rig), whose states hold every spring's deflection and rate and
+whose rates take each spring's force ``F_k``.
 
 The force a rig's states move under is the spring unit's: the air spring's, less a damper's, plus
 the stops' (:mod:`airspring.model.force_elements`). A rig also gives the spring's extension
@@ -36,7 +45,7 @@ import numpy as np
 
 from ..errors import InputError
 
-__all__ = ["Rig", "MassRig", "StiffnessRig", "QuarterCarRig", "RIGS", "rig_class"]
+__all__ = ["Rig", "MassRig", "StiffnessRig", "QuarterCarRig", "PortsRig", "RIGS", "rig_class"]
 
 
 class Rig:
@@ -72,6 +81,11 @@ class Rig:
     lower_state : int or None
         The rig state the spring's lower end follows (the wheel's ``x_w``), None where it is the
         input (the base); the spring's deflection is ``x - that`` (:meth:`deflection`).
+    per_spring : bool
+        The rig drives every spring of the network itself (:meth:`spring_heights`,
+        :meth:`spring_height_rates`) and its :meth:`rates` take the list of the springs' forces
+        ``F_k`` (``d/dforce`` per state a ``{spring k: value}``); else the further springs move by
+        their pattern and :meth:`rates` take the generalized force ``sum_k pattern_k F_k``.
     """
 
     name: ClassVar[str] = ""
@@ -88,6 +102,7 @@ class Rig:
     undamped_pole: ClassVar[bool] = False
     extra_outputs: ClassVar[tuple[str, ...]] = ()
     lower_state: ClassVar[int | None] = None
+    per_spring: ClassVar[bool] = False
 
     # -- what the analyses take from the rig (no built rig needed) ---------------------------------
     @classmethod
@@ -148,6 +163,25 @@ class Rig:
     def height_rate(self, ur, e, edot):
         """Extension velocity ``dz/dt`` [m/s], ``{j: d/d ur[j]}`` and ``d/d edot``."""
         raise NotImplementedError
+
+    def spring_heights(self, ur, e, further):
+        """Each spring's height ``z_k`` [m], ``{j: dz_k/d ur[j]}`` and ``dz_k/de``: the first
+        spring's :meth:`height`, the further springs' ``z_k = z0_k + pattern_k (z - z0)``
+        (``further``: their ``(z0_k, pattern_k)``)."""
+        z, g, de = self.height(ur, e)
+        out = [(z, g, de)]
+        for z0k, pk in further:
+            out.append((z0k + pk * (z - self.z0), {j: pk * c for j, c in g.items()}, pk * de))
+        return out
+
+    def spring_height_rates(self, ur, e, edot, further):
+        """Each spring's ``dz_k/dt`` [m/s], ``{j: d/d ur[j]}`` and ``d/d edot``
+        (:meth:`spring_heights`: ``pattern_k dz/dt``)."""
+        zd, g, de = self.height_rate(ur, e, edot)
+        out = [(zd, g, de)]
+        for _, pk in further:
+            out.append((pk * zd, {j: pk * c for j, c in g.items()}, pk * de))
+        return out
 
     def rates(self, ur, e, force, edot=0.0):
         """Rates of the rig's states given the spring unit's force [N] and the input's rate
@@ -321,12 +355,79 @@ class QuarterCarRig(Rig):
         return [_first(x) for x in (self.z0, self.M, self.g, self.mw, self.kt, self.ct, self.Ft0)]
 
 
+class PortsRig(Rig):
+    """Every spring of the network driven through its own port: a unit mass per spring, no gravity.
+
+    For a network of S springs (the first spring, then the further springs in chamber order) the
+    states are, per spring k, ``d_k = z_k - z0_k`` [m] (its deflection) and ``w_k = dz_k/dt``
+    [m/s], named ``"<chamber>.d"`` and ``"<chamber>.w"`` (the network's chamber names:
+    ``"spring.d"``, ``"FR.spring.w"``). Their rates are
+
+    ``dd_k/dt = w_k``,  ``dw_k/dt = F_k``
+
+    with ``F_k = (P_k - p_atm) A_k(z_k) + sum_e F_e(z_k, w_k, q_e)`` the spring unit's force of
+    spring k [N] (its air force and the force elements attached to it,
+    :mod:`airspring.model.force_elements`): rows ``2k + 1`` of the rates and the Jacobian are
+    ``F_k`` and its exact gradient, for a caller that moves the spring ends itself (the vehicle,
+    :mod:`airspring.model.vehicle_linear`). The input e is unused. With one spring this is the mass
+    rig with ``M = 1 kg`` and ``g = 0`` (Nieto et al. 2008, eq. 17).
+    """
+
+    name = "ports"
+    primary_output = "force"
+    response_kind = "stiffness"
+    input_name, input_label = "e", "e (unused) [-]"
+    requires_mass = False
+    drives_height = False
+    per_spring = True
+
+    def __init__(self, suspensions) -> None:
+        super().__init__(suspensions)
+        net = suspensions[0].topology()
+        names = net.chamber_names[:1 + len(net.springs)]
+        self.state_names = tuple(f"{c}.{q}" for c in names for q in ("d", "w"))
+        self.kinematic = tuple((2 * k, 2 * k + 1) for k in range(len(names)))
+        self.S = len(names)
+
+    def deflection(self, ur, e):
+        return ur[0]
+
+    def height(self, ur, e):
+        return self.z0 + ur[0], {0: 1.0}, 0.0
+
+    def height_rate(self, ur, e, edot):
+        return ur[1], {1: 1.0}, 0.0
+
+    def spring_heights(self, ur, e, further):
+        return [(self.z0 + ur[0], {0: 1.0}, 0.0)] + [(z0k + ur[2 * k], {2 * k: 1.0}, 0.0)
+                                                     for k, (z0k, _) in enumerate(further, 1)]
+
+    def spring_height_rates(self, ur, e, edot, further):
+        return [(ur[2 * k + 1], {2 * k + 1: 1.0}, 0.0) for k in range(1 + len(further))]
+
+    def rates(self, ur, e, forces, edot=0.0):
+        S = len(forces)
+        rr, dur, dF = [], [], []
+        for k in range(S):
+            rr += [ur[2 * k + 1], forces[k]]
+            dur += [{2 * k + 1: 1.0}, {}]
+            dF += [{}, {k: 1.0}]
+        return tuple(rr), tuple(dur), tuple(dF), (0.0,) * 2 * S, (0.0,) * 2 * S
+
+    def signals(self, ur, e, force=0.0, edot=0.0) -> dict:
+        return {"x": ur[0], "v": ur[1]}
+
+    def state_scales(self) -> np.ndarray:
+        return np.tile([1e-3, 1e-2], (self.z0.size, self.S))
+
+
 def _first(x) -> float:
     """Design 0's value of a rig parameter (an array of shape (B,) or a float)."""
     return float(np.asarray(x, float).reshape(-1)[0])
 
 
-RIGS: dict[str, type[Rig]] = {"mass": MassRig, "stiffness": StiffnessRig, "quarter": QuarterCarRig}
+RIGS: dict[str, type[Rig]] = {"mass": MassRig, "stiffness": StiffnessRig, "quarter": QuarterCarRig,
+                              "ports": PortsRig}
 
 
 def rig_class(rig: "str | type[Rig]") -> type[Rig]:
