@@ -107,7 +107,8 @@ class VehicleReport:
                          "-" if m.time_constant is None else m.time_constant,
                          f"{main} {fam[main]:.2f}"])
         out = [f"{v.kind} {v.name!r}: {len(v.corners)} corners "
-               + ", ".join(f"{c.name} ({c.x:+.3g}, {c.y:+.3g}) m, pipe {c.suspension.name}" for c in v.corners),
+               + ", ".join(f"{c.name} ({c.x:+.3g}, {c.y:+.3g}) m, pipe {c.suspension.name}" for c in v.corners)
+               + "".join(f"; link {k.name} {k.source} - {k.target} ({k.valve})" for k in v.links),
                "", "modes (linear, at the static state; by participation):",
                text_table(rows, ["mode", "f [Hz]", "damping ratio [-]", "time constant [s]", "participation (largest)"])]
         r = self.run

@@ -3,7 +3,10 @@
 
 ``[chambers.NAME]``: ``kind = "spring"`` with the spring's keys (those of ``[spring]``, which the
 first such chamber replaces; further springs need ``area`` and may give ``pattern``, their
-displacement per unit displacement of the first on the stiffness rig, default 1), or a rigid volume, ``volume = "2 L"`` (``kind = "volume"``, the default) with the chamber
+displacement per unit displacement of the first on the stiffness rig, default 1, and their own force
+elements as sub-tables ``[chambers.NAME.damper]``, ``[chambers.NAME.stops]``,
+``[chambers.NAME.friction]``, ``[chambers.NAME.rubber]``: the keys of ``[damper]``, ``[stops]``,
+``[spring.friction]``, ``[spring.rubber]``), or a rigid volume, ``volume = "2 L"`` (``kind = "volume"``, the default) with the chamber
 law's keys of a chamber (as ``[reservoir]``'s). Without a spring chamber, ``[spring]`` is the
 spring and its chamber is called ``spring``.
 
@@ -18,11 +21,13 @@ from __future__ import annotations
 from ..errors import ConfigError
 from .keys import build as _build, law_parameters
 
-__all__ = ["NETWORK_TABLES", "spring_table", "read_network"]
+__all__ = ["NETWORK_TABLES", "spring_table", "read_network", "read_connections"]
 
 #: The top-level tables of a network.
 NETWORK_TABLES = ("chambers", "connections")
 _CONNECTION_KEYS = ("from", "to", "valve")
+#: A further spring's force elements: its sub-tables.
+_ELEMENT_TABLES = ("damper", "stops", "friction", "rubber")
 
 
 def _tables(data: dict, top: str) -> dict:
@@ -65,12 +70,30 @@ def spring_table(data: dict) -> tuple[dict, str]:
     return {**data, "spring": sec}, name
 
 
-def _further_spring(name: str, sec: dict, claw, source, section, value):
+def _elements(name: str, sec: dict, source: str, base_dir) -> dict:
+    """A further spring's force elements (``damper``, ``stops``, ``forces``) of its sub-tables."""
+    from .vehicle import parse_vehicle
+
+    sub = {"spring": {k: sec[k] for k in ("friction", "rubber") if k in sec}}
+    sub.update({k: sec[k] for k in ("damper", "stops") if k in sec})
+    try:
+        got = parse_vehicle(sub, source=source, base_dir=base_dir)
+    except ConfigError as exc:
+        msg = str(exc)
+        for t in ("damper", "stops", "spring.friction", "spring.rubber"):
+            msg = msg.replace(f"[{t}]", f"[chambers.{name}.{t.split('.')[-1]}]").replace(
+                f"{t}.", f"chambers.{name}.{t.split('.')[-1]}.")
+        raise ConfigError(msg) from None
+    return {"damper": got["damper"], "stops": got["stops"], "forces": got["forces"]}
+
+
+def _further_spring(name: str, sec: dict, claw, source, section, value, base_dir=None):
     """A further spring chamber (:class:`~airspring.model.network.SpringChamber`) of its table."""
     from ..model.components import AirSpring
     from ..model.network import SpringChamber
 
-    ssec = {k: v for k, v in sec.items() if k not in ("kind", "pattern")}
+    elements = _elements(name, sec, source, base_dir)
+    ssec = {k: v for k, v in sec.items() if k not in ("kind", "pattern") + _ELEMENT_TABLES}
     try:
         ssec = section({"spring": ssec}, "spring", source, claw, claw.chamber_parameters)
         if "characterization" in ssec:
@@ -85,7 +108,7 @@ def _further_spring(name: str, sec: dict, claw, source, section, value):
         spring = _build(AirSpring, **keys, thermal=law_parameters(ssec, "spring", claw, claw.chamber_parameters))
     except ConfigError as exc:
         raise _renamed(exc, "spring", f"chambers.{name}") from None
-    return _build(SpringChamber, name, spring, sec.get("pattern", 1.0))
+    return _build(SpringChamber, name, spring, sec.get("pattern", 1.0), **elements)
 
 
 def _renamed(exc: Exception, old: str, new: str) -> ConfigError:
@@ -93,7 +116,37 @@ def _renamed(exc: Exception, old: str, new: str) -> ConfigError:
     return ConfigError(str(exc).replace(f"{old}.", f"{new}."))
 
 
-def read_network(data: dict, spring: str, claw, *, source: str, section, value, pipe):
+def read_connections(tables: dict, *, top: str, example: str, source: str, pipe) -> list:
+    """The :class:`~airspring.model.network.Connection` of each table ``[TOP.NAME]`` of ``tables``
+    (``from``, ``to``, a flow law and its keys, ``valve``); ``top`` names them in messages
+    (``"connections"``, ``"vehicle.links"``), ``example`` is a chamber's name for them."""
+    from ..model.network import Connection
+
+    links = []
+    for name, sec in tables.items():
+        if not isinstance(sec, dict):
+            raise ConfigError(f"{top}.{name} = {sec!r}: must be a table [{top}.{name}]")
+        missing = [k for k in ("from", "to") if k not in sec]
+        if missing:
+            raise ConfigError(f"{top}.{name}.{missing[0]} is missing: give the name of a chamber "
+                              f"(e.g. {missing[0]} = \"{example}\")")
+        ends = [sec[k] for k in ("from", "to")]
+        if not all(isinstance(x, str) for x in ends):
+            bad = next(k for k in ("from", "to") if not isinstance(sec[k], str))
+            raise ConfigError(f"{top}.{name}.{bad} = {sec[bad]!r}: must be a name (a string)")
+        psec = {k: v for k, v in sec.items() if k not in _CONNECTION_KEYS}
+        try:
+            p = pipe({"pipes": {name: psec}}, f"pipes.{name}", name, source)
+        except ConfigError as exc:
+            raise _renamed(exc, f"pipes.{name}", f"{top}.{name}") from None
+        try:
+            links.append(_build(Connection, name, sec["from"], sec["to"], p, sec.get("valve", "open")))
+        except ConfigError as exc:
+            raise _renamed(exc, f"connections.{name}", f"{top}.{name}") from None
+    return links
+
+
+def read_network(data: dict, spring: str, claw, *, source: str, section, value, pipe, base_dir=None):
     """The :class:`~airspring.model.network.Network` of a config's ``[chambers.*]`` and
     ``[connections.*]`` tables, or None when it has neither.
 
@@ -109,8 +162,10 @@ def read_network(data: dict, spring: str, claw, *, source: str, section, value, 
     section, value, pipe : callable
         The reader's table check, value conversion and pipe builder
         (:mod:`airspring.config.reader`), reused so that keys, units and laws are read once.
+    base_dir : Path or None
+        Where relative paths (a further spring's damper table) start.
     """
-    from ..model.network import Connection, Network, Volume
+    from ..model.network import Network, Volume
 
     if not any(t in data for t in NETWORK_TABLES):
         return None
@@ -118,7 +173,7 @@ def read_network(data: dict, spring: str, claw, *, source: str, section, value, 
     for name, sec in _tables(data, "chambers").items():
         if _kind(name, sec) == "spring":
             if name != spring:
-                springs.append(_further_spring(name, sec, claw, source, section, value))
+                springs.append(_further_spring(name, sec, claw, source, section, value, base_dir))
             continue
         rsec = {k: v for k, v in sec.items() if k != "kind"}
         try:
@@ -130,20 +185,6 @@ def read_network(data: dict, spring: str, claw, *, source: str, section, value, 
         if vol is None:
             raise ConfigError(f"chambers.{name}.volume is missing: give it (e.g. \"2 L\"), or kind = \"spring\"")
         volumes.append(_build(Volume, name, vol, tuple(thermal.items())))
-    links = []
-    for name, sec in _tables(data, "connections").items():
-        missing = [k for k in ("from", "to") if k not in sec]
-        if missing:
-            raise ConfigError(f"connections.{name}.{missing[0]} is missing: give the name of a chamber "
-                              f"(e.g. {missing[0]} = \"{spring}\")")
-        ends = [sec[k] for k in ("from", "to")]
-        if not all(isinstance(x, str) for x in ends):
-            bad = next(k for k in ("from", "to") if not isinstance(sec[k], str))
-            raise ConfigError(f"connections.{name}.{bad} = {sec[bad]!r}: must be a name (a string)")
-        psec = {k: v for k, v in sec.items() if k not in _CONNECTION_KEYS}
-        try:
-            p = pipe({"pipes": {name: psec}}, f"pipes.{name}", name, source)
-        except ConfigError as exc:
-            raise _renamed(exc, f"pipes.{name}", f"connections.{name}") from None
-        links.append(_build(Connection, name, sec["from"], sec["to"], p, sec.get("valve", "open")))
+    links = read_connections(_tables(data, "connections"), top="connections", example=spring, source=source,
+                             pipe=pipe)
     return _build(Network, tuple(volumes), tuple(links), spring, tuple(springs))

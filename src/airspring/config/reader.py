@@ -296,7 +296,8 @@ def parse_config(data: dict, *, source: str = "config", base_dir: Path | None = 
     from .vehicle import parse_vehicle
 
     vehicle = parse_vehicle(data, source=source, base_dir=base_dir)
-    network = read_network(data, spring_name, claw, source=source, section=_section, value=_value, pipe=_pipe)
+    network = read_network(data, spring_name, claw, source=source, section=_section, value=_value, pipe=_pipe,
+                           base_dir=base_dir)
     return _build(Suspension, spring=spring, gas=gas, load=load, reservoir=reservoir, pipes=tuple(pipes),
                   network=network, **vehicle)
 

@@ -24,6 +24,14 @@
     y = "0.35 m"               # left
     z = "0.45 m"               # up
 
+    [vehicle.links.front]      # optional: a pipe between two corners' chambers (their air shared)
+    from = "FL.spring"         # CORNER.CHAMBER: spring, reservoir, or a corner network's chamber
+    to = "FR.spring"
+    law = "pipe"               # any flow law and its keys, as [connections.NAME]
+    diameter = "6 mm"
+    length = "1.5 m"
+    valve = "open"             # or "closed", or an open factor in [0, 1]
+
     [vehicle.road]             # the road run (defaults; the CLI's options override them)
     class = "C"
     speed = "20 m/s"
@@ -51,7 +59,7 @@ VEHICLE_KEYS = {
     "vehicle.seats": {"x": ("length", None), "y": ("length", "0 m"), "z": ("length", "0 m")},
     "vehicle.road": {"class": ("name", "C"), "speed": ("velocity", "20 m/s"), "duration": ("time", "300 s")},
 }
-_TABLES = ("body", "corners", "seats", "road")
+_TABLES = ("body", "corners", "seats", "road", "links")
 
 
 def _table(data, key: str) -> dict:
@@ -195,12 +203,25 @@ def parse_vehicle_config(data: dict, *, source: str = "config", base_dir: Path |
                 "speed": _value(road, "vehicle.road", "speed", "vehicle.road"),
                 "duration": _value(road, "vehicle.road", "duration", "vehicle.road")}
     title = data.get("title", sec.get("title", source))
+    links = _links(sec, source)
     try:
         v = Vehicle(kind, b, tuple(corners), tuple(seats), gravity=float(corners[0].suspension.load.gravity),
-                    name=str(title))
+                    name=str(title), links=tuple(links))
     except InputError as exc:
         raise ConfigError(str(exc)) from None
     return v, defaults
+
+
+def _links(sec: dict, source: str) -> list:
+    """The links of ``[vehicle.links.NAME]`` (:func:`airspring.config.network.read_connections`)."""
+    from .network import read_connections
+    from .reader import _pipe
+
+    tabs = sec.get("links", {})
+    if not isinstance(tabs, dict) or ("links" in sec and not tabs):
+        raise ConfigError(f"vehicle.links must hold named tables [vehicle.links.NAME] (from = \"FL.spring\", "
+                          f"to = \"FR.spring\", a flow law and its keys), got {tabs!r}")
+    return read_connections(tabs, top="vehicle.links", example="FL.spring", source=source, pipe=_pipe)
 
 
 def load_vehicle(path):

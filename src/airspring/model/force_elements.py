@@ -181,16 +181,37 @@ def element_forces(elements: ForceElements, rig, ur, cols, e, edot, zs, further,
 
 def linear_elements(suspension, amplitude: float | None = None, frequency: float = 1.0):
     """``suspension`` with each force element whose law is not linear (:attr:`ForceLaw.linear`
-    False: friction) in ``[spring.friction]``/``[spring.rubber]`` replaced by a ``"kelvin_voigt"``
+    False: friction) in ``[spring.friction]``/``[spring.rubber]`` (and a network's further
+    springs' ``forces``) replaced by a ``"kelvin_voigt"``
     element: the law's tangent at rest (``amplitude`` None: the small-amplitude limit) or its
     equivalent at ``amplitude`` [m] and ``frequency`` [Hz] (:meth:`ForceLaw.equivalent`). Returns
     ``(suspension, [(slot, law, k, c, linear law)])`` (the replaced elements). At zero amplitude the element is
     the law's :meth:`~airspring.physics.force_law.ForceLaw.tangent_element` (a Kelvin-Voigt element
     of its tangent, or a linear law that keeps its linear states: Berg's viscous branch)."""
+    from dataclasses import replace
+
+    new, done = _linear_forces(suspension, suspension.forces, amplitude, frequency, "")
+    springs, changed = [], False
+    for sp in (suspension.network.springs if suspension.network is not None else ()):
+        forces, d = _linear_forces(sp.elements_of(suspension), sp.forces, amplitude, frequency, f"{sp.name}.")
+        springs.append(replace(sp, forces=forces) if d else sp)
+        done += d
+        changed = changed or bool(d)
+    if not done:
+        return suspension, []
+    out = suspension.replace(forces=new)
+    if changed:
+        out = out.replace(network=replace(suspension.network, springs=tuple(springs)))
+    return out, done
+
+
+def _linear_forces(suspension, forces, amplitude, frequency, prefix: str):
+    """:func:`linear_elements` of the force elements ``forces`` acting on ``suspension``'s spring:
+    ``(new forces, [(slot, law, k, c, linear law)])``, the slots prefixed by ``prefix``."""
     from .vehicle import ForceElement
 
     new, done = [], []
-    for f in suspension.forces:
+    for f in forces:
         cls = f.law_class()
         if cls.linear:
             new.append(f)
@@ -202,8 +223,6 @@ def linear_elements(suspension, amplitude: float | None = None, frequency: float
         else:
             k, c = law.equivalent(amplitude, frequency)
             name, keys = "kelvin_voigt", {"stiffness": max(k, 0.0), "damping": max(c, 0.0)}
-        done.append((f.slot, f.law, k, c, name))
+        done.append((prefix + f.slot, f.law, k, c, name))
         new.append(ForceElement(f.slot, name, tuple(keys.items())))
-    if not done:
-        return suspension, []
-    return suspension.replace(forces=tuple(new)), done
+    return tuple(new), done

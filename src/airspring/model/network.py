@@ -97,6 +97,11 @@ class SpringChamber:
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "forces", tuple(self.forces))
+        if self.stops is not None:
+            missing = [k for k in ("min_height", "max_height") if getattr(self.spring, k, None) is None]
+            if missing:
+                raise InputError(f"[chambers.{self.name}.stops] given but chambers.{self.name}."
+                                 f"{' and '.join(missing)} not set: the stops sit at the stroke limits")
         if not (isinstance(self.pattern, (int, float)) and abs(float(self.pattern)) < float("inf")):
             raise InputError(f"chambers.{self.name}.pattern = {self.pattern!r}: must be a finite number "
                              "(its displacement per unit displacement of the first spring)")

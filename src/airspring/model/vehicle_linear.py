@@ -123,6 +123,7 @@ class Vehicle:
     seats: tuple = ()
     gravity: float = 9.81
     name: str = "vehicle"
+    links: tuple = ()
 
     def __post_init__(self) -> None:
         if self.kind not in VEHICLE_KINDS:
@@ -136,7 +137,15 @@ class Vehicle:
             raise InputError("vehicle.body.roll_inertia is missing: a full_car rolls (e.g. \"400 kg*m^2\")")
         order = {n: i for i, n in enumerate(want)}
         object.__setattr__(self, "corners", tuple(sorted(self.corners, key=lambda c: order[c.name])))
+        object.__setattr__(self, "links", tuple(self.links))
         self._check_loads()
+        if self.links:  # the links' ends and the linked corners' shared pressure, gas (a clear error now)
+            from .corner_group import corner_group, link_groups
+
+            by = {c.name: c.suspension for c in self.corners}
+            for g in link_groups(list(by), self.links):
+                if len(g) > 1:
+                    corner_group([(c, by[c]) for c in g], [k for k in self.links if k.source.split(".", 1)[0] in g])
 
     @property
     def dofs(self) -> tuple:
@@ -228,8 +237,9 @@ class VehicleLinear:
         corners' reduction).
     basis, scales : ndarray
         ``X_phys - X0 = diag(scales) basis X`` (the corners' reduced, scaled spring coordinates).
-    springs : list of LinearSystem
-        The corners' spring units on the stiffness rig.
+    springs : list of SpringUnit
+        The spring units (:mod:`airspring.model.vehicle_units`): one per unlinked corner (from the
+        stiffness rig), one per group of linked corners (from their network on the ports rig).
     """
 
     vehicle: Vehicle
@@ -248,10 +258,12 @@ class VehicleLinear:
     @classmethod
     def from_vehicle(cls, vehicle: Vehicle) -> "VehicleLinear":
         """Assemble the vehicle's state space from its corners' linear spring units."""
+        from .vehicle_units import spring_units
+
         corners = vehicle.corners
         nc, nq = len(corners), len(vehicle.dofs)
-        springs = corner_spring_linear([c.suspension for c in corners])
-        nw = [s.A.shape[0] for s in springs]
+        springs = spring_units(corners, vehicle.links)
+        nw = [u.A.shape[0] for u in springs]
         n = 2 * nq + 2 * nc + sum(nw)
         iq, iqd, ixw, ivw = 0, nq, 2 * nq, 2 * nq + nc
         off = np.cumsum([2 * nq + 2 * nc] + nw)[:-1]
@@ -261,39 +273,39 @@ class VehicleLinear:
         B1 = np.zeros((n, nc))
         A[iq:iq + nq, iqd:iqd + nq] = np.eye(nq)
         A[ixw:ixw + nc, ivw:ivw + nc] = np.eye(nc)
-        force_rows, defl_rows = [], []
-        for i, (c, sy) in enumerate(zip(corners, springs)):
+        E, Ed = np.zeros((nc, n)), np.zeros((nc, n))
+        for i, c in enumerate(corners):
             T = vehicle.corner_row(c.x, c.y)
-            E = np.zeros(n)   # e_i = T q - x_wi
-            E[iq:iq + nq], E[ixw + i] = T, -1.0
-            Ed = np.zeros(n)  # de_i/dt = T dq/dt - v_wi
-            Ed[iqd:iqd + nq], Ed[ivw + i] = T, -1.0
-            b1 = np.zeros((nw[i], 1)) if sy.B1 is None else sy.B1
-            d1 = float(np.ravel(sy.D1)[0]) if np.ndim(sy.D1) else float(sy.D1)
-            Fw = np.zeros(n)  # F_i = -(C w + D e + D1 de/dt)
-            Fw[off[i]:off[i] + nw[i]] = -sy.C[0]
-            F = Fw - float(sy.D[0, 0]) * E - d1 * Ed
-            # spring unit states
-            A[off[i]:off[i] + nw[i]] += sy.A @ _select(n, off[i], nw[i]) + sy.B @ E[None] + b1 @ Ed[None]
-            # body: M_b d2q/dt2 += T^T F_i
-            A[iqd:iqd + nq] += (T / Mb)[:, None] * F[None]
+            E[i, iq:iq + nq], E[i, ixw + i] = T, -1.0     # e_i = T q - x_wi
+            Ed[i, iqd:iqd + nq], Ed[i, ivw + i] = T, -1.0  # de_i/dt = T dq/dt - v_wi
+        F = np.zeros((nc, n))  # the units' forces F_i = C w + D0 e + D1 de/dt, rows over X
+        for u, o, k in zip(springs, off, nw):
+            idx = list(u.corners)
+            Fw = np.zeros((len(idx), n))
+            Fw[:, o:o + k] = u.C
+            F[idx] = Fw + u.D0 @ E[idx] + u.D1 @ Ed[idx]
+            A[o:o + k] += u.A @ _select(n, o, k) + u.Bd @ E[idx] + u.Bv @ Ed[idx]  # the unit's states
+        force_rows, defl_rows = [], []
+        for i, c in enumerate(corners):
+            T = vehicle.corner_row(c.x, c.y)
+            A[iqd:iqd + nq] += (T / Mb)[:, None] * F[i][None]  # body: M_b d2q/dt2 += T^T F_i
             # wheel: m_w dv_w/dt = -F + k_t (y - x_w) + c_t (dy/dt - v_w)
             w = c.suspension.wheel
             mw, kt, ct = float(w.mass), float(w.tyre_stiffness), float(w.tyre_damping)
-            A[ivw + i] += -F / mw
+            A[ivw + i] += -F[i] / mw
             A[ivw + i, ixw + i] -= kt / mw
             A[ivw + i, ivw + i] -= ct / mw
             B0[ivw + i, i], B1[ivw + i, i] = kt / mw, ct / mw
             force_rows.append((kt, ct))
-            defl_rows.append(E)
+            defl_rows.append(E[i])
         C, D0, D1, outputs = _outputs(vehicle, A, B0, B1, defl_rows, force_rows, nq, nc, ixw, ivw)
         names = [f"body.{d}" for d in vehicle.dofs] + [f"body.v_{d}" for d in vehicle.dofs]
         names += [f"{c.name}.x_w" for c in corners] + [f"{c.name}.v_w" for c in corners]
         basis_blocks, scale_parts = [np.eye(2 * nq + 2 * nc)], [np.ones(2 * nq + 2 * nc)]
-        for c, sy in zip(corners, springs):
-            names += [f"{c.name}.spring.{s}" for s in sy.state_names]
-            basis_blocks.append(sy.basis)
-            scale_parts.append(sy.scales)
+        for u in springs:
+            names += [f"{u.label}.spring.{s}" for s in u.state_names]
+            basis_blocks.append(u.basis)
+            scale_parts.append(u.scales)
         basis = _block_diag(basis_blocks)
         if not np.all(np.isfinite(A)):
             raise InputError(f"{vehicle.name}: the linear vehicle is not finite at the static state")
@@ -331,9 +343,9 @@ class VehicleLinear:
         g = {d: (f"body.{d}", f"body.v_{d}") for d in self.vehicle.dofs}
         for c in self.vehicle.corners:
             g[f"wheel {c.name}"] = (f"{c.name}.x_w", f"{c.name}.v_w")
-        for c, sy in zip(self.vehicle.corners, self.springs):
-            if sy.A.shape[0]:
-                g[f"spring {c.name}"] = (f"{c.name}.spring.",)
+        for u in self.springs:
+            if u.A.shape[0]:
+                g[f"spring {u.label}"] = (f"{u.label}.spring.",)
         return g
 
     def modes(self) -> list:
