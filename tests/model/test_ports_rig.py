@@ -112,14 +112,13 @@ def test_analytic_jacobian_against_finite_differences(rig):
     e = 0.003
     ev = m.evaluate(u[None], np.array([e]), edot=np.array([0.02]), jacobian=True)
     sc = m.scales()[0]
+    ev0 = m.evaluate(u[None], np.array([e]), jacobian=True)  # rhs has edot = 0: the columns at edot = 0
     for j in range(m.n):
         h = 1e-6 * sc[j]
         up, um = u.copy(), u.copy()
         up[j] += h
         um[j] -= h
         fd = (m.rhs(up[None], np.array([e]))[0] - m.rhs(um[None], np.array([e]))[0]) / (2 * h)
-        # rhs has edot = 0: compare the columns at edot = 0
-        ev0 = m.evaluate(u[None], np.array([e]), jacobian=True)
         col = ev0.jacobian[0, :, j]
         assert np.allclose(fd, col, rtol=1e-5, atol=1e-6 * (np.abs(col).max() + 1e-30) + 1e-9), (rig, j)
     assert ev.jacobian.shape == (1, m.n, m.n)
@@ -140,3 +139,63 @@ def test_stiffness_rig_with_patterns_unchanged_without_further_elements():
     pa = s.gas.atmospheric_pressure
     ref = (P[0] - pa) * (A0 + lam * z) - (P[1] - pa) * (r.A0 - r.lam * z)
     assert ev.signals["force"][0] == pytest.approx(ref, rel=1e-12)
+
+
+def test_marching_engines_agree_on_the_ports():
+    """The compiled and the scipy engines march the ports rig alike (the input unused; from the
+    static state the unit masses accelerate under the springs' static forces F_k)."""
+    from airspring.signals.excitation import Sine
+    from airspring.solvers.simulate import NonlinearModel, SolverOptions, integrate
+
+    m = NonlinearModel(_pair(), "ports")
+    u0 = np.asarray(m.equilibrium(), float).reshape(-1)
+    out = {}
+    for eng in ("compiled", "scipy"):
+        _, U, *_ = integrate(m, Sine(1e-3, 1.0), (0.0, 2e-3), u0, t_eval=np.linspace(0, 2e-3, 3),
+                             options=SolverOptions(rtol=1e-10, atol=1e-13, engine=eng))
+        out[eng] = U[:, -1]
+    assert np.allclose(out["compiled"], out["scipy"], rtol=1e-7, atol=1e-12)
+    assert out["scipy"][0] > 0  # the unit mass moved under the static force
+
+
+def test_further_springs_elements_from_the_config(tmp_path):
+    text = EXAMPLE.read_text() + "\n"
+    text = text.replace("pattern = -1\n", 'pattern = -1\n[chambers.right.damper]\ncoefficient = "1500 N*s/m"\n'
+                        '[chambers.right.stops]\n[chambers.right.friction]\nlaw = "berg"\nmax_force = "80 N"\n'
+                        'half_displacement = "1 mm"\n')
+    p = tmp_path / "pair.toml"
+    p.write_text(text)
+    s = air.load_config(p)
+    right = s.network.springs[0]
+    assert right.damper == Damper(coefficient=1500.0) and right.stops == Stops()
+    assert [f.law for f in right.forces] == ["berg"]
+    assert Model([s], "ports").elements.slots == ["right.damper", "right.stops", "right.friction"]
+    p.write_text(text.replace('coefficient = "1500 N*s/m"', "coeff = 3"))
+    with pytest.raises(air.ConfigError, match=r"chambers\.right\.damper\.coeff"):
+        air.load_config(p)
+
+
+def test_linearize_refuses_the_ports():
+    from airspring.errors import InputError
+    from airspring.model.linearize import linearize
+
+    with pytest.raises(InputError, match="vehicle_units.from_ports"):
+        linearize(_pair(), "ports")
+
+
+def test_each_springs_force_is_a_signal():
+    m = Model([_pair()], "ports")
+    u = _states(m, np.random.default_rng(8))
+    ev = m.evaluate(u[None], np.zeros(1))
+    assert ev.signals["F_0"][0] == ev.rates[0, 1] == ev.signals["force"][0]
+    assert ev.signals["F_1"][0] == ev.rates[0, 3]
+
+
+def test_hysteresis_operators_refuse_a_further_spring():
+    """Berg's exact operator follows the first spring's height: on a further spring harmonic
+    balance says so (marching takes its regularized states)."""
+    from airspring.errors import InputError
+    from airspring.solvers.harmonic import harmonic_balance
+
+    with pytest.raises(InputError, match="force law 'berg' of right.friction: its hysteresis operator"):
+        harmonic_balance([_pair()], [3.0], 2e-3, rig="stiffness", samples=64)

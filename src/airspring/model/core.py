@@ -504,8 +504,7 @@ class Model:
             pr = P[1] if len(P) > 1 else np.nan
             signals = {"z": z, "area": A, "volume": Vs, "ps": Ps, "pr": pr, "force": F, "mass_flow": mdot0,
                        "air_force": F_air, "damper_force": 0.0, "stop_force": 0.0}
-            if parts.elements.active:
-                signals.update(esig)
+            signals.update(esig)  # the elements' (none without), each spring's force on the ports rig
             if thermal:
                 signals["ts"] = T[0]
                 signals["tr"] = T[1] if len(T) > 1 else np.nan

@@ -430,6 +430,9 @@ def linearize_many(suspensions, rig: str = "mass") -> list[LinearSystem]:
     """
     from .core import group_by_structure
 
+    if rig_class(rig).per_spring:
+        raise InputError(f"rig = {rig_class(rig).name!r}: its springs are driven through their own ports (no single "
+                         "input and output); its linear spring unit is airspring.model.vehicle_units.from_ports")
     on = rig_class(rig).on_rig
     # no mass on a rig that needs none; a friction law at its tangent (the small-amplitude limit;
     # the linear results say so: diagnostics.linear_notes.small_amplitude_notes)

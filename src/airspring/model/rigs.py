@@ -370,7 +370,9 @@ class PortsRig(Rig):
     :mod:`airspring.model.force_elements`): rows ``2k + 1`` of the rates and the Jacobian are
     ``F_k`` and its exact gradient, for a caller that moves the spring ends itself (the vehicle,
     :mod:`airspring.model.vehicle_linear`). The input e is unused. With one spring this is the mass
-    rig with ``M = 1 kg`` and ``g = 0`` (Nieto et al. 2008, eq. 17).
+    rig with ``M = 1 kg`` and ``g = 0`` (Nieto et al. 2008, eq. 17). Signals: ``force`` the first
+    spring's ``F_0``, each spring's ``F_k`` as ``"F_k"`` (``"F_0"``, ``"F_1"``...), ``x``, ``v`` the
+    first spring's ``d_0``, ``w_0``.
     """
 
     name = "ports"

@@ -53,9 +53,10 @@ def unit_forces(parts, units, P, gP, ur, cols, e, edot, r0: int, n: int, jacobia
     """The springs' unit forces and the rig's rates (into ``rates`` and ``grads``, with the force
     elements' states).
 
-    Returns ``(F, F_air, gF, element signals)``: the force the rig reports [N] (the generalized
+    Returns ``(F, F_air, gF, signals)``: the force the rig reports [N] (the generalized
     force; the first spring's on a per-spring rig), its air part and its gradient (None without
-    ``jacobian``).
+    ``jacobian``), and the signals of the first spring's elements (and on a per-spring rig each
+    spring's unit force ``F_k`` as ``"F_0"``, ``"F_1"``...).
     """
     p_atm = parts.p_atm
     S = len(units)
@@ -76,6 +77,7 @@ def unit_forces(parts, units, P, gP, ur, cols, e, edot, r0: int, n: int, jacobia
         Fs = [airs[k] + dF[k] for k in range(S)]
         gFs = [_comb((1.0, gairs[k]), (1.0, gdF[k])) for k in range(S)] if jacobian else None
         F, F_air, gF = Fs[0], airs[0], (gFs[0] if jacobian else None)
+        esig = {**esig, **{f"F_{k}": Fs[k] for k in range(S)}}  # each spring's unit force [N]
         rr, dr_dur, dr_dF, dr_de, dr_ded = parts.rig.rates(ur, e, Fs, edot)
     else:  # the generalized force: F = sum_k pattern_k F_k, the air forces first (as before networks)
         F_air = airs[0]

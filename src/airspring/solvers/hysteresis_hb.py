@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..errors import InputError
 from ..physics.hysteresis import HysteresisLaw, interpolation_weights
 
 __all__ = ["operator_core", "has_operator", "PointJacobian", "prepare", "add_dense", "add_product",
@@ -35,6 +36,11 @@ def operator_core(core):
     none does."""
     if not has_operator(core):
         return core
+    for slot, law, k in zip(core.elements.slots, core.elements.laws, core.elements.springs):
+        if k and getattr(type(law), "hysteresis", None) is not None:  # its operator takes the first spring's height
+            raise InputError(f"force law {type(law).name!r} of {slot}: its hysteresis operator (harmonic balance, the "
+                             "exact march) follows the first spring's height only; on a further spring march it "
+                             "with its regularized states")
     new = core.take(np.arange(core.B))
     els = new.elements.take(np.arange(core.B))
     els.laws = [law if getattr(type(law), "hysteresis", None) is None else type(law).hysteresis.from_law(law)
