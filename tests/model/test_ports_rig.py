@@ -199,3 +199,15 @@ def test_hysteresis_operators_refuse_a_further_spring():
 
     with pytest.raises(InputError, match="force law 'berg' of right.friction: its hysteresis operator"):
         harmonic_balance([_pair()], [3.0], 2e-3, rig="stiffness", samples=64)
+
+
+def test_further_springs_elements_round_trip_through_the_toml_writer():
+    import tomllib
+
+    from airspring.config.reader import parse_config
+    from airspring.config.toml_writer import suspension_to_toml
+
+    s = _pair()
+    text = suspension_to_toml(s)
+    assert "[chambers.right.damper]" in text and "[chambers.right.friction]" in text
+    assert parse_config(tomllib.loads(text)) == s

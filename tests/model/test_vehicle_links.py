@@ -71,8 +71,13 @@ def _terms(s):
                            V_r, 0.0)
 
 
-@pytest.mark.parametrize("law", ["pipe", "laminar"])
-def test_closed_links_give_the_unlinked_car(corner, law):
+@pytest.mark.parametrize("law,friction", [("pipe", False), ("laminar", False), ("pipe", True)])
+def test_closed_links_give_the_unlinked_car(corner, law, friction):
+    if friction:  # Berg's friction at its tangent, on every corner's spring (a further spring's in a group)
+        from airspring.model.vehicle import ForceElement
+
+        corner = corner.replace(forces=(ForceElement("friction", "berg", {"max_force": 60.0, "half_displacement": 1e-3,
+                                                                          "viscous_damping": 200.0}),))
     free = VehicleLinear.from_vehicle(full_car(corner))
     shut = VehicleLinear.from_vehicle(full_car(corner, _links("closed", law)))
     assert [len(u.corners) for u in shut.springs] == [2, 2]

@@ -190,22 +190,32 @@ def _vehicle_lines(s: Suspension, notes: Mapping[str, str]) -> list[str]:
     lines: list[str] = []
     if s.wheel is not None:
         lines += ["", "[wheel]"] + _quantities("wheel", _declared(s.wheel), notes)
-    if s.damper is not None:
-        d = s.damper
-        if d.is_linear:
-            lines += ["", "[damper]"] + _quantities("damper", _declared(d), notes)
-        else:
-            if not d.source:
-                raise InputError("damper: a table not read from a CSV file cannot be written to a config")
-            lines += ["", "[damper]", _line("table", toml_string(d.source), notes, "damper.table")]
-    if s.stops is not None:
-        lines += ["", "[stops]"] + _quantities("stops", _declared(s.stops), notes)
+    lines += _element_lines(s.damper, s.stops, (), "", notes)
     if s.levelling is not None:
         lines += ["", "[levelling]"] + _quantities("levelling", _declared(s.levelling), notes)
-    for f in s.forces:
+    return lines + _element_lines(None, None, s.forces, "", notes)
+
+
+def _element_lines(damper, stops, forces, prefix: str, notes: Mapping[str, str]) -> list[str]:
+    """The tables of force elements: ``[damper]``, ``[stops]``, ``[spring.friction]``... (a
+    further spring's with ``prefix = "chambers.NAME."``: ``[chambers.NAME.damper]``,
+    ``[chambers.NAME.friction]``)."""
+    lines: list[str] = []
+    if damper is not None:
+        d = damper
+        if d.is_linear:
+            lines += ["", f"[{prefix}damper]"] + _quantities("damper", _declared(d), notes)
+        else:
+            if not d.source:
+                raise InputError(f"{prefix}damper: a table not read from a CSV file cannot be written to a config")
+            lines += ["", f"[{prefix}damper]", _line("table", toml_string(d.source), notes, f"{prefix}damper.table")]
+    if stops is not None:
+        lines += ["", f"[{prefix}stops]"] + _quantities("stops", _declared(stops), notes)
+    for f in forces:
         from ..physics.force import force_law
 
-        lines += ["", f"[{f.key}]"] + _law_lines(f.key, "law", f.law, force_law(f.law), sorted(f.given.items()), notes)
+        table = f"{prefix}{f.slot}" if prefix else f.key
+        lines += ["", f"[{table}]"] + _law_lines(table, "law", f.law, force_law(f.law), sorted(f.given.items()), notes)
     return lines
 
 
@@ -217,6 +227,8 @@ def _network_lines(net, own, notes: Mapping[str, str]) -> list[str]:
         sp = _spring_lines(k.spring, notes)
         lines += ([f"[chambers.{toml_key(k.name)}]", 'kind = "spring"'] + sp[1:] + own("spring", k.spring.thermal)
                   + ([f"pattern = {k.pattern!r}"] if k.pattern != 1.0 else []) + [""])
+        elements = _element_lines(k.damper, k.stops, k.forces, f"chambers.{toml_key(k.name)}.", notes)
+        lines += elements[1:] + ([""] if elements else [])
     for v in net.volumes:
         lines += ([f"[chambers.{toml_key(v.name)}]"] + _quantities("reservoir", [("volume", v.volume, "volume")], notes)
                   + own("reservoir", v.thermal) + [""])
