@@ -157,3 +157,25 @@ def test_link_errors(corner, tmp_path):
     bad.write_text(text.replace('from = "FL.spring"\n', ''))
     with pytest.raises(ConfigError, match="vehicle.links.front.from is missing"):
         load_vehicle(bad)
+
+
+def test_half_car_front_rear_link_lowers_pitch_keeps_bounce(corner):
+    """Front and rear springs linked (the same corner at both axles, so one pressure): bounce is the
+    unlinked car's (both compress together), pitch drops towards the shared-volume stiffness."""
+    s = _closed(corner)
+    link = Connection("pitch", "F.spring", "R.spring", Pipe("pitch", diameter=20e-3, length=0.5, law="laminar"))
+
+    def half(links=()):
+        return Vehicle("half_car", Body(2 * s.mass, 350.0), (Corner("F", A_HALF, 0.0, s), Corner("R", -A_HALF, 0.0, s)),
+                       links=links)
+
+    free, linked = VehicleLinear.from_vehicle(half()), VehicleLinear.from_vehicle(half((link,)))
+    f0 = {m.name: m.frequency for m in free.modes()}
+    f1 = {m.name: m.frequency for m in linked.modes()}
+    assert f1["heave"] == pytest.approx(f0["heave"], rel=1e-9)
+    t = _terms(s)
+    sx2 = 2 * A_HALF ** 2
+    I, K, m, Kt = 350.0, t["K_AS"] * sx2, s.wheel.mass * sx2, s.wheel.tyre_stiffness * sx2
+    w2 = np.roots([I * m, -(I * (K + Kt) + m * K), K * Kt]).real
+    assert f1["pitch"] == pytest.approx(np.sort(np.sqrt(w2))[0] / (2 * math.pi), rel=1e-6)
+    assert f1["pitch"] < 0.8 * f0["pitch"]

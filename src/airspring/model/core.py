@@ -16,7 +16,9 @@ Parts (Nieto et al. 2008, eq. 20 as corrected in docs/theory.md sections 2, 4, 5
 Equations: ``dm_up/dt = -mdot``, ``dm_down/dt = +mdot`` for every connection; the air spring's force
 is ``F_air = (P_s - p_atm) A_s(z)`` (gauge pressure on the area, docs/theory.md section 1); the rig's states
 move under the spring unit's force ``F = F_air - F_d(dz/dt) + F_stop(z)`` (a damper and stops
-beside the spring, :mod:`airspring.model.force_elements`).
+beside the spring, :mod:`airspring.model.force_elements`); a network's springs each have their height
+and unit force (:mod:`airspring.model.spring_units`: the generalized force on the stiffness rig,
+each spring's own on the ports rig).
 
 Input rate: the damper (on the mass or stiffness rig) and the tyre's damping (quarter car) need the
 input's time derivative; :meth:`Model.evaluate` takes it as ``edot`` (None: 0) and gives

@@ -80,7 +80,7 @@ def _check_shared(named) -> None:
                              "corners loads and areas with the same pressure")
 
 
-def corner_group(corners, links=()) :
+def corner_group(corners, links=()):
     """The one network suspension of ``corners`` joined by ``links``.
 
     Parameters
@@ -104,8 +104,9 @@ def corner_group(corners, links=()) :
     names = [c for c, _ in named]
     if len(set(names)) != len(names):
         raise InputError(f"corner names must be unique, got {', '.join(names)}")
-    for link in links:
-        _corner_of(link.source, names), _corner_of(link.target, names)
+    for link in links:  # each end a corner's chamber
+        for end in (link.source, link.target):
+            _corner_of(end, names)
     _check_shared(named)
     springs, volumes, conns = [], [], []
     for i, (c, s) in enumerate(named):
