@@ -22,7 +22,7 @@ from ..physics.gas import Gas
 from ..physics.chambers import chamber_law, default_chamber_law
 from ..physics.flow import flow_law
 from ..physics.registry import declared_keys, key_fields
-from ..units import UNITS, to_si, unit_of
+from ..units import to_si, unit_of
 
 __all__ = ["suspension_to_toml", "spring_to_toml", "quantity_text", "toml_key", "toml_string"]
 

@@ -56,7 +56,7 @@ def spline_text(chart, spline_id: int = SPLINE_ID) -> str:
     out = [f"airspring export --to adams: {chart.title}"[:80],
            "!",
            f"! SPLINE/{spline_id}: air spring force [N] (Y, > 0 pushes the ends apart) against",
-           f"! the deflection from the trim height X = z0 - z [mm] (compression positive;",
+           "! the deflection from the trim height X = z0 - z [mm] (compression positive;",
            f"! z0 = {chart.design_height * 1e3:.6g} mm) and the",
            "! trim load Z [N] (the force at X = 0 of each curve). Each curve: the air sealed",
            "! at one gauge pressure at z0, compressed by the chamber law at rest:",

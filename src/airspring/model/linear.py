@@ -159,7 +159,6 @@ def equivalent_restriction(pipe, suspension: Suspension) -> float:
     static pressure, ``C_r = G RT / (gamma P)`` with ``G = d mdot / d P_up`` (through the law's
     states at their steady value: ``G = d_up - d_q r_q^-1 r_up``). Orders pipes for the switching
     strategy and the design catalogue."""
-    from ..physics.flow import flow_law
 
     try:
         return pipe.restriction_coefficient(suspension.gas)
