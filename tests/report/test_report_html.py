@@ -150,3 +150,19 @@ def test_command_refuses_a_folder_as_its_page_before_computing(tmp_path, capsys)
     assert main(["report", "nieto2008", str(tmp_path)]) == 2
     err = capsys.readouterr().err
     assert err.startswith("airspring: error:") and str(tmp_path) in err
+
+
+def test_a_linear_peak_the_amplitude_damps_is_noted_with_both_values():
+    """The bus's report showed a dashed air-column peak (4.7e6 N/m at 4.92 Hz) that the 5 mm steady
+    state lacks; the page now says so, with both magnitudes, and says nothing where they agree."""
+    from types import SimpleNamespace
+
+    from airspring.report.html import linear_peak_notes
+
+    f = np.array([1.0, 4.0, 5.0, 6.0])
+    res = SimpleNamespace(frequency=f, pipes=["10 mm <b>"], amplitude=5e-3, model="nonlinear", kind="stiffness",
+                          linear=[np.array([1e5, 2e5, 4.7e6, 3e5])], magnitude=[np.array([1e5, 2e5, 1e6, 3e5])])
+    (note,) = linear_peak_notes(res)
+    assert "4.7e+06 N/m" in note and "5 Hz" in note and "1e+06" in note and "at 5 mm" in note and "4.7 times" in note
+    res.magnitude = [np.array([1e5, 2e5, 4.0e6, 3e5])]  # within the ratio: no note
+    assert linear_peak_notes(res) == []

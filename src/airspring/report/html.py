@@ -18,7 +18,7 @@ import numpy as np
 
 from .. import __version__
 from ..explore.markup import Html, esc, join, tag
-__all__ = ["render", "figure_img", "html_table", "CSP", "SECTIONS"]
+__all__ = ["render", "figure_img", "html_table", "linear_peak_notes", "CSP", "SECTIONS"]
 
 #: The sections of a report, in order: key -> title.
 SECTIONS = {
@@ -160,10 +160,39 @@ def _frequency(sec) -> Html:
     parts = [tag("p", text), _plot(res, f"{res.kind} Bode plot"),
              html_table(rows, ["pipe", f"largest {what}", "at [Hz]", f"linear: largest {what}", "at [Hz]",
                                "largest phase [deg]"])]
+    parts += [tag("p", note, "note") for note in linear_peak_notes(res)]
     if res.failures:
         parts.append(tag("p", f"{len(res.failures)} points failed: " + "; ".join(str(x) for x in res.failures[:10]),
                          "skipped"))
     return join(parts, "")
+
+
+def linear_peak_notes(res, *, ratio: float = 1.5) -> list[str]:
+    """Notes for the pipes whose linear (dashed) curve peaks where the amplitude's steady state does not.
+
+    The linear model is the zero-amplitude limit; an air-column or pipe resonance it shows can be
+    damped away at the figure's amplitude by the flow law's amplitude-dependent losses. For each
+    pipe whose linear peak ``|lin|`` exceeds ``ratio`` times the steady state's magnitude at that
+    frequency (linear interpolation on the grid), the note gives both, so a reader of the figure
+    does not take the dashed peak for the spring's behaviour at that amplitude.
+    """
+    out = []
+    f = np.asarray(res.frequency, float)
+    for i, p in enumerate(res.pipes):
+        lin, mag = np.abs(np.asarray(res.linear[i])), np.asarray(res.magnitude[i], float)
+        ok = np.isfinite(mag)
+        if ok.sum() < 2 or not np.any(np.isfinite(lin)):
+            continue
+        j = int(np.nanargmax(lin))
+        there = float(np.interp(f[j], f[ok], mag[ok]))
+        if there > 0 and lin[j] > ratio * there:
+            amp = f" at {res.amplitude * 1e3:.4g} mm" if res.amplitude else ""
+            unit = " N/m" if getattr(res, "kind", "") == "stiffness" else ""
+            out.append(f"Pipe {p}: the dashed linear model peaks at {lin[j]:.4g}{unit} at {f[j]:.4g} Hz; the "
+                       f"{res.model} steady state{amp} gives {there:.4g}{unit} there ({lin[j] / there:.3g} times less). "
+                       "The linear model is the zero-amplitude limit: at this amplitude the flow's losses "
+                       "damp that peak, so it is not the spring's behaviour here.")
+    return out
 
 
 def _step(sec) -> Html:
