@@ -97,3 +97,26 @@ def test_bus_equivalent_damping_near_the_nonlinear_step(bus):
     r, = equivalent_linearization(bus, 5e-3)
     assert r["damping_ratio"] == pytest.approx(step.damping_ratio[0], rel=0.2)
     assert r["f_n"] == pytest.approx(step.f_n[0], rel=0.03)
+
+
+def test_a_law_harmonic_balance_cannot_resolve_marches_without_trying_it(single_pipe, monkeypatch):
+    """Berg's law with its viscous branch declares harmonic_balance = False: the equivalent
+    linearization marches at once (it tried harmonic balance first before), and refuses the
+    explicit method "harmonic" with a message naming the law."""
+    import airspring.solvers.harmonic as harmonic
+    from airspring.errors import InputError
+    from airspring.model.vehicle import ForceElement
+    from airspring.solvers.steady import SteadyStateOptions
+
+    s = single_pipe.replace(forces=(ForceElement("friction", "berg", (
+        ("max_force", 20.0), ("half_displacement", 5e-4), ("viscous_stiffness", 2e4), ("viscous_damping", 2e3),
+        ("elastic_stiffness", 5e3))),))
+
+    def never(*a, **k):
+        raise AssertionError("harmonic balance was tried")
+
+    monkeypatch.setattr(harmonic, "harmonic_balance", never)
+    r, = equivalent_linearization(s, 2e-3, 2.0)
+    assert r["method"] == "march" and math.isfinite(r["K_eq"])
+    with pytest.raises(InputError, match="BergViscousFriction"):
+        equivalent_linearization(s, 2e-3, 2.0, options=SteadyStateOptions(method="harmonic"))

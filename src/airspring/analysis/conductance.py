@@ -77,7 +77,14 @@ def _periodic(v: Suspension, f: float, amplitude: float, options) -> tuple[dict,
                                       z0 - amplitude if not lo < z0 - amplitude else z0 + amplitude, (lo, hi),
                                       pipe=v.name))
     options = options or SteadyStateOptions()
-    if options.method in ("auto", "harmonic"):
+    from ..model.force_elements import element_laws
+
+    # a force law harmonic balance cannot resolve (ForceLaw.harmonic_balance False) marches, as in steady_states
+    unresolved = [cls.__name__ for _, cls, _ in element_laws(v) if not cls.harmonic_balance]
+    if unresolved and options.method == "harmonic":
+        raise InputError(f"pipe {v.name!r}: harmonic balance cannot resolve the force law {', '.join(unresolved)} "
+                         "(rate dependent, no hysteresis operator); use method 'auto' or 'march'")
+    if options.method in ("auto", "harmonic") and not unresolved:
         hb = harmonic_balance([v], [f], amplitude, rig="stiffness", options=options.harmonic,
                               samples=options.samples)
         if hb.converged[0] and not (hb.arclength is not None and hb.arclength[0]):
