@@ -625,6 +625,7 @@ def test_compiled_excitation_matches_python():
     rng = np.random.default_rng(7)
     cases = [RoadExcitation("C", 20.0, 1.0, seed=2, interpolation="quintic"),
              RoadExcitation("D", 15.0, 0.8, seed=5, interpolation="cubic"),
+             RoadExcitation("C", 20.0, 1.0, seed=2, interpolation="quintic", offset=2.63),  # a rear wheel's start
              Sine(0.01, 3.0, 0.4), Step(0.01, 0.1, 0.05), Bump(0.05, 0.5, 5.0, time=0.2)]
     for ex in cases:
         X = pack_input(ex)

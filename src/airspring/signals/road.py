@@ -230,26 +230,45 @@ def road_profile(road_class: str, length: float, *, dx: float = 0.05, seed: int 
     -------
     RoadProfile
     """
-    from scipy import fft
-
     letter = _road_class(road_class)
     length = checks.positive("length", length, "length")
     n_min, n_max = _band(n_min, n_max)
     dx = _spacing(dx, n_max)
     seed = _seed(seed)
-    n_keep = math.ceil(length / dx - 1e-9) + 1
-    n_fft = fft.next_fast_len(max(n_keep, math.ceil(1.0 / (n_min * dx))), real=True)
-    period = n_fft * dx
-    k = np.arange(math.ceil(n_min * period - 1e-9), math.floor(n_max * period + 1e-9) + 1)
-    n = k / period
-    amplitude = np.sqrt(2.0 * road_psd(n, letter) / period)
-    phase = np.random.default_rng(seed).uniform(0.0, 2.0 * np.pi, size=k.size)
-    spectrum = np.zeros(n_fft // 2 + 1, dtype=complex)
-    spectrum[k] = amplitude * np.exp(1j * phase)
-    # irfft(c)[j] = (1/N) (c0 + 2 Re sum_k c_k e^{2 pi i k j / N}) for 0 < k < N/2
-    height = fft.irfft(spectrum, n_fft)[:n_keep] * (n_fft / 2.0)
-    return RoadProfile(np.arange(n_keep) * dx, height, road_class=letter, seed=seed,
-                       n_min=n_min, n_max=n_max, source=f"ISO 8608 class {letter}, seed {seed}")
+    lines = _Lines(letter, length, dx, n_min, n_max)
+    phase = np.random.default_rng(seed).uniform(0.0, 2.0 * np.pi, size=lines.k.size)
+    return lines.profile(lines.amplitude * np.exp(1j * phase), seed=seed)
+
+
+class _Lines:
+    """The harmonics of a generated profile (module docstring): the grid ``k / P`` inside the
+    band, their amplitudes ``sqrt(2 G_d(n_k) / P)``, and the inverse real FFT that sums them at
+    the samples. :func:`road_profile` gives them random phases; two correlated tracks
+    (:mod:`airspring.signals.tracks`) mix two such sets. Inputs already checked."""
+
+    def __init__(self, letter: str, length: float, dx: float, n_min: float, n_max: float) -> None:
+        from scipy import fft
+
+        self.letter, self.dx, self.n_min, self.n_max = letter, dx, n_min, n_max
+        self.n_keep = math.ceil(length / dx - 1e-9) + 1
+        self.n_fft = fft.next_fast_len(max(self.n_keep, math.ceil(1.0 / (n_min * dx))), real=True)
+        period = self.n_fft * dx
+        self.k = np.arange(math.ceil(n_min * period - 1e-9), math.floor(n_max * period + 1e-9) + 1)
+        self.n = self.k / period
+        self.amplitude = np.sqrt(2.0 * road_psd(self.n, letter) / period)
+
+    def profile(self, coefficients, *, seed: int, source: str = "") -> RoadProfile:
+        """The profile ``sum_k Re(c_k e^{2 pi i n_k x})`` of the complex amplitudes c_k [m] at the
+        samples ``x = j dx``."""
+        from scipy import fft
+
+        spectrum = np.zeros(self.n_fft // 2 + 1, dtype=complex)
+        spectrum[self.k] = coefficients
+        # irfft(c)[j] = (1/N) (c0 + 2 Re sum_k c_k e^{2 pi i k j / N}) for 0 < k < N/2
+        height = fft.irfft(spectrum, self.n_fft)[:self.n_keep] * (self.n_fft / 2.0)
+        return RoadProfile(np.arange(self.n_keep) * self.dx, height, road_class=self.letter, seed=seed,
+                           n_min=self.n_min, n_max=self.n_max,
+                           source=source or f"ISO 8608 class {self.letter}, seed {seed}")
 
 
 class SplineRoad:
@@ -310,7 +329,10 @@ class RoadExcitation(Excitation):
     ``y(t) = h(x0 + v t) - h(x0)``: the road height under the wheel, interpolated between the
     profile's samples (``interpolation``), relative to where it starts (so that y(0) = 0 and a run can start from
     the static equilibrium; the constant does not change any spectrum). Past the end of the
-    duration the height is held.
+    duration the height is held. ``x0`` is the profile's first sample plus ``offset``: the wheels of
+    one track of a vehicle drive over the same profile, the front one ``offset = wheelbase`` ahead
+    of the rear one (``offset = 0``), so that the rear wheel's input is the front's delayed by
+    wheelbase / v (plus a constant).
 
     Parameters
     ----------
@@ -329,11 +351,16 @@ class RoadExcitation(Excitation):
         Spatial frequency band of the generated profile [cycles/m].
     measured : RoadProfile or None
         A measured profile to drive over instead (see :meth:`from_csv`); then ``road_class`` is
-        None, and seed, dx and the band are not used.
+        None, and seed, dx and the band are not used. A generated profile passed here (e.g. a
+        track of :func:`airspring.signals.tracks.two_track_profile`) keeps its class and band for
+        :meth:`psd_time`.
     interpolation : {"linear", "cubic", "quintic"}
         Between the samples: linear (kinks at every sample; its rate a central difference), or an
         interpolating spline of degree 3 (C2) or 5 (C4) with its exact derivative as the rate
         (:class:`SplineRoad`). The quarter car's road runs use ``"quintic"``.
+    offset : float
+        Where the wheel starts along the profile, past its first sample [m], >= 0; the profile
+        covers ``offset + v * duration`` (a generated one is made that long).
     """
 
     road_class: str | None
@@ -345,13 +372,18 @@ class RoadExcitation(Excitation):
     n_max: float = N_MAX
     measured: RoadProfile | None = field(default=None, repr=False)
     interpolation: str = "linear"
+    offset: float = 0.0
     _profile: RoadProfile = field(init=False, repr=False, compare=False)
     _spline: SplineRoad | None = field(init=False, repr=False, compare=False, default=None)
+    _x0: float = field(init=False, repr=False, compare=False, default=0.0)
+    _h0: float = field(init=False, repr=False, compare=False, default=0.0)
 
     def __post_init__(self) -> None:
         checks.positive("speed", self.speed, "velocity")
         checks.positive("duration", self.duration, "time")
-        distance = self.speed * self.duration
+        offset = checks.non_negative("offset", self.offset, "length")
+        object.__setattr__(self, "offset", offset)
+        distance = self.speed * self.duration + offset
         if self.measured is None:
             letter = _road_class(self.road_class)
             object.__setattr__(self, "road_class", letter)
@@ -365,14 +397,19 @@ class RoadExcitation(Excitation):
                 raise InputError(f"measured = {self.measured!r}: must be a RoadProfile")
             profile = self.measured
             if distance > profile.length * (1 + 1e-9):
+                start = f" from offset = {offset:.6g} m" if offset else ""
                 raise InputError(f"{checks.describe('duration', self.duration, 'time')}: {profile.source} covers "
-                                 f"{profile.length:.6g} m, {profile.length / self.speed:.6g} s at "
-                                 f"{self.speed:g} m/s; duration must be <= that")
+                                 f"{profile.length - offset:.6g} m{start}, {(profile.length - offset) / self.speed:.6g} s "
+                                 f"at {self.speed:g} m/s; duration must be <= that")
         object.__setattr__(self, "_profile", profile)
         if self.interpolation not in INTERPOLATIONS:
             raise InputError(f"interpolation = {self.interpolation!r}: must be one of {', '.join(INTERPOLATIONS)}")
         k = INTERPOLATIONS[self.interpolation]
         object.__setattr__(self, "_spline", None if k == 1 else SplineRoad(profile.x, profile.height, k))
+        x0 = float(profile.x[0]) + offset  # where the wheel starts, and the height there (y(0) = 0)
+        object.__setattr__(self, "_x0", x0)
+        h0 = profile.height[0] if offset == 0.0 else (self._spline(x0) if self._spline is not None else profile(x0))
+        object.__setattr__(self, "_h0", float(h0))
 
     @classmethod
     def from_csv(cls, path: str | Path, speed: float, duration: float | None = None, *,
@@ -399,16 +436,26 @@ class RoadExcitation(Excitation):
         """The road driven over (generated or measured)."""
         return self._profile
 
+    @property
+    def start(self) -> float:
+        """Where the wheel starts along the profile [m]: its first sample plus ``offset``."""
+        return self._x0
+
+    @property
+    def start_height(self) -> float:
+        """The road's height where the wheel starts [m] (the constant taken off, so that y(0) = 0)."""
+        return self._h0
+
     def __call__(self, t):
         p = self._profile
         if self._spline is not None:
             if np.ndim(t) == 0:
                 tt = min(max(float(t), 0.0), self.duration)
-                return self._spline(float(p.x[0]) + self.speed * tt) - float(p.height[0])
+                return self._spline(self._x0 + self.speed * tt) - self._h0
             t = np.clip(np.asarray(t, dtype=float), 0.0, self.duration)
-            return self._spline(p.x[0] + self.speed * t) - p.height[0]
+            return self._spline(self._x0 + self.speed * t) - self._h0
         t = np.clip(np.asarray(t, dtype=float), 0.0, self.duration)
-        return p(p.x[0] + self.speed * t) - p.height[0]
+        return p(self._x0 + self.speed * t) - self._h0
 
     def rate(self, t: float, lo: float = -math.inf, hi: float = math.inf) -> float:
         """dy/dt [m/s]: v dh/dx, exact for a spline road (0 outside [0, duration], where the
@@ -418,7 +465,7 @@ class RoadExcitation(Excitation):
         t = float(t)
         if not 0.0 <= t <= self.duration:
             return 0.0
-        return self.speed * self._spline.slope(float(self._profile.x[0]) + self.speed * t)
+        return self.speed * self._spline.slope(self._x0 + self.speed * t)
 
     def rates(self, t) -> np.ndarray:
         """:meth:`rate` at each of the times t [s], vectorised for a spline road (the same numbers)."""
@@ -427,7 +474,7 @@ class RoadExcitation(Excitation):
         t = np.asarray(t, float)
         inside = (t >= 0.0) & (t <= self.duration)
         out = np.zeros(t.shape)
-        out[inside] = self.speed * self._spline.slope(float(self._profile.x[0]) + self.speed * t[inside])
+        out[inside] = self.speed * self._spline.slope(self._x0 + self.speed * t[inside])
         return out
 
     def max_step(self) -> float:
@@ -449,16 +496,19 @@ class RoadExcitation(Excitation):
         -------
         numpy.ndarray or float
         """
-        if self.road_class is None:
-            raise InputError(f"psd_time: {self._profile.source} is a measured profile with no ISO 8608 class; "
+        p = self._profile
+        letter, n_min, n_max = ((self.road_class, self.n_min, self.n_max) if self.measured is None
+                                else (p.road_class, p.n_min, p.n_max))
+        if letter is None:
+            raise InputError(f"psd_time: {p.source} is a measured profile with no ISO 8608 class; "
                              "estimate its spectrum from the samples instead")
         f = np.asarray(f, dtype=float)
         if np.any(~np.isfinite(f)) or np.any(f < 0):
             raise InputError("f: frequencies must be finite and >= 0 Hz")
         n = f / self.speed
-        inside = (n >= self.n_min) & (n <= self.n_max)
+        inside = (n >= n_min) & (n <= n_max)
         g = np.zeros_like(n)
-        g[inside] = road_psd(n[inside], self.road_class) / self.speed
+        g[inside] = road_psd(n[inside], letter) / self.speed
         return g if g.ndim else float(g)
 
 

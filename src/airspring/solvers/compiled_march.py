@@ -58,10 +58,10 @@ def pack_input(ex, uses_rate: bool = True):
         w = 2 * np.pi * ex.frequency
         return np.array([a.INPUT_SINE] + head[1:] + [float(ex.amplitude), float(w), float(ex.phase)])
     if type(ex) is RoadExcitation and ex._spline is not None:
-        sp, prof = ex._spline, ex.profile
+        sp = ex._spline
         m, k = sp.breaks.size, sp.coeffs.shape[0] - 1
-        return np.concatenate([[a.INPUT_SPLINE] + head[1:] + [float(ex.duration), float(ex.speed), float(prof.x[0]),
-                                                              float(prof.height[0]), float(m), float(k)],
+        return np.concatenate([[a.INPUT_SPLINE] + head[1:] + [float(ex.duration), float(ex.speed), ex.start,
+                                                              ex.start_height, float(m), float(k)],
                                sp.breaks, sp.coeffs.T.ravel(), sp.slope_coeffs.T.ravel()]).astype(float)
     return a.pack_signal(ex, uses_rate)  # a stepped sine, chirp, run-up-down or bump; else None
 
