@@ -55,11 +55,15 @@ def test_wheelbase_filtering(corner):
     assert psd[0, p] > 1e-3 * scale[0, p] and psd[1, h] > 1e-3 * scale[1, h]
 
 
-def test_full_car_heave_and_roll_psds_by_hand(full):
-    run = vehicle_road(full, "C", V, n_frequencies=60)
+@pytest.mark.parametrize("coherence", ["isotropic", "none", "full"])
+def test_full_car_heave_and_roll_psds_by_hand(full, coherence):
+    """(1 + rho) and (1 - rho) of the two tracks in heave and roll; rho of ``coherence``: the
+    isotropic surface's, 0 (independent tracks) or 1 (identical tracks: no roll input)."""
+    run = vehicle_road(full, "C", V, n_frequencies=60, coherence=coherence)
     f = run.f
     G = road_psd(f / V, "C") / V
-    rho = isotropic_coherence(f / V, 1.4)
+    rho = {"isotropic": isotropic_coherence(f / V, 1.4), "none": 0.0, "full": 1.0}[coherence]
+    assert run.coherence == coherence
     H = full.frequency_response(f)
     delay = np.exp(-2j * np.pi * f * 2.4 / V)
     ci = {c.name: k for k, c in enumerate(full.vehicle.corners)}
@@ -69,7 +73,7 @@ def test_full_car_heave_and_roll_psds_by_hand(full):
         assert np.allclose(row[:, ci["FR"]], sign * row[:, ci["FL"]], rtol=1e-9)
         want = 2 * (1 + sign * rho) * G * np.abs(d) ** 2
         got = run.psd[:, full.output_index(out)]
-        assert np.allclose(got, want, rtol=1e-9, atol=1e-12 * want.max())
+        assert np.allclose(got, want, rtol=1e-9, atol=1e-12 * (4 * G * np.abs(d) ** 2).max())  # "full": no roll
 
 
 def test_seat_measures(full):

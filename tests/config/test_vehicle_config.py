@@ -21,7 +21,7 @@ def test_examples_load():
     assert v.corners[0].x == pytest.approx(1.2) and v.corners[2].x == pytest.approx(-1.2)
     assert v.corners[0].y == pytest.approx(0.7) and v.corners[1].y == pytest.approx(-0.7)
     assert [s.name for s in v.seats] == ["driver", "rear_right"]
-    assert road == {"road_class": "B", "speed": 20.0, "duration": 300.0}
+    assert road == {"road_class": "B", "speed": 20.0, "duration": 300.0, "coherence": "isotropic"}
     h, _ = load_vehicle(EXAMPLES / "half_car.toml")
     assert h.kind == "half_car" and [c.suspension.name for c in h.corners] == ["cr1e-6", "cr1e-5"]
     r, road = load_vehicle(EXAMPLES / "rail_car.toml")  # a corner with one pipe needs no `pipe`
@@ -57,6 +57,7 @@ def _doc(**changes):
     ({"corners__F__config": "nowhere.toml"}, r"vehicle.corners.F.config = 'nowhere.toml': .*no such file"),
     ({"body__mass": "300 kg"}, r"vehicle.body.mass = 300 kg: the corners carry 240 kg"),
     ({"seats__driver__w": "1 m"}, r"unknown key 'vehicle.seats.driver.w'"),
+    ({"road__coherence": "partial"}, r"vehicle.road.coherence = 'partial': must be one of 'isotropic', 'none', 'full'"),
 ])
 def test_errors_name_the_key(changes, message):
     with pytest.raises(ConfigError, match=message):

@@ -14,9 +14,11 @@ from ..io.tables import text_table
 __all__ = ["VehicleReport", "vehicle_report"]
 
 
-def vehicle_report(vehicle, road_class: str = "C", speed: float = 20.0, duration: float = 300.0) -> "VehicleReport":
+def vehicle_report(vehicle, road_class: str = "C", speed: float = 20.0, duration: float = 300.0, *,
+                   coherence: str = "isotropic") -> "VehicleReport":
     """The linear vehicle of ``vehicle`` (:class:`~airspring.model.vehicle_linear.VehicleLinear`),
-    its modes and its road run (:func:`~airspring.analysis.vehicle_road.vehicle_road`)."""
+    its modes and its road run (:func:`~airspring.analysis.vehicle_road.vehicle_road`, with the
+    tracks' ``coherence``)."""
     from ..model.vehicle_linear import VehicleLinear
     from .vehicle_road import vehicle_road
 
@@ -29,7 +31,8 @@ def vehicle_report(vehicle, road_class: str = "C", speed: float = 20.0, duration
             if (n.kind, n.detail) not in seen:
                 seen.add((n.kind, n.detail))
                 notes.append(n)
-    return VehicleReport(linear=linear, modes=linear.modes(), run=vehicle_road(linear, road_class, speed, duration),
+    return VehicleReport(linear=linear, modes=linear.modes(), run=vehicle_road(linear, road_class, speed, duration,
+                                                                         coherence=coherence),
                          validity=notes)
 
 
@@ -111,7 +114,9 @@ class VehicleReport:
                "", "modes (linear, at the static state; by participation):",
                text_table(rows, ["mode", "f [Hz]", "damping ratio [-]", "time constant [s]", "participation (largest)"])]
         r = self.run
-        tracks = ("two tracks, isotropic coherence at the track width" if v.kind == "full_car" else "one track")
+        tracks = "one track" if v.kind != "full_car" else {
+            "isotropic": "two tracks, isotropic coherence at the track width", "none": "two independent tracks",
+            "full": "two identical tracks"}.get(r.coherence, r.coherence)
         out += ["", f"road: ISO 8608 class {r.road_class} at {r.speed:g} m/s, {tracks}, wheelbase delay; linear, "
                     f"frequency domain, {r.f[0]:.3g}-{r.f[-1]:.3g} Hz"]
         body = r.body()

@@ -6,7 +6,9 @@ The road: each track has ISO 8608's PSD at speed V, ``G(f) = G_d(f/V)/V``
 ``[n_min V, n_max V]``). Corner i, at x_i ahead of the centre of gravity, sees its track
 ``y_i(t) = h(V t + x_i)``: the rear wheels the front's profile a wheelbase later,
 ``Y_i = H_track e^{j w x_i / V}``. The left and right tracks are correlated by the isotropic
-surface's coherence function rho(n) at the track width (:func:`airspring.signals.road.isotropic_coherence`).
+surface's coherence function rho(n) at the track width (:func:`airspring.signals.road.isotropic_coherence`;
+``coherence = "none"``: rho = 0, ``"full"``: rho = 1, :func:`airspring.signals.tracks.track_coherence`,
+the same correlation as the time-domain tracks of :func:`~airspring.signals.tracks.two_track_profile`).
 The inputs' cross-spectral matrix is
 
     S_y,ij(f) = G(f) rho_ij(f/V) e^{j 2 pi f (x_i - x_j)/V}        (rho_ij = 1 on the same track)
@@ -35,7 +37,8 @@ import numpy as np
 
 from ..errors import InputError
 from ..signals.comfort import gaussian_percentile_rms, gaussian_vdv, mean_comfort, psd_weighted_rms
-from ..signals.road import N_MAX, N_MIN, isotropic_coherence, road_psd
+from ..signals.road import N_MAX, N_MIN, road_psd
+from ..signals.tracks import track_coherence
 
 __all__ = ["input_spectrum", "vehicle_road", "VehicleRun", "N_FREQUENCIES"]
 
@@ -48,9 +51,10 @@ def _road_psd(f, road_class: str, speed: float) -> np.ndarray:
     return np.asarray(road_psd(np.asarray(f, float) / speed, road_class), float) / speed
 
 
-def input_spectrum(vehicle, f, road_class: str, speed: float) -> np.ndarray:
+def input_spectrum(vehicle, f, road_class: str, speed: float, coherence: str = "isotropic") -> np.ndarray:
     """The roads' cross-spectral matrix ``S_y(f)`` [m^2/Hz] at the corners of ``vehicle`` (see
-    the module docstring), complex (n_f, n_c, n_c), Hermitian per frequency."""
+    the module docstring), complex (n_f, n_c, n_c), Hermitian per frequency; ``coherence`` of
+    the left and right tracks: ``"isotropic"``, ``"none"`` or ``"full"``."""
     f = np.asarray(f, float).ravel()
     G = _road_psd(f, road_class, speed)
     corners = vehicle.corners
@@ -58,7 +62,7 @@ def input_spectrum(vehicle, f, road_class: str, speed: float) -> np.ndarray:
     left = [c for c in corners if c.track == "left"]
     right = [c for c in corners if c.track == "right"]
     B = (np.mean([c.y for c in left]) - np.mean([c.y for c in right])) if left and right else 0.0
-    rho = isotropic_coherence(f / speed, B)
+    rho = track_coherence(f / speed, B, coherence)
     same = np.array([[ci.track == cj.track for cj in corners] for ci in corners])
     R = np.where(same[None], 1.0, rho[:, None, None])
     phase = np.exp(2j * np.pi * f[:, None, None] * (x[None, :, None] - x[None, None, :]) / speed)
@@ -66,10 +70,10 @@ def input_spectrum(vehicle, f, road_class: str, speed: float) -> np.ndarray:
 
 
 def vehicle_road(linear, road_class: str = "C", speed: float = 20.0, duration: float = 300.0, *,
-                 n_frequencies: int = N_FREQUENCIES) -> "VehicleRun":
+                 n_frequencies: int = N_FREQUENCIES, coherence: str = "isotropic") -> "VehicleRun":
     """The linear vehicle ``linear`` over an ISO 8608 road of class ``road_class`` at ``speed``
     [m/s]: PSDs and r.m.s. values of every output, comfort at every seat; ``duration`` [s] is the
-    exposure of the VDV."""
+    exposure of the VDV; ``coherence`` of the tracks (:func:`input_spectrum`)."""
     from .. import checks
 
     speed = checks.positive("speed", speed, "velocity")
@@ -77,13 +81,13 @@ def vehicle_road(linear, road_class: str = "C", speed: float = 20.0, duration: f
     if int(n_frequencies) < 50:
         raise InputError(f"n_frequencies = {n_frequencies!r}: must be >= 50")
     f = np.geomspace(N_MIN * speed, N_MAX * speed, int(n_frequencies))
-    S = input_spectrum(linear.vehicle, f, road_class, speed)
+    S = input_spectrum(linear.vehicle, f, road_class, speed, coherence)
     H = linear.frequency_response(f)
     psd = np.einsum("fpi,fij,fpj->fp", H, S, H.conj()).real
     psd = np.maximum(psd, 0.0)
     rms = np.sqrt(np.trapezoid(psd, f, axis=0))
     return VehicleRun(linear=linear, road_class=road_class.upper(), speed=speed, duration=duration, f=f,
-                      psd=psd, rms=rms)
+                      psd=psd, rms=rms, coherence=coherence)
 
 
 @dataclass
@@ -102,6 +106,8 @@ class VehicleRun:
         One-sided PSD of each output (:attr:`VehicleLinear.outputs`, their units squared per Hz).
     rms : ndarray (p,)
         R.m.s. of each output.
+    coherence : str
+        Of the left and right tracks: ``"isotropic"``, ``"none"`` or ``"full"``.
     """
 
     linear: object = field(repr=False)
@@ -111,6 +117,7 @@ class VehicleRun:
     f: np.ndarray = field(repr=False)
     psd: np.ndarray = field(repr=False)
     rms: np.ndarray = field(repr=False)
+    coherence: str = "isotropic"
 
     def _psd(self, kind, where="body"):
         return self.psd[:, self.linear.output_index(kind, where)]

@@ -18,7 +18,7 @@ def cmd_vehicle(args) -> int:
 
     vehicle, road = load_vehicle(args.config)
     res = vehicle_report(vehicle, args.road_class or road["road_class"], args.speed or road["speed"],
-                         args.duration or road["duration"])
+                         args.duration or road["duration"], coherence=road["coherence"])
     save(args.csv, res.to_folder)  # --csv is a folder: the modes, the PSDs and the measures
     emit(argparse.Namespace(**dict(vars(args), csv=None)), res)
     return 0

@@ -28,6 +28,7 @@
     class = "C"
     speed = "20 m/s"
     duration = "300 s"         # exposure for VDV
+    coherence = "isotropic"    # left/right tracks: "isotropic" (at the track width), "none", "full"
 
 The corners are at ``x = a`` (front) and ``x = a - wheelbase`` (rear), ``y = +- track_width / 2``
 (left positive), the left ones on the left track.
@@ -49,7 +50,8 @@ VEHICLE_KEYS = {
                 "track_width": ("length", None), "title": ("name", "")},
     "vehicle.body": {"mass": ("mass", None), "pitch_inertia": ("kg*m^2", None), "roll_inertia": ("kg*m^2", None)},
     "vehicle.seats": {"x": ("length", None), "y": ("length", "0 m"), "z": ("length", "0 m")},
-    "vehicle.road": {"class": ("name", "C"), "speed": ("velocity", "20 m/s"), "duration": ("time", "300 s")},
+    "vehicle.road": {"class": ("name", "C"), "speed": ("velocity", "20 m/s"), "duration": ("time", "300 s"),
+                     "coherence": ("name", "isotropic")},
 }
 _TABLES = ("body", "corners", "seats", "road")
 
@@ -127,7 +129,7 @@ def _corner_suspension(name: str, sec: dict, base_dir: Path | None):
 
 def parse_vehicle_config(data: dict, *, source: str = "config", base_dir: Path | None = None):
     """The :class:`~airspring.model.vehicle_linear.Vehicle` and its road defaults
-    (``{"road_class", "speed", "duration"}``) of a parsed TOML document with ``[vehicle]``."""
+    (``{"road_class", "speed", "duration", "coherence"}``) of a parsed TOML document with ``[vehicle]``."""
     from ..model.vehicle_linear import VEHICLE_KINDS, Body, Corner, Seat, Vehicle
 
     if "vehicle" not in data:
@@ -193,7 +195,13 @@ def parse_vehicle_config(data: dict, *, source: str = "config", base_dir: Path |
     _check_keys(road, "vehicle.road", "vehicle.road")
     defaults = {"road_class": _value(road, "vehicle.road", "class", "vehicle.road"),
                 "speed": _value(road, "vehicle.road", "speed", "vehicle.road"),
-                "duration": _value(road, "vehicle.road", "duration", "vehicle.road")}
+                "duration": _value(road, "vehicle.road", "duration", "vehicle.road"),
+                "coherence": _value(road, "vehicle.road", "coherence", "vehicle.road")}
+    from ..signals.tracks import COHERENCES
+
+    if defaults["coherence"] not in COHERENCES:
+        raise ConfigError(f"vehicle.road.coherence = {defaults['coherence']!r}: must be one of "
+                          f"{', '.join(map(repr, COHERENCES))} (how the left and right tracks are correlated)")
     title = data.get("title", sec.get("title", source))
     try:
         v = Vehicle(kind, b, tuple(corners), tuple(seats), gravity=float(corners[0].suspension.load.gravity),
