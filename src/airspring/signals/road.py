@@ -70,6 +70,7 @@ __all__ = [
     "SplineRoad",
     "INTERPOLATIONS",
     "isotropic_coherence",
+    "RoadHarmonics",
 ]
 
 #: ISO 8608 road classes: geometric-mean displacement PSD G_d(n0) at n0 = 0.1 cycles/m [m^3].
@@ -230,25 +231,39 @@ def road_profile(road_class: str, length: float, *, dx: float = 0.05, seed: int 
     -------
     RoadProfile
     """
-    letter = _road_class(road_class)
-    length = checks.positive("length", length, "length")
-    n_min, n_max = _band(n_min, n_max)
-    dx = _spacing(dx, n_max)
+    harmonics = RoadHarmonics(road_class, length, dx=dx, n_min=n_min, n_max=n_max)
     seed = _seed(seed)
-    lines = _Lines(letter, length, dx, n_min, n_max)
-    phase = np.random.default_rng(seed).uniform(0.0, 2.0 * np.pi, size=lines.k.size)
-    return lines.profile(lines.amplitude * np.exp(1j * phase), seed=seed)
+    return harmonics.profile(harmonics.coefficients(seed)[0], seed=seed)
 
 
-class _Lines:
-    """The harmonics of a generated profile (module docstring): the grid ``k / P`` inside the
-    band, their amplitudes ``sqrt(2 G_d(n_k) / P)``, and the inverse real FFT that sums them at
-    the samples. :func:`road_profile` gives them random phases; two correlated tracks
-    (:mod:`airspring.signals.tracks`) mix two such sets. Inputs already checked."""
+class RoadHarmonics:
+    """The harmonics of a generated profile (module docstring): the spatial frequencies
+    ``n_k = k / P`` inside the band, their amplitudes ``a_k = sqrt(2 G_d(n_k) / P)`` [m], and the
+    inverse real FFT that sums ``Re(c_k e^{2 pi i n_k x})`` at the samples. :func:`road_profile`
+    gives them random phases; two correlated tracks (:mod:`airspring.signals.tracks`) mix two
+    such sets.
 
-    def __init__(self, letter: str, length: float, dx: float, n_min: float, n_max: float) -> None:
+    Parameters
+    ----------
+    road_class, length, dx, n_min, n_max
+        As :func:`road_profile`.
+
+    Attributes
+    ----------
+    n : ndarray
+        Spatial frequencies n_k [cycles/m].
+    amplitude : ndarray
+        a_k [m].
+    """
+
+    def __init__(self, road_class: str, length: float, *, dx: float = 0.05, n_min: float = N_MIN,
+                 n_max: float = N_MAX) -> None:
         from scipy import fft
 
+        letter = _road_class(road_class)
+        length = checks.positive("length", length, "length")
+        n_min, n_max = _band(n_min, n_max)
+        dx = _spacing(dx, n_max)
         self.letter, self.dx, self.n_min, self.n_max = letter, dx, n_min, n_max
         self.n_keep = math.ceil(length / dx - 1e-9) + 1
         self.n_fft = fft.next_fast_len(max(self.n_keep, math.ceil(1.0 / (n_min * dx))), real=True)
@@ -256,6 +271,13 @@ class _Lines:
         self.k = np.arange(math.ceil(n_min * period - 1e-9), math.floor(n_max * period + 1e-9) + 1)
         self.n = self.k / period
         self.amplitude = np.sqrt(2.0 * road_psd(self.n, letter) / period)
+
+    def coefficients(self, seed: int, sets: int = 1) -> list:
+        """``sets`` independent sets of complex amplitudes ``a_k e^{i phi_k}``, the phases uniform in
+        [0, 2 pi) drawn in turn from ``numpy.random.default_rng(seed)`` (the first set is
+        :func:`road_profile`'s)."""
+        rng = np.random.default_rng(_seed(seed))
+        return [self.amplitude * np.exp(1j * rng.uniform(0.0, 2.0 * np.pi, size=self.k.size)) for _ in range(sets)]
 
     def profile(self, coefficients, *, seed: int, source: str = "") -> RoadProfile:
         """The profile ``sum_k Re(c_k e^{2 pi i n_k x})`` of the complex amplitudes c_k [m] at the

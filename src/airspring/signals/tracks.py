@@ -39,8 +39,7 @@ import numpy as np
 
 from .. import checks
 from ..errors import InputError
-from .road import (N_MAX, N_MIN, WAVINESS, RoadExcitation, RoadProfile, _band, _Lines, _road_class, _seed,
-                   _spacing, isotropic_coherence)
+from .road import N_MAX, N_MIN, WAVINESS, RoadExcitation, RoadHarmonics, RoadProfile, isotropic_coherence
 
 __all__ = ["COHERENCES", "track_coherence", "two_track_profile", "corner_roads"]
 
@@ -116,17 +115,11 @@ def two_track_profile(road_class: str, length: float, track_width: float, *, dx:
     (RoadProfile, RoadProfile)
         The left and right tracks, on the same x grid, with the class, seed and band.
     """
-    letter = _road_class(road_class)
-    length = checks.positive("length", length, "length")
+    lines = RoadHarmonics(road_class, length, dx=dx, n_min=n_min, n_max=n_max)
     track_width = checks.non_negative("track_width", track_width, "length")
-    n_min, n_max = _band(n_min, n_max)
-    dx = _spacing(dx, n_max)
-    seed = _seed(seed)
-    lines = _Lines(letter, length, dx, n_min, n_max)
     rho = np.asarray(track_coherence(lines.n, track_width, coherence, waviness), float)
-    rng = np.random.default_rng(seed)
-    a = lines.amplitude * np.exp(1j * rng.uniform(0.0, 2.0 * np.pi, size=lines.k.size))  # road_profile's draws
-    b = lines.amplitude * np.exp(1j * rng.uniform(0.0, 2.0 * np.pi, size=lines.k.size))
+    a, b = lines.coefficients(seed, 2)  # a: road_profile's
+    seed, letter = int(seed), lines.letter
     where = f"B = {track_width:g} m, {coherence} coherence"
     left = lines.profile(a, seed=seed, source=f"ISO 8608 class {letter}, seed {seed}, left track")
     right = lines.profile(rho * a + np.sqrt(np.clip(1.0 - rho * rho, 0.0, 1.0)) * b, seed=seed,
