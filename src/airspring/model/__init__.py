@@ -8,11 +8,13 @@
   sealed force-height curve (:mod:`.static`), and its one parameter space, each named parameter
   with its value, unit, bounds and scale, for fit, sweep and design (:mod:`.parameters`).
 * The one model core (:mod:`.core`): a vectorised right-hand side with its analytic Jacobian,
-  assembled from the rigs (:mod:`.rigs`: mass rig, stiffness rig, quarter car), the spring's
+  assembled from the rigs (:mod:`.rigs`: mass rig, stiffness rig, quarter car, the ports rig that
+  drives each spring of a network through its own states), the springs' heights and unit forces
+  (:mod:`.spring_units`), the spring's
   geometry (:mod:`.geometry`), the chambers' and connections' laws, the force elements beside the
   spring (:mod:`.force_elements`: damper, stops) and the levelling valve's equations
   (:mod:`.levelling_valve`); its compiled form for the time-marching engine (:mod:`.compiled`,
-  assembled in :mod:`.assembly`, its work arrays on the stack in :mod:`.stack_arrays`, numba's cache
+  assembled in :mod:`.assembly` with the excitations' kernels in :mod:`.excitation_kernels`, its work arrays on the stack in :mod:`.stack_arrays`, numba's cache
   of it kept coherent with its kernels by :mod:`.jit_cache`). The
   problem an engine solves, designs on a rig with their cores
   built once (:mod:`.problem`).
@@ -23,7 +25,9 @@
   (:mod:`.linear`: ``LinearModel``); the linear quarter car (:mod:`.linear_quarter_car`) and every
   pipe's linear model as one result, ``airspring linear``'s (:mod:`.linear_result`); the
   three-element equivalent of the dynamic stiffness (:mod:`.three_element`); the linear half
-  car and full car on today's corners (:mod:`.vehicle_linear`).
+  car and full car on today's corners (:mod:`.vehicle_linear`), their spring units, one per unlinked
+  corner or one per group of linked corners (:mod:`.vehicle_units`), and the one network of linked
+  quarter-car corners (:mod:`.corner_group`).
 
 Where a run leaves the model's validity (pipe-flow regime, thermal regime, stroke) is the
 diagnostics' room, :mod:`airspring.diagnostics`."""
