@@ -284,19 +284,19 @@ def parse_config(data: dict, *, source: str = "config", base_dir: Path | None = 
 
     pipes = []
     if "pipe" in data:
-        pipes.append(_pipe(data, "pipe", "pipe", source))
+        pipes.append(read_pipe(data, "pipe", "pipe", source))
     elif "pipes" in data:
         if not isinstance(data["pipes"], dict) or not data["pipes"]:
             raise ConfigError(f"{source}: pipes must hold named tables [pipes.NAME]")
         for name, psec in data["pipes"].items():
             if not isinstance(psec, dict):
                 raise ConfigError(f"pipes.{name} = {psec!r}: must be a table [pipes.{name}]")
-            pipes.append(_pipe(data, f"pipes.{name}", name, source))
+            pipes.append(read_pipe(data, f"pipes.{name}", name, source))
 
     from .vehicle import parse_vehicle
 
     vehicle = parse_vehicle(data, source=source, base_dir=base_dir)
-    network = read_network(data, spring_name, claw, source=source, section=_section, value=_value, pipe=_pipe,
+    network = read_network(data, spring_name, claw, source=source, section=_section, value=_value, pipe=read_pipe,
                            base_dir=base_dir)
     return _build(Suspension, spring=spring, gas=gas, load=load, reservoir=reservoir, pipes=tuple(pipes),
                   network=network, **vehicle)
@@ -336,7 +336,10 @@ def _chart_table(ssec: dict, height: float, mass, pressure, gravity: float, base
         raise ConfigError(f"spring.chart: {exc}") from None
 
 
-def _pipe(data: dict, section: str, name: str, source: str):
+def read_pipe(data: dict, section: str, name: str, source: str):
+    """The :class:`~airspring.model.components.Pipe` of the config table ``section`` (``pipe``,
+    ``pipes.NAME``, a connection's or a vehicle link's), named ``name``: its flow law (the
+    default by whether a restriction is given) and the law's keys, checked."""
     sec = data.get(section, {}) if "." not in section else data["pipes"][name]
     given = isinstance(sec, dict) and "restriction" in sec
     law = _law(data, section, "law", lambda n: flow_law(default_flow_law(given) if n is None else n))

@@ -223,13 +223,13 @@ def parse_vehicle_config(data: dict, *, source: str = "config", base_dir: Path |
 def _links(sec: dict, source: str) -> list:
     """The links of ``[vehicle.links.NAME]`` (:func:`airspring.config.network.read_connections`)."""
     from .network import read_connections
-    from .reader import _pipe
+    from .reader import read_pipe
 
     tabs = sec.get("links", {})
     if not isinstance(tabs, dict) or ("links" in sec and not tabs):
         raise ConfigError(f"vehicle.links must hold named tables [vehicle.links.NAME] (from = \"FL.spring\", "
                           f"to = \"FR.spring\", a flow law and its keys), got {tabs!r}")
-    return read_connections(tabs, top="vehicle.links", example="FL.spring", source=source, pipe=_pipe)
+    return read_connections(tabs, top="vehicle.links", example="FL.spring", source=source, pipe=read_pipe)
 
 
 def load_vehicle(path):

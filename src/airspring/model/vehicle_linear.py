@@ -39,13 +39,14 @@ unit) modes by the corners' own states.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from ..errors import InputError
-from .linearize import damp, linearize_many, mode_pole, participation_weights
+from .linearize import damp, mode_pole, participation_weights
 from .suspension import Suspension
+from .vehicle_units import corner_spring_linear  # noqa: F401  (public here too)
 
 __all__ = ["Corner", "Body", "Seat", "Vehicle", "VehicleLinear", "Mode", "VEHICLE_KINDS", "CORNER_NAMES",
            "BODY_DOFS", "corner_spring_linear"]
@@ -173,14 +174,6 @@ class Vehicle:
                 raise InputError(f"vehicle: the corners' loads (load.mass) put the centre of gravity at {what} = "
                                  f"{moment / m.sum():.6g} m from the one the corner positions assume (0): make "
                                  "load.mass * position balance (e.g. front share = M * rear distance / wheelbase)")
-
-
-def corner_spring_linear(suspensions) -> list:
-    """The spring units' linear models (:class:`~airspring.model.linearize.LinearSystem` on the
-    stiffness rig: deflection in, ``-F`` out) of corner suspensions, at each one's static state:
-    its static pressure is the one its load.mass holds (``M g / A_s``, as the quarter car's)."""
-    fixed = [s.replace(load=replace(s.load, pressure=float(s.gauge_pressure))) for s in suspensions]
-    return linearize_many(fixed, "stiffness")
 
 
 #: The output kinds and their units: body displacements (heave [m], pitch, roll [rad]), a seat's

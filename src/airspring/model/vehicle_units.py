@@ -25,6 +25,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import InputError
+from .linearize import linearize_many
 
 __all__ = ["SpringUnit", "from_stiffness", "from_ports", "spring_units"]
 
@@ -113,13 +114,19 @@ def from_ports(indices, label: str, group) -> SpringUnit:
                       J[np.ix_(w, w)].copy(), tuple(core.state_names[i] for i in air), Q, s)
 
 
+def corner_spring_linear(suspensions) -> list:
+    """The spring units' linear models (:class:`~airspring.model.linearize.LinearSystem` on the
+    stiffness rig: deflection in, ``-F`` out) of corner suspensions, at each one's static state:
+    its static pressure is the one its load.mass holds (``M g / A_s``, as the quarter car's)."""
+    return linearize_many([s.replace(load=_held(s)) for s in suspensions], "stiffness")
+
+
 def spring_units(corners, links=()) -> list:
     """The spring units of a vehicle's ``corners`` (each with ``name`` and ``suspension``) joined
     by ``links`` (:class:`~airspring.model.network.Connection` between ``"CORNER.CHAMBER"``): an
     unlinked corner's from the stiffness rig (all of them in one batch), each linked group's from
     its network on the ports rig, in the order of their first corners."""
     from .corner_group import corner_group, link_groups
-    from .vehicle_linear import corner_spring_linear
 
     names = [c.name for c in corners]
     groups = link_groups(names, links)
@@ -141,7 +148,7 @@ def spring_units(corners, links=()) -> list:
 
 def _held(s):
     """The corner's load with the static pressure its load.mass holds (``M g / A_s``, as the
-    stiffness rig's units: :func:`~airspring.model.vehicle_linear.corner_spring_linear`)."""
+    stiffness rig's units: :func:`corner_spring_linear`)."""
     from dataclasses import replace
 
     return replace(s.load, pressure=float(s.gauge_pressure))
