@@ -151,6 +151,15 @@ def _design():
     return design(load_design_spec(_design_spec()))
 
 
+def _network_design():
+    from airspring.design import design, parse_design_spec
+
+    base = (EXAMPLES / "three_chamber_mass.toml").as_posix()
+    return design(parse_design_spec(f'base = "{base}"\n[limits]\n"chambers.small.volume" = ["1 L", "3 L"]\n'
+                                    '[[cases]]\nfrequency = "0.7 Hz"\n[[cases]]\nnatural_frequency = "1.3 Hz"\n'
+                                    '[search]\ngrid = 3\nrefine = false\n'))
+
+
 def _design_spec():
     import tempfile
 
@@ -190,7 +199,7 @@ CASES = {
     "LevelResult": _level, "RoadRun": _road, "LinearResult": _linear, "LinearModel": _linear_model,
     "QuarterCarLinear": _quarter_linear, "LinearModel (general)": _general_linear, "SimulationResult": _simulation,
     "SwitchingResult": _switching, "CharacterizationResult": _characterization,
-    "IdentificationResult": _identification, "DesignResult": _design, "FitResult": _fit,
+    "IdentificationResult": _identification, "DesignResult": _design, "NetworkDesignResult": _network_design, "FitResult": _fit,
     "VehicleReport": _vehicle,
 }
 #: Result-like classes that are parts of another result, not returned to a user on their own.

@@ -22,7 +22,8 @@ def add_cli(subparsers) -> None:
     """Register the ``design`` command on the CLI's subparsers object."""
     p = subparsers.add_parser("design", help="choose V_s, V_r and a pipe pair for the switching strategy over a mass range "
                                              "(a quarter-car spec with [objectives]: and the comfort / road-holding / "
-                                             "travel Pareto front)")
+                                             "travel Pareto front; a network base: the chambers' and connections' sizes and a valve "
+                                             "schedule per operating case)")
     p.add_argument("spec", metavar="SPEC.toml", help="the design spec")
     p.add_argument("--json", action="store_true", help="print the result as JSON instead of the report "
                                                        "(with [objectives]: 'tradeoff' holds the front)")

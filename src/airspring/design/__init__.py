@@ -37,6 +37,12 @@ then :func:`design` also computes the comfort / road-holding / travel trade-off 
 designs (each pipe alone, the volumes and the damper coefficient) on an ISO 8608 road, its Pareto
 front and optionally a chosen design (:mod:`.tradeoff`, :attr:`DesignResult.tradeoff`).
 
+A base with a network (``[chambers.*]``, ``[connections.*]``) is designed by
+:mod:`.network_search`: any named parameters of its chambers and connections as continuous
+variables (``[limits] "chambers.small.volume" = ["0.5 L", "4 L"]``) and a valve schedule, the
+valve state of each operating case (``[[cases]]``), with each case's objective (:mod:`.network_spec`,
+:class:`NetworkDesignResult`).
+
 Modules: :mod:`.spec` (reading and validating the spec), :mod:`.tradeoff` (the quarter car's
 trade-off and the Pareto filter), :mod:`.evaluate` (the objective and
 constraints at many designs at once), :mod:`.search` (:func:`design`), :mod:`.result`
@@ -51,7 +57,9 @@ from .search import design
 from .spec import (OBJECTIVES, SPACINGS, TRADEOFF_OBJECTIVES, DesignSpec, InfeasibleDesignError, ObjectiveOptions,
                    TradeoffOptions, load_design_spec, parse_design_spec)
 from .tradeoff import Tradeoff, pareto_mask
+from .network_spec import NetworkDesignSpec
+from .network_result import NetworkDesignResult
 
 __all__ = ["DesignSpec", "ObjectiveOptions", "TradeoffOptions", "DesignResult", "Tradeoff", "InfeasibleDesignError",
            "load_design_spec", "parse_design_spec", "design", "pareto_mask", "OBJECTIVES", "SPACINGS",
-           "TRADEOFF_OBJECTIVES", "REASONS"]
+           "TRADEOFF_OBJECTIVES", "REASONS", "NetworkDesignSpec", "NetworkDesignResult"]

@@ -30,12 +30,13 @@ def design(spec: DesignSpec | str | Path) -> DesignResult:
 
     Parameters
     ----------
-    spec : DesignSpec, or str or Path of a spec file
+    spec : DesignSpec or NetworkDesignSpec, or str or Path of a spec file
 
     Returns
     -------
     DesignResult
-        With :attr:`~DesignResult.tradeoff` for a quarter-car spec with ``[objectives]``.
+        With :attr:`~DesignResult.tradeoff` for a quarter-car spec with ``[objectives]``; a
+        :class:`~airspring.design.network_result.NetworkDesignResult` for a network's spec.
 
     Raises
     ------
@@ -47,9 +48,15 @@ def design(spec: DesignSpec | str | Path) -> DesignResult:
     """
     from scipy import optimize
 
+    from .network_spec import NetworkDesignSpec
+
     started = time.perf_counter()
-    if not isinstance(spec, DesignSpec):
+    if not isinstance(spec, (DesignSpec, NetworkDesignSpec)):
         spec = load_design_spec(spec)
+    if isinstance(spec, NetworkDesignSpec):  # a network: sizes and a valve schedule (:mod:`.network_search`)
+        from .network_search import network_design
+
+        return network_design(spec)
     _check_pressure(spec)
     ev = Evaluator(spec)
     vs_axis, vr_axis = spec.axis("spring_volume"), spec.axis("reservoir_volume")

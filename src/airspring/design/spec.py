@@ -72,7 +72,8 @@ OBJECTIVES = ("transition", "road")
 SPACINGS = ("log", "linear")
 #: The quarter car's trade-off objectives of ``[objectives]``.
 TRADEOFF_OBJECTIVES = ("comfort", "road_holding", "travel")
-_TOP_KEYS = ("base", "title", "description", "mass", "limits", "pipes", "objective", "search", "objectives", "road")
+_TOP_KEYS = ("base", "title", "description", "mass", "limits", "pipes", "objective", "search", "objectives", "road",
+             "valves", "cases")  # the last two: a network's (:mod:`.network_spec`)
 _MASS_KEYS = ("range", "points", "values")
 _LIMIT_KEYS = ("spring_volume", "reservoir_volume", "pressure", "transition_frequency", "damper_coefficient")
 _OBJECTIVES_KEYS = TRADEOFF_OBJECTIVES + ("grid", "damper_points", "max_travel", "weights")
@@ -453,7 +454,7 @@ def _objective(sec: dict) -> ObjectiveOptions:
     return ObjectiveOptions(kind, band, points, letter, speed, road_points)
 
 
-def parse_design_spec(text: str, *, source: str = "spec", base_dir: str | Path | None = None) -> DesignSpec:
+def parse_design_spec(text: str, *, source: str = "spec", base_dir: str | Path | None = None):
     """Parse and validate the TOML text of a design spec.
 
     Parameters
@@ -470,8 +471,17 @@ def parse_design_spec(text: str, *, source: str = "spec", base_dir: str | Path |
     ------
     ConfigError
         On any error, naming the key, the value and what is allowed.
+
+    Returns
+    -------
+    DesignSpec, or NetworkDesignSpec for a base with a network ([chambers.*], [connections.*]:
+    :func:`~airspring.design.network_spec.parse_network_spec`).
     """
     data, base, _ = read_spec(text, source, base_dir, _TOP_KEYS)
+    if base.network is not None or "cases" in data or "valves" in data:
+        from .network_spec import parse_network_spec
+
+        return parse_network_spec(data, base, source=source, text=text)
     base = base.replace(spring=_linear_spring(base.spring))
     title = data.get("title", "")
 
