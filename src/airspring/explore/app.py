@@ -22,6 +22,7 @@ from ..units import to_si
 from . import design as designs
 from .export import curves_png, design_toml
 from .markup import esc as _esc, join as _join, tag as _tag
+from .network import sync_toggles, valve_states_html
 from .views import LOAD_RANGE_FACTORS, VIEWS, Settings, ViewData, compute_all, curves_csv, default_fmax, nonlinear_overlay
 
 __all__ = ["Explorer", "make_document", "css_class"]
@@ -176,7 +177,7 @@ def summary_html(s: Suspension) -> str:
                     f"<td>{num(lm.K_S, '.5g')}</td></tr>")
     head = ("<tr><th>pipe</th><th>f_n [Hz]</th><th>damping ratio</th><th>f_tr [Hz]</th><th>|X/Y|_tr</th>"
             "<th>K [N/m]</th><th>K_S [N/m]</th></tr>")
-    return f"<table class='summary'>{head}{''.join(rows)}</table>" + linear_limit_html(s)
+    return f"<table class='summary'>{head}{''.join(rows)}</table>" + linear_limit_html(s) + valve_states_html(s)
 
 
 class Explorer:
@@ -261,6 +262,8 @@ class Explorer:
     def _build_controls(self) -> None:
         from bokeh.models import Div, TextInput
 
+        from .network import is_valve_key, valve_toggle
+
         try:
             data = designs.to_data(self.design)
         except InputError:
@@ -270,7 +273,7 @@ class Explorer:
         extra = [k for k in self.design if k not in known]  # keys no schema has: shown, so the error is seen
         if _keys(self.design) is None:
             fs, extra = designs.fields(data), []
-        children, self.inputs, self.errors = [], {}, {}
+        children, self.inputs, self.errors, self.toggles = [], {}, {}, {}
         section = None
         for key, f in [(f.key, f) for f in fs] + [(k, None) for k in extra]:
             sec = f.section if f is not None else key.rpartition(".")[0]
@@ -283,7 +286,10 @@ class Explorer:
                 else f"default {f.default}"
             w = TextInput(title=f"{name}{unit}", value=self.design.get(key, ""), placeholder=hint,
                           width=280, css_classes=[css_class(key)], description=f.doc if f is not None and f.doc else None)
-            w.on_change("value", lambda attr, old, new, key=key: self.set_key(key, new))
+            w.on_change("value", lambda attr, old, new, key=key: None if self._quiet else self.set_key(key, new))
+            if is_valve_key(key):  # a network's valve: an open/closed toggle above its box (a factor: typed)
+                self.toggles[key] = valve_toggle(self, key, css_class("toggle." + key))
+                children.append(self.toggles[key])
             err = Div(disable_math=True, text="", css_classes=["error", css_class("err." + key)], width=280, name=f"err:{key}",
                       styles={"color": "#b00020"})
             self.inputs[key], self.errors[key] = w, err
@@ -348,6 +354,7 @@ class Explorer:
         started = time.perf_counter()
         s, error, key = designs.build(self.design)
         self._sync_tables()
+        sync_toggles(self)
         if s is not None:
             self._follow_fmax(s)
         settings, serrors = _settings_from({n: w.value for n, w in self.setting_inputs.items()})
