@@ -40,8 +40,8 @@ front and optionally a chosen design (:mod:`.tradeoff`, :attr:`DesignResult.trad
 A base with a network (``[chambers.*]``, ``[connections.*]``) is designed by
 :mod:`.network_search`: any named parameters of its chambers and connections as continuous
 variables (``[limits] "chambers.small.volume" = ["0.5 L", "4 L"]``) and a valve schedule, the
-valve state of each operating case (``[[cases]]``), with each case's objective (:mod:`.network_spec`,
-:class:`NetworkDesignResult`).
+valve state of each operating case (``[[cases]]``), with each case's objective (the spec:
+:mod:`.network_spec`; the result, :class:`NetworkDesignResult`: :mod:`.network_result`).
 
 Modules: :mod:`.spec` (reading and validating the spec), :mod:`.tradeoff` (the quarter car's
 trade-off and the Pareto filter), :mod:`.evaluate` (the objective and

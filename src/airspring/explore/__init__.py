@@ -8,6 +8,7 @@ compare, sweeps, downloads. Bokeh (the ``explore`` extra) is imported only by :m
 - :mod:`.views`: the view registry (:func:`register_view`) and the views' data;
 - :mod:`.sweeps`: a sweep's NetCDF as a table; :mod:`.export`: TOML, CSV, PNG;
 - :mod:`.app`, :mod:`.sweep_tab`: the Bokeh document; :mod:`.server`: serving it on 127.0.0.1.
+- :mod:`.network`: a network's valve toggles and the table of its valve states;
 - :mod:`.markup`: the one way of putting text into HTML, escaped (:func:`~.markup.esc`).
 """
 

@@ -1,6 +1,6 @@
 """Figures of the result objects (matplotlib, no pyplot state), a module per kind of figure: the
 common ones in :mod:`.common`, a spring's characterization in :mod:`.characterization`, the design
-chart in :mod:`.design`, the quarter car's trade-off in :mod:`.tradeoff`, the load range's in
+chart in :mod:`.design` (a network's in :mod:`.network_design`), the quarter car's trade-off in :mod:`.tradeoff`, the load range's in
 :mod:`.load_range`, the amplitude dependence's in :mod:`.amplitude`, the load step's (the level run) in :mod:`.load_step`, the strategy's in
 :mod:`.strategy`, a sweep's design charts in :mod:`.sweep`, a fit's in :mod:`.fit`, the road run's,
 switching run's, linear model's and identification's in :mod:`.runs`, the paper's own figures in
@@ -18,6 +18,7 @@ _LAZY = {
     **dict.fromkeys(("log_frequency_axis", "pipe_colors", "plot_carding", "plot_frequency_response", "plot_simulation",
                      "plot_step", "save"), ".common"),
     "plot_design": ".design",
+    "plot_network_design": ".network_design",
     "plot_load_range": ".load_range",
     "plot_load_step": ".load_step",
     "plot_amplitude": ".amplitude",
@@ -32,7 +33,7 @@ _LAZY = {
 }
 
 __all__ = ["save", "plot_frequency_response", "plot_carding", "plot_step", "plot_simulation", "pipe_colors",
-           "log_frequency_axis", "plot_design", "plot_strategy", "plot_load_range", "plot_load_step", "plot_fit", "plot_fit_ellipses", "plot_road_run",
+           "log_frequency_axis", "plot_design", "plot_network_design", "plot_strategy", "plot_load_range", "plot_load_step", "plot_fit", "plot_fit_ellipses", "plot_road_run",
            "plot_switching", "plot_linear", "plot_identification", "plot_paper_steps", "plot_normalized_steps",
            "plot_paper_transmissibility", "plot_transition_family", "plot_beyond", "plot_views", "png_bytes", "plot_amplitude",
            "plot_static", "plot_vehicle"]

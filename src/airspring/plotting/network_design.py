@@ -15,7 +15,7 @@ __all__ = ["plot_network_design"]
 def plot_network_design(r, path=None, *, title=None):
     """Chart of a network design ``r``; returns ``(fig, axes)`` and saves it (atomically) if ``path``
     is given."""
-    from ..analysis.strategy.stiffness import lower_envelope
+    from ..analysis.strategy.stiffness import lower_envelope, valve_state_systems
 
     spec = r.spec
     fig = new_figure(figsize=(11, 4.6), layout="constrained")
@@ -23,10 +23,8 @@ def plot_network_design(r, path=None, *, title=None):
     colors = pipe_colors(len(r.states))
     tm = [c.mass for c in spec.cases if c.transmits]
     if tm:
-        from ..design.network_search import NetworkEvaluator
-
         m = tm[0]
-        sys = NetworkEvaluator(spec).systems(r.values, m, "mass")
+        sys = valve_state_systems(r.suspension(m), spec.positions, "mass")
         f = np.geomspace(spec.band[0], spec.band[1], 400)
         for k, s in enumerate(r.states):
             a1.plot(f, np.abs(np.asarray(sys[s].frequency_response(f), complex).reshape(-1)), color=colors[k], label=s)
