@@ -28,6 +28,7 @@ worse than the grid's best). A progress bar on a terminal counts the evaluations
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 import math
 import time
@@ -210,5 +211,6 @@ def network_design(spec: NetworkDesignSpec, *, show_progress: bool | None = None
                 u_best = u
     best = spec.values(u_best)
     J = ev.objectives(best)
-    return NetworkDesignResult.build(spec, ev, best, J, grid_best=grid_best, refinement=refinement,
-                                     grid_points=int(grid.shape[0]), runtime=time.perf_counter() - started)
+    res = NetworkDesignResult.build(spec, ev, best, J, grid_best=grid_best, refinement=refinement,
+                                    grid_points=int(grid.shape[0]), runtime=0.0)
+    return dataclasses.replace(res, runtime=time.perf_counter() - started)
