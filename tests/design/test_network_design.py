@@ -163,3 +163,15 @@ def test_the_example_on_the_command_line(tmp_path, capsys):
     s = load_config(out)
     assert s.parameter("chambers.large.volume") == pytest.approx(d["values"]["chambers.large.volume"], rel=1e-9)
     assert np.isfinite(d["objective"])
+
+
+def test_a_search_shows_its_progress(capsys):
+    """The evaluations counted on stderr (a terminal's bar; asked for here)."""
+    from airspring.design.network_search import network_design
+
+    spec = _spec('[limits]\n"chambers.small.volume" = ["1 L", "3 L"]\n[[cases]]\nfrequency = "0.7 Hz"\n'
+                 '[search]\ngrid = 3\nmax_evaluations = 10\n')
+    r = network_design(spec, show_progress=True)
+    err = capsys.readouterr().err
+    assert "design" in err and "/13" in err  # 3 grid points + at most 10 Nelder-Mead evaluations
+    assert r.evaluations >= 4
