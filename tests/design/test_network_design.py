@@ -175,3 +175,23 @@ def test_a_search_shows_its_progress(capsys):
     err = capsys.readouterr().err
     assert "design" in err and "/13" in err  # 3 grid points + at most 10 Nelder-Mead evaluations
     assert r.evaluations >= 4
+
+
+def test_a_base_without_a_mass_or_a_mass_rig_names_the_case():
+    """The linked pair (load.pressure only, two springs: the stiffness rig only): a |T| case names
+    what it needs; a stiffness case designs on the base's load (roll: 2 K_AS open, 2 K_S closed)."""
+    base = (EXAMPLES / "linked_pair.toml").as_posix()
+    head = f'base = "{base}"\n[limits]\n"connections.link.diameter" = ["1 mm", "8 mm"]\n[[cases]]\n'
+    with pytest.raises(ConfigError, match=r"cases\[0\] \(case1\): frequency needs a sprung mass.*load.pressure only"):
+        parse_design_spec(head + 'frequency = "1 Hz"\n')
+    with pytest.raises(ConfigError, match=r"cases\[0\] \(case1\): \|T\| at 1 Hz needs the mass rig of the base: a network "
+                                          r"of 2 springs"):
+        parse_design_spec(head + 'frequency = "1 Hz"\nmass = "2000 kg"\n')
+    r = design(parse_design_spec(head + 'stiffness = "60 kN/m"\n[search]\ngrid = 2\nrefine = false\n'))
+    s = r.spec.base
+    sp, pg = s.spring, s.load.pressure
+    K_AS = -pg * sp.area_slope
+    K_S = K_AS + s.gas.polytropic_index * (pg + s.gas.atmospheric_pressure) * sp.area * sp.volume_slope / sp.volume
+    assert r.stiffness[0] == pytest.approx([2 * K_S, 2 * K_AS], rel=1e-6)
+    assert r.schedule == ("link",) and r.objective == pytest.approx(abs(2 * K_AS / 6e4 - 1), rel=1e-6)
+    assert check_result_dict(json.loads(json.dumps(r.to_dict()))) == []

@@ -80,7 +80,7 @@ class NetworkDesignResult:
         fixed = {s: float(combine(J[:, k])) for k, s in enumerate(states)}
         crossings, envelope = [], []
         f = np.geomspace(spec.band[0], spec.band[1], 400)
-        masses = sorted({c.mass for c in spec.cases if c.transmits})
+        masses = [m for m in spec.masses if any(c.transmits and c.mass == m for c in spec.cases)]
         for m in masses:
             sys = ev.systems(values, m, "mass")
             if len(sys) > 1:
@@ -110,7 +110,7 @@ class NetworkDesignResult:
     @property
     def natural_frequency(self) -> np.ndarray:
         """``sqrt(K / M) / (2 pi)`` [Hz] of each state at each mass, shape (n_masses, n_states)."""
-        M = np.asarray(self.spec.masses, float)[:, None]
+        M = np.array([np.nan if m is None else m for m in self.spec.masses], float)[:, None]
         return np.sqrt(np.clip(self.stiffness, 0.0, None) / M) / (2 * math.pi)
 
     def suspension(self, mass: float | None = None):
@@ -169,7 +169,7 @@ class NetworkDesignResult:
         """Write the schedule, one row per case: ``case, kind, mass_kg, state, objective`` and each
         state's objective (``objective[STATE]``), atomically."""
         cols = {"case": [c.name for c in self.spec.cases], "kind": [c.kind for c in self.spec.cases],
-                "mass_kg": np.array([c.mass for c in self.spec.cases]), "state": list(self.schedule),
+                "mass_kg": np.array([np.nan if c.mass is None else c.mass for c in self.spec.cases]), "state": list(self.schedule),
                 "objective": self.case_objective}
         for k, s in enumerate(self.states):
             cols[f"objective[{s}]"] = self.objectives[:, k]
@@ -210,7 +210,7 @@ class NetworkDesignResult:
         lines += [markdown_table(rows, ("variable", "value", "range", "at a limit")), "", "## Valve schedule", ""]
         rows = []
         for c, case in enumerate(spec.cases):
-            rows.append((case.name, f"{case.mass:g} kg", case.describe(), f"`{self.schedule[c]}`",
+            rows.append((case.name, _mass(case.mass), case.describe(), f"`{self.schedule[c]}`",
                          f"{self.case_objective[c]:.5g}", " ".join(f"{self.objectives[c, k]:.4g}"
                                                                     for k in range(len(self.states)))))
         lines += [markdown_table(rows, ("case", "mass", "asks", "state", "objective",
@@ -221,9 +221,10 @@ class NetworkDesignResult:
                   f"{self.fixed[fx]:.6g}{gain}.", "", "## The valve states at the design", ""]
         rows = []
         for k, s in enumerate(self.states):
-            rows.append((f"`{s}`",) + tuple(f"{self.stiffness[i, k] / 1e3:.5g} kN/m, {self.natural_frequency[i, k]:.4g} Hz"
+            rows.append((f"`{s}`",) + tuple(f"{self.stiffness[i, k] / 1e3:.5g} kN/m"
+                                            + ("" if spec.masses[i] is None else f", {self.natural_frequency[i, k]:.4g} Hz")
                                             for i in range(len(spec.masses))))
-        lines += [markdown_table(rows, ("state",) + tuple(f"K, f_n at {m:g} kg" for m in spec.masses)), ""]
+        lines += [markdown_table(rows, ("state",) + tuple(f"K, f_n at {_mass(m)}" for m in spec.masses)), ""]
         if self.envelope:
             lines += ["Where each state transmits least (the lower envelope of the states' |T|, "
                       f"{spec.band[0]:g}-{spec.band[1]:g} Hz):", ""]
@@ -252,6 +253,11 @@ class NetworkDesignResult:
         from ..plotting.network_design import plot_network_design
 
         return plot_network_design(self, path, title=title)
+
+
+def _mass(m) -> str:
+    """``"2039 kg"``, or the base's load where a case gives no mass."""
+    return "the base's load" if m is None else f"{m:g} kg"
 
 
 def _fmt(x: float, unit: str) -> str:

@@ -99,8 +99,9 @@ class Case:
     ----------
     name : str
     kind : {"frequency", "band", "natural_frequency", "stiffness"}
-    mass : float
-        Sprung mass [kg] (the static pressure ``M g / A_s``).
+    mass : float or None
+        Sprung mass [kg] (the static pressure ``M g / A_s``); None: the base's load as given (a
+        stiffness case on a base with ``load.pressure`` only).
     frequency : float or None
         [Hz] (kind "frequency").
     band : tuple of float or None
@@ -111,7 +112,7 @@ class Case:
 
     name: str
     kind: str
-    mass: float
+    mass: float | None
     frequency: float | None = None
     band: tuple[float, float] | None = None
     target: float | None = None
@@ -185,9 +186,9 @@ class NetworkDesignSpec:
         return network_positions(self.base, list(self.valves))
 
     @property
-    def masses(self) -> tuple[float, ...]:
-        """The cases' different masses [kg], ascending."""
-        return tuple(sorted({c.mass for c in self.cases}))
+    def masses(self) -> tuple:
+        """The cases' different masses [kg], ascending (None, the base's load by its pressure, first)."""
+        return tuple(sorted({c.mass for c in self.cases}, key=lambda m: (m is not None, m or 0.0)))
 
     def suspension(self, values: dict, mass: float | None = None) -> Suspension:
         """The base with the variables' ``values`` ``{name: SI}`` and sprung mass [kg] (default the
@@ -262,11 +263,14 @@ def _case(i: int, entry, base: Suspension) -> Case:
         raise ConfigError(f"{key} ({name}): give exactly one of {', '.join(CASE_KINDS)}"
                           + (f" (found {', '.join(kinds)})" if kinds else ""))
     kind = kinds[0]
-    mass = float(base.load.mass)
+    mass = None if base.load.mass is None else float(base.load.mass)
     if "mass" in entry:
         mass = quantity(entry["mass"], "mass", f"{key}.mass")
         if not mass > 0:
             raise ConfigError(f"{key}.mass = {entry['mass']!r}: must be > 0")
+    if mass is None and kind != "stiffness":
+        raise ConfigError(f"{key} ({name}): {kind} needs a sprung mass, and the base gives load.pressure only: "
+                          "give the case's mass = \"...\" (or load.mass in the base)")
     raw = entry[kind]
     if kind == "band":
         band = _interval(raw, "frequency", f"{key}.band", "[\"2 Hz\", \"8 Hz\"]")
@@ -280,6 +284,24 @@ def _case(i: int, entry, base: Suspension) -> Case:
     if kind == "frequency":
         return Case(name, kind, mass, frequency=v)
     return Case(name, kind, mass, target=v)
+
+
+def _check_rigs(cases, base: Suspension) -> None:
+    """Each case's rig linearizes on the base (the mass rig for |T|, the stiffness rig for K), or
+    a :class:`ConfigError` naming the case (a network of several springs has the stiffness rig only)."""
+    from ..model.linearize import linearize
+
+    done = set()
+    for i, c in enumerate(cases):
+        rig = "mass" if c.transmits else "stiffness"
+        if (c.mass, rig) in done:
+            continue
+        done.add((c.mass, rig))
+        s = base if c.mass is None or c.mass == base.load.mass else base.with_parameter("load.mass", c.mass)
+        try:
+            linearize(s, rig)
+        except (InputError, ValueError, np.linalg.LinAlgError) as exc:
+            raise ConfigError(f"cases[{i}] ({c.name}): {c.describe()} needs the {rig} rig of the base: {exc}") from None
 
 
 def _valves(sec: dict, base: Suspension) -> tuple[str, ...]:
@@ -339,6 +361,7 @@ def parse_network_spec(data: dict, base: Suspension, *, source: str = "spec", te
         if c.name in seen:
             raise ConfigError(f"cases[{i}].name = {c.name!r}: case names must be unique")
         seen.add(c.name)
+    _check_rigs(cases, base)
     obj = _table(data, "objective")
     check_keys(obj, "objective", _OBJECTIVE_KEYS)
     combine = choice(obj.get("combine", "max"), "objective.combine", COMBINE)

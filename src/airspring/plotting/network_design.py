@@ -57,13 +57,20 @@ def plot_network_design(r, path=None, *, title=None):
     for i, m in enumerate(spec.masses):
         a2.bar(x + (i - (len(spec.masses) - 1) / 2) * width, r.natural_frequency[i], width,
                color=[colors[k] for k in range(len(r.states))], alpha=0.5 + 0.5 * (i + 1) / len(spec.masses),
-               edgecolor="k", label=f"{m:g} kg")
+               edgecolor="k", label="the base's load" if m is None else f"{m:g} kg")
     for c, case in enumerate(spec.cases):
         if case.kind == "natural_frequency":
             a2.axhline(case.target, color="C3", ls="--", lw=0.9)
             a2.text(x[-1] + 0.45, case.target, f"{case.name}: {r.schedule[c]}", fontsize=7, ha="right", va="bottom")
     a2.set_xticks(x, r.states, rotation=20, fontsize=7)
-    a2.set_ylabel("f_n = sqrt(K/M) / 2 pi [Hz]")
+    if all(m is None for m in spec.masses):  # no mass: the stiffness itself
+        a2.cla()
+        a2.bar(x, r.stiffness[0] / 1e3, 0.8, color=colors, edgecolor="k")
+        for case in spec.cases:
+            a2.axhline(case.target / 1e3, color="C3", ls="--", lw=0.9)
+        a2.set_ylabel("K [kN/m]")
+    else:
+        a2.set_ylabel("f_n = sqrt(K/M) / 2 pi [Hz]")
     a2.set_title("static stiffness of each state", fontsize=9)
     a2.grid(True, axis="y", alpha=0.3)
     if len(spec.masses) > 1:
