@@ -21,7 +21,9 @@ What it measures (every one per pipe):
 * ``final_height_error_m`` -- ``z - z0`` at the end;
 * ``air_in_kg``, ``air_out_kg`` -- air through the fill and the exhaust valve (the counters);
 * ``air_balance_error`` -- ``(air_in - air_out - change of the chambers' air) / max(air_in,
-  air_out)`` (the issue's ``/ air_in`` whenever air came in; a load decrease only exhausts);
+  air_out)`` (the issue's ``/ air_in`` whenever air came in; a load decrease only exhausts); with
+  a network's boundary nodes (a leak to the atmosphere, a supply line) the air they gave through
+  their connections counts in too (``nodes_air_given_kg``);
 * ``final_pressure_pa`` -- the spring's gauge pressure at the end;
 * ``air_used_nl`` (and ``air_exhausted_nl``) -- the supply's air in normal litres at the ISO 8778
   standard reference atmosphere (20 degC, 100 kPa, 65 % relative humidity: 1.185 kg/m^3, the
@@ -39,6 +41,7 @@ import numpy as np
 from .. import checks
 from ..errors import InputError, SimulationError, ValidityWarning
 from ..model.core import Model
+from ..model.levelling_valve import levelling_chamber, supply_gauge_pressure
 from ..model.rigs import rig_class
 from ..diagnostics.validity import (flow_numbers, notes_to_dicts, regime as flow_regime, response_thermal_notes,
                               validity_notes)
@@ -117,6 +120,7 @@ class LevelRun:
     static_pressure: float
     notes: list[str] = field(default_factory=list)
     validity: list = field(default_factory=list)
+    node_air: np.ndarray | None = None  # the air the network's boundary nodes gave [kg] (None: no nodes)
 
     @property
     def height_error(self) -> np.ndarray:
@@ -157,7 +161,8 @@ class LevelRun:
         scale = max(a_in, a_out)
         if scale == 0.0:
             return 0.0
-        return (a_in - a_out - (float(self.air_mass[-1]) - float(self.air_mass[0]))) / scale
+        given = 0.0 if self.node_air is None else float(self.node_air[-1]) - float(self.node_air[0])
+        return (a_in - a_out + given - (float(self.air_mass[-1]) - float(self.air_mass[0]))) / scale
 
     def to_dict(self) -> dict:
         """The measures: the issue's keys (``relevel_time_s`` ... ``final_pressure_pa``), then the
@@ -170,7 +175,8 @@ class LevelRun:
                 "air_exhausted_nl": normal_litres(float(self.air_out[-1])),
                 "load_kg": self.load, "mass_kg": self.mass, "static_pressure_pa": self.static_pressure,
                 "duration_s": float(self.t[-1]), "relevelled": self.relevelled, "notes": list(self.notes),
-                "validity": notes_to_dicts(self.validity)}
+                "validity": notes_to_dicts(self.validity),
+                **({} if self.node_air is None else {"nodes_air_given_kg": float(self.node_air[-1])})}
 
 
 @dataclass
@@ -260,8 +266,17 @@ def _check_load(suspension, load: float) -> float:
     checks.within(f"load.mass + load = {new:.6g} kg", new, "mass")
     lv = suspension.levelling
     need = new * suspension.load.gravity / suspension.spring.area
-    if lv.supply_pressure <= need:
-        raise InputError(f"levelling.supply_pressure = {lv.supply_pressure / 1e5:.6g} bar (gauge) is not above the "
+    net = suspension.network
+    into = levelling_chamber(suspension)
+    if net is not None and into not in net.joined(0):
+        raise InputError(f"levelling.into = {lv.into!r}: the chamber is not joined to the spring {net.spring!r} by "
+                         "connections with open valves; the valve could never re-level it (fill a chamber the spring's "
+                         f"open valves join: {', '.join(net.chamber_names[i] for i in sorted(net.joined(0)))})")
+    supply = supply_gauge_pressure(suspension)
+    where = (f"chambers.{net.node('supply').name}.pressure" if net is not None and net.node("supply") is not None
+             else "levelling.supply_pressure")
+    if supply <= need:
+        raise InputError(f"{where} = {supply / 1e5:.6g} bar (gauge) is not above the "
                          f"static pressure {need / 1e5:.6g} bar (gauge) that {new:.6g} kg needs at the ride height "
                          f"(M g / A_s(z0) = {new:.6g} kg * {suspension.load.gravity:.6g} m/s^2 / "
                          f"{suspension.spring.area:.6g} m^2): the valve can never re-level; raise the supply "
@@ -311,8 +326,10 @@ def level(suspension, load: float, duration: float = DEFAULT_DURATION, *, n_poin
     Raises
     ------
     InputError
-        No ``[levelling]``, no sprung mass, a load making the mass <= 0, a supply pressure not above
-        the static pressure the new mass needs, a duration outside the limits.
+        No ``[levelling]``, no sprung mass, a load making the mass <= 0, a supply pressure (the
+        network's supply node's, else ``levelling.supply_pressure``) not above the static pressure
+        the new mass needs, a ``levelling.into`` chamber the spring's open valves do not join, a
+        duration outside the limits.
     SimulationError
         The run left the spring laws' physical range (a load too large for the stroke).
     """
@@ -355,7 +372,8 @@ def level(suspension, load: float, duration: float = DEFAULT_DURATION, *, n_poin
                        sensed_height=sig["sensed_height"], fill_opening=sig["fill_opening"],
                        exhaust_opening=sig["exhaust_opening"], fill_flow=sig["fill_flow"],
                        exhaust_flow=sig["exhaust_flow"], air_in=U[0, i_in], air_out=U[0, i_in + 1],
-                       air_mass=sig["air_mass"], static_pressure=loaded.gauge_pressure)
+                       air_mass=sig["air_mass"], static_pressure=loaded.gauge_pressure,
+                       node_air=sum(U[0, j] for j in model.layout.node_air) if model.layout.node_air else None)
         run.validity = _validity(v, loaded, run, sig)
         run.notes += [n.message for n in run.validity]
         if not run.relevelled:

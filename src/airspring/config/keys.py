@@ -18,7 +18,7 @@ __all__ = ["unknown_key", "build", "schema_of", "required_of", "written_default"
 def written_default(param):
     """A declared key's default as written in a config (``"20 degC"``; a number for a
     dimensionless key, the text of a name), or None."""
-    if param.default is None or param.unit in ("name", "path", "bool", "dimensionless"):
+    if param.default is None or param.unit in ("name", "names", "path", "bool", "dimensionless"):
         return param.default
     from .toml_writer import quantity_text
 
@@ -62,7 +62,13 @@ def build(fn, *args, **kwargs):
 
 def si_value(raw, kind: str, name: str):
     """A config value ``raw`` of kind ``kind`` (a unit kind of :func:`airspring.units.to_si`, or
-    ``"name"``: a string kept as it is) in SI, its errors a :class:`ConfigError` naming ``name``."""
+    ``"name"``: a string kept as it is; ``"names"``: a string or a list of them, as a tuple) in SI,
+    its errors a :class:`ConfigError` naming ``name``."""
+    if kind == "names":
+        raw = [raw] if isinstance(raw, str) else raw
+        if not isinstance(raw, (list, tuple)) or not all(isinstance(x, str) for x in raw):
+            raise ConfigError(f"{name} = {raw!r}: must be a list of names (strings)")
+        return tuple(raw)
     if kind == "name":
         if not isinstance(raw, str):
             raise ConfigError(f"{name} = {raw!r}: must be a string")

@@ -5,7 +5,9 @@
 first such chamber replaces; further springs need ``area`` and may give ``pattern``, their
 displacement per unit displacement of the first on the stiffness rig, default 1), or a rigid volume, ``volume = "2 L"`` (``kind = "volume"``, the default) with the chamber
 law's keys of a chamber (as ``[reservoir]``'s). Without a spring chamber, ``[spring]`` is the
-spring and its chamber is called ``spring``.
+spring and its chamber is called ``spring``. Boundary nodes (:class:`~airspring.model.network.Node`):
+``kind = "supply"`` with ``pressure = "8 bar"`` (its gauge pressure, as ``levelling.supply_pressure``)
+and ``kind = "atmosphere"`` (no keys: the gas's atmospheric pressure); connections may join them.
 
 ``[connections.NAME]``: ``from`` and ``to`` (chamber names), any flow law with its keys (as a
 ``[pipes.NAME]`` table: ``law``, ``diameter``, ``length``, ``restriction``...), and optionally
@@ -16,7 +18,7 @@ spring and its chamber is called ``spring``.
 from __future__ import annotations
 
 from ..errors import ConfigError
-from .keys import build as _build, law_parameters
+from .keys import build as _build, law_parameters, si_value, unknown_key
 
 __all__ = ["NETWORK_TABLES", "spring_table", "read_network"]
 
@@ -37,10 +39,23 @@ def _tables(data: dict, top: str) -> dict:
 
 def _kind(name: str, sec: dict) -> str:
     kind = sec.get("kind", "volume")
-    if kind not in ("spring", "volume"):
-        raise ConfigError(f"chambers.{name}.kind = {kind!r}: must be \"spring\" (its keys those of [spring]) or "
-                          "\"volume\" (a rigid chamber: volume = \"2 L\")")
+    if kind not in ("spring", "volume", "supply", "atmosphere"):
+        raise ConfigError(f"chambers.{name}.kind = {kind!r}: must be \"spring\" (its keys those of [spring]), "
+                          "\"volume\" (a rigid chamber: volume = \"2 L\"), \"supply\" (a node of fixed pressure: "
+                          "pressure = \"8 bar\", gauge) or \"atmosphere\" (a node at the gas's atmospheric pressure)")
     return kind
+
+
+def _node(name: str, sec: dict, kind: str):
+    """A boundary node (:class:`~airspring.model.network.Node`) of its table."""
+    from ..model.network import Node
+
+    valid = ("kind", "pressure") if kind == "supply" else ("kind",)
+    for k in sec:
+        if k not in valid:
+            raise unknown_key(f"chambers.{name}.{k}", valid)
+    p = sec.get("pressure")
+    return _build(Node, name, kind, None if p is None else si_value(p, "pressure", f"chambers.{name}.pressure"))
 
 
 def _springs(data: dict) -> list[str]:
@@ -114,8 +129,11 @@ def read_network(data: dict, spring: str, claw, *, source: str, section, value, 
 
     if not any(t in data for t in NETWORK_TABLES):
         return None
-    volumes, springs = [], []
+    volumes, springs, nodes = [], [], []
     for name, sec in _tables(data, "chambers").items():
+        if _kind(name, sec) in ("supply", "atmosphere"):
+            nodes.append(_node(name, sec, _kind(name, sec)))
+            continue
         if _kind(name, sec) == "spring":
             if name != spring:
                 springs.append(_further_spring(name, sec, claw, source, section, value))
@@ -146,4 +164,4 @@ def read_network(data: dict, spring: str, claw, *, source: str, section, value, 
         except ConfigError as exc:
             raise _renamed(exc, f"pipes.{name}", f"connections.{name}") from None
         links.append(_build(Connection, name, sec["from"], sec["to"], p, sec.get("valve", "open")))
-    return _build(Network, tuple(volumes), tuple(links), spring, tuple(springs))
+    return _build(Network, tuple(volumes), tuple(links), spring, tuple(springs), tuple(nodes))

@@ -117,6 +117,10 @@ def _quantities(section: str, pairs, notes: Mapping[str, str]) -> list[str]:
             text = "true" if value else "false"
         elif kind == "name":
             text = toml_string(value)
+        elif kind == "names":
+            if not value:
+                continue
+            text = "[" + ", ".join(toml_string(v) for v in value) + "]"
         else:
             text = repr(float(value)) if kind == "dimensionless" else toml_string(quantity_text(value, kind))
         out.append(_line(key, text, notes, f"{section}.{key}"))
@@ -220,6 +224,9 @@ def _network_lines(net, own, notes: Mapping[str, str]) -> list[str]:
     for v in net.volumes:
         lines += ([f"[chambers.{toml_key(v.name)}]"] + _quantities("reservoir", [("volume", v.volume, "volume")], notes)
                   + own("reservoir", v.thermal) + [""])
+    for b in net.nodes:
+        lines += ([f"[chambers.{toml_key(b.name)}]", f"kind = {toml_string(b.kind)}"]
+                  + _quantities(f"chambers.{b.name}", [("pressure", b.pressure, "pressure")], notes) + [""])
     for c in net.connections:
         lines += (_pipe_lines(f"[connections.{toml_key(c.name)}]", f"connections.{c.name}", c.pipe, notes)
                   + [f"from = {toml_string(c.source)}", f"to = {toml_string(c.target)}",

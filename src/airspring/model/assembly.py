@@ -20,12 +20,15 @@ the Python core to 1e-12 (tests/solvers/test_compiled.py).
 ``P`` is the packed parameter vector built by :func:`airspring.model.compiled.pack`: a header of
 :data:`HEADER` slots, then the blocks of the rig, the geometry, the chambers, the connections, the force
 elements and the scalars; then, where present, the spring's table (header slot 18: its offset, 0 for linear
-laws) and the levelling valve (slot 19: its offset, 0 without one). Header: 0 rig code, 1 chambers, 2 thermal,
+laws) and the levelling valve (slot 19: its offset, 0 without one; :mod:`airspring.model.levelling_kernel`).
+Header: 0 rig code, 1 chambers and boundary nodes, 2 thermal,
 3 connections, 4 force elements, 5 an element uses ``dz/dt``, 6 states per chamber, 7 most states of a
 connection, 8-14 offsets (rig, geometry, chambers, connections, further springs, force elements, scalars), 15
 n, 16 chamber-law code, 17 further springs (a network's springs after the first, on the stiffness rig: per
 spring ``[z0, A0, lambda, V0, kappa, pattern, chamber]``). The chambers' block: per chamber ``[air mass's
-state, parameters' offset, their number, fixed volume (-1 - k: spring k's V(z))]``, then the parameters; the
+state, parameters' offset, their number, fixed volume (-1 - k: spring k's V(z))]``, then per boundary node
+(:mod:`airspring.model.nodes`) ``[its air counter's state, parameters' offset, 2, 0]`` (parameters: its
+absolute pressure and temperature; the counter's rate is the air it gives), then the parameters; the
 connections': per connection ``[from, to, flow-law code, first state, number of states, parameters' offset,
 their number, open factor, uses temperature]``, then the parameters. The force elements' block (header slot 4:
 their number, slot 5: 1 if one uses ``dz/dt``) is ``[max states of an element, then per element: code, first
@@ -47,7 +50,7 @@ drop_stale_cache(here=__file__)
 
 from airspring.model.stack_arrays import izeros as _izeros, zeros as _zeros, zeros2 as _zeros2  # noqa: E402
 
-from airspring.physics.kernels import orifice_mass_flow as _orifice  # noqa: E402  (the levelling valve's law)
+from airspring.model.levelling_kernel import levelling_valve as _levelling  # noqa: E402
 
 # --- kernels ---
 from airspring.physics.kernels import builtin_chamber_pressure as chamber_pressure  # noqa: E402,F401
@@ -99,13 +102,6 @@ def _ppoly(z, P, o, which):
         if kp < 3:
             zk *= s
     return f, df
-
-
-@_jit
-def _smoothstep(x):
-    """:func:`airspring.model.levelling_valve.opening`: ``(s, ds/dx)``, ``s = 3 x^2 - 2 x^3`` on [0, 1]."""
-    x = min(max(x, 0.0), 1.0)
-    return x * x * (3.0 - 2.0 * x), 6.0 * x * (1.0 - x)
 
 
 @_jit
@@ -162,9 +158,17 @@ def evaluate(u, e, ed, P, rates, J, want):
     dAx = _zeros(nsx + 1)
     Vx = _zeros(nsx + 1)
     dVx = _zeros(nsx + 1)
+    zx = _zeros(nsx + 1)  # spring k's height zx[k] and its gradient gzx[k] (spring 0: z, gz)
+    gzx = _zeros2(nsx + 1, N)
+    zx[0] = z
+    for j in range(N):
+        gzx[0, j] = gz[j]
     for k in range(nsx):
         o = osx + 7 * k
         dzk = P[o + 5] * (z - P[ogeo])
+        for j in range(N):
+            gzx[k + 1, j] = P[o + 5] * gz[j]
+        zx[k + 1] = P[o] + dzk
         Ax[k + 1] = P[o + 1] + P[o + 2] * dzk
         dAx[k + 1] = P[o + 2]
         Vx[k + 1] = P[o + 3] + P[o + 4] * dzk
@@ -184,6 +188,9 @@ def evaluate(u, e, ed, P, rates, J, want):
         cpar = P[int(P[ob + 1]):int(P[ob + 1]) + int(P[ob + 2])]
         imi = int(P[ob])
         im[i] = imi
+        if P[ob + 3] == 0.0:  # a boundary node (model/nodes.py): parameters [P, T], no gradient
+            Pc[i], Tc[i] = cpar[0], cpar[1]
+            continue
         q = u[imi + 1:imi + 1 + nqc]
         spring = P[ob + 3] < 0.0
         ksp = int(-P[ob + 3]) - 1 if spring else 0
@@ -272,48 +279,13 @@ def evaluate(u, e, ed, P, rates, J, want):
                     gdT = gT[a, j] - gT[b, j]
                     gpow[a, j] += cp * (1.0 - w) * dT * gm[j] + cp * mdot * (1.0 - w) * gdT - cp * mdot * dT * gw[j]
                     gpow[b, j] += cp * w * dT * gm[j] + cp * mdot * w * gdT + cp * mdot * dT * gw[j]
-    if olv > 0:  # the levelling valve (model/levelling_valve.py: LevellingValve.add)
-        ns, kr, zl, db, wd = int(P[olv]), P[olv + 1], P[olv + 2], P[olv + 3], P[olv + 4]
-        psup, patm_l, c, s0 = P[olv + 5], P[olv + 6], int(P[olv + 7]), int(P[olv + 8])
-        up = z - zl
-        for j in range(ns):
-            rates[s0 + j] = kr * (up - u[s0 + j])
-            if want:
-                if j == 0:
-                    for jj in range(N):
-                        J[s0, jj] = kr * gz[jj]
-                else:
-                    J[s0 + j, s0 + j - 1] += kr
-                J[s0 + j, s0 + j] -= kr
-            up = u[s0 + j]
-        isens = s0 + ns - 1
-        hs = u[isens]
-        o_f, do_f = _smoothstep((-hs - db) / wd)
-        o_e, do_e = _smoothstep((hs - db) / wd)
-        lout = np.zeros(4)
-        noq = np.zeros(0)
-        mf, mf_dn, me, me_up = 0.0, 0.0, 0.0, 0.0
-        if o_f > 0.0:  # a closed valve passes nothing: its law is not evaluated
-            _orifice(psup, Pc[c], noq, math.nan, P[olv + 9:olv + 16], lout)
-            mf, mf_dn = lout[0], lout[2]
-        if o_e > 0.0:
-            _orifice(Pc[c], patm_l, noq, math.nan, P[olv + 16:olv + 23], lout)
-            me, me_up = lout[0], lout[1]
-        qf, qe = o_f * mf, o_e * me
-        ia = isens + 1
-        rates[im[c]] = rates[im[c]] + qf - qe
-        rates[ia] = qf
-        rates[ia + 1] = qe
-        if want:
+    for i in range(nch):  # a boundary node's counter: the air it has given (minus its inflow)
+        if P[och + 4 * i + 3] == 0.0:
+            rates[im[i]] = -rates[im[i]]
             for j in range(N):
-                gf = o_f * mf_dn * gP[c, j]
-                ge = o_e * me_up * gP[c, j]
-                J[ia, j] = gf
-                J[ia + 1, j] = ge
-                gdm[c, j] += gf - ge
-            J[ia, isens] -= mf * do_f / wd
-            J[ia + 1, isens] += me * do_e / wd
-            gdm[c, isens] += -mf * do_f / wd - me * do_e / wd
+                gdm[i, j] = -gdm[i, j]
+    if olv > 0:  # the levelling valve (model/levelling_kernel.py; model/levelling_valve.py: LevellingValve.add)
+        _levelling(u, zx, gzx, Pc, gP, im, P, olv, rates, J, gdm, want)
     if want:
         for i in range(nch):
             for j in range(N):
@@ -323,6 +295,8 @@ def evaluate(u, e, ed, P, rates, J, want):
         cso = _zeros2(nqc, 4 + nqc)
         for i in range(nch):
             ob = och + 4 * i
+            if P[ob + 3] == 0.0:  # a boundary node has no states of its own
+                continue
             cpar = P[int(P[ob + 1]):int(P[ob + 1]) + int(P[ob + 2])]
             imi = im[i]
             q = u[imi + 1:imi + 1 + nqc]

@@ -216,7 +216,7 @@ def _assembly(kernels: dict, plug=()):
     # makes a new file (numba's cache does not track the functions a cached one calls)
     h = hashlib.sha256(text.encode())
     h.update(numba.__version__.encode())
-    for m in sorted({m for m, _ in refs} | {"airspring.physics.force_kernels"}):
+    for m in sorted({m for m, _ in refs} | {"airspring.physics.force_kernels", "airspring.model.levelling_kernel"}):
         try:
             h.update(inspect.getsource(sys.modules[m]).encode())
         except (KeyError, OSError, TypeError):
@@ -261,14 +261,16 @@ def _table_block(geo) -> list:
 def _levelling_block(model) -> list:
     """The levelling valve of design 0 (:class:`~airspring.model.levelling_valve.LevellingValve`):
     ``[stages, 1/(stage time constant), z0, dead band, opening width, supply pressure, p_atm,
-    chamber, first state, fill orifice (7), exhaust orifice (7)]``; empty without one."""
+    chamber, first state, fill orifice (7), exhaust orifice (7), number of sensed springs, then per
+    sensed spring its index and ride height]``; empty without one."""
     lv = model.levelling
     if lv is None:
         return []
     f0 = lambda x: float(np.asarray(x, float).reshape(-1)[0])  # noqa: E731
     return ([float(lv.stages), f0(lv.rate), f0(lv.z0), f0(lv.dead_band), f0(lv.width), f0(lv.p_supply),
              f0(lv.p_atm), float(lv.chamber), float(lv.start)]
-            + list(lv.fill.compiled().params) + list(lv.exhaust.compiled().params))
+            + list(lv.fill.compiled().params) + list(lv.exhaust.compiled().params)
+            + [float(len(lv.sensors))] + [x for k, z0 in zip(lv.sensors, lv.z0s) for x in (float(k), f0(z0))])
 
 
 def _force_block(model, forms, codes) -> list:
@@ -292,13 +294,17 @@ def _network_blocks(model, chamber_forms, flow_forms, fcodes, base) -> tuple[lis
     f0 = lambda x: float(np.asarray(x, float).reshape(-1)[0])  # noqa: E731
     L = model.layout
     nch = len(model.chamber_laws)
-    head, pars, o = [], [], base + 4 * nch
+    head, pars, o = [], [], base + 4 * (nch + len(L.node_air))
     for i, form in enumerate(chamber_forms):
         p = [float(x) for x in form.params]
         V = model.fixed_volume[i]
         head += [float(L.chamber_mass[i]), float(o), float(len(p)), -1.0 - i if V is None else f0(V)]
         pars += p
         o += len(p)
+    for k, j in enumerate(L.node_air):  # boundary nodes (model/nodes.py): volume slot 0, parameters [P, T]
+        head += [float(j), float(o), 2.0, 0.0]
+        pars += [f0(model.nodes.pressure[k]), f0(model.nodes.temperature[k])]
+        o += 2
     chambers = head + pars
     base += len(chambers)
     head, pars, o = [], [], base + 9 * len(model.connections)
@@ -342,7 +348,8 @@ def pack(model, chamber_forms, flow_forms, ccode=0, force_forms=None, fcodes=Non
     extra = [float(offs[7]) if blocks[7] else 0.0, float(offs[8]) if blocks[8] else 0.0]
     offs = offs[:7]
     mqf = max([len(law.state_names) for law, _, _ in model.connections] + [0])
-    head = [_RIG_CODES[type(rig)], float(len(model.chamber_laws)), float(thermal), float(len(model.connections)),
+    head = [_RIG_CODES[type(rig)], float(len(model.chamber_laws) + len(model.layout.node_air)), float(thermal),
+            float(len(model.connections)),
             float(len(el.laws)), float(el.uses_rate), float(len(claw.state_names)), float(mqf),
             *map(float, offs), float(model.n), float(ccode), float(len(model.spring_geometries)), *extra]
     assert len(head) == HEADER

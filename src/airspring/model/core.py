@@ -43,6 +43,7 @@ from .geometry import Geometry as _Geometry, scalar_copy as _floats
 from .force_elements import ForceElements, element_forces, element_key
 from .levelling_valve import LevellingValve
 from .network import core_parts
+from .nodes import air_invariants
 from .rigs import Rig, rig_class
 
 __all__ = ["Model", "StateLayout", "Evaluation", "structure_key", "group_by_structure"]
@@ -65,6 +66,9 @@ class StateLayout:
     force_states : tuple of slice
         Each force element's states (:mod:`airspring.model.force_elements`), after every other
         state (``"friction.F"``...).
+    node_air : tuple of int
+        Each boundary node's air counter ``NAME.air_given`` (:mod:`airspring.model.nodes`), after
+        the chambers' states.
     """
 
     names: tuple[str, ...]
@@ -73,6 +77,7 @@ class StateLayout:
     chamber_states: tuple[slice, ...]
     connection_states: tuple[slice, ...]
     force_states: tuple[slice, ...] = ()
+    node_air: tuple[int, ...] = ()
 
     @property
     def size(self) -> int:
@@ -126,7 +131,7 @@ def structure_key(suspension, rig) -> tuple:
     net = suspension.topology()
     links = tuple((a, b, c.pipe.flow_law_class(), c.open_factor == 0.0) for c, (a, b) in zip(net.connections, net.ends()))
     return (rig_class(rig), chamber_law(suspension.gas.thermal), len(net.springs), len(net.volumes), links,
-            suspension.network is None, element_key(suspension), suspension.wheel is not None)
+            suspension.network is None, element_key(suspension), suspension.wheel is not None, len(net.nodes))
 
 
 def group_by_structure(suspensions, rig) -> list[list[int]]:
@@ -182,6 +187,7 @@ class _ScalarParts:
         self.p_atm = float(model.p_atm[0])
         self.thermal, self.blend = model.thermal, float(model.blend[0])
         self.levelling = None if model.levelling is None else model.levelling.scalar()
+        self.nodes = None if model.nodes is None else model.nodes.scalar()
 
 
 class Model:
@@ -250,6 +256,8 @@ class Model:
             start = len(names)
             names += [f"{labels[i]}.{q}" for q in law.state_names]
             cs.append(slice(start, len(names)))
+        na = tuple(range(len(names), len(names) + len(self.nodes.names))) if self.nodes is not None else ()
+        names += [f"{b}.air_given" for b in (self.nodes.names if self.nodes is not None else ())]
         for (law, _, _), label in zip(self.connections, self.connection_labels):
             start = len(names)
             names += [f"{label}.{q}" for q in law.state_names]
@@ -263,7 +271,7 @@ class Model:
             names += [f"{slot}.{q}" for q in law.state_names]
             fs.append(slice(start, len(names)))
         self.elements.states = fs
-        return StateLayout(tuple(names), rig, tuple(cm), tuple(cs), tuple(ks), tuple(fs))
+        return StateLayout(tuple(names), rig, tuple(cm), tuple(cs), tuple(ks), tuple(fs), na)
 
     @property
     def state_names(self) -> tuple[str, ...]:
@@ -297,6 +305,7 @@ class Model:
         new.open = [o[index] for o in self.open]
         new.chamber_labels, new.connection_labels = self.chamber_labels, self.connection_labels
         new.levelling = None if self.levelling is None else self.levelling.take(index)
+        new.nodes = None if self.nodes is None else self.nodes.take(index)
         new.layout = self.layout
         new.name = self.name
         new._one = None
@@ -321,8 +330,10 @@ class Model:
         for i, (law, V) in enumerate(zip(self.chamber_laws, self._volumes0())):
             u[:, L.chamber_mass[i]] = law.mass(self.P0, V)
             u[:, L.chamber_states[i]] = law.initial_state(self.P0, V)
-        for k, (law, _, _) in enumerate(self.connections):
-            u[:, L.connection_states[k]] = law.initial_state(self.P0, self.P0)
+        for k, (law, a, b) in enumerate(self.connections):
+            ends = (self.P0, self.P0) if self.nodes is None else (self.nodes.end_pressure(a, self.P0),
+                                                                  self.nodes.end_pressure(b, self.P0))
+            u[:, L.connection_states[k]] = law.initial_state(*ends)
         for law, sl in zip(self.elements.laws, L.force_states):
             u[:, sl] = law.initial_state((self.B,))
         return u
@@ -339,6 +350,8 @@ class Model:
             s[:, L.connection_states[k]] = law.state_scales(self.P0)
         if self.levelling is not None:
             s[:, self.levelling.states] = self.levelling.state_scales(sum(s[:, i] for i in L.chamber_mass))
+        for j in L.node_air:  # a node's air counter: the chambers' static air
+            s[:, j] = sum(s[:, i] for i in L.chamber_mass)
         for law, sl in zip(self.elements.laws, L.force_states):
             s[:, sl] = law.state_scales((self.B,))
         return s
@@ -346,28 +359,10 @@ class Model:
     def invariants(self) -> list[np.ndarray]:
         """Linear invariants ``c . u = const`` (each c of shape (n,)): the air mass of each group
         of chambers joined by connections whose valves are not closed (a closed spring's own air
-        mass); with a levelling
-        valve, its group's air mass less the air in plus the air out."""
-        parent = list(range(len(self.chamber_laws)))
-
-        def root(i):
-            while parent[i] != i:
-                i = parent[i]
-            return i
-
-        for (_, a, b), o in zip(self.connections, self.open):
-            if np.any(o != 0.0):  # a valve closed in every design joins nothing
-                parent[root(a)] = root(b)
-        out = []
-        for r in sorted({root(i) for i in range(len(parent))}):
-            c = np.zeros(self.n)
-            for i in range(len(parent)):
-                if root(i) == r:
-                    c[self.layout.chamber_mass[i]] = 1.0
-            if self.levelling is not None and root(self.levelling.chamber) == r:
-                c[self.levelling.air_in], c[self.levelling.air_in + 1] = -1.0, 1.0
-            out.append(c)
-        return out
+        mass), less the air counters of the boundary nodes in the group (the air they have given,
+        :mod:`airspring.model.nodes`); with a levelling valve, its group's air mass less the air in
+        plus the air out."""
+        return air_invariants(self)
 
     def height(self, u, e):
         """Spring height [m] (B,) of states u (B, n) at inputs e (B,)."""
@@ -441,6 +436,9 @@ class Model:
                 gP.append(g)
             ch.append((law, im, qs, V, q, gV))
         T, gT, power, gpower = _temperatures(ch, cols, jacobian) if thermal else ((), (), (), ())
+        nch, air = len(P), L.chamber_mass + L.node_air  # boundary nodes after the chambers (model/nodes.py)
+        if parts.nodes is not None:
+            parts.nodes.extend(P, gP, T, gT, power, gpower, jacobian)
         # connections: mass flows and their states (and the enthalpy they carry)
         gdm: list[dict] = [{} for _ in P]
         mdot0 = 0.0
@@ -460,8 +458,8 @@ class Model:
             mdot = o * flow.mdot
             if k == 0:
                 mdot0 = mdot
-            rates[L.chamber_mass[a]] = rates[L.chamber_mass[a]] - mdot
-            rates[L.chamber_mass[b]] = rates[L.chamber_mass[b]] + mdot
+            rates[air[a]] = rates[air[a]] - mdot
+            rates[air[b]] = rates[air[b]] + mdot
             if law.state_names:
                 st = law.state_rates(P[a], P[b], q, Tc if hot else None)  # a StateEval
                 st_hot = hot and st.d_T is not None
@@ -478,7 +476,7 @@ class Model:
                 gdm[a] = _comb((1.0, gdm[a]), (-1.0, gm))
                 gdm[b] = _comb((1.0, gdm[b]), (1.0, gm))
             if thermal:  # m T ds/dt: a gets mdot (h_a - h_c), b gets mdot (h_c - h_b), h = c_p T
-                cp, dT = parts.chamber_laws[a].cp, T[a] - T[b]
+                cp, dT = parts.chamber_laws[a if a < nch else b].cp, T[a] - T[b]
                 power[a] = power[a] + cp * mdot * (1.0 - w) * dT
                 power[b] = power[b] + cp * mdot * w * dT
                 if jacobian:
@@ -486,10 +484,14 @@ class Model:
                     gpower[a] = _comb((1.0, gpower[a]), (cp * (1.0 - w) * dT, gm), (cp * mdot * (1.0 - w), gdT),
                                       (-cp * mdot * dT, gw))
                     gpower[b] = _comb((1.0, gpower[b]), (cp * w * dT, gm), (cp * mdot * w, gdT), (cp * mdot * dT, gw))
-        level = None if parts.levelling is None else parts.levelling.add(
-            cols, z, gz, P, gP, rates, grads, gdm, L.chamber_mass, jacobian)
+        if parts.nodes is not None:  # the nodes' counters: the air they have given
+            parts.nodes.given(rates, gdm, L.node_air)
+        level = None if parts.levelling is None else parts.levelling.add(  # each spring's (z_k, gz_k)
+            cols, [(z, gz)] + [(g.z0 + pk * (z - parts.geometry.z0), _comb((pk, gz)))
+                               for g, pk in zip(parts.spring_geometries, parts.pattern)],
+            P, gP, rates, grads, gdm, L.chamber_mass, jacobian)
         for i in range(len(P)):
-            grads[L.chamber_mass[i]] = gdm[i]
+            grads[air[i]] = gdm[i]
         # the chambers' own states (with temperature: driven by the enthalpy flows)
         for i, (law, im, qs, V, q, gV) in enumerate(ch):
             if not law.state_names:
@@ -525,14 +527,14 @@ class Model:
                 _add(g, [(n, dr_de[i]), (n + 1, dr_ded[i])])
                 grads[r0 + i] = g
         if want_signals:
-            pr = P[1] if len(P) > 1 else np.nan
+            pr = P[1] if nch > 1 else np.nan
             signals = {"z": z, "area": A, "volume": Vs, "ps": Ps, "pr": pr, "force": F, "mass_flow": mdot0,
                        "air_force": F_air, "damper_force": 0.0, "stop_force": 0.0}
             if parts.elements.active:
                 signals.update(esig)
             if thermal:
                 signals["ts"] = T[0]
-                signals["tr"] = T[1] if len(T) > 1 else np.nan
+                signals["tr"] = T[1] if nch > 1 else np.nan
             signals.update(parts.rig.signals(ur, ee, F, ed))
             signals.update(level or {})
             phys = (A > 0) & (Vs > 0)

@@ -11,8 +11,8 @@ from __future__ import annotations
 __all__ = ["drop_stale_cache"]
 
 
-def drop_stale_cache(deps=("physics/kernels.py", "physics/force_kernels.py", "model/stack_arrays.py"), *,
-                     here) -> bool:
+def drop_stale_cache(deps=("physics/kernels.py", "physics/force_kernels.py", "model/stack_arrays.py",
+                           "model/levelling_kernel.py"), *, here) -> bool:
     """Remove numba's on-disk cache of the module ``here``'s functions when a module whose jitted
     functions they compile in (``deps``, relative to the package) has changed since it was written.
 

@@ -5,7 +5,9 @@ filling a chamber from a supply and exhausting it to the atmosphere through ISO 
 Equations (B designs, SI):
 
 * **sensor** -- the height error ``e_h = z - z0`` (z0 = ``spring.height``, the ride height) through
-  a delay. ``delay_kind = "lag"``: one first-order lag of time constant ``delay``,
+  a delay; with ``sensor = ["left", "right"]`` (a network's springs, a valve per axle) the mean of
+  those springs' deflections, ``e_h = sum_k (z_k - z0_k) / n`` (each spring's height as the rig gives
+  it: on the stiffness rig ``z_k - z0_k = pattern_k (z - z0)``). ``delay_kind = "lag"``: one first-order lag of time constant ``delay``,
   ``dh/dt = (e_h - h) / delay`` (state ``level.h``). ``delay_kind = "dead_time"``: a chain of
   :data:`DEAD_TIME_STAGES` = 6 equal lags of ``delay / 6`` each (states ``level.h1`` ...
   ``level.h6``, the sensed height the last). Why a chain and not a Pade approximant: a Pade
@@ -22,8 +24,10 @@ Equations (B designs, SI):
   integrator and Newton see a smooth law), over a width ``w`` = :data:`OPENING_WIDTH` = 10 % of
   the dead band. Inside the dead band both valves are exactly closed.
 * **flows** -- each valve is an ISO 6358 orifice (:class:`airspring.physics.orifice.OrificeFlow`,
-  the law itself, not a copy): the fill from the supply at ``supply_pressure`` (gauge) into the
-  chamber ``into``, the exhaust from the chamber to the atmosphere, ``mdot = o * mdot_ISO``; an
+  the law itself, not a copy): the fill from the supply at ``supply_pressure`` (gauge; a network's
+  supply node instead when it has one, at its pressure) into the chamber ``into`` (the spring, the
+  reservoir, or any chamber of a network by name), the exhaust from the chamber to the atmosphere
+  (a network's atmosphere node: the gas's atmospheric pressure), ``mdot = o * mdot_ISO``; an
   orifice passes air both ways, so a supply below the chamber's pressure would take air back (the
   level run refuses such a supply). The chamber's air mass rate gains ``mdot_fill - mdot_exhaust``.
 * **air counters** -- ``level.air_in`` and ``level.air_out`` [kg] integrate the two flows, so the
@@ -47,7 +51,8 @@ from ..errors import InputError
 from ..physics.flow import FlowEval
 from ..physics.orifice import OrificeFlow
 
-__all__ = ["LevellingValve", "DEAD_TIME_STAGES", "OPENING_WIDTH", "opening"]
+__all__ = ["LevellingValve", "DEAD_TIME_STAGES", "OPENING_WIDTH", "opening", "levelling_chamber", "sensor_springs",
+           "supply_gauge_pressure"]
 
 #: Lags in the chain that stands for a dead time.
 DEAD_TIME_STAGES = 6
@@ -69,6 +74,63 @@ def opening(xi):
     else:
         x = np.clip(xi, 0.0, 1.0)
     return x * x * (3.0 - 2.0 * x), 6.0 * x * (1.0 - x)
+
+
+def levelling_chamber(suspension) -> int:
+    """The core's index of the chamber ``levelling.into`` names: "spring" the first spring (0),
+    "reservoir" today's reservoir (1); in a network any chamber by its name. InputError naming the
+    key, its value and the chambers allowed."""
+    lv, net = suspension.levelling, suspension.network
+    into = lv.into
+    if net is None:
+        if into == "spring":
+            return 0
+        if into == "reservoir":
+            if suspension.reservoir is None:
+                raise InputError("levelling.into = 'reservoir' but the suspension has no reservoir: use into = "
+                                 "\"spring\" or add [reservoir]")
+            return 1
+        raise InputError(f"levelling.into = {into!r}: must be one of 'spring', 'reservoir' (without a network)")
+    if into == "spring" and into not in net.names:
+        return 0
+    if into in net.node_names:
+        raise InputError(f"levelling.into = {into!r}: a boundary node (supply, atmosphere); the valve fills and "
+                         f"exhausts a chamber: one of {', '.join(net.chamber_names)}")
+    if into not in net.chamber_names:
+        raise InputError(f"levelling.into = {into!r}: no such chamber; chambers: {', '.join(net.chamber_names)} "
+                         "(or 'spring', the first spring)")
+    return net.index(into)
+
+
+def sensor_springs(suspension) -> tuple[int, ...]:
+    """The springs ``levelling.sensor`` names, as spring indices (0 the first spring, k the
+    network's further spring k); ``(0,)`` by default. InputError naming the allowed springs."""
+    names = suspension.levelling.sensor
+    if not names:
+        return (0,)
+    net = suspension.network
+    springs = (net.spring,) + tuple(k.name for k in net.springs) if net is not None else ("spring",)
+    out = []
+    for name in names:
+        if name not in springs:
+            raise InputError(f"levelling.sensor = {list(names)!r}: {name!r} is no spring chamber; springs: "
+                             f"{', '.join(springs)}")
+        out.append(springs.index(name))
+    return tuple(out)
+
+
+def supply_gauge_pressure(suspension) -> float:
+    """The gauge pressure [Pa] the levelling valve fills from: the network's supply node's, else
+    ``levelling.supply_pressure``; InputError when neither or both give it."""
+    node = suspension.network.node("supply") if suspension.network is not None else None
+    given = suspension.levelling.supply_pressure
+    if node is None and given is None:
+        raise InputError("levelling.supply_pressure is missing: give the supply's gauge pressure, e.g. \"10 bar\" (or "
+                         "a supply node in the network: [chambers.NAME] kind = \"supply\", pressure = \"10 bar\")")
+    if node is not None and given is not None:
+        raise InputError(f"levelling.supply_pressure = {given / 1e5:.6g} bar and the supply node chambers.{node.name} "
+                         f"(pressure = {node.pressure / 1e5:.6g} bar): the valve fills from the node; give one of them")
+    return given if node is None else node.pressure
 
 
 class LevellingValve:
@@ -98,24 +160,28 @@ class LevellingValve:
                              "supply_pressure, fill_conductance, exhaust_conductance, critical_pressure_ratio, "
                              "dead_band, delay)")
         lv = [s.levelling for s in suspensions]
-        kinds, into = {v.delay_kind for v in lv}, {v.into for v in lv}
-        if len(kinds) > 1 or len(into) > 1:
-            raise InputError("a model's designs must share levelling.delay_kind and levelling.into")
+        kinds, into = {v.delay_kind for v in lv}, {levelling_chamber(s) for s in suspensions}
+        sensors = {sensor_springs(s) for s in suspensions}
+        if len(kinds) > 1 or len(into) > 1 or len(sensors) > 1:
+            raise InputError("a model's designs must share levelling.delay_kind, levelling.into and levelling.sensor")
         if thermal:
             raise InputError("levelling with gas.thermal = 'heat_transfer' is not supported: the valves' enthalpy "
                              "flows are not modelled; use an isothermal, polytropic or adiabatic chamber law")
         self.kind = kinds.pop()
-        self.chamber = 0 if into.pop() == "spring" else 1
+        self.chamber = into.pop()
+        self.sensors = sensors.pop()
         stages = 1 if self.kind == "lag" else DEAD_TIME_STAGES
         sensor = ("h",) if stages == 1 else tuple(f"h{k + 1}" for k in range(stages))
         self.state_names = sensor + ("air_in", "air_out")
         self.stages = stages
         col = lambda f: np.array([f(s) for s in suspensions], float)  # noqa: E731
         self.z0 = col(lambda s: s.spring.height)
+        heights = lambda s: [s.spring.height] + [k.spring.height for k in s.topology().springs]  # noqa: E731
+        self.z0s = [col(lambda s: heights(s)[k]) for k in self.sensors]  # each sensed spring's ride height
         self.dead_band = col(lambda s: s.levelling.dead_band)
         self.width = OPENING_WIDTH * self.dead_band
         self.rate = stages / col(lambda s: s.levelling.delay)  # 1 / (time constant of one stage)
-        self.p_supply = col(lambda s: s.levelling.supply_pressure + s.gas.atmospheric_pressure)
+        self.p_supply = col(lambda s: supply_gauge_pressure(s) + s.gas.atmospheric_pressure)
         self.p_atm = col(lambda s: s.gas.atmospheric_pressure)
         T = col(lambda s: s.gas.temperature)
         b = col(lambda s: s.levelling.critical_pressure_ratio)
@@ -129,6 +195,7 @@ class LevellingValve:
         new.__dict__.update(self.__dict__)
         for k in ("z0", "dead_band", "width", "rate", "p_supply", "p_atm"):
             setattr(new, k, getattr(self, k)[index])
+        new.z0s = [z[index] for z in self.z0s]
         new.fill, new.exhaust = (OrificeFlow(o.sonic_conductance[index], o.critical_pressure_ratio[index], 0.5,
                                              o.temperature[index]) for o in (self.fill, self.exhaust))
         return new
@@ -139,6 +206,7 @@ class LevellingValve:
         new.__dict__.update(self.__dict__)
         for k in ("z0", "dead_band", "width", "rate", "p_supply", "p_atm"):
             setattr(new, k, float(getattr(self, k)[0]))
+        new.z0s = [float(z[0]) for z in self.z0s]
         new.fill, new.exhaust = (OrificeFlow(float(o.sonic_conductance[0]), float(o.critical_pressure_ratio[0]),
                                              0.5, float(o.temperature[0])) for o in (self.fill, self.exhaust))
         return new
@@ -159,19 +227,28 @@ class LevellingValve:
         return np.column_stack([np.broadcast_to(self.dead_band, (B,))] * self.stages + [air_mass, air_mass])
 
     # -- the equations ----------------------------------------------------------------------------
-    def add(self, cols, z, gz, P, gP, rates, grads, gdm, chamber_mass, jacobian):
+    def add(self, cols, heights, P, gP, rates, grads, gdm, chamber_mass, jacobian):
         """Add the valve to the core's assembly (in place): the sensor's and counters' rates, the
         flows into the chamber's air-mass rate (``rates``, and its sparse gradient ``gdm``), and
         the gradients of its own states' rates (``grads``).
 
-        ``z``, ``gz``: the spring height [m] and its gradient; ``P``, ``gP``: the chambers'
-        pressures [Pa] and gradients. Returns its signals: ``sensed_height`` [m], ``fill_opening``,
+        ``heights``: each spring's height [m] and its gradient ``(z_k, gz_k)`` (the first spring
+        first); ``P``, ``gP``: the chambers' pressures [Pa] and gradients. Returns its signals: ``sensed_height`` [m], ``fill_opening``,
         ``exhaust_opening`` [-], ``fill_flow``, ``exhaust_flow`` [kg/s] (into and out of the
         chamber).
         """
         s0, ns, k = self.start, self.stages, self.rate
         h = [cols[s0 + j] for j in range(ns)]
-        upstream = z - self.z0
+        if len(self.sensors) == 1:  # one spring's deflection
+            z, gz = heights[self.sensors[0]]
+            upstream = z - self.z0s[0]
+        else:  # the mean deflection of the sensed springs
+            w = 1.0 / len(self.sensors)
+            upstream = sum(heights[i][0] - z0 for i, z0 in zip(self.sensors, self.z0s)) * w
+            gz = {}
+            for i in self.sensors:
+                for c, v in heights[i][1].items():
+                    gz[c] = gz.get(c, 0.0) + w * v
         for j in range(ns):
             rates[s0 + j] = k * (upstream - h[j])
             if jacobian:

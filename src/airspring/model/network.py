@@ -26,10 +26,12 @@ from .. import checks
 from ..errors import InputError
 from .components import Pipe
 
-__all__ = ["Volume", "SpringChamber", "Connection", "Network", "VALVE_STATES", "core_parts"]
+__all__ = ["Volume", "SpringChamber", "Node", "Connection", "Network", "VALVE_STATES", "NODE_KINDS", "core_parts"]
 
 #: The states of a connection's valve, and their open factor.
 VALVE_STATES = {"open": 1.0, "closed": 0.0}
+#: The kinds of a boundary node (:class:`Node`).
+NODE_KINDS = ("supply", "atmosphere")
 
 
 @dataclass(frozen=True)
@@ -80,6 +82,46 @@ class SpringChamber:
             raise InputError(f"chambers.{self.name}.pattern = {self.pattern!r}: must be a finite number "
                              "(its displacement per unit displacement of the first spring)")
         object.__setattr__(self, "pattern", float(self.pattern))
+
+
+@dataclass(frozen=True)
+class Node:
+    """A boundary node of the network (``[chambers.NAME] kind = "supply"`` or ``"atmosphere"``): a
+    node of fixed pressure that connections may join, with no air mass of its own
+    (:mod:`airspring.model.nodes`).
+
+    Parameters
+    ----------
+    name : str
+    kind : {"supply", "atmosphere"}
+    pressure : float or None
+        A supply's gauge pressure [Pa] (its absolute pressure is this plus the gas's atmospheric
+        pressure), > 0; None for the atmosphere (the gas's atmospheric pressure).
+    """
+
+    name: str
+    kind: str
+    pressure: float | None = None
+
+    def __post_init__(self) -> None:
+        if self.kind not in NODE_KINDS:
+            raise InputError(f"chambers.{self.name}.kind = {self.kind!r}: a boundary node is one of "
+                             f"{', '.join(repr(k) for k in NODE_KINDS)}")
+        if self.kind == "atmosphere":
+            if self.pressure is not None:
+                raise InputError(f"chambers.{self.name}.pressure: an atmosphere node has the gas's atmospheric "
+                                 "pressure (gas.atmospheric_pressure); give no pressure, or kind = \"supply\"")
+            return
+        if self.pressure is None:
+            raise InputError(f"chambers.{self.name}.pressure is missing: a supply node needs its gauge pressure "
+                             "(e.g. pressure = \"8 bar\")")
+        checks.within(f"chambers.{self.name}.pressure", self.pressure, "pressure")
+        object.__setattr__(self, "pressure", float(self.pressure))
+
+    def absolute_pressure(self, gas) -> float:
+        """Its absolute pressure [Pa] with the gas ``gas``: a supply's gauge pressure plus
+        ``gas.atmospheric_pressure``, the atmosphere's that pressure."""
+        return gas.atmospheric_pressure + (self.pressure or 0.0)
 
 
 @dataclass(frozen=True)
@@ -138,18 +180,22 @@ class Network:
         The (first) spring chamber's name.
     springs : tuple of SpringChamber
         Further springs (chambers 1.., before the volumes), moved by the rig in their pattern.
+    nodes : tuple of Node
+        Boundary nodes (a supply, the atmosphere): after the chambers in :meth:`index`.
     """
 
     volumes: tuple[Volume, ...] = ()
     connections: tuple[Connection, ...] = ()
     spring: str = "spring"
     springs: tuple[SpringChamber, ...] = ()
+    nodes: tuple[Node, ...] = ()
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "springs", tuple(self.springs))
         object.__setattr__(self, "volumes", tuple(self.volumes))
         object.__setattr__(self, "connections", tuple(self.connections))
-        names = self.chamber_names
+        object.__setattr__(self, "nodes", tuple(self.nodes))
+        names = self.names
         seen = set()
         for n in names:
             if n in seen:
@@ -163,19 +209,42 @@ class Network:
                 if end not in seen:
                     raise InputError(f"connections.{c.name}.{key} = {end!r}: no such chamber; chambers: "
                                      f"{', '.join(names)}")
+            if c.source in self.node_names and c.target in self.node_names:
+                raise InputError(f"connections.{c.name}: from = {c.source!r} and to = {c.target!r} are both boundary "
+                                 "nodes (supply, atmosphere); a connection joins a chamber to a chamber or a node")
 
     @property
     def chamber_names(self) -> tuple[str, ...]:
         """The chambers' names: the springs (the first spring first), then the volumes."""
         return (self.spring,) + tuple(k.name for k in self.springs) + tuple(v.name for v in self.volumes)
 
+    @property
+    def node_names(self) -> tuple[str, ...]:
+        """The boundary nodes' names."""
+        return tuple(b.name for b in self.nodes)
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        """The chambers' names, then the boundary nodes': the core's node index."""
+        return self.chamber_names + self.node_names
+
     def index(self, chamber: str) -> int:
-        """The position of ``chamber`` among :attr:`chamber_names` (the core's chamber index)."""
+        """The position of ``chamber`` (a chamber or a boundary node) among :attr:`names` (the
+        core's chamber index; boundary nodes after the chambers)."""
         try:
-            return self.chamber_names.index(chamber)
+            return self.names.index(chamber)
         except ValueError:
             raise InputError(f"chamber {chamber!r}: no such chamber; chambers: "
-                             f"{', '.join(self.chamber_names)}") from None
+                             f"{', '.join(self.names)}") from None
+
+    def node(self, kind: str):
+        """The boundary node of ``kind`` ("supply", "atmosphere"), or None; InputError when there are
+        several supplies (which one would be ambiguous)."""
+        found = [b for b in self.nodes if b.kind == kind]
+        if kind == "supply" and len(found) > 1:
+            raise InputError(f"chambers {', '.join(b.name for b in found)}: {len(found)} supply nodes; the levelling "
+                             "valve fills from the network's supply node, so give one")
+        return found[0] if found else None
 
     def ends(self) -> list[tuple[int, int]]:
         """Each connection's ``(from, to)`` chamber indices."""
@@ -200,17 +269,25 @@ class Network:
         return replace(self, connections=tuple(replace(c, valve=valve) if c.name == connection else c
                                                for c in self.connections))
 
-    def joined_volume(self) -> float:
-        """The volume [m^3] of the rigid chambers joined to the spring through connections whose
-        valves are open: what a slow compression of the spring compresses besides the spring."""
-        joined, grew = {0}, True
+    def joined(self, chamber: int = 0) -> set:
+        """The indices of the chambers joined to ``chamber`` (0: the first spring) through connections
+        whose valves are open, it included; not through a boundary node (whose pressure is fixed)."""
+        joined, grew = {chamber}, True
         ends = self.ends()
+        nodes = set(range(len(self.chamber_names), len(self.names)))
         while grew:
             grew = False
             for c, (a, b) in zip(self.connections, ends):
-                if c.open_factor > 0 and (a in joined) != (b in joined):
+                if c.open_factor > 0 and (a in joined) != (b in joined) and not {a, b} & nodes:
                     joined |= {a, b}
                     grew = True
+        return joined
+
+    def joined_volume(self) -> float:
+        """The volume [m^3] of the rigid chambers joined to the spring through connections whose
+        valves are open: what a slow compression of the spring compresses besides the spring
+        (a boundary node joins nothing: :meth:`joined`)."""
+        joined = self.joined(0)
         first = 1 + len(self.springs)
         return float(sum(v.volume for i, v in enumerate(self.volumes, first) if i in joined))
 
@@ -228,7 +305,8 @@ def core_parts(model, rig: str) -> None:
     chambers' names), ``spring_geometries`` and ``pattern`` (the further springs: chamber k,
     1 <= k <= their number, is further spring k - 1), ``fixed_volume`` (None for a spring),
     ``connections`` (``(law, from, to)``, each law stacked over the designs), ``connection_labels``
-    (``pipe`` for today's pipe) and ``open`` (each connection's open factor per design).
+    (``pipe`` for today's pipe), ``open`` (each connection's open factor per design) and ``nodes``
+    (the boundary nodes, :class:`~airspring.model.nodes.Nodes`, or None).
     """
     from .geometry import Geometry
 
@@ -252,3 +330,6 @@ def core_parts(model, rig: str) -> None:
                                               for n, s in zip(nets, sus)]), a, b))
     model.connection_labels = [c.name for c in net.connections]
     model.open = [np.array([n.connections[k].open_factor for n in nets], float) for k in range(len(net.connections))]
+    from .nodes import nodes_part
+
+    model.nodes = nodes_part(model, nets, sus)  # the boundary nodes (model/nodes.py), None without

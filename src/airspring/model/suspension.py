@@ -118,7 +118,8 @@ class Suspension:
 
     def _check_vehicle(self) -> None:
         """The vehicle parts need what they act on: a sprung mass for the wheel, stroke limits for
-        the stops, a reservoir for a valve into it."""
+        the stops, the chamber a levelling valve fills (a reservoir, a network's chamber) and the
+        springs it senses."""
         if self.wheel is not None and self.load.mass is None:
             raise InputError("[wheel] given but load.mass is not set: a quarter car carries a sprung mass (give "
                              "load.mass, e.g. \"400 kg\")")
@@ -127,9 +128,10 @@ class Suspension:
             if missing:
                 raise InputError(f"[stops] given but spring.{' and spring.'.join(missing)} not set: the stops sit "
                                  "at the stroke limits (give both, e.g. min_height = \"90 mm\")")
-        if self.levelling is not None and self.levelling.into == "reservoir" and self.reservoir is None:
-            raise InputError("levelling.into = 'reservoir' but the suspension has no reservoir: use into = "
-                             "\"spring\" or add [reservoir]")
+        if self.levelling is not None:  # its chamber, its sensed springs, the network's one supply
+            from .levelling_valve import levelling_chamber, sensor_springs, supply_gauge_pressure
+
+            levelling_chamber(self), sensor_springs(self), supply_gauge_pressure(self)
 
     @property
     def is_quarter_car(self) -> bool:

@@ -27,7 +27,8 @@ __all__ = ["Wheel", "Damper", "Stops", "ForceElement", "FORCE_SLOTS", "Levelling
 #: The config tables of the force elements a force law models: ``[spring.friction]``, ``[spring.rubber]``.
 FORCE_SLOTS = ("friction", "rubber")
 
-#: Where a levelling valve fills and exhausts.
+#: Where a levelling valve fills and exhausts without a network (with one: any of its chambers,
+#: "spring" the first spring; :func:`airspring.model.levelling_valve.levelling_chamber`).
 LEVELLING_TARGETS = ("spring", "reservoir")
 #: How a levelling valve's height sensor is delayed: a first-order lag or a dead time.
 DELAY_KINDS = ("lag", "dead_time")
@@ -225,8 +226,9 @@ class Levelling:
 
     Parameters
     ----------
-    supply_pressure : float
-        Gauge pressure of the supply (compressor tank) [Pa].
+    supply_pressure : float or None
+        Gauge pressure of the supply (compressor tank) [Pa]; None only in a network with a supply
+        node (``[chambers.NAME] kind = "supply"``), which the valve then fills from (give one of the two).
     fill_conductance, exhaust_conductance : float
         ISO 6358 sonic conductances C [m^3/(s Pa)] of the fill and exhaust valves.
     critical_pressure_ratio : float
@@ -238,13 +240,19 @@ class Levelling:
         The sensor's delay [s]: the time constant of a first-order lag, or a dead time
         (``delay_kind``).
     delay_kind : {"lag", "dead_time"}
-    into : {"spring", "reservoir"}
-        The chamber the valve fills and exhausts.
+    into : str
+        The chamber the valve fills and exhausts: "spring" (the first spring) or "reservoir"; in a
+        network any chamber by its name. The valve fills from the network's supply node when it has
+        one (at that node's pressure, instead of ``supply_pressure``) and exhausts to its atmosphere.
+    sensor : tuple of str
+        The springs whose height the sensor reads (a network's spring chambers by name): it senses
+        the mean of their deflections ``z_k - z0_k``; empty (the default): the first spring.
     """
 
     SECTION: ClassVar[str] = "levelling"
 
-    supply_pressure: float = key("pressure", doc="the supply's gauge pressure", example="10 bar")
+    supply_pressure: float | None = key("pressure", None, "the supply's gauge pressure (e.g. \"10 bar\"; in a "
+                                        "network with a supply node: that node's pressure instead)")
     fill_conductance: float = key("sonic_conductance", doc="the fill valve's ISO 6358 sonic conductance",
                                   example="0.1 dm^3/(s*bar)")
     exhaust_conductance: float = key("sonic_conductance", doc="the exhaust valve's ISO 6358 sonic conductance",
@@ -255,10 +263,14 @@ class Levelling:
                            limit="dead_band")
     delay: float = key("time", doc="the height sensor's delay", example="0.5 s")
     delay_kind: str = key("name", "lag", "how the sensor is delayed: lag or dead_time")
-    into: str = key("name", "spring", "the chamber the valve fills and exhausts: spring or reservoir")
+    into: str = key("name", "spring", "the chamber the valve fills and exhausts: spring, reservoir or a network's "
+                    "chamber by name")
+    sensor: tuple = key("names", (), "the springs the height sensor reads (a network's spring chambers; their mean "
+                        "deflection); default the first spring")
 
     def __post_init__(self) -> None:
-        checks.within("levelling.supply_pressure", self.supply_pressure, "pressure")
+        if self.supply_pressure is not None:
+            checks.within("levelling.supply_pressure", self.supply_pressure, "pressure")
         checks.within("levelling.fill_conductance", self.fill_conductance, "sonic_conductance")
         checks.within("levelling.exhaust_conductance", self.exhaust_conductance, "sonic_conductance")
         checks.in_range("levelling.critical_pressure_ratio", self.critical_pressure_ratio, "dimensionless",
@@ -267,5 +279,11 @@ class Levelling:
         checks.within("levelling.delay", self.delay, "time")
         if self.delay_kind not in DELAY_KINDS:
             raise InputError(f"levelling.delay_kind = {self.delay_kind!r}: must be one of {', '.join(DELAY_KINDS)}")
-        if self.into not in LEVELLING_TARGETS:
-            raise InputError(f"levelling.into = {self.into!r}: must be one of {', '.join(LEVELLING_TARGETS)}")
+        if not isinstance(self.into, str) or not self.into:
+            raise InputError(f"levelling.into = {self.into!r}: must be a chamber's name ({', '.join(LEVELLING_TARGETS)}, "
+                             "or a network's chamber)")
+        sensor = () if self.sensor is None else (self.sensor,) if isinstance(self.sensor, str) else tuple(self.sensor)
+        if not all(isinstance(k, str) and k for k in sensor) or len(set(sensor)) != len(sensor):
+            raise InputError(f"levelling.sensor = {self.sensor!r}: must be a list of distinct spring chambers' names "
+                             "(e.g. [\"left\", \"right\"])")
+        object.__setattr__(self, "sensor", sensor)

@@ -332,9 +332,9 @@ def _callbacks_source(module):
             + "# --- end assembly ---\n" + tail)
     h = hashlib.sha256(text.encode())
     h.update(numba.__version__.encode())
-    from ..model import stack_arrays
+    from ..model import levelling_kernel, stack_arrays
 
-    for m in (module, kernels, force_kernels, stack_arrays, sundials):
+    for m in (module, kernels, force_kernels, stack_arrays, levelling_kernel, sundials):
         try:
             h.update(inspect.getsource(m).encode())
         except (OSError, TypeError):

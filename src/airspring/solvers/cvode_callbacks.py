@@ -39,7 +39,7 @@ if __name__ == "airspring.solvers.cvode_callbacks":  # the template itself, impo
     from airspring.model.jit_cache import drop_stale_cache  # noqa: E402
 
     drop_stale_cache(("model/assembly.py", "physics/kernels.py", "physics/force_kernels.py", "model/stack_arrays.py",
-                      "solvers/sundials.py"), here=__file__)
+                      "model/levelling_kernel.py", "solvers/sundials.py"), here=__file__)
 
 #: Slots of the header of W.
 HEADER = 12
