@@ -37,19 +37,25 @@ def _with(s, **changes):
 @pytest.mark.filterwarnings("ignore::airspring.errors.ValidityWarning")
 def test_levelling_into_a_named_chamber_from_a_supply_node_restores_the_ride_height():
     """examples/three_chamber_levelled.toml: +400 kg on 2039 kg; the valve fills the small volume
-    (behind the open valve) from the 10 bar supply node and re-levels the bellows to its dead band;
-    the air balance (valve counters and the leak's node counter) holds to rounding."""
+    (behind the open valve) from the 10 bar supply node and re-levels the bellows to its dead band,
+    the leak shut and open; the air balance (valve counters and the leak's node counter) holds to
+    rounding."""
     s = load_config(LEVELLED)
     model = Model([s], "mass", levelling=True)
     assert model.levelling.chamber == s.network.index("small") == 1
     assert model.levelling.p_supply[0] == 10e5 + s.gas.atmospheric_pressure
-    run = level(s, 400.0, 30.0).runs[0]
-    assert run.relevelled and run.relevel_time is not None and run.relevel_time < 10.0
-    assert abs(run.height_error[-1]) <= s.levelling.dead_band
-    assert run.air_in[-1] > 1e-3 and run.air_out[-1] == 0.0
-    assert abs(run.air_balance_error) < 1e-9
-    assert run.node_air is not None and run.node_air[-1] < 0.0  # the leak took air: the atmosphere gave < 0
-    assert "nodes_air_given_kg" in run.to_dict()
+    for leak in ("closed", "open"):
+        v = s.replace(network=s.network.with_valve("leak", leak))
+        run = level(v, 400.0, 30.0).runs[0]
+        assert run.relevelled and run.relevel_time is not None and run.relevel_time < 10.0
+        assert abs(run.height_error[-1]) <= s.levelling.dead_band
+        assert run.air_in[-1] > 1e-3 and run.air_out[-1] == 0.0
+        assert abs(run.air_balance_error) < 1e-9
+        assert "nodes_air_given_kg" in run.to_dict()
+        if leak == "open":  # the leak took air: the atmosphere gave < 0
+            assert run.node_air[-1] < -1e-5
+        else:
+            assert run.node_air[-1] == 0.0
 
 
 def test_levelling_keys_in_a_network_name_what_is_wrong():
@@ -105,3 +111,7 @@ def test_a_sensor_on_two_springs_reads_their_mean_deflection(pattern):
         assert np.allclose(J[:, :-1], ref, rtol=1e-12, atol=1e-13 * np.abs(ref).max())
     written = parse_config(tomllib.loads(suspension_to_toml(s)))
     assert written.levelling.sensor == ("left", "right")
+    from airspring.explore import design as designs
+
+    back, msg, _ = designs.build(designs.from_suspension(s))  # the explorer's controls: "left, right"
+    assert msg is None and back == s

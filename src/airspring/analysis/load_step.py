@@ -366,7 +366,8 @@ def level(suspension, load: float, duration: float = DEFAULT_DURATION, *, n_poin
                 "smaller load step") from None
         sig = model.outputs(U[0], np.zeros(t.size))
         i_in = model.levelling.air_in
-        run = LevelRun(pipe=v.name if v.pipe is not None else "closed", load=float(load), mass=new,
+        name = v.name if v.pipe is not None or v.network is not None else "closed"  # a network: its name
+        run = LevelRun(pipe=name, load=float(load), mass=new,
                        ride_height=v.spring.height, dead_band=lv.dead_band,
                        atmospheric_pressure=v.gas.atmospheric_pressure, t=t, z=sig["z"], ps=sig["ps"], pr=sig["pr"],
                        sensed_height=sig["sensed_height"], fill_opening=sig["fill_opening"],

@@ -62,10 +62,11 @@ def build(fn, *args, **kwargs):
 
 def si_value(raw, kind: str, name: str):
     """A config value ``raw`` of kind ``kind`` (a unit kind of :func:`airspring.units.to_si`, or
-    ``"name"``: a string kept as it is; ``"names"``: a string or a list of them, as a tuple) in SI,
+    ``"name"``: a string kept as it is; ``"names"``: a list of strings, or one of names separated by
+    commas, as a tuple) in SI,
     its errors a :class:`ConfigError` naming ``name``."""
-    if kind == "names":
-        raw = [raw] if isinstance(raw, str) else raw
+    if kind == "names":  # a list, or names separated by commas (an explorer control's text)
+        raw = [x.strip() for x in raw.split(",") if x.strip()] if isinstance(raw, str) else raw
         if not isinstance(raw, (list, tuple)) or not all(isinstance(x, str) for x in raw):
             raise ConfigError(f"{name} = {raw!r}: must be a list of names (strings)")
         return tuple(raw)

@@ -170,7 +170,12 @@ def _network_fields(data: dict, claw) -> list[Field]:
     chambers = data.get("chambers") if isinstance(data.get("chambers"), dict) else {}
     for name, sec in chambers.items():
         section, spring = f"chambers.{name}", isinstance(sec, dict) and sec.get("kind") == "spring"
-        out.append(_field(section, "kind", "name", "volume", 'kind: "spring" (the keys of [spring]) or "volume"'))
+        out.append(_field(section, "kind", "name", "volume", 'kind: "spring" (the keys of [spring]), "volume", '
+                          '"supply" or "atmosphere" (boundary nodes)'))
+        if isinstance(sec, dict) and sec.get("kind") in ("supply", "atmosphere"):  # a node: a supply's pressure
+            if sec.get("kind") == "supply":
+                out.append(_field(section, "pressure", "pressure", None, "the supply's gauge pressure", True))
+            continue
         table = "spring" if spring else "reservoir"
         docs = declared_keys(COMPONENTS[table])
         for key, (kind, default) in SCHEMA[table].items():
@@ -204,6 +209,8 @@ def _text(value) -> str:
     """A TOML value as the text a control shows (a string without quotes)."""
     if isinstance(value, bool):
         return "true" if value else "false"
+    if isinstance(value, list):  # a list of names (levelling.sensor): separated by commas
+        return ", ".join(_text(v) for v in value)
     return value if isinstance(value, str) else repr(value)
 
 
