@@ -231,3 +231,64 @@ def test_nodes_in_the_config_round_trip_and_their_errors():
     with pytest.raises(ConfigError, match=r"chambers\.x\.kind = 'tank': must be"):
         _config(SPRING + '[chambers.x]\nkind = "tank"\n')
     assert s.network.joined_volume() == pytest.approx(0.002)  # a node joins nothing
+
+
+@pytest.mark.parametrize("engine", ["auto", "scipy"])
+def test_switching_a_leak_to_the_atmosphere_keeps_the_air_balance(engine):
+    """The switching engine on a network with nodes: the leak's valve shut, then open, then shut
+    again (each position the one core with those open factors); the bellows' air plus the
+    atmosphere's counter is constant through the switches (1e-12), and the air leaks only while
+    the leak is open."""
+    from airspring.control.controllers import Controller
+    from airspring.signals.excitation import Sine
+    from airspring.solvers.switching import network_positions, simulate_switching
+
+    class Schedule(Controller):
+        def reset(self, positions, control_period, excitation):
+            super().reset(positions, control_period, excitation)
+            return 0
+
+        def update(self, m):
+            return 1 if 0.5 <= m.t < 1.0 else 0
+
+    s = _config(SPRING.replace('[load]\npressure = "5 bar"', '[load]\npressure = "5 bar"\nmass = "2039 kg"')
+                + '[damper]\ncoefficient = "5 kN*s/m"\n' + ATM + _orifice("leak", "bellows", "air", C=1e-9))
+    pos = network_positions(s)
+    assert list(pos) == ["closed", "leak"]
+    sw = simulate_switching(s, Sine(0.005, 1.2), 1.5, Schedule(), positions=pos, warn=False,
+                            options=SolverOptions(rtol=1e-8, engine=engine), t_eval=np.linspace(0, 1.5, 301))
+    r = sw.result
+    m, given = r.states[r.state_names.index("m_s")], r.states[r.state_names.index("air.air_given")]
+    assert sw.switches == 2
+    assert np.ptp(m - given) / m.mean() < 1e-12
+    t = r.t
+    assert np.ptp(given[t < 0.5 - 1e-9]) == 0.0 and given[-1] < -1e-5
+    assert np.ptp(given[t > 1.0 + 1e-9]) < 1e-15
+
+
+def test_an_open_leak_linearizes_to_the_area_stiffness_alone():
+    """Linearized about the static state, an open leak to the atmosphere is a conductance to a
+    fixed pressure: in the slow limit the spring's pressure stays, so the static stiffness is the
+    area term alone, ``K_AS = -p_g dA_s/dz`` (1e-9)."""
+    from airspring.model.linearize import linearize
+
+    s = _config(SPRING + ATM + _orifice("leak", "bellows", "air"))
+    assert linearize(s, "stiffness").dc_gain() == pytest.approx(-s.load.pressure * s.spring.area_slope, rel=1e-9)
+
+
+def test_a_supply_nodes_pressure_is_a_parameter():
+    """``chambers.NAME.pressure`` of a supply node: listed among the parameters, read and set (the
+    levelling valve then fills from the new pressure); an atmosphere node has no key."""
+    from pathlib import Path
+
+    from airspring.config import load_config
+
+    s = load_config(Path(__file__).resolve().parents[2] / "examples" / "three_chamber_levelled.toml")
+    assert "chambers.tank.pressure" in s.parameters() and not any(n.startswith("chambers.air.") for n in s.parameters())
+    assert s.parameter("chambers.tank.pressure") == 10e5
+    p = s.parameters()["chambers.tank.pressure"]
+    assert p.unit == "pressure" and p.bounds == (100.0, 1e7)  # the limits of a gauge pressure
+    t = s.with_parameter("chambers.tank.pressure", 12e5)
+    assert Model([t], "mass", levelling=True).levelling.p_supply[0] == 12e5 + s.gas.atmospheric_pressure
+    with pytest.raises(InputError, match=r"not a key of chambers\.air; its keys: none \(an atmosphere node"):
+        s.with_parameter("chambers.air.pressure", 1e5)

@@ -6,7 +6,8 @@ the first spring's are ``spring.*``, and ``chambers.FIRST.KEY`` is another name 
 connection's geometry and flow-law keys (``connections.NAME.diameter``, ``.length``,
 ``.restriction``, ``.minor_loss``, ``.sonic_conductance``...) and its valve's open factor
 ``connections.NAME.open`` [-] in [0, 1] (:attr:`~airspring.model.network.Connection.open_factor`:
-it scales the connection's mass flow, ``o mdot``). :class:`~airspring.model.suspension.Suspension`
+it scales the connection's mass flow, ``o mdot``), and a supply node's gauge pressure
+``chambers.NAME.pressure``. :class:`~airspring.model.suspension.Suspension`
 reads and sets them here (:meth:`~airspring.model.suspension.Suspension.with_parameter`), so that
 sweeps, fits and the explorer vary them as any other key.
 """
@@ -25,6 +26,8 @@ TABLES = ("chambers", "connections")
 #: The valve's open factor as a parameter (``connections.NAME.open``).
 OPEN = Param("dimensionless", 1.0, "the valve's open factor o (1 open, 0 closed, between: a proportional valve; "
              "it scales the connection's mass flow)", limit="open_factor", log=False)
+#: A supply node's gauge pressure as a parameter (``chambers.NAME.pressure``).
+SUPPLY = Param("pressure", None, "a supply node's gauge pressure", limit="pressure")
 
 
 def _claw(s):
@@ -56,7 +59,10 @@ def _part(s, name: str):
         for k in net.springs:
             if k.name == item:
                 return "spring", k, key
-        raise InputError(f"parameter {name!r}: no such chamber; chambers: {', '.join(net.chamber_names)}")
+        for b in net.nodes:
+            if b.name == item:
+                return "node", b, key
+        raise InputError(f"parameter {name!r}: no such chamber; chambers: {', '.join(net.names)}")
     for c in net.connections:
         if c.name == item:
             return "connection", c, key
@@ -85,6 +91,8 @@ def _keys(s, kind: str, item) -> dict:
         return {"volume": declared_keys(Reservoir)["volume"], **claw.chamber_parameters}
     if kind == "spring":
         return {**{k: declared_keys(AirSpring)[k] for k in parameter_keys(AirSpring)}, **claw.chamber_parameters}
+    if kind == "node":
+        return {"pressure": SUPPLY} if item.kind == "supply" else {}
     return _connection_keys(item)
 
 
@@ -98,6 +106,8 @@ def names(s) -> list[str]:
         out += [f"chambers.{v.name}.{k}" for k in _keys(s, "spring", v)]
     for v in net.volumes:
         out += [f"chambers.{v.name}.{k}" for k in _keys(s, "volume", v)]
+    for b in net.nodes:
+        out += [f"chambers.{b.name}.{k}" for k in _keys(s, "node", b)]
     for c in net.connections:
         out += [f"connections.{c.name}.{k}" for k in _keys(s, "connection", c)]
     return out
@@ -126,7 +136,8 @@ def param(s, name: str) -> Param:
         return p
     keys = _keys(s, kind, item)
     if key not in keys:
-        raise InputError(f"parameter {name!r}: not a key of {name.rsplit('.', 1)[0]}; its keys: {', '.join(keys)}")
+        raise InputError(f"parameter {name!r}: not a key of {name.rsplit('.', 1)[0]}; its keys: "
+                         f"{', '.join(keys) or 'none (an atmosphere node has gas.atmospheric_pressure)'}")
     return keys[key]
 
 
@@ -146,6 +157,8 @@ def value(s, name: str) -> float:
             got = getattr(pipe, key)
         else:
             got = dict(pipe.parameters).get(key, p.default)
+    elif kind == "node":
+        got = item.pressure
     elif key == "volume" and kind == "volume":
         got = item.volume
     elif key in declared_keys(type(getattr(item, "spring", item))) and kind == "spring":
@@ -182,6 +195,9 @@ def with_value(s, name: str, v: float):
             new = dataclasses.replace(item, pipe=dataclasses.replace(
                 pipe, parameters={**dict(pipe.parameters), key: v}))
         net = dataclasses.replace(net, connections=tuple(new if c is item else c for c in net.connections))
+    elif kind == "node":
+        net = dataclasses.replace(net, nodes=tuple(dataclasses.replace(b, pressure=v) if b is item else b
+                                                   for b in net.nodes))
     elif kind == "volume":
         new = (dataclasses.replace(item, volume=v) if key == "volume"
                else dataclasses.replace(item, thermal={**dict(item.thermal), key: v}))
