@@ -4,14 +4,15 @@
   reservoir, pipes, load (:mod:`.components`); the vehicle parts, wheel, damper, stops and
   levelling valve (:mod:`.vehicle`); the :class:`Suspension` and its static operating point
   (:mod:`.suspension`), its air as a network of chambers and connections (:mod:`.network`; their keys as named
-  parameters: :mod:`.network_parameters`), its
+  parameters: :mod:`.network_parameters`; a supply and the atmosphere as boundary nodes in the core:
+  :mod:`.nodes`), its
   sealed force-height curve (:mod:`.static`), and its one parameter space, each named parameter
   with its value, unit, bounds and scale, for fit, sweep and design (:mod:`.parameters`).
 * The one model core (:mod:`.core`): a vectorised right-hand side with its analytic Jacobian,
   assembled from the rigs (:mod:`.rigs`: mass rig, stiffness rig, quarter car), the spring's
   geometry (:mod:`.geometry`), the chambers' and connections' laws, the force elements beside the
   spring (:mod:`.force_elements`: damper, stops) and the levelling valve's equations
-  (:mod:`.levelling_valve`); its compiled form for the time-marching engine (:mod:`.compiled`,
+  (:mod:`.levelling_valve`, compiled in :mod:`.levelling_kernel`); its compiled form for the time-marching engine (:mod:`.compiled`,
   assembled in :mod:`.assembly`, its work arrays on the stack in :mod:`.stack_arrays`, numba's cache
   of it kept coherent with its kernels by :mod:`.jit_cache`). The
   problem an engine solves, designs on a rig with their cores

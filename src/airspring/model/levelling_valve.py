@@ -7,8 +7,9 @@ Equations (B designs, SI):
 * **sensor** -- the height error ``e_h = z - z0`` (z0 = ``spring.height``, the ride height) through
   a delay; with ``sensor = ["left", "right"]`` (a network's springs, a valve per axle) the mean of
   those springs' deflections, ``e_h = sum_k (z_k - z0_k) / n`` (each spring's height as the rig gives
-  it: on the stiffness rig ``z_k - z0_k = pattern_k (z - z0)``). ``delay_kind = "lag"``: one first-order lag of time constant ``delay``,
-  ``dh/dt = (e_h - h) / delay`` (state ``level.h``). ``delay_kind = "dead_time"``: a chain of
+  it: on the stiffness rig ``z_k - z0_k = pattern_k (z - z0)``). ``delay_kind = "lag"``: one
+  first-order lag of time constant ``delay``, ``dh/dt = (e_h - h) / delay`` (state ``level.h``).
+  ``delay_kind = "dead_time"``: a chain of
   :data:`DEAD_TIME_STAGES` = 6 equal lags of ``delay / 6`` each (states ``level.h1`` ...
   ``level.h6``, the sensed height the last). Why a chain and not a Pade approximant: a Pade
   approximant's step response jumps the wrong way first (a non-minimum-phase zero), and a
@@ -233,9 +234,9 @@ class LevellingValve:
         the gradients of its own states' rates (``grads``).
 
         ``heights``: each spring's height [m] and its gradient ``(z_k, gz_k)`` (the first spring
-        first); ``P``, ``gP``: the chambers' pressures [Pa] and gradients. Returns its signals: ``sensed_height`` [m], ``fill_opening``,
-        ``exhaust_opening`` [-], ``fill_flow``, ``exhaust_flow`` [kg/s] (into and out of the
-        chamber).
+        first); ``P``, ``gP``: the chambers' pressures [Pa] and gradients. Returns its signals:
+        ``sensed_height`` [m], ``fill_opening``, ``exhaust_opening`` [-], ``fill_flow``,
+        ``exhaust_flow`` [kg/s] (into and out of the chamber).
         """
         s0, ns, k = self.start, self.stages, self.rate
         h = [cols[s0 + j] for j in range(ns)]

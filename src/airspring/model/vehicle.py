@@ -280,7 +280,8 @@ class Levelling:
         if self.delay_kind not in DELAY_KINDS:
             raise InputError(f"levelling.delay_kind = {self.delay_kind!r}: must be one of {', '.join(DELAY_KINDS)}")
         if not isinstance(self.into, str) or not self.into:
-            raise InputError(f"levelling.into = {self.into!r}: must be a chamber's name ({', '.join(LEVELLING_TARGETS)}, "
+            raise InputError(f"levelling.into = {self.into!r}: must be a chamber's name "
+                             f"({', '.join(LEVELLING_TARGETS)}, "
                              "or a network's chamber)")
         sensor = () if self.sensor is None else (self.sensor,) if isinstance(self.sensor, str) else tuple(self.sensor)
         if not all(isinstance(k, str) and k for k in sensor) or len(set(sensor)) != len(sensor):
