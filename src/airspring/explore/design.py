@@ -83,7 +83,7 @@ class Field:
 
 
 def _unit(kind: str) -> str:
-    if kind in ("bool", "name", "path", "dimensionless"):
+    if kind in ("bool", "name", "names", "path", "dimensionless"):
         return ""
     return UNITS.get(kind, kind)
 
