@@ -115,3 +115,29 @@ def test_a_sensor_on_two_springs_reads_their_mean_deflection(pattern):
 
     back, msg, _ = designs.build(designs.from_suspension(s))  # the explorer's controls: "left, right"
     assert msg is None and back == s
+
+
+def test_compiled_levelling_into_a_named_chamber_with_nodes_matches_the_core():
+    """The valve into the small volume from the supply node, the leak open to the atmosphere node:
+    rates and Jacobian of the compiled assembly against the Python core (1e-12), the fill and the
+    exhaust valve open and closed; the air balance with both counters an invariant of the rates."""
+    s = load_config(LEVELLED)
+    s = s.replace(network=s.network.with_valve("leak", "open"))
+    model = Model([s], "mass", levelling=True)
+    lv = model.levelling
+    cm = CompiledModel(model)
+    rng = np.random.default_rng(8)
+    c = next(v for v in model.invariants() if v[model.layout.chamber_mass[lv.chamber]] == 1.0)  # the large
+    # volume behind its closed valve is a group of its own
+    for sensed in (-8e-3, -5.2e-3, 0.0, 5.3e-3, 9e-3):
+        u = model.equilibrium()[0] * (1.0 + 0.01 * rng.normal(size=model.n))
+        u[lv.start:lv.start + lv.stages] = sensed
+        u[lv.air_in], u[lv.air_in + 1], u[model.layout.node_air[1]] = 1e-4, 2e-5, -3e-6
+        ev = model.evaluate(u[None], np.array([0.0]), jacobian=True, want_signals=False)
+        r, J = cm.evaluate(u, 0.0, 0.0, jacobian=True)
+        r_ref, J_ref = ev.rates[0], np.column_stack([ev.jacobian[0], ev.input_jacobian[0]])
+        assert np.all(np.abs(r - r_ref) <= 1e-12 * np.abs(r_ref) + 1e-14 * np.abs(r_ref).max())
+        row = 1e-13 * np.abs(J_ref).max(axis=1, keepdims=True) + 1e-300
+        assert np.all(np.abs(J[:, :-1] - J_ref) <= 1e-12 * np.abs(J_ref) + row)
+        assert abs(c @ r_ref) <= 1e-13 * np.abs(r_ref[list(model.layout.chamber_mass)]).max()
+    assert c[lv.air_in] == -1.0 and c[lv.air_in + 1] == 1.0 and c[model.layout.node_air[1]] == -1.0
