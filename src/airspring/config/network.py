@@ -8,7 +8,9 @@ elements as sub-tables ``[chambers.NAME.damper]``, ``[chambers.NAME.stops]``,
 ``[chambers.NAME.friction]``, ``[chambers.NAME.rubber]``: the keys of ``[damper]``, ``[stops]``,
 ``[spring.friction]``, ``[spring.rubber]``), or a rigid volume, ``volume = "2 L"`` (``kind = "volume"``, the default) with the chamber
 law's keys of a chamber (as ``[reservoir]``'s). Without a spring chamber, ``[spring]`` is the
-spring and its chamber is called ``spring``.
+spring and its chamber is called ``spring``. Boundary nodes (:class:`~airspring.model.network.Node`):
+``kind = "supply"`` with ``pressure = "8 bar"`` (its gauge pressure, as ``levelling.supply_pressure``)
+and ``kind = "atmosphere"`` (no keys: the gas's atmospheric pressure); connections may join them.
 
 ``[connections.NAME]``: ``from`` and ``to`` (chamber names), any flow law with its keys (as a
 ``[pipes.NAME]`` table: ``law``, ``diameter``, ``length``, ``restriction``...), and optionally
@@ -19,7 +21,7 @@ spring and its chamber is called ``spring``.
 from __future__ import annotations
 
 from ..errors import ConfigError
-from .keys import build as _build, law_parameters
+from .keys import build as _build, law_parameters, si_value, unknown_key
 
 __all__ = ["NETWORK_TABLES", "spring_table", "read_network", "read_connections"]
 
@@ -42,10 +44,23 @@ def _tables(data: dict, top: str) -> dict:
 
 def _kind(name: str, sec: dict) -> str:
     kind = sec.get("kind", "volume")
-    if kind not in ("spring", "volume"):
-        raise ConfigError(f"chambers.{name}.kind = {kind!r}: must be \"spring\" (its keys those of [spring]) or "
-                          "\"volume\" (a rigid chamber: volume = \"2 L\")")
+    if kind not in ("spring", "volume", "supply", "atmosphere"):
+        raise ConfigError(f"chambers.{name}.kind = {kind!r}: must be \"spring\" (its keys those of [spring]), "
+                          "\"volume\" (a rigid chamber: volume = \"2 L\"), \"supply\" (a node of fixed pressure: "
+                          "pressure = \"8 bar\", gauge) or \"atmosphere\" (a node at the gas's atmospheric pressure)")
     return kind
+
+
+def _node(name: str, sec: dict, kind: str):
+    """A boundary node (:class:`~airspring.model.network.Node`) of its table."""
+    from ..model.network import Node
+
+    valid = ("kind", "pressure") if kind == "supply" else ("kind",)
+    for k in sec:
+        if k not in valid:
+            raise unknown_key(f"chambers.{name}.{k}", valid)
+    p = sec.get("pressure")
+    return _build(Node, name, kind, None if p is None else si_value(p, "pressure", f"chambers.{name}.pressure"))
 
 
 def _springs(data: dict) -> list[str]:
@@ -169,8 +184,11 @@ def read_network(data: dict, spring: str, claw, *, source: str, section, value, 
 
     if not any(t in data for t in NETWORK_TABLES):
         return None
-    volumes, springs = [], []
+    volumes, springs, nodes = [], [], []
     for name, sec in _tables(data, "chambers").items():
+        if _kind(name, sec) in ("supply", "atmosphere"):
+            nodes.append(_node(name, sec, _kind(name, sec)))
+            continue
         if _kind(name, sec) == "spring":
             if name != spring:
                 springs.append(_further_spring(name, sec, claw, source, section, value, base_dir))
@@ -187,4 +205,4 @@ def read_network(data: dict, spring: str, claw, *, source: str, section, value, 
         volumes.append(_build(Volume, name, vol, tuple(thermal.items())))
     links = read_connections(_tables(data, "connections"), top="connections", example=spring, source=source,
                              pipe=pipe)
-    return _build(Network, tuple(volumes), tuple(links), spring, tuple(springs))
+    return _build(Network, tuple(volumes), tuple(links), spring, tuple(springs), tuple(nodes))
