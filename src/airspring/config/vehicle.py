@@ -100,8 +100,10 @@ def parse_vehicle(data: dict, *, source: str = "config", base_dir: Path | None =
 
 def _forces(spring: dict, source: str) -> tuple:
     """The force elements of ``[spring.friction]`` and ``[spring.rubber]`` (each names its force
-    law with ``law`` and gives the law's keys in their units)."""
+    law with ``law`` and gives the law's keys in their units) and ``[spring.emergency]`` (its own
+    law, :mod:`airspring.physics.emergency`: ``stiffness`` and ``damping``, no ``law`` key)."""
     from ..model.vehicle import FORCE_SLOTS, ForceElement
+    from ..physics.emergency import EMERGENCY_LAW
     from ..physics.force import FORCE_LAWS
 
     out = []
@@ -112,7 +114,11 @@ def _forces(spring: dict, source: str) -> tuple:
         table = f"spring.{slot}"
         if not isinstance(sec, dict):
             raise ConfigError(f"{source}: {table} must be a table [{table}], got {sec!r}")
-        name = sec.get("law")
+        name = sec.get("law", EMERGENCY_LAW if slot == "emergency" else None)  # [spring.emergency]: its own law
+        if (slot == "emergency") != (name == EMERGENCY_LAW):
+            raise ConfigError(f"{table}.law = {name!r}: " + (
+                "the emergency spring has its own law: give its stiffness and damping, no law key"
+                if slot == "emergency" else f"{EMERGENCY_LAW!r} is the law of [spring.emergency] only"))
         if not isinstance(name, str):
             raise ConfigError(f"{table}.law = {name!r}: name a force law: {', '.join(FORCE_LAWS.names())}")
         try:

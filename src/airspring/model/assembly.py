@@ -30,7 +30,8 @@ connections': per connection ``[from, to, flow-law code, first state, number of 
 their number, open factor, uses temperature]``, then the parameters. The force elements' block (header slot 4:
 their number, slot 5: 1 if one uses ``dz/dt``) is ``[max states of an element, then per element: code, first
 state, number of states, offset of its parameters (from the block's start), their number, the spring it acts
-on (0 the first; k the network's further spring k: at its height z_k and rate dz_k/dt); then the parameters]``.
+on (0 the first; k the network's further spring k: at its height z_k and rate dz_k/dt); then the parameters]``;
+code 9 is the emergency spring (:mod:`airspring.physics.emergency`, on spring 0: the bellows at ``z + delta_e``).
 Rig codes: 0 mass, 1 stiffness, 2 quarter car, 3 ports (:class:`airspring.model.rigs.PortsRig`: per spring k
 the states ``d_k, w_k`` at ``2k, 2k + 1``, ``z_k = z0_k + d_k``, ``dw_k/dt = F_k`` the spring's unit force; its
 block ``[z0]``, the further springs' z0 in their block).
@@ -151,16 +152,30 @@ def evaluate(u, e, ed, P, rates, J, want):
     else:
         z = P[orig] + e
         gz[n] = 1.0
+    # an emergency spring (force code 9, on spring 0; physics/emergency.py): the bellows' height
+    # z_a = z + delta_e carries the spring's area and volume; the force elements act at z
+    se = -1
+    for k in range(int(P[4])):
+        ob = oel + 1 + 6 * k
+        if int(P[ob]) == 9 and int(P[ob + 5]) == 0:
+            se = int(P[ob + 1])
+    za = z
+    gza = _zeros(N)
+    for j in range(N):
+        gza[j] = gz[j]
+    if se >= 0:
+        za = z + u[se]
+        gza[se] += 1.0
     otab, olv = int(P[18]), int(P[19])
     if otab == 0:
-        dz = z - P[ogeo]
+        dz = za - P[ogeo]
         A = P[ogeo + 1] + P[ogeo + 2] * dz
         dA = P[ogeo + 2]
         Vs = P[ogeo + 3] + P[ogeo + 4] * dz
         dVs = P[ogeo + 4]
     else:  # the characterization table (components.SpringTable)
-        A, dA = _ppoly(z, P, otab, 0)
-        Vs, dVs = _ppoly(z, P, otab, 1)
+        A, dA = _ppoly(za, P, otab, 0)
+        Vs, dVs = _ppoly(za, P, otab, 1)
     # further springs (block at P[12], P[17] of them, 7 slots each: z0, A0, lambda, V0, kappa,
     # pattern, chamber): z_k = z0_k + pattern (z - z0) (the ports rig: z0_k + d_k), linear laws;
     # spring k's height zx[k] and its gradient gzx[k] (spring 0: z, gz)
@@ -209,9 +224,8 @@ def evaluate(u, e, ed, P, rates, J, want):
         V = (Vs if ksp == 0 else Vx[ksp]) if spring else P[ob + 3]
         Vc[i] = V
         if spring:
-            dV = dVs if ksp == 0 else dVx[ksp]
             for j in range(N):
-                gV[i, j] = dV * gzx[ksp, j]
+                gV[i, j] = dVs * gza[j] if ksp == 0 else dVx[ksp] * gzx[ksp, j]
         chamber_pressure(ccode, u[imi], V, q, cpar, cout)
         Pc[i] = cout[0]
         if want:
@@ -370,8 +384,12 @@ def evaluate(u, e, ed, P, rates, J, want):
     gF = _zeros(N)
     if want:
         for j in range(N):
-            gF[j] = A * gP[0, j] + (Ps - p_atm) * dA * gz[j]
+            gF[j] = A * gP[0, j] + (Ps - p_atm) * dA * gza[j]
             gFk[0, j] = gF[j]
+    Fa0 = F  # spring 0's air force and its gradient (what an emergency spring carries)
+    gFa0 = _zeros(N)
+    for j in range(N):
+        gFa0[j] = gF[j]
     for k in range(nsx):  # the generalized force: F += pattern_k (P_k - p_atm) A_k
         o = osx + 7 * k
         pk, c = P[o + 5], int(P[o + 6])
@@ -421,6 +439,14 @@ def evaluate(u, e, ed, P, rates, J, want):
             sp = int(P[ob + 5])  # the spring it acts on
             q = u[s0:s0 + nq]
             zs, zds = zx[sp], zdx[sp]
+            if code == 9:  # the emergency spring: d(delta_e)/dt = (F_air - F_air0 - k_e delta_e) / c_e
+                force_state_rates(code, Fa0, 0.0, q, par, fr)
+                rates[s0] = fr[0, 0]
+                if want:
+                    for j in range(N):
+                        J[s0, j] = fr[0, 1] * gFa0[j]
+                    J[s0, s0] += fr[0, 3]
+                continue
             force_force(code, zs, zds, q, par, fo)
             Fk[sp] += fo[0]
             F += wk[sp] * fo[0]

@@ -411,8 +411,8 @@ class Model:
         L = self.layout
         r0 = L.rig.start
         ur = cols[L.rig]
-        units = spring_units(parts, ur, ee, r0, n)  # each spring's (z, gz, A, dA, V, dV): model/spring_units.py
-        z, gz, A, dA, Vs, dVs = units[0]
+        units = spring_units(parts, ur, ee, r0, n, cols)  # (z_a, gz_a, A, dA, V, dV, z, gz): spring_units.py
+        _, _, A, dA, Vs, dVs, z, gz = units[0]  # z the unit's height (z_a the bellows', on an emergency spring)
         springs = [(u[4], u[5], u[1]) for u in units]  # (V_k, dV_k/dz_k, gz_k)
         rates: list = [0.0] * n
         grads: list[dict] = [{} for _ in range(n)]

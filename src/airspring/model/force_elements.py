@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..errors import InputError
 from ..physics.force import STOP_SMOOTHING, LinearDamper, Stops, TableDamper, damper_force, stop_force
 
 __all__ = ["ForceElements", "STOP_SMOOTHING", "element_key", "element_laws", "spring_element_laws", "element_forces",
@@ -90,6 +91,10 @@ class ForceElements:
         self.springs = [k for _, _, _, k, _ in first]
         self.laws = [cls.stack([cls.from_element(p[i][2], p[i][4]) for p in per])
                      for i, (_, cls, _, _, _) in enumerate(first)]
+        for slot, law, k in zip(self.slots, self.laws, self.springs):
+            if getattr(law, "series", False) and k != 0:
+                raise InputError(f"{slot}: an emergency spring on a network's further spring is not supported; "
+                                 "give [spring.emergency] on the first spring only")
         self.states: list[slice] = [slice(0, 0) for _ in self.laws]  # set by the model's layout
 
     @property
@@ -98,8 +103,15 @@ class ForceElements:
 
     @property
     def uses_rate(self) -> bool:
-        """True if an element's force or states depend on the extension velocity."""
-        return any(law.uses_rate or law.state_names for law in self.laws)
+        """True if an element's force or states depend on the extension velocity (an emergency
+        spring's state does not: it follows the air force, :mod:`airspring.physics.emergency`)."""
+        return any(law.uses_rate or (law.state_names and not getattr(law, "series", False)) for law in self.laws)
+
+    def series(self) -> list:
+        """``(law, states, spring)`` of each element in series with its spring's bellows (the
+        emergency spring, :mod:`airspring.physics.emergency`)."""
+        return [(law, sl, k) for law, sl, k in zip(self.laws, self.states, self.springs)
+                if getattr(law, "series", False)]
 
     def law_of(self, cls):
         """The first element's law of class ``cls`` (exactly), or None."""
@@ -149,6 +161,8 @@ def element_forces(elements: ForceElements, rig, ur, cols, e, edot, zs, further,
     g: list[dict] = [{} for _ in range(S)]
     sig: dict = {}
     for law, sl, k in zip(elements.laws, elements.states, elements.springs):
+        if getattr(law, "series", False):  # the emergency spring: in series, model/spring_units.py
+            continue
         z, gz = zs[k]
         zd, gzd = zds[k]
         idx = range(sl.start, sl.stop)

@@ -9,6 +9,12 @@ Part of :meth:`airspring.model.core.Model.evaluate` (its equations, in one place
 * its unit force ``F_k = (P_k - p_atm) A_k(z_k) + sum_e F_e(z_k, dz_k/dt, q_e)``: the gauge
   pressure on its area (docs/theory.md section 1) and the force elements attached to it
   (:func:`airspring.model.force_elements.element_forces`);
+* an **emergency spring** (``[spring.emergency]``, :mod:`airspring.physics.emergency`) in series
+  with spring k's bellows: its compression ``delta_e`` [m] (state ``"emergency.d"``, 0 at the
+  static load) moves the bellows' height to ``z_a = z_k + delta_e`` [m], where ``A_k`` and ``V_k``
+  are taken (the air force ``(P_k - p_atm) A_k(z_a)``), while the force elements act at the unit's
+  ``z_k``; ``d(delta_e)/dt = (F_air - F_air0 - k_e delta_e) / c_e`` [m/s] (``F_air0`` [N] the
+  static air force; signs: ``delta_e`` > 0 compressed, ``F_air`` > 0 pushing the unit open);
 * the rig's states move under the generalized force ``F = sum_k pattern_k F_k`` (virtual work;
   ``pattern_0 = 1``), or, on a rig with :attr:`~airspring.model.rigs.Rig.per_spring`, under each
   ``F_k`` (the ports rig: ``dw_k/dt = F_k``).
@@ -35,16 +41,23 @@ def _further(parts) -> list:
     return [(g.z0, pk) for g, pk in zip(parts.spring_geometries, parts.pattern)]
 
 
-def spring_units(parts, ur, e, r0: int, n: int) -> list:
-    """Each spring's ``(z_k, gz_k, A_k, dA_k/dz_k, V_k, dV_k/dz_k)``: its height [m] and the
-    height's gradient, its area [m^2] and volume [m^3] and their slopes."""
+def spring_units(parts, ur, e, r0: int, n: int, cols=None) -> list:
+    """Each spring's ``(z_a, gz_a, A_k, dA_k/dz_a, V_k, dV_k/dz_a, z_k, gz_k)``: its bellows' height
+    [m] and that height's gradient, its area [m^2] and volume [m^3] and their slopes, and the
+    unit's height [m] and its gradient (the same as the bellows' without an emergency spring;
+    with one, ``z_a = z_k + delta_e``, ``delta_e`` from the states ``cols``)."""
+    shift = {k: sl.start for law, sl, k in parts.elements.series()} if cols is not None else {}
     out = []
     for k, (z, dur, de) in enumerate(parts.rig.spring_heights(ur, e, _further(parts))):
         gz = {r0 + j: c for j, c in dur.items()}
         gz[n] = de
+        za, gza = z, gz
+        if k in shift:  # the bellows on its emergency spring: z_a = z + delta_e
+            za, gza = z + cols[shift[k]], dict(gz)
+            gza[shift[k]] = gza.get(shift[k], 0.0) + 1.0
         geo = parts.geometry if k == 0 else parts.spring_geometries[k - 1]
-        A, dA, V, dV = geo.evaluate(z)
-        out.append((z, gz, A, dA, V, dV))
+        A, dA, V, dV = geo.evaluate(za)
+        out.append((za, gza, A, dA, V, dV, z, gz))
     return out
 
 
@@ -62,14 +75,24 @@ def unit_forces(parts, units, P, gP, ur, cols, e, edot, r0: int, n: int, jacobia
     per = parts.rig.per_spring
     pattern = [1.0] + list(parts.pattern)
     airs, gairs = [], []
-    for k, (z, gz, A, dA, V, dV) in enumerate(units):
+    for k, (z, gz, A, dA, V, dV, _, _) in enumerate(units):
         airs.append((P[k] - p_atm) * A)
         if jacobian:
             gairs.append(_comb((A, gP[k]), ((P[k] - p_atm) * dA, gz)))
     esig: dict = {}
+    for law, sl, k in parts.elements.series():  # the emergency spring: its state follows the air force
+        st = law.state_rates(airs[k], 0.0, (cols[sl.start],))
+        rates[sl.start] = st.rate[0]
+        if jacobian:
+            g = _comb((st.d_z[0], gairs[k]))
+            g[sl.start] = g.get(sl.start, 0.0) + st.d_q[0][0]
+            grads[sl.start] = g
+        if k == 0:
+            esig["emergency_deflection"] = cols[sl.start]
     if parts.elements.active:
-        dF, gdF, esig = element_forces(parts.elements, parts.rig, ur, cols, e, edot,
-                                       [(u[0], u[1]) for u in units], _further(parts), r0, n, jacobian, rates, grads)
+        dF, gdF, es = element_forces(parts.elements, parts.rig, ur, cols, e, edot,
+                                     [(u[6], u[7]) for u in units], _further(parts), r0, n, jacobian, rates, grads)
+        esig.update(es)
     else:
         dF, gdF = [0.0] * S, [{} for _ in range(S)]
     if per:

@@ -24,8 +24,10 @@ from ..physics.registry import key
 
 __all__ = ["Wheel", "Damper", "Stops", "ForceElement", "FORCE_SLOTS", "Levelling", "LEVELLING_TARGETS", "DELAY_KINDS"]
 
-#: The config tables of the force elements a force law models: ``[spring.friction]``, ``[spring.rubber]``.
-FORCE_SLOTS = ("friction", "rubber")
+#: The config tables of the force elements a force law models: ``[spring.friction]``, ``[spring.rubber]``,
+#: and ``[spring.emergency]`` (the emergency spring in series with the bellows, its own law with no
+#: ``law`` key: :mod:`airspring.physics.emergency`).
+FORCE_SLOTS = ("friction", "rubber", "emergency")
 
 #: Where a levelling valve fills and exhausts.
 LEVELLING_TARGETS = ("spring", "reservoir")
@@ -181,7 +183,13 @@ class ForceElement:
 
         if self.slot not in FORCE_SLOTS:
             raise InputError(f"force element {self.slot!r}: must be one of {', '.join(FORCE_SLOTS)} "
-                             "([spring.friction], [spring.rubber])")
+                             "([spring.friction], [spring.rubber], [spring.emergency])")
+        from ..physics.emergency import EMERGENCY_LAW
+
+        if (self.slot == "emergency") != (self.law == EMERGENCY_LAW):
+            raise InputError(f"spring.{self.slot}.law = {self.law!r}: " + (
+                f"the emergency spring's law is {EMERGENCY_LAW!r} (give no law key)" if self.slot == "emergency"
+                else f"{EMERGENCY_LAW!r} is the law of [spring.emergency] only"))
         given = {str(k): float(v) for k, v in dict(self.parameters).items()}
         cls = force_law(self.law)
         cls.check_parameters(given, self.key)

@@ -243,6 +243,7 @@ class KelvinVoigt(ForceLaw):
 
 
 from .friction import BergFriction, BergViscousFriction, DahlFriction, LuGreFriction, berg_branch  # noqa: E402,F401
+from .emergency import EMERGENCY_LAW, EmergencySpring  # noqa: E402,F401
 from .rubber import FractionalRubber, MaxwellRubber, MaxwellRubber2, MaxwellRubber3, fractional_branches  # noqa: E402,F401
 
 #: The registry of force laws (config ``law = ...`` of ``[spring.friction]``, ``[spring.rubber]``).
@@ -256,6 +257,7 @@ FORCE_LAWS.register("lugre", LuGreFriction)
 FORCE_LAWS.register("maxwell", MaxwellRubber)
 FORCE_LAWS.register("fractional", FractionalRubber)
 FORCE_LAWS.register("kelvin_voigt", KelvinVoigt)
+FORCE_LAWS.register(EMERGENCY_LAW, EmergencySpring)  # [spring.emergency] (no law key): physics/emergency.py
 for _c in (BergViscousFriction, MaxwellRubber2, MaxwellRubber3):
     _c.name = _c.__mro__[1].name
 

@@ -28,8 +28,8 @@ from numba import njit
 
 __all__ = ["damper_force", "damper_table_force", "stops_force", "kelvin_voigt_force", "berg_force",
            "berg_state_rates", "dahl_force", "dahl_state_rates", "lugre_force", "lugre_state_rates",
-           "chain_force", "maxwell_state_rates", "fractional_state_rates", "no_state_rates", "BUILTIN_FORCE",
-           "builtin_force", "builtin_force_state_rates"]
+           "chain_force", "maxwell_state_rates", "fractional_state_rates", "emergency_force", "emergency_state_rates",
+           "no_state_rates", "BUILTIN_FORCE", "builtin_force", "builtin_force_state_rates"]
 
 _jit = njit(cache=True, error_model="numpy")
 
@@ -265,10 +265,27 @@ def fractional_state_rates(z, zd, q, par, out):
 # --- the built-in laws by code -------------------------------------------------------------------------
 #: The built-in force laws' kernels ``(force, state_rates)``, by code (the index): damper,
 #: damper_table, stops, kelvin_voigt, berg, dahl, lugre, maxwell, fractional.
+# --- the emergency spring (physics/emergency.py) ---------------------------------------------------
+@_jit
+def emergency_force(z, zd, q, par, out):
+    """``EmergencySpring``: no force of its own (in series with the bellows); par = [k_e, c_e, F_air0]."""
+    for i in range(out.size):
+        out[i] = 0.0
+
+
+@_jit
+def emergency_state_rates(z, zd, q, par, out):
+    """``EmergencySpring``: ``d(delta_e)/dt = (F_air - F_air0 - k_e delta_e) / c_e``, z the air force F_air [N]."""
+    out[0, 0] = (z - par[2] - par[0] * q[0]) / par[1]
+    out[0, 1] = 1.0 / par[1]
+    out[0, 2] = 0.0
+    out[0, 3] = -par[0] / par[1]
+
+
 BUILTIN_FORCE = ((damper_force, no_state_rates), (damper_table_force, no_state_rates), (stops_force, no_state_rates),
                  (kelvin_voigt_force, no_state_rates), (berg_force, berg_state_rates),
                  (dahl_force, dahl_state_rates), (lugre_force, lugre_state_rates), (chain_force, maxwell_state_rates),
-                 (chain_force, fractional_state_rates))
+                 (chain_force, fractional_state_rates), (emergency_force, emergency_state_rates))
 
 
 @_jit
@@ -288,6 +305,8 @@ def builtin_force(code, z, zd, q, par, out):
         dahl_force(z, zd, q, par, out)
     elif code == 6:
         lugre_force(z, zd, q, par, out)
+    elif code == 9:
+        emergency_force(z, zd, q, par, out)
     else:
         chain_force(z, zd, q, par, out)
 
@@ -304,3 +323,5 @@ def builtin_force_state_rates(code, z, zd, q, par, out):
         maxwell_state_rates(z, zd, q, par, out)
     elif code == 8:
         fractional_state_rates(z, zd, q, par, out)
+    elif code == 9:
+        emergency_state_rates(z, zd, q, par, out)
