@@ -153,3 +153,28 @@ damping = "5 kN*s/m"
         parse_config(tomllib.loads(text.replace("[spring.emergency]", '[spring.emergency]\nlaw = "maxwell"')))
     with pytest.raises(InputError, match=r"spring\.rubber\.law = 'emergency_spring'"):
         parse_config(tomllib.loads(text.replace("[spring.emergency]", '[spring.rubber]\nlaw = "emergency_spring"')))
+
+
+def test_the_toml_writer_round_trips_the_emergency_spring():
+    from airspring.config.toml_writer import suspension_to_toml
+
+    s = _emergency(_rig())
+    text = suspension_to_toml(s)
+    assert "[spring.emergency]" in text and "emergency_spring" not in text
+    assert parse_config(tomllib.loads(text)).forces == s.forces
+
+
+def test_the_rail_example_puts_the_emergency_spring_in_series():
+    """examples/rail_corner_emergency.toml: examples/rail_corner.toml plus [spring.emergency]; its
+    unit's static stiffness on the stiffness rig is the series one, and the rail car uses it."""
+    from airspring.config.vehicle_config import load_vehicle
+
+    ex = QUARTER.parent
+    plain, em = air.load_config(ex / "rail_corner.toml"), air.load_config(ex / "rail_corner_emergency.toml")
+    assert em.replace(forces=()) == plain.replace(forces=())
+    (f,) = em.forces
+    ke = dict(f.parameters)["stiffness"]
+    K = linearize(plain, "stiffness").dc_gain()
+    assert linearize(em, "stiffness").dc_gain() == pytest.approx(K * ke / (K + ke), rel=1e-9)
+    v, _ = load_vehicle(ex / "rail_car_emergency.toml")
+    assert all(c.suspension.forces == em.forces for c in v.corners)

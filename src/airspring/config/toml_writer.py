@@ -205,7 +205,8 @@ def _vehicle_lines(s: Suspension, notes: Mapping[str, str]) -> list[str]:
     for f in s.forces:
         from ..physics.force import force_law
 
-        lines += ["", f"[{f.key}]"] + _law_lines(f.key, "law", f.law, force_law(f.law), sorted(f.given.items()), notes)
+        name = None if f.slot == "emergency" else f.law  # [spring.emergency]: its own law, no law key
+        lines += ["", f"[{f.key}]"] + _law_lines(f.key, "law", name, force_law(f.law), sorted(f.given.items()), notes)
     return lines
 
 
