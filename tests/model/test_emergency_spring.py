@@ -178,3 +178,19 @@ def test_the_rail_example_puts_the_emergency_spring_in_series():
     assert linearize(em, "stiffness").dc_gain() == pytest.approx(K * ke / (K + ke), rel=1e-9)
     v, _ = load_vehicle(ex / "rail_car_emergency.toml")
     assert all(c.suspension.forces == em.forces for c in v.corners)
+
+
+def test_harmonic_balance_at_small_amplitude_equals_the_linearization():
+    """The closed-loop engines see the emergency spring too: harmonic balance's first-harmonic
+    dynamic stiffness -F/Z at 0.1 mm, 2 Hz within 1e-6 of the linearization's."""
+    from airspring.solvers.harmonic import harmonic_balance
+
+    s = _emergency(_rig(), ke=2e5, ce=2e3)  # soft enough to matter: k_e of the order of K
+    r = harmonic_balance([s], [2.0], [1e-4], rig="stiffness")
+    assert r.converged[0]
+    F, z = r.force[0], r.z[0]
+    c = np.exp(-2j * np.pi * np.arange(F.size) / F.size)
+    k = -np.sum(F * c) / np.sum((z - z.mean()) * c)
+    ref = linearize(s, "stiffness").frequency_response([2.0])[0]
+    assert abs(k - ref) <= 1e-6 * abs(ref)
+    assert abs(ref - linearize(_rig(), "stiffness").frequency_response([2.0])[0]) > 0.1 * abs(ref)
