@@ -6,7 +6,8 @@ pipe's Reynolds and Mach numbers) and the built-in flow laws through a connectio
 (:mod:`.pipe_flow`) and the ISO 6358 orifice (:mod:`.orifice`); the force-law contract (:mod:`.force_law`:
 :class:`ForceLaw`, the :class:`ForceEval` record, the describing function) and the built-in force laws
 beside the spring (:mod:`.force`: the damper, the stops and their registry; :mod:`.friction`: Berg's, Dahl's and the LuGre friction; :mod:`.rubber`: the
-Maxwell and fractional rubber elements; :mod:`.hysteresis`: rate-independent laws as operators of the path,
+Maxwell and fractional rubber elements; :mod:`.emergency`: the emergency spring in series with the bellows;
+:mod:`.hysteresis`: rate-independent laws as operators of the path,
 Berg's exactly); the registries of named laws
 (:mod:`.registry`) and the built-in laws' compiled kernels (:mod:`.kernels`, :mod:`.force_kernels`). Pure
 functions and
