@@ -194,3 +194,16 @@ def test_harmonic_balance_at_small_amplitude_equals_the_linearization():
     ref = linearize(s, "stiffness").frequency_response([2.0])[0]
     assert abs(k - ref) <= 1e-6 * abs(ref)
     assert abs(ref - linearize(_rig(), "stiffness").frequency_response([2.0])[0]) > 0.1 * abs(ref)
+
+
+def test_compiled_marching_agrees_with_scipy():
+    """A 0.1 mm, 2 Hz sine on the stiffness rig, k_e of the order of K: the compiled engine's force
+    within 1e-6 of scipy's swing (the emergency deflection's scale, 0.1 mm, sets its tolerance)."""
+    from airspring.solvers.simulate import SolverOptions, simulate
+
+    s = _emergency(_rig(), ke=2e5, ce=2e3)
+    ex = air.Sine(amplitude=1e-4, frequency=2.0)
+    a = simulate(s, ex, 1.0, rig="stiffness", options=SolverOptions(engine="compiled"))
+    b = simulate(s, ex, 1.0, rig="stiffness", options=SolverOptions(engine="scipy"))
+    swing = np.ptp(b.force)
+    assert np.max(np.abs(a.force - b.force)) <= 1e-6 * swing

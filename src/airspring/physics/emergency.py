@@ -82,6 +82,11 @@ class EmergencySpring(ForceLaw):
                            (float(suspension.static_pressure) - float(suspension.gas.atmospheric_pressure)) * A0)
         return law
 
+    def state_scales(self, shape=()):
+        """0.1 mm: the rubber deflects about ``K / k_e`` (a few per cent) of the unit's travel, whose
+        scale the rigs take as 1 mm."""
+        return np.full(tuple(shape) + (1,), 1e-4)
+
     def force(self, z, zd, q=()):
         zero = 0.0 * q[0] if q else 0.0
         return ForceEval(zero, zero, zero, (zero,))
