@@ -58,13 +58,15 @@ def _states(model, rng):
     return u
 
 
-@pytest.mark.parametrize("rig", ["mass", "stiffness", "quarter"])
+@pytest.mark.parametrize("rig", ["mass", "stiffness", "quarter", "ports"])
 def test_compiled_assembly_and_jacobian_match_the_core(rig):
     """Rates and d(rates)/d(u, e, edot) of the compiled assembly to 1e-12 of the Python core, and
     the core's analytic Jacobian against central differences, with a damper (the quarter car: its
     own damper and stops)."""
-    name = {"mass": "nieto2008", "stiffness": "nieto2008-rig", "quarter": str(QUARTER)}[rig]
+    name = {"mass": "nieto2008", "stiffness": "nieto2008-rig", "quarter": str(QUARTER), "ports": "nieto2008"}[rig]
     s = air.load_config(name).with_pipe("cr1e-6")
+    if rig == "ports":  # the vehicle's rig: the spring's ends as states, no mass of its own
+        s = s.without_mass()
     s = _emergency(s.replace(damper=Damper(coefficient=3000.0)) if rig != "quarter" else s)
     model = Model([s], rig)
     assert model.state_names[-1] == "emergency.d"
@@ -75,7 +77,7 @@ def test_compiled_assembly_and_jacobian_match_the_core(rig):
         u = _states(model, rng)
         if rig == "quarter":
             u[:4] = 0.01 * rng.normal(size=4)
-        elif rig == "mass":
+        elif rig in ("mass", "ports"):
             u[0] = 0.01 * rng.normal()
         e, ed = 0.01 * rng.normal(), 0.3 * rng.normal()
         ev = model.evaluate(u[None], np.array([e]), edot=np.array([ed]), jacobian=True, want_signals=False)
