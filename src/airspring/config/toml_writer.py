@@ -219,7 +219,8 @@ def _element_lines(damper, stops, forces, prefix: str, notes: Mapping[str, str])
         from ..physics.force import force_law
 
         table = f"{prefix}{f.slot}" if prefix else f.key
-        lines += ["", f"[{table}]"] + _law_lines(table, "law", f.law, force_law(f.law), sorted(f.given.items()), notes)
+        name = None if f.slot == "emergency" else f.law  # [spring.emergency]: its own law, no law key
+        lines += ["", f"[{table}]"] + _law_lines(table, "law", name, force_law(f.law), sorted(f.given.items()), notes)
     return lines
 
 
