@@ -94,6 +94,8 @@ __all__ = [
     "gaussian_percentile_rms",
     "gaussian_vdv",
     "mean_comfort",
+    "vdv",
+    "window_percentile_rms",
 ]
 
 #: Lowest sampling rate accepted by :func:`weighting_filter` [Hz]. Below it the weightings'
@@ -442,3 +444,28 @@ def mean_comfort(ax_p95: float, ay_p95: float, az_p95: float) -> float:
     Wd-weighted, z Wb-weighted (EN 12299:2009, eq. 1; N_MV < 1 very comfortable, 1-2
     comfortable, 2-4 medium, 4-5 uncomfortable, > 5 very uncomfortable)."""
     return float(6.0 * math.sqrt(ax_p95 ** 2 + ay_p95 ** 2 + az_p95 ** 2))
+
+
+# --- of a sampled run (the time domain) ------------------------------------------------------
+
+def vdv(weighted, fs: float) -> float:
+    """The vibration dose value [m/s^1.75] of a weighted acceleration sampled at ``fs`` [Hz]:
+    ``VDV = (int a_w^4 dt)^(1/4)`` (ISO 2631-1, eq. 7; the rectangle rule over the samples)."""
+    a = _series(weighted)
+    fs = checks.positive("fs", fs, "frequency")
+    return float((np.sum(a ** 4) / fs) ** 0.25)
+
+
+def window_percentile_rms(weighted, fs: float, *, window: float = 5.0, percentile: float = 95.0) -> tuple:
+    """``(percentile [m/s^2], windows)``: the ``percentile`` of the r.m.s. values of a weighted
+    acceleration sampled at ``fs`` [Hz] over consecutive windows of ``window`` [s] (EN 12299:2009,
+    the a_P95 of its standard method: 5 s windows, 95th percentile; a trailing part window is left
+    out; :func:`numpy.percentile`, linear between the order statistics), and the number of windows."""
+    a = _series(weighted)
+    fs = checks.positive("fs", fs, "frequency")
+    n = int(round(checks.positive("window", window, "time") * fs))
+    m = a.size // n
+    if m < 1:
+        raise InputError(f"{checks.describe('window', window, 'time')}: longer than the series ({a.size / fs:.6g} s)")
+    rms = np.sqrt(np.mean(a[:m * n].reshape(m, n) ** 2, axis=1))
+    return float(np.percentile(rms, percentile)), m
