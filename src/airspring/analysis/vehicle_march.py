@@ -47,7 +47,8 @@ MARCH_TOLERANCES = (1e-8, 1e-10)
 @dataclass(frozen=True)
 class CornerRoad:
     """The road under one corner: its track's excitation (``y(0) = 0``) and the lag [s] after the
-    front axle: ``y(t) = track(t - lag)``, 0 before."""
+    front axle: ``y(t) = track(t - lag)``, 0 before (its rate from ``t = lag`` on the track's: the
+    march restarts there)."""
 
     track: str
     excitation: object
@@ -55,11 +56,11 @@ class CornerRoad:
 
     def __call__(self, t: float) -> float:
         s = t - self.lag
-        return float(self.excitation(s)) if s > 0.0 else 0.0
+        return float(self.excitation(s)) if s >= 0.0 else 0.0
 
     def rate(self, t: float) -> float:
         s = t - self.lag
-        return float(self.excitation.rate(s)) if s > 0.0 else 0.0
+        return float(self.excitation.rate(s)) if s >= 0.0 else 0.0
 
 
 def corner_roads(vehicle, road_class: str, speed: float, duration: float, *, seed: int = 0,

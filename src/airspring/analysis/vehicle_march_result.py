@@ -261,7 +261,9 @@ class VehicleMarch:
                      + "".join(f", {d} {b[f'{d}_rms_deg']:.4g} deg" for d in v.dofs[1:]))
         seats = self.seat_measures()
         if seats:
-            rows = [[n, d["a_wz_wk_m_per_s2"], d["a_wx_wd_m_per_s2"], d["a_wy_wd_m_per_s2"], d["a_v_m_per_s2"],
+            full = v.kind == "full_car"  # a half car has no lateral motion
+            rows = [[n, d["a_wz_wk_m_per_s2"], d["a_wx_wd_m_per_s2"], d["a_wy_wd_m_per_s2"] if full else "-",
+                     d["a_v_m_per_s2"],
                      d["vdv_z_m_per_s1_75"], d["a_wz_wb_m_per_s2"], "-" if d["n_mv"] is None else d["n_mv"],
                      d["windows"]] for n, d in seats.items()]
             lines += ["", "comfort at the seats (ISO 2631-1 Wk/Wd, VDV of the run; EN 12299 N_MV from the 5 s "

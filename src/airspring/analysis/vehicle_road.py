@@ -37,7 +37,7 @@ from ..errors import InputError
 from ..signals.comfort import gaussian_percentile_rms, gaussian_vdv, mean_comfort, psd_weighted_rms
 from ..signals.road import N_MAX, N_MIN, isotropic_coherence, road_psd
 
-__all__ = ["input_spectrum", "vehicle_road", "VehicleRun", "N_FREQUENCIES"]
+__all__ = ["input_spectrum", "vehicle_road", "VehicleRun", "N_FREQUENCIES", "TRACK_COHERENCE"]
 
 #: Points of the logarithmic frequency grid of a road run.
 N_FREQUENCIES = 2000
@@ -48,9 +48,17 @@ def _road_psd(f, road_class: str, speed: float) -> np.ndarray:
     return np.asarray(road_psd(np.asarray(f, float) / speed, road_class), float) / speed
 
 
-def input_spectrum(vehicle, f, road_class: str, speed: float) -> np.ndarray:
+#: The left and right tracks' coherence: the isotropic surface's (ISO 8608's road), one profile under
+#: both (1), or independent profiles (0; the nonlinear march's tracks until it has two-track coherence).
+TRACK_COHERENCE = ("isotropic", "same", "independent")
+
+
+def input_spectrum(vehicle, f, road_class: str, speed: float, tracks: str = "isotropic") -> np.ndarray:
     """The roads' cross-spectral matrix ``S_y(f)`` [m^2/Hz] at the corners of ``vehicle`` (see
-    the module docstring), complex (n_f, n_c, n_c), Hermitian per frequency."""
+    the module docstring), complex (n_f, n_c, n_c), Hermitian per frequency; ``tracks`` the left
+    and right tracks' coherence (:data:`TRACK_COHERENCE`)."""
+    if tracks not in TRACK_COHERENCE:
+        raise InputError(f"tracks = {tracks!r}: must be one of {', '.join(TRACK_COHERENCE)}")
     f = np.asarray(f, float).ravel()
     G = _road_psd(f, road_class, speed)
     corners = vehicle.corners
@@ -58,7 +66,8 @@ def input_spectrum(vehicle, f, road_class: str, speed: float) -> np.ndarray:
     left = [c for c in corners if c.track == "left"]
     right = [c for c in corners if c.track == "right"]
     B = (np.mean([c.y for c in left]) - np.mean([c.y for c in right])) if left and right else 0.0
-    rho = isotropic_coherence(f / speed, B)
+    rho = {"isotropic": lambda: isotropic_coherence(f / speed, B), "same": lambda: np.ones(f.size),
+           "independent": lambda: np.zeros(f.size)}[tracks]()
     same = np.array([[ci.track == cj.track for cj in corners] for ci in corners])
     R = np.where(same[None], 1.0, rho[:, None, None])
     phase = np.exp(2j * np.pi * f[:, None, None] * (x[None, :, None] - x[None, None, :]) / speed)
@@ -66,10 +75,10 @@ def input_spectrum(vehicle, f, road_class: str, speed: float) -> np.ndarray:
 
 
 def vehicle_road(linear, road_class: str = "C", speed: float = 20.0, duration: float = 300.0, *,
-                 n_frequencies: int = N_FREQUENCIES) -> "VehicleRun":
+                 n_frequencies: int = N_FREQUENCIES, tracks: str = "isotropic") -> "VehicleRun":
     """The linear vehicle ``linear`` over an ISO 8608 road of class ``road_class`` at ``speed``
     [m/s]: PSDs and r.m.s. values of every output, comfort at every seat; ``duration`` [s] is the
-    exposure of the VDV."""
+    exposure of the VDV; ``tracks`` the tracks' coherence (:func:`input_spectrum`)."""
     from .. import checks
 
     speed = checks.positive("speed", speed, "velocity")
@@ -77,7 +86,7 @@ def vehicle_road(linear, road_class: str = "C", speed: float = 20.0, duration: f
     if int(n_frequencies) < 50:
         raise InputError(f"n_frequencies = {n_frequencies!r}: must be >= 50")
     f = np.geomspace(N_MIN * speed, N_MAX * speed, int(n_frequencies))
-    S = input_spectrum(linear.vehicle, f, road_class, speed)
+    S = input_spectrum(linear.vehicle, f, road_class, speed, tracks)
     H = linear.frequency_response(f)
     psd = np.einsum("fpi,fij,fpj->fp", H, S, H.conj()).real
     psd = np.maximum(psd, 0.0)

@@ -1,0 +1,117 @@
+"""The nonlinear vehicle marched over a road (airspring.analysis.vehicle_march), against outside truth:
+
+- a full car of four identical corners with the centre of gravity in the middle, the same road under
+  every wheel at the same time, is four quarter cars: its heave, travel and tyre load equal the
+  quarter car's road run (airspring.analysis.quarter_car.road_run) to the marching tolerance, and it
+  neither pitches nor rolls (to rounding);
+- the rear axle's road is the front's, a wheelbase later;
+- on a rough road the tyres lift and the springs reach their stops, counted; each corner's air is
+  conserved to rounding, the levelling valves' air counted;
+- a spring leaving its laws' range stops the run, naming the corner, the time and the height;
+- at small amplitude the seats' Wk r.m.s. is the linear vehicle's (airspring.analysis.vehicle_road)
+  within 3 % (acceptance: a 20 s run).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from airspring.analysis.vehicle_march import corner_roads, vehicle_march
+from airspring.config.reader import load_config
+from airspring.config.vehicle_config import load_vehicle
+from airspring.errors import SimulationError
+
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+
+
+@pytest.fixture(scope="module")
+def car():
+    return load_vehicle(EXAMPLES / "full_car.toml")[0]
+
+
+def test_symmetric_full_car_is_the_quarter_car(car):
+    """examples/full_car.toml: four quarter_car.toml corners (pipe cr1e-6), 480 kg = 4 x 120 kg, the
+    centre of gravity in the middle. One road (class C, 20 m/s, seed 0) under all four wheels, no
+    delay. Measured: heave 4e-10, travel 3e-9, tyre load 7e-9 of their largest values; pitch and
+    roll 5e-17 rad (the Newton solves' rounding)."""
+    import warnings
+
+    from airspring.analysis.quarter_car import road_run
+
+    T = 1.0
+    res = vehicle_march(car, "C", 20.0, T, tracks="same", delay=False)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # the quarter car's thermal note
+        q = road_run(load_config(EXAMPLES / "quarter_car.toml").with_pipe("cr1e-6"), "C", 20.0, T).results[0]
+    assert np.array_equal(q.t, res.t)
+    for mine, theirs in ((res.body["heave"], q.x), (res.corners["FL"]["travel"], q.signals["travel"]),
+                         (res.corners["RR"]["tyre_force"], q.signals["tyre_force"])):
+        assert np.max(np.abs(mine - theirs)) < 1e-6 * np.max(np.abs(theirs))
+    for c in res.corners.values():  # all four alike
+        assert np.allclose(c["travel"], res.corners["FL"]["travel"], rtol=0, atol=1e-12)
+    assert np.max(np.abs(res.body["pitch"])) < 1e-14
+    assert np.max(np.abs(res.body["roll"])) < 1e-14
+
+
+def test_the_rear_axle_drives_the_front_road_a_wheelbase_later(car):
+    roads = corner_roads(car, "C", 20.0, 2.0, seed=4)
+    lag = 2.4 / 20.0
+    front, rear = roads[0], roads[2]  # FL, RL: the left track
+    assert front.lag == 0.0 and rear.lag == pytest.approx(lag)
+    t = np.linspace(0.0, 1.8, 37)
+    assert np.allclose([rear(x + lag) for x in t], [front(x) for x in t], rtol=0, atol=1e-15)
+    assert rear(0.5 * lag) == 0.0 and rear.rate(0.5 * lag) == 0.0
+    assert roads[1].excitation is not roads[0].excitation  # left and right: two profiles
+    same = corner_roads(car, "C", 20.0, 2.0, tracks="same", delay=False)
+    assert all(r.excitation is same[0].excitation and r.lag == 0.0 for r in same)
+
+
+def test_rough_road_lifts_the_tyres_and_reaches_the_stops(car):
+    """Class E at 20 m/s: the tyres leave the road and the springs reach their stops (both counted,
+    not refused); every corner's air is conserved to rounding, the levelling valves' in and out counted."""
+    res = vehicle_march(car, "E", 20.0, 1.0, discard=0.0, levelling=True)
+    cm = res.corner_measures()
+    assert all(d["tyre_lift_fraction"] > 0.0 and d["first_lift_s"] is not None for d in cm.values())
+    assert any(d["stop_contact_fraction"] > 0.0 for d in cm.values())
+    for name, d in cm.items():
+        c = res.corners[name]
+        assert d["tyre_lift_fraction"] == pytest.approx(np.mean(~c["contact"]))
+        assert np.all(c["tyre_force"][~c["contact"]] == -res.static_tyre_load[name])  # in flight: no load
+    assert res.air_mass_drift() < 1e-12
+    assert len(res.air) == 4
+
+
+def test_leaving_the_height_range_names_the_corner(car):
+    with pytest.raises(SimulationError, match=r"corner 'F[LR]': spring height z = .* mm at t = .* s left the physical"):
+        vehicle_march(car, "H", 20.0, 1.0)
+
+
+def test_the_result_follows_the_protocol(car, tmp_path):
+    import json
+
+    from airspring.io.results import check_result_dict
+
+    res = vehicle_march(load_vehicle(EXAMPLES / "half_car.toml")[0], "B", 20.0, 0.5)
+    d = json.loads(json.dumps(res.to_dict()))
+    assert check_result_dict(d) == []
+    assert set(d["pipes"]) == {"F", "R"} and d["seats"]["driver"]["windows"] == 0
+    res.write_series(tmp_path / "series.csv")
+    head = (tmp_path / "series.csv").read_text().splitlines()[0].split(",")
+    assert head[:3] == ["time_s", "heave_m", "pitch_deg"] and "tyre_force_R_n" in head
+
+
+@pytest.mark.acceptance
+def test_small_amplitude_matches_the_linear_vehicle(car):
+    """Class A at 10 m/s for 20 s, two independent tracks in both: the seats' Wk r.m.s. against the
+    linear vehicle's (Gaussian, frequency domain). Measured: driver 1.005, rear_right 1.012 (the rest:
+    one 20 s sample of the road against its expectation, the 2 s left out, the digital Wk filter)."""
+    from airspring.analysis.vehicle_road import vehicle_road
+    from airspring.model.vehicle_linear import VehicleLinear
+
+    res = vehicle_march(car, "A", 10.0, 20.0)
+    lin = vehicle_road(VehicleLinear.from_vehicle(car), "A", 10.0, 20.0, tracks="independent").seats()
+    for name, d in res.seat_measures().items():
+        assert d["a_wz_wk_m_per_s2"] == pytest.approx(lin[name]["a_wz"], rel=0.03)
