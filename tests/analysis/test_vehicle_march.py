@@ -4,7 +4,8 @@
   every wheel at the same time, is four quarter cars: its heave, travel and tyre load equal the
   quarter car's road run (airspring.analysis.quarter_car.road_run) to the marching tolerance, and it
   neither pitches nor rolls (to rounding);
-- the rear axle's road is the front's, a wheelbase later;
+- with two identical tracks a symmetric car pitches (the rear wheels' road a wheelbase later) but does
+  not roll; linked corners with their links closed are the unlinked car;
 - on a rough road the tyres lift and the springs reach their stops, counted; each corner's air is
   conserved to rounding, the levelling valves' air counted;
 - a spring leaving its laws' range stops the run, naming the corner, the time and the height;
@@ -19,7 +20,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from airspring.analysis.vehicle_march import corner_roads, vehicle_march
+from airspring.analysis.vehicle_march import vehicle_march
 from airspring.config.reader import load_config
 from airspring.config.vehicle_config import load_vehicle
 from airspring.errors import SimulationError
@@ -41,8 +42,11 @@ def test_symmetric_full_car_is_the_quarter_car(car):
 
     from airspring.analysis.quarter_car import road_run
 
+    from airspring.signals.road import RoadExcitation
+
     T = 1.0
-    res = vehicle_march(car, "C", 20.0, T, tracks="same", delay=False)
+    road = RoadExcitation("C", 20.0, T, seed=0, interpolation="quintic")  # the quarter car's road run's
+    res = vehicle_march(car, "C", 20.0, T, roads={c.name: road for c in car.corners})
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # the quarter car's thermal note
         q = road_run(load_config(EXAMPLES / "quarter_car.toml").with_pipe("cr1e-6"), "C", 20.0, T).results[0]
@@ -56,17 +60,28 @@ def test_symmetric_full_car_is_the_quarter_car(car):
     assert np.max(np.abs(res.body["roll"])) < 1e-14
 
 
-def test_the_rear_axle_drives_the_front_road_a_wheelbase_later(car):
-    roads = corner_roads(car, "C", 20.0, 2.0, seed=4)
-    lag = 2.4 / 20.0
-    front, rear = roads[0], roads[2]  # FL, RL: the left track
-    assert front.lag == 0.0 and rear.lag == pytest.approx(lag)
-    t = np.linspace(0.0, 1.8, 37)
-    assert np.allclose([rear(x + lag) for x in t], [front(x) for x in t], rtol=0, atol=1e-15)
-    assert rear(0.5 * lag) == 0.0 and rear.rate(0.5 * lag) == 0.0
-    assert roads[1].excitation is not roads[0].excitation  # left and right: two profiles
-    same = corner_roads(car, "C", 20.0, 2.0, tracks="same", delay=False)
-    assert all(r.excitation is same[0].excitation and r.lag == 0.0 for r in same)
+def test_identical_tracks_pitch_but_do_not_roll(car):
+    res = vehicle_march(car, "C", 20.0, 0.5, coherence="full")
+    assert np.max(np.abs(res.body["pitch"])) > 1e-4
+    assert np.max(np.abs(res.body["roll"])) < 1e-14
+
+
+def test_closed_links_are_the_unlinked_car():
+    """examples/full_car_linked.toml (left-right pipes per axle) with its links' valves closed: one
+    network per axle on the ports rig, the same motion as four separate corners (to the march's
+    tolerance); open, the axles' air is shared and conserved per axle."""
+    from dataclasses import replace
+
+    linked = load_vehicle(EXAMPLES / "full_car_linked.toml")[0]
+    closed = replace(linked, links=tuple(replace(k, valve="closed") for k in linked.links))
+    unlinked = replace(linked, links=())
+    a = vehicle_march(closed, "C", 20.0, 0.5, seed=2)
+    b = vehicle_march(unlinked, "C", 20.0, 0.5, seed=2)
+    for d in ("heave", "pitch", "roll"):
+        assert np.max(np.abs(a.body[d] - b.body[d])) < 1e-6 * np.max(np.abs(b.body[d]))
+    c = vehicle_march(linked, "C", 20.0, 0.5, seed=2)
+    assert len(c.air) == 2 and c.air_mass_drift() < 1e-12
+    assert np.max(np.abs(c.body["roll"] - b.body["roll"])) > 1e-3 * np.max(np.abs(b.body["roll"]))
 
 
 def test_rough_road_lifts_the_tyres_and_reaches_the_stops(car):
@@ -85,7 +100,7 @@ def test_rough_road_lifts_the_tyres_and_reaches_the_stops(car):
 
 
 def test_leaving_the_height_range_names_the_corner(car):
-    with pytest.raises(SimulationError, match=r"corner 'F[LR]': spring height z = .* mm at t = .* s left the physical"):
+    with pytest.raises(SimulationError, match=r"corner '(FL|FR|RL|RR)': spring height z = .* mm at t = .* s left the physical"):
         vehicle_march(car, "H", 20.0, 1.0)
 
 
@@ -105,13 +120,13 @@ def test_the_result_follows_the_protocol(car, tmp_path):
 
 @pytest.mark.acceptance
 def test_small_amplitude_matches_the_linear_vehicle(car):
-    """Class A at 10 m/s for 20 s, two independent tracks in both: the seats' Wk r.m.s. against the
-    linear vehicle's (Gaussian, frequency domain). Measured: driver 1.005, rear_right 1.012 (the rest:
-    one 20 s sample of the road against its expectation, the 2 s left out, the digital Wk filter)."""
+    """Class A at 10 m/s for 20 s, the tracks with the isotropic coherence in both: the seats' Wk r.m.s.
+    against the linear vehicle's (Gaussian, frequency domain). Measured: see docs/full_car.md (the
+    rest: one 20 s sample of the road against its expectation, the 2 s left out, the digital Wk filter)."""
     from airspring.analysis.vehicle_road import vehicle_road
     from airspring.model.vehicle_linear import VehicleLinear
 
     res = vehicle_march(car, "A", 10.0, 20.0)
-    lin = vehicle_road(VehicleLinear.from_vehicle(car), "A", 10.0, 20.0, tracks="independent").seats()
+    lin = vehicle_road(VehicleLinear.from_vehicle(car), "A", 10.0, 20.0).seats()
     for name, d in res.seat_measures().items():
         assert d["a_wz_wk_m_per_s2"] == pytest.approx(lin[name]["a_wz"], rel=0.03)

@@ -55,8 +55,9 @@ class VehicleMarch:
         stroke limits), "road" [m]}``.
     air : list of ndarray
         Per invariant of the corner groups, its air mass series [kg].
-    road_class, speed, duration, seed, fs, discard, tracks, delay, levelling
-        The run's inputs ([m/s], [s], [Hz], [s]).
+    road_class, speed, duration, seed, fs, discard, coherence, levelling
+        The run's inputs ([m/s], [s], [Hz], [s]; ``coherence`` the tracks', ``"given"`` for roads given
+        per corner).
     stats : dict
         The solver's work (``nfev``, ``njev``) and CPU time ``cpu_s`` [s]; ``engines`` the groups' kernels.
     notes : list of str
@@ -75,8 +76,7 @@ class VehicleMarch:
     seed: int = 0
     fs: float = 200.0
     discard: float = 2.0
-    tracks: str = "independent"
-    delay: bool = True
+    coherence: str = "isotropic"
     levelling: bool = False
     stats: dict = field(default_factory=dict)
     notes: list = field(default_factory=list)
@@ -88,8 +88,8 @@ class VehicleMarch:
         over ``roads``."""
         v = vn.vehicle
         nq, nc, g = vn.nq, vn.nc, vn.g
-        y = np.array([[r(tt) for r in roads] for tt in t])
-        yd = np.array([[r.rate(tt) for r in roads] for tt in t])
+        y = np.column_stack([np.asarray(r(t), float) for r in roads])
+        yd = np.column_stack([r.rates(t) for r in roads])
         acc = np.empty((t.size, nq))
         for i in range(t.size):
             acc[i] = vn.evaluate(X[i], y[i], yd[i])[0][vn.iqd:vn.iqd + nq]
@@ -193,7 +193,7 @@ class VehicleMarch:
         """The one JSON shape (:func:`~airspring.io.results.result_dict`): ``pipes`` the corners
         (``pipe``, ``corner_x_m``, ``corner_y_m``, ``track``, then :meth:`corner_measures`), ``kind``,
         ``vehicle``, the road (``road_class``, ``speed_m_per_s``, ``duration_s``, ``seed``,
-        ``tracks``, ``wheelbase_delay``), ``discard_s``, ``sampling_rate_hz``, ``body``
+        ``coherence``), ``levelling``, ``discard_s``, ``sampling_rate_hz``, ``body``
         (:meth:`body_measures`), ``seats`` (:meth:`seat_measures`), ``air_mass_drift``,
         ``cpu_time_s``, ``notes``."""
         from ..io.results import number, result_dict
@@ -205,7 +205,7 @@ class VehicleMarch:
         seats = {n: {k: number(x) for k, x in d.items()} for n, d in self.seat_measures().items()}
         return result_dict("vehicle_march", pipes, kind=v.kind, vehicle=v.name, road_class=self.road_class,
                            speed_m_per_s=float(self.speed), duration_s=float(self.duration), seed=int(self.seed),
-                           tracks=self.tracks, wheelbase_delay=bool(self.delay), levelling=bool(self.levelling),
+                           coherence=self.coherence, levelling=bool(self.levelling),
                            discard_s=float(self.discard), sampling_rate_hz=float(self.fs),
                            body=self.body_measures(), seats=seats, air_mass_drift=self.air_mass_drift(),
                            cpu_time_s=float(self.stats.get("cpu_s", math.nan)), notes=list(self.notes))
@@ -246,13 +246,15 @@ class VehicleMarch:
         from ..io.tables import text_table
 
         v = self.vehicle
-        tracks = {"independent": "two independent tracks", "same": "one profile under both tracks"}[self.tracks]
-        if v.kind == "half_car":
+        tracks = {"isotropic": "two tracks, isotropic coherence at the track width", "none": "two independent tracks",
+                  "full": "two identical tracks", "given": "the roads given per corner"}.get(self.coherence,
+                                                                                             self.coherence)
+        if v.kind == "half_car" and self.coherence != "given":
             tracks = "one track"
         st = self.stats
         lines = [f"{v.kind} {v.name!r}, nonlinear, marched: ISO 8608 class {self.road_class} at {self.speed:g} m/s for "
-                 f"{self.duration:g} s (seed {self.seed}, {tracks}, "
-                 f"{'wheelbase delay' if self.delay else 'no wheelbase delay'}"
+                 f"{self.duration:g} s (seed {self.seed}, {tracks}"
+                 f"{', wheelbase delay' if self.coherence != 'given' else ''}"
                  f"{', levelling valves' if self.levelling else ''}); measures from {self.discard:g} s; "
                  f"CVODE {st.get('nfev', 0)} right-hand sides, {st.get('njev', 0)} Jacobians, "
                  f"{st.get('cpu_s', math.nan):.3g} s CPU"]

@@ -36,7 +36,7 @@ def _march(args, vehicle, road) -> int:
     from ..io.results import write_json
 
     res = vehicle_march(vehicle, args.road_class or road["road_class"], args.speed or road["speed"], args.march,
-                        seed=args.seed, levelling=args.levelling, progress=None)
+                        seed=args.seed, coherence=road["coherence"], levelling=args.levelling, progress=None)
 
     def folder(path):
         d = Path(path)

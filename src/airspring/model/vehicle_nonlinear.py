@@ -5,13 +5,13 @@ ISO 8855 axes, ``z_p = z - x theta + y phi`` at a body point (x, y): :meth:`Vehi
 row ``T_k``). Where the linear vehicle linearizes each corner's spring unit, this one keeps it whole:
 each **corner group** is a model core :class:`~airspring.model.core.Model` of its suspension (the air
 network: spring, reservoir, pipes or chambers; the damper, stops and friction; optionally the
-levelling valve) on a rig whose first states are the springs' deflections ``d_s = z_s - z0_s`` [m] and
-rates ``w_s`` [m/s] with rates ``(w_s, F_s)``: row ``2 s + 1`` of its rates is spring s's unit force
-``F_s`` [N] and of its Jacobian that force's exact gradient, with respect to ``d_s`` (column ``2 s``),
-``w_s`` (``2 s + 1``) and the group's own states (air masses, flows, element states). For a group of
-one spring that rig is the mass rig with a unit mass and no gravity (:func:`spring_unit_model`: the
-same equations, Nieto et al. 2008 eq. 17 with M = 1 kg, g = 0); a group of S linked springs is one
-network on the ports rig (states ``d_0, w_0, d_1, w_1, ...``), the same layout.
+levelling valve) on the ports rig (:class:`~airspring.model.rigs.PortsRig`), whose first states are
+the springs' deflections ``d_s = z_s - z0_s`` [m] and rates ``w_s`` [m/s] with rates ``(w_s, F_s)``:
+row ``2 s + 1`` of its rates is spring s's unit force ``F_s`` [N] and of its Jacobian that force's
+exact gradient, with respect to ``d_s`` (column ``2 s``), ``w_s`` (``2 s + 1``) and the group's own
+states (air masses, flows, element states). A group is one corner (:func:`spring_unit_model`), or
+the S corners that ``[vehicle.links.*]`` join, one network
+(:func:`airspring.model.corner_group.corner_group`: states ``d_0, w_0, d_1, w_1, ...``).
 
 States of the composite (N of them): the body's ``q = (z, theta[, phi])`` [m, rad] and ``dq/dt``,
 each wheel's ``x_w`` [m] and ``v_w`` [m/s] (absolute, from the static state), then each group's own
@@ -41,31 +41,51 @@ differences). The groups' right-hand sides and Jacobians are their compiled kern
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
 from ..errors import InputError
 from .core import Model
-from .rigs import MassRig
 
-__all__ = ["CornerGroup", "VehicleNonlinear", "spring_unit_model"]
+__all__ = ["CornerGroup", "VehicleNonlinear", "spring_unit_model", "corner_groups"]
 
 
 def spring_unit_model(suspension, *, levelling: bool = False) -> Model:
-    """The model core of one corner's spring unit with its rates ``(w, F)``: ``suspension`` on the
-    mass rig with a unit mass and no gravity (``dx/dt = v``, ``dv/dt = F / 1 kg - 0``; the compiled
-    assembly packs the mass rig as ``[z0, M, g]``, so it compiles unchanged). Its static pressure is
-    the one its ``load.mass`` holds, ``M g / A_s(z0)`` (:attr:`Suspension.gauge_pressure`), as on the
-    quarter car; ``levelling`` includes its ``[levelling]`` valve."""
+    """The model core of one corner's spring unit on the ports rig (:class:`~airspring.model.rigs.PortsRig`:
+    states ``d, w`` first, ``dd/dt = w``, ``dw/dt = F``; the mass rig with a unit mass and no gravity).
+    Its static pressure is the one its ``load.mass`` holds, ``M g / A_s(z0)``
+    (:attr:`Suspension.gauge_pressure`), as on the quarter car; ``levelling`` includes its
+    ``[levelling]`` valve."""
     if levelling and suspension.levelling is None:
         raise InputError(f"pipe {suspension.name!r}: levelling = True but its config has no [levelling]")
-    m = Model([suspension], "mass", levelling=levelling)
-    if type(m.rig) is not MassRig:  # pragma: no cover - the mass rig by name
-        raise InputError("the spring unit model needs the mass rig")
-    m.rig.M = np.ones_like(m.rig.M)
-    m.rig.g = np.zeros_like(m.rig.g)
-    return m
+    return Model([_held(suspension)], "ports", levelling=levelling)
+
+
+def _held(s):
+    """``s`` with ``load.pressure`` the static pressure its load.mass holds (``M g / A_s``)."""
+    return s.replace(load=replace(s.load, pressure=float(s.gauge_pressure)))
+
+
+def corner_groups(vehicle, *, levelling: bool = False) -> list:
+    """The vehicle's corner groups: an unlinked corner's spring unit alone
+    (:func:`spring_unit_model`; with ``levelling`` its levelling valve where it has one), each group
+    of corners joined by ``vehicle.links`` one network on the ports rig
+    (:func:`airspring.model.corner_group.corner_group`, which has no levelling valve)."""
+    from .corner_group import corner_group, link_groups
+
+    names = [c.name for c in vehicle.corners]
+    out = []
+    for g in link_groups(names, vehicle.links):
+        idx = tuple(names.index(c) for c in g)
+        if len(g) == 1:
+            s = vehicle.corners[idx[0]].suspension
+            out.append(CornerGroup(idx, spring_unit_model(s, levelling=levelling and s.levelling is not None)))
+            continue
+        mine = [k for k in vehicle.links if k.source.split(".", 1)[0] in g]
+        sus = corner_group([(c, _held(vehicle.corners[i].suspension)) for c, i in zip(g, idx)], mine)
+        out.append(CornerGroup(idx, Model([sus], "ports")))
+    return out
 
 
 @dataclass
@@ -127,10 +147,10 @@ class VehicleNonlinear:
     vehicle : Vehicle
         Its corners' suspensions are the spring units (each with its [wheel] and load.mass).
     groups : list of CornerGroup, optional
-        The corner groups (each corner in exactly one); default one group per corner
-        (:func:`spring_unit_model`).
+        The corner groups (each corner in exactly one); default :func:`corner_groups` (one per
+        unlinked corner, one per group of linked corners).
     levelling : bool
-        With the default groups: include each corner's levelling valve ([levelling]).
+        With the default groups: include each unlinked corner's levelling valve ([levelling]).
     engine : {"compiled", "python"}
         The groups' kernels.
     """
@@ -143,8 +163,7 @@ class VehicleNonlinear:
         nc, nq = len(corners), len(vehicle.dofs)
         self.nc, self.nq = nc, nq
         if groups is None:
-            groups = [CornerGroup((k,), spring_unit_model(c.suspension, levelling=levelling))
-                      for k, c in enumerate(corners)]
+            groups = corner_groups(vehicle, levelling=levelling)
         seen = sorted(k for g in groups for k in g.corners)
         if seen != list(range(nc)):
             raise InputError(f"vehicle {vehicle.name!r}: the corner groups must hold each corner once, got "
