@@ -20,13 +20,15 @@ from pathlib import Path
 
 import numpy as np
 
-from airspring.analysis.vehicle_march import MARCH_TOLERANCES, corner_roads, march_vehicle
+from airspring.analysis.vehicle_march import MARCH_TOLERANCES, march_vehicle
 from airspring.config.vehicle_config import load_vehicle
 from airspring.model.vehicle_kernel import VehicleKernel
 from airspring.model.vehicle_nonlinear import VehicleNonlinear
+from airspring.signals.tracks import corner_roads
 
 ROOT = Path(__file__).resolve().parents[1]
-CASES = {"full_car": ("full_car.toml", "B", 20.0), "rail_car (bus corners)": ("rail_car.toml", "A", 30.0)}
+CASES = {"full_car": ("full_car.toml", "B", 20.0), "full_car_linked (two linked axles)": ("full_car_linked.toml", "B", 20.0),
+         "rail_car (bus corners)": ("rail_car.toml", "A", 30.0)}
 
 
 def scipy_bdf(vn, roads, duration, fs=200.0, rtol=1e-8, atol=1e-10):
@@ -35,14 +37,14 @@ def scipy_bdf(vn, roads, duration, fs=200.0, rtol=1e-8, atol=1e-10):
 
     K = VehicleKernel(vn, roads)
     t_out = np.arange(int(math.floor(duration * fs + 1e-9)) + 1) / fs
-    bps = sorted({0.0, duration, *[r.lag for r in roads if 0.0 < r.lag < duration]})
+    bps = sorted({0.0, duration, *[p for r in roads for p in r.breakpoints(0.0, duration)]})
     X = vn.equilibrium()
     out, ts = [], []
     nfev = 0
     cpu = time.process_time()
     sc = vn.scales()
     J = np.zeros((vn.N, vn.N))
-    max_step = min(r.excitation.max_step() for r in roads)
+    max_step = min(r.max_step() for r in roads)
     for a, b in zip(bps[:-1], bps[1:]):
         d = 1e-10 * (b - a)
         K.clip(a + d, b - d)
@@ -84,7 +86,7 @@ def main() -> None:
     for name, (cfg, cls, V) in CASES.items():
         v = load_vehicle(ROOT / "examples" / cfg)[0]
         vn = VehicleNonlinear(v)
-        roads = corner_roads(v, cls, V, T)
+        roads = list(corner_roads(v, cls, V, T).values())
         march_vehicle(vn, roads, min(T, 1.0))  # warm-up: compiles
         _, Xref, _ = march_vehicle(vn, roads, T, rtol=rtol * 0.01, atol=atol * 0.01)
         rows = []

@@ -55,3 +55,21 @@ def test_rail_car_notes_and_no_stops(capsys):
     assert d["pipes"]["FL"]["stop_probability"] is None  # the spring gives no stroke limits
     helm = [m for m in d["modes"] if m["mode"].startswith("pneumatic") and m["mode_f_hz"]]
     assert len(helm) == 4 and all(4.0 < m["mode_f_hz"] < 5.5 for m in helm)  # the pipes' air columns
+
+
+def test_march_writes_measures_series_summary_and_figure(capsys, tmp_path):
+    """``--march``: the nonlinear road run instead of the linear report; --csv DIR gets the measures,
+    the series and the summary JSON (with its units), --plot the figure."""
+    png, folder = tmp_path / "march.png", tmp_path / "out"
+    code, out, err = run(capsys, "vehicle", str(EX / "full_car_linked.toml"), "--march", "0.5s", "--seed", "3",
+                         "--csv", str(folder), "--plot", str(png))
+    assert code == 0 and "nonlinear, marched" in out and "modes (linear" not in out
+    assert "isotropic coherence" in out and "air mass of each corner group conserved" in out
+    assert png.stat().st_size > 10000
+    names = {r["name"] for r in csv.DictReader(open(folder / "measures.csv"))}
+    assert names == {"driver", "rear_right", "FL", "FR", "RL", "RR"}
+    series = list(csv.DictReader(open(folder / "series.csv")))
+    assert len(series) == 101 and "travel_RR_m" in series[0] and "a_y_driver_m_per_s2" in series[0]
+    d = json.loads((folder / "summary.json").read_text())
+    assert d["result"] == "vehicle_march" and d["seed"] == 3 and d["units"]["tyre_lift_fraction"] == "1"
+    assert d["duration_s"] == 0.5 and d["coherence"] == "isotropic"

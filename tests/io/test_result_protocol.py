@@ -184,6 +184,13 @@ def _vehicle():
     return vehicle_report(load_vehicle(EXAMPLES / "full_car.toml")[0])
 
 
+def _vehicle_march():
+    from airspring.analysis.vehicle_march import vehicle_march
+    from airspring.config.vehicle_config import load_vehicle
+
+    return vehicle_march(load_vehicle(EXAMPLES / "half_car.toml")[0], "B", 20.0, 0.5)
+
+
 CASES = {
     "FrequencyResponse": _frequency, "CardingResult": _carding, "StepResult": _step, "LoadRangeResult": _load_range,
     "AmplitudeResult": _amplitude,
@@ -191,7 +198,7 @@ CASES = {
     "QuarterCarLinear": _quarter_linear, "LinearModel (general)": _general_linear, "SimulationResult": _simulation,
     "SwitchingResult": _switching, "CharacterizationResult": _characterization,
     "IdentificationResult": _identification, "DesignResult": _design, "FitResult": _fit,
-    "VehicleReport": _vehicle,
+    "VehicleReport": _vehicle, "VehicleMarch": _vehicle_march,
 }
 #: Result-like classes that are parts of another result, not returned to a user on their own.
 PARTS = {"Result", "StrategyRun", "LevelRun", "HarmonicSolution", "FitResiduals"}
@@ -291,6 +298,7 @@ COMMANDS = {
     "design": ["design", "SPEC"],
     "fit": ["fit", "nieto2008-rig", "RECORD", "--free", "pipes.cr1e-7.restriction"],
     "vehicle": ["vehicle", str(EXAMPLES / "half_car.toml")],
+    "vehicle-march": ["vehicle", str(EXAMPLES / "half_car.toml"), "--march", "0.5s"],
 }
 
 
