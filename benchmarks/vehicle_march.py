@@ -5,10 +5,10 @@ of integrator by measurement.
 
 Cases: examples/full_car.toml (four quarter_car.toml corners, class B, 20 m/s) and examples/rail_car.toml
 (four bus-spring corners, rail_corner.toml, class A, 30 m/s). Per case: CVODE with the compiled composite
-(the default), CVODE with the Python composite over the groups' compiled kernels, and scipy's BDF on the
-compiled composite, each against a reference (CVODE at 100 times tighter tolerances): the largest error of
+(the default), and on the first case CVODE with the Python composite over the groups' compiled kernels,
+scipy's BDF on the compiled composite and CVODE at looser tolerances, each against a reference (CVODE at 100 times tighter tolerances): the largest error of
 the heave and of the first corner's travel over their largest values, right-hand sides, CPU seconds (best
-of 2 after a warm-up run that compiles).
+of ``--repeat`` runs after a warm-up run that compiles).
 """
 
 from __future__ import annotations
@@ -79,6 +79,7 @@ def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--duration", type=float, default=20.0)
     ap.add_argument("--quick", action="store_true", help="skip scipy's BDF and the Python composite")
+    ap.add_argument("--repeat", type=int, default=2, help="runs of each engine (the best CPU time is kept)")
     args = ap.parse_args()
     T = args.duration
     rtol, atol = MARCH_TOLERANCES
@@ -91,14 +92,16 @@ def main() -> None:
         _, Xref, _ = march_vehicle(vn, roads, T, rtol=rtol * 0.01, atol=atol * 0.01)
         rows = []
         runs = [("CVODE, compiled composite", lambda: march_vehicle(vn, roads, T))]
-        if not args.quick:
+        if not args.quick and name == "full_car":  # the other engines on the first case only
             runs += [("CVODE, Python composite", lambda: march_vehicle(vn, roads, T, compiled=False)),
                      ("scipy BDF, compiled composite, rtol 1e-8", lambda: scipy_bdf(vn, roads, T)),
                      ("scipy BDF, compiled composite, rtol 1e-10", lambda: scipy_bdf(vn, roads, T, rtol=1e-10,
-                                                                                    atol=1e-12))]
+                                                                                    atol=1e-12)),
+                     ("CVODE, compiled composite, rtol 1e-6", lambda: march_vehicle(vn, roads, T, rtol=1e-6,
+                                                                                     atol=1e-8))]
         for label, run in runs:
             best = None
-            for _ in range(2):
+            for _ in range(args.repeat):
                 _, X, st = run()
                 best = st if best is None or st["cpu_s"] < best["cpu_s"] else best
             rows.append((label, best["nfev"], best["cpu_s"], error(vn, X, Xref)))

@@ -283,9 +283,10 @@ class VehicleMarch:
         lines.append(f"air mass of each corner group conserved to {self.air_mass_drift():.2g} (relative)")
         return "\n".join(lines + [f"note: {n}" for n in self.notes])
 
-    def plot(self, path=None, *, title=None):
+    def plot(self, path=None, *, title=None, span=None):
         """Body heave, pitch and roll; the seats' accelerations; per corner travel and dynamic tyre
-        load against time (:func:`airspring.plotting.vehicle_march.plot_vehicle_march`)."""
+        load against time, over ``span`` ``(t0, t1)`` [s] or the whole run
+        (:func:`airspring.plotting.vehicle_march.plot_vehicle_march`)."""
         from ..plotting.vehicle_march import plot_vehicle_march
 
-        return plot_vehicle_march(self, path=path, title=title)
+        return plot_vehicle_march(self, path=path, title=title, span=span)

@@ -9,11 +9,11 @@ from .common import finish_figure, new_figure, pipe_colors
 __all__ = ["plot_vehicle_march"]
 
 
-def plot_vehicle_march(res, path=None, *, title=None):
+def plot_vehicle_march(res, path=None, *, title=None, span=None):
     """Four panels against time: the body's heave [mm] and its pitch and roll [deg] (right axis);
     each seat's vertical and horizontal accelerations [m/s^2]; each corner's travel [mm]; each
     corner's dynamic tyre load [N] (the static load's negative marked: below it the tyre lifts).
-    Returns ``(fig, axes)``."""
+    ``span``: ``(t0, t1)`` [s], the stretch shown (default the whole run). Returns ``(fig, axes)``."""
     fig = new_figure(figsize=(8, 9), layout="constrained")
     axes = fig.subplots(4, 1, sharex=True)
     t = res.t
@@ -31,9 +31,9 @@ def plot_vehicle_march(res, path=None, *, title=None):
     colors = pipe_colors(max(len(res.seats), 1))
     for (name, a), c in zip(res.seats.items(), colors):
         axes[1].plot(t, a["a_z"], color=c, lw=0.7, label=f"{name} a_z")
-        axes[1].plot(t, a["a_x"], color=c, lw=0.7, ls="--", label=f"{name} a_x")
+        axes[1].plot(t, a["a_x"], color=c, lw=0.5, ls="--", label=f"{name} a_x")
         if res.vehicle.kind == "full_car":
-            axes[1].plot(t, a["a_y"], color=c, lw=0.7, ls=":", label=f"{name} a_y")
+            axes[1].plot(t, a["a_y"], color=c, lw=0.5, ls=":", label=f"{name} a_y")
     axes[1].set_ylabel("seat acceleration [m/s^2]")
     if res.seats:
         axes[1].legend(fontsize=7, loc="upper right", ncol=3)
@@ -49,8 +49,11 @@ def plot_vehicle_march(res, path=None, *, title=None):
     axes[3].legend(fontsize=7, loc="upper right", ncol=5)
     for a in axes:
         a.grid(True, alpha=0.3)
-        a.axvspan(t[0], res.discard, color="0.9", zorder=0)
-    axes[-1].set_xlabel("time [s]")
-    default = (f"{res.vehicle.name}: nonlinear march, ISO 8608 class {res.road_class} at {res.speed:g} m/s "
-               f"(grey: left out of the measures)")
+        if res.discard > 0:
+            a.axvspan(t[0], res.discard, color="0.9", zorder=0)
+    if span is not None:
+        axes[-1].set_xlim(*span)
+    axes[-1].set_xlabel("time [s]" + (" (grey: left out of the measures)" if res.discard > 0 else ""))
+    default = (f"{res.vehicle.kind.replace('_', ' ')}, nonlinear march: ISO 8608 class {res.road_class} at "
+               f"{res.speed:g} m/s, seed {res.seed}")
     return finish_figure(fig, path, title or default), axes
