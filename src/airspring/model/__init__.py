@@ -23,7 +23,9 @@
   (:mod:`.linear`: ``LinearModel``); the linear quarter car (:mod:`.linear_quarter_car`) and every
   pipe's linear model as one result, ``airspring linear``'s (:mod:`.linear_result`); the
   three-element equivalent of the dynamic stiffness (:mod:`.three_element`); the linear half
-  car and full car on today's corners (:mod:`.vehicle_linear`).
+  car and full car on today's corners (:mod:`.vehicle_linear`); the nonlinear half car and full car, each
+  corner group's whole model core on the ports rig under one rigid body (:mod:`.vehicle_nonlinear`), its
+  right-hand side and Jacobian as one compiled call (:mod:`.vehicle_kernel`).
 
 Where a run leaves the model's validity (pipe-flow regime, thermal regime, stroke) is the
 diagnostics' room, :mod:`airspring.diagnostics`."""

@@ -5,7 +5,7 @@ chart in :mod:`.design`, the quarter car's trade-off in :mod:`.tradeoff`, the lo
 :mod:`.strategy`, a sweep's design charts in :mod:`.sweep`, a fit's in :mod:`.fit`, the road run's,
 switching run's, linear model's and identification's in :mod:`.runs`, the paper's own figures in
 :mod:`.paper`, the static force-height characteristic in :mod:`.static`, a vehicle's modes and
-road run in :mod:`.vehicle` and the explorer's in :mod:`.explore`. Their functions are re-exported here, so
+road run in :mod:`.vehicle`, the nonlinear vehicle's road run in :mod:`.vehicle_march` and the explorer's in :mod:`.explore`. Their functions are re-exported here, so
 ``from airspring import plotting; plotting.save(...)`` keeps working.
 
 The re-exports are lazy (PEP 562): ``from airspring import plotting`` loads no matplotlib; the first
@@ -24,6 +24,7 @@ _LAZY = {
     "plot_static": ".static",
     "plot_strategy": ".strategy",
     "plot_vehicle": ".vehicle",
+    "plot_vehicle_march": ".vehicle_march",
     **dict.fromkeys(("plot_fit", "plot_fit_ellipses"), ".fit"),
     **dict.fromkeys(("plot_paper_steps", "plot_normalized_steps", "plot_paper_transmissibility",
                      "plot_transition_family", "plot_beyond"), ".paper"),
@@ -35,7 +36,7 @@ __all__ = ["save", "plot_frequency_response", "plot_carding", "plot_step", "plot
            "log_frequency_axis", "plot_design", "plot_strategy", "plot_load_range", "plot_load_step", "plot_fit", "plot_fit_ellipses", "plot_road_run",
            "plot_switching", "plot_linear", "plot_identification", "plot_paper_steps", "plot_normalized_steps",
            "plot_paper_transmissibility", "plot_transition_family", "plot_beyond", "plot_views", "png_bytes", "plot_amplitude",
-           "plot_static", "plot_vehicle"]
+           "plot_static", "plot_vehicle", "plot_vehicle_march"]
 
 
 __getattr__, __dir__ = lazy_exports(__name__, globals(), _LAZY, __all__)
