@@ -213,6 +213,31 @@ def vehicle_march(vehicle, road_class: str = "C", speed: float = 20.0, duration:
         raise InputError(f"roads: no road for the corner{'s' if len(missing) > 1 else ''} {', '.join(missing)}")
     ordered = [roads[n] for n in names]
     t, X, stats = march_vehicle(vn, ordered, duration, fs=fs, rtol=rtol, progress=progress)
-    return VehicleMarch.from_march(vn, ordered, t, X, stats, road_class=getattr(ordered[0], "road_class", None)
-                                   or road_class.upper(), speed=speed, duration=duration, seed=seed, fs=fs,
-                                   discard=discard, coherence="given" if given else coherence, levelling=levelling)
+    prof = getattr(ordered[0], "profile", None)
+    res = VehicleMarch.from_march(vn, ordered, t, X, stats, road_class=getattr(prof, "road_class", None)
+                                  or road_class.upper(), speed=speed, duration=duration, seed=seed, fs=fs,
+                                  discard=discard, coherence="given" if given else coherence, levelling=levelling)
+    res.validity = _thermal_notes(vehicle, ordered)
+    res.notes += list(dict.fromkeys(n.message for n in res.validity))
+    return res
+
+
+def _thermal_notes(vehicle, roads) -> list:
+    """The chambers of each distinct corner suspension (the corners that share it named together)
+    against their law over the road's band, as the quarter car's road run
+    (:func:`~airspring.diagnostics.validity.response_thermal_notes`); none on a measured road."""
+    from ..diagnostics.validity import response_thermal_notes
+
+    prof = getattr(roads[0], "profile", None)  # a generated track (its class and band), not a measured one
+    if prof is None or prof.road_class is None:
+        return []
+    band = (prof.n_min * roads[0].speed, prof.n_max * roads[0].speed)
+    alike: list = []  # [suspension, corner names]
+    for c in vehicle.corners:
+        for entry in alike:
+            if entry[0] == c.suspension:
+                entry[1].append(c.name)
+                break
+        else:
+            alike.append([c.suspension, [c.name]])
+    return [n for s, who in alike for n in response_thermal_notes(s, band, name="+".join(who))]

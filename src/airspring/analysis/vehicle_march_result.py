@@ -61,6 +61,8 @@ class VehicleMarch:
     stats : dict
         The solver's work (``nfev``, ``njev``) and CPU time ``cpu_s`` [s]; ``engines`` the groups' kernels.
     notes : list of str
+    validity : list of ValidityNote
+        Where the run leaves what its laws assume (the chambers' thermal regime over the road's band).
     """
 
     vehicle: object = field(repr=False)
@@ -81,6 +83,7 @@ class VehicleMarch:
     stats: dict = field(default_factory=dict)
     notes: list = field(default_factory=list)
     static_tyre_load: dict = field(default_factory=dict, repr=False)
+    validity: list = field(default_factory=list)
 
     @classmethod
     def from_march(cls, vn, roads, t, X, stats, **inputs) -> "VehicleMarch":
@@ -89,7 +92,7 @@ class VehicleMarch:
         v = vn.vehicle
         nq, nc, g = vn.nq, vn.nc, vn.g
         y = np.column_stack([np.asarray(r(t), float) for r in roads])
-        yd = np.column_stack([r.rates(t) for r in roads])
+        yd = np.column_stack([r.rates(t) if hasattr(r, "rates") else [r.rate(float(x)) for x in t] for r in roads])
         acc = np.empty((t.size, nq))
         for i in range(t.size):
             acc[i] = vn.evaluate(X[i], y[i], yd[i])[0][vn.iqd:vn.iqd + nq]
@@ -196,6 +199,7 @@ class VehicleMarch:
         ``coherence``), ``levelling``, ``discard_s``, ``sampling_rate_hz``, ``body``
         (:meth:`body_measures`), ``seats`` (:meth:`seat_measures`), ``air_mass_drift``,
         ``cpu_time_s``, ``notes``."""
+        from ..diagnostics.validity import notes_to_dicts
         from ..io.results import number, result_dict
 
         v = self.vehicle
@@ -208,7 +212,8 @@ class VehicleMarch:
                            coherence=self.coherence, levelling=bool(self.levelling),
                            discard_s=float(self.discard), sampling_rate_hz=float(self.fs),
                            body=self.body_measures(), seats=seats, air_mass_drift=self.air_mass_drift(),
-                           cpu_time_s=float(self.stats.get("cpu_s", math.nan)), notes=list(self.notes))
+                           cpu_time_s=float(self.stats.get("cpu_s", math.nan)), notes=list(self.notes),
+                           validity=notes_to_dicts(self.validity))
 
     def to_csv(self, path) -> None:
         """The measures, one row per seat and per corner (``kind``, ``name``, then the glossary keys;
