@@ -71,8 +71,13 @@ def _terms(s):
                            V_r, 0.0)
 
 
-@pytest.mark.parametrize("law", ["pipe", "laminar"])
-def test_closed_links_give_the_unlinked_car(corner, law):
+@pytest.mark.parametrize("law,friction", [("pipe", False), ("laminar", False), ("pipe", True)])
+def test_closed_links_give_the_unlinked_car(corner, law, friction):
+    if friction:  # Berg's friction at its tangent, on every corner's spring (a further spring's in a group)
+        from airspring.model.vehicle import ForceElement
+
+        corner = corner.replace(forces=(ForceElement("friction", "berg", {"max_force": 60.0, "half_displacement": 1e-3,
+                                                                          "viscous_damping": 200.0}),))
     free = VehicleLinear.from_vehicle(full_car(corner))
     shut = VehicleLinear.from_vehicle(full_car(corner, _links("closed", law)))
     assert [len(u.corners) for u in shut.springs] == [2, 2]
@@ -152,3 +157,25 @@ def test_link_errors(corner, tmp_path):
     bad.write_text(text.replace('from = "FL.spring"\n', ''))
     with pytest.raises(ConfigError, match="vehicle.links.front.from is missing"):
         load_vehicle(bad)
+
+
+def test_half_car_front_rear_link_lowers_pitch_keeps_bounce(corner):
+    """Front and rear springs linked (the same corner at both axles, so one pressure): bounce is the
+    unlinked car's (both compress together), pitch drops towards the shared-volume stiffness."""
+    s = _closed(corner)
+    link = Connection("pitch", "F.spring", "R.spring", Pipe("pitch", diameter=20e-3, length=0.5, law="laminar"))
+
+    def half(links=()):
+        return Vehicle("half_car", Body(2 * s.mass, 350.0), (Corner("F", A_HALF, 0.0, s), Corner("R", -A_HALF, 0.0, s)),
+                       links=links)
+
+    free, linked = VehicleLinear.from_vehicle(half()), VehicleLinear.from_vehicle(half((link,)))
+    f0 = {m.name: m.frequency for m in free.modes()}
+    f1 = {m.name: m.frequency for m in linked.modes()}
+    assert f1["heave"] == pytest.approx(f0["heave"], rel=1e-9)
+    t = _terms(s)
+    sx2 = 2 * A_HALF ** 2
+    I, K, m, Kt = 350.0, t["K_AS"] * sx2, s.wheel.mass * sx2, s.wheel.tyre_stiffness * sx2
+    w2 = np.roots([I * m, -(I * (K + Kt) + m * K), K * Kt]).real
+    assert f1["pitch"] == pytest.approx(np.sort(np.sqrt(w2))[0] / (2 * math.pi), rel=1e-6)
+    assert f1["pitch"] < 0.8 * f0["pitch"]
