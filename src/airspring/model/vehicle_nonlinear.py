@@ -41,7 +41,7 @@ differences). The groups' right-hand sides and Jacobians are their compiled kern
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -63,8 +63,10 @@ def spring_unit_model(suspension, *, levelling: bool = False) -> Model:
 
 
 def _held(s):
-    """``s`` with ``load.pressure`` the static pressure its load.mass holds (``M g / A_s``)."""
-    return s.replace(load=replace(s.load, pressure=float(s.gauge_pressure)))
+    """``s`` with the static pressure its load.mass holds (:func:`~airspring.model.vehicle_units.held_load`)."""
+    from .vehicle_units import held_load
+
+    return s.replace(load=held_load(s))
 
 
 def corner_groups(vehicle, *, levelling: bool = False) -> list:

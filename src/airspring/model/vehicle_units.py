@@ -27,7 +27,7 @@ import numpy as np
 from ..errors import InputError
 from .linearize import linearize_many
 
-__all__ = ["SpringUnit", "from_stiffness", "from_ports", "spring_units"]
+__all__ = ["SpringUnit", "from_stiffness", "from_ports", "spring_units", "held_load"]
 
 
 @dataclass(frozen=True)
@@ -118,7 +118,7 @@ def corner_spring_linear(suspensions) -> list:
     """The spring units' linear models (:class:`~airspring.model.linearize.LinearSystem` on the
     stiffness rig: deflection in, ``-F`` out) of corner suspensions, at each one's static state:
     its static pressure is the one its load.mass holds (``M g / A_s``, as the quarter car's)."""
-    return linearize_many([s.replace(load=_held(s)) for s in suspensions], "stiffness")
+    return linearize_many([s.replace(load=held_load(s)) for s in suspensions], "stiffness")
 
 
 def spring_units(corners, links=()) -> list:
@@ -140,15 +140,16 @@ def spring_units(corners, links=()) -> list:
             out.append(from_stiffness(idx[0], label, lone[g[0]]))
             continue
         mine = [k for k in links if k.source.split(".", 1)[0] in g]
-        sus = corner_group([(c, corners[i].suspension.replace(load=_held(corners[i].suspension))) for c, i in zip(g, idx)],
+        sus = corner_group([(c, corners[i].suspension.replace(load=held_load(corners[i].suspension))) for c, i in zip(g, idx)],
                            mine)
         out.append(from_ports(idx, label, sus))
     return out
 
 
-def _held(s):
+def held_load(s):
     """The corner's load with the static pressure its load.mass holds (``M g / A_s``, as the
-    stiffness rig's units: :func:`corner_spring_linear`)."""
+    stiffness rig's units: :func:`corner_spring_linear`; the nonlinear vehicle's corner groups too,
+    :mod:`airspring.model.vehicle_nonlinear`)."""
     from dataclasses import replace
 
     return replace(s.load, pressure=float(s.gauge_pressure))
