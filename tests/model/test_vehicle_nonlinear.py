@@ -87,3 +87,30 @@ def test_a_spring_unit_that_cannot_carry_its_load_is_refused(car):
               for k, c in enumerate(car.corners)]
     with pytest.raises(InputError, match=r"vehicle.corners.FR: its spring unit carries"):
         VehicleNonlinear(car, groups)
+
+
+def test_linked_groups_jacobian_and_the_compiled_call():
+    """examples/full_car_linked.toml: each axle one network of two springs on the ports rig. The
+    composite's Jacobian against central differences, and the one compiled call
+    (airspring.model.vehicle_kernel) against the Python composite, roads included, to 1e-12."""
+    from airspring.model.vehicle_kernel import VehicleKernel
+    from airspring.signals.tracks import corner_roads
+
+    car = load_vehicle(EXAMPLES / "full_car_linked.toml")[0]
+    vn = VehicleNonlinear(car)
+    assert [g.springs for g in vn.groups] == [2, 2] and vn.engines == ("compiled", "compiled")
+    rng = np.random.default_rng(7)
+    X = vn.equilibrium() + 0.3 * vn.scales() * rng.normal(size=vn.N)
+    roads = list(corner_roads(car, "C", 20.0, 1.0, seed=1).values())
+    t = 0.37
+    y = np.array([float(r(t)) for r in roads])
+    yd = np.array([r.rate(t) for r in roads])
+    assert _jacobian_error(vn, X, y, yd) < 1e-7
+    K = VehicleKernel(vn, roads)
+    assert K.why is None
+    out, J = np.empty(vn.N), np.zeros((vn.N, vn.N))
+    K.rhs(t, X, out)
+    K.jac(t, X, J)
+    r0, J0, _ = vn.evaluate(X, y, yd, jacobian=True)
+    assert np.allclose(out, r0, rtol=1e-12, atol=1e-12 * np.max(np.abs(r0)))
+    assert np.allclose(J, J0, rtol=1e-12, atol=1e-12 * np.max(np.abs(J0)))

@@ -3,7 +3,8 @@
 group through the built-in assembly's kernel (:func:`airspring.model.assembly.evaluate`), the roads
 through the packed excitations (:func:`airspring.model.excitation_kernels.excitation`: the spline roads of
 :class:`~airspring.signals.road.RoadExcitation`, each with its offset along its track).
-The Python composite stays the reference (tests/model/test_vehicle_nonlinear.py holds them to 1e-12);
+The Python composite stays the reference (tests/model/test_vehicle_nonlinear.py holds them to 1e-12,
+linked groups and roads included);
 this is the marching engine's form of it (:class:`VehicleKernel`), for groups on the built-in assembly.
 
 Layouts (built by :class:`VehicleKernel`): the integer block ``I``: ``[nq, nc, N, groups, then per
