@@ -6,6 +6,7 @@
   PSD cut into 5 s windows (2000 windows: the sample percentile's spread is ~1 %).
 - The VDV of a Gaussian signal: (3 T)^(1/4) a_w, against the same simulation.
 - psd_weighted_rms against the time-domain weighted r.m.s. (Parseval).
+- Of a sampled run: the VDV of a sine (its closed form), the 5 s windows' percentile by hand.
 """
 
 from __future__ import annotations
@@ -64,3 +65,27 @@ def test_psd_weighted_rms_is_parseval():
 
 def test_mean_comfort_formula():
     assert mean_comfort(0.1, 0.2, 0.2) == pytest.approx(6 * 0.3)
+
+
+# -- of a sampled run: the nonlinear vehicle's march (airspring.analysis.vehicle_march_result) --------
+def test_vdv_of_a_sine_is_its_closed_form():
+    """VDV = (int a^4 dt)^(1/4); a sine of amplitude A over whole periods: (3 T / 8)^(1/4) A."""
+    from airspring.signals.comfort import vdv
+
+    fs, T, A = 1000.0, 10.0, 0.7
+    t = np.arange(int(T * fs)) / fs
+    assert vdv(A * np.sin(2 * np.pi * 2.0 * t), fs) == pytest.approx((3 * T / 8) ** 0.25 * A, rel=1e-9)
+
+
+def test_window_percentile_rms_by_hand():
+    """Four 5 s windows of r.m.s. 1, 2, 3, 4 (a trailing part window left out): the 95th percentile
+    of numpy's linear rule, 3.85, and 4 windows."""
+    from airspring.signals.comfort import window_percentile_rms
+
+    fs = 20.0
+    n = int(5 * fs)
+    a = np.concatenate([k * np.where(np.arange(n) % 2, 1.0, -1.0) for k in (1, 2, 3, 4)] + [np.full(7, 99.0)])
+    p, m = window_percentile_rms(a, fs)
+    assert m == 4 and p == pytest.approx(3.85, rel=1e-12)
+    with pytest.raises(InputError, match="window = 5 s: longer than the series"):
+        window_percentile_rms(a[:50], fs)
