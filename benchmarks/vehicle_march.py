@@ -1,14 +1,15 @@
 """The nonlinear vehicle's road run (airspring vehicle --march): CPU seconds of a 20 s run, and the choice
 of integrator by measurement.
 
-    .venv/bin/python benchmarks/vehicle_march.py [--duration 20] [--quick]
+    .venv/bin/python benchmarks/vehicle_march.py [--duration 20] [--repeat 2] [--quick]
 
-Cases: examples/full_car.toml (four quarter_car.toml corners, class B, 20 m/s) and examples/rail_car.toml
-(four bus-spring corners, rail_corner.toml, class A, 30 m/s). Per case: CVODE with the compiled composite
-(the default), and on the first case CVODE with the Python composite over the groups' compiled kernels,
-scipy's BDF on the compiled composite and CVODE at looser tolerances, each against a reference (CVODE at 100 times tighter tolerances): the largest error of
-the heave and of the first corner's travel over their largest values, right-hand sides, CPU seconds (best
-of ``--repeat`` runs after a warm-up run that compiles).
+Cases: examples/full_car.toml (four quarter_car.toml corners, class B, 20 m/s), examples/full_car_linked.toml
+(its axles linked) and examples/rail_car.toml (four bus-spring corners, rail_corner.toml, class A, 30 m/s).
+Per case CVODE with the compiled composite (the default); on the first case also CVODE with the Python
+composite over the groups' compiled kernels, scipy's BDF on the compiled composite and CVODE at looser
+tolerances. Each against a reference (CVODE at 100 times tighter tolerances): the largest error of the
+heave and of the first corner's travel over their largest values, right-hand sides, CPU seconds (best of
+``--repeat`` runs after a warm-up run that compiles).
 """
 
 from __future__ import annotations
@@ -27,7 +28,8 @@ from airspring.model.vehicle_nonlinear import VehicleNonlinear
 from airspring.signals.tracks import corner_roads
 
 ROOT = Path(__file__).resolve().parents[1]
-CASES = {"full_car": ("full_car.toml", "B", 20.0), "full_car_linked (two linked axles)": ("full_car_linked.toml", "B", 20.0),
+CASES = {"full_car": ("full_car.toml", "B", 20.0),
+         "full_car_linked (two linked axles)": ("full_car_linked.toml", "B", 20.0),
          "rail_car (bus corners)": ("rail_car.toml", "A", 30.0)}
 
 

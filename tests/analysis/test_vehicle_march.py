@@ -100,7 +100,8 @@ def test_rough_road_lifts_the_tyres_and_reaches_the_stops(car):
 
 
 def test_leaving_the_height_range_names_the_corner(car):
-    with pytest.raises(SimulationError, match=r"corner '(FL|FR|RL|RR)': spring height z = .* mm at t = .* s left the physical"):
+    with pytest.raises(SimulationError,
+                       match=r"corner '(FL|FR|RL|RR)': spring height z = .* mm at t = .* s left the physical"):
         vehicle_march(car, "H", 20.0, 1.0)
 
 

@@ -222,7 +222,8 @@ class VehicleMarch:
 
         rows = ([("seat", n, d) for n, d in self.seat_measures().items()]
                 + [("corner", n, d) for n, d in self.corner_measures().items()])
-        cols = {"kind": np.array([r[0] for r in rows], dtype=object), "name": np.array([r[1] for r in rows], dtype=object)}
+        cols = {"kind": np.array([r[0] for r in rows], dtype=object),
+                "name": np.array([r[1] for r in rows], dtype=object)}
         for key in _SEAT_KEYS + _CORNER_KEYS:
             cols[key] = np.array([math.nan if r[2].get(key) is None else r[2][key] for r in rows], float)
         write_table(path, cols)
