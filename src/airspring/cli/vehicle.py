@@ -61,7 +61,8 @@ def add_cli(subparsers) -> None:
     p.add_argument("--speed", type=quantity("velocity"), default=None,
                    help="vehicle speed with units (default vehicle.road.speed, else 20m/s)")
     p.add_argument("--duration", type=quantity("time"), default=None,
-                   help="exposure of the VDV with units (default vehicle.road.duration, else 300s)")
+                   help="exposure of the linear report's VDV with units (default vehicle.road.duration, else "
+                        "300s; --march: the VDV is the run's)")
     p.add_argument("--march", type=quantity("time"), nargs="?", const=20.0, default=None, metavar="DURATION",
                    help="march the nonlinear vehicle (each corner's whole spring unit, tyres that lift) over the "
                         "road for DURATION with units (default 20s) instead of the linear report")
