@@ -27,16 +27,17 @@ group), with the road y_k under its tyre:
 (the one-sided tyre of :class:`airspring.model.rigs.QuarterCarRig`: in flight where the bracket is
 negative). The body's weight is applied as the corners' static loads ``m_k g`` (``load.mass``, the
 share each carries) at the corners: the static state is then exact (every spring at its static
-pressure carries its share, the body and the wheels at rest), and :class:`Vehicle` has checked that
-the shares make the body's mass and centre of gravity within 1 % (a tenth of that in moments is what
-a config can leave between ``M g`` at the centre of gravity and the shares).
+pressure carries its share, the body and the wheels at rest). :class:`Vehicle` has checked that the
+shares make the body's mass and centre of gravity within 1 %: that is all a config can leave between
+``M g`` at the centre of gravity and the corners' loads (the inertia is the body's ``M``, ``I_y``, ``I_x``).
 
 Jacobian: exact by the chain rule. The ports are linear in the composite's states, ``u_g = E_g X``
 with a constant ``E_g``, so a group's rows are ``J_g E_g``; the body's rows ``M_b^-1 sum T_k^T dF_k``,
 the wheels' ``(dF_t - dF_k)/m_w`` (tests/model/test_vehicle_nonlinear.py checks it against finite
 differences). The groups' right-hand sides and Jacobians are their compiled kernels
 (:class:`~airspring.model.compiled.CompiledModel`), else the Python core's :meth:`Model.evaluate`
-(the same numbers, slower).
+(the same numbers, slower); the whole composite as one compiled call is
+:class:`airspring.model.vehicle_kernel.VehicleKernel` (the marching engine's).
 """
 
 from __future__ import annotations
