@@ -28,7 +28,9 @@
   three-element equivalent of the dynamic stiffness (:mod:`.three_element`); the linear half
   car and full car on today's corners (:mod:`.vehicle_linear`), their spring units, one per unlinked
   corner or one per group of linked corners (:mod:`.vehicle_units`), and the one network of linked
-  quarter-car corners (:mod:`.corner_group`).
+  quarter-car corners (:mod:`.corner_group`); the nonlinear half car and full car, each corner
+  group's whole model core on the ports rig under one rigid body (:mod:`.vehicle_nonlinear`), its
+  right-hand side and Jacobian as one compiled call (:mod:`.vehicle_kernel`).
 
 Where a run leaves the model's validity (pipe-flow regime, thermal regime, stroke) is the
 diagnostics' room, :mod:`airspring.diagnostics`."""
