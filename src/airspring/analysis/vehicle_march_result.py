@@ -90,7 +90,7 @@ class VehicleMarch:
         """The series of a march (:func:`~airspring.analysis.vehicle_march.march_vehicle`) of ``vn``
         over ``roads``."""
         v = vn.vehicle
-        nq, nc, g = vn.nq, vn.nc, vn.g
+        nq, g = vn.nq, vn.g
         y = np.column_stack([np.asarray(r(t), float) for r in roads])
         yd = np.column_stack([r.rates(t) if hasattr(r, "rates") else [r.rate(float(x)) for x in t] for r in roads])
         acc = np.empty((t.size, nq))
