@@ -187,6 +187,9 @@ GLOSSARY: dict[str, Quantity] = dict([
     _q("elapsed_s", "-", "s", "wall time", "elapsed"),
     _q("improvement_vs_best_passive", "-", "1", "per metric: 1 - switching / best passive pipe"),
     _q("penalty_vs_oracle", "-", "1", "per metric: switching / oracle - 1"),
+    _q("oracle_vs_best_passive", "-", "1", "per metric: 1 - oracle / best fixed valve state (a network's)"),
+    _q("crossing_frequency_hz", "f_x", "Hz", "where two valve states' transmissibility curves cross, or their "
+       "lower envelope changes state (a network's)"),
     _q("dwell_s", "-", "s", "time at each frequency of a stepped sine", "dwell"),
     _q("ramp_s", "-", "s", "time of each frequency ramp of a run up and down"),
     _q("valve", "-", "1", "valve position (index of the pipe in use)"),

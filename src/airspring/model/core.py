@@ -100,8 +100,9 @@ class Evaluation:
         d(du/dt)/de (e: the rig's input).
     signals : dict of ndarray (B,)
         ``z``, ``area``, ``volume`` (spring), ``ps``, ``pr`` (NaN for a closed spring), ``force``,
-        ``mass_flow`` (first connection; 0 if none), the rig's signals, and ``physical`` (bool:
-        volumes, area, pressures and air masses all > 0).
+        ``mass_flow`` (first connection; 0 if none), ``chamber_pressure_i`` [Pa] of every chamber i
+        and ``connection_flow_k`` [kg/s] of every connection k (a network's, in their order), the
+        rig's signals, and ``physical`` (bool: volumes, area, pressures and air masses all > 0).
     force_gradient : ndarray, (B, n + 1) or None
         dF/du and, in the last column, dF/de (for linearized outputs).
     input_rate_jacobian : ndarray, (B, n) or None
@@ -444,6 +445,7 @@ class Model:
         # connections: mass flows and their states (and the enthalpy they carry)
         gdm: list[dict] = [{} for _ in P]
         mdot0 = 0.0
+        flows = []  # each connection's mass flow (its signal ``connection_flow_k``)
         for k, (law, a, b) in enumerate(parts.connections):
             ks = range(L.connection_states[k].start, L.connection_states[k].stop)
             q = tuple(cols[j] for j in ks)
@@ -460,6 +462,7 @@ class Model:
             mdot = o * flow.mdot
             if k == 0:
                 mdot0 = mdot
+            flows.append(mdot)
             rates[L.chamber_mass[a]] = rates[L.chamber_mass[a]] - mdot
             rates[L.chamber_mass[b]] = rates[L.chamber_mass[b]] + mdot
             if law.state_names:
@@ -528,6 +531,9 @@ class Model:
             pr = P[1] if len(P) > 1 else np.nan
             signals = {"z": z, "area": A, "volume": Vs, "ps": Ps, "pr": pr, "force": F, "mass_flow": mdot0,
                        "air_force": F_air, "damper_force": 0.0, "stop_force": 0.0}
+            # every chamber's pressure and connection's flow (a network's validity notes per connection)
+            signals.update({f"chamber_pressure_{i}": p for i, p in enumerate(P)})
+            signals.update({f"connection_flow_{k}": q for k, q in enumerate(flows)})
             if parts.elements.active:
                 signals.update(esig)
             if thermal:

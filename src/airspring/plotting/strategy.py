@@ -15,7 +15,8 @@ __all__ = ["plot_strategy"]
 def plot_strategy(result, path=None, *, title: str | None = None):
     """(i) Time histories of the switching run: base y and mass x, deflection z - z0, and the
     valve position as a step trace; (ii) the transmissibility of every run over frequency
-    (stepped: a point per dwell; others: H1 curves or tracked sweeps), the transition point marked.
+    (stepped: a point per dwell; others: H1 curves or tracked sweeps), the transition point marked
+    (a network's: the breaks of its states' lower envelope).
 
     Parameters
     ----------
@@ -80,10 +81,19 @@ def plot_strategy(result, path=None, *, title: str | None = None):
             ax_t.plot(r.frequency, mag, marker="o", ms=3.5, label=r.name, **style)
         else:
             ax_t.plot(r.frequency, mag, label=r.name, **style)
-    ax_t.axvline(result.f_transition, color="0.5", ls=":", lw=0.8)
-    ax_t.plot([result.f_transition], [result.transmissibility_at_transition], marker="*", ms=13, color="gold",
-              markeredgecolor="k", zorder=6, ls="none",
-              label=f"transition ({result.f_transition:.3g} Hz, {result.transmissibility_at_transition:.3g})")
+    if getattr(result, "network", False):  # a network's valve states: the envelope's breaks
+        for k, (fb, _, _) in enumerate(result.breaks):
+            ax_t.axvline(fb, color="0.5", ls=":", lw=0.8, label="envelope break" if k == 0 else None)
+        if result.breaks:
+            ax_t.plot([result.f_transition], [result.transmissibility_at_transition], marker="*", ms=13,
+                      color="gold", markeredgecolor="k", zorder=6, ls="none",
+                      label=f"{result.below}/{result.breaks[0][2]} ({result.f_transition:.3g} Hz, "
+                            f"{result.transmissibility_at_transition:.3g})")
+    else:
+        ax_t.axvline(result.f_transition, color="0.5", ls=":", lw=0.8)
+        ax_t.plot([result.f_transition], [result.transmissibility_at_transition], marker="*", ms=13, color="gold",
+                  markeredgecolor="k", zorder=6, ls="none",
+                  label=f"transition ({result.f_transition:.3g} Hz, {result.transmissibility_at_transition:.3g})")
     log_frequency_axis(ax_t)
     ax_t.set_xlabel("frequency [Hz]")
     how = {"stepped": "", "road": " (H1 estimate)"}.get(result.excitation_kind, " (tracked sweep)")

@@ -45,7 +45,8 @@ from ..control.controllers import Controller, Measurement
 from ..errors import InputError, SimulationError
 from ..model.problem import Problem
 from ..model.suspension import Suspension
-from ..diagnostics.validity import flow_numbers, regime as flow_regime, validity_notes, warn as warn_validity
+from ..diagnostics.validity import (connection_notes, flow_numbers, regime as flow_regime, validity_notes,
+                                   warn as warn_validity)
 from ..signals.excitation import Excitation
 from .simulate import NonlinearModel, SimulationResult, SolverOptions
 from .switching_c import stop_schedule
@@ -401,7 +402,10 @@ def _finish(suspension, excitation, controller, models, positions, rig, run_name
             continue
         o_j = models[j].outputs(t_eval[sel], U[:, sel], excitation)
         mdot[sel] = o_j["mass_flow"]
-        if not by_pipe:
+        if not by_pipe:  # a network's valve state: every open connection against its own law
+            sig_j = models[j].core.outputs(U[:, sel], excitation(t_eval[sel]))
+            flow_notes += connection_notes(run_name, suspension, sig_j, t=t_eval[sel],
+                                           at=f"valve state {name!r}")
             continue
         open_j = suspension.with_pipe(name)
         re_j, ma_j = flow_numbers(open_j, o_j["mass_flow"], o_j["ps"], o_j["pr"])

@@ -33,12 +33,12 @@ __all__ = ["evaluate_strategy"]
 def _simulate(job):
     """Run one job (top level, so that worker processes can pickle it): ``(SwitchingResult or
     None, wall time [s], error message or "")``."""
-    name, suspension, excitation, duration, controller, control_period, t_eval, rtol, method = job
+    name, suspension, excitation, duration, controller, control_period, t_eval, rtol, method, *positions = job
     t0 = time.perf_counter()
     try:
         sw = simulate_switching(suspension, excitation, duration, controller, control_period=control_period,
                                 t_eval=t_eval, options=SolverOptions(method=method, rtol=rtol), warn=False,
-                                name=name)
+                                name=name, positions=positions[0] if positions else None)
     except SimulationError as exc:
         return None, time.perf_counter() - t0, str(exc)
     return sw, time.perf_counter() - t0, ""
@@ -55,8 +55,13 @@ def _check_band(band) -> tuple[float, float]:
 
 
 def _build_excitation(kind, band, duration, amplitude, road_class, speed, seed, road_csv, f_tr, opt,
-                      interpolation="linear"):
-    """(excitation, duration [s], description dict); a road interpolated by ``interpolation``."""
+                      interpolation="linear", road=None):
+    """(excitation, duration [s], description dict); a road interpolated by ``interpolation``
+    (``road``: a road excitation given, run for ``duration`` or its own)."""
+    if road is not None:
+        T = float(road.duration) if duration is None else duration
+        return road, T, {"kind": kind, "road": road.road_class if road.measured is None else road.measured.source,
+                         "speed_m_per_s": float(road.speed), "interpolation": road.interpolation}
     if kind == "stepped":
         f = stepped_frequencies(band, opt.points, f_tr)
         dwell = opt.dwell if duration is None else duration / f.size
@@ -89,13 +94,17 @@ def evaluate_strategy(suspension: Suspension, excitation_kind: str = "stepped", 
                       road_class: str = "C", speed: float = 20.0, duration: float | None = None,
                       amplitude: float = 1.5e-3, seed: int = 0, road_csv: str | Path | None = None,
                       band: tuple[float, float] = (0.5, 7.0), show_progress: bool | None = None,
-                      options: StrategyOptions = StrategyOptions(), workers: int | None = 1) -> StrategyResult:
-    """Evaluate the switching strategy against its oracle and every passive pipe (module docstring).
+                      options: StrategyOptions = StrategyOptions(), workers: int | None = 1, valves=None,
+                      road: RoadExcitation | None = None) -> StrategyResult:
+    """Evaluate the switching strategy against its oracle and every passive pipe (module docstring);
+    on a network (``[chambers.*]``, ``[connections.*]``) against every fixed valve state
+    (:func:`~.network.evaluate_network`).
 
     Parameters
     ----------
     suspension : Suspension
-        The mass rig with a reservoir and at least two pipes; the valve switches between the
+        The mass rig with a reservoir and at least two pipes, or a network with valves (its valve
+        states switched, :func:`~.network.evaluate_network`); the valve switches between the
         smallest-C_r pipe (below f_tr) and the largest (above), :func:`strategy_pipes`. With
         ``[wheel]`` every run is on the quarter car (:func:`simulate_switching`): f_tr is still
         the air spring's on the body (the mass rig's linear model: the body mode; the wheel hop
@@ -132,6 +141,15 @@ def evaluate_strategy(suspension: Suspension, excitation_kind: str = "stepped", 
     workers : int or None
         Processes running the simulations in parallel (1: in this process; None: the cores
         available, :func:`airspring.parallel.available_cores`).
+    valves : list of str, dict or None
+        A network's valve states: the connections whose valves switch (every open/closed
+        combination, :func:`~airspring.solvers.switching.network_positions`), or the states
+        themselves ``{name: {connection: open factor}}``; None: every connection's valve. Only
+        for a network.
+    road : RoadExcitation or None
+        A road built by the caller (e.g. :func:`~.stiffness.undulating_road`, a road of two
+        sections) instead of a generated or measured one; only with ``excitation_kind="road"``,
+        run for ``duration`` (None: the road's).
 
     Returns
     -------
@@ -167,7 +185,11 @@ def evaluate_strategy(suspension: Suspension, excitation_kind: str = "stepped", 
     if road_csv is not None and excitation_kind != "road":
         raise InputError(f"road_csv = {str(road_csv)!r} with excitation_kind = {excitation_kind!r}: "
                          "a road profile needs excitation_kind = 'road'")
-    if road_csv is None and excitation_kind == "road":
+    if road is not None and (excitation_kind != "road" or road_csv is not None
+                             or not isinstance(road, RoadExcitation)):
+        raise InputError(f"road = {road!r}: must be a RoadExcitation, with excitation_kind = 'road' "
+                         f"(not {excitation_kind!r}) and no road_csv")
+    if road_csv is None and road is None and excitation_kind == "road":
         letter = road_class.strip().upper() if isinstance(road_class, str) else None
         if letter not in ROAD_CLASSES:
             raise InputError(f"road_class = {road_class!r}: must be one of {', '.join(ROAD_CLASSES)} "
@@ -177,9 +199,14 @@ def evaluate_strategy(suspension: Suspension, excitation_kind: str = "stepped", 
     if suspension.mass is None:
         raise InputError("the strategy runs on the mass rig: load.mass is not set")
     if suspension.network is not None:  # (a network has no [reservoir]: it is not a closed spring)
-        raise InputError("the strategy evaluation switches pipes between a spring and its reservoir; a network's "
-                         "valve states ([connections.*]) switch with switching.network_positions and "
-                         "control.controllers.EnvelopePSDRule (docs/strategy.md, 'Stiffness switching')")
+        from .network import evaluate_network
+
+        return evaluate_network(suspension, excitation_kind, controller, dict(
+            road_class=road_class, speed=speed, duration=duration, amplitude=amplitude, seed=seed, road_csv=road_csv,
+            road=road), band, show_progress, options, workers, valves, t_start)
+    if valves is not None:
+        raise InputError(f"valves = {valves!r}: only a network's valve states are chosen so; this suspension's "
+                         "valve switches between its pipes")
     if suspension.reservoir is None:
         raise InputError("the switching strategy needs a reservoir and at least two pipes; the suspension "
                          "is a closed spring")
@@ -196,7 +223,7 @@ def evaluate_strategy(suspension: Suspension, excitation_kind: str = "stepped", 
 
     quarter = suspension.is_quarter_car
     excitation, T, info = _build_excitation(excitation_kind, band, duration, amplitude, road_class, speed,
-                                            seed, road_csv, f_tr, options, "quintic" if quarter else "linear")
+                                            seed, road_csv, f_tr, options, "quintic" if quarter else "linear", road)
     if options.control_period > T:
         raise InputError(f"control_period = {options.control_period:g} s: longer than the run ({T:g} s)")
     n = int(math.floor(T * options.sample_rate + 1e-9)) + 1

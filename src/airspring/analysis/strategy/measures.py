@@ -21,19 +21,22 @@ __all__ = ["stepped_frequencies", "sine_fit", "dwell_transmissibility", "h1_tran
            "sweep_transmissibility", "crossing_delays", "measure_run", "failed_run"]
 
 
-def stepped_frequencies(band: tuple[float, float], points: int, f_transition: float | None) -> np.ndarray:
+def stepped_frequencies(band: tuple[float, float], points: int, f_transition) -> np.ndarray:
     """``points`` log-spaced frequencies over ``band`` [Hz] with ``f_transition`` [Hz] among them
     (added, or replacing the nearest point when closer than a quarter of the log step; left out
-    when outside the band)."""
+    when outside the band). ``f_transition`` may be several frequencies (a network's envelope
+    breaks), each placed so in turn."""
     f = np.geomspace(band[0], band[1], points)
-    if f_transition is None or not band[0] <= f_transition <= band[1]:
-        return f
     step = math.log(band[1] / band[0]) / (points - 1)
-    k = int(np.argmin(np.abs(np.log(f / f_transition))))
-    if abs(math.log(f[k] / f_transition)) < 0.25 * step:
-        f[k] = f_transition
-        return f
-    return np.sort(np.append(f, f_transition))
+    for f_tr in np.atleast_1d(np.asarray([] if f_transition is None else f_transition, float)):
+        if not band[0] <= f_tr <= band[1]:
+            continue
+        k = int(np.argmin(np.abs(np.log(f / f_tr))))
+        if abs(math.log(f[k] / f_tr)) < 0.25 * step:
+            f[k] = f_tr
+        else:
+            f = np.sort(np.append(f, f_tr))
+    return f
 
 
 def sine_fit(t, values, frequency: float) -> complex:

@@ -171,6 +171,16 @@ class StrategyResult:
     validity : list of ValidityNote
         Where the runs left the model's validity (laminar flow, stroke), one note per run and
         kind, each named by the run that raised it (:mod:`airspring.diagnostics.validity`).
+    states : tuple of str
+        A network's valve states, the passive runs (:mod:`.network`); empty for pipes.
+    crossings : list of (str, str, float)
+        A network's: where each pair of states' ``|T|`` curves cross inside the band [Hz]
+        (:func:`~.stiffness.crossing_frequencies`).
+    breaks : list of (float, str, str)
+        A network's: where the lower envelope of the states' ``|T|`` changes state inside the
+        band, ``(f [Hz], state below, state above)`` (:func:`~.stiffness.envelope_breaks`).
+    air_balance : dict
+        A network's: each run's largest relative change of its total air mass [-].
     """
 
     f_transition: float
@@ -187,6 +197,15 @@ class StrategyResult:
     elapsed: float = 0.0
     excitation_info: dict = field(default_factory=dict)
     validity: list = field(default_factory=list)
+    states: tuple = ()
+    crossings: list = field(default_factory=list)
+    breaks: list = field(default_factory=list)
+    air_balance: dict = field(default_factory=dict)
+
+    @property
+    def network(self) -> bool:
+        """True for a network's valve states (stiffness switching), False for pipes."""
+        return bool(self.states)
 
     @property
     def metric_names(self) -> tuple:
@@ -239,10 +258,12 @@ class StrategyResult:
         ``validity``, ``elapsed_s``. Non-finite numbers become null."""
         metrics = tuple(m for m in self.metric_names if m != "switches")
         runs = {r.name: {k: v for k, v in r.to_dict().items() if k != "name"} for r in self.runs}
+        for name, change in self.air_balance.items():  # a network's
+            runs[name]["air_mass_error"] = _json_number(change)
         return result_dict(
             "strategy", runs,
-            f_transition_hz=self.f_transition,
-            transmissibility_at_transition=self.transmissibility_at_transition,
+            f_transition_hz=_json_number(self.f_transition),
+            transmissibility_at_transition=_json_number(self.transmissibility_at_transition),
             below=self.below,
             above=self.above,
             excitation=dict(self.excitation_info),
@@ -255,7 +276,21 @@ class StrategyResult:
             notes=list(self.notes),
             validity=notes_to_dicts(self.validity),
             elapsed_s=round(self.elapsed, 3),
+            **(self._network_dict() if self.network else {}),
         )
+
+    def _network_dict(self) -> dict:
+        """A network's keys of :meth:`to_dict`: ``states``, ``crossings`` (``a``, ``b``,
+        ``crossing_frequency_hz``), ``envelope_breaks`` (``crossing_frequency_hz``, ``below``,
+        ``above``) and ``oracle_vs_best_passive`` (by metric key: ``1 - oracle / best fixed``, > 0
+        where the oracle does better); each run's ``air_mass_error`` is in its object."""
+        metrics = tuple(m for m in self.metric_names if m != "switches")
+        return dict(states=list(self.states),
+                    crossings=[{"a": a, "b": b, "crossing_frequency_hz": float(f)} for a, b, f in self.crossings],
+                    envelope_breaks=[{"crossing_frequency_hz": float(f), "below": a, "above": b}
+                                     for f, a, b in self.breaks],
+                    oracle_vs_best_passive={METRIC_KEYS[m]: _json_number(self.improvement(m, "oracle"))
+                                            for m in metrics})
 
     def table(self) -> str:
         """The text the command line prints (:meth:`report`)."""
@@ -277,8 +312,9 @@ class StrategyResult:
         """A readable summary: the transition point, the metrics table, the comparisons."""
         head = (f"strategy: {self.excitation_kind} excitation, {self.controller} controller, "
                 f"{self.duration:.6g} s, band {self.band[0]:g}-{self.band[1]:g} Hz\n"
-                f"transition: f_tr = {self.f_transition:.6g} Hz, |X/Y|_tr = "
-                f"{self.transmissibility_at_transition:.6g}; below: {self.below}, above: {self.above}")
+                + (self._network_head() if self.network else
+                   f"transition: f_tr = {self.f_transition:.6g} Hz, |X/Y|_tr = "
+                   f"{self.transmissibility_at_transition:.6g}; below: {self.below}, above: {self.above}"))
         names = self.metric_names
         header = ["run"] + [METRIC_KEYS[m] for m in names] + ["delay_s"]
         rows = [[r.name] + ([getattr(r, m) for m in names] if r.success else ["failed"] * len(names))
@@ -290,11 +326,32 @@ class StrategyResult:
                 lines.append(f"{METRIC_KEYS[m]}: no comparison with the passive pipes (runs failed)")
                 continue
             against = f"{100 * pen:+.1f} % against the oracle" if math.isfinite(pen) else "oracle failed"
+            if self.network:
+                orc = self.improvement(m, "oracle")
+                lines.append(f"{METRIC_KEYS[m]}: switching {-100 * imp:+.1f} % against the best fixed state "
+                             f"({best.name}), {against}; the oracle {-100 * orc:+.1f} % against the best fixed "
+                             "state (negative: lower)")
+                continue
             lines.append(f"{METRIC_KEYS[m]}: switching {-100 * imp:+.1f} % against the best passive pipe ({best.name}), "
                          f"{against} (negative: switching lower)")
+        if self.network and self.air_balance:
+            worst = max(self.air_balance, key=self.air_balance.get)
+            lines.append(f"air mass: largest relative change {self.air_balance[worst]:.2g} (run {worst!r})")
         for n in self.notes:
             lines.append(f"note: {n}")
         return "\n".join(lines)
+
+    def _network_head(self) -> str:
+        """The report's lines on a network's valve states, envelope and crossings."""
+        if self.breaks:
+            env = "; ".join([f"{self.breaks[0][1]} below {self.breaks[0][0]:.6g} Hz"]
+                            + [f"{b} above {f:.6g} Hz" for f, _, b in self.breaks])
+            env += f"; |X/Y| at the first break {self.transmissibility_at_transition:.6g}"
+        else:
+            env = f"{self.below} least over the whole band"
+        cross = ", ".join(f"{a}/{b} {f:.4g} Hz" for a, b, f in self.crossings) or "none in the band"
+        return (f"valve states: {', '.join(self.states)}\nlower envelope: {env}\n"
+                f"crossings: {cross}")
 
     def plot(self, path=None, *, title: str | None = None):
         """The figure of the evaluation (:func:`airspring.plotting.strategy.plot_strategy`): time

@@ -26,7 +26,7 @@ import numpy as np
 
 from ...errors import InputError
 
-__all__ = ["valve_state_systems", "crossing_frequencies", "lower_envelope", "undulating_road"]
+__all__ = ["valve_state_systems", "crossing_frequencies", "lower_envelope", "envelope_breaks", "undulating_road"]
 
 
 def valve_state_systems(suspension, positions, rig: str = "mass") -> dict:
@@ -105,6 +105,33 @@ def lower_envelope(f, transmissibility: dict) -> tuple[np.ndarray, np.ndarray]:
     stack = np.vstack([mag[n] for n in names])
     best = np.argmin(stack, axis=0)
     return np.array(names, dtype=object)[best], stack[best, np.arange(f.size)]
+
+
+def envelope_breaks(transmissibility: dict, band=(0.01, 100.0), points: int = 4000) -> list:
+    """Where the lower envelope of the states' ``|T|`` (:func:`lower_envelope`) changes state in
+    ``band`` [Hz]: ``[(f_b, left, right)]``, increasing f_b, ``left`` the least-transmitting state
+    below f_b and ``right`` above (up to the next break). Each break is a crossing of the two
+    states' curves (:func:`crossing_frequencies`), found on a ``points`` log grid and refined by
+    bisection (relative 1e-12); an empty list when one state is least over the whole band."""
+    from scipy.optimize import brentq
+
+    lo, hi = (float(b) for b in band)
+    if not (math.isfinite(lo) and math.isfinite(hi) and 0 < lo < hi):
+        raise InputError(f"band = ({lo:g} Hz, {hi:g} Hz): must satisfy 0 < f_min < f_max")
+    f = np.geomspace(lo, hi, int(points))
+    names, _ = lower_envelope(f, transmissibility)
+    out = []
+    for j in np.nonzero(names[1:] != names[:-1])[0]:
+        a, b = str(names[j]), str(names[j + 1])
+
+        def diff(x, a=a, b=b):
+            m = _magnitudes({a: transmissibility[a], b: transmissibility[b]}, np.array([x]))
+            return float(np.log(m[a][0]) - np.log(m[b][0]))
+
+        fb = float(brentq(diff, f[j], f[j + 1], xtol=1e-14, rtol=1e-12)) if diff(f[j]) * diff(f[j + 1]) < 0 \
+            else float(np.sqrt(f[j] * f[j + 1]))
+        out.append((fb, a, b))
+    return out
 
 
 def undulating_road(speed: float, duration: float, *, wavelength: float = 20.0, amplitude: float = 0.01,
