@@ -106,8 +106,10 @@ def test_stiffness_switching_beats_the_best_fixed_volume_on_a_road(spring, state
 
 
 def test_strategy_evaluation_of_a_network_names_the_network_not_a_closed_spring(spring):
+    """A network has no [reservoir]: the evaluation switches its valve states (tests/analysis/
+    test_network_strategy.py), and a wrong valve is named as the network's connection."""
     from airspring.analysis.strategy import evaluate_strategy
 
-    with pytest.raises(InputError, match="a network's valve states") as err:
-        evaluate_strategy(spring, "road")
+    with pytest.raises(InputError, match="valve 'pipe': no such connection; connections: valve_small") as err:
+        evaluate_strategy(spring, "road", valves=["pipe"])
     assert "closed spring" not in str(err.value)

@@ -29,7 +29,7 @@ def cmd_strategy(args) -> int:
         res = evaluate_strategy(s, args.excitation, controller=args.controller,
                                 road_class=args.road_class or "C", speed=args.speed, duration=args.duration,
                                 amplitude=args.amplitude, seed=args.seed, road_csv=args.road_csv, band=band,
-                                show_progress=None, workers=args.workers)
+                                show_progress=None, workers=args.workers, valves=args.valves)
         held.shown = True
     if not res.run("switching").success:
         args.plot = None  # nothing to draw without the switching run
@@ -46,8 +46,12 @@ def add_cli(subparsers) -> None:
     length, time_, freq, velocity = (quantity("length"), quantity("time"), quantity("frequency", bare_ok=True),
                                      quantity("velocity"))
     p = subparsers.add_parser("strategy", help="evaluate the switching strategy (section 5) against its oracle "
-                                               "and every passive pipe")
-    p.add_argument("config", metavar="CONFIG", help="a TOML config file or a preset name with two or more pipes")
+                                               "and every passive pipe (a network: every fixed valve state)")
+    p.add_argument("config", metavar="CONFIG", help="a TOML config file or a preset name with two or more pipes, "
+                                                    "or a network whose valves switch its states")
+    p.add_argument("--valves", metavar="NAME[,NAME...]", default=None,
+                   help="a network's connections whose valves switch (every open/closed combination is a state; "
+                        "default: every connection)")
     p.add_argument("--excitation", choices=KINDS, default="stepped", help="excitation (default stepped)")
     p.add_argument("--controller", choices=CONTROLLERS, default=None,
                    help="controller of the switching run (default: known for sines, psd for roads)")
