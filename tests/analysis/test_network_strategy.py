@@ -279,3 +279,26 @@ def test_cli_strategy_on_a_network(tmp_path, capsys):
     assert d["states"] == ["closed", "valve_large"] and set(d["pipes"]) == {"switching", "oracle", "closed",
                                                                              "valve_large"}
     assert check_result_dict(d) == [] and (tmp_path / "p.png").exists()
+
+
+# --- acceptance: stiffness switching on the quarter car -------------------------------------
+@pytest.mark.acceptance
+def test_stiffness_switching_on_the_quarter_car_beats_the_best_fixed_state_on_a_changing_road():
+    """examples/three_chamber_quarter.toml, 60 s at 20 m/s on the two-section road (class A with a
+    20 m, 10 mm swell, then class C). Measured: switching a_w 0.6739 m/s^2, travel 10.06 mm r.m.s.,
+    tyre load 0.1450 (r.m.s. over the static), 7 switches; the best fixed state (both volumes open)
+    0.6770 (-0.5 %), 12.44 mm (-19 %), 0.1455 (-0.3 %); no fixed state has less travel (the least
+    11.57 mm, valve_large). The oracle: 0.6662 (-1.6 %), 0.1436 (-1.3 %), but 10.97 mm of travel
+    (it minimizes the Wk-weighted energy, not the travel). On the ISO class C road alone switching
+    loses (+0.6 % a_w, benchmarks/results.md)."""
+    s = air.load_config(EXAMPLES / "three_chamber_quarter.toml")
+    res = _quiet(s, "road", duration=60.0, road=undulating_road(20.0, 60.0, interpolation="quintic"), workers=2,
+                 show_progress=False)
+    rule, orc = res.run("switching"), res.run("oracle")
+    assert rule.switches >= 2 and res.air_balance["switching"] < 1e-12
+    for m in ("wk_rms_acceleration", "tyre_load_rms"):
+        best = res.best_passive(m)
+        assert best.name == "valve_small+valve_large"
+        assert getattr(rule, m) < getattr(best, m)
+        assert getattr(orc, m) <= getattr(rule, m) and getattr(orc, m) <= getattr(best, m)
+    assert rule.rms_rattle < min(r.rms_rattle for r in res.passive)
