@@ -158,6 +158,17 @@ def test_network_result_outputs(three_chirp, tmp_path):
     assert (tmp_path / "m.csv").read_text().count("\n") == 7 and (tmp_path / "p.png").stat().st_size > 0
 
 
+def test_a_band_with_one_least_state_has_no_transition():
+    """Above every crossing the softest state is least: no break in the band, f_transition NaN
+    (null in the JSON), the report says so, and the known-frequency rule never switches."""
+    s = air.load_config(EXAMPLES / "three_chamber_mass.toml")
+    res = _quiet(s, "chirp", duration=4.0, band=(3.0, 7.0), valves=["valve_large"], workers=1, show_progress=False)
+    assert res.breaks == [] and math.isnan(res.f_transition) and res.below == res.above == "valve_large"
+    assert res.run("switching").switches == 0 and res.run("oracle").switches == 0
+    assert "valve_large least over the whole band" in res.report()
+    assert res.to_dict()["f_transition_hz"] is None
+
+
 def test_stepped_frequencies_take_every_break():
     f = stepped_frequencies((0.5, 7.0), 15, [1.2135, 3.3])
     assert 1.2135 in f and 3.3 in f

@@ -42,7 +42,7 @@ import time
 import numpy as np
 
 from ...control.controllers import EnvelopePSDRule, FixedValve
-from ...control.envelope import EnvelopeKnownFrequency, EnvelopeZeroCrossing
+from ...control.envelope import EnvelopeKnownFrequency, EnvelopeZeroCrossing, envelope_state
 from ...diagnostics.validity import warn as warn_validity
 from ...errors import InputError
 from ...parallel import run_parallel
@@ -94,7 +94,7 @@ def evaluate_network(suspension, excitation_kind: str, controller: str, road: di
         t_tr = float(abs(systems[below].frequency_response(np.array([f_tr]))[0]))
     else:
         f_tr, t_tr = math.nan, math.nan
-        below = above = one or EnvelopeKnownFrequency(wide).state_at(math.sqrt(band[0] * band[1]))
+        below = above = one or envelope_state(wide, math.sqrt(band[0] * band[1]))
 
     excitation, T, info = _build_excitation(excitation_kind, band, road["duration"], road["amplitude"],
                                             road["road_class"], road["speed"], road["seed"], road["road_csv"],
