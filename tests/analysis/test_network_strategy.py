@@ -256,8 +256,8 @@ def test_validity_notes_of_a_network_switching_run_name_the_connection(tmp_path)
     assert {("reynolds", "valve"), ("mach", "valve"), ("reynolds", "switching")} <= kinds
     assert not {k for k in kinds if k[1] == "closed"}  # its valve shut: no flow, and within the stroke
     assert any("connection 'valve'" in v["at"] for v in res.to_dict()["validity"] if v["kind"] == "reynolds")
-    with pytest.warns(ValidityWarning):
-        evaluate_strategy(s, "chirp", duration=8.0, amplitude=0.01, band=(0.8, 2.0), workers=1, show_progress=False)
+    with pytest.warns(ValidityWarning, match="connection 'valve'"):
+        simulate_switching(s, Sine(0.02, 1.5), 1.0, FixedValve("valve"), positions=pos, options=SolverOptions(rtol=1e-6))
 
 
 def test_bad_network_inputs(two):
