@@ -241,7 +241,7 @@ def evaluate_strategy(suspension: Suspension, excitation_kind: str = "stepped", 
         oracle_label = "known frequency, no hysteresis, no dwell"
     else:
         oracle = TruePSDRule(f_tr, below, above, lin_b, lin_a)
-        oracle_label = ("PSD rule on the true ISO 8608 PSD" if road_csv is None
+        oracle_label = ("PSD rule on the true ISO 8608 PSD" if excitation.road_class is not None
                         else "PSD rule on a centred (non-causal) window")
     labels = {"known": "known frequency", "estimated": "zero-crossing estimate", "psd": "running PSD rule"}
     jobs = [("switching", "switching", labels[controller], make_controller()),
