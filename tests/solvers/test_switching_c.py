@@ -77,3 +77,22 @@ def test_c_switching_out_of_the_stroke_says_so():
     below, above = sw.strategy_pipes(s)
     with pytest.raises(SimulationError, match=r"left the physical range"):
         sw.simulate_switching(s, Chirp(0.06, 1.0, 4.0, 3.0), 3.0, KnownFrequency(2.6, below, above), warn=False)
+
+
+def test_a_stop_within_rounding_of_a_breakpoint_is_the_breakpoint():
+    """A stepped sine of dwell 17/15 s: its 9th dwell ends at 10.199999999999999 s, the output time
+    10.2 s is 2e-15 s later. CVODE cannot start a step that short (CV_TOO_CLOSE): the run failed
+    there (``airspring strategy nieto2008 --fmin 1 --fmax 3 --duration 17s``, every run); the stop
+    is now the restart's instant."""
+    import airspring as air
+    from airspring.control.controllers import FixedValve
+    from airspring.signals.excitation import SteppedSine
+    from airspring.solvers.switching import simulate_switching
+    from airspring.solvers.switching_c import too_close
+
+    assert too_close(9 * (17 / 15), 10.2) and not too_close(10.2, 10.2 + 1e-13)
+    s = air.load_config("nieto2008")
+    ex = SteppedSine(1.5e-3, tuple(np.geomspace(1.0, 3.0, 15)), 17 / 15)
+    t = np.arange(int(10.5 * 200) + 1) / 200.0
+    sw = simulate_switching(s, ex, 10.5, FixedValve(s.pipes[0].name), t_eval=t, warn=False)
+    assert np.all(np.isfinite(sw.result.x)) and sw.result.t[-1] == 10.5

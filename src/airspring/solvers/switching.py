@@ -49,7 +49,7 @@ from ..diagnostics.validity import (connection_notes, flow_numbers, regime as fl
                                    warn as warn_validity)
 from ..signals.excitation import Excitation
 from .simulate import NonlinearModel, SimulationResult, SolverOptions
-from .switching_c import stop_schedule
+from .switching_c import stop_schedule, too_close
 
 __all__ = ["SwitchingResult", "simulate_switching", "valve_positions", "network_positions", "position_models",
            "strategy_pipes", "CLOSED"]
@@ -546,7 +546,7 @@ def _switch_compiled(models, excitation, duration, controller, pos, control_peri
     solver, t_bound = start(t_cur, y, pos)
     with np.errstate(all="ignore"):  # a failed trial step is the solver's to handle
         for tk, kind, i_out in stops:
-            if tk > t_cur:
+            if tk > t_cur and not too_close(t_cur, tk):
                 try:
                     sol = solver.step(min(tk, t_bound), tstop=t_bound)
                 except (ValueError, ZeroDivisionError, FloatingPointError, RuntimeError) as exc:

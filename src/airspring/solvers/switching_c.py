@@ -30,6 +30,14 @@ def stop_schedule(t_eval, control_period: float, duration: float, bounds) -> lis
     return stops
 
 
+def too_close(t0: float, t1: float) -> bool:
+    """True when CVODE cannot step from t0 to t1 > t0 [s] after a (re)start: their distance below
+    its rounding, ``2 u max(|t0|, |t1|)`` with u the unit roundoff (CV_TOO_CLOSE). A stop that close
+    to the restart (a stepped sine's dwell end ``9 * (17 / 15)`` s against the output time 10.2 s)
+    is the restart's instant: the state there is the state at t0."""
+    return t1 - t0 < 2.0 * np.finfo(float).eps * max(abs(t0), abs(t1))
+
+
 def switch_c(lib, models, excitation, duration, controller, pos, control_period, t_eval, options, max_step, lo,
               hi, u, lower, bps, X):
     """:func:`~airspring.solvers.switching._switch_compiled` on the C-level engine: one CVODE instance per valve position
@@ -86,7 +94,7 @@ def switch_c(lib, models, excitation, duration, controller, pos, control_period,
         solver, Xw, t_bound = start(t_cur, y, pos)
         with np.errstate(all="ignore"):  # a failed trial step is the solver's to handle
             for tk, kind, i_out in stops:
-                if tk > t_cur:
+                if tk > t_cur and not too_close(t_cur, tk):
                     flag, _ = solver.advance(min(tk, t_bound))
                     seen = solver.count("CVodeGetNumRhsEvals")
                     nfev += seen - solvers[pos][2]
