@@ -544,9 +544,10 @@ def _switch_compiled(models, excitation, duration, controller, pos, control_peri
     switch_times = []
     t_cur, y = 0.0, u.copy()
     solver, t_bound = start(t_cur, y, pos)
+    fresh = True  # no step since the last (re)start (CVODE's first step has a least length)
     with np.errstate(all="ignore"):  # a failed trial step is the solver's to handle
         for tk, kind, i_out in stops:
-            if tk > t_cur and not too_close(t_cur, tk):
+            if tk > t_cur and not (fresh and too_close(t_cur, tk)):
                 try:
                     sol = solver.step(min(tk, t_bound), tstop=t_bound)
                 except (ValueError, ZeroDivisionError, FloatingPointError, RuntimeError) as exc:
@@ -563,7 +564,7 @@ def _switch_compiled(models, excitation, duration, controller, pos, control_peri
                                               f"{hi * 1e3:.2f} mm]")
                     raise SimulationError(f"the solver failed at t in [{t_cur:.6g}, {tk:.6g}] s: "
                                           + (sol.message if not sol.success else "the solution became non-finite"))
-                y, t_cur = yk.copy(), tk
+                y, t_cur, fresh = yk.copy(), tk, False
                 steps_t.append(tk)
                 steps_u.append(y)
             if kind == 0:
@@ -587,8 +588,10 @@ def _switch_compiled(models, excitation, duration, controller, pos, control_peri
                     steps_t.append(tk)
                     steps_u.append(y.copy())
                     solver, t_bound = start(tk, y, pos)
+                    t_cur, fresh = tk, True
             elif tk >= t_bound - 1e-12 and tk < duration - 1e-12:  # a breakpoint: restart past it
                 solver, t_bound = start(tk, y, pos)
+                t_cur, fresh = tk, True
     for sv in solvers.values():
         nfev += sv[1]
     return U, valve, switch_times, nfev, steps_t, steps_u

@@ -92,9 +92,10 @@ def switch_c(lib, models, excitation, duration, controller, pos, control_period,
     t_cur, y = 0.0, u.copy()
     try:
         solver, Xw, t_bound = start(t_cur, y, pos)
+        fresh = True  # no step since the last (re)start (CVODE's first step has a least length)
         with np.errstate(all="ignore"):  # a failed trial step is the solver's to handle
             for tk, kind, i_out in stops:
-                if tk > t_cur and not too_close(t_cur, tk):
+                if tk > t_cur and not (fresh and too_close(t_cur, tk)):
                     flag, _ = solver.advance(min(tk, t_bound))
                     seen = solver.count("CVodeGetNumRhsEvals")
                     nfev += seen - solvers[pos][2]
@@ -111,7 +112,7 @@ def switch_c(lib, models, excitation, duration, controller, pos, control_period,
                                                   f"{hi * 1e3:.2f} mm]")
                         raise SimulationError(f"the solver failed at t in [{t_cur:.6g}, {tk:.6g}] s: "
                                               + (flag_message(flag) if not ok else "the solution became non-finite"))
-                    y, t_cur = yk, tk
+                    y, t_cur, fresh = yk, tk, False
                     steps_t.append(tk)
                     steps_u.append(y)
                 if kind == 0:
@@ -131,8 +132,10 @@ def switch_c(lib, models, excitation, duration, controller, pos, control_period,
                         steps_t.append(tk)
                         steps_u.append(y.copy())
                         solver, Xw, t_bound = start(tk, y, pos)
+                        t_cur, fresh = tk, True
                 elif tk >= t_bound - 1e-12 and tk < duration - 1e-12:  # a breakpoint: restart past it
                     solver, Xw, t_bound = start(tk, y, pos)
+                    t_cur, fresh = tk, True
     finally:
         for sv in solvers.values():
             sv[0].close()
