@@ -16,7 +16,9 @@ Parts (Nieto et al. 2008, eq. 20 as corrected in docs/theory.md sections 2, 4, 5
 Equations: ``dm_up/dt = -mdot``, ``dm_down/dt = +mdot`` for every connection; the air spring's force
 is ``F_air = (P_s - p_atm) A_s(z)`` (gauge pressure on the area, docs/theory.md section 1); the rig's states
 move under the spring unit's force ``F = F_air - F_d(dz/dt) + F_stop(z)`` (a damper and stops
-beside the spring, :mod:`airspring.model.force_elements`).
+beside the spring, :mod:`airspring.model.force_elements`); a network's springs each have their height
+and unit force (:mod:`airspring.model.spring_units`: the generalized force on the stiffness rig,
+each spring's own on the ports rig).
 
 Input rate: the damper (on the mass or stiffness rig) and the tyre's damping (quarter car) need the
 input's time derivative; :meth:`Model.evaluate` takes it as ``edot`` (None: 0) and gives
@@ -40,10 +42,12 @@ import numpy as np
 from ..errors import InputError
 from ..physics.chambers import UPWIND_BLEND, chamber_law
 from .geometry import Geometry as _Geometry, scalar_copy as _floats
-from .force_elements import ForceElements, element_forces, element_key
+from .force_elements import ForceElements, element_key
 from .levelling_valve import LevellingValve
 from .network import core_parts
+from .nodes import air_invariants
 from .rigs import Rig, rig_class
+from .spring_units import spring_units, unit_forces
 
 __all__ = ["Model", "StateLayout", "Evaluation", "structure_key", "group_by_structure"]
 
@@ -65,6 +69,9 @@ class StateLayout:
     force_states : tuple of slice
         Each force element's states (:mod:`airspring.model.force_elements`), after every other
         state (``"friction.F"``...).
+    node_air : tuple of int
+        Each boundary node's air counter ``NAME.air_given`` (:mod:`airspring.model.nodes`), after
+        the chambers' states.
     """
 
     names: tuple[str, ...]
@@ -73,6 +80,7 @@ class StateLayout:
     chamber_states: tuple[slice, ...]
     connection_states: tuple[slice, ...]
     force_states: tuple[slice, ...] = ()
+    node_air: tuple[int, ...] = ()
 
     @property
     def size(self) -> int:
@@ -127,7 +135,7 @@ def structure_key(suspension, rig) -> tuple:
     net = suspension.topology()
     links = tuple((a, b, c.pipe.flow_law_class(), c.open_factor == 0.0) for c, (a, b) in zip(net.connections, net.ends()))
     return (rig_class(rig), chamber_law(suspension.gas.thermal), len(net.springs), len(net.volumes), links,
-            suspension.network is None, element_key(suspension), suspension.wheel is not None)
+            suspension.network is None, element_key(suspension), suspension.wheel is not None, len(net.nodes))
 
 
 def group_by_structure(suspensions, rig) -> list[list[int]]:
@@ -183,6 +191,7 @@ class _ScalarParts:
         self.p_atm = float(model.p_atm[0])
         self.thermal, self.blend = model.thermal, float(model.blend[0])
         self.levelling = None if model.levelling is None else model.levelling.scalar()
+        self.nodes = None if model.nodes is None else model.nodes.scalar()
 
 
 class Model:
@@ -251,6 +260,8 @@ class Model:
             start = len(names)
             names += [f"{labels[i]}.{q}" for q in law.state_names]
             cs.append(slice(start, len(names)))
+        na = tuple(range(len(names), len(names) + len(self.nodes.names))) if self.nodes is not None else ()
+        names += [f"{b}.air_given" for b in (self.nodes.names if self.nodes is not None else ())]
         for (law, _, _), label in zip(self.connections, self.connection_labels):
             start = len(names)
             names += [f"{label}.{q}" for q in law.state_names]
@@ -264,7 +275,7 @@ class Model:
             names += [f"{slot}.{q}" for q in law.state_names]
             fs.append(slice(start, len(names)))
         self.elements.states = fs
-        return StateLayout(tuple(names), rig, tuple(cm), tuple(cs), tuple(ks), tuple(fs))
+        return StateLayout(tuple(names), rig, tuple(cm), tuple(cs), tuple(ks), tuple(fs), na)
 
     @property
     def state_names(self) -> tuple[str, ...]:
@@ -278,7 +289,8 @@ class Model:
     def uses_input_rate(self) -> bool:
         """True when the rates depend on the input's derivative ``edot`` (a damper on a rig whose
         height moves with the input; the tyre's damping)."""
-        return self.rig.uses_input_rate or (self.elements.uses_rate and self.rig.lower_state is None)
+        return self.rig.uses_input_rate or (self.elements.uses_rate and self.rig.lower_state is None
+                                                    and not self.rig.per_spring)
 
     def take(self, index) -> "Model":
         """The designs ``index`` (an int array; repeats allowed: collocation points)."""
@@ -298,6 +310,7 @@ class Model:
         new.open = [o[index] for o in self.open]
         new.chamber_labels, new.connection_labels = self.chamber_labels, self.connection_labels
         new.levelling = None if self.levelling is None else self.levelling.take(index)
+        new.nodes = None if self.nodes is None else self.nodes.take(index)
         new.layout = self.layout
         new.name = self.name
         new._one = None
@@ -322,8 +335,10 @@ class Model:
         for i, (law, V) in enumerate(zip(self.chamber_laws, self._volumes0())):
             u[:, L.chamber_mass[i]] = law.mass(self.P0, V)
             u[:, L.chamber_states[i]] = law.initial_state(self.P0, V)
-        for k, (law, _, _) in enumerate(self.connections):
-            u[:, L.connection_states[k]] = law.initial_state(self.P0, self.P0)
+        for k, (law, a, b) in enumerate(self.connections):
+            ends = (self.P0, self.P0) if self.nodes is None else (self.nodes.end_pressure(a, self.P0),
+                                                                  self.nodes.end_pressure(b, self.P0))
+            u[:, L.connection_states[k]] = law.initial_state(*ends)
         for law, sl in zip(self.elements.laws, L.force_states):
             u[:, sl] = law.initial_state((self.B,))
         return u
@@ -340,6 +355,8 @@ class Model:
             s[:, L.connection_states[k]] = law.state_scales(self.P0)
         if self.levelling is not None:
             s[:, self.levelling.states] = self.levelling.state_scales(sum(s[:, i] for i in L.chamber_mass))
+        for j in L.node_air:  # a node's air counter: the chambers' static air
+            s[:, j] = sum(s[:, i] for i in L.chamber_mass)
         for law, sl in zip(self.elements.laws, L.force_states):
             s[:, sl] = law.state_scales((self.B,))
         return s
@@ -347,28 +364,10 @@ class Model:
     def invariants(self) -> list[np.ndarray]:
         """Linear invariants ``c . u = const`` (each c of shape (n,)): the air mass of each group
         of chambers joined by connections whose valves are not closed (a closed spring's own air
-        mass); with a levelling
-        valve, its group's air mass less the air in plus the air out."""
-        parent = list(range(len(self.chamber_laws)))
-
-        def root(i):
-            while parent[i] != i:
-                i = parent[i]
-            return i
-
-        for (_, a, b), o in zip(self.connections, self.open):
-            if np.any(o != 0.0):  # a valve closed in every design joins nothing
-                parent[root(a)] = root(b)
-        out = []
-        for r in sorted({root(i) for i in range(len(parent))}):
-            c = np.zeros(self.n)
-            for i in range(len(parent)):
-                if root(i) == r:
-                    c[self.layout.chamber_mass[i]] = 1.0
-            if self.levelling is not None and root(self.levelling.chamber) == r:
-                c[self.levelling.air_in], c[self.levelling.air_in + 1] = -1.0, 1.0
-            out.append(c)
-        return out
+        mass), less the air counters of the boundary nodes in the group (the air they have given,
+        :mod:`airspring.model.nodes`); with a levelling valve, its group's air mass less the air in
+        plus the air out."""
+        return air_invariants(self)
 
     def height(self, u, e):
         """Spring height [m] (B,) of states u (B, n) at inputs e (B,)."""
@@ -410,19 +409,11 @@ class Model:
         L = self.layout
         r0 = L.rig.start
         ur = cols[L.rig]
-        z, dz_dur, dz_de = parts.rig.height(ur, ee)
-        A, dA, Vs, dVs = parts.geometry.evaluate(z)
-        # further springs: z_k = z0_k + pattern_k (z - z0); (A, dA/dz_k, V, dV/dz_k, pattern)
-        springs = [(Vs, dVs, 1.0)]
-        more = []
-        for geo, pk in zip(parts.spring_geometries, parts.pattern):
-            Ak, dAk, Vk, dVk = geo.evaluate(geo.z0 + pk * (z - parts.geometry.z0))
-            more.append((Ak, dAk, pk))
-            springs.append((Vk, dVk, pk))
+        units = spring_units(parts, ur, ee, r0, n)  # each spring's (z, gz, A, dA, V, dV): model/spring_units.py
+        z, gz, A, dA, Vs, dVs = units[0]
+        springs = [(u[4], u[5], u[1]) for u in units]  # (V_k, dV_k/dz_k, gz_k)
         rates: list = [0.0] * n
         grads: list[dict] = [{} for _ in range(n)]
-        gz = {r0 + j: c for j, c in dz_dur.items()}
-        gz[n] = dz_de
         # chambers: pressures (and temperatures) and their gradients
         P, gP, ch = [], [], []
         thermal = parts.thermal
@@ -434,7 +425,7 @@ class Model:
             P.append(p)
             gV = {}
             if jacobian and parts.fixed_volume[i] is None:
-                gV = _comb((dVs, gz)) if i == 0 else _comb((springs[i][1] * springs[i][2], gz))
+                gV = _comb((springs[i][1], springs[i][2]))
             if jacobian:
                 g = _comb((dp_dV, gV))
                 g[im] = g.get(im, 0.0) + dp_dm
@@ -442,6 +433,9 @@ class Model:
                 gP.append(g)
             ch.append((law, im, qs, V, q, gV))
         T, gT, power, gpower = _temperatures(ch, cols, jacobian) if thermal else ((), (), (), ())
+        nch, air = len(P), L.chamber_mass + L.node_air  # boundary nodes after the chambers (model/nodes.py)
+        if parts.nodes is not None:
+            parts.nodes.extend(P, gP, T, gT, power, gpower, jacobian)
         # connections: mass flows and their states (and the enthalpy they carry)
         gdm: list[dict] = [{} for _ in P]
         mdot0 = 0.0
@@ -463,8 +457,8 @@ class Model:
             if k == 0:
                 mdot0 = mdot
             flows.append(mdot)
-            rates[L.chamber_mass[a]] = rates[L.chamber_mass[a]] - mdot
-            rates[L.chamber_mass[b]] = rates[L.chamber_mass[b]] + mdot
+            rates[air[a]] = rates[air[a]] - mdot
+            rates[air[b]] = rates[air[b]] + mdot
             if law.state_names:
                 st = law.state_rates(P[a], P[b], q, Tc if hot else None)  # a StateEval
                 st_hot = hot and st.d_T is not None
@@ -481,7 +475,7 @@ class Model:
                 gdm[a] = _comb((1.0, gdm[a]), (-1.0, gm))
                 gdm[b] = _comb((1.0, gdm[b]), (1.0, gm))
             if thermal:  # m T ds/dt: a gets mdot (h_a - h_c), b gets mdot (h_c - h_b), h = c_p T
-                cp, dT = parts.chamber_laws[a].cp, T[a] - T[b]
+                cp, dT = parts.chamber_laws[a if a < nch else b].cp, T[a] - T[b]
                 power[a] = power[a] + cp * mdot * (1.0 - w) * dT
                 power[b] = power[b] + cp * mdot * w * dT
                 if jacobian:
@@ -489,10 +483,12 @@ class Model:
                     gpower[a] = _comb((1.0, gpower[a]), (cp * (1.0 - w) * dT, gm), (cp * mdot * (1.0 - w), gdT),
                                       (-cp * mdot * dT, gw))
                     gpower[b] = _comb((1.0, gpower[b]), (cp * w * dT, gm), (cp * mdot * w, gdT), (cp * mdot * dT, gw))
-        level = None if parts.levelling is None else parts.levelling.add(
-            cols, z, gz, P, gP, rates, grads, gdm, L.chamber_mass, jacobian)
+        if parts.nodes is not None:  # the nodes' counters: the air they have given
+            parts.nodes.given(rates, gdm, L.node_air)
+        level = None if parts.levelling is None else parts.levelling.add(  # each spring's (z_k, gz_k)
+            cols, [(un[0], un[1]) for un in units], P, gP, rates, grads, gdm, L.chamber_mass, jacobian)
         for i in range(len(P)):
-            grads[L.chamber_mass[i]] = gdm[i]
+            grads[air[i]] = gdm[i]
         # the chambers' own states (with temperature: driven by the enthalpy flows)
         for i, (law, im, qs, V, q, gV) in enumerate(ch):
             if not law.state_names:
@@ -506,44 +502,25 @@ class Model:
                     _add(g, [(im, r_m[c])])
                     _add(g, zip(qs, r_q[c]))
                     grads[j] = g
-        # the spring unit's force (air, damper, stops) and the rig
+        # the springs' unit forces (air, damper, stops...) and the rig: model/spring_units.py
         Ps = P[0]
-        F = F_air = (Ps - parts.p_atm) * A
-        gF = _comb((A, gP[0]), ((Ps - parts.p_atm) * dA, gz)) if jacobian else None
-        for k, (Ak, dAk, pk) in enumerate(more, 1):  # the generalized force: F += pattern_k F_k
-            F = F_air = F_air + pk * (P[k] - parts.p_atm) * Ak
-            if jacobian:
-                gF = _comb((1.0, gF), (pk * Ak, gP[k]), (pk * pk * (P[k] - parts.p_atm) * dAk, gz))
-        if parts.elements.active:
-            dF, gdF, esig = element_forces(parts.elements, parts.rig, ur, cols, ee, ed, z, gz, r0, n, jacobian,
-                                           rates, grads)
-            F = F_air + dF
-            gF = _comb((1.0, gF), (1.0, gdF)) if jacobian else None
-        rr, dr_dur, dr_dF, dr_de, dr_ded = parts.rig.rates(ur, ee, F, ed)
-        for i in range(len(rr)):
-            rates[r0 + i] = rr[i]
-            if jacobian:
-                g = _comb((dr_dF[i], gF))
-                _add(g, ((r0 + j, c) for j, c in dr_dur[i].items()))
-                _add(g, [(n, dr_de[i]), (n + 1, dr_ded[i])])
-                grads[r0 + i] = g
+        F, F_air, gF, esig = unit_forces(parts, units, P, gP, ur, cols, ee, ed, r0, n, jacobian, rates, grads)
         if want_signals:
-            pr = P[1] if len(P) > 1 else np.nan
+            pr = P[1] if nch > 1 else np.nan
             signals = {"z": z, "area": A, "volume": Vs, "ps": Ps, "pr": pr, "force": F, "mass_flow": mdot0,
                        "air_force": F_air, "damper_force": 0.0, "stop_force": 0.0}
-            # every chamber's pressure and connection's flow (a network's validity notes per connection)
+            # every chamber's (and node's) pressure and connection's flow (a network's notes per connection)
             signals.update({f"chamber_pressure_{i}": p for i, p in enumerate(P)})
             signals.update({f"connection_flow_{k}": q for k, q in enumerate(flows)})
-            if parts.elements.active:
-                signals.update(esig)
+            signals.update(esig)  # the elements' (none without), each spring's force on the ports rig
             if thermal:
                 signals["ts"] = T[0]
-                signals["tr"] = T[1] if len(T) > 1 else np.nan
+                signals["tr"] = T[1] if nch > 1 else np.nan
             signals.update(parts.rig.signals(ur, ee, F, ed))
             signals.update(level or {})
             phys = (A > 0) & (Vs > 0)
-            for (Ak, _, _), (Vk, _, _) in zip(more, springs[1:]):
-                phys = phys & (Ak > 0) & (Vk > 0)
+            for u_k in units[1:]:
+                phys = phys & (u_k[2] > 0) & (u_k[4] > 0)
             for p in P:
                 phys = phys & (p > 0)
             for im in L.chamber_mass:
