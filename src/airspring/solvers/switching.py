@@ -45,10 +45,11 @@ from ..control.controllers import Controller, Measurement
 from ..errors import InputError, SimulationError
 from ..model.problem import Problem
 from ..model.suspension import Suspension
-from ..diagnostics.validity import flow_numbers, regime as flow_regime, validity_notes, warn as warn_validity
+from ..diagnostics.validity import (connection_notes, flow_numbers, regime as flow_regime, validity_notes,
+                                   warn as warn_validity)
 from ..signals.excitation import Excitation
 from .simulate import NonlinearModel, SimulationResult, SolverOptions
-from .switching_c import stop_schedule
+from .switching_c import stop_schedule, too_close
 
 __all__ = ["SwitchingResult", "simulate_switching", "valve_positions", "network_positions", "position_models",
            "strategy_pipes", "CLOSED"]
@@ -401,7 +402,10 @@ def _finish(suspension, excitation, controller, models, positions, rig, run_name
             continue
         o_j = models[j].outputs(t_eval[sel], U[:, sel], excitation)
         mdot[sel] = o_j["mass_flow"]
-        if not by_pipe:
+        if not by_pipe:  # a network's valve state: every open connection against its own law
+            sig_j = models[j].core.outputs(U[:, sel], excitation(t_eval[sel]))
+            flow_notes += connection_notes(run_name, suspension, sig_j, t=t_eval[sel],
+                                           at=f"valve state {name!r}")
             continue
         open_j = suspension.with_pipe(name)
         re_j, ma_j = flow_numbers(open_j, o_j["mass_flow"], o_j["ps"], o_j["pr"])
@@ -540,9 +544,10 @@ def _switch_compiled(models, excitation, duration, controller, pos, control_peri
     switch_times = []
     t_cur, y = 0.0, u.copy()
     solver, t_bound = start(t_cur, y, pos)
+    fresh = True  # no step since the last (re)start (CVODE's first step has a least length)
     with np.errstate(all="ignore"):  # a failed trial step is the solver's to handle
         for tk, kind, i_out in stops:
-            if tk > t_cur:
+            if tk > t_cur and not (fresh and too_close(t_cur, tk)):
                 try:
                     sol = solver.step(min(tk, t_bound), tstop=t_bound)
                 except (ValueError, ZeroDivisionError, FloatingPointError, RuntimeError) as exc:
@@ -559,7 +564,7 @@ def _switch_compiled(models, excitation, duration, controller, pos, control_peri
                                               f"{hi * 1e3:.2f} mm]")
                     raise SimulationError(f"the solver failed at t in [{t_cur:.6g}, {tk:.6g}] s: "
                                           + (sol.message if not sol.success else "the solution became non-finite"))
-                y, t_cur = yk.copy(), tk
+                y, t_cur, fresh = yk.copy(), tk, False
                 steps_t.append(tk)
                 steps_u.append(y)
             if kind == 0:
@@ -583,8 +588,10 @@ def _switch_compiled(models, excitation, duration, controller, pos, control_peri
                     steps_t.append(tk)
                     steps_u.append(y.copy())
                     solver, t_bound = start(tk, y, pos)
+                    t_cur, fresh = tk, True
             elif tk >= t_bound - 1e-12 and tk < duration - 1e-12:  # a breakpoint: restart past it
                 solver, t_bound = start(tk, y, pos)
+                t_cur, fresh = tk, True
     for sv in solvers.values():
         nfev += sv[1]
     return U, valve, switch_times, nfev, steps_t, steps_u
