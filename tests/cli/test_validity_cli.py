@@ -117,7 +117,7 @@ def test_explicit_frequencies_stay_as_given(capsys):
 
 
 def test_strategy_runs_name_their_notes_and_log_lines(capsys):
-    from airspring.analysis.strategy.evaluate import _progress_line
+    from airspring.analysis.strategy.runs import progress_line as _progress_line
     from airspring.config import load_config
     from airspring.signals.excitation import Sine
     from airspring.control.controllers import FixedValve

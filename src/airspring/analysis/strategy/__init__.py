@@ -60,7 +60,9 @@ excitation kinds and controllers), :mod:`.oracle` (:class:`TruePSDRule`), :mod:`
 transmissibility estimates and delays of a run, pure functions), :mod:`.result`
 (:class:`StrategyRun`, :class:`StrategyResult`: tables, JSON, CSV; the figure is
 :func:`airspring.plotting.strategy.plot_strategy`) and :mod:`.evaluate` (:func:`evaluate_strategy`,
-its runs in worker processes through :func:`airspring.parallel.run_parallel`), and
+its runs in worker processes through :func:`airspring.parallel.run_parallel`; the runs and their
+excitations in :mod:`.runs`), :mod:`.network` (the evaluation of a network's valve states,
+:func:`~.network.evaluate_network`, with the envelope oracle) and
 :mod:`.stiffness` (stiffness switching on a network's valve states: the crossing frequencies and
 lower envelope of their transmissibilities, :func:`~.stiffness.crossing_frequencies`). Every public
 name of the pipe strategy is importable from here; the stiffness functions from :mod:`.stiffness`.

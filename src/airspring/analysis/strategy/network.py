@@ -47,11 +47,12 @@ from ...diagnostics.validity import warn as warn_validity
 from ...errors import InputError
 from ...parallel import run_parallel
 from ...solvers.switching import network_positions
-from .evaluate import _build_excitation, _progress_line, _simulate, _stderr_is_terminal
 from .measures import failed_run, measure_run
 from .options import SINE_KINDS
 from .oracle import TrueEnvelopePSDRule
 from .result import StrategyResult
+from .runs import build_excitation as _build_excitation, progress_line as _progress_line
+from .runs import simulate_job as _simulate, stderr_is_terminal as _stderr_is_terminal
 from .stiffness import crossing_frequencies, envelope_breaks, valve_state_systems
 
 __all__ = ["evaluate_network", "AIR_BALANCE_TOLERANCE"]

@@ -1,0 +1,88 @@
+"""The runs of a strategy evaluation, shared by the pipes' (:mod:`.evaluate`) and a network's
+(:mod:`.network`): one switching run as a job a worker process can take (:func:`simulate_job`), the
+excitation of a kind (:func:`build_excitation`), and the progress lines of the runs."""
+
+from __future__ import annotations
+
+import sys
+import time
+
+from ...errors import InputError, SimulationError
+from ...signals.excitation import Chirp, RunUpDown, SteppedSine
+from ...signals.road import RoadExcitation
+from ...solvers.simulate import SolverOptions
+from ...solvers.switching import simulate_switching
+from .measures import stepped_frequencies
+from .options import DEFAULT_DURATION
+
+__all__ = ["simulate_job", "build_excitation", "stderr_is_terminal", "progress_line"]
+
+
+def simulate_job(job):
+    """Run one job (top level, so that worker processes can pickle it): ``(SwitchingResult or
+    None, wall time [s], error message or "")``."""
+    name, suspension, excitation, duration, controller, control_period, t_eval, rtol, method, *positions = job
+    t0 = time.perf_counter()
+    try:
+        sw = simulate_switching(suspension, excitation, duration, controller, control_period=control_period,
+                                t_eval=t_eval, options=SolverOptions(method=method, rtol=rtol), warn=False,
+                                name=name, positions=positions[0] if positions else None)
+    except SimulationError as exc:
+        return None, time.perf_counter() - t0, str(exc)
+    return sw, time.perf_counter() - t0, ""
+
+
+def build_excitation(kind, band, duration, amplitude, road_class, speed, seed, road_csv, f_tr, opt,
+                      interpolation="linear", road=None):
+    """(excitation, duration [s], description dict); a road interpolated by ``interpolation``
+    (``road``: a road excitation given, run for ``duration`` or its own)."""
+    if road is not None:
+        T = float(road.duration) if duration is None else duration
+        return road, T, {"kind": kind, "road": road.road_class if road.measured is None else road.measured.source,
+                         "speed_m_per_s": float(road.speed), "interpolation": road.interpolation}
+    if kind == "stepped":
+        f = stepped_frequencies(band, opt.points, f_tr)
+        dwell = opt.dwell if duration is None else duration / f.size
+        if dwell * f.min() < 1 - 1e-9:
+            raise InputError(f"dwell = {dwell:.6g} s: shorter than one period of the lowest frequency "
+                             f"{f.min():g} Hz ({1 / f.min():.6g} s); give duration >= {f.size / f.min():.6g} s "
+                             f"for {f.size} dwells")
+        ex = SteppedSine(amplitude, tuple(f), dwell)
+        info = {"kind": kind, "amplitude_m": amplitude, "frequency_hz": [float(v) for v in f], "dwell_s": dwell}
+        return ex, ex.duration, info
+    T = DEFAULT_DURATION if duration is None else duration
+    if kind == "chirp":
+        ex = Chirp(amplitude, band[0], band[1], T)
+        return ex, T, {"kind": kind, "amplitude_m": amplitude, "band_hz": [band[0], band[1]],
+                       "method": "logarithmic"}
+    if kind == "startstop":
+        ex = RunUpDown(amplitude, band[0], band[1], T / 2)
+        return ex, T, {"kind": kind, "amplitude_m": amplitude, "band_hz": [band[0], band[1]],
+                       "ramp_s": T / 2}
+    if road_csv is not None:
+        ex = RoadExcitation.from_csv(road_csv, speed, duration, interpolation=interpolation)
+        return ex, ex.duration, {"kind": kind, "profile": str(road_csv), "speed_m_per_s": speed,
+                                 "interpolation": interpolation}
+    ex = RoadExcitation(road_class, speed, T, seed=seed, interpolation=interpolation)
+    return ex, T, {"kind": kind, "road_class": ex.road_class, "speed_m_per_s": speed, "seed": seed,
+                   "interpolation": interpolation}
+
+
+def stderr_is_terminal() -> bool:
+    try:
+        return sys.stderr.isatty()
+    except (AttributeError, ValueError):
+        return False
+
+
+def progress_line(desc: str, names: list):
+    """``on_done`` for :func:`run_parallel`: ``desc: run 'oracle' done in 12.3 s (2/5)`` on stderr."""
+    done = []
+
+    def on_done(i, output):
+        done.append(i)
+        _, elapsed, error = output
+        what = f"failed after {elapsed:.1f} s" if error else f"done in {elapsed:.1f} s"
+        print(f"{desc}: run {names[i]!r} {what} ({len(done)}/{len(names)})", file=sys.stderr, flush=True)
+
+    return on_done
