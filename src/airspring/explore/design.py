@@ -23,6 +23,7 @@ from ..config.toml_writer import suspension_to_toml
 from ..config.vehicle import VEHICLE_REQUIRED as _VEHICLE_REQUIRED
 from ..config.vehicle import VEHICLE_SCHEMA
 from ..model.suspension import Suspension
+from ..model.vehicle import FORCE_SLOTS
 from ..physics.chambers import chamber_law
 from ..physics.flow import FLOW_LAWS, default_flow_law, flow_law
 from ..physics.registry import declared_keys
@@ -344,6 +345,9 @@ def _split(key: str) -> list[str]:
         if key.startswith(top + "."):
             head, _, last = key[len(top) + 1:].rpartition(".")
             return [top, head, last] if head else [top, last]
+    parts = key.split(".")
+    if len(parts) == 3 and parts[0] == "spring" and parts[1] in FORCE_SLOTS:  # spring.friction.key...
+        return parts
     return key.split(".", 1) if "." in key else [key]
 
 
