@@ -41,8 +41,9 @@ def _failed(when: str, why) -> SimulationError:
 
 def march_vehicle(vn, roads, duration: float, *, fs: float = 200.0, rtol: float | None = None,
                   atol: float | None = None, max_step: float | None = None, progress: bool | None = False,
-                  compiled: bool = True):
-    """March ``vn`` (:class:`VehicleNonlinear`) from its static state over ``roads`` (one
+                  compiled: bool = True, start=None):
+    """March ``vn`` (:class:`VehicleNonlinear`) from its static state (or ``start``, a state (N,):
+    e.g. a spring's air below its static mass, a load change the levelling valves correct) over ``roads`` (one
     :class:`~airspring.signals.excitation.Excitation` per corner, in the vehicle's corner order, each
     with ``y(0) = 0``) for ``duration`` [s], sampled at ``fs`` [Hz].
 
@@ -78,6 +79,12 @@ def march_vehicle(vn, roads, duration: float, *, fs: float = 200.0, rtol: float 
     t_out = np.arange(int(math.floor(duration * fs + 1e-9)) + 1) / fs
     bps = sorted({0.0, duration, *[p for r in roads for p in r.breakpoints(0.0, duration)]})
     X = vn.equilibrium()
+    if start is not None:
+        start = np.asarray(start, float)
+        if start.shape != X.shape or not np.all(np.isfinite(start)):
+            raise InputError(f"start: must be a finite state of the vehicle's {X.size} states "
+                             f"(VehicleNonlinear.state_names), got shape {start.shape}")
+        X = start.copy()
     out = np.empty((t_out.size, vn.N))
     out[0] = X
     ybuf, ydbuf = np.zeros(nc), np.zeros(nc)
@@ -181,14 +188,15 @@ def march_vehicle(vn, roads, duration: float, *, fs: float = 200.0, rtol: float 
 def vehicle_march(vehicle, road_class: str = "C", speed: float = 20.0, duration: float = 20.0, *, seed: int = 0,
                   coherence: str = "isotropic", roads=None, fs: float = 200.0, discard: float | None = None,
                   levelling: bool = False, engine: str = "compiled", rtol: float | None = None,
-                  progress: bool | None = False, groups=None):
+                  progress: bool | None = False, groups=None, start=None):
     """The nonlinear ``vehicle`` over an ISO 8608 road of ``road_class`` at ``speed`` [m/s] for
     ``duration`` [s] (module docstring), its tracks from ``seed`` with the left/right ``coherence``
     (:func:`airspring.signals.tracks.corner_roads`), or ``roads`` (corner name -> excitation) given;
     sampled at ``fs`` [Hz]; the measures leave out the first ``discard`` seconds (default: the smaller
     of 2 s and a fifth of the run, as the quarter car's). ``levelling`` includes the corners' levelling
-    valves; ``groups`` the corner groups (:class:`~airspring.model.vehicle_nonlinear.CornerGroup`,
-    default :func:`~airspring.model.vehicle_nonlinear.corner_groups`). Returns a
+    valves and the axle valves (``vehicle.levelling``, :mod:`airspring.model.axle_levelling`); ``groups`` the corner groups (:class:`~airspring.model.vehicle_nonlinear.CornerGroup`,
+    default :func:`~airspring.model.vehicle_nonlinear.corner_groups`); ``start`` the march's first state
+    (default the static state; :func:`march_vehicle`). Returns a
     :class:`~airspring.analysis.vehicle_march_result.VehicleMarch`."""
     from .. import checks
     from ..model.vehicle_nonlinear import VehicleNonlinear
@@ -212,7 +220,7 @@ def vehicle_march(vehicle, road_class: str = "C", speed: float = 20.0, duration:
     if missing:
         raise InputError(f"roads: no road for the corner{'s' if len(missing) > 1 else ''} {', '.join(missing)}")
     ordered = [roads[n] for n in names]
-    t, X, stats = march_vehicle(vn, ordered, duration, fs=fs, rtol=rtol, progress=progress)
+    t, X, stats = march_vehicle(vn, ordered, duration, fs=fs, rtol=rtol, progress=progress, start=start)
     prof = getattr(ordered[0], "profile", None)
     res = VehicleMarch.from_march(vn, ordered, t, X, stats, road_class=getattr(prof, "road_class", None)
                                   or road_class.upper(), speed=speed, duration=duration, seed=seed, fs=fs,

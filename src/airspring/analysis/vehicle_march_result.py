@@ -8,7 +8,9 @@ a body-fixed accelerometer at the seat's height z reads, ``a_x = z d2theta/dt2 -
 :mod:`airspring.model.vehicle_linear`: the body's rotations stay small); at each corner the travel
 ``d_k = z_k - z0_k`` [m], the dynamic tyre load ``F_t - F_t0`` [N], whether the tyre touches the road and
 whether the spring is on a stop (its height outside ``[spring.min_height, spring.max_height]``, where
-the stops act); the air mass of each corner group (its invariants).
+the stops act); the air mass of each corner group (its invariants); per levelling valve (an axle's,
+:mod:`airspring.model.axle_levelling`, or a corner's own) its air in and out [kg] (its counters) and
+its group's air [kg], so the balance ``air(t) - air(0) = air_in - air_out`` is read off the result.
 
 Measures, from ``discard`` on: r.m.s. heave, pitch, roll; at each seat ISO 2631-1's Wk vertical and Wd
 horizontal weighted r.m.s. (:func:`~airspring.signals.comfort.weighted_rms`), the vibration total value
@@ -58,6 +60,9 @@ class VehicleMarch:
     road_class, speed, duration, seed, fs, discard, coherence, levelling
         The run's inputs ([m/s], [s], [Hz], [s]; ``coherence`` the tracks', ``"given"`` for roads given
         per corner).
+    valves : dict
+        Per levelling valve (its name: the axle's, or the corner's own) ``{"corners" (its sensed
+        corners), "air_in", "air_out" [kg] (series), "air" [kg] (its group's chambers' air, series)}``.
     stats : dict
         The solver's work (``nfev``, ``njev``) and CPU time ``cpu_s`` [s]; ``engines`` the groups' kernels.
     notes : list of str
@@ -84,6 +89,7 @@ class VehicleMarch:
     notes: list = field(default_factory=list)
     static_tyre_load: dict = field(default_factory=dict, repr=False)
     validity: list = field(default_factory=list)
+    valves: dict = field(default_factory=dict, repr=False)
 
     @classmethod
     def from_march(cls, vn, roads, t, X, stats, **inputs) -> "VehicleMarch":
@@ -121,9 +127,23 @@ class VehicleMarch:
                     stop |= z > sp.max_height
             corners[c.name] = {"travel": d, "tyre_force": Ft - vn.Ft0[k], "contact": raw > 0.0, "stop": stop,
                                "road": y[:, k]}
-        air = [X @ row for _, row in vn.invariants()]
+        inv = vn.invariants()
+        air = [X @ row for _, row in inv]
+        valves = {}
+        for gi, (grp, sl) in enumerate(zip(vn.groups, vn.slices)):
+            lv = grp.model.levelling
+            if lv is None:
+                continue
+            i = sl.start + lv.air_in - 2 * grp.springs  # level.air_in in the composite (air_out next)
+            a_in, a_out = X[:, i], X[:, i + 1]
+            total = sum(X @ row for j, row in inv if j == gi) + a_in - a_out  # the group's chambers' air
+            names = [v.corners[k].name for k in grp.corners]
+            sensed = [names[k] for k in lv.sensors]
+            valves[grp.valve or "+".join(names)] = {"corners": sensed, "air_in": a_in, "air_out": a_out,
+                                                    "air": total, "dead_band": float(np.ravel(lv.dead_band)[0])}
         stats = dict(stats, engines=vn.engines)
         return cls(vehicle=v, t=t, states=X, body=body, seats=seats, corners=corners, air=air, stats=stats,
+                   valves=valves,
                    static_tyre_load={c.name: float(vn.Ft0[k]) for k, c in enumerate(v.corners)}, **inputs)
 
     # -- measures ---------------------------------------------------------------------------------
@@ -135,6 +155,21 @@ class VehicleMarch:
         """The largest relative change of a corner group's air mass over the run [-] (0 to
         rounding: each group's chambers conserve their air, a levelling valve's counted)."""
         return max((float(np.max(np.abs(a - a[0])) / abs(a[0])) for a in self.air if a[0] != 0.0), default=0.0)
+
+    def valve_measures(self) -> dict:
+        """Per levelling valve: ``corners`` (the springs it senses), ``air_in_kg``, ``air_out_kg`` (over
+        the run), ``air_change_kg`` (its group's air, end less start), ``air_balance`` (``(air_change -
+        air_in + air_out) / air(0)``, 0 to rounding), ``mean_travel_end_m`` (the sensed springs' mean
+        deflection at the end) and ``dead_band_m``."""
+        out = {}
+        for n, d in self.valves.items():
+            a_in, a_out, air = float(d["air_in"][-1] - d["air_in"][0]), float(d["air_out"][-1] - d["air_out"][0]), d["air"]
+            change = float(air[-1] - air[0])
+            mean = float(np.mean([self.corners[c]["travel"][-1] for c in d["corners"]]))
+            out[n] = {"corners": list(d["corners"]), "air_in_kg": a_in, "air_out_kg": a_out, "air_change_kg": change,
+                      "air_balance": (change - a_in + a_out) / float(air[0]), "mean_travel_end_m": mean,
+                      "dead_band_m": d["dead_band"]}
+        return out
 
     def body_measures(self) -> dict:
         """``heave_rms_m``, ``pitch_rms_deg``, ``roll_rms_deg`` (about the static state)."""
@@ -198,6 +233,7 @@ class VehicleMarch:
         ``vehicle``, the road (``road_class``, ``speed_m_per_s``, ``duration_s``, ``seed``,
         ``coherence``), ``levelling``, ``discard_s``, ``sampling_rate_hz``, ``body``
         (:meth:`body_measures`), ``seats`` (:meth:`seat_measures`), ``air_mass_drift``,
+        ``levelling_valves`` (:meth:`valve_measures`),
         ``cpu_time_s``, ``notes``."""
         from ..diagnostics.validity import notes_to_dicts
         from ..io.results import number, result_dict
@@ -212,6 +248,7 @@ class VehicleMarch:
                            coherence=self.coherence, levelling=bool(self.levelling),
                            discard_s=float(self.discard), sampling_rate_hz=float(self.fs),
                            body=self.body_measures(), seats=seats, air_mass_drift=self.air_mass_drift(),
+                           levelling_valves=self.valve_measures(),
                            cpu_time_s=float(self.stats.get("cpu_s", math.nan)), notes=list(self.notes),
                            validity=notes_to_dicts(self.validity))
 
@@ -287,6 +324,13 @@ class VehicleMarch:
                                                      "over static [-]", "tyre off road [-]", "first lift [s]",
                                                      "on a stop [-]"])]
         lines.append(f"air mass of each corner group conserved to {self.air_mass_drift():.2g} (relative)")
+        vm = self.valve_measures()
+        if vm:
+            rows = [[n, "+".join(d["corners"]), d["air_in_kg"] * 1e3, d["air_out_kg"] * 1e3, d["air_change_kg"] * 1e3,
+                     d["air_balance"], d["mean_travel_end_m"] * 1e3, d["dead_band_m"] * 1e3] for n, d in vm.items()]
+            lines += ["", "levelling valves (air balance: group air change - air in + air out, over its start):",
+                      text_table(rows, ["valve", "senses", "air in [g]", "air out [g]", "air change [g]",
+                                        "balance [-]", "mean travel at end [mm]", "dead band [mm]"])]
         return "\n".join(lines + [f"note: {n}" for n in self.notes])
 
     def plot(self, path=None, *, title=None, span=None):

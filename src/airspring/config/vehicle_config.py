@@ -32,6 +32,11 @@
     length = "1.5 m"
     valve = "open"             # or "closed", or an open factor in [0, 1]
 
+    [vehicle.levelling.rear]   # optional: one levelling valve per axle (the nonlinear march, --levelling)
+    corners = ["RL", "RR"]     # linked corners ([vehicle.links.*]); sensor: their springs' mean deflection
+    into = "RL.spring"         # the group's chamber it fills (default: the first corner's spring)
+    dead_band = "5 mm"         # any [levelling] key; the others from the first corner's [levelling]
+
     [vehicle.road]             # the road run (defaults; the CLI's options override them)
     class = "C"
     speed = "20 m/s"
@@ -61,7 +66,7 @@ VEHICLE_KEYS = {
     "vehicle.road": {"class": ("name", "C"), "speed": ("velocity", "20 m/s"), "duration": ("time", "300 s"),
                      "coherence": ("name", "isotropic")},
 }
-_TABLES = ("body", "corners", "seats", "road", "links")
+_TABLES = ("body", "corners", "seats", "road", "links", "levelling")
 
 
 def _table(data, key: str) -> dict:
@@ -212,9 +217,10 @@ def parse_vehicle_config(data: dict, *, source: str = "config", base_dir: Path |
                           f"{', '.join(map(repr, COHERENCES))} (how the left and right tracks are correlated)")
     title = data.get("title", sec.get("title", source))
     links = _links(sec, source)
+    axles = _axles(sec, {c.name: c.suspension for c in corners})
     try:
         v = Vehicle(kind, b, tuple(corners), tuple(seats), gravity=float(corners[0].suspension.load.gravity),
-                    name=str(title), links=tuple(links))
+                    name=str(title), links=tuple(links), levelling=tuple(axles))
     except InputError as exc:
         raise ConfigError(str(exc)) from None
     return v, defaults
@@ -230,6 +236,61 @@ def _links(sec: dict, source: str) -> list:
         raise ConfigError(f"vehicle.links must hold named tables [vehicle.links.NAME] (from = \"FL.spring\", "
                           f"to = \"FR.spring\", a flow law and its keys), got {tabs!r}")
     return read_connections(tabs, top="vehicle.links", example="FL.spring", source=source, pipe=read_pipe)
+
+
+def _axles(sec: dict, suspensions: dict) -> list:
+    """The axle valves of ``[vehicle.levelling.NAME]`` (:class:`~airspring.model.axle_levelling.AxleLevelling`):
+    ``corners``, ``into`` (default the first corner's spring), and any key of ``[levelling]`` over the
+    first corner's ``[levelling]`` table (every required key when that corner has none)."""
+    from dataclasses import replace
+
+    from ..model.axle_levelling import AxleLevelling
+    from ..model.parameters import COMPONENTS
+    from ..physics.registry import key_fields
+    from .vehicle import VEHICLE_REQUIRED, VEHICLE_SCHEMA, _si
+
+    tabs = sec.get("levelling", {})
+    if not isinstance(tabs, dict) or ("levelling" in sec and not tabs):
+        raise ConfigError(f"vehicle.levelling must hold named tables [vehicle.levelling.NAME] (corners = [\"RL\", "
+                          f"\"RR\"], into = \"RL.spring\", the valve's keys), got {tabs!r}")
+    schema = VEHICLE_SCHEMA["levelling"]
+    fields = key_fields(COMPONENTS["levelling"])
+    out = []
+    for name, t in tabs.items():
+        what = f"vehicle.levelling.{name}"
+        if not isinstance(t, dict):
+            raise ConfigError(f"{what} must be a table [{what}] (corners = [\"RL\", \"RR\"] and the valve's keys), "
+                              f"got {t!r}")
+        valid = ["corners"] + [k for k in schema if k != "sensor"]
+        for k in t:
+            if k not in valid:
+                raise unknown_key(f"{what}.{k}", valid)
+        cs = t.get("corners")
+        if not isinstance(cs, list) or not cs or not all(isinstance(c, str) for c in cs):
+            raise ConfigError(f"{what}.corners = {cs!r}: give the axle's corners as a list, e.g. [\"RL\", \"RR\"]")
+        for c in cs:
+            if c not in suspensions:
+                raise ConfigError(f"{what}.corners: {c!r} is no corner; corners: {', '.join(suspensions)}")
+        base = suspensions[cs[0]].levelling
+        keys = {k: v for k, v in t.items() if k not in ("corners", "into")}
+        try:
+            given = {fields[k]: _si(keys, "levelling", k) for k in keys}
+            if base is None:
+                missing = [k for k in schema if f"levelling.{k}" in VEHICLE_REQUIRED and k not in keys]
+                if missing:
+                    raise ConfigError(f"{what}: corner {cs[0]} has no [levelling] to take the valve from; give "
+                                      + ", ".join(f"{k} (e.g. \"{VEHICLE_REQUIRED['levelling.' + k][1]}\")"
+                                                  for k in missing))
+                lv = COMPONENTS["levelling"](**given)
+            else:
+                lv = replace(base, **given)
+            into = t.get("into", f"{cs[0]}.{suspensions[cs[0]].topology().spring}")
+            if not isinstance(into, str):
+                raise ConfigError(f"{what}.into = {into!r}: must be a chamber's name, \"CORNER.CHAMBER\"")
+            out.append(AxleLevelling(str(name), tuple(cs), replace(lv, into=into, sensor=())))
+        except InputError as exc:
+            raise ConfigError(str(exc) if str(exc).startswith(what) else f"{what}: {exc}") from None
+    return out
 
 
 def load_vehicle(path):

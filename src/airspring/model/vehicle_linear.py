@@ -125,6 +125,7 @@ class Vehicle:
     gravity: float = 9.81
     name: str = "vehicle"
     links: tuple = ()
+    levelling: tuple = ()  # axle valves (airspring.model.axle_levelling.AxleLevelling), nonlinear march only
 
     def __post_init__(self) -> None:
         if self.kind not in VEHICLE_KINDS:
@@ -147,6 +148,11 @@ class Vehicle:
             for g in link_groups(list(by), self.links):
                 if len(g) > 1:
                     corner_group([(c, by[c]) for c in g], [k for k in self.links if k.source.split(".", 1)[0] in g])
+        object.__setattr__(self, "levelling", tuple(self.levelling))
+        if self.levelling:  # each axle valve's corners in one linked group (a clear error now)
+            from .axle_levelling import check_axles
+
+            check_axles(self, self.levelling)
 
     @property
     def dofs(self) -> tuple:

@@ -74,20 +74,34 @@ def corner_groups(vehicle, *, levelling: bool = False) -> list:
     """The vehicle's corner groups: an unlinked corner's spring unit alone
     (:func:`spring_unit_model`; with ``levelling`` its levelling valve where it has one), each group
     of corners joined by ``vehicle.links`` one network on the ports rig
-    (:func:`airspring.model.corner_group.corner_group`, which has no levelling valve)."""
+    (:func:`airspring.model.corner_group.corner_group`, which drops the corners' own valves); with
+    ``levelling``, a group under an axle valve (``vehicle.levelling``,
+    :mod:`airspring.model.axle_levelling`) has that valve (sensor: the mean deflection of the axle's
+    springs)."""
+    from .axle_levelling import axle_valve, check_axles
     from .corner_group import corner_group, link_groups
 
     names = [c.name for c in vehicle.corners]
+    axles = tuple(getattr(vehicle, "levelling", ()) or ()) if levelling else ()
+    where = check_axles(vehicle, axles)
+    by_group = {tuple(g): a for a in axles for g in [where[a.name]]}
     out = []
     for g in link_groups(names, vehicle.links):
         idx = tuple(names.index(c) for c in g)
-        if len(g) == 1:
+        axle = by_group.get(tuple(g))
+        if len(g) == 1 and axle is None:
             s = vehicle.corners[idx[0]].suspension
-            out.append(CornerGroup(idx, spring_unit_model(s, levelling=levelling and s.levelling is not None)))
+            out.append(CornerGroup(idx, spring_unit_model(s, levelling=levelling and s.levelling is not None),
+                                   valve=g[0] if levelling and s.levelling is not None else ""))
             continue
         mine = [k for k in vehicle.links if k.source.split(".", 1)[0] in g]
-        sus = corner_group([(c, _held(vehicle.corners[i].suspension)) for c, i in zip(g, idx)], mine)
-        out.append(CornerGroup(idx, Model([sus], "ports")))
+        held = {c: _held(vehicle.corners[i].suspension) for c, i in zip(g, idx)}
+        sus = corner_group(list(held.items()), mine)
+        if axle is None:
+            out.append(CornerGroup(idx, Model([sus], "ports")))
+            continue
+        sus = axle_valve(axle, sus, held)
+        out.append(CornerGroup(idx, Model([sus], "ports", levelling=True), valve=axle.name))
     return out
 
 
@@ -102,12 +116,16 @@ class CornerGroup:
         ``corners[s]``).
     model : Model
         Its spring unit(s): the first ``2 S`` states are the ports ``d_s, w_s``.
+    valve : str
+        Its levelling valve's name: the axle's (``[vehicle.levelling.NAME]``) or the corner's own;
+        empty without one.
     """
 
     corners: tuple
     model: Model
     kernel: object = field(default=None, repr=False)
     engine: str = "python"
+    valve: str = ""  # the name of its levelling valve (an axle's, or the corner's own), "" without one
 
     @property
     def springs(self) -> int:
@@ -153,7 +171,8 @@ class VehicleNonlinear:
         The corner groups (each corner in exactly one); default :func:`corner_groups` (one per
         unlinked corner, one per group of linked corners).
     levelling : bool
-        With the default groups: include each unlinked corner's levelling valve ([levelling]).
+        With the default groups: include each unlinked corner's levelling valve ([levelling]) and
+        each axle valve ([vehicle.levelling.NAME], on its linked group).
     engine : {"compiled", "python"}
         The groups' kernels.
     """
