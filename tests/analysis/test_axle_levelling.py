@@ -147,3 +147,34 @@ def test_unlinked_axle_is_refused():
     car = load_vehicle(EXAMPLES / "full_car_levelling.toml")[0]
     with pytest.raises(InputError, match="vehicle.levelling.front: its corners FL, FR are not in one linked group"):
         replace(car, links=())
+
+
+def test_jacobian_with_axle_valves_open(car):
+    """The composite's exact Jacobian with both axle valves inside their openings (the sensed mean
+    height 3.15 mm past the dead band, fill at the front, exhaust at the rear) against central
+    differences (1e-6 of each row's scale), and the compiled kernel against the Python core
+    (1e-10)."""
+    vn = VehicleNonlinear(car, levelling=True, engine="python")
+    vc = VehicleNonlinear(car, levelling=True, engine="compiled")
+    X = vn.equilibrium()
+    X[vn.iq] = 1e-4  # a little heave
+    for tag, h in (("FL+FR", -3.15e-3), ("RL+RR", 3.15e-3)):
+        X[vn.state_names.index(f"{tag}.level.h")] = h
+    y, yd = np.zeros(4), np.zeros(4)
+    r, J, _ = vn.evaluate(X, y, yd, jacobian=True)
+    sc = vn.scales()
+    Jfd = np.zeros_like(J)
+    for j in range(vn.N):
+        d = 1e-6 * sc[j]
+        Xp, Xm = X.copy(), X.copy()
+        Xp[j] += d
+        Xm[j] -= d
+        Jfd[:, j] = (vn.evaluate(Xp, y, yd)[0] - vn.evaluate(Xm, y, yd)[0]) / (2 * d)
+    rows = np.maximum(np.max(np.abs(J) * sc[None, :], axis=1, keepdims=True), 1e-300)
+    assert np.max(np.abs(J - Jfd) * sc[None, :] / rows) < 1e-6
+    ia = [vn.state_names.index(f"{t}.level.air_{w}") for t in ("FL+FR", "RL+RR") for w in ("in", "out")]
+    assert r[ia[0]] > 0 and r[ia[1]] == 0 and r[ia[2]] == 0 and r[ia[3]] > 0  # front fills, rear exhausts
+    rc, Jc, _ = vc.evaluate(X, y, yd, jacobian=True)
+    assert vc.engines == ("compiled", "compiled")
+    assert np.max(np.abs(rc - r) / (np.abs(r) + sc)) < 1e-10
+    assert np.max(np.abs(Jc - J) * sc[None, :] / rows) < 1e-10

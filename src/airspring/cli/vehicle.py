@@ -67,7 +67,8 @@ def add_cli(subparsers) -> None:
                    help="march the nonlinear vehicle (each corner's whole spring unit, tyres that lift) over the "
                         "road for DURATION with units (default 20s) instead of the linear report")
     p.add_argument("--seed", type=whole_number(0), default=0, help="--march: seed of the generated road (default 0)")
-    p.add_argument("--levelling", action="store_true", help="--march: with the corners' levelling valves")
+    p.add_argument("--levelling", action="store_true", help="--march: with the levelling valves (each unlinked "
+                                                            "corner's [levelling], each [vehicle.levelling.NAME] axle's)")
     p.add_argument("--json", action="store_true", help="print the modes and the road run as JSON")
     p.add_argument("--csv", metavar="DIR", help="write modes.csv, psd.csv and measures.csv into DIR (--march: "
                                                 "measures.csv, series.csv and summary.json)")
