@@ -14,6 +14,7 @@ against outside truth, on examples/full_car_levelling.toml (the linked full car,
 
 from __future__ import annotations
 
+import json
 import math
 from dataclasses import replace
 from pathlib import Path
@@ -24,6 +25,7 @@ import pytest
 from airspring.analysis.vehicle_march import vehicle_march
 from airspring.config.vehicle_config import load_vehicle, parse_vehicle_config
 from airspring.errors import InputError
+from airspring.io.results import check_result_dict
 from airspring.model.vehicle_nonlinear import VehicleNonlinear
 from airspring.signals.excitation import Sine
 
@@ -65,17 +67,18 @@ def test_axle_valve_relevels_a_load_change(car):
     sag = np.mean([res.corners[c]["travel"] for c in ("RL", "RR")], axis=0)
     assert np.min(sag) < -1.2 * rear["dead_band_m"]  # a real load change: well outside the dead band
     assert rear["air_in_kg"] > 0 and rear["air_out_kg"] == 0
-    assert abs(rear["mean_travel_end_m"]) <= rear["dead_band_m"]  # re-levelled
+    assert abs(rear["final_height_error_m"]) <= rear["dead_band_m"]  # re-levelled
     assert front["air_in_kg"] == 0 and front["air_out_kg"] == 0
     for d in vm.values():
-        assert abs(d["air_balance"]) < 1e-12
+        assert abs(d["air_balance_drift"]) < 1e-12
     i_rl, i_rr = vn.state_names.index("RL+RR.m_s"), vn.state_names.index("RL+RR.m_RR.spring")
     rho_l = _density(car, res, "RL", res.states[-1, i_rl])
     rho_r = _density(car, res, "RR", res.states[-1, i_rr])
     assert abs(rho_l - rho_r) < 1e-9 * rho_r  # the link has equalized the pressures
     assert rho_l > 1.01 * _density(car, res, "RL", X0[i_rl])  # ... after the left one started lighter
-    d = res.to_dict()["levelling_valves"]
-    assert d["rear"]["air_in_kg"] == pytest.approx(rear["air_in_kg"])
+    d = json.loads(json.dumps(res.to_dict()))
+    assert check_result_dict(d) == []
+    assert d["levelling_valves"]["rear"]["air_in_kg"] == pytest.approx(rear["air_in_kg"])
     assert "levelling valves" in res.table()
 
 
@@ -135,6 +138,7 @@ def test_keys_over_the_first_corners_levelling():
     ({"corners": ["RL", "RR"], "into": "FL.spring"}, ["vehicle.levelling.bad.into", "RL, RR"]),
     ({"corners": ["RL", "RR"], "sensor": ["RL"]}, ["vehicle.levelling.bad.sensor"]),
     ({"corners": "RL"}, ["vehicle.levelling.bad.corners", "list"]),
+    ({"corners": ["RL", "RR"], "dead_band": "5 kg"}, ["vehicle.levelling.bad", "dead_band"]),
 ])
 def test_bad_axles_are_refused(axle, words):
     with pytest.raises(InputError) as e:
@@ -178,3 +182,23 @@ def test_jacobian_with_axle_valves_open(car):
     assert vc.engines == ("compiled", "compiled")
     assert np.max(np.abs(rc - r) / (np.abs(r) + sc)) < 1e-10
     assert np.max(np.abs(Jc - J) * sc[None, :] / rows) < 1e-10
+
+
+def test_two_valves_on_one_corner_or_group_are_refused():
+    v, _ = parse_vehicle_config(_data(a={"corners": ["RL", "RR"]}))
+    with pytest.raises(InputError, match="vehicle.levelling.b.corners: RL is already under the valve "
+                                         "vehicle.levelling.a"):
+        parse_vehicle_config(_data(a={"corners": ["RL", "RR"]}, b={"corners": ["RL"]}))
+    with pytest.raises(InputError, match="vehicle.levelling.b: its group RL\\+RR already has the valve"):
+        parse_vehicle_config(_data(a={"corners": ["RL"]}, b={"corners": ["RR"]}))
+
+
+def test_cli_reports_the_axle_valves(capsys):
+    from airspring.cli import main
+
+    assert main(["vehicle", str(EXAMPLES / "full_car_levelling.toml"), "--march", "0.2s", "--levelling",
+                 "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert d["levelling"] is True and set(d["levelling_valves"]) == {"front", "rear"}
+    assert d["levelling_valves"]["rear"]["corners"] == ["RL", "RR"]
+    assert d["units"]["air_mass_drift"] == "1"

@@ -158,8 +158,8 @@ class VehicleMarch:
 
     def valve_measures(self) -> dict:
         """Per levelling valve: ``corners`` (the springs it senses), ``air_in_kg``, ``air_out_kg`` (over
-        the run), ``air_change_kg`` (its group's air, end less start), ``air_balance`` (``(air_change -
-        air_in + air_out) / air(0)``, 0 to rounding), ``mean_travel_end_m`` (the sensed springs' mean
+        the run), ``air_change_kg`` (its group's air, end less start), ``air_balance_drift`` (``(air_change -
+        air_in + air_out) / air(0)``, 0 to rounding), ``final_height_error_m`` (the sensed springs' mean
         deflection at the end) and ``dead_band_m``."""
         out = {}
         for n, d in self.valves.items():
@@ -167,7 +167,7 @@ class VehicleMarch:
             change = float(air[-1] - air[0])
             mean = float(np.mean([self.corners[c]["travel"][-1] for c in d["corners"]]))
             out[n] = {"corners": list(d["corners"]), "air_in_kg": a_in, "air_out_kg": a_out, "air_change_kg": change,
-                      "air_balance": (change - a_in + a_out) / float(air[0]), "mean_travel_end_m": mean,
+                      "air_balance_drift": (change - a_in + a_out) / float(air[0]), "final_height_error_m": mean,
                       "dead_band_m": d["dead_band"]}
         return out
 
@@ -327,7 +327,7 @@ class VehicleMarch:
         vm = self.valve_measures()
         if vm:
             rows = [[n, "+".join(d["corners"]), d["air_in_kg"] * 1e3, d["air_out_kg"] * 1e3, d["air_change_kg"] * 1e3,
-                     d["air_balance"], d["mean_travel_end_m"] * 1e3, d["dead_band_m"] * 1e3] for n, d in vm.items()]
+                     d["air_balance_drift"], d["final_height_error_m"] * 1e3, d["dead_band_m"] * 1e3] for n, d in vm.items()]
             lines += ["", "levelling valves (air balance: group air change - air in + air out, over its start):",
                       text_table(rows, ["valve", "senses", "air in [g]", "air out [g]", "air change [g]",
                                         "balance [-]", "mean travel at end [mm]", "dead band [mm]"])]

@@ -142,6 +142,10 @@ GLOSSARY: dict[str, Quantity] = dict([
     _q("air_used_nl", "V_n", "Nl", "air let in, in normal litres (0 degC, 1.01325 bar)"),
     _q("air_exhausted_nl", "V_n", "Nl", "air let out, in normal litres"),
     _q("air_balance_error", "-", "1", "(in - out - change of the chambers' air) / max(in, out)"),
+    _q("air_change_kg", "dm_a", "kg", "change of a levelling valve's group's air over the run (end less start)"),
+    _q("air_balance_drift", "-", "1", "(change of the group's air - air in + air out) / its air at the start "
+       "(0 to rounding)"),
+    _q("dead_band_m", "-", "m", "half-width of a levelling valve's height dead band", "dead_band"),
     _q("relevel_time_s", "t_l", "s", "time to re-level: last exit from the dead band", "relevel_time"),
     _q("overshoot_m", "-", "m", "largest height past the ride height after the first correction", "overshoot"),
     _q("final_height_error_m", "z(T) - z0", "m", "height error at the end of the run"),
