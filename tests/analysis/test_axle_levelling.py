@@ -202,3 +202,9 @@ def test_cli_reports_the_axle_valves(capsys):
     assert d["levelling"] is True and set(d["levelling_valves"]) == {"front", "rear"}
     assert d["levelling_valves"]["rear"]["corners"] == ["RL", "RR"]
     assert d["units"]["air_mass_drift"] == "1"
+
+
+def test_without_levelling_the_axle_valves_are_left_out(car):
+    vn = VehicleNonlinear(car, engine="python")
+    assert not any(n.endswith("level.h") for n in vn.state_names)
+    assert [g.valve for g in vn.groups] == ["", ""]
