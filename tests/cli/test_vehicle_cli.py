@@ -51,7 +51,8 @@ def test_bad_config_is_one_line(capsys, tmp_path):
 def test_rail_car_notes_and_no_stops(capsys):
     code, out, _ = run(capsys, "vehicle", str(EX / "rail_car.toml"), "--json")
     d = json.loads(out)
-    assert code == 0 and [n["kind"] for n in d["validity"]] == ["small_amplitude_limit"]  # the `pipe` law, once
+    # the `pipe` law, once, and its air columns in Wk's band (docs/full_car.md, linear and marched)
+    assert code == 0 and [n["kind"] for n in d["validity"]] == ["small_amplitude_limit", "amplitude_mode"]
     assert d["pipes"]["FL"]["stop_probability"] is None  # the spring gives no stroke limits
     helm = [m for m in d["modes"] if m["mode"].startswith("pneumatic") and m["mode_f_hz"]]
     assert len(helm) == 4 and all(4.0 < m["mode_f_hz"] < 5.5 for m in helm)  # the pipes' air columns

@@ -22,18 +22,21 @@ def vehicle_report(vehicle, road_class: str = "C", speed: float = 20.0, duration
     from ..model.vehicle_linear import VehicleLinear
     from .vehicle_road import vehicle_road
 
-    from ..diagnostics.linear_notes import small_amplitude_notes
+    from ..diagnostics.linear_notes import air_column_notes, small_amplitude_notes
 
     linear = VehicleLinear.from_vehicle(vehicle)
     notes, seen = [], set()
     for c in vehicle.corners:  # each corner's zero-amplitude limits, once per distinct spring unit
-        for n in small_amplitude_notes(c.suspension):
+        for n in small_amplitude_notes(c.suspension, advice="for a real amplitude march the nonlinear vehicle "
+                                                            "(airspring vehicle CONFIG --march)"):
             if (n.kind, n.detail) not in seen:
                 seen.add((n.kind, n.detail))
                 notes.append(n)
-    return VehicleReport(linear=linear, modes=linear.modes(), run=vehicle_road(linear, road_class, speed, duration,
-                                                                         coherence=coherence),
-                         validity=notes)
+    modes = linear.modes()
+    run = vehicle_road(linear, road_class, speed, duration, coherence=coherence)
+    # air columns in the comfort band damped by an amplitude-dependent law: the linear run overstates them
+    notes += air_column_notes(run, modes)
+    return VehicleReport(linear=linear, modes=modes, run=run, validity=notes)
 
 
 @dataclass
@@ -47,7 +50,9 @@ class VehicleReport:
     run : VehicleRun
     validity : list of ValidityNote
         What qualifies the linear results: a corner's flow law at its zero-amplitude limit, a force
-        law at its tangent (:func:`~airspring.diagnostics.linear_notes.small_amplitude_notes`).
+        law at its tangent (:func:`~airspring.diagnostics.linear_notes.small_amplitude_notes`), air
+        columns in the comfort band damped by such a law
+        (:func:`~airspring.diagnostics.linear_notes.air_column_notes`).
     """
 
     linear: object = field(repr=False)

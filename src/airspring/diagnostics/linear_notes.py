@@ -8,7 +8,7 @@ import numpy as np
 
 from .validity import ValidityNote
 
-__all__ = ["small_amplitude_notes", "overdamped_notes"]
+__all__ = ["small_amplitude_notes", "overdamped_notes", "air_column_notes"]
 
 
 def small_amplitude_notes(suspension, *, advice: str | None = None) -> list:
@@ -86,3 +86,65 @@ def overdamped_notes(name: str, system, body, *, mode: str = "mass mode", labels
                   + ", ".join(f"{f:.4g} Hz ({n})" for f, n in others))
     return [ValidityNote("overdamped", float(time_constants(real)[0]), 0.0, name, advice=advice, detail=mode,
                          poles=tuple(float(p) for p in real))]
+
+
+def air_column_notes(run, modes, *, weighting: str = "k", around: float = 0.2) -> list:
+    """The ``amplitude_mode`` note of a linear vehicle's road run ``run``
+    (:class:`~airspring.analysis.vehicle_road.VehicleRun`) with ``modes``
+    (:meth:`~airspring.model.vehicle_linear.VehicleLinear.modes`): its pneumatic modes (the
+    corners' air columns, their Helmholtz modes) that oscillate inside the comfort ``weighting``'s
+    band (ISO 2631-1 Wk: 0.4-100 Hz) are damped by corners whose flow law's conductance depends on
+    the amplitude (:attr:`~airspring.physics.flow.FlowLaw.amplitude_dependent`: ``pipe``,
+    ``orifice``). The linear vehicle takes that law at its zero-amplitude limit, the least damping
+    it has; at the road's amplitude its turbulent losses damp the air columns harder, so the
+    seats' weighted accelerations and N_MV near those modes are overstated (the march, ``airspring
+    vehicle CONFIG --march``, has the amplitude's answer).
+
+    The note gives what the linear run knows: the modes' frequencies and damping ratios, the
+    corners' r.m.s. travel, and each seat's share of its Wk mean square within ``around`` (20 %)
+    of the modes' frequencies, ``int_{band} |W_k|^2 G_az df / int |W_k|^2 G_az df`` [-] (the share
+    the modes' damping governs). Value the lowest such mode's frequency [Hz], limit 0, ``band``
+    the weighting's. None (an empty list) without such a mode, e.g. for laminar-law corners."""
+    from ..signals.comfort import WEIGHTINGS, weighting_response
+
+    vehicle = run.linear.vehicle
+    w = WEIGHTINGS[weighting]
+    lossy = {c.name: c.suspension.pipe.law for c in vehicle.corners
+             if c.suspension.pipe is not None
+             and getattr(c.suspension.pipe.flow_law_class(), "amplitude_dependent", True)}
+    hits = []
+    for m in modes:
+        if not m.name.startswith("pneumatic") or m.frequency is None or not w.f1 <= m.frequency <= w.f2:
+            continue
+        springs = {g.split(" ", 1)[1]: p for g, p in m.participation.items() if g.startswith("spring ")}
+        total = sum(springs.values())
+        share = sum(p for label, p in springs.items() if any(c in lossy for c in label.split("+")))
+        if total > 0 and share >= 0.2 * total:
+            hits.append(m)
+    if not hits:
+        return []
+    fs = [m.frequency for m in hits]
+    zs = [m.damping_ratio for m in hits]
+    lo, hi = min(fs) * (1 - around), max(fs) * (1 + around)
+    inside = (run.f >= lo) & (run.f <= hi)
+    wk2 = np.abs(weighting_response(run.f, weighting)) ** 2
+    shares = []
+    for seat in vehicle.seats:
+        g = run._psd("a_z", seat.name) * wk2
+        tot = float(np.trapezoid(g, run.f))
+        shares.append(f"{seat.name} {np.trapezoid(np.where(inside, g, 0.0), run.f) / tot:.0%}" if tot > 0 else "")
+    travel = [d["travel_rms"] for d in run.corners().values()]
+    laws = sorted(set(lossy.values()))
+
+    def span(xs, fmt):
+        a, b = min(xs), max(xs)
+        return format(a, fmt) if f"{a:{fmt}}" == f"{b:{fmt}}" else f"{a:{fmt}}-{b:{fmt}}"
+
+    detail = (f"{len(hits)} pneumatic mode{'s' if len(hits) > 1 else ''} (air column) at {span(fs, '.4g')} Hz, "
+              f"damping ratio {span(zs, '.3g')} at the zero-amplitude limit of the flow law "
+              f"{', '.join(map(repr, laws))} of {', '.join(lossy)}; corner travel r.m.s. {span([t * 1e3 for t in travel], '.3g')} mm"
+              + (f"; share of the Wk mean square within {around:.0%} of these modes: "
+                 + ", ".join(s for s in shares if s) if any(shares) else ""))
+    return [ValidityNote("amplitude_mode", float(min(fs)), 0.0, vehicle.name, band=(w.f1, w.f2), detail=detail,
+                         advice="run `airspring vehicle CONFIG --march` for the response at the road's amplitude "
+                                "(docs/full_car.md, linear and marched: when they differ)")]

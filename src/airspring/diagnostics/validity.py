@@ -47,10 +47,10 @@ __all__ = ["ValidityNote", "KINDS", "Regime", "regime", "merge_regimes", "helmho
            "reraise_out_of_range"]
 
 #: Kinds of notes, in the order they are reported.
-KINDS = ("small_amplitude_limit", "friction_tangent", "overdamped", "reynolds", "mach", "helmholtz", "thermal", "stroke", "stop", "lift")
+KINDS = ("small_amplitude_limit", "amplitude_mode", "friction_tangent", "overdamped", "reynolds", "mach", "helmholtz", "thermal", "stroke", "stop", "lift")
 #: Kinds that qualify a result rather than say it left the model's validity: a text output starts
 #: with ``NOTE:`` for them (``WARNING: computed outside the model's validity`` for the others).
-NOTE_KINDS = ("small_amplitude_limit", "friction_tangent", "overdamped")
+NOTE_KINDS = ("small_amplitude_limit", "amplitude_mode", "friction_tangent", "overdamped")
 
 
 @dataclass(frozen=True)
@@ -59,10 +59,13 @@ class ValidityNote:
 
     Attributes
     ----------
-    kind : {"small_amplitude_limit", "friction_tangent", "overdamped", "reynolds", "mach", "helmholtz", "thermal", "stroke", "stop", "lift"}
+    kind : {"small_amplitude_limit", "amplitude_mode", "friction_tangent", "overdamped", "reynolds", "mach", "helmholtz", "thermal", "stroke", "stop", "lift"}
         ``small_amplitude_limit``: a linear result of a pipe whose flow law's conductance depends
         on the amplitude (:attr:`~airspring.physics.flow.FlowLaw.amplitude_dependent`): it is the
-        zero-amplitude limit (value and limit 0). ``friction_tangent``: a linear result that takes a
+        zero-amplitude limit (value and limit 0). ``amplitude_mode``: a linear vehicle whose air
+        columns oscillate inside the comfort weighting's band, damped by such a law
+        (:func:`~airspring.diagnostics.linear_notes.air_column_notes`; value the lowest mode's
+        frequency [Hz], limit 0, band the weighting's). ``friction_tangent``: a linear result that takes a
         friction law at its tangent (:func:`~airspring.diagnostics.linear_notes.small_amplitude_notes`;
         value and limit 0). ``overdamped``: a linear model whose body mode
         has real poles (:func:`overdamped_notes`): no f_n or damping ratio; value its time
@@ -119,7 +122,7 @@ class ValidityNote:
         """How far outside: the ratio value/limit (flow) or the distance beyond the stroke [m]."""
         if self.kind == "stroke":
             return abs(self.value - self.limit)
-        if self.kind in ("small_amplitude_limit", "friction_tangent", "regularized_march"):
+        if self.kind in ("small_amplitude_limit", "amplitude_mode", "friction_tangent", "regularized_march"):
             return 1.0
         if self.kind in ("stop", "lift", "overdamped"):
             return self.value
@@ -145,6 +148,12 @@ class ValidityNote:
             return (f"the linear model is the zero-amplitude limit of {self.detail} of pipe {self.run!r}{more}: its "
                     f"conductance depends on the amplitude (laminar at rest), so the linear damping and peak "
                     f"|X/Y| hold only as the amplitude tends to 0{tail}")
+        if self.kind == "amplitude_mode":
+            lo, hi = self.band
+            return (f"the linear vehicle {self.run!r} has {self.detail}: these modes are inside the comfort "
+                    f"weighting's band [{lo:.3g} Hz, {hi:.3g} Hz] and their damping is the least the flow law has "
+                    f"(its losses grow with the flow), so the seats' weighted accelerations and N_MV near them are "
+                    f"overstated at a real road's amplitude{tail}")
         if self.kind == "friction_tangent":
             return (f"the linear model of {self.run!r} takes {self.detail}: a friction force's equivalent stiffness "
                     f"and damping depend on the amplitude, so the linear f_n and damping hold only as the amplitude "
