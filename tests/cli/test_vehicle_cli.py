@@ -74,3 +74,12 @@ def test_march_writes_measures_series_summary_and_figure(capsys, tmp_path):
     d = json.loads((folder / "summary.json").read_text())
     assert d["result"] == "vehicle_march" and d["seed"] == 3 and d["units"]["tyre_lift_fraction"] == "1"
     assert d["duration_s"] == 0.5 and d["coherence"] == "isotropic"
+
+
+def test_equivalent_option_in_text_and_json(capsys):
+    code, out, _ = run(capsys, "vehicle", str(EX / "rail_car.toml"), "--equivalent", "1", "--json")
+    d = json.loads(out)
+    assert code == 0 and [r["corner"] for r in d["equivalent"]] == ["FL", "FR", "RL", "RR"]
+    assert d["seats"]["floor_end"]["n_mv"] < 3.0  # linear at rest: 5.51; marched (302 s): 2.41
+    code, out, _ = run(capsys, "vehicle", str(EX / "rail_car.toml"), "--equivalent")
+    assert code == 0 and "equivalent linearization: corner FL pipe at" in out

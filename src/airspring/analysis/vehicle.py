@@ -9,16 +9,20 @@ from pathlib import Path
 
 import numpy as np
 
+from ..errors import InputError
 from ..io.tables import text_table
 
 __all__ = ["VehicleReport", "vehicle_report"]
 
 
 def vehicle_report(vehicle, road_class: str = "C", speed: float = 20.0, duration: float = 300.0, *,
-                   coherence: str = "isotropic") -> "VehicleReport":
+                   coherence: str = "isotropic", equivalent: int = 0) -> "VehicleReport":
     """The linear vehicle of ``vehicle`` (:class:`~airspring.model.vehicle_linear.VehicleLinear`),
     its modes and its road run (:func:`~airspring.analysis.vehicle_road.vehicle_road`, with the
-    tracks' ``coherence``)."""
+    tracks' ``coherence``). ``equivalent`` > 0: that many times, each amplitude-dependent corner's
+    pipe replaced by its equivalent laminar pipe at the last run's travel
+    (:func:`~airspring.analysis.vehicle_equivalent.equivalent_vehicle`), the report that of the
+    last vehicle (its rows in :attr:`VehicleReport.equivalent`)."""
     from ..model.vehicle_linear import VehicleLinear
     from .vehicle_road import vehicle_road
 
@@ -34,9 +38,22 @@ def vehicle_report(vehicle, road_class: str = "C", speed: float = 20.0, duration
                 notes.append(n)
     modes = linear.modes()
     run = vehicle_road(linear, road_class, speed, duration, coherence=coherence)
-    # air columns in the comfort band damped by an amplitude-dependent law: the linear run overstates them
-    notes += air_column_notes(run, modes)
-    return VehicleReport(linear=linear, modes=modes, run=run, validity=notes)
+    if not (isinstance(equivalent, int) and 0 <= equivalent <= 10):
+        raise InputError(f"equivalent = {equivalent!r}: must be an integer from 0 to 10 (iterations)")
+    if not equivalent:
+        # air columns in the comfort band damped by an amplitude-dependent law: the linear run overstates them
+        return VehicleReport(linear=linear, modes=modes, run=run, validity=notes + air_column_notes(run, modes))
+    from .vehicle_equivalent import equivalent_vehicle
+
+    rows = []
+    for _ in range(equivalent):
+        eq, rows = equivalent_vehicle(vehicle, run, modes)
+        linear = VehicleLinear.from_vehicle(eq)
+        modes = linear.modes()
+        run = vehicle_road(linear, road_class, speed, duration, coherence=coherence)
+    # the flow laws are no longer at their zero-amplitude limit: only the force laws' tangent notes stay
+    notes = [n for n in notes if n.kind != "small_amplitude_limit"]
+    return VehicleReport(linear=linear, modes=modes, run=run, validity=notes, equivalent=rows)
 
 
 @dataclass
@@ -53,12 +70,17 @@ class VehicleReport:
         law at its tangent (:func:`~airspring.diagnostics.linear_notes.small_amplitude_notes`), air
         columns in the comfort band damped by such a law
         (:func:`~airspring.diagnostics.linear_notes.air_column_notes`).
+    equivalent : list of dict
+        With ``vehicle_report(..., equivalent=N)``: per corner whose pipe was replaced by its
+        equivalent laminar pipe, its row (:func:`~airspring.analysis.vehicle_equivalent.equivalent_vehicle`);
+        empty for the plain linear vehicle.
     """
 
     linear: object = field(repr=False)
     modes: list
     run: object = field(repr=False)
     validity: list = field(default_factory=list)
+    equivalent: list = field(default_factory=list)
 
     def to_dict(self) -> dict:
         """The one JSON shape (:func:`~airspring.io.results.result_dict`): ``pipes`` the corners
@@ -78,7 +100,12 @@ class VehicleReport:
 
         return result_dict("vehicle", pipes, kind=v.kind, vehicle=v.name, modes=modes, road_class=self.run.road_class,
                            speed_m_per_s=float(self.run.speed), duration_s=float(self.run.duration), body=body,
-                           seats=seats, validity=notes_to_dicts(self.validity))
+                           seats=seats, validity=notes_to_dicts(self.validity),
+                           **({"equivalent": [{"corner": r["corner"], "frequency_hz": r["frequency"],
+                                               "travel_rms_m": r["travel_rms"], "amplitude_m": r["amplitude"],
+                                               "resistance_ratio": r["resistance_ratio"],
+                                               "conductance_ratio": r["conductance_ratio"]} for r in self.equivalent]}
+                              if self.equivalent else {}))
 
     def to_csv(self, path) -> None:
         """The road run's measures, one row per seat and corner (:meth:`VehicleRun.write_measures`),
@@ -117,6 +144,10 @@ class VehicleReport:
         out = [f"{v.kind} {v.name!r}: {len(v.corners)} corners "
                + ", ".join(f"{c.name} ({c.x:+.3g}, {c.y:+.3g}) m, pipe {c.suspension.name}" for c in v.corners)
                + "".join(f"; link {k.name} {k.source} - {k.target} ({k.valve})" for k in v.links),
+               *([""] + ["equivalent linearization: corner " + ", ".join(
+                   f"{r['corner']} pipe at {r['amplitude'] * 1e3:.3g} mm, {r['frequency']:.3g} Hz: resistance x "
+                   f"{r['resistance_ratio']:.3g}" for r in self.equivalent)
+                   + " (a laminar pipe of the same inertance; --equivalent)"] if self.equivalent else []),
                "", "modes (linear, at the static state; by participation):",
                text_table(rows, ["mode", "f [Hz]", "damping ratio [-]", "time constant [s]", "participation (largest)"])]
         r = self.run

@@ -21,7 +21,8 @@ def cmd_vehicle(args) -> int:
     if args.march is not None:
         return _march(args, vehicle, road)
     res = vehicle_report(vehicle, args.road_class or road["road_class"], args.speed or road["speed"],
-                         args.duration or road["duration"], coherence=road["coherence"])
+                         args.duration or road["duration"], coherence=road["coherence"],
+                         equivalent=args.equivalent)
     save(args.csv, res.to_folder)  # --csv is a folder: the modes, the PSDs and the measures
     emit(argparse.Namespace(**dict(vars(args), csv=None)), res)
     return 0
@@ -68,6 +69,9 @@ def add_cli(subparsers) -> None:
                         "road for DURATION with units (default 20s) instead of the linear report")
     p.add_argument("--seed", type=whole_number(0), default=0, help="--march: seed of the generated road (default 0)")
     p.add_argument("--levelling", action="store_true", help="--march: with the corners' levelling valves")
+    p.add_argument("--equivalent", type=whole_number(0), nargs="?", const=2, default=0, metavar="N",
+                   help="linear: each `pipe`-law corner at its equivalent resistance at the run's travel, iterated "
+                        "N times (default 2; docs/full_car.md, linear and marched: when they differ)")
     p.add_argument("--json", action="store_true", help="print the modes and the road run as JSON")
     p.add_argument("--csv", metavar="DIR", help="write modes.csv, psd.csv and measures.csv into DIR (--march: "
                                                 "measures.csv, series.csv and summary.json)")

@@ -8,7 +8,7 @@ import numpy as np
 
 from .validity import ValidityNote
 
-__all__ = ["small_amplitude_notes", "overdamped_notes", "air_column_notes"]
+__all__ = ["small_amplitude_notes", "overdamped_notes", "air_column_notes", "air_column_modes"]
 
 
 def small_amplitude_notes(suspension, *, advice: str | None = None) -> list:
@@ -88,6 +88,28 @@ def overdamped_notes(name: str, system, body, *, mode: str = "mass mode", labels
                          poles=tuple(float(p) for p in real))]
 
 
+def air_column_modes(vehicle, modes, weighting: str = "k") -> tuple[list, dict]:
+    """``(modes, lossy)``: the pneumatic ``modes`` of a linear vehicle that oscillate inside the
+    ``weighting``'s band with at least a fifth of their spring participation in corners whose
+    flow law is amplitude dependent, and those corners (name -> law)."""
+    from ..signals.comfort import WEIGHTINGS
+
+    w = WEIGHTINGS[weighting]
+    lossy = {c.name: c.suspension.pipe.law for c in vehicle.corners
+             if c.suspension.pipe is not None
+             and getattr(c.suspension.pipe.flow_law_class(), "amplitude_dependent", True)}
+    hits = []
+    for m in modes:
+        if not m.name.startswith("pneumatic") or m.frequency is None or not w.f1 <= m.frequency <= w.f2:
+            continue
+        springs = {g.split(" ", 1)[1]: p for g, p in m.participation.items() if g.startswith("spring ")}
+        total = sum(springs.values())
+        share = sum(p for label, p in springs.items() if any(c in lossy for c in label.split("+")))
+        if total > 0 and share >= 0.2 * total:
+            hits.append(m)
+    return hits, lossy
+
+
 def air_column_notes(run, modes, *, weighting: str = "k", around: float = 0.2) -> list:
     """The ``amplitude_mode`` note of a linear vehicle's road run ``run``
     (:class:`~airspring.analysis.vehicle_road.VehicleRun`) with ``modes``
@@ -109,18 +131,7 @@ def air_column_notes(run, modes, *, weighting: str = "k", around: float = 0.2) -
 
     vehicle = run.linear.vehicle
     w = WEIGHTINGS[weighting]
-    lossy = {c.name: c.suspension.pipe.law for c in vehicle.corners
-             if c.suspension.pipe is not None
-             and getattr(c.suspension.pipe.flow_law_class(), "amplitude_dependent", True)}
-    hits = []
-    for m in modes:
-        if not m.name.startswith("pneumatic") or m.frequency is None or not w.f1 <= m.frequency <= w.f2:
-            continue
-        springs = {g.split(" ", 1)[1]: p for g, p in m.participation.items() if g.startswith("spring ")}
-        total = sum(springs.values())
-        share = sum(p for label, p in springs.items() if any(c in lossy for c in label.split("+")))
-        if total > 0 and share >= 0.2 * total:
-            hits.append(m)
+    hits, lossy = air_column_modes(vehicle, modes, weighting)
     if not hits:
         return []
     fs = [m.frequency for m in hits]
