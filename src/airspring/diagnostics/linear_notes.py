@@ -153,9 +153,11 @@ def air_column_notes(run, modes, *, weighting: str = "k", around: float = 0.2) -
 
     detail = (f"{len(hits)} pneumatic mode{'s' if len(hits) > 1 else ''} (air column) at {span(fs, '.4g')} Hz, "
               f"damping ratio {span(zs, '.3g')} at the zero-amplitude limit of the flow law "
-              f"{', '.join(map(repr, laws))} of {', '.join(lossy)}; corner travel r.m.s. {span([t * 1e3 for t in travel], '.3g')} mm"
+              f"{', '.join(map(repr, laws))} of {', '.join(lossy)}; "
+              f"corner travel r.m.s. {span([t * 1e3 for t in travel], '.3g')} mm"
               + (f"; share of the Wk mean square within {around:.0%} of these modes: "
                  + ", ".join(s for s in shares if s) if any(shares) else ""))
     return [ValidityNote("amplitude_mode", float(min(fs)), 0.0, vehicle.name, band=(w.f1, w.f2), detail=detail,
-                         advice="run `airspring vehicle CONFIG --march` for the response at the road's amplitude "
+                         advice="run `airspring vehicle CONFIG --march` for the response at the road's amplitude, "
+                                "or --equivalent for the linear vehicle at the pipes' equivalent resistance "
                                 "(docs/full_car.md, linear and marched: when they differ)")]

@@ -117,6 +117,8 @@ GLOSSARY: dict[str, Quantity] = dict([
        "linear_conductance"),
     _q("linear_phase_deg", "arg G_lin", "deg", "phase of the zero-amplitude conductance"),
     _q("conductance_ratio", "G_eq/G_lin", "1", "equivalent over zero-amplitude conductance", "ratio"),
+    _q("resistance_ratio", "R_eq/R_lin", "1",
+       "equivalent over zero-amplitude resistance of a pipe, Re(1/G) (vehicle --equivalent)", "resistance_ratio"),
     _q("pressure_amplitude_pa", "|P_s - P_r|_1", "Pa", "first harmonic of the pressure drop across the pipe",
        "pressure_amplitude"),
     # -- carding, step, level, road --
