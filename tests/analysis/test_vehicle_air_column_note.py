@@ -131,3 +131,16 @@ def test_equivalent_refuses_a_bad_count(rail):
 
     with pytest.raises(InputError, match="equivalent = -1"):
         vehicle_report(rail.linear.vehicle, "A", 30.0, 300.0, equivalent=-1)
+
+
+def test_equivalent_refuses_an_orifice_corner_by_name(tmp_path):
+    from airspring.errors import InputError
+
+    shutil.copy(EXAMPLES / "rail_car.toml", tmp_path / "rail_car.toml")
+    text = (EXAMPLES / "rail_corner.toml").read_text()
+    (tmp_path / "rail_corner.toml").write_text(text.replace(
+        'diameter = "10 mm"\nlength = "1.5 m"',
+        'law = "orifice"\nsonic_conductance = "2.5 dm^3/(s*bar)"\ncritical_pressure_ratio = 0.3', 1))
+    vehicle, road = load_vehicle(tmp_path / "rail_car.toml")
+    with pytest.raises(InputError, match=r"vehicle.corners.FL: pipe 'pipe' \(law 'orifice'\) has no diameter"):
+        vehicle_report(vehicle, road["road_class"], road["speed"], road["duration"], equivalent=1)
