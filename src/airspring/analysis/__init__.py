@@ -18,7 +18,8 @@ equivalent linearization at an amplitude and a pipe's equivalent conductance), :
 (a load step and the levelling valve re-levelling, ``airspring level``), :mod:`.quarter_car` (the
 quarter car's road runs and linear responses), :mod:`.static` (the static force-height characteristic),
 :mod:`.vehicle_road` and :mod:`.vehicle` (a half or full car's linear road run and its report with
-the modes), :mod:`.vehicle_march` and :mod:`.vehicle_march_result` (the nonlinear vehicle marched over
+the modes; its corners' pipes at their equivalent resistance at the run's travel,
+:mod:`.vehicle_equivalent`), :mod:`.vehicle_march` and :mod:`.vehicle_march_result` (the nonlinear vehicle marched over
 the road, and its result), :mod:`.strategy` (the switching strategy against
 its oracle and the passive pipes; not re-exported here) and :mod:`.common` (the helpers the analyses
 share). A suspension with several pipes is analysed pipe by pipe; results hold one row per pipe.

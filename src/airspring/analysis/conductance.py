@@ -50,7 +50,7 @@ EQUIVALENT_KEYS = ("pipe", "amplitude", "frequency", "K_eq", "C_eq", "loss_angle
                    "linear_phase_deg", "ratio", "pressure_amplitude")
 
 
-def _default_frequency(v: Suspension) -> float:
+def default_frequency(v: Suspension) -> float:
     """Without a mass: the frequency of the linear stiffness's largest loss angle [Hz] (where the
     pipe works hardest)."""
     from ..model.linear import LinearModel
@@ -229,7 +229,7 @@ def equivalent_linearization(suspension: Suspension, amplitude: float, frequency
             f = float(frequency)
             k, per, method = _k_eq(vs, f, amplitude, options)
         elif M is None:
-            f = _default_frequency(vs)
+            f = default_frequency(vs)
             k, per, method = _k_eq(vs, f, amplitude, options)
         else:
             # secant on h(f) = f_n(c(f)) - f from the linear body mode's frequency

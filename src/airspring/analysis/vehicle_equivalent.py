@@ -81,7 +81,7 @@ def equivalent_vehicle(vehicle, run, modes) -> tuple[object, list]:
     sigma used), ``amplitude`` [m], ``resistance_ratio`` k [-], ``conductance_ratio``
     (``|G_eq|/|G_lin|``) [-]."""
     from ..diagnostics.linear_notes import air_column_modes
-    from .conductance import _default_frequency
+    from .conductance import default_frequency
 
     hits, lossy = air_column_modes(vehicle, modes)
     corners, rows = [], []
@@ -104,7 +104,7 @@ def equivalent_vehicle(vehicle, run, modes) -> tuple[object, list]:
         else:
             from ..model.linear_quarter_car import air_spring_only
 
-            f = _default_frequency(air_spring_only(c.suspension).without_mass())
+            f = default_frequency(air_spring_only(c.suspension).without_mass())
             sigma = math.sqrt(float(np.trapezoid(g, run.f)))
         amplitude = GAUSSIAN_SINE_AMPLITUDE * sigma
         if not amplitude > 0:  # no travel: the zero-amplitude limit is the answer

@@ -43,7 +43,9 @@ def _table(data: dict, name: str, source: str) -> dict:
     return sec
 
 
-def _si(sec: dict, table: str, key: str):
+def vehicle_value(sec: dict, table: str, key: str):
+    """The SI value of ``[vehicle.TABLE] key`` (its kind and default from :data:`VEHICLE_SCHEMA`), None if
+    not given and without a default."""
     kind, default = VEHICLE_SCHEMA[table][key]
     raw = sec.get(key, default)
     if raw is None:
@@ -54,7 +56,7 @@ def _si(sec: dict, table: str, key: str):
 def _fields(table: str, sec: dict) -> dict:
     """The keys the component of ``table`` declares, read from its table, by field name (absent:
     the default as written)."""
-    return {f: _si(sec, table, k) for k, f in key_fields(COMPONENTS[table]).items()}
+    return {f: vehicle_value(sec, table, k) for k, f in key_fields(COMPONENTS[table]).items()}
 
 
 def _damper(sec: dict, base_dir: Path | None):

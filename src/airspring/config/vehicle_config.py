@@ -247,7 +247,7 @@ def _axles(sec: dict, suspensions: dict) -> list:
     from ..model.axle_levelling import AxleLevelling
     from ..model.parameters import COMPONENTS
     from ..physics.registry import key_fields
-    from .vehicle import VEHICLE_REQUIRED, VEHICLE_SCHEMA, _si
+    from .vehicle import VEHICLE_REQUIRED, VEHICLE_SCHEMA, vehicle_value
 
     tabs = sec.get("levelling", {})
     if not isinstance(tabs, dict) or ("levelling" in sec and not tabs):
@@ -274,7 +274,7 @@ def _axles(sec: dict, suspensions: dict) -> list:
         base = suspensions[cs[0]].levelling
         keys = {k: v for k, v in t.items() if k not in ("corners", "into")}
         try:
-            given = {fields[k]: _si(keys, "levelling", k) for k in keys}
+            given = {fields[k]: vehicle_value(keys, "levelling", k) for k in keys}
             if base is None:
                 missing = [k for k in schema if f"levelling.{k}" in VEHICLE_REQUIRED and k not in keys]
                 if missing:

@@ -44,7 +44,7 @@ from ..physics.flow import FlowLaw, flow_law, mach_number, reynolds_number
 from .out_of_range import out_of_range, reraise_out_of_range  # noqa: F401  (public here too)
 
 __all__ = ["ValidityNote", "KINDS", "Regime", "regime", "merge_regimes", "helmholtz_frequency", "flow_numbers",
-           "validity_notes", "pipe_flow_numbers", "connection_notes", "helmholtz_notes", "thermal_notes", "band_notes", "response_thermal_notes", "thermal_time_constants", "gather", "warn", "warning_lines", "notes_to_dicts", "out_of_range",
+           "validity_notes", "pipe_flow_numbers", "helmholtz_notes", "thermal_notes", "band_notes", "response_thermal_notes", "thermal_time_constants", "gather", "warn", "warning_lines", "notes_to_dicts", "out_of_range",
            "reraise_out_of_range"]
 
 #: Kinds of notes, in the order they are reported.
@@ -226,45 +226,6 @@ def pipe_flow_numbers(pipe, gas, mass_flow, p_a, p_b):
         re = reynolds_number(mass_flow, pipe.diameter, gas.mu)
         ma = mach_number(mass_flow, pipe.diameter, 0.5 * (p_a + p_b), gas.RT, gas.gamma)
     return re, ma
-
-
-def connection_notes(run: str, suspension, signals: dict, *, t=None, at: str = "") -> list:
-    """The flow notes of a network's connections along a run (:func:`validity_notes`' Reynolds and
-    Mach checks, each against its connection's own flow law, :attr:`FlowLaw.assumptions
-    <airspring.physics.flow.FlowLaw.assumptions>`), one per connection and kind, ``at`` naming the
-    connection.
-
-    Parameters
-    ----------
-    run : str
-    suspension : Suspension
-        With a network (``[chambers.*]``, ``[connections.*]``).
-    signals : dict
-        The core's signals along the run (:meth:`airspring.model.core.Model.outputs`): the
-        ``chamber_pressure_i`` [Pa] and ``connection_flow_k`` [kg/s].
-    t : array_like, optional
-        The samples' times [s].
-    at : str
-        Where the run is (e.g. the valve state), after the connection's name.
-
-    A shut valve's connection carries no flow (its open factor 0 scales it): no note.
-    """
-    net = suspension.network
-    if net is None:
-        return []
-    notes = []
-    for k, ((a, b), conn) in enumerate(zip(net.ends(), net.connections)):
-        q = signals.get(f"connection_flow_{k}")
-        if q is None:
-            continue
-        re, ma = pipe_flow_numbers(conn.pipe, suspension.gas, q, signals[f"chamber_pressure_{a}"],
-                                   signals[f"chamber_pressure_{b}"])
-        if re is None:
-            continue
-        where = f"connection {conn.name!r}" + (f", {at}" if at else "")
-        notes += validity_notes(run, suspension.spring, [], re, ma, t=t, at=where, regime=Regime(run, conn.pipe.law),
-                                gamma=suspension.gas.gamma)
-    return notes
 
 
 def helmholtz_frequency(suspension) -> float | None:

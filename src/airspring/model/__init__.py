@@ -30,7 +30,8 @@
   corner or one per group of linked corners (:mod:`.vehicle_units`), and the one network of linked
   quarter-car corners (:mod:`.corner_group`); the nonlinear half car and full car, each corner
   group's whole model core on the ports rig under one rigid body (:mod:`.vehicle_nonlinear`), its
-  right-hand side and Jacobian as one compiled call (:mod:`.vehicle_kernel`).
+  right-hand side and Jacobian as one compiled call (:mod:`.vehicle_kernel`), and its levelling valves
+  per axle (:mod:`.axle_levelling`).
 
 Where a run leaves the model's validity (pipe-flow regime, thermal regime, stroke) is the
 diagnostics' room, :mod:`airspring.diagnostics`."""

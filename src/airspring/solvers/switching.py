@@ -45,8 +45,8 @@ from ..control.controllers import Controller, Measurement
 from ..errors import InputError, SimulationError
 from ..model.problem import Problem
 from ..model.suspension import Suspension
-from ..diagnostics.validity import (connection_notes, flow_numbers, regime as flow_regime, validity_notes,
-                                   warn as warn_validity)
+from ..diagnostics.connection_notes import connection_notes
+from ..diagnostics.validity import flow_numbers, regime as flow_regime, validity_notes, warn as warn_validity
 from ..signals.excitation import Excitation
 from .simulate import NonlinearModel, SimulationResult, SolverOptions
 from .switching_c import stop_schedule, too_close

@@ -31,7 +31,7 @@ Each run's total air mass is checked through its switches (the valves only move 
 chambers): without levelling, a relative change beyond 1e-9 is a note; ``air_balance`` holds
 each run's change. The runs' validity notes are the switching engine's: the stroke, the stops and
 the tyre's lift, and each open connection's Reynolds and Mach numbers against its own flow law
-(:func:`~airspring.diagnostics.validity.connection_notes`).
+(:func:`~airspring.diagnostics.connection_notes.connection_notes`).
 """
 
 from __future__ import annotations
