@@ -67,7 +67,7 @@ def test_readme_cli_example_runs(tmp_path, monkeypatch):
             assert out.getvalue().strip(), f"{line!r} printed nothing"
         if target:
             Path(target).write_text(out.getvalue())
-    assert (tmp_path / "t.csv").is_file() and (tmp_path / "loops.png").is_file()
+    assert (tmp_path / "t.csv").is_file() and (tmp_path / "loops.png").is_file() and (tmp_path / "run.png").is_file()
 
 
 @pytest.mark.filterwarnings("ignore::airspring.errors.ValidityWarning")  # the paper's isothermal rig
