@@ -243,3 +243,36 @@ def test_level_run_on_the_c_path(monkeypatch):
                         options=SolverOptions(rtol=1e-7, engine="compiled"), warn=False).runs[0]
     a, b = _both(run, monkeypatch)
     assert np.max(np.abs(a.z - b.z)) <= 1e-12 * np.ptp(b.z)
+
+
+def _near_breakpoint_cases():
+    """Output times (or the run's end) within rounding after a breakpoint the march restarts at."""
+    from airspring.signals.excitation import SteppedSine
+
+    t = np.linspace(0.0, 0.2, 41)
+    stepped = SteppedSine(1.5e-3, (1.0, 2.0, 3.0), 1 / 3)  # np.linspace's 2/3 s: 1 ulp after the 2nd dwell's end
+    return [(Step(0.01, time=0.05), 0.2, np.sort(np.r_[t, np.nextafter(0.05, 1.0)])),
+            (Step(0.01, time=0.05, rise_time=0.02), 0.2, np.sort(np.r_[t, np.nextafter(0.07, 1.0)])),
+            (Step(0.01, time=np.nextafter(0.2, 0.0)), 0.2, t),  # the run's end 1 ulp after the step
+            (stepped, 0.8, np.linspace(0.0, 0.8, 31))]
+
+
+@pytest.mark.parametrize("c_level", [True, False])
+def test_an_output_within_rounding_of_a_breakpoint_is_the_breakpoint(c_level, monkeypatch):
+    """The march restarts CVODE at each breakpoint; an output time (or the run's end) within
+    rounding after one failed on both paths: "The output and initial times are too close to each
+    other. (CVODE CV_TOO_CLOSE, -27)". That output is now the breakpoint's state (as in
+    :func:`~airspring.solvers.switching_c.switch_c`), and the run agrees with scipy."""
+    from airspring.solvers.switching_c import too_close
+
+    monkeypatch.setattr(cmarch, "C_LEVEL", c_level)
+    s = suspension("nieto2008", "isothermal")
+    for ex, duration, t in _near_breakpoint_cases():
+        bps = [b for b in ex.breakpoints(0.0, duration) if 0.0 < b < duration] + [duration]
+        assert any(too_close(b, x) for b in bps for x in t if x > b)  # the case is one
+        a = simulate(s, ex, duration, t_eval=t, options=COMPILED, warn=False)
+        ref = simulate(s, ex, duration, t_eval=t, options=SolverOptions(engine="scipy", rtol=1e-10, atol=1e-12),
+                       warn=False)
+        assert np.array_equal(a.t, t)
+        scale = max(np.max(np.abs(ref.x)), 1e-6)
+        assert np.max(np.abs(a.x - ref.x)) < 1e-5 * scale

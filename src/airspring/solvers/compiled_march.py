@@ -31,7 +31,7 @@ import math
 import numpy as np
 
 from ..signals.excitation import Sine, Step
-from .simulation_result import segment_outputs
+from .simulation_result import segment_outputs, segment_span, span_outputs
 
 __all__ = ["march_compiled", "scalar_input", "pack_input"]
 
@@ -187,6 +187,13 @@ def _design_sksundae(one, cm, k, ex, X, scalar, bps, t_eval, y, *, lo, hi, rtol,
         z = height(y, inputs(a)[0], P)
         if not lo < z < hi:
             raise outside(k, z, a)
+        keep = np.array([a, b]) if t_eval is None else segment_outputs(t_eval, a, b, t1)
+        span = segment_span(keep, a, b)
+        if span.size == 1:  # b within rounding of a (CV_TOO_CLOSE): the state at b is a's
+            t_k, Y_k = span_outputs(keep, a, [a], y[None])
+            ts.append(t_k)
+            Us.append(Y_k.T)
+            continue
 
         if Xs is not None:  # one compiled call per evaluation: the input evaluated in the kernel
             def rhs(t, yy, yp):
@@ -225,11 +232,6 @@ def _design_sksundae(one, cm, k, ex, X, scalar, bps, t_eval, y, *, lo, hi, rtol,
                     step_y.append(yy.copy())
 
         event.terminal = [True]
-        if t_eval is None:
-            span = np.array([a, b])
-        else:
-            keep = segment_outputs(t_eval, a, b, t1)
-            span = np.unique(np.concatenate([[a], keep, [b]]))
         ms = min(max_step, b - a)
         solver = CVODE(rhs, method="BDF", rtol=rtol, atol=atol, jacfn=jac, eventsfn=event,
                        num_events=1, max_step=0.0 if not math.isfinite(ms) else ms, max_num_steps=10**7)
@@ -254,9 +256,10 @@ def _design_sksundae(one, cm, k, ex, X, scalar, bps, t_eval, y, *, lo, hi, rtol,
         else:
             # the requested times (CVODE may return a time within roundoff of one, e.g. at tstop);
             # for two times every step was returned
-            sel = np.isin(span[:tt.size] if span.size > 2 else tt, keep)
-            ts.append(tt[sel])
-            Us.append(YY[sel].T)
+            # (an output within rounding after a: a's state, see segment_span)
+            t_k, Y_k = span_outputs(keep, a, span[:tt.size] if span.size > 2 else tt, YY)
+            ts.append(t_k)
+            Us.append(Y_k.T)
         y = YY[-1].copy()
     t = np.concatenate(ts) if ts else np.array([])
     U = np.concatenate(Us, axis=1) if Us else np.zeros((n, 0))
@@ -504,11 +507,13 @@ def _design_c(lib, cm, X, constant, e_of, bps, t_eval, y, *, lo, hi, rtol, atol,
             z = cm.module.height_at(a, y, Xw, P)
             if not lo < z < hi:
                 raise outside(z, a)
-            if t_eval is None:
-                span = np.array([a, b])
-            else:
-                keep = segment_outputs(t_eval, a, b, t1)
-                span = np.unique(np.concatenate([[a], keep, [b]]))
+            keep = np.array([a, b]) if t_eval is None else segment_outputs(t_eval, a, b, t1)
+            span = segment_span(keep, a, b)  # (without the times CVODE cannot reach from a)
+            if span.size == 1:  # b within rounding of a (CV_TOO_CLOSE): the state at b is a's
+                t_k, Y_k = span_outputs(keep, a, [a], y[None])
+                ts.append(t_k)
+                Us.append(Y_k.T)
+                continue
             ms = min(max_step, b - a)
             solver.restart(a, y, b, ms if math.isfinite(ms) else 0.0, RECORD_CHUNK if record else MAX_STEPS)
             # two times: every internal step is an output (CV_ONE_STEP), as scikit-sundae's solve
@@ -557,9 +562,9 @@ def _design_c(lib, cm, X, constant, e_of, bps, t_eval, y, *, lo, hi, rtol, atol,
                 ts.append(T)
                 Us.append(Y.T)
             else:
-                sel = np.isin(T if one_step else span[:m], keep)  # (the requested times, as above)
-                ts.append(T[sel])
-                Us.append(Y[sel].T)
+                t_k, Y_k = span_outputs(keep, a, T if one_step else span[:m], Y)  # (as above)
+                ts.append(t_k)
+                Us.append(Y_k.T)
             y = Y[-1].copy()
         if record:
             flush()

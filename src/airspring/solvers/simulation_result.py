@@ -9,7 +9,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-__all__ = ["SimulationResult", "segment_outputs"]
+__all__ = ["SimulationResult", "segment_outputs", "too_close", "segment_span", "span_outputs"]
 
 
 @dataclass
@@ -148,3 +148,32 @@ def segment_outputs(t_eval, a: float, b: float, t_end: float) -> np.ndarray:
     """The output times of ``t_eval`` inside the segment ``[a, b)`` between breakpoints (``[a, b]``
     for the last segment, ``b == t_end``): each output time belongs to exactly one segment."""
     return t_eval[(t_eval >= a) & ((t_eval <= b) if b == t_end else (t_eval < b))]
+
+
+def too_close(t0, t1):
+    """True when CVODE cannot step from t0 to t1 > t0 [s] after a (re)start: their distance below
+    its rounding, ``2 u max(|t0|, |t1|)`` with u the unit roundoff (CV_TOO_CLOSE). A stop that close
+    to the restart (a stepped sine's dwell end ``9 * (17 / 15)`` s against the output time 10.2 s)
+    is the restart's instant: the state there is the state at t0. Elementwise on arrays."""
+    return np.asarray(t1) - t0 < 2.0 * np.finfo(float).eps * np.maximum(np.abs(t0), np.abs(t1))
+
+
+def segment_span(keep, a: float, b: float) -> np.ndarray:
+    """The times CVODE is asked for over the segment ``[a, b]`` restarted at a: a, the output times
+    ``keep`` (:func:`segment_outputs`) and b, without those within rounding after a
+    (:func:`too_close`: their state is a's); ``[a]`` alone when b itself is that close (nothing to
+    integrate)."""
+    span = np.unique(np.concatenate([[a], keep, [b]]))
+    return span[(span == a) | ~too_close(a, span)]
+
+
+def span_outputs(keep, a: float, T, Y):
+    """``(t, Y_out)``: the states at the output times ``keep`` from the solved times ``T`` (with a,
+    states ``Y`` by row): an output within rounding after a (:func:`segment_span`) takes a's state;
+    an output not reached is left out."""
+    keep = np.asarray(keep, float)
+    T = np.asarray(T, float)
+    target = np.where((keep > a) & too_close(a, keep), a, keep)
+    present = np.isin(target, T)
+    idx = np.searchsorted(T, target[present])
+    return keep[present], np.asarray(Y)[idx]

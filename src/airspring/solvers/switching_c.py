@@ -11,6 +11,7 @@ import numpy as np
 
 from ..control.controllers import Measurement
 from ..errors import SimulationError
+from .simulation_result import too_close
 
 __all__ = ["switch_c", "stop_schedule"]
 
@@ -28,14 +29,6 @@ def stop_schedule(t_eval, control_period: float, duration: float, bounds) -> lis
     stops += [(b, 2, 0) for b in bounds[:-1]]
     stops.sort()
     return stops
-
-
-def too_close(t0: float, t1: float) -> bool:
-    """True when CVODE cannot step from t0 to t1 > t0 [s] after a (re)start: their distance below
-    its rounding, ``2 u max(|t0|, |t1|)`` with u the unit roundoff (CV_TOO_CLOSE). A stop that close
-    to the restart (a stepped sine's dwell end ``9 * (17 / 15)`` s against the output time 10.2 s)
-    is the restart's instant: the state there is the state at t0."""
-    return t1 - t0 < 2.0 * np.finfo(float).eps * max(abs(t0), abs(t1))
 
 
 def switch_c(lib, models, excitation, duration, controller, pos, control_period, t_eval, options, max_step, lo,
