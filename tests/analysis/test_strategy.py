@@ -296,6 +296,9 @@ def test_csv_and_plot(chirp, tmp_path):
     assert len(axes) == 4 and (tmp_path / "s.png").stat().st_size > 10_000
     labels = [line.get_label() for line in axes[3].get_lines()]
     assert {"switching", "oracle", "cr1e-5"} <= set(labels)
+    run = chirp.run("switching").run.result  # the mass rig: the travel z - z0 is x - y
+    assert np.allclose(axes[1].get_lines()[0].get_ydata(), (run.x - run.y) * 1e3, rtol=0, atol=1e-12)
+    assert "z - z0" in axes[1].get_ylabel()
 
 
 def test_every_argument_is_documented():

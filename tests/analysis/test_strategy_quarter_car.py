@@ -68,7 +68,7 @@ def test_switching_on_the_quarter_car_switches_and_keeps_the_air():
     assert np.allclose(res.signals["travel"], res.states[0] - res.states[2], rtol=0, atol=1e-15)
 
 
-def test_strategy_on_the_quarter_car_road_has_road_holding():
+def test_strategy_on_the_quarter_car_road_has_road_holding(tmp_path):
     res = _quiet(evaluate_strategy, QC, "road", road_class="C", speed=20.0, duration=2.0, workers=1,
                  show_progress=False)
     assert res.metric_names[-2:] == QUARTER_CAR_METRICS
@@ -84,6 +84,13 @@ def test_strategy_on_the_quarter_car_road_has_road_holding():
     d = res.to_dict()
     assert {"tyre_load_rms", "lift_time_s", "first_lift_s"} <= set(d["pipes"]["switching"])
     assert "tyre_load_rms" in d["best_passive"]
+    # the figure's travel panel is the spring's travel x - x_w (not the body over the road, x - y)
+    fig, axes = res.plot(tmp_path / "s.png")
+    run = sw.run.result
+    (line,) = axes[1].get_lines()
+    assert "z - z0" in axes[1].get_ylabel()
+    assert np.allclose(line.get_ydata(), (run.states[0] - run.states[2]) * 1e3, rtol=0, atol=1e-12)
+    assert "x_w (wheel)" in [x.get_label() for x in axes[0].get_lines()]
 
 
 def test_cli_strategy_on_a_quarter_car(capsys):

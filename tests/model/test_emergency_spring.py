@@ -209,3 +209,18 @@ def test_compiled_marching_agrees_with_scipy():
     b = simulate(s, ex, 1.0, rig="stiffness", options=SolverOptions(engine="scipy"))
     swing = np.ptp(b.force)
     assert np.max(np.abs(a.force - b.force)) <= 1e-6 * swing
+
+
+def test_a_run_exports_the_emergency_deflection():
+    """The simulation's signals carry the emergency spring's deflection (its state ``emergency.d``),
+    as the steady state's do (:data:`airspring.solvers.simulate.EXTRA_SIGNALS`)."""
+    from airspring.solvers.harmonic import _EXTRA
+    from airspring.solvers.simulate import EXTRA_SIGNALS
+
+    m = _emergency(air.load_config("nieto2008").with_pipe("cr1e-6"))
+    r = air.simulate(m, air.Step(size=0.005, rise_time=0.02), 0.1, rig="mass", n_points=11)
+    d = r.signals["emergency_deflection"]
+    assert d.shape == r.t.shape
+    assert np.array_equal(d, r.states[r.state_names.index("emergency.d")])
+    assert d[0] == pytest.approx(0.0, abs=1e-12) and np.abs(d).max() > 0
+    assert "emergency_deflection" in EXTRA_SIGNALS and "emergency_deflection" in _EXTRA

@@ -211,3 +211,25 @@ def test_further_springs_elements_round_trip_through_the_toml_writer():
     text = suspension_to_toml(s)
     assert "[chambers.right.damper]" in text and "[chambers.right.friction]" in text
     assert parse_config(tomllib.loads(text)) == s
+
+
+@pytest.mark.parametrize("run", ["simulate", "simulate_batch", "periodic_steady_state", "steady_states",
+                                 "harmonic_balance"])
+def test_the_analyses_refuse_the_ports(run):
+    """The ports rig is the vehicle composite's building block: an analysis a user names it in
+    refuses it, naming the rig and what it is for (not a run of unit masses with an unused input)."""
+    from airspring.signals.excitation import Sine
+    from airspring.solvers.harmonic import harmonic_balance
+    from airspring.solvers.simulate import simulate, simulate_batch
+    from airspring.solvers.steady import periodic_steady_state, steady_states
+
+    s = _pair(elements=False)
+    calls = {"simulate": lambda: simulate(s, Sine(1e-3, 1.0), 0.01, rig="ports"),
+             "simulate_batch": lambda: simulate_batch([s], Sine(1e-3, 1.0), 0.01, rig="ports"),
+             "periodic_steady_state": lambda: periodic_steady_state(s, Sine(1e-3, 1.0), rig="ports"),
+             "steady_states": lambda: steady_states([s], [1.0], 1e-3, rig="ports"),
+             "harmonic_balance": lambda: harmonic_balance([s], [1.0], 1e-3, rig="ports")}
+    with pytest.raises(air.InputError, match=r"rig = 'ports': .*vehicle.*'mass', 'stiffness', 'quarter'"):
+        calls[run]()
+    from airspring.model.rigs import PortsRig, RIGS
+    assert not PortsRig.analysable and all(R.analysable for k, R in RIGS.items() if k != "ports")

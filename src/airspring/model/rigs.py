@@ -45,7 +45,7 @@ import numpy as np
 
 from ..errors import InputError
 
-__all__ = ["Rig", "MassRig", "StiffnessRig", "QuarterCarRig", "PortsRig", "RIGS", "rig_class"]
+__all__ = ["Rig", "MassRig", "StiffnessRig", "QuarterCarRig", "PortsRig", "RIGS", "rig_class", "analysis_rig"]
 
 
 class Rig:
@@ -86,6 +86,12 @@ class Rig:
         :meth:`spring_height_rates`) and its :meth:`rates` take the list of the springs' forces
         ``F_k`` (``d/dforce`` per state a ``{spring k: value}``); else the further springs move by
         their pattern and :meth:`rates` take the generalized force ``sum_k pattern_k F_k``.
+    analysable : bool
+        A user may name the rig in an analysis (a simulation, a steady state, a harmonic balance, a
+        frequency response, a step, a sweep); False for a building block of another model (the
+        ports rig: the vehicle's composite), refused there by :func:`analysis_rig`.
+    purpose : str
+        What the rig is for, in a refusal's message (:func:`analysis_rig`).
     """
 
     name: ClassVar[str] = ""
@@ -103,6 +109,8 @@ class Rig:
     extra_outputs: ClassVar[tuple[str, ...]] = ()
     lower_state: ClassVar[int | None] = None
     per_spring: ClassVar[bool] = False
+    analysable: ClassVar[bool] = True
+    purpose: ClassVar[str] = ""
 
     # -- what the analyses take from the rig (no built rig needed) ---------------------------------
     @classmethod
@@ -382,6 +390,9 @@ class PortsRig(Rig):
     requires_mass = False
     drives_height = False
     per_spring = True
+    analysable = False
+    purpose = ("each spring driven through its own port, a building block of the vehicle's composite "
+               "(airspring.model.vehicle_units.from_ports, airspring.model.vehicle_nonlinear)")
 
     def __init__(self, suspensions) -> None:
         super().__init__(suspensions)
@@ -440,3 +451,14 @@ def rig_class(rig: "str | type[Rig]") -> type[Rig]:
         return RIGS[rig]
     except (KeyError, TypeError):
         raise InputError(f"rig = {rig!r}: must be one of {', '.join(RIGS)}") from None
+
+
+def analysis_rig(rig: "str | type[Rig]") -> type[Rig]:
+    """The rig class named ``rig`` for an analysis a user runs on it (:func:`rig_class`), refusing
+    a rig that is not :attr:`Rig.analysable` (the ports rig) with an :class:`InputError` naming it,
+    what it is for and the rigs allowed."""
+    R = rig_class(rig)
+    if not R.analysable:
+        ok = ", ".join(repr(k) for k, v in RIGS.items() if v.analysable)
+        raise InputError(f"rig = {R.name!r}: {R.purpose}; an analysis runs on one of {ok}")
+    return R

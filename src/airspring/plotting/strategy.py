@@ -13,8 +13,9 @@ __all__ = ["plot_strategy"]
 
 
 def plot_strategy(result, path=None, *, title: str | None = None):
-    """(i) Time histories of the switching run: base y and mass x, deflection z - z0, and the
-    valve position as a step trace; (ii) the transmissibility of every run over frequency
+    """(i) Time histories of the switching run: base y and mass x (on the quarter car road y,
+    body x and wheel x_w), the spring's travel z - z0 (the run's ``travel`` signal, x - x_w, on the
+    quarter car; x - y on the mass rig), and the valve position as a step trace; (ii) the transmissibility of every run over frequency
     (stepped: a point per dwell; others: H1 curves or tracked sweeps), the transition point marked
     (a network's: the breaks of its states' lower envelope).
 
@@ -46,12 +47,16 @@ def plot_strategy(result, path=None, *, title: str | None = None):
     if sw is None:
         raise SimulationError(f"the switching run failed ({result.run('switching').message}): nothing to plot")
     res = sw.result
-    ax_d.plot(res.t, res.y * 1e3, lw=0.7, color="0.45", label="y (base)")
-    ax_d.plot(res.t, res.x * 1e3, lw=0.9, color="C0", label="x (mass)")
+    wheel = res.signals.get("x_w")  # the quarter car's: the spring stands on the wheel, not the road
+    ax_d.plot(res.t, res.y * 1e3, lw=0.7, color="0.45", label="y (base)" if wheel is None else "y (road)")
+    ax_d.plot(res.t, res.x * 1e3, lw=0.9, color="C0", label="x (mass)" if wheel is None else "x (body)")
+    if wheel is not None:
+        ax_d.plot(res.t, wheel * 1e3, lw=0.7, color="C1", label="x_w (wheel)")
     ax_d.set_ylabel("displacement [mm]")
     ax_d.legend(fontsize=8, loc="upper right")
-    ax_r.plot(res.t, (res.x - res.y) * 1e3, lw=0.8, color="C2")
-    ax_r.set_ylabel("z - z0 [mm]")
+    travel = res.signals.get("travel", res.x - res.y)  # z - z0: x - x_w on the quarter car, x - y on the mass rig
+    ax_r.plot(res.t, travel * 1e3, lw=0.8, color="C2")
+    ax_r.set_ylabel("travel z - z0 [mm]")
     ax_v.step(res.t, sw.valve, where="post", color="C3", lw=1.0)
     used = sorted(set(int(v) for v in np.unique(sw.valve)) | {sw.positions.index(result.below),
                                                               sw.positions.index(result.above)})

@@ -64,6 +64,7 @@ import numpy as np
 from .. import checks
 from ..errors import InputError
 from ..model.problem import Problem, as_problem
+from ..model.rigs import analysis_rig
 from ..model.suspension import Suspension
 from .collocation import Collocation, spectral_differentiation, trig_interpolate
 from .hysteresis_hb import operator_core
@@ -164,7 +165,7 @@ class HarmonicSolution:
     signals : dict of ndarray (B, n_samples)
         The force elements' and the quarter car's signals over the period (``air_force``,
         ``damper_force``, ``stop_force``, ``friction_force``, ``rubber_force``, ``a``, ``x_w``,
-        ``v_w``, ``travel``, ``tyre_force``:
+        ``v_w``, ``travel``, ``tyre_force``, ``emergency_deflection``:
         :data:`airspring.solvers.simulate.EXTRA_SIGNALS` less ``contact``), NaN where not converged.
     """
 
@@ -488,6 +489,7 @@ def harmonic_balance(variants: "list[Suspension] | Problem", frequencies, amplit
         ``converged`` says which problems were solved; the others must not be used.
     """
     problem = as_problem(variants, rig)
+    analysis_rig(problem.rig)
     B = len(problem)
     f = np.asarray(frequencies, float).reshape(B)
     amp = np.broadcast_to(np.asarray(amplitudes, float), (B,)).copy()
@@ -565,7 +567,7 @@ def harmonic_balance(variants: "list[Suspension] | Problem", frequencies, amplit
 
 #: The force elements' and the quarter car's signals a solution keeps.
 _EXTRA = ("air_force", "damper_force", "stop_force", "friction_force", "rubber_force", "element_force", "a", "x_w",
-          "v_w", "travel", "tyre_force")
+          "v_w", "travel", "tyre_force", "emergency_deflection")
 
 
 def _first_harmonics(U, sig, p: Collocation):

@@ -23,6 +23,7 @@ import numpy as np
 from ..errors import InputError, SimulationError
 from ..model.core import Model
 from ..model.problem import Problem, as_problem
+from ..model.rigs import analysis_rig
 from ..model.suspension import Suspension
 from ..diagnostics.validity import flow_numbers, regime as flow_regime, validity_notes, warn as warn_validity
 from ..signals.excitation import Excitation
@@ -158,7 +159,7 @@ class NonlinearModel:
 
 #: Signals of the force elements and the quarter car kept in ``SimulationResult.signals``.
 EXTRA_SIGNALS = ("air_force", "damper_force", "stop_force", "friction_force", "rubber_force", "element_force", "a",
-                 "x_w", "v_w", "travel", "tyre_force", "contact")
+                 "x_w", "v_w", "travel", "tyre_force", "contact", "emergency_deflection")
 
 
 def _signals(core: Model, suspension: Suspension, U, e, edot=None) -> dict:
@@ -385,6 +386,7 @@ def simulate(suspension: Suspension, excitation: Excitation, duration: float, *,
     SimulationResult
     """
     duration = _check_duration(duration)
+    analysis_rig(as_problem(suspension, rig).rig)
     model = NonlinearModel(suspension, rig)
     if t_eval is None:
         t_eval = np.linspace(0.0, duration, int(n_points))
@@ -420,6 +422,7 @@ def simulate_batch(suspensions: "list[Suspension] | Problem", excitations, durat
         solver's tolerance.
     """
     problem = as_problem(suspensions, rig)
+    analysis_rig(problem.rig)
     suspensions, B = problem.suspensions, len(problem)
     if B == 0:
         return []

@@ -61,7 +61,8 @@ class SimulationResult:
         ``air_force``, ``damper_force``, ``stop_force`` [N], a force law's ``friction_force``,
         ``rubber_force`` [N] (resisting the motion, > 0 in rebound), and on the quarter car ``a`` (body
         acceleration [m/s^2]), ``x_w``, ``v_w`` (wheel), ``travel`` (z - z0 [m]), ``tyre_force``
-        (dynamic tyre load F_t - F_t0 [N]), ``contact`` (bool).
+        (dynamic tyre load F_t - F_t0 [N]), ``contact`` (bool), and with an emergency spring
+        ``emergency_deflection`` (its deflection delta_e [m], :mod:`airspring.physics.emergency`).
     """
 
     t: np.ndarray

@@ -31,7 +31,7 @@ from .dead_band import dead_band_reason
 from .harmonic import HarmonicOptions, harmonic_balance
 from .hysteresis_hb import has_operator, regularized_notes
 from ..model.problem import Problem, as_problem
-from ..model.rigs import QuarterCarRig, rig_class
+from ..model.rigs import QuarterCarRig, analysis_rig, rig_class
 from ..diagnostics.validity import (flow_numbers, gather, band_notes, merge_regimes, out_of_range, regime,
                               reraise_out_of_range, validity_notes, warn as warn_validity)
 from .simulate import NonlinearModel, SimulationResult, SolverOptions, integrate, make_result
@@ -275,6 +275,7 @@ def periodic_steady_state(suspension: Suspension, excitation: Sine, *, rig: str 
     """
     if not isinstance(excitation, Sine):
         raise InputError(f"periodic steady state needs a Sine excitation, got {type(excitation).__name__}")
+    analysis_rig(as_problem(suspension, rig).rig)
     model = NonlinearModel(suspension, rig)
     T = excitation.period
     N = options.samples
@@ -433,6 +434,7 @@ def steady_states(variants: "list[Suspension] | Problem", frequencies, amplitude
     """
     check_on_failure(on_failure)
     problem = as_problem(variants, rig)
+    analysis_rig(problem.rig)
     variants, rig = problem.suspensions, problem.rig
     failures: list = []
     f = np.asarray(frequencies, float)
