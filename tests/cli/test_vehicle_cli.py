@@ -28,6 +28,32 @@ def test_full_car_json(capsys):
     assert d["units"]["travel_rms_m"] == "m" and d["units"]["tyre_load_rms_n"] == "N"
 
 
+def test_linked_car_json_reports_its_links_and_the_road_coherence(capsys, tmp_path):
+    """``[vehicle.links.*]`` and ``[vehicle.road] coherence`` are in the linear vehicle's JSON (and
+    its keys in the glossary: the result protocol)."""
+    from airspring.io.results import check_result_dict
+
+    text = (EX / "full_car_linked.toml").read_text().replace('duration = "300 s"', 'duration = "300 s"\ncoherence = "full"')
+    text = text.replace('[vehicle.links.rear]', '[vehicle.links.rear]\nvalve = 0.25', 1).replace(
+        'valve = 0.25\nfrom = "RL.spring"\nto = "RR.spring"\nlaw = "pipe"\ndiameter = "6 mm"\nlength = "1.5 m"\nvalve = "open"',
+        'valve = 0.25\nfrom = "RL.spring"\nto = "RR.spring"\nlaw = "pipe"\ndiameter = "6 mm"\nlength = "1.5 m"')
+    cfg = tmp_path / "linked.toml"
+    cfg.write_text(text.replace('config = "quarter_car.toml"', f'config = "{(EX / "quarter_car.toml").as_posix()}"'))
+    code, out, err = run(capsys, "vehicle", str(cfg), "--json")
+    assert code == 0, err
+    d = json.loads(out)
+    assert check_result_dict(d) == []
+    assert d["coherence"] == "full"
+    front, rear = d["links"]
+    assert (front["link"], front["from"], front["to"], front["valve"], front["open_factor"]) == \
+        ("front", "FL.spring", "FR.spring", "open", 1.0)
+    assert front["law"] == "pipe" and front["diameter_m"] == 6e-3 and front["length_m"] == 1.5
+    assert (rear["valve"], rear["open_factor"]) == ("proportional", 0.25)
+    from airspring.io.glossary import GLOSSARY
+
+    assert GLOSSARY["open_factor"].unit == "1"
+
+
 def test_half_car_table_csv_and_plot(capsys, tmp_path):
     png, folder = tmp_path / "half.png", tmp_path / "out"
     code, out, err = run(capsys, "vehicle", str(EX / "half_car.toml"), "--csv", str(folder), "--plot", str(png))

@@ -56,6 +56,21 @@ def vehicle_report(vehicle, road_class: str = "C", speed: float = 20.0, duration
     return VehicleReport(linear=linear, modes=modes, run=run, validity=notes, equivalent=rows)
 
 
+def _link_dict(link) -> dict:
+    """One ``[vehicle.links.NAME]`` (a :class:`~airspring.model.network.Connection`) as JSON: its
+    name, ends, valve (``"open"``, ``"closed"`` or ``"proportional"``) and open factor [-], its
+    pipe's name, flow law, geometry [m, m^3/(Pa*s)] and the law's other keys [SI]."""
+    from ..model.network import VALVE_STATES
+
+    p, valve = link.pipe, link.valve
+    geometry = {f"{k}{s}": getattr(p, k) for k, s in (("diameter", "_m"), ("length", "_m"),
+                                                      ("restriction", "_m3_per_pa_s")) if getattr(p, k) is not None}
+    return {"link": link.name, "from": link.source, "to": link.target,
+            "valve": valve if isinstance(valve, str) else "proportional",
+            "open_factor": float(VALVE_STATES[valve] if isinstance(valve, str) else valve),
+            "pipe": p.name, "law": p.law, **geometry, "parameters": dict(p.law_keys)}
+
+
 @dataclass
 class VehicleReport:
     """A vehicle's modes and road run.
@@ -87,8 +102,11 @@ class VehicleReport:
         (``pipe``, ``corner_x_m``, ``corner_y_m``, ``track``, ``travel_rms_m``, ``tyre_load_rms_n``,
         ``tyre_load_rms``), then ``kind``, ``vehicle``, ``modes`` (``mode``, ``pole_per_s``,
         ``mode_f_hz``, ``mode_damping_ratio``, ``mode_time_constant_s``, ``participation`` by group,
-        ``shape`` at the corners), the road (``road_class``, ``speed_m_per_s``, ``duration_s``),
-        ``body`` and ``seats`` (:meth:`VehicleRun.measures`)."""
+        ``shape`` at the corners), the road (``road_class``, ``speed_m_per_s``, ``duration_s``,
+        ``coherence`` of the left/right tracks), ``links`` (per ``[vehicle.links.NAME]``: ``link``,
+        ``from``, ``to``, ``valve`` and ``open_factor``, ``pipe``, ``law``, its geometry
+        ``diameter_m``, ``length_m``, ``restriction_m3_per_pa_s`` where given and its law's other
+        keys in ``parameters`` [SI]), ``body`` and ``seats`` (:meth:`VehicleRun.measures`)."""
         from ..io.results import result_dict
 
         v = self.linear.vehicle
@@ -99,7 +117,8 @@ class VehicleReport:
         from ..diagnostics.validity import notes_to_dicts
 
         return result_dict("vehicle", pipes, kind=v.kind, vehicle=v.name, modes=modes, road_class=self.run.road_class,
-                           speed_m_per_s=float(self.run.speed), duration_s=float(self.run.duration), body=body,
+                           speed_m_per_s=float(self.run.speed), duration_s=float(self.run.duration),
+                           coherence=self.run.coherence, links=[_link_dict(k) for k in v.links], body=body,
                            seats=seats, validity=notes_to_dicts(self.validity),
                            **({"equivalent": [{"corner": r["corner"], "frequency_hz": r["frequency"],
                                                "travel_rms_m": r["travel_rms"], "amplitude_m": r["amplitude"],

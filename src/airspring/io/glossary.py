@@ -216,6 +216,8 @@ GLOSSARY: dict[str, Quantity] = dict([
        "restriction"),
     _q("diameter_m", "d", "m", "pipe diameter", "diameter"),
     _q("length_m", "L", "m", "pipe length", "length"),
+    _q("open_factor", "o", "1", "a link's valve open factor (0 closed, 1 open; a proportional valve's in between), "
+       "its mass flow o mdot", "valve"),
     _q("damper_coefficient_n_s_per_m", "c", "N*s/m", "damper coefficient", "damping"),
     _q("objective", "J", "varies", "the design objective, in the unit ``objective_unit`` names"),
     _q("envelope_rms", "-", "1", "RMS of the transmissibility envelope over the band"),
