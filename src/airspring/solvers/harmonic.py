@@ -69,6 +69,7 @@ from ..model.suspension import Suspension
 from .collocation import Collocation, spectral_differentiation, trig_interpolate
 from .hysteresis_hb import operator_core
 from .krylov import newton_step, use_krylov
+from .simulate import EXTRA_SIGNALS
 
 __all__ = ["HarmonicOptions", "HarmonicSolution", "harmonic_balance", "spectral_differentiation",
            "trig_interpolate"]
@@ -164,9 +165,8 @@ class HarmonicSolution:
         different structure have different state layouts).
     signals : dict of ndarray (B, n_samples)
         The force elements' and the quarter car's signals over the period (``air_force``,
-        ``damper_force``, ``stop_force``, ``friction_force``, ``rubber_force``, ``a``, ``x_w``,
-        ``v_w``, ``travel``, ``tyre_force``, ``emergency_deflection``:
-        :data:`airspring.solvers.simulate.EXTRA_SIGNALS` less ``contact``), NaN where not converged.
+        ``damper_force``... ``emergency_deflection``: :data:`airspring.solvers.simulate.EXTRA_SIGNALS`
+        less ``contact``), NaN where not converged.
     """
 
     converged: np.ndarray
@@ -565,9 +565,8 @@ def harmonic_balance(variants: "list[Suspension] | Problem", frequencies, amplit
                             error=res["error"], signals={k: store[k] for k in _EXTRA if k in store})
 
 
-#: The force elements' and the quarter car's signals a solution keeps.
-_EXTRA = ("air_force", "damper_force", "stop_force", "friction_force", "rubber_force", "element_force", "a", "x_w",
-          "v_w", "travel", "tyre_force", "emergency_deflection")
+#: The force elements' and the quarter car's signals a solution keeps (a march's, less the tyre's contact).
+_EXTRA = tuple(k for k in EXTRA_SIGNALS if k != "contact")
 
 
 def _first_harmonics(U, sig, p: Collocation):
