@@ -19,12 +19,12 @@ from ...diagnostics.validity import warn as warn_validity
 from ...parallel import check_workers, run_parallel
 from ...signals.road import ROAD_CLASSES, RoadExcitation
 from ...solvers.switching import strategy_pipes
-from .measures import failed_run, measure_run
+from .measures import measure_run
 from .options import CONTROLLERS, KINDS, SINE_KINDS, StrategyOptions
 from .oracle import TruePSDRule
 from .result import StrategyResult
 from .runs import build_excitation as _build_excitation, progress_line as _progress_line
-from .runs import simulate_job as _simulate, stderr_is_terminal as _stderr_is_terminal
+from .runs import measure_runs, simulate_job as _simulate, stderr_is_terminal as _stderr_is_terminal
 
 __all__ = ["evaluate_strategy"]
 
@@ -208,15 +208,9 @@ def evaluate_strategy(suspension: Suspension, excitation_kind: str = "stepped", 
     outputs = run_parallel(_simulate, payload, workers, progress=False if lines else show_progress, desc=desc,
                            on_done=on_done)
 
-    runs, notes, validity = [], [], []
-    for (name, kind, label, _), (sw, elapsed, error) in zip(jobs, outputs):
-        if sw is None:
-            runs.append(failed_run(name, kind, label, elapsed, error, quarter))
-            notes.append(f"run {name!r} failed: {error}")
-            continue
-        runs.append(measure_run(name, kind, label, sw, elapsed, excitation, excitation_kind, band, f_tr, below,
-                                above, suspension, options, controller in ("known", "estimated")))
-        validity.extend(sw.validity)
+    runs, notes, validity, _ = measure_runs(jobs, outputs, quarter, lambda name, kind, label, sw, elapsed: measure_run(
+        name, kind, label, sw, elapsed, excitation, excitation_kind, band, f_tr, below, above, suspension, options,
+        controller in ("known", "estimated")))
     warn_validity(validity, stacklevel=2)
     return StrategyResult(f_transition=float(f_tr), transmissibility_at_transition=float(t_tr), below=below,
                           above=above, excitation_kind=excitation_kind, controller=controller,

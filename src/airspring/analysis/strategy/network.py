@@ -47,12 +47,12 @@ from ...diagnostics.validity import warn as warn_validity
 from ...errors import InputError
 from ...parallel import run_parallel
 from ...solvers.switching import network_positions
-from .measures import failed_run, measure_run
+from .measures import measure_run
 from .options import SINE_KINDS
 from .oracle import TrueEnvelopePSDRule
 from .result import StrategyResult
 from .runs import build_excitation as _build_excitation, progress_line as _progress_line
-from .runs import simulate_job as _simulate, stderr_is_terminal as _stderr_is_terminal
+from .runs import measure_runs, simulate_job as _simulate, stderr_is_terminal as _stderr_is_terminal
 from .stiffness import crossing_frequencies, envelope_breaks, valve_state_systems
 
 __all__ = ["evaluate_network", "AIR_BALANCE_TOLERANCE"]
@@ -134,15 +134,11 @@ def evaluate_network(suspension, excitation_kind: str, controller: str, road: di
     outputs = run_parallel(_simulate, payload, workers, progress=False if lines else show_progress, desc=desc,
                            on_done=on_done)
 
-    runs, notes, validity, air = [], [], [], {}
-    for (name, kind, label, _), (sw, elapsed, error) in zip(jobs, outputs):
-        if sw is None:
-            runs.append(failed_run(name, kind, label, elapsed, error, quarter))
-            notes.append(f"run {name!r} failed: {error}")
-            continue
-        runs.append(measure_run(name, kind, label, sw, elapsed, excitation, excitation_kind, band, f_tr, below,
-                                above, suspension, options, controller in ("known", "estimated")))
-        validity.extend(sw.validity)
+    runs, notes, validity, done = measure_runs(jobs, outputs, quarter, lambda name, kind, label, sw, elapsed: measure_run(
+        name, kind, label, sw, elapsed, excitation, excitation_kind, band, f_tr, below, above, suspension, options,
+        controller in ("known", "estimated")))
+    air = {}
+    for name, sw in done.items():
         m = np.asarray(sw.result.air_mass, float)
         air[name] = float(np.max(np.abs(m - m[0])) / m[0])
         if suspension.levelling is None and air[name] > AIR_BALANCE_TOLERANCE:

@@ -12,10 +12,10 @@ from ...signals.excitation import Chirp, RunUpDown, SteppedSine
 from ...signals.road import RoadExcitation
 from ...solvers.simulate import SolverOptions
 from ...solvers.switching import simulate_switching
-from .measures import stepped_frequencies
+from .measures import failed_run, stepped_frequencies
 from .options import DEFAULT_DURATION
 
-__all__ = ["simulate_job", "build_excitation", "stderr_is_terminal", "progress_line"]
+__all__ = ["simulate_job", "build_excitation", "stderr_is_terminal", "progress_line", "measure_runs"]
 
 
 def simulate_job(job):
@@ -86,3 +86,23 @@ def progress_line(desc: str, names: list):
         print(f"{desc}: run {names[i]!r} {what} ({len(done)}/{len(names)})", file=sys.stderr, flush=True)
 
     return on_done
+
+
+def measure_runs(jobs, outputs, quarter: bool, measure):
+    """The measured runs of an evaluation: ``(runs, notes, validity, switching results by name)``.
+
+    ``jobs`` are ``(name, kind, label, job)``, ``outputs`` what :func:`simulate_job` returned for
+    each; ``measure(name, kind, label, result, elapsed)`` measures a run that finished (a run that
+    failed is :func:`~.measures.failed_run`, with a note); ``quarter``: the runs are the quarter
+    car's.
+    """
+    runs, notes, validity, done = [], [], [], {}
+    for (name, kind, label, _), (sw, elapsed, error) in zip(jobs, outputs):
+        if sw is None:
+            runs.append(failed_run(name, kind, label, elapsed, error, quarter))
+            notes.append(f"run {name!r} failed: {error}")
+            continue
+        runs.append(measure(name, kind, label, sw, elapsed))
+        validity.extend(sw.validity)
+        done[name] = sw
+    return runs, notes, validity, done
