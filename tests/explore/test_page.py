@@ -310,3 +310,19 @@ def test_no_text_of_the_page_is_typeset_as_tex():
     ex = make_document(doc, load_config("nieto2008"))
     marks = list(ex.layout.select({"type": Markup}))
     assert marks and all(m.disable_math for m in marks)
+
+
+def test_a_further_springs_element_tables_survive_controls_to_toml(tmp_path):
+    """``[chambers.right.damper]`` and ``[chambers.right.friction]`` (a further spring's own force
+    elements) went into a chamber called ``right.damper`` through the explorer's controls (its key
+    split); they come back as the same suspension."""
+    text = (EXAMPLES / "linked_pair.toml").read_text().replace(
+        "pattern = -1\n", 'pattern = -1\n[chambers.right.damper]\ncoefficient = "1500 N*s/m"\n'
+        '[chambers.right.friction]\nlaw = "berg"\nmax_force = "80 N"\nhalf_displacement = "1 mm"\n')
+    p = tmp_path / "pair.toml"
+    p.write_text(text)
+    s = air.load_config(p)
+    d = designs.from_suspension(s)
+    assert d["chambers.right.damper.coefficient"]  # the key of the table, not of a chamber "right.damper"
+    back, msg, _ = designs.build(d)
+    assert msg is None and back == s

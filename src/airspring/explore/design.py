@@ -29,6 +29,9 @@ from ..physics.flow import FLOW_LAWS, default_flow_law, flow_law
 from ..physics.registry import declared_keys
 from ..units import UNITS
 
+#: A further spring's force-element tables ([chambers.NAME.damper]...).
+_ELEMENT_TABLES = ("damper", "stops") + FORCE_SLOTS
+
 __all__ = ["Field", "fields", "from_suspension", "to_data", "build", "error_key", "to_query", "from_query",
            "apply_link", "change", "tables", "add_table", "remove_table", "OPTIONAL_TABLES", "MAX_QUERY_KEYS",
            "MAX_VALUE_CHARS"]
@@ -344,6 +347,9 @@ def _split(key: str) -> list[str]:
     for top in ("pipes", "chambers", "connections"):
         if key.startswith(top + "."):
             head, _, last = key[len(top) + 1:].rpartition(".")
+            name, _, slot = head.rpartition(".")
+            if top == "chambers" and name and slot in _ELEMENT_TABLES:  # a further spring's [chambers.NAME.damper]
+                return [top, name, slot, last]
             return [top, head, last] if head else [top, last]
     parts = key.split(".")
     if len(parts) == 3 and parts[0] == "spring" and parts[1] in FORCE_SLOTS:  # spring.friction.key...
