@@ -54,6 +54,18 @@ def test_linked_car_json_reports_its_links_and_the_road_coherence(capsys, tmp_pa
     assert GLOSSARY["open_factor"].unit == "1"
 
 
+def test_marched_linked_car_json_reports_its_links(capsys):
+    """The nonlinear march's JSON names the links too (the same entries as the linear report's)."""
+    from airspring.io.results import check_result_dict
+
+    code, out, err = run(capsys, "vehicle", str(EX / "full_car_linked.toml"), "--march", "0.5s", "--json")
+    assert code == 0, err
+    d = json.loads(out)
+    assert check_result_dict(d) == []
+    assert [(k["link"], k["from"], k["to"]) for k in d["links"]] == [("front", "FL.spring", "FR.spring"),
+                                                                      ("rear", "RL.spring", "RR.spring")]
+
+
 def test_half_car_table_csv_and_plot(capsys, tmp_path):
     png, folder = tmp_path / "half.png", tmp_path / "out"
     code, out, err = run(capsys, "vehicle", str(EX / "half_car.toml"), "--csv", str(folder), "--plot", str(png))

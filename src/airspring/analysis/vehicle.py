@@ -12,7 +12,7 @@ import numpy as np
 from ..errors import InputError
 from ..io.tables import text_table
 
-__all__ = ["VehicleReport", "vehicle_report"]
+__all__ = ["VehicleReport", "vehicle_report", "link_dict"]
 
 
 def vehicle_report(vehicle, road_class: str = "C", speed: float = 20.0, duration: float = 300.0, *,
@@ -56,7 +56,7 @@ def vehicle_report(vehicle, road_class: str = "C", speed: float = 20.0, duration
     return VehicleReport(linear=linear, modes=modes, run=run, validity=notes, equivalent=rows)
 
 
-def _link_dict(link) -> dict:
+def link_dict(link) -> dict:
     """One ``[vehicle.links.NAME]`` (a :class:`~airspring.model.network.Connection`) as JSON: its
     name, ends, valve (``"open"``, ``"closed"`` or ``"proportional"``) and open factor [-], its
     pipe's name, flow law, geometry [m, m^3/(Pa*s)] and the law's other keys [SI]."""
@@ -118,7 +118,7 @@ class VehicleReport:
 
         return result_dict("vehicle", pipes, kind=v.kind, vehicle=v.name, modes=modes, road_class=self.run.road_class,
                            speed_m_per_s=float(self.run.speed), duration_s=float(self.run.duration),
-                           coherence=self.run.coherence, links=[_link_dict(k) for k in v.links], body=body,
+                           coherence=self.run.coherence, links=[link_dict(k) for k in v.links], body=body,
                            seats=seats, validity=notes_to_dicts(self.validity),
                            **({"equivalent": [{"corner": r["corner"], "frequency_hz": r["frequency"],
                                                "travel_rms_m": r["travel_rms"], "amplitude_m": r["amplitude"],

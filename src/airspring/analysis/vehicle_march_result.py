@@ -231,12 +231,13 @@ class VehicleMarch:
         """The one JSON shape (:func:`~airspring.io.results.result_dict`): ``pipes`` the corners
         (``pipe``, ``corner_x_m``, ``corner_y_m``, ``track``, then :meth:`corner_measures`), ``kind``,
         ``vehicle``, the road (``road_class``, ``speed_m_per_s``, ``duration_s``, ``seed``,
-        ``coherence``), ``levelling``, ``discard_s``, ``sampling_rate_hz``, ``body``
+        ``coherence``), ``links`` (:func:`airspring.analysis.vehicle.link_dict`), ``levelling``, ``discard_s``, ``sampling_rate_hz``, ``body``
         (:meth:`body_measures`), ``seats`` (:meth:`seat_measures`), ``air_mass_drift``,
         ``levelling_valves`` (:meth:`valve_measures`),
         ``cpu_time_s``, ``notes``."""
         from ..diagnostics.validity import notes_to_dicts
         from ..io.results import number, result_dict
+        from .vehicle import link_dict
 
         v = self.vehicle
         cm = self.corner_measures()
@@ -245,7 +246,8 @@ class VehicleMarch:
         seats = {n: {k: number(x) for k, x in d.items()} for n, d in self.seat_measures().items()}
         return result_dict("vehicle_march", pipes, kind=v.kind, vehicle=v.name, road_class=self.road_class,
                            speed_m_per_s=float(self.speed), duration_s=float(self.duration), seed=int(self.seed),
-                           coherence=self.coherence, levelling=bool(self.levelling),
+                           coherence=self.coherence, links=[link_dict(k) for k in v.links],
+                           levelling=bool(self.levelling),
                            discard_s=float(self.discard), sampling_rate_hz=float(self.fs),
                            body=self.body_measures(), seats=seats, air_mass_drift=self.air_mass_drift(),
                            levelling_valves=self.valve_measures(),
