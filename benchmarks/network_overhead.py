@@ -10,13 +10,12 @@ the change and once after (benchmarks/results.md, section "Networks"):
 
 from __future__ import annotations
 
-import time
 from pathlib import Path
 
 import numpy as np
-from numba import njit
 
 import airspring as air
+from kernel_timing import best_cpu, kernel_loop  # benchmarks/kernel_timing.py
 from airspring.model.compiled import CompiledModel
 from airspring.model.core import Model
 from airspring.signals.excitation import Step
@@ -25,34 +24,18 @@ from airspring.solvers.simulate import SolverOptions, simulate
 EXAMPLES = Path(__file__).parents[1] / "examples"
 
 
-def _best(fn, reps):
-    """The least CPU time [s] of ``reps`` calls (CPU, not wall: the machine is shared)."""
-    out = []
-    for _ in range(reps):
-        t0 = time.process_time()
-        fn()
-        out.append(time.process_time() - t0)
-    return min(out)
-
-
-@njit
-def _loop(kernel, u, P, rates, J, n):
-    for _ in range(n):
-        kernel(u, 0.0, 0.0, P, rates, J, True)
-
-
 def main() -> None:
     bus = air.load_config(EXAMPLES / "bus.toml").variants()[0]
     run = lambda: simulate(bus, Step(0.01, time=0.1), 10.0, n_points=2001,  # noqa: E731
                            options=SolverOptions(engine="compiled"), warn=False)
     run()
-    step = _best(run, 15)
+    step = best_cpu(run, 15)
     cm = CompiledModel(Model([bus], "mass"))
     u = Model([bus], "mass").equilibrium()[0]
     rates, J = np.zeros(cm.n), np.zeros((cm.n, cm.n + 2))
     n = 200_000
-    _loop(cm.evaluate_kernel, u, cm.P, rates, J, 10)
-    kern = _best(lambda: _loop(cm.evaluate_kernel, u, cm.P, rates, J, n), 7) / n
+    kernel_loop(cm.evaluate_kernel, u, cm.P, rates, J, 10)
+    kern = best_cpu(lambda: kernel_loop(cm.evaluate_kernel, u, cm.P, rates, J, n), 7) / n
     print(f"bus 10 mm step, 10 s, compiled: {step * 1e3:.1f} ms CPU (best of 15); "
           f"compiled rates + Jacobian in compiled code: {kern * 1e9:.0f} ns per call (best of 7)")
 

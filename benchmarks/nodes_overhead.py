@@ -12,35 +12,18 @@ the code given by PYTHONPATH; run once against the code before the change and on
 
 from __future__ import annotations
 
-import time
 import warnings
 from pathlib import Path
 
 import numpy as np
-from numba import njit
 
 import airspring as air
+from kernel_timing import best_cpu, kernel_loop  # benchmarks/kernel_timing.py
 from airspring.analysis.load_step import level
 from airspring.model.compiled import CompiledModel
 from airspring.model.core import Model
 
 EXAMPLES = Path(__file__).parents[1] / "examples"
-
-
-def _best(fn, reps):
-    """The least CPU time [s] of ``reps`` calls (CPU, not wall: the machine is shared)."""
-    out = []
-    for _ in range(reps):
-        t0 = time.process_time()
-        fn()
-        out.append(time.process_time() - t0)
-    return min(out)
-
-
-@njit
-def _loop(kernel, u, P, rates, J, n):
-    for _ in range(n):
-        kernel(u, 0.0, 0.0, P, rates, J, True)
 
 
 def _kernel(model) -> float:
@@ -50,8 +33,8 @@ def _kernel(model) -> float:
         u[model.levelling.start:model.levelling.start + model.levelling.stages] = -0.01
     rates, J = np.zeros(cm.n), np.zeros((cm.n, cm.n + 2))
     n = 200_000
-    _loop(cm.evaluate_kernel, u, cm.P, rates, J, 10)
-    return _best(lambda: _loop(cm.evaluate_kernel, u, cm.P, rates, J, n), 7) / n
+    kernel_loop(cm.evaluate_kernel, u, cm.P, rates, J, 10)
+    return best_cpu(lambda: kernel_loop(cm.evaluate_kernel, u, cm.P, rates, J, n), 7) / n
 
 
 def main() -> None:
@@ -62,7 +45,7 @@ def main() -> None:
     kq = _kernel(Model([car], "quarter", levelling=True))
     run = lambda: level(car, 30.0, 12.0, warn=False)  # noqa: E731
     run()
-    lr = _best(run, 5)
+    lr = best_cpu(run, 5)
     print(f"bus kernel {kb * 1e9:.0f} ns, quarter car + levelling kernel {kq * 1e9:.0f} ns (best of 7 x 200000); "
           f"level run +30 kg, 12 s: {lr * 1e3:.0f} ms CPU (best of 5)")
 

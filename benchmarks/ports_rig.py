@@ -16,13 +16,12 @@ times, best of several (the machine is shared); benchmarks/results.md, section "
 
 from __future__ import annotations
 
-import time
 from pathlib import Path
 
 import numpy as np
-from numba import njit
 
 import airspring as air
+from kernel_timing import best_cpu, kernel_loop  # benchmarks/kernel_timing.py
 from airspring.config.vehicle_config import load_vehicle
 from airspring.model.compiled import CompiledModel
 from airspring.model.components import Pipe
@@ -35,31 +34,16 @@ from airspring.model.vehicle_linear import VehicleLinear
 EXAMPLES = Path(__file__).parents[1] / "examples"
 
 
-def _best(fn, reps):
-    out = []
-    for _ in range(reps):
-        t0 = time.process_time()
-        fn()
-        out.append(time.process_time() - t0)
-    return min(out)
-
-
-@njit
-def _loop(kernel, u, P, rates, J, n):
-    for _ in range(n):
-        kernel(u, 0.0, 0.0, P, rates, J, True)
-
-
 def _costs(model):
     """(Python core [us], compiled kernel [ns]) per evaluation with the Jacobian."""
     u = model.equilibrium()
     e = np.zeros(1)
-    py = _best(lambda: [model.evaluate(u, e, jacobian=True, want_signals=False) for _ in range(200)], 5) / 200
+    py = best_cpu(lambda: [model.evaluate(u, e, jacobian=True, want_signals=False) for _ in range(200)], 5) / 200
     cm = CompiledModel(model)
     rates, J = np.zeros(cm.n), np.zeros((cm.n, cm.n + 2))
-    _loop(cm.evaluate_kernel, u[0], cm.P, rates, J, 10)
+    kernel_loop(cm.evaluate_kernel, u[0], cm.P, rates, J, 10)
     n = 100_000
-    kern = _best(lambda: _loop(cm.evaluate_kernel, u[0], cm.P, rates, J, n), 5) / n
+    kern = best_cpu(lambda: kernel_loop(cm.evaluate_kernel, u[0], cm.P, rates, J, n), 5) / n
     return py * 1e6, kern * 1e9
 
 
@@ -77,7 +61,7 @@ def main() -> None:
               "(rates + Jacobian)")
     for path in ("full_car.toml", "full_car_linked.toml"):
         v = load_vehicle(EXAMPLES / path)[0]
-        t = _best(lambda: VehicleLinear.from_vehicle(v), 5)
+        t = best_cpu(lambda: VehicleLinear.from_vehicle(v), 5)
         lin = VehicleLinear.from_vehicle(v)
         print(f"{path:32s} linear vehicle: {t * 1e3:.1f} ms CPU, {lin.A.shape[0]} states")
 
