@@ -16,15 +16,15 @@ from ...errors import InputError
 from ...model.linear import LinearModel
 from ...model.suspension import Suspension
 from ...diagnostics.validity import warn as warn_validity
-from ...parallel import check_workers, run_parallel
+from ...parallel import check_workers
 from ...signals.road import ROAD_CLASSES, RoadExcitation
 from ...solvers.switching import strategy_pipes
 from .measures import measure_run
 from .options import CONTROLLERS, KINDS, SINE_KINDS, StrategyOptions
 from .oracle import TruePSDRule
 from .result import StrategyResult
-from .runs import build_excitation as _build_excitation, progress_line as _progress_line
-from .runs import measure_runs, simulate_job as _simulate, stderr_is_terminal as _stderr_is_terminal
+from .runs import build_excitation as _build_excitation
+from .runs import measure_runs, run_jobs
 
 __all__ = ["evaluate_strategy"]
 
@@ -196,17 +196,8 @@ def evaluate_strategy(suspension: Suspension, excitation_kind: str = "stepped", 
     jobs = [("switching", "switching", labels[controller], make_controller()),
             ("oracle", "oracle", oracle_label, oracle)]
     jobs += [(p.name, "passive", f"fixed valve {p.name}", FixedValve(p.name)) for p in suspension.pipes]
-    rtol = options.rtol or (1e-5 if excitation_kind == "road" else 1e-7)
-    method = "BDF" if quarter else "Radau"
-    payload = [(name, suspension, excitation, T, ctrl, options.control_period, t_eval, rtol, method)
-               for name, _, _, ctrl in jobs]
-
-    desc = f"strategy ({excitation_kind})"
-    # a bar on a terminal; elsewhere (a batch job's log) one line per finished run
-    lines = show_progress is None and not _stderr_is_terminal()
-    on_done = _progress_line(desc, [j[0] for j in jobs]) if lines else None
-    outputs = run_parallel(_simulate, payload, workers, progress=False if lines else show_progress, desc=desc,
-                           on_done=on_done)
+    outputs = run_jobs(jobs, suspension, excitation, T, options, t_eval, excitation_kind=excitation_kind, quarter=quarter,
+                       workers=workers, show_progress=show_progress, desc=f"strategy ({excitation_kind})")
 
     runs, notes, validity, _ = measure_runs(jobs, outputs, quarter, lambda name, kind, label, sw, elapsed: measure_run(
         name, kind, label, sw, elapsed, excitation, excitation_kind, band, f_tr, below, above, suspension, options,

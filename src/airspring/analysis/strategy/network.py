@@ -45,14 +45,13 @@ from ...control.controllers import EnvelopePSDRule, FixedValve
 from ...control.envelope import EnvelopeKnownFrequency, EnvelopeZeroCrossing, envelope_state
 from ...diagnostics.validity import warn as warn_validity
 from ...errors import InputError
-from ...parallel import run_parallel
 from ...solvers.switching import network_positions
 from .measures import measure_run
 from .options import SINE_KINDS
 from .oracle import TrueEnvelopePSDRule
 from .result import StrategyResult
-from .runs import build_excitation as _build_excitation, progress_line as _progress_line
-from .runs import measure_runs, simulate_job as _simulate, stderr_is_terminal as _stderr_is_terminal
+from .runs import build_excitation as _build_excitation
+from .runs import measure_runs, run_jobs
 from .stiffness import crossing_frequencies, envelope_breaks, valve_state_systems
 
 __all__ = ["evaluate_network", "AIR_BALANCE_TOLERANCE"]
@@ -123,16 +122,9 @@ def evaluate_network(suspension, excitation_kind: str, controller: str, road: di
               "psd": "running envelope PSD rule"}
     jobs = [("switching", "switching", labels[controller], rule), ("oracle", "oracle", oracle_label, oracle)]
     jobs += [(p, "passive", f"fixed valve state {p}", FixedValve(p)) for p in positions]
-    rtol = options.rtol or (1e-5 if excitation_kind == "road" else 1e-7)
-    method = "BDF" if quarter else "Radau"
-    payload = [(name, suspension, excitation, T, ctrl, options.control_period, t_eval, rtol, method, positions)
-               for name, _, _, ctrl in jobs]
-
-    desc = f"strategy ({excitation_kind}, network)"
-    lines = show_progress is None and not _stderr_is_terminal()
-    on_done = _progress_line(desc, [j[0] for j in jobs]) if lines else None
-    outputs = run_parallel(_simulate, payload, workers, progress=False if lines else show_progress, desc=desc,
-                           on_done=on_done)
+    outputs = run_jobs(jobs, suspension, excitation, T, options, t_eval, excitation_kind=excitation_kind, quarter=quarter,
+                       workers=workers, show_progress=show_progress, desc=f"strategy ({excitation_kind}, network)",
+                       positions=positions)
 
     runs, notes, validity, done = measure_runs(jobs, outputs, quarter, lambda name, kind, label, sw, elapsed: measure_run(
         name, kind, label, sw, elapsed, excitation, excitation_kind, band, f_tr, below, above, suspension, options,

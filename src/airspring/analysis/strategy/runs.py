@@ -8,6 +8,7 @@ import sys
 import time
 
 from ...errors import InputError, SimulationError
+from ...parallel import run_parallel
 from ...signals.excitation import Chirp, RunUpDown, SteppedSine
 from ...signals.road import RoadExcitation
 from ...solvers.simulate import SolverOptions
@@ -15,7 +16,7 @@ from ...solvers.switching import simulate_switching
 from .measures import failed_run, stepped_frequencies
 from .options import DEFAULT_DURATION
 
-__all__ = ["simulate_job", "build_excitation", "stderr_is_terminal", "progress_line", "measure_runs"]
+__all__ = ["simulate_job", "build_excitation", "stderr_is_terminal", "progress_line", "run_jobs", "measure_runs"]
 
 
 def simulate_job(job):
@@ -106,3 +107,21 @@ def measure_runs(jobs, outputs, quarter: bool, measure):
         validity.extend(sw.validity)
         done[name] = sw
     return runs, notes, validity, done
+
+
+def run_jobs(jobs, suspension, excitation, duration, options, t_eval, *, excitation_kind: str, quarter: bool,
+             workers, show_progress, desc: str, positions=None) -> list:
+    """Every job ``(name, kind, label, controller)`` as a switching run (:func:`simulate_job`) in
+    worker processes: at ``options.rtol`` (default 1e-5 on a road, else 1e-7), by BDF on the quarter
+    car and Radau on the mass rig; a bar on a terminal, elsewhere (a batch job's log) one line per
+    finished run. ``positions``: a network's valve states (None: the pipes). Returns each job's
+    ``(result or None, wall time [s], error message)``."""
+    rtol = options.rtol or (1e-5 if excitation_kind == "road" else 1e-7)
+    method = "BDF" if quarter else "Radau"
+    extra = () if positions is None else (positions,)
+    payload = [(name, suspension, excitation, duration, ctrl, options.control_period, t_eval, rtol, method, *extra)
+               for name, _, _, ctrl in jobs]
+    lines = show_progress is None and not stderr_is_terminal()
+    on_done = progress_line(desc, [j[0] for j in jobs]) if lines else None
+    return run_parallel(simulate_job, payload, workers, progress=False if lines else show_progress, desc=desc,
+                        on_done=on_done)
